@@ -1,0 +1,27 @@
+# One library per module; link lines enforce the dependency direction
+#   core <- scene <- sim <- tracking <- control
+#   core <- strategy <- control
+# Nothing here links GL, ImGui or HTTP.
+function(pushbench_module name)
+  cmake_parse_arguments(M "" "" "SOURCES;DEPS;PRIVATE_DEPS" ${ARGN})
+  add_library(pushbench_${name} STATIC ${M_SOURCES})
+  add_library(pushbench::${name} ALIAS pushbench_${name})
+  target_include_directories(pushbench_${name} PUBLIC ${PROJECT_SOURCE_DIR})
+  target_link_libraries(pushbench_${name} PUBLIC ${M_DEPS} PRIVATE ${M_PRIVATE_DEPS})
+endfunction()
+
+pushbench_module(core SOURCES core/polygon.cpp core/pose.cpp)
+pushbench_module(scene
+  SOURCES scene/object_def.cpp scene/scene_def.cpp scene/json_reader.cpp scene/assets.cpp
+  DEPS pushbench::core
+  PRIVATE_DEPS nlohmann_json::nlohmann_json)
+target_compile_definitions(pushbench_scene PRIVATE PUSHBENCH_ASSET_DIR="${PUSHBENCH_ASSET_DIR}")
+pushbench_module(sim
+  SOURCES sim/decompose.cpp sim/support.cpp sim/world.cpp
+  DEPS pushbench::scene
+  PRIVATE_DEPS box2d::box2d CGAL::CGAL)
+pushbench_module(tracking SOURCES tracking/truth_tracker.cpp DEPS pushbench::sim)
+pushbench_module(strategy SOURCES strategy/sample.cpp DEPS pushbench::core)
+pushbench_module(control
+  SOURCES control/rig.cpp control/motion.cpp control/push.cpp control/scenario.cpp
+  DEPS pushbench::tracking pushbench::strategy)

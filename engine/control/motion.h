@@ -1,0 +1,31 @@
+// The robot's low-level commands (paper section IV): forward/backward by a distance, spin by an
+// angle, stop. Executed against the tracked pose: a coarse level at full speed, a fine level at
+// low speed, and overshoot corrected by moving back.
+#pragma once
+
+#include "engine/control/rig.h"
+
+namespace pushbench {
+
+struct MoveResult {
+  bool reached = false;   // ended within tolerance of the target
+  double error = 0.0;     // remaining distance (m) or angle (rad) by the settled tracked pose
+  double duration = 0.0;  // simulated time the command took (s)
+  int corrections = 0;    // times it stopped, looked and moved again
+};
+
+struct MotionParams {
+  double coarse_band = 0.01;       // below this remaining distance, fine speed (m)
+  double coarse_band_angle = 0.1;  // below this remaining angle, fine turn rate (rad)
+  int max_corrections = 4;
+  double timeout_margin = 5.0;     // s added to the nominal duration before giving up
+};
+
+/// Moves forward by `distance` (m; negative moves backward) along the current heading.
+MoveResult move_forward(Rig& rig, double distance, const MotionParams& params = {});
+/// Spins in place by `angle` (rad; positive = counter-clockwise), any magnitude.
+MoveResult spin(Rig& rig, double angle, const MotionParams& params = {});
+/// Spins to face a table point; returns the spin result.
+MoveResult face(Rig& rig, Vec2 target_W, const MotionParams& params = {});
+
+}  // namespace pushbench

@@ -1,0 +1,86 @@
+#include "engine/control/rig.h"
+
+#include <cmath>
+
+#include "engine/tracking/truth_tracker.h"
+
+namespace pushbench {
+
+namespace {
+constexpr int kAverageFrames = 3;  // reports averaged by settle()
+}
+
+Rig::Rig(const SceneDef& scene, const ObjectDef& object, const StartPose& start, uint64_t seed,
+         const WorldOptions& world_options) {
+  Rng master(seed);
+  WorldOptions wo = world_options;
+  wo.seed = master.next();
+  world_ = std::make_unique<World>(scene, object, start, wo);
+  tracker_ = std::make_unique<TruthTracker>(*world_, scene.tracking, scene.goal, master.fork());
+  init();
+}
+
+Rig::Rig(std::unique_ptr<World> world, std::unique_ptr<Tracker> tracker)
+    : world_(std::move(world)), tracker_(std::move(tracker)) {
+  init();
+}
+
+void Rig::init() {
+  const SceneDef& s = world_->scene();
+  substeps_ = s.substeps();
+  period_ = substeps_ * s.time_step;
+  latency_ticks_ = static_cast<int>(std::ceil(s.tracking.latency / period_ - 1e-9));
+  state_ = tracker_->update(world_->time());
+  settle();
+}
+
+void Rig::command(double v, double omega) {
+  cmd_v_ = v;
+  cmd_w_ = omega;
+  if (v != 0.0 || omega != 0.0) settled_valid_ = false;
+  world_->set_robot_command(v, omega);
+}
+
+void Rig::tick() {
+  for (int i = 0; i < substeps_; ++i) world_->step();
+  recent_.emplace_back(cmd_v_, cmd_w_);
+  while (static_cast<int>(recent_.size()) > latency_ticks_) recent_.pop_front();
+  state_ = tracker_->update(world_->time());
+  const Pose2 R = world_->robot_pose(), O = world_->object_body_pose();
+  for (double v : {R.p.x, R.p.y, R.theta, O.p.x, O.p.y, O.theta}) hash_.add(v);
+  ++ticks_;
+}
+
+double Rig::pending_travel() const {
+  double d = 0.0;
+  for (const auto& [v, w] : recent_) d += v * period_;
+  return d;
+}
+
+double Rig::pending_rotation() const {
+  double a = 0.0;
+  for (const auto& [v, w] : recent_) a += w * period_;
+  return a;
+}
+
+const SettledPoses& Rig::settle() {
+  if (settled_valid_) return settled_;
+  command(0.0, 0.0);
+  for (int i = 0; i < latency_ticks_ + 1; ++i) tick();
+  // Average positions and headings (as unit vectors) over a few still frames.
+  Vec2 pr, po, hr, ho;
+  for (int i = 0; i < kAverageFrames; ++i) {
+    if (i > 0) tick();
+    pr += state_.X_WR.p;
+    po += state_.X_WO.p;
+    hr += unit(state_.X_WR.theta);
+    ho += unit(state_.X_WO.theta);
+  }
+  settled_.X_WR = {pr / kAverageFrames, std::atan2(hr.y, hr.x)};
+  settled_.X_WO = {po / kAverageFrames, std::atan2(ho.y, ho.x)};
+  settled_.p_WG = state_.p_WG;
+  settled_valid_ = true;
+  return settled_;
+}
+
+}  // namespace pushbench

@@ -1,0 +1,69 @@
+// The robot rig: simulated world + tracker + the control clock (one tick per camera frame).
+// Everything above it (motion, collection, delivery) sees only tracked poses through it.
+#pragma once
+
+#include <cstdint>
+#include <deque>
+#include <memory>
+
+#include "engine/core/hash.h"
+#include "engine/sim/world.h"
+#include "engine/tracking/tracker.h"
+
+namespace pushbench {
+
+/// Tracked poses averaged over a few frames while the robot stood still.
+struct SettledPoses {
+  Pose2 X_WR;  // robot
+  Pose2 X_WO;  // object marker frame
+  Vec2 p_WG;   // goal (m)
+};
+
+class Rig {
+ public:
+  /// Builds a world from scene, object and start, with a TruthTracker; all noise from `seed`.
+  Rig(const SceneDef& scene, const ObjectDef& object, const StartPose& start, uint64_t seed,
+      const WorldOptions& world_options = {});
+  /// Uses a world and a tracker built elsewhere (the camera tracker, tests).
+  Rig(std::unique_ptr<World> world, std::unique_ptr<Tracker> tracker);
+
+  World& world() { return *world_; }
+  const World& world() const { return *world_; }
+  Tracker& tracker() { return *tracker_; }
+  const TrackedState& state() const { return state_; }
+
+  /// Robot command for the next ticks (m/s, rad/s); remembered for latency prediction.
+  void command(double v, double omega);
+  /// One control period: physics substeps, then a tracker report.
+  void tick();
+  /// Stops, waits out the latency, then averages a few reports. Cached until the next motion.
+  const SettledPoses& settle();
+
+  double time() const { return world_->time(); }       // simulated s
+  double period() const { return period_; }            // control period (s)
+  int latency_ticks() const { return latency_ticks_; }  // reports lag this many ticks
+  /// Robot travel (m) and rotation (rad) commanded over the last latency window: what the
+  /// tracked pose has not shown yet.
+  double pending_travel() const;
+  double pending_rotation() const;
+  /// Fingerprint of the true robot and object poses at every tick so far.
+  uint64_t trajectory_hash() const { return hash_.value(); }
+  long ticks() const { return ticks_; }
+
+ private:
+  void init();
+  std::unique_ptr<World> world_;
+  std::unique_ptr<Tracker> tracker_;
+  TrackedState state_;
+  double period_ = 1.0 / 30.0;
+  int substeps_ = 8;
+  int latency_ticks_ = 1;
+  std::deque<std::pair<double, double>> recent_;  // last commands (v, omega), newest at back
+  double cmd_v_ = 0.0, cmd_w_ = 0.0;
+  bool settled_valid_ = false;
+  SettledPoses settled_;
+  Fnv1a hash_;
+  long ticks_ = 0;
+};
+
+}  // namespace pushbench

@@ -1,0 +1,264 @@
+#include "engine/sim/world.h"
+
+#include <box2d/box2d.h>
+
+#include <algorithm>
+#include <cmath>
+
+#include "engine/sim/decompose.h"
+
+namespace pushbench {
+
+namespace {
+// Box2D is tuned for bodies of 0.1-10 m and has a 1 cm polygon skin and 5 mm slop. Our objects
+// are 10-35 cm and the robot 5 cm, so the simulation runs in decimetres: the skin becomes 1 mm.
+constexpr double kScale = 10.0;  // Box2D length units per metre
+constexpr uintptr_t kRobotTag = 1, kObjectTag = 2, kObstacleTag = 3;
+
+b2Vec2 to_b2(Vec2 p) { return {static_cast<float>(p.x * kScale), static_cast<float>(p.y * kScale)}; }
+Vec2 from_b2(const b2Vec2& p) { return {p.x / kScale, p.y / kScale}; }
+
+/// Robot-object contacts use the asset's robot-object friction, whatever the mixing rule says.
+class ContactFriction : public b2ContactListener {
+ public:
+  explicit ContactFriction(float mu_c) : mu_c_(mu_c) {}
+  void PreSolve(b2Contact* c, const b2Manifold*) override {
+    const auto a = c->GetFixtureA()->GetUserData().pointer;
+    const auto b = c->GetFixtureB()->GetUserData().pointer;
+    if ((a == kRobotTag && b == kObjectTag) || (a == kObjectTag && b == kRobotTag)) {
+      c->SetFriction(mu_c_);
+      c->SetRestitution(0.0f);
+    }
+  }
+
+ private:
+  float mu_c_;
+};
+
+void add_polygon_fixtures(b2Body* body, const Polygon& outline, float friction, uintptr_t tag) {
+  for (const Polygon& piece : convex_decompose(outline, b2_maxPolygonVertices)) {
+    b2Vec2 pts[b2_maxPolygonVertices];
+    for (size_t i = 0; i < piece.size(); ++i) pts[i] = to_b2(piece[i]);
+    b2PolygonShape shape;
+    shape.Set(pts, static_cast<int32>(piece.size()));
+    b2FixtureDef fd;
+    fd.shape = &shape;
+    fd.density = 1.0f;  // overridden by SetMassData for the object
+    fd.friction = friction;
+    fd.restitution = 0.0f;
+    fd.userData.pointer = tag;
+    body->CreateFixture(&fd);
+  }
+}
+}  // namespace
+
+struct World::Impl {
+  SceneDef scene;
+  ObjectDef object;
+  WorldOptions opt;
+  Footprint footprint;
+  b2World world{b2Vec2(0.0f, 0.0f)};
+  ContactFriction listener;
+  b2Body* robot = nullptr;
+  b2Body* obj = nullptr;
+  long steps = 0;
+  double cmd_v = 0.0, cmd_w = 0.0;  // noisy command in force (m/s, rad/s)
+  Rng rng;
+  // Friction scratch: support points relative to the centre of mass, body frame (m).
+  std::vector<Vec2> r_B;
+  std::vector<double> mu_m_g;  // per point: mu_g m_i g (N)
+
+  Impl(const SceneDef& s, const ObjectDef& o, const WorldOptions& w)
+      : scene(s), object(o), opt(w), footprint(make_footprint(o, w.support_points)),
+        listener(static_cast<float>(o.contact_friction)), rng(w.seed) {}
+
+  void apply_ground_friction();
+  double inertia_com() const { return obj->GetInertia(); }
+};
+
+World::World(const SceneDef& scene, const ObjectDef& object, const StartPose& start,
+             const WorldOptions& options)
+    : impl_(std::make_unique<Impl>(scene, object, options)) {
+  Impl& m = *impl_;
+  m.world.SetAllowSleeping(false);
+  m.world.SetContinuousPhysics(false);  // push speeds are centimetres per second
+  m.world.SetContactListener(&m.listener);
+
+  // Object: one dynamic body, convex fixtures, mass properties from the footprint quadrature.
+  b2BodyDef od;
+  od.type = b2_dynamicBody;
+  od.position = to_b2(start.object.p);
+  od.angle = static_cast<float>(start.object.theta);
+  m.obj = m.world.CreateBody(&od);
+  add_polygon_fixtures(m.obj, object.outline, static_cast<float>(object.contact_friction), kObjectTag);
+  b2MassData md;
+  md.mass = static_cast<float>(m.footprint.mass);
+  md.center = to_b2(m.footprint.com_B);
+  const double c2 = dot(m.footprint.com_B, m.footprint.com_B);
+  // Box2D wants the inertia about the body origin, in its length units.
+  md.I = static_cast<float>((m.footprint.inertia + m.footprint.mass * c2) * kScale * kScale);
+  m.obj->SetMassData(&md);
+  for (const auto& sp : m.footprint.points) {
+    m.r_B.push_back(sp.r_B - m.footprint.com_B);
+    m.mu_m_g.push_back(object.ground_friction * sp.mass * options.gravity);
+  }
+
+  // Robot: a heavy dynamic disc whose twist is set every step (no side slip).
+  const Pose2 X_WB = start.object;
+  double heading = start.robot_heading;
+  if (std::isnan(heading)) {
+    const Vec2 d = X_WB.transform(m.footprint.com_B) - start.robot;
+    heading = std::atan2(d.y, d.x);
+  }
+  b2BodyDef rd;
+  rd.type = b2_dynamicBody;
+  rd.position = to_b2(start.robot);
+  rd.angle = static_cast<float>(heading);
+  m.robot = m.world.CreateBody(&rd);
+  b2CircleShape circle;
+  circle.m_radius = static_cast<float>(scene.robot.radius * kScale);
+  b2FixtureDef fd;
+  fd.shape = &circle;
+  fd.density = 1.0f;
+  fd.friction = 0.3f;
+  fd.userData.pointer = kRobotTag;
+  m.robot->CreateFixture(&fd);
+  b2MassData rm;
+  rm.mass = static_cast<float>(scene.robot.mass);
+  rm.center = b2Vec2(0.0f, 0.0f);
+  rm.I = static_cast<float>(0.5 * scene.robot.mass * std::pow(scene.robot.radius * kScale, 2));
+  m.robot->SetMassData(&rm);
+
+  b2BodyDef sd;
+  b2Body* ground = m.world.CreateBody(&sd);
+  for (const Polygon& obstacle : scene.obstacles) add_polygon_fixtures(ground, obstacle, 0.3f, kObstacleTag);
+
+  // Overlap at the start would explode the contact solver: refuse it as bad input.
+  const Polygon outline_W = transformed(object.outline, X_WB);
+  if (contains(outline_W, start.robot) || boundary_distance(outline_W, start.robot) < scene.robot.radius)
+    throw InputError("robot start (" + std::to_string(start.robot.x) + ", " + std::to_string(start.robot.y) +
+                     ") overlaps the object '" + object.name + "'");
+  for (size_t i = 0; i < scene.obstacles.size(); ++i) {
+    const Polygon& ob = scene.obstacles[i];
+    if (contains(ob, start.robot) || boundary_distance(ob, start.robot) < scene.robot.radius)
+      throw InputError("robot start overlaps obstacle " + std::to_string(i));
+  }
+}
+
+World::~World() = default;
+
+void World::set_robot_command(double v, double omega) {
+  Impl& m = *impl_;
+  const auto& r = m.scene.robot;
+  v = std::clamp(v, -r.max_speed, r.max_speed);
+  omega = std::clamp(omega, -r.max_turn_rate, r.max_turn_rate);
+  if (r.actuation_noise > 0.0) {
+    v *= 1.0 + m.rng.normal(r.actuation_noise);
+    omega *= 1.0 + m.rng.normal(r.actuation_noise);
+  }
+  m.cmd_v = v;
+  m.cmd_w = omega;
+}
+
+void World::Impl::apply_ground_friction() {
+  // Dissipative impulse (DESIGN.md section 4): sum each support point's Coulomb impulse for the
+  // current twist, then apply the fraction of it that at most brings the twist to rest along
+  // that impulse. Friction thus only dissipates and the object settles without chatter.
+  const b2Vec2 vb = obj->GetLinearVelocity();
+  const Vec2 v{vb.x / kScale, vb.y / kScale};
+  const double w = obj->GetAngularVelocity();
+  if (v.x == 0.0 && v.y == 0.0 && w == 0.0) return;
+  const double dt = scene.time_step;
+  const double c = std::cos(obj->GetAngle()), s = std::sin(obj->GetAngle());
+  Vec2 J;
+  double Ja = 0.0;
+  for (size_t i = 0; i < r_B.size(); ++i) {
+    const Vec2 r{c * r_B[i].x - s * r_B[i].y, s * r_B[i].x + c * r_B[i].y};
+    const Vec2 u{v.x - w * r.y, v.y + w * r.x};
+    const double un = std::sqrt(u.x * u.x + u.y * u.y);
+    if (un < 1e-12) continue;
+    const double k = -mu_m_g[i] * dt / un;
+    const Vec2 j{k * u.x, k * u.y};
+    J += j;
+    Ja += r.x * j.y - r.y * j.x;
+  }
+  const double mass = footprint.mass;
+  const double I = inertia_com() / (kScale * kScale);
+  const double denom = dot(J, J) / mass + Ja * Ja / I;
+  if (denom <= 0.0) return;
+  const double scale = std::clamp(-(dot(v, J) + w * Ja) / denom, 0.0, 1.0);
+  const Vec2 v1 = v + J * (scale / mass);
+  const double w1 = w + Ja * scale / I;
+  obj->SetLinearVelocity(to_b2(v1));
+  obj->SetAngularVelocity(static_cast<float>(w1));
+}
+
+void World::step() {
+  Impl& m = *impl_;
+  const float a = m.robot->GetAngle();
+  m.robot->SetLinearVelocity(b2Vec2(static_cast<float>(m.cmd_v * kScale) * std::cos(a),
+                                    static_cast<float>(m.cmd_v * kScale) * std::sin(a)));
+  m.robot->SetAngularVelocity(static_cast<float>(m.cmd_w));
+  m.apply_ground_friction();
+  m.world.Step(static_cast<float>(m.scene.time_step), m.opt.velocity_iterations, m.opt.position_iterations);
+  ++m.steps;
+}
+
+double World::time() const { return impl_->steps * impl_->scene.time_step; }
+double World::time_step() const { return impl_->scene.time_step; }
+
+Pose2 World::robot_pose() const {
+  return {from_b2(impl_->robot->GetPosition()), wrap_angle(impl_->robot->GetAngle())};
+}
+Pose2 World::object_body_pose() const {
+  return {from_b2(impl_->obj->GetPosition()), wrap_angle(impl_->obj->GetAngle())};
+}
+Pose2 World::object_marker_pose() const { return object_body_pose() * impl_->object.X_BO(); }
+Vec2 World::object_com() const { return from_b2(impl_->obj->GetWorldCenter()); }
+Vec2 World::object_velocity() const { return from_b2(impl_->obj->GetLinearVelocity()); }
+double World::object_angular_velocity() const { return impl_->obj->GetAngularVelocity(); }
+
+void World::set_object_velocity(Vec2 v_W, double w) {
+  impl_->obj->SetLinearVelocity(to_b2(v_W));
+  impl_->obj->SetAngularVelocity(static_cast<float>(w));
+}
+void World::apply_object_force(Vec2 f_W, Vec2 at_W) {
+  impl_->obj->ApplyForce(b2Vec2(static_cast<float>(f_W.x * kScale), static_cast<float>(f_W.y * kScale)),
+                         to_b2(at_W), true);
+}
+void World::apply_object_torque(double torque) {
+  impl_->obj->ApplyTorque(static_cast<float>(torque * kScale * kScale), true);
+}
+void World::teleport_robot(const Pose2& X) {
+  impl_->robot->SetTransform(to_b2(X.p), static_cast<float>(X.theta));
+  impl_->robot->SetLinearVelocity(b2Vec2(0, 0));
+  impl_->robot->SetAngularVelocity(0);
+}
+void World::teleport_object(const Pose2& X) {
+  impl_->obj->SetTransform(to_b2(X.p), static_cast<float>(X.theta));
+  set_object_velocity({}, 0.0);
+}
+
+const SceneDef& World::scene() const { return impl_->scene; }
+const ObjectDef& World::object() const { return impl_->object; }
+const Footprint& World::footprint() const { return impl_->footprint; }
+double World::object_inertia() const { return impl_->inertia_com() / (kScale * kScale); }
+
+std::vector<Polygon> World::object_fixtures() const {
+  std::vector<Polygon> out;
+  for (const b2Fixture* f = impl_->obj->GetFixtureList(); f; f = f->GetNext()) {
+    const auto* shape = static_cast<const b2PolygonShape*>(f->GetShape());
+    Polygon p;
+    for (int i = 0; i < shape->m_count; ++i) p.push_back(from_b2(shape->m_vertices[i]));
+    out.push_back(std::move(p));
+  }
+  return out;
+}
+
+bool World::robot_touches_object() const {
+  for (const b2ContactEdge* e = impl_->robot->GetContactList(); e; e = e->next)
+    if (e->other == impl_->obj && e->contact->IsTouching()) return true;
+  return false;
+}
+
+}  // namespace pushbench

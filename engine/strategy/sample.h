@@ -1,0 +1,18 @@
+// One push sample (DESIGN.md section 6), all in the object frame O at the start of the push.
+#pragma once
+
+#include "engine/core/geometry.h"
+
+namespace pushbench {
+
+struct PushSample {
+  Vec2 p;         // robot centre before the push, in O (m)
+  Vec2 r;         // robot displacement, in O (m)
+  Vec2 s;         // object (marker) displacement, in O (m)
+  double dtheta;  // object rotation (rad)
+};
+
+/// The sample of a push from tracked poses before (0) and after (1) it.
+PushSample make_sample(const Pose2& X_WR0, const Pose2& X_WO0, const Pose2& X_WR1, const Pose2& X_WO1);
+
+}  // namespace pushbench

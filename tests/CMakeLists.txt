@@ -1,0 +1,17 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+add_executable(pushbench_tests
+  engine/core/polygon_test.cpp
+  engine/scene/validation_test.cpp
+  engine/sim/decompose_test.cpp
+  engine/sim/friction_test.cpp
+  engine/sim/push_physics_test.cpp
+  engine/control/motion_test.cpp
+  engine/control/determinism_test.cpp)
+target_link_libraries(pushbench_tests PRIVATE pushbench::control pushbench::sim GTest::gtest_main)
+target_compile_definitions(pushbench_tests PRIVATE PUSHBENCH_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
+gtest_discover_tests(pushbench_tests DISCOVERY_TIMEOUT 60)
+
+if(PUSHBENCH_BUILD_APP)
+  add_subdirectory(app)
+endif()

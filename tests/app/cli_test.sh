@@ -1,0 +1,66 @@
+#!/usr/bin/env bash
+# CLI contract: exit 0 success, 1 job failed, 2 bad input; one clear line per error on stderr.
+set -u
+PB=$1 ASSETS=$2 DATA=$3
+export PUSHBENCH_ASSETS=$ASSETS
+fails=0 passes=0
+tmp=$(mktemp -d); trap 'rm -rf "$tmp"' EXIT
+
+# expect CODE PATTERN CMD...: exit code must be CODE and stdout+stderr must match PATTERN.
+expect() {
+  local code=$1 pattern=$2; shift 2
+  "$@" >"$tmp/out" 2>"$tmp/err"; local got=$?
+  if [ "$got" -ne "$code" ] || ! grep -qE -- "$pattern" "$tmp/out" "$tmp/err"; then
+    echo "FAIL: $* -> exit $got (want $code), pattern '$pattern'"; sed 's/^/  | /' "$tmp/out" "$tmp/err" | head -20
+    fails=$((fails + 1))
+  else
+    passes=$((passes + 1))
+  fi
+}
+# stderr of a failing command must be one line, and nothing may crash (exit >= 128).
+one_line_error() {
+  "$@" >/dev/null 2>"$tmp/err"; local got=$?
+  local lines; lines=$(wc -l <"$tmp/err")
+  if [ "$got" -eq 0 ] || [ "$got" -ge 128 ] || [ "$lines" -ne 1 ]; then
+    echo "FAIL: $* -> exit $got with $lines stderr lines"; sed 's/^/  | /' "$tmp/err"; fails=$((fails + 1))
+  else
+    passes=$((passes + 1))
+  fi
+}
+
+expect 0 'ok +.*L-shape' "$PB" check "$ASSETS"/objects/*.json "$ASSETS"/scenes/*.json
+expect 2 'self-intersecting' "$PB" check "$DATA/broken/self_intersecting.json"
+expect 2 'clockwise' "$PB" check "$DATA/broken/clockwise.json"
+expect 2 'marker: marker off the object' "$PB" check "$DATA/broken/marker_off.json"
+expect 2 'mass: must be positive' "$PB" check "$DATA/broken/negative_mass.json"
+expect 2 'colour: unknown key' "$PB" check "$DATA/broken/unknown_key.json"
+expect 2 'invalid JSON at line 3' "$PB" check "$DATA/broken/truncated.json"
+expect 2 'cannot open' "$PB" check "$tmp/missing.json"
+expect 2 '"valid": false' "$PB" check --json "$DATA/broken/clockwise.json" "$ASSETS/objects/box.json"
+# valid files still reported ok next to a broken one
+expect 2 'ok +.*box' "$PB" check "$DATA/broken/clockwise.json" "$ASSETS/objects/box.json"
+
+# push: a centred push of the box moves it about forward - gap (0.3 - 0.15 m) along +x
+"$PB" push --object box --forward 0.3 --seed 3 >"$tmp/push" 2>/dev/null
+if [ $? -eq 0 ] && awk -F, 'NR==4 && NF==7 && $5 > 0.14 && $5 < 0.16 && ($6 < 0.005 && $6 > -0.005) {ok=1} END {exit !ok}' "$tmp/push"; then
+  passes=$((passes + 1))
+else
+  echo "FAIL: push sample line"; cat "$tmp/push"; fails=$((fails + 1))
+fi
+expect 0 '"sample"' "$PB" push --object L-shape --spin 10 --forward 0.1 --json
+expect 0 'px,py,rx,ry,sx,sy,dtheta' "$PB" push --object disk --robot-at=-0.2,0.02 --forward 0.05
+expect 0 'Usage' "$PB" push --help
+expect 2 'unknown object .no-such' "$PB" push --object no-such --forward 0.1
+expect 2 'forward' "$PB" push --object box --forward abc
+expect 2 'robot-at' "$PB" push --object box --robot-at 1 --forward 0.1
+expect 2 'overlaps the object' "$PB" push --object box --robot-at=-0.11,0 --forward 0.1
+expect 2 'outside the table' "$PB" push --object box --robot-at=5,0 --forward 0.1
+expect 2 'no start' "$PB" push --scene fig10 --start Z --object box --forward 0.1
+expect 2 'subcommand' "$PB"
+one_line_error "$PB" push --object no-such --forward 0.1
+one_line_error "$PB" push --object box --forward abc
+one_line_error "$PB" push --object "$DATA/broken/truncated.json" --forward 0.1
+one_line_error "$PB" push --scene "$tmp/nope.json" --object box --forward 0.1
+
+echo "$passes passed, $fails failed"
+[ "$fails" -eq 0 ]

@@ -1,0 +1,124 @@
+#include <gtest/gtest.h>
+
+#include <set>
+
+#include "engine/scene/object_def.h"
+#include "engine/scene/scene_def.h"
+#include "tests/test_util.h"
+
+namespace pushbench {
+namespace {
+
+TEST(Assets, EveryShippedObjectAndSceneIsValid) {
+  const auto objects = test::asset_names("objects");
+  const auto scenes = test::asset_names("scenes");
+  ASSERT_GE(objects.size(), 8u);
+  for (const char* want : {"irregular", "irregular-corner", "L-shape", "wire-cutter", "scissors",
+                           "snake-shape", "disk", "box"})
+    EXPECT_NE(std::find(objects.begin(), objects.end(), want), objects.end()) << want;
+  for (const auto& n : objects) EXPECT_NO_THROW(test::object(n)) << n;
+  for (const auto& n : scenes) EXPECT_NO_THROW(test::scene(n)) << n;
+}
+
+TEST(Assets, PaperObjectsArePlausible) {
+  for (const char* n : {"irregular", "irregular-corner", "L-shape", "wire-cutter", "scissors", "snake-shape"}) {
+    const ObjectDef o = test::object(n);
+    double extent = 0.0;
+    for (Vec2 a : o.outline)
+      for (Vec2 b : o.outline) extent = std::max(extent, norm(a - b));
+    EXPECT_GE(extent, 0.10) << n;
+    EXPECT_LE(extent, 0.35) << n;
+    EXPECT_DOUBLE_EQ(o.marker.size, 0.05) << n;
+  }
+  // The cutters and scissors are heavy at their joint: a region with factor > 2 holds the marker.
+  for (const char* n : {"wire-cutter", "scissors"}) {
+    const ObjectDef o = test::object(n);
+    ASSERT_FALSE(o.mass_distribution.empty()) << n;
+    EXPECT_GT(o.mass_distribution[0].factor, 2.0) << n;
+  }
+  // irregular-corner is the same outline as irregular with the marker moved toward a corner.
+  const ObjectDef a = test::object("irregular"), b = test::object("irregular-corner");
+  EXPECT_EQ(a.outline, b.outline);
+  const Vec2 c = centroid(a.outline);
+  EXPECT_GT(norm(b.marker.at - c), norm(a.marker.at - c) + 0.05);
+}
+
+TEST(Assets, SceneFig10HasStartsAtoF) {
+  const SceneDef s = test::scene("fig10");
+  for (const char* n : {"A", "B", "C", "D", "E", "F"}) EXPECT_NO_THROW(s.start_named(n)) << n;
+  EXPECT_THROW(s.start_named("G"), InputError);
+  const SceneDef d = test::scene("default");
+  EXPECT_NEAR(d.table_size.x, 1.8, 1e-12);
+  EXPECT_NEAR(d.table_size.y, 1.3, 1e-12);
+  EXPECT_NEAR(d.robot.radius, 0.05, 0.01);
+}
+
+/// Loads a broken file and returns all its problems joined.
+std::string problems_of(const std::string& file, bool scene = false) {
+  try {
+    if (scene) load_scene(test::data_file(file));
+    else load_object(test::data_file(file));
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(Validation, EachBrokenFileGetsItsOwnMessage) {
+  struct Case {
+    const char* file;
+    const char* field;
+    const char* reason;
+  };
+  const Case cases[] = {
+      {"broken/self_intersecting.json", "outline", "self-intersecting"},
+      {"broken/clockwise.json", "outline", "clockwise"},
+      {"broken/marker_off.json", "marker", "marker off the object"},
+      {"broken/negative_mass.json", "mass", "must be positive"},
+      {"broken/unknown_key.json", "colour", "unknown key"},
+      {"broken/truncated.json", "", "invalid JSON at line 3"},
+      {"broken/wrong_type.json", "mass", "expected a number, found string"},
+  };
+  std::set<std::string> messages;
+  for (const auto& c : cases) {
+    const std::string msg = problems_of(c.file);
+    ASSERT_FALSE(msg.empty()) << c.file << " was accepted";
+    EXPECT_NE(msg.find(c.file), std::string::npos) << "names the file: " << msg;
+    EXPECT_NE(msg.find(c.field), std::string::npos) << "names the field: " << msg;
+    EXPECT_NE(msg.find(c.reason), std::string::npos) << "says why: " << msg;
+    messages.insert(msg.substr(msg.find(".json") + 5));
+  }
+  EXPECT_EQ(messages.size(), std::size(cases));  // all different
+}
+
+TEST(Validation, SceneProblemsAreAllReported) {
+  const std::string msg = problems_of("broken/scene_bad_step.json", true);
+  EXPECT_NE(msg.find("table.size[1]: must be positive"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("physics.time_step: camera period"), std::string::npos) << msg;
+}
+
+TEST(Validation, MissingFileAndUnknownAssetNameTheCulprit) {
+  try {
+    load_object("/nonexistent/thing.json");
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("/nonexistent/thing.json: cannot open"), std::string::npos);
+  }
+  try {
+    resolve_asset("no-such-object", "objects");
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("unknown object 'no-such-object' (known: "), std::string::npos);
+    EXPECT_NE(std::string(e.what()).find("L-shape"), std::string::npos);
+  }
+}
+
+TEST(Validation, RobotStartOverlappingObjectIsRefused) {
+  SceneDef s = test::scene();
+  StartPose st = s.start;
+  st.robot = {-0.12, 0.0};  // box half-length 0.10 + radius 0.05 > 0.12
+  EXPECT_THROW(World(s, test::object("box"), st), InputError);
+}
+
+}  // namespace
+}  // namespace pushbench

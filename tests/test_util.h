@@ -1,0 +1,35 @@
+// Helpers shared by the test suites: shipped asset names and quick loaders.
+#pragma once
+
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "engine/control/scenario.h"
+#include "engine/scene/assets.h"
+
+namespace pushbench::test {
+
+inline std::vector<std::string> asset_names(const std::string& kind) {
+  std::vector<std::string> names;
+  for (const auto& e : std::filesystem::directory_iterator(std::filesystem::path(asset_dir()) / kind))
+    if (e.path().extension() == ".json") names.push_back(e.path().stem().string());
+  std::sort(names.begin(), names.end());
+  return names;
+}
+
+inline ObjectDef object(const std::string& name) { return load_object(resolve_asset(name, "objects")); }
+inline SceneDef scene(const std::string& name = "default") { return load_scene(resolve_asset(name, "scenes")); }
+
+/// A default scene without tracking or actuation noise, for exact physics checks.
+inline SceneDef quiet_scene() {
+  SceneDef s = scene();
+  s.tracking.position_noise = 0.0;
+  s.tracking.heading_noise = 0.0;
+  s.robot.actuation_noise = 0.0;
+  return s;
+}
+
+inline std::string data_file(const std::string& rel) { return std::string(PUSHBENCH_TEST_DATA) + "/" + rel; }
+
+}  // namespace pushbench::test
