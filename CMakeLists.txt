@@ -13,7 +13,7 @@ set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_CXX_EXTENSIONS OFF)
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
-  set(CMAKE_BUILD_TYPE RelWithDebInfo CACHE STRING "Build type" FORCE)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
 endif()
 
 find_program(CCACHE_PROGRAM ccache)
@@ -22,7 +22,8 @@ if(CCACHE_PROGRAM)
 endif()
 
 # Same binary + same seed = same result: no fused multiply-add contraction.
-add_compile_options(-Wall -Wextra -ffp-contract=off)
+# -fno-math-errno: sqrt need not set errno, so it can vectorise; results are unchanged.
+add_compile_options(-Wall -Wextra -ffp-contract=off -fno-math-errno)
 if(PUSHBENCH_WERROR)
   add_compile_options(-Werror)
 endif()

@@ -29,7 +29,10 @@ class InputError : public std::runtime_error {
  private:
   static std::string join(const std::vector<Problem>& ps) {
     std::string s;
-    for (const auto& p : ps) s += (s.empty() ? "" : "\n") + p.to_string();
+    for (const auto& p : ps) {
+      if (!s.empty()) s += '\n';
+      s += p.to_string();
+    }
     return s;
   }
   std::vector<Problem> problems_;

@@ -64,8 +64,9 @@ struct World::Impl {
   long steps = 0;
   double cmd_v = 0.0, cmd_w = 0.0;  // noisy command in force (m/s, rad/s)
   Rng rng;
-  // Friction scratch: support points relative to the centre of mass, body frame (m).
-  std::vector<Vec2> r_B;
+  // Support points relative to the centre of mass, body frame (m), as separate x and y arrays
+  // so that the friction loop vectorises.
+  std::vector<double> rx_B, ry_B;
   std::vector<double> mu_m_g;  // per point: mu_g m_i g (N)
 
   Impl(const SceneDef& s, const ObjectDef& o, const WorldOptions& w)
@@ -99,8 +100,14 @@ World::World(const SceneDef& scene, const ObjectDef& object, const StartPose& st
   md.I = static_cast<float>((m.footprint.inertia + m.footprint.mass * c2) * kScale * kScale);
   m.obj->SetMassData(&md);
   for (const auto& sp : m.footprint.points) {
-    m.r_B.push_back(sp.r_B - m.footprint.com_B);
+    m.rx_B.push_back(sp.r_B.x - m.footprint.com_B.x);
+    m.ry_B.push_back(sp.r_B.y - m.footprint.com_B.y);
     m.mu_m_g.push_back(object.ground_friction * sp.mass * options.gravity);
+  }
+  while (m.rx_B.size() % 4 != 0) {  // pad for the four-lane friction loop
+    m.rx_B.push_back(0.0);
+    m.ry_B.push_back(0.0);
+    m.mu_m_g.push_back(0.0);
   }
 
   // Robot: a heavy dynamic disc whose twist is set every step (no side slip).
@@ -114,6 +121,7 @@ World::World(const SceneDef& scene, const ObjectDef& object, const StartPose& st
   rd.type = b2_dynamicBody;
   rd.position = to_b2(start.robot);
   rd.angle = static_cast<float>(heading);
+  rd.fixedRotation = true;  // the wheels hold the heading: contacts cannot turn the robot
   m.robot = m.world.CreateBody(&rd);
   b2CircleShape circle;
   circle.m_radius = static_cast<float>(scene.robot.radius * kScale);
@@ -170,18 +178,28 @@ void World::Impl::apply_ground_friction() {
   if (v.x == 0.0 && v.y == 0.0 && w == 0.0) return;
   const double dt = scene.time_step;
   const double c = std::cos(obj->GetAngle()), s = std::sin(obj->GetAngle());
-  Vec2 J;
-  double Ja = 0.0;
-  for (size_t i = 0; i < r_B.size(); ++i) {
-    const Vec2 r{c * r_B[i].x - s * r_B[i].y, s * r_B[i].x + c * r_B[i].y};
-    const Vec2 u{v.x - w * r.y, v.y + w * r.x};
-    const double un = std::sqrt(u.x * u.x + u.y * u.y);
-    if (un < 1e-12) continue;
-    const double k = -mu_m_g[i] * dt / un;
-    const Vec2 j{k * u.x, k * u.y};
-    J += j;
-    Ja += r.x * j.y - r.y * j.x;
+  // Four independent partial sums (fixed order, so still deterministic) let the compiler use
+  // SIMD lanes; a single running sum could not be reordered.
+  constexpr size_t kLanes = 4;
+  double jx_acc[kLanes] = {}, jy_acc[kLanes] = {}, ja_acc[kLanes] = {};
+  const size_t n = rx_B.size();  // padded to a multiple of kLanes with zero-weight points
+  for (size_t i = 0; i < n; i += kLanes) {
+    for (size_t l = 0; l < kLanes; ++l) {
+      const double rx = c * rx_B[i + l] - s * ry_B[i + l], ry = s * rx_B[i + l] + c * ry_B[i + l];
+      const double ux = v.x - w * ry, uy = v.y + w * rx;
+      const double un = std::sqrt(ux * ux + uy * uy);
+      // A point at rest has no friction direction.
+      const double k = un > 1e-12 ? -mu_m_g[i + l] * dt / un : 0.0;
+      const double jx = k * ux, jy = k * uy;
+      jx_acc[l] += jx;
+      jy_acc[l] += jy;
+      ja_acc[l] += rx * jy - ry * jx;
+    }
   }
+  const double Jx = (jx_acc[0] + jx_acc[1]) + (jx_acc[2] + jx_acc[3]);
+  const double Jy = (jy_acc[0] + jy_acc[1]) + (jy_acc[2] + jy_acc[3]);
+  const double Ja = (ja_acc[0] + ja_acc[1]) + (ja_acc[2] + ja_acc[3]);
+  const Vec2 J{Jx, Jy};
   const double mass = footprint.mass;
   const double I = inertia_com() / (kScale * kScale);
   const double denom = dot(J, J) / mass + Ja * Ja / I;

@@ -15,7 +15,7 @@ namespace pushbench {
 struct WorldOptions {
   int velocity_iterations = 8;  // Box2D solver iterations per step
   int position_iterations = 3;
-  int support_points = 128;     // target number of ground-friction support points
+  int support_points = 96;      // target grid cells; boundary cells add about a third more points
   double gravity = 9.81;        // m/s^2, for the friction normal load
   uint64_t seed = 1;            // actuation noise
 };
