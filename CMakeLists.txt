@@ -24,6 +24,10 @@ endif()
 # Same binary + same seed = same result: no fused multiply-add contraction.
 # -fno-math-errno: sqrt need not set errno, so it can vectorise; results are unchanged.
 add_compile_options(-Wall -Wextra -ffp-contract=off -fno-math-errno)
+# GCC 12 reports -Wrestrict for `"literal" + std::string` inside libstdc++ (GCC bug 105329).
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
+  add_compile_options(-Wno-restrict)
+endif()
 if(PUSHBENCH_WERROR)
   add_compile_options(-Werror)
 endif()

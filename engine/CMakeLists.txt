@@ -21,7 +21,12 @@ pushbench_module(sim
   DEPS pushbench::scene
   PRIVATE_DEPS box2d::box2d CGAL::CGAL)
 pushbench_module(tracking SOURCES tracking/truth_tracker.cpp DEPS pushbench::sim)
-pushbench_module(strategy SOURCES strategy/sample.cpp DEPS pushbench::core)
+pushbench_module(strategy SOURCES strategy/sample.cpp strategy/strategy.cpp strategy/regression.cpp
+  DEPS pushbench::core)
 pushbench_module(control
-  SOURCES control/rig.cpp control/motion.cpp control/push.cpp control/scenario.cpp
+  SOURCES control/rig.cpp control/motion.cpp control/push.cpp control/scenario.cpp control/manoeuvre.cpp
   DEPS pushbench::tracking pushbench::strategy)
+pushbench_module(deliver SOURCES deliver/deliver.cpp deliver/dipole.cpp DEPS pushbench::control)
+pushbench_module(collect SOURCES collect/collect.cpp DEPS pushbench::deliver)
+
+pushbench_module(experiment SOURCES experiment/experiment.cpp DEPS pushbench::collect Threads::Threads)

@@ -7,8 +7,14 @@ add_executable(pushbench_tests
   engine/sim/friction_test.cpp
   engine/sim/push_physics_test.cpp
   engine/control/motion_test.cpp
-  engine/control/determinism_test.cpp)
-target_link_libraries(pushbench_tests PRIVATE pushbench::control pushbench::sim GTest::gtest_main)
+  engine/control/determinism_test.cpp
+  engine/strategy/strategy_test.cpp
+  engine/strategy/regression_test.cpp
+  engine/collect/collect_test.cpp
+  engine/deliver/deliver_test.cpp
+  engine/experiment/experiment_test.cpp)
+target_link_libraries(pushbench_tests PRIVATE pushbench::experiment pushbench::collect pushbench::deliver
+  pushbench::control pushbench::sim GTest::gtest_main)
 target_compile_definitions(pushbench_tests PRIVATE PUSHBENCH_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
 gtest_discover_tests(pushbench_tests DISCOVERY_TIMEOUT 60)
 

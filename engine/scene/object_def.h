@@ -39,6 +39,9 @@ struct ObjectDef {
   Pose2 X_BO() const { return {marker.at, marker.angle}; }
   /// Areal density relative to the base density at a body-frame point (product of regions).
   double density_factor(Vec2 q_B) const;
+  /// Radius of the bounding circle about the marker (m): what an operator measures and the
+  /// learner is given (paper section III-A); the outline itself stays hidden from it.
+  double marker_bounding_radius() const { return bounding_radius(outline, marker.at); }
 };
 
 /// All problems of a definition; `file` prefixes each. Empty when valid.

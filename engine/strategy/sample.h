@@ -5,11 +5,17 @@
 
 namespace pushbench {
 
+/// Where a sample came from: the random initial collection, or a push made while solving a query.
+enum class SampleSource { kInitial, kSupplemental };
+
 struct PushSample {
-  Vec2 p;         // robot centre before the push, in O (m)
-  Vec2 r;         // robot displacement, in O (m)
-  Vec2 s;         // object (marker) displacement, in O (m)
-  double dtheta;  // object rotation (rad)
+  Vec2 p;             // robot centre before the push, in O (m)
+  Vec2 r;             // robot displacement, in O (m)
+  Vec2 s;             // object (marker) displacement, in O (m)
+  double dtheta = 0;  // object rotation (rad)
+  SampleSource source = SampleSource::kInitial;
+
+  bool operator==(const PushSample&) const = default;
 };
 
 /// The sample of a push from tracked poses before (0) and after (1) it.

@@ -62,5 +62,29 @@ one_line_error "$PB" push --object box --forward abc
 one_line_error "$PB" push --object "$DATA/broken/truncated.json" --forward 0.1
 one_line_error "$PB" push --scene "$tmp/nope.json" --object box --forward 0.1
 
+# collect / deliver / experiment
+expect 0 'wrote .*150 samples' "$PB" collect --object disk --samples 150 --out "$tmp/disk.csv" --no-sync --seed 2
+expect 0 'SUCCESS: learned' "$PB" deliver --object disk --strategy "$tmp/disk.csv" --goal=0.3,0.1
+expect 0 'SUCCESS: dipole' "$PB" deliver --object disk --method dipole --goal=0.3,0.1
+expect 0 '"outcome": "success"' "$PB" deliver --object disk --method dipole --goal=0.3,0.1 --json
+expect 2 'samples' "$PB" collect --object disk --samples 0 --out "$tmp/x.csv"
+expect 2 'cannot write strategy' "$PB" collect --object disk --samples 5 --out /proc/nope/x.csv
+expect 2 'cannot open strategy' "$PB" deliver --object disk --strategy "$tmp/none.csv"
+expect 2 'nan.csv:4:.*not finite' "$PB" deliver --object disk --strategy "$DATA/strategies/nan.csv"
+expect 2 'wrong_version.csv:1:1: unsupported' "$PB" deliver --object disk --strategy "$DATA/strategies/wrong_version.csv"
+expect 2 "method: must be 'learned' or 'dipole'" "$PB" deliver --object disk --method magic
+expect 2 'strategy: required' "$PB" deliver --object disk
+expect 2 'goal: lies outside the table' "$PB" deliver --object disk --method dipole --goal=3,0
+expect 2 'shard' "$PB" experiment table --shard 2/2 --strategies "$tmp/s" --out "$tmp/t"
+expect 2 'cannot open' "$PB" experiment merge --out "$tmp/m" "$tmp/missing.json"
+echo '{"kind": "table", "trials": [{"object": 3}]}' > "$tmp/bad.json"
+expect 2 'bad.json: trials\[0\]' "$PB" experiment merge --out "$tmp/m" "$tmp/bad.json"
+one_line_error "$PB" deliver --object disk --strategy "$DATA/strategies/not_a_number.csv"
+# a shard run and its merge give a table
+expect 0 'wrote .*t0.json' "$PB" experiment table --objects disk --starts F --trials 2 --methods dipole --shard 0/2 --strategies "$tmp/s" --out "$tmp/t0"
+expect 0 'wrote .*t1.json' "$PB" experiment table --objects disk --starts F --trials 2 --methods dipole --shard 1/2 --strategies "$tmp/s" --out "$tmp/t1"
+expect 0 '\| F \| [0-9]+ \| - \|' "$PB" experiment merge --out "$tmp/m" "$tmp/t0.json" "$tmp/t1.json"
+if grep -c '"method": "dipole"' "$tmp/m.json" | grep -qx 2; then passes=$((passes + 1)); else echo "FAIL: merge kept $(grep -c dipole "$tmp/m.json") trials"; fails=$((fails + 1)); fi
+
 echo "$passes passed, $fails failed"
 [ "$fails" -eq 0 ]

@@ -1,0 +1,142 @@
+// pushbench collect: learn a pushing strategy (paper Algorithm 1) and write it as CSV.
+#include <spdlog/spdlog.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cstdio>
+#include <ctime>
+#include <iostream>
+#include <memory>
+
+#include "app/cli.h"
+#include "engine/collect/collect.h"
+#include "engine/control/scenario.h"
+
+namespace pushbench::app {
+
+namespace {
+struct CollectOptions {
+  std::string scene = "default";
+  std::string object;
+  std::string start;
+  std::string out;
+  int samples = 400;
+  bool evaluate = false;
+  int consecutive = 10;
+  int max_queries = 80;
+  uint64_t seed = 1;
+  bool json = false;
+  bool no_sync = false;
+};
+
+std::string utc_now() {
+  char buf[32];
+  const std::time_t t = std::time(nullptr);
+  std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%SZ", std::gmtime(&t));
+  return buf;
+}
+
+int run_collect(const CollectOptions& o) {
+  if (o.samples < 1 || o.samples > 1000000) throw InputError("--samples: must be in [1, 1000000]");
+  if (o.consecutive < 1) throw InputError("--consecutive: must be at least 1");
+  Setup setup = load_setup(o.scene, o.object);
+  const StartPose& start = setup.scene.start_named(o.start);
+  spdlog::info("seed {}", o.seed);
+  Rig rig(setup.scene, setup.object, start, o.seed);
+  CollectParams params;
+  params.samples = o.samples;
+  params.evaluate = o.evaluate;
+  params.consecutive = o.consecutive;
+  params.max_queries = o.max_queries;
+  params.delivery.object_radius = setup.object.marker_bounding_radius();
+  PushStrategy strategy;
+  strategy.meta = {{"object", setup.object.name},
+                   {"scene", setup.scene.name},
+                   {"robot_radius", std::to_string(setup.scene.robot.radius)},
+                   {"object_radius", std::to_string(params.delivery.object_radius)},
+                   {"seed", std::to_string(o.seed)},
+                   {"created", utc_now()}};
+  // Every sample reaches the disk as it is made; the final save rewrites it atomically.
+  StrategyWriter writer(o.out, strategy.meta, !o.no_sync);
+  KernelRegression regression({});
+  Rng rng(o.seed);
+  const auto wall0 = std::chrono::steady_clock::now();
+  auto last_print = wall0;
+  const bool tty = ::isatty(2);
+  auto progress = [&](const CollectProgress& p, bool final) {
+    const auto now = std::chrono::steady_clock::now();
+    if (!final && now - last_print < std::chrono::milliseconds(tty ? 200 : 2000)) return;
+    last_print = now;
+    const double wall = std::chrono::duration<double>(now - wall0).count();
+    std::fprintf(stderr, "%scollect: samples %d/%d + %d supplemental, queries %d (%d in a row), sim %.0f s, %.0f pushes/s%s",
+                 tty ? "\r" : "", p.initial, o.samples, p.supplemental, p.queries, p.in_a_row, p.sim_time,
+                 wall > 0 ? p.pushes / wall : 0.0, tty && !final ? "   " : "\n");
+  };
+  const CollectResult res = collect_strategy(
+      rig, regression, params, rng,
+      [&](const PushSample& s) {
+        writer.append(s);
+        strategy.samples.push_back(s);
+      },
+      [&](const CollectProgress& p) { progress(p, false); });
+  progress(res.progress, true);
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+  strategy.meta["collection_time"] = std::to_string(res.progress.sim_time);
+  strategy.meta["samples_initial"] = std::to_string(res.progress.initial);
+  strategy.meta["samples_supplemental"] = std::to_string(res.progress.supplemental);
+  save_strategy(strategy, o.out);
+  int last_ok = 0;
+  const int last_n = std::min<int>(o.consecutive, res.query_success.size());
+  for (int i = 0; i < last_n; ++i) last_ok += res.query_success[res.query_success.size() - 1 - i];
+  const bool ok = res.progress.initial == o.samples && (!o.evaluate || res.converged);
+  if (o.json) {
+    std::cout << nlohmann::json{{"strategy", o.out},
+                                {"object", setup.object.name},
+                                {"seed", o.seed},
+                                {"samples", strategy.samples.size()},
+                                {"initial", res.progress.initial},
+                                {"supplemental", res.progress.supplemental},
+                                {"queries", res.progress.queries},
+                                {"converged", res.converged},
+                                {"last_queries_succeeded", last_ok},
+                                {"last_queries", last_n},
+                                {"sim_time", res.progress.sim_time},
+                                {"wall_time", wall},
+                                {"pushes", res.progress.pushes},
+                                {"boundary_resets", res.boundary_resets}}
+                     .dump(2)
+              << "\n";
+  } else {
+    std::printf("wrote %s: %zu samples (%d initial, %d supplemental) for '%s', seed %llu\n", o.out.c_str(),
+                strategy.samples.size(), res.progress.initial, res.progress.supplemental, setup.object.name.c_str(),
+                static_cast<unsigned long long>(o.seed));
+    std::printf("simulated collection time %.1f min (%d pushes, %d boundary resets), wall %.2f s\n",
+                res.progress.sim_time / 60.0, res.progress.pushes, res.boundary_resets, wall);
+    if (o.evaluate)
+      std::printf("evaluation: %d queries, last %d: %d succeeded%s\n", res.progress.queries, last_n, last_ok,
+                  res.converged ? " (converged)" : " (did NOT converge)");
+  }
+  return ok ? kOk : kJobFailed;
+}
+}  // namespace
+
+void register_collect(CLI::App& app, Action& action) {
+  auto o = std::make_shared<CollectOptions>();
+  CLI::App* c = app.add_subcommand("collect", "Collect a pushing strategy: random pushes (paper Algorithm 1), "
+                                              "optionally evaluated on random goal queries.");
+  c->add_option("--scene", o->scene, "Scene asset name or path")->capture_default_str();
+  c->add_option("--object", o->object, "Object asset name or path")->required();
+  c->add_option("--start", o->start, "Named start pose of the scene");
+  c->add_option("--samples", o->samples, "Initial samples K (pushes that moved the object)")->capture_default_str();
+  c->add_flag("--evaluate", o->evaluate, "Then solve random goal queries, adding supplemental samples, "
+                                         "until --consecutive successes in a row");
+  c->add_option("--consecutive", o->consecutive, "Successes in a row that end the evaluation")->capture_default_str();
+  c->add_option("--max-queries", o->max_queries, "Give up evaluating after this many queries")->capture_default_str();
+  c->add_option("--seed", o->seed, "Random seed")->capture_default_str();
+  c->add_option("--out", o->out, "Strategy CSV to write (appended per sample, then saved atomically)")->required();
+  c->add_flag("--no-sync", o->no_sync, "Do not fsync after each sample (faster in simulation)");
+  c->add_flag("--json", o->json, "Print one JSON object instead of text");
+  c->callback([o, &action] { action = [o] { return run_collect(*o); }; });
+}
+
+}  // namespace pushbench::app

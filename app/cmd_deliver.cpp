@@ -1,0 +1,108 @@
+// pushbench deliver: push the object to a goal with a learned strategy or the dipole field.
+#include <spdlog/spdlog.h>
+
+#include <cstdio>
+#include <iostream>
+#include <memory>
+
+#include "app/cli.h"
+#include "engine/control/scenario.h"
+#include "engine/deliver/dipole.h"
+#include "engine/strategy/strategy.h"
+
+namespace pushbench::app {
+
+namespace {
+struct DeliverOptions {
+  std::string scene = "default";
+  std::string object;
+  std::string strategy;
+  std::string goal;
+  std::string method = "learned";
+  std::string start;
+  uint64_t seed = 1;
+  int k = 5;
+  double kernel_width = 0.018;
+  double offset = 0.0;
+  double time_limit = 480.0;
+  bool json = false;
+};
+
+int run_deliver(const DeliverOptions& o) {
+  if (o.method != "learned" && o.method != "dipole")
+    throw InputError("--method: must be 'learned' or 'dipole', got '" + o.method + "'");
+  if (o.k < 1 || o.k > 15) throw InputError("--k: must be in [1, 15]");
+  if (!(o.kernel_width > 0.0)) throw InputError("--kw: must be positive (m)");
+  if (!(o.time_limit > 0.0)) throw InputError("--time-limit: must be positive (s)");
+  Setup setup = load_setup(o.scene, o.object);
+  const StartPose& start = setup.scene.start_named(o.start);
+  const Vec2 goal = o.goal.empty() ? setup.scene.goal : parse_vec2(o.goal, "--goal");
+  if (!setup.scene.on_table(goal)) throw InputError("--goal: lies outside the table");
+  PushStrategy strategy;
+  if (o.method == "learned") {
+    if (o.strategy.empty()) throw InputError("--strategy: required with --method learned");
+    std::string warning;
+    strategy = load_strategy(o.strategy, &warning);
+    if (!warning.empty()) spdlog::warn("{}", warning);
+    if (strategy.samples.empty()) throw InputError(o.strategy + ": strategy has no samples");
+    if (strategy.meta.count("object") && strategy.meta["object"] != setup.object.name)
+      spdlog::warn("strategy was collected for '{}', delivering '{}'", strategy.meta["object"], setup.object.name);
+  }
+  spdlog::info("seed {}", o.seed);
+  Rig rig(setup.scene, setup.object, start, o.seed);
+  rig.tracker().set_goal(goal);
+  DeliveryResult r;
+  if (o.method == "learned") {
+    DeliveryParams p;
+    p.regression.k = o.k;
+    p.regression.kernel_width = o.kernel_width;
+    p.offset = o.offset;
+    p.time_limit = o.time_limit;
+    p.object_radius = setup.object.marker_bounding_radius();
+    KernelRegression reg(strategy.samples, SearchBackend::kKdTree, p.regression);
+    r = deliver_learned(rig, reg, goal, p);
+  } else {
+    DipoleParams p;
+    p.time_limit = o.time_limit;
+    r = deliver_dipole(rig, goal, p);
+  }
+  if (o.json) {
+    std::cout << nlohmann::json{{"method", o.method},       {"object", setup.object.name},
+                                {"goal", {goal.x, goal.y}}, {"seed", o.seed},
+                                {"outcome", outcome_name(r.outcome)}, {"success", r.success()},
+                                {"time", r.time},            {"pushes", r.pushes},
+                                {"repositions", r.repositions}, {"final_error", r.final_error},
+                                {"robot_path", r.robot_path}, {"object_path", r.object_path}}
+                     .dump(2)
+              << "\n";
+  } else {
+    std::printf("%s: %s delivered '%s' to (%.3f, %.3f): %s\n", r.success() ? "SUCCESS" : "FAILED", o.method.c_str(),
+                setup.object.name.c_str(), goal.x, goal.y, outcome_name(r.outcome));
+    std::printf("time %.1f s, %d pushes, %d re-positionings, final error %.1f mm, paths robot %.2f m object %.2f m\n",
+                r.time, r.pushes, r.repositions, r.final_error * 1000, r.robot_path, r.object_path);
+  }
+  return r.success() ? kOk : kJobFailed;
+}
+}  // namespace
+
+void register_deliver(CLI::App& app, Action& action) {
+  auto o = std::make_shared<DeliverOptions>();
+  CLI::App* c = app.add_subcommand("deliver", "Deliver the object to a goal with a learned strategy "
+                                              "(paper Algorithm 2) or the dipole-field baseline.");
+  c->add_option("--scene", o->scene, "Scene asset name or path")->capture_default_str();
+  c->add_option("--object", o->object, "Object asset name or path")->required();
+  c->add_option("--strategy", o->strategy, "Strategy CSV (from collect); required for --method learned");
+  c->add_option("--goal", o->goal, "Goal x,y in the table frame (m); default: the scene's goal");
+  c->add_option("--method", o->method, "learned | dipole")->capture_default_str();
+  c->add_option("--start", o->start, "Named start pose of the scene (e.g. A..F in fig10)");
+  c->add_option("--seed", o->seed, "Random seed")->capture_default_str();
+  c->add_option("--k", o->k, "Neighbours of the kernel regression")->capture_default_str();
+  c->add_option("--kw", o->kernel_width, "Kernel width Kw (m)")->capture_default_str();
+  c->add_option("--offset", o->offset, "Length of the query displacement s (m); 0 = strategy median")
+      ->capture_default_str();
+  c->add_option("--time-limit", o->time_limit, "Fail after this much simulated time (s)")->capture_default_str();
+  c->add_flag("--json", o->json, "Print one JSON object instead of text");
+  c->callback([o, &action] { action = [o] { return run_deliver(*o); }; });
+}
+
+}  // namespace pushbench::app

@@ -1,0 +1,312 @@
+// pushbench experiment table|learning|merge: the paper's Fig. 11 and Fig. 9, as JSON + Markdown.
+#include <spdlog/spdlog.h>
+
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <memory>
+#include <mutex>
+#include <set>
+#include <thread>
+
+#include "app/cli.h"
+#include "engine/experiment/experiment.h"
+#include "engine/scene/assets.h"
+#include "engine/strategy/strategy.h"
+
+namespace fs = std::filesystem;
+
+namespace pushbench::app {
+
+namespace {
+const std::vector<std::string> kPaperObjects = {"irregular", "irregular-corner", "L-shape",
+                                                "wire-cutter", "scissors", "snake-shape"};
+
+struct ExperimentOptions {
+  std::string scene = "fig10";
+  std::vector<std::string> objects = kPaperObjects;
+  std::vector<std::string> starts = {"A", "B", "C", "D", "E", "F"};
+  std::vector<int> counts = {25, 50, 100, 200, 400};
+  int trials = 10;
+  int queries = 10;
+  int samples = 400;
+  uint64_t seed = 1;
+  int threads = 0;
+  std::string shard = "0/1";
+  std::string strategies = "out/strategies";
+  std::string out;
+  std::vector<std::string> inputs;  // merge
+  std::vector<std::string> methods = {"dipole", "learned"};
+  int k = 5;
+  double kernel_width = 0.018;
+};
+
+/// Writes text to `path` atomically enough for results: temp file then rename.
+void write_file(const std::string& path, const std::string& text) {
+  const fs::path p(path);
+  if (p.has_parent_path()) {
+    std::error_code ec;
+    fs::create_directories(p.parent_path(), ec);
+  }
+  const std::string tmp = path + ".partial";
+  {
+    std::ofstream f(tmp, std::ios::binary);
+    if (!f) throw InputError(path + ": cannot write");
+    f << text;
+    if (!f.flush()) throw InputError(path + ": write failed");
+  }
+  std::error_code ec;
+  fs::rename(tmp, path, ec);
+  if (ec) throw InputError(path + ": cannot write: " + ec.message());
+}
+
+nlohmann::json trial_json(const TrialOutcome& t) {
+  const auto& s = t.spec;
+  const auto& r = t.result;
+  return {{"object", s.object},      {"start", s.start},           {"method", s.method},
+          {"trial", s.trial},        {"samples", s.samples},       {"goal", {s.goal.x, s.goal.y}},
+          {"seed", s.seed},          {"outcome", outcome_name(r.outcome)}, {"success", r.success()},
+          {"time", r.time},          {"pushes", r.pushes},         {"repositions", r.repositions},
+          {"final_error", r.final_error}, {"robot_path", r.robot_path}, {"object_path", r.object_path}};
+}
+
+TrialOutcome trial_from_json(const nlohmann::json& j, const std::string& file, size_t i) {
+  try {
+    TrialOutcome t;
+    t.spec.object = j.at("object").get<std::string>();
+    t.spec.start = j.at("start").get<std::string>();
+    t.spec.method = j.at("method").get<std::string>();
+    t.spec.trial = j.at("trial").get<int>();
+    t.spec.samples = j.at("samples").get<int>();
+    t.spec.goal = {j.at("goal").at(0).get<double>(), j.at("goal").at(1).get<double>()};
+    t.spec.seed = j.at("seed").get<uint64_t>();
+    const std::string o = j.at("outcome").get<std::string>();
+    t.result.outcome = o == "success" ? Outcome::kSuccess
+                       : o == "out_of_bounds" ? Outcome::kOutOfBounds
+                       : o == "timeout" ? Outcome::kTimeout : Outcome::kStuck;
+    t.result.time = j.at("time").get<double>();
+    t.result.pushes = j.at("pushes").get<int>();
+    t.result.repositions = j.at("repositions").get<int>();
+    t.result.final_error = j.at("final_error").get<double>();
+    t.result.robot_path = j.at("robot_path").get<double>();
+    t.result.object_path = j.at("object_path").get<double>();
+    return t;
+  } catch (const nlohmann::json::exception& e) {
+    throw InputError(file + ": trials[" + std::to_string(i) + "]: " + e.what());
+  }
+}
+
+int threads_of(const ExperimentOptions& o) {
+  if (o.threads < 0) throw InputError("--threads: must be >= 0 (0 = all cores)");
+  return o.threads > 0 ? o.threads : std::max(1u, std::thread::hardware_concurrency());
+}
+
+/// Loads DIR/NAME.csv, or collects it (with --evaluate) and saves it there.
+std::vector<PushSample> strategy_for(const ExperimentOptions& o, const SceneDef& scene, const ObjectDef& object,
+                                     const std::string& file, bool evaluate, int samples) {
+  if (fs::exists(file)) {
+    try {
+      PushStrategy st = load_strategy(file);
+      int initial = 0;
+      for (const auto& s : st.samples) initial += s.source == SampleSource::kInitial;
+      if (initial >= samples) {
+        spdlog::info("reusing {} ({} samples)", file, st.samples.size());
+        return st.samples;
+      }
+      spdlog::warn("{} has {} initial samples, {} wanted: collecting again", file, initial, samples);
+    } catch (const InputError& e) {
+      spdlog::warn("{}: collecting again", e.what());
+    }
+  }
+  Rig rig(scene, object, scene.start, o.seed);
+  CollectParams cp;
+  cp.samples = samples;
+  cp.evaluate = evaluate;
+  cp.delivery.object_radius = object.marker_bounding_radius();
+  KernelRegression reg({});
+  Rng rng(o.seed);
+  PushStrategy st;
+  st.meta = {{"object", object.name}, {"scene", scene.name}, {"seed", std::to_string(o.seed)},
+             {"robot_radius", std::to_string(scene.robot.radius)},
+             {"object_radius", std::to_string(cp.delivery.object_radius)}};
+  const CollectResult res = collect_strategy(rig, reg, cp, rng, [&](const PushSample& s) { st.samples.push_back(s); });
+  st.meta["collection_time"] = std::to_string(res.progress.sim_time);
+  st.meta["samples_initial"] = std::to_string(res.progress.initial);
+  st.meta["samples_supplemental"] = std::to_string(res.progress.supplemental);
+  save_strategy(st, file);
+  spdlog::info("collected {}: {} samples ({} supplemental), {:.0f} simulated min{}", file, st.samples.size(),
+               res.progress.supplemental, res.progress.sim_time / 60.0,
+               evaluate ? (res.converged ? ", converged" : ", evaluation did NOT converge") : "");
+  return st.samples;
+}
+
+ExperimentContext make_context(const ExperimentOptions& o, bool evaluate, const std::string& suffix, int samples) {
+  ExperimentContext ctx;
+  if (o.k < 1 || o.k > 15) throw InputError("--k: must be in [1, 15]");
+  if (!(o.kernel_width > 0.0)) throw InputError("--kw: must be positive (m)");
+  ctx.delivery.regression.k = o.k;
+  ctx.delivery.regression.kernel_width = o.kernel_width;
+  ctx.scene = load_scene(resolve_asset(o.scene, "scenes"));
+  ctx.threads = threads_of(o);
+  std::error_code ec;
+  fs::create_directories(o.strategies, ec);
+  if (ec) throw InputError(o.strategies + ": cannot create directory: " + ec.message());
+  std::vector<std::string> names = o.objects;
+  for (const auto& n : names) ctx.objects[n] = load_object(resolve_asset(n, "objects"));
+  // Collect (or load) the strategies in parallel, one object per worker.
+  std::mutex mu;
+  std::vector<std::thread> pool;
+  std::atomic<size_t> next{0};
+  std::exception_ptr error;
+  auto worker = [&] {
+    for (size_t i; (i = next.fetch_add(1)) < names.size();) {
+      try {
+        const ObjectDef& obj = ctx.objects.at(names[i]);
+        auto samples_of = strategy_for(o, ctx.scene, obj, o.strategies + "/" + obj.name + suffix + ".csv", evaluate, samples);
+        std::lock_guard<std::mutex> lock(mu);
+        ctx.strategies[names[i]] = std::move(samples_of);
+      } catch (...) {
+        std::lock_guard<std::mutex> lock(mu);
+        if (!error) error = std::current_exception();
+      }
+    }
+  };
+  for (int t = 0; t < std::min<int>(ctx.threads, names.size()); ++t) pool.emplace_back(worker);
+  for (auto& t : pool) t.join();
+  if (error) std::rethrow_exception(error);
+  return ctx;
+}
+
+std::function<void(int, int, const TrialOutcome&)> progress_printer() {
+  auto t0 = std::make_shared<std::chrono::steady_clock::time_point>(std::chrono::steady_clock::now());
+  return [t0](int done, int total, const TrialOutcome& t) {
+    const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - *t0).count();
+    std::fprintf(stderr, "trial %d/%d  %s %s %s #%d: %s in %.0f s (wall %.0f s)\n", done, total, t.spec.object.c_str(),
+                 t.spec.start.c_str(), t.spec.method.c_str(), t.spec.trial, outcome_name(t.result.outcome),
+                 t.result.time, wall);
+  };
+}
+
+void write_results(const std::string& prefix, const std::string& kind, const ExperimentOptions& o,
+                   const std::vector<TrialOutcome>& trials, const std::string& command) {
+  nlohmann::json j = {{"kind", kind}, {"scene", o.scene}, {"seed", o.seed}, {"shard", o.shard},
+                      {"trials", nlohmann::json::array()}};
+  for (const auto& t : trials) j["trials"].push_back(trial_json(t));
+  const std::string md = "<!-- " + command + " -->\n" +
+                         (kind == "table" ? table_markdown(trials) : learning_markdown(trials));
+  write_file(prefix + ".json", j.dump(1) + "\n");
+  write_file(prefix + ".md", md);
+  std::printf("%s", md.c_str());
+  std::printf("wrote %s.json (%zu trials) and %s.md\n", prefix.c_str(), trials.size(), prefix.c_str());
+}
+
+std::string command_line(const std::string& kind, const ExperimentOptions& o) {
+  return "pushbench experiment " + kind + " --scene " + o.scene + " --seed " + std::to_string(o.seed) + " --shard " + o.shard;
+}
+
+int run_table(const ExperimentOptions& o) {
+  if (o.trials < 1) throw InputError("--trials: must be at least 1");
+  const Shard shard = parse_shard(o.shard);
+  spdlog::info("seed {}", o.seed);
+  const ExperimentContext ctx = make_context(o, true, "", o.samples);
+  for (const auto& s : o.starts) ctx.scene.start_named(s);  // fail early on an unknown start
+  for (const auto& m : o.methods)
+    if (m != "learned" && m != "dipole") throw InputError("--methods: 'learned' or 'dipole', got '" + m + "'");
+  auto specs = table_specs(o.objects, o.starts, o.trials, ctx.scene.goal, o.seed, shard);
+  std::erase_if(specs, [&](const TrialSpec& t) {
+    return std::find(o.methods.begin(), o.methods.end(), t.method) == o.methods.end();
+  });
+  const auto trials = run_trials(ctx, specs, progress_printer());
+  write_results(o.out.empty() ? "out/table" : o.out, "table", o, trials, command_line("table", o));
+  return kOk;
+}
+
+int run_learning(const ExperimentOptions& o) {
+  if (o.queries < 1) throw InputError("--queries: must be at least 1");
+  if (o.counts.empty()) throw InputError("--counts: give at least one sample count");
+  for (int c : o.counts)
+    if (c < 1) throw InputError("--counts: every count must be at least 1");
+  const Shard shard = parse_shard(o.shard);
+  spdlog::info("seed {}", o.seed);
+  const int max_count = *std::max_element(o.counts.begin(), o.counts.end());
+  const ExperimentContext ctx = make_context(o, false, "-initial", max_count);
+  const auto specs = learning_specs(ctx.scene, o.objects, o.counts, o.queries, o.seed, shard);
+  const auto trials = run_trials(ctx, specs, progress_printer());
+  write_results(o.out.empty() ? "out/learning" : o.out, "learning", o, trials, command_line("learning", o));
+  return kOk;
+}
+
+int run_merge(const ExperimentOptions& o) {
+  if (o.out.empty()) throw InputError("--out: required for merge");
+  std::string kind;
+  std::vector<TrialOutcome> all;
+  std::set<std::tuple<std::string, std::string, std::string, int, int>> seen;
+  ExperimentOptions meta = o;
+  for (const auto& f : o.inputs) {
+    nlohmann::json j;
+    try {
+      j = nlohmann::json::parse(read_text_file(f));
+    } catch (const nlohmann::json::parse_error& e) {
+      throw InputError(f + ": invalid JSON: " + e.what());
+    }
+    if (!j.is_object() || !j.contains("kind") || !j.contains("trials") || !j["trials"].is_array())
+      throw InputError(f + ": not a pushbench experiment result (needs \"kind\" and \"trials\")");
+    const std::string k = j["kind"].get<std::string>();
+    if (!kind.empty() && k != kind) throw InputError(f + ": kind '" + k + "' differs from '" + kind + "'");
+    kind = k;
+    meta.scene = j.value("scene", meta.scene);
+    meta.seed = j.value("seed", meta.seed);
+    for (size_t i = 0; i < j["trials"].size(); ++i) {
+      TrialOutcome t = trial_from_json(j["trials"][i], f, i);
+      if (seen.insert({t.spec.object, t.spec.start, t.spec.method, t.spec.trial, t.spec.samples}).second)
+        all.push_back(t);
+    }
+  }
+  std::sort(all.begin(), all.end(), [](const TrialOutcome& a, const TrialOutcome& b) {
+    return std::tie(a.spec.object, a.spec.samples, a.spec.start, a.spec.trial, a.spec.method) <
+           std::tie(b.spec.object, b.spec.samples, b.spec.start, b.spec.trial, b.spec.method);
+  });
+  meta.shard = "merged";
+  write_results(o.out, kind, meta, all, "pushbench experiment merge of " + std::to_string(o.inputs.size()) + " files");
+  return kOk;
+}
+
+void common_options(CLI::App* c, ExperimentOptions& o) {
+  c->add_option("--scene", o.scene, "Scene asset name or path")->capture_default_str();
+  c->add_option("--objects", o.objects, "Objects (asset names)")->delimiter(',')->capture_default_str();
+  c->add_option("--seed", o.seed, "Base seed; each trial derives its own")->capture_default_str();
+  c->add_option("--threads", o.threads, "Worker threads (0 = all cores)")->capture_default_str();
+  c->add_option("--shard", o.shard, "Run only trials with index % n == i, as i/n")->capture_default_str();
+  c->add_option("--strategies", o.strategies, "Directory of strategies (reused if valid, else collected)")
+      ->capture_default_str();
+  c->add_option("--out", o.out, "Output prefix: writes PREFIX.json and PREFIX.md");
+  c->add_option("--k", o.k, "Neighbours of the kernel regression")->capture_default_str();
+  c->add_option("--kw", o.kernel_width, "Kernel width Kw (m)")->capture_default_str();
+}
+}  // namespace
+
+void register_experiment(CLI::App& app, Action& action) {
+  auto o = std::make_shared<ExperimentOptions>();
+  CLI::App* e = app.add_subcommand("experiment", "The paper's experiments: table (Fig. 11), learning (Fig. 9), merge.");
+  e->require_subcommand(1);
+  CLI::App* t = e->add_subcommand("table", "Fig. 11: every object x starts x trials, learned vs dipole.");
+  common_options(t, *o);
+  t->add_option("--starts", o->starts, "Named starts of the scene")->delimiter(',')->capture_default_str();
+  t->add_option("--trials", o->trials, "Trials per cell")->capture_default_str();
+  t->add_option("--methods", o->methods, "Methods to run")->delimiter(',')->capture_default_str();
+  t->add_option("--samples", o->samples, "Initial samples when a strategy must be collected")->capture_default_str();
+  t->callback([o, &action] { action = [o] { return run_table(*o); }; });
+  CLI::App* l = e->add_subcommand("learning", "Fig. 9: success on the same goal queries against the number of samples.");
+  common_options(l, *o);
+  l->add_option("--counts", o->counts, "Sample counts")->delimiter(',')->capture_default_str();
+  l->add_option("--queries", o->queries, "Goal queries per count")->capture_default_str();
+  l->callback([o, &action] { action = [o] { return run_learning(*o); }; });
+  CLI::App* m = e->add_subcommand("merge", "Merge shard results (JSON) into one result and table.");
+  m->add_option("files", o->inputs, "Result JSON files of the shards")->required();
+  m->add_option("--out", o->out, "Output prefix")->required();
+  m->callback([o, &action] { action = [o] { return run_merge(*o); }; });
+}
+
+}  // namespace pushbench::app

@@ -1,0 +1,190 @@
+#include "engine/deliver/deliver.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "engine/control/push.h"
+
+namespace pushbench {
+
+const char* outcome_name(Outcome o) {
+  switch (o) {
+    case Outcome::kSuccess: return "success";
+    case Outcome::kOutOfBounds: return "out_of_bounds";
+    case Outcome::kTimeout: return "timeout";
+    case Outcome::kStuck: return "stuck";
+  }
+  return "?";
+}
+
+BoundAllCircle bound_all(const Rig& rig, Vec2 marker_W, const DeliveryParams& p) {
+  return {marker_W, rig.world().scene().robot.radius + p.object_radius + p.circle_margin};
+}
+
+void TrackRecorder::sample(const Rig& rig, DeliveryResult& r) {
+  if (!on_ || rig.ticks() == last_tick_) return;
+  last_tick_ = rig.ticks();
+  const TrackedState& s = rig.state();
+  if (!r.robot_track.empty()) {
+    r.robot_path += norm(s.X_WR.p - r.robot_track.back());
+    r.object_path += norm(s.X_WO.p - r.object_track.back());
+  }
+  r.robot_track.push_back(s.X_WR.p);
+  r.object_track.push_back(s.X_WO.p);
+}
+
+namespace {
+
+/// Spin toward a direction given in W and push forward `length`; returns the sample.
+PushResult push_along(Rig& rig, Vec2 dir_W, double length, double epsilon) {
+  const double heading = rig.settle().X_WR.theta;
+  return execute_push(rig, wrap_angle(std::atan2(dir_W.y, dir_W.x) - heading), length, epsilon);
+}
+
+enum class SteerEnd { kCheck, kSpecial };
+
+/// The continuous general case: every frame, query the push direction for where the robot is and
+/// steer along it; every `segment` of travel, record a sample and judge the object's motion.
+/// Returns kCheck when the goal, the boundary or the time limit needs the caller's judgement,
+/// kSpecial when a segment moved the object away from the goal (or not at all).
+SteerEnd steer_general(Rig& rig, const KernelRegression& reg, Vec2 goal, const DeliveryParams& P,
+                       double offset, double t0, DeliveryResult& res, TrackRecorder& rec,
+                       const std::function<void(const PushSample&)>& on_push) {
+  const SceneDef& scene = rig.world().scene();
+  const auto& robot = scene.robot;
+  TrackedState seg0 = rig.state();
+  double seg_t0 = rig.time();
+  int strikes = 0;
+  while (true) {
+    const TrackedState s = rig.state();
+    rec.sample(rig, res);
+    const Vec2 to_goal = goal - s.X_WO.p;
+    const double dist = norm(to_goal);
+    if (rig.time() - t0 > P.time_limit) return SteerEnd::kCheck;
+    if (dist < P.success_radius || !scene.on_table(s.X_WO.p) || !scene.on_table(s.X_WR.p)) {
+      // One late, noisy frame is not enough: stop and let the caller judge settled poses,
+      // unless they disagree, in which case keep steering.
+      const SettledPoses& st = rig.settle();
+      if (norm(goal - st.X_WO.p) < P.success_radius || !scene.on_table(st.X_WO.p) || !scene.on_table(st.X_WR.p))
+        return SteerEnd::kCheck;
+    }
+    const Vec2 q = rotate(normalized(to_goal), -s.X_WO.theta) * offset;
+    const Vec2 r_W = rotate(reg.general(s.X_WO.inverse_transform(s.X_WR.p), q).r, s.X_WO.theta);
+    const double err = wrap_angle(std::atan2(r_W.y, r_W.x) - s.X_WR.theta);
+    if (std::abs(err) > P.turn_in_place) {
+      rig.command(0.0, std::copysign(robot.max_turn_rate, err));
+    } else {
+      const double slow = std::clamp(dist / P.slow_radius, robot.fine_speed / P.speed, 1.0);
+      rig.command(P.speed * slow, std::clamp(P.heading_gain * err, -robot.max_turn_rate, robot.max_turn_rate));
+    }
+    rig.tick();
+    const TrackedState& n = rig.state();
+    if (norm(n.X_WR.p - seg0.X_WR.p) < P.segment) {
+      if (rig.time() - seg_t0 > P.segment_timeout) return SteerEnd::kSpecial;
+      continue;
+    }
+    PushSample smp = make_sample(seg0.X_WR, seg0.X_WO, n.X_WR, n.X_WO);
+    smp.source = SampleSource::kSupplemental;
+    const Vec2 moved = n.X_WO.p - seg0.X_WO.p;
+    const bool object_moved = norm(moved) > P.epsilon;
+    ++res.pushes;
+    // Only straight segments are forward pushes like the strategy's own samples; a segment
+    // that steered is a curve, and as a sample it would mislead later queries.
+    const bool straight = std::abs(wrap_angle(n.X_WR.theta - seg0.X_WR.theta)) < P.straight_tolerance;
+    if (object_moved && straight && on_push) on_push(smp);
+    if (!object_moved) return SteerEnd::kSpecial;
+    const Vec2 to_goal0 = goal - seg0.X_WO.p;
+    if (norm(to_goal0) > 2.0 * P.success_radius) {
+      // Two strikes: one segment off by more than the away angle may be noise or a turn that
+      // corrects itself; two in a row, or one that loses ground, call for re-positioning.
+      const double c = dot(normalized(moved), normalized(to_goal0));
+      strikes = c < std::cos(P.away_angle) ? strikes + 1 : 0;
+      if (strikes >= 2 || c < 0.0) return SteerEnd::kSpecial;
+    }
+    seg0 = n;
+    seg_t0 = rig.time();
+  }
+}
+
+}  // namespace
+
+DeliveryResult deliver_learned(Rig& rig, KernelRegression& reg, Vec2 goal, const DeliveryParams& P,
+                               const std::function<void(const PushSample&)>& on_push) {
+  DeliveryResult res;
+  TrackRecorder rec(P.record_track);
+  const double t0 = rig.time();
+  const SceneDef& scene = rig.world().scene();
+  const double offset = P.offset > 0.0 ? P.offset : std::max(0.01, reg.typical_s());
+  bool special = false;
+  while (true) {
+    const SettledPoses s = rig.settle();
+    rec.sample(rig, res);
+    const Vec2 to_goal = goal - s.X_WO.p;
+    res.final_error = norm(to_goal);
+    res.time = rig.time() - t0;
+    if (res.final_error < P.success_radius) {
+      res.outcome = Outcome::kSuccess;
+      break;
+    }
+    if (!scene.on_table(s.X_WO.p) || !scene.on_table(s.X_WR.p)) {
+      res.outcome = Outcome::kOutOfBounds;
+      break;
+    }
+    if (res.time > P.time_limit) {
+      res.outcome = Outcome::kTimeout;
+      break;
+    }
+    // The wanted object displacement, in the object frame.
+    const Vec2 s_query = rotate(normalized(to_goal), -s.X_WO.theta) * offset;
+    // Near the goal, shorten the push in proportion to the distance left (coarse/fine levels).
+    const double shrink = std::min(1.0, res.final_error / offset);
+    if (!special && P.continuous) {
+      const long ticks = rig.ticks();
+      special = steer_general(rig, reg, goal, P, offset, t0, res, rec, on_push) == SteerEnd::kSpecial;
+      if (rig.ticks() == ticks) rig.tick();  // every round must advance time: no livelock
+      continue;
+    }
+    Vec2 r_O;
+    if (special) {
+      // Special case: choose where to stand as well, and walk the bound-all circle there.
+      const SpecialResult sp = reg.special(s_query);
+      const Vec2 p_W = s.X_WO.transform(sp.p);
+      const BoundAllCircle circle = bound_all(rig, s.X_WO.p, P);
+      const Vec2 rel = p_W - circle.centre;
+      ++res.repositions;
+      if (!walk_bound_all_circle(rig, circle, std::atan2(rel.y, rel.x))) {
+        res.outcome = Outcome::kStuck;
+        break;
+      }
+      move_to(rig, p_W);
+      rec.sample(rig, res);
+      r_O = sp.r;
+      special = false;
+    } else {
+      const Vec2 p_O = s.X_WO.inverse_transform(s.X_WR.p);
+      r_O = reg.general(p_O, s_query).r;
+    }
+    const Vec2 r_W = rotate(r_O, rig.settle().X_WO.theta);
+    const double length = std::clamp(norm(r_O) * shrink, P.min_push, P.max_push);
+    const PushResult pr = push_along(rig, r_W, length, P.epsilon);
+    rec.sample(rig, res);
+    ++res.pushes;
+    PushSample smp = pr.sample;
+    smp.source = SampleSource::kSupplemental;
+    if (pr.object_moved && on_push) on_push(smp);
+    // Judge the push by the angle between the object's motion and the goal direction, not by
+    // the distance alone (which lets the object orbit the goal for ever).
+    const Vec2 moved = pr.after.X_WO.p - pr.before.X_WO.p;
+    const bool near_goal = res.final_error < 2.0 * P.success_radius;
+    if (!pr.object_moved) {
+      special = true;
+    } else if (!near_goal) {
+      const double c = dot(normalized(moved), normalized(to_goal));
+      special = c < std::cos(P.away_angle);
+    }
+  }
+  res.time = rig.time() - t0;
+  return res;
+}
+
+}  // namespace pushbench

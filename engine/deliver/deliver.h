@@ -1,0 +1,75 @@
+// Delivery of an object to a goal with a learned pushing strategy (paper Algorithm 2).
+#pragma once
+
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "engine/control/manoeuvre.h"
+#include "engine/strategy/regression.h"
+
+namespace pushbench {
+
+enum class Outcome { kSuccess, kOutOfBounds, kTimeout, kStuck };
+const char* outcome_name(Outcome o);
+
+/// What a delivery did, for tables and figures.
+struct DeliveryResult {
+  Outcome outcome = Outcome::kStuck;
+  double time = 0.0;         // simulated time taken (s)
+  double final_error = 0.0;  // object marker to goal at the end (m)
+  int pushes = 0;
+  int repositions = 0;       // special-case (or dipole circling) manoeuvres
+  double robot_path = 0.0;   // length of the robot's tracked path (m)
+  double object_path = 0.0;  // length of the object's tracked path (m)
+  std::vector<Vec2> robot_track;   // tracked robot positions, one per control tick (m)
+  std::vector<Vec2> object_track;  // tracked marker positions, one per control tick (m)
+  bool success() const { return outcome == Outcome::kSuccess; }
+};
+
+struct DeliveryParams {
+  RegressionParams regression;
+  double offset = 0.0;             // |s| of the query (m); 0 = the strategy's median |s|
+  double success_radius = 0.022;   // m (paper: 10 px)
+  double time_limit = 480.0;       // s (paper: 8 minutes)
+  double away_angle = 1.05;        // rad (60 deg): a push that moved the object further than
+                                   // this off the goal direction triggers the special case
+  double max_push = 0.08;          // cap on one push (m)
+  double min_push = 0.008;         // shortest push near the goal (m)
+  double epsilon = 0.002;          // an object that moved less than this did not move (m)
+  double object_radius = 0.15;     // bounding radius of the object about its marker (m)
+  double circle_margin = 0.03;     // extra space of the bound-all circle (m)
+  bool record_track = true;
+  // Continuous general case: the robot steers along the regression's push direction every frame
+  // (the paper's "continuous small pushes"), judged and sampled per segment of travel.
+  bool continuous = true;
+  double segment = 0.02;           // robot travel per judged segment / supplemental sample (m)
+  double speed = 0.05;             // forward speed far from the goal (m/s)
+  double slow_radius = 0.10;       // slow down within this distance of the goal (m)
+  double turn_in_place = 0.5;      // spin on the spot above this heading error (rad)
+  double heading_gain = 3.0;       // turn rate per rad of heading error while driving (1/s)
+  double segment_timeout = 8.0;    // a segment that takes longer than this counts as stuck (s)
+  double straight_tolerance = 0.035;  // heading change below which a segment is a sample (rad)
+};
+
+/// Bound-all circle around the tracked marker for these parameters and robot.
+BoundAllCircle bound_all(const Rig& rig, Vec2 marker_W, const DeliveryParams& params);
+
+/// Tracks positions per control tick while a delivery runs.
+class TrackRecorder {
+ public:
+  explicit TrackRecorder(bool on) : on_(on) {}
+  void sample(const Rig& rig, DeliveryResult& r);
+
+ private:
+  bool on_;
+  long last_tick_ = -1;
+};
+
+/// Pushes the object to `goal_W` with the strategy in `regression`. Every push is reported to
+/// `on_push` as a supplemental sample; the caller decides whether to keep and add it.
+DeliveryResult deliver_learned(Rig& rig, KernelRegression& regression, Vec2 goal_W,
+                               const DeliveryParams& params,
+                               const std::function<void(const PushSample&)>& on_push = nullptr);
+
+}  // namespace pushbench

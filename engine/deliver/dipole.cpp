@@ -1,0 +1,67 @@
+#include "engine/deliver/dipole.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace pushbench {
+
+Vec2 dipole_direction(Vec2 robot, Vec2 object, Vec2 goal, double a) {
+  const Vec2 d = normalized(goal - object);
+  const Vec2 rel = robot - object;
+  const double th = std::atan2(cross(d, rel), dot(d, rel));  // robot's angle around the object from d
+  const double c = std::cos(th), s = std::sin(th);
+  return normalized(d * (c * c - a * s * s) + perp(d) * ((1.0 + a) * s * c));
+}
+
+DeliveryResult deliver_dipole(Rig& rig, Vec2 goal, const DipoleParams& P) {
+  DeliveryResult res;
+  TrackRecorder rec(P.record_track);
+  const SceneDef& scene = rig.world().scene();
+  const auto& robot = scene.robot;
+  const double t0 = rig.time();
+  bool backing = false, touching = false;
+  while (true) {
+    const TrackedState& s = rig.state();
+    rec.sample(rig, res);
+    res.final_error = norm(goal - s.X_WO.p);
+    res.time = rig.time() - t0;
+    if (res.final_error < P.success_radius) {
+      // Confirm on a settled pose: one noisy, late frame may flatter the approach.
+      res.final_error = norm(goal - rig.settle().X_WO.p);
+      if (res.final_error < P.success_radius) {
+        res.outcome = Outcome::kSuccess;
+        break;
+      }
+    }
+    if (!scene.on_table(s.X_WO.p) || !scene.on_table(s.X_WR.p)) {
+      res.outcome = Outcome::kOutOfBounds;
+      break;
+    }
+    if (res.time > P.time_limit) {
+      res.outcome = Outcome::kTimeout;
+      break;
+    }
+    const Vec2 v = dipole_direction(s.X_WR.p, s.X_WO.p, goal, P.a);
+    // Count the circling manoeuvres: each time the field turns the robot back from the goal.
+    const bool back = dot(v, normalized(goal - s.X_WO.p)) < 0.0;
+    if (back && !backing) ++res.repositions;
+    backing = back;
+    // Pushes: contact episodes between the bumper and the object.
+    const bool touch = rig.world().robot_touches_object();
+    if (touch && !touching) ++res.pushes;
+    touching = touch;
+    const double err = wrap_angle(std::atan2(v.y, v.x) - s.X_WR.theta);
+    if (std::abs(err) > P.turn_in_place) {
+      rig.command(0.0, std::copysign(robot.max_turn_rate, err));
+    } else {
+      const double slow = std::clamp(res.final_error / P.slow_radius, robot.fine_speed / P.speed, 1.0);
+      rig.command(P.speed * slow, std::clamp(P.heading_gain * err, -robot.max_turn_rate, robot.max_turn_rate));
+    }
+    rig.tick();
+  }
+  rig.command(0.0, 0.0);
+  res.time = rig.time() - t0;
+  return res;
+}
+
+}  // namespace pushbench

@@ -1,0 +1,187 @@
+#include "engine/experiment/experiment.h"
+
+#include <algorithm>
+#include <atomic>
+#include <cmath>
+#include <cstdio>
+#include <mutex>
+#include <set>
+#include <thread>
+
+#include "engine/core/hash.h"
+
+namespace pushbench {
+
+Shard parse_shard(const std::string& text) {
+  int i = -1, n = -1;
+  char extra = 0;
+  if (std::sscanf(text.c_str(), "%d/%d%c", &i, &n, &extra) != 2 || n < 1 || i < 0 || i >= n)
+    throw InputError("--shard: expected i/n with 0 <= i < n, got '" + text + "'");
+  return {i, n};
+}
+
+StartPose perturbed_start(const StartPose& s, Rng& rng) {
+  StartPose p = s;
+  p.object.p += Vec2{rng.uniform(-0.01, 0.01), rng.uniform(-0.01, 0.01)};
+  p.object.theta = wrap_angle(p.object.theta + deg2rad(rng.uniform(-5.0, 5.0)));
+  p.robot += Vec2{rng.uniform(-0.01, 0.01), rng.uniform(-0.01, 0.01)};
+  return p;
+}
+
+namespace {
+uint64_t trial_seed(uint64_t seed, const std::string& object, const std::string& start, int trial) {
+  Fnv1a h;
+  h.add(&seed, sizeof seed);
+  h.add(object.data(), object.size());
+  h.add(start.data(), start.size());
+  h.add(&trial, sizeof trial);
+  return h.value() & 0x7fffffffffffffffull;  // fits a JSON integer everywhere
+}
+
+TrialOutcome run_one(const ExperimentContext& ctx, const TrialSpec& spec) {
+  TrialOutcome out{spec, {}};
+  const ObjectDef& object = ctx.objects.at(spec.object);
+  Rng rng(spec.seed);
+  const StartPose start = perturbed_start(ctx.scene.start_named(spec.start), rng);
+  Rig rig(ctx.scene, object, start, rng.next());
+  rig.tracker().set_goal(spec.goal);
+  if (spec.method == "dipole") {
+    DipoleParams p = ctx.dipole;
+    p.record_track = false;
+    out.result = deliver_dipole(rig, spec.goal, p);
+  } else {
+    const auto& all = ctx.strategies.at(spec.object);
+    const size_t n = spec.samples > 0 ? std::min(all.size(), static_cast<size_t>(spec.samples)) : all.size();
+    KernelRegression reg(std::vector<PushSample>(all.begin(), all.begin() + n), SearchBackend::kKdTree,
+                         ctx.delivery.regression);
+    DeliveryParams p = ctx.delivery;
+    p.object_radius = object.marker_bounding_radius();
+    p.record_track = false;
+    out.result = deliver_learned(rig, reg, spec.goal, p);
+  }
+  return out;
+}
+}  // namespace
+
+std::vector<TrialOutcome> run_trials(const ExperimentContext& ctx, const std::vector<TrialSpec>& specs,
+                                     const std::function<void(int, int, const TrialOutcome&)>& on_done) {
+  std::vector<TrialOutcome> results(specs.size());
+  std::atomic<size_t> next{0};
+  std::mutex mu;
+  int done = 0;
+  auto worker = [&] {
+    for (size_t i; (i = next.fetch_add(1)) < specs.size();) {
+      results[i] = run_one(ctx, specs[i]);
+      std::lock_guard<std::mutex> lock(mu);
+      ++done;
+      if (on_done) on_done(done, static_cast<int>(specs.size()), results[i]);
+    }
+  };
+  const int n = std::max(1, std::min<int>(ctx.threads, static_cast<int>(specs.size())));
+  std::vector<std::thread> pool;
+  for (int t = 1; t < n; ++t) pool.emplace_back(worker);
+  worker();
+  for (auto& t : pool) t.join();
+  return results;
+}
+
+std::vector<TrialSpec> table_specs(const std::vector<std::string>& objects, const std::vector<std::string>& starts,
+                                   int trials, Vec2 goal, uint64_t seed, const Shard& shard) {
+  std::vector<TrialSpec> specs;
+  size_t index = 0;
+  for (const auto& o : objects)
+    for (const auto& s : starts)
+      for (int t = 0; t < trials; ++t)
+        for (const char* m : {"dipole", "learned"}) {
+          if (shard.owns(index++)) specs.push_back({o, s, m, t, 0, goal, trial_seed(seed, o, s, t)});
+        }
+  return specs;
+}
+
+std::vector<TrialSpec> learning_specs(const SceneDef& scene, const std::vector<std::string>& objects,
+                                      const std::vector<int>& counts, int queries, uint64_t seed, const Shard& shard) {
+  // The same queries for every object and sample count: goals drawn once from the seed.
+  Rng rng(seed);
+  const Vec2 half = scene.table_size * 0.5 - Vec2{0.3, 0.3};
+  std::vector<Vec2> goals;
+  while (static_cast<int>(goals.size()) < queries) {
+    const Vec2 g{rng.uniform(-half.x, half.x), rng.uniform(-half.y, half.y)};
+    if (norm(g - scene.start.object.p) >= 0.3) goals.push_back(g);
+  }
+  std::vector<TrialSpec> specs;
+  size_t index = 0;
+  for (const auto& o : objects)
+    for (int n : counts)
+      for (int q = 0; q < queries; ++q)
+        if (shard.owns(index++)) specs.push_back({o, "default", "learned", q, n, goals[q], trial_seed(seed, o, "learning", q)});
+  return specs;
+}
+
+namespace {
+std::vector<std::string> ordered(const std::vector<TrialOutcome>& trials, std::string TrialSpec::*field) {
+  std::vector<std::string> out;
+  for (const auto& t : trials)
+    if (std::find(out.begin(), out.end(), t.spec.*field) == out.end()) out.push_back(t.spec.*field);
+  return out;
+}
+std::string percent(int ok, int n) { return n == 0 ? "-" : std::to_string(static_cast<int>(std::lround(100.0 * ok / n))); }
+}  // namespace
+
+std::string table_markdown(const std::vector<TrialOutcome>& trials) {
+  const auto objects = ordered(trials, &TrialSpec::object);
+  auto starts = ordered(trials, &TrialSpec::start);
+  std::sort(starts.begin(), starts.end());
+  std::string md;
+  // The paper prints three objects per block.
+  for (size_t b = 0; b < objects.size(); b += 3) {
+    const size_t e = std::min(objects.size(), b + 3);
+    md += "| Initial position |";
+    for (size_t i = b; i < e; ++i) md += " " + objects[i] + " dipole | " + objects[i] + " ours |";
+    md += "\n|---|";
+    for (size_t i = b; i < e; ++i) md += "---|---|";
+    md += "\n";
+    for (const auto& s : starts) {
+      md += "| " + s + " |";
+      for (size_t i = b; i < e; ++i)
+        for (const char* m : {"dipole", "learned"}) {
+          int ok = 0, n = 0;
+          for (const auto& t : trials)
+            if (t.spec.object == objects[i] && t.spec.start == s && t.spec.method == m) {
+              ++n;
+              ok += t.result.success();
+            }
+          md += " " + percent(ok, n) + " |";
+        }
+      md += "\n";
+    }
+    md += "\n";
+  }
+  return md;
+}
+
+std::string learning_markdown(const std::vector<TrialOutcome>& trials) {
+  const auto objects = ordered(trials, &TrialSpec::object);
+  std::set<int> counts;
+  for (const auto& t : trials) counts.insert(t.spec.samples);
+  std::string md = "| samples |";
+  for (const auto& o : objects) md += " " + o + " |";
+  md += "\n|---|";
+  for (size_t i = 0; i < objects.size(); ++i) md += "---|";
+  md += "\n";
+  for (int c : counts) {
+    md += "| " + std::to_string(c) + " |";
+    for (const auto& o : objects) {
+      int ok = 0, n = 0;
+      for (const auto& t : trials)
+        if (t.spec.object == o && t.spec.samples == c) {
+          ++n;
+          ok += t.result.success();
+        }
+      md += " " + percent(ok, n) + " |";
+    }
+    md += "\n";
+  }
+  return md;
+}
+
+}  // namespace pushbench

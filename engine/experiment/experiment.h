@@ -1,0 +1,71 @@
+// The paper's experiments: the Fig. 11 comparison table and the Fig. 9 learning curves.
+// Trials run in parallel, each deterministic from its own seed, and can be sharded.
+#pragma once
+
+#include <functional>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "engine/collect/collect.h"
+#include "engine/control/scenario.h"
+#include "engine/deliver/dipole.h"
+
+namespace pushbench {
+
+/// One delivery of the table or of a learning curve.
+struct TrialSpec {
+  std::string object;
+  std::string start;    // named start of the scene
+  std::string method;   // "learned" or "dipole"
+  int trial = 0;        // 0-based repetition
+  int samples = 0;      // learning curve: strategy prefix length (0 = whole strategy)
+  Vec2 goal;            // m
+  uint64_t seed = 0;
+};
+
+struct TrialOutcome {
+  TrialSpec spec;
+  DeliveryResult result;
+};
+
+/// Which part of a sweep this process runs: trials with index % count == index.
+struct Shard {
+  int index = 0;
+  int count = 1;
+  bool owns(size_t trial) const { return static_cast<int>(trial % count) == index; }
+};
+/// Parses "i/n" (0 <= i < n); throws InputError.
+Shard parse_shard(const std::string& text);
+
+/// Start pose perturbed for trial repetitions: object +-1 cm and +-5 deg, robot +-1 cm.
+StartPose perturbed_start(const StartPose& start, Rng& rng);
+
+struct ExperimentContext {
+  SceneDef scene;
+  std::map<std::string, ObjectDef> objects;              // by name
+  std::map<std::string, std::vector<PushSample>> strategies;  // by object name
+  DeliveryParams delivery;   // object_radius is set per object
+  DipoleParams dipole;
+  int threads = 1;
+};
+
+/// Runs the given trials (those of the shard) on `threads` workers; results in spec order.
+/// `on_done(done, total)` is called as trials finish (from worker threads, serialised).
+std::vector<TrialOutcome> run_trials(const ExperimentContext& ctx, const std::vector<TrialSpec>& specs,
+                                     const std::function<void(int, int, const TrialOutcome&)>& on_done = nullptr);
+
+/// The Fig. 11 sweep: objects x starts x trials x {dipole, learned}, goal = the scene's goal.
+std::vector<TrialSpec> table_specs(const std::vector<std::string>& objects, const std::vector<std::string>& starts,
+                                   int trials, Vec2 goal, uint64_t seed, const Shard& shard = {});
+/// The Fig. 9 sweep: for each object and sample count, the same `queries` goal queries.
+std::vector<TrialSpec> learning_specs(const SceneDef& scene, const std::vector<std::string>& objects,
+                                      const std::vector<int>& sample_counts, int queries, uint64_t seed,
+                                      const Shard& shard = {});
+
+/// Markdown in the paper's layout: rows = starts, per object "Dipole Field | Our Method" (%).
+std::string table_markdown(const std::vector<TrialOutcome>& trials);
+/// Markdown: rows = sample counts, columns = objects, success %.
+std::string learning_markdown(const std::vector<TrialOutcome>& trials);
+
+}  // namespace pushbench

@@ -1,0 +1,78 @@
+// k-nearest-neighbour Gaussian kernel regression over a pushing strategy (paper Algorithm 2),
+// behind one interface with two neighbour searches: brute force and a KD-tree (nanoflann).
+#pragma once
+
+#include <memory>
+#include <vector>
+
+#include "engine/strategy/sample.h"
+
+namespace pushbench {
+
+enum class SearchBackend { kBruteForce, kKdTree };
+
+struct RegressionParams {
+  int k = 5;                     // neighbours
+  double kernel_width = 0.018;   // Kw (m): the paper's 8 px = 1.8 cm
+  double agreement = 0.03;       // special case: neighbours' p within this of the nearest's (m)
+};
+
+/// Result of the general case: push direction for the robot where it stands.
+struct GeneralResult {
+  Vec2 r;                 // weighted mean robot displacement, object frame (m)
+  double nearest = 0.0;   // distance to the nearest sample in (px, py, sx, sy) (m)
+  int used = 0;           // neighbours averaged
+};
+
+/// Result of the special case: where to stand and how to push for a wanted object motion.
+struct SpecialResult {
+  Vec2 p;                 // robot position to push from, object frame (m)
+  Vec2 r;                 // robot displacement to make from there (m)
+  double nearest = 0.0;   // distance to the nearest sample in (sx, sy) (m)
+  int used = 0;           // neighbours averaged after the agreement filter
+};
+
+/// A neighbour of a query: sample index and squared distance (m^2).
+struct Neighbour {
+  int index;
+  double dist2;
+};
+
+/// Finds the k nearest samples by (px, py, sx, sy) or by (sx, sy). Ties break by index so that
+/// every backend returns the same set in the same order.
+class NeighbourSearch {
+ public:
+  virtual ~NeighbourSearch() = default;
+  /// Rebuilds after samples were added.
+  virtual void rebuild(const std::vector<PushSample>& samples) = 0;
+  virtual void knn_general(Vec2 p, Vec2 s, int k, std::vector<Neighbour>& out) const = 0;
+  virtual void knn_special(Vec2 s, int k, std::vector<Neighbour>& out) const = 0;
+};
+std::unique_ptr<NeighbourSearch> make_search(SearchBackend backend);
+
+/// The regression itself. Weights `exp(-d^2 / Kw^2)` are normalised relative to the nearest
+/// neighbour (`exp(-(d^2 - d0^2) / Kw^2)`), which gives the same weighted mean without
+/// underflowing to 0/0 when every sample is far.
+class KernelRegression {
+ public:
+  KernelRegression(std::vector<PushSample> samples, SearchBackend backend = SearchBackend::kKdTree,
+                   RegressionParams params = {});
+  GeneralResult general(Vec2 p, Vec2 s) const;
+  SpecialResult special(Vec2 s) const;
+  /// Adds a supplemental sample, used by the next query.
+  void add(const PushSample& sample);
+  const std::vector<PushSample>& samples() const { return samples_; }
+  const RegressionParams& params() const { return params_; }
+  /// Typical object displacement length of the strategy (median |s|, m): the paper's offset.
+  double typical_s() const;
+
+ private:
+  void refresh() const;
+  std::vector<PushSample> samples_;
+  RegressionParams params_;
+  std::unique_ptr<NeighbourSearch> search_;
+  mutable bool dirty_ = true;
+  mutable std::vector<Neighbour> scratch_;
+};
+
+}  // namespace pushbench

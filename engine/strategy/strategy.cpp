@@ -1,0 +1,196 @@
+#include "engine/strategy/strategy.h"
+
+#include <fcntl.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <charconv>
+#include <cmath>
+#include <cstring>
+#include <filesystem>
+#include <sstream>
+
+#include "engine/core/error.h"
+
+namespace pushbench {
+
+namespace {
+constexpr const char* kMagic = "# pushbench strategy v1";
+constexpr const char* kHeader = "px,py,rx,ry,sx,sy,dtheta,source";
+constexpr int kNumbers = 7;
+
+std::string fmt(double v) {
+  char buf[32];
+  auto r = std::to_chars(buf, buf + sizeof buf, v);  // shortest form that reads back exactly
+  return std::string(buf, r.ptr);
+}
+
+std::string header_text(const std::map<std::string, std::string>& meta) {
+  std::string out = std::string(kMagic) + "\n";
+  for (const auto& [k, v] : meta) out += "# " + k + "=" + v + "\n";
+  return out + kHeader + "\n";
+}
+
+[[noreturn]] void fail(const std::string& path, size_t line, size_t col, const std::string& why) {
+  throw InputError(path + ":" + std::to_string(line) + ":" + std::to_string(col) + ": " + why);
+}
+
+void write_all(int fd, const std::string& text, const std::string& path) {
+  size_t done = 0;
+  while (done < text.size()) {
+    const ssize_t n = ::write(fd, text.data() + done, text.size() - done);
+    if (n < 0) {
+      if (errno == EINTR) continue;
+      throw InputError(path + ": write failed: " + std::strerror(errno));
+    }
+    done += static_cast<size_t>(n);
+  }
+}
+}  // namespace
+
+std::string format_sample(const PushSample& s) {
+  return fmt(s.p.x) + "," + fmt(s.p.y) + "," + fmt(s.r.x) + "," + fmt(s.r.y) + "," + fmt(s.s.x) + "," +
+         fmt(s.s.y) + "," + fmt(s.dtheta) + "," +
+         (s.source == SampleSource::kInitial ? "initial" : "supplemental");
+}
+
+std::string format_strategy(const PushStrategy& st) {
+  std::string out = header_text(st.meta);
+  for (const auto& s : st.samples) out += format_sample(s) + "\n";
+  return out;
+}
+
+PushStrategy load_strategy(const std::string& path, std::string* warning) {
+  std::FILE* f = std::fopen(path.c_str(), "rb");
+  if (!f) throw InputError(path + ": cannot open strategy: " + std::strerror(errno));
+  std::string text;
+  char buf[1 << 16];
+  for (size_t n; (n = std::fread(buf, 1, sizeof buf, f)) > 0;) text.append(buf, n);
+  std::fclose(f);
+
+  PushStrategy st;
+  size_t line_no = 0, pos = 0;
+  bool seen_magic = false, seen_header = false;
+  while (pos < text.size()) {
+    const size_t nl = text.find('\n', pos);
+    const bool complete = nl != std::string::npos;
+    std::string line = text.substr(pos, complete ? nl - pos : std::string::npos);
+    pos = complete ? nl + 1 : text.size();
+    ++line_no;
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    if (!seen_magic) {
+      if (line.rfind("# pushbench strategy v", 0) == 0 && line != kMagic)
+        fail(path, line_no, 1, "unsupported strategy version '" + line.substr(2) + "' (this build reads v1)");
+      if (line != kMagic) fail(path, line_no, 1, "not a pushbench strategy (first line must be '" + std::string(kMagic) + "')");
+      seen_magic = true;
+      continue;
+    }
+    if (!seen_header) {
+      if (line.rfind("#", 0) == 0) {
+        const auto eq = line.find('=');
+        if (eq == std::string::npos || line.size() < 3 || line[1] != ' ')
+          fail(path, line_no, 1, "metadata line must be '# key=value'");
+        st.meta[line.substr(2, eq - 2)] = line.substr(eq + 1);
+        continue;
+      }
+      if (line != kHeader) fail(path, line_no, 1, "wrong header: expected '" + std::string(kHeader) + "'");
+      seen_header = true;
+      continue;
+    }
+    if (line.empty()) continue;
+    try {
+      // Parse one row: seven numbers and a source word.
+      PushSample s;
+      double v[kNumbers];
+      size_t start = 0;
+      for (int c = 0; c <= kNumbers; ++c) {
+        const size_t comma = line.find(',', start);
+        const bool last = c == kNumbers;
+        if (!last && comma == std::string::npos)
+          fail(path, line_no, line.size() + 1, "missing column " + std::to_string(c + 2) + " of 8");
+        const std::string cell = line.substr(start, last ? std::string::npos : comma - start);
+        if (last) {
+          if (cell == "initial") s.source = SampleSource::kInitial;
+          else if (cell == "supplemental") s.source = SampleSource::kSupplemental;
+          else if (cell.find(',') != std::string::npos) fail(path, line_no, start + cell.find(',') + 1, "too many columns (expected 8)");
+          else fail(path, line_no, start + 1, "source must be 'initial' or 'supplemental', got '" + cell + "'");
+          break;
+        }
+        const char* b = cell.data();
+        const char* e = cell.data() + cell.size();
+        auto r = std::from_chars(b, e, v[c]);
+        if (cell.empty() || r.ec != std::errc() || r.ptr != e)
+          fail(path, line_no, start + 1, "column " + std::to_string(c + 1) + " is not a number: '" + cell + "'");
+        if (!std::isfinite(v[c])) fail(path, line_no, start + 1, "column " + std::to_string(c + 1) + " is not finite");
+        start = comma + 1;
+      }
+      s.p = {v[0], v[1]};
+      s.r = {v[2], v[3]};
+      s.s = {v[4], v[5]};
+      s.dtheta = v[6];
+      st.samples.push_back(s);
+    } catch (const InputError&) {
+      if (complete) throw;
+      // A crash can cut the last row mid-write: everything before it is good.
+      if (warning) *warning = path + ":" + std::to_string(line_no) + ": incomplete last row ignored (cut mid-write)";
+    }
+  }
+  if (!seen_magic) fail(path, 1, 1, "empty file, not a pushbench strategy");
+  if (!seen_header) fail(path, line_no, 1, "missing header line '" + std::string(kHeader) + "'");
+  return st;
+}
+
+void save_strategy(const PushStrategy& st, const std::string& path) {
+  namespace fs = std::filesystem;
+  const fs::path target(path);
+  const fs::path dir = target.has_parent_path() ? target.parent_path() : fs::path(".");
+  std::string name = ".";  // hidden temp file next to the target, so rename stays on one filesystem
+  name += target.filename().string();
+  name += ".XXXXXX";
+  std::string tmpl = (dir / name).string();
+  const int fd = ::mkstemp(tmpl.data());
+  if (fd < 0) throw InputError(path + ": cannot write strategy: " + std::strerror(errno));
+  try {
+    ::fchmod(fd, 0644);  // mkstemp makes 0600; a strategy is an ordinary data file
+    write_all(fd, format_strategy(st), path);
+    if (::fsync(fd) != 0) throw InputError(path + ": fsync failed: " + std::strerror(errno));
+  } catch (...) {
+    ::close(fd);
+    ::unlink(tmpl.c_str());
+    throw;
+  }
+  ::close(fd);
+  if (std::rename(tmpl.c_str(), path.c_str()) != 0) {
+    const std::string why = std::strerror(errno);
+    ::unlink(tmpl.c_str());
+    throw InputError(path + ": cannot replace strategy: " + why);
+  }
+  // Make the rename itself durable.
+  if (const int dfd = ::open(dir.c_str(), O_RDONLY | O_DIRECTORY); dfd >= 0) {
+    ::fsync(dfd);
+    ::close(dfd);
+  }
+}
+
+StrategyWriter::StrategyWriter(const std::string& path, const std::map<std::string, std::string>& meta, bool sync)
+    : path_(path), sync_(sync) {
+  f_ = std::fopen(path.c_str(), "wb");
+  if (!f_) throw InputError(path + ": cannot write strategy: " + std::strerror(errno));
+  const std::string h = header_text(meta);
+  std::fwrite(h.data(), 1, h.size(), f_);
+  std::fflush(f_);
+  if (sync_) ::fsync(::fileno(f_));
+}
+
+StrategyWriter::~StrategyWriter() {
+  if (f_) std::fclose(f_);
+}
+
+void StrategyWriter::append(const PushSample& s) {
+  const std::string row = format_sample(s) + "\n";
+  if (std::fwrite(row.data(), 1, row.size(), f_) != row.size() || std::fflush(f_) != 0)
+    throw InputError(path_ + ": write failed: " + std::strerror(errno));
+  if (sync_) ::fdatasync(::fileno(f_));
+}
+
+}  // namespace pushbench

@@ -1,0 +1,49 @@
+// A pushing strategy: the samples of one object plus metadata, and its CSV file format
+// (DESIGN.md section 7): append-only writes flushed to disk per sample, atomic whole-file saves,
+// a loader that names the line and column of any bad row and loads nothing partial.
+#pragma once
+
+#include <cstdio>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "engine/strategy/sample.h"
+
+namespace pushbench {
+
+struct PushStrategy {
+  std::map<std::string, std::string> meta;  // object, robot_radius, seed, created, collection_time...
+  std::vector<PushSample> samples;
+};
+
+/// Loads a strategy; throws InputError "FILE:LINE:COLUMN: reason" for the first bad row.
+/// A last row cut mid-write (no final newline) by a crash is dropped, and noted in `warning`.
+PushStrategy load_strategy(const std::string& path, std::string* warning = nullptr);
+/// Writes the whole file atomically: temp file in the same directory, fsync, rename.
+/// Throws InputError when the directory is not writable.
+void save_strategy(const PushStrategy& strategy, const std::string& path);
+/// The CSV text of a strategy (what save_strategy writes).
+std::string format_strategy(const PushStrategy& strategy);
+/// One data row, without the newline; round-trips doubles exactly.
+std::string format_sample(const PushSample& s);
+
+/// Append-only writer for long collections: the header and metadata at open, then one row per
+/// sample, each flushed and synced to disk, so that a crash loses at most the sample in flight.
+class StrategyWriter {
+ public:
+  /// Creates (truncates) `path` and writes the header. Throws InputError when it cannot.
+  StrategyWriter(const std::string& path, const std::map<std::string, std::string>& meta, bool sync = true);
+  ~StrategyWriter();
+  StrategyWriter(const StrategyWriter&) = delete;
+  StrategyWriter& operator=(const StrategyWriter&) = delete;
+  void append(const PushSample& s);
+  const std::string& path() const { return path_; }
+
+ private:
+  std::string path_;
+  std::FILE* f_ = nullptr;
+  bool sync_;
+};
+
+}  // namespace pushbench

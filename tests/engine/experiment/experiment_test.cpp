@@ -1,0 +1,72 @@
+#include "engine/experiment/experiment.h"
+
+#include <gtest/gtest.h>
+
+#include <set>
+
+#include "tests/test_util.h"
+
+namespace pushbench {
+namespace {
+
+const std::vector<std::string> kObjects = {"disk", "box"};
+const std::vector<std::string> kStarts = {"A", "B", "C"};
+
+TEST(Experiment, ShardsPartitionTheSweep) {
+  const auto all = table_specs(kObjects, kStarts, 4, {0.4, 0.0}, 1);
+  EXPECT_EQ(all.size(), 2u * 3 * 4 * 2);
+  std::multiset<std::tuple<std::string, std::string, std::string, int>> seen;
+  for (int i = 0; i < 3; ++i)
+    for (const auto& t : table_specs(kObjects, kStarts, 4, {0.4, 0.0}, 1, parse_shard(std::to_string(i) + "/3")))
+      seen.insert({t.object, t.start, t.method, t.trial});
+  EXPECT_EQ(seen.size(), all.size());
+  for (const auto& t : all) EXPECT_EQ(seen.count({t.object, t.start, t.method, t.trial}), 1u);
+  EXPECT_THROW(parse_shard("3/3"), InputError);
+  EXPECT_THROW(parse_shard("1/0"), InputError);
+  EXPECT_THROW(parse_shard("a/b"), InputError);
+}
+
+TEST(Experiment, BothMethodsOfATrialShareItsSeedAndStart) {
+  const auto all = table_specs(kObjects, kStarts, 2, {0.4, 0.0}, 7);
+  for (size_t i = 0; i + 1 < all.size(); i += 2) {
+    EXPECT_EQ(all[i].seed, all[i + 1].seed);
+    EXPECT_NE(all[i].method, all[i + 1].method);
+  }
+  EXPECT_NE(all[0].seed, all[2].seed);
+}
+
+TEST(Experiment, StartPerturbationIsSmall) {
+  Rng rng(3);
+  const StartPose s{{{0.1, 0.2}, 0.5}, {-0.2, 0.2}};
+  for (int i = 0; i < 100; ++i) {
+    const StartPose p = perturbed_start(s, rng);
+    EXPECT_LE(norm(p.object.p - s.object.p), 0.0142);
+    EXPECT_LE(std::abs(wrap_angle(p.object.theta - s.object.theta)), deg2rad(5.0) + 1e-12);
+    EXPECT_LE(norm(p.robot - s.robot), 0.0142);
+  }
+}
+
+TEST(Experiment, TrialsAreDeterministicAndTableMarkdownCountsThem) {
+  ExperimentContext ctx;
+  ctx.scene = test::scene("fig10");
+  ctx.objects["disk"] = test::object("disk");
+  ctx.threads = 2;
+  auto specs = table_specs({"disk"}, {"B", "F"}, 2, ctx.scene.goal, 5);
+  std::erase_if(specs, [](const TrialSpec& t) { return t.method != "dipole"; });
+  const auto a = run_trials(ctx, specs);
+  const auto b = run_trials(ctx, specs);
+  ASSERT_EQ(a.size(), 4u);
+  for (size_t i = 0; i < a.size(); ++i) {
+    EXPECT_EQ(a[i].result.time, b[i].result.time);
+    EXPECT_EQ(a[i].result.final_error, b[i].result.final_error);
+  }
+  const std::string md = table_markdown(a);
+  int ok_b = 0;
+  for (const auto& t : a) ok_b += t.spec.start == "B" && t.result.success();
+  const std::string cell_b = "| B | " + std::to_string(ok_b * 50) + " | - |";
+  EXPECT_NE(md.find(cell_b), std::string::npos) << md;
+  EXPECT_NE(md.find("| Initial position | disk dipole | disk ours |"), std::string::npos) << md;
+}
+
+}  // namespace
+}  // namespace pushbench

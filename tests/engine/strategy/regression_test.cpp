@@ -1,0 +1,112 @@
+#include "engine/strategy/regression.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "engine/core/rng.h"
+
+namespace pushbench {
+namespace {
+
+PushSample sample(Vec2 p, Vec2 r, Vec2 s) {
+  PushSample x;
+  x.p = p;
+  x.r = r;
+  x.s = s;
+  return x;
+}
+
+TEST(Regression, GeneralCaseIsTheKernelWeightedMeanOfTheKNearest) {
+  // Three samples near the query, one far away; k = 3 keeps the far one out.
+  const std::vector<PushSample> d = {
+      sample({0.00, 0.0}, {0.10, 0.00}, {0.02, 0.0}),   // distance 0
+      sample({0.01, 0.0}, {0.00, 0.10}, {0.02, 0.0}),   // distance 0.01
+      sample({0.00, 0.02}, {-0.10, 0.0}, {0.02, 0.0}),  // distance 0.02
+      sample({0.50, 0.5}, {9.0, 9.0}, {0.02, 0.0}),     // far
+  };
+  RegressionParams prm;
+  prm.k = 3;
+  prm.kernel_width = 0.018;
+  for (SearchBackend b : {SearchBackend::kBruteForce, SearchBackend::kKdTree}) {
+    KernelRegression reg(d, b, prm);
+    const GeneralResult g = reg.general({0.0, 0.0}, {0.02, 0.0});
+    const double kw2 = prm.kernel_width * prm.kernel_width;
+    const double w0 = 1.0, w1 = std::exp(-1e-4 / kw2), w2 = std::exp(-4e-4 / kw2);
+    const double sum = w0 + w1 + w2;
+    EXPECT_NEAR(g.r.x, (0.10 * w0 - 0.10 * w2) / sum, 1e-15);
+    EXPECT_NEAR(g.r.y, (0.10 * w1) / sum, 1e-15);
+    EXPECT_EQ(g.used, 3);
+    EXPECT_DOUBLE_EQ(g.nearest, 0.0);
+  }
+  // k = 1 gives the nearest sample's r exactly.
+  prm.k = 1;
+  KernelRegression one(d, SearchBackend::kKdTree, prm);
+  EXPECT_EQ(one.general({0.011, 0.0}, {0.02, 0.0}).r, (Vec2{0.0, 0.10}));
+}
+
+TEST(Regression, KernelWidthSetsHowFastWeightsFall) {
+  const std::vector<PushSample> d = {sample({0, 0}, {1, 0}, {0, 0}), sample({0.02, 0}, {0, 1}, {0, 0})};
+  RegressionParams narrow, wide;
+  narrow.kernel_width = 0.005;
+  wide.kernel_width = 0.5;
+  const Vec2 rn = KernelRegression(d, SearchBackend::kBruteForce, narrow).general({0, 0}, {0, 0}).r;
+  const Vec2 rw = KernelRegression(d, SearchBackend::kBruteForce, wide).general({0, 0}, {0, 0}).r;
+  EXPECT_GT(rn.x, 0.9999);   // exp(-16): the second sample hardly counts
+  EXPECT_NEAR(rw.x, 0.5, 0.001);  // nearly equal weights
+}
+
+TEST(Regression, FarQueriesDoNotUnderflow) {
+  const std::vector<PushSample> d = {sample({0, 0}, {1, 0}, {0, 0}), sample({0.01, 0}, {0, 1}, {0, 0})};
+  const GeneralResult g = KernelRegression(d).general({5.0, 5.0}, {0, 0});  // exp(-d^2/Kw^2) = 0
+  EXPECT_TRUE(std::isfinite(g.r.x) && std::isfinite(g.r.y));
+  EXPECT_NEAR(g.r.x + g.r.y, 1.0, 1e-12);
+}
+
+TEST(Regression, SpecialCaseAveragesOnlyNeighboursOnTheSameSide) {
+  // Two samples give the wanted s from the left of the object, one from the right.
+  const std::vector<PushSample> d = {
+      sample({-0.20, 0.00}, {0.05, 0.0}, {0.020, 0.0}),
+      sample({-0.20, 0.01}, {0.05, 0.0}, {0.021, 0.0}),
+      sample({0.20, 0.00}, {0.05, 0.0}, {0.019, 0.001}),
+      sample({0.0, 0.2}, {0.0, -0.05}, {0.0, -0.02}),
+  };
+  RegressionParams prm;
+  prm.k = 3;
+  KernelRegression reg(d, SearchBackend::kKdTree, prm);
+  const SpecialResult sp = reg.special({0.02, 0.0});
+  EXPECT_EQ(sp.used, 2);  // the right-hand sample is dropped
+  EXPECT_NEAR(sp.p.x, -0.20, 1e-12);
+  EXPECT_GT(sp.p.y, 0.0);
+  EXPECT_LT(sp.p.y, 0.01);
+  EXPECT_NEAR(sp.r.x, 0.05, 1e-12);
+}
+
+TEST(Regression, BruteForceAndKdTreeAgreeOnRandomStrategies) {
+  for (uint64_t seed : {1, 2, 3}) {
+    Rng rng(seed);
+    std::vector<PushSample> d;
+    const int n = seed == 1 ? 50 : 3000;
+    for (int i = 0; i < n; ++i)
+      d.push_back(sample({rng.uniform(-0.3, 0.3), rng.uniform(-0.3, 0.3)}, {rng.uniform(-0.1, 0.1), rng.uniform(-0.1, 0.1)},
+                         {rng.uniform(-0.05, 0.05), rng.uniform(-0.05, 0.05)}));
+    KernelRegression brute(d, SearchBackend::kBruteForce), kd(d, SearchBackend::kKdTree);
+    for (int q = 0; q < 500; ++q) {
+      const Vec2 p{rng.uniform(-0.4, 0.4), rng.uniform(-0.4, 0.4)}, s{rng.uniform(-0.06, 0.06), rng.uniform(-0.06, 0.06)};
+      const GeneralResult a = brute.general(p, s), b = kd.general(p, s);
+      EXPECT_EQ(a.r, b.r) << "seed " << seed << " query " << q;
+      const SpecialResult c = brute.special(s), e = kd.special(s);
+      EXPECT_EQ(c.p, e.p);
+      EXPECT_EQ(c.r, e.r);
+    }
+    // Samples added later are used by the next query in both.
+    const PushSample extra = sample({0.0, 0.0}, {7.0, 7.0}, {0.0, 0.0});
+    brute.add(extra);
+    kd.add(extra);
+    EXPECT_EQ(brute.general({0, 0}, {0, 0}).r, kd.general({0, 0}, {0, 0}).r);
+    EXPECT_GT(kd.general({0, 0}, {0, 0}).r.x, 3.0) << "the exact match dominates the mean";
+  }
+}
+
+}  // namespace
+}  // namespace pushbench
