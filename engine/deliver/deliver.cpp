@@ -91,15 +91,15 @@ SteerEnd steer_general(Rig& rig, const KernelRegression& reg, Vec2 goal, const D
     // Only straight segments are forward pushes like the strategy's own samples; a segment
     // that steered is a curve, and as a sample it would mislead later queries.
     const bool straight = std::abs(wrap_angle(n.X_WR.theta - seg0.X_WR.theta)) < P.straight_tolerance;
-    if (object_moved && straight && on_push) on_push(smp);
+    if (object_moved && straight && P.sample_segments && on_push) on_push(smp);
     if (!object_moved) return SteerEnd::kSpecial;
     const Vec2 to_goal0 = goal - seg0.X_WO.p;
     if (norm(to_goal0) > 2.0 * P.success_radius) {
-      // Two strikes: one segment off by more than the away angle may be noise or a turn that
-      // corrects itself; two in a row, or one that loses ground, call for re-positioning.
+      // Strikes: a segment off by more than the away angle may be noise or a turn that corrects
+      // itself; `strikes` in a row, or one that loses ground, call for re-positioning.
       const double c = dot(normalized(moved), normalized(to_goal0));
       strikes = c < std::cos(P.away_angle) ? strikes + 1 : 0;
-      if (strikes >= 2 || c < 0.0) return SteerEnd::kSpecial;
+      if (strikes >= P.strikes || c < 0.0) return SteerEnd::kSpecial;
     }
     seg0 = n;
     seg_t0 = rig.time();

@@ -50,6 +50,8 @@ struct DeliveryParams {
   double heading_gain = 3.0;       // turn rate per rad of heading error while driving (1/s)
   double segment_timeout = 8.0;    // a segment that takes longer than this counts as stuck (s)
   double straight_tolerance = 0.035;  // heading change below which a segment is a sample (rad)
+  bool sample_segments = true;     // report straight continuous segments as supplemental samples
+  int strikes = 3;                 // segments in a row off the goal direction before re-positioning
 };
 
 /// Bound-all circle around the tracked marker for these parameters and robot.

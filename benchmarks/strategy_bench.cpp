@@ -1,0 +1,102 @@
+// Regression query latency (brute force vs KD-tree), collection throughput, one delivery.
+#include <benchmark/benchmark.h>
+
+#include "engine/collect/collect.h"
+#include "engine/control/scenario.h"
+#include "engine/strategy/regression.h"
+
+namespace pushbench {
+namespace {
+
+std::vector<PushSample> random_samples(int n, uint64_t seed) {
+  Rng rng(seed);
+  std::vector<PushSample> d(n);
+  for (auto& s : d) {
+    s.p = {rng.uniform(-0.3, 0.3), rng.uniform(-0.3, 0.3)};
+    s.r = {rng.uniform(-0.08, 0.08), rng.uniform(-0.08, 0.08)};
+    s.s = {rng.uniform(-0.04, 0.04), rng.uniform(-0.04, 0.04)};
+  }
+  return d;
+}
+
+/// General-case query (k = 5 in (px, py, sx, sy)); argument: strategy size, backend.
+void BM_GeneralQuery(benchmark::State& state) {
+  const auto backend = state.range(1) ? SearchBackend::kKdTree : SearchBackend::kBruteForce;
+  KernelRegression reg(random_samples(static_cast<int>(state.range(0)), 1), backend);
+  Rng rng(2);
+  std::vector<std::pair<Vec2, Vec2>> queries(1024);
+  for (auto& q : queries)
+    q = {{rng.uniform(-0.3, 0.3), rng.uniform(-0.3, 0.3)}, {rng.uniform(-0.04, 0.04), rng.uniform(-0.04, 0.04)}};
+  reg.general(queries[0].first, queries[0].second);  // build the index outside the loop
+  size_t i = 0;
+  for (auto _ : state) {
+    const auto& q = queries[i++ & 1023];
+    benchmark::DoNotOptimize(reg.general(q.first, q.second));
+  }
+  state.SetLabel(state.range(1) ? "kd-tree" : "brute force");
+}
+BENCHMARK(BM_GeneralQuery)
+    ->ArgsProduct({{100, 1000, 10000, 100000, 1000000}, {0, 1}})
+    ->Unit(benchmark::kMicrosecond);
+
+/// Special-case query (k = 5 in (sx, sy)).
+void BM_SpecialQuery(benchmark::State& state) {
+  const auto backend = state.range(1) ? SearchBackend::kKdTree : SearchBackend::kBruteForce;
+  KernelRegression reg(random_samples(static_cast<int>(state.range(0)), 1), backend);
+  Rng rng(3);
+  reg.special({0.01, 0.0});
+  for (auto _ : state) benchmark::DoNotOptimize(reg.special({rng.uniform(-0.04, 0.04), rng.uniform(-0.04, 0.04)}));
+  state.SetLabel(state.range(1) ? "kd-tree" : "brute force");
+}
+BENCHMARK(BM_SpecialQuery)->ArgsProduct({{1000, 1000000}, {0, 1}})->Unit(benchmark::kMicrosecond);
+
+/// A 400-sample initial collection of the L-shape with the truth tracker.
+void BM_Collect400(benchmark::State& state) {
+  const Setup setup = load_setup("default", "L-shape");
+  double sim = 0.0;
+  int samples = 0;
+  for (auto _ : state) {
+    Rig rig(setup.scene, setup.object, setup.scene.start, 5);
+    CollectParams P;
+    P.samples = 400;
+    P.delivery.object_radius = setup.object.marker_bounding_radius();
+    KernelRegression reg({});
+    Rng rng(5);
+    const CollectResult r = collect_strategy(rig, reg, P, rng);
+    sim += r.progress.sim_time;
+    samples += r.progress.initial;
+  }
+  state.counters["samples_per_wall_s"] = benchmark::Counter(samples, benchmark::Counter::kIsRate);
+  state.counters["sim_s_per_wall_s"] = benchmark::Counter(sim, benchmark::Counter::kIsRate);
+}
+BENCHMARK(BM_Collect400)->Unit(benchmark::kSecond)->Iterations(2);
+
+/// One learned delivery (fig10 start A to the goal) with a 400-sample strategy.
+void BM_Delivery(benchmark::State& state) {
+  const Setup setup = load_setup("fig10", "L-shape");
+  Rig collector(setup.scene, setup.object, setup.scene.start, 5);
+  CollectParams P;
+  P.samples = 400;
+  P.delivery.object_radius = setup.object.marker_bounding_radius();
+  KernelRegression strategy({});
+  Rng rng(5);
+  collect_strategy(collector, strategy, P, rng);
+  double sim = 0.0;
+  int ok = 0;
+  uint64_t seed = 1;
+  for (auto _ : state) {
+    state.PauseTiming();
+    Rig rig(setup.scene, setup.object, setup.scene.start_named("A"), seed++);
+    KernelRegression reg(strategy.samples());
+    state.ResumeTiming();
+    const DeliveryResult r = deliver_learned(rig, reg, setup.scene.goal, P.delivery);
+    sim += r.time;
+    ok += r.success();
+  }
+  state.counters["sim_s_per_wall_s"] = benchmark::Counter(sim, benchmark::Counter::kIsRate);
+  state.counters["success"] = benchmark::Counter(ok, benchmark::Counter::kAvgIterations);
+}
+BENCHMARK(BM_Delivery)->Unit(benchmark::kMillisecond)->Iterations(10);
+
+}  // namespace
+}  // namespace pushbench
