@@ -17,6 +17,14 @@ const char* outcome_name(Outcome o) {
   return "?";
 }
 
+std::optional<Outcome> judge(const SceneDef& scene, Vec2 goal, Vec2 object, Vec2 robot, double elapsed,
+                             double success_radius, double time_limit) {
+  if (norm(goal - object) < success_radius) return Outcome::kSuccess;
+  if (!scene.on_table(object) || !scene.on_table(robot)) return Outcome::kOutOfBounds;
+  if (elapsed > time_limit) return Outcome::kTimeout;
+  return std::nullopt;
+}
+
 BoundAllCircle bound_all(const Rig& rig, Vec2 marker_W, const DeliveryParams& p) {
   return {marker_W, rig.world().scene().robot.radius + p.object_radius + p.circle_margin};
 }
@@ -60,13 +68,12 @@ SteerEnd steer_general(Rig& rig, const KernelRegression& reg, Vec2 goal, const D
     rec.sample(rig, res);
     const Vec2 to_goal = goal - s.X_WO.p;
     const double dist = norm(to_goal);
-    if (rig.time() - t0 > P.time_limit) return SteerEnd::kCheck;
-    if (dist < P.success_radius || !scene.on_table(s.X_WO.p) || !scene.on_table(s.X_WR.p)) {
+    const double elapsed = rig.time() - t0;
+    if (judge(scene, goal, s.X_WO.p, s.X_WR.p, elapsed, P.success_radius, P.time_limit)) {
       // One late, noisy frame is not enough: stop and let the caller judge settled poses,
       // unless they disagree, in which case keep steering.
       const SettledPoses& st = rig.settle();
-      if (norm(goal - st.X_WO.p) < P.success_radius || !scene.on_table(st.X_WO.p) || !scene.on_table(st.X_WR.p))
-        return SteerEnd::kCheck;
+      if (judge(scene, goal, st.X_WO.p, st.X_WR.p, elapsed, P.success_radius, P.time_limit)) return SteerEnd::kCheck;
     }
     const Vec2 q = rotate(normalized(to_goal), -s.X_WO.theta) * offset;
     const Vec2 r_W = rotate(reg.general(s.X_WO.inverse_transform(s.X_WR.p), q).r, s.X_WO.theta);
@@ -122,16 +129,8 @@ DeliveryResult deliver_learned(Rig& rig, KernelRegression& reg, Vec2 goal, const
     const Vec2 to_goal = goal - s.X_WO.p;
     res.final_error = norm(to_goal);
     res.time = rig.time() - t0;
-    if (res.final_error < P.success_radius) {
-      res.outcome = Outcome::kSuccess;
-      break;
-    }
-    if (!scene.on_table(s.X_WO.p) || !scene.on_table(s.X_WR.p)) {
-      res.outcome = Outcome::kOutOfBounds;
-      break;
-    }
-    if (res.time > P.time_limit) {
-      res.outcome = Outcome::kTimeout;
+    if (const auto end = judge(scene, goal, s.X_WO.p, s.X_WR.p, res.time, P.success_radius, P.time_limit)) {
+      res.outcome = *end;
       break;
     }
     // The wanted object displacement, in the object frame.

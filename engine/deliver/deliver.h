@@ -2,6 +2,7 @@
 #pragma once
 
 #include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -50,9 +51,16 @@ struct DeliveryParams {
   double heading_gain = 3.0;       // turn rate per rad of heading error while driving (1/s)
   double segment_timeout = 8.0;    // a segment that takes longer than this counts as stuck (s)
   double straight_tolerance = 0.035;  // heading change below which a segment is a sample (rad)
-  bool sample_segments = true;     // report straight continuous segments as supplemental samples
+  // Report straight continuous segments as supplemental samples. Off: measured over seeds 1-3 on
+  // scissors and snake-shape, strategies grew half as large and delivered better without them.
+  bool sample_segments = false;
   int strikes = 3;                 // segments in a row off the goal direction before re-positioning
 };
+
+/// The end of a delivery, if it has come: the object within `success_radius` of the goal, the
+/// robot or the object off the table, or the time limit passed; nothing while it goes on.
+std::optional<Outcome> judge(const SceneDef& scene, Vec2 goal, Vec2 object, Vec2 robot, double elapsed,
+                             double success_radius, double time_limit);
 
 /// Bound-all circle around the tracked marker for these parameters and robot.
 BoundAllCircle bound_all(const Rig& rig, Vec2 marker_W, const DeliveryParams& params);

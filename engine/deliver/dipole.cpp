@@ -25,20 +25,15 @@ DeliveryResult deliver_dipole(Rig& rig, Vec2 goal, const DipoleParams& P) {
     rec.sample(rig, res);
     res.final_error = norm(goal - s.X_WO.p);
     res.time = rig.time() - t0;
-    if (res.final_error < P.success_radius) {
+    auto end = judge(scene, goal, s.X_WO.p, s.X_WR.p, res.time, P.success_radius, P.time_limit);
+    if (end == Outcome::kSuccess) {
       // Confirm on a settled pose: one noisy, late frame may flatter the approach.
-      res.final_error = norm(goal - rig.settle().X_WO.p);
-      if (res.final_error < P.success_radius) {
-        res.outcome = Outcome::kSuccess;
-        break;
-      }
+      const SettledPoses& st = rig.settle();
+      res.final_error = norm(goal - st.X_WO.p);
+      end = judge(scene, goal, st.X_WO.p, st.X_WR.p, res.time, P.success_radius, P.time_limit);
     }
-    if (!scene.on_table(s.X_WO.p) || !scene.on_table(s.X_WR.p)) {
-      res.outcome = Outcome::kOutOfBounds;
-      break;
-    }
-    if (res.time > P.time_limit) {
-      res.outcome = Outcome::kTimeout;
+    if (end) {
+      res.outcome = *end;
       break;
     }
     const Vec2 v = dipole_direction(s.X_WR.p, s.X_WO.p, goal, P.a);
