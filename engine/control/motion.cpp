@@ -77,6 +77,8 @@ MoveResult spin(Rig& rig, double angle, const MotionParams& params) {
                        r.angle_tolerance, true, params, measure, settled);
 }
 
+void stop(Rig& rig) { rig.settle(); }
+
 MoveResult face(Rig& rig, Vec2 target_W, const MotionParams& params) {
   const Pose2 X = rig.settle().X_WR;
   const Vec2 d = target_W - X.p;

@@ -25,6 +25,8 @@ struct MotionParams {
 MoveResult move_forward(Rig& rig, double distance, const MotionParams& params = {});
 /// Spins in place by `angle` (rad; positive = counter-clockwise), any magnitude.
 MoveResult spin(Rig& rig, double angle, const MotionParams& params = {});
+/// Stops at once and waits until the tracked poses show the robot at rest.
+void stop(Rig& rig);
 /// Spins to face a table point; returns the spin result.
 MoveResult face(Rig& rig, Vec2 target_W, const MotionParams& params = {});
 

@@ -30,15 +30,20 @@ BoundAllCircle bound_all(const Rig& rig, Vec2 marker_W, const DeliveryParams& p)
 }
 
 void TrackRecorder::sample(const Rig& rig, DeliveryResult& r) {
-  if (!on_ || rig.ticks() == last_tick_) return;
-  last_tick_ = rig.ticks();
+  if (rig.ticks() == last_tick_) return;
   const TrackedState& s = rig.state();
-  if (!r.robot_track.empty()) {
-    r.robot_path += norm(s.X_WR.p - r.robot_track.back());
-    r.object_path += norm(s.X_WO.p - r.object_track.back());
+  // Path lengths always; the tracks themselves only when asked for (they are large).
+  if (last_tick_ >= 0) {
+    r.robot_path += norm(s.X_WR.p - last_robot_);
+    r.object_path += norm(s.X_WO.p - last_object_);
   }
-  r.robot_track.push_back(s.X_WR.p);
-  r.object_track.push_back(s.X_WO.p);
+  last_tick_ = rig.ticks();
+  last_robot_ = s.X_WR.p;
+  last_object_ = s.X_WO.p;
+  if (on_) {
+    r.robot_track.push_back(s.X_WR.p);
+    r.object_track.push_back(s.X_WO.p);
+  }
 }
 
 namespace {

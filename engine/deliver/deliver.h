@@ -21,8 +21,8 @@ struct DeliveryResult {
   double final_error = 0.0;  // object marker to goal at the end (m)
   int pushes = 0;
   int repositions = 0;       // special-case (or dipole circling) manoeuvres
-  double robot_path = 0.0;   // length of the robot's tracked path (m)
-  double object_path = 0.0;  // length of the object's tracked path (m)
+  double robot_path = 0.0;   // length of the robot's tracked path, frame to frame (m)
+  double object_path = 0.0;  // length of the object's tracked path, frame to frame (m)
   std::vector<Vec2> robot_track;   // tracked robot positions, one per control tick (m)
   std::vector<Vec2> object_track;  // tracked marker positions, one per control tick (m)
   bool success() const { return outcome == Outcome::kSuccess; }
@@ -65,7 +65,7 @@ std::optional<Outcome> judge(const SceneDef& scene, Vec2 goal, Vec2 object, Vec2
 /// Bound-all circle around the tracked marker for these parameters and robot.
 BoundAllCircle bound_all(const Rig& rig, Vec2 marker_W, const DeliveryParams& params);
 
-/// Tracks positions per control tick while a delivery runs.
+/// Adds up path lengths per control tick while a delivery runs, and keeps the tracks if `on`.
 class TrackRecorder {
  public:
   explicit TrackRecorder(bool on) : on_(on) {}
@@ -74,6 +74,7 @@ class TrackRecorder {
  private:
   bool on_;
   long last_tick_ = -1;
+  Vec2 last_robot_, last_object_;  // m
 };
 
 /// Pushes the object to `goal_W` with the strategy in `regression`. Every push is reported to

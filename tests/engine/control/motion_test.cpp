@@ -68,3 +68,21 @@ TEST(Motion, BlockedMoveTimesOutInsteadOfHanging) {
 
 }  // namespace
 }  // namespace pushbench
+
+namespace pushbench {
+namespace {
+
+TEST(Motion, StopHaltsAtOnceAndTheSettledPoseIsTheTruth) {
+  const SceneDef s = test::scene();
+  Rig rig(s, test::object("box"), s.start, 9);
+  rig.command(-0.05, 0.0);
+  for (int i = 0; i < 15; ++i) rig.tick();
+  stop(rig);
+  const Pose2 at_stop = rig.world().robot_pose();
+  for (int i = 0; i < 10; ++i) rig.tick();
+  EXPECT_EQ(norm(rig.world().robot_pose().p - at_stop.p), 0.0);
+  EXPECT_LT(norm(rig.settle().X_WR.p - at_stop.p), 0.001);  // averaged noisy frames
+}
+
+}  // namespace
+}  // namespace pushbench

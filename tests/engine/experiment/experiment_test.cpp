@@ -57,6 +57,9 @@ TEST(Experiment, TrialsAreDeterministicAndTableMarkdownCountsThem) {
   const auto b = run_trials(ctx, specs);
   ASSERT_EQ(a.size(), 4u);
   for (size_t i = 0; i < a.size(); ++i) {
+    EXPECT_GT(a[i].result.object_path, 0.3) << "the goal is 0.4 m or more away";
+    EXPECT_GT(a[i].result.robot_path, a[i].result.object_path * 0.5);
+    EXPECT_TRUE(a[i].result.robot_track.empty()) << "tracks are not kept in sweeps";
     EXPECT_EQ(a[i].result.time, b[i].result.time);
     EXPECT_EQ(a[i].result.final_error, b[i].result.final_error);
   }
