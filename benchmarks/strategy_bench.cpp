@@ -50,19 +50,24 @@ void BM_SpecialQuery(benchmark::State& state) {
 }
 BENCHMARK(BM_SpecialQuery)->ArgsProduct({{1000, 1000000}, {0, 1}})->Unit(benchmark::kMicrosecond);
 
+/// 400 initial samples (Algorithm 1) of the setup's object from its default start.
+CollectResult collect400(const Setup& setup, KernelRegression& reg, CollectParams& P) {
+  Rig rig(setup.scene, setup.object, setup.scene.start, 5);
+  P.samples = 400;
+  P.delivery.object_radius = setup.object.marker_bounding_radius();
+  Rng rng(5);
+  return collect_strategy(rig, reg, P, rng);
+}
+
 /// A 400-sample initial collection of the L-shape with the truth tracker.
 void BM_Collect400(benchmark::State& state) {
   const Setup setup = load_setup("default", "L-shape");
   double sim = 0.0;
   int samples = 0;
   for (auto _ : state) {
-    Rig rig(setup.scene, setup.object, setup.scene.start, 5);
-    CollectParams P;
-    P.samples = 400;
-    P.delivery.object_radius = setup.object.marker_bounding_radius();
     KernelRegression reg({});
-    Rng rng(5);
-    const CollectResult r = collect_strategy(rig, reg, P, rng);
+    CollectParams P;
+    const CollectResult r = collect400(setup, reg, P);
     sim += r.progress.sim_time;
     samples += r.progress.initial;
   }
@@ -74,13 +79,9 @@ BENCHMARK(BM_Collect400)->Unit(benchmark::kSecond)->Iterations(2);
 /// One learned delivery (fig10 start A to the goal) with a 400-sample strategy.
 void BM_Delivery(benchmark::State& state) {
   const Setup setup = load_setup("fig10", "L-shape");
-  Rig collector(setup.scene, setup.object, setup.scene.start, 5);
-  CollectParams P;
-  P.samples = 400;
-  P.delivery.object_radius = setup.object.marker_bounding_radius();
   KernelRegression strategy({});
-  Rng rng(5);
-  collect_strategy(collector, strategy, P, rng);
+  CollectParams P;
+  collect400(setup, strategy, P);
   double sim = 0.0;
   int ok = 0;
   uint64_t seed = 1;
