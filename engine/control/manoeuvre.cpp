@@ -1,8 +1,13 @@
 #include "engine/control/manoeuvre.h"
 
+#include <algorithm>
 #include <cmath>
 
 namespace pushbench {
+
+namespace {
+constexpr double kRadialGain = 5.0;  // 1/m: heading correction per metre off the circle
+}  // namespace
 
 MoveResult move_to(Rig& rig, Vec2 target_W) {
   const Pose2 X = rig.settle().X_WR;
@@ -12,7 +17,7 @@ MoveResult move_to(Rig& rig, Vec2 target_W) {
   return move_forward(rig, dot(target_W - rig.settle().X_WR.p, unit(rig.settle().X_WR.theta)));
 }
 
-bool walk_bound_all_circle(Rig& rig, const BoundAllCircle& c, double target_angle, double max_step) {
+bool walk_bound_all_circle(Rig& rig, const BoundAllCircle& c, double target_angle) {
   // Back away first: the robot has usually just pushed, so its front touches the object.
   Vec2 rel = rig.settle().X_WR.p - c.centre;
   if (norm(rel) < c.radius - 0.005) {
@@ -23,14 +28,36 @@ bool walk_bound_all_circle(Rig& rig, const BoundAllCircle& c, double target_angl
   double phi = std::atan2(rel.y, rel.x);
   // Out (or in) to the nearest point of the circle.
   if (!move_to(rig, c.centre + unit(phi) * c.radius).reached) return false;
-  double remaining = wrap_angle(target_angle - phi);
-  while (std::abs(remaining) > 1e-3) {
-    const double step = std::copysign(std::min(std::abs(remaining), max_step), remaining);
-    phi += step;
-    remaining -= step;
-    if (!move_to(rig, c.centre + unit(phi) * c.radius).reached) return false;
+  const double arc = wrap_angle(target_angle - phi);
+  if (std::abs(arc) > 0.1) {
+    // Drive along the circle without stopping: steer to the tangent, corrected toward the radius.
+    const auto& robot = rig.world().scene().robot;
+    const double dir = arc > 0.0 ? 1.0 : -1.0;
+    const double t0 = rig.time();
+    const double timeout = std::abs(arc) * c.radius / robot.fine_speed + 10.0;
+    double left = std::abs(arc), last = phi;
+    while (left > 0.05 && rig.time() - t0 < timeout) {
+      const TrackedState& s = rig.state();
+      const Vec2 d = s.X_WR.p - c.centre;
+      const double now = std::atan2(d.y, d.x);
+      left -= dir * wrap_angle(now - last);
+      last = now;
+      const Vec2 radial = unit(now);
+      const Vec2 want = perp(radial) * dir - radial * (kRadialGain * (norm(d) - c.radius));
+      const double err = wrap_angle(std::atan2(want.y, want.x) - s.X_WR.theta);
+      if (std::abs(err) > 0.5) {
+        rig.command(0.0, std::copysign(robot.max_turn_rate, err));
+      } else {
+        // Slow down for the last part so the stop lands near the target.
+        const double speed = std::clamp(left * c.radius / 0.05, robot.fine_speed / robot.max_speed, 1.0) * robot.max_speed;
+        rig.command(speed, std::clamp(3.0 * err + dir * speed / c.radius, -robot.max_turn_rate, robot.max_turn_rate));
+      }
+      rig.tick();
+    }
+    rig.settle();
   }
-  return true;
+  // The last bit exactly, as a straight move.
+  return move_to(rig, c.centre + unit(target_angle) * c.radius).reached;
 }
 
 }  // namespace pushbench

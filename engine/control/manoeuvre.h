@@ -15,10 +15,9 @@ struct BoundAllCircle {
 /// Faces `target_W` and drives to it (straight line). Returns the forward result.
 MoveResult move_to(Rig& rig, Vec2 target_W);
 
-/// From wherever the robot is: back off the object, step out to the circle, then walk along it
-/// (short chords, the shorter way round) to the point at angle `target_angle` (rad, in W around
-/// the centre). Returns false when a move failed (blocked).
-bool walk_bound_all_circle(Rig& rig, const BoundAllCircle& circle, double target_angle,
-                           double max_step = 0.7);
+/// From wherever the robot is: back off the object, step out to the circle, then drive along it
+/// without stopping (the shorter way round) to the point at angle `target_angle` (rad, in W around
+/// the centre), finishing with a short straight move. Returns false when a move failed (blocked).
+bool walk_bound_all_circle(Rig& rig, const BoundAllCircle& circle, double target_angle);
 
 }  // namespace pushbench
