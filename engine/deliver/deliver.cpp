@@ -128,6 +128,9 @@ DeliveryResult deliver_learned(Rig& rig, KernelRegression& reg, Vec2 goal, const
   const SceneDef& scene = rig.world().scene();
   const double offset = P.offset > 0.0 ? P.offset : std::max(0.01, reg.typical_s());
   bool special = false;
+  std::vector<Vec2> avoid;          // special-case stances that led nowhere (object frame)
+  std::optional<Vec2> last_stance;  // the last special-case stance (object frame)
+  double last_stance_error = 0.0;   // distance to the goal when it was chosen (m)
   while (true) {
     const SettledPoses s = rig.settle();
     rec.sample(rig, res);
@@ -150,8 +153,16 @@ DeliveryResult deliver_learned(Rig& rig, KernelRegression& reg, Vec2 goal, const
     }
     Vec2 r_O;
     if (special) {
+      // A stance whose push and the pushing after it did not bring the object nearer is not
+      // chosen again for a while (a departure from the paper: it breaks re-positioning loops).
+      if (last_stance && res.final_error > last_stance_error - P.stance_progress) {
+        avoid.push_back(*last_stance);
+        if (avoid.size() > 4) avoid.erase(avoid.begin());
+      }
       // Special case: choose where to stand as well, and walk the bound-all circle there.
-      const SpecialResult sp = reg.special(s_query);
+      const SpecialResult sp = reg.special(s_query, P.avoid_failed_stances ? avoid : std::vector<Vec2>{});
+      last_stance = sp.p;
+      last_stance_error = res.final_error;
       const Vec2 p_W = s.X_WO.transform(sp.p);
       const BoundAllCircle circle = bound_all(rig, s.X_WO.p, P);
       const Vec2 rel = p_W - circle.centre;

@@ -130,7 +130,7 @@ std::unique_ptr<NeighbourSearch> make_search(SearchBackend backend) {
 
 KernelRegression::KernelRegression(std::vector<PushSample> samples, SearchBackend backend, RegressionParams params)
     : samples_(std::move(samples)), params_(params), search_(make_search(backend)) {
-  assert(params_.k >= 1 && params_.k <= 15);
+  assert(params_.k >= 1 && params_.k <= 15 && params_.candidates <= 15);
 }
 
 void KernelRegression::refresh() const {
@@ -173,21 +173,29 @@ GeneralResult KernelRegression::general(Vec2 p, Vec2 s) const {
   return res;
 }
 
-SpecialResult KernelRegression::special(Vec2 s) const {
+SpecialResult KernelRegression::special(Vec2 s, const std::vector<Vec2>& avoid) const {
   refresh();
   SpecialResult res;
-  search_->knn_special(s, params_.k, scratch_);
+  search_->knn_special(s, avoid.empty() ? params_.k : std::max(params_.k, params_.candidates), scratch_);
   if (scratch_.empty()) return res;
+  auto avoided = [&](Vec2 p) {
+    for (Vec2 a : avoid)
+      if (norm(p - a) <= params_.agreement) return true;
+    return false;
+  };
+  size_t anchor = 0;
+  while (anchor < scratch_.size() && avoided(samples_[scratch_[anchor].index].p)) ++anchor;
+  if (anchor == scratch_.size()) anchor = 0;
   const double kw2 = params_.kernel_width * params_.kernel_width;
-  const double d0 = scratch_.front().dist2;
-  const Vec2 p0 = samples_[scratch_.front().index].p;
+  const double d0 = scratch_[anchor].dist2;
+  const Vec2 p0 = samples_[scratch_[anchor].index].p;
   double wsum = 0.0;
   Vec2 pacc, racc;
-  for (const auto& n : scratch_) {
-    const PushSample& a = samples_[n.index];
+  for (size_t i = anchor; i < scratch_.size() && res.used < params_.k; ++i) {
+    const PushSample& a = samples_[scratch_[i].index];
     // Neighbours from another side of the object would average to a point inside it.
     if (norm(a.p - p0) > params_.agreement) continue;
-    const double w = std::exp(-(n.dist2 - d0) / kw2);
+    const double w = std::exp(-(scratch_[i].dist2 - d0) / kw2);
     pacc += a.p * w;
     racc += a.r * w;
     wsum += w;

@@ -14,7 +14,8 @@ enum class SearchBackend { kBruteForce, kKdTree };
 struct RegressionParams {
   int k = 5;                     // neighbours
   double kernel_width = 0.018;   // Kw (m): the paper's 8 px = 1.8 cm
-  double agreement = 0.03;       // special case: neighbours' p within this of the nearest's (m)
+  double agreement = 0.03;       // special case: neighbours' p within this of the anchor's (m)
+  int candidates = 15;           // special case with stances to avoid: neighbours by s considered
 };
 
 /// Result of the general case: push direction for the robot where it stands.
@@ -58,7 +59,10 @@ class KernelRegression {
   KernelRegression(std::vector<PushSample> samples, SearchBackend backend = SearchBackend::kKdTree,
                    RegressionParams params = {});
   GeneralResult general(Vec2 p, Vec2 s) const;
-  SpecialResult special(Vec2 s) const;
+  /// Special case for a wanted object displacement `s`. Stances in `avoid` (object frame, m)
+  /// are passed over: the anchor is the nearest candidate by s whose p is not within
+  /// `agreement` of one of them (or the nearest, when none is).
+  SpecialResult special(Vec2 s, const std::vector<Vec2>& avoid = {}) const;
   /// Adds a supplemental sample, used by the next query.
   void add(const PushSample& sample);
   const std::vector<PushSample>& samples() const { return samples_; }

@@ -80,6 +80,13 @@ TEST(Regression, SpecialCaseAveragesOnlyNeighboursOnTheSameSide) {
   EXPECT_GT(sp.p.y, 0.0);
   EXPECT_LT(sp.p.y, 0.01);
   EXPECT_NEAR(sp.r.x, 0.05, 1e-12);
+  // With the left-hand stance to be avoided, the right-hand sample becomes the anchor.
+  const SpecialResult other = reg.special({0.02, 0.0}, {Vec2{-0.20, 0.005}});
+  EXPECT_EQ(other.used, 1);
+  EXPECT_EQ(other.p, (Vec2{0.20, 0.0}));
+  // Avoiding every candidate falls back to the paper's choice.
+  const SpecialResult all = reg.special({0.02, 0.0}, {Vec2{-0.20, 0.0}, Vec2{0.20, 0.0}, Vec2{0.0, 0.2}});
+  EXPECT_EQ(all.p, sp.p);
 }
 
 TEST(Regression, BruteForceAndKdTreeAgreeOnRandomStrategies) {
@@ -98,6 +105,8 @@ TEST(Regression, BruteForceAndKdTreeAgreeOnRandomStrategies) {
       const SpecialResult c = brute.special(s), e = kd.special(s);
       EXPECT_EQ(c.p, e.p);
       EXPECT_EQ(c.r, e.r);
+      const std::vector<Vec2> avoid = {c.p};
+      EXPECT_EQ(brute.special(s, avoid).p, kd.special(s, avoid).p);
     }
     // Samples added later are used by the next query in both.
     const PushSample extra = sample({0.0, 0.0}, {7.0, 7.0}, {0.0, 0.0});
