@@ -131,6 +131,8 @@ DeliveryResult deliver_learned(Rig& rig, KernelRegression& reg, Vec2 goal, const
   std::vector<Vec2> avoid;          // special-case stances that led nowhere (object frame)
   std::optional<Vec2> last_stance;  // the last special-case stance (object frame)
   double last_stance_error = 0.0;   // distance to the goal when it was chosen (m)
+  bool follow = false;              // repeating a working special-case push
+  Vec2 follow_r;                    // that push (object frame, m)
   while (true) {
     const SettledPoses s = rig.settle();
     rec.sample(rig, res);
@@ -145,13 +147,14 @@ DeliveryResult deliver_learned(Rig& rig, KernelRegression& reg, Vec2 goal, const
     const Vec2 s_query = rotate(normalized(to_goal), -s.X_WO.theta) * offset;
     // Near the goal, shorten the push in proportion to the distance left (coarse/fine levels).
     const double shrink = std::min(1.0, res.final_error / offset);
-    if (!special && P.continuous) {
+    if (!special && !follow && P.continuous) {
       const long ticks = rig.ticks();
       special = steer_general(rig, reg, goal, P, offset, t0, res, rec, on_push) == SteerEnd::kSpecial;
       if (rig.ticks() == ticks) rig.tick();  // every round must advance time: no livelock
       continue;
     }
     Vec2 r_O;
+    const bool came_from_special = special;
     if (special) {
       // A stance whose push and the pushing after it did not bring the object nearer is not
       // chosen again for a while (a departure from the paper: it breaks re-positioning loops).
@@ -175,6 +178,8 @@ DeliveryResult deliver_learned(Rig& rig, KernelRegression& reg, Vec2 goal, const
       rec.sample(rig, res);
       r_O = sp.r;
       special = false;
+    } else if (follow) {
+      r_O = follow_r;  // the stance worked: push the same way again, from where the robot is
     } else {
       const Vec2 p_O = s.X_WO.inverse_transform(s.X_WR.p);
       r_O = reg.general(p_O, s_query).r;
@@ -191,11 +196,24 @@ DeliveryResult deliver_learned(Rig& rig, KernelRegression& reg, Vec2 goal, const
     // the distance alone (which lets the object orbit the goal for ever).
     const Vec2 moved = pr.after.X_WO.p - pr.before.X_WO.p;
     const bool near_goal = res.final_error < 2.0 * P.success_radius;
+    const bool was_special_or_follow = came_from_special || follow;
+    bool good = pr.object_moved;
     if (!pr.object_moved) {
       special = true;
     } else if (!near_goal) {
       const double c = dot(normalized(moved), normalized(to_goal));
-      special = c < std::cos(P.away_angle);
+      good = c >= std::cos(P.away_angle);
+      special = !good;
+    }
+    // Follow through a stance that works with the same push; when it stops working, hand back
+    // to the general case (a departure from the paper, which returns to the general case at once).
+    if (P.follow_through && was_special_or_follow && good && !near_goal) {
+      follow = true;
+      follow_r = r_O;
+      special = false;
+    } else {
+      if (follow && !good) special = false;  // a failed follow-through goes back to the general case
+      follow = false;
     }
   }
   res.time = rig.time() - t0;

@@ -55,6 +55,7 @@ struct DeliveryParams {
   // scissors and snake-shape, strategies grew half as large and delivered better without them.
   bool sample_segments = false;
   int strikes = 3;                 // segments in a row off the goal direction before re-positioning
+  bool follow_through = true;      // repeat a working special-case push before the general case
   bool avoid_failed_stances = true;  // special case: skip stances that recently led nowhere
   double stance_progress = 0.03;   // a stance led somewhere if the goal got this much nearer (m)
 };
