@@ -191,7 +191,9 @@ DeliveryResult deliver_learned(Rig& rig, KernelRegression& reg, Vec2 goal, const
     ++res.pushes;
     PushSample smp = pr.sample;
     smp.source = SampleSource::kSupplemental;
-    if (pr.object_moved && on_push) on_push(smp);
+    // A follow-through push repeats one the strategy already holds; as a sample it would only
+    // pile copies of it into the strategy.
+    if (pr.object_moved && on_push && !(follow && !came_from_special)) on_push(smp);
     // Judge the push by the angle between the object's motion and the goal direction, not by
     // the distance alone (which lets the object orbit the goal for ever).
     const Vec2 moved = pr.after.X_WO.p - pr.before.X_WO.p;
