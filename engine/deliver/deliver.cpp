@@ -155,6 +155,7 @@ DeliveryResult deliver_learned(Rig& rig, KernelRegression& reg, Vec2 goal, const
     }
     Vec2 r_O;
     const bool came_from_special = special;
+    const bool following = follow && !special;  // this push repeats a working special-case push
     if (special) {
       // A stance whose push and the pushing after it did not bring the object nearer is not
       // chosen again for a while (a departure from the paper: it breaks re-positioning loops).
@@ -178,7 +179,7 @@ DeliveryResult deliver_learned(Rig& rig, KernelRegression& reg, Vec2 goal, const
       rec.sample(rig, res);
       r_O = sp.r;
       special = false;
-    } else if (follow) {
+    } else if (following) {
       r_O = follow_r;  // the stance worked: push the same way again, from where the robot is
     } else {
       const Vec2 p_O = s.X_WO.inverse_transform(s.X_WR.p);
@@ -193,12 +194,11 @@ DeliveryResult deliver_learned(Rig& rig, KernelRegression& reg, Vec2 goal, const
     smp.source = SampleSource::kSupplemental;
     // A follow-through push repeats one the strategy already holds; as a sample it would only
     // pile copies of it into the strategy.
-    if (pr.object_moved && on_push && !(follow && !came_from_special)) on_push(smp);
+    if (pr.object_moved && on_push && !following) on_push(smp);
     // Judge the push by the angle between the object's motion and the goal direction, not by
     // the distance alone (which lets the object orbit the goal for ever).
     const Vec2 moved = pr.after.X_WO.p - pr.before.X_WO.p;
     const bool near_goal = res.final_error < 2.0 * P.success_radius;
-    const bool was_special_or_follow = came_from_special || follow;
     bool good = pr.object_moved;
     if (!pr.object_moved) {
       special = true;
@@ -209,12 +209,12 @@ DeliveryResult deliver_learned(Rig& rig, KernelRegression& reg, Vec2 goal, const
     }
     // Follow through a stance that works with the same push; when it stops working, hand back
     // to the general case (a departure from the paper, which returns to the general case at once).
-    if (P.follow_through && was_special_or_follow && good && !near_goal) {
+    if (P.follow_through && (came_from_special || following) && good && !near_goal) {
       follow = true;
       follow_r = r_O;
       special = false;
     } else {
-      if (follow && !good) special = false;  // a failed follow-through goes back to the general case
+      if (following && !good) special = false;  // a failed follow-through goes back to the general case
       follow = false;
     }
   }
