@@ -43,19 +43,14 @@ int run_collect(const CollectOptions& o) {
   const StartPose& start = setup.scene.start_named(o.start);
   spdlog::info("seed {}", o.seed);
   Rig rig(setup.scene, setup.object, start, o.seed);
-  CollectParams params;
+  CollectParams params = collect_params_for(setup.object);
   params.samples = o.samples;
   params.evaluate = o.evaluate;
   params.consecutive = o.consecutive;
   params.max_queries = o.max_queries;
-  params.delivery.object_radius = setup.object.marker_bounding_radius();
   PushStrategy strategy;
-  strategy.meta = {{"object", setup.object.name},
-                   {"scene", setup.scene.name},
-                   {"robot_radius", std::to_string(setup.scene.robot.radius)},
-                   {"object_radius", std::to_string(params.delivery.object_radius)},
-                   {"seed", std::to_string(o.seed)},
-                   {"created", utc_now()}};
+  strategy.meta = strategy_metadata(setup.scene, setup.object, params, o.seed);
+  strategy.meta["created"] = utc_now();
   // Every sample reaches the disk as it is made; the final save rewrites it atomically.
   StrategyWriter writer(o.out, strategy.meta, !o.no_sync);
   KernelRegression regression({});
@@ -81,9 +76,7 @@ int run_collect(const CollectOptions& o) {
       [&](const CollectProgress& p) { progress(p, false); });
   progress(res.progress, true);
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
-  strategy.meta["collection_time"] = std::to_string(res.progress.sim_time);
-  strategy.meta["samples_initial"] = std::to_string(res.progress.initial);
-  strategy.meta["samples_supplemental"] = std::to_string(res.progress.supplemental);
+  add_collection_summary(strategy.meta, res);
   save_strategy(strategy, o.out);
   int last_ok = 0;
   const int last_n = std::min<int>(o.consecutive, res.query_success.size());

@@ -4,7 +4,6 @@
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
-#include <fstream>
 #include <iostream>
 #include <memory>
 #include <mutex>
@@ -12,6 +11,7 @@
 #include <thread>
 
 #include "app/cli.h"
+#include "engine/core/atomic_file.h"
 #include "engine/experiment/experiment.h"
 #include "engine/scene/assets.h"
 #include "engine/strategy/strategy.h"
@@ -43,23 +43,14 @@ struct ExperimentOptions {
   double kernel_width = 0.018;
 };
 
-/// Writes text to `path` atomically enough for results: temp file then rename.
+/// Writes a result file atomically, creating its directory.
 void write_file(const std::string& path, const std::string& text) {
   const fs::path p(path);
   if (p.has_parent_path()) {
     std::error_code ec;
     fs::create_directories(p.parent_path(), ec);
   }
-  const std::string tmp = path + ".partial";
-  {
-    std::ofstream f(tmp, std::ios::binary);
-    if (!f) throw InputError(path + ": cannot write");
-    f << text;
-    if (!f.flush()) throw InputError(path + ": write failed");
-  }
-  std::error_code ec;
-  fs::rename(tmp, path, ec);
-  if (ec) throw InputError(path + ": cannot write: " + ec.message());
+  write_file_atomically(path, text);
 }
 
 nlohmann::json trial_json(const TrialOutcome& t) {
@@ -121,20 +112,15 @@ std::vector<PushSample> strategy_for(const ExperimentOptions& o, const SceneDef&
     }
   }
   Rig rig(scene, object, scene.start, o.seed);
-  CollectParams cp;
+  CollectParams cp = collect_params_for(object);
   cp.samples = samples;
   cp.evaluate = evaluate;
-  cp.delivery.object_radius = object.marker_bounding_radius();
   KernelRegression reg({});
   Rng rng(o.seed);
   PushStrategy st;
-  st.meta = {{"object", object.name}, {"scene", scene.name}, {"seed", std::to_string(o.seed)},
-             {"robot_radius", std::to_string(scene.robot.radius)},
-             {"object_radius", std::to_string(cp.delivery.object_radius)}};
+  st.meta = strategy_metadata(scene, object, cp, o.seed);
   const CollectResult res = collect_strategy(rig, reg, cp, rng, [&](const PushSample& s) { st.samples.push_back(s); });
-  st.meta["collection_time"] = std::to_string(res.progress.sim_time);
-  st.meta["samples_initial"] = std::to_string(res.progress.initial);
-  st.meta["samples_supplemental"] = std::to_string(res.progress.supplemental);
+  add_collection_summary(st.meta, res);
   save_strategy(st, file);
   spdlog::info("collected {}: {} samples ({} supplemental), {:.0f} simulated min{}", file, st.samples.size(),
                res.progress.supplemental, res.progress.sim_time / 60.0,

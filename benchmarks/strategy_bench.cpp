@@ -53,8 +53,8 @@ BENCHMARK(BM_SpecialQuery)->ArgsProduct({{1000, 1000000}, {0, 1}})->Unit(benchma
 /// 400 initial samples (Algorithm 1) of the setup's object from its default start.
 CollectResult collect400(const Setup& setup, KernelRegression& reg, CollectParams& P) {
   Rig rig(setup.scene, setup.object, setup.scene.start, 5);
+  P = collect_params_for(setup.object);
   P.samples = 400;
-  P.delivery.object_radius = setup.object.marker_bounding_radius();
   Rng rng(5);
   return collect_strategy(rig, reg, P, rng);
 }

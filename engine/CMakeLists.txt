@@ -10,7 +10,7 @@ function(pushbench_module name)
   target_link_libraries(pushbench_${name} PUBLIC ${M_DEPS} PRIVATE ${M_PRIVATE_DEPS})
 endfunction()
 
-pushbench_module(core SOURCES core/polygon.cpp core/pose.cpp)
+pushbench_module(core SOURCES core/polygon.cpp core/atomic_file.cpp)
 pushbench_module(scene
   SOURCES scene/object_def.cpp scene/scene_def.cpp scene/json_reader.cpp scene/assets.cpp
   DEPS pushbench::core

@@ -6,6 +6,27 @@
 
 namespace pushbench {
 
+CollectParams collect_params_for(const ObjectDef& object) {
+  CollectParams p;
+  p.delivery.object_radius = object.marker_bounding_radius();
+  return p;
+}
+
+std::map<std::string, std::string> strategy_metadata(const SceneDef& scene, const ObjectDef& object,
+                                                     const CollectParams& params, uint64_t seed) {
+  return {{"object", object.name},
+          {"scene", scene.name},
+          {"robot_radius", std::to_string(scene.robot.radius)},
+          {"object_radius", std::to_string(params.delivery.object_radius)},
+          {"seed", std::to_string(seed)}};
+}
+
+void add_collection_summary(std::map<std::string, std::string>& meta, const CollectResult& r) {
+  meta["collection_time"] = std::to_string(r.progress.sim_time);
+  meta["samples_initial"] = std::to_string(r.progress.initial);
+  meta["samples_supplemental"] = std::to_string(r.progress.supplemental);
+}
+
 bool outside_boundary(const SceneDef& scene, Vec2 p, double inset, Vec2* normal) {
   const Vec2 half = scene.table_size * 0.5 - Vec2{inset, inset};
   Vec2 n;

@@ -4,6 +4,8 @@
 #pragma once
 
 #include <functional>
+#include <map>
+#include <string>
 
 #include "engine/core/rng.h"
 #include "engine/deliver/deliver.h"
@@ -41,6 +43,15 @@ struct CollectResult {
   int boundary_resets = 0;
   int robot_resets = 0;
 };
+
+/// Parameters for collecting `object`: the learner is told its bounding radius (paper III-A).
+CollectParams collect_params_for(const ObjectDef& object);
+
+/// The metadata lines of a strategy collected with these inputs (object, scene, radii, seed).
+std::map<std::string, std::string> strategy_metadata(const SceneDef& scene, const ObjectDef& object,
+                                                     const CollectParams& params, uint64_t seed);
+/// Adds what the collection did (simulated time, sample counts) to strategy metadata.
+void add_collection_summary(std::map<std::string, std::string>& meta, const CollectResult& result);
 
 /// Is the marker outside the table shrunk by `inset` (m)? Gives the outward normal if so.
 bool outside_boundary(const SceneDef& scene, Vec2 p_W, double inset, Vec2* normal = nullptr);

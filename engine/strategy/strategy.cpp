@@ -1,15 +1,12 @@
 #include "engine/strategy/strategy.h"
 
-#include <fcntl.h>
-#include <sys/stat.h>
 #include <unistd.h>
 
 #include <charconv>
 #include <cmath>
 #include <cstring>
-#include <filesystem>
-#include <sstream>
 
+#include "engine/core/atomic_file.h"
 #include "engine/core/error.h"
 
 namespace pushbench {
@@ -35,17 +32,6 @@ std::string header_text(const std::map<std::string, std::string>& meta) {
   throw InputError(path + ":" + std::to_string(line) + ":" + std::to_string(col) + ": " + why);
 }
 
-void write_all(int fd, const std::string& text, const std::string& path) {
-  size_t done = 0;
-  while (done < text.size()) {
-    const ssize_t n = ::write(fd, text.data() + done, text.size() - done);
-    if (n < 0) {
-      if (errno == EINTR) continue;
-      throw InputError(path + ": write failed: " + std::strerror(errno));
-    }
-    done += static_cast<size_t>(n);
-  }
-}
 }  // namespace
 
 std::string format_sample(const PushSample& s) {
@@ -141,35 +127,7 @@ PushStrategy load_strategy(const std::string& path, std::string* warning) {
 }
 
 void save_strategy(const PushStrategy& st, const std::string& path) {
-  namespace fs = std::filesystem;
-  const fs::path target(path);
-  const fs::path dir = target.has_parent_path() ? target.parent_path() : fs::path(".");
-  std::string name = ".";  // hidden temp file next to the target, so rename stays on one filesystem
-  name += target.filename().string();
-  name += ".XXXXXX";
-  std::string tmpl = (dir / name).string();
-  const int fd = ::mkstemp(tmpl.data());
-  if (fd < 0) throw InputError(path + ": cannot write strategy: " + std::strerror(errno));
-  try {
-    ::fchmod(fd, 0644);  // mkstemp makes 0600; a strategy is an ordinary data file
-    write_all(fd, format_strategy(st), path);
-    if (::fsync(fd) != 0) throw InputError(path + ": fsync failed: " + std::strerror(errno));
-  } catch (...) {
-    ::close(fd);
-    ::unlink(tmpl.c_str());
-    throw;
-  }
-  ::close(fd);
-  if (std::rename(tmpl.c_str(), path.c_str()) != 0) {
-    const std::string why = std::strerror(errno);
-    ::unlink(tmpl.c_str());
-    throw InputError(path + ": cannot replace strategy: " + why);
-  }
-  // Make the rename itself durable.
-  if (const int dfd = ::open(dir.c_str(), O_RDONLY | O_DIRECTORY); dfd >= 0) {
-    ::fsync(dfd);
-    ::close(dfd);
-  }
+  write_file_atomically(path, format_strategy(st));
 }
 
 StrategyWriter::StrategyWriter(const std::string& path, const std::map<std::string, std::string>& meta, bool sync)

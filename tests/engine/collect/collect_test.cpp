@@ -31,9 +31,8 @@ TEST(Collection, InitialSamplesAllMovedTheObjectAndAreInItsFrame) {
   const SceneDef scene = test::scene();
   const ObjectDef o = test::object("L-shape");
   Rig rig(scene, o, scene.start, 2);
-  CollectParams P;
+  CollectParams P = collect_params_for(o);
   P.samples = 60;
-  P.delivery.object_radius = o.marker_bounding_radius();
   KernelRegression reg({});
   Rng rng(2);
   int reported = 0;

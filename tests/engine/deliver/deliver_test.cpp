@@ -13,9 +13,8 @@ namespace {
 std::vector<PushSample> collect(const ObjectDef& o, int samples, uint64_t seed) {
   const SceneDef scene = test::scene();
   Rig rig(scene, o, scene.start, seed);
-  CollectParams P;
+  CollectParams P = collect_params_for(o);
   P.samples = samples;
-  P.delivery.object_radius = o.marker_bounding_radius();
   KernelRegression reg({});
   Rng rng(seed);
   collect_strategy(rig, reg, P, rng);
