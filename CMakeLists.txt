@@ -1,7 +1,7 @@
 cmake_minimum_required(VERSION 3.25)
 project(pushbench VERSION 0.1.0 LANGUAGES CXX)
 
-option(PUSHBENCH_BUILD_RENDER "Build the off-screen renderer (render/)" OFF)
+option(PUSHBENCH_BUILD_RENDER "Build the off-screen renderer (render/)" ON)
 option(PUSHBENCH_BUILD_APP "Build the pushbench executable (app/)" ON)
 option(PUSHBENCH_BUILD_TESTS "Build the GoogleTest suites (tests/)" ON)
 option(PUSHBENCH_BUILD_BENCHMARKS "Build the Google Benchmark suites (benchmarks/)" ON)
@@ -48,6 +48,9 @@ find_package(Threads REQUIRED)
 set(PUSHBENCH_ASSET_DIR "${CMAKE_CURRENT_SOURCE_DIR}/assets")
 
 add_subdirectory(engine)
+if(PUSHBENCH_BUILD_RENDER)
+  add_subdirectory(render)
+endif()
 if(PUSHBENCH_BUILD_APP)
   add_subdirectory(app)
 endif()

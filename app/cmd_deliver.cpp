@@ -6,6 +6,7 @@
 #include <memory>
 
 #include "app/cli.h"
+#include "app/render_flags.h"
 #include "engine/control/scenario.h"
 #include "engine/deliver/dipole.h"
 #include "engine/strategy/strategy.h"
@@ -26,6 +27,7 @@ struct DeliverOptions {
   double offset = 0.0;
   double time_limit = 480.0;
   bool json = false;
+  RenderFlags render;
 };
 
 int run_deliver(const DeliverOptions& o) {
@@ -48,9 +50,12 @@ int run_deliver(const DeliverOptions& o) {
     if (strategy.meta.count("object") && strategy.meta["object"] != setup.object.name)
       spdlog::warn("strategy was collected for '{}', delivering '{}'", strategy.meta["object"], setup.object.name);
   }
+  // Open the outputs before the run: a bad path or codec fails now, not after minutes.
+  render::FrameRecorder recorder(recorder_options(o.render));
   spdlog::info("seed {}", o.seed);
   Rig rig(setup.scene, setup.object, start, o.seed);
   rig.tracker().set_goal(goal);
+  record_rig(rig, recorder);
   DeliveryResult r;
   if (o.method == "learned") {
     DeliveryParams p;
@@ -66,6 +71,9 @@ int run_deliver(const DeliverOptions& o) {
     p.time_limit = o.time_limit;
     r = deliver_dipole(rig, goal, p);
   }
+  rig.set_tick_observer(nullptr);
+  recorder.finish();
+  for (const std::string& line : recorder.report()) spdlog::info("{}", line);
   if (o.json) {
     std::cout << nlohmann::json{{"method", o.method},       {"object", setup.object.name},
                                 {"goal", {goal.x, goal.y}}, {"seed", o.seed},
@@ -102,6 +110,7 @@ void register_deliver(CLI::App& app, Action& action) {
       ->capture_default_str();
   c->add_option("--time-limit", o->time_limit, "Fail after this much simulated time (s)")->capture_default_str();
   c->add_flag("--json", o->json, "Print one JSON object instead of text");
+  add_render_flags(c, o->render);
   c->callback([o, &action] { action = [o] { return run_deliver(*o); }; });
 }
 

@@ -7,6 +7,7 @@
 
 #include "app/cli.h"
 #include "engine/core/error.h"
+#include "render/image.h"
 
 int main(int argc, char** argv) {
   using namespace pushbench;
@@ -37,6 +38,10 @@ int main(int argc, char** argv) {
   try {
     return action ? action() : app::kBadInput;
   } catch (const InputError& e) {
+    std::fprintf(stderr, "pushbench: error: %s\n", e.what());
+    return app::kBadInput;
+  } catch (const render::RenderError& e) {
+    // Rendering fails on the environment or the outputs asked for (codec, GL, font).
     std::fprintf(stderr, "pushbench: error: %s\n", e.what());
     return app::kBadInput;
   } catch (const std::exception& e) {

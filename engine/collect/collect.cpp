@@ -104,11 +104,15 @@ CollectResult collect_strategy(Rig& rig, KernelRegression& reg, const CollectPar
   auto keep = [&](PushSample smp, SampleSource source) {
     smp.source = source;
     reg.add(smp);
+    rig.notes().samples = static_cast<int>(reg.samples().size());
     if (on_sample) on_sample(smp);
     (source == SampleSource::kInitial ? pg.initial : pg.supplemental)++;
   };
 
   // Initial data collection (Algorithm 1, lines 1-9).
+  rig.notes() = ViewNotes{};
+  rig.notes().job = "collect";
+  rig.notes().phase = "initial";
   bool moved = false;  // start with reset_robot(): the robot may not touch the object yet
   const int max_pushes = 20 * P.samples + 100;
   while (pg.initial < P.samples && pg.pushes < max_pushes) {
@@ -123,8 +127,13 @@ CollectResult collect_strategy(Rig& rig, KernelRegression& reg, const CollectPar
     }
     const double spin_angle = rng.uniform(-P.max_spin, P.max_spin);
     const double distance = rng.uniform(P.min_distance, P.max_distance);
+    ViewNotes& N = rig.notes();
+    const Pose2 X_WR = rig.settle().X_WR;
+    N.has_push = true;
+    N.push_from = X_WR.p;
+    N.push_to = X_WR.p + unit(X_WR.theta + spin_angle) * distance;
     const PushResult pr = execute_push(rig, spin_angle, distance, P.epsilon);
-    ++pg.pushes;
+    N.pushes = ++pg.pushes;
     moved = pr.object_moved;
     // A push that missed tells nothing about the object; only pushes that moved it are kept.
     if (moved) {

@@ -49,6 +49,7 @@ void Rig::tick() {
   const Pose2 R = world_->robot_pose(), O = world_->object_body_pose();
   for (double v : {R.p.x, R.p.y, R.theta, O.p.x, O.p.y, O.theta}) hash_.add(v);
   ++ticks_;
+  if (observer_) observer_(*this);
 }
 
 double Rig::pending_travel() const {
@@ -81,6 +82,26 @@ const SettledPoses& Rig::settle() {
   settled_.p_WG = state_.p_WG;
   settled_valid_ = true;
   return settled_;
+}
+
+SceneView make_scene_view(const Rig& rig) {
+  const World& w = rig.world();
+  const SceneDef& scene = w.scene();
+  const ObjectDef& object = w.object();
+  SceneView v;
+  v.time = rig.time();
+  v.table_size = scene.table_size;
+  v.obstacles = scene.obstacles;
+  v.object_name = object.name;
+  const Pose2 X_WB = w.object_body_pose();
+  v.object_outline = transformed(object.outline, X_WB);
+  v.object_marker = {object.marker.id, w.object_marker_pose(), object.marker.size};
+  v.X_WR = w.robot_pose();
+  v.robot_radius = scene.robot.radius;
+  v.robot_marker = {scene.robot.marker_id, v.X_WR, scene.robot.marker_size};
+  v.goal_marker_id = scene.goal_marker_id;
+  v.notes = rig.notes();
+  return v;
 }
 
 }  // namespace pushbench

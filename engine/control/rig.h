@@ -4,9 +4,11 @@
 
 #include <cstdint>
 #include <deque>
+#include <functional>
 #include <memory>
 
 #include "engine/core/hash.h"
+#include "engine/core/scene_view.h"
 #include "engine/sim/world.h"
 #include "engine/tracking/tracker.h"
 
@@ -50,6 +52,12 @@ class Rig {
   uint64_t trajectory_hash() const { return hash_.value(); }
   long ticks() const { return ticks_; }
 
+  /// What the running job wants shown (SceneView); jobs write it, the rig never reads it.
+  ViewNotes& notes() { return notes_; }
+  const ViewNotes& notes() const { return notes_; }
+  /// Called after every tick, e.g. to capture frames at the camera rate; one observer at a time.
+  void set_tick_observer(std::function<void(const Rig&)> observer) { observer_ = std::move(observer); }
+
  private:
   void init();
   std::unique_ptr<World> world_;
@@ -64,6 +72,11 @@ class Rig {
   SettledPoses settled_;
   Fnv1a hash_;
   long ticks_ = 0;
+  ViewNotes notes_;
+  std::function<void(const Rig&)> observer_;
 };
+
+/// The scene as it is now (true poses, the job's notes); tracks are left for the caller.
+SceneView make_scene_view(const Rig& rig);
 
 }  // namespace pushbench

@@ -83,6 +83,11 @@ SteerEnd steer_general(Rig& rig, const KernelRegression& reg, Vec2 goal, const D
     const Vec2 q = rotate(normalized(to_goal), -s.X_WO.theta) * offset;
     const Vec2 r_W = rotate(reg.general(s.X_WO.inverse_transform(s.X_WR.p), q).r, s.X_WO.theta);
     const double err = wrap_angle(std::atan2(r_W.y, r_W.x) - s.X_WR.theta);
+    ViewNotes& N = rig.notes();
+    N.phase = "general";
+    N.has_push = true;
+    N.push_from = s.X_WR.p;
+    N.push_to = s.X_WR.p + r_W;
     if (std::abs(err) > P.turn_in_place) {
       rig.command(0.0, std::copysign(robot.max_turn_rate, err));
     } else {
@@ -99,7 +104,7 @@ SteerEnd steer_general(Rig& rig, const KernelRegression& reg, Vec2 goal, const D
     smp.source = SampleSource::kSupplemental;
     const Vec2 moved = n.X_WO.p - seg0.X_WO.p;
     const bool object_moved = norm(moved) > P.epsilon;
-    ++res.pushes;
+    rig.notes().pushes = ++res.pushes;
     // Only straight segments are forward pushes like the strategy's own samples; a segment
     // that steered is a curve, and as a sample it would mislead later queries.
     const bool straight = std::abs(wrap_angle(n.X_WR.theta - seg0.X_WR.theta)) < P.straight_tolerance;
@@ -133,6 +138,13 @@ DeliveryResult deliver_learned(Rig& rig, KernelRegression& reg, Vec2 goal, const
   double last_stance_error = 0.0;   // distance to the goal when it was chosen (m)
   bool follow = false;              // repeating a working special-case push
   Vec2 follow_r;                    // that push (object frame, m)
+  ViewNotes& N = rig.notes();
+  N = ViewNotes{};
+  N.job = "learned";
+  N.has_goal = true;
+  N.goal = goal;
+  N.success_radius = P.success_radius;
+  N.samples = static_cast<int>(reg.samples().size());
   while (true) {
     const SettledPoses s = rig.settle();
     rec.sample(rig, res);
@@ -170,16 +182,24 @@ DeliveryResult deliver_learned(Rig& rig, KernelRegression& reg, Vec2 goal, const
       const Vec2 p_W = s.X_WO.transform(sp.p);
       const BoundAllCircle circle = bound_all(rig, s.X_WO.p, P);
       const Vec2 rel = p_W - circle.centre;
-      ++res.repositions;
+      N.repositions = ++res.repositions;
+      N.phase = "re-positioning";
+      N.has_push = false;
+      N.has_circle = true;
+      N.circle_centre = circle.centre;
+      N.circle_radius = circle.radius;
       if (!walk_bound_all_circle(rig, circle, std::atan2(rel.y, rel.x))) {
         res.outcome = Outcome::kStuck;
         break;
       }
       move_to(rig, p_W);
+      N.has_circle = false;
+      N.phase = "special case";
       rec.sample(rig, res);
       r_O = sp.r;
       special = false;
     } else if (following) {
+      N.phase = "follow-through";
       r_O = follow_r;  // the stance worked: push the same way again, from where the robot is
     } else {
       const Vec2 p_O = s.X_WO.inverse_transform(s.X_WR.p);
@@ -187,9 +207,12 @@ DeliveryResult deliver_learned(Rig& rig, KernelRegression& reg, Vec2 goal, const
     }
     const Vec2 r_W = rotate(r_O, rig.settle().X_WO.theta);
     const double length = std::clamp(norm(r_O) * shrink, P.min_push, P.max_push);
+    N.has_push = true;
+    N.push_from = rig.settle().X_WR.p;
+    N.push_to = N.push_from + normalized(r_W) * length;
     const PushResult pr = push_along(rig, r_W, length, P.epsilon);
     rec.sample(rig, res);
-    ++res.pushes;
+    N.pushes = ++res.pushes;
     PushSample smp = pr.sample;
     smp.source = SampleSource::kSupplemental;
     // A follow-through push repeats one the strategy already holds; as a sample it would only

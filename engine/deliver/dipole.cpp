@@ -20,6 +20,13 @@ DeliveryResult deliver_dipole(Rig& rig, Vec2 goal, const DipoleParams& P) {
   const auto& robot = scene.robot;
   const double t0 = rig.time();
   bool backing = false, touching = false;
+  ViewNotes& N = rig.notes();
+  N = ViewNotes{};
+  N.job = "dipole";
+  N.phase = "field";
+  N.has_goal = true;
+  N.goal = goal;
+  N.success_radius = P.success_radius;
   while (true) {
     const TrackedState& s = rig.state();
     rec.sample(rig, res);
@@ -39,11 +46,14 @@ DeliveryResult deliver_dipole(Rig& rig, Vec2 goal, const DipoleParams& P) {
     const Vec2 v = dipole_direction(s.X_WR.p, s.X_WO.p, goal, P.a);
     // Count the circling manoeuvres: each time the field turns the robot back from the goal.
     const bool back = dot(v, normalized(goal - s.X_WO.p)) < 0.0;
-    if (back && !backing) ++res.repositions;
+    if (back && !backing) N.repositions = ++res.repositions;
     backing = back;
     // Pushes: contact episodes between the bumper and the object.
     const bool touch = rig.world().robot_touches_object();
-    if (touch && !touching) ++res.pushes;
+    if (touch && !touching) N.pushes = ++res.pushes;
+    N.has_push = true;
+    N.push_from = s.X_WR.p;
+    N.push_to = s.X_WR.p + v * 0.05;
     touching = touch;
     const double err = wrap_angle(std::atan2(v.y, v.x) - s.X_WR.theta);
     if (std::abs(err) > P.turn_in_place) {

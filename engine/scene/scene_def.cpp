@@ -44,6 +44,8 @@ std::vector<Problem> validate(const SceneDef& d, const std::string& file) {
   positive(r.position_tolerance, "robot.position_tolerance", "m");
   positive(r.angle_tolerance, "robot.angle_tolerance", "rad");
   if (r.marker_id < 0) bad("robot.marker_id", "must be a non-negative integer");
+  positive(r.marker_size, "robot.marker_size", "m");
+  if (r.marker_size > std::sqrt(2.0) * r.radius) bad("robot.marker_size", "must fit on the robot (at most sqrt(2) x radius)");
   if (d.goal_marker_id < 0) bad("goal.marker_id", "must be a non-negative integer");
   if (d.goal_marker_id == r.marker_id) bad("goal.marker_id", "must differ from robot.marker_id");
   const auto& c = d.camera;
@@ -113,7 +115,7 @@ SceneDef parse_scene(const std::string& text, const std::string& file) {
   d.table_size = table.vec2("size", d.table_size);
   auto rb = r.child("robot");
   rb.allow_only({"radius", "mass", "max_speed", "fine_speed", "max_turn_rate", "fine_turn_rate",
-                 "actuation_noise", "position_tolerance", "angle_tolerance", "marker_id"});
+                 "actuation_noise", "position_tolerance", "angle_tolerance", "marker_id", "marker_size"});
   auto& R = d.robot;
   R.radius = rb.number("radius", R.radius);
   R.mass = rb.number("mass", R.mass);
@@ -125,6 +127,7 @@ SceneDef parse_scene(const std::string& text, const std::string& file) {
   R.position_tolerance = rb.number("position_tolerance", R.position_tolerance);
   R.angle_tolerance = rb.number("angle_tolerance", R.angle_tolerance);
   R.marker_id = rb.integer("marker_id", R.marker_id);
+  R.marker_size = rb.number("marker_size", R.marker_size);
   auto cam = r.child("camera");
   cam.allow_only({"resolution", "fps", "height", "fov_deg", "latency", "noise"});
   const Vec2 res = cam.vec2("resolution", {double(d.camera.width), double(d.camera.height)});

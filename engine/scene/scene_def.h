@@ -24,6 +24,7 @@ struct RobotDef {
   double position_tolerance = 0.001;  // forward/backward stop tolerance (m)
   double angle_tolerance = 0.005;     // spin stop tolerance (rad)
   int marker_id = 0;
+  double marker_size = 0.05;      // side of the robot's square marker (m)
 };
 
 /// Ceiling camera (used by the camera tracker; stored and validated here).

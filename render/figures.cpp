@@ -1,0 +1,240 @@
+#include "render/figures.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+
+#include "render/workbench_view.h"
+
+namespace pushbench::render {
+
+using namespace palette;
+
+namespace {
+
+Canvas blank(const FigureStyle& st) {
+  Canvas c;
+  c.width = st.width_px();
+  c.height = st.height_px();
+  return c;
+}
+
+/// A colour per index, spread round the hue circle (golden angle), darkened for white paper.
+Rgba hue(int i, uint8_t alpha = 255) {
+  const double h = std::fmod(i * 137.508, 360.0) / 60.0;
+  const double x = 1.0 - std::abs(std::fmod(h, 2.0) - 1.0);
+  double r = 0, g = 0, b = 0;
+  switch (static_cast<int>(h)) {
+    case 0: r = 1, g = x; break;
+    case 1: r = x, g = 1; break;
+    case 2: g = 1, b = x; break;
+    case 3: g = x, b = 1; break;
+    case 4: r = x, b = 1; break;
+    default: r = 1, b = x;
+  }
+  auto ch = [](double v) { return static_cast<uint8_t>(40 + 170 * v); };
+  return {ch(r), ch(g), ch(b), alpha};
+}
+
+std::string fmt(const char* f, double v) {
+  char b[64];
+  std::snprintf(b, sizeof b, f, v);
+  return b;
+}
+
+/// A "nice" tick step for a range: 1, 2 or 5 x 10^k giving about `n` ticks.
+double nice_step(double range, int n) {
+  const double raw = range / std::max(1, n);
+  const double p = std::pow(10.0, std::floor(std::log10(raw)));
+  for (double m : {1.0, 2.0, 5.0, 10.0})
+    if (m * p >= raw) return m * p;
+  return 10.0 * p;
+}
+
+}  // namespace
+
+Canvas figure_strategy(const std::vector<PushSample>& samples, const ObjectDef& object, const FigureStyle& st) {
+  Canvas c = blank(st);
+  const double ui = st.ui();
+  const double caption_h = 30.0 * ui, m = 12.0 * ui;
+  // The object frame O: outline relative to the marker, and everything the samples reach.
+  const Pose2 X_OB = object.X_BO().inverse();
+  const Polygon outline = transformed(object.outline, X_OB);
+  Vec2 lo{1e9, 1e9}, hi{-1e9, -1e9};
+  auto grow = [&](Vec2 p) {
+    lo = {std::min(lo.x, p.x), std::min(lo.y, p.y)};
+    hi = {std::max(hi.x, p.x), std::max(hi.y, p.y)};
+  };
+  for (Vec2 p : outline) grow(p);
+  for (const PushSample& s : samples) {
+    grow(s.p);
+    grow(s.p + s.r);
+    grow(s.p + s.s);
+  }
+  lo -= Vec2{0.02, 0.02};
+  hi += Vec2{0.02, 0.02};
+  const WorldToPx w = WorldToPx::fit(lo, hi, m, m, c.width - 2 * m, c.height - 2 * m - caption_h);
+  c.fill(w(outline), kObject);
+  c.polyline(w(outline), kInk, 1.5 * ui, true);
+  draw_marker(c, w, {object.marker.id, {}, object.marker.size}, ui);
+  for (size_t i = 0; i < samples.size(); ++i) {
+    const PushSample& s = samples[i];
+    const Rgba col = hue(static_cast<int>(i), 200);
+    c.arrow(w(s.p), w(s.p + s.r), col, 0.8 * ui, 4.0 * ui);  // robot displacement
+    c.arrow(w(s.p), w(s.p + s.s), col, 1.6 * ui, 5.0 * ui);  // object displacement (bold)
+    c.disc(w(s.p), 1.4 * ui, col);
+  }
+  draw_scale_bar(c, w, {m + 4 * ui, c.height - caption_h - 10 * ui}, ui);
+  int supplemental = 0;
+  for (const PushSample& s : samples) supplemental += s.source == SampleSource::kSupplemental;
+  c.text({0.5 * c.width, c.height - 0.35 * caption_h},
+         object.name + ": " + std::to_string(samples.size()) + " samples (" + std::to_string(supplemental) +
+             " supplemental); thin: robot displacement, bold: object displacement",
+         13.0 * ui, kInk, Anchor::kMiddle);
+  return c;
+}
+
+Canvas figure_trajectories(const std::vector<TrajectoryPanel>& panels, Vec2 table, double success_radius,
+                           const FigureStyle& st) {
+  Canvas c = blank(st);
+  const double ui = st.ui();
+  const int n = std::max<int>(1, static_cast<int>(panels.size()));
+  const int cols = n <= 1 ? 1 : n <= 4 ? 2 : 3;
+  const int rows = (n + cols - 1) / cols;
+  const double legend_h = 28.0 * ui, title_h = 22.0 * ui, m = 8.0 * ui;
+  const double pw = static_cast<double>(c.width) / cols, ph = (c.height - legend_h) / rows;
+  const Vec2 h = table * 0.5;
+  for (size_t i = 0; i < panels.size(); ++i) {
+    const TrajectoryPanel& p = panels[i];
+    const double x0 = (i % cols) * pw, y0 = (i / cols) * ph;
+    const WorldToPx w = WorldToPx::fit(-h, h, x0 + m, y0 + m + title_h, pw - 2 * m, ph - 2 * m - title_h);
+    draw_table(c, w, table, {}, 0.6 * ui);
+    draw_goal(c, w, p.goal, success_radius, -1, ui);
+    draw_track(c, w, p.object_track, kObjectTrack, 1.5 * ui);
+    draw_track(c, w, p.robot_track, kRobotTrack, 1.0 * ui);
+    if (!p.object_track.empty()) c.disc(w(p.object_track.front()), 3.0 * ui, kObjectTrack);
+    if (!p.robot_track.empty()) c.disc(w(p.robot_track.front()), 3.0 * ui, kRobotTrack);
+    c.text({x0 + 0.5 * pw, y0 + m + 0.8 * title_h}, p.title + (p.success ? "" : " (failed)"), 12.0 * ui, kInk,
+           Anchor::kMiddle);
+  }
+  const double ly = c.height - 0.5 * legend_h;
+  double x = 0.5 * c.width - 150.0 * ui;
+  for (const auto& [col, label] : std::vector<std::pair<Rgba, std::string>>{
+           {kRobotTrack, "robot"}, {kObjectTrack, "object"}, {kGoal, "goal"}}) {
+    c.line({x, ly}, {x + 24 * ui, ly}, col, 3.0 * ui);
+    c.text({x + 30 * ui, ly + 4.5 * ui}, label, 13.0 * ui, kInk);
+    x += 100.0 * ui;
+  }
+  return c;
+}
+
+Canvas figure_learning(const std::vector<Series>& series, const FigureStyle& st) {
+  Canvas c = blank(st);
+  const double ui = st.ui();
+  const double left = 70.0 * ui, right = 170.0 * ui, top = 20.0 * ui, bottom = 60.0 * ui;
+  const double W = c.width - left - right, H = c.height - top - bottom;
+  double xmax = 1.0;
+  for (const Series& s : series)
+    for (auto [x, y] : s.points) xmax = std::max(xmax, x);
+  const double xstep = nice_step(xmax, 6);
+  xmax = std::ceil(xmax / xstep) * xstep;
+  auto X = [&](double x) { return left + W * x / xmax; };
+  auto Y = [&](double y) { return top + H * (1.0 - y / 100.0); };
+  const Rgba grid{225, 225, 225, 255};
+  for (double y = 0; y <= 100.0 + 1e-9; y += 20.0) {
+    c.line({left, Y(y)}, {left + W, Y(y)}, grid, ui);
+    c.text({left - 8 * ui, Y(y) + 4.5 * ui}, fmt("%.0f", y), 12.0 * ui, kInk, Anchor::kEnd);
+  }
+  for (double x = 0; x <= xmax + 1e-9; x += xstep) {
+    c.line({X(x), top + H}, {X(x), top + H + 5 * ui}, kInk, ui);
+    c.text({X(x), top + H + 20 * ui}, fmt("%.0f", x), 12.0 * ui, kInk, Anchor::kMiddle);
+  }
+  c.polyline({{left, top}, {left, top + H}, {left + W, top + H}}, kInk, 1.2 * ui);
+  c.text({left + 0.5 * W, c.height - 14 * ui}, "number of samples", 14.0 * ui, kInk, Anchor::kMiddle);
+  c.text({20 * ui, top + 0.5 * H}, "success rate (%)", 14.0 * ui, kInk, Anchor::kMiddle, true);
+  std::vector<std::pair<Rgba, std::string>> legend;
+  for (size_t i = 0; i < series.size(); ++i) {
+    const Rgba col = hue(static_cast<int>(i) * 2 + 1);
+    std::vector<Px> pts;
+    for (auto [x, y] : series[i].points) pts.push_back({X(x), Y(y)});
+    if (pts.size() >= 2) c.polyline(pts, col, 2.0 * ui);
+    for (Px p : pts) c.disc(p, 3.5 * ui, col);
+    legend.push_back({col, series[i].name});
+  }
+  if (!legend.empty()) draw_legend(c, {static_cast<double>(c.width) - 8 * ui, top}, legend, ui);
+  return c;
+}
+
+Canvas figure_layout(const SceneDef& scene, const ObjectDef& object, const FigureStyle& st) {
+  Canvas c = blank(st);
+  const double ui = st.ui(), m = 12.0 * ui;
+  const Vec2 h = scene.table_size * 0.5;
+  const WorldToPx w = WorldToPx::fit(-h, h, m, m, c.width - 2 * m, c.height - 2 * m);
+  draw_table(c, w, scene.table_size, scene.obstacles, ui);
+  std::map<std::string, StartPose> starts = scene.starts;
+  if (starts.empty()) starts["start"] = scene.start;
+  for (const auto& [name, sp] : starts) {
+    const Pose2 X_WO = sp.object * object.X_BO();
+    draw_object(c, w, transformed(object.outline, sp.object), {object.marker.id, X_WO, object.marker.size}, ui);
+    const Vec2 to_obj = X_WO.p - sp.robot;
+    const double heading = std::isnan(sp.robot_heading) ? std::atan2(to_obj.y, to_obj.x) : sp.robot_heading;
+    c.disc(w(sp.robot), scene.robot.radius * w.scale, kRobot, kInk, 1.2 * ui);
+    c.line(w(Pose2{sp.robot, heading}.transform({0.6 * scene.robot.radius, 0})),
+           w(Pose2{sp.robot, heading}.transform({1.1 * scene.robot.radius, 0})), kInk, 2.5 * ui);
+    c.text(w(sp.robot + Vec2{0.0, -scene.robot.radius - 0.045}), name, 20.0 * ui, kInk, Anchor::kMiddle);
+  }
+  draw_goal(c, w, scene.goal, 0.022, scene.goal_marker_id, ui);
+  draw_scale_bar(c, w, {w({-h.x, -h.y}).x + 10 * ui, w({-h.x, -h.y}).y - 14 * ui}, ui);
+  return c;
+}
+
+Canvas figure_table(const std::vector<std::string>& header, const std::vector<std::vector<std::string>>& rows,
+                    const std::string& caption, const FigureStyle& st) {
+  Canvas c = blank(st);
+  const double ui = st.ui(), size = 12.0 * ui, m = 10.0 * ui, caption_h = caption.empty() ? 0.0 : 28.0 * ui;
+  const size_t ncol = header.size();
+  if (ncol == 0) return c;
+  std::vector<double> colw(ncol, 0.0);
+  auto measure = [&](const std::vector<std::string>& r) {
+    for (size_t i = 0; i < ncol && i < r.size(); ++i) colw[i] = std::max(colw[i], text_width(r[i], size) + 2 * m);
+  };
+  measure(header);
+  for (const auto& r : rows) measure(r);
+  double total = 0.0;
+  for (double w : colw) total += w;
+  const double scale = std::min(1.0, (c.width - 2 * m) / total);  // squeeze a wide table
+  for (double& w : colw) w *= scale;
+  total *= scale;
+  const double row_h = std::min(28.0 * ui, (c.height - caption_h - 2 * m) / (rows.size() + 1.0));
+  const double x0 = 0.5 * (c.width - total), y0 = m;
+  auto draw_row = [&](const std::vector<std::string>& r, double y, bool head) {
+    double x = x0;
+    for (size_t i = 0; i < ncol; ++i) {
+      const std::string cell = i < r.size() ? r[i] : "";
+      char* end = nullptr;
+      const double v = std::strtod(cell.c_str(), &end);
+      if (!head && i > 0 && end && end != cell.c_str() && *end == '\0') {
+        const double t = std::clamp(v / 100.0, 0.0, 1.0);  // red (0 %) to green (100 %)
+        c.rect({x, y}, {x + colw[i], y + row_h},
+               {static_cast<uint8_t>(250 - 90 * t), static_cast<uint8_t>(170 + 70 * t), static_cast<uint8_t>(160 + 10 * t), 255});
+      }
+      if (head) c.rect({x, y}, {x + colw[i], y + row_h}, {230, 232, 238, 255});
+      c.text({x + 0.5 * colw[i], y + 0.5 * row_h + 0.35 * size}, cell, size, kInk, Anchor::kMiddle);
+      x += colw[i];
+    }
+  };
+  draw_row(header, y0, true);
+  for (size_t r = 0; r < rows.size(); ++r) draw_row(rows[r], y0 + row_h * (r + 1), false);
+  // Grid lines over the cells.
+  const double y1 = y0 + row_h * (rows.size() + 1);
+  for (size_t r = 0; r <= rows.size() + 1; ++r) c.line({x0, y0 + row_h * r}, {x0 + total, y0 + row_h * r}, {120, 120, 120, 255}, ui);
+  double x = x0;
+  for (size_t i = 0; i <= ncol; ++i) {
+    c.line({x, y0}, {x, y1}, {120, 120, 120, 255}, ui);
+    if (i < ncol) x += colw[i];
+  }
+  if (!caption.empty()) c.text({0.5 * c.width, y1 + 0.75 * caption_h}, caption, 12.0 * ui, kInk, Anchor::kMiddle);
+  return c;
+}
+
+}  // namespace pushbench::render

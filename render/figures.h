@@ -1,0 +1,58 @@
+// The paper's figures as Canvases (PNG through the rasterizer, SVG through the writer):
+// Fig. 7 strategy, Fig. 8 trajectories, Fig. 9 learning curves, Fig. 10 layout, Fig. 11 table.
+// Inputs are plain data; the app reads the files.
+#pragma once
+
+#include <map>
+#include <string>
+#include <vector>
+
+#include "engine/scene/object_def.h"
+#include "engine/scene/scene_def.h"
+#include "engine/strategy/sample.h"
+#include "render/canvas.h"
+
+namespace pushbench::render {
+
+/// Physical size: pixels = inches x dpi; strokes and text scale with dpi (1 at 100 dpi).
+struct FigureStyle {
+  double width_in = 6.0;   // in
+  double height_in = 4.5;  // in
+  double dpi = 200.0;
+  int width_px() const { return static_cast<int>(width_in * dpi + 0.5); }
+  int height_px() const { return static_cast<int>(height_in * dpi + 0.5); }
+  double ui() const { return dpi / 100.0; }
+};
+
+/// Fig. 7: the object outline in its marker frame; per sample an arrow of the robot's
+/// displacement and one of the object's, both from the robot's start, one colour per sample.
+Canvas figure_strategy(const std::vector<PushSample>& samples, const ObjectDef& object, const FigureStyle& style);
+
+/// One delivery of Fig. 8.
+struct TrajectoryPanel {
+  std::string title;
+  std::vector<Vec2> robot_track;   // W (m)
+  std::vector<Vec2> object_track;  // W (m)
+  Vec2 goal;                       // W (m)
+  bool success = false;
+};
+/// Fig. 8: robot (blue) and object (red) paths of several deliveries, one panel each.
+Canvas figure_trajectories(const std::vector<TrajectoryPanel>& panels, Vec2 table_size, double success_radius,
+                           const FigureStyle& style);
+
+/// Fig. 9: success rate (%) against the number of samples, one line per object.
+struct Series {
+  std::string name;
+  std::vector<std::pair<double, double>> points;  // (samples, success %)
+};
+Canvas figure_learning(const std::vector<Series>& series, const FigureStyle& style);
+
+/// Fig. 10: the table, the start poses with their letters, and the goal.
+Canvas figure_layout(const SceneDef& scene, const ObjectDef& object, const FigureStyle& style);
+
+/// Fig. 11 as an image: a header row and body rows of text cells; cells holding a number
+/// are tinted from red (0) to green (100).
+Canvas figure_table(const std::vector<std::string>& header, const std::vector<std::vector<std::string>>& rows,
+                    const std::string& caption, const FigureStyle& style);
+
+}  // namespace pushbench::render

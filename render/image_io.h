@@ -1,0 +1,33 @@
+// PNG files and image comparison (snapshot tests). PNG coding is OpenCV's; writes are atomic.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "render/image.h"
+
+namespace pushbench::render {
+
+/// PNG bytes; `dpi` > 0 adds a pHYs chunk so that documents size the figure right.
+std::string encode_png(const Image& image, double dpi = 0.0);
+/// Writes a PNG atomically (temp file, fsync, rename); throws InputError naming the path.
+void write_png(const std::string& path, const Image& image, double dpi = 0.0);
+/// Reads a PNG (or any format OpenCV reads) as RGBA; throws InputError naming the path.
+Image read_image(const std::string& path);
+
+/// FNV-1a of size and pixels: the exact-match check of snapshot tests.
+uint64_t image_hash(const Image& image);
+
+struct ImageDiff {
+  bool same_size = false;
+  long differing = 0;     // pixels with a channel that differs by more than the threshold
+  long total = 0;         // pixels compared
+  int max_delta = 0;      // largest channel difference (grey levels)
+  Image diff;             // differing pixels red over a faded copy of `expected`
+  double fraction() const { return total ? static_cast<double>(differing) / total : 1.0; }
+};
+/// Compares two images channel by channel against `threshold` (grey levels).
+ImageDiff compare_images(const Image& actual, const Image& expected, int threshold);
+
+}  // namespace pushbench::render

@@ -1,0 +1,40 @@
+// Rasterizes a Canvas with OpenGL on an off-screen context: Dear ImGui's draw lists tessellate
+// anti-aliased lines, discs and TrueType text; a small fixed-function renderer draws them.
+#pragma once
+
+#include <memory>
+
+#include "render/backend.h"
+#include "render/canvas.h"
+#include "render/image.h"
+
+namespace pushbench::render {
+
+class GlContext;
+
+/// Path of the TrueType font used everywhere: $PUSHBENCH_FONT, else Debian's DejaVu Sans.
+std::string font_path();
+
+class Rasterizer {
+ public:
+  /// Opens its own GL context on `backend`; throws RenderError (no font, no context).
+  explicit Rasterizer(GlBackend backend = default_backend());
+  ~Rasterizer();
+  Rasterizer(const Rasterizer&) = delete;
+  Rasterizer& operator=(const Rasterizer&) = delete;
+
+  /// Draws the canvas and reads it back. Thread-safe (ImGui's context is global: one at a time).
+  Image draw(const Canvas& canvas);
+  /// The same into `out`, reusing its storage (video loops: no allocation per frame).
+  void draw(const Canvas& canvas, Image& out);
+  GlBackend backend() const;
+  /// The GL renderer string (e.g. "llvmpipe (LLVM 15.0.6, 256 bits)").
+  std::string renderer() const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<GlContext> gl_;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace pushbench::render

@@ -1,0 +1,96 @@
+// Figures: each carries what the paper's figure shows, where it should be.
+#include <gtest/gtest.h>
+
+#include "render/figures.h"
+#include "render_test_util.h"
+
+namespace pushbench::render {
+namespace {
+
+const Text* find_text(const Canvas& c, const std::string& part) {
+  for (const Primitive& p : c.items)
+    if (const Text* t = std::get_if<Text>(&p); t && t->text.find(part) != std::string::npos) return t;
+  return nullptr;
+}
+
+template <class T>
+int count(const Canvas& c) {
+  int n = 0;
+  for (const Primitive& p : c.items) n += std::holds_alternative<T>(p);
+  return n;
+}
+
+TEST(Figures, StrategyDrawsTwoArrowsPerSampleAndCountsThemInTheCaption) {
+  const ObjectDef obj = test::object("L-shape");
+  std::vector<PushSample> samples(37);
+  for (size_t i = 0; i < samples.size(); ++i) {
+    samples[i].p = unit(0.17 * i) * 0.15;
+    samples[i].r = unit(0.17 * i) * -0.04;
+    samples[i].s = unit(0.17 * i) * -0.02;
+    samples[i].source = i < 30 ? SampleSource::kInitial : SampleSource::kSupplemental;
+  }
+  const FigureStyle st{.width_in = 4, .height_in = 3, .dpi = 150};
+  const Canvas c = figure_strategy(samples, obj, st);
+  EXPECT_EQ(c.width, 600);
+  EXPECT_EQ(c.height, 450);
+  const Text* caption = find_text(c, "samples");
+  ASSERT_NE(caption, nullptr);
+  EXPECT_NE(caption->text.find("37 samples (7 supplemental)"), std::string::npos) << caption->text;
+  // Each arrow is a shaft (stroke) and a head (fill): 2 arrows per sample, plus the outline.
+  EXPECT_GE(count<Stroke>(c), 2 * 37);
+  EXPECT_GE(count<Fill>(c), 2 * 37);
+  const Image img = test::rasterizer().draw(c);
+  EXPECT_GT(test::ink_pixels(img, 0, 0, img.width, img.height, {255, 255, 255, 255}), 0.05 * img.width * img.height);
+}
+
+TEST(Figures, LearningCurvePutsFullSuccessOnTheTopGridLine) {
+  const std::vector<Series> series{{"disk", {{25, 0}, {100, 50}, {400, 100}}}, {"box", {{25, 10}, {400, 90}}}};
+  const Canvas c = figure_learning(series, {.width_in = 6, .height_in = 4, .dpi = 100});
+  ASSERT_NE(find_text(c, "number of samples"), nullptr);
+  const Text* ylabel = find_text(c, "success rate");
+  ASSERT_NE(ylabel, nullptr);
+  EXPECT_TRUE(ylabel->vertical);
+  ASSERT_NE(find_text(c, "disk"), nullptr);  // legend
+  // The 100 % tick label and the (400, 100) point share a y.
+  const Text* hundred = nullptr;
+  for (const Primitive& p : c.items)
+    if (const Text* t = std::get_if<Text>(&p); t && t->text == "100" && t->anchor == Anchor::kEnd) hundred = t;
+  ASSERT_NE(hundred, nullptr);
+  bool found = false;
+  for (const Primitive& p : c.items)
+    if (const Disc* d = std::get_if<Disc>(&p); d && std::abs(d->centre.y - (hundred->at.y - 4.5)) < 0.5) found = true;
+  EXPECT_TRUE(found) << "a point at 100 % lies on the 100 % grid line";
+}
+
+TEST(Figures, TableTintsNumbersFromRedToGreen) {
+  const Canvas c = figure_table({"start", "ours"}, {{"A", "100"}, {"B", "0"}}, "Fig. 11", {.width_in = 3, .height_in = 2, .dpi = 100});
+  const Image img = test::rasterizer().draw(c);
+  // Find the cell centres through their text anchors.
+  const Text* hi = nullptr;
+  const Text* lo = nullptr;
+  for (const Primitive& p : c.items)
+    if (const Text* t = std::get_if<Text>(&p)) {
+      if (t->text == "100") hi = t;
+      if (t->text == "0") lo = t;
+    }
+  ASSERT_TRUE(hi && lo);
+  const uint8_t* g = img.pixel(static_cast<int>(hi->at.x) + 18, static_cast<int>(hi->at.y) - 4);
+  const uint8_t* r = img.pixel(static_cast<int>(lo->at.x) + 18, static_cast<int>(lo->at.y) - 4);
+  EXPECT_GT(g[1], g[0]) << "100 % is green";
+  EXPECT_GT(r[0], r[1]) << "0 % is red";
+}
+
+TEST(Figures, LayoutLabelsEveryStart) {
+  const SceneDef scene = test::scene("fig10");
+  const Canvas c = figure_layout(scene, test::object("L-shape"), {});
+  for (const std::string s : {"A", "B", "C", "D", "E", "F"}) {
+    bool found = false;
+    for (const Primitive& p : c.items)
+      if (const Text* t = std::get_if<Text>(&p); t && t->text == s) found = true;
+    EXPECT_TRUE(found) << s;
+  }
+  EXPECT_NE(find_text(c, "goal"), nullptr);
+}
+
+}  // namespace
+}  // namespace pushbench::render
