@@ -27,5 +27,7 @@ void register_check(CLI::App& app, Action& action);
 void register_collect(CLI::App& app, Action& action);
 void register_deliver(CLI::App& app, Action& action);
 void register_experiment(CLI::App& app, Action& action);
+void register_figure(CLI::App& app, Action& action);
+void register_demo(CLI::App& app, Action& action);
 
 }  // namespace pushbench::app

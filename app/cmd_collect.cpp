@@ -9,6 +9,7 @@
 #include <memory>
 
 #include "app/cli.h"
+#include "app/render_flags.h"
 #include "engine/collect/collect.h"
 #include "engine/control/scenario.h"
 
@@ -27,6 +28,7 @@ struct CollectOptions {
   uint64_t seed = 1;
   bool json = false;
   bool no_sync = false;
+  RenderFlags render;
 };
 
 std::string utc_now() {
@@ -41,8 +43,10 @@ int run_collect(const CollectOptions& o) {
   if (o.consecutive < 1) throw InputError("--consecutive: must be at least 1");
   Setup setup = load_setup(o.scene, o.object);
   const StartPose& start = setup.scene.start_named(o.start);
+  render::FrameRecorder recorder(recorder_options(o.render));  // fails now on a bad output
   spdlog::info("seed {}", o.seed);
   Rig rig(setup.scene, setup.object, start, o.seed);
+  if (o.render.video.size() || o.render.frames.size()) record_rig(rig, recorder);
   CollectParams params = collect_params_for(setup.object);
   params.samples = o.samples;
   params.evaluate = o.evaluate;
@@ -78,6 +82,9 @@ int run_collect(const CollectOptions& o) {
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
   add_collection_summary(strategy.meta, res);
   save_strategy(strategy, o.out);
+  rig.set_tick_observer(nullptr);
+  recorder.finish();
+  for (const std::string& line : recorder.report()) spdlog::info("{}", line);
   int last_ok = 0;
   const int last_n = std::min<int>(o.consecutive, res.query_success.size());
   for (int i = 0; i < last_n; ++i) last_ok += res.query_success[res.query_success.size() - 1 - i];
@@ -128,6 +135,7 @@ void register_collect(CLI::App& app, Action& action) {
   c->add_option("--seed", o->seed, "Random seed")->capture_default_str();
   c->add_option("--out", o->out, "Strategy CSV to write (appended per sample, then saved atomically)")->required();
   c->add_flag("--no-sync", o->no_sync, "Do not fsync after each sample (faster in simulation)");
+  add_render_flags(c, o->render);
   c->add_flag("--json", o->json, "Print one JSON object instead of text");
   c->callback([o, &action] { action = [o] { return run_collect(*o); }; });
 }

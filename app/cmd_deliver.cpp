@@ -6,6 +6,7 @@
 #include <memory>
 
 #include "app/cli.h"
+#include "app/jobs.h"
 #include "app/render_flags.h"
 #include "engine/control/scenario.h"
 #include "engine/deliver/dipole.h"
@@ -53,26 +54,14 @@ int run_deliver(const DeliverOptions& o) {
   // Open the outputs before the run: a bad path or codec fails now, not after minutes.
   render::FrameRecorder recorder(recorder_options(o.render));
   spdlog::info("seed {}", o.seed);
-  Rig rig(setup.scene, setup.object, start, o.seed);
-  rig.tracker().set_goal(goal);
-  record_rig(rig, recorder);
-  DeliveryResult r;
-  if (o.method == "learned") {
-    DeliveryParams p;
-    p.regression.k = o.k;
-    p.regression.kernel_width = o.kernel_width;
-    p.offset = o.offset;
-    p.time_limit = o.time_limit;
-    p.object_radius = setup.object.marker_bounding_radius();
-    KernelRegression reg(strategy.samples, SearchBackend::kKdTree, p.regression);
-    r = deliver_learned(rig, reg, goal, p);
-  } else {
-    DipoleParams p;
-    p.time_limit = o.time_limit;
-    r = deliver_dipole(rig, goal, p);
-  }
-  rig.set_tick_observer(nullptr);
-  recorder.finish();
+  DeliveryJob job;
+  job.method = o.method;
+  job.samples = std::move(strategy.samples);
+  job.k = o.k;
+  job.kernel_width = o.kernel_width;
+  job.offset = o.offset;
+  job.time_limit = o.time_limit;
+  const DeliveryResult r = run_delivery(setup, start, goal, o.seed, job, &recorder);
   for (const std::string& line : recorder.report()) spdlog::info("{}", line);
   if (o.json) {
     std::cout << nlohmann::json{{"method", o.method},       {"object", setup.object.name},

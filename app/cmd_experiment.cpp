@@ -11,6 +11,9 @@
 #include <thread>
 
 #include "app/cli.h"
+#include "app/jobs.h"
+#include "app/render_flags.h"
+#include "app/results_io.h"
 #include "engine/core/atomic_file.h"
 #include "engine/experiment/experiment.h"
 #include "engine/scene/assets.h"
@@ -41,6 +44,8 @@ struct ExperimentOptions {
   std::vector<std::string> methods = {"dipole", "learned"};
   int k = 5;
   double kernel_width = 0.018;
+  bool tracks = false;
+  RenderFlags render;
 };
 
 /// Writes a result file atomically, creating its directory.
@@ -53,42 +58,6 @@ void write_file(const std::string& path, const std::string& text) {
   write_file_atomically(path, text);
 }
 
-nlohmann::json trial_json(const TrialOutcome& t) {
-  const auto& s = t.spec;
-  const auto& r = t.result;
-  return {{"object", s.object},      {"start", s.start},           {"method", s.method},
-          {"trial", s.trial},        {"samples", s.samples},       {"goal", {s.goal.x, s.goal.y}},
-          {"seed", s.seed},          {"outcome", outcome_name(r.outcome)}, {"success", r.success()},
-          {"time", r.time},          {"pushes", r.pushes},         {"repositions", r.repositions},
-          {"final_error", r.final_error}, {"robot_path", r.robot_path}, {"object_path", r.object_path}};
-}
-
-TrialOutcome trial_from_json(const nlohmann::json& j, const std::string& file, size_t i) {
-  try {
-    TrialOutcome t;
-    t.spec.object = j.at("object").get<std::string>();
-    t.spec.start = j.at("start").get<std::string>();
-    t.spec.method = j.at("method").get<std::string>();
-    t.spec.trial = j.at("trial").get<int>();
-    t.spec.samples = j.at("samples").get<int>();
-    t.spec.goal = {j.at("goal").at(0).get<double>(), j.at("goal").at(1).get<double>()};
-    t.spec.seed = j.at("seed").get<uint64_t>();
-    const std::string o = j.at("outcome").get<std::string>();
-    t.result.outcome = o == "success" ? Outcome::kSuccess
-                       : o == "out_of_bounds" ? Outcome::kOutOfBounds
-                       : o == "timeout" ? Outcome::kTimeout : Outcome::kStuck;
-    t.result.time = j.at("time").get<double>();
-    t.result.pushes = j.at("pushes").get<int>();
-    t.result.repositions = j.at("repositions").get<int>();
-    t.result.final_error = j.at("final_error").get<double>();
-    t.result.robot_path = j.at("robot_path").get<double>();
-    t.result.object_path = j.at("object_path").get<double>();
-    return t;
-  } catch (const nlohmann::json::exception& e) {
-    throw InputError(file + ": trials[" + std::to_string(i) + "]: " + e.what());
-  }
-}
-
 int threads_of(const ExperimentOptions& o) {
   if (o.threads < 0) throw InputError("--threads: must be >= 0 (0 = all cores)");
   return o.threads > 0 ? o.threads : std::max(1u, std::thread::hardware_concurrency());
@@ -97,35 +66,7 @@ int threads_of(const ExperimentOptions& o) {
 /// Loads DIR/NAME.csv, or collects it (with --evaluate) and saves it there.
 std::vector<PushSample> strategy_for(const ExperimentOptions& o, const SceneDef& scene, const ObjectDef& object,
                                      const std::string& file, bool evaluate, int samples) {
-  if (fs::exists(file)) {
-    try {
-      PushStrategy st = load_strategy(file);
-      int initial = 0;
-      for (const auto& s : st.samples) initial += s.source == SampleSource::kInitial;
-      if (initial >= samples) {
-        spdlog::info("reusing {} ({} samples)", file, st.samples.size());
-        return st.samples;
-      }
-      spdlog::warn("{} has {} initial samples, {} wanted: collecting again", file, initial, samples);
-    } catch (const InputError& e) {
-      spdlog::warn("{}: collecting again", e.what());
-    }
-  }
-  Rig rig(scene, object, scene.start, o.seed);
-  CollectParams cp = collect_params_for(object);
-  cp.samples = samples;
-  cp.evaluate = evaluate;
-  KernelRegression reg({});
-  Rng rng(o.seed);
-  PushStrategy st;
-  st.meta = strategy_metadata(scene, object, cp, o.seed);
-  const CollectResult res = collect_strategy(rig, reg, cp, rng, [&](const PushSample& s) { st.samples.push_back(s); });
-  add_collection_summary(st.meta, res);
-  save_strategy(st, file);
-  spdlog::info("collected {}: {} samples ({} supplemental), {:.0f} simulated min{}", file, st.samples.size(),
-               res.progress.supplemental, res.progress.sim_time / 60.0,
-               evaluate ? (res.converged ? ", converged" : ", evaluation did NOT converge") : "");
-  return st.samples;
+  return load_or_collect(scene, object, file, evaluate, samples, o.seed);
 }
 
 ExperimentContext make_context(const ExperimentOptions& o, bool evaluate, const std::string& suffix, int samples) {
@@ -165,6 +106,12 @@ ExperimentContext make_context(const ExperimentOptions& o, bool evaluate, const 
   return ctx;
 }
 
+/// Tracks and per-trial videos, as the flags ask.
+void add_outputs(ExperimentContext& ctx, const ExperimentOptions& o) {
+  ctx.record_tracks = o.tracks;
+  ctx.observer = trial_recorders(o.render);
+}
+
 std::function<void(int, int, const TrialOutcome&)> progress_printer() {
   auto t0 = std::make_shared<std::chrono::steady_clock::time_point>(std::chrono::steady_clock::now());
   return [t0](int done, int total, const TrialOutcome& t) {
@@ -196,7 +143,8 @@ int run_table(const ExperimentOptions& o) {
   if (o.trials < 1) throw InputError("--trials: must be at least 1");
   const Shard shard = parse_shard(o.shard);
   spdlog::info("seed {}", o.seed);
-  const ExperimentContext ctx = make_context(o, true, "", o.samples);
+  ExperimentContext ctx = make_context(o, true, "", o.samples);
+  add_outputs(ctx, o);
   for (const auto& s : o.starts) ctx.scene.start_named(s);  // fail early on an unknown start
   for (const auto& m : o.methods)
     if (m != "learned" && m != "dipole") throw InputError("--methods: 'learned' or 'dipole', got '" + m + "'");
@@ -217,7 +165,8 @@ int run_learning(const ExperimentOptions& o) {
   const Shard shard = parse_shard(o.shard);
   spdlog::info("seed {}", o.seed);
   const int max_count = *std::max_element(o.counts.begin(), o.counts.end());
-  const ExperimentContext ctx = make_context(o, false, "-initial", max_count);
+  ExperimentContext ctx = make_context(o, false, "-initial", max_count);
+  add_outputs(ctx, o);
   const auto specs = learning_specs(ctx.scene, o.objects, o.counts, o.queries, o.seed, shard);
   const auto trials = run_trials(ctx, specs, progress_printer());
   write_results(o.out.empty() ? "out/learning" : o.out, "learning", o, trials, command_line("learning", o));
@@ -231,24 +180,14 @@ int run_merge(const ExperimentOptions& o) {
   std::set<std::tuple<std::string, std::string, std::string, int, int>> seen;
   ExperimentOptions meta = o;
   for (const auto& f : o.inputs) {
-    nlohmann::json j;
-    try {
-      j = nlohmann::json::parse(read_text_file(f));
-    } catch (const nlohmann::json::parse_error& e) {
-      throw InputError(f + ": invalid JSON: " + e.what());
-    }
-    if (!j.is_object() || !j.contains("kind") || !j.contains("trials") || !j["trials"].is_array())
-      throw InputError(f + ": not a pushbench experiment result (needs \"kind\" and \"trials\")");
-    const std::string k = j["kind"].get<std::string>();
-    if (!kind.empty() && k != kind) throw InputError(f + ": kind '" + k + "' differs from '" + kind + "'");
-    kind = k;
-    meta.scene = j.value("scene", meta.scene);
-    meta.seed = j.value("seed", meta.seed);
-    for (size_t i = 0; i < j["trials"].size(); ++i) {
-      TrialOutcome t = trial_from_json(j["trials"][i], f, i);
+    const ResultsFile r = load_results(f);
+    if (!kind.empty() && r.kind != kind) throw InputError(f + ": kind '" + r.kind + "' differs from '" + kind + "'");
+    kind = r.kind;
+    meta.scene = r.scene;
+    meta.seed = r.meta.value("seed", meta.seed);
+    for (const TrialOutcome& t : r.trials)
       if (seen.insert({t.spec.object, t.spec.start, t.spec.method, t.spec.trial, t.spec.samples}).second)
         all.push_back(t);
-    }
   }
   std::sort(all.begin(), all.end(), [](const TrialOutcome& a, const TrialOutcome& b) {
     return std::tie(a.spec.object, a.spec.samples, a.spec.start, a.spec.trial, a.spec.method) <
@@ -270,7 +209,10 @@ void common_options(CLI::App* c, ExperimentOptions& o) {
   c->add_option("--out", o.out, "Output prefix: writes PREFIX.json and PREFIX.md");
   c->add_option("--k", o.k, "Neighbours of the kernel regression")->capture_default_str();
   c->add_option("--kw", o.kernel_width, "Kernel width Kw (m)")->capture_default_str();
+  c->add_flag("--tracks", o.tracks, "Keep each trial's robot and object tracks in the JSON (for figure trajectories)");
+  add_render_flags(c, o.render, true);
 }
+
 }  // namespace
 
 void register_experiment(CLI::App& app, Action& action) {

@@ -23,6 +23,8 @@ int main(int argc, char** argv) {
   app::register_collect(app, action);
   app::register_deliver(app, action);
   app::register_experiment(app, action);
+  app::register_figure(app, action);
+  app::register_demo(app, action);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

@@ -1,5 +1,9 @@
 #include "app/render_flags.h"
 
+#include <spdlog/spdlog.h>
+
+#include <filesystem>
+
 #include "engine/core/error.h"
 
 namespace pushbench::app {
@@ -45,6 +49,52 @@ void record_rig(Rig& rig, render::FrameRecorder& rec) {
   rig.set_tick_observer([&rec](const Rig& r) {
     rec.tick(r.time(), r.state().X_WR.p, r.state().X_WO.p, [&r] { return make_scene_view(r); });
   });
+}
+
+namespace {
+
+class TrialRecorder final : public TrialObserver {
+ public:
+  explicit TrialRecorder(const render::RecorderOptions& o) : rec_(o) {}
+  void attach(Rig& rig) override {
+    rig_ = &rig;
+    record_rig(rig, rec_);
+  }
+  void finish(const TrialOutcome&) override {
+    if (rig_) rig_->set_tick_observer(nullptr);
+    rec_.finish();
+    for (const std::string& line : rec_.report()) spdlog::info("{}", line);
+  }
+
+ private:
+  render::FrameRecorder rec_;
+  Rig* rig_ = nullptr;
+};
+
+std::string trial_name(const TrialSpec& s) {
+  std::string n = s.object + "-" + s.start + "-" + s.method + "-t" + std::to_string(s.trial);
+  if (s.samples > 0) n += "-s" + std::to_string(s.samples);
+  return n;
+}
+
+}  // namespace
+
+std::function<std::unique_ptr<TrialObserver>(const TrialSpec&)> trial_recorders(const RenderFlags& f) {
+  if (f.video.empty() && f.frames.empty()) return {};
+  for (const std::string& dir : {f.video, f.frames}) {
+    if (dir.empty()) continue;
+    std::error_code ec;
+    std::filesystem::create_directories(dir, ec);
+    if (!std::filesystem::is_directory(dir)) throw InputError(dir + ": cannot create the output directory");
+  }
+  recorder_options(f, "", "");  // validates the flags now
+  const std::string ext = f.codec == "MJPG" ? ".avi" : ".mp4";
+  return [f, ext](const TrialSpec& spec) -> std::unique_ptr<TrialObserver> {
+    const std::string name = trial_name(spec);
+    const std::string video = f.video.empty() ? "" : (std::filesystem::path(f.video) / (name + ext)).string();
+    const std::string frames = f.frames.empty() ? "" : (std::filesystem::path(f.frames) / name).string();
+    return std::make_unique<TrialRecorder>(recorder_options(f, video, frames));
+  };
 }
 
 }  // namespace pushbench::app

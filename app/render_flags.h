@@ -7,6 +7,7 @@
 #include <string>
 
 #include "engine/control/rig.h"
+#include "engine/experiment/experiment.h"
 #include "render/recorder.h"
 
 namespace pushbench::app {
@@ -30,6 +31,10 @@ render::RecorderOptions recorder_options(const RenderFlags& f);
 
 /// Records every tick of `rig` into `rec` (tracked positions, frames of the workbench view).
 void record_rig(Rig& rig, render::FrameRecorder& rec);
+
+/// Per-trial recorders for `experiment` (--video DIR / --frames DIR), or an empty function
+/// when no output was asked for. Creates the directories now, so bad paths fail up front.
+std::function<std::unique_ptr<TrialObserver>(const TrialSpec&)> trial_recorders(const RenderFlags& f);
 
 /// The GL backend for --gl (or the environment).
 render::GlBackend backend_of(const std::string& gl);

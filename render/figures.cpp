@@ -181,7 +181,8 @@ Canvas figure_layout(const SceneDef& scene, const ObjectDef& object, const Figur
     c.disc(w(sp.robot), scene.robot.radius * w.scale, kRobot, kInk, 1.2 * ui);
     c.line(w(Pose2{sp.robot, heading}.transform({0.6 * scene.robot.radius, 0})),
            w(Pose2{sp.robot, heading}.transform({1.1 * scene.robot.radius, 0})), kInk, 2.5 * ui);
-    c.text(w(sp.robot + Vec2{0.0, -scene.robot.radius - 0.045}), name, 20.0 * ui, kInk, Anchor::kMiddle);
+    // The letter left of the robot: starts lie near every edge but the left one is far away.
+    c.text(w(sp.robot + Vec2{-scene.robot.radius - 0.012, -0.012}), name, 20.0 * ui, kInk, Anchor::kEnd);
   }
   draw_goal(c, w, scene.goal, 0.022, scene.goal_marker_id, ui);
   draw_scale_bar(c, w, {w({-h.x, -h.y}).x + 10 * ui, w({-h.x, -h.y}).y - 14 * ui}, ui);
@@ -195,8 +196,18 @@ Canvas figure_table(const std::vector<std::string>& header, const std::vector<st
   const size_t ncol = header.size();
   if (ncol == 0) return c;
   std::vector<double> colw(ncol, 0.0);
+  auto lines_of = [](const std::string& cell) {
+    std::vector<std::string> out;
+    size_t a = 0;
+    for (size_t b; (b = cell.find('\n', a)) != std::string::npos; a = b + 1) out.push_back(cell.substr(a, b - a));
+    out.push_back(cell.substr(a));
+    return out;
+  };
+  size_t header_lines = 1;
+  for (const auto& h : header) header_lines = std::max(header_lines, lines_of(h).size());
   auto measure = [&](const std::vector<std::string>& r) {
-    for (size_t i = 0; i < ncol && i < r.size(); ++i) colw[i] = std::max(colw[i], text_width(r[i], size) + 2 * m);
+    for (size_t i = 0; i < ncol && i < r.size(); ++i)
+      for (const std::string& l : lines_of(r[i])) colw[i] = std::max(colw[i], text_width(l, size) + 2 * m);
   };
   measure(header);
   for (const auto& r : rows) measure(r);
@@ -205,9 +216,11 @@ Canvas figure_table(const std::vector<std::string>& header, const std::vector<st
   const double scale = std::min(1.0, (c.width - 2 * m) / total);  // squeeze a wide table
   for (double& w : colw) w *= scale;
   total *= scale;
-  const double row_h = std::min(28.0 * ui, (c.height - caption_h - 2 * m) / (rows.size() + 1.0));
+  const double row_h = std::min(28.0 * ui, (c.height - caption_h - 2 * m) / (rows.size() + header_lines));
+  const double head_h = row_h * header_lines;
   const double x0 = 0.5 * (c.width - total), y0 = m;
   auto draw_row = [&](const std::vector<std::string>& r, double y, bool head) {
+    const double h = head ? head_h : row_h;
     double x = x0;
     for (size_t i = 0; i < ncol; ++i) {
       const std::string cell = i < r.size() ? r[i] : "";
@@ -218,16 +231,21 @@ Canvas figure_table(const std::vector<std::string>& header, const std::vector<st
         c.rect({x, y}, {x + colw[i], y + row_h},
                {static_cast<uint8_t>(250 - 90 * t), static_cast<uint8_t>(170 + 70 * t), static_cast<uint8_t>(160 + 10 * t), 255});
       }
-      if (head) c.rect({x, y}, {x + colw[i], y + row_h}, {230, 232, 238, 255});
-      c.text({x + 0.5 * colw[i], y + 0.5 * row_h + 0.35 * size}, cell, size, kInk, Anchor::kMiddle);
+      if (head) c.rect({x, y}, {x + colw[i], y + h}, {230, 232, 238, 255});
+      const std::vector<std::string> lines = lines_of(cell);
+      for (size_t k = 0; k < lines.size(); ++k)
+        c.text({x + 0.5 * colw[i], y + 0.5 * h + (k - 0.5 * (lines.size() - 1.0)) * row_h * 0.8 + 0.35 * size}, lines[k],
+               size, kInk, Anchor::kMiddle);
       x += colw[i];
     }
   };
   draw_row(header, y0, true);
-  for (size_t r = 0; r < rows.size(); ++r) draw_row(rows[r], y0 + row_h * (r + 1), false);
+  for (size_t r = 0; r < rows.size(); ++r) draw_row(rows[r], y0 + head_h + row_h * r, false);
   // Grid lines over the cells.
-  const double y1 = y0 + row_h * (rows.size() + 1);
-  for (size_t r = 0; r <= rows.size() + 1; ++r) c.line({x0, y0 + row_h * r}, {x0 + total, y0 + row_h * r}, {120, 120, 120, 255}, ui);
+  const double y1 = y0 + head_h + row_h * rows.size();
+  c.line({x0, y0}, {x0 + total, y0}, {120, 120, 120, 255}, ui);
+  for (size_t r = 0; r <= rows.size(); ++r)
+    c.line({x0, y0 + head_h + row_h * r}, {x0 + total, y0 + head_h + row_h * r}, {120, 120, 120, 255}, ui);
   double x = x0;
   for (size_t i = 0; i <= ncol; ++i) {
     c.line({x, y0}, {x, y1}, {120, 120, 120, 255}, ui);

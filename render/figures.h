@@ -51,7 +51,7 @@ Canvas figure_learning(const std::vector<Series>& series, const FigureStyle& sty
 Canvas figure_layout(const SceneDef& scene, const ObjectDef& object, const FigureStyle& style);
 
 /// Fig. 11 as an image: a header row and body rows of text cells; cells holding a number
-/// are tinted from red (0) to green (100).
+/// are tinted from red (0) to green (100); a '\n' in a cell breaks it into lines.
 Canvas figure_table(const std::vector<std::string>& header, const std::vector<std::vector<std::string>>& rows,
                     const std::string& caption, const FigureStyle& style);
 

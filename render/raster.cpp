@@ -2,6 +2,7 @@
 
 #include <imgui.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
@@ -210,7 +211,11 @@ void Rasterizer::draw(const Canvas& c, Image& out) {
       const float ascent = font->Ascent * size / font->FontSize;
       const ImVec2 top(static_cast<float>(t->at.x) - shift, static_cast<float>(t->at.y) - ascent);
       const int v0 = dl->VtxBuffer.Size;
+      // ImGui drops glyphs outside the clip rectangle on the CPU; rotated text may lie outside
+      // the canvas before it is rotated, so it gets an unbounded one (the scissor is clamped).
+      if (t->vertical) dl->PushClipRect(ImVec2(-1e5f, -1e5f), ImVec2(1e5f, 1e5f), false);
       dl->AddText(font, size, top, col32(t->colour), t->text.c_str());
+      if (t->vertical) dl->PopClipRect();
       if (t->vertical) {
         // Rotate what was just added by 90 degrees counter-clockwise about the anchor point.
         const float ax = static_cast<float>(t->at.x), ay = static_cast<float>(t->at.y);
@@ -254,8 +259,10 @@ void Rasterizer::draw(const Canvas& c, Image& out) {
       gl.VertexPointer(2, GL_FLOAT, sizeof(ImDrawVert), &base->pos);
       gl.TexCoordPointer(2, GL_FLOAT, sizeof(ImDrawVert), &base->uv);
       gl.ColorPointer(4, GL_UNSIGNED_BYTE, sizeof(ImDrawVert), &base->col);
-      const int x0 = static_cast<int>(cmd.ClipRect.x), y0 = static_cast<int>(cmd.ClipRect.y);
-      const int x1 = static_cast<int>(cmd.ClipRect.z), y1 = static_cast<int>(cmd.ClipRect.w);
+      const int x0 = std::clamp(static_cast<int>(cmd.ClipRect.x), 0, c.width);
+      const int y0 = std::clamp(static_cast<int>(cmd.ClipRect.y), 0, c.height);
+      const int x1 = std::clamp(static_cast<int>(cmd.ClipRect.z), 0, c.width);
+      const int y1 = std::clamp(static_cast<int>(cmd.ClipRect.w), 0, c.height);
       if (x1 <= x0 || y1 <= y0) continue;
       gl.Scissor(x0, c.height - y1, x1 - x0, y1 - y0);
       gl.BindTexture(GL_TEXTURE_2D, static_cast<GLuint>(reinterpret_cast<intptr_t>(cmd.GetTexID())));

@@ -38,6 +38,14 @@ uint64_t trial_seed(uint64_t seed, const std::string& object, const std::string&
   return h.value() & 0x7fffffffffffffffull;  // fits a JSON integer everywhere
 }
 
+/// Keeps the points at least `step` (m) apart, and the last one.
+std::vector<Vec2> thinned(const std::vector<Vec2>& track, double step) {
+  std::vector<Vec2> out;
+  for (size_t i = 0; i < track.size(); ++i)
+    if (out.empty() || norm(track[i] - out.back()) >= step || i + 1 == track.size()) out.push_back(track[i]);
+  return out;
+}
+
 TrialOutcome run_one(const ExperimentContext& ctx, const TrialSpec& spec) {
   TrialOutcome out{spec, {}};
   const ObjectDef& object = ctx.objects.at(spec.object);
@@ -45,9 +53,11 @@ TrialOutcome run_one(const ExperimentContext& ctx, const TrialSpec& spec) {
   const StartPose start = perturbed_start(ctx.scene.start_named(spec.start), rng);
   Rig rig(ctx.scene, object, start, rng.next());
   rig.tracker().set_goal(spec.goal);
+  std::unique_ptr<TrialObserver> observer = ctx.observer ? ctx.observer(spec) : nullptr;
+  if (observer) observer->attach(rig);
   if (spec.method == "dipole") {
     DipoleParams p = ctx.dipole;
-    p.record_track = false;
+    p.record_track = ctx.record_tracks;
     out.result = deliver_dipole(rig, spec.goal, p);
   } else {
     const auto& all = ctx.strategies.at(spec.object);
@@ -56,9 +66,12 @@ TrialOutcome run_one(const ExperimentContext& ctx, const TrialSpec& spec) {
                          ctx.delivery.regression);
     DeliveryParams p = ctx.delivery;
     p.object_radius = object.marker_bounding_radius();
-    p.record_track = false;
+    p.record_track = ctx.record_tracks;
     out.result = deliver_learned(rig, reg, spec.goal, p);
   }
+  out.result.robot_track = thinned(out.result.robot_track, 0.005);
+  out.result.object_track = thinned(out.result.object_track, 0.005);
+  if (observer) observer->finish(out);
   return out;
 }
 }  // namespace

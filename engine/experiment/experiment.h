@@ -4,6 +4,7 @@
 
 #include <functional>
 #include <map>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -41,6 +42,16 @@ Shard parse_shard(const std::string& text);
 /// Start pose perturbed for trial repetitions: object +-1 cm and +-5 deg, robot +-1 cm.
 StartPose perturbed_start(const StartPose& start, Rng& rng);
 
+/// Watches one trial as it runs (e.g. records a video); made per trial, used in its worker.
+class TrialObserver {
+ public:
+  virtual ~TrialObserver() = default;
+  /// Called before the delivery starts, with the trial's rig.
+  virtual void attach(Rig& rig) = 0;
+  /// Called after it ended (before the rig is destroyed).
+  virtual void finish(const TrialOutcome& outcome) = 0;
+};
+
 struct ExperimentContext {
   SceneDef scene;
   std::map<std::string, ObjectDef> objects;              // by name
@@ -48,6 +59,8 @@ struct ExperimentContext {
   DeliveryParams delivery;   // object_radius is set per object
   DipoleParams dipole;
   int threads = 1;
+  bool record_tracks = false;  // keep robot and object tracks (thinned to 5 mm steps) per trial
+  std::function<std::unique_ptr<TrialObserver>(const TrialSpec&)> observer;  // optional
 };
 
 /// Runs the given trials (those of the shard) on `threads` workers; results in spec order.

@@ -86,5 +86,56 @@ expect 0 'wrote .*t1.json' "$PB" experiment table --objects disk --starts F --tr
 expect 0 '\| F \| [0-9]+ \| - \|' "$PB" experiment merge --out "$tmp/m" "$tmp/t0.json" "$tmp/t1.json"
 if grep -c '"method": "dipole"' "$tmp/m.json" | grep -qx 2; then passes=$((passes + 1)); else echo "FAIL: merge kept $(grep -c dipole "$tmp/m.json") trials"; fails=$((fails + 1)); fi
 
+# --- rendering: videos, frames, figures, demo (issue 4) ---
+# check_file PATH: the file exists and is not empty
+check_file() {
+  if [ -s "$1" ]; then passes=$((passes + 1)); else echo "FAIL: $1 missing or empty"; fails=$((fails + 1)); fi
+}
+# no_file PATH...: nothing (not even a partial file) under these names
+no_file() {
+  for f in "$@"; do
+    if [ -e "$f" ]; then echo "FAIL: $f exists"; fails=$((fails + 1)); else passes=$((passes + 1)); fi
+  done
+}
+expect 0 'wrote .*d.mp4 \([0-9]+ frames\)' "$PB" deliver --object disk --method dipole --goal=0.1,0.0 --time-limit 20 --video "$tmp/v/d.mp4" --frames "$tmp/frames" --speed 4 --width 320 --height 180
+check_file "$tmp/v/d.mp4"
+check_file "$tmp/frames/frame_000000.png"
+no_file "$tmp/v/.d.part.mp4"
+expect 2 'must end in .mp4 or .avi' "$PB" deliver --object disk --method dipole --video "$tmp/x.mkv"
+expect 2 "codec 'ZZZZ' cannot be opened" "$PB" deliver --object disk --method dipole --video "$tmp/z.mp4" --codec ZZZZ
+one_line_error "$PB" deliver --object disk --method dipole --video "$tmp/z.mp4" --codec ZZZZ
+no_file "$tmp/z.mp4" "$tmp/.z.part.mp4"
+expect 2 'not writable|cannot create' "$PB" deliver --object disk --method dipole --video /proc/nope/x.mp4
+expect 2 "GL backend must be 'osmesa' or 'egl'" "$PB" deliver --object disk --method dipole --video "$tmp/g.mp4" --gl vulkan
+expect 2 'speed: must be positive' "$PB" deliver --object disk --method dipole --video "$tmp/s.mp4" --speed 0
+# figures and their bad input
+expect 0 'wrote .*f7.png \(1200 x 1000 px, 200 dpi\)' "$PB" figure strategy --strategy "$tmp/s/disk.csv" --out "$tmp/f7.png"
+check_file "$tmp/f7.png"
+expect 0 'wrote .*f7.svg' "$PB" figure strategy --strategy "$tmp/s/disk.csv" --object disk --out "$tmp/f7.svg" --width 4 --height 3 --dpi 100
+if grep -q '<svg' "$tmp/f7.svg" && grep -q 'samples' "$tmp/f7.svg"; then passes=$((passes + 1)); else echo "FAIL: f7.svg is not an SVG with a caption"; fails=$((fails + 1)); fi
+expect 2 'cannot open strategy' "$PB" figure strategy --strategy "$tmp/none.csv"
+expect 2 'nan.csv:4:.*not finite' "$PB" figure strategy --strategy "$DATA/strategies/nan.csv" --object disk
+expect 2 'unknown object|no such|cannot open' "$PB" figure strategy --strategy "$tmp/s/disk.csv" --object no-such-object
+expect 2 'must end in .png or .svg' "$PB" figure strategy --strategy "$tmp/s/disk.csv" --out "$tmp/f7.gif"
+expect 2 'cannot write|Permission|not writable|cannot create' "$PB" figure layout --out /proc/nope/f10.png
+expect 2 'dpi: must be within' "$PB" figure layout --dpi 5 --out "$tmp/f10.png"
+expect 0 'wrote .*f10.png' "$PB" figure layout --scene fig10 --out "$tmp/f10.png"
+expect 0 'wrote .*f11.png' "$PB" figure table --results "$tmp/m.json" --out "$tmp/f11.png"
+check_file "$tmp/f11.md"
+expect 2 "a 'table' result, not 'learning'" "$PB" figure learning --results "$tmp/m.json" --out "$tmp/f9.png"
+expect 2 'no trial has tracks' "$PB" figure trajectories --trials "$tmp/m.json" --out "$tmp/f8.png"
+expect 2 'bad.json: trials\[0\]' "$PB" figure table --results "$tmp/bad.json"
+expect 2 'invalid JSON' "$PB" figure table --results "$DATA/broken/truncated.json"
+expect 0 'wrote .*tr.json' "$PB" experiment table --objects disk --starts F --trials 1 --methods dipole --tracks --video "$tmp/tv" --strategies "$tmp/s" --out "$tmp/tr"
+check_file "$tmp/tv/disk-F-dipole-t0.mp4"
+expect 0 'wrote .*f8.png' "$PB" figure trajectories --trials "$tmp/tr.json" --select method=dipole --out "$tmp/f8.png"
+expect 2 'no trial with tracks matches' "$PB" figure trajectories --trials "$tmp/tr.json" --select method=learned --out "$tmp/f8.png"
+expect 2 "unknown key 'colour'" "$PB" figure trajectories --trials "$tmp/tr.json" --select colour=red --out "$tmp/f8.png"
+# the main job, on a small strategy so that it stays quick
+expect 0 'deliveries succeeded' "$PB" demo --object disk --samples 60 --strategies "$tmp/ds" --out "$tmp/demo" --speed 40
+for f in demo-strategy.png demo-trajectories.png demo.mp4 demo.md; do check_file "$tmp/demo/$f"; done
+if grep -qE '^\| ours \| \(0.40, 0.00\) \|' "$tmp/demo/demo.md" && [ "$(grep -c '^| dipole' "$tmp/demo/demo.md")" -eq 3 ]; then
+  passes=$((passes + 1)); else echo "FAIL: demo.md lacks the six runs"; sed 's/^/  | /' "$tmp/demo/demo.md"; fails=$((fails + 1)); fi
+
 echo "$passes passed, $fails failed"
 [ "$fails" -eq 0 ]

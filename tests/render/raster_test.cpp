@@ -69,6 +69,21 @@ TEST(Raster, TextIsDrawnWithTheTrueTypeFontAndAnchored) {
   EXPECT_EQ(ink_pixels(img, 60, 150, 400, 200, kWhite), 0);
 }
 
+TEST(Raster, VerticalTextNearTheEdgeIsNotClippedBeforeRotation) {
+  // Centred at x = 15, the unrotated text would start far left of the canvas.
+  auto ink = [](double x) {
+    Canvas c;
+    c.width = 300;
+    c.height = 300;
+    c.text({x, 150}, "success rate (%)", 18.0, {0, 0, 0, 255}, Anchor::kMiddle, true);
+    const Image img = rasterizer().draw(c);
+    return ink_pixels(img, 0, 0, img.width, img.height, kWhite);
+  };
+  const long edge = ink(15.0), middle = ink(150.0);
+  EXPECT_GT(middle, 300);
+  EXPECT_NEAR(edge, middle, 0.05 * middle);
+}
+
 TEST(Raster, BothBackendsDrawTheSameWorkbenchImage) {
   const SceneView v = test::pushed_view("L-shape", 4, 11);
   const Canvas c = draw_workbench(v, {.width = 640, .height = 360, .ui = 0.5});

@@ -1,0 +1,31 @@
+// Jobs shared by several subcommands (deliver, demo): one delivery on a fresh rig.
+#pragma once
+
+#include <vector>
+
+#include "engine/control/scenario.h"
+#include "engine/deliver/deliver.h"
+#include "render/recorder.h"
+
+namespace pushbench::app {
+
+struct DeliveryJob {
+  std::string method = "learned";              // learned | dipole
+  std::vector<PushSample> samples;             // the strategy (learned)
+  int k = 5;                                   // neighbours
+  double kernel_width = 0.018;                 // Kw (m)
+  double offset = 0.0;                         // |s| of the query (m); 0 = strategy median
+  double time_limit = 480.0;                   // s
+};
+
+/// Builds a rig at `start` (seeded), delivers to `goal` and, when `recorder` is given, records
+/// every tick and finishes the recording.
+DeliveryResult run_delivery(const Setup& setup, const StartPose& start, Vec2 goal, uint64_t seed,
+                            const DeliveryJob& job, render::FrameRecorder* recorder);
+
+/// The strategy in `file` if it is valid and has at least `samples` initial samples; otherwise
+/// collects one (Algorithm 1, with the experimental evaluation if `evaluate`) and saves it there.
+std::vector<PushSample> load_or_collect(const SceneDef& scene, const ObjectDef& object, const std::string& file,
+                                        bool evaluate, int samples, uint64_t seed);
+
+}  // namespace pushbench::app
