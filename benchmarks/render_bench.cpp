@@ -104,3 +104,19 @@ void BM_FigureStrategy(benchmark::State& state) {
 BENCHMARK(BM_FigureStrategy)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 }  // namespace
+
+namespace {
+// What a frame costs before anything is drawn (clear, read-back, flip): the floor under every frame.
+void BM_EmptyFrame(benchmark::State& state) {
+  pushbench::render::Rasterizer r(pushbench::render::GlBackend::kOsMesa);
+  pushbench::render::Canvas c;
+  c.width = 1280;
+  c.height = 720;
+  pushbench::render::Image frame;
+  for (auto _ : state) {
+    r.draw(c, frame);
+    benchmark::DoNotOptimize(frame.rgba.data());
+  }
+}
+BENCHMARK(BM_EmptyFrame)->Unit(benchmark::kMillisecond)->UseRealTime();
+}  // namespace

@@ -84,12 +84,12 @@ void draw_goal(Canvas& c, const WorldToPx& m, Vec2 goal, double success_radius, 
 
 void draw_track(Canvas& c, const WorldToPx& m, const std::vector<Vec2>& track, Rgba colour, double width) {
   if (track.size() < 2) return;
-  // Drop points closer than 1.5 px: long tracks stay cheap, and tracking jitter does not turn
-  // into spikes at the joins of thick lines.
+  // Drop points closer than 3 px: long tracks stay cheap (llvmpipe pays per triangle), and
+  // tracking jitter does not turn into spikes at the joins of thick lines.
   std::vector<Px> pts{m(track.front())};
   for (size_t i = 1; i < track.size(); ++i) {
     const Px p = m(track[i]);
-    if (std::hypot(p.x - pts.back().x, p.y - pts.back().y) >= 1.5 || i + 1 == track.size()) pts.push_back(p);
+    if (std::hypot(p.x - pts.back().x, p.y - pts.back().y) >= 3.0 || i + 1 == track.size()) pts.push_back(p);
   }
   if (pts.size() >= 2) c.polyline(std::move(pts), colour, width);
 }

@@ -4,12 +4,15 @@
 // directory and named in the message. Regenerate with scripts/update-snapshots.sh.
 #include <gtest/gtest.h>
 
+#include <unistd.h>
+
 #include <cstdlib>
 #include <filesystem>
 
 #include "engine/core/rng.h"
 #include "render/figures.h"
 #include "render/image_io.h"
+#include "render/snapshot.h"
 #include "render_test_util.h"
 
 namespace pushbench::render {
@@ -25,29 +28,9 @@ bool updating() {
 }
 
 void expect_matches_golden(const std::string& name, const Canvas& canvas) {
-  const Image actual = test::rasterizer().draw(canvas);
-  const fs::path golden = fs::path(PUSHBENCH_SNAPSHOT_DIR) / (name + ".png");
-  if (updating()) {
-    write_png(golden.string(), actual);
-    SUCCEED() << "updated " << golden;
-    return;
-  }
-  ASSERT_TRUE(fs::exists(golden)) << golden << " is missing: run scripts/update-snapshots.sh";
-  const Image expected = read_image(golden.string());
-  if (image_hash(actual) == image_hash(expected)) return;  // exact match
-  const ImageDiff d = compare_images(actual, expected, 5);
-  if (d.same_size && d.fraction() <= 0.001) return;  // within tolerance
-  const fs::path out = fs::path(PUSHBENCH_SNAPSHOT_OUT);
-  fs::create_directories(out);
-  write_png((out / (name + ".actual.png")).string(), actual);
-  write_png((out / (name + ".expected.png")).string(), expected);
-  if (d.same_size) write_png((out / (name + ".diff.png")).string(), d.diff);
-  ADD_FAILURE() << name << ": " << (d.same_size ? std::to_string(d.differing) + " of " + std::to_string(d.total) +
-                                                      " pixels differ by more than 5/255 (max " +
-                                                      std::to_string(d.max_delta) + ")"
-                                                : std::string("size differs"))
-                << "; see " << (out / (name + ".actual.png")) << ", " << (out / (name + ".expected.png")) << " and "
-                << (out / (name + ".diff.png"));
+  const SnapshotCheck r = check_snapshot(name, test::rasterizer().draw(canvas), PUSHBENCH_SNAPSHOT_DIR,
+                                         PUSHBENCH_SNAPSHOT_OUT, updating());
+  EXPECT_TRUE(r.ok) << r.message;
 }
 
 SceneView still_view(const std::string& object) {
@@ -112,6 +95,32 @@ TEST(Snapshot, StrategyFigure) {
     samples.push_back(p);
   }
   expect_matches_golden("strategy_figure", figure_strategy(samples, object, {.width_in = 6.4, .height_in = 4.8, .dpi = 100}));
+}
+
+TEST(SnapshotCheck, SmallDifferencesPassAndLargeOnesWriteTheThreeImages) {
+  const fs::path dir = fs::temp_directory_path() / ("pushbench-snap-" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  Image golden(100, 100);
+  for (size_t i = 0; i < golden.rgba.size(); ++i) golden.rgba[i] = static_cast<uint8_t>(i % 4 == 3 ? 255 : 128);
+  ASSERT_TRUE(check_snapshot("g", golden, dir.string(), (dir / "out").string(), true).ok);  // create the golden
+  EXPECT_TRUE(check_snapshot("g", golden, dir.string(), (dir / "out").string(), false).exact);
+  Image near = golden;
+  for (int x = 0; x < 10; ++x) near.pixel(x, 0)[0] = 140;  // 10 px (0.1 %) differ by 12 levels: allowed
+  for (int x = 0; x < 50; ++x) near.pixel(x, 1)[1] = 131;  // 50 px differ by 3 levels: below the threshold
+  const SnapshotCheck ok = check_snapshot("g", near, dir.string(), (dir / "out").string(), false);
+  EXPECT_TRUE(ok.ok) << ok.message;
+  EXPECT_FALSE(ok.exact);
+  Image far = near;
+  far.pixel(50, 50)[2] = 0;  // the 11th pixel over the threshold: 0.11 %
+  const SnapshotCheck bad = check_snapshot("g", far, dir.string(), (dir / "out").string(), false);
+  EXPECT_FALSE(bad.ok);
+  for (const char* f : {"g.actual.png", "g.expected.png", "g.diff.png"}) {
+    EXPECT_TRUE(fs::exists(dir / "out" / f)) << f;
+    EXPECT_NE(bad.message.find(f), std::string::npos) << bad.message;
+  }
+  EXPECT_NE(bad.message.find("11 of 10000 pixels"), std::string::npos) << bad.message;
+  EXPECT_FALSE(check_snapshot("missing", golden, dir.string(), (dir / "out").string(), false).ok);
+  fs::remove_all(dir);
 }
 
 }  // namespace
