@@ -43,6 +43,7 @@ find_package(nlohmann_json REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(spdlog REQUIRED)
 find_package(Threads REQUIRED)
+find_package(apriltag REQUIRED)
 
 # Where the shipped assets live; the app also honours $PUSHBENCH_ASSETS.
 set(PUSHBENCH_ASSET_DIR "${CMAKE_CURRENT_SOURCE_DIR}/assets")

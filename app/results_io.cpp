@@ -42,7 +42,8 @@ TrialOutcome trial_from_json(const nlohmann::json& j, const std::string& file, s
     const std::string o = j.at("outcome").get<std::string>();
     t.result.outcome = o == "success" ? Outcome::kSuccess
                        : o == "out_of_bounds" ? Outcome::kOutOfBounds
-                       : o == "timeout" ? Outcome::kTimeout : Outcome::kStuck;
+                       : o == "timeout" ? Outcome::kTimeout
+                       : o == "tracking_lost" ? Outcome::kTrackingLost : Outcome::kStuck;
     t.result.time = j.at("time").get<double>();
     t.result.pushes = j.at("pushes").get<int>();
     t.result.repositions = j.at("repositions").get<int>();

@@ -20,7 +20,11 @@ pushbench_module(sim
   SOURCES sim/decompose.cpp sim/support.cpp sim/world.cpp
   DEPS pushbench::scene
   PRIVATE_DEPS box2d::box2d CGAL::CGAL)
-pushbench_module(tracking SOURCES tracking/truth_tracker.cpp DEPS pushbench::sim)
+pushbench_module(tracking
+  SOURCES tracking/truth_tracker.cpp tracking/camera_model.cpp tracking/tag_detector.cpp
+    tracking/apriltag_tracker.cpp
+  DEPS pushbench::sim
+  PRIVATE_DEPS apriltag::apriltag apriltag::apriltag-utils Eigen3::Eigen nlohmann_json::nlohmann_json)
 pushbench_module(strategy SOURCES strategy/sample.cpp strategy/strategy.cpp strategy/regression.cpp
   DEPS pushbench::core)
 pushbench_module(control

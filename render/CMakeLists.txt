@@ -17,11 +17,11 @@ target_link_libraries(pushbench_opencv INTERFACE ${OPENCV_LIBS})
 
 add_library(pushbench_render STATIC
   gl_context.cpp gl_osmesa.cpp gl_egl.cpp raster.cpp canvas.cpp svg.cpp image_io.cpp sink.cpp
-  workbench_view.cpp figures.cpp recorder.cpp snapshot.cpp)
+  workbench_view.cpp figures.cpp recorder.cpp snapshot.cpp camera_renderer.cpp)
 add_library(pushbench::render ALIAS pushbench_render)
 target_include_directories(pushbench_render PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(pushbench_render
-  PUBLIC pushbench::scene pushbench::strategy
+  PUBLIC pushbench::scene pushbench::strategy pushbench::control
   PRIVATE PkgConfig::OSMESA PkgConfig::EGL PkgConfig::IMGUI pushbench_opencv nlohmann_json::nlohmann_json)
 # GCC 12 reports false maybe-uninitialized warnings when std::variant members are moved.
 if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)

@@ -16,7 +16,7 @@ void Canvas::line(Px a, Px b, Rgba c, double w) { items.push_back(Stroke{{a, b},
 void Canvas::polyline(std::vector<Px> pts, Rgba c, double w, bool closed) {
   items.push_back(Stroke{std::move(pts), c, w, closed});
 }
-void Canvas::fill(std::vector<Px> pts, Rgba c) { items.push_back(Fill{std::move(pts), c}); }
+void Canvas::fill(std::vector<Px> pts, Rgba c, bool antialias) { items.push_back(Fill{std::move(pts), c, antialias}); }
 void Canvas::rect(Px min, Px max, Rgba c) { fill({min, {max.x, min.y}, max, {min.x, max.y}}, c); }
 void Canvas::disc(Px c, double r, Rgba fill_colour, Rgba stroke, double w) {
   items.push_back(Disc{c, r, fill_colour, stroke, w});

@@ -31,6 +31,7 @@ struct Stroke {                 // an open or closed polyline
 struct Fill {                   // a simple polygon, convex or not
   std::vector<Px> points;
   Rgba colour;
+  bool antialias = true;        // false: hard edges, no fringe (seamless tilings, supersampling)
 };
 struct Disc {                   // a circle, filled and/or outlined
   Px centre;
@@ -59,7 +60,7 @@ struct Canvas {
 
   void line(Px a, Px b, Rgba c, double w = 1.0);
   void polyline(std::vector<Px> pts, Rgba c, double w = 1.0, bool closed = false);
-  void fill(std::vector<Px> pts, Rgba c);
+  void fill(std::vector<Px> pts, Rgba c, bool antialias = true);
   void rect(Px min, Px max, Rgba c);
   void disc(Px c, double r, Rgba fill_colour, Rgba stroke = {0, 0, 0, 0}, double w = 1.0);
   void text(Px at, std::string s, double size, Rgba c, Anchor a = Anchor::kStart, bool vertical = false);

@@ -43,6 +43,13 @@ bool is_convex(const std::vector<Px>& p) {
   return true;
 }
 
+/// A convex polygon's triangles as a fan from vertex 0.
+std::vector<int> fan(size_t n) {
+  std::vector<int> t;
+  for (size_t i = 1; i + 1 < n; ++i) t.insert(t.end(), {0, static_cast<int>(i), static_cast<int>(i + 1)});
+  return t;
+}
+
 /// Ear clipping of a simple polygon into triangles (indices into `p`).
 std::vector<int> triangulate(const std::vector<Px>& p) {
   std::vector<int> idx(p.size()), tris;
@@ -188,7 +195,12 @@ void Rasterizer::draw(const Canvas& c, Image& out) {
       // ImGui's anti-aliased fill wants clockwise points on screen (y down): negative area here.
       const bool ccw = signed_area(f->points) > 0;
       for (size_t i = 0; i < f->points.size(); ++i) pts.push_back(v2(f->points[ccw ? f->points.size() - 1 - i : i]));
-      if (is_convex(f->points)) {
+      if (!f->antialias) {
+        const std::vector<int> tris = is_convex(f->points) ? fan(f->points.size()) : triangulate(f->points);
+        const ImVec2 uv = ImGui::GetFontTexUvWhitePixel();
+        dl->PrimReserve(static_cast<int>(tris.size()), static_cast<int>(tris.size()));
+        for (int i : tris) dl->PrimVtx(v2(f->points[i]), uv, col32(f->colour));
+      } else if (is_convex(f->points)) {
         dl->AddConvexPolyFilled(pts.data(), static_cast<int>(pts.size()), col32(f->colour));
       } else {
         const std::vector<int> tris = triangulate(f->points);

@@ -64,7 +64,7 @@ std::string to_svg(const Canvas& c, double dpi) {
         << " stroke-width=\"" << num(s->width) << "\" stroke-linejoin=\"round\"/>\n";
     } else if (const Fill* f = std::get_if<Fill>(&prim)) {
       o << "<polygon points=\"" << points(f->points) << "\" fill=\"" << colour(f->colour) << "\""
-        << opacity("fill-opacity", f->colour) << "/>\n";
+        << opacity("fill-opacity", f->colour) << (f->antialias ? "" : " shape-rendering=\"crispEdges\"") << "/>\n";
     } else if (const Disc* d = std::get_if<Disc>(&prim)) {
       o << "<circle cx=\"" << num(d->centre.x) << "\" cy=\"" << num(d->centre.y) << "\" r=\"" << num(d->radius) << "\" fill=\""
         << (d->fill.a ? colour(d->fill) : "none") << "\"" << opacity("fill-opacity", d->fill);

@@ -12,6 +12,7 @@ PACKAGES=(
   libeigen3-dev     # maths
   nlohmann-json3-dev libcli11-dev libspdlog-dev
   libnanoflann-dev  # k-NN at scale
+  libapriltag-dev   # marker detection (camera tracker)
   # renderer: off-screen GL (OSMesa and EGL surfaceless), ImGui, fonts, images and video
   libosmesa6-dev libegl-dev libegl-mesa0 libgl1-mesa-dri libimgui-dev fonts-dejavu-core
   libopencv-core-dev libopencv-imgproc-dev libopencv-imgcodecs-dev libopencv-videoio-dev

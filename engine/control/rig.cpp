@@ -31,6 +31,7 @@ void Rig::init() {
   period_ = substeps_ * s.time_step;
   latency_ticks_ = static_cast<int>(std::ceil(s.tracking.latency / period_ - 1e-9));
   state_ = tracker_->update(world_->time());
+  robot_seen_ = object_seen_ = world_->time();  // the deadman counts from the start
   settle();
 }
 
@@ -41,15 +42,39 @@ void Rig::command(double v, double omega) {
   world_->set_robot_command(v, omega);
 }
 
-void Rig::tick() {
+void Rig::step_and_track() {
   for (int i = 0; i < substeps_; ++i) world_->step();
-  recent_.emplace_back(cmd_v_, cmd_w_);
-  while (static_cast<int>(recent_.size()) > latency_ticks_) recent_.pop_front();
   state_ = tracker_->update(world_->time());
+  if (state_.robot_fresh) robot_seen_ = world_->time();
+  if (state_.object_fresh) object_seen_ = world_->time();
   const Pose2 R = world_->robot_pose(), O = world_->object_body_pose();
   for (double v : {R.p.x, R.p.y, R.theta, O.p.x, O.p.y, O.theta}) hash_.add(v);
   ++ticks_;
   if (observer_) observer_(*this);
+}
+
+void Rig::tick() {
+  step_and_track();
+  recent_.emplace_back(cmd_v_, cmd_w_);
+  while (static_cast<int>(recent_.size()) > latency_ticks_) recent_.pop_front();
+  auto stale = [&] {
+    const double t = world_->time();
+    return t - robot_seen_ > deadman_after_ || t - object_seen_ > deadman_after_;
+  };
+  if (!stale() || tracking_lost_) return;
+  // Deadman: stop at once, and hold the job here until tracking is back or it is given up.
+  ++deadman_stops_;
+  world_->set_robot_command(0.0, 0.0);
+  const double t0 = world_->time();
+  while (stale() && world_->time() - t0 < deadman_give_up_) step_and_track();
+  deadman_time_ += world_->time() - t0;
+  if (stale()) {
+    tracking_lost_ = true;
+    return;
+  }
+  recent_.clear();  // the robot stood still: nothing is pending any more
+  settled_valid_ = false;
+  world_->set_robot_command(cmd_v_, cmd_w_);
 }
 
 double Rig::pending_travel() const {
@@ -85,11 +110,16 @@ const SettledPoses& Rig::settle() {
 }
 
 SceneView make_scene_view(const Rig& rig) {
-  const World& w = rig.world();
+  SceneView v = make_world_view(rig.world());
+  v.notes = rig.notes();
+  return v;
+}
+
+SceneView make_world_view(const World& w) {
   const SceneDef& scene = w.scene();
   const ObjectDef& object = w.object();
   SceneView v;
-  v.time = rig.time();
+  v.time = w.time();
   v.table_size = scene.table_size;
   v.obstacles = scene.obstacles;
   v.object_name = object.name;
@@ -100,7 +130,6 @@ SceneView make_scene_view(const Rig& rig) {
   v.robot_radius = scene.robot.radius;
   v.robot_marker = {scene.robot.marker_id, v.X_WR, scene.robot.marker_size};
   v.goal_marker_id = scene.goal_marker_id;
-  v.notes = rig.notes();
   return v;
 }
 

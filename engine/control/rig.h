@@ -52,6 +52,15 @@ class Rig {
   uint64_t trajectory_hash() const { return hash_.value(); }
   long ticks() const { return ticks_; }
 
+  /// Deadman: when no fresh robot or object pose has arrived for `after` (s), the robot stops at
+  /// once and tick() waits (the job pauses) until both are fresh again; after `give_up` (s) of
+  /// waiting it returns with tracking_lost() set, and the job fails its query.
+  void set_deadman(double after, double give_up) { deadman_after_ = after, deadman_give_up_ = give_up; }
+  bool tracking_lost() const { return tracking_lost_; }
+  /// Times the deadman stopped the robot, and the simulated time spent stopped (s).
+  long deadman_stops() const { return deadman_stops_; }
+  double deadman_time() const { return deadman_time_; }
+
   /// What the running job wants shown (SceneView); jobs write it, the rig never reads it.
   ViewNotes& notes() { return notes_; }
   const ViewNotes& notes() const { return notes_; }
@@ -72,11 +81,19 @@ class Rig {
   SettledPoses settled_;
   Fnv1a hash_;
   long ticks_ = 0;
+  void step_and_track();
   ViewNotes notes_;
+  double deadman_after_ = 0.1, deadman_give_up_ = 10.0;  // s
+  double robot_seen_ = 0.0, object_seen_ = 0.0;          // last fresh poses (s)
+  bool tracking_lost_ = false;
+  long deadman_stops_ = 0;
+  double deadman_time_ = 0.0;                            // s
   std::function<void(const Rig&)> observer_;
 };
 
 /// The scene as it is now (true poses, the job's notes); tracks are left for the caller.
 SceneView make_scene_view(const Rig& rig);
+/// The same from a world alone (no job notes).
+SceneView make_world_view(const World& world);
 
 }  // namespace pushbench

@@ -13,6 +13,7 @@ const char* outcome_name(Outcome o) {
     case Outcome::kOutOfBounds: return "out_of_bounds";
     case Outcome::kTimeout: return "timeout";
     case Outcome::kStuck: return "stuck";
+    case Outcome::kTrackingLost: return "tracking_lost";
   }
   return "?";
 }
@@ -74,6 +75,7 @@ SteerEnd steer_general(Rig& rig, const KernelRegression& reg, Vec2 goal, const D
     const Vec2 to_goal = goal - s.X_WO.p;
     const double dist = norm(to_goal);
     const double elapsed = rig.time() - t0;
+    if (rig.tracking_lost()) return SteerEnd::kCheck;
     if (judge(scene, goal, s.X_WO.p, s.X_WR.p, elapsed, P.success_radius, P.time_limit)) {
       // One late, noisy frame is not enough: stop and let the caller judge settled poses,
       // unless they disagree, in which case keep steering.
@@ -151,6 +153,10 @@ DeliveryResult deliver_learned(Rig& rig, KernelRegression& reg, Vec2 goal, const
     const Vec2 to_goal = goal - s.X_WO.p;
     res.final_error = norm(to_goal);
     res.time = rig.time() - t0;
+    if (rig.tracking_lost()) {
+      res.outcome = Outcome::kTrackingLost;
+      break;
+    }
     if (const auto end = judge(scene, goal, s.X_WO.p, s.X_WR.p, res.time, P.success_radius, P.time_limit)) {
       res.outcome = *end;
       break;

@@ -11,7 +11,7 @@
 
 namespace pushbench {
 
-enum class Outcome { kSuccess, kOutOfBounds, kTimeout, kStuck };
+enum class Outcome { kSuccess, kOutOfBounds, kTimeout, kStuck, kTrackingLost };
 const char* outcome_name(Outcome o);
 
 /// What a delivery did, for tables and figures.

@@ -39,6 +39,7 @@ DeliveryResult deliver_dipole(Rig& rig, Vec2 goal, const DipoleParams& P) {
       res.final_error = norm(goal - st.X_WO.p);
       end = judge(scene, goal, st.X_WO.p, st.X_WR.p, res.time, P.success_radius, P.time_limit);
     }
+    if (rig.tracking_lost()) end = Outcome::kTrackingLost;
     if (end) {
       res.outcome = *end;
       break;

@@ -55,6 +55,12 @@ std::vector<Problem> validate(const SceneDef& d, const std::string& file) {
   if (!(c.fov_deg > 1.0 && c.fov_deg < 170.0)) bad("camera.fov_deg", "must be in (1, 170) deg");
   if (!(c.latency >= 0.0 && c.latency <= 1.0)) bad("camera.latency", "must be in [0, 1] s");
   if (!(c.noise >= 0.0)) bad("camera.noise", "must be non-negative (grey levels)");
+  if (!(c.blur >= 0.0 && c.blur <= 5.0)) bad("camera.blur", "must be in [0, 5] px");
+  if (!(c.vignetting >= 0.0 && c.vignetting < 1.0)) bad("camera.vignetting", "must be in [0, 1)");
+  if (!(std::abs(c.k1) < 0.5 && std::abs(c.k2) < 0.5)) bad("camera.k1", "distortion must be within +-0.5");
+  if (c.family != "tag36h11" && c.family != "tag25h9" && c.family != "tagStandard41h12" && c.family != "tag36h10")
+    bad("camera.family", c.family == "tag16h5" ? "tag16h5 is refused: its false-positive rate is high"
+                                               : "must be tag36h11, tag36h10, tag25h9 or tagStandard41h12");
   const auto& t = d.tracking;
   if (!(t.position_noise >= 0.0)) bad("tracking.position_noise", "must be non-negative (m)");
   if (!(t.heading_noise >= 0.0)) bad("tracking.heading_noise", "must be non-negative (rad)");
@@ -129,7 +135,8 @@ SceneDef parse_scene(const std::string& text, const std::string& file) {
   R.marker_id = rb.integer("marker_id", R.marker_id);
   R.marker_size = rb.number("marker_size", R.marker_size);
   auto cam = r.child("camera");
-  cam.allow_only({"resolution", "fps", "height", "fov_deg", "latency", "noise"});
+  cam.allow_only({"resolution", "fps", "height", "fov_deg", "latency", "noise", "blur", "vignetting", "k1", "k2",
+                  "family"});
   const Vec2 res = cam.vec2("resolution", {double(d.camera.width), double(d.camera.height)});
   d.camera.width = static_cast<int>(res.x);
   d.camera.height = static_cast<int>(res.y);
@@ -140,6 +147,11 @@ SceneDef parse_scene(const std::string& text, const std::string& file) {
   d.camera.fov_deg = cam.number("fov_deg", d.camera.fov_deg);
   d.camera.latency = cam.number("latency", d.camera.latency);
   d.camera.noise = cam.number("noise", d.camera.noise);
+  d.camera.blur = cam.number("blur", d.camera.blur);
+  d.camera.vignetting = cam.number("vignetting", d.camera.vignetting);
+  d.camera.k1 = cam.number("k1", d.camera.k1);
+  d.camera.k2 = cam.number("k2", d.camera.k2);
+  d.camera.family = cam.string("family", d.camera.family);
   auto tr = r.child("tracking");
   tr.allow_only({"position_noise", "heading_noise", "latency"});
   d.tracking.position_noise = tr.number("position_noise", d.tracking.position_noise);

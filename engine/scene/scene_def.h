@@ -36,6 +36,10 @@ struct CameraDef {
   double fov_deg = 60.0;   // horizontal field of view (deg)
   double latency = 0.030;  // frame delay (s)
   double noise = 1.0;      // sensor noise sigma (grey levels)
+  double blur = 0.6;       // Gaussian blur sigma of the optics (px)
+  double vignetting = 0.25;  // brightness lost at the image corners (fraction)
+  double k1 = -0.03, k2 = 0.0;  // radial lens distortion (normalised image coordinates)
+  std::string family = "tag36h11";  // AprilTag family of every marker
 };
 
 /// Truth tracker noise model.

@@ -11,6 +11,8 @@ using test::ink_pixels;
 using test::near_colour;
 using test::rasterizer;
 
+const testing::Environment* const kClose = testing::AddGlobalTestEnvironment(new test::CloseRasterizers);
+
 constexpr Rgba kWhite{255, 255, 255, 255};
 constexpr Rgba kRed{220, 20, 20, 255};
 

@@ -2,6 +2,8 @@
 // helpers, and the deterministic scenes the snapshot tests and the backend test draw.
 #pragma once
 
+#include <gtest/gtest.h>
+
 #include <memory>
 
 #include "engine/control/scenario.h"
@@ -12,12 +14,25 @@
 
 namespace pushbench::test {
 
-inline render::Rasterizer& rasterizer(render::GlBackend b = render::GlBackend::kOsMesa) {
+inline std::unique_ptr<render::Rasterizer>* rasterizer_slots() {
   static std::unique_ptr<render::Rasterizer> r[2];
-  auto& slot = r[b == render::GlBackend::kEgl ? 1 : 0];
+  return r;
+}
+
+inline render::Rasterizer& rasterizer(render::GlBackend b = render::GlBackend::kOsMesa) {
+  auto& slot = rasterizer_slots()[b == render::GlBackend::kEgl ? 1 : 0];
   if (!slot) slot = std::make_unique<render::Rasterizer>(b);
   return *slot;
 }
+
+/// Closes the shared GL contexts before exit: Mesa's EGL tears itself down in an atexit
+/// handler, and a context destroyed after that crashes.
+class CloseRasterizers : public testing::Environment {
+ public:
+  void TearDown() override {
+    for (int i = 0; i < 2; ++i) rasterizer_slots()[i].reset();
+  }
+};
 
 inline bool near_colour(const uint8_t* p, render::Rgba c, int tol = 8) {
   return std::abs(p[0] - c.r) <= tol && std::abs(p[1] - c.g) <= tol && std::abs(p[2] - c.b) <= tol;

@@ -1,0 +1,139 @@
+#include "engine/tracking/apriltag_tracker.h"
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+
+namespace pushbench {
+
+Pose2 marker_pose(const CameraModel& m, const std::array<Vec2, 4>& px) {
+  std::array<Vec2, 4> c;
+  for (int k = 0; k < 4; ++k) c[k] = m.unproject(px[k]);
+  // Centre: where the diagonals cross (exact under perspective, unlike the corner mean).
+  const Vec2 d1 = c[2] - c[0], d2 = c[3] - c[1];
+  const double den = cross(d1, d2);
+  const Vec2 centre = std::abs(den) > 1e-12 ? c[0] + d1 * (cross(c[1] - c[0], d2) / den)
+                                            : (c[0] + c[1] + c[2] + c[3]) * 0.25;
+  // In the library's corner order, 0 -> 1 and 3 -> 2 run along the marker's +x axis.
+  const Vec2 x_axis = (c[1] - c[0]) + (c[2] - c[3]);
+  return {centre, std::atan2(x_axis.y, x_axis.x)};
+}
+
+AprilTagTracker::AprilTagTracker(std::unique_ptr<FrameSource> source, CameraModel model, MarkerIds ids,
+                                 CameraTrackerOptions options)
+    : source_(std::move(source)), model_(model), ids_(ids), opt_(options), detector_(options.detector) {}
+
+void AprilTagTracker::set_goal(Vec2 p) {
+  if (on_goal_) on_goal_(p);
+}
+
+PixelRect AprilTagTracker::region_for(const Track& t, double dt) const {
+  // The last corners moved by the predicted motion, plus a margin for what prediction misses.
+  const Vec2 shift_W = t.velocity * dt;
+  const Vec2 shift = model_.project(t.pose.p + shift_W) - model_.project(t.pose.p);
+  double x0 = 1e9, y0 = 1e9, x1 = -1e9, y1 = -1e9;
+  for (Vec2 c : t.corners) {
+    x0 = std::min(x0, c.x + shift.x);
+    x1 = std::max(x1, c.x + shift.x);
+    y0 = std::min(y0, c.y + shift.y);
+    y1 = std::max(y1, c.y + shift.y);
+  }
+  const double m = opt_.region_margin + 0.5 * std::max(x1 - x0, y1 - y0);
+  return {static_cast<int>(std::floor(x0 - m)), static_cast<int>(std::floor(y0 - m)),
+          static_cast<int>(std::ceil(x1 + m)), static_cast<int>(std::ceil(y1 + m))};
+}
+
+bool AprilTagTracker::accept(Track& t, const Pose2& pose, double time) {
+  const double dt = time - t.seen_at;
+  if (t.known && dt < opt_.reacquire_after && dt > 0.0) {
+    const Vec2 predicted = t.pose.p + t.velocity * dt;
+    const double jump = norm(pose.p - predicted), turn = std::abs(wrap_angle(pose.theta - t.pose.theta));
+    // A marker cannot move faster than the table's physics allows; 1 cm of slack for noise.
+    if (jump > opt_.max_speed * dt + 0.01 || turn > opt_.max_turn_rate * dt + 0.1) {
+      ++stats_.rejected_jump;
+      return false;
+    }
+  }
+  if (t.known && dt > 0.0 && dt < opt_.reacquire_after) {
+    // Smoothed velocity for the region prediction.
+    const Vec2 v = (pose.p - t.pose.p) / dt;
+    t.velocity = t.velocity * 0.5 + v * 0.5;
+    t.omega = wrap_angle(pose.theta - t.pose.theta) / dt;
+  } else {
+    t.velocity = {};
+    t.omega = 0.0;
+  }
+  t.known = true;
+  t.pose = pose;
+  t.seen_at = time;
+  return true;
+}
+
+TrackedState AprilTagTracker::update(double now) {
+  last_time_ = now;
+  state_.robot_fresh = state_.object_fresh = state_.goal_fresh = false;
+  if (!source_->grab(now, frame_)) return state_;
+  if (!opt_.regions) source_->complete(frame_);
+  ++stats_.frames;
+  const int id_of[3] = {ids_.robot, ids_.object, ids_.goal};
+  // Regions around the markers we know; whatever is missing afterwards is looked for in the
+  // whole frame.
+  std::map<int, std::vector<TagDetection>> by_id;
+  if (opt_.regions) {
+    for (int k = 0; k < 3; ++k) {
+      const Track& t = track_[k];
+      if (!t.known || frame_.time - t.seen_at > opt_.reacquire_after) continue;
+      ++stats_.region_detections;
+      for (const TagDetection& d : detector_.detect(frame_, region_for(t, frame_.time - t.seen_at)))
+        if (d.id == id_of[k]) by_id[d.id].push_back(d);
+    }
+  }
+  // A missing robot or object is searched for at once; a missing goal (often hidden under the
+  // object as it arrives) once a second, since the goal marker rarely moves.
+  bool missing = by_id[id_of[0]].empty() || by_id[id_of[1]].empty();
+  if (by_id[id_of[2]].empty() && frame_.time - last_goal_search_ >= 1.0) missing = true;
+  if (missing) {
+    last_goal_search_ = frame_.time;
+    ++stats_.full_frame_detections;
+    source_->complete(frame_);
+    by_id.clear();
+    for (const TagDetection& d : detector_.detect(frame_)) by_id[d.id].push_back(d);
+  }
+  for (int k = 0; k < 3; ++k) {
+    auto& ds = by_id[id_of[k]];
+    std::erase_if(ds, [&](const TagDetection& d) {
+      const bool weak = d.margin < opt_.min_margin;
+      stats_.rejected_margin += weak;
+      return weak;
+    });
+    if (ds.size() > 1) {
+      // Two markers with one ID: neither can be trusted.
+      ++stats_.rejected_duplicate;
+      continue;
+    }
+    if (ds.empty()) continue;
+    Track& t = track_[k];
+    const Pose2 pose = marker_pose(model_, ds[0].corners);
+    if (!accept(t, pose, frame_.time)) continue;
+    t.corners = ds[0].corners;
+    ++stats_.seen[k];
+    if (k == 0) state_.X_WR = pose, state_.robot_fresh = true;
+    if (k == 1) state_.X_WO = pose, state_.object_fresh = true;
+    if (k == 2) state_.p_WG = pose.p, state_.goal_fresh = true;
+  }
+  state_.time = frame_.time;
+  if (opt_.regions) {
+    // Tell the source where the next frame will be read: around each marker's prediction one
+    // frame ahead (the region grows with the motion; see region_for).
+    std::vector<PixelRect> next;
+    for (int k = 0; k < 3; ++k) {
+      const Track& t = track_[k];
+      if (!t.known || frame_.time - t.seen_at > opt_.reacquire_after) continue;
+      next.push_back(region_for(t, frame_.time - t.seen_at + 1.0 / 30.0));
+    }
+    source_->set_regions(next);
+  }
+  return state_;
+}
+
+}  // namespace pushbench

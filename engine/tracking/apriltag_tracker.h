@@ -1,0 +1,87 @@
+// The camera tracker: AprilTag detections on frames from any FrameSource, through a camera
+// calibration, mapped by marker ID to the robot, the object and the goal. Each marker is looked
+// for in a region around where its motion predicts it; the full frame is searched to acquire or
+// re-acquire. Detections with a low decision margin, duplicated IDs and jumps faster than
+// physics allows are rejected.
+#pragma once
+
+#include <functional>
+#include <memory>
+
+#include "engine/tracking/camera_model.h"
+#include "engine/tracking/frame.h"
+#include "engine/tracking/tag_detector.h"
+#include "engine/tracking/tracker.h"
+
+namespace pushbench {
+
+struct MarkerIds {
+  int robot = 0;
+  int object = 1;
+  int goal = 2;
+};
+
+struct CameraTrackerOptions {
+  DetectorOptions detector;
+  double min_margin = 25.0;     // reject decodes with a lower decision margin
+  double max_speed = 0.5;       // m/s: a marker seen to move faster jumped (a false detection)
+  double max_turn_rate = 12.0;  // rad/s
+  double region_margin = 24.0;  // px around the predicted marker square
+  double reacquire_after = 0.5; // s without a marker: accept it anywhere again
+  bool regions = true;          // false: always detect on the full frame
+};
+
+/// Counters for benchmarks and tests.
+struct CameraTrackerStats {
+  long frames = 0;
+  long full_frame_detections = 0;
+  long region_detections = 0;
+  long rejected_margin = 0, rejected_duplicate = 0, rejected_jump = 0;
+  long seen[3] = {0, 0, 0};  // frames in which robot, object, goal were found
+};
+
+class AprilTagTracker final : public Tracker {
+ public:
+  AprilTagTracker(std::unique_ptr<FrameSource> source, CameraModel model, MarkerIds ids,
+                  CameraTrackerOptions options = {});
+  TrackedState update(double now) override;
+  /// The goal marker is seen by the camera; in simulation `on_goal` moves it there.
+  void set_goal(Vec2 p_WG) override;
+  void set_goal_mover(std::function<void(Vec2)> on_goal) { on_goal_ = std::move(on_goal); }
+  const CameraTrackerStats& stats() const { return stats_; }
+  /// Seconds since each marker (robot, object, goal) was last seen, at the last update.
+  double age(int which) const { return last_time_ - track_[which].seen_at; }
+  FrameSource& source() { return *source_; }
+  /// The last frame read (for recording and debugging).
+  const GrayImage& last_frame() const { return frame_; }
+
+ private:
+  struct Track {
+    bool known = false;
+    Pose2 pose;                 // W
+    Vec2 velocity;              // m/s
+    double omega = 0.0;         // rad/s
+    double seen_at = -1e9;      // s
+    std::array<Vec2, 4> corners;  // px, last detection
+  };
+  PixelRect region_for(const Track& t, double dt) const;
+  bool accept(Track& t, const Pose2& pose, double time);
+
+  std::unique_ptr<FrameSource> source_;
+  CameraModel model_;
+  MarkerIds ids_;
+  CameraTrackerOptions opt_;
+  TagDetector detector_;
+  Track track_[3];
+  TrackedState state_;
+  GrayImage frame_;
+  double last_time_ = 0.0;
+  double last_goal_search_ = -1e9;  // s
+  CameraTrackerStats stats_;
+  std::function<void(Vec2)> on_goal_;
+};
+
+/// The marker pose on the table from a detection's corners (library order), through `model`.
+Pose2 marker_pose(const CameraModel& model, const std::array<Vec2, 4>& corners);
+
+}  // namespace pushbench
