@@ -29,5 +29,6 @@ void register_deliver(CLI::App& app, Action& action);
 void register_experiment(CLI::App& app, Action& action);
 void register_figure(CLI::App& app, Action& action);
 void register_demo(CLI::App& app, Action& action);
+void register_track(CLI::App& app, Action& action);
 
 }  // namespace pushbench::app

@@ -28,6 +28,7 @@ struct CollectOptions {
   uint64_t seed = 1;
   bool json = false;
   bool no_sync = false;
+  std::string tracker = "truth";
   RenderFlags render;
 };
 
@@ -45,7 +46,9 @@ int run_collect(const CollectOptions& o) {
   const StartPose& start = setup.scene.start_named(o.start);
   render::FrameRecorder recorder(recorder_options(o.render));  // fails now on a bad output
   spdlog::info("seed {}", o.seed);
-  Rig rig(setup.scene, setup.object, start, o.seed);
+  check_tracker(o.tracker);
+  std::unique_ptr<Rig> rig_ptr = make_rig(o.tracker, setup.scene, setup.object, start, o.seed, o.render.gl);
+  Rig& rig = *rig_ptr;
   if (o.render.video.size() || o.render.frames.size()) record_rig(rig, recorder);
   CollectParams params = collect_params_for(setup.object);
   params.samples = o.samples;
@@ -135,6 +138,7 @@ void register_collect(CLI::App& app, Action& action) {
   c->add_option("--seed", o->seed, "Random seed")->capture_default_str();
   c->add_option("--out", o->out, "Strategy CSV to write (appended per sample, then saved atomically)")->required();
   c->add_flag("--no-sync", o->no_sync, "Do not fsync after each sample (faster in simulation)");
+  c->add_option("--tracker", o->tracker, "truth | camera (AprilTag on simulated ceiling-camera frames)")->capture_default_str();
   add_render_flags(c, o->render);
   c->add_flag("--json", o->json, "Print one JSON object instead of text");
   c->callback([o, &action] { action = [o] { return run_collect(*o); }; });

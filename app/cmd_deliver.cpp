@@ -28,6 +28,8 @@ struct DeliverOptions {
   double offset = 0.0;
   double time_limit = 480.0;
   bool json = false;
+  std::string tracker = "truth";
+  std::string camera_video, track_log;
   RenderFlags render;
 };
 
@@ -37,6 +39,7 @@ int run_deliver(const DeliverOptions& o) {
   if (o.k < 1 || o.k > 15) throw InputError("--k: must be in [1, 15]");
   if (!(o.kernel_width > 0.0)) throw InputError("--kw: must be positive (m)");
   if (!(o.time_limit > 0.0)) throw InputError("--time-limit: must be positive (s)");
+  check_tracker(o.tracker);
   Setup setup = load_setup(o.scene, o.object);
   const StartPose& start = setup.scene.start_named(o.start);
   const Vec2 goal = o.goal.empty() ? setup.scene.goal : parse_vec2(o.goal, "--goal");
@@ -61,6 +64,10 @@ int run_deliver(const DeliverOptions& o) {
   job.kernel_width = o.kernel_width;
   job.offset = o.offset;
   job.time_limit = o.time_limit;
+  job.tracker = o.tracker;
+  job.gl = o.render.gl;
+  job.camera_video = o.camera_video;
+  job.track_log = o.track_log;
   const DeliveryResult r = run_delivery(setup, start, goal, o.seed, job, &recorder);
   for (const std::string& line : recorder.report()) spdlog::info("{}", line);
   if (o.json) {
@@ -99,6 +106,9 @@ void register_deliver(CLI::App& app, Action& action) {
       ->capture_default_str();
   c->add_option("--time-limit", o->time_limit, "Fail after this much simulated time (s)")->capture_default_str();
   c->add_flag("--json", o->json, "Print one JSON object instead of text");
+  c->add_option("--tracker", o->tracker, "truth | camera (AprilTag on simulated ceiling-camera frames)")->capture_default_str();
+  c->add_option("--camera-video", o->camera_video, "With --tracker camera: record the camera's frames (.mp4/.avi)");
+  c->add_option("--track-log", o->track_log, "With --tracker camera: CSV of the tracked poses per frame");
   add_render_flags(c, o->render);
   c->callback([o, &action] { action = [o] { return run_deliver(*o); }; });
 }

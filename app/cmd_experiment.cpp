@@ -45,6 +45,7 @@ struct ExperimentOptions {
   int k = 5;
   double kernel_width = 0.018;
   bool tracks = false;
+  std::string tracker = "truth";
   RenderFlags render;
 };
 
@@ -110,6 +111,13 @@ ExperimentContext make_context(const ExperimentOptions& o, bool evaluate, const 
 void add_outputs(ExperimentContext& ctx, const ExperimentOptions& o) {
   ctx.record_tracks = o.tracks;
   ctx.observer = trial_recorders(o.render);
+  check_tracker(o.tracker);
+  if (o.tracker != "truth") {
+    const std::string tracker = o.tracker, gl = o.render.gl;
+    ctx.make_rig = [tracker, gl](const SceneDef& s, const ObjectDef& obj, const StartPose& st, uint64_t seed) {
+      return make_rig(tracker, s, obj, st, seed, gl);
+    };
+  }
 }
 
 std::function<void(int, int, const TrialOutcome&)> progress_printer() {
@@ -210,6 +218,7 @@ void common_options(CLI::App* c, ExperimentOptions& o) {
   c->add_option("--k", o.k, "Neighbours of the kernel regression")->capture_default_str();
   c->add_option("--kw", o.kernel_width, "Kernel width Kw (m)")->capture_default_str();
   c->add_flag("--tracks", o.tracks, "Keep each trial's robot and object tracks in the JSON (for figure trajectories)");
+  c->add_option("--tracker", o.tracker, "truth | camera (AprilTag on simulated ceiling-camera frames)")->capture_default_str();
   add_render_flags(c, o.render, true);
 }
 

@@ -5,6 +5,10 @@
 #include <filesystem>
 
 #include "app/render_flags.h"
+#include "engine/core/atomic_file.h"
+#include "engine/core/error.h"
+#include "render/camera_renderer.h"
+#include "render/sink.h"
 #include "engine/collect/collect.h"
 #include "engine/deliver/dipole.h"
 #include "engine/strategy/strategy.h"
@@ -15,9 +19,49 @@ namespace pushbench::app {
 
 DeliveryResult run_delivery(const Setup& setup, const StartPose& start, Vec2 goal, uint64_t seed,
                             const DeliveryJob& job, render::FrameRecorder* recorder) {
-  Rig rig(setup.scene, setup.object, start, seed);
+  if ((!job.camera_video.empty() || !job.track_log.empty()) && job.tracker != "camera")
+    throw InputError("--camera-video and --track-log need --tracker camera");
+  std::unique_ptr<Rig> rig_ptr;
+  std::unique_ptr<render::FrameSink> camera_sink;
+  std::string log;
+  if (job.tracker == "camera") {
+    render::CameraRig cr = render::make_camera_rig(setup.scene, setup.object, start, seed, backend_of(job.gl));
+    rig_ptr = std::move(cr.rig);
+    if (!job.camera_video.empty()) {
+      // Whole frames for the video: the tracker still reads its regions.
+      cr.camera->set_render_regions(false);
+      camera_sink = render::make_video_sink(job.camera_video, setup.scene.camera.fps);
+    }
+    render::FrameSink* sink = camera_sink.get();
+    const AprilTagTracker* tracker = cr.tracker;
+    const bool logging = !job.track_log.empty();
+    if (logging) log = "frame,time,robot_x,robot_y,robot_theta,object_x,object_y,object_theta,robot_fresh,object_fresh\n";
+    long frame = 0;
+    render::FrameRecorder* rec = recorder;
+    rig_ptr->set_tick_observer([=, &log](const Rig& r) mutable {
+      if (rec) rec->tick(r.time(), r.state().X_WR.p, r.state().X_WO.p, [&r] { return make_scene_view(r); });
+      const GrayImage& f = tracker->last_frame();
+      if (sink && f.width > 0) {
+        render::Image img(f.width, f.height);
+        for (size_t i = 0; i < f.pixels.size(); ++i)
+          img.rgba[4 * i] = img.rgba[4 * i + 1] = img.rgba[4 * i + 2] = f.pixels[i], img.rgba[4 * i + 3] = 255;
+        sink->write(img);
+      }
+      if (logging) {
+        const TrackedState& s = r.state();
+        char line[256];
+        std::snprintf(line, sizeof line, "%ld,%.4f,%.5f,%.5f,%.5f,%.5f,%.5f,%.5f,%d,%d\n", frame, s.time, s.X_WR.p.x,
+                      s.X_WR.p.y, s.X_WR.theta, s.X_WO.p.x, s.X_WO.p.y, s.X_WO.theta, s.robot_fresh, s.object_fresh);
+        log += line;
+      }
+      ++frame;
+    });
+  } else {
+    rig_ptr = make_rig(job.tracker, setup.scene, setup.object, start, seed, job.gl);
+    if (recorder) record_rig(*rig_ptr, *recorder);
+  }
+  Rig& rig = *rig_ptr;
   rig.tracker().set_goal(goal);
-  if (recorder) record_rig(rig, *recorder);
   DeliveryResult r;
   if (job.method == "learned") {
     DeliveryParams p;
@@ -35,6 +79,14 @@ DeliveryResult run_delivery(const Setup& setup, const StartPose& start, Vec2 goa
   }
   rig.set_tick_observer(nullptr);
   if (recorder) recorder->finish();
+  if (camera_sink) {
+    camera_sink->finish();
+    spdlog::info("wrote {} ({} camera frames)", camera_sink->path(), camera_sink->frames());
+  }
+  if (!job.track_log.empty()) {
+    write_file_atomically(job.track_log, log);
+    spdlog::info("wrote {}", job.track_log);
+  }
   return r;
 }
 

@@ -16,6 +16,10 @@ struct DeliveryJob {
   double kernel_width = 0.018;                 // Kw (m)
   double offset = 0.0;                         // |s| of the query (m); 0 = strategy median
   double time_limit = 480.0;                   // s
+  std::string tracker = "truth";               // truth | camera
+  std::string gl;                              // GL backend of the simulated camera
+  std::string camera_video;                    // camera tracker: record its frames here
+  std::string track_log;                       // camera tracker: CSV of the poses per frame
 };
 
 /// Builds a rig at `start` (seeded), delivers to `goal` and, when `recorder` is given, records

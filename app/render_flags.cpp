@@ -5,6 +5,7 @@
 #include <filesystem>
 
 #include "engine/core/error.h"
+#include "render/camera_renderer.h"
 
 namespace pushbench::app {
 
@@ -21,6 +22,17 @@ void add_render_flags(CLI::App* c, RenderFlags& f, bool per_trial) {
   c->add_option("--gl", f.gl, "Off-screen GL backend: osmesa | egl (default: $PUSHBENCH_GL or osmesa)");
   c->add_option("--width", f.width, "Frame width (px)")->capture_default_str();
   c->add_option("--height", f.height, "Frame height (px)")->capture_default_str();
+}
+
+void check_tracker(const std::string& t) {
+  if (t != "truth" && t != "camera") throw InputError("--tracker: must be 'truth' or 'camera', got '" + t + "'");
+}
+
+std::unique_ptr<Rig> make_rig(const std::string& tracker, const SceneDef& scene, const ObjectDef& object,
+                              const StartPose& start, uint64_t seed, const std::string& gl) {
+  check_tracker(tracker);
+  if (tracker == "truth") return std::make_unique<Rig>(scene, object, start, seed);
+  return render::make_camera_rig(scene, object, start, seed, backend_of(gl)).rig;
 }
 
 render::GlBackend backend_of(const std::string& gl) {

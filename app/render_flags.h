@@ -36,6 +36,13 @@ void record_rig(Rig& rig, render::FrameRecorder& rec);
 /// when no output was asked for. Creates the directories now, so bad paths fail up front.
 std::function<std::unique_ptr<TrialObserver>(const TrialSpec&)> trial_recorders(const RenderFlags& f);
 
+/// A rig for `tracker` ("truth" or "camera": AprilTag on simulated camera frames); throws
+/// InputError for another name.
+std::unique_ptr<Rig> make_rig(const std::string& tracker, const SceneDef& scene, const ObjectDef& object,
+                              const StartPose& start, uint64_t seed, const std::string& gl = "");
+/// Checks a --tracker value early; throws InputError naming the flag.
+void check_tracker(const std::string& tracker);
+
 /// The GL backend for --gl (or the environment).
 render::GlBackend backend_of(const std::string& gl);
 

@@ -59,7 +59,8 @@ void Rig::tick() {
   while (static_cast<int>(recent_.size()) > latency_ticks_) recent_.pop_front();
   auto stale = [&] {
     const double t = world_->time();
-    return t - robot_seen_ > deadman_after_ || t - object_seen_ > deadman_after_;
+    // At `deadman_after` without a fresh pose, not a frame later: the stop comes within it.
+    return t - robot_seen_ >= deadman_after_ - 1e-9 || t - object_seen_ >= deadman_after_ - 1e-9;
   };
   if (!stale() || tracking_lost_) return;
   // Deadman: stop at once, and hold the job here until tracking is back or it is given up.

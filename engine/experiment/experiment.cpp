@@ -51,7 +51,10 @@ TrialOutcome run_one(const ExperimentContext& ctx, const TrialSpec& spec) {
   const ObjectDef& object = ctx.objects.at(spec.object);
   Rng rng(spec.seed);
   const StartPose start = perturbed_start(ctx.scene.start_named(spec.start), rng);
-  Rig rig(ctx.scene, object, start, rng.next());
+  const uint64_t rig_seed = rng.next();
+  std::unique_ptr<Rig> rig_ptr = ctx.make_rig ? ctx.make_rig(ctx.scene, object, start, rig_seed)
+                                              : std::make_unique<Rig>(ctx.scene, object, start, rig_seed);
+  Rig& rig = *rig_ptr;
   rig.tracker().set_goal(spec.goal);
   std::unique_ptr<TrialObserver> observer = ctx.observer ? ctx.observer(spec) : nullptr;
   if (observer) observer->attach(rig);

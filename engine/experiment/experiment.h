@@ -61,6 +61,8 @@ struct ExperimentContext {
   int threads = 1;
   bool record_tracks = false;  // keep robot and object tracks (thinned to 5 mm steps) per trial
   std::function<std::unique_ptr<TrialObserver>(const TrialSpec&)> observer;  // optional
+  /// Builds each trial's rig (e.g. with the camera tracker); empty = a truth-tracker rig.
+  std::function<std::unique_ptr<Rig>(const SceneDef&, const ObjectDef&, const StartPose&, uint64_t)> make_rig;
 };
 
 /// Runs the given trials (those of the shard) on `threads` workers; results in spec order.

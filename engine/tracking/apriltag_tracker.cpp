@@ -3,6 +3,9 @@
 #include <algorithm>
 #include <cmath>
 #include <map>
+#include <string>
+
+#include "engine/core/error.h"
 
 namespace pushbench {
 
@@ -21,7 +24,11 @@ Pose2 marker_pose(const CameraModel& m, const std::array<Vec2, 4>& px) {
 
 AprilTagTracker::AprilTagTracker(std::unique_ptr<FrameSource> source, CameraModel model, MarkerIds ids,
                                  CameraTrackerOptions options)
-    : source_(std::move(source)), model_(model), ids_(ids), opt_(options), detector_(options.detector) {}
+    : source_(std::move(source)), model_(model), ids_(ids), opt_(options), detector_(options.detector) {
+  if (ids.robot == ids.object || ids.robot == ids.goal || ids.object == ids.goal)
+    throw InputError("marker IDs must all differ: robot " + std::to_string(ids.robot) + ", object " +
+                     std::to_string(ids.object) + ", goal " + std::to_string(ids.goal));
+}
 
 void AprilTagTracker::set_goal(Vec2 p) {
   if (on_goal_) on_goal_(p);

@@ -137,5 +137,35 @@ for f in demo-strategy.png demo-trajectories.png demo.mp4 demo.md; do check_file
 if grep -qE '^\| ours \| \(0.40, 0.00\) \|' "$tmp/demo/demo.md" && [ "$(grep -c '^| dipole' "$tmp/demo/demo.md")" -eq 3 ]; then
   passes=$((passes + 1)); else echo "FAIL: demo.md lacks the six runs"; sed 's/^/  | /' "$tmp/demo/demo.md"; fails=$((fails + 1)); fi
 
+# --- camera in the loop (issue 5) ---
+expect 0 'SUCCESS' "$PB" deliver --scene fig10 --object disk --method dipole --goal=0.25,0.1 --start F --tracker camera --camera-video "$tmp/clip.mp4" --track-log "$tmp/live.csv" --time-limit 30
+expect 0 'exact calibration' "$PB" calibrate --scene fig10 --exact --out "$tmp/sim.json" --frame "$tmp/cam0.png"
+expect 0 'frames' "$PB" track --camera "$tmp/clip.mp4" --calibration "$tmp/sim.json"
+"$PB" track --camera "$tmp/clip.mp4" --calibration "$tmp/sim.json" > "$tmp/replay.csv" 2>/dev/null
+# the clip read back gives the poses the live tracker saw, within 1 mm
+awk -F, 'NR==FNR { if (FNR>1 && $9==1) { rx[$1]=$3; ry[$1]=$4 } if (FNR>1 && $10==1) { ox[$1]=$6; oy[$1]=$7 } next }
+  FNR>1 { k=$1; if ($3==0 && (k in rx)) d=sqrt(($4-rx[k])^2+($5-ry[k])^2); else if ($3==1 && (k in ox)) d=sqrt(($4-ox[k])^2+($5-oy[k])^2); else next; n++; if (d>m) m=d }
+  END { exit !(n > 400 && m < 0.001) }' "$tmp/live.csv" "$tmp/replay.csv" && passes=$((passes + 1)) || { echo "FAIL: replayed poses differ by 1 mm or more"; fails=$((fails + 1)); }
+expect 0 '"detections":\[\{"id":0,"family":"tag36h11","corners":\[\[[0-9.]+,[0-9.]+\],' "$PB" track --camera "$tmp/clip.mp4" --frames 1 --json
+# a still image (a frame of the clip saved as PNG): IDs and corners
+expect 0 '"detections":\[\{"id":[0-9]+,"family":"tag36h11","corners"' "$PB" track --json "$tmp/cam0.png"
+expect 0 'id 1 tag36h11 margin' "$PB" track "$tmp/cam0.png"
+# bad input: one clear line, exit 2
+echo "not an image" > "$tmp/junk.jpg"
+expect 2 'junk.jpg: not an image' "$PB" track "$tmp/junk.jpg"
+expect 2 'no such image' "$PB" track "$tmp/none.jpg"
+expect 2 'no such video' "$PB" track --camera "$tmp/none.mp4"
+expect 2 'no such camera device|cannot open the camera' "$PB" track --camera /dev/video97
+expect 2 'cannot open' "$PB" track --camera "$tmp/clip.mp4" --calibration "$tmp/none.json"
+echo '{"width": 960, "height": 720, "fx": 800}' > "$tmp/badcal.json"
+expect 2 'badcal.json: fy: missing' "$PB" track --camera "$tmp/clip.mp4" --calibration "$tmp/badcal.json"
+one_line_error "$PB" track --camera "$tmp/clip.mp4" --calibration "$tmp/badcal.json"
+expect 2 "family 'tag16h5' is refused" "$PB" track --family tag16h5 "$tmp/f10.png"
+expect 2 "tracker: must be 'truth' or 'camera'" "$PB" deliver --object disk --method dipole --tracker sonar
+sed 's/"marker_id": 2/"marker_id": 0/' "$ASSETS/scenes/fig10.json" > "$tmp/dup_ids.json"
+expect 2 'goal.marker_id: must differ from robot.marker_id' "$PB" deliver --scene "$tmp/dup_ids.json" --object disk --method dipole --tracker camera
+sed 's/"id": 1,/"id": 0,/' "$ASSETS/objects/disk.json" > "$tmp/disk0.json"
+expect 2 'marker IDs must all differ' "$PB" deliver --scene fig10 --object "$tmp/disk0.json" --method dipole --tracker camera
+
 echo "$passes passed, $fails failed"
 [ "$fails" -eq 0 ]

@@ -114,3 +114,68 @@ TEST(CameraTracking, ADeliveryIsTrackedAccuratelyWithFullRecall) {
 
 }  // namespace
 }  // namespace pushbench::render
+
+namespace pushbench::render {
+namespace {
+
+TEST(CameraTracking, CoveringTheRobotMarkerStopsTheRobotAndTheDeliveryThenCompletes) {
+  const SceneDef scene = test::scene("fig10");
+  const ObjectDef obj = test::object("disk");
+  CameraRig cr = make_camera_rig(scene, obj, {{{0.1, 0.1}, 0.0}, {-0.05, 0.1}}, 11);
+  Rig& rig = *cr.rig;
+  const double t_cover = rig.time() + 3.0;
+  bool covered = false;
+  double last_fresh = -1.0, stopped_at = -1.0, last_fresh_covered = -1.0;
+  Pose2 prev = rig.world().robot_pose();
+  double prev_t = rig.time();
+  rig.set_tick_observer([&](const Rig& r) {
+    const Pose2 now = r.world().robot_pose();
+    const double speed = norm(now.p - prev.p) / std::max(1e-9, r.time() - prev_t);
+    if (r.state().robot_fresh) last_fresh = r.time();
+    if (!covered && r.time() >= t_cover) {
+      // Hide the robot's marker for 0.5 s under an 8 cm square.
+      const Vec2 c = now.p;
+      cr.camera->occlude({c + Vec2{-0.04, -0.04}, c + Vec2{0.04, -0.04}, c + Vec2{0.04, 0.04}, c + Vec2{-0.04, 0.04}},
+                         r.time() + 0.5);
+      covered = true;
+    }
+    if (covered && last_fresh_covered < 0 && !r.state().robot_fresh) last_fresh_covered = last_fresh;
+    // The robot stood still over the tick that ended now: it stopped at the tick before.
+    if (covered && last_fresh_covered > 0 && stopped_at < 0 && speed < 1e-3) stopped_at = prev_t;
+    prev = now;
+    prev_t = r.time();
+  });
+  rig.tracker().set_goal({0.5, 0.35});
+  DipoleParams p;
+  p.time_limit = 60.0;
+  const DeliveryResult res = deliver_dipole(rig, {0.5, 0.35}, p);
+  rig.set_tick_observer(nullptr);
+  ASSERT_TRUE(covered) << "the delivery ended before the cover";
+  EXPECT_GE(rig.deadman_stops(), 1);
+  EXPECT_GT(rig.deadman_time(), 0.3) << "the job paused while the marker was hidden";
+  ASSERT_GT(stopped_at, 0.0);
+  // The robot stands still within 100 ms of the last fresh pose of its marker.
+  EXPECT_LE(stopped_at - last_fresh_covered, 0.1 + 1e-6) << "stopped " << stopped_at - last_fresh_covered
+                                                         << " s after the last fresh pose";
+  EXPECT_GT(stopped_at - last_fresh_covered, 0.05) << "not before the deadman's 100 ms";
+  EXPECT_TRUE(res.success()) << outcome_name(res.outcome);
+  EXPECT_FALSE(rig.tracking_lost());
+}
+
+TEST(CameraTracking, TrackingLostForTooLongFailsTheQuery) {
+  const SceneDef scene = test::scene("fig10");
+  const ObjectDef obj = test::object("disk");
+  CameraRig cr = make_camera_rig(scene, obj, {{{0.1, 0.1}, 0.0}, {-0.05, 0.1}}, 11);
+  Rig& rig = *cr.rig;
+  rig.set_deadman(0.1, 1.0);
+  // The whole table hidden from now on.
+  cr.camera->occlude({{-1, -1}, {1, -1}, {1, 1}, {-1, 1}}, 1e9);
+  DipoleParams p;
+  p.time_limit = 60.0;
+  const DeliveryResult res = deliver_dipole(rig, {0.5, 0.35}, p);
+  EXPECT_EQ(res.outcome, Outcome::kTrackingLost);
+  EXPECT_LT(res.time, 3.0) << "the query fails soon after the give-up time (1 s), without a hang";
+}
+
+}  // namespace
+}  // namespace pushbench::render

@@ -1,0 +1,171 @@
+// pushbench track: the camera tracker on its own. On still images it prints each detection's
+// ID and corners (pixels); on a camera or video (--camera) the marker poses per frame, on the
+// table when a calibration is given.
+#include <spdlog/spdlog.h>
+
+#include <cstdio>
+#include <iostream>
+#include <memory>
+
+#include "app/cli.h"
+#include "engine/core/atomic_file.h"
+#include "engine/scene/assets.h"
+#include "engine/tracking/apriltag_tracker.h"
+#include "engine/tracking/camera_model.h"
+#include "engine/tracking/tag_detector.h"
+#include "render/camera_renderer.h"
+#include "render/image_io.h"
+#include "render/video_source.h"
+
+namespace pushbench::app {
+
+namespace {
+
+struct TrackOptions {
+  std::vector<std::string> images;
+  std::string camera;
+  std::string calibration;
+  std::string family = "tag36h11";
+  float decimate = 1.0f;
+  long max_frames = 0;
+  bool json = false;
+};
+
+// Keys in the documented order: id, family, corners, margin (then pose, with a calibration).
+using ojson = nlohmann::ordered_json;
+
+ojson detection_json(const TagDetection& d, const CameraModel* model) {
+  ojson corners = ojson::array();
+  for (Vec2 c : d.corners) corners.push_back({c.x, c.y});
+  ojson j;
+  j["id"] = d.id;
+  j["family"] = d.family;
+  j["corners"] = corners;
+  j["margin"] = d.margin;
+  if (model) {
+    const Pose2 p = marker_pose(*model, d.corners);
+    j["pose"] = {{"x", p.p.x}, {"y", p.p.y}, {"theta", p.theta}};
+  }
+  return j;
+}
+
+int run_track(const TrackOptions& o) {
+  if (o.images.empty() == o.camera.empty()) throw InputError("give image files, or --camera SOURCE (not both)");
+  DetectorOptions dopt;
+  dopt.family = o.family;
+  dopt.decimate = o.decimate;
+  TagDetector detector(dopt);
+  std::unique_ptr<CameraModel> model;
+  if (!o.calibration.empty()) model = std::make_unique<CameraModel>(load_calibration(o.calibration));
+  if (!o.images.empty()) {
+    for (const std::string& path : o.images) {
+      const GrayImage img = render::read_gray(path);
+      const auto found = detector.detect(img);
+      if (o.json) {
+        ojson j;
+        j["detections"] = ojson::array();
+        for (const auto& d : found) j["detections"].push_back(detection_json(d, model.get()));
+        std::cout << j.dump() << "\n";
+      } else {
+        std::printf("%s: %zu detections\n", path.c_str(), found.size());
+        for (const auto& d : found)
+          std::printf("  id %d %s margin %.1f corners (%.2f, %.2f) (%.2f, %.2f) (%.2f, %.2f) (%.2f, %.2f)\n", d.id,
+                      d.family.c_str(), d.margin, d.corners[0].x, d.corners[0].y, d.corners[1].x, d.corners[1].y,
+                      d.corners[2].x, d.corners[2].y, d.corners[3].x, d.corners[3].y);
+      }
+    }
+    return kOk;
+  }
+  render::VideoSource source(o.camera);
+  if (!o.json) std::printf(model ? "frame,time,id,x,y,theta\n" : "frame,time,id,u,v,margin\n");
+  GrayImage frame;
+  long n = 0;
+  for (; (o.max_frames <= 0 || n < o.max_frames) && source.grab(0.0, frame); ++n) {
+    if (model && (frame.width != model->width || frame.height != model->height))
+      throw InputError(o.calibration + ": calibrated for " + std::to_string(model->width) + "x" +
+                       std::to_string(model->height) + " px, the frames are " + std::to_string(frame.width) + "x" +
+                       std::to_string(frame.height));
+    const auto found = detector.detect(frame);
+    if (o.json) {
+      ojson j;
+      j["frame"] = n;
+      j["time"] = frame.time;
+      j["detections"] = ojson::array();
+      for (const auto& d : found) j["detections"].push_back(detection_json(d, model.get()));
+      std::cout << j.dump() << "\n";
+    } else {
+      for (const auto& d : found) {
+        if (model) {
+          const Pose2 p = marker_pose(*model, d.corners);
+          std::printf("%ld,%.4f,%d,%.5f,%.5f,%.5f\n", n, frame.time, d.id, p.p.x, p.p.y, p.theta);
+        } else {
+          std::printf("%ld,%.4f,%d,%.2f,%.2f,%.1f\n", n, frame.time, d.id, d.centre.x, d.centre.y, d.margin);
+        }
+      }
+    }
+  }
+  if (n == 0) throw InputError(o.camera + ": no frames could be read");
+  spdlog::info("{} frames", n);
+  return kOk;
+}
+
+struct CalibrateOptions {
+  std::string scene = "default";
+  std::string object = "L-shape";
+  std::string out;
+  std::string frame;
+  bool exact = false;
+};
+
+int run_calibrate(const CalibrateOptions& o) {
+  if (o.out.empty()) throw InputError("--out: required");
+  if (!o.exact)
+    throw InputError("only --exact (the simulated camera's own calibration) is available; calibrating a real "
+                     "camera from a board is not built yet");
+  const SceneDef scene = load_scene(resolve_asset(o.scene, "scenes"));
+  write_file_atomically(o.out, calibration_json(ceiling_camera(scene.camera)));
+  std::printf("wrote %s (exact calibration of scene %s's simulated camera)\n", o.out.c_str(), scene.name.c_str());
+  if (!o.frame.empty()) {
+    // One simulated camera frame of the scene's default start: markers at known places.
+    const ObjectDef object = load_object(resolve_asset(o.object, "objects"));
+    World world(scene, object, scene.start);
+    SceneView v = make_world_view(world);
+    v.notes.has_goal = true;
+    v.notes.goal = scene.goal;
+    render::CameraRenderer cam(scene.camera);
+    GrayImage g;
+    cam.render(v, 0.0, g);
+    render::Image img(g.width, g.height);
+    for (size_t i = 0; i < g.pixels.size(); ++i)
+      img.rgba[4 * i] = img.rgba[4 * i + 1] = img.rgba[4 * i + 2] = g.pixels[i], img.rgba[4 * i + 3] = 255;
+    render::write_png(o.frame, img);
+    std::printf("wrote %s (simulated camera frame, %d x %d px)\n", o.frame.c_str(), g.width, g.height);
+  }
+  return kOk;
+}
+
+}  // namespace
+
+void register_track(CLI::App& app, Action& action) {
+  auto o = std::make_shared<TrackOptions>();
+  CLI::App* c = app.add_subcommand("track", "AprilTag detections on still images (ID, corners in pixels), or marker "
+                                            "poses per frame from --camera /dev/videoN or a video file.");
+  c->add_option("images", o->images, "Image files");
+  c->add_option("--camera", o->camera, "Camera device (/dev/videoN or N) or video file");
+  c->add_option("--calibration", o->calibration, "Calibration JSON: poses on the table instead of pixels");
+  c->add_option("--family", o->family, "AprilTag family")->capture_default_str();
+  c->add_option("--decimate", o->decimate, "quad_decimate: >1 is faster, less precise")->capture_default_str();
+  c->add_option("--frames", o->max_frames, "Stop after this many frames (0 = all)");
+  c->add_flag("--json", o->json, "JSON lines instead of text/CSV");
+  c->callback([o, &action] { action = [o] { return run_track(*o); }; });
+  auto k = std::make_shared<CalibrateOptions>();
+  CLI::App* cal = app.add_subcommand("calibrate", "Write a camera calibration (intrinsics, distortion, table homography).");
+  cal->add_option("--scene", k->scene, "Scene whose simulated camera to calibrate")->capture_default_str();
+  cal->add_flag("--exact", k->exact, "The simulated camera's exact calibration");
+  cal->add_option("--out", k->out, "Calibration JSON to write")->required();
+  cal->add_option("--frame", k->frame, "Also write a simulated camera frame (PNG) of the scene's default start");
+  cal->add_option("--object", k->object, "Object in that frame")->capture_default_str();
+  cal->callback([k, &action] { action = [k] { return run_calibrate(*k); }; });
+}
+
+}  // namespace pushbench::app

@@ -1,0 +1,64 @@
+#include "render/video_source.h"
+
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+#include <opencv2/videoio.hpp>
+
+#include <chrono>
+#include <filesystem>
+
+#include "engine/core/error.h"
+
+namespace pushbench::render {
+
+struct VideoSource::Impl {
+  cv::VideoCapture cap;
+  cv::Mat bgr, grey;
+};
+
+VideoSource::VideoSource(const std::string& source) : impl_(std::make_unique<Impl>()) {
+  const bool number = !source.empty() && source.find_first_not_of("0123456789") == std::string::npos;
+  const bool device = number || source.rfind("/dev/video", 0) == 0;
+  is_file_ = !device;
+  if (is_file_ && !std::filesystem::is_regular_file(source)) throw InputError(source + ": no such video file");
+  if (device && !number && !std::filesystem::exists(source)) throw InputError(source + ": no such camera device");
+  const bool ok = number ? impl_->cap.open(std::stoi(source), cv::CAP_V4L2) : impl_->cap.open(source, device ? cv::CAP_V4L2 : cv::CAP_FFMPEG);
+  if (!ok || !impl_->cap.isOpened()) throw InputError(source + ": cannot open " + (device ? "the camera" : "the video"));
+}
+
+VideoSource::~VideoSource() = default;
+
+double VideoSource::fps() const {
+  const double f = impl_->cap.get(cv::CAP_PROP_FPS);
+  return f > 0 ? f : 30.0;
+}
+
+bool VideoSource::grab(double, GrayImage& out) {
+  if (!impl_->cap.read(impl_->bgr) || impl_->bgr.empty()) return false;
+  if (impl_->bgr.channels() == 1)
+    impl_->grey = impl_->bgr;
+  else
+    cv::cvtColor(impl_->bgr, impl_->grey, cv::COLOR_BGR2GRAY);
+  out.width = impl_->grey.cols;
+  out.height = impl_->grey.rows;
+  out.pixels.resize(static_cast<size_t>(out.width) * out.height);
+  for (int y = 0; y < out.height; ++y) std::copy_n(impl_->grey.ptr<uint8_t>(y), out.width, &out.pixels[static_cast<size_t>(y) * out.width]);
+  out.time = is_file_ ? index_ / fps()
+                      : std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
+  ++index_;
+  return true;
+}
+
+GrayImage read_gray(const std::string& path) {
+  if (!std::filesystem::is_regular_file(path)) throw InputError(path + ": no such image file");
+  const cv::Mat m = cv::imread(path, cv::IMREAD_GRAYSCALE);
+  if (m.empty()) throw InputError(path + ": not an image OpenCV can read");
+  GrayImage g;
+  g.width = m.cols;
+  g.height = m.rows;
+  g.pixels.resize(static_cast<size_t>(g.width) * g.height);
+  for (int y = 0; y < g.height; ++y) std::copy_n(m.ptr<uint8_t>(y), g.width, &g.pixels[static_cast<size_t>(y) * g.width]);
+  return g;
+}
+
+}  // namespace pushbench::render
