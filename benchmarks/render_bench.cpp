@@ -1,4 +1,4 @@
-// Rendering: the workbench view at 1280x720 with 10,000-point trajectories and 700 samples,
+// Rendering and camera tracking: the workbench view at 1280x720 with 10,000-point trajectories and 700 samples,
 // per backend; video encoding; figure generation. Compare rows of one run (shared machine).
 #include <benchmark/benchmark.h>
 
@@ -6,6 +6,9 @@
 #include <filesystem>
 
 #include "engine/control/scenario.h"
+#include "engine/deliver/dipole.h"
+#include "engine/tracking/apriltag_tracker.h"
+#include "render/camera_renderer.h"
 #include "engine/core/rng.h"
 #include "render/figures.h"
 #include "render/image_io.h"
@@ -119,4 +122,96 @@ void BM_EmptyFrame(benchmark::State& state) {
   }
 }
 BENCHMARK(BM_EmptyFrame)->Unit(benchmark::kMillisecond)->UseRealTime();
+}  // namespace
+
+// ---- camera tracking (issue 5) ----
+namespace {
+using namespace pushbench;
+using namespace pushbench::render;
+
+struct CameraScene {
+  SceneDef scene = load_setup("fig10", "L-shape").scene;
+  ObjectDef object = load_setup("fig10", "L-shape").object;
+  SceneView view;
+  CameraScene(double noise) {
+    scene.camera.noise = noise;
+    World w(scene, object, scene.start_named("A"));
+    view = make_world_view(w);
+    view.notes.has_goal = true;
+    view.notes.goal = scene.goal;
+  }
+  /// Regions around the three markers, as the tracker would ask for them.
+  std::vector<PixelRect> regions(const CameraModel& m) const {
+    std::vector<PixelRect> out;
+    for (Vec2 p : {view.robot_marker.X_WM.p, view.object_marker.X_WM.p, view.notes.goal}) {
+      const Vec2 c = m.project(p);
+      out.push_back({int(c.x) - 40, int(c.y) - 40, int(c.x) + 40, int(c.y) + 40});
+    }
+    return out;
+  }
+};
+
+void BM_CameraRender(benchmark::State& state) {
+  CameraScene s(1.0);
+  CameraRenderer cam(s.scene.camera, GlBackend::kOsMesa);
+  GrayImage frame;
+  const bool regions = state.range(0);
+  const auto rs = s.regions(cam.model());
+  for (auto _ : state) {
+    if (regions)
+      cam.render_regions(s.view, 0.0, frame, {}, rs);
+    else
+      cam.render(s.view, 0.0, frame);
+    benchmark::DoNotOptimize(frame.pixels.data());
+  }
+  state.SetLabel(regions ? "3 regions of 80x80 px" : "full 960x720 frame");
+}
+BENCHMARK(BM_CameraRender)->Arg(0)->Arg(1)->ArgName("regions")->Unit(benchmark::kMillisecond)->UseRealTime();
+
+void BM_Detect(benchmark::State& state) {
+  const double noise = static_cast<double>(state.range(0));
+  const bool regions = state.range(1);
+  CameraScene s(noise);
+  CameraRenderer cam(s.scene.camera, GlBackend::kOsMesa);
+  TagDetector det;
+  const auto rs = s.regions(cam.model());
+  // A set of frames with fresh noise, so that recall is measured over many.
+  std::vector<GrayImage> frames(8);
+  for (size_t i = 0; i < frames.size(); ++i) {
+    cam.set_seed(i + 1);
+    cam.render(s.view, 0.0, frames[i]);
+  }
+  long found = 0, tried = 0;
+  size_t i = 0;
+  for (auto _ : state) {
+    const GrayImage& f = frames[i++ % frames.size()];
+    if (regions) {
+      for (const PixelRect& r : rs) found += det.detect(f, r).size();
+    } else {
+      found += det.detect(f).size();
+    }
+    tried += 3;
+  }
+  state.counters["recall"] = static_cast<double>(found) / tried;
+  state.SetLabel(std::string(regions ? "regions" : "full frame") + ", noise " + std::to_string(int(noise)));
+}
+BENCHMARK(BM_Detect)->ArgsProduct({{0, 1, 2}, {0, 1}})->ArgNames({"noise", "regions"})->Unit(benchmark::kMillisecond);
+
+void BM_DeliverySimPerWall(benchmark::State& state) {
+  const bool camera = state.range(0);
+  Setup s = load_setup("fig10", "disk");
+  double sim = 0.0;
+  for (auto _ : state) {
+    StartPose start{{{0.1, 0.1}, 0.0}, {-0.05, 0.1}};
+    std::unique_ptr<Rig> rig = camera ? make_camera_rig(s.scene, s.object, start, 11, GlBackend::kOsMesa).rig
+                                      : std::make_unique<Rig>(s.scene, s.object, start, 11);
+    rig->tracker().set_goal({0.5, 0.35});
+    DipoleParams p;
+    p.time_limit = 60.0;
+    sim += deliver_dipole(*rig, {0.5, 0.35}, p).time;
+  }
+  state.counters["sim_s_per_wall_s"] = benchmark::Counter(sim, benchmark::Counter::kIsRate);
+  state.SetLabel(camera ? "camera tracker" : "truth tracker");
+}
+BENCHMARK(BM_DeliverySimPerWall)->Arg(0)->Arg(1)->ArgName("camera")->Unit(benchmark::kSecond)->UseRealTime()->MinTime(2.0);
 }  // namespace

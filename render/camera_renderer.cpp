@@ -34,6 +34,7 @@ struct CameraRenderer::Mats {
   cv::Mat gain;   // CV_32F view of gain_
   cv::Mat noise;  // CV_32F scratch
   cv::RNG rng{1};
+  Image rgba;     // read-back, reused
 };
 
 void CameraRenderer::set_seed(uint64_t seed) { mats_->rng = cv::RNG(seed ? seed : 1); }
@@ -127,7 +128,8 @@ void CameraRenderer::render_regions(const SceneView& v, double time, GrayImage& 
     if (want.empty()) continue;
     const PixelRect w{std::max(0, want.x0 - pad), std::max(0, want.y0 - pad), std::min(def_.width, want.x1 + pad),
                       std::min(def_.height, want.y1 + pad)};
-    const Image rgba = raster_->draw(draw(v, occluders, w));
+    raster_->draw(draw(v, occluders, w), mats_->rgba);
+    const Image& rgba = mats_->rgba;
     cv::Mat big(rgba.height, rgba.width, CV_8UC4, const_cast<uint8_t*>(rgba.rgba.data()));
     cv::Mat g_big, g, f;
     cv::cvtColor(big, g_big, cv::COLOR_RGBA2GRAY);

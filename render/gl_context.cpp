@@ -1,5 +1,6 @@
 #include "render/gl_context.h"
 
+#include <algorithm>
 #include <cstdlib>
 #include <cstring>
 
@@ -47,17 +48,21 @@ void GlContext::bind_target(int width, int height) {
     gl_.GenRenderbuffers(1, &colour_rb_);
   }
   gl_.BindFramebuffer(GL_FRAMEBUFFER, fbo_);
-  if (width != width_ || height != height_) {
+  // The storage only grows: small targets of changing size (camera regions) reuse it and draw
+  // into its lower-left corner.
+  if (width > alloc_w_ || height > alloc_h_) {
+    alloc_w_ = std::max(alloc_w_, width);
+    alloc_h_ = std::max(alloc_h_, height);
     gl_.BindRenderbuffer(GL_RENDERBUFFER, colour_rb_);
-    gl_.RenderbufferStorage(GL_RENDERBUFFER, GL_RGBA8, width, height);
+    gl_.RenderbufferStorage(GL_RENDERBUFFER, GL_RGBA8, alloc_w_, alloc_h_);
     gl_.FramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, colour_rb_);
     const GLenum status = gl_.CheckFramebufferStatus(GL_FRAMEBUFFER);
     if (status != GL_FRAMEBUFFER_COMPLETE)
       throw RenderError(std::string(backend_name(backend_)) + ": framebuffer incomplete (status " +
                         std::to_string(status) + ")");
-    width_ = width;
-    height_ = height;
   }
+  width_ = width;
+  height_ = height;
   gl_.Viewport(0, 0, width, height);
 }
 

@@ -36,7 +36,8 @@ class GlContext {
   GlBackend backend_;
   GlApi gl_;
   unsigned fbo_ = 0, colour_rb_ = 0;  // GL names
-  int width_ = 0, height_ = 0;        // px
+  int width_ = 0, height_ = 0;        // px, of the bound target
+  int alloc_w_ = 0, alloc_h_ = 0;     // px, of the renderbuffer storage
   std::vector<uint8_t> rows_;         // bottom-up read-back, kept to avoid page faults per frame
 };
 

@@ -243,6 +243,8 @@ void Rasterizer::draw(const Canvas& c, Image& out) {
   const ImDrawData* dd = ImGui::GetDrawData();
 
   gl.ClearColor(c.background.r / 255.0f, c.background.g / 255.0f, c.background.b / 255.0f, 1.0f);
+  gl.Enable(GL_SCISSOR_TEST);  // clear only the target, not all of a larger storage
+  gl.Scissor(0, 0, c.width, c.height);
   gl.Clear(GL_COLOR_BUFFER_BIT);
   gl.Enable(GL_BLEND);
   gl.BlendFunc(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA);
