@@ -11,6 +11,7 @@
 #include "engine/core/atomic_file.h"
 #include "engine/scene/assets.h"
 #include "engine/tracking/apriltag_tracker.h"
+#include "engine/tracking/calibrate.h"
 #include "engine/tracking/camera_model.h"
 #include "engine/tracking/tag_detector.h"
 #include "render/camera_renderer.h"
@@ -114,14 +115,33 @@ struct CalibrateOptions {
   std::string object = "L-shape";
   std::string out;
   std::string frame;
+  std::string image;
+  std::string board;
   bool exact = false;
 };
 
 int run_calibrate(const CalibrateOptions& o) {
   if (o.out.empty()) throw InputError("--out: required");
-  if (!o.exact)
-    throw InputError("only --exact (the simulated camera's own calibration) is available; calibrating a real "
-                     "camera from a board is not built yet");
+  if (o.exact == !o.image.empty()) throw InputError("give --exact (the simulated camera) or --image FRAME (a board)");
+  if (!o.image.empty()) {
+    // The scene's camera block gives the intrinsics; the table homography is fitted to the board.
+    const SceneDef scene = load_scene(resolve_asset(o.scene, "scenes"));
+    const std::vector<KnownMarker> board = o.board.empty() ? default_board(scene.table_size) : load_board(o.board);
+    const GrayImage img = render::read_gray(o.image);
+    CameraModel intrinsics = ceiling_camera(scene.camera);
+    if (img.width != intrinsics.width || img.height != intrinsics.height)
+      throw InputError(o.image + ": " + std::to_string(img.width) + "x" + std::to_string(img.height) +
+                       " px, but scene " + scene.name + "'s camera is " + std::to_string(intrinsics.width) + "x" +
+                       std::to_string(intrinsics.height));
+    DetectorOptions dopt;
+    dopt.family = scene.camera.family;
+    TagDetector det(dopt);
+    const CalibrationFit fit = calibrate(det.detect(img), board, intrinsics);
+    write_file_atomically(o.out, calibration_json(fit.model));
+    std::printf("wrote %s: %d board markers, corner reprojection error %.3f px rms\n", o.out.c_str(), fit.markers_used,
+                fit.rms_px);
+    return kOk;
+  }
   const SceneDef scene = load_scene(resolve_asset(o.scene, "scenes"));
   write_file_atomically(o.out, calibration_json(ceiling_camera(scene.camera)));
   std::printf("wrote %s (exact calibration of scene %s's simulated camera)\n", o.out.c_str(), scene.name.c_str());
@@ -130,6 +150,7 @@ int run_calibrate(const CalibrateOptions& o) {
     const ObjectDef object = load_object(resolve_asset(o.object, "objects"));
     World world(scene, object, scene.start);
     SceneView v = make_world_view(world);
+    for (const KnownMarker& k : default_board(scene.table_size)) v.markers.push_back({k.id, {k.at, k.angle}, k.size});
     v.notes.has_goal = true;
     v.notes.goal = scene.goal;
     render::CameraRenderer cam(scene.camera);
@@ -163,7 +184,11 @@ void register_track(CLI::App& app, Action& action) {
   cal->add_option("--scene", k->scene, "Scene whose simulated camera to calibrate")->capture_default_str();
   cal->add_flag("--exact", k->exact, "The simulated camera's exact calibration");
   cal->add_option("--out", k->out, "Calibration JSON to write")->required();
-  cal->add_option("--frame", k->frame, "Also write a simulated camera frame (PNG) of the scene's default start");
+  cal->add_option("--frame", k->frame, "With --exact: also write a simulated camera frame (PNG) of the scene's "
+                                       "default start, with the default board (IDs 10-17)");
+  cal->add_option("--image", k->image, "Calibrate from this frame of a board (intrinsics from --scene's camera)");
+  cal->add_option("--board", k->board, "Board JSON {\"markers\": [{\"id\", \"at\": [x, y], \"angle\", \"size\"}]}; "
+                                       "default: IDs 10-17, 5 cm, 15 cm inside the table's edge");
   cal->add_option("--object", k->object, "Object in that frame")->capture_default_str();
   cal->callback([k, &action] { action = [k] { return run_calibrate(*k); }; });
 }

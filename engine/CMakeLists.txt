@@ -22,7 +22,7 @@ pushbench_module(sim
   PRIVATE_DEPS box2d::box2d CGAL::CGAL)
 pushbench_module(tracking
   SOURCES tracking/truth_tracker.cpp tracking/camera_model.cpp tracking/tag_detector.cpp
-    tracking/apriltag_tracker.cpp
+    tracking/apriltag_tracker.cpp tracking/calibrate.cpp
   DEPS pushbench::sim
   PRIVATE_DEPS apriltag::apriltag apriltag::apriltag-utils Eigen3::Eigen nlohmann_json::nlohmann_json)
 pushbench_module(strategy SOURCES strategy/sample.cpp strategy/strategy.cpp strategy/regression.cpp

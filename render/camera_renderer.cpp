@@ -92,6 +92,7 @@ Canvas CameraRenderer::draw(const SceneView& v, const std::vector<Polygon>& occl
         x = e;
       }
   };
+  for (const MarkerView& m : v.markers) marker(m);
   // The goal marker lies on the table: the object and the robot hide it when over it.
   if (v.notes.has_goal && v.goal_marker_id >= 0) marker({v.goal_marker_id, {v.notes.goal, 0.0}, v.object_marker.size});
   if (!v.object_outline.empty()) c.fill(poly(subdivided(v.object_outline, 0.01)), grey(205), false);

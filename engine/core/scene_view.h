@@ -55,6 +55,7 @@ struct SceneView {
   std::vector<Vec2> robot_track;     // tracked robot positions (m)
   std::vector<Vec2> object_track;    // tracked marker positions (m)
   std::vector<SampleView> samples;   // strategy samples to overlay on the object (O frame)
+  std::vector<MarkerView> markers;   // further markers on the table (a calibration board)
   ViewNotes notes;
 };
 

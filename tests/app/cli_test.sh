@@ -141,6 +141,18 @@ if grep -qE '^\| ours \| \(0.40, 0.00\) \|' "$tmp/demo/demo.md" && [ "$(grep -c 
 expect 0 'SUCCESS' "$PB" deliver --scene fig10 --object disk --method dipole --goal=0.25,0.1 --start F --tracker camera --camera-video "$tmp/clip.mp4" --track-log "$tmp/live.csv" --time-limit 30
 expect 0 'exact calibration' "$PB" calibrate --scene fig10 --exact --out "$tmp/sim.json" --frame "$tmp/cam0.png"
 expect 0 'frames' "$PB" track --camera "$tmp/clip.mp4" --calibration "$tmp/sim.json"
+# calibrating from the board in that frame recovers the camera: poses agree with the exact one
+expect 0 'wrote .*board.json: 8 board markers, corner reprojection error 0\.[0-4][0-9]* px' "$PB" calibrate --scene fig10 --image "$tmp/cam0.png" --out "$tmp/board.json"
+"$PB" track --json --calibration "$tmp/board.json" "$tmp/cam0.png" > "$tmp/p_board.json" 2>/dev/null
+"$PB" track --json --calibration "$tmp/sim.json" "$tmp/cam0.png" > "$tmp/p_exact.json" 2>/dev/null
+paste -d'\n' <(grep -o '"x":[-0-9.e]*,"y":[-0-9.e]*' "$tmp/p_board.json") <(grep -o '"x":[-0-9.e]*,"y":[-0-9.e]*' "$tmp/p_exact.json") |
+  tr -d '"xy:' | awk -F, 'NR%2 { a=$1; b=$2; next } { d=sqrt((a-$1)^2+(b-$2)^2); if (d>m) m=d; n++ } END { exit !(n >= 10 && m < 0.001) }' \
+  && passes=$((passes + 1)) || { echo "FAIL: board calibration poses differ from the exact calibration by 1 mm or more"; fails=$((fails + 1)); }
+echo '{"markers": [{"id": 50, "at": [0, 0]}, {"id": 51, "at": [0.1, 0]}, {"id": 52, "at": [0, 0.1]}, {"id": 53, "at": [0.1, 0.1]}]}' > "$tmp/otherboard.json"
+expect 2 'found 0 board markers, need 4 \(missing: 50, 51, 52, 53\)' "$PB" calibrate --scene fig10 --image "$tmp/cam0.png" --board "$tmp/otherboard.json" --out "$tmp/nob.json"
+expect 2 'f10.png: 1200x867 px, but scene fig10' "$PB" calibrate --scene fig10 --image "$tmp/f10.png" --out "$tmp/nob.json"
+echo '{"markers": [{"id": 3, "at": [0, 0]}, {"id": 3, "at": [1, 0]}]}' > "$tmp/dupboard.json"
+expect 2 'dupboard.json: markers\[1\]: id 3 appears twice' "$PB" calibrate --scene fig10 --image "$tmp/cam0.png" --board "$tmp/dupboard.json" --out "$tmp/x.json"
 "$PB" track --camera "$tmp/clip.mp4" --calibration "$tmp/sim.json" > "$tmp/replay.csv" 2>/dev/null
 # the clip read back gives the poses the live tracker saw, within 1 mm
 awk -F, 'NR==FNR { if (FNR>1 && $9==1) { rx[$1]=$3; ry[$1]=$4 } if (FNR>1 && $10==1) { ox[$1]=$6; oy[$1]=$7 } next }

@@ -1,0 +1,36 @@
+// Calibration of a camera over the table from one frame showing markers at known places.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "engine/tracking/camera_model.h"
+#include "engine/tracking/tag_detector.h"
+
+namespace pushbench {
+
+/// A marker of a calibration board: where it lies on the table.
+struct KnownMarker {
+  int id = -1;
+  Vec2 at;            // centre, W (m)
+  double angle = 0;   // heading, W (rad)
+  double size = 0.05; // side of the black square (m)
+};
+
+/// Board file (JSON): {"markers": [{"id": 10, "at": [x, y], "angle": a, "size": s}, ...]}.
+std::vector<KnownMarker> load_board(const std::string& path);
+/// Eight 5 cm markers (IDs 10-17) around the table's edge, 15 cm in from it.
+std::vector<KnownMarker> default_board(Vec2 table_size);
+
+struct CalibrationFit {
+  CameraModel model;
+  int markers_used = 0;
+  double rms_px = 0.0;  // corner reprojection error (px)
+};
+/// Fits the table homography from the corners of every board marker detected (at least 4
+/// markers), keeping `intrinsics`' focal lengths, principal point and distortion. Throws
+/// InputError when fewer than 4 board markers are found, naming the ones missing.
+CalibrationFit calibrate(const std::vector<TagDetection>& detections, const std::vector<KnownMarker>& board,
+                         const CameraModel& intrinsics);
+
+}  // namespace pushbench
