@@ -32,7 +32,7 @@ struct CameraDef {
   int width = 960;         // px
   int height = 720;        // px
   double fps = 30.0;       // Hz; also the control rate
-  double height_m = 1.6;   // lens above the table (m)
+  double height_m = 1.8;   // lens above the table (m): the view reaches 13 cm past a 1.3 m table
   double fov_deg = 60.0;   // horizontal field of view (deg)
   double latency = 0.030;  // frame delay (s)
   double noise = 1.0;      // sensor noise sigma (grey levels)

@@ -17,8 +17,10 @@ Pose2 marker_pose(const CameraModel& m, const std::array<Vec2, 4>& px) {
   const double den = cross(d1, d2);
   const Vec2 centre = std::abs(den) > 1e-12 ? c[0] + d1 * (cross(c[1] - c[0], d2) / den)
                                             : (c[0] + c[1] + c[2] + c[3]) * 0.25;
-  // In the library's corner order, 0 -> 1 and 3 -> 2 run along the marker's +x axis.
-  const Vec2 x_axis = (c[1] - c[0]) + (c[2] - c[3]);
+  // In the library's corner order, 0 -> 1 and 3 -> 2 run along the marker's +x axis, 0 -> 3 and
+  // 1 -> 2 along +y; all four edges, the +y ones turned by -90 degrees, average the heading.
+  const Vec2 y_edges = (c[3] - c[0]) + (c[2] - c[1]);
+  const Vec2 x_axis = (c[1] - c[0]) + (c[2] - c[3]) + Vec2{y_edges.y, -y_edges.x};
   return {centre, std::atan2(x_axis.y, x_axis.x)};
 }
 
