@@ -173,7 +173,9 @@ void BM_Detect(benchmark::State& state) {
   const bool regions = state.range(1);
   CameraScene s(noise);
   CameraRenderer cam(s.scene.camera, GlBackend::kOsMesa);
-  TagDetector det;
+  DetectorOptions dopt;
+  dopt.sigma = static_cast<float>(state.range(2)) / 10.0f;
+  TagDetector det(dopt);
   const auto rs = s.regions(cam.model());
   // A set of frames with fresh noise, so that recall is measured over many.
   std::vector<GrayImage> frames(8);
@@ -193,9 +195,10 @@ void BM_Detect(benchmark::State& state) {
     tried += 3;
   }
   state.counters["recall"] = static_cast<double>(found) / tried;
-  state.SetLabel(std::string(regions ? "regions" : "full frame") + ", noise " + std::to_string(int(noise)));
+  state.SetLabel(std::string(regions ? "regions" : "full frame") + ", noise " + std::to_string(int(noise)) +
+                 ", quad_sigma " + std::to_string(dopt.sigma).substr(0, 3));
 }
-BENCHMARK(BM_Detect)->ArgsProduct({{0, 1, 2}, {0, 1}})->ArgNames({"noise", "regions"})->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_Detect)->ArgsProduct({{0, 1, 2}, {0, 1}, {0, 8}})->ArgNames({"noise", "regions", "sigma10"})->Unit(benchmark::kMillisecond);
 
 void BM_DeliverySimPerWall(benchmark::State& state) {
   const bool camera = state.range(0);

@@ -26,7 +26,16 @@ Pose2 marker_pose(const CameraModel& m, const std::array<Vec2, 4>& px) {
 
 AprilTagTracker::AprilTagTracker(std::unique_ptr<FrameSource> source, CameraModel model, MarkerIds ids,
                                  CameraTrackerOptions options)
-    : source_(std::move(source)), model_(model), ids_(ids), opt_(options), detector_(options.detector) {
+    : source_(std::move(source)),
+      model_(model),
+      ids_(ids),
+      opt_(options),
+      detector_(options.detector),
+      region_detector_([&] {
+        DetectorOptions d = options.detector;
+        d.sigma = options.region_sigma;
+        return d;
+      }()) {
   if (ids.robot == ids.object || ids.robot == ids.goal || ids.object == ids.goal)
     throw InputError("marker IDs must all differ: robot " + std::to_string(ids.robot) + ", object " +
                      std::to_string(ids.object) + ", goal " + std::to_string(ids.goal));
@@ -93,7 +102,7 @@ TrackedState AprilTagTracker::update(double now) {
       const Track& t = track_[k];
       if (!t.known || frame_.time - t.seen_at > opt_.reacquire_after) continue;
       ++stats_.region_detections;
-      for (const TagDetection& d : detector_.detect(frame_, region_for(t, frame_.time - t.seen_at)))
+      for (const TagDetection& d : region_detector_.detect(frame_, region_for(t, frame_.time - t.seen_at)))
         if (d.id == id_of[k]) by_id[d.id].push_back(d);
     }
   }

@@ -29,6 +29,11 @@ struct CameraTrackerOptions {
   double region_margin = 24.0;  // px around the predicted marker square
   double reacquire_after = 0.5; // s without a marker: accept it anywhere again
   bool regions = true;          // false: always detect on the full frame
+  // Gaussian blur (quad_sigma, px) for region detection. 0.8 cuts the time per noisy region
+  // about threefold at full recall, but the 95th-percentile heading error of a delivery grows
+  // from 0.37 to 0.46 deg (bound 0.5): off by default. The full-frame search keeps the
+  // detector's own sigma, since there the blur loses the small markers.
+  float region_sigma = 0.0f;
 };
 
 /// Counters for benchmarks and tests.
@@ -71,7 +76,8 @@ class AprilTagTracker final : public Tracker {
   CameraModel model_;
   MarkerIds ids_;
   CameraTrackerOptions opt_;
-  TagDetector detector_;
+  TagDetector detector_;         // full frame
+  TagDetector region_detector_;  // regions
   Track track_[3];
   TrackedState state_;
   GrayImage frame_;
