@@ -162,6 +162,9 @@ expect 0 '"detections":\[\{"id":0,"family":"tag36h11","corners":\[\[[0-9.]+,[0-9
 # a still image (a frame of the clip saved as PNG): IDs and corners
 expect 0 '"detections":\[\{"id":[0-9]+,"family":"tag36h11","corners"' "$PB" track --json "$tmp/cam0.png"
 expect 0 'id 1 tag36h11 margin' "$PB" track "$tmp/cam0.png"
+# every job runs with the camera tracker
+expect 0 'wrote .*cam3.csv: 3 samples' "$PB" collect --object disk --samples 3 --no-sync --tracker camera --out "$tmp/cam3.csv"
+expect 0 '\| F \| [0-9]+ \| - \|' "$PB" experiment table --tracker camera --objects disk --starts F --trials 1 --methods dipole --strategies "$tmp/s" --out "$tmp/tcam"
 # bad input: one clear line, exit 2
 echo "not an image" > "$tmp/junk.jpg"
 expect 2 'junk.jpg: not an image' "$PB" track "$tmp/junk.jpg"
