@@ -156,10 +156,7 @@ int run_calibrate(const CalibrateOptions& o) {
     render::CameraRenderer cam(scene.camera);
     GrayImage g;
     cam.render(v, 0.0, g);
-    render::Image img(g.width, g.height);
-    for (size_t i = 0; i < g.pixels.size(); ++i)
-      img.rgba[4 * i] = img.rgba[4 * i + 1] = img.rgba[4 * i + 2] = g.pixels[i], img.rgba[4 * i + 3] = 255;
-    render::write_png(o.frame, img);
+    render::write_png(o.frame, render::to_image(g));
     std::printf("wrote %s (simulated camera frame, %d x %d px)\n", o.frame.c_str(), g.width, g.height);
   }
   return kOk;

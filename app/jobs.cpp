@@ -8,6 +8,7 @@
 #include "engine/core/atomic_file.h"
 #include "engine/core/error.h"
 #include "render/camera_renderer.h"
+#include "render/image_io.h"
 #include "render/sink.h"
 #include "engine/collect/collect.h"
 #include "engine/deliver/dipole.h"
@@ -41,12 +42,7 @@ DeliveryResult run_delivery(const Setup& setup, const StartPose& start, Vec2 goa
     rig_ptr->set_tick_observer([=, &log](const Rig& r) mutable {
       if (rec) rec->tick(r.time(), r.state().X_WR.p, r.state().X_WO.p, [&r] { return make_scene_view(r); });
       const GrayImage& f = tracker->last_frame();
-      if (sink && f.width > 0) {
-        render::Image img(f.width, f.height);
-        for (size_t i = 0; i < f.pixels.size(); ++i)
-          img.rgba[4 * i] = img.rgba[4 * i + 1] = img.rgba[4 * i + 2] = f.pixels[i], img.rgba[4 * i + 3] = 255;
-        sink->write(img);
-      }
+      if (sink && f.width > 0) sink->write(render::to_image(f));
       if (logging) {
         const TrackedState& s = r.state();
         char line[256];

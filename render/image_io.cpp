@@ -72,6 +72,16 @@ Image read_image(const std::string& path) {
   return img;
 }
 
+Image to_image(const GrayImage& g) {
+  Image img(g.width, g.height);
+  for (size_t i = 0; i < g.pixels.size(); ++i) {
+    uint8_t* p = &img.rgba[4 * i];
+    p[0] = p[1] = p[2] = g.pixels[i];
+    p[3] = 255;
+  }
+  return img;
+}
+
 uint64_t image_hash(const Image& img) {
   Fnv1a h;
   h.add(&img.width, sizeof img.width);

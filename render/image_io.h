@@ -5,6 +5,7 @@
 #include <string>
 #include <vector>
 
+#include "engine/tracking/frame.h"
 #include "render/image.h"
 
 namespace pushbench::render {
@@ -15,6 +16,9 @@ std::string encode_png(const Image& image, double dpi = 0.0);
 void write_png(const std::string& path, const Image& image, double dpi = 0.0);
 /// Reads a PNG (or any format OpenCV reads) as RGBA; throws InputError naming the path.
 Image read_image(const std::string& path);
+
+/// A grey camera frame as an RGBA image (to write it as PNG or video).
+Image to_image(const GrayImage& grey);
 
 /// FNV-1a of size and pixels: the exact-match check of snapshot tests.
 uint64_t image_hash(const Image& image);

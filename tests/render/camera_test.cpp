@@ -32,12 +32,7 @@ TEST(Camera, RenderedMarkersDecodeToTheirIds) {
   for (const auto& d : found) ids.push_back(d.id);
   std::sort(ids.begin(), ids.end());
   EXPECT_EQ(ids, (std::vector<int>{scene.robot.marker_id, obj.marker.id, scene.goal_marker_id}));
-  if (std::getenv("PUSHBENCH_DUMP")) {
-    Image img(frame.width, frame.height);
-    for (size_t i = 0; i < frame.pixels.size(); ++i)
-      img.rgba[4 * i] = img.rgba[4 * i + 1] = img.rgba[4 * i + 2] = frame.pixels[i], img.rgba[4 * i + 3] = 255;
-    write_png("/tmp/camera_frame.png", img);
-  }
+  if (std::getenv("PUSHBENCH_DUMP")) write_png("/tmp/camera_frame.png", to_image(frame));
   for (const auto& d : found) {
     // Corners in the library's order: unprojected, 0 -> 1 runs along the marker's +x axis.
     std::array<Vec2, 4> c;

@@ -9,7 +9,6 @@
 #include "engine/deliver/dipole.h"
 #include "engine/tracking/apriltag_tracker.h"
 #include "render/camera_renderer.h"
-#include "render/image_io.h"
 #include "render_test_util.h"
 
 namespace pushbench::render {
@@ -76,13 +75,6 @@ TEST(CameraTracking, ADeliveryIsTrackedAccuratelyWithFullRecall) {
       ++robot_seen;
       pos_err.push_back(norm(s.X_WR.p - it->second.first.p));
       head_err.push_back(std::abs(wrap_angle(s.X_WR.theta - it->second.first.theta)));
-    }
-    if (!s.object_fresh && std::getenv("PUSHBENCH_DUMP") && frames > 200) {
-      const GrayImage& f = cr.tracker->last_frame();
-      Image img(f.width, f.height);
-      for (size_t i = 0; i < f.pixels.size(); ++i)
-        img.rgba[4 * i] = img.rgba[4 * i + 1] = img.rgba[4 * i + 2] = f.pixels[i], img.rgba[4 * i + 3] = 255;
-      write_png("/tmp/lost.png", img);
     }
     if (s.object_fresh) {
       ++object_seen;
