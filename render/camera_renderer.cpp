@@ -54,6 +54,13 @@ CameraRenderer::CameraRenderer(const CameraDef& def, GlBackend backend)
 
 CameraRenderer::~CameraRenderer() = default;
 
+const TagPattern& CameraRenderer::pattern(int id) const {
+  // tag_pattern() builds the whole family each call: keep each marker's cells once drawn.
+  auto it = patterns_.find(id);
+  if (it == patterns_.end()) it = patterns_.emplace(id, tag_pattern(def_.family, id)).first;
+  return it->second;
+}
+
 Canvas CameraRenderer::draw(const SceneView& v, const std::vector<Polygon>& occluders, PixelRect window) const {
   if (window.empty()) window = {0, 0, def_.width, def_.height};
   Canvas c;
@@ -74,7 +81,7 @@ Canvas CameraRenderer::draw(const SceneView& v, const std::vector<Polygon>& occl
   for (const Polygon& o : v.obstacles) c.fill(poly(subdivided(o, 0.02)), grey(110), false);
   auto marker = [&](const MarkerView& m) {
     if (m.size <= 0.0 || m.id < 0) return;
-    const TagPattern t = tag_pattern(def_.family, m.id);
+    const TagPattern& t = pattern(m.id);
     const double cell = m.size / t.border_width;  // the marker's size is its black square
     const double half = 0.5 * t.width * cell;
     auto at = [&](int cx, int cy) { return m.X_WM.transform({-half + cx * cell, half - cy * cell}); };

@@ -5,6 +5,7 @@
 #pragma once
 
 #include <deque>
+#include <map>
 #include <memory>
 
 #include "engine/control/rig.h"
@@ -13,6 +14,7 @@
 #include "engine/sim/world.h"
 #include "engine/tracking/camera_model.h"
 #include "engine/tracking/frame.h"
+#include "engine/tracking/tag_detector.h"
 #include "render/backend.h"
 #include "render/canvas.h"
 
@@ -46,6 +48,8 @@ class CameraRenderer {
   struct Mats;
   std::vector<float> gain_;  // vignetting per pixel
   std::unique_ptr<Mats> mats_;
+  const TagPattern& pattern(int id) const;
+  mutable std::map<int, TagPattern> patterns_;  // by marker id
 };
 
 /// A FrameSource over a simulated world: renders at each grab and delivers frames `latency` late.

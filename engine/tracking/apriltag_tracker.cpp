@@ -76,10 +76,8 @@ bool AprilTagTracker::accept(Track& t, const Pose2& pose, double time) {
     // Smoothed velocity for the region prediction.
     const Vec2 v = (pose.p - t.pose.p) / dt;
     t.velocity = t.velocity * 0.5 + v * 0.5;
-    t.omega = wrap_angle(pose.theta - t.pose.theta) / dt;
   } else {
     t.velocity = {};
-    t.omega = 0.0;
   }
   t.known = true;
   t.pose = pose;

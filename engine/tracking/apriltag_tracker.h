@@ -65,7 +65,6 @@ class AprilTagTracker final : public Tracker {
     bool known = false;
     Pose2 pose;                 // W
     Vec2 velocity;              // m/s
-    double omega = 0.0;         // rad/s
     double seen_at = -1e9;      // s
     std::array<Vec2, 4> corners;  // px, last detection
   };
