@@ -47,7 +47,7 @@ int run_collect(const CollectOptions& o) {
   render::FrameRecorder recorder(recorder_options(o.render));  // fails now on a bad output
   spdlog::info("seed {}", o.seed);
   check_tracker(o.tracker);
-  std::unique_ptr<Rig> rig_ptr = make_rig(o.tracker, setup.scene, setup.object, start, o.seed, o.render.gl);
+  std::unique_ptr<Rig> rig_ptr = make_rig(o.tracker, setup.scene, setup.object, start, o.seed);
   Rig& rig = *rig_ptr;
   if (o.render.video.size() || o.render.frames.size()) record_rig(rig, recorder);
   CollectParams params = collect_params_for(setup.object);

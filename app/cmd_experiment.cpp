@@ -113,9 +113,9 @@ void add_outputs(ExperimentContext& ctx, const ExperimentOptions& o) {
   ctx.observer = trial_recorders(o.render);
   check_tracker(o.tracker);
   if (o.tracker != "truth") {
-    const std::string tracker = o.tracker, gl = o.render.gl;
-    ctx.make_rig = [tracker, gl](const SceneDef& s, const ObjectDef& obj, const StartPose& st, uint64_t seed) {
-      return make_rig(tracker, s, obj, st, seed, gl);
+    const std::string tracker = o.tracker;
+    ctx.make_rig = [tracker](const SceneDef& s, const ObjectDef& obj, const StartPose& st, uint64_t seed) {
+      return make_rig(tracker, s, obj, st, seed);
     };
   }
 }

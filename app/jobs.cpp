@@ -26,7 +26,7 @@ DeliveryResult run_delivery(const Setup& setup, const StartPose& start, Vec2 goa
   std::unique_ptr<render::FrameSink> camera_sink;
   std::string log;
   if (job.tracker == "camera") {
-    render::CameraRig cr = render::make_camera_rig(setup.scene, setup.object, start, seed, backend_of(job.gl));
+    render::CameraRig cr = render::make_camera_rig(setup.scene, setup.object, start, seed);
     rig_ptr = std::move(cr.rig);
     if (!job.camera_video.empty()) {
       // Whole frames for the video: the tracker still reads its regions.
@@ -53,7 +53,7 @@ DeliveryResult run_delivery(const Setup& setup, const StartPose& start, Vec2 goa
       ++frame;
     });
   } else {
-    rig_ptr = make_rig(job.tracker, setup.scene, setup.object, start, seed, job.gl);
+    rig_ptr = make_rig(job.tracker, setup.scene, setup.object, start, seed);
     if (recorder) record_rig(*rig_ptr, *recorder);
   }
   Rig& rig = *rig_ptr;

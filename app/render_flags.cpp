@@ -29,10 +29,10 @@ void check_tracker(const std::string& t) {
 }
 
 std::unique_ptr<Rig> make_rig(const std::string& tracker, const SceneDef& scene, const ObjectDef& object,
-                              const StartPose& start, uint64_t seed, const std::string& gl) {
+                              const StartPose& start, uint64_t seed) {
   check_tracker(tracker);
   if (tracker == "truth") return std::make_unique<Rig>(scene, object, start, seed);
-  return render::make_camera_rig(scene, object, start, seed, backend_of(gl)).rig;
+  return render::make_camera_rig(scene, object, start, seed).rig;
 }
 
 render::GlBackend backend_of(const std::string& gl) {

@@ -39,7 +39,7 @@ std::function<std::unique_ptr<TrialObserver>(const TrialSpec&)> trial_recorders(
 /// A rig for `tracker` ("truth" or "camera": AprilTag on simulated camera frames); throws
 /// InputError for another name.
 std::unique_ptr<Rig> make_rig(const std::string& tracker, const SceneDef& scene, const ObjectDef& object,
-                              const StartPose& start, uint64_t seed, const std::string& gl = "");
+                              const StartPose& start, uint64_t seed);
 /// Checks a --tracker value early; throws InputError naming the flag.
 void check_tracker(const std::string& tracker);
 

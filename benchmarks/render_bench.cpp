@@ -113,15 +113,16 @@ namespace {
 void BM_EmptyFrame(benchmark::State& state) {
   pushbench::render::Rasterizer r(pushbench::render::GlBackend::kOsMesa);
   pushbench::render::Canvas c;
-  c.width = 1280;
-  c.height = 720;
+  c.width = static_cast<int>(state.range(0));
+  c.height = static_cast<int>(state.range(1));
+  if (state.range(2)) c.fill({{0, 0}, {double(c.width), 0}, {double(c.width), double(c.height)}}, {200, 200, 200, 255}, false);
   pushbench::render::Image frame;
   for (auto _ : state) {
     r.draw(c, frame);
     benchmark::DoNotOptimize(frame.rgba.data());
   }
 }
-BENCHMARK(BM_EmptyFrame)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_EmptyFrame)->Args({1280, 720, 0})->Args({16, 16, 0})->Args({16, 16, 1})->Args({170, 170, 0})->Args({170, 170, 1})->Unit(benchmark::kMillisecond)->UseRealTime();
 }  // namespace
 
 // ---- camera tracking (issue 5) ----
@@ -153,7 +154,7 @@ struct CameraScene {
 
 void BM_CameraRender(benchmark::State& state) {
   CameraScene s(1.0);
-  CameraRenderer cam(s.scene.camera, GlBackend::kOsMesa);
+  CameraRenderer cam(s.scene.camera);
   GrayImage frame;
   const bool regions = state.range(0);
   const auto rs = s.regions(cam.model());
@@ -172,9 +173,10 @@ void BM_Detect(benchmark::State& state) {
   const double noise = static_cast<double>(state.range(0));
   const bool regions = state.range(1);
   CameraScene s(noise);
-  CameraRenderer cam(s.scene.camera, GlBackend::kOsMesa);
+  CameraRenderer cam(s.scene.camera);
   DetectorOptions dopt;
   dopt.sigma = static_cast<float>(state.range(2)) / 10.0f;
+  dopt.min_contrast = static_cast<int>(state.range(3));
   TagDetector det(dopt);
   const auto rs = s.regions(cam.model());
   // A set of frames with fresh noise, so that recall is measured over many.
@@ -196,9 +198,12 @@ void BM_Detect(benchmark::State& state) {
   }
   state.counters["recall"] = static_cast<double>(found) / tried;
   state.SetLabel(std::string(regions ? "regions" : "full frame") + ", noise " + std::to_string(int(noise)) +
-                 ", quad_sigma " + std::to_string(dopt.sigma).substr(0, 3));
+                 ", quad_sigma " + std::to_string(dopt.sigma).substr(0, 3) + ", min contrast " +
+                 std::to_string(dopt.min_contrast));
 }
-BENCHMARK(BM_Detect)->ArgsProduct({{0, 1, 2}, {0, 1}, {0, 8}})->ArgNames({"noise", "regions", "sigma10"})->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_Detect)
+    ->ArgsProduct({{0, 1, 2}, {0, 1}, {0, 8}, {5, 20, 40}})
+    ->ArgNames({"noise", "regions", "sigma10", "contrast"})->Unit(benchmark::kMillisecond);
 
 void BM_DeliverySimPerWall(benchmark::State& state) {
   const bool camera = state.range(0);
@@ -206,7 +211,7 @@ void BM_DeliverySimPerWall(benchmark::State& state) {
   double sim = 0.0;
   for (auto _ : state) {
     StartPose start{{{0.1, 0.1}, 0.0}, {-0.05, 0.1}};
-    std::unique_ptr<Rig> rig = camera ? make_camera_rig(s.scene, s.object, start, 11, GlBackend::kOsMesa).rig
+    std::unique_ptr<Rig> rig = camera ? make_camera_rig(s.scene, s.object, start, 11).rig
                                       : std::make_unique<Rig>(s.scene, s.object, start, 11);
     rig->tracker().set_goal({0.5, 0.35});
     DipoleParams p;

@@ -7,7 +7,8 @@
 #include "engine/control/rig.h"
 #include "engine/core/rng.h"
 #include "engine/tracking/tag_detector.h"
-#include "render/raster.h"
+#include "engine/core/polygon.h"
+#include "render/hard_raster.h"
 
 namespace pushbench::render {
 
@@ -34,20 +35,18 @@ struct CameraRenderer::Mats {
   cv::Mat gain;   // CV_32F view of gain_
   cv::Mat noise;  // CV_32F scratch
   cv::RNG rng{1};
-  Image rgba;     // read-back, reused
+  std::vector<uint8_t> big;  // the supersampled window, reused
 };
 
 void CameraRenderer::set_seed(uint64_t seed) { mats_->rng = cv::RNG(seed ? seed : 1); }
 
-CameraRenderer::CameraRenderer(const CameraDef& def, GlBackend backend)
-    : def_(def), model_(ceiling_camera(def)), raster_(std::make_unique<Rasterizer>(backend)),
-      mats_(std::make_unique<Mats>()) {
+CameraRenderer::CameraRenderer(const CameraDef& def) : def_(def), model_(ceiling_camera(def)), mats_(std::make_unique<Mats>()) {
   gain_.resize(static_cast<size_t>(def.width) * def.height);
   const double r_max = std::hypot(0.5 * def.width, 0.5 * def.height);
   for (int y = 0; y < def.height; ++y)
     for (int x = 0; x < def.width; ++x) {
-      const double r = std::hypot(x + 0.5 - 0.5 * def.width, y + 0.5 - 0.5 * def.height) / r_max;
-      gain_[static_cast<size_t>(y) * def.width + x] = static_cast<float>(1.0 - def.vignetting * r * r);
+      const double dx = x + 0.5 - 0.5 * def.width, dy = y + 0.5 - 0.5 * def.height;
+      gain_[static_cast<size_t>(y) * def.width + x] = static_cast<float>(1.0 - def.vignetting * (dx * dx + dy * dy) / (r_max * r_max));
     }
   mats_->gain = cv::Mat(def.height, def.width, CV_32F, gain_.data());
 }
@@ -59,6 +58,23 @@ const TagPattern& CameraRenderer::pattern(int id) const {
   auto it = patterns_.find(id);
   if (it == patterns_.end()) it = patterns_.emplace(id, tag_pattern(def_.family, id)).first;
   return it->second;
+}
+
+const CameraRenderer::StaticPx& CameraRenderer::static_px(const SceneView& v) const {
+  if (static_.valid && static_.table_size == v.table_size && static_.obstacles_W == v.obstacles) return static_;
+  auto project = [&](const Polygon& p, double step) {
+    Polygon out;
+    for (Vec2 q : subdivided(p, step)) out.push_back(model_.project(q));
+    return out;
+  };
+  const Vec2 h = v.table_size * 0.5;
+  static_.table = project({{-h.x, -h.y}, {h.x, -h.y}, {h.x, h.y}, {-h.x, h.y}}, 0.02);
+  static_.obstacles.clear();
+  for (const Polygon& o : v.obstacles) static_.obstacles.push_back(project(o, 0.02));
+  static_.table_size = v.table_size;
+  static_.obstacles_W = v.obstacles;
+  static_.valid = true;
+  return static_;
 }
 
 Canvas CameraRenderer::draw(const SceneView& v, const std::vector<Polygon>& occluders, PixelRect window) const {
@@ -76,16 +92,38 @@ Canvas CameraRenderer::draw(const SceneView& v, const std::vector<Polygon>& occl
     for (Vec2 p : ps) out.push_back(px(p));
     return out;
   };
-  const Vec2 h = v.table_size * 0.5;
-  c.fill(poly(subdivided({{-h.x, -h.y}, {h.x, -h.y}, {h.x, h.y}, {-h.x, h.y}}, 0.02)), grey(170), false);
-  for (const Polygon& o : v.obstacles) c.fill(poly(subdivided(o, 0.02)), grey(110), false);
+  // A region sees a few of the scene's shapes: the rest are dropped here, since the software
+  // rasterizer's cost is mostly per triangle (clipping), not per pixel.
+  auto overlaps = [&](const std::vector<Px>& pts) {
+    double x0 = 1e300, y0 = 1e300, x1 = -1e300, y1 = -1e300;
+    for (Px q : pts) x0 = std::min(x0, q.x), x1 = std::max(x1, q.x), y0 = std::min(y0, q.y), y1 = std::max(y1, q.y);
+    return x1 >= 0.0 && y1 >= 0.0 && x0 <= c.width && y0 <= c.height;
+  };
+  auto fill = [&](std::vector<Px> pts, Rgba colour) {
+    if (overlaps(pts)) c.fill(std::move(pts), colour, false);
+  };
+  // The table and the obstacles do not move: their outlines in frame pixels are kept.
+  const StaticPx& st = static_px(v);
+  auto in_window = [&](const Polygon& frame_px) {
+    std::vector<Px> out;
+    for (Vec2 q : frame_px) out.push_back({(q.x - window.x0) * kSuper, (q.y - window.y0) * kSuper});
+    return out;
+  };
+  const Vec2 x0{double(window.x0), double(window.y0)}, x1{double(window.x1), double(window.y1)};
+  if (contains(st.table, x0) && contains(st.table, {x1.x, x0.y}) && contains(st.table, x1) && contains(st.table, {x0.x, x1.y}))
+    c.background = grey(170);  // the window lies on the table
+  else
+    fill(in_window(st.table), grey(170));
+  for (const Polygon& o : st.obstacles) fill(in_window(o), grey(110));
   auto marker = [&](const MarkerView& m) {
     if (m.size <= 0.0 || m.id < 0) return;
     const TagPattern& t = pattern(m.id);
     const double cell = m.size / t.border_width;  // the marker's size is its black square
     const double half = 0.5 * t.width * cell;
     auto at = [&](int cx, int cy) { return m.X_WM.transform({-half + cx * cell, half - cy * cell}); };
-    c.fill(poly({at(0, t.width), at(t.width, t.width), at(t.width, 0), at(0, 0)}), grey(235), false);
+    const std::vector<Px> square = poly({at(0, t.width), at(t.width, t.width), at(t.width, 0), at(0, 0)});
+    if (!overlaps(square)) return;
+    c.fill(square, grey(235), false);
     // Runs of black cells along each row: fewer, larger quads.
     for (int y = 0; y < t.width; ++y)
       for (int x = 0; x < t.width;) {
@@ -95,22 +133,22 @@ Canvas CameraRenderer::draw(const SceneView& v, const std::vector<Polygon>& occl
         }
         int e = x;
         while (e < t.width && !t.cells[y * t.width + e]) ++e;
-        c.fill(poly({at(x, y + 1), at(e, y + 1), at(e, y), at(x, y)}), grey(25), false);
+        fill(poly({at(x, y + 1), at(e, y + 1), at(e, y), at(x, y)}), grey(25));
         x = e;
       }
   };
   for (const MarkerView& m : v.markers) marker(m);
   // The goal marker lies on the table: the object and the robot hide it when over it.
   if (v.notes.has_goal && v.goal_marker_id >= 0) marker({v.goal_marker_id, {v.notes.goal, 0.0}, v.object_marker.size});
-  if (!v.object_outline.empty()) c.fill(poly(subdivided(v.object_outline, 0.01)), grey(205), false);
+  if (!v.object_outline.empty()) fill(poly(subdivided(v.object_outline, 0.01)), grey(205));
   if (v.robot_radius > 0.0) {
     std::vector<Vec2> disc;
     for (int i = 0; i < 64; ++i) disc.push_back(v.X_WR.p + unit(2.0 * kPi * i / 64) * v.robot_radius);
-    c.fill(poly(disc), grey(120), false);
+    fill(poly(disc), grey(120));
   }
   marker(v.object_marker);
   marker(v.robot_marker);
-  for (const Polygon& o : occluders) c.fill(poly(subdivided(o, 0.01)), grey(90), false);
+  for (const Polygon& o : occluders) fill(poly(subdivided(o, 0.01)), grey(90));
   return c;
 }
 
@@ -136,11 +174,9 @@ void CameraRenderer::render_regions(const SceneView& v, double time, GrayImage& 
     if (want.empty()) continue;
     const PixelRect w{std::max(0, want.x0 - pad), std::max(0, want.y0 - pad), std::min(def_.width, want.x1 + pad),
                       std::min(def_.height, want.y1 + pad)};
-    raster_->draw(draw(v, occluders, w), mats_->rgba);
-    const Image& rgba = mats_->rgba;
-    cv::Mat big(rgba.height, rgba.width, CV_8UC4, const_cast<uint8_t*>(rgba.rgba.data()));
-    cv::Mat g_big, g, f;
-    cv::cvtColor(big, g_big, cv::COLOR_RGBA2GRAY);
+    const Canvas canvas = draw(v, occluders, w);
+    draw_hard(canvas, mats_->big);
+    cv::Mat g_big(canvas.height, canvas.width, CV_8U, mats_->big.data()), g, f;
     cv::resize(g_big, g, cv::Size(w.x1 - w.x0, w.y1 - w.y0), 0, 0, cv::INTER_AREA);
     if (def_.blur > 0.0) cv::GaussianBlur(g, g, cv::Size(0, 0), def_.blur);
     // Lighting and sensor noise in float, vectorised by OpenCV; the noise generator is seeded.
@@ -157,8 +193,8 @@ void CameraRenderer::render_regions(const SceneView& v, double time, GrayImage& 
   }
 }
 
-SimCamera::SimCamera(const World& world, const CameraDef& def, Vec2 goal, uint64_t seed, GlBackend backend)
-    : world_(world), renderer_(def, backend), goal_(goal) {
+SimCamera::SimCamera(const World& world, const CameraDef& def, Vec2 goal, uint64_t seed)
+    : world_(world), renderer_(def), goal_(goal) {
   renderer_.set_seed(seed);
 }
 
@@ -200,13 +236,13 @@ void SimCamera::complete(GrayImage& frame) {
 }
 
 CameraRig make_camera_rig(const SceneDef& scene, const ObjectDef& object, const StartPose& start, uint64_t seed,
-                          GlBackend backend, const CameraTrackerOptions& options) {
+                          const CameraTrackerOptions& options) {
   // The same seed split as Rig's own constructor: world first, then the sensor.
   Rng master(seed);
   WorldOptions wo;
   wo.seed = master.next();
   auto world = std::make_unique<World>(scene, object, start, wo);
-  auto camera = std::make_unique<SimCamera>(*world, scene.camera, scene.goal, master.next(), backend);
+  auto camera = std::make_unique<SimCamera>(*world, scene.camera, scene.goal, master.next());
   SimCamera* cam = camera.get();
   CameraTrackerOptions o = options;
   o.detector.family = scene.camera.family;

@@ -15,23 +15,20 @@
 #include "engine/tracking/camera_model.h"
 #include "engine/tracking/frame.h"
 #include "engine/tracking/tag_detector.h"
-#include "render/backend.h"
 #include "render/canvas.h"
 
 namespace pushbench::render {
 
-class Rasterizer;
-
 /// Draws one grey frame of a scene through a camera (no noise, blur or latency).
 class CameraRenderer {
  public:
-  CameraRenderer(const CameraDef& def, GlBackend backend = default_backend());
+  explicit CameraRenderer(const CameraDef& def);
   ~CameraRenderer();
   /// The scene as the camera sees it: table, obstacles, object, robot, goal marker, all
   /// markers drawn from their family's code bits. `occluders` (W polygons) hide what is under.
   /// `window` (px, empty = the whole frame) draws only that part of the frame, at its size.
   Canvas draw(const SceneView& view, const std::vector<Polygon>& occluders = {}, PixelRect window = {}) const;
-  /// Rasterizes (2x supersampled), converts to grey and applies blur, vignetting and noise.
+  /// Fills (2x supersampled, on the CPU: hard_raster.h) and applies blur, vignetting and noise.
   void render(const SceneView& view, double time, GrayImage& out, const std::vector<Polygon>& occluders = {});
   /// Renders only `regions` of the frame (the rest stays as it was); each region is processed
   /// like the whole frame (blur, lighting, noise), with a small border for the blur.
@@ -44,18 +41,26 @@ class CameraRenderer {
  private:
   CameraDef def_;
   CameraModel model_;
-  std::unique_ptr<Rasterizer> raster_;
   struct Mats;
   std::vector<float> gain_;  // vignetting per pixel
   std::unique_ptr<Mats> mats_;
   const TagPattern& pattern(int id) const;
+  struct StaticPx {
+    bool valid = false;
+    Vec2 table_size;                 // m, what `table` was made from
+    std::vector<Polygon> obstacles_W;
+    Polygon table;                   // px, full frame, edges split so that distortion bends them
+    std::vector<Polygon> obstacles;  // px
+  };
+  const StaticPx& static_px(const SceneView& v) const;
+  mutable StaticPx static_;
   mutable std::map<int, TagPattern> patterns_;  // by marker id
 };
 
 /// A FrameSource over a simulated world: renders at each grab and delivers frames `latency` late.
 class SimCamera final : public FrameSource {
  public:
-  SimCamera(const World& world, const CameraDef& def, Vec2 goal, uint64_t seed, GlBackend backend = default_backend());
+  SimCamera(const World& world, const CameraDef& def, Vec2 goal, uint64_t seed);
   bool grab(double now, GrayImage& out) override;
   void set_regions(const std::vector<PixelRect>& regions) override { regions_ = regions; }
   void complete(GrayImage& frame) override;
@@ -94,6 +99,6 @@ struct CameraRig {
   SimCamera* camera = nullptr;
 };
 CameraRig make_camera_rig(const SceneDef& scene, const ObjectDef& object, const StartPose& start, uint64_t seed,
-                          GlBackend backend = default_backend(), const CameraTrackerOptions& options = {});
+                          const CameraTrackerOptions& options = {});
 
 }  // namespace pushbench::render

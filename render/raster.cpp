@@ -246,13 +246,25 @@ void Rasterizer::draw(const Canvas& c, Image& out) {
   gl.Enable(GL_SCISSOR_TEST);  // clear only the target, not all of a larger storage
   gl.Scissor(0, 0, c.width, c.height);
   gl.Clear(GL_COLOR_BUFFER_BIT);
-  gl.Enable(GL_BLEND);
-  gl.BlendFunc(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA);
+  // Hard-edged opaque fills (the camera's frames) need neither blending nor the font texture,
+  // and the software rasterizer fills them several times faster without.
+  bool textured = false, blended = false;
+  for (const Primitive& p : c.items) {
+    if (std::holds_alternative<Stroke>(p) || std::holds_alternative<Text>(p)) textured = blended = true;
+    if (std::holds_alternative<Disc>(p)) blended = true;
+    if (const Fill* f = std::get_if<Fill>(&p)) blended = blended || f->antialias || f->colour.a < 255;
+  }
+  if (blended) {
+    gl.Enable(GL_BLEND);
+    gl.BlendFunc(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA);
+  } else {
+    gl.Disable(GL_BLEND);
+  }
   gl.Disable(GL_CULL_FACE);
   gl.Disable(GL_DEPTH_TEST);
   gl.Disable(GL_LIGHTING);
   gl.Enable(GL_SCISSOR_TEST);
-  gl.Enable(GL_TEXTURE_2D);
+  if (textured) gl.Enable(GL_TEXTURE_2D); else gl.Disable(GL_TEXTURE_2D);
   gl.ShadeModel(GL_SMOOTH);
   gl.TexEnvi(GL_TEXTURE_ENV, GL_TEXTURE_ENV_MODE, GL_MODULATE);
   gl.EnableClientState(GL_VERTEX_ARRAY);

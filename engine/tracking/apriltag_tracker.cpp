@@ -43,6 +43,7 @@ AprilTagTracker::AprilTagTracker(std::unique_ptr<FrameSource> source, CameraMode
 
 void AprilTagTracker::set_goal(Vec2 p) {
   if (on_goal_) on_goal_(p);
+  goal_moved_at_ = last_time_;
 }
 
 PixelRect AprilTagTracker::region_for(const Track& t, double dt) const {
@@ -56,9 +57,18 @@ PixelRect AprilTagTracker::region_for(const Track& t, double dt) const {
     y0 = std::min(y0, c.y + shift.y);
     y1 = std::max(y1, c.y + shift.y);
   }
-  const double m = opt_.region_margin + 0.5 * std::max(x1 - x0, y1 - y0);
+  const double m = opt_.region_margin;
   return {static_cast<int>(std::floor(x0 - m)), static_cast<int>(std::floor(y0 - m)),
           static_cast<int>(std::ceil(x1 + m)), static_cast<int>(std::ceil(y1 + m))};
+}
+
+bool AprilTagTracker::searched_in_region(int which, long frame) const {
+  const Track& t = track_[which];
+  if (!t.known) return false;
+  // The goal stays where it was last seen; a moving marker is only looked for near its last
+  // place for a while.
+  if (which == 2) return frame % std::max(1, opt_.goal_every) == 0;
+  return frame_.time - t.seen_at <= opt_.reacquire_after;
 }
 
 bool AprilTagTracker::accept(Track& t, const Pose2& pose, double time) {
@@ -91,6 +101,11 @@ TrackedState AprilTagTracker::update(double now) {
   if (!source_->grab(now, frame_)) return state_;
   if (!opt_.regions) source_->complete(frame_);
   ++stats_.frames;
+  // Frames exposed after the goal was moved forget its old place and search the whole frame.
+  if (frame_.time > goal_moved_at_ + 1e-9) {
+    track_[2].known = false;
+    goal_moved_at_ = 1e300;
+  }
   const int id_of[3] = {ids_.robot, ids_.object, ids_.goal};
   // Regions around the markers we know; whatever is missing afterwards is looked for in the
   // whole frame.
@@ -98,16 +113,18 @@ TrackedState AprilTagTracker::update(double now) {
   if (opt_.regions) {
     for (int k = 0; k < 3; ++k) {
       const Track& t = track_[k];
-      if (!t.known || frame_.time - t.seen_at > opt_.reacquire_after) continue;
+      if (!searched_in_region(k, stats_.frames)) continue;
       ++stats_.region_detections;
       for (const TagDetection& d : region_detector_.detect(frame_, region_for(t, frame_.time - t.seen_at)))
         if (d.id == id_of[k]) by_id[d.id].push_back(d);
     }
   }
-  // A missing robot or object is searched for at once; a missing goal (often hidden under the
-  // object as it arrives) once a second, since the goal marker rarely moves.
-  bool missing = by_id[id_of[0]].empty() || by_id[id_of[1]].empty();
-  if (by_id[id_of[2]].empty() && frame_.time - last_goal_search_ >= 1.0) missing = true;
+  // A missing robot or object is searched for at once; a goal that was never seen or was just
+  // moved, too; a goal that has gone missing (often under the object as it arrives) only every
+  // few seconds, since its marker rarely moves and its last place is kept meanwhile.
+  bool missing = by_id[id_of[0]].empty() || by_id[id_of[1]].empty() || !track_[2].known;
+  if (frame_.time - track_[2].seen_at > 1.0 && frame_.time - last_goal_search_ >= opt_.goal_search_period)
+    missing = true;
   if (missing) {
     last_goal_search_ = frame_.time;
     ++stats_.full_frame_detections;
@@ -144,7 +161,7 @@ TrackedState AprilTagTracker::update(double now) {
     std::vector<PixelRect> next;
     for (int k = 0; k < 3; ++k) {
       const Track& t = track_[k];
-      if (!t.known || frame_.time - t.seen_at > opt_.reacquire_after) continue;
+      if (!searched_in_region(k, stats_.frames + 1)) continue;
       next.push_back(region_for(t, frame_.time - t.seen_at + 1.0 / 30.0));
     }
     source_->set_regions(next);

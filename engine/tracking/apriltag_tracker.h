@@ -22,12 +22,21 @@ struct MarkerIds {
 };
 
 struct CameraTrackerOptions {
-  DetectorOptions detector;
+  // Contrast 20 grey levels: flat, noisy table is not segmented (10x faster on noisy frames);
+  // markers have well over 100.
+  DetectorOptions detector{.min_contrast = 20};
   double min_margin = 25.0;     // reject decodes with a lower decision margin
   double max_speed = 0.5;       // m/s: a marker seen to move faster jumped (a false detection)
   double max_turn_rate = 12.0;  // rad/s
-  double region_margin = 24.0;  // px around the predicted marker square
+  // px around the predicted marker square: its white ring (3 px at 5 cm and 2.2 mm/px), what
+  // prediction misses, and context for the detector's 4 px threshold tiles. Larger regions
+  // take in other edges (the robot's rim), which the detector then tries to fit quads to.
+  double region_margin = 10.0;
   double reacquire_after = 0.5; // s without a marker: accept it anywhere again
+  // The goal marker lies still: its region is read every `goal_every` frames, and the full
+  // frame is searched for a missing goal every `goal_search_period` s (and after set_goal).
+  int goal_every = 10;
+  double goal_search_period = 5.0;  // s
   bool regions = true;          // false: always detect on the full frame
   // Gaussian blur (quad_sigma, px) for region detection. 0.8 cuts the time per noisy region
   // about threefold at full recall, but the 95th-percentile heading error of a delivery grows
@@ -70,6 +79,8 @@ class AprilTagTracker final : public Tracker {
   };
   PixelRect region_for(const Track& t, double dt) const;
   bool accept(Track& t, const Pose2& pose, double time);
+  /// Whether marker `which` (robot, object, goal) is looked for in its region in frame `frame`.
+  bool searched_in_region(int which, long frame) const;
 
   std::unique_ptr<FrameSource> source_;
   CameraModel model_;
@@ -82,6 +93,7 @@ class AprilTagTracker final : public Tracker {
   GrayImage frame_;
   double last_time_ = 0.0;
   double last_goal_search_ = -1e9;  // s
+  double goal_moved_at_ = 1e300;    // s: set_goal was called then; frames from then search anew
   CameraTrackerStats stats_;
   std::function<void(Vec2)> on_goal_;
 };

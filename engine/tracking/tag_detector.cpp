@@ -43,12 +43,14 @@ TagDetector::TagDetector(const DetectorOptions& o) : options_(o), impl_(std::mak
   impl_->fam = family_of(o.family);
   if (!(o.decimate >= 1.0f && o.decimate <= 8.0f)) throw InputError("quad_decimate: must be in [1, 8]");
   if (o.max_hamming < 0 || o.max_hamming > 2) throw InputError("max_hamming: must be 0, 1 or 2");
+  if (o.min_contrast < 0 || o.min_contrast > 255) throw InputError("min_contrast: must be in [0, 255] grey levels");
   impl_->family = impl_->fam.create();
   impl_->td = apriltag_detector_create();
   apriltag_detector_add_family_bits(impl_->td, impl_->family, o.max_hamming);
   impl_->td->quad_decimate = o.decimate;
   impl_->td->quad_sigma = o.sigma;
   impl_->td->refine_edges = o.refine_edges;
+  impl_->td->qtp.min_white_black_diff = o.min_contrast;
   impl_->td->nthreads = std::max(1, o.threads);
 }
 

@@ -27,6 +27,9 @@ struct DetectorOptions {
   float sigma = 0.0f;        // quad_sigma: Gaussian blur before quad detection (px)
   bool refine_edges = true;
   int max_hamming = 1;       // bits the decoder may correct
+  // min_white_black_diff (grey levels): tiles whose range is below it are not segmented. The
+  // library's 5 lets sensor noise on flat table segment into many small components.
+  int min_contrast = 5;
   int threads = 1;
 };
 
