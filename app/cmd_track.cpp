@@ -118,13 +118,15 @@ struct CalibrateOptions {
   std::string image;
   std::string board;
   bool exact = false;
+  bool keep_distortion = false;
 };
 
 int run_calibrate(const CalibrateOptions& o) {
   if (o.out.empty()) throw InputError("--out: required");
   if (o.exact == !o.image.empty()) throw InputError("give --exact (the simulated camera) or --image FRAME (a board)");
   if (!o.image.empty()) {
-    // The scene's camera block gives the intrinsics; the table homography is fitted to the board.
+    // The scene's camera block gives the image size, focal length and principal point (and the
+    // distortion to start from); the table homography and the distortion are fitted to the board.
     const SceneDef scene = load_scene(resolve_asset(o.scene, "scenes"));
     const std::vector<KnownMarker> board = o.board.empty() ? default_board(scene.table_size) : load_board(o.board);
     const GrayImage img = render::read_gray(o.image);
@@ -136,10 +138,11 @@ int run_calibrate(const CalibrateOptions& o) {
     DetectorOptions dopt;
     dopt.family = scene.camera.family;
     TagDetector det(dopt);
-    const CalibrationFit fit = calibrate(det.detect(img), board, intrinsics);
+    const CalibrationFit fit = calibrate(det.detect(img), board, intrinsics, !o.keep_distortion);
     write_file_atomically(o.out, calibration_json(fit.model));
-    std::printf("wrote %s: %d board markers, corner reprojection error %.3f px rms\n", o.out.c_str(), fit.markers_used,
-                fit.rms_px);
+    std::printf("wrote %s: %d board markers, corner reprojection error %.3f px rms, distortion k1 %.4f k2 %.4f (%s)\n",
+                o.out.c_str(), fit.markers_used, fit.rms_px, fit.model.k1, fit.model.k2,
+                o.keep_distortion ? "the scene's" : "fitted");
     return kOk;
   }
   const SceneDef scene = load_scene(resolve_asset(o.scene, "scenes"));
@@ -183,7 +186,9 @@ void register_track(CLI::App& app, Action& action) {
   cal->add_option("--out", k->out, "Calibration JSON to write")->required();
   cal->add_option("--frame", k->frame, "With --exact: also write a simulated camera frame (PNG) of the scene's "
                                        "default start, with the default board (IDs 10-17)");
-  cal->add_option("--image", k->image, "Calibrate from this frame of a board (intrinsics from --scene's camera)");
+  cal->add_option("--image", k->image, "Calibrate from this frame of a board: fits the table homography and the "
+                                       "radial distortion (image size, focal length, principal point from --scene's camera)");
+  cal->add_flag("--keep-distortion", k->keep_distortion, "With --image: keep --scene's k1, k2 instead of fitting them");
   cal->add_option("--board", k->board, "Board JSON {\"markers\": [{\"id\", \"at\": [x, y], \"angle\", \"size\"}]}; "
                                        "default: IDs 10-17, 5 cm, 15 cm inside the table's edge");
   cal->add_option("--object", k->object, "Object in that frame")->capture_default_str();

@@ -113,16 +113,15 @@ namespace {
 void BM_EmptyFrame(benchmark::State& state) {
   pushbench::render::Rasterizer r(pushbench::render::GlBackend::kOsMesa);
   pushbench::render::Canvas c;
-  c.width = static_cast<int>(state.range(0));
-  c.height = static_cast<int>(state.range(1));
-  if (state.range(2)) c.fill({{0, 0}, {double(c.width), 0}, {double(c.width), double(c.height)}}, {200, 200, 200, 255}, false);
+  c.width = 1280;
+  c.height = 720;
   pushbench::render::Image frame;
   for (auto _ : state) {
     r.draw(c, frame);
     benchmark::DoNotOptimize(frame.rgba.data());
   }
 }
-BENCHMARK(BM_EmptyFrame)->Args({1280, 720, 0})->Args({16, 16, 0})->Args({16, 16, 1})->Args({170, 170, 0})->Args({170, 170, 1})->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_EmptyFrame)->Unit(benchmark::kMillisecond)->UseRealTime();
 }  // namespace
 
 // ---- camera tracking (issue 5) ----
@@ -141,12 +140,20 @@ struct CameraScene {
     view.notes.has_goal = true;
     view.notes.goal = scene.goal;
   }
-  /// Regions around the three markers, as the tracker would ask for them.
+  /// Regions around the three markers as the tracker asks for them: the marker's square in the
+  /// image and the tracker's margin around it.
   std::vector<PixelRect> regions(const CameraModel& m) const {
     std::vector<PixelRect> out;
-    for (Vec2 p : {view.robot_marker.X_WM.p, view.object_marker.X_WM.p, view.notes.goal}) {
-      const Vec2 c = m.project(p);
-      out.push_back({int(c.x) - 40, int(c.y) - 40, int(c.x) + 40, int(c.y) + 40});
+    const double margin = CameraTrackerOptions{}.region_margin;
+    const MarkerView goal{scene.goal_marker_id, {view.notes.goal, 0.0}, view.object_marker.size};
+    for (const MarkerView& mk : {view.robot_marker, view.object_marker, goal}) {
+      double x0 = 1e9, y0 = 1e9, x1 = -1e9, y1 = -1e9;
+      for (Vec2 c : {Vec2{-1, -1}, Vec2{1, -1}, Vec2{1, 1}, Vec2{-1, 1}}) {
+        const Vec2 q = m.project(mk.X_WM.transform(c * (0.5 * mk.size)));
+        x0 = std::min(x0, q.x), x1 = std::max(x1, q.x), y0 = std::min(y0, q.y), y1 = std::max(y1, q.y);
+      }
+      out.push_back({int(std::floor(x0 - margin)), int(std::floor(y0 - margin)), int(std::ceil(x1 + margin)),
+                     int(std::ceil(y1 + margin))});
     }
     return out;
   }
@@ -165,7 +172,8 @@ void BM_CameraRender(benchmark::State& state) {
       cam.render(s.view, 0.0, frame);
     benchmark::DoNotOptimize(frame.pixels.data());
   }
-  state.SetLabel(regions ? "3 regions of 80x80 px" : "full 960x720 frame");
+  state.SetLabel(regions ? "3 regions of " + std::to_string(rs[0].x1 - rs[0].x0) + " px, as the tracker reads them"
+                         : "full 960x720 frame");
 }
 BENCHMARK(BM_CameraRender)->Arg(0)->Arg(1)->ArgName("regions")->Unit(benchmark::kMillisecond)->UseRealTime();
 
@@ -201,9 +209,17 @@ void BM_Detect(benchmark::State& state) {
                  ", quad_sigma " + std::to_string(dopt.sigma).substr(0, 3) + ", min contrast " +
                  std::to_string(dopt.min_contrast));
 }
-BENCHMARK(BM_Detect)
-    ->ArgsProduct({{0, 1, 2}, {0, 1}, {0, 8}, {5, 20, 40}})
-    ->ArgNames({"noise", "regions", "sigma10", "contrast"})->Unit(benchmark::kMillisecond);
+// Full frame and regions at the library's default contrast (5) and the tracker's (20); quad_sigma
+// 0.8 (the region_sigma option) on regions only.
+void detect_args(benchmark::internal::Benchmark* b) {
+  for (int noise : {0, 1, 2})
+    for (int regions : {0, 1}) {
+      b->Args({noise, regions, 0, 5});
+      b->Args({noise, regions, 0, 20});
+    }
+  for (int noise : {0, 1, 2}) b->Args({noise, 1, 8, 20});
+}
+BENCHMARK(BM_Detect)->Apply(detect_args)->ArgNames({"noise", "regions", "sigma10", "contrast"})->Unit(benchmark::kMillisecond);
 
 void BM_DeliverySimPerWall(benchmark::State& state) {
   const bool camera = state.range(0);

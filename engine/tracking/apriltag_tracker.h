@@ -31,7 +31,7 @@ struct CameraTrackerOptions {
   // px around the predicted marker square: its white ring (3 px at 5 cm and 2.2 mm/px), what
   // prediction misses, and context for the detector's 4 px threshold tiles. Larger regions
   // take in other edges (the robot's rim), which the detector then tries to fit quads to.
-  double region_margin = 10.0;
+  double region_margin = 8.0;
   double reacquire_after = 0.5; // s without a marker: accept it anywhere again
   // The goal marker lies still: its region is read every `goal_every` frames, and the full
   // frame is searched for a missing goal every `goal_search_period` s (and after set_goal).

@@ -1,5 +1,6 @@
 #include "engine/tracking/calibrate.h"
 
+#include <Eigen/Dense>
 #include <nlohmann/json.hpp>
 
 #include <cmath>
@@ -59,9 +60,94 @@ std::vector<KnownMarker> default_board(Vec2 t) {
   return b;
 }
 
+namespace {
+
+double rms(const CameraModel& m, const std::vector<Vec2>& table, const std::vector<Vec2>& seen) {
+  double se = 0.0;
+  for (size_t i = 0; i < table.size(); ++i) {
+    const Vec2 e = m.project(table[i]) - seen[i];
+    se += dot(e, e);
+  }
+  return std::sqrt(se / table.size());
+}
+
+/// Levenberg-Marquardt over H (H[8] fixed at 1) and k1, k2: the distorted reprojection of the
+/// board corners against where they were seen. Small problem (10 parameters, 8 residuals per
+/// marker), so the Jacobian is numeric.
+int fit_distortion(CameraModel& m, const std::vector<Vec2>& table, const std::vector<Vec2>& seen) {
+  constexpr int kP = 10;
+  for (double& h : m.H) h /= m.H[8];
+  auto get = [](const CameraModel& c) {
+    Eigen::Matrix<double, kP, 1> x;
+    for (int i = 0; i < 8; ++i) x[i] = c.H[i];
+    x[8] = c.k1;
+    x[9] = c.k2;
+    return x;
+  };
+  auto set = [](CameraModel& c, const Eigen::Matrix<double, kP, 1>& x) {
+    for (int i = 0; i < 8; ++i) c.H[i] = x[i];
+    c.k1 = x[8];
+    c.k2 = x[9];
+  };
+  const int n = static_cast<int>(table.size());
+  auto residuals = [&](const CameraModel& c) {
+    Eigen::VectorXd r(2 * n);
+    for (int i = 0; i < n; ++i) {
+      const Vec2 e = c.project(table[i]) - seen[i];
+      r[2 * i] = e.x;
+      r[2 * i + 1] = e.y;
+    }
+    return r;
+  };
+  Eigen::Matrix<double, kP, 1> x = get(m);
+  Eigen::VectorXd r = residuals(m);
+  double cost = r.squaredNorm(), lambda = 1e-3;
+  int it = 0;
+  for (; it < 100; ++it) {
+    Eigen::MatrixXd J(2 * n, kP);
+    for (int j = 0; j < kP; ++j) {
+      const double h = 1e-7 * std::max(1.0, std::abs(x[j]));
+      Eigen::Matrix<double, kP, 1> xp = x, xm = x;
+      xp[j] += h;
+      xm[j] -= h;
+      CameraModel cp = m, cm = m;
+      set(cp, xp);
+      set(cm, xm);
+      J.col(j) = (residuals(cp) - residuals(cm)) / (2.0 * h);
+    }
+    const Eigen::Matrix<double, kP, kP> A = J.transpose() * J;
+    const Eigen::Matrix<double, kP, 1> g = J.transpose() * r;
+    bool improved = false;
+    for (int tries = 0; tries < 10 && !improved; ++tries) {
+      Eigen::Matrix<double, kP, kP> D = A;
+      D.diagonal() += lambda * A.diagonal();
+      const Eigen::Matrix<double, kP, 1> dx = D.ldlt().solve(-g);
+      CameraModel c = m;
+      set(c, x + dx);
+      const Eigen::VectorXd rn = residuals(c);
+      if (rn.squaredNorm() < cost) {
+        const double gain = cost - rn.squaredNorm();
+        x += dx;
+        m = c;
+        r = rn;
+        cost = rn.squaredNorm();
+        lambda = std::max(1e-9, lambda * 0.3);
+        improved = true;
+        if (gain < 1e-12 * (1.0 + cost)) return it + 1;
+      } else {
+        lambda *= 10.0;
+      }
+    }
+    if (!improved) break;
+  }
+  return it;
+}
+
+}  // namespace
+
 CalibrationFit calibrate(const std::vector<TagDetection>& dets, const std::vector<KnownMarker>& board,
-                         const CameraModel& intrinsics) {
-  std::vector<Vec2> table, px;
+                         const CameraModel& intrinsics, bool distortion) {
+  std::vector<Vec2> table, px, seen;
   std::string missing;
   int used = 0;
   for (const KnownMarker& k : board) {
@@ -76,6 +162,7 @@ CalibrationFit calibrate(const std::vector<TagDetection>& dets, const std::vecto
     for (int i = 0; i < 4; ++i) {
       table.push_back(c[i]);
       px.push_back(intrinsics.undistort(d->corners[i]));
+      seen.push_back(d->corners[i]);
     }
     ++used;
   }
@@ -85,12 +172,8 @@ CalibrationFit calibrate(const std::vector<TagDetection>& dets, const std::vecto
   f.model = intrinsics;
   f.model.H = fit_homography(table, px);
   f.markers_used = used;
-  double se = 0.0;
-  for (size_t i = 0; i < table.size(); ++i) {
-    const Vec2 e = f.model.project(table[i]) - intrinsics.distort(px[i]);
-    se += dot(e, e);
-  }
-  f.rms_px = std::sqrt(se / table.size());
+  if (distortion) f.iterations = fit_distortion(f.model, table, seen);
+  f.rms_px = rms(f.model, table, seen);
   return f;
 }
 

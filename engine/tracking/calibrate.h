@@ -26,11 +26,15 @@ struct CalibrationFit {
   CameraModel model;
   int markers_used = 0;
   double rms_px = 0.0;  // corner reprojection error (px)
+  int iterations = 0;   // of the distortion fit
 };
 /// Fits the table homography from the corners of every board marker detected (at least 4
-/// markers), keeping `intrinsics`' focal lengths, principal point and distortion. Throws
+/// markers), then, with `fit_distortion`, the homography and the radial distortion k1, k2
+/// together by Levenberg-Marquardt on the corners' reprojection error. `intrinsics` gives the
+/// image size, focal lengths and principal point (kept: for a camera looking down on a plane
+/// the focal length only scales k1, k2) and the distortion to start from or to keep. Throws
 /// InputError when fewer than 4 board markers are found, naming the ones missing.
 CalibrationFit calibrate(const std::vector<TagDetection>& detections, const std::vector<KnownMarker>& board,
-                         const CameraModel& intrinsics);
+                         const CameraModel& intrinsics, bool fit_distortion = true);
 
 }  // namespace pushbench

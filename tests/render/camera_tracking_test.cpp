@@ -8,6 +8,7 @@
 
 #include "engine/deliver/dipole.h"
 #include "engine/tracking/apriltag_tracker.h"
+#include "engine/tracking/calibrate.h"
 #include "render/camera_renderer.h"
 #include "render_test_util.h"
 
@@ -52,6 +53,43 @@ TEST(CameraTracking, StaticPosesAcrossTheViewAreAccurate) {
   EXPECT_LT(p95(head_err), deg2rad(0.5)) << "95th percentile heading error (rad)";
   std::printf("static: %d markers, p95 position %.2f mm, heading %.3f deg, max %.2f mm\n", found,
               p95(pos_err) * 1000, rad2deg(p95(head_err)), *std::max_element(pos_err.begin(), pos_err.end()) * 1000);
+}
+
+TEST(CameraTracking, BoardCalibrationFitsAnUnknownLensDistortion) {
+  // A camera with twice the scene's barrel distortion, calibrated from one noisy frame of the
+  // default board by a user who assumes none: the fitted distortion and homography map the
+  // whole table within 1 mm, where a homography alone is off by several millimetres.
+  SceneDef scene = test::scene("fig10");
+  scene.camera.k1 = -0.06;
+  scene.camera.k2 = 0.0;
+  const ObjectDef obj = test::object("disk");
+  World w(scene, obj, scene.start);
+  SceneView v = make_world_view(w);
+  for (const KnownMarker& k : default_board(scene.table_size)) v.markers.push_back({k.id, {k.at, k.angle}, k.size});
+  CameraRenderer cam(scene.camera);
+  GrayImage frame;
+  cam.render(v, 0.0, frame);
+  TagDetector det;
+  CameraDef assumed = scene.camera;
+  assumed.k1 = 0.0;
+  const CameraModel guess = ceiling_camera(assumed);
+  const CalibrationFit fit = calibrate(det.detect(frame), default_board(scene.table_size), guess);
+  const CalibrationFit flat = calibrate(det.detect(frame), default_board(scene.table_size), guess, false);
+  EXPECT_EQ(fit.markers_used, 8);
+  EXPECT_LT(fit.rms_px, 0.5);
+  EXPECT_GT(flat.rms_px, 1.0) << "without the distortion fit the corners do not fit";
+  double worst_fit = 0.0, worst_flat = 0.0;
+  const CameraModel truth = ceiling_camera(scene.camera);
+  for (double x = -0.8; x <= 0.801; x += 0.1)
+    for (double y = -0.55; y <= 0.551; y += 0.1) {
+      const Vec2 px = truth.project({x, y});
+      worst_fit = std::max(worst_fit, norm(fit.model.unproject(px) - Vec2{x, y}));
+      worst_flat = std::max(worst_flat, norm(flat.model.unproject(px) - Vec2{x, y}));
+    }
+  std::printf("calibration: k1 %.4f k2 %.4f, rms %.3f px (flat %.3f); worst table error %.2f mm (flat %.2f mm)\n",
+              fit.model.k1, fit.model.k2, fit.rms_px, flat.rms_px, worst_fit * 1000, worst_flat * 1000);
+  EXPECT_LT(worst_fit, 0.001);
+  EXPECT_GT(worst_flat, 0.003);
 }
 
 TEST(CameraTracking, ADeliveryIsTrackedAccuratelyWithFullRecall) {
