@@ -102,7 +102,7 @@ void register_deliver(CLI::App& app, Action& action) {
   c->add_option("--seed", o->seed, "Random seed")->capture_default_str();
   c->add_option("--k", o->k, "Neighbours of the kernel regression")->capture_default_str();
   c->add_option("--kw", o->kernel_width, "Kernel width Kw (m)")->capture_default_str();
-  c->add_option("--offset", o->offset, "Length of the query displacement s (m); 0 = strategy median")
+  c->add_option("--offset", o->offset, "Length of the query displacement s (m); 0 = the 90th percentile of the strategy's |s|")
       ->capture_default_str();
   c->add_option("--time-limit", o->time_limit, "Fail after this much simulated time (s)")->capture_default_str();
   c->add_flag("--json", o->json, "Print one JSON object instead of text");

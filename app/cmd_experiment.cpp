@@ -44,6 +44,7 @@ struct ExperimentOptions {
   std::vector<std::string> methods = {"dipole", "learned"};
   int k = 5;
   double kernel_width = 0.018;
+  double offset = 0.0;  // m; 0 = the 90th percentile of the strategy's |s|
   bool tracks = false;
   std::string tracker = "truth";
   RenderFlags render;
@@ -76,6 +77,8 @@ ExperimentContext make_context(const ExperimentOptions& o, bool evaluate, const 
   if (!(o.kernel_width > 0.0)) throw InputError("--kw: must be positive (m)");
   ctx.delivery.regression.k = o.k;
   ctx.delivery.regression.kernel_width = o.kernel_width;
+  if (o.offset < 0.0) throw InputError("--offset: must be >= 0 (m; 0 = the 90th percentile of the strategy's |s|)");
+  ctx.delivery.offset = o.offset;
   ctx.scene = load_scene(resolve_asset(o.scene, "scenes"));
   ctx.threads = threads_of(o);
   std::error_code ec;
@@ -217,6 +220,8 @@ void common_options(CLI::App* c, ExperimentOptions& o) {
   c->add_option("--out", o.out, "Output prefix: writes PREFIX.json and PREFIX.md");
   c->add_option("--k", o.k, "Neighbours of the kernel regression")->capture_default_str();
   c->add_option("--kw", o.kernel_width, "Kernel width Kw (m)")->capture_default_str();
+  c->add_option("--offset", o.offset, "Length of the query displacement s (m); 0 = the 90th percentile of the strategy's |s|")
+      ->capture_default_str();
   c->add_flag("--tracks", o.tracks, "Keep each trial's robot and object tracks in the JSON (for figure trajectories)");
   c->add_option("--tracker", o.tracker, "truth | camera (AprilTag on simulated ceiling-camera frames)")->capture_default_str();
   add_render_flags(c, o.render, true);

@@ -14,7 +14,7 @@ struct DeliveryJob {
   std::vector<PushSample> samples;             // the strategy (learned)
   int k = 5;                                   // neighbours
   double kernel_width = 0.018;                 // Kw (m)
-  double offset = 0.0;                         // |s| of the query (m); 0 = strategy median
+  double offset = 0.0;                         // |s| of the query (m); 0 = the 90th percentile of the strategy's |s|
   double time_limit = 480.0;                   // s
   std::string tracker = "truth";               // truth | camera
   std::string gl;                              // GL backend of the simulated camera

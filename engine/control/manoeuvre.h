@@ -15,9 +15,19 @@ struct BoundAllCircle {
 /// Faces `target_W` and drives to it (straight line). Returns the forward result.
 MoveResult move_to(Rig& rig, Vec2 target_W);
 
-/// From wherever the robot is: back off the object, step out to the circle, then drive along it
-/// without stopping (the shorter way round) to the point at angle `target_angle` (rad, in W around
-/// the centre), finishing with a short straight move. Returns false when a move failed (blocked).
-bool walk_bound_all_circle(Rig& rig, const BoundAllCircle& circle, double target_angle);
+struct WalkOptions {
+  // Step out to the circle as a move of its own (stop, turn, drive, stop), or drive out and
+  // along the circle in one motion: straight out while well inside, turning onto the circle as
+  // it gets near.
+  bool separate_step_out = true;
+  // End with a straight move exactly onto the circle's point; off when the caller moves on
+  // from there at once (the stance inside the circle).
+  bool exact_end = true;
+};
+
+/// From wherever the robot is: back off the object, out to the circle, then along it without
+/// stopping (the shorter way round) to the point at angle `target_angle` (rad, in W around the
+/// centre). Returns false when a move failed (blocked).
+bool walk_bound_all_circle(Rig& rig, const BoundAllCircle& circle, double target_angle, const WalkOptions& options = {});
 
 }  // namespace pushbench

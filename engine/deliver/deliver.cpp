@@ -133,7 +133,7 @@ DeliveryResult deliver_learned(Rig& rig, KernelRegression& reg, Vec2 goal, const
   TrackRecorder rec(P.record_track);
   const double t0 = rig.time();
   const SceneDef& scene = rig.world().scene();
-  const double offset = P.offset > 0.0 ? P.offset : std::max(0.01, reg.typical_s());
+  const double offset = P.offset > 0.0 ? P.offset : std::max(0.01, reg.quantile_s(P.offset_quantile));
   bool special = false;
   std::vector<Vec2> avoid;          // special-case stances that led nowhere (object frame)
   std::optional<Vec2> last_stance;  // the last special-case stance (object frame)
@@ -194,7 +194,9 @@ DeliveryResult deliver_learned(Rig& rig, KernelRegression& reg, Vec2 goal, const
       N.has_circle = true;
       N.circle_centre = circle.centre;
       N.circle_radius = circle.radius;
-      if (!walk_bound_all_circle(rig, circle, std::atan2(rel.y, rel.x))) {
+      WalkOptions walk;
+      walk.separate_step_out = walk.exact_end = !P.smooth_walk;
+      if (!walk_bound_all_circle(rig, circle, std::atan2(rel.y, rel.x), walk)) {
         res.outcome = Outcome::kStuck;
         break;
       }

@@ -144,13 +144,14 @@ void KernelRegression::add(const PushSample& sample) {
   dirty_ = true;
 }
 
-double KernelRegression::typical_s() const {
+double KernelRegression::quantile_s(double q) const {
   std::vector<double> len;
   len.reserve(samples_.size());
   for (const auto& s : samples_) len.push_back(norm(s.s));
   if (len.empty()) return 0.0;
-  std::nth_element(len.begin(), len.begin() + len.size() / 2, len.end());
-  return len[len.size() / 2];
+  const size_t i = std::min(len.size() - 1, static_cast<size_t>(std::clamp(q, 0.0, 1.0) * len.size()));
+  std::nth_element(len.begin(), len.begin() + i, len.end());
+  return len[i];
 }
 
 GeneralResult KernelRegression::general(Vec2 p, Vec2 s) const {

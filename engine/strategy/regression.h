@@ -67,8 +67,8 @@ class KernelRegression {
   void add(const PushSample& sample);
   const std::vector<PushSample>& samples() const { return samples_; }
   const RegressionParams& params() const { return params_; }
-  /// Typical object displacement length of the strategy (median |s|, m): the paper's offset.
-  double typical_s() const;
+  /// The `q` quantile of the strategy's object displacement lengths |s| (m), for the offset.
+  double quantile_s(double q) const;
 
  private:
   void refresh() const;
