@@ -39,6 +39,7 @@ int run_deliver(const DeliverOptions& o) {
   if (o.k < 1 || o.k > 15) throw InputError("--k: must be in [1, 15]");
   if (!(o.kernel_width > 0.0)) throw InputError("--kw: must be positive (m)");
   if (!(o.time_limit > 0.0)) throw InputError("--time-limit: must be positive (s)");
+  if (!(o.offset >= 0.0)) throw InputError("--offset: must be >= 0 (m; 0 = the 90th percentile of the strategy's |s|)");
   check_tracker(o.tracker);
   Setup setup = load_setup(o.scene, o.object);
   const StartPose& start = setup.scene.start_named(o.start);
@@ -102,7 +103,8 @@ void register_deliver(CLI::App& app, Action& action) {
   c->add_option("--seed", o->seed, "Random seed")->capture_default_str();
   c->add_option("--k", o->k, "Neighbours of the kernel regression")->capture_default_str();
   c->add_option("--kw", o->kernel_width, "Kernel width Kw (m)")->capture_default_str();
-  c->add_option("--offset", o->offset, "Length of the query displacement s (m); 0 = the 90th percentile of the strategy's |s|")
+  c->add_option("--offset", o->offset,
+                "Length of the query displacement s (m); 0 = the 90th percentile of the strategy's |s|")
       ->capture_default_str();
   c->add_option("--time-limit", o->time_limit, "Fail after this much simulated time (s)")->capture_default_str();
   c->add_flag("--json", o->json, "Print one JSON object instead of text");

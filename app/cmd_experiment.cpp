@@ -220,7 +220,8 @@ void common_options(CLI::App* c, ExperimentOptions& o) {
   c->add_option("--out", o.out, "Output prefix: writes PREFIX.json and PREFIX.md");
   c->add_option("--k", o.k, "Neighbours of the kernel regression")->capture_default_str();
   c->add_option("--kw", o.kernel_width, "Kernel width Kw (m)")->capture_default_str();
-  c->add_option("--offset", o.offset, "Length of the query displacement s (m); 0 = the 90th percentile of the strategy's |s|")
+  c->add_option("--offset", o.offset,
+                "Length of the query displacement s (m); 0 = the 90th percentile of the strategy's |s|")
       ->capture_default_str();
   c->add_flag("--tracks", o.tracks, "Keep each trial's robot and object tracks in the JSON (for figure trajectories)");
   c->add_option("--tracker", o.tracker, "truth | camera (AprilTag on simulated ceiling-camera frames)")->capture_default_str();

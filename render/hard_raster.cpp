@@ -21,10 +21,13 @@ void fill_polygon(const std::vector<Px>& pts, uint8_t value, int width, int heig
   const size_t n = pts.size();
   if (n < 3) return;
   double y_min = pts[0].y, y_max = pts[0].y;
-  for (const Px& p : pts) y_min = std::min(y_min, p.y), y_max = std::max(y_max, p.y);
-  // Rows whose centre y + 0.5 lies in [y_min, y_max).
-  const int r0 = std::max(0, static_cast<int>(std::ceil(y_min - 0.5)));
-  const int r1 = std::min(height - 1, static_cast<int>(std::ceil(y_max - 0.5)) - 1);
+  for (const Px& p : pts) {
+    if (!std::isfinite(p.x) || !std::isfinite(p.y)) return;  // a point the camera cannot see
+    y_min = std::min(y_min, p.y), y_max = std::max(y_max, p.y);
+  }
+  // Rows whose centre y + 0.5 lies in [y_min, y_max) (clamped first: the cast must not overflow).
+  const int r0 = static_cast<int>(std::ceil(std::clamp(y_min - 0.5, 0.0, double(height))));
+  const int r1 = static_cast<int>(std::ceil(std::clamp(y_max - 0.5, 0.0, double(height)))) - 1;
   for (int r = r0; r <= r1; ++r) {
     const double yc = r + 0.5;
     xs.clear();
@@ -41,8 +44,8 @@ void fill_polygon(const std::vector<Px>& pts, uint8_t value, int width, int heig
       winding += xs[k].dir;
       if (winding == 0) continue;
       // Pixels whose centre x + 0.5 lies in [xs[k], xs[k + 1]).
-      const int c0 = std::max(0, static_cast<int>(std::ceil(xs[k].x - 0.5)));
-      const int c1 = std::min(width, static_cast<int>(std::ceil(xs[k + 1].x - 0.5)));
+      const int c0 = static_cast<int>(std::ceil(std::clamp(xs[k].x - 0.5, 0.0, double(width))));
+      const int c1 = static_cast<int>(std::ceil(std::clamp(xs[k + 1].x - 0.5, 0.0, double(width))));
       if (c1 > c0) std::memset(row + c0, value, static_cast<size_t>(c1 - c0));
     }
   }

@@ -75,7 +75,9 @@ expect 2 'wrong_version.csv:1:1: unsupported' "$PB" deliver --object disk --stra
 expect 2 "method: must be 'learned' or 'dipole'" "$PB" deliver --object disk --method magic
 expect 2 'strategy: required' "$PB" deliver --object disk
 expect 2 'goal: lies outside the table' "$PB" deliver --object disk --method dipole --goal=3,0
+expect 2 'offset: must be >= 0' "$PB" deliver --object disk --method dipole --offset=-1
 expect 2 'shard' "$PB" experiment table --shard 2/2 --strategies "$tmp/s" --out "$tmp/t"
+expect 2 'offset: must be >= 0' "$PB" experiment table --offset=-0.01 --strategies "$tmp/s" --out "$tmp/t"
 expect 2 'cannot open' "$PB" experiment merge --out "$tmp/m" "$tmp/missing.json"
 echo '{"kind": "table", "trials": [{"object": 3}]}' > "$tmp/bad.json"
 expect 2 'bad.json: trials\[0\]' "$PB" experiment merge --out "$tmp/m" "$tmp/bad.json"
@@ -143,6 +145,7 @@ expect 0 'exact calibration' "$PB" calibrate --scene fig10 --exact --out "$tmp/s
 expect 0 'frames' "$PB" track --camera "$tmp/clip.mp4" --calibration "$tmp/sim.json"
 # calibrating from the board in that frame recovers the camera: poses agree with the exact one
 expect 0 'wrote .*board.json: 8 board markers, corner reprojection error 0\.[0-4][0-9]* px' "$PB" calibrate --scene fig10 --image "$tmp/cam0.png" --out "$tmp/board.json"
+expect 0 'distortion k1 -0\.0300 k2 0\.0000 \(the scene.s\)' "$PB" calibrate --scene fig10 --image "$tmp/cam0.png" --keep-distortion --out "$tmp/board_kept.json"
 "$PB" track --json --calibration "$tmp/board.json" "$tmp/cam0.png" > "$tmp/p_board.json" 2>/dev/null
 "$PB" track --json --calibration "$tmp/sim.json" "$tmp/cam0.png" > "$tmp/p_exact.json" 2>/dev/null
 paste -d'\n' <(grep -o '"x":[-0-9.e]*,"y":[-0-9.e]*' "$tmp/p_board.json") <(grep -o '"x":[-0-9.e]*,"y":[-0-9.e]*' "$tmp/p_exact.json") |

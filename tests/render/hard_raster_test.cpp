@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 
 #include "render/camera_renderer.h"
 #include "render/hard_raster.h"
@@ -44,6 +45,15 @@ TEST(HardRaster, ConcaveShapesAndClippingKeepTheirArea) {
   EXPECT_EQ(count(g, 100), 300);
   EXPECT_EQ(count(g, 150), 100);
   EXPECT_NEAR(count(g, 220), 200, 20);
+}
+
+TEST(HardRaster, FarAndNonFinitePointsDoNotOverflow) {
+  Canvas c = blank(20, 20);
+  c.fill({{-1e12, -1e12}, {1e12, -1e12}, {1e12, 1e12}, {-1e12, 1e12}}, {50, 0, 0, 255}, false);  // covers all
+  c.fill({{0, 0}, {std::nan(""), 5}, {5, 5}}, {60, 0, 0, 255}, false);                          // skipped
+  std::vector<uint8_t> g;
+  draw_hard(c, g);
+  EXPECT_EQ(count(g, 50), 400);
 }
 
 TEST(HardRaster, RefusesWhatItCannotDraw) {

@@ -63,6 +63,18 @@ TEST(Regression, FarQueriesDoNotUnderflow) {
   EXPECT_NEAR(g.r.x + g.r.y, 1.0, 1e-12);
 }
 
+TEST(Regression, QuantilesOfTheObjectDisplacementLength) {
+  // |s| = 1, 2, ..., 10 cm in shuffled order: the offset's quantiles pick from the sorted lengths.
+  std::vector<PushSample> d;
+  for (int i : {7, 3, 10, 1, 5, 9, 2, 8, 4, 6}) d.push_back(sample({0, 0}, {0, 0}, {0.0, 0.01 * i}));
+  const KernelRegression reg(d);
+  EXPECT_DOUBLE_EQ(reg.quantile_s(0.5), 0.06);   // element 5 of 0..9
+  EXPECT_DOUBLE_EQ(reg.quantile_s(0.9), 0.10);
+  EXPECT_DOUBLE_EQ(reg.quantile_s(0.0), 0.01);
+  EXPECT_DOUBLE_EQ(reg.quantile_s(1.0), 0.10);   // clamped to the largest
+  EXPECT_DOUBLE_EQ(KernelRegression({}).quantile_s(0.9), 0.0);
+}
+
 TEST(Regression, SpecialCaseAveragesOnlyNeighboursOnTheSameSide) {
   // Two samples give the wanted s from the left of the object, one from the right.
   const std::vector<PushSample> d = {
