@@ -66,7 +66,6 @@ int run_deliver(const DeliverOptions& o) {
   job.offset = o.offset;
   job.time_limit = o.time_limit;
   job.tracker = o.tracker;
-  job.gl = o.render.gl;
   job.camera_video = o.camera_video;
   job.track_log = o.track_log;
   const DeliveryResult r = run_delivery(setup, start, goal, o.seed, job, &recorder);

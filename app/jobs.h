@@ -17,7 +17,6 @@ struct DeliveryJob {
   double offset = 0.0;                         // |s| of the query (m); 0 = the 90th percentile of the strategy's |s|
   double time_limit = 480.0;                   // s
   std::string tracker = "truth";               // truth | camera
-  std::string gl;                              // GL backend of the simulated camera
   std::string camera_video;                    // camera tracker: record its frames here
   std::string track_log;                       // camera tracker: CSV of the poses per frame
 };

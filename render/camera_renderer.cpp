@@ -92,8 +92,8 @@ Canvas CameraRenderer::draw(const SceneView& v, const std::vector<Polygon>& occl
     for (Vec2 p : ps) out.push_back(px(p));
     return out;
   };
-  // A region sees a few of the scene's shapes: the rest are dropped here, since the software
-  // rasterizer's cost is mostly per triangle (clipping), not per pixel.
+  // A region sees a few of the scene's shapes: the rest are dropped here rather than scanned
+  // row by row for nothing.
   auto overlaps = [&](const std::vector<Px>& pts) {
     double x0 = 1e300, y0 = 1e300, x1 = -1e300, y1 = -1e300;
     for (Px q : pts) x0 = std::min(x0, q.x), x1 = std::max(x1, q.x), y0 = std::min(y0, q.y), y1 = std::max(y1, q.y);
