@@ -7,6 +7,8 @@ option(PUSHBENCH_BUILD_TESTS "Build the GoogleTest suites (tests/)" ON)
 option(PUSHBENCH_BUILD_BENCHMARKS "Build the Google Benchmark suites (benchmarks/)" ON)
 option(PUSHBENCH_SANITIZE "Build with AddressSanitizer and UBSan" OFF)
 option(PUSHBENCH_WERROR "Treat warnings as errors (on in CI)" OFF)
+# Real photographs of AprilTags for the tests (Debian package visp-images-data).
+set(PUSHBENCH_VISP_IMAGES "/usr/share/visp-images-data/ViSP-images" CACHE PATH "ViSP-images data directory")
 
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)

@@ -18,6 +18,7 @@ PACKAGES=(
   libopencv-core-dev libopencv-imgproc-dev libopencv-imgcodecs-dev libopencv-videoio-dev
   # tests and benchmarks
   libgtest-dev libgmock-dev libbenchmark-dev
+  visp-images-data  # real photographs of AprilTags with reference corners (tests)
 )
 
 missing=()

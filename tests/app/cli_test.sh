@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # CLI contract: exit 0 success, 1 job failed, 2 bad input; one clear line per error on stderr.
 set -u
-PB=$1 ASSETS=$2 DATA=$3
+PB=$1 ASSETS=$2 DATA=$3 VISP=$4
 export PUSHBENCH_ASSETS=$ASSETS
 fails=0 passes=0
 tmp=$(mktemp -d); trap 'rm -rf "$tmp"' EXIT
@@ -165,6 +165,10 @@ expect 0 '"detections":\[\{"id":0,"family":"tag36h11","corners":\[\[[0-9.]+,[0-9
 # a still image (a frame of the clip saved as PNG): IDs and corners
 expect 0 '"detections":\[\{"id":[0-9]+,"family":"tag36h11","corners"' "$PB" track --json "$tmp/cam0.png"
 expect 0 'id 1 tag36h11 margin' "$PB" track "$tmp/cam0.png"
+# a real photograph (ViSP's, from visp-images-data): its twelve tags, IDs 8 to 19, and no other
+"$PB" track --json "$VISP/AprilTag/AprilTag.pgm" > "$tmp/real.json" 2>"$tmp/real.err"
+if [ "$(grep -o '"id":[0-9]*' "$tmp/real.json" | sort -t: -k2 -n | tr '\n' ' ')" = "$(seq 8 19 | sed 's/^/"id":/' | tr '\n' ' ')" ]; then
+  passes=$((passes + 1)); else echo "FAIL: track on the real photograph"; sed 's/^/  | /' "$tmp/real.json" "$tmp/real.err"; fails=$((fails + 1)); fi
 # every job runs with the camera tracker
 expect 0 'wrote .*cam3.csv: 3 samples' "$PB" collect --object disk --samples 3 --no-sync --tracker camera --out "$tmp/cam3.csv"
 expect 0 '\| F \| [0-9]+ \| - \|' "$PB" experiment table --tracker camera --objects disk --starts F --trials 1 --methods dipole --strategies "$tmp/s" --out "$tmp/tcam"

@@ -1,0 +1,148 @@
+// A real photograph: ViSP's AprilTag.pgm (Debian package visp-images-data), twelve tag36h11
+// tags printed on a sheet on a desk, seen obliquely by a webcam, with ViSP's reference corners
+// (ground_truth_detection.txt). The detector, as `pushbench track IMAGE` and `--camera FILE`
+// run it, must find exactly those tags at those corners, also after JPEG compression, darker
+// light and as frames of a video.
+#include <gtest/gtest.h>
+
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include <filesystem>
+#include <fstream>
+#include <map>
+
+#include "engine/tracking/tag_detector.h"
+#include "render/sink.h"
+#include "render/video_source.h"
+
+namespace pushbench::render {
+namespace {
+
+namespace fs = std::filesystem;
+
+const fs::path kDir = fs::path(PUSHBENCH_VISP_IMAGES) / "AprilTag";
+
+using Corners = std::array<Vec2, 4>;
+
+/// ViSP's reference: "36h11_id:_N" then four lines "row column" (px, library order).
+std::map<int, Corners> reference() {
+  std::ifstream in(kDir / "ground_truth_detection.txt");
+  std::map<int, Corners> out;
+  std::string label;
+  while (in >> label) {
+    const int id = std::stoi(label.substr(label.rfind('_') + 1));
+    Corners c;
+    for (Vec2& p : c) in >> p.y >> p.x;
+    out[id] = c;
+  }
+  return out;
+}
+
+class RealPhoto : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    ASSERT_TRUE(fs::is_regular_file(kDir / "AprilTag.pgm"))
+        << kDir << ": missing; the Debian package visp-images-data provides it (scripts/install-deps.sh)";
+    ref_ = reference();
+    ASSERT_EQ(ref_.size(), 12u) << "ground_truth_detection.txt: expected the 12 tags of the photograph";
+  }
+
+  /// Every reference tag found once, nothing else; returns the worst corner error (px).
+  double check(const std::vector<TagDetection>& found, Vec2 shift = {0, 0}) {
+    std::map<int, int> seen;
+    double worst = 0.0;
+    for (const TagDetection& d : found) {
+      ++seen[d.id];
+      const auto it = ref_.find(d.id);
+      if (it == ref_.end()) {
+        ADD_FAILURE() << "tag " << d.id << " is not in the photograph";
+        continue;
+      }
+      for (int k = 0; k < 4; ++k) worst = std::max(worst, norm(d.corners[k] - (it->second[k] - shift)));
+    }
+    for (const auto& [id, c] : ref_) EXPECT_EQ(seen[id], 1) << "tag " << id;
+    return worst;
+  }
+
+  std::map<int, Corners> ref_;
+};
+
+TEST_F(RealPhoto, EveryTagIsFoundAtTheReferenceCorners) {
+  TagDetector det;  // the library's defaults, as `pushbench track IMAGE` uses them
+  const double worst = check(det.detect(read_gray((kDir / "AprilTag.pgm").string())));
+  std::printf("worst corner error against ViSP's reference: %.3f px\n", worst);
+  EXPECT_LT(worst, 0.25);
+}
+
+TEST_F(RealPhoto, JpegAndDarkerLightKeepTheCorners) {
+  const cv::Mat photo = cv::imread((kDir / "AprilTag.pgm").string(), cv::IMREAD_GRAYSCALE);
+  ASSERT_FALSE(photo.empty());
+  // Half the light and a gamma, as from an underexposed webcam, then JPEG at quality 60.
+  cv::Mat dark;
+  photo.convertTo(dark, CV_32F, 1.0 / 255);
+  cv::pow(dark, 1.3, dark);
+  dark.convertTo(dark, CV_8U, 0.5 * 255);
+  const fs::path path = fs::temp_directory_path() / "pushbench_real_photo.jpg";
+  ASSERT_TRUE(cv::imwrite(path.string(), dark, {cv::IMWRITE_JPEG_QUALITY, 60}));
+  TagDetector det;
+  const double worst = check(det.detect(read_gray(path.string())));
+  std::printf("darker, JPEG 60: worst corner error %.3f px\n", worst);
+  EXPECT_LT(worst, 0.6);
+  fs::remove(path);
+}
+
+TEST_F(RealPhoto, FramesOfAVideoPanningOverThePhotographAreTracked) {
+  const cv::Mat photo = cv::imread((kDir / "AprilTag.pgm").string(), cv::IMREAD_GRAYSCALE);
+  ASSERT_FALSE(photo.empty());
+  // A 520x400 window sliding right by 4 px a frame: the camera moving over the desk.
+  const int w = 520, h = 400, frames = 30;
+  const fs::path path = fs::temp_directory_path() / (h264_available() ? "pushbench_real_pan.mp4" : "pushbench_real_pan.avi");
+  {
+    auto sink = make_video_sink(path.string(), 30.0);
+    Image f(w, h);
+    for (int i = 0; i < frames; ++i) {
+      const cv::Mat crop = photo(cv::Rect(4 * i, 20, w, h));
+      for (int y = 0; y < h; ++y)
+        for (int x = 0; x < w; ++x) {
+          uint8_t* p = f.pixel(x, y);
+          p[0] = p[1] = p[2] = crop.at<uint8_t>(y, x);
+          p[3] = 255;
+        }
+      sink->write(f);
+    }
+    sink->finish();
+  }
+  VideoSource src(path.string());
+  TagDetector det;
+  GrayImage g;
+  int n = 0, found = 0, expected = 0;
+  double worst = 0.0;
+  while (src.grab(0.0, g)) {
+    const Vec2 shift{4.0 * n, 20.0};
+    // Tags wholly inside the window, 2 px from its edge, must be found where the photo has them.
+    std::map<int, bool> inside;
+    for (const auto& [id, c] : ref_) {
+      bool in = true;
+      for (const Vec2& p : c) in = in && p.x - shift.x > 2 && p.x - shift.x < w - 2 && p.y - shift.y > 2 && p.y - shift.y < h - 2;
+      inside[id] = in;
+      expected += in;
+    }
+    for (const TagDetection& d : det.detect(g)) {
+      ASSERT_TRUE(ref_.count(d.id)) << "frame " << n << ": tag " << d.id << " is not in the photograph";
+      if (!inside[d.id]) continue;
+      ++found;
+      for (int k = 0; k < 4; ++k) worst = std::max(worst, norm(d.corners[k] - (ref_[d.id][k] - shift)));
+    }
+    ++n;
+  }
+  std::printf("%d frames, %d of %d tag sightings, worst corner error %.3f px\n", n, found, expected, worst);
+  EXPECT_EQ(n, frames);
+  EXPECT_GT(expected, 8 * frames);  // most tags are in view in most frames
+  EXPECT_EQ(found, expected);
+  EXPECT_LT(worst, 1.0);
+  fs::remove(path);
+}
+
+}  // namespace
+}  // namespace pushbench::render
