@@ -10,8 +10,12 @@
 
 #include <filesystem>
 #include <fstream>
+#include <cmath>
 #include <map>
+#include <set>
 
+#include "engine/tracking/apriltag_tracker.h"
+#include "engine/tracking/calibrate.h"
 #include "engine/tracking/tag_detector.h"
 #include "render/sink.h"
 #include "render/video_source.h"
@@ -35,6 +39,48 @@ std::map<int, Corners> reference() {
     Corners c;
     for (Vec2& p : c) in >> p.y >> p.x;
     out[id] = c;
+  }
+  return out;
+}
+
+/// The tags' places on the sheet, from ViSP's poses (ground_truth_pose.txt: camera-frame
+/// translation (m) and theta-u rotation of each tag, 53 mm tags): centres and headings in a
+/// frame of the sheet's plane (origin at their mean, x along tag 12's x axis, z to the camera).
+std::map<int, KnownMarker> sheet_layout() {
+  struct V3 {
+    double x, y, z;
+    V3 operator-(const V3& o) const { return {x - o.x, y - o.y, z - o.z}; }
+    V3 operator*(double k) const { return {x * k, y * k, z * k}; }
+    double dot(const V3& o) const { return x * o.x + y * o.y + z * o.z; }
+    V3 cross(const V3& o) const { return {y * o.z - z * o.y, z * o.x - x * o.z, x * o.y - y * o.x}; }
+    V3 unit() const { return *this * (1.0 / std::sqrt(dot(*this))); }
+  };
+  std::ifstream in(kDir / "ground_truth_pose.txt");
+  std::map<int, std::pair<V3, V3>> tag;  // id -> (centre, x axis), camera frame
+  V3 normal{0, 0, 0}, mean{0, 0, 0};
+  std::string label;
+  while (in >> label) {
+    V3 t, u;
+    in >> t.x >> t.y >> t.z >> u.x >> u.y >> u.z;
+    // Rodrigues: the rotation's first and third columns (the tag's x axis and normal).
+    const double th = std::sqrt(u.dot(u));
+    const V3 k = u * (1.0 / th);
+    const double c = std::cos(th), s = std::sin(th), C = 1 - c;
+    const V3 xaxis{c + k.x * k.x * C, k.y * k.x * C + k.z * s, k.z * k.x * C - k.y * s};
+    const V3 zaxis{k.x * k.z * C + k.y * s, k.y * k.z * C - k.x * s, c + k.z * k.z * C};
+    tag[std::stoi(label.substr(label.rfind('_') + 1))] = {t, xaxis};
+    normal = {normal.x + zaxis.x, normal.y + zaxis.y, normal.z + zaxis.z};
+    mean = {mean.x + t.x, mean.y + t.y, mean.z + t.z};
+  }
+  mean = mean * (1.0 / tag.size());
+  normal = normal.unit();
+  if (normal.dot(mean) > 0) normal = normal * -1.0;  // toward the camera, as the table's z
+  const V3 x12 = tag.at(12).second;
+  const V3 e1 = (x12 - normal * x12.dot(normal)).unit(), e2 = normal.cross(e1);
+  std::map<int, KnownMarker> out;
+  for (const auto& [id, tx] : tag) {
+    const V3 d = tx.first - mean;
+    out[id] = {id, {d.dot(e1), d.dot(e2)}, std::atan2(tx.second.dot(e2), tx.second.dot(e1)), 0.053};
   }
   return out;
 }
@@ -142,6 +188,47 @@ TEST_F(RealPhoto, FramesOfAVideoPanningOverThePhotographAreTracked) {
   EXPECT_EQ(found, expected);
   EXPECT_LT(worst, 1.0);
   fs::remove(path);
+}
+
+TEST_F(RealPhoto, CalibratingOnHalfTheSheetPlacesTheOtherHalf) {
+  const std::map<int, KnownMarker> sheet = sheet_layout();
+  ASSERT_EQ(sheet.size(), 12u);
+  // The four outer corners of the sheet and two inside calibrate; the other six (four of them
+  // rotated on the sheet) are where the calibration is checked.
+  const std::set<int> board_ids{8, 10, 13, 15, 17, 19};
+  std::vector<KnownMarker> board;
+  for (int id : board_ids) board.push_back(sheet.at(id));
+  TagDetector det;
+  const std::vector<TagDetection> found = det.detect(read_gray((kDir / "AprilTag.pgm").string()));
+  // The user's guess of the intrinsics: a 55 deg webcam, principal point at the centre.
+  CameraModel guess;
+  guess.width = 640;
+  guess.height = 480;
+  guess.fx = guess.fy = 320.0 / std::tan(27.5 * M_PI / 180.0);
+  guess.cx = 320.0;
+  guess.cy = 240.0;
+  for (const bool fit_distortion : {false, true}) {
+    const CalibrationFit fit = calibrate(found, board, guess, fit_distortion);
+    EXPECT_EQ(fit.markers_used, 6);
+    // ViSP's per-tag poses are themselves off the sheet's plane by up to 5 mm: the board is
+    // known to about a pixel, not better.
+    EXPECT_LT(fit.rms_px, 2.5);
+    double worst_mm = 0.0, worst_deg = 0.0;
+    int checked = 0;
+    for (const TagDetection& d : found) {
+      if (board_ids.count(d.id)) continue;
+      const Pose2 p = marker_pose(fit.model, d.corners);
+      const KnownMarker& m = sheet.at(d.id);
+      worst_mm = std::max(worst_mm, 1000.0 * norm(p.p - m.at));
+      worst_deg = std::max(worst_deg, std::abs(wrap_angle(p.theta - m.angle)) * 180.0 / M_PI);
+      ++checked;
+    }
+    std::printf("distortion %s: board %.2f px rms, k1 %.3f k2 %.3f; held-out tags worst %.1f mm, %.2f deg\n",
+                fit_distortion ? "fitted" : "none", fit.rms_px, fit.model.k1, fit.model.k2, worst_mm, worst_deg);
+    EXPECT_EQ(checked, 6);
+    EXPECT_LT(worst_mm, 5.0);
+    EXPECT_LT(worst_deg, 2.5);
+  }
 }
 
 }  // namespace
