@@ -30,6 +30,7 @@ void Rig::init() {
   substeps_ = s.substeps();
   period_ = substeps_ * s.time_step;
   latency_ticks_ = static_cast<int>(std::ceil(s.tracking.latency / period_ - 1e-9));
+  set_deadman(s.tracking.deadman_after, s.tracking.give_up_after);
   state_ = tracker_->update(world_->time());
   robot_seen_ = object_seen_ = world_->time();  // the deadman counts from the start
   settle();

@@ -83,7 +83,7 @@ class Rig {
   long ticks_ = 0;
   void step_and_track();
   ViewNotes notes_;
-  double deadman_after_ = 0.1, deadman_give_up_ = 10.0;  // s
+  double deadman_after_ = 0.1, deadman_give_up_ = 10.0;  // s; from the scene's tracking block
   double robot_seen_ = 0.0, object_seen_ = 0.0;          // last fresh poses (s)
   bool tracking_lost_ = false;
   long deadman_stops_ = 0;

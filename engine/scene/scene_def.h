@@ -47,6 +47,10 @@ struct TrackingDef {
   double position_noise = 0.0005;  // Gaussian sigma on positions (m)
   double heading_noise = 0.002;    // Gaussian sigma on headings (rad)
   double latency = 0.030;          // delay of reported poses (s)
+  // Deadman (any tracker): stop the robot when no fresh robot or object pose has come for
+  // `deadman_after`, and fail the query when none has come for `give_up_after` more.
+  double deadman_after = 0.1;      // s
+  double give_up_after = 10.0;     // s
 };
 
 /// A named start: object pose and robot position (robot faces the object unless heading given).

@@ -186,6 +186,8 @@ expect 2 "family 'tag16h5' is refused" "$PB" track --family tag16h5 "$tmp/f10.pn
 expect 2 "tracker: must be 'truth' or 'camera'" "$PB" deliver --object disk --method dipole --tracker sonar
 sed 's/"marker_id": 2/"marker_id": 0/' "$ASSETS/scenes/fig10.json" > "$tmp/dup_ids.json"
 expect 2 'goal.marker_id: must differ from robot.marker_id' "$PB" deliver --scene "$tmp/dup_ids.json" --object disk --method dipole --tracker camera
+sed 's/"latency": 0.030}/"latency": 0.030, "give_up_after": -1}/' "$ASSETS/scenes/fig10.json" > "$tmp/giveup.json"
+expect 2 'giveup.json: tracking.give_up_after: must be in \(0, 3600\] s' "$PB" deliver --scene "$tmp/giveup.json" --object disk --method dipole --tracker camera
 sed 's/"id": 1,/"id": 0,/' "$ASSETS/objects/disk.json" > "$tmp/disk0.json"
 expect 2 'marker IDs must all differ' "$PB" deliver --scene fig10 --object "$tmp/disk0.json" --method dipole --tracker camera
 

@@ -192,19 +192,23 @@ TEST(CameraTracking, CoveringTheRobotMarkerStopsTheRobotAndTheDeliveryThenComple
   EXPECT_FALSE(rig.tracking_lost());
 }
 
-TEST(CameraTracking, TrackingLostForTooLongFailsTheQuery) {
-  const SceneDef scene = test::scene("fig10");
-  const ObjectDef obj = test::object("disk");
-  CameraRig cr = make_camera_rig(scene, obj, {{{0.1, 0.1}, 0.0}, {-0.05, 0.1}}, 11);
-  Rig& rig = *cr.rig;
-  rig.set_deadman(0.1, 1.0);
-  // The whole table hidden from now on.
-  cr.camera->occlude({{-1, -1}, {1, -1}, {1, 1}, {-1, 1}}, 1e9);
-  DipoleParams p;
-  p.time_limit = 60.0;
-  const DeliveryResult res = deliver_dipole(rig, {0.5, 0.35}, p);
-  EXPECT_EQ(res.outcome, Outcome::kTrackingLost);
-  EXPECT_LT(res.time, 3.0) << "the query fails soon after the give-up time (1 s), without a hang";
+TEST(CameraTracking, TrackingLostForLongerThanTheScenesGiveUpTimeFailsTheQuery) {
+  for (const double give_up : {1.0, 2.5}) {
+    SceneDef scene = test::scene("fig10");
+    scene.tracking.give_up_after = give_up;  // the scene's "tracking": {"give_up_after": ...}
+    const ObjectDef obj = test::object("disk");
+    CameraRig cr = make_camera_rig(scene, obj, {{{0.1, 0.1}, 0.0}, {-0.05, 0.1}}, 11);
+    Rig& rig = *cr.rig;
+    // The whole table hidden from now on.
+    cr.camera->occlude({{-1, -1}, {1, -1}, {1, 1}, {-1, 1}}, 1e9);
+    DipoleParams p;
+    p.time_limit = 60.0;
+    const DeliveryResult res = deliver_dipole(rig, {0.5, 0.35}, p);
+    EXPECT_EQ(res.outcome, Outcome::kTrackingLost);
+    // It waits the give-up time after the deadman (0.1 s) and then fails, without a hang.
+    EXPECT_GE(res.time, give_up + 0.1 - 1e-6) << "give up " << give_up;
+    EXPECT_LT(res.time, give_up + 1.0) << "give up " << give_up;
+  }
 }
 
 }  // namespace

@@ -97,6 +97,31 @@ TEST(Validation, SceneProblemsAreAllReported) {
   EXPECT_NE(msg.find("physics.time_step: camera period"), std::string::npos) << msg;
 }
 
+TEST(Validation, DeadmanTimesAreReadAndChecked) {
+  const std::string base = R"({"name": "d", "start": {"object": {"at": [0, 0]}, "robot": [-0.3, 0]}, "tracking": )";
+  const SceneDef ok = parse_scene(base + R"({"deadman_after": 0.2, "give_up_after": 3}})", "d.json");
+  EXPECT_DOUBLE_EQ(ok.tracking.deadman_after, 0.2);
+  EXPECT_DOUBLE_EQ(ok.tracking.give_up_after, 3.0);
+  const SceneDef dflt = parse_scene(base + "{}}", "d.json");
+  EXPECT_DOUBLE_EQ(dflt.tracking.deadman_after, 0.1);
+  EXPECT_DOUBLE_EQ(dflt.tracking.give_up_after, 10.0);
+  const std::pair<const char*, const char*> bad[] = {
+      {R"({"deadman_after": 0.01})", "tracking.deadman_after: must be in [1/fps, 10] s"},  // under a frame
+      {R"({"deadman_after": 20})", "tracking.deadman_after: must be in [1/fps, 10] s"},
+      {R"({"give_up_after": 0})", "tracking.give_up_after: must be in (0, 3600] s"},
+      {R"({"give_up_after": "soon"})", "give_up_after: expected a number"},
+  };
+  for (const auto& [tracking, message] : bad) {
+    try {
+      parse_scene(base + tracking + "}", "d.json");
+      ADD_FAILURE() << tracking << " was accepted";
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find(message), std::string::npos) << e.what();
+      EXPECT_NE(std::string(e.what()).find("d.json"), std::string::npos) << e.what();
+    }
+  }
+}
+
 TEST(Validation, MissingFileAndUnknownAssetNameTheCulprit) {
   try {
     load_object("/nonexistent/thing.json");
