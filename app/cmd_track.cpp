@@ -8,6 +8,7 @@
 #include <memory>
 
 #include "app/cli.h"
+#include "app/jobs.h"
 #include "engine/core/atomic_file.h"
 #include "engine/scene/assets.h"
 #include "engine/tracking/apriltag_tracker.h"
@@ -30,6 +31,7 @@ struct TrackOptions {
   float decimate = 1.0f;
   long max_frames = 0;
   bool json = false;
+  std::string ids;  // "R,O,G": run the in-loop camera tracker for these robot, object, goal IDs
 };
 
 // Keys in the documented order: id, family, corners, margin (then pose, with a calibration).
@@ -50,8 +52,61 @@ ojson detection_json(const TagDetection& d, const CameraModel* model) {
   return j;
 }
 
+/// "R,O,G" -> marker IDs; throws InputError naming --ids.
+MarkerIds parse_ids(const std::string& text) {
+  int v[3];
+  char tail = 0;
+  if (std::sscanf(text.c_str(), "%d,%d,%d%c", &v[0], &v[1], &v[2], &tail) != 3 || v[0] < 0 || v[1] < 0 || v[2] < 0)
+    throw InputError("--ids: expected three marker IDs ROBOT,OBJECT,GOAL (e.g. 0,1,2), got '" + text + "'");
+  if (v[0] == v[1] || v[0] == v[2] || v[1] == v[2]) throw InputError("--ids: the three marker IDs must differ, got '" + text + "'");
+  return {v[0], v[1], v[2]};
+}
+
+/// The camera tracker of the closed loop (regions, rejections, freshness) on a camera or video:
+/// the robot, object and goal poses per frame, as deliver --track-log writes them.
+int run_tracker(const TrackOptions& o, const CameraModel& model) {
+  const MarkerIds ids = parse_ids(o.ids);
+  auto source = std::make_unique<render::VideoSource>(o.camera);
+  const double fps = source->fps() > 0.0 ? source->fps() : 30.0;
+  CameraTrackerOptions topt;
+  topt.detector.family = o.family;
+  topt.detector.decimate = o.decimate;
+  AprilTagTracker tracker(std::move(source), model, ids, topt);
+  if (!o.json) std::printf("%s", track_log_header());
+  long n = 0;
+  for (; o.max_frames <= 0 || n < o.max_frames; ++n) {
+    const long before = tracker.stats().frames;
+    const TrackedState s = tracker.update(n / fps);
+    if (tracker.stats().frames == before) break;  // the end of the file
+    if (tracker.last_frame().width != model.width || tracker.last_frame().height != model.height)
+      throw InputError(o.calibration + ": calibrated for " + std::to_string(model.width) + "x" + std::to_string(model.height) +
+                       " px, the frames are " + std::to_string(tracker.last_frame().width) + "x" +
+                       std::to_string(tracker.last_frame().height));
+    if (o.json) {
+      ojson j;
+      j["frame"] = n;
+      j["time"] = s.time;
+      j["robot"] = {{"x", s.X_WR.p.x}, {"y", s.X_WR.p.y}, {"theta", s.X_WR.theta}, {"fresh", s.robot_fresh}};
+      j["object"] = {{"x", s.X_WO.p.x}, {"y", s.X_WO.p.y}, {"theta", s.X_WO.theta}, {"fresh", s.object_fresh}};
+      j["goal"] = {{"x", s.p_WG.x}, {"y", s.p_WG.y}, {"fresh", s.goal_fresh}};
+      std::cout << j.dump() << "\n";
+    } else {
+      std::printf("%s", track_log_line(n, s).c_str());
+    }
+  }
+  if (n == 0) throw InputError(o.camera + ": no frames could be read");
+  const CameraTrackerStats& st = tracker.stats();
+  spdlog::info("{} frames: robot seen in {}, object in {}, goal in {}; {} full-frame searches, {} region detections; "
+               "rejected {} weak, {} duplicated, {} jumps",
+               n, st.seen[0], st.seen[1], st.seen[2], st.full_frame_detections, st.region_detections, st.rejected_margin,
+               st.rejected_duplicate, st.rejected_jump);
+  return kOk;
+}
+
 int run_track(const TrackOptions& o) {
   if (o.images.empty() == o.camera.empty()) throw InputError("give image files, or --camera SOURCE (not both)");
+  if (!o.ids.empty() && (o.camera.empty() || o.calibration.empty()))
+    throw InputError("--ids: needs --camera SOURCE and --calibration FILE (poses on the table)");
   DetectorOptions dopt;
   dopt.family = o.family;
   dopt.decimate = o.decimate;
@@ -77,6 +132,7 @@ int run_track(const TrackOptions& o) {
     }
     return kOk;
   }
+  if (!o.ids.empty()) return run_tracker(o, *model);
   render::VideoSource source(o.camera);
   if (!o.json) std::printf(model ? "frame,time,id,x,y,theta\n" : "frame,time,id,u,v,margin\n");
   GrayImage frame;
@@ -178,6 +234,8 @@ void register_track(CLI::App& app, Action& action) {
   c->add_option("--decimate", o->decimate, "quad_decimate: >1 is faster, less precise")->capture_default_str();
   c->add_option("--frames", o->max_frames, "Stop after this many frames (0 = all)");
   c->add_flag("--json", o->json, "JSON lines instead of text/CSV");
+  c->add_option("--ids", o->ids, "ROBOT,OBJECT,GOAL marker IDs: with --camera and --calibration, run the closed "
+                                 "loop's tracker (regions, rejections) and print the three poses per frame");
   c->callback([o, &action] { action = [o] { return run_track(*o); }; });
   auto k = std::make_shared<CalibrateOptions>();
   CLI::App* cal = app.add_subcommand("calibrate", "Write a camera calibration (intrinsics, distortion, table homography).");

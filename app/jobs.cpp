@@ -18,6 +18,19 @@ namespace fs = std::filesystem;
 
 namespace pushbench::app {
 
+const char* track_log_header() {
+  return "frame,time,robot_x,robot_y,robot_theta,object_x,object_y,object_theta,robot_fresh,object_fresh,goal_x,"
+         "goal_y,goal_fresh\n";
+}
+
+std::string track_log_line(long frame, const TrackedState& s) {
+  char line[256];
+  std::snprintf(line, sizeof line, "%ld,%.4f,%.5f,%.5f,%.5f,%.5f,%.5f,%.5f,%d,%d,%.5f,%.5f,%d\n", frame, s.time, s.X_WR.p.x,
+                s.X_WR.p.y, s.X_WR.theta, s.X_WO.p.x, s.X_WO.p.y, s.X_WO.theta, s.robot_fresh, s.object_fresh, s.p_WG.x,
+                s.p_WG.y, s.goal_fresh);
+  return line;
+}
+
 DeliveryResult run_delivery(const Setup& setup, const StartPose& start, Vec2 goal, uint64_t seed,
                             const DeliveryJob& job, render::FrameRecorder* recorder) {
   if ((!job.camera_video.empty() || !job.track_log.empty()) && job.tracker != "camera")
@@ -36,20 +49,14 @@ DeliveryResult run_delivery(const Setup& setup, const StartPose& start, Vec2 goa
     render::FrameSink* sink = camera_sink.get();
     const AprilTagTracker* tracker = cr.tracker;
     const bool logging = !job.track_log.empty();
-    if (logging) log = "frame,time,robot_x,robot_y,robot_theta,object_x,object_y,object_theta,robot_fresh,object_fresh\n";
+    if (logging) log = track_log_header();
     long frame = 0;
     render::FrameRecorder* rec = recorder;
     rig_ptr->set_tick_observer([=, &log](const Rig& r) mutable {
       if (rec) rec->tick(r.time(), r.state().X_WR.p, r.state().X_WO.p, [&r] { return make_scene_view(r); });
       const GrayImage& f = tracker->last_frame();
       if (sink && f.width > 0) sink->write(render::to_image(f));
-      if (logging) {
-        const TrackedState& s = r.state();
-        char line[256];
-        std::snprintf(line, sizeof line, "%ld,%.4f,%.5f,%.5f,%.5f,%.5f,%.5f,%.5f,%d,%d\n", frame, s.time, s.X_WR.p.x,
-                      s.X_WR.p.y, s.X_WR.theta, s.X_WO.p.x, s.X_WO.p.y, s.X_WO.theta, s.robot_fresh, s.object_fresh);
-        log += line;
-      }
+      if (logging) log += track_log_line(frame, r.state());
       ++frame;
     });
   } else {

@@ -1,6 +1,7 @@
 // Jobs shared by several subcommands (deliver, demo): one delivery on a fresh rig.
 #pragma once
 
+#include <string>
 #include <vector>
 
 #include "engine/control/scenario.h"
@@ -20,6 +21,11 @@ struct DeliveryJob {
   std::string camera_video;                    // camera tracker: record its frames here
   std::string track_log;                       // camera tracker: CSV of the poses per frame
 };
+
+/// The camera tracker's poses per frame as CSV (deliver --track-log, track --ids): the header,
+/// and one line for frame `frame` (m, rad; freshness 1 when the marker was read in that frame).
+const char* track_log_header();
+std::string track_log_line(long frame, const TrackedState& s);
 
 /// Builds a rig at `start` (seeded), delivers to `goal` and, when `recorder` is given, records
 /// every tick and finishes the recording.

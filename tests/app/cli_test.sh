@@ -161,6 +161,19 @@ expect 2 'dupboard.json: markers\[1\]: id 3 appears twice' "$PB" calibrate --sce
 awk -F, 'NR==FNR { if (FNR>1 && $9==1) { rx[$1]=$3; ry[$1]=$4 } if (FNR>1 && $10==1) { ox[$1]=$6; oy[$1]=$7 } next }
   FNR>1 { k=$1; if ($3==0 && (k in rx)) d=sqrt(($4-rx[k])^2+($5-ry[k])^2); else if ($3==1 && (k in ox)) d=sqrt(($4-ox[k])^2+($5-oy[k])^2); else next; n++; if (d>m) m=d }
   END { exit !(n > 400 && m < 0.001) }' "$tmp/live.csv" "$tmp/replay.csv" && passes=$((passes + 1)) || { echo "FAIL: replayed poses differ by 1 mm or more"; fails=$((fails + 1)); }
+# ... and so does the closed loop's own tracker (--ids), fresh in every frame but a few
+"$PB" track --camera "$tmp/clip.mp4" --calibration "$tmp/sim.json" --ids 0,1,2 > "$tmp/ids.csv" 2>/dev/null
+awk -F, 'NR==FNR { if (FNR>1) { rf[$1]=$9; rx[$1]=$3; ry[$1]=$4; of[$1]=$10; ox[$1]=$6; oy[$1]=$7 } next }
+  FNR>1 { n++; fr+=$9; fo+=$10; if ($9==1 && rf[$1]==1) { d=sqrt(($3-rx[$1])^2+($4-ry[$1])^2); if (d>m) m=d; k++ }
+          if ($10==1 && of[$1]==1) { d=sqrt(($6-ox[$1])^2+($7-oy[$1])^2); if (d>m) m=d; k++ } }
+  END { exit !(n > 250 && fr >= 0.99*n && fo >= 0.99*n && k > 500 && m < 0.001) }' "$tmp/live.csv" "$tmp/ids.csv" \
+  && passes=$((passes + 1)) || { echo "FAIL: track --ids on the clip differs from the live tracker by 1 mm or more"; fails=$((fails + 1)); }
+expect 0 '"robot":\{"x":-?[0-9.e-]+,"y":-?[0-9.e-]+,"theta":-?[0-9.e-]+,"fresh":true\}' "$PB" track --camera "$tmp/clip.mp4" --calibration "$tmp/sim.json" --ids 0,1,2 --json --frames 3
+expect 2 '--ids: needs --camera SOURCE and --calibration' "$PB" track --camera "$tmp/clip.mp4" --ids 0,1,2
+expect 2 "--ids: expected three marker IDs ROBOT,OBJECT,GOAL \(e.g. 0,1,2\), got '0,1'" "$PB" track --camera "$tmp/clip.mp4" --calibration "$tmp/sim.json" --ids 0,1
+sed 's/"width": *960/"width": 640/' "$tmp/sim.json" > "$tmp/small.json"
+expect 2 'small.json: calibrated for 640x720 px, the frames are 960x720' "$PB" track --camera "$tmp/clip.mp4" --calibration "$tmp/small.json" --ids 0,1,2
+expect 2 '--ids: the three marker IDs must differ' "$PB" track --camera "$tmp/clip.mp4" --calibration "$tmp/sim.json" --ids 0,1,1
 expect 0 '"detections":\[\{"id":0,"family":"tag36h11","corners":\[\[[0-9.]+,[0-9.]+\],' "$PB" track --camera "$tmp/clip.mp4" --frames 1 --json
 # a still image (a frame of the clip saved as PNG): IDs and corners
 expect 0 '"detections":\[\{"id":[0-9]+,"family":"tag36h11","corners"' "$PB" track --json "$tmp/cam0.png"
