@@ -194,11 +194,16 @@ int run_calibrate(const CalibrateOptions& o) {
     DetectorOptions dopt;
     dopt.family = scene.camera.family;
     TagDetector det(dopt);
-    const CalibrationFit fit = calibrate(det.detect(img), board, intrinsics, !o.keep_distortion);
+    const CalibrationFit fit = calibrate(det.detect(img), board, intrinsics, !o.keep_distortion, scene.table_size);
     write_file_atomically(o.out, calibration_json(fit.model));
     std::printf("wrote %s: %d board markers, corner reprojection error %.3f px rms, distortion k1 %.4f k2 %.4f (%s)\n",
                 o.out.c_str(), fit.markers_used, fit.rms_px, fit.model.k1, fit.model.k2,
-                o.keep_distortion ? "the scene's" : "fitted");
+                o.keep_distortion ? "the scene's"
+                                  : ("fitted, +-" + fmt::format("{:.2f}", fit.distortion_sd_px) + " px at the table's corners").c_str());
+    if (!o.keep_distortion && fit.distortion_sd_px > 1.0)
+      spdlog::warn("this board leaves the distortion uncertain by {:.1f} px at the table's corners: use a board that "
+                   "spans the view, check its marker positions, or keep the scene's distortion (--keep-distortion)",
+                   fit.distortion_sd_px);
     return kOk;
   }
   const SceneDef scene = load_scene(resolve_asset(o.scene, "scenes"));

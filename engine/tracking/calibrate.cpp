@@ -4,6 +4,7 @@
 #include <nlohmann/json.hpp>
 
 #include <cmath>
+#include <limits>
 #include <map>
 
 #include "engine/core/error.h"
@@ -74,7 +75,8 @@ double rms(const CameraModel& m, const std::vector<Vec2>& table, const std::vect
 /// Levenberg-Marquardt over H (H[8] fixed at 1) and k1, k2: the distorted reprojection of the
 /// board corners against where they were seen. Small problem (10 parameters, 8 residuals per
 /// marker), so the Jacobian is numeric.
-int fit_distortion(CameraModel& m, const std::vector<Vec2>& table, const std::vector<Vec2>& seen) {
+int fit_distortion(CameraModel& m, const std::vector<Vec2>& table, const std::vector<Vec2>& seen, Vec2 table_size,
+                   double& corner_sd) {
   constexpr int kP = 10;
   for (double& h : m.H) h /= m.H[8];
   auto get = [](const CameraModel& c) {
@@ -99,11 +101,7 @@ int fit_distortion(CameraModel& m, const std::vector<Vec2>& table, const std::ve
     }
     return r;
   };
-  Eigen::Matrix<double, kP, 1> x = get(m);
-  Eigen::VectorXd r = residuals(m);
-  double cost = r.squaredNorm(), lambda = 1e-3;
-  int it = 0;
-  for (; it < 100; ++it) {
+  auto jacobian = [&](const Eigen::Matrix<double, kP, 1>& x) {
     Eigen::MatrixXd J(2 * n, kP);
     for (int j = 0; j < kP; ++j) {
       const double h = 1e-7 * std::max(1.0, std::abs(x[j]));
@@ -115,6 +113,39 @@ int fit_distortion(CameraModel& m, const std::vector<Vec2>& table, const std::ve
       set(cm, xm);
       J.col(j) = (residuals(cp) - residuals(cm)) / (2.0 * h);
     }
+    return J;
+  };
+  // How well the board pins the distortion down: the standard error, from the fit's covariance
+  // s^2 (J^T J)^-1, of the distortion's displacement at the table's farthest corner in the
+  // image (or the image's corner, if the table reaches past it), in px.
+  auto corner_uncertainty = [&](const Eigen::Matrix<double, kP, 1>& x, double cost) {
+    const Eigen::MatrixXd J = jacobian(x);
+    const int dof = 2 * n - kP;
+    if (dof <= 0) return std::numeric_limits<double>::infinity();
+    const Eigen::Matrix<double, kP, kP> A = J.transpose() * J;
+    const Eigen::Matrix<double, kP, kP> cov = (cost / dof) * A.completeOrthogonalDecomposition().pseudoInverse();
+    double rn = std::hypot(std::max(m.cx, m.width - m.cx), std::max(m.cy, m.height - m.cy)) / m.fx;
+    if (table_size.x > 0.0 && table_size.y > 0.0) {
+      double rt = 0.0;  // normalised radius of the table's corners (undistorted)
+      for (const Vec2 s : {Vec2{1, 1}, Vec2{1, -1}, Vec2{-1, 1}, Vec2{-1, -1}}) {
+        const Vec2 p{0.5 * s.x * table_size.x, 0.5 * s.y * table_size.y};
+        const auto& H = m.H;
+        const double w = H[6] * p.x + H[7] * p.y + H[8];
+        const Vec2 u{(H[0] * p.x + H[1] * p.y + H[2]) / w, (H[3] * p.x + H[4] * p.y + H[5]) / w};
+        rt = std::max(rt, w > 0.0 ? std::hypot((u.x - m.cx) / m.fx, (u.y - m.cy) / m.fy) : rn);
+      }
+      rn = std::min(rn, rt);
+    }
+    const Eigen::Vector2d g(m.fx * rn * rn * rn, m.fx * std::pow(rn, 5));  // d(shift px)/d(k1, k2)
+    const double var = g.dot(cov.block<2, 2>(8, 8) * g);
+    return std::sqrt(std::max(0.0, var));
+  };
+  Eigen::Matrix<double, kP, 1> x = get(m);
+  Eigen::VectorXd r = residuals(m);
+  double cost = r.squaredNorm(), lambda = 1e-3;
+  int it = 0;
+  for (; it < 100; ++it) {
+    const Eigen::MatrixXd J = jacobian(x);
     const Eigen::Matrix<double, kP, kP> A = J.transpose() * J;
     const Eigen::Matrix<double, kP, 1> g = J.transpose() * r;
     bool improved = false;
@@ -133,20 +164,24 @@ int fit_distortion(CameraModel& m, const std::vector<Vec2>& table, const std::ve
         cost = rn.squaredNorm();
         lambda = std::max(1e-9, lambda * 0.3);
         improved = true;
-        if (gain < 1e-12 * (1.0 + cost)) return it + 1;
+        if (gain < 1e-12 * (1.0 + cost)) {
+          corner_sd = corner_uncertainty(x, cost);
+          return it + 1;
+        }
       } else {
         lambda *= 10.0;
       }
     }
     if (!improved) break;
   }
+  corner_sd = corner_uncertainty(x, cost);
   return it;
 }
 
 }  // namespace
 
 CalibrationFit calibrate(const std::vector<TagDetection>& dets, const std::vector<KnownMarker>& board,
-                         const CameraModel& intrinsics, bool distortion) {
+                         const CameraModel& intrinsics, bool distortion, Vec2 table_size) {
   std::vector<Vec2> table, px, seen;
   std::string missing;
   int used = 0;
@@ -172,7 +207,7 @@ CalibrationFit calibrate(const std::vector<TagDetection>& dets, const std::vecto
   f.model = intrinsics;
   f.model.H = fit_homography(table, px);
   f.markers_used = used;
-  if (distortion) f.iterations = fit_distortion(f.model, table, seen);
+  if (distortion) f.iterations = fit_distortion(f.model, table, seen, table_size, f.distortion_sd_px);
   f.rms_px = rms(f.model, table, seen);
   return f;
 }

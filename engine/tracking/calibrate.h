@@ -27,6 +27,10 @@ struct CalibrationFit {
   int markers_used = 0;
   double rms_px = 0.0;  // corner reprojection error (px)
   int iterations = 0;   // of the distortion fit
+  // Standard error of the fitted distortion's displacement (px) at the farthest corner of the
+  // table in view (of the image, without a table size), from the fit's covariance: large when
+  // the board does not span the view or is not where it is said to be. 0 when kept.
+  double distortion_sd_px = 0.0;
 };
 /// Fits the table homography from the corners of every board marker detected (at least 4
 /// markers), then, with `fit_distortion`, the homography and the radial distortion k1, k2
@@ -35,6 +39,6 @@ struct CalibrationFit {
 /// the focal length only scales k1, k2) and the distortion to start from or to keep. Throws
 /// InputError when fewer than 4 board markers are found, naming the ones missing.
 CalibrationFit calibrate(const std::vector<TagDetection>& detections, const std::vector<KnownMarker>& board,
-                         const CameraModel& intrinsics, bool fit_distortion = true);
+                         const CameraModel& intrinsics, bool fit_distortion = true, Vec2 table_size = {0, 0});
 
 }  // namespace pushbench

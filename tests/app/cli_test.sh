@@ -145,6 +145,7 @@ expect 0 'exact calibration' "$PB" calibrate --scene fig10 --exact --out "$tmp/s
 expect 0 'frames' "$PB" track --camera "$tmp/clip.mp4" --calibration "$tmp/sim.json"
 # calibrating from the board in that frame recovers the camera: poses agree with the exact one
 expect 0 'wrote .*board.json: 8 board markers, corner reprojection error 0\.[0-4][0-9]* px' "$PB" calibrate --scene fig10 --image "$tmp/cam0.png" --out "$tmp/board.json"
+if grep -q 'uncertain' "$tmp/out" "$tmp/err"; then echo "FAIL: the default board was said to leave the distortion uncertain"; fails=$((fails + 1)); else passes=$((passes + 1)); fi
 expect 0 'distortion k1 -0\.0300 k2 0\.0000 \(the scene.s\)' "$PB" calibrate --scene fig10 --image "$tmp/cam0.png" --keep-distortion --out "$tmp/board_kept.json"
 "$PB" track --json --calibration "$tmp/board.json" "$tmp/cam0.png" > "$tmp/p_board.json" 2>/dev/null
 "$PB" track --json --calibration "$tmp/sim.json" "$tmp/cam0.png" > "$tmp/p_exact.json" 2>/dev/null

@@ -73,9 +73,13 @@ TEST(CameraTracking, BoardCalibrationFitsAnUnknownLensDistortion) {
   CameraDef assumed = scene.camera;
   assumed.k1 = 0.0;
   const CameraModel guess = ceiling_camera(assumed);
-  const CalibrationFit fit = calibrate(det.detect(frame), default_board(scene.table_size), guess);
+  const CalibrationFit fit = calibrate(det.detect(frame), default_board(scene.table_size), guess, true, scene.table_size);
   const CalibrationFit flat = calibrate(det.detect(frame), default_board(scene.table_size), guess, false);
   EXPECT_EQ(fit.markers_used, 8);
+  // A board around the table's edge pins the distortion down over the table (calibrate warns
+  // above 1 px).
+  EXPECT_LT(fit.distortion_sd_px, 1.0);
+  EXPECT_EQ(flat.distortion_sd_px, 0.0);
   EXPECT_LT(fit.rms_px, 0.5);
   EXPECT_GT(flat.rms_px, 1.0) << "without the distortion fit the corners do not fit";
   double worst_fit = 0.0, worst_flat = 0.0;

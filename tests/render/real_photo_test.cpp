@@ -223,8 +223,14 @@ TEST_F(RealPhoto, CalibratingOnHalfTheSheetPlacesTheOtherHalf) {
       worst_deg = std::max(worst_deg, std::abs(wrap_angle(p.theta - m.angle)) * 180.0 / M_PI);
       ++checked;
     }
-    std::printf("distortion %s: board %.2f px rms, k1 %.3f k2 %.3f; held-out tags worst %.1f mm, %.2f deg\n",
-                fit_distortion ? "fitted" : "none", fit.rms_px, fit.model.k1, fit.model.k2, worst_mm, worst_deg);
+    std::printf("distortion %s: board %.2f px rms, k1 %.3f k2 %.3f (+-%.1f px); held-out tags worst %.1f mm, %.2f deg\n",
+                fit_distortion ? "fitted" : "none", fit.rms_px, fit.model.k1, fit.model.k2, fit.distortion_sd_px, worst_mm,
+                worst_deg);
+    // Six tags known to about a pixel leave k1, k2 unobserved, and the fit says so (calibrate
+    // warns above 1 px).
+    if (fit_distortion) {
+      EXPECT_GT(fit.distortion_sd_px, 1.0);
+    }
     EXPECT_EQ(checked, 6);
     EXPECT_LT(worst_mm, 5.0);
     EXPECT_LT(worst_deg, 2.5);
