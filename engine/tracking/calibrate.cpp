@@ -144,7 +144,8 @@ int fit_distortion(CameraModel& m, const std::vector<Vec2>& table, const std::ve
   Eigen::VectorXd r = residuals(m);
   double cost = r.squaredNorm(), lambda = 1e-3;
   int it = 0;
-  for (; it < 100; ++it) {
+  bool converged = false;
+  for (; it < 100 && !converged; ++it) {
     const Eigen::MatrixXd J = jacobian(x);
     const Eigen::Matrix<double, kP, kP> A = J.transpose() * J;
     const Eigen::Matrix<double, kP, 1> g = J.transpose() * r;
@@ -164,10 +165,7 @@ int fit_distortion(CameraModel& m, const std::vector<Vec2>& table, const std::ve
         cost = rn.squaredNorm();
         lambda = std::max(1e-9, lambda * 0.3);
         improved = true;
-        if (gain < 1e-12 * (1.0 + cost)) {
-          corner_sd = corner_uncertainty(x, cost);
-          return it + 1;
-        }
+        converged = gain < 1e-12 * (1.0 + cost);
       } else {
         lambda *= 10.0;
       }
