@@ -4,6 +4,7 @@
 #include <atomic>
 #include <cmath>
 #include <cstdio>
+#include <exception>
 #include <mutex>
 #include <set>
 #include <thread>
@@ -50,7 +51,15 @@ TrialOutcome run_one(const ExperimentContext& ctx, const TrialSpec& spec) {
   TrialOutcome out{spec, {}};
   const ObjectDef& object = ctx.objects.at(spec.object);
   Rng rng(spec.seed);
-  const StartPose start = perturbed_start(ctx.scene.start_named(spec.start), rng);
+  const StartPose named = ctx.scene.start_named(spec.start);
+  StartPose start = perturbed_start(named, rng);
+  // A perturbation that puts the robot on the object is drawn again (from the same stream, so
+  // the trial stays deterministic); a start that no perturbation frees is bad input.
+  for (int tries = 1; !start_problem(ctx.scene, object, start).empty(); ++tries) {
+    if (tries == 100)
+      throw InputError("start " + spec.start + " of scene " + ctx.scene.name + ": " + start_problem(ctx.scene, object, named));
+    start = perturbed_start(named, rng);
+  }
   const uint64_t rig_seed = rng.next();
   std::unique_ptr<Rig> rig_ptr = ctx.make_rig ? ctx.make_rig(ctx.scene, object, start, rig_seed)
                                               : std::make_unique<Rig>(ctx.scene, object, start, rig_seed);
@@ -85,9 +94,25 @@ std::vector<TrialOutcome> run_trials(const ExperimentContext& ctx, const std::ve
   std::atomic<size_t> next{0};
   std::mutex mu;
   int done = 0;
+  std::exception_ptr failure;  // the first trial that threw; the others stop taking trials
   auto worker = [&] {
     for (size_t i; (i = next.fetch_add(1)) < specs.size();) {
-      results[i] = run_one(ctx, specs[i]);
+      std::exception_ptr e;
+      try {
+        results[i] = run_one(ctx, specs[i]);
+      } catch (const InputError& bad) {
+        const TrialSpec& t = specs[i];
+        e = std::make_exception_ptr(
+            InputError("trial " + t.object + " " + t.start + " " + t.method + " #" + std::to_string(t.trial) + ": " + bad.what()));
+      } catch (...) {
+        e = std::current_exception();
+      }
+      if (e) {
+        std::lock_guard<std::mutex> lock(mu);
+        if (!failure) failure = e;
+        next = specs.size();
+        return;
+      }
       std::lock_guard<std::mutex> lock(mu);
       ++done;
       if (on_done) on_done(done, static_cast<int>(specs.size()), results[i]);
@@ -98,6 +123,7 @@ std::vector<TrialOutcome> run_trials(const ExperimentContext& ctx, const std::ve
   for (int t = 1; t < n; ++t) pool.emplace_back(worker);
   worker();
   for (auto& t : pool) t.join();
+  if (failure) std::rethrow_exception(failure);
   return results;
 }
 

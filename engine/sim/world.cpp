@@ -142,15 +142,20 @@ World::World(const SceneDef& scene, const ObjectDef& object, const StartPose& st
   for (const Polygon& obstacle : scene.obstacles) add_polygon_fixtures(ground, obstacle, 0.3f, kObstacleTag);
 
   // Overlap at the start would explode the contact solver: refuse it as bad input.
-  const Polygon outline_W = transformed(object.outline, X_WB);
+  if (const std::string why = start_problem(scene, object, start); !why.empty()) throw InputError(why);
+}
+
+std::string start_problem(const SceneDef& scene, const ObjectDef& object, const StartPose& start) {
+  const Polygon outline_W = transformed(object.outline, start.object);
   if (contains(outline_W, start.robot) || boundary_distance(outline_W, start.robot) < scene.robot.radius)
-    throw InputError("robot start (" + std::to_string(start.robot.x) + ", " + std::to_string(start.robot.y) +
-                     ") overlaps the object '" + object.name + "'");
+    return "robot start (" + std::to_string(start.robot.x) + ", " + std::to_string(start.robot.y) +
+           ") overlaps the object '" + object.name + "'";
   for (size_t i = 0; i < scene.obstacles.size(); ++i) {
     const Polygon& ob = scene.obstacles[i];
     if (contains(ob, start.robot) || boundary_distance(ob, start.robot) < scene.robot.radius)
-      throw InputError("robot start overlaps obstacle " + std::to_string(i));
+      return "robot start overlaps obstacle " + std::to_string(i);
   }
+  return "";
 }
 
 World::~World() = default;

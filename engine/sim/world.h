@@ -3,6 +3,7 @@
 #pragma once
 
 #include <memory>
+#include <string>
 #include <vector>
 
 #include "engine/core/rng.h"
@@ -19,6 +20,10 @@ struct WorldOptions {
   double gravity = 9.81;        // m/s^2, for the friction normal load
   uint64_t seed = 1;            // actuation noise
 };
+
+/// Why the robot cannot start at `start` (it overlaps the object or an obstacle), or "" when it
+/// can; the World refuses such a start.
+std::string start_problem(const SceneDef& scene, const ObjectDef& object, const StartPose& start);
 
 /// One robot, one object, static obstacles, zero gravity in the plane, fixed step.
 class World {

@@ -46,6 +46,45 @@ TEST(Experiment, StartPerturbationIsSmall) {
   }
 }
 
+TEST(Experiment, APerturbationThatPutsTheRobotOnTheObjectIsDrawnAgain) {
+  ExperimentContext ctx;
+  ctx.scene = test::scene("fig10");
+  ctx.objects["disk"] = test::object("disk");  // 8 cm radius; the robot's is 5 cm
+  ctx.scene.starts["T"] = {{{0.0, 0.0}, 0.0}, {-0.135, 0.0}};  // 5 mm apart, perturbations 1 cm
+  ctx.threads = 2;
+  ctx.dipole.time_limit = 0.5;
+  auto specs = table_specs({"disk"}, {"T"}, 20, ctx.scene.goal, 5);
+  std::erase_if(specs, [](const TrialSpec& t) { return t.method != "dipole"; });
+  int overlapping = 0;  // first draws that overlap: the test must exercise the redraw
+  for (const TrialSpec& t : specs) {
+    Rng rng(t.seed);
+    overlapping += !start_problem(ctx.scene, ctx.objects["disk"], perturbed_start(ctx.scene.starts["T"], rng)).empty();
+  }
+  EXPECT_GE(overlapping, 3);
+  std::vector<TrialOutcome> a, b;
+  ASSERT_NO_THROW(a = run_trials(ctx, specs));
+  ASSERT_NO_THROW(b = run_trials(ctx, specs));
+  ASSERT_EQ(a.size(), specs.size());
+  for (size_t i = 0; i < a.size(); ++i) EXPECT_EQ(a[i].result.robot_path, b[i].result.robot_path) << "deterministic";
+}
+
+TEST(Experiment, AStartNoPerturbationFreesFailsTheSweepNamingTheTrial) {
+  ExperimentContext ctx;
+  ctx.scene = test::scene("fig10");
+  ctx.objects["disk"] = test::object("disk");
+  ctx.scene.starts["X"] = {{{0.0, 0.0}, 0.0}, {0.0, 0.0}};  // the robot inside the disk
+  ctx.threads = 2;                                          // thrown in a worker thread
+  auto specs = table_specs({"disk"}, {"X"}, 4, ctx.scene.goal, 5);
+  try {
+    run_trials(ctx, specs);
+    FAIL() << "accepted";
+  } catch (const InputError& e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find("trial disk X "), std::string::npos) << m;
+    EXPECT_NE(m.find("start X of scene fig10: robot start (0.000000, 0.000000) overlaps the object 'disk'"), std::string::npos) << m;
+  }
+}
+
 TEST(Experiment, TrialsAreDeterministicAndTableMarkdownCountsThem) {
   ExperimentContext ctx;
   ctx.scene = test::scene("fig10");
