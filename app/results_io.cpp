@@ -15,7 +15,8 @@ nlohmann::json trial_json(const TrialOutcome& t) {
           {"trial", s.trial},        {"samples", s.samples},       {"goal", {s.goal.x, s.goal.y}},
           {"seed", s.seed},          {"outcome", outcome_name(r.outcome)}, {"success", r.success()},
           {"time", r.time},          {"pushes", r.pushes},         {"repositions", r.repositions},
-          {"final_error", r.final_error}, {"robot_path", r.robot_path}, {"object_path", r.object_path}};
+          {"final_error", r.final_error}, {"closest", r.closest}, {"robot_path", r.robot_path},
+          {"object_path", r.object_path}};
   if (!r.robot_track.empty()) {
     auto track = [](const std::vector<Vec2>& ps) {
       nlohmann::json a = nlohmann::json::array();
@@ -48,6 +49,8 @@ TrialOutcome trial_from_json(const nlohmann::json& j, const std::string& file, s
     t.result.pushes = j.at("pushes").get<int>();
     t.result.repositions = j.at("repositions").get<int>();
     t.result.final_error = j.at("final_error").get<double>();
+    // Results written before "closest" existed: the final error is all that is known.
+    t.result.closest = j.contains("closest") ? j.at("closest").get<double>() : t.result.final_error;
     t.result.robot_path = j.at("robot_path").get<double>();
     t.result.object_path = j.at("object_path").get<double>();
     for (const char* key : {"robot_track", "object_track"}) {

@@ -38,6 +38,7 @@ void TrackRecorder::sample(const Rig& rig, DeliveryResult& r) {
     r.robot_path += norm(s.X_WR.p - last_robot_);
     r.object_path += norm(s.X_WO.p - last_object_);
   }
+  r.closest = std::min(r.closest, norm(goal_ - s.X_WO.p));
   last_tick_ = rig.ticks();
   last_robot_ = s.X_WR.p;
   last_object_ = s.X_WO.p;
@@ -130,7 +131,7 @@ SteerEnd steer_general(Rig& rig, const KernelRegression& reg, Vec2 goal, const D
 DeliveryResult deliver_learned(Rig& rig, KernelRegression& reg, Vec2 goal, const DeliveryParams& P,
                                const std::function<void(const PushSample&)>& on_push) {
   DeliveryResult res;
-  TrackRecorder rec(P.record_track);
+  TrackRecorder rec(P.record_track, goal);
   const double t0 = rig.time();
   const SceneDef& scene = rig.world().scene();
   const double offset = P.offset > 0.0 ? P.offset : std::max(0.01, reg.quantile_s(P.offset_quantile));

@@ -19,6 +19,7 @@ struct DeliveryResult {
   Outcome outcome = Outcome::kStuck;
   double time = 0.0;         // simulated time taken (s)
   double final_error = 0.0;  // object marker to goal at the end (m)
+  double closest = 1e9;      // least tracked distance of the object marker to the goal (m)
   int pushes = 0;
   int repositions = 0;       // special-case (or dipole circling) manoeuvres
   double robot_path = 0.0;   // length of the robot's tracked path, frame to frame (m)
@@ -78,11 +79,12 @@ BoundAllCircle bound_all(const Rig& rig, Vec2 marker_W, const DeliveryParams& pa
 /// Adds up path lengths per control tick while a delivery runs, and keeps the tracks if `on`.
 class TrackRecorder {
  public:
-  explicit TrackRecorder(bool on) : on_(on) {}
+  TrackRecorder(bool on, Vec2 goal) : on_(on), goal_(goal) {}
   void sample(const Rig& rig, DeliveryResult& r);
 
  private:
   bool on_;
+  Vec2 goal_;  // W (m)
   long last_tick_ = -1;
   Vec2 last_robot_, last_object_;  // m
 };

@@ -15,7 +15,7 @@ Vec2 dipole_direction(Vec2 robot, Vec2 object, Vec2 goal, double a) {
 
 DeliveryResult deliver_dipole(Rig& rig, Vec2 goal, const DipoleParams& P) {
   DeliveryResult res;
-  TrackRecorder rec(P.record_track);
+  TrackRecorder rec(P.record_track, goal);
   const SceneDef& scene = rig.world().scene();
   const auto& robot = scene.robot;
   const double t0 = rig.time();

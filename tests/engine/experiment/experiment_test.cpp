@@ -101,6 +101,11 @@ TEST(Experiment, TrialsAreDeterministicAndTableMarkdownCountsThem) {
     EXPECT_TRUE(a[i].result.robot_track.empty()) << "tracks are not kept in sweeps";
     EXPECT_EQ(a[i].result.time, b[i].result.time);
     EXPECT_EQ(a[i].result.final_error, b[i].result.final_error);
+    // The closest approach: under the final error (which comes from a settled pose, hence the
+    // slack of a few noisy reports) and well under the 0.4 m the object started from.
+    EXPECT_LE(a[i].result.closest, a[i].result.final_error + 0.002);
+    EXPECT_LT(a[i].result.closest, 0.1);
+    EXPECT_EQ(a[i].result.closest, b[i].result.closest);
   }
   const std::string md = table_markdown(a);
   int ok_b = 0;
