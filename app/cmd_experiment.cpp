@@ -12,6 +12,7 @@
 
 #include "app/cli.h"
 #include "app/jobs.h"
+#include "app/journal.h"
 #include "app/render_flags.h"
 #include "app/results_io.h"
 #include "engine/core/atomic_file.h"
@@ -46,6 +47,7 @@ struct ExperimentOptions {
   double kernel_width = 0.018;
   double offset = 0.0;  // m; 0 = the 90th percentile of the strategy's |s|
   bool tracks = false;
+  bool resume = false;
   std::string tracker = "truth";
   RenderFlags render;
 };
@@ -150,6 +152,43 @@ std::string command_line(const std::string& kind, const ExperimentOptions& o) {
   return "pushbench experiment " + kind + " --scene " + o.scene + " --seed " + std::to_string(o.seed) + " --shard " + o.shard;
 }
 
+/// What makes a sweep's trials what they are; a journal is resumed only under the same.
+nlohmann::json sweep_options(const std::string& kind, const ExperimentOptions& o) {
+  nlohmann::json j = {{"kind", kind},       {"scene", o.scene},     {"objects", o.objects}, {"seed", o.seed},
+                      {"shard", o.shard},   {"methods", o.methods}, {"k", o.k},             {"kw", o.kernel_width},
+                      {"offset", o.offset}, {"tracker", o.tracker}, {"tracks", o.tracks},   {"samples", o.samples}};
+  if (kind == "table") {
+    j["starts"] = o.starts;
+    j["trials"] = o.trials;
+  } else {
+    j["counts"] = o.counts;
+    j["queries"] = o.queries;
+  }
+  return j;
+}
+
+/// Runs `specs` with a journal beside the results (PREFIX.partial.jsonl), so that an
+/// interrupted sweep can be resumed; writes the results and then drops the journal.
+void run_journaled(const std::string& kind, const ExperimentOptions& o, const ExperimentContext& ctx,
+                   const std::vector<TrialSpec>& specs) {
+  const std::string prefix = o.out.empty() ? "out/" + kind : o.out;
+  if (const fs::path dir = fs::path(prefix).parent_path(); !dir.empty()) {
+    std::error_code ec;
+    fs::create_directories(dir, ec);
+  }
+  SweepJournal journal(prefix + ".partial.jsonl", sweep_options(kind, o), specs, o.resume);
+  if (journal.resumed() > 0)
+    spdlog::info("resuming {}: {} of {} trials were done", journal.path(), journal.resumed(), specs.size());
+  auto progress = progress_printer();
+  const int before = journal.resumed();
+  const auto fresh = run_trials(ctx, journal.remaining(), [&](int done, int total, const TrialOutcome& t) {
+    journal.record(t);
+    progress(before + done, before + total, t);
+  });
+  write_results(prefix, kind, o, journal.all(fresh), command_line(kind, o));
+  journal.remove();
+}
+
 int run_table(const ExperimentOptions& o) {
   if (o.trials < 1) throw InputError("--trials: must be at least 1");
   const Shard shard = parse_shard(o.shard);
@@ -163,8 +202,7 @@ int run_table(const ExperimentOptions& o) {
   std::erase_if(specs, [&](const TrialSpec& t) {
     return std::find(o.methods.begin(), o.methods.end(), t.method) == o.methods.end();
   });
-  const auto trials = run_trials(ctx, specs, progress_printer());
-  write_results(o.out.empty() ? "out/table" : o.out, "table", o, trials, command_line("table", o));
+  run_journaled("table", o, ctx, specs);
   return kOk;
 }
 
@@ -179,8 +217,7 @@ int run_learning(const ExperimentOptions& o) {
   ExperimentContext ctx = make_context(o, false, "-initial", max_count);
   add_outputs(ctx, o);
   const auto specs = learning_specs(ctx.scene, o.objects, o.counts, o.queries, o.seed, shard);
-  const auto trials = run_trials(ctx, specs, progress_printer());
-  write_results(o.out.empty() ? "out/learning" : o.out, "learning", o, trials, command_line("learning", o));
+  run_journaled("learning", o, ctx, specs);
   return kOk;
 }
 
@@ -224,6 +261,8 @@ void common_options(CLI::App* c, ExperimentOptions& o) {
                 "Length of the query displacement s (m); 0 = the 90th percentile of the strategy's |s|")
       ->capture_default_str();
   c->add_flag("--tracks", o.tracks, "Keep each trial's robot and object tracks in the JSON (for figure trajectories)");
+  c->add_flag("--resume", o.resume, "Continue an interrupted sweep from PREFIX.partial.jsonl, running only the trials "
+                                    "it lacks (the same options are required)");
   c->add_option("--tracker", o.tracker, "truth | camera (AprilTag on simulated ceiling-camera frames)")->capture_default_str();
   add_render_flags(c, o.render, true);
 }

@@ -59,4 +59,19 @@ void write_file_atomically(const std::string& path, const std::string& text) {
   }
 }
 
+SyncedAppender::SyncedAppender(const std::string& path, bool truncate, bool sync) : path_(path), sync_(sync) {
+  f_ = std::fopen(path.c_str(), truncate ? "wb" : "ab");
+  if (!f_) throw InputError(path + ": cannot write: " + std::strerror(errno));
+}
+
+SyncedAppender::~SyncedAppender() {
+  if (f_) std::fclose(f_);
+}
+
+void SyncedAppender::write(const std::string& text) {
+  if (std::fwrite(text.data(), 1, text.size(), f_) != text.size() || std::fflush(f_) != 0)
+    throw InputError(path_ + ": write failed: " + std::strerror(errno));
+  if (sync_) ::fdatasync(::fileno(f_));
+}
+
 }  // namespace pushbench

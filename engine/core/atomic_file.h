@@ -1,6 +1,8 @@
-// Whole-file writes that never leave a half-written file under the final name.
+// Files that survive a crash: whole-file writes that never leave a half-written file under the
+// final name, and append-only logs synced line by line.
 #pragma once
 
+#include <cstdio>
 #include <string>
 
 namespace pushbench {
@@ -8,5 +10,24 @@ namespace pushbench {
 /// Writes `text` to a temp file beside `path`, fsyncs it, renames it over `path` and fsyncs the
 /// directory. Throws InputError naming `path` when any step fails; the temp file is removed.
 void write_file_atomically(const std::string& path, const std::string& text);
+
+/// A file written by appending, each write flushed and (with `sync`) synced to disk, so that a
+/// crash loses at most the write in flight.
+class SyncedAppender {
+ public:
+  /// Opens `path`, truncating it or appending to it. Throws InputError naming it.
+  SyncedAppender(const std::string& path, bool truncate, bool sync = true);
+  ~SyncedAppender();
+  SyncedAppender(const SyncedAppender&) = delete;
+  SyncedAppender& operator=(const SyncedAppender&) = delete;
+  /// Throws InputError naming the file when the write fails.
+  void write(const std::string& text);
+  const std::string& path() const { return path_; }
+
+ private:
+  std::string path_;
+  std::FILE* f_ = nullptr;
+  bool sync_;
+};
 
 }  // namespace pushbench

@@ -131,24 +131,12 @@ void save_strategy(const PushStrategy& st, const std::string& path) {
 }
 
 StrategyWriter::StrategyWriter(const std::string& path, const std::map<std::string, std::string>& meta, bool sync)
-    : path_(path), sync_(sync) {
-  f_ = std::fopen(path.c_str(), "wb");
-  if (!f_) throw InputError(path + ": cannot write strategy: " + std::strerror(errno));
-  const std::string h = header_text(meta);
-  std::fwrite(h.data(), 1, h.size(), f_);
-  std::fflush(f_);
-  if (sync_) ::fsync(::fileno(f_));
+    : out_(path, true, sync) {
+  out_.write(header_text(meta));
 }
 
-StrategyWriter::~StrategyWriter() {
-  if (f_) std::fclose(f_);
-}
+StrategyWriter::~StrategyWriter() = default;
 
-void StrategyWriter::append(const PushSample& s) {
-  const std::string row = format_sample(s) + "\n";
-  if (std::fwrite(row.data(), 1, row.size(), f_) != row.size() || std::fflush(f_) != 0)
-    throw InputError(path_ + ": write failed: " + std::strerror(errno));
-  if (sync_) ::fdatasync(::fileno(f_));
-}
+void StrategyWriter::append(const PushSample& s) { out_.write(format_sample(s) + "\n"); }
 
 }  // namespace pushbench

@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "engine/core/atomic_file.h"
 #include "engine/strategy/sample.h"
 
 namespace pushbench {
@@ -38,12 +39,10 @@ class StrategyWriter {
   StrategyWriter(const StrategyWriter&) = delete;
   StrategyWriter& operator=(const StrategyWriter&) = delete;
   void append(const PushSample& s);
-  const std::string& path() const { return path_; }
+  const std::string& path() const { return out_.path(); }
 
  private:
-  std::string path_;
-  std::FILE* f_ = nullptr;
-  bool sync_;
+  SyncedAppender out_;
 };
 
 }  // namespace pushbench

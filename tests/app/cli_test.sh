@@ -68,7 +68,7 @@ expect 0 'SUCCESS: learned' "$PB" deliver --object disk --strategy "$tmp/disk.cs
 expect 0 'SUCCESS: dipole' "$PB" deliver --object disk --method dipole --goal=0.3,0.1
 expect 0 '"outcome": "success"' "$PB" deliver --object disk --method dipole --goal=0.3,0.1 --json
 expect 2 'samples' "$PB" collect --object disk --samples 0 --out "$tmp/x.csv"
-expect 2 'cannot write strategy' "$PB" collect --object disk --samples 5 --out /proc/nope/x.csv
+expect 2 'x.csv: cannot write' "$PB" collect --object disk --samples 5 --out /proc/nope/x.csv
 expect 2 'cannot open strategy' "$PB" deliver --object disk --strategy "$tmp/none.csv"
 expect 2 'nan.csv:4:.*not finite' "$PB" deliver --object disk --strategy "$DATA/strategies/nan.csv"
 expect 2 'wrong_version.csv:1:1: unsupported' "$PB" deliver --object disk --strategy "$DATA/strategies/wrong_version.csv"
@@ -133,6 +133,30 @@ check_file "$tmp/tv/disk-F-dipole-t0.mp4"
 expect 0 'wrote .*f8.png' "$PB" figure trajectories --trials "$tmp/tr.json" --select method=dipole --out "$tmp/f8.png"
 expect 2 'no trial with tracks matches' "$PB" figure trajectories --trials "$tmp/tr.json" --select method=learned --out "$tmp/f8.png"
 expect 2 "unknown key 'colour'" "$PB" figure trajectories --trials "$tmp/tr.json" --select colour=red --out "$tmp/f8.png"
+# an interrupted sweep resumes from its journal and gives the very results of an uninterrupted one
+sweep=(experiment table --objects disk --starts F B --trials 4 --methods dipole --threads 1 --tracker camera --strategies "$tmp/s")
+"$PB" "${sweep[@]}" --out "$tmp/whole" >/dev/null 2>&1
+"$PB" "${sweep[@]}" --out "$tmp/cut" >/dev/null 2>&1 & cut_pid=$!
+for _ in $(seq 1 1000); do [ -f "$tmp/cut.partial.jsonl" ] && [ "$(wc -l < "$tmp/cut.partial.jsonl")" -ge 3 ] && break; sleep 0.02; done
+kill -9 $cut_pid 2>/dev/null; wait $cut_pid 2>/dev/null
+if [ -f "$tmp/cut.partial.jsonl" ] && [ ! -f "$tmp/cut.json" ]; then
+  passes=$((passes + 1))
+  expect 2 'cut.partial.jsonl: an interrupted run of this sweep left its trials here; --resume continues it' "$PB" "${sweep[@]}" --out "$tmp/cut"
+  expect 2 'cut.partial.jsonl: was started with other options' "$PB" "${sweep[@]}" --out "$tmp/cut" --seed 2 --resume
+  { head -1 "$tmp/cut.partial.jsonl"; echo '{"object": "disk",'; tail -n +2 "$tmp/cut.partial.jsonl"; } > "$tmp/mid.partial.jsonl"
+  expect 2 'mid.partial.jsonl:2: invalid JSON' "$PB" "${sweep[@]}" --out "$tmp/mid" --resume
+  printf '{"object": "di' >> "$tmp/cut.partial.jsonl"  # a crash in the middle of a write
+  expect 0 'dropping a half-written last line' "$PB" "${sweep[@]}" --out "$tmp/cut" --resume
+  if cmp -s "$tmp/whole.json" "$tmp/cut.json" && [ ! -f "$tmp/cut.partial.jsonl" ]; then passes=$((passes + 1));
+  else echo "FAIL: the resumed sweep differs from the uninterrupted one, or left its journal"; fails=$((fails + 1)); fi
+else
+  echo "FAIL: the sweep could not be interrupted (it ended first, or wrote no journal)"; fails=$((fails + 1))
+fi
+echo '{"sweep": 1}' > "$tmp/bad.partial.jsonl"
+expect 2 'bad.partial.jsonl: was started with other options' "$PB" "${sweep[@]}" --out "$tmp/bad" --resume
+echo 'not json' > "$tmp/bad.partial.jsonl"
+expect 2 'bad.partial.jsonl:1: not a sweep journal' "$PB" "${sweep[@]}" --out "$tmp/bad" --resume
+
 # the main job, on a small strategy so that it stays quick
 expect 0 'deliveries succeeded' "$PB" demo --object disk --samples 60 --strategies "$tmp/ds" --out "$tmp/demo" --speed 40
 for f in demo-strategy.png demo-trajectories.png demo.mp4 demo.md; do check_file "$tmp/demo/$f"; done
