@@ -56,8 +56,11 @@ TrialOutcome run_one(const ExperimentContext& ctx, const TrialSpec& spec) {
   // A perturbation that puts the robot on the object is drawn again (from the same stream, so
   // the trial stays deterministic); a start that no perturbation frees is bad input.
   for (int tries = 1; !start_problem(ctx.scene, object, start).empty(); ++tries) {
-    if (tries == 100)
-      throw InputError("start " + spec.start + " of scene " + ctx.scene.name + ": " + start_problem(ctx.scene, object, named));
+    if (tries == 100) {
+      std::string why = start_problem(ctx.scene, object, named);  // the start itself, else its last draw
+      if (why.empty()) why = start_problem(ctx.scene, object, start);
+      throw InputError("start " + spec.start + " of scene " + ctx.scene.name + ": " + why);
+    }
     start = perturbed_start(named, rng);
   }
   const uint64_t rig_seed = rng.next();
