@@ -52,6 +52,13 @@ ojson detection_json(const TagDetection& d, const CameraModel* model) {
   return j;
 }
 
+/// Frames must have the size the calibration was made for; throws InputError naming the file.
+void check_frame_size(const std::string& calibration, const CameraModel& model, const GrayImage& frame) {
+  if (frame.width != model.width || frame.height != model.height)
+    throw InputError(calibration + ": calibrated for " + std::to_string(model.width) + "x" + std::to_string(model.height) +
+                     " px, the frames are " + std::to_string(frame.width) + "x" + std::to_string(frame.height));
+}
+
 /// "R,O,G" -> marker IDs; throws InputError naming --ids.
 MarkerIds parse_ids(const std::string& text) {
   int v[3];
@@ -78,10 +85,7 @@ int run_tracker(const TrackOptions& o, const CameraModel& model) {
     const long before = tracker.stats().frames;
     const TrackedState s = tracker.update(n / fps);
     if (tracker.stats().frames == before) break;  // the end of the file
-    if (tracker.last_frame().width != model.width || tracker.last_frame().height != model.height)
-      throw InputError(o.calibration + ": calibrated for " + std::to_string(model.width) + "x" + std::to_string(model.height) +
-                       " px, the frames are " + std::to_string(tracker.last_frame().width) + "x" +
-                       std::to_string(tracker.last_frame().height));
+    check_frame_size(o.calibration, model, tracker.last_frame());
     if (o.json) {
       ojson j;
       j["frame"] = n;
@@ -138,10 +142,7 @@ int run_track(const TrackOptions& o) {
   GrayImage frame;
   long n = 0;
   for (; (o.max_frames <= 0 || n < o.max_frames) && source.grab(0.0, frame); ++n) {
-    if (model && (frame.width != model->width || frame.height != model->height))
-      throw InputError(o.calibration + ": calibrated for " + std::to_string(model->width) + "x" +
-                       std::to_string(model->height) + " px, the frames are " + std::to_string(frame.width) + "x" +
-                       std::to_string(frame.height));
+    if (model) check_frame_size(o.calibration, *model, frame);
     const auto found = detector.detect(frame);
     if (o.json) {
       ojson j;

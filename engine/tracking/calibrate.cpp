@@ -128,11 +128,8 @@ int fit_distortion(CameraModel& m, const std::vector<Vec2>& table, const std::ve
     if (table_size.x > 0.0 && table_size.y > 0.0) {
       double rt = 0.0;  // normalised radius of the table's corners (undistorted)
       for (const Vec2 s : {Vec2{1, 1}, Vec2{1, -1}, Vec2{-1, 1}, Vec2{-1, -1}}) {
-        const Vec2 p{0.5 * s.x * table_size.x, 0.5 * s.y * table_size.y};
-        const auto& H = m.H;
-        const double w = H[6] * p.x + H[7] * p.y + H[8];
-        const Vec2 u{(H[0] * p.x + H[1] * p.y + H[2]) / w, (H[3] * p.x + H[4] * p.y + H[5]) / w};
-        rt = std::max(rt, w > 0.0 ? std::hypot((u.x - m.cx) / m.fx, (u.y - m.cy) / m.fy) : rn);
+        const Vec2 u = m.project_undistorted({0.5 * s.x * table_size.x, 0.5 * s.y * table_size.y});
+        rt = std::max(rt, std::hypot((u.x - m.cx) / m.fx, (u.y - m.cy) / m.fy));
       }
       rn = std::min(rn, rt);
     }

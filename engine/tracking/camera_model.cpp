@@ -46,6 +46,8 @@ Vec2 CameraModel::undistort(Vec2 px) const {
 
 Vec2 CameraModel::project(Vec2 p_W) const { return distort(map_point(H, p_W)); }
 
+Vec2 CameraModel::project_undistorted(Vec2 p_W) const { return map_point(H, p_W); }
+
 Vec2 CameraModel::unproject(Vec2 px) const { return map_point(inverse(H), undistort(px)); }
 
 double CameraModel::metres_per_pixel(Vec2 p_W) const {

@@ -20,6 +20,8 @@ struct CameraModel {
 
   /// Table point (m) to distorted pixel.
   Vec2 project(Vec2 p_W) const;
+  /// Table point (m) to undistorted pixel: the homography alone.
+  Vec2 project_undistorted(Vec2 p_W) const;
   /// Distorted pixel to table point (m).
   Vec2 unproject(Vec2 px) const;
   /// Undistorted <-> distorted pixel.
