@@ -53,10 +53,29 @@ ojson detection_json(const TagDetection& d, const CameraModel* model) {
 }
 
 /// Frames must have the size the calibration was made for; throws InputError naming the file.
-void check_frame_size(const std::string& calibration, const CameraModel& model, const GrayImage& frame) {
+void check_frame_size(const std::string& calibration, const CameraModel& model, const GrayImage& frame, bool camera) {
   if (frame.width != model.width || frame.height != model.height)
     throw InputError(calibration + ": calibrated for " + std::to_string(model.width) + "x" + std::to_string(model.height) +
-                     " px, the frames are " + std::to_string(frame.width) + "x" + std::to_string(frame.height));
+                     " px, the frames are " + std::to_string(frame.width) + "x" + std::to_string(frame.height) +
+                     (camera ? " (the camera does not give the calibrated size)" : ""));
+}
+
+/// A live camera's rows go out as they come, not when a buffer fills: a reader follows along.
+void flush_output() {
+  std::cout.flush();
+  std::fflush(stdout);
+}
+
+/// A camera never ends: a stream that stops before --frames is a failure (unplugged, a driver
+/// error), reported as such. A file just ends.
+int end_of_stream(const TrackOptions& o, bool camera, long n) {
+  if (n == 0) throw InputError(o.camera + ": no frames could be read");
+  if (camera && (o.max_frames <= 0 || n < o.max_frames)) {
+    spdlog::error("{}: the camera stopped delivering frames after {} frame{}", o.camera, n, n == 1 ? "" : "s");
+    return kJobFailed;
+  }
+  spdlog::info("{} frames", n);
+  return kOk;
 }
 
 /// "R,O,G" -> marker IDs; throws InputError naming --ids.
@@ -73,8 +92,9 @@ MarkerIds parse_ids(const std::string& text) {
 /// the robot, object and goal poses per frame, as deliver --track-log writes them.
 int run_tracker(const TrackOptions& o, const CameraModel& model) {
   const MarkerIds ids = parse_ids(o.ids);
-  auto source = std::make_unique<render::VideoSource>(o.camera);
+  auto source = std::make_unique<render::VideoSource>(o.camera, model.width, model.height);
   const double fps = source->fps() > 0.0 ? source->fps() : 30.0;
+  const bool camera = !source->is_file();
   CameraTrackerOptions topt;
   topt.detector.family = o.family;
   topt.detector.decimate = o.decimate;
@@ -84,8 +104,8 @@ int run_tracker(const TrackOptions& o, const CameraModel& model) {
   for (; o.max_frames <= 0 || n < o.max_frames; ++n) {
     const long before = tracker.stats().frames;
     const TrackedState s = tracker.update(n / fps);
-    if (tracker.stats().frames == before) break;  // the end of the file
-    check_frame_size(o.calibration, model, tracker.last_frame());
+    if (tracker.stats().frames == before) break;  // the end of the stream
+    check_frame_size(o.calibration, model, tracker.last_frame(), camera);
     if (o.json) {
       ojson j;
       j["frame"] = n;
@@ -97,14 +117,15 @@ int run_tracker(const TrackOptions& o, const CameraModel& model) {
     } else {
       std::printf("%s", track_log_line(n, s).c_str());
     }
+    if (camera) flush_output();
   }
-  if (n == 0) throw InputError(o.camera + ": no frames could be read");
   const CameraTrackerStats& st = tracker.stats();
-  spdlog::info("{} frames: robot seen in {}, object in {}, goal in {}; {} full-frame searches, {} region detections; "
-               "rejected {} weak, {} duplicated, {} jumps",
-               n, st.seen[0], st.seen[1], st.seen[2], st.full_frame_detections, st.region_detections, st.rejected_margin,
-               st.rejected_duplicate, st.rejected_jump);
-  return kOk;
+  if (n > 0)
+    spdlog::info("robot seen in {} frames, object in {}, goal in {}; {} full-frame searches, {} region detections; "
+                 "rejected {} weak, {} duplicated, {} jumps",
+                 st.seen[0], st.seen[1], st.seen[2], st.full_frame_detections, st.region_detections, st.rejected_margin,
+                 st.rejected_duplicate, st.rejected_jump);
+  return end_of_stream(o, camera, n);
 }
 
 int run_track(const TrackOptions& o) {
@@ -137,12 +158,12 @@ int run_track(const TrackOptions& o) {
     return kOk;
   }
   if (!o.ids.empty()) return run_tracker(o, *model);
-  render::VideoSource source(o.camera);
+  render::VideoSource source(o.camera, model ? model->width : 0, model ? model->height : 0);
   if (!o.json) std::printf(model ? "frame,time,id,x,y,theta\n" : "frame,time,id,u,v,margin\n");
   GrayImage frame;
   long n = 0;
   for (; (o.max_frames <= 0 || n < o.max_frames) && source.grab(0.0, frame); ++n) {
-    if (model) check_frame_size(o.calibration, *model, frame);
+    if (model) check_frame_size(o.calibration, *model, frame, !source.is_file());
     const auto found = detector.detect(frame);
     if (o.json) {
       ojson j;
@@ -161,10 +182,9 @@ int run_track(const TrackOptions& o) {
         }
       }
     }
+    if (!source.is_file()) flush_output();
   }
-  if (n == 0) throw InputError(o.camera + ": no frames could be read");
-  spdlog::info("{} frames", n);
-  return kOk;
+  return end_of_stream(o, !source.is_file(), n);
 }
 
 struct CalibrateOptions {
@@ -234,7 +254,7 @@ void register_track(CLI::App& app, Action& action) {
   CLI::App* c = app.add_subcommand("track", "AprilTag detections on still images (ID, corners in pixels), or marker "
                                             "poses per frame from --camera /dev/videoN or a video file.");
   c->add_option("images", o->images, "Image files");
-  c->add_option("--camera", o->camera, "Camera device (/dev/videoN or N) or video file");
+  c->add_option("--camera", o->camera, "Camera device (/dev/videoN or N; asked for the calibration's frame size) or video file");
   c->add_option("--calibration", o->calibration, "Calibration JSON: poses on the table instead of pixels");
   c->add_option("--family", o->family, "AprilTag family")->capture_default_str();
   c->add_option("--decimate", o->decimate, "quad_decimate: >1 is faster, less precise")->capture_default_str();

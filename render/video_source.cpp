@@ -16,14 +16,20 @@ struct VideoSource::Impl {
   cv::Mat bgr, grey;
 };
 
-VideoSource::VideoSource(const std::string& source) : impl_(std::make_unique<Impl>()) {
+VideoSource::VideoSource(const std::string& source, int width, int height) : impl_(std::make_unique<Impl>()) {
   const bool number = !source.empty() && source.find_first_not_of("0123456789") == std::string::npos;
-  const bool device = number || source.rfind("/dev/video", 0) == 0;
+  const bool device = number || source.rfind("/dev/", 0) == 0;
   is_file_ = !device;
   if (is_file_ && !std::filesystem::is_regular_file(source)) throw InputError(source + ": no such video file");
   if (device && !number && !std::filesystem::exists(source)) throw InputError(source + ": no such camera device");
-  const bool ok = number ? impl_->cap.open(std::stoi(source), cv::CAP_V4L2) : impl_->cap.open(source, device ? cv::CAP_V4L2 : cv::CAP_FFMPEG);
-  if (!ok || !impl_->cap.isOpened()) throw InputError(source + ": cannot open " + (device ? "the camera" : "the video"));
+  auto& cap = impl_->cap;
+  const bool ok = number ? cap.open(std::stoi(source), cv::CAP_V4L2) : cap.open(source, device ? cv::CAP_V4L2 : cv::CAP_FFMPEG);
+  if (!ok || !cap.isOpened()) throw InputError(source + ": cannot open " + (device ? "the camera" : "the video"));
+  if (device && width > 0 && height > 0) {
+    // V4L2 cameras start at a default size (OpenCV asks for 640x480); ask for the calibrated one.
+    cap.set(cv::CAP_PROP_FRAME_WIDTH, width);
+    cap.set(cv::CAP_PROP_FRAME_HEIGHT, height);
+  }
 }
 
 VideoSource::~VideoSource() = default;
@@ -32,6 +38,9 @@ double VideoSource::fps() const {
   const double f = impl_->cap.get(cv::CAP_PROP_FPS);
   return f > 0 ? f : 30.0;
 }
+
+int VideoSource::width() const { return static_cast<int>(impl_->cap.get(cv::CAP_PROP_FRAME_WIDTH)); }
+int VideoSource::height() const { return static_cast<int>(impl_->cap.get(cv::CAP_PROP_FRAME_HEIGHT)); }
 
 bool VideoSource::grab(double, GrayImage& out) {
   if (!impl_->cap.read(impl_->bgr) || impl_->bgr.empty()) return false;

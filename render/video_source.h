@@ -11,14 +11,19 @@ namespace pushbench::render {
 
 class VideoSource final : public FrameSource {
  public:
-  /// Opens `source`: "/dev/videoN" or a number for a camera, else a video file. Throws
-  /// InputError naming it when it cannot be opened.
-  explicit VideoSource(const std::string& source);
+  /// Opens `source`: a path under /dev/ or a number for a camera, else a video file. A camera
+  /// is asked for `width` x `height` px when they are given (the calibration's size; a camera
+  /// may answer with another, which the caller checks). Throws InputError naming the source
+  /// when it cannot be opened.
+  explicit VideoSource(const std::string& source, int width = 0, int height = 0);
   ~VideoSource() override;
   /// The next frame (files: in order, timed by the file's frame rate; cameras: wall time).
   bool grab(double now, GrayImage& out) override;
   double fps() const;
   bool is_file() const { return is_file_; }
+  /// The frame size the source reports before the first frame (px); 0 when it does not say.
+  int width() const;
+  int height() const;
 
  private:
   struct Impl;

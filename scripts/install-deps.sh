@@ -19,6 +19,8 @@ PACKAGES=(
   # tests and benchmarks
   libgtest-dev libgmock-dev libbenchmark-dev
   visp-images-data  # real photographs of AprilTags with reference corners (tests)
+  # a real V4L2 camera device for tests: the kernel's vivid driver, in a QEMU virtual machine
+  qemu-system-x86 linux-image-amd64 busybox-static cpio v4l-utils
 )
 
 missing=()

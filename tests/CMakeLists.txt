@@ -20,5 +20,6 @@ gtest_discover_tests(pushbench_tests DISCOVERY_TIMEOUT 60)
 
 if(PUSHBENCH_BUILD_APP)
   add_subdirectory(app)
+  add_subdirectory(camera_device)
 endif()
 add_subdirectory(render)
