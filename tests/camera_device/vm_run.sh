@@ -2,7 +2,9 @@
 # Runs WORKDIR/guest.sh as root inside a small virtual machine (QEMU, software emulation) that
 # boots Debian's own kernel with this machine's root filesystem mounted read-only over 9p, so
 # the guest runs the very binaries built here. Its kernel can load drivers that a container
-# cannot, such as vivid, the kernel's virtual video device. WORKDIR is shared read-write.
+# cannot, such as vivid, the kernel's virtual video device. WORKDIR is shared read-write and is
+# the guest's only writable folder (HOME and TMPDIR point to it); nothing of the host's is
+# hidden, so a build under /tmp runs too.
 # The guest's output goes to WORKDIR/guest.log, its exit status to WORKDIR/guest.rc.
 #
 # Usage: vm_run.sh WORKDIR [TIMEOUT_S]
@@ -46,11 +48,9 @@ cat > "$ir/init" << EOF
 mount -t proc proc /proc; mount -t sysfs sys /sys; mount -t devtmpfs dev /dev
 for m in $order; do [ -f /mods/\$m.ko ] && insmod /mods/\$m.ko; done
 mount -t 9p -o trans=virtio,version=9p2000.L,ro,msize=262144 hostroot /root || echo "vm_run: cannot mount the host's root"
-mount -t tmpfs tmp /root/tmp
-mkdir -p /root$work
 mount -t 9p -o trans=virtio,version=9p2000.L,msize=262144 work /root$work || echo "vm_run: cannot mount $work"
 mount -t proc proc /root/proc; mount -t sysfs sys /root/sys; mount -t devtmpfs dev /root/dev
-chroot /root /usr/bin/env -i PATH=/usr/local/sbin:/usr/local/bin:/usr/sbin:/usr/bin:/sbin:/bin HOME=/tmp \
+chroot /root /usr/bin/env -i PATH=/usr/local/sbin:/usr/local/bin:/usr/sbin:/usr/bin:/sbin:/bin HOME=$work TMPDIR=$work \
   /bin/bash $work/guest.sh > /root$work/guest.log 2>&1
 echo \$? > /root$work/guest.rc
 sync
