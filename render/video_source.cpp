@@ -39,9 +39,6 @@ double VideoSource::fps() const {
   return f > 0 ? f : 30.0;
 }
 
-int VideoSource::width() const { return static_cast<int>(impl_->cap.get(cv::CAP_PROP_FRAME_WIDTH)); }
-int VideoSource::height() const { return static_cast<int>(impl_->cap.get(cv::CAP_PROP_FRAME_HEIGHT)); }
-
 bool VideoSource::grab(double, GrayImage& out) {
   if (!impl_->cap.read(impl_->bgr) || impl_->bgr.empty()) return false;
   if (impl_->bgr.channels() == 1)

@@ -21,9 +21,6 @@ class VideoSource final : public FrameSource {
   bool grab(double now, GrayImage& out) override;
   double fps() const;
   bool is_file() const { return is_file_; }
-  /// The frame size the source reports before the first frame (px); 0 when it does not say.
-  int width() const;
-  int height() const;
 
  private:
   struct Impl;
