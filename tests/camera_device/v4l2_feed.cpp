@@ -150,7 +150,6 @@ int main(int argc, char** argv) {
   std::vector<std::vector<uint8_t>> encoded(frames.size());
   for (size_t i = 0; i < frames.size(); ++i) encode(frames[i], fmt.fmt.pix.pixelformat, fmt.fmt.pix, encoded[i]);
   long written = 0;
-  bool streaming = false;
   const auto start = std::chrono::steady_clock::now();
   const auto period = std::chrono::duration<double>(1.0 / fps);
   while (std::chrono::steady_clock::now() - start < std::chrono::duration<double>(seconds)) {
@@ -167,10 +166,9 @@ int main(int argc, char** argv) {
     b.bytesused = static_cast<unsigned>(std::min(buf.size(), maps[b.index].second));
     b.field = V4L2_FIELD_NONE;
     if (ioctl(ofd, VIDIOC_QBUF, &b) < 0) die(out_dev + ": VIDIOC_QBUF");
-    if (!streaming) {
+    if (written == 0) {  // the first buffer is queued: start
       int type = req.type;
       if (ioctl(ofd, VIDIOC_STREAMON, &type) < 0) die(out_dev + ": VIDIOC_STREAMON");
-      streaming = true;
     }
     ++written;
     std::this_thread::sleep_until(start + std::chrono::duration_cast<std::chrono::steady_clock::duration>(period * written));
