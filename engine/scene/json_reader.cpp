@@ -1,6 +1,7 @@
 #include "engine/scene/json_reader.h"
 
 #include <cmath>
+#include <limits>
 
 namespace pushbench::detail {
 
@@ -53,6 +54,13 @@ int JsonReader::integer(const char* key, int fallback, bool required) {
   if (!v) return fallback;
   if (!v->is_number_integer()) {
     problem(field(key), "expected an integer, found " + std::string(v->type_name()));
+    return fallback;
+  }
+  const bool fits = v->is_number_unsigned() ? v->get<uint64_t>() <= uint64_t(std::numeric_limits<int>::max())
+                                            : v->get<int64_t>() >= std::numeric_limits<int>::min() &&
+                                                  v->get<int64_t>() <= std::numeric_limits<int>::max();
+  if (!fits) {
+    problem(field(key), "integer out of range");
     return fallback;
   }
   return v->get<int>();
