@@ -5,7 +5,6 @@
 #include <cmath>
 
 #include "engine/control/rig.h"
-#include "engine/core/rng.h"
 #include "engine/tracking/tag_detector.h"
 #include "engine/core/polygon.h"
 #include "render/hard_raster.h"
@@ -237,12 +236,11 @@ void SimCamera::complete(GrayImage& frame) {
 
 CameraRig make_camera_rig(const SceneDef& scene, const ObjectDef& object, const StartPose& start, uint64_t seed,
                           const CameraTrackerOptions& options) {
-  // The same seed split as Rig's own constructor: world first, then the sensor.
-  Rng master(seed);
+  const RigSeeds seeds = split_rig_seed(seed, scene.tracking.noise_stream);  // as Rig's own
   WorldOptions wo;
-  wo.seed = master.next();
+  wo.seed = seeds.world;
   auto world = std::make_unique<World>(scene, object, start, wo);
-  auto camera = std::make_unique<SimCamera>(*world, scene.camera, scene.goal, master.next());
+  auto camera = std::make_unique<SimCamera>(*world, scene.camera, scene.goal, seeds.tracker);
   SimCamera* cam = camera.get();
   CameraTrackerOptions o = options;
   o.detector.family = scene.camera.family;

@@ -10,13 +10,28 @@ namespace {
 constexpr int kAverageFrames = 3;  // reports averaged by settle()
 }
 
+RigSeeds split_rig_seed(uint64_t seed, int noise_stream) {
+  Rng master(seed);
+  RigSeeds s;
+  s.world = master.next();
+  s.tracker = master.next();
+  if (noise_stream != 0) {
+    // splitmix64's finaliser: nearby stream numbers give unrelated seeds.
+    uint64_t z = s.tracker + static_cast<uint64_t>(noise_stream) * 0x9e3779b97f4a7c15ull;
+    z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ull;
+    z = (z ^ (z >> 27)) * 0x94d049bb133111ebull;
+    s.tracker = z ^ (z >> 31);
+  }
+  return s;
+}
+
 Rig::Rig(const SceneDef& scene, const ObjectDef& object, const StartPose& start, uint64_t seed,
          const WorldOptions& world_options) {
-  Rng master(seed);
+  const RigSeeds seeds = split_rig_seed(seed, scene.tracking.noise_stream);
   WorldOptions wo = world_options;
-  wo.seed = master.next();
+  wo.seed = seeds.world;
   world_ = std::make_unique<World>(scene, object, start, wo);
-  tracker_ = std::make_unique<TruthTracker>(*world_, scene.tracking, scene.goal, master.fork());
+  tracker_ = std::make_unique<TruthTracker>(*world_, scene.tracking, scene.goal, Rng(seeds.tracker));
   init();
 }
 

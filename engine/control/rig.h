@@ -21,6 +21,14 @@ struct SettledPoses {
   Vec2 p_WG;   // goal (m)
 };
 
+/// How a rig's seed is split: the world's (actuation noise) and the tracker's noise.
+struct RigSeeds {
+  uint64_t world;
+  uint64_t tracker;
+};
+/// Stream 0 is the trial's own; any other stream changes only the tracker's seed.
+RigSeeds split_rig_seed(uint64_t seed, int noise_stream);
+
 class Rig {
  public:
   /// Builds a world from scene, object and start, with a TruthTracker; all noise from `seed`.

@@ -69,6 +69,7 @@ std::vector<Problem> validate(const SceneDef& d, const std::string& file) {
   if (!(t.deadman_after >= (c.fps > 0.0 ? 1.0 / c.fps : 0.0) - 1e-9 && t.deadman_after <= 10.0))
     bad("tracking.deadman_after", "must be in [1/fps, 10] s");
   if (!(t.give_up_after > 0.0 && t.give_up_after <= 3600.0)) bad("tracking.give_up_after", "must be in (0, 3600] s");
+  if (t.noise_stream < 0) bad("tracking.noise_stream", "must be a non-negative integer");
   if (!(d.time_step > 0.0 && d.time_step <= 0.02)) {
     bad("physics.time_step", "must be in (0, 0.02] s");
   } else if (c.fps > 0.0) {
@@ -157,12 +158,13 @@ SceneDef parse_scene(const std::string& text, const std::string& file) {
   d.camera.k2 = cam.number("k2", d.camera.k2);
   d.camera.family = cam.string("family", d.camera.family);
   auto tr = r.child("tracking");
-  tr.allow_only({"position_noise", "heading_noise", "latency", "deadman_after", "give_up_after"});
+  tr.allow_only({"position_noise", "heading_noise", "latency", "deadman_after", "give_up_after", "noise_stream"});
   d.tracking.position_noise = tr.number("position_noise", d.tracking.position_noise);
   d.tracking.heading_noise = tr.number("heading_noise", d.tracking.heading_noise);
   d.tracking.latency = tr.number("latency", d.tracking.latency);
   d.tracking.deadman_after = tr.number("deadman_after", d.tracking.deadman_after);
   d.tracking.give_up_after = tr.number("give_up_after", d.tracking.give_up_after);
+  d.tracking.noise_stream = tr.integer("noise_stream", d.tracking.noise_stream);
   auto goal = r.child("goal");
   goal.allow_only({"marker_id", "at"});
   d.goal_marker_id = goal.integer("marker_id", d.goal_marker_id);

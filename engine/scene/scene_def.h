@@ -51,6 +51,9 @@ struct TrackingDef {
   // `deadman_after`, and fail the query when none has come for `give_up_after` more.
   double deadman_after = 0.1;      // s
   double give_up_after = 10.0;     // s
+  // 0: the tracker's noise (truth noise, camera sensor noise) comes from the trial's seed; others
+  // give it another stream with the same starts and actuation noise, to see what a result owes to it.
+  int noise_stream = 0;            // stream number (>= 0)
 };
 
 /// A named start: object pose and robot position (robot faces the object unless heading given).

@@ -226,6 +226,8 @@ sed 's/"marker_id": 2/"marker_id": 0/' "$ASSETS/scenes/fig10.json" > "$tmp/dup_i
 expect 2 'goal.marker_id: must differ from robot.marker_id' "$PB" deliver --scene "$tmp/dup_ids.json" --object disk --method dipole --tracker camera
 sed 's/"latency": 0.030}/"latency": 0.030, "give_up_after": -1}/' "$ASSETS/scenes/fig10.json" > "$tmp/giveup.json"
 expect 2 'giveup.json: tracking.give_up_after: must be in \(0, 3600\] s' "$PB" deliver --scene "$tmp/giveup.json" --object disk --method dipole --tracker camera
+sed 's/"latency": 0.030}/"latency": 0.030, "noise_stream": -2}/' "$ASSETS/scenes/fig10.json" > "$tmp/stream.json"
+expect 2 'stream.json: tracking.noise_stream: must be a non-negative integer' "$PB" experiment table --scene "$tmp/stream.json" --methods dipole --out "$tmp/never"
 sed 's/"id": 1,/"id": 0,/' "$ASSETS/objects/disk.json" > "$tmp/disk0.json"
 expect 2 'marker IDs must all differ' "$PB" deliver --scene fig10 --object "$tmp/disk0.json" --method dipole --tracker camera
 

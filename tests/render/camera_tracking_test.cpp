@@ -152,6 +152,33 @@ TEST(CameraTracking, ADeliveryIsTrackedAccuratelyWithFullRecall) {
 namespace pushbench::render {
 namespace {
 
+// The scene's noise stream reseeds the camera's sensor noise only: an open-loop drive gives the
+// same true motion, and other (still accurate) tracked poses.
+TEST(CameraTracking, NoiseStreamReseedsTheSensorNoiseOnly) {
+  auto run = [](int stream) {
+    SceneDef scene = test::scene("fig10");
+    scene.tracking.noise_stream = stream;
+    CameraRig cr = make_camera_rig(scene, test::object("disk"), {{{0.1, 0.1}, 0.0}, {-0.2, 0.1}}, 11);
+    std::vector<double> seen;
+    double worst = 0.0;  // m
+    for (int i = 0; i < 40; ++i) {
+      cr.rig->command(0.05, 0.3);
+      cr.rig->tick();
+      const Pose2& R = cr.rig->state().X_WR;
+      seen.insert(seen.end(), {R.p.x, R.p.y, R.theta});
+      if (i > 2) worst = std::max(worst, norm(R.p - cr.rig->world().robot_pose().p));
+    }
+    return std::make_tuple(cr.rig->trajectory_hash(), seen, worst);
+  };
+  const auto [hash0, seen0, worst0] = run(0);
+  const auto [hash1, seen1, worst1] = run(1);
+  EXPECT_EQ(hash0, hash1);
+  EXPECT_NE(seen0, seen1);
+  // The tracked pose lags the truth by a frame; 5 cm/s for 33 ms is 1.7 mm.
+  EXPECT_LT(worst0, 0.004);
+  EXPECT_LT(worst1, 0.004);
+}
+
 TEST(CameraTracking, CoveringTheRobotMarkerStopsTheRobotAndTheDeliveryThenCompletes) {
   const SceneDef scene = test::scene("fig10");
   const ObjectDef obj = test::object("disk");

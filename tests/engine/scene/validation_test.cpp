@@ -105,11 +105,16 @@ TEST(Validation, DeadmanTimesAreReadAndChecked) {
   const SceneDef dflt = parse_scene(base + "{}}", "d.json");
   EXPECT_DOUBLE_EQ(dflt.tracking.deadman_after, 0.1);
   EXPECT_DOUBLE_EQ(dflt.tracking.give_up_after, 10.0);
+  EXPECT_EQ(dflt.tracking.noise_stream, 0);
+  EXPECT_EQ(parse_scene(base + R"({"noise_stream": 4}})", "d.json").tracking.noise_stream, 4);
   const std::pair<const char*, const char*> bad[] = {
       {R"({"deadman_after": 0.01})", "tracking.deadman_after: must be in [1/fps, 10] s"},  // under a frame
       {R"({"deadman_after": 20})", "tracking.deadman_after: must be in [1/fps, 10] s"},
       {R"({"give_up_after": 0})", "tracking.give_up_after: must be in (0, 3600] s"},
       {R"({"give_up_after": "soon"})", "give_up_after: expected a number"},
+      {R"({"noise_stream": -1})", "tracking.noise_stream: must be a non-negative integer"},
+      {R"({"noise_stream": 1.5})", "tracking.noise_stream: expected an integer"},
+      {R"({"noise_stream": 10000000000})", "tracking.noise_stream: integer out of range"},
   };
   for (const auto& [tracking, message] : bad) {
     try {
