@@ -16,6 +16,7 @@
 #include "app/render_flags.h"
 #include "app/results_io.h"
 #include "engine/core/atomic_file.h"
+#include "engine/core/hash.h"
 #include "engine/experiment/experiment.h"
 #include "engine/scene/assets.h"
 #include "engine/strategy/strategy.h"
@@ -152,11 +153,25 @@ std::string command_line(const std::string& kind, const ExperimentOptions& o) {
   return "pushbench experiment " + kind + " --scene " + o.scene + " --seed " + std::to_string(o.seed) + " --shard " + o.shard;
 }
 
+/// Fingerprint of the scene and object files: an edited scene (its noise stream, say) makes other
+/// trials under the same options.
+uint64_t input_files_hash(const ExperimentOptions& o) {
+  Fnv1a h;
+  auto add = [&](const std::string& path) {
+    const std::string text = read_text_file(path);
+    h.add(text.data(), text.size());
+  };
+  add(resolve_asset(o.scene, "scenes"));
+  for (const auto& n : o.objects) add(resolve_asset(n, "objects"));
+  return h.value() & 0x7fffffffffffffffull;  // fits a JSON integer everywhere
+}
+
 /// What makes a sweep's trials what they are; a journal is resumed only under the same.
 nlohmann::json sweep_options(const std::string& kind, const ExperimentOptions& o) {
   nlohmann::json j = {{"kind", kind},       {"scene", o.scene},     {"objects", o.objects}, {"seed", o.seed},
                       {"shard", o.shard},   {"methods", o.methods}, {"k", o.k},             {"kw", o.kernel_width},
-                      {"offset", o.offset}, {"tracker", o.tracker}, {"tracks", o.tracks},   {"samples", o.samples}};
+                      {"offset", o.offset}, {"tracker", o.tracker}, {"tracks", o.tracks},   {"samples", o.samples},
+                      {"input_files", input_files_hash(o)}};
   if (kind == "table") {
     j["starts"] = o.starts;
     j["trials"] = o.trials;

@@ -143,6 +143,15 @@ if [ -f "$tmp/cut.partial.jsonl" ] && [ ! -f "$tmp/cut.json" ]; then
   passes=$((passes + 1))
   expect 2 'cut.partial.jsonl: an interrupted run of this sweep left its trials here; --resume continues it' "$PB" "${sweep[@]}" --out "$tmp/cut"
   expect 2 'cut.partial.jsonl: was started with other options' "$PB" "${sweep[@]}" --out "$tmp/cut" --seed 2 --resume
+  # the same options over an edited scene file are other trials too
+  sed 's/"latency": 0.030}/"latency": 0.030, "noise_stream": 1}/' "$ASSETS/scenes/fig10.json" > "$tmp/scene-copy.json"
+  sed "1s|\"scene\":\"fig10\"|\"scene\":\"$tmp/scene-copy.json\"|" "$tmp/cut.partial.jsonl" > "$tmp/sc.partial.jsonl"
+  grep -q "\"scene\":\"$tmp/scene-copy.json\"" "$tmp/sc.partial.jsonl" || { echo "FAIL: journal head not rewritten"; fails=$((fails + 1)); }
+  expect 2 'sc.partial.jsonl: was started with other options' "$PB" "${sweep[@]}" --scene "$tmp/scene-copy.json" --out "$tmp/sc" --resume
+  cp "$ASSETS/scenes/fig10.json" "$tmp/scene-copy.json"  # the scene as it was: the journal is taken up
+  expect 0 'wrote .*sc.json \(8 trials\)' "$PB" "${sweep[@]}" --scene "$tmp/scene-copy.json" --out "$tmp/sc" --resume
+  if cmp -s <(grep -v '"scene":' "$tmp/whole.json") <(grep -v '"scene":' "$tmp/sc.json"); then passes=$((passes + 1));
+  else echo "FAIL: the sweep resumed over the scene's copy differs from the uninterrupted one"; fails=$((fails + 1)); fi
   { head -1 "$tmp/cut.partial.jsonl"; echo '{"object": "disk",'; tail -n +2 "$tmp/cut.partial.jsonl"; } > "$tmp/mid.partial.jsonl"
   expect 2 'mid.partial.jsonl:2: invalid JSON' "$PB" "${sweep[@]}" --out "$tmp/mid" --resume
   printf '{"object": "di' >> "$tmp/cut.partial.jsonl"  # a crash in the middle of a write
