@@ -5,14 +5,15 @@
 #include <filesystem>
 
 #include "app/render_flags.h"
+#include "engine/collect/collect.h"
 #include "engine/core/atomic_file.h"
 #include "engine/core/error.h"
+#include "engine/deliver/dipole.h"
+#include "engine/session/session.h"
+#include "engine/strategy/strategy.h"
 #include "render/camera_renderer.h"
 #include "render/image_io.h"
 #include "render/sink.h"
-#include "engine/collect/collect.h"
-#include "engine/deliver/dipole.h"
-#include "engine/strategy/strategy.h"
 
 namespace fs = std::filesystem;
 
@@ -35,52 +36,59 @@ DeliveryResult run_delivery(const Setup& setup, const StartPose& start, Vec2 goa
                             const DeliveryJob& job, render::FrameRecorder* recorder) {
   if ((!job.camera_video.empty() || !job.track_log.empty()) && job.tracker != "camera")
     throw InputError("--camera-video and --track-log need --tracker camera");
-  std::unique_ptr<Rig> rig_ptr;
   std::unique_ptr<render::FrameSink> camera_sink;
   std::string log;
-  if (job.tracker == "camera") {
-    render::CameraRig cr = render::make_camera_rig(setup.scene, setup.object, start, seed);
-    rig_ptr = std::move(cr.rig);
+  const AprilTagTracker* tracker = nullptr;
+  const bool logging = !job.track_log.empty();
+  if (logging) log = track_log_header();
+  // The job runs through the same session as `serve`, unpaced: one path for both.
+  SessionOptions so;
+  so.setup = setup;
+  so.start_pose = start;
+  so.seed = seed;
+  so.speed = 0;
+  so.publish = false;
+  so.tracker = job.tracker;
+  so.k = job.k;
+  so.kw = job.kernel_width;
+  so.offset = job.offset;
+  so.time_limit = job.time_limit;
+  auto strategy = std::make_shared<PushStrategy>();
+  strategy->samples = job.samples;
+  so.preloaded = strategy;
+  so.make_rig = [&](const SceneDef& scene, const ObjectDef& object, const StartPose& at,
+                    uint64_t s) {
+    if (job.tracker != "camera") return make_rig(job.tracker, scene, object, at, s);
+    render::CameraRig cr = render::make_camera_rig(scene, object, at, s);
+    tracker = cr.tracker;
     if (!job.camera_video.empty()) {
       // Whole frames for the video: the tracker still reads its regions.
       cr.camera->set_render_regions(false);
-      camera_sink = render::make_video_sink(job.camera_video, setup.scene.camera.fps);
+      camera_sink = render::make_video_sink(job.camera_video, scene.camera.fps);
     }
-    render::FrameSink* sink = camera_sink.get();
-    const AprilTagTracker* tracker = cr.tracker;
-    const bool logging = !job.track_log.empty();
-    if (logging) log = track_log_header();
-    long frame = 0;
-    render::FrameRecorder* rec = recorder;
-    rig_ptr->set_tick_observer([=, &log](const Rig& r) mutable {
-      if (rec) rec->tick(r.time(), r.state().X_WR.p, r.state().X_WO.p, [&r] { return make_scene_view(r); });
+    return std::move(cr.rig);
+  };
+  long frame = 0;
+  so.on_tick = [&](const Rig& r) {
+    if (recorder)
+      recorder->tick(r.time(), r.state().X_WR.p, r.state().X_WO.p,
+                     [&r] { return make_scene_view(r); });
+    if (tracker) {
       const GrayImage& f = tracker->last_frame();
-      if (sink && f.width > 0) sink->write(render::to_image(f));
-      if (logging) log += track_log_line(frame, r.state());
-      ++frame;
-    });
-  } else {
-    rig_ptr = make_rig(job.tracker, setup.scene, setup.object, start, seed);
-    if (recorder) record_rig(*rig_ptr, *recorder);
-  }
-  Rig& rig = *rig_ptr;
-  rig.tracker().set_goal(goal);
-  DeliveryResult r;
-  if (job.method == "learned") {
-    DeliveryParams p;
-    p.regression.k = job.k;
-    p.regression.kernel_width = job.kernel_width;
-    p.offset = job.offset;
-    p.time_limit = job.time_limit;
-    p.object_radius = setup.object.marker_bounding_radius();
-    KernelRegression reg(job.samples, SearchBackend::kKdTree, p.regression);
-    r = deliver_learned(rig, reg, goal, p);
-  } else {
-    DipoleParams p;
-    p.time_limit = job.time_limit;
-    r = deliver_dipole(rig, goal, p);
-  }
-  rig.set_tick_observer(nullptr);
+      if (camera_sink && f.width > 0) camera_sink->write(render::to_image(f));
+    }
+    if (logging) log += track_log_line(frame, r.state());
+    ++frame;
+  };
+  Session session(so);
+  Command c;
+  c.kind = Command::Kind::kDeliver;
+  c.goal = goal;
+  c.method = job.method;
+  c.source = "cli";
+  const Reply rep = session.run_job(c);
+  if (!rep.ok()) throw InputError(rep.error);
+  const DeliveryResult r = session.last_delivery();
   if (recorder) recorder->finish();
   if (camera_sink) {
     camera_sink->finish();

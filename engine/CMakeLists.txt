@@ -33,4 +33,7 @@ pushbench_module(control
 pushbench_module(deliver SOURCES deliver/deliver.cpp deliver/dipole.cpp DEPS pushbench::control)
 pushbench_module(collect SOURCES collect/collect.cpp DEPS pushbench::deliver)
 
+# The job runner with its command queue (pushbench serve, batch deliver); links no networking.
+pushbench_module(session SOURCES session/session.cpp DEPS pushbench::collect Threads::Threads)
+
 pushbench_module(experiment SOURCES experiment/experiment.cpp DEPS pushbench::collect Threads::Threads)

@@ -17,7 +17,7 @@ target_link_libraries(pushbench_opencv INTERFACE ${OPENCV_LIBS})
 
 add_library(pushbench_render STATIC
   gl_context.cpp gl_osmesa.cpp gl_egl.cpp raster.cpp canvas.cpp svg.cpp image_io.cpp sink.cpp
-  workbench_view.cpp figures.cpp recorder.cpp snapshot.cpp camera_renderer.cpp hard_raster.cpp video_source.cpp)
+  workbench_view.cpp panels.cpp figures.cpp recorder.cpp snapshot.cpp camera_renderer.cpp hard_raster.cpp video_source.cpp)
 add_library(pushbench::render ALIAS pushbench_render)
 target_include_directories(pushbench_render PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(pushbench_render

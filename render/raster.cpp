@@ -152,7 +152,10 @@ Image Rasterizer::draw(const Canvas& c) {
   return img;
 }
 
-void Rasterizer::draw(const Canvas& c, Image& out) {
+void Rasterizer::draw(const Canvas& c, Image& out) { draw(c, out, UiInput{}, nullptr); }
+
+void Rasterizer::draw(const Canvas& c, Image& out, const UiInput& input,
+                      const std::function<void()>& widgets, double font_size) {
   std::lock_guard lock(imgui_mutex());
   ImGui::SetCurrentContext(impl_->ctx);
   const GlApi& gl = gl_->gl();
@@ -161,6 +164,7 @@ void Rasterizer::draw(const Canvas& c, Image& out) {
   // Fonts first: the atlas cannot change inside a frame.
   for (const Primitive& p : c.items)
     if (const Text* t = std::get_if<Text>(&p)) impl_->font(t->size);
+  ImFont* widget_font = widgets ? impl_->font(font_size) : nullptr;
   ImGuiIO& io = ImGui::GetIO();
   if (impl_->atlas_dirty) {
     io.Fonts->Build();
@@ -179,6 +183,10 @@ void Rasterizer::draw(const Canvas& c, Image& out) {
 
   io.DisplaySize = ImVec2(static_cast<float>(c.width), static_cast<float>(c.height));
   io.DeltaTime = 1.0f / 30.0f;
+  io.MousePos = input.x < 0 || input.y < 0 ? ImVec2(-FLT_MAX, -FLT_MAX) : ImVec2(input.x, input.y);
+  for (int b = 0; b < 3; ++b) io.MouseDown[b] = input.down[b];
+  io.MouseWheel = input.wheel;
+  if (widget_font) io.FontDefault = widget_font;
   ImGui::NewFrame();
   ImDrawList* dl = ImGui::GetBackgroundDrawList();
   std::vector<ImVec2> pts;
@@ -239,6 +247,7 @@ void Rasterizer::draw(const Canvas& c, Image& out) {
       }
     }
   }
+  if (widgets) widgets();
   ImGui::Render();
   const ImDrawData* dd = ImGui::GetDrawData();
 
@@ -248,7 +257,7 @@ void Rasterizer::draw(const Canvas& c, Image& out) {
   gl.Clear(GL_COLOR_BUFFER_BIT);
   // Hard-edged opaque fills (the camera's frames) need neither blending nor the font texture,
   // and the software rasterizer fills them several times faster without.
-  bool textured = false, blended = false;
+  bool textured = static_cast<bool>(widgets), blended = static_cast<bool>(widgets);
   for (const Primitive& p : c.items) {
     if (std::holds_alternative<Stroke>(p) || std::holds_alternative<Text>(p)) textured = blended = true;
     if (std::holds_alternative<Disc>(p)) blended = true;

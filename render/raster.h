@@ -2,6 +2,7 @@
 // anti-aliased lines, discs and TrueType text; a small fixed-function renderer draws them.
 #pragma once
 
+#include <functional>
 #include <memory>
 
 #include "render/backend.h"
@@ -15,6 +16,13 @@ class GlContext;
 /// Path of the TrueType font used everywhere: $PUSHBENCH_FONT, else Debian's DejaVu Sans.
 std::string font_path();
 
+/// Mouse state for one frame of the ImGui panels, in the view's pixels.
+struct UiInput {
+  float x = -1.0f, y = -1.0f;  // px; negative: the mouse is not over the view
+  bool down[3] = {};           // left, right, middle button held
+  float wheel = 0.0f;          // notches this frame (+ = away from the user)
+};
+
 class Rasterizer {
  public:
   /// Opens its own GL context on `backend`; throws RenderError (no font, no context).
@@ -27,6 +35,11 @@ class Rasterizer {
   Image draw(const Canvas& canvas);
   /// The same into `out`, reusing its storage (video loops: no allocation per frame).
   void draw(const Canvas& canvas, Image& out);
+  /// The same with ImGui widgets on top: `widgets` runs inside the frame (it may call any ImGui
+  /// widget) after the canvas was laid down, with `input` as the frame's mouse and text of
+  /// `font_size` px (DejaVu Sans).
+  void draw(const Canvas& canvas, Image& out, const UiInput& input,
+            const std::function<void()>& widgets, double font_size = 15.0);
   GlBackend backend() const;
   /// The GL renderer string (e.g. "llvmpipe (LLVM 15.0.6, 256 bits)").
   std::string renderer() const;

@@ -131,6 +131,14 @@ void draw_legend(Canvas& c, Px top_right, const std::vector<std::pair<Rgba, std:
   }
 }
 
+WorldToPx workbench_transform(Vec2 table_size, const ViewStyle& st) {
+  const double status_h = st.status ? 30.0 * st.ui : 0.0;
+  const double margin = 16.0 * st.ui;
+  const Vec2 h = table_size * 0.5;
+  return WorldToPx::fit(-h, h, margin, margin, st.width - st.panel_width - 2 * margin,
+                        st.height - 2 * margin - status_h);
+}
+
 Canvas draw_workbench(const SceneView& v, const ViewStyle& st) {
   Canvas c;
   c.width = st.width;
@@ -140,7 +148,7 @@ Canvas draw_workbench(const SceneView& v, const ViewStyle& st) {
   const double status_h = st.status ? 30.0 * ui : 0.0;
   const double margin = 16.0 * ui;
   const Vec2 h = v.table_size * 0.5;
-  const WorldToPx m = WorldToPx::fit(-h, h, margin, margin, st.width - 2 * margin, st.height - 2 * margin - status_h);
+  const WorldToPx m = workbench_transform(v.table_size, st);
   // Surround the table with grey bands (cheaper than a full-frame fill under it).
   const Rgba surround{214, 216, 220, 255};
   const Px lo = m({-h.x, h.y}), hi = m({h.x, -h.y});
@@ -166,6 +174,16 @@ Canvas draw_workbench(const SceneView& v, const ViewStyle& st) {
     c.line(m(X.transform(sv.p)), m(X.transform(sv.p_plus_r)), kPush.with_alpha(70), ui);
     c.line(m(X.transform(sv.p)), m(X.transform(sv.p_plus_s)), kObjectTrack.with_alpha(90), ui);
   }
+  // The samples the regression chose for this push, strong, sized by their weights: why the
+  // robot pushes where it does.
+  for (const ChosenSample& cs : v.chosen) {
+    const Pose2& X = v.object_marker.X_WM;
+    const double w = std::clamp(cs.weight, 0.0, 1.0);
+    const Px p = m(X.transform(cs.sample.p));
+    c.arrow(p, m(X.transform(cs.sample.p_plus_r)), kChosen, (1.5 + 3.0 * w) * ui, 8.0 * ui);
+    c.line(p, m(X.transform(cs.sample.p_plus_s)), kObjectTrack, (1.0 + 2.0 * w) * ui);
+    c.disc(p, (3.0 + 6.0 * w) * ui, kChosen.with_alpha(200), kInk, ui);
+  }
   if (n.has_circle) draw_dashed_circle(c, m, n.circle_centre, n.circle_radius, kCircle, 2.0 * ui);
   draw_object(c, m, v.object_outline, v.object_marker, ui);
   draw_robot(c, m, v.X_WR, v.robot_radius, v.robot_marker, ui);
@@ -179,7 +197,8 @@ Canvas draw_workbench(const SceneView& v, const ViewStyle& st) {
     if (n.has_circle) e.push_back({kCircle, "bound-all circle"});
     if (!n.path.empty()) e.push_back({kPath, "planned path"});
     if (!v.samples.empty()) e.push_back({kPush.with_alpha(120), "samples (robot, object)"});
-    const Px tr = m({h.x, h.y});
+    if (!v.chosen.empty()) e.push_back({kChosen, "chosen samples (by weight)"});
+    const Px tr = m({h.x, h.y});  // inside the table's top-right corner, clear of any panel
     draw_legend(c, {tr.x - 10.0 * ui, tr.y + 10.0 * ui}, e, ui);
   }
   if (st.status) {
@@ -187,7 +206,8 @@ Canvas draw_workbench(const SceneView& v, const ViewStyle& st) {
     std::snprintf(line, sizeof line, "t %.1f s   %s%s%s   object %s   samples %d   pushes %d   re-positionings %d", v.time,
                   n.job.empty() ? "idle" : n.job.c_str(), n.phase.empty() ? "" : " / ", n.phase.c_str(),
                   v.object_name.c_str(), n.samples, n.pushes, n.repositions);
-    c.rect({0, st.height - status_h}, {double(st.width), double(st.height)}, {40, 44, 52, 255});
+    c.rect({0, st.height - status_h}, {double(st.width - st.panel_width), double(st.height)},
+           {40, 44, 52, 255});
     c.text({margin, st.height - 0.3 * status_h}, line, 16.0 * ui, {235, 235, 235, 255});
   }
   return c;

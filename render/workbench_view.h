@@ -30,6 +30,7 @@ inline constexpr Rgba kGoal{20, 150, 60, 255};
 inline constexpr Rgba kCircle{240, 140, 0, 255};
 inline constexpr Rgba kPush{120, 40, 170, 255};
 inline constexpr Rgba kPath{0, 150, 170, 255};
+inline constexpr Rgba kChosen{200, 30, 160, 255};  // the regression's chosen samples
 }  // namespace palette
 
 /// Sizes of the view; `ui` scales line widths and text (1 at 720 px high).
@@ -40,7 +41,11 @@ struct ViewStyle {
   bool legend = true;
   bool status = true;
   bool scale_bar = true;
+  int panel_width = 0;  // px kept free on the right for the ImGui panels (0 = none)
 };
+
+/// Where the table lands in a view of this style: the map from W to the view's pixels.
+WorldToPx workbench_transform(Vec2 table_size, const ViewStyle& style);
 
 // Pieces, drawn through `m` at UI scale `ui`.
 void draw_table(Canvas& c, const WorldToPx& m, Vec2 table_size, const std::vector<Polygon>& obstacles, double ui);

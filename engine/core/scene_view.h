@@ -40,6 +40,12 @@ struct SampleView {
   Vec2 p, p_plus_r, p_plus_s;
 };
 
+/// A sample the regression chose for the current push, with its normalised weight (0..1].
+struct ChosenSample {
+  SampleView sample;  // O frame (m)
+  double weight = 0;  // share of the weighted mean
+};
+
 /// Everything drawn in one frame of the workbench view. All in the table frame W (m, rad).
 struct SceneView {
   double time = 0.0;                 // simulated s
@@ -55,6 +61,7 @@ struct SceneView {
   std::vector<Vec2> robot_track;     // tracked robot positions (m)
   std::vector<Vec2> object_track;    // tracked marker positions (m)
   std::vector<SampleView> samples;   // strategy samples to overlay on the object (O frame)
+  std::vector<ChosenSample> chosen;  // the k samples of the current push (O frame), drawn strong
   std::vector<MarkerView> markers;   // further markers on the table (a calibration board)
   ViewNotes notes;
 };

@@ -163,10 +163,17 @@ GeneralResult KernelRegression::general(Vec2 p, Vec2 s) const {
   const double d0 = scratch_.front().dist2;
   double wsum = 0.0;
   Vec2 acc;
+  if (log_) log_->indices.clear(), log_->weights.clear();
   for (const auto& n : scratch_) {
     const double w = std::exp(-(n.dist2 - d0) / kw2);
     acc += samples_[n.index].r * w;
     wsum += w;
+    if (log_) log_->indices.push_back(n.index), log_->weights.push_back(w);
+  }
+  if (log_) {
+    for (double& w : log_->weights) w /= wsum;
+    log_->special = false;
+    ++log_->queries;
   }
   res.r = acc / wsum;
   res.nearest = std::sqrt(d0);
@@ -192,6 +199,7 @@ SpecialResult KernelRegression::special(Vec2 s, const std::vector<Vec2>& avoid) 
   const Vec2 p0 = samples_[scratch_[anchor].index].p;
   double wsum = 0.0;
   Vec2 pacc, racc;
+  if (log_) log_->indices.clear(), log_->weights.clear();
   for (size_t i = anchor; i < scratch_.size() && res.used < params_.k; ++i) {
     const PushSample& a = samples_[scratch_[i].index];
     // Neighbours from another side of the object would average to a point inside it.
@@ -201,6 +209,12 @@ SpecialResult KernelRegression::special(Vec2 s, const std::vector<Vec2>& avoid) 
     racc += a.r * w;
     wsum += w;
     ++res.used;
+    if (log_) log_->indices.push_back(scratch_[i].index), log_->weights.push_back(w);
+  }
+  if (log_) {
+    for (double& w : log_->weights) w /= wsum;
+    log_->special = true;
+    ++log_->queries;
   }
   res.p = pacc / wsum;
   res.r = racc / wsum;

@@ -51,6 +51,14 @@ class NeighbourSearch {
 };
 std::unique_ptr<NeighbourSearch> make_search(SearchBackend backend);
 
+/// What the last query chose, for display: sample indices and their weights (summing to 1).
+struct QueryLog {
+  bool special = false;         // the special case (neighbours by s only)
+  std::vector<int> indices;     // into the regression's samples
+  std::vector<double> weights;  // normalised, same order
+  long queries = 0;             // queries logged so far
+};
+
 /// The regression itself. Weights `exp(-d^2 / Kw^2)` are normalised relative to the nearest
 /// neighbour (`exp(-(d^2 - d0^2) / Kw^2)`), which gives the same weighted mean without
 /// underflowing to 0/0 when every sample is far.
@@ -69,6 +77,9 @@ class KernelRegression {
   const RegressionParams& params() const { return params_; }
   /// The `q` quantile of the strategy's object displacement lengths |s| (m), for the offset.
   double quantile_s(double q) const;
+  /// Every later query writes what it chose into `log` (nullptr: none). Not thread-safe: for
+  /// a regression that one thread queries (a delivery shown live).
+  void set_log(QueryLog* log) { log_ = log; }
 
  private:
   void refresh() const;
@@ -77,6 +88,7 @@ class KernelRegression {
   std::unique_ptr<NeighbourSearch> search_;
   mutable bool dirty_ = true;
   mutable std::vector<Neighbour> scratch_;
+  QueryLog* log_ = nullptr;
 };
 
 }  // namespace pushbench

@@ -135,6 +135,10 @@ StrategyWriter::StrategyWriter(const std::string& path, const std::map<std::stri
   out_.write(header_text(meta));
 }
 
+std::unique_ptr<StrategyWriter> StrategyWriter::append_to(const std::string& path, bool sync) {
+  return std::unique_ptr<StrategyWriter>(new StrategyWriter(path, sync, 0));
+}
+
 StrategyWriter::~StrategyWriter() = default;
 
 void StrategyWriter::append(const PushSample& s) { out_.write(format_sample(s) + "\n"); }

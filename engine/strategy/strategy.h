@@ -5,6 +5,7 @@
 
 #include <cstdio>
 #include <map>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -35,6 +36,8 @@ class StrategyWriter {
  public:
   /// Creates (truncates) `path` and writes the header. Throws InputError when it cannot.
   StrategyWriter(const std::string& path, const std::map<std::string, std::string>& meta, bool sync = true);
+  /// Appends rows to an existing, complete strategy file (one save_strategy wrote).
+  static std::unique_ptr<StrategyWriter> append_to(const std::string& path, bool sync = true);
   ~StrategyWriter();
   StrategyWriter(const StrategyWriter&) = delete;
   StrategyWriter& operator=(const StrategyWriter&) = delete;
@@ -42,6 +45,7 @@ class StrategyWriter {
   const std::string& path() const { return out_.path(); }
 
  private:
+  StrategyWriter(const std::string& path, bool sync, int /*append*/) : out_(path, false, sync) {}
   SyncedAppender out_;
 };
 

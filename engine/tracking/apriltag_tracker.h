@@ -62,6 +62,9 @@ class AprilTagTracker final : public Tracker {
   void set_goal(Vec2 p_WG) override;
   void set_goal_mover(std::function<void(Vec2)> on_goal) { on_goal_ = std::move(on_goal); }
   const CameraTrackerStats& stats() const { return stats_; }
+  long rejections() const override {
+    return stats_.rejected_margin + stats_.rejected_duplicate + stats_.rejected_jump;
+  }
   /// Seconds since each marker (robot, object, goal) was last seen, at the last update.
   double age(int which) const { return last_time_ - track_[which].seen_at; }
   FrameSource& source() { return *source_; }

@@ -25,6 +25,8 @@ class Tracker {
   virtual TrackedState update(double now) = 0;
   /// Moves the goal marker (simulation: the operator placed a new goal).
   virtual void set_goal(Vec2 p_WG) = 0;
+  /// Detections refused so far (weak decodes, duplicates, jumps); 0 for trackers that refuse none.
+  virtual long rejections() const { return 0; }
 };
 
 }  // namespace pushbench

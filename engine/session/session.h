@@ -1,0 +1,270 @@
+// The job runner behind `pushbench serve` and the batch `deliver`: one engine thread owns the rig
+// and runs jobs (deliver, collect, reset, change object or scene, load a strategy); commands
+// from any thread go through one queue into it; state, the view and job events come out as
+// copies. No networking here: the server (app/) and the tests talk to it through this header.
+#pragma once
+
+#include <chrono>
+#include <condition_variable>
+#include <cstdint>
+#include <deque>
+#include <functional>
+#include <future>
+#include <memory>
+#include <mutex>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "engine/control/scenario.h"
+#include "engine/core/scene_view.h"
+#include "engine/deliver/deliver.h"
+#include "engine/strategy/strategy.h"
+
+namespace pushbench {
+
+/// Builds a rig (truth or camera tracker); the app injects it, the engine cannot draw frames.
+using RigFactory = std::function<std::unique_ptr<Rig>(const SceneDef&, const ObjectDef&,
+                                                      const StartPose&, uint64_t seed)>;
+
+/// A command to the engine. One struct for all kinds: the JSON decoder fills what it reads.
+struct Command {
+  enum class Kind { kDeliver, kCollect, kStop, kReset, kObject, kScene, kStrategy, kParams };
+  Kind kind = Kind::kStop;
+  Vec2 goal;                       // deliver: goal in W (m)
+  std::string method = "learned";  // deliver: learned | dipole
+  int samples = 400;               // collect: initial samples wanted in the strategy (total)
+  bool evaluate = true;            // collect: then random goal queries until 10 in a row succeed
+  std::string name;                // reset: start name ("" = the scene's default); object; scene
+  std::shared_ptr<const PushStrategy> strategy;  // strategy upload, already validated
+  std::optional<int> k;                          // params: neighbours of the regression
+  std::optional<double> kw;                      // params: kernel width Kw (m)
+  std::optional<double> offset;  // params: |s| of the query (m; 0 = the 90th percentile)
+  std::optional<double> speed;   // params: simulated s per wall s (> 0)
+  std::string source = "api";    // who sent it ("api", "panel", "cli"), for the log
+};
+const char* command_name(Command::Kind k);
+
+/// The engine's answer to one command.
+struct Reply {
+  enum class Code { kOk, kBadInput, kConflict, kUnprocessable, kShutdown };
+  Code code = Code::kOk;
+  std::string error;  // what went wrong, for the operator
+  std::string field;  // the command field it concerns ("" = none)
+  long job = 0;       // the job the command started (0 = none)
+  long tick = 0;      // the rig's tick count when the engine took the command
+  bool ok() const { return code == Code::kOk; }
+};
+
+/// One line of the job log.
+struct SessionEvent {
+  long seq = 0;         // increasing from 1
+  double sim_time = 0;  // s
+  std::string kind;     // job_started | job_finished | job_stopped | job_failed | info | error
+  std::string text;     // for the operator
+  long job = 0;
+};
+
+/// Tracking health as the operator needs it.
+struct TrackingHealth {
+  bool robot_fresh = false, object_fresh = false;
+  double robot_age = 0, object_age = 0;  // s since the last fresh pose
+  long deadman_stops = 0;
+  double deadman_time = 0;  // s spent stopped by the deadman
+  bool lost = false;        // a job gave up on tracking
+  long rejections = 0;      // detections the tracker refused (camera)
+};
+
+/// A finished job's outcome, for `last results`.
+struct JobResult {
+  long job = 0;
+  std::string kind;     // deliver | collect | ...
+  std::string outcome;  // success | timeout | stopped | converged | ...
+  double time = 0;      // simulated s
+  int pushes = 0;
+  double final_error = 0;  // m (deliver)
+  Vec2 goal;               // m (deliver)
+  int samples = 0;         // strategy size afterwards (collect)
+};
+
+/// Everything `/api/state` reports, copied out of the engine thread.
+struct SessionState {
+  std::string scene, object, start, tracker;
+  Vec2 table_size;      // m
+  double sim_time = 0;  // s
+  long ticks = 0;
+  double speed = 1;          // simulated s per wall s
+  double period = 1.0 / 30;  // control period (s, simulated)
+  // The job.
+  std::string job = "idle";  // idle | deliver | collect | reset | object | scene | strategy
+  long job_id = 0;
+  std::string phase;
+  double progress = 0;  // 0..1
+  // Poses as tracked.
+  Pose2 robot, object_pose;
+  bool has_goal = false;
+  Vec2 goal;
+  TrackingHealth tracking;
+  // The strategy.
+  std::string strategy_path;
+  int samples = 0, initial = 0, supplemental = 0;
+  // Collection progress (while collecting, and the last one after).
+  int collect_target = 0, queries = 0, in_a_row = 0;
+  std::vector<float> success_curve;  // success rate (0..1) over the last 10 queries, per query
+  std::vector<int> curve_samples;    // strategy size at each query
+  // Regression parameters for the next delivery.
+  int k = 5;
+  double kw = 0.018, offset = 0;   // m
+  std::vector<JobResult> results;  // newest last, at most 20
+  long deadline_misses = 0;        // ticks that started more than one period late
+  double max_lateness = 0;         // s (wall)
+  long last_event = 0;
+};
+
+/// Everything the engine runs with.
+struct SessionOptions {
+  std::string scene = "default";  // asset name or path
+  std::string object;             // asset name or path
+  std::string start;              // named start ("" = the scene's default)
+  std::string strategy;           // strategy CSV ("" = strategy_dir/OBJECT.csv)
+  std::string strategy_dir = "out/strategies";
+  std::string tracker = "truth";  // for the state only; `make_rig` decides
+  uint64_t seed = 1;
+  double speed = 1.0;                  // simulated s per wall s; 0 = unpaced (batch jobs)
+  bool sync = true;                    // fsync every strategy row
+  bool publish = true;                 // publish state and view (off for batch jobs)
+  double publish_period = 1.0 / 60.0;  // s (wall) between routine publications; 0 = every tick
+  bool require_strategy_file = false;  // a missing strategy file is an error (not an empty one)
+  RigFactory make_rig;                 // empty: a truth-tracker rig
+  std::shared_ptr<const PushStrategy> preloaded;  // use this strategy instead of reading the file
+  std::optional<Setup> setup;               // use this scene and object instead of loading them
+  std::optional<StartPose> start_pose;      // the first rig starts here instead of at `start`
+  int k = 5;                                // regression neighbours
+  double kw = 0.018;                        // kernel width Kw (m)
+  double offset = 0.0;                      // |s| of the query (m); 0 = the 90th percentile of |s|
+  std::function<void(const Rig&)> on_tick;  // extra listener per tick (recorders), engine thread
+  double time_limit = 480.0;                // s per delivery
+};
+
+/// Thrown inside a job when the operator stops it or the server shuts down.
+struct JobStopped : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+class Session {
+ public:
+  /// Loads scene, object and strategy and builds the rig; throws InputError naming the file.
+  explicit Session(SessionOptions options);
+  ~Session();
+  Session(const Session&) = delete;
+  Session& operator=(const Session&) = delete;
+
+  // --- any thread ---
+  /// Queues a command; the future is set by the engine thread (within one tick).
+  std::future<Reply> post(Command c);
+  /// post() and wait for the answer.
+  Reply submit(Command c) { return post(std::move(c)).get(); }
+  SessionState state() const;
+  /// The latest view (true poses, tracks, samples, the regression's chosen neighbours).
+  SceneView view() const;
+  /// Job log lines after `seq` (at most the last 500 are kept).
+  std::vector<SessionEvent> events_since(long seq) const;
+  /// The strategy as it is now (a copy made when it changed).
+  std::shared_ptr<const PushStrategy> strategy() const;
+  /// Stops the robot and the job, finishes the strategy file; run() returns soon after.
+  void shutdown();
+  /// Ticks so far (cheap; for tests waiting on a state).
+  long ticks() const;
+
+  // --- the engine thread ---
+  /// Serves the queue until shutdown(): idle ticks at the paced rate, jobs as commanded.
+  void run();
+  /// Batch: runs one command to its end in the calling thread (no queue, no pacing).
+  Reply run_job(const Command& c);
+  /// The last delivery's full result (engine thread, or after run() returned).
+  const DeliveryResult& last_delivery() const { return last_delivery_; }
+  Rig& rig() { return *rig_; }
+
+ private:
+  struct Pending {
+    Command cmd;
+    std::promise<Reply> reply;
+  };
+  void build_rig(const std::string& start);
+  void load_strategy_file();
+  void on_tick(const Rig& rig);
+  void pace();
+  void handle_commands();
+  bool shutting_down() const;
+  Reply accept(const Command& c, bool busy);
+  void run_pending_job();
+  [[noreturn]] void end_job_and_rethrow();  // inside a catch block
+  JobResult job_deliver(const Command& c);
+  JobResult job_collect(const Command& c);
+  void publish(bool force);
+  void publish_strategy();
+  void event(const std::string& kind, const std::string& text);
+  void finish_job(const JobResult& r, const std::string& kind, const std::string& text);
+  Reply validate_goal(Vec2 goal) const;
+
+  SessionOptions opt_;
+  Setup setup_;
+  std::string scene_spec_, object_spec_;  // as given (asset name or path), to reload
+  std::unique_ptr<Rig> rig_;
+  std::string start_;      // start name of the last reset
+  long resets_ = 0;        // rigs built; each gets seed + this
+  PushStrategy strategy_;  // engine thread's own
+  std::string strategy_path_;
+  bool strategy_dirty_ = false;                   // samples added since the last publish_strategy
+  std::unique_ptr<KernelRegression> regression_;  // of the running delivery, for the view
+  QueryLog query_log_;
+  DeliveryResult last_delivery_;
+  std::vector<Vec2> robot_track_, object_track_;  // tracked, of the last job (m)
+  double robot_seen_ = 0, object_seen_ = 0;       // last fresh poses (simulated s)
+
+  // The job now running (engine thread), and the one accepted to run next.
+  std::string job_ = "idle";
+  long job_id_ = 0, next_job_id_ = 1, next_job_id_value_ = 0;
+  std::optional<Command> next_job_;
+  std::string phase_;
+  double progress_ = 0;
+  double job_t0_ = 0;      // simulated s
+  double deliver_d0_ = 1;  // m, object to goal at the start
+  Vec2 goal_;
+  bool has_goal_ = false;
+  int k_ = 5;
+  double kw_ = 0.018, offset_ = 0.0;  // m
+  int collect_target_ = 0, queries_ = 0, in_a_row_ = 0;
+  std::vector<bool> query_ok_;
+  std::vector<float> curve_;
+  std::vector<int> curve_samples_;
+  bool stop_requested_ = false;
+  bool batch_ = false;  // inside run_job
+
+  // Pacing.
+  using Clock = std::chrono::steady_clock;
+  double speed_ = 1.0;
+  Clock::time_point due_;
+  bool paced_ = false;
+  long misses_ = 0;
+  double max_late_ = 0;  // s
+  Clock::time_point last_publish_;
+
+  // The queue.
+  mutable std::mutex q_mu_;
+  std::condition_variable q_cv_;
+  std::deque<Pending> queue_;
+  bool shutdown_ = false;
+
+  // What is published.
+  mutable std::mutex pub_mu_;
+  SessionState state_;
+  SceneView view_;
+  std::vector<SampleView> sample_views_;
+  std::deque<SessionEvent> events_;
+  long event_seq_ = 0;
+  std::shared_ptr<const PushStrategy> strategy_pub_;
+  std::vector<JobResult> results_;
+};
+
+}  // namespace pushbench

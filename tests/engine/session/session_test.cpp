@@ -1,0 +1,285 @@
+#include "engine/session/session.h"
+
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <filesystem>
+#include <thread>
+
+#include "engine/collect/collect.h"
+#include "engine/deliver/dipole.h"
+#include "tests/test_util.h"
+
+namespace pushbench {
+namespace {
+
+namespace fs = std::filesystem;
+
+fs::path temp_dir(const std::string& name) {
+  const fs::path d =
+      fs::temp_directory_path() / ("pushbench-session-" + name + "-" + std::to_string(::getpid()));
+  fs::remove_all(d);
+  fs::create_directories(d);
+  return d;
+}
+
+Command deliver(Vec2 goal, const std::string& method = "dipole") {
+  Command c;
+  c.kind = Command::Kind::kDeliver;
+  c.goal = goal;
+  c.method = method;
+  return c;
+}
+
+Command simple(Command::Kind k) {
+  Command c;
+  c.kind = k;
+  return c;
+}
+
+/// A session whose engine runs in a thread of its own, unpaced, joined at the end.
+struct Running {
+  explicit Running(SessionOptions o) : session(std::move(o)), thread([this] { session.run(); }) {}
+  ~Running() {
+    session.shutdown();
+    thread.join();
+  }
+  /// Waits for a state (not a time): polls until `pred` holds.
+  template <class P>
+  SessionState until(P pred) {
+    while (true) {
+      SessionState s = session.state();
+      if (pred(s)) return s;
+      std::this_thread::yield();
+    }
+  }
+  Session session;
+  std::thread thread;
+};
+
+SessionOptions options(const std::string& object, const fs::path& dir) {
+  SessionOptions o;
+  o.object = object;
+  o.strategy_dir = dir.string();
+  o.speed = 0;  // unpaced: the tests wait for states, never for times
+  o.sync = false;
+  return o;
+}
+
+TEST(Session, DeliversThroughTheQueueAndReportsTheResult) {
+  const fs::path dir = temp_dir("deliver");
+  Running r(options("disk", dir));
+  const Reply rep = r.session.submit(deliver({0.3, 0.1}));
+  ASSERT_TRUE(rep.ok()) << rep.error;
+  EXPECT_EQ(rep.job, 1);
+  const SessionState s = r.until([](const SessionState& s) { return !s.results.empty(); });
+  ASSERT_EQ(s.results.size(), 1u);
+  EXPECT_EQ(s.results[0].kind, "deliver");
+  EXPECT_EQ(s.results[0].outcome, "success");
+  EXPECT_LT(norm(s.object_pose.p - Vec2{0.3, 0.1}), 0.03);
+  const auto events = r.session.events_since(0);
+  bool started = false, finished = false;
+  for (const auto& e : events)
+    started |= e.kind == "job_started", finished |= e.kind == "job_finished";
+  EXPECT_TRUE(started && finished);
+}
+
+TEST(Session, StopHaltsTheRobotWithinOneTick) {
+  const fs::path dir = temp_dir("stop");
+  SessionOptions o = options("L-shape", dir);
+  // The true robot pose at every tick, recorded by the engine thread.
+  std::mutex mu;
+  std::vector<Pose2> poses;
+  o.on_tick = [&](const Rig& rig) {
+    std::lock_guard lk(mu);
+    poses.push_back(rig.world().robot_pose());
+  };
+  Running r(std::move(o));
+  ASSERT_TRUE(r.session.submit(deliver({0.5, -0.3})).ok());
+  // Wait until the robot is driving, then stop it.
+  r.until([](const SessionState& s) { return s.job == "deliver" && s.ticks > 60; });
+  const Reply stop = r.session.submit(simple(Command::Kind::kStop));
+  ASSERT_TRUE(stop.ok());
+  EXPECT_EQ(stop.job, 1);
+  const SessionState s =
+      r.until([](const SessionState& s) { return s.job == "idle" && !s.results.empty(); });
+  EXPECT_EQ(s.results.back().outcome, "stopped");
+  // Let the idle table run on a little, then look at the poses after the stop.
+  r.until([&](const SessionState& st) { return st.ticks > stop.tick + 30; });
+  std::lock_guard lk(mu);
+  ASSERT_GT(poses.size(), static_cast<size_t>(stop.tick + 30));
+  // Tick `stop.tick` ran before the command was taken; from the next one on the robot stands.
+  // poses[i] is the pose after tick i + 1. The stop was taken after tick `stop.tick`, so the
+  // robot stands from there on: no travel past contact resolution (0.2 mm, 0.01 rad).
+  const Pose2 at = poses[stop.tick - 1];
+  for (size_t i = stop.tick; i < poses.size(); ++i) {
+    EXPECT_LT(norm(poses[i].p - at.p), 2e-4) << "tick " << i + 1;
+    EXPECT_LT(std::abs(wrap_angle(poses[i].theta - at.theta)), 0.01) << "tick " << i + 1;
+  }
+  // While it drove, it moved more than that per tick: the check above could fail.
+  EXPECT_GT(norm(poses[stop.tick - 1].p - poses[stop.tick - 31].p), 0.005);
+}
+
+TEST(Session, ABusyEngineAnswersConflictNamingTheJob) {
+  const fs::path dir = temp_dir("busy");
+  Running r(options("L-shape", dir));
+  ASSERT_TRUE(r.session.submit(deliver({0.5, -0.3})).ok());
+  for (Command::Kind k :
+       {Command::Kind::kCollect, Command::Kind::kReset, Command::Kind::kDeliver}) {
+    Command c = simple(k);
+    c.goal = {0.1, 0.1};
+    c.method = "dipole";
+    const Reply rep = r.session.submit(c);
+    EXPECT_EQ(rep.code, Reply::Code::kConflict) << command_name(k);
+    EXPECT_NE(rep.error.find("deliver (job 1)"), std::string::npos) << rep.error;
+  }
+  // Parameters and stop are always taken.
+  Command p = simple(Command::Kind::kParams);
+  p.k = 7;
+  EXPECT_TRUE(r.session.submit(p).ok());
+  EXPECT_TRUE(r.session.submit(simple(Command::Kind::kStop)).ok());
+  const SessionState s = r.until([](const SessionState& s) { return s.job == "idle"; });
+  EXPECT_EQ(s.k, 7);
+}
+
+TEST(Session, BadCommandsAreRefusedWithTheField) {
+  const fs::path dir = temp_dir("bad");
+  Running r(options("disk", dir));
+  Reply rep = r.session.submit(deliver({5.0, 0.0}));
+  EXPECT_EQ(rep.code, Reply::Code::kUnprocessable);
+  EXPECT_EQ(rep.field, "goal");
+  EXPECT_NE(rep.error.find("off the table"), std::string::npos) << rep.error;
+  rep = r.session.submit(deliver({std::nan(""), 0.0}));
+  EXPECT_EQ(rep.code, Reply::Code::kBadInput);
+  rep = r.session.submit(deliver({0.1, 0.1}, "magic"));
+  EXPECT_EQ(rep.field, "method");
+  // No strategy for the disk in an empty directory: a learned delivery cannot start.
+  rep = r.session.submit(deliver({0.1, 0.1}, "learned"));
+  EXPECT_EQ(rep.code, Reply::Code::kConflict);
+  EXPECT_EQ(rep.field, "strategy");
+  Command p = simple(Command::Kind::kParams);
+  p.k = 99;
+  EXPECT_EQ(r.session.submit(p).field, "k");
+  p = simple(Command::Kind::kParams);
+  p.kw = -1;
+  EXPECT_EQ(r.session.submit(p).field, "kw");
+  Command reset = simple(Command::Kind::kReset);
+  reset.name = "Z";
+  rep = r.session.submit(reset);
+  EXPECT_EQ(rep.code, Reply::Code::kUnprocessable);
+  EXPECT_EQ(rep.field, "start");
+  Command obj = simple(Command::Kind::kObject);
+  obj.name = "no-such-object";
+  EXPECT_EQ(r.session.submit(obj).code, Reply::Code::kUnprocessable);
+  // Nothing of it started a job.
+  EXPECT_TRUE(r.session.state().results.empty());
+}
+
+TEST(Session, CollectionIsOnDiskAsItGoesAndARestartGoesOnFromIt) {
+  const fs::path dir = temp_dir("collect");
+  const std::string file = (dir / "disk.csv").string();
+  {
+    Running r(options("disk", dir));
+    Command c = simple(Command::Kind::kCollect);
+    c.samples = 400;
+    c.evaluate = false;
+    ASSERT_TRUE(r.session.submit(c).ok());
+    r.until([](const SessionState& s) { return s.initial >= 30; });
+    // Rows are on disk while the collection runs.
+    const PushStrategy mid = load_strategy(file);
+    EXPECT_GE(mid.samples.size(), 20u);
+    ASSERT_TRUE(r.session.submit(simple(Command::Kind::kStop)).ok());
+    const SessionState s =
+        r.until([](const SessionState& s) { return s.job == "idle" && !s.results.empty(); });
+    EXPECT_EQ(s.results.back().outcome, "stopped");
+    // The file is complete after the stop: everything the session holds.
+    EXPECT_EQ(load_strategy(file).samples.size(), static_cast<size_t>(s.samples));
+  }
+  const size_t had = load_strategy(file).samples.size();
+  ASSERT_GE(had, 30u);
+  {
+    Running r(options("disk", dir));
+    EXPECT_EQ(r.session.state().samples, static_cast<int>(had));
+    Command c = simple(Command::Kind::kCollect);
+    c.samples = static_cast<int>(had) + 10;
+    c.evaluate = false;
+    ASSERT_TRUE(r.session.submit(c).ok());
+    const SessionState s =
+        r.until([](const SessionState& s) { return s.job == "idle" && !s.results.empty(); });
+    EXPECT_EQ(s.results.back().outcome, "done");
+    const PushStrategy st = load_strategy(file);
+    EXPECT_EQ(st.samples.size(), had + 10);
+    EXPECT_EQ(st.meta.at("object"), "disk");
+  }
+}
+
+TEST(Session, LearnedDeliveryShowsTheChosenSamples) {
+  const fs::path dir = temp_dir("learned");
+  // A small strategy collected on the spot.
+  const pushbench::Setup setup = load_setup("default", "disk");
+  Rig rig(setup.scene, setup.object, setup.scene.start, 3);
+  CollectParams P = collect_params_for(setup.object);
+  P.samples = 150;
+  KernelRegression reg({});
+  Rng rng(3);
+  collect_strategy(rig, reg, P, rng);
+  PushStrategy st;
+  st.meta["object"] = "disk";
+  st.samples = reg.samples();
+  save_strategy(st, (dir / "disk.csv").string());
+
+  SessionOptions o = options("disk", dir);
+  o.publish_period = 0;  // a view per tick
+  std::mutex mu;
+  size_t most_chosen = 0;
+  double weight_sum = 0;
+  std::atomic<Running*> running{nullptr};
+  o.on_tick = [&](const Rig&) {
+    Running* rr = running.load();
+    if (!rr) return;
+    const SceneView v = rr->session.view();
+    std::lock_guard lk(mu);
+    if (v.chosen.size() > most_chosen) {
+      most_chosen = v.chosen.size();
+      weight_sum = 0;
+      for (const auto& c : v.chosen) weight_sum += c.weight;
+    }
+  };
+  Running r(std::move(o));
+  running = &r;
+  EXPECT_EQ(r.session.state().samples, 150);
+  ASSERT_TRUE(r.session.submit(deliver({-0.3, 0.2}, "learned")).ok());
+  const SessionState s = r.until([](const SessionState& s) { return !s.results.empty(); });
+  running = nullptr;
+  EXPECT_EQ(s.results[0].outcome, "success");
+  std::lock_guard lk(mu);
+  EXPECT_EQ(most_chosen, 5u);  // k = 5
+  EXPECT_NEAR(weight_sum, 1.0, 1e-9);
+}
+
+TEST(Session, BatchJobGivesTheResultOfTheDirectCall) {
+  // `deliver` on the command line runs through Session::run_job: it must be the same delivery.
+  const pushbench::Setup setup = load_setup("fig10", "L-shape");
+  const StartPose& start = setup.scene.start_named("A");
+  SessionOptions o;
+  o.scene = "fig10";
+  o.object = "L-shape";
+  o.start = "A";
+  o.seed = 11;
+  o.speed = 0;
+  o.publish = false;
+  Session session(o);
+  const Reply rep = session.run_job(deliver(setup.scene.goal));
+  ASSERT_TRUE(rep.ok());
+  Rig rig(setup.scene, setup.object, start, 11);
+  rig.tracker().set_goal(setup.scene.goal);
+  DipoleParams P;
+  const DeliveryResult direct = deliver_dipole(rig, setup.scene.goal, P);
+  EXPECT_EQ(session.last_delivery().outcome, direct.outcome);
+  EXPECT_EQ(session.last_delivery().pushes, direct.pushes);
+  EXPECT_EQ(session.last_delivery().time, direct.time);
+  EXPECT_EQ(session.rig().trajectory_hash(), rig.trajectory_hash());
+}
+
+}  // namespace
+}  // namespace pushbench
