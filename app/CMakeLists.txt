@@ -1,4 +1,11 @@
-add_executable(pushbench main.cpp cli.cpp cmd_push.cpp cmd_check.cpp cmd_collect.cpp cmd_deliver.cpp cmd_experiment.cpp journal.cpp
+# The command socket: the router (no sockets; fuzzed and tested alone) and the Beast server.
+find_package(Boost 1.74 REQUIRED)
+add_library(pushbench_server STATIC router.cpp server.cpp workbench.cpp serve_app.cpp)
+target_include_directories(pushbench_server PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(pushbench_server PUBLIC pushbench::session pushbench::render Threads::Threads
+  PRIVATE Boost::headers nlohmann_json::nlohmann_json spdlog::spdlog)
+
+add_executable(pushbench main.cpp cmd_serve.cpp cli.cpp cmd_push.cpp cmd_check.cpp cmd_collect.cpp cmd_deliver.cpp cmd_experiment.cpp journal.cpp
   render_flags.cpp results_io.cpp jobs.cpp cmd_figure.cpp cmd_demo.cpp cmd_track.cpp)
-target_link_libraries(pushbench PRIVATE pushbench::session pushbench::render pushbench::experiment pushbench::collect pushbench::deliver pushbench::control pushbench::sim
+target_link_libraries(pushbench PRIVATE pushbench_server pushbench::session pushbench::render pushbench::experiment pushbench::collect pushbench::deliver pushbench::control pushbench::sim
   CLI11::CLI11 nlohmann_json::nlohmann_json spdlog::spdlog)

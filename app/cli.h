@@ -30,5 +30,6 @@ void register_experiment(CLI::App& app, Action& action);
 void register_figure(CLI::App& app, Action& action);
 void register_demo(CLI::App& app, Action& action);
 void register_track(CLI::App& app, Action& action);
+void register_serve(CLI::App& app, Action& action);
 
 }  // namespace pushbench::app

@@ -26,6 +26,7 @@ int main(int argc, char** argv) {
   app::register_figure(app, action);
   app::register_demo(app, action);
   app::register_track(app, action);
+  app::register_serve(app, action);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

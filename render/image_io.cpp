@@ -57,6 +57,17 @@ std::string encode_png(const Image& img, double dpi) {
   return dpi > 0.0 ? with_dpi(std::move(png), dpi) : png;
 }
 
+std::string encode_jpeg(const Image& img, int quality) {
+  if (img.width <= 0 || img.height <= 0) throw RenderError("cannot encode an empty image");
+  cv::Mat rgba(img.height, img.width, CV_8UC4, const_cast<uint8_t*>(img.rgba.data()));
+  cv::Mat bgr;
+  cv::cvtColor(rgba, bgr, cv::COLOR_RGBA2BGR);
+  std::vector<uchar> buf;
+  if (!cv::imencode(".jpg", bgr, buf, {cv::IMWRITE_JPEG_QUALITY, std::clamp(quality, 1, 100)}))
+    throw RenderError("JPEG encoding failed");
+  return std::string(buf.begin(), buf.end());
+}
+
 void write_png(const std::string& path, const Image& img, double dpi) {
   write_file_atomically(path, encode_png(img, dpi));
 }

@@ -12,6 +12,8 @@ namespace pushbench::render {
 
 /// PNG bytes; `dpi` > 0 adds a pHYs chunk so that documents size the figure right.
 std::string encode_png(const Image& image, double dpi = 0.0);
+/// JPEG bytes at `quality` (1-100): the streamed frames.
+std::string encode_jpeg(const Image& image, int quality = 80);
 /// Writes a PNG atomically (temp file, fsync, rename); throws InputError naming the path.
 void write_png(const std::string& path, const Image& image, double dpi = 0.0);
 /// Reads a PNG (or any format OpenCV reads) as RGBA; throws InputError naming the path.

@@ -13,6 +13,7 @@ PACKAGES=(
   nlohmann-json3-dev libcli11-dev libspdlog-dev
   libnanoflann-dev  # k-NN at scale
   libapriltag-dev   # marker detection (camera tracker)
+  libboost-dev      # Boost.Beast and Asio: the command socket (header-only)
   # renderer: off-screen GL (OSMesa and EGL surfaceless), ImGui, fonts, images and video
   libosmesa6-dev libegl-dev libegl-mesa0 libgl1-mesa-dri libimgui-dev fonts-dejavu-core
   libopencv-core-dev libopencv-imgproc-dev libopencv-imgcodecs-dev libopencv-videoio-dev

@@ -172,6 +172,8 @@ long Session::ticks() const {
   return state_.ticks;
 }
 
+void Session::note(const std::string& kind, const std::string& text) { event(kind, text); }
+
 void Session::shutdown() {
   {
     std::lock_guard lk(q_mu_);
@@ -424,6 +426,7 @@ void Session::run_pending_job() {
   JobResult res;
   res.job = job_id_;
   res.kind = job_;
+  res.goal = c.goal;
   try {
     switch (c.kind) {
       case Command::Kind::kDeliver:
@@ -629,7 +632,7 @@ void Session::event(const std::string& kind, const std::string& text) {
   std::lock_guard lk(pub_mu_);
   SessionEvent e;
   e.seq = ++event_seq_;
-  e.sim_time = rig_ ? rig_->time() : 0.0;
+  e.sim_time = state_.sim_time;  // the published time: event() runs on any thread
   e.kind = kind;
   e.text = text;
   e.job = job_id_;
@@ -701,6 +704,7 @@ void Session::publish(bool force) {
   s.object_pose = ts.X_WO;
   s.has_goal = has_goal_;
   s.goal = goal_;
+  s.default_goal = setup_.scene.goal;
   s.tracking.robot_fresh = ts.robot_fresh;
   s.tracking.object_fresh = ts.object_fresh;
   s.tracking.robot_age = rig.time() - robot_seen_;

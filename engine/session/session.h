@@ -103,7 +103,8 @@ struct SessionState {
   // Poses as tracked.
   Pose2 robot, object_pose;
   bool has_goal = false;
-  Vec2 goal;
+  Vec2 goal;          // m
+  Vec2 default_goal;  // the scene's goal (m)
   TrackingHealth tracking;
   // The strategy.
   std::string strategy_path;
@@ -171,6 +172,8 @@ class Session {
   std::vector<SessionEvent> events_since(long seq) const;
   /// The strategy as it is now (a copy made when it changed).
   std::shared_ptr<const PushStrategy> strategy() const;
+  /// Adds a line to the job log (e.g. a panel command the engine refused).
+  void note(const std::string& kind, const std::string& text);
   /// Stops the robot and the job, finishes the strategy file; run() returns soon after.
   void shutdown();
   /// Ticks so far (cheap; for tests waiting on a state).

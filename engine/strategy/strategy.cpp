@@ -53,7 +53,11 @@ PushStrategy load_strategy(const std::string& path, std::string* warning) {
   char buf[1 << 16];
   for (size_t n; (n = std::fread(buf, 1, sizeof buf, f)) > 0;) text.append(buf, n);
   std::fclose(f);
+  return parse_strategy(text, path, warning);
+}
 
+PushStrategy parse_strategy(const std::string& text, const std::string& path,
+                            std::string* warning) {
   PushStrategy st;
   size_t line_no = 0, pos = 0;
   bool seen_magic = false, seen_header = false;

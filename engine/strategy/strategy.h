@@ -22,6 +22,9 @@ struct PushStrategy {
 /// Loads a strategy; throws InputError "FILE:LINE:COLUMN: reason" for the first bad row.
 /// A last row cut mid-write (no final newline) by a crash is dropped, and noted in `warning`.
 PushStrategy load_strategy(const std::string& path, std::string* warning = nullptr);
+/// The same from text; `path` names it in messages (an upload: "PUT /api/strategy").
+PushStrategy parse_strategy(const std::string& text, const std::string& path,
+                            std::string* warning = nullptr);
 /// Writes the whole file atomically: temp file in the same directory, fsync, rename.
 /// Throws InputError when the directory is not writable.
 void save_strategy(const PushStrategy& strategy, const std::string& path);

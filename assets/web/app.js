@@ -1,0 +1,363 @@
+// The workbench page: the live view over a WebSocket, goals by clicking on the table, the job
+// buttons, the state and the job log. Plain JavaScript, no build step, nothing from the internet.
+'use strict';
+
+const $ = (id) => document.getElementById(id);
+const page = {
+  frames: 0,
+  state: null,
+  pendingGoal: null,
+  lastEvent: 0,
+  ws: null,
+  errors: 0
+};
+window.pushbench = page;  // for the browser tests and for the curious
+
+// ---- errors, where the operator looks: above the view ----
+let errorTimer = null;
+function showError(text) {
+  const e = $('error');
+  e.textContent = text;
+  e.hidden = false;
+  page.errors++;
+  clearTimeout(errorTimer);
+  errorTimer = setTimeout(() => {
+    e.hidden = true;
+  }, 8000);
+}
+
+async function api(method, path, body, type) {
+  const opts = {method, headers: {}};
+  if (body !== undefined) {
+    opts.body = type ? body : JSON.stringify(body);
+    opts.headers['Content-Type'] = type || 'application/json';
+  }
+  let res;
+  try {
+    res = await fetch(path, opts);
+  } catch (err) {
+    showError(`${method} ${path}: the server does not answer (${err.message})`);
+    throw err;
+  }
+  const text = await res.text();
+  let json = null;
+  try {
+    json = JSON.parse(text);
+  } catch (_) { /* not JSON */
+  }
+  if (!res.ok) {
+    const msg = json && json.error ? json.error : `${res.status} ${res.statusText}`;
+    showError(`${path.replace('/api/', '')}: ${msg}`);
+    const err = new Error(msg);
+    err.status = res.status;
+    err.field = json && json.field;
+    throw err;
+  }
+  return json;
+}
+
+// ---- the view ----
+const img = $('frame');
+const overlay = $('overlay');
+let frameUrl = null;
+
+function viewPoint(ev) {
+  // Client pixels -> pixels of the streamed view.
+  const r = img.getBoundingClientRect();
+  const v = page.state ? page.state.view : {width: 1280, height: 720};
+  return {
+    u: (ev.clientX - r.left) * v.width / r.width,
+    v: (ev.clientY - r.top) * v.height / r.height
+  };
+}
+
+function toTable(p) {
+  const v = page.state.view;
+  return {x: (p.u - v.cx) / v.scale, y: (v.cy - p.v) / v.scale};
+}
+
+function toView(x, y) {
+  const v = page.state.view;
+  return {u: v.cx + x * v.scale, v: v.cy - y * v.scale};
+}
+
+function panelAt(p) {
+  const panels = (page.state && page.state.panels) || [];
+  return panels.find(
+      (r) => r.id === 'panel' && p.u >= r.x && p.u <= r.x + r.w && p.v >= r.y && p.v <= r.y + r.h);
+}
+
+function onTable(t) {
+  const tb = page.state.table;
+  return Math.abs(t.x) <= tb.width / 2 && Math.abs(t.y) <= tb.height / 2;
+}
+
+function drawOverlay() {
+  const r = overlay.getBoundingClientRect();
+  overlay.width = Math.round(r.width);
+  overlay.height = Math.round(r.height);
+  const g = overlay.getContext('2d');
+  g.clearRect(0, 0, overlay.width, overlay.height);
+  if (!page.pendingGoal || !page.state) return;
+  // The goal as clicked, drawn at once; the engine's own goal appears in the frames.
+  const v = page.state.view;
+  const p = toView(page.pendingGoal.x, page.pendingGoal.y);
+  const sx = overlay.width / v.width, sy = overlay.height / v.height;
+  const rad = 0.022 * v.scale * sx;
+  g.strokeStyle = page.pendingGoal.rejected ? '#c0392b' : '#149637';
+  g.lineWidth = 2;
+  g.setLineDash([5, 4]);
+  g.beginPath();
+  g.arc(p.u * sx, p.v * sy, rad, 0, 2 * Math.PI);
+  g.stroke();
+  g.setLineDash([]);
+  g.beginPath();
+  g.moveTo(p.u * sx - 8, p.v * sy);
+  g.lineTo(p.u * sx + 8, p.v * sy);
+  g.moveTo(p.u * sx, p.v * sy - 8);
+  g.lineTo(p.u * sx, p.v * sy + 8);
+  g.stroke();
+}
+
+// Mouse on the view: on a panel it drives the ImGui widgets; on the table it sets a goal.
+let panelDown = false;
+function sendUi(p, buttons) {
+  api('POST', '/api/ui', {x: p.u, y: p.v, buttons}).catch(() => {});
+}
+img.addEventListener('mousedown', (ev) => {
+  ev.preventDefault();
+  if (!page.state) return;
+  const p = viewPoint(ev);
+  if (panelAt(p)) {
+    panelDown = true;
+    sendUi(p, 1);
+  }
+});
+window.addEventListener('mouseup', (ev) => {
+  if (!panelDown || !page.state) return;
+  panelDown = false;
+  sendUi(viewPoint(ev), 0);
+});
+let lastMove = 0;
+img.addEventListener('mousemove', (ev) => {
+  if (!page.state) return;
+  const p = viewPoint(ev);
+  const now = performance.now();
+  if ((panelAt(p) || panelDown) && now - lastMove > 40) {
+    lastMove = now;
+    sendUi(p, panelDown ? 1 : 0);
+  }
+});
+img.addEventListener('click', async (ev) => {
+  if (!page.state) return;
+  const p = viewPoint(ev);
+  if (panelAt(p)) return;
+  const t = toTable(p);
+  if (!onTable(t)) {
+    showError(`goal (${t.x.toFixed(3)}, ${t.y.toFixed(3)}) m is off the table`);
+    return;
+  }
+  page.pendingGoal = {x: t.x, y: t.y, rejected: false};
+  drawOverlay();
+  try {
+    await api('POST', '/api/goal', {x: t.x, y: t.y, method: $('method').value});
+  } catch (err) {
+    page.pendingGoal.rejected = true;
+    drawOverlay();
+  }
+});
+img.addEventListener('dragstart', (ev) => ev.preventDefault());
+window.addEventListener('resize', drawOverlay);
+
+// ---- the WebSocket: frames, state and events ----
+function connect() {
+  const ws =
+      new WebSocket(`${location.protocol === 'https:' ? 'wss' : 'ws'}://${location.host}/ws`);
+  ws.binaryType = 'blob';
+  page.ws = ws;
+  ws.onopen = () => {
+    $('link').textContent = 'live';
+    $('link').className = 'chip good';
+  };
+  ws.onclose = () => {
+    $('link').textContent = 'reconnecting';
+    $('link').className = 'chip bad';
+    setTimeout(connect, 1000);
+  };
+  ws.onmessage = (m) => {
+    if (typeof m.data !== 'string') {
+      const url = URL.createObjectURL(m.data);
+      img.onload = () => {
+        if (frameUrl && frameUrl !== url) URL.revokeObjectURL(frameUrl);
+        frameUrl = url;
+      };
+      img.src = url;
+      page.frames++;
+      $('waiting').hidden = true;
+      return;
+    }
+    const msg = JSON.parse(m.data);
+    if (msg.type === 'state')
+      showState(msg.state);
+    else if (msg.type === 'events')
+      showEvents(msg.events);
+  };
+}
+
+// ---- state and log ----
+function fmt(x, d = 3) {
+  return typeof x === 'number' ? x.toFixed(d) : '-';
+}
+function fillSelect(sel, names, current) {
+  if (sel.dataset.names !== names.join('|')) {
+    sel.innerHTML = '';
+    for (const n of names) sel.add(new Option(n, n));
+    sel.dataset.names = names.join('|');
+  }
+  if (document.activeElement !== sel) sel.value = current;
+}
+function setInput(id, value) {
+  const e = $(id);
+  if (document.activeElement !== e && e.dataset.edited !== '1') e.value = value;
+}
+
+function showState(s) {
+  const first = !page.state;
+  page.state = s;
+  $('view').style.aspectRatio = `${s.view.width} / ${s.view.height}`;
+  $('job').textContent =
+      s.job.name === 'idle' ? 'idle' : `${s.job.name} #${s.job.id} ${s.job.phase || ''}`;
+  $('job').className = s.job.name === 'idle' ? 'chip' : 'chip good';
+  $('progress').value = s.job.progress;
+  $('clock').textContent = `sim ${s.time.toFixed(1)} s, ${s.speed}x`;
+  fillSelect($('object'), s.objects, s.object);
+  fillSelect($('scene'), s.scenes, s.scene);
+  setInput('k', s.params.k);
+  setInput('kw', (s.params.kw * 100).toFixed(1));
+  setInput('offset', (s.params.offset * 100).toFixed(1));
+  setInput('speed', s.params.speed);
+  $('strategy').textContent =
+      `${s.strategy.samples} samples (${s.strategy.initial} initial) in ${s.strategy.path}`;
+  const t = s.tracking;
+  const last = s.results.length ? s.results[s.results.length - 1] : null;
+  const rows = [
+    [
+      'robot',
+      `${fmt(s.robot.x)}, ${fmt(s.robot.y)} m, ${fmt(s.robot.theta * 180 / Math.PI, 1)} deg`
+    ],
+    [
+      'object',
+      `${fmt(s.object_pose.x)}, ${fmt(s.object_pose.y)} m, ${
+          fmt(s.object_pose.theta * 180 / Math.PI, 1)} deg`
+    ],
+    ['goal', s.goal ? `${fmt(s.goal.x)}, ${fmt(s.goal.y)} m` : 'none'],
+    [
+      'tracking',
+      `${s.tracker}: robot ${t.robot_fresh ? 'fresh' : 'stale'} (${
+          (t.robot_age * 1000).toFixed(0)} ms), ` +
+          `object ${t.object_fresh ? 'fresh' : 'stale'} (${(t.object_age * 1000).toFixed(0)} ms)`
+    ],
+    [
+      'tracking',
+      `${t.rejections} rejections, ${t.deadman_stops} deadman stops${t.lost ? ', LOST' : ''}`
+    ],
+    [
+      'collection',
+      s.collect.target ?
+          `${s.strategy.initial}/${s.collect.target} initial, ${s.collect.queries} queries, ` +
+              `${s.collect.in_a_row} in a row` :
+          '-'
+    ],
+    [
+      'last result',
+      last ? `${last.kind} #${last.job}: ${last.outcome}, ${last.time.toFixed(1)} s` +
+              (last.final_error !== undefined ? `, ${(last.final_error * 1000).toFixed(1)} mm` :
+                                                '') :
+                                                '-'
+    ],
+    ['engine', `${s.engine.deadline_misses} late ticks, ${s.viewers} viewers`],
+  ];
+  const body = $('state').tBodies[0];
+  body.innerHTML = '';
+  for (const [k, v] of rows) {
+    const tr = body.insertRow();
+    tr.insertCell().textContent = k;
+    tr.insertCell().textContent = v;
+  }
+  // The engine's goal replaces the one drawn on click once it is there.
+  if (page.pendingGoal && s.goal &&
+      Math.hypot(s.goal.x - page.pendingGoal.x, s.goal.y - page.pendingGoal.y) < 1e-6) {
+    page.pendingGoal.confirmed = true;
+  }
+  const busy = s.job.name !== 'idle';
+  for (const id of ['collect', 'reset', 'object', 'scene']) $(id).disabled = busy;
+  if (first) {
+    fillStarts();
+    drawOverlay();
+  }
+}
+
+function fillStarts() {
+  // Named starts are not in the state; A..F are the paper's (fig10); "default" always exists.
+  const sel = $('start');
+  if (page.state.scene === 'fig10' && sel.options.length === 1)
+    for (const n of ['A', 'B', 'C', 'D', 'E', 'F']) sel.add(new Option(n, n));
+}
+
+function showEvents(events) {
+  const log = $('log');
+  for (const e of events) {
+    if (e.seq <= page.lastEvent) continue;
+    page.lastEvent = e.seq;
+    const li = document.createElement('li');
+    li.className = e.kind;
+    li.textContent = `[${e.time.toFixed(1)} s] ${e.text}`;
+    log.appendChild(li);
+    if (e.kind === 'error' || e.kind === 'job_failed') showError(e.text);
+  }
+  while (log.children.length > 200) log.removeChild(log.firstChild);
+  log.scrollTop = log.scrollHeight;
+}
+
+// ---- buttons ----
+$('stop').onclick = () => api('POST', '/api/stop', {}).catch(() => {});
+$('collect').onclick = () => api('POST', '/api/collect', {
+                               samples: Number($('samples').value),
+                               evaluate: $('evaluate').checked
+                             }).catch(() => {});
+$('reset').onclick = () => {
+  page.pendingGoal = null;
+  drawOverlay();
+  api('POST', '/api/reset', $('start').value ? {start: $('start').value} : {}).catch(() => {});
+};
+$('object').onchange = () => api('POST', '/api/object', {name: $('object').value}).catch(() => {});
+$('scene').onchange = () => api('POST', '/api/scene', {name: $('scene').value}).catch(() => {});
+for (const id of ['k', 'kw', 'offset', 'speed'])
+  $(id).oninput = () => {
+    $(id).dataset.edited = '1';
+  };
+$('apply').onclick = async () => {
+  const body = {
+    k: Number($('k').value),
+    kw: Number($('kw').value) / 100,
+    offset: Number($('offset').value) / 100,
+    speed: Number($('speed').value)
+  };
+  try {
+    await api('POST', '/api/params', body);
+  } catch (_) {
+    return;
+  }
+  for (const id of ['k', 'kw', 'offset', 'speed']) $(id).dataset.edited = '';
+};
+$('upload').onchange = async () => {
+  const f = $('upload').files[0];
+  if (!f) return;
+  try {
+    await api('PUT', '/api/strategy', await f.text(), 'text/csv');
+  } catch (_) { /* shown */
+  }
+  $('upload').value = '';
+};
+
+connect();
