@@ -4,15 +4,11 @@
 #include <netdb.h>
 #include <unistd.h>
 
-#include <boost/asio.hpp>
-#include <boost/beast/core.hpp>
-#include <boost/beast/http.hpp>
-#include <boost/beast/websocket.hpp>
 #include <chrono>
 #include <deque>
 #include <thread>
-#include <utility>  // Boost 1.74's asio/awaitable.hpp uses std::exchange without including it
 
+#include "app/beast.h"
 #include "engine/core/error.h"
 
 namespace pushbench::app {

@@ -9,14 +9,11 @@
 #include <unistd.h>
 
 #include <atomic>
-#include <boost/asio.hpp>
-#include <boost/beast/core.hpp>
-#include <boost/beast/websocket.hpp>
 #include <filesystem>
 #include <nlohmann/json.hpp>
 #include <thread>
-#include <utility>  // before Boost 1.74's asio (std::exchange)
 
+#include "app/beast.h"
 #include "app/router.h"
 #include "app/serve_app.h"
 #include "engine/strategy/strategy.h"
