@@ -20,17 +20,33 @@ PACKAGES=(
   # tests and benchmarks
   libgtest-dev libgmock-dev libbenchmark-dev
   visp-images-data  # real photographs of AprilTags with reference corners (tests)
+  # the page in a real browser (tests): Debian's Chromium, driven by playwright-core from npm
+  chromium
   # a real V4L2 camera device for tests: the kernel's vivid driver, in a QEMU virtual machine
   qemu-system-x86 linux-image-amd64 busybox-static cpio v4l-utils
 )
 
 missing=()
+# Node.js and npm come with this machine kind (Node 20); a machine without them gets Debian's.
+command -v npm >/dev/null 2>&1 || missing+=(nodejs npm)
 for p in "${PACKAGES[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q 'install ok installed' || missing+=("$p")
 done
 
+# The browser tests' npm packages, pinned by tests/web/package-lock.json (no browser download:
+# playwright-core drives Debian's /usr/bin/chromium).
+npm_ci() {
+  local web
+  web="$(dirname "$0")/../tests/web"
+  if [ ! -d "$web/node_modules/playwright-core" ] || [ "$web/package-lock.json" -nt "$web/node_modules/.package-lock.json" ]; then
+    echo "install-deps: npm ci in tests/web"
+    (cd "$web" && npm ci --no-audit --no-fund --loglevel=error)
+  fi
+}
+
 if [ "${#missing[@]}" -eq 0 ]; then
   echo "install-deps: all ${#PACKAGES[@]} packages present"
+  npm_ci
   exit 0
 fi
 
@@ -43,3 +59,4 @@ echo "install-deps: installing ${missing[*]}"
 export DEBIAN_FRONTEND=noninteractive
 apt-get update -qq
 apt-get install -y -qq --no-install-recommends "${missing[@]}"
+npm_ci

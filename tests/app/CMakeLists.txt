@@ -9,3 +9,10 @@ target_link_libraries(pushbench_server_tests PRIVATE pushbench_server Boost::hea
   GTest::gtest_main)
 # The load test asserts the control loop's deadlines: it runs alone, not beside other suites.
 gtest_discover_tests(pushbench_server_tests DISCOVERY_TIMEOUT 60 PROPERTIES RUN_SERIAL TRUE)
+
+# The page in real Chromium (Debian's), driven by playwright-core from tests/web (npm ci by
+# scripts/install-deps.sh). Runs alone: it measures nothing, but a loaded machine slows Chromium.
+add_test(NAME web.page COMMAND node --test --test-timeout=240000 page_test.mjs
+  WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}/tests/web)
+set_tests_properties(web.page PROPERTIES RUN_SERIAL TRUE TIMEOUT 300
+  ENVIRONMENT "PUSHBENCH=$<TARGET_FILE:pushbench>;SNAPSHOT_FAILURES=${CMAKE_BINARY_DIR}/snapshot-failures")

@@ -1,0 +1,222 @@
+// The workbench page as an operator uses it, in Debian's Chromium driven by playwright-core:
+// open the printed URL, see frames arrive, click a goal on the table and watch the delivery,
+// stop with the HTML button and with the ImGui panel inside the view, and compare a screenshot
+// of the page with its golden the way the snapshot tests do. Waits for states, never for times.
+import { test, before, after } from 'node:test';
+import assert from 'node:assert/strict';
+import { spawn, execFileSync } from 'node:child_process';
+import fs from 'node:fs';
+import os from 'node:os';
+import path from 'node:path';
+import { chromium } from 'playwright-core';
+import { PNG } from 'pngjs';
+
+const pb = process.env.PUSHBENCH;
+const here = path.dirname(new URL(import.meta.url).pathname);
+const golden = path.join(here, 'golden', 'page.png');
+const failures = process.env.SNAPSHOT_FAILURES || path.join(os.tmpdir(), 'pushbench-snapshot-failures');
+const dir = fs.mkdtempSync(path.join(os.tmpdir(), 'pushbench-page-'));
+let server, url, browser, page;
+const pageErrors = [];
+
+function waitFor(pred, what) {
+  // Polls a condition; the test runner's own timeout bounds a state that never comes.
+  return new Promise((resolve, reject) => {
+    const tick = async () => {
+      try {
+        const v = await pred();
+        if (v) return resolve(v);
+      } catch (err) { return reject(err); }
+      setTimeout(tick, 20);
+    };
+    tick();
+  }).catch((e) => { throw new Error(`${what}: ${e.message}`); });
+}
+
+const state = () => page.evaluate(() => window.pushbench.state);
+
+before(async () => {
+  assert.ok(pb && fs.existsSync(pb), 'PUSHBENCH must name the pushbench binary');
+  // A strategy for the L-shape, collected at full speed before the server starts.
+  execFileSync(pb, ['collect', '--object', 'L-shape', '--samples', '400', '--evaluate', '--no-sync',
+    '--out', path.join(dir, 'L-shape.csv')], { stdio: 'ignore' });
+  server = spawn(pb, ['serve', '--object', 'L-shape', '--strategies', dir, '--port', '0', '--speed', '8',
+    '--token', 'page-test-token-42', '--no-sync'], { stdio: ['ignore', 'pipe', 'pipe'] });
+  let out = '';
+  server.stderr.on('data', () => {});
+  url = await new Promise((resolve, reject) => {
+    server.stdout.on('data', (d) => {
+      out += d;
+      const m = out.match(/open (http:\/\/\S+)/);
+      if (m) resolve(m[1]);
+    });
+    server.on('exit', (code) => reject(new Error(`serve exited (${code}) before printing its URL: ${out}`)));
+  });
+  browser = await chromium.launch({
+    executablePath: '/usr/bin/chromium',
+    args: ['--headless', '--no-sandbox', '--disable-gpu', '--disable-quic', '--no-first-run',
+      '--disable-background-networking', '--disable-component-update', '--disable-sync'],
+  });
+  page = await browser.newPage({ viewport: { width: 1500, height: 960 }, deviceScaleFactor: 1 });
+  page.on('pageerror', (e) => pageErrors.push(e.message));
+  // An MJPEG or WebSocket page never finishes loading: wait for the DOM only.
+  await page.goto(url, { waitUntil: 'domcontentloaded' });
+});
+
+after(async () => {
+  if (browser) await browser.close();
+  if (server) {
+    const done = new Promise((r) => server.on('exit', r));
+    server.kill('SIGINT');
+    const code = await done;
+    assert.equal(code, 0, 'serve exits 0 on SIGINT');
+  }
+  fs.rmSync(dir, { recursive: true, force: true });
+});
+
+test('the token URL logs in and frames arrive', async () => {
+  assert.equal(new URL(page.url()).search, '', 'the token leaves the address bar');
+  await waitFor(() => page.evaluate(() => window.pushbench.frames >= 5), 'five frames');
+  const s = await state();
+  assert.equal(s.object, 'L-shape');
+  assert.ok(s.strategy.samples >= 400);
+  const f0 = await page.evaluate(() => window.pushbench.frames);
+  await waitFor(async () => (await page.evaluate(() => window.pushbench.frames)) > f0 + 10, 'frames keep coming');
+});
+
+/** Client coordinates of a table point (m), through the view transform the server reports. */
+async function clientPoint(x, y) {
+  const s = await state();
+  const box = await page.locator('#frame').boundingBox();
+  const u = s.view.cx + x * s.view.scale, v = s.view.cy - y * s.view.scale;
+  return { x: box.x + u * box.width / s.view.width, y: box.y + v * box.height / s.view.height };
+}
+
+async function clientOfPanel(id) {
+  const s = await state();
+  const r = s.panels.find((p) => p.id === id);
+  assert.ok(r, `panel widget ${id} in /api/state`);
+  const box = await page.locator('#frame').boundingBox();
+  return {
+    x: box.x + (r.x + r.w / 2) * box.width / s.view.width,
+    y: box.y + (r.y + r.h / 2) * box.height / s.view.height,
+  };
+}
+
+test('a click on the table sets the goal there and the object is delivered', async () => {
+  const target = { x: 0.30, y: 0.20 };
+  const p = await clientPoint(target.x, target.y);
+  await page.mouse.click(p.x, p.y);
+  // Drawn at once, before the engine confirms it.
+  const drawn = await page.evaluate(() => window.pushbench.pendingGoal);
+  assert.ok(drawn, 'the goal is drawn on click');
+  assert.ok(Math.hypot(drawn.x - target.x, drawn.y - target.y) < 0.01, `drawn goal ${JSON.stringify(drawn)}`);
+  const s = await waitFor(async () => {
+    const st = await state();
+    return st.goal && st.job.name === 'deliver' ? st : null;
+  }, 'the delivery starts');
+  assert.ok(Math.hypot(s.goal.x - target.x, s.goal.y - target.y) < 0.01, `engine goal ${JSON.stringify(s.goal)}`);
+  const done = await waitFor(async () => {
+    const st = await state();
+    return st.job.name === 'idle' && st.results.length ? st : null;
+  }, 'the delivery ends');
+  const r = done.results[done.results.length - 1];
+  assert.equal(r.kind, 'deliver');
+  assert.equal(r.outcome, 'success', JSON.stringify(r));
+  assert.ok(Math.hypot(done.object_pose.x - target.x, done.object_pose.y - target.y) < 0.03);
+});
+
+async function startDelivery(x, y) {
+  const before = (await state()).results.length;
+  const p = await clientPoint(x, y);
+  await page.mouse.click(p.x, p.y);
+  await waitFor(async () => (await state()).job.name === 'deliver', 'a delivery runs');
+  return before;
+}
+
+test('Stop on the HTML button stops the delivery', async () => {
+  const before = await startDelivery(-0.45, -0.35);
+  await page.click('#stop');
+  const s = await waitFor(async () => {
+    const st = await state();
+    return st.job.name === 'idle' && st.results.length > before ? st : null;
+  }, 'the job ends');
+  assert.equal(s.results[s.results.length - 1].outcome, 'stopped');
+});
+
+test('STOP on the ImGui panel, clicked through the image, stops the delivery', async () => {
+  const before = await startDelivery(0.45, -0.3);
+  const p = await clientOfPanel('stop');
+  await page.mouse.click(p.x, p.y);
+  const s = await waitFor(async () => {
+    const st = await state();
+    return st.job.name === 'idle' && st.results.length > before ? st : null;
+  }, 'the job ends');
+  assert.equal(s.results[s.results.length - 1].outcome, 'stopped');
+  await waitFor(() => page.evaluate(() => [...document.querySelectorAll('#log li')]
+    .some((li) => li.textContent.includes('stop (panel)'))), 'the log names the panel');
+});
+
+test('a goal the engine refuses is shown where the operator looks', async () => {
+  const r = await page.evaluate(async () => {
+    const res = await fetch('/api/goal', { method: 'POST', headers: { 'Content-Type': 'application/json' },
+      body: JSON.stringify({ x: 0.1 }) });
+    return { status: res.status, body: await res.json() };
+  });
+  assert.equal(r.status, 400);
+  assert.equal(r.body.field, 'y');
+  // Through the page: off the table (in the grey border of the view).
+  const s = await state();
+  const box = await page.locator('#frame').boundingBox();
+  await page.mouse.click(box.x + 4, box.y + 4);
+  await waitFor(() => page.evaluate(() => !document.getElementById('error').hidden), 'an error banner');
+  const text = await page.textContent('#error');
+  assert.match(text, /off the table/);
+  assert.ok(s);
+});
+
+/** The snapshot rule: exact first, then at most 0.1 % of pixels off by more than 5/255. */
+function compare(actualBuf, expectedBuf) {
+  const a = PNG.sync.read(actualBuf), e = PNG.sync.read(expectedBuf);
+  if (a.width !== e.width || a.height !== e.height) return { ok: false, why: `size ${a.width}x${a.height} vs ${e.width}x${e.height}` };
+  let bad = 0;
+  const diff = new PNG({ width: a.width, height: a.height });
+  for (let i = 0; i < a.data.length; i += 4) {
+    let d = 0;
+    for (let c = 0; c < 3; c++) d = Math.max(d, Math.abs(a.data[i + c] - e.data[i + c]));
+    const off = d > 5;
+    bad += off;
+    diff.data[i] = off ? 255 : e.data[i] * 0.3 + 178;
+    diff.data[i + 1] = off ? 0 : e.data[i + 1] * 0.3 + 178;
+    diff.data[i + 2] = off ? 0 : e.data[i + 2] * 0.3 + 178;
+    diff.data[i + 3] = 255;
+  }
+  const fraction = bad / (a.width * a.height);
+  return { ok: fraction <= 0.001, why: `${bad} pixels (${(fraction * 100).toFixed(3)} %) differ by more than 5/255`, diff };
+}
+
+test('the page looks like its golden', async () => {
+  await page.evaluate(() => { document.getElementById('error').hidden = true; });
+  // What changes from run to run (the live view, numbers, paths, the log) is masked.
+  const masked = ['#view', '#state', '#log', '#clock', '#job', '#progress', '#strategy', '#link', '#error'];
+  const shot = await page.screenshot({ fullPage: false, mask: masked.map((m) => page.locator(m)),
+    maskColor: '#808080', animations: 'disabled', caret: 'hide' });
+  if (process.env.PUSHBENCH_UPDATE_SNAPSHOTS === '1' || !fs.existsSync(golden)) {
+    assert.ok(process.env.PUSHBENCH_UPDATE_SNAPSHOTS === '1', `no golden at ${golden}: run with PUSHBENCH_UPDATE_SNAPSHOTS=1 and look at it`);
+    fs.mkdirSync(path.dirname(golden), { recursive: true });
+    fs.writeFileSync(golden, shot);
+    return;
+  }
+  const r = compare(shot, fs.readFileSync(golden));
+  if (!r.ok) {
+    fs.mkdirSync(failures, { recursive: true });
+    fs.writeFileSync(path.join(failures, 'page.actual.png'), shot);
+    fs.copyFileSync(golden, path.join(failures, 'page.expected.png'));
+    if (r.diff) fs.writeFileSync(path.join(failures, 'page.diff.png'), PNG.sync.write(r.diff));
+  }
+  assert.ok(r.ok, `page screenshot: ${r.why}; see ${failures}/page.{actual,expected,diff}.png`);
+});
+
+test('the page raised no script errors', () => {
+  assert.deepEqual(pageErrors, []);
+});
