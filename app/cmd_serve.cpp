@@ -11,6 +11,7 @@
 #include <thread>
 
 #include "app/cli.h"
+#include "app/jobs.h"
 #include "app/render_flags.h"
 #include "app/serve_app.h"
 #include "engine/core/error.h"
@@ -44,6 +45,7 @@ struct ServeOptions {
   std::string web;
   bool no_sync = false;
   bool no_panels = false;
+  int collect_first = 0;  // collect a strategy of this many samples first when none is valid
 };
 
 std::string random_token() {
@@ -95,6 +97,19 @@ int run_serve(const ServeOptions& o) {
   sigaddset(&signals, SIGINT);
   sigaddset(&signals, SIGTERM);
   pthread_sigmask(SIG_BLOCK, &signals, nullptr);
+
+  if (o.collect_first < 0 || o.collect_first > 100000)
+    throw InputError("--collect-first: must be in [0, 100000]");
+  if (o.collect_first > 0) {
+    // The main job's first start: a strategy collected at full speed beats an hour in real time.
+    const Setup setup = load_setup(o.scene, o.object);
+    const std::string file = o.strategy.empty()
+                                 ? (fs::path(o.strategies) / (setup.object.name + ".csv")).string()
+                                 : o.strategy;
+    fs::create_directories(fs::path(file).parent_path().empty() ? fs::path(".")
+                                                                : fs::path(file).parent_path());
+    load_or_collect(setup.scene, setup.object, file, true, o.collect_first, o.seed);
+  }
 
   ServeConfig cfg;
   SessionOptions& so = cfg.session;
@@ -182,6 +197,10 @@ void register_serve(CLI::App& app, Action& action) {
   c->add_option("--web", o->web, "Directory of the page (default: the assets' web/)");
   c->add_flag("--no-sync", o->no_sync, "Do not fsync after each collected sample");
   c->add_flag("--no-panels", o->no_panels, "No ImGui panels in the view");
+  c->add_option("--collect-first", o->collect_first,
+                "When the strategy is missing, not valid or has fewer initial samples, collect "
+                "this many first "
+                "(with the evaluation, at full speed)");
   c->callback([o, &action] { action = [o] { return run_serve(*o); }; });
 }
 

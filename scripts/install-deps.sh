@@ -6,6 +6,7 @@ set -euo pipefail
 PACKAGES=(
   # toolchain
   build-essential cmake ninja-build ccache pkg-config git
+  curl              # the serve tests talk to the server as a user would
   # engine
   libbox2d-dev      # physics (box2d::box2d)
   libcgal-dev       # convex decomposition (header-only, one .cpp)

@@ -600,7 +600,14 @@ JobResult Session::job_collect(const Command& c) {
                                           : double(p.in_a_row) / cp.consecutive;
         });
   } catch (const JobStopped&) {
-    save_strategy(strategy_, strategy_path_);  // finish the file with what was collected
+    // Finish the file with what was collected, and say how much that was.
+    CollectResult part;
+    part.progress.sim_time = rig_->time() - job_t0_;
+    part.progress.initial = count_initial(strategy_);
+    part.progress.supplemental = static_cast<int>(strategy_.samples.size()) - part.progress.initial;
+    add_collection_summary(strategy_.meta, part);
+    strategy_.meta["stopped"] = "true";
+    save_strategy(strategy_, strategy_path_);
     publish_strategy();
     throw;
   }

@@ -16,3 +16,7 @@ add_test(NAME web.page COMMAND node --test --test-timeout=240000 page_test.mjs
   WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}/tests/web)
 set_tests_properties(web.page PROPERTIES RUN_SERIAL TRUE TIMEOUT 300
   ENVIRONMENT "PUSHBENCH=$<TARGET_FILE:pushbench>;SNAPSHOT_FAILURES=${CMAKE_BINARY_DIR}/snapshot-failures")
+
+# serve as a process: bad flags, signals, kill -9 and a restart that goes on from the file.
+add_test(NAME cli.serve COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/serve_test.sh $<TARGET_FILE:pushbench>
+  ${PROJECT_SOURCE_DIR}/assets)

@@ -1,0 +1,101 @@
+#!/usr/bin/env bash
+# pushbench serve as a process: bad flags, SIGTERM/SIGINT (robot stopped, strategy file finished,
+# exit 0), kill -9 (at most the row in flight lost) and a restart that goes on from the file.
+# Every wait is for a state (a line printed, rows on disk, a job ended), bounded by a deadline so
+# that a hang fails instead of blocking.
+set -u
+PB=$1 ASSETS=$2
+export PUSHBENCH_ASSETS=$ASSETS
+fails=0 passes=0
+tmp=$(mktemp -d)
+pids=()
+cleanup() { for p in "${pids[@]}"; do kill -9 "$p" 2>/dev/null; done; rm -rf "$tmp"; }
+trap cleanup EXIT
+TOKEN=serve-test-token-77
+
+check() {  # check DESCRIPTION CONDITION...
+  local what=$1; shift
+  if "$@"; then passes=$((passes + 1)); else echo "FAIL: $what"; fails=$((fails + 1)); fi
+}
+
+# wait_until SECONDS CMD...: polls CMD until it succeeds (the bound only stops a hang).
+wait_until() {
+  local limit=$1; shift
+  local end=$((SECONDS + limit))
+  until "$@"; do
+    [ "$SECONDS" -ge "$end" ] && return 1
+    sleep 0.05
+  done
+}
+
+# start LOG ARGS...: starts serve in the background, waits for its URL; sets PID and URL.
+start() {
+  local log=$1; shift
+  "$PB" serve --port 0 --token "$TOKEN" --strategies "$tmp/strategies" "$@" >"$log" 2>"$log.err" &
+  PID=$!
+  pids+=("$PID")
+  wait_until 60 grep -q '^open http' "$log" || { echo "serve did not start:"; cat "$log" "$log.err"; return 1; }
+  URL=$(sed -n 's/^open \(http:[^?]*\).*/\1/p' "$log")
+}
+api() { curl -s -H "Authorization: Bearer $TOKEN" "$@"; }
+rows() { local n; n=$(grep -cvE '^(#|px,)' "$1" 2>/dev/null); echo "${n:-0}"; }
+rows_at_least() { [ "$(rows "$1")" -ge "$2" ]; }
+json_field() { sed -n "s/.*\"$1\":\([0-9]*\).*/\1/p"; }
+samples_in_state() { api "${URL}api/state" | grep -o '"strategy":{[^}]*}' | json_field samples; }
+job_idle() { api "${URL}api/state" | grep -q '"job":{"id":0,"name":"idle"'; }
+
+# --- bad flags: exit 2 with one line naming the flag ---
+expect_bad() {
+  local pattern=$1; shift
+  "$PB" serve "$@" >/dev/null 2>"$tmp/err" &
+  local p=$!
+  pids+=("$p")
+  wait_until 30 bash -c "! kill -0 $p 2>/dev/null" || { echo "FAIL: serve $* did not exit"; fails=$((fails + 1)); return; }
+  wait "$p"
+  local code=$?
+  if [ "$code" -eq 2 ] && grep -qE -- "$pattern" "$tmp/err"; then passes=$((passes + 1)); else
+    echo "FAIL: serve $* -> exit $code, want 2 and '$pattern'"; sed 's/^/  | /' "$tmp/err"; fails=$((fails + 1))
+  fi
+}
+mkdir -p "$tmp/strategies"
+expect_bad 'refusing to serve beyond this machine without a token' --bind 0.0.0.0 --no-token --port 0
+expect_bad -- '--port' --port 70000
+expect_bad -- '--speed' --speed 0 --port 0
+expect_bad -- '--token' --token 'a b;c' --port 0
+expect_bad -- '--bind' --bind nowhere --port 0
+expect_bad 'unknown|not found|no such' --object unicorn --port 0
+start "$tmp/busy.log" --object disk || exit 1
+busy_port=${URL##*:}; busy_port=${busy_port%/}
+expect_bad 'cannot listen' --port "$busy_port"
+kill -INT "$PID"; wait "$PID"; check "SIGINT while idle exits 0" [ $? -eq 0 ]
+
+# --- a collection, SIGTERM mid-way: exit 0 and a complete file ---
+file="$tmp/strategies/disk.csv"
+start "$tmp/a.log" --object disk --speed 200 || exit 1
+r=$(api -X POST -d '{"samples": 400, "evaluate": false}' "${URL}api/collect")
+check "collect accepted ($r)" grep -q '"job":1' <<<"$r"
+check "rows reach the disk while collecting" wait_until 120 rows_at_least "$file" 40
+kill -TERM "$PID"; wait "$PID"; code=$?
+check "SIGTERM during a collection exits 0 (got $code)" [ "$code" -eq 0 ]
+check "the log says the robot was stopped" grep -q 'SIGTERM: stopping the robot' "$tmp/a.log.err"
+n1=$(rows "$file")
+check "the finished file ends with a complete row" [ "$(tail -c 1 "$file" | od -An -tx1 | tr -d ' ')" = "0a" ]
+check "the finished file carries the collection's summary" grep -q '^# samples_initial=' "$file"
+
+# --- restart: the strategy is taken up, collection goes on; kill -9 loses at most one row ---
+start "$tmp/b.log" --object disk --speed 200 || exit 1
+check "a restart loads the $n1 samples" [ "$(samples_in_state)" = "$n1" ]
+r=$(api -X POST -d '{"samples": 400, "evaluate": false}' "${URL}api/collect")
+check "the second collect is accepted ($r)" grep -q '"ok":true' <<<"$r"
+check "the collection goes on from the file" wait_until 120 rows_at_least "$file" $((n1 + 30))
+kill -9 "$PID"; wait "$PID" 2>/dev/null
+n2=$(rows "$file")
+check "kill -9 keeps every completed row ($n2 >= $((n1 + 30)))" [ "$n2" -ge $((n1 + 30)) ]
+start "$tmp/c.log" --object disk --speed 200 || exit 1
+s3=$(samples_in_state)
+check "after kill -9 the restart has every complete row ($s3 of $n2 rows)" bash -c "[ '$s3' -ge $((n2 - 1)) ] && [ '$s3' -le '$n2' ]"
+check "and no job runs" job_idle
+kill -INT "$PID"; wait "$PID"; check "SIGINT exits 0" [ $? -eq 0 ]
+
+echo "$passes passed, $fails failed"
+[ "$fails" -eq 0 ]
