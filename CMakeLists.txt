@@ -7,6 +7,7 @@ option(PUSHBENCH_BUILD_TESTS "Build the GoogleTest suites (tests/)" ON)
 option(PUSHBENCH_BUILD_BENCHMARKS "Build the Google Benchmark suites (benchmarks/)" ON)
 option(PUSHBENCH_SANITIZE "Build with AddressSanitizer and UBSan" OFF)
 option(PUSHBENCH_WERROR "Treat warnings as errors (on in CI)" OFF)
+option(PUSHBENCH_FUZZ "Build the libFuzzer targets (clang, ASan + UBSan; scripts/fuzz.sh)" OFF)
 # Real photographs of AprilTags for the tests (Debian package visp-images-data).
 set(PUSHBENCH_VISP_IMAGES "/usr/share/visp-images-data/ViSP-images" CACHE PATH "ViSP-images data directory")
 
@@ -33,6 +34,10 @@ endif()
 if(PUSHBENCH_WERROR)
   add_compile_options(-Werror)
 endif()
+if(PUSHBENCH_FUZZ)
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all)
+  add_link_options(-fsanitize=address,undefined)
+endif()
 if(PUSHBENCH_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer)
   add_link_options(-fsanitize=address,undefined)
@@ -46,6 +51,7 @@ find_package(CLI11 REQUIRED)
 find_package(spdlog REQUIRED)
 find_package(Threads REQUIRED)
 find_package(apriltag REQUIRED)
+find_package(Boost 1.74 REQUIRED)  # Beast and Asio (header-only): the command socket
 
 # Where the shipped assets live; the app also honours $PUSHBENCH_ASSETS.
 set(PUSHBENCH_ASSET_DIR "${CMAKE_CURRENT_SOURCE_DIR}/assets")

@@ -1,8 +1,10 @@
 # The command socket: the router (no sockets; fuzzed and tested alone) and the Beast server.
-find_package(Boost 1.74 REQUIRED)
-add_library(pushbench_server STATIC router.cpp server.cpp workbench.cpp serve_app.cpp)
+add_library(pushbench_router STATIC router.cpp)
+target_include_directories(pushbench_router PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(pushbench_router PUBLIC pushbench::commands PRIVATE nlohmann_json::nlohmann_json)
+add_library(pushbench_server STATIC server.cpp workbench.cpp serve_app.cpp)
 target_include_directories(pushbench_server PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(pushbench_server PUBLIC pushbench::session pushbench::render Threads::Threads
+target_link_libraries(pushbench_server PUBLIC pushbench_router pushbench::session pushbench::render Threads::Threads
   PRIVATE Boost::headers nlohmann_json::nlohmann_json spdlog::spdlog)
 
 add_executable(pushbench main.cpp cmd_serve.cpp cli.cpp cmd_push.cpp cmd_check.cpp cmd_collect.cpp cmd_deliver.cpp cmd_experiment.cpp journal.cpp

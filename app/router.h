@@ -12,7 +12,7 @@
 #include <string>
 #include <vector>
 
-#include "engine/session/session.h"
+#include "engine/session/commands.h"
 
 namespace pushbench::app {
 

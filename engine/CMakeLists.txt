@@ -34,6 +34,7 @@ pushbench_module(deliver SOURCES deliver/deliver.cpp deliver/dipole.cpp DEPS pus
 pushbench_module(collect SOURCES collect/collect.cpp DEPS pushbench::deliver)
 
 # The job runner with its command queue (pushbench serve, batch deliver); links no networking.
-pushbench_module(session SOURCES session/session.cpp DEPS pushbench::collect Threads::Threads)
+pushbench_module(commands SOURCES session/commands.cpp DEPS pushbench::strategy)
+pushbench_module(session SOURCES session/session.cpp DEPS pushbench::commands pushbench::collect Threads::Threads)
 
 pushbench_module(experiment SOURCES experiment/experiment.cpp DEPS pushbench::collect Threads::Threads)

@@ -20,6 +20,7 @@ target_compile_definitions(pushbench_tests PRIVATE PUSHBENCH_TEST_DATA="${CMAKE_
 gtest_discover_tests(pushbench_tests DISCOVERY_TIMEOUT 60)
 
 if(PUSHBENCH_BUILD_APP)
+  add_subdirectory(fuzz)
   add_subdirectory(app)
   add_subdirectory(camera_device)
 endif()

@@ -44,28 +44,6 @@ std::string fmt(const char* f, double a, double b) {
 }
 }  // namespace
 
-const char* command_name(Command::Kind k) {
-  switch (k) {
-    case Command::Kind::kDeliver:
-      return "deliver";
-    case Command::Kind::kCollect:
-      return "collect";
-    case Command::Kind::kStop:
-      return "stop";
-    case Command::Kind::kReset:
-      return "reset";
-    case Command::Kind::kObject:
-      return "object";
-    case Command::Kind::kScene:
-      return "scene";
-    case Command::Kind::kStrategy:
-      return "strategy";
-    case Command::Kind::kParams:
-      return "params";
-  }
-  return "?";
-}
-
 Session::Session(SessionOptions options) : opt_(std::move(options)) {
   if (!(opt_.speed >= 0.0) || !std::isfinite(opt_.speed))
     throw InputError("speed: must be >= 0 (0 = unpaced)");

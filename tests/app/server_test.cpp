@@ -17,6 +17,8 @@
 #include "app/router.h"
 #include "app/serve_app.h"
 #include "engine/strategy/strategy.h"
+#include "tests/app/http_client.h"
+#include "tests/app/ws_client.h"
 
 namespace pushbench::app {
 namespace {
@@ -24,94 +26,11 @@ namespace {
 namespace fs = std::filesystem;
 using json = nlohmann::json;
 const std::string kToken = "test-token-0123456789";
-
-struct Resp {
-  int status = 0;
-  std::map<std::string, std::string> headers;  // lower-case names
-  std::string body;
-};
-
-int connect_to(int port) {
-  const int fd = ::socket(AF_INET, SOCK_STREAM, 0);
-  sockaddr_in a{};
-  a.sin_family = AF_INET;
-  a.sin_port = htons(static_cast<uint16_t>(port));
-  a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
-  if (::connect(fd, reinterpret_cast<sockaddr*>(&a), sizeof a) != 0) {
-    ::close(fd);
-    return -1;
-  }
-  return fd;
-}
-
-void send_all(int fd, const std::string& s) {
-  size_t off = 0;
-  while (off < s.size()) {
-    const ssize_t n = ::send(fd, s.data() + off, s.size() - off, MSG_NOSIGNAL);
-    if (n <= 0) return;
-    off += static_cast<size_t>(n);
-  }
-}
-
-/// Reads until the server closes (or 30 s pass: a hang fails the test instead of blocking it).
-std::string read_all(int fd) {
-  std::string out;
-  char buf[65536];
-  while (true) {
-    pollfd p{fd, POLLIN, 0};
-    if (::poll(&p, 1, 30000) <= 0) break;
-    const ssize_t n = ::recv(fd, buf, sizeof buf, 0);
-    if (n <= 0) break;
-    out.append(buf, static_cast<size_t>(n));
-  }
-  return out;
-}
-
-Resp parse(const std::string& raw) {
-  Resp r;
-  const size_t end = raw.find("\r\n\r\n");
-  if (raw.rfind("HTTP/1.1 ", 0) != 0 || end == std::string::npos) return r;
-  r.status = std::stoi(raw.substr(9, 3));
-  size_t pos = raw.find("\r\n") + 2;
-  while (pos < end) {
-    const size_t nl = raw.find("\r\n", pos);
-    const std::string line = raw.substr(pos, nl - pos);
-    const size_t colon = line.find(':');
-    std::string name = line.substr(0, colon);
-    for (char& c : name) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-    r.headers[name] = line.substr(colon + 2);
-    pos = nl + 2;
-  }
-  r.body = raw.substr(end + 4);
-  return r;
-}
-
-/// One raw request on its own connection (Connection: close), the whole answer.
-Resp raw_request(int port, const std::string& raw) {
-  const int fd = connect_to(port);
-  if (fd < 0) return {};
-  send_all(fd, raw);
-  Resp r = parse(read_all(fd));
-  ::close(fd);
-  return r;
-}
-
-std::string request_text(int port, const std::string& method, const std::string& target,
-                         const std::string& body, const std::vector<std::string>& headers,
-                         bool auth) {
-  std::string s = method + " " + target + " HTTP/1.1\r\nHost: 127.0.0.1:" + std::to_string(port) +
-                  "\r\nConnection: close\r\n";
-  if (auth) s += "Authorization: Bearer " + kToken + "\r\n";
-  for (const auto& h : headers) s += h + "\r\n";
-  if (!body.empty() || method == "POST" || method == "PUT")
-    s += "Content-Length: " + std::to_string(body.size()) + "\r\n";
-  return s + "\r\n" + body;
-}
-
+using namespace pushbench::test;
 Resp request(int port, const std::string& method, const std::string& target,
              const std::string& body = "", const std::vector<std::string>& headers = {},
              bool auth = true) {
-  return raw_request(port, request_text(port, method, target, body, headers, auth));
+  return http_request(port, method, target, body, headers, auth ? kToken : "");
 }
 
 json body_json(const Resp& r) { return json::parse(r.body, nullptr, false); }
@@ -444,57 +363,6 @@ TEST(Server, TokensHostsAndOrigins) {
   EXPECT_FALSE(same_secret("abcd", "abc"));
 }
 
-/// A WebSocket viewer that counts the frames it receives.
-struct WsViewer {
-  WsViewer(int port, bool read_frames = true) {
-    namespace beast = boost::beast;
-    namespace websocket = beast::websocket;
-    thread = std::thread([this, port, read_frames] {
-      try {
-        boost::asio::io_context ioc;
-        boost::asio::ip::tcp::socket sock(ioc);
-        sock.connect(
-            {boost::asio::ip::make_address("127.0.0.1"), static_cast<unsigned short>(port)});
-        websocket::stream<boost::asio::ip::tcp::socket> ws(std::move(sock));
-        ws.set_option(websocket::stream_base::decorator([](websocket::request_type& req) {
-          req.set(boost::beast::http::field::authorization, "Bearer " + kToken);
-        }));
-        ws.handshake("127.0.0.1:" + std::to_string(port), "/ws");
-        connected = true;
-        beast::flat_buffer buf;
-        while (!stop) {
-          if (!read_frames) {
-            std::this_thread::sleep_for(std::chrono::milliseconds(50));
-            continue;
-          }
-          ws.read(buf);
-          if (ws.got_binary()) {
-            const auto* d = static_cast<const unsigned char*>(buf.data().data());
-            if (buf.size() > 2 && d[0] == 0xFF && d[1] == 0xD8) ++frames;
-          } else {
-            const std::string text = beast::buffers_to_string(buf.data());
-            if (text.find("\"type\":\"state\"") != std::string::npos) ++states;
-          }
-          buf.consume(buf.size());
-        }
-        beast::error_code ec;
-        ws.next_layer().shutdown(boost::asio::ip::tcp::socket::shutdown_both, ec);
-      } catch (const std::exception& e) {
-        error = e.what();
-      }
-      done = true;
-    });
-  }
-  ~WsViewer() {
-    stop = true;
-    thread.join();
-  }
-  std::atomic<long> frames{0}, states{0};
-  std::atomic<bool> connected{false}, stop{false}, done{false};
-  std::string error;
-  std::thread thread;
-};
-
 TEST(Server, ManyClientsAndViewersWhileTheRobotIsControlled) {
   Served s(1.0);
   // A slow viewer that never reads: a raw WebSocket upgrade with a tiny receive buffer.
@@ -512,7 +380,7 @@ TEST(Server, ManyClientsAndViewersWhileTheRobotIsControlled) {
                       "dGhlIHNhbXBsZSBub25jZQ==\r\n"
                       "Sec-WebSocket-Version: 13\r\n\r\n");
   std::vector<std::unique_ptr<WsViewer>> viewers;
-  for (int i = 0; i < 8; ++i) viewers.push_back(std::make_unique<WsViewer>(s.port));
+  for (int i = 0; i < 8; ++i) viewers.push_back(std::make_unique<WsViewer>(s.port, kToken));
   for (auto& v : viewers)
     while (!v->connected && !v->done) std::this_thread::yield();
   for (auto& v : viewers) ASSERT_TRUE(v->error.empty()) << v->error;
@@ -556,7 +424,7 @@ TEST(Server, ManyClientsAndViewersWhileTheRobotIsControlled) {
 
 TEST(Server, TooManyViewersGet503) {
   Served s(1.0, 2);
-  WsViewer a(s.port), b(s.port);
+  WsViewer a(s.port, kToken), b(s.port, kToken);
   while ((!a.connected && !a.done) || (!b.connected && !b.done)) std::this_thread::yield();
   s.until([](const json& st) { return st["viewers"] == 2; });
   const Resp r = request(s.port, "GET", "/api/stream.mjpg");

@@ -1,0 +1,114 @@
+// libFuzzer target: the command socket's router and its JSON command decoding, on any bytes.
+// The input is read as a request: "METHOD TARGET\n" then "name: value" header lines, an empty
+// line, and the body. Every answer must be a valid HTTP status with a JSON error body on failure;
+// nothing may crash, hang or leak (ASan + UBSan in scripts/fuzz.sh).
+#include <cstddef>
+#include <cstdint>
+#include <cstdlib>
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "app/router.h"
+
+namespace {
+
+using namespace pushbench;
+using namespace pushbench::app;
+
+/// A backend that accepts everything and holds a little state, without an engine.
+struct FakeBackend final : Backend {
+  Reply submit(Command c) override {
+    if (c.kind == Command::Kind::kDeliver && !std::isfinite(c.goal.x))
+      std::abort();  // must never get here
+    Reply r;
+    r.job = c.kind == Command::Kind::kStop ? 0 : 1;
+    if (c.kind == Command::Kind::kDeliver && std::abs(c.goal.x) > 0.9)
+      r = {Reply::Code::kUnprocessable, "off", "goal", 0};
+    return r;
+  }
+  SessionState state() override {
+    SessionState s;
+    s.object = "L-shape";
+    s.results.push_back({1, "deliver", "success", 12.5, 4, 0.01, {0.1, 0.2}, 0});
+    return s;
+  }
+  std::vector<SessionEvent> events_since(long seq) override {
+    return {{seq + 1, 1.0, "info", "text \xff", 1}};
+  }
+  std::shared_ptr<const PushStrategy> strategy() override {
+    return std::make_shared<PushStrategy>();
+  }
+  ViewGeometry geometry() override {
+    return {1280, 720, 500.0, 490.0, 340.0, "[{\"id\":\"panel\"}]"};
+  }
+  std::shared_ptr<const std::string> frame_jpeg() override {
+    return std::make_shared<std::string>("\xff\xd8jpeg");
+  }
+  std::shared_ptr<const std::string> frame_png() override { return nullptr; }
+  void ui_input(double x, double y, int buttons, double) override {
+    if (!std::isfinite(x) || !std::isfinite(y) || buttons < 0 || buttons > 7) std::abort();
+  }
+  std::vector<std::string> objects() override { return {"L-shape", "disk"}; }
+  std::vector<std::string> scenes() override { return {"default"}; }
+  int viewers() override { return 0; }
+};
+
+HttpRequest parse(const std::string& in) {
+  HttpRequest r;
+  size_t pos = in.find('\n');
+  const std::string first = in.substr(0, pos);
+  const size_t sp = first.find(' ');
+  r.method = first.substr(0, sp);
+  r.target = sp == std::string::npos ? "/" : first.substr(sp + 1);
+  r.headers["host"] = "127.0.0.1:8080";
+  while (pos != std::string::npos && pos + 1 < in.size()) {
+    const size_t nl = in.find('\n', pos + 1);
+    const std::string line =
+        in.substr(pos + 1, nl == std::string::npos ? std::string::npos : nl - pos - 1);
+    pos = nl;
+    if (line.empty()) break;
+    const size_t colon = line.find(':');
+    if (colon == std::string::npos) continue;
+    std::string name = line.substr(0, colon);
+    for (char& c : name) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+    r.headers[name] = line.substr(colon + 1 + (colon + 1 < line.size() && line[colon + 1] == ' '));
+  }
+  if (pos != std::string::npos && pos + 1 <= in.size()) r.body = in.substr(pos + 1);
+  return r;
+}
+
+}  // namespace
+
+extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
+  static FakeBackend backend;
+  static const Router router = [] {
+    RouterOptions o;
+    o.token = "fuzz-token-1234";
+    o.hosts = {"127.0.0.1", "localhost"};
+    o.port = 8080;
+    o.files = {{"/", "<html></html>"}, {"/app.js", "//"}};
+    return Router(o, backend);
+  }();
+  const std::string in(reinterpret_cast<const char*>(data), size);
+  const HttpRequest req = parse(in);
+  const HttpResponse res = router.handle(req);
+  if (res.status < 100 || res.status > 599) std::abort();
+  if (res.status >= 400) {
+    const nlohmann::json j = nlohmann::json::parse(res.body, nullptr, false);
+    if (res.content_type == "application/json" && (j.is_discarded() || !j.contains("error")))
+      std::abort();
+  }
+  // The decoder alone, on the body, for every command path.
+  for (const char* path :
+       {"/api/goal", "/api/collect", "/api/reset", "/api/object", "/api/params", "/api/stop"}) {
+    try {
+      const Command c = decode_command(path, req.body, backend.geometry());
+      if (c.kind == Command::Kind::kDeliver &&
+          (!std::isfinite(c.goal.x) || !std::isfinite(c.goal.y)))
+        std::abort();
+      if (c.k && (*c.k < 1 || *c.k > 15)) std::abort();
+    } catch (const CommandError&) {
+    }
+  }
+  return 0;
+}
