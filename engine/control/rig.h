@@ -65,6 +65,8 @@ class Rig {
   /// waiting it returns with tracking_lost() set, and the job fails its query.
   void set_deadman(double after, double give_up) { deadman_after_ = after, deadman_give_up_ = give_up; }
   bool tracking_lost() const { return tracking_lost_; }
+  /// A new job starts afresh: a loss that ended an earlier one no longer counts.
+  void clear_tracking_lost() { tracking_lost_ = false; }
   /// Times the deadman stopped the robot, and the simulated time spent stopped (s).
   long deadman_stops() const { return deadman_stops_; }
   double deadman_time() const { return deadman_time_; }

@@ -391,6 +391,7 @@ void Session::run_pending_job() {
   progress_ = 0;
   job_t0_ = rig_->time();
   stop_requested_ = false;
+  rig_->clear_tracking_lost();
   if (c.kind == Command::Kind::kDeliver || c.kind == Command::Kind::kCollect) {
     robot_track_.clear();
     object_track_.clear();
