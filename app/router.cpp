@@ -369,6 +369,7 @@ std::string state_json(const SessionState& s, const ViewGeometry& g,
       {"panels", json::parse(g.panels_json, nullptr, false)},
       {"objects", objects},
       {"scenes", scenes},
+      {"starts", s.starts},
       {"viewers", viewers},
       {"last_event", s.last_event},
   };
@@ -550,14 +551,8 @@ HttpResponse Router::route(const HttpRequest& req) const {
     return from_reply(backend_.submit(c), "strategy", true);
   }
   if (path == "/api/ui") {
-    const json j = [&] {
-      try {
-        return parse_object(req.body);
-      } catch (const CommandError& e) {
-        throw;
-      }
-    }();
     try {
+      const json j = parse_object(req.body);
       only_fields(j, {"x", "y", "buttons", "wheel"});
       const double x = j.contains("x") ? number(j, "x") : -1,
                    y = j.contains("y") ? number(j, "y") : -1;

@@ -319,6 +319,7 @@ class HttpConn : public std::enable_shared_from_this<HttpConn> {
   HttpConn(Server::Impl& s, tcp::socket socket) : s_(s), stream_(std::move(socket)) {}
   void start() { read(); }
   void close() {
+    if (upgraded_) return;  // the stream now belongs to a viewer, which closes itself
     auto self = shared_from_this();
     net::post(stream_.get_executor(), [self] {
       beast::error_code ec;
@@ -412,10 +413,12 @@ class HttpConn : public std::enable_shared_from_this<HttpConn> {
           bad.body = error_json("/ws needs a WebSocket upgrade request", "upgrade");
           return write(bad, req.keep_alive());
         }
+        upgraded_ = true;
         auto v = std::make_shared<WsViewer>(s_, std::move(stream_));
         register_viewer(v);
         v->start(std::move(req));
       } else {
+        upgraded_ = true;
         auto v = std::make_shared<MjpegViewer>(s_, std::move(stream_));
         register_viewer(v);
         v->start();
@@ -453,6 +456,7 @@ class HttpConn : public std::enable_shared_from_this<HttpConn> {
   beast::flat_buffer buffer_;
   std::optional<http::request_parser<http::string_body>> parser_;
   size_t limit_ = 0;  // body limit of the request being read (bytes)
+  std::atomic<bool> upgraded_{false};  // the socket went to a viewer
   bool first_ = true;
 };
 

@@ -291,17 +291,9 @@ function showState(s) {
   }
   const busy = s.job.name !== 'idle';
   for (const id of ['collect', 'reset', 'object', 'scene']) $(id).disabled = busy;
-  if (first) {
-    fillStarts();
-    drawOverlay();
-  }
-}
-
-function fillStarts() {
-  // Named starts are not in the state; A..F are the paper's (fig10); "default" always exists.
-  const sel = $('start');
-  if (page.state.scene === 'fig10' && sel.options.length === 1)
-    for (const n of ['A', 'B', 'C', 'D', 'E', 'F']) sel.add(new Option(n, n));
+  fillSelect($('start'), ['default', ...s.starts], s.start);
+  $('start').disabled = busy;
+  if (first) drawOverlay();
 }
 
 function showEvents(events) {

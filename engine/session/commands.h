@@ -76,6 +76,7 @@ struct JobResult {
 /// Everything `/api/state` reports, copied out of the engine thread.
 struct SessionState {
   std::string scene, object, start, tracker;
+  std::vector<std::string> starts;  // the scene's named starts
   Vec2 table_size;      // m
   double sim_time = 0;  // s
   long ticks = 0;

@@ -673,6 +673,8 @@ void Session::publish(bool force) {
   s.scene = setup_.scene.name;
   s.object = setup_.object.name;
   s.start = start_.empty() ? "default" : start_;
+  s.starts.clear();
+  for (const auto& [name, pose] : setup_.scene.starts) s.starts.push_back(name);
   s.tracker = opt_.tracker;
   s.table_size = setup_.scene.table_size;
   s.sim_time = rig.time();

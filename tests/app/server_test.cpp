@@ -210,7 +210,9 @@ TEST(Server, BadRequestsGetClearErrors) {
     EXPECT_EQ(r.status, status) << r.body;
     const json j = body_json(r);
     ASSERT_TRUE(j.is_object()) << r.body;
-    if (!field.empty()) EXPECT_EQ(j.value("field", ""), field) << r.body;
+    if (!field.empty()) {
+      EXPECT_EQ(j.value("field", ""), field) << r.body;
+    }
     EXPECT_NE(j.value("error", "").find(part), std::string::npos) << r.body;
   };
   expect(request(s.port, "POST", "/api/goal", "{\"x\": 0.3,"), 400, "", "malformed JSON");
@@ -237,6 +239,7 @@ TEST(Server, BadRequestsGetClearErrors) {
   expect(request(s.port, "POST", "/api/object", R"({"name": "unicorn"})"), 422, "name", "unicorn");
   expect(request(s.port, "POST", "/api/reset", R"({"start": "Q"})"), 422, "start", "not in scene");
   expect(request(s.port, "POST", "/api/ui", R"({"buttons": 99})"), 400, "buttons", "");
+  expect(request(s.port, "POST", "/api/ui", "{"), 400, "", "malformed JSON");
   // Wrong methods name the allowed ones.
   Resp r = request(s.port, "DELETE", "/api/state");
   expect(r, 405, "method", "allowed: GET");
