@@ -12,6 +12,7 @@
 #include "app/render_flags.h"
 #include "engine/collect/collect.h"
 #include "engine/control/scenario.h"
+#include "engine/core/clock.h"
 
 namespace pushbench::app {
 
@@ -31,13 +32,6 @@ struct CollectOptions {
   std::string tracker = "truth";
   RenderFlags render;
 };
-
-std::string utc_now() {
-  char buf[32];
-  const std::time_t t = std::time(nullptr);
-  std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%SZ", std::gmtime(&t));
-  return buf;
-}
 
 int run_collect(const CollectOptions& o) {
   if (o.samples < 1 || o.samples > 1000000) throw InputError("--samples: must be in [1, 1000000]");

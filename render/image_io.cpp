@@ -46,26 +46,27 @@ std::string with_dpi(std::string png, double dpi) {
 
 }  // namespace
 
-std::string encode_png(const Image& img, double dpi) {
+namespace {
+/// An RGBA image encoded by OpenCV in the format of `ext` (".png", ".jpg") with `params`.
+std::string encode(const Image& img, const char* ext, const std::vector<int>& params) {
   if (img.width <= 0 || img.height <= 0) throw RenderError("cannot encode an empty image");
   cv::Mat rgba(img.height, img.width, CV_8UC4, const_cast<uint8_t*>(img.rgba.data()));
   cv::Mat bgr;
   cv::cvtColor(rgba, bgr, cv::COLOR_RGBA2BGR);
   std::vector<uchar> buf;
-  if (!cv::imencode(".png", bgr, buf, {cv::IMWRITE_PNG_COMPRESSION, 6})) throw RenderError("PNG encoding failed");
-  std::string png(buf.begin(), buf.end());
+  if (!cv::imencode(ext, bgr, buf, params))
+    throw RenderError(std::string(ext + 1) + " encoding failed");
+  return std::string(buf.begin(), buf.end());
+}
+}  // namespace
+
+std::string encode_png(const Image& img, double dpi) {
+  std::string png = encode(img, ".png", {cv::IMWRITE_PNG_COMPRESSION, 6});
   return dpi > 0.0 ? with_dpi(std::move(png), dpi) : png;
 }
 
 std::string encode_jpeg(const Image& img, int quality) {
-  if (img.width <= 0 || img.height <= 0) throw RenderError("cannot encode an empty image");
-  cv::Mat rgba(img.height, img.width, CV_8UC4, const_cast<uint8_t*>(img.rgba.data()));
-  cv::Mat bgr;
-  cv::cvtColor(rgba, bgr, cv::COLOR_RGBA2BGR);
-  std::vector<uchar> buf;
-  if (!cv::imencode(".jpg", bgr, buf, {cv::IMWRITE_JPEG_QUALITY, std::clamp(quality, 1, 100)}))
-    throw RenderError("JPEG encoding failed");
-  return std::string(buf.begin(), buf.end());
+  return encode(img, ".jpg", {cv::IMWRITE_JPEG_QUALITY, std::clamp(quality, 1, 100)});
 }
 
 void write_png(const std::string& path, const Image& img, double dpi) {

@@ -1,6 +1,8 @@
 // Helpers shared by the test suites: shipped asset names and quick loaders.
 #pragma once
 
+#include <unistd.h>
+
 #include <filesystem>
 #include <string>
 #include <vector>
@@ -28,6 +30,15 @@ inline SceneDef quiet_scene() {
   s.tracking.heading_noise = 0.0;
   s.robot.actuation_noise = 0.0;
   return s;
+}
+
+/// A fresh empty directory under the system's temp dir, unique to this process and `name`.
+inline std::filesystem::path fresh_temp_dir(const std::string& name) {
+  const std::filesystem::path d = std::filesystem::temp_directory_path() /
+                                  ("pushbench-" + name + "-" + std::to_string(::getpid()));
+  std::filesystem::remove_all(d);
+  std::filesystem::create_directories(d);
+  return d;
 }
 
 inline std::string data_file(const std::string& rel) { return std::string(PUSHBENCH_TEST_DATA) + "/" + rel; }

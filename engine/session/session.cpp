@@ -6,6 +6,7 @@
 #include <filesystem>
 
 #include "engine/collect/collect.h"
+#include "engine/core/clock.h"
 #include "engine/core/error.h"
 #include "engine/deliver/dipole.h"
 #include "engine/scene/assets.h"
@@ -18,13 +19,6 @@ namespace {
 constexpr size_t kMaxEvents = 500;
 constexpr size_t kMaxResults = 20;
 constexpr size_t kMaxTrack = 20000;  // points per track kept for the view
-
-std::string utc_now() {
-  char buf[32];
-  const std::time_t t = std::time(nullptr);
-  std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%SZ", std::gmtime(&t));
-  return buf;
-}
 
 int count_initial(const PushStrategy& st) {
   int n = 0;

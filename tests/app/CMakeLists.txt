@@ -5,6 +5,7 @@ add_test(NAME cli.end_to_end
 
 # The command socket through real sockets on an ephemeral port (in-process server).
 add_executable(pushbench_server_tests server_test.cpp)
+target_compile_definitions(pushbench_server_tests PRIVATE PUSHBENCH_TEST_DATA="${PROJECT_SOURCE_DIR}/tests/data")
 target_link_libraries(pushbench_server_tests PRIVATE pushbench_server Boost::headers nlohmann_json::nlohmann_json
   GTest::gtest_main)
 # The load test asserts the control loop's deadlines: it runs alone, not beside other suites.

@@ -19,6 +19,7 @@
 #include "engine/strategy/strategy.h"
 #include "tests/app/http_client.h"
 #include "tests/app/ws_client.h"
+#include "tests/test_util.h"
 
 namespace pushbench::app {
 namespace {
@@ -35,13 +36,7 @@ Resp request(int port, const std::string& method, const std::string& target,
 
 json body_json(const Resp& r) { return json::parse(r.body, nullptr, false); }
 
-fs::path temp_dir(const std::string& name) {
-  const fs::path d =
-      fs::temp_directory_path() / ("pushbench-server-" + name + "-" + std::to_string(::getpid()));
-  fs::remove_all(d);
-  fs::create_directories(d);
-  return d;
-}
+fs::path temp_dir(const std::string& name) { return test::fresh_temp_dir("server-" + name); }
 
 /// A running `serve` on an ephemeral port with the L-shape and no strategy.
 struct Served {
