@@ -174,19 +174,19 @@ Canvas draw_workbench(const SceneView& v, const ViewStyle& st) {
     c.line(m(X.transform(sv.p)), m(X.transform(sv.p_plus_r)), kPush.with_alpha(70), ui);
     c.line(m(X.transform(sv.p)), m(X.transform(sv.p_plus_s)), kObjectTrack.with_alpha(90), ui);
   }
+  if (n.has_circle) draw_dashed_circle(c, m, n.circle_centre, n.circle_radius, kCircle, 2.0 * ui);
+  draw_object(c, m, v.object_outline, v.object_marker, ui);
+  draw_robot(c, m, v.X_WR, v.robot_radius, v.robot_marker, ui);
   // The samples the regression chose for this push, strong, sized by their weights: why the
-  // robot pushes where it does.
+  // robot pushes where it does. On top of the robot: they start where it stands.
   for (const ChosenSample& cs : v.chosen) {
     const Pose2& X = v.object_marker.X_WM;
     const double w = std::clamp(cs.weight, 0.0, 1.0);
     const Px p = m(X.transform(cs.sample.p));
     c.arrow(p, m(X.transform(cs.sample.p_plus_r)), kChosen, (1.5 + 3.0 * w) * ui, 8.0 * ui);
     c.line(p, m(X.transform(cs.sample.p_plus_s)), kObjectTrack, (1.0 + 2.0 * w) * ui);
-    c.disc(p, (3.0 + 6.0 * w) * ui, kChosen.with_alpha(200), kInk, ui);
+    c.disc(p, (3.0 + 6.0 * w) * ui, kChosen.with_alpha(150), kChosen, ui);
   }
-  if (n.has_circle) draw_dashed_circle(c, m, n.circle_centre, n.circle_radius, kCircle, 2.0 * ui);
-  draw_object(c, m, v.object_outline, v.object_marker, ui);
-  draw_robot(c, m, v.X_WR, v.robot_radius, v.robot_marker, ui);
   if (n.has_push) c.arrow(m(n.push_from), m(n.push_to), kPush, 2.5 * ui, 10.0 * ui);
 
   if (st.scale_bar) draw_scale_bar(c, m, {m({-h.x, -h.y}).x + 12.0 * ui, m({-h.x, -h.y}).y - 16.0 * ui}, ui);
