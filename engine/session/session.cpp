@@ -170,7 +170,22 @@ void Session::run() {
     }
     // Idle: the table goes on (the camera keeps tracking, the object settles), robot stopped.
     rig_->command(0.0, 0.0);
-    rig_->tick();
+    try {
+      rig_->tick();
+    } catch (const JobStopped&) {
+    } catch (const std::exception& e) {
+      // The engine thread must go on serving (stop, reset) whatever one tick did.
+      if (!idle_failed_)
+        event("error", std::string("idle tick failed (reset the table): ") + e.what());
+      idle_failed_ = true;
+      std::unique_lock lk(q_mu_);
+      q_cv_.wait_for(lk, std::chrono::milliseconds(100),
+                     [&] { return !queue_.empty() || shutdown_; });
+      lk.unlock();
+      handle_commands();
+      continue;
+    }
+    idle_failed_ = false;
   }
   rig_->command(0.0, 0.0);
   // Answer what is still queued.

@@ -149,6 +149,7 @@ class Session {
   std::vector<int> curve_samples_;
   bool stop_requested_ = false;
   bool batch_ = false;  // inside run_job
+  bool idle_failed_ = false;  // the last idle tick threw (logged once)
 
   // Pacing.
   using Clock = std::chrono::steady_clock;
