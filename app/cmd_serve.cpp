@@ -127,7 +127,7 @@ int run_serve(const ServeOptions& o) {
                           uint64_t seed) { return make_rig(tracker, scene, object, start, seed); };
   cfg.view.width = o.width;
   cfg.view.height = o.height;
-  cfg.view.fps = o.fps > 0 ? o.fps : 30.0;
+  cfg.view.fps = o.fps;  // 0: the camera rate (the control rate), from the scene
   cfg.view.jpeg_quality = o.jpeg_quality;
   cfg.view.backend = backend_of(o.gl);
   cfg.view.panels = !o.no_panels;
@@ -187,7 +187,7 @@ void register_serve(CLI::App& app, Action& action) {
   c->add_option("--seed", o->seed, "Random seed")->capture_default_str();
   c->add_option("--width", o->width, "Streamed view width (px)")->capture_default_str();
   c->add_option("--height", o->height, "Streamed view height (px)")->capture_default_str();
-  c->add_option("--fps", o->fps, "Frames per second of the view (0 = the camera rate, 30)")
+  c->add_option("--fps", o->fps, "Frames per second of the view (0 = the scene camera's rate)")
       ->capture_default_str();
   c->add_option("--jpeg-quality", o->jpeg_quality, "JPEG quality of streamed frames")
       ->capture_default_str();

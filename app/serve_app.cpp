@@ -72,6 +72,7 @@ ServeApp::ServeApp(ServeConfig config) : cfg_(std::move(config)) {
   if (cfg_.server.router.files.empty())
     cfg_.server.router.files = web_files((fs::path(asset_dir()) / "web").string());
   session_ = std::make_unique<Session>(cfg_.session);
+  if (!(cfg_.view.fps > 0)) cfg_.view.fps = 1.0 / session_->state().period;  // the camera rate
   workbench_ = std::make_unique<Workbench>(*session_, hub_, cfg_.view);
   backend_ = std::make_unique<Backend>(*this);
   server_ = std::make_unique<Server>(cfg_.server, *backend_, hub_);

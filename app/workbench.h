@@ -24,7 +24,7 @@ namespace pushbench::app {
 
 struct WorkbenchOptions {
   int width = 1280, height = 720;  // px of the streamed view
-  double fps = 30.0;               // frames per wall second (the camera rate)
+  double fps = 30.0;               // frames per wall second (ServeApp: 0 = the camera rate)
   int jpeg_quality = 80;
   render::GlBackend backend = render::GlBackend::kOsMesa;
   std::vector<std::string> objects, scenes;  // for the pickers
