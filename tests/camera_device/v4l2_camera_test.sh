@@ -65,11 +65,15 @@ run output_node 60 "$PB" track --camera \$out --frames 1
 run radio 60 "$PB" track --camera /dev/radio0 --frames 1
 # the webcam input has fixed sizes (320x180 .. 3840x2160), none of them 960x720
 run webcam 120 "$PB" track --camera \$cap --calibration sim.json --ids 0,1,2 --frames 5
-# the camera fails while streaming (vivid's fatal streaming error: every VIDIOC_DQBUF fails)
-# (injected every 2 s: an error before the reader starts streaming is cleared by its STREAMON)
-run failing 120 "$PB" track --camera \$cap &
+# the camera fails while streaming (vivid's fatal streaming error: every VIDIOC_DQBUF fails).
+# The fault comes once the stream runs, whatever the machine's speed: after the reader has
+# written three frames (--json writes a line per frame, flushed); a fault before its first frame
+# would end the run as "no frames could be read", one before STREAMON would be cleared by it.
+# It is injected again every 2 s in case one was lost.
+run failing 120 "$PB" track --camera \$cap --json &
 reader=\$!
-while kill -0 \$reader 2> /dev/null; do sleep 2; v4l2-ctl -d \$cap -c inject_fatal_streaming_error=1 2> /dev/null; done
+while kill -0 \$reader 2> /dev/null && [ "\$(cat failing.out 2> /dev/null | wc -l)" -lt 3 ]; do sleep 0.1; done
+while kill -0 \$reader 2> /dev/null; do v4l2-ctl -d \$cap -c inject_fatal_streaming_error=1 2> /dev/null; sleep 2; done
 wait
 exit 0
 EOF
@@ -89,7 +93,7 @@ check "a camera without the calibrated size (exit 2)" code webcam 2
 check "  ... and says so" shows "$W/webcam.err" 'sim.json: calibrated for 960x720 px, the frames are [0-9]+x[0-9]+ \(the camera does not give the calibrated size\)'
 check "the device run ends well (exit 0)" code device 0
 check "a camera failing mid-stream fails the job (exit 1)" code failing 1
-check "  ... and says so" shows "$W/failing.err" '/dev/video0: the camera stopped delivering frames after [0-9]+ frames?'
+check "  ... and says so, after the frames it read" shows "$W/failing.err" '/dev/video0: the camera stopped delivering frames after ([3-9]|[1-9][0-9]+) frames'
 
 # Every fresh pose from the device must be one the file gives, within 1 mm (robot and object),
 # and the device must have shown most of the frames fed (every 4th of the clip's, 72): 50.
