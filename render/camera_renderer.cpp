@@ -217,11 +217,9 @@ bool SimCamera::grab(double now, GrayImage& out) {
   if (!got) return false;
   if (use_regions_ && !regions_.empty()) {
     renderer_.render_regions(last_.view, last_.time, out, last_.occluders, regions_);
-    ++region_renders_;
     frame_whole_ = false;
   } else {
     renderer_.render(last_.view, last_.time, out, last_.occluders);
-    ++full_renders_;
     frame_whole_ = true;
   }
   return true;
@@ -230,7 +228,6 @@ bool SimCamera::grab(double now, GrayImage& out) {
 void SimCamera::complete(GrayImage& frame) {
   if (frame_whole_) return;
   renderer_.render(last_.view, last_.time, frame, last_.occluders);
-  ++full_renders_;
   frame_whole_ = true;
 }
 

@@ -66,8 +66,6 @@ class SimCamera final : public FrameSource {
   void complete(GrayImage& frame) override;
   /// Render only the regions the tracker asks for (default), or always whole frames.
   void set_render_regions(bool on) { use_regions_ = on; }
-  long full_renders() const { return full_renders_; }
-  long region_renders() const { return region_renders_; }
   void set_goal(Vec2 goal) { goal_ = goal; }
   /// Hides everything under `polygon` (W) until simulated time `until` (s): an occlusion.
   void occlude(Polygon polygon, double until) { occluders_.push_back({std::move(polygon), until}); }
@@ -88,7 +86,6 @@ class SimCamera final : public FrameSource {
   bool use_regions_ = true;
   Exposure last_{0.0, {}, {}};
   bool frame_whole_ = false;
-  long full_renders_ = 0, region_renders_ = 0;
 };
 
 /// A rig whose poses come from AprilTag detections on simulated camera frames, with the

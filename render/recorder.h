@@ -25,7 +25,6 @@ struct RecorderOptions {
   double speed = 1.0;       // simulated seconds per video second (time-lapse above 1)
   ViewStyle style;
   GlBackend backend = GlBackend::kOsMesa;
-  bool active() const { return !frames_dir.empty() || !video.empty(); }
 };
 
 class FrameRecorder {

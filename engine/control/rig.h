@@ -51,7 +51,6 @@ class Rig {
 
   double time() const { return world_->time(); }       // simulated s
   double period() const { return period_; }            // control period (s)
-  int latency_ticks() const { return latency_ticks_; }  // reports lag this many ticks
   /// Robot travel (m) and rotation (rad) commanded over the last latency window: what the
   /// tracked pose has not shown yet.
   double pending_travel() const;

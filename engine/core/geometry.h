@@ -56,8 +56,6 @@ struct Pose2 {
 
   /// Maps a point given in B to A.
   Vec2 transform(Vec2 q_B) const { return p + rotate(q_B, theta); }
-  /// Maps a vector given in B to A (rotation only).
-  Vec2 rotate_vec(Vec2 v_B) const { return rotate(v_B, theta); }
   /// Maps a point given in A to B.
   Vec2 inverse_transform(Vec2 q_A) const { return rotate(q_A - p, -theta); }
   /// X_AC = X_AB * X_BC.

@@ -245,10 +245,6 @@ void World::set_object_velocity(Vec2 v_W, double w) {
   impl_->obj->SetLinearVelocity(to_b2(v_W));
   impl_->obj->SetAngularVelocity(static_cast<float>(w));
 }
-void World::apply_object_force(Vec2 f_W, Vec2 at_W) {
-  impl_->obj->ApplyForce(b2Vec2(static_cast<float>(f_W.x * kScale), static_cast<float>(f_W.y * kScale)),
-                         to_b2(at_W), true);
-}
 void World::apply_object_torque(double torque) {
   impl_->obj->ApplyTorque(static_cast<float>(torque * kScale * kScale), true);
 }

@@ -51,9 +51,8 @@ class World {
   Vec2 object_velocity() const;      // of the centre of mass (m/s)
   double object_angular_velocity() const;  // rad/s
 
-  /// Test hooks: set the object's twist; apply a force (N) at a point or a torque (N m).
+  /// Test hooks: set the object's twist; apply a torque (N m).
   void set_object_velocity(Vec2 v_W, double w);
-  void apply_object_force(Vec2 f_W, Vec2 at_W);
   void apply_object_torque(double torque);
   /// Moves a body without simulating (resets its velocity).
   void teleport_robot(const Pose2& X_WR);

@@ -50,11 +50,6 @@ Vec2 CameraModel::project_undistorted(Vec2 p_W) const { return map_point(H, p_W)
 
 Vec2 CameraModel::unproject(Vec2 px) const { return map_point(inverse(H), undistort(px)); }
 
-double CameraModel::metres_per_pixel(Vec2 p_W) const {
-  const Vec2 a = project(p_W), b = project(p_W + Vec2{0.01, 0.0});
-  return 0.01 / std::max(1e-9, pushbench::norm(b - a));
-}
-
 CameraModel ceiling_camera(const CameraDef& c) {
   CameraModel m;
   m.width = c.width;

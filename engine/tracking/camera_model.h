@@ -27,8 +27,6 @@ struct CameraModel {
   /// Undistorted <-> distorted pixel.
   Vec2 distort(Vec2 px) const;
   Vec2 undistort(Vec2 px) const;
-  /// Metres per pixel on the table near `p_W`.
-  double metres_per_pixel(Vec2 p_W) const;
 };
 
 /// The exact model of the simulated ceiling camera: straight down from `camera.height_m` above
