@@ -20,6 +20,8 @@ Vec2 parse_vec2(const std::string& text, const std::string& flag) {
   throw InputError(flag + ": expected two numbers 'x,y' in metres, got '" + text + "'");
 }
 
-nlohmann::json pose_json(const Pose2& X) { return {{"x", X.p.x}, {"y", X.p.y}, {"theta", X.theta}}; }
+nlohmann::json pose_json(const Pose2& X) {
+  return {{"x", X.p.x}, {"y", X.p.y}, {"theta", X.theta}};
+}
 
 }  // namespace pushbench::app

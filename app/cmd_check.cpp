@@ -29,14 +29,16 @@ int run_check(const CheckOptions& o) {
   nlohmann::json out = nlohmann::json::array();
   bool all_ok = true;
   for (const auto& f : o.files) {
-    nlohmann::json entry = {{"file", f}, {"kind", ""}, {"valid", false}, {"problems", nlohmann::json::array()}};
+    nlohmann::json entry = {
+        {"file", f}, {"kind", ""}, {"valid", false}, {"problems", nlohmann::json::array()}};
     std::vector<Problem> problems;
     std::string name;
     try {
       const std::string text = read_text_file(f);
       std::string kind = kind_of(text);
       if (kind == "unknown") {
-        problems.push_back({f, "", "neither an object (needs \"outline\") nor a scene (needs \"table\")"});
+        problems.push_back(
+            {f, "", "neither an object (needs \"outline\") nor a scene (needs \"table\")"});
       } else if (kind == "scene") {
         name = parse_scene(text, f).name;
       } else {
@@ -47,12 +49,14 @@ int run_check(const CheckOptions& o) {
     } catch (const InputError& e) {
       problems = e.problems().empty() ? std::vector<Problem>{{f, "", e.what()}} : e.problems();
     }
-    for (const auto& p : problems) entry["problems"].push_back({{"field", p.field}, {"reason", p.reason}});
+    for (const auto& p : problems)
+      entry["problems"].push_back({{"field", p.field}, {"reason", p.reason}});
     entry["valid"] = problems.empty();
     all_ok = all_ok && problems.empty();
     if (!o.json) {
       if (problems.empty())
-        std::printf("ok      %s (%s '%s')\n", f.c_str(), entry["kind"].get<std::string>().c_str(), name.c_str());
+        std::printf("ok      %s (%s '%s')\n", f.c_str(), entry["kind"].get<std::string>().c_str(),
+                    name.c_str());
       for (const auto& p : problems) std::printf("INVALID %s\n", p.to_string().c_str());
     }
     out.push_back(entry);
@@ -64,8 +68,9 @@ int run_check(const CheckOptions& o) {
 
 void register_check(CLI::App& app, Action& action) {
   auto o = std::make_shared<CheckOptions>();
-  CLI::App* c = app.add_subcommand("check", "Validate object and scene files; print each problem "
-                                            "with file, field and reason. Exit 0 if all valid, else 2.");
+  CLI::App* c = app.add_subcommand("check",
+                                   "Validate object and scene files; print each problem "
+                                   "with file, field and reason. Exit 0 if all valid, else 2.");
   c->add_option("files", o->files, "Object or scene JSON files")->required();
   c->add_flag("--json", o->json, "Print one JSON object instead of text");
   c->callback([o, &action] { action = [o] { return run_check(*o); }; });

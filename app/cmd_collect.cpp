@@ -64,9 +64,11 @@ int run_collect(const CollectOptions& o) {
     if (!final && now - last_print < std::chrono::milliseconds(tty ? 200 : 2000)) return;
     last_print = now;
     const double wall = std::chrono::duration<double>(now - wall0).count();
-    std::fprintf(stderr, "%scollect: samples %d/%d + %d supplemental, queries %d (%d in a row), sim %.0f s, %.0f pushes/s%s",
-                 tty ? "\r" : "", p.initial, o.samples, p.supplemental, p.queries, p.in_a_row, p.sim_time,
-                 wall > 0 ? p.pushes / wall : 0.0, tty && !final ? "   " : "\n");
+    std::fprintf(stderr,
+                 "%scollect: samples %d/%d + %d supplemental, queries %d (%d in a row), sim %.0f "
+                 "s, %.0f pushes/s%s",
+                 tty ? "\r" : "", p.initial, o.samples, p.supplemental, p.queries, p.in_a_row,
+                 p.sim_time, wall > 0 ? p.pushes / wall : 0.0, tty && !final ? "   " : "\n");
   };
   const CollectResult res = collect_strategy(
       rig, regression, params, rng,
@@ -76,7 +78,8 @@ int run_collect(const CollectOptions& o) {
       },
       [&](const CollectProgress& p) { progress(p, false); });
   progress(res.progress, true);
-  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+  const double wall =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
   add_collection_summary(strategy.meta, res);
   save_strategy(strategy, o.out);
   rig.set_tick_observer(nullptr);
@@ -104,14 +107,15 @@ int run_collect(const CollectOptions& o) {
                      .dump(2)
               << "\n";
   } else {
-    std::printf("wrote %s: %zu samples (%d initial, %d supplemental) for '%s', seed %llu\n", o.out.c_str(),
-                strategy.samples.size(), res.progress.initial, res.progress.supplemental, setup.object.name.c_str(),
+    std::printf("wrote %s: %zu samples (%d initial, %d supplemental) for '%s', seed %llu\n",
+                o.out.c_str(), strategy.samples.size(), res.progress.initial,
+                res.progress.supplemental, setup.object.name.c_str(),
                 static_cast<unsigned long long>(o.seed));
     std::printf("simulated collection time %.1f min (%d pushes, %d boundary resets), wall %.2f s\n",
                 res.progress.sim_time / 60.0, res.progress.pushes, res.boundary_resets, wall);
     if (o.evaluate)
-      std::printf("evaluation: %d queries, last %d: %d succeeded%s\n", res.progress.queries, last_n, last_ok,
-                  res.converged ? " (converged)" : " (did NOT converge)");
+      std::printf("evaluation: %d queries, last %d: %d succeeded%s\n", res.progress.queries, last_n,
+                  last_ok, res.converged ? " (converged)" : " (did NOT converge)");
   }
   return ok ? kOk : kJobFailed;
 }
@@ -119,20 +123,29 @@ int run_collect(const CollectOptions& o) {
 
 void register_collect(CLI::App& app, Action& action) {
   auto o = std::make_shared<CollectOptions>();
-  CLI::App* c = app.add_subcommand("collect", "Collect a pushing strategy: random pushes (paper Algorithm 1), "
-                                              "optionally evaluated on random goal queries.");
+  CLI::App* c = app.add_subcommand("collect",
+                                   "Collect a pushing strategy: random pushes (paper Algorithm 1), "
+                                   "optionally evaluated on random goal queries.");
   c->add_option("--scene", o->scene, "Scene asset name or path")->capture_default_str();
   c->add_option("--object", o->object, "Object asset name or path")->required();
   c->add_option("--start", o->start, "Named start pose of the scene");
-  c->add_option("--samples", o->samples, "Initial samples K (pushes that moved the object)")->capture_default_str();
-  c->add_flag("--evaluate", o->evaluate, "Then solve random goal queries, adding supplemental samples, "
-                                         "until --consecutive successes in a row");
-  c->add_option("--consecutive", o->consecutive, "Successes in a row that end the evaluation")->capture_default_str();
-  c->add_option("--max-queries", o->max_queries, "Give up evaluating after this many queries")->capture_default_str();
+  c->add_option("--samples", o->samples, "Initial samples K (pushes that moved the object)")
+      ->capture_default_str();
+  c->add_flag("--evaluate", o->evaluate,
+              "Then solve random goal queries, adding supplemental samples, "
+              "until --consecutive successes in a row");
+  c->add_option("--consecutive", o->consecutive, "Successes in a row that end the evaluation")
+      ->capture_default_str();
+  c->add_option("--max-queries", o->max_queries, "Give up evaluating after this many queries")
+      ->capture_default_str();
   c->add_option("--seed", o->seed, "Random seed")->capture_default_str();
-  c->add_option("--out", o->out, "Strategy CSV to write (appended per sample, then saved atomically)")->required();
+  c->add_option("--out", o->out,
+                "Strategy CSV to write (appended per sample, then saved atomically)")
+      ->required();
   c->add_flag("--no-sync", o->no_sync, "Do not fsync after each sample (faster in simulation)");
-  c->add_option("--tracker", o->tracker, "truth | camera (AprilTag on simulated ceiling-camera frames)")->capture_default_str();
+  c->add_option("--tracker", o->tracker,
+                "truth | camera (AprilTag on simulated ceiling-camera frames)")
+      ->capture_default_str();
   add_render_flags(c, o->render);
   c->add_flag("--json", o->json, "Print one JSON object instead of text");
   c->callback([o, &action] { action = [o] { return run_collect(*o); }; });

@@ -39,7 +39,8 @@ int run_deliver(const DeliverOptions& o) {
   if (o.k < 1 || o.k > 15) throw InputError("--k: must be in [1, 15]");
   if (!(o.kernel_width > 0.0)) throw InputError("--kw: must be positive (m)");
   if (!(o.time_limit > 0.0)) throw InputError("--time-limit: must be positive (s)");
-  if (!(o.offset >= 0.0)) throw InputError("--offset: must be >= 0 (m; 0 = the 90th percentile of the strategy's |s|)");
+  if (!(o.offset >= 0.0))
+    throw InputError("--offset: must be >= 0 (m; 0 = the 90th percentile of the strategy's |s|)");
   check_tracker(o.tracker);
   Setup setup = load_setup(o.scene, o.object);
   const StartPose& start = setup.scene.start_named(o.start);
@@ -53,7 +54,8 @@ int run_deliver(const DeliverOptions& o) {
     if (!warning.empty()) spdlog::warn("{}", warning);
     if (strategy.samples.empty()) throw InputError(o.strategy + ": strategy has no samples");
     if (strategy.meta.count("object") && strategy.meta["object"] != setup.object.name)
-      spdlog::warn("strategy was collected for '{}', delivering '{}'", strategy.meta["object"], setup.object.name);
+      spdlog::warn("strategy was collected for '{}', delivering '{}'", strategy.meta["object"],
+                   setup.object.name);
   }
   // Open the outputs before the run: a bad path or codec fails now, not after minutes.
   render::FrameRecorder recorder(recorder_options(o.render));
@@ -71,19 +73,28 @@ int run_deliver(const DeliverOptions& o) {
   const DeliveryResult r = run_delivery(setup, start, goal, o.seed, job, &recorder);
   for (const std::string& line : recorder.report()) spdlog::info("{}", line);
   if (o.json) {
-    std::cout << nlohmann::json{{"method", o.method},       {"object", setup.object.name},
-                                {"goal", {goal.x, goal.y}}, {"seed", o.seed},
-                                {"outcome", outcome_name(r.outcome)}, {"success", r.success()},
-                                {"time", r.time},            {"pushes", r.pushes},
-                                {"repositions", r.repositions}, {"final_error", r.final_error},
-                                {"robot_path", r.robot_path}, {"object_path", r.object_path}}
+    std::cout << nlohmann::json{{"method", o.method},
+                                {"object", setup.object.name},
+                                {"goal", {goal.x, goal.y}},
+                                {"seed", o.seed},
+                                {"outcome", outcome_name(r.outcome)},
+                                {"success", r.success()},
+                                {"time", r.time},
+                                {"pushes", r.pushes},
+                                {"repositions", r.repositions},
+                                {"final_error", r.final_error},
+                                {"robot_path", r.robot_path},
+                                {"object_path", r.object_path}}
                      .dump(2)
               << "\n";
   } else {
-    std::printf("%s: %s delivered '%s' to (%.3f, %.3f): %s\n", r.success() ? "SUCCESS" : "FAILED", o.method.c_str(),
-                setup.object.name.c_str(), goal.x, goal.y, outcome_name(r.outcome));
-    std::printf("time %.1f s, %d pushes, %d re-positionings, final error %.1f mm, paths robot %.2f m object %.2f m\n",
-                r.time, r.pushes, r.repositions, r.final_error * 1000, r.robot_path, r.object_path);
+    std::printf("%s: %s delivered '%s' to (%.3f, %.3f): %s\n", r.success() ? "SUCCESS" : "FAILED",
+                o.method.c_str(), setup.object.name.c_str(), goal.x, goal.y,
+                outcome_name(r.outcome));
+    std::printf(
+        "time %.1f s, %d pushes, %d re-positionings, final error %.1f mm, paths robot %.2f m "
+        "object %.2f m\n",
+        r.time, r.pushes, r.repositions, r.final_error * 1000, r.robot_path, r.object_path);
   }
   return r.success() ? kOk : kJobFailed;
 }
@@ -91,25 +102,33 @@ int run_deliver(const DeliverOptions& o) {
 
 void register_deliver(CLI::App& app, Action& action) {
   auto o = std::make_shared<DeliverOptions>();
-  CLI::App* c = app.add_subcommand("deliver", "Deliver the object to a goal with a learned strategy "
-                                              "(paper Algorithm 2) or the dipole-field baseline.");
+  CLI::App* c = app.add_subcommand("deliver",
+                                   "Deliver the object to a goal with a learned strategy "
+                                   "(paper Algorithm 2) or the dipole-field baseline.");
   c->add_option("--scene", o->scene, "Scene asset name or path")->capture_default_str();
   c->add_option("--object", o->object, "Object asset name or path")->required();
-  c->add_option("--strategy", o->strategy, "Strategy CSV (from collect); required for --method learned");
+  c->add_option("--strategy", o->strategy,
+                "Strategy CSV (from collect); required for --method learned");
   c->add_option("--goal", o->goal, "Goal x,y in the table frame (m); default: the scene's goal");
   c->add_option("--method", o->method, "learned | dipole")->capture_default_str();
   c->add_option("--start", o->start, "Named start pose of the scene (e.g. A..F in fig10)");
   c->add_option("--seed", o->seed, "Random seed")->capture_default_str();
   c->add_option("--k", o->k, "Neighbours of the kernel regression")->capture_default_str();
   c->add_option("--kw", o->kernel_width, "Kernel width Kw (m)")->capture_default_str();
-  c->add_option("--offset", o->offset,
-                "Length of the query displacement s (m); 0 = the 90th percentile of the strategy's |s|")
+  c->add_option(
+       "--offset", o->offset,
+       "Length of the query displacement s (m); 0 = the 90th percentile of the strategy's |s|")
       ->capture_default_str();
-  c->add_option("--time-limit", o->time_limit, "Fail after this much simulated time (s)")->capture_default_str();
+  c->add_option("--time-limit", o->time_limit, "Fail after this much simulated time (s)")
+      ->capture_default_str();
   c->add_flag("--json", o->json, "Print one JSON object instead of text");
-  c->add_option("--tracker", o->tracker, "truth | camera (AprilTag on simulated ceiling-camera frames)")->capture_default_str();
-  c->add_option("--camera-video", o->camera_video, "With --tracker camera: record the camera's frames (.mp4/.avi)");
-  c->add_option("--track-log", o->track_log, "With --tracker camera: CSV of the tracked poses per frame");
+  c->add_option("--tracker", o->tracker,
+                "truth | camera (AprilTag on simulated ceiling-camera frames)")
+      ->capture_default_str();
+  c->add_option("--camera-video", o->camera_video,
+                "With --tracker camera: record the camera's frames (.mp4/.avi)");
+  c->add_option("--track-log", o->track_log,
+                "With --tracker camera: CSV of the tracked poses per frame");
   add_render_flags(c, o->render);
   c->callback([o, &action] { action = [o] { return run_deliver(*o); }; });
 }

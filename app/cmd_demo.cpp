@@ -45,20 +45,24 @@ int run_demo(const DemoOptions& o) {
   render::Rasterizer raster(backend_of(o.render.gl));
   spdlog::info("seed {}", o.seed);
 
-  const std::string strategy_file = (fs::path(o.strategies) / (setup.object.name + ".csv")).string();
+  const std::string strategy_file =
+      (fs::path(o.strategies) / (setup.object.name + ".csv")).string();
   DeliveryJob learned;
-  learned.samples = load_or_collect(setup.scene, setup.object, strategy_file, true, o.samples, o.seed);
+  learned.samples =
+      load_or_collect(setup.scene, setup.object, strategy_file, true, o.samples, o.seed);
   DeliveryJob dipole;
   dipole.method = "dipole";
 
   const StartPose& start = setup.scene.start;
   const std::vector<Vec2> goals{{0.40, 0.00}, {0.25, 0.35}, {0.20, -0.35}};
   std::vector<render::TrajectoryPanel> panels;
-  std::string md = "# pushbench demo\n\nObject `" + setup.object.name + "` on scene `" + setup.scene.name +
-                   "`, strategy `" + strategy_file + "` (" + std::to_string(learned.samples.size()) +
-                   " samples), seed " + std::to_string(o.seed) + ".\n\n"
-                   "| method | goal (m) | result | time (s) | pushes | re-positionings | final error (mm) |\n"
-                   "|---|---|---|---|---|---|---|\n";
+  std::string md =
+      "# pushbench demo\n\nObject `" + setup.object.name + "` on scene `" + setup.scene.name +
+      "`, strategy `" + strategy_file + "` (" + std::to_string(learned.samples.size()) +
+      " samples), seed " + std::to_string(o.seed) +
+      ".\n\n"
+      "| method | goal (m) | result | time (s) | pushes | re-positionings | final error (mm) |\n"
+      "|---|---|---|---|---|---|---|\n";
   int ok = 0;
   for (const DeliveryJob* job : {&learned, &dipole}) {
     for (size_t g = 0; g < goals.size(); ++g) {
@@ -68,35 +72,46 @@ int run_demo(const DemoOptions& o) {
       DeliveryResult r = run_delivery(setup, start, goals[g], seed, *job, rec);
       ok += r.success();
       const std::string name = job->method == "learned" ? "ours" : "dipole";
-      std::printf("%-7s goal (%.2f, %.2f): %-13s %6.1f s  %3d pushes  %2d re-positionings  error %5.1f mm\n",
-                  name.c_str(), goals[g].x, goals[g].y, outcome_name(r.outcome), r.time, r.pushes, r.repositions,
-                  r.final_error * 1000);
+      std::printf(
+          "%-7s goal (%.2f, %.2f): %-13s %6.1f s  %3d pushes  %2d re-positionings  error %5.1f "
+          "mm\n",
+          name.c_str(), goals[g].x, goals[g].y, outcome_name(r.outcome), r.time, r.pushes,
+          r.repositions, r.final_error * 1000);
       char row[256];
-      std::snprintf(row, sizeof row, "| %s | (%.2f, %.2f) | %s | %.1f | %d | %d | %.1f |\n", name.c_str(), goals[g].x,
-                    goals[g].y, outcome_name(r.outcome), r.time, r.pushes, r.repositions, r.final_error * 1000);
+      std::snprintf(row, sizeof row, "| %s | (%.2f, %.2f) | %s | %.1f | %d | %d | %.1f |\n",
+                    name.c_str(), goals[g].x, goals[g].y, outcome_name(r.outcome), r.time, r.pushes,
+                    r.repositions, r.final_error * 1000);
       md += row;
       char title[64];
-      std::snprintf(title, sizeof title, "%s, goal (%.2f, %.2f)", name.c_str(), goals[g].x, goals[g].y);
+      std::snprintf(title, sizeof title, "%s, goal (%.2f, %.2f)", name.c_str(), goals[g].x,
+                    goals[g].y);
       panels.push_back({title, r.robot_track, r.object_track, goals[g], r.success()});
     }
   }
   std::vector<std::string> wrote;
   const render::FigureStyle fig{6.0, 5.0, 150.0};
   const std::string fig_strategy = (fs::path(o.out) / "demo-strategy.png").string();
-  write_png(fig_strategy, raster.draw(render::figure_strategy(learned.samples, setup.object, fig)), fig.dpi);
+  write_png(fig_strategy, raster.draw(render::figure_strategy(learned.samples, setup.object, fig)),
+            fig.dpi);
   wrote.push_back(fig_strategy + "  (Fig. 7: the strategy)");
   const render::FigureStyle fig8{9.0, 6.0, 150.0};
   const std::string fig_traj = (fs::path(o.out) / "demo-trajectories.png").string();
-  write_png(fig_traj, raster.draw(render::figure_trajectories(panels, setup.scene.table_size, 0.022, fig8)), fig8.dpi);
+  write_png(fig_traj,
+            raster.draw(render::figure_trajectories(panels, setup.scene.table_size, 0.022, fig8)),
+            fig8.dpi);
   wrote.push_back(fig_traj + "  (Fig. 8: robot and object paths)");
-  for (const std::string& line : recorder.report()) wrote.push_back(line.rfind("wrote ", 0) == 0 ? line.substr(6) : line);
+  for (const std::string& line : recorder.report())
+    wrote.push_back(line.rfind("wrote ", 0) == 0 ? line.substr(6) : line);
   const std::string summary = (fs::path(o.out) / "demo.md").string();
-  md += "\nFiles: `demo-strategy.png`, `demo-trajectories.png`, `" + fs::path(recorder.report().back().substr(6)).filename().string() +
+  md += "\nFiles: `demo-strategy.png`, `demo-trajectories.png`, `" +
+        fs::path(recorder.report().back().substr(6)).filename().string() +
         "` (the first learned delivery).\n";
   write_file_atomically(summary, md);
   wrote.push_back(summary + "  (summary)");
-  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
-  std::printf("\n%d of %zu deliveries succeeded; %.0f s wall. Wrote:\n", ok, 2 * goals.size(), wall);
+  const double wall =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+  std::printf("\n%d of %zu deliveries succeeded; %.0f s wall. Wrote:\n", ok, 2 * goals.size(),
+              wall);
   for (const auto& w : wrote) std::printf("  %s\n", w.c_str());
   return kOk;
 }
@@ -106,15 +121,20 @@ int run_demo(const DemoOptions& o) {
 void register_demo(CLI::App& app, Action& action) {
   auto o = std::make_shared<DemoOptions>();
   o->render.speed = 8.0;
-  CLI::App* c = app.add_subcommand("demo", "The main job: learn (or reuse) a strategy, deliver to three goals with "
-                                           "ours and the dipole, write figures, a video and a summary.");
+  CLI::App* c =
+      app.add_subcommand("demo",
+                         "The main job: learn (or reuse) a strategy, deliver to three goals with "
+                         "ours and the dipole, write figures, a video and a summary.");
   c->add_option("--scene", o->scene, "Scene asset name or path")->capture_default_str();
   c->add_option("--object", o->object, "Object asset name or path")->capture_default_str();
   c->add_option("--out", o->out, "Output directory")->capture_default_str();
-  c->add_option("--strategies", o->strategies, "Where the strategy is reused from or saved")->capture_default_str();
+  c->add_option("--strategies", o->strategies, "Where the strategy is reused from or saved")
+      ->capture_default_str();
   c->add_option("--seed", o->seed, "Random seed")->capture_default_str();
-  c->add_option("--samples", o->samples, "Initial samples when the strategy must be collected")->capture_default_str();
-  c->add_option("--speed", o->render.speed, "Video time-lapse: simulated s per video s")->capture_default_str();
+  c->add_option("--samples", o->samples, "Initial samples when the strategy must be collected")
+      ->capture_default_str();
+  c->add_option("--speed", o->render.speed, "Video time-lapse: simulated s per video s")
+      ->capture_default_str();
   c->add_option("--codec", o->render.codec, "Video fourcc instead of H.264");
   c->add_option("--gl", o->render.gl, "Off-screen GL backend: osmesa | egl");
   c->callback([o, &action] { action = [o] { return run_demo(*o); }; });

@@ -26,8 +26,8 @@ namespace fs = std::filesystem;
 namespace pushbench::app {
 
 namespace {
-const std::vector<std::string> kPaperObjects = {"irregular", "irregular-corner", "L-shape",
-                                                "wire-cutter", "scissors", "snake-shape"};
+const std::vector<std::string> kPaperObjects = {"irregular",   "irregular-corner", "L-shape",
+                                                "wire-cutter", "scissors",         "snake-shape"};
 
 struct ExperimentOptions {
   std::string scene = "fig10";
@@ -69,18 +69,21 @@ int threads_of(const ExperimentOptions& o) {
 }
 
 /// Loads DIR/NAME.csv, or collects it (with --evaluate) and saves it there.
-std::vector<PushSample> strategy_for(const ExperimentOptions& o, const SceneDef& scene, const ObjectDef& object,
-                                     const std::string& file, bool evaluate, int samples) {
+std::vector<PushSample> strategy_for(const ExperimentOptions& o, const SceneDef& scene,
+                                     const ObjectDef& object, const std::string& file,
+                                     bool evaluate, int samples) {
   return load_or_collect(scene, object, file, evaluate, samples, o.seed);
 }
 
-ExperimentContext make_context(const ExperimentOptions& o, bool evaluate, const std::string& suffix, int samples) {
+ExperimentContext make_context(const ExperimentOptions& o, bool evaluate, const std::string& suffix,
+                               int samples) {
   ExperimentContext ctx;
   if (o.k < 1 || o.k > 15) throw InputError("--k: must be in [1, 15]");
   if (!(o.kernel_width > 0.0)) throw InputError("--kw: must be positive (m)");
   ctx.delivery.regression.k = o.k;
   ctx.delivery.regression.kernel_width = o.kernel_width;
-  if (o.offset < 0.0) throw InputError("--offset: must be >= 0 (m; 0 = the 90th percentile of the strategy's |s|)");
+  if (o.offset < 0.0)
+    throw InputError("--offset: must be >= 0 (m; 0 = the 90th percentile of the strategy's |s|)");
   ctx.delivery.offset = o.offset;
   ctx.scene = load_scene(resolve_asset(o.scene, "scenes"));
   ctx.threads = threads_of(o);
@@ -98,7 +101,8 @@ ExperimentContext make_context(const ExperimentOptions& o, bool evaluate, const 
     for (size_t i; (i = next.fetch_add(1)) < names.size();) {
       try {
         const ObjectDef& obj = ctx.objects.at(names[i]);
-        auto samples_of = strategy_for(o, ctx.scene, obj, o.strategies + "/" + obj.name + suffix + ".csv", evaluate, samples);
+        auto samples_of = strategy_for(
+            o, ctx.scene, obj, o.strategies + "/" + obj.name + suffix + ".csv", evaluate, samples);
         std::lock_guard<std::mutex> lock(mu);
         ctx.strategies[names[i]] = std::move(samples_of);
       } catch (...) {
@@ -120,25 +124,29 @@ void add_outputs(ExperimentContext& ctx, const ExperimentOptions& o) {
   check_tracker(o.tracker);
   if (o.tracker != "truth") {
     const std::string tracker = o.tracker;
-    ctx.make_rig = [tracker](const SceneDef& s, const ObjectDef& obj, const StartPose& st, uint64_t seed) {
-      return make_rig(tracker, s, obj, st, seed);
-    };
+    ctx.make_rig = [tracker](const SceneDef& s, const ObjectDef& obj, const StartPose& st,
+                             uint64_t seed) { return make_rig(tracker, s, obj, st, seed); };
   }
 }
 
 std::function<void(int, int, const TrialOutcome&)> progress_printer() {
-  auto t0 = std::make_shared<std::chrono::steady_clock::time_point>(std::chrono::steady_clock::now());
+  auto t0 =
+      std::make_shared<std::chrono::steady_clock::time_point>(std::chrono::steady_clock::now());
   return [t0](int done, int total, const TrialOutcome& t) {
-    const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - *t0).count();
-    std::fprintf(stderr, "trial %d/%d  %s %s %s #%d: %s in %.0f s (wall %.0f s)\n", done, total, t.spec.object.c_str(),
-                 t.spec.start.c_str(), t.spec.method.c_str(), t.spec.trial, outcome_name(t.result.outcome),
-                 t.result.time, wall);
+    const double wall =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - *t0).count();
+    std::fprintf(stderr, "trial %d/%d  %s %s %s #%d: %s in %.0f s (wall %.0f s)\n", done, total,
+                 t.spec.object.c_str(), t.spec.start.c_str(), t.spec.method.c_str(), t.spec.trial,
+                 outcome_name(t.result.outcome), t.result.time, wall);
   };
 }
 
 void write_results(const std::string& prefix, const std::string& kind, const ExperimentOptions& o,
                    const std::vector<TrialOutcome>& trials, const std::string& command) {
-  nlohmann::json j = {{"kind", kind}, {"scene", o.scene}, {"seed", o.seed}, {"shard", o.shard},
+  nlohmann::json j = {{"kind", kind},
+                      {"scene", o.scene},
+                      {"seed", o.seed},
+                      {"shard", o.shard},
                       {"trials", nlohmann::json::array()}};
   for (const auto& t : trials) j["trials"].push_back(trial_json(t));
   const std::string md = "<!-- " + command + " -->\n" +
@@ -146,11 +154,13 @@ void write_results(const std::string& prefix, const std::string& kind, const Exp
   write_file(prefix + ".json", j.dump(1) + "\n");
   write_file(prefix + ".md", md);
   std::printf("%s", md.c_str());
-  std::printf("wrote %s.json (%zu trials) and %s.md\n", prefix.c_str(), trials.size(), prefix.c_str());
+  std::printf("wrote %s.json (%zu trials) and %s.md\n", prefix.c_str(), trials.size(),
+              prefix.c_str());
 }
 
 std::string command_line(const std::string& kind, const ExperimentOptions& o) {
-  return "pushbench experiment " + kind + " --scene " + o.scene + " --seed " + std::to_string(o.seed) + " --shard " + o.shard;
+  return "pushbench experiment " + kind + " --scene " + o.scene + " --seed " +
+         std::to_string(o.seed) + " --shard " + o.shard;
 }
 
 /// Fingerprint of the scene and object files: an edited scene (its noise stream, say) makes other
@@ -168,9 +178,18 @@ uint64_t input_files_hash(const ExperimentOptions& o) {
 
 /// What makes a sweep's trials what they are; a journal is resumed only under the same.
 nlohmann::json sweep_options(const std::string& kind, const ExperimentOptions& o) {
-  nlohmann::json j = {{"kind", kind},       {"scene", o.scene},     {"objects", o.objects}, {"seed", o.seed},
-                      {"shard", o.shard},   {"methods", o.methods}, {"k", o.k},             {"kw", o.kernel_width},
-                      {"offset", o.offset}, {"tracker", o.tracker}, {"tracks", o.tracks},   {"samples", o.samples},
+  nlohmann::json j = {{"kind", kind},
+                      {"scene", o.scene},
+                      {"objects", o.objects},
+                      {"seed", o.seed},
+                      {"shard", o.shard},
+                      {"methods", o.methods},
+                      {"k", o.k},
+                      {"kw", o.kernel_width},
+                      {"offset", o.offset},
+                      {"tracker", o.tracker},
+                      {"tracks", o.tracks},
+                      {"samples", o.samples},
                       {"input_files", input_files_hash(o)}};
   if (kind == "table") {
     j["starts"] = o.starts;
@@ -184,8 +203,8 @@ nlohmann::json sweep_options(const std::string& kind, const ExperimentOptions& o
 
 /// Runs `specs` with a journal beside the results (PREFIX.partial.jsonl), so that an
 /// interrupted sweep can be resumed; writes the results and then drops the journal.
-void run_journaled(const std::string& kind, const ExperimentOptions& o, const ExperimentContext& ctx,
-                   const std::vector<TrialSpec>& specs) {
+void run_journaled(const std::string& kind, const ExperimentOptions& o,
+                   const ExperimentContext& ctx, const std::vector<TrialSpec>& specs) {
   const std::string prefix = o.out.empty() ? "out/" + kind : o.out;
   if (const fs::path dir = fs::path(prefix).parent_path(); !dir.empty()) {
     std::error_code ec;
@@ -193,13 +212,15 @@ void run_journaled(const std::string& kind, const ExperimentOptions& o, const Ex
   }
   SweepJournal journal(prefix + ".partial.jsonl", sweep_options(kind, o), specs, o.resume);
   if (journal.resumed() > 0)
-    spdlog::info("resuming {}: {} of {} trials were done", journal.path(), journal.resumed(), specs.size());
+    spdlog::info("resuming {}: {} of {} trials were done", journal.path(), journal.resumed(),
+                 specs.size());
   auto progress = progress_printer();
   const int before = journal.resumed();
-  const auto fresh = run_trials(ctx, journal.remaining(), [&](int done, int total, const TrialOutcome& t) {
-    journal.record(t);
-    progress(before + done, before + total, t);
-  });
+  const auto fresh =
+      run_trials(ctx, journal.remaining(), [&](int done, int total, const TrialOutcome& t) {
+        journal.record(t);
+        progress(before + done, before + total, t);
+      });
   write_results(prefix, kind, o, journal.all(fresh), command_line(kind, o));
   journal.remove();
 }
@@ -212,7 +233,8 @@ int run_table(const ExperimentOptions& o) {
   add_outputs(ctx, o);
   for (const auto& s : o.starts) ctx.scene.start_named(s);  // fail early on an unknown start
   for (const auto& m : o.methods)
-    if (m != "learned" && m != "dipole") throw InputError("--methods: 'learned' or 'dipole', got '" + m + "'");
+    if (m != "learned" && m != "dipole")
+      throw InputError("--methods: 'learned' or 'dipole', got '" + m + "'");
   auto specs = table_specs(o.objects, o.starts, o.trials, ctx.scene.goal, o.seed, shard);
   std::erase_if(specs, [&](const TrialSpec& t) {
     return std::find(o.methods.begin(), o.methods.end(), t.method) == o.methods.end();
@@ -244,12 +266,14 @@ int run_merge(const ExperimentOptions& o) {
   ExperimentOptions meta = o;
   for (const auto& f : o.inputs) {
     const ResultsFile r = load_results(f);
-    if (!kind.empty() && r.kind != kind) throw InputError(f + ": kind '" + r.kind + "' differs from '" + kind + "'");
+    if (!kind.empty() && r.kind != kind)
+      throw InputError(f + ": kind '" + r.kind + "' differs from '" + kind + "'");
     kind = r.kind;
     meta.scene = r.scene;
     meta.seed = r.meta.value("seed", meta.seed);
     for (const TrialOutcome& t : r.trials)
-      if (seen.insert({t.spec.object, t.spec.start, t.spec.method, t.spec.trial, t.spec.samples}).second)
+      if (seen.insert({t.spec.object, t.spec.start, t.spec.method, t.spec.trial, t.spec.samples})
+              .second)
         all.push_back(t);
   }
   std::sort(all.begin(), all.end(), [](const TrialOutcome& a, const TrialOutcome& b) {
@@ -257,28 +281,38 @@ int run_merge(const ExperimentOptions& o) {
            std::tie(b.spec.object, b.spec.samples, b.spec.start, b.spec.trial, b.spec.method);
   });
   meta.shard = "merged";
-  write_results(o.out, kind, meta, all, "pushbench experiment merge of " + std::to_string(o.inputs.size()) + " files");
+  write_results(o.out, kind, meta, all,
+                "pushbench experiment merge of " + std::to_string(o.inputs.size()) + " files");
   return kOk;
 }
 
 void common_options(CLI::App* c, ExperimentOptions& o) {
   c->add_option("--scene", o.scene, "Scene asset name or path")->capture_default_str();
-  c->add_option("--objects", o.objects, "Objects (asset names)")->delimiter(',')->capture_default_str();
+  c->add_option("--objects", o.objects, "Objects (asset names)")
+      ->delimiter(',')
+      ->capture_default_str();
   c->add_option("--seed", o.seed, "Base seed; each trial derives its own")->capture_default_str();
   c->add_option("--threads", o.threads, "Worker threads (0 = all cores)")->capture_default_str();
-  c->add_option("--shard", o.shard, "Run only trials with index % n == i, as i/n")->capture_default_str();
-  c->add_option("--strategies", o.strategies, "Directory of strategies (reused if valid, else collected)")
+  c->add_option("--shard", o.shard, "Run only trials with index % n == i, as i/n")
+      ->capture_default_str();
+  c->add_option("--strategies", o.strategies,
+                "Directory of strategies (reused if valid, else collected)")
       ->capture_default_str();
   c->add_option("--out", o.out, "Output prefix: writes PREFIX.json and PREFIX.md");
   c->add_option("--k", o.k, "Neighbours of the kernel regression")->capture_default_str();
   c->add_option("--kw", o.kernel_width, "Kernel width Kw (m)")->capture_default_str();
-  c->add_option("--offset", o.offset,
-                "Length of the query displacement s (m); 0 = the 90th percentile of the strategy's |s|")
+  c->add_option(
+       "--offset", o.offset,
+       "Length of the query displacement s (m); 0 = the 90th percentile of the strategy's |s|")
       ->capture_default_str();
-  c->add_flag("--tracks", o.tracks, "Keep each trial's robot and object tracks in the JSON (for figure trajectories)");
-  c->add_flag("--resume", o.resume, "Continue an interrupted sweep from PREFIX.partial.jsonl, running only the trials "
-                                    "it lacks (the same options are required)");
-  c->add_option("--tracker", o.tracker, "truth | camera (AprilTag on simulated ceiling-camera frames)")->capture_default_str();
+  c->add_flag("--tracks", o.tracks,
+              "Keep each trial's robot and object tracks in the JSON (for figure trajectories)");
+  c->add_flag("--resume", o.resume,
+              "Continue an interrupted sweep from PREFIX.partial.jsonl, running only the trials "
+              "it lacks (the same options are required)");
+  c->add_option("--tracker", o.tracker,
+                "truth | camera (AprilTag on simulated ceiling-camera frames)")
+      ->capture_default_str();
   add_render_flags(c, o.render, true);
 }
 
@@ -286,16 +320,22 @@ void common_options(CLI::App* c, ExperimentOptions& o) {
 
 void register_experiment(CLI::App& app, Action& action) {
   auto o = std::make_shared<ExperimentOptions>();
-  CLI::App* e = app.add_subcommand("experiment", "The paper's experiments: table (Fig. 11), learning (Fig. 9), merge.");
+  CLI::App* e = app.add_subcommand(
+      "experiment", "The paper's experiments: table (Fig. 11), learning (Fig. 9), merge.");
   e->require_subcommand(1);
-  CLI::App* t = e->add_subcommand("table", "Fig. 11: every object x starts x trials, learned vs dipole.");
+  CLI::App* t =
+      e->add_subcommand("table", "Fig. 11: every object x starts x trials, learned vs dipole.");
   common_options(t, *o);
-  t->add_option("--starts", o->starts, "Named starts of the scene")->delimiter(',')->capture_default_str();
+  t->add_option("--starts", o->starts, "Named starts of the scene")
+      ->delimiter(',')
+      ->capture_default_str();
   t->add_option("--trials", o->trials, "Trials per cell")->capture_default_str();
   t->add_option("--methods", o->methods, "Methods to run")->delimiter(',')->capture_default_str();
-  t->add_option("--samples", o->samples, "Initial samples when a strategy must be collected")->capture_default_str();
+  t->add_option("--samples", o->samples, "Initial samples when a strategy must be collected")
+      ->capture_default_str();
   t->callback([o, &action] { action = [o] { return run_table(*o); }; });
-  CLI::App* l = e->add_subcommand("learning", "Fig. 9: success on the same goal queries against the number of samples.");
+  CLI::App* l = e->add_subcommand(
+      "learning", "Fig. 9: success on the same goal queries against the number of samples.");
   common_options(l, *o);
   l->add_option("--counts", o->counts, "Sample counts")->delimiter(',')->capture_default_str();
   l->add_option("--queries", o->queries, "Goal queries per count")->capture_default_str();

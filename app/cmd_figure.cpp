@@ -42,15 +42,18 @@ render::FigureStyle style_of(const FigureOptions& o, double w, double h) {
   render::FigureStyle st{o.width_in > 0 ? o.width_in : w, o.height_in > 0 ? o.height_in : h, o.dpi};
   if (st.width_in < 1.0 || st.height_in < 1.0 || st.width_in > 40.0 || st.height_in > 40.0)
     throw InputError("--width/--height: figures must be 1..40 inches");
-  if (st.width_px() > 16384 || st.height_px() > 16384) throw InputError("--dpi: the figure would exceed 16384 px");
+  if (st.width_px() > 16384 || st.height_px() > 16384)
+    throw InputError("--dpi: the figure would exceed 16384 px");
   return st;
 }
 
 /// Writes a canvas as .png (rasterized, with its DPI) or .svg, atomically; returns the path.
-std::string write_figure(const render::Canvas& c, const FigureOptions& o, const render::FigureStyle& st) {
+std::string write_figure(const render::Canvas& c, const FigureOptions& o,
+                         const render::FigureStyle& st) {
   const std::string path = o.out.empty() ? "out/fig-" + o.kind + ".png" : o.out;
   const std::string ext = fs::path(path).extension().string();
-  if (ext != ".png" && ext != ".svg") throw InputError("--out: '" + path + "' must end in .png or .svg");
+  if (ext != ".png" && ext != ".svg")
+    throw InputError("--out: '" + path + "' must end in .png or .svg");
   if (fs::path(path).has_parent_path()) {
     std::error_code ec;
     fs::create_directories(fs::path(path).parent_path(), ec);
@@ -73,7 +76,8 @@ int run_strategy(const FigureOptions& o) {
   std::string object = o.object;
   if (object.empty()) {
     auto it = s.meta.find("object");
-    if (it == s.meta.end()) throw InputError("--object: required (the strategy does not name its object)");
+    if (it == s.meta.end())
+      throw InputError("--object: required (the strategy does not name its object)");
     object = it->second;
   }
   const ObjectDef obj = load_object(resolve_asset(object, "objects"));
@@ -87,9 +91,14 @@ bool selected(const TrialOutcome& t, const std::vector<std::string>& select) {
     const size_t eq = kv.find('=');
     if (eq == std::string::npos) throw InputError("--select: '" + kv + "' is not key=value");
     const std::string k = kv.substr(0, eq), v = kv.substr(eq + 1);
-    const std::string have = k == "object" ? t.spec.object : k == "start" ? t.spec.start : k == "method" ? t.spec.method
-                             : k == "trial" ? std::to_string(t.spec.trial) : k == "outcome" ? outcome_name(t.result.outcome)
-                             : throw InputError("--select: unknown key '" + k + "' (object, start, method, trial, outcome)");
+    const std::string have = k == "object"   ? t.spec.object
+                             : k == "start"  ? t.spec.start
+                             : k == "method" ? t.spec.method
+                             : k == "trial"  ? std::to_string(t.spec.trial)
+                             : k == "outcome"
+                                 ? outcome_name(t.result.outcome)
+                                 : throw InputError("--select: unknown key '" + k +
+                                                    "' (object, start, method, trial, outcome)");
     if (have != v) return false;
   }
   return true;
@@ -104,9 +113,11 @@ int run_trajectories(const FigureOptions& o) {
     if (t.result.robot_track.empty()) continue;
     ++with_tracks;
     if (!selected(t, o.select) || static_cast<int>(panels.size()) >= o.max_panels) continue;
-    panels.push_back({t.spec.object + " " + t.spec.start + " " + (t.spec.method == "learned" ? "ours" : t.spec.method) +
-                          " #" + std::to_string(t.spec.trial),
-                      t.result.robot_track, t.result.object_track, t.spec.goal, t.result.success()});
+    panels.push_back({t.spec.object + " " + t.spec.start + " " +
+                          (t.spec.method == "learned" ? "ours" : t.spec.method) + " #" +
+                          std::to_string(t.spec.trial),
+                      t.result.robot_track, t.result.object_track, t.spec.goal,
+                      t.result.success()});
   }
   if (with_tracks == 0)
     throw InputError(o.trials + ": no trial has tracks (run the experiment with --tracks)");
@@ -119,7 +130,8 @@ int run_trajectories(const FigureOptions& o) {
 
 int run_learning(const FigureOptions& o) {
   const ResultsFile r = load_results(o.results);
-  if (r.kind != "learning") throw InputError(o.results + ": a '" + r.kind + "' result, not 'learning'");
+  if (r.kind != "learning")
+    throw InputError(o.results + ": a '" + r.kind + "' result, not 'learning'");
   std::map<std::string, std::map<int, std::pair<int, int>>> tally;  // object -> samples -> (ok, n)
   for (const TrialOutcome& t : r.trials) {
     auto& c = tally[t.spec.object][t.spec.samples];
@@ -193,8 +205,8 @@ int run_table(const FigureOptions& o) {
   const auto st = style_of(o, 12.0, 3.2);
   int ok = 0;
   for (const auto& t : r.trials) ok += t.result.success() && t.spec.method == "learned";
-  const std::string caption = "Success rate (%) over " + std::to_string(r.trials.size()) + " trials; seed " +
-                              r.meta.value("seed", nlohmann::json(0)).dump();
+  const std::string caption = "Success rate (%) over " + std::to_string(r.trials.size()) +
+                              " trials; seed " + r.meta.value("seed", nlohmann::json(0)).dump();
   const std::string path = write_figure(render::figure_table(header, rows, caption, st), o, st);
   const std::string md_path = (fs::path(path).replace_extension(".md")).string();
   write_file_atomically(md_path, md);
@@ -204,7 +216,8 @@ int run_table(const FigureOptions& o) {
 
 int run_layout(const FigureOptions& o) {
   const SceneDef scene = load_scene(resolve_asset(o.scene, "scenes"));
-  const ObjectDef obj = load_object(resolve_asset(o.object.empty() ? "L-shape" : o.object, "objects"));
+  const ObjectDef obj =
+      load_object(resolve_asset(o.object.empty() ? "L-shape" : o.object, "objects"));
   const double aspect = scene.table_size.y / scene.table_size.x;
   const auto st = style_of(o, 6.0, std::max(1.0, 6.0 * aspect));
   write_figure(render::figure_layout(scene, obj, st), o, st);
@@ -215,15 +228,18 @@ void common(CLI::App* c, FigureOptions& o) {
   c->add_option("--out", o.out, "Output .png or .svg (default out/fig-<figure>.png)");
   c->add_option("--width", o.width_in, "Width (inches; default per figure)");
   c->add_option("--height", o.height_in, "Height (inches; default per figure)");
-  c->add_option("--dpi", o.dpi, "Dots per inch: pixel size, stroke and text scale, PNG metadata")->capture_default_str();
+  c->add_option("--dpi", o.dpi, "Dots per inch: pixel size, stroke and text scale, PNG metadata")
+      ->capture_default_str();
   c->add_option("--gl", o.gl, "Off-screen GL backend: osmesa | egl");
 }
 
 }  // namespace
 
 void register_figure(CLI::App& app, Action& action) {
-  CLI::App* f = app.add_subcommand("figure", "The paper's figures as PNG or SVG: strategy (Fig. 7), trajectories "
-                                             "(Fig. 8), learning (Fig. 9), layout (Fig. 10), table (Fig. 11).");
+  CLI::App* f =
+      app.add_subcommand("figure",
+                         "The paper's figures as PNG or SVG: strategy (Fig. 7), trajectories "
+                         "(Fig. 8), learning (Fig. 9), layout (Fig. 10), table (Fig. 11).");
   f->require_subcommand(1);
   auto add = [&](const char* name, const char* help, int (*run)(const FigureOptions&)) {
     auto o = std::make_shared<FigureOptions>();
@@ -234,28 +250,36 @@ void register_figure(CLI::App& app, Action& action) {
     return std::make_pair(c, o);
   };
   {
-    auto [c, o] = add("strategy", "Fig. 7: every sample's robot and object displacement around the object.", run_strategy);
+    auto [c, o] =
+        add("strategy", "Fig. 7: every sample's robot and object displacement around the object.",
+            run_strategy);
     c->add_option("--strategy", o->strategy, "Strategy CSV")->required();
     c->add_option("--object", o->object, "Object asset (default: the strategy's)");
   }
   {
-    auto [c, o] = add("trajectories", "Fig. 8: robot and object paths of chosen trials.", run_trajectories);
+    auto [c, o] =
+        add("trajectories", "Fig. 8: robot and object paths of chosen trials.", run_trajectories);
     c->add_option("--trials", o->trials, "Experiment result JSON made with --tracks")->required();
-    c->add_option("--select", o->select, "Filters key=value (object, start, method, trial, outcome)")->delimiter(',');
+    c->add_option("--select", o->select,
+                  "Filters key=value (object, start, method, trial, outcome)")
+        ->delimiter(',');
     c->add_option("--max", o->max_panels, "At most this many panels")->capture_default_str();
     o->scene.clear();
     c->add_option("--scene", o->scene, "Scene for the table size (default: the result's)");
   }
   {
-    auto [c, o] = add("learning", "Fig. 9: success rate against the number of samples.", run_learning);
+    auto [c, o] =
+        add("learning", "Fig. 9: success rate against the number of samples.", run_learning);
     c->add_option("--results", o->results, "Result JSON of `experiment learning`")->required();
   }
   {
-    auto [c, o] = add("table", "Fig. 11 as an image, and the Markdown it came from (beside it, .md).", run_table);
+    auto [c, o] = add(
+        "table", "Fig. 11 as an image, and the Markdown it came from (beside it, .md).", run_table);
     c->add_option("--results", o->results, "Result JSON of `experiment table`")->required();
   }
   {
-    auto [c, o] = add("layout", "Fig. 10: the table, the start poses A-F and the goal.", run_layout);
+    auto [c, o] =
+        add("layout", "Fig. 10: the table, the start poses A-F and the goal.", run_layout);
     c->add_option("--scene", o->scene, "Scene asset name or path")->capture_default_str();
     c->add_option("--object", o->object, "Object drawn at the starts (default L-shape)");
   }

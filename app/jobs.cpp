@@ -20,15 +20,16 @@ namespace fs = std::filesystem;
 namespace pushbench::app {
 
 const char* track_log_header() {
-  return "frame,time,robot_x,robot_y,robot_theta,object_x,object_y,object_theta,robot_fresh,object_fresh,goal_x,"
+  return "frame,time,robot_x,robot_y,robot_theta,object_x,object_y,object_theta,robot_fresh,object_"
+         "fresh,goal_x,"
          "goal_y,goal_fresh\n";
 }
 
 std::string track_log_line(long frame, const TrackedState& s) {
   char line[256];
-  std::snprintf(line, sizeof line, "%ld,%.4f,%.5f,%.5f,%.5f,%.5f,%.5f,%.5f,%d,%d,%.5f,%.5f,%d\n", frame, s.time, s.X_WR.p.x,
-                s.X_WR.p.y, s.X_WR.theta, s.X_WO.p.x, s.X_WO.p.y, s.X_WO.theta, s.robot_fresh, s.object_fresh, s.p_WG.x,
-                s.p_WG.y, s.goal_fresh);
+  std::snprintf(line, sizeof line, "%ld,%.4f,%.5f,%.5f,%.5f,%.5f,%.5f,%.5f,%d,%d,%.5f,%.5f,%d\n",
+                frame, s.time, s.X_WR.p.x, s.X_WR.p.y, s.X_WR.theta, s.X_WO.p.x, s.X_WO.p.y,
+                s.X_WO.theta, s.robot_fresh, s.object_fresh, s.p_WG.x, s.p_WG.y, s.goal_fresh);
   return line;
 }
 
@@ -101,8 +102,9 @@ DeliveryResult run_delivery(const Setup& setup, const StartPose& start, Vec2 goa
   return r;
 }
 
-std::vector<PushSample> load_or_collect(const SceneDef& scene, const ObjectDef& object, const std::string& file,
-                                        bool evaluate, int samples, uint64_t seed) {
+std::vector<PushSample> load_or_collect(const SceneDef& scene, const ObjectDef& object,
+                                        const std::string& file, bool evaluate, int samples,
+                                        uint64_t seed) {
   if (fs::exists(file)) {
     try {
       PushStrategy st = load_strategy(file);
@@ -110,12 +112,14 @@ std::vector<PushSample> load_or_collect(const SceneDef& scene, const ObjectDef& 
       for (const auto& s : st.samples) initial += s.source == SampleSource::kInitial;
       const auto named = st.meta.find("object");
       if (named != st.meta.end() && named->second != object.name) {
-        spdlog::warn("{} was collected for '{}', not '{}': collecting again", file, named->second, object.name);
+        spdlog::warn("{} was collected for '{}', not '{}': collecting again", file, named->second,
+                     object.name);
       } else if (initial >= samples) {
         spdlog::info("reusing {} ({} samples)", file, st.samples.size());
         return st.samples;
       } else {
-        spdlog::warn("{} has {} initial samples, {} wanted: collecting again", file, initial, samples);
+        spdlog::warn("{} has {} initial samples, {} wanted: collecting again", file, initial,
+                     samples);
       }
     } catch (const InputError& e) {
       spdlog::warn("{}: collecting again", e.what());
@@ -129,11 +133,12 @@ std::vector<PushSample> load_or_collect(const SceneDef& scene, const ObjectDef& 
   Rng rng(seed);
   PushStrategy st;
   st.meta = strategy_metadata(scene, object, cp, seed);
-  const CollectResult res = collect_strategy(rig, reg, cp, rng, [&](const PushSample& s) { st.samples.push_back(s); });
+  const CollectResult res =
+      collect_strategy(rig, reg, cp, rng, [&](const PushSample& s) { st.samples.push_back(s); });
   add_collection_summary(st.meta, res);
   save_strategy(st, file);
-  spdlog::info("collected {}: {} samples ({} supplemental), {:.0f} simulated min{}", file, st.samples.size(),
-               res.progress.supplemental, res.progress.sim_time / 60.0,
+  spdlog::info("collected {}: {} samples ({} supplemental), {:.0f} simulated min{}", file,
+               st.samples.size(), res.progress.supplemental, res.progress.sim_time / 60.0,
                evaluate ? (res.converged ? ", converged" : ", evaluation did NOT converge") : "");
   return st.samples;
 }

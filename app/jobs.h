@@ -11,15 +11,15 @@
 namespace pushbench::app {
 
 struct DeliveryJob {
-  std::string method = "learned";              // learned | dipole
-  std::vector<PushSample> samples;             // the strategy (learned)
-  int k = 5;                                   // neighbours
-  double kernel_width = 0.018;                 // Kw (m)
-  double offset = 0.0;                         // |s| of the query (m); 0 = the 90th percentile of the strategy's |s|
-  double time_limit = 480.0;                   // s
-  std::string tracker = "truth";               // truth | camera
-  std::string camera_video;                    // camera tracker: record its frames here
-  std::string track_log;                       // camera tracker: CSV of the poses per frame
+  std::string method = "learned";   // learned | dipole
+  std::vector<PushSample> samples;  // the strategy (learned)
+  int k = 5;                        // neighbours
+  double kernel_width = 0.018;      // Kw (m)
+  double offset = 0.0;        // |s| of the query (m); 0 = the 90th percentile of the strategy's |s|
+  double time_limit = 480.0;  // s
+  std::string tracker = "truth";  // truth | camera
+  std::string camera_video;       // camera tracker: record its frames here
+  std::string track_log;          // camera tracker: CSV of the poses per frame
 };
 
 /// The camera tracker's poses per frame as CSV (deliver --track-log, track --ids): the header,
@@ -34,7 +34,8 @@ DeliveryResult run_delivery(const Setup& setup, const StartPose& start, Vec2 goa
 
 /// The strategy in `file` if it is valid and has at least `samples` initial samples; otherwise
 /// collects one (Algorithm 1, with the experimental evaluation if `evaluate`) and saves it there.
-std::vector<PushSample> load_or_collect(const SceneDef& scene, const ObjectDef& object, const std::string& file,
-                                        bool evaluate, int samples, uint64_t seed);
+std::vector<PushSample> load_or_collect(const SceneDef& scene, const ObjectDef& object,
+                                        const std::string& file, bool evaluate, int samples,
+                                        uint64_t seed);
 
 }  // namespace pushbench::app

@@ -17,23 +17,28 @@ using Key = std::tuple<std::string, std::string, std::string, int, int>;
 Key key_of(const TrialSpec& s) { return {s.object, s.start, s.method, s.trial, s.samples}; }
 }  // namespace
 
-SweepJournal::SweepJournal(std::string path, const nlohmann::json& options, const std::vector<TrialSpec>& specs,
-                           bool resume)
+SweepJournal::SweepJournal(std::string path, const nlohmann::json& options,
+                           const std::vector<TrialSpec>& specs, bool resume)
     : path_(std::move(path)), specs_(specs) {
   namespace fs = std::filesystem;
   const bool exists = fs::exists(path_);
   if (exists && !resume)
-    throw InputError(path_ + ": an interrupted run of this sweep left its trials here; --resume continues it, or "
-                             "delete the file to start again");
+    throw InputError(
+        path_ +
+        ": an interrupted run of this sweep left its trials here; --resume continues it, or "
+        "delete the file to start again");
   if (exists) {
     std::ifstream in(path_);
     std::vector<std::string> lines;
     for (std::string line; std::getline(in, line);) lines.push_back(line);
-    const nlohmann::json head = lines.empty() ? nlohmann::json() : nlohmann::json::parse(lines[0], nullptr, false);
+    const nlohmann::json head =
+        lines.empty() ? nlohmann::json() : nlohmann::json::parse(lines[0], nullptr, false);
     if (!head.is_object() || !head.contains("sweep"))
-      throw InputError(path_ + ":1: not a sweep journal (no \"sweep\" line); delete it to start again");
+      throw InputError(path_ +
+                       ":1: not a sweep journal (no \"sweep\" line); delete it to start again");
     if (head.at("sweep") != options)
-      throw InputError(path_ + ": was started with other options (" + head.at("sweep").dump() + "); delete it or rerun with those");
+      throw InputError(path_ + ": was started with other options (" + head.at("sweep").dump() +
+                       "); delete it or rerun with those");
     std::map<Key, const TrialSpec*> wanted;
     for (const TrialSpec& s : specs_) wanted[key_of(s)] = &s;
     for (size_t i = 1; i < lines.size(); ++i) {
@@ -50,8 +55,9 @@ SweepJournal::SweepJournal(std::string path, const nlohmann::json& options, cons
       TrialOutcome t = trial_from_json(j, where, 0);
       const auto it = wanted.find(key_of(t.spec));
       if (it == wanted.end() || it->second->seed != t.spec.seed)
-        throw InputError(where + ": trial " + t.spec.object + " " + t.spec.start + " " + t.spec.method + " #" +
-                         std::to_string(t.spec.trial) + " is not one of this sweep's");
+        throw InputError(where + ": trial " + t.spec.object + " " + t.spec.start + " " +
+                         t.spec.method + " #" + std::to_string(t.spec.trial) +
+                         " is not one of this sweep's");
       wanted.erase(it);
       done_.push_back(std::move(t));
     }

@@ -3,8 +3,8 @@
 // in flight, and `--resume` runs only the ones it lacks.
 #pragma once
 
-#include <nlohmann/json.hpp>
 #include <memory>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
 
@@ -19,7 +19,8 @@ class SweepJournal {
   /// of the same sweep (same `options`) left there. Throws InputError when a journal is there
   /// and `resume` is not given, when its options differ, or when a line (other than a last,
   /// half-written one) is malformed or foreign to the sweep.
-  SweepJournal(std::string path, const nlohmann::json& options, const std::vector<TrialSpec>& specs, bool resume);
+  SweepJournal(std::string path, const nlohmann::json& options, const std::vector<TrialSpec>& specs,
+               bool resume);
   /// The specs no earlier run finished, in order.
   std::vector<TrialSpec> remaining() const;
   int resumed() const { return static_cast<int>(done_.size()); }

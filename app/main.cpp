@@ -13,8 +13,9 @@ int main(int argc, char** argv) {
   using namespace pushbench;
   spdlog::set_pattern("[%l] %v");
   spdlog::set_default_logger(spdlog::stderr_color_mt("pushbench"));
-  CLI::App app{"pushbench: a workbench for robots that push irregular objects.\n"
-               "Exit codes: 0 success, 1 the job ran but failed, 2 bad input."};
+  CLI::App app{
+      "pushbench: a workbench for robots that push irregular objects.\n"
+      "Exit codes: 0 success, 1 the job ran but failed, 2 bad input."};
   app.require_subcommand(1);
   app.set_version_flag("--version", "pushbench 0.1.0");
   app::Action action;

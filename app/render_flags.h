@@ -13,11 +13,11 @@
 namespace pushbench::app {
 
 struct RenderFlags {
-  std::string frames;     // directory of PNG frames
-  std::string video;      // .mp4 or .avi
-  std::string codec;      // fourcc override
-  std::string gl;         // osmesa | egl ("" = $PUSHBENCH_GL or osmesa)
-  double speed = 1.0;     // simulated s per video s
+  std::string frames;              // directory of PNG frames
+  std::string video;               // .mp4 or .avi
+  std::string codec;               // fourcc override
+  std::string gl;                  // osmesa | egl ("" = $PUSHBENCH_GL or osmesa)
+  double speed = 1.0;              // simulated s per video s
   int width = 1280, height = 720;  // px
 };
 
@@ -26,7 +26,8 @@ struct RenderFlags {
 void add_render_flags(CLI::App* cmd, RenderFlags& flags, bool per_trial = false);
 
 /// Recorder options for these flags; `video`/`frames` override the paths (per-trial outputs).
-render::RecorderOptions recorder_options(const RenderFlags& f, const std::string& video, const std::string& frames);
+render::RecorderOptions recorder_options(const RenderFlags& f, const std::string& video,
+                                         const std::string& frames);
 render::RecorderOptions recorder_options(const RenderFlags& f);
 
 /// Records every tick of `rig` into `rec` (tracked positions, frames of the workbench view).
@@ -34,12 +35,13 @@ void record_rig(Rig& rig, render::FrameRecorder& rec);
 
 /// Per-trial recorders for `experiment` (--video DIR / --frames DIR), or an empty function
 /// when no output was asked for. Creates the directories now, so bad paths fail up front.
-std::function<std::unique_ptr<TrialObserver>(const TrialSpec&)> trial_recorders(const RenderFlags& f);
+std::function<std::unique_ptr<TrialObserver>(const TrialSpec&)> trial_recorders(
+    const RenderFlags& f);
 
 /// A rig for `tracker` ("truth" or "camera": AprilTag on simulated camera frames); throws
 /// InputError for another name.
-std::unique_ptr<Rig> make_rig(const std::string& tracker, const SceneDef& scene, const ObjectDef& object,
-                              const StartPose& start, uint64_t seed);
+std::unique_ptr<Rig> make_rig(const std::string& tracker, const SceneDef& scene,
+                              const ObjectDef& object, const StartPose& start, uint64_t seed);
 /// Checks a --tracker value early; throws InputError naming the flag.
 void check_tracker(const std::string& tracker);
 

@@ -11,12 +11,22 @@ namespace pushbench::app {
 nlohmann::json trial_json(const TrialOutcome& t) {
   const auto& s = t.spec;
   const auto& r = t.result;
-  nlohmann::json j = {{"object", s.object},      {"start", s.start},           {"method", s.method},
-          {"trial", s.trial},        {"samples", s.samples},       {"goal", {s.goal.x, s.goal.y}},
-          {"seed", s.seed},          {"outcome", outcome_name(r.outcome)}, {"success", r.success()},
-          {"time", r.time},          {"pushes", r.pushes},         {"repositions", r.repositions},
-          {"final_error", r.final_error}, {"closest", r.closest}, {"robot_path", r.robot_path},
-          {"object_path", r.object_path}};
+  nlohmann::json j = {{"object", s.object},
+                      {"start", s.start},
+                      {"method", s.method},
+                      {"trial", s.trial},
+                      {"samples", s.samples},
+                      {"goal", {s.goal.x, s.goal.y}},
+                      {"seed", s.seed},
+                      {"outcome", outcome_name(r.outcome)},
+                      {"success", r.success()},
+                      {"time", r.time},
+                      {"pushes", r.pushes},
+                      {"repositions", r.repositions},
+                      {"final_error", r.final_error},
+                      {"closest", r.closest},
+                      {"robot_path", r.robot_path},
+                      {"object_path", r.object_path}};
   if (!r.robot_track.empty()) {
     auto track = [](const std::vector<Vec2>& ps) {
       nlohmann::json a = nlohmann::json::array();
@@ -41,10 +51,11 @@ TrialOutcome trial_from_json(const nlohmann::json& j, const std::string& file, s
     t.spec.goal = {j.at("goal").at(0).get<double>(), j.at("goal").at(1).get<double>()};
     t.spec.seed = j.at("seed").get<uint64_t>();
     const std::string o = j.at("outcome").get<std::string>();
-    t.result.outcome = o == "success" ? Outcome::kSuccess
+    t.result.outcome = o == "success"         ? Outcome::kSuccess
                        : o == "out_of_bounds" ? Outcome::kOutOfBounds
-                       : o == "timeout" ? Outcome::kTimeout
-                       : o == "tracking_lost" ? Outcome::kTrackingLost : Outcome::kStuck;
+                       : o == "timeout"       ? Outcome::kTimeout
+                       : o == "tracking_lost" ? Outcome::kTrackingLost
+                                              : Outcome::kStuck;
     t.result.time = j.at("time").get<double>();
     t.result.pushes = j.at("pushes").get<int>();
     t.result.repositions = j.at("repositions").get<int>();
@@ -71,12 +82,14 @@ ResultsFile load_results(const std::string& path) {
   } catch (const nlohmann::json::parse_error& e) {
     throw InputError(path + ": invalid JSON: " + e.what());
   }
-  if (!j.is_object() || !j.contains("kind") || !j.contains("trials") || !j["trials"].is_array() || !j["kind"].is_string())
+  if (!j.is_object() || !j.contains("kind") || !j.contains("trials") || !j["trials"].is_array() ||
+      !j["kind"].is_string())
     throw InputError(path + ": not a pushbench experiment result (needs \"kind\" and \"trials\")");
   ResultsFile r;
   r.kind = j["kind"].get<std::string>();
   r.scene = j.value("scene", std::string("fig10"));
-  for (size_t i = 0; i < j["trials"].size(); ++i) r.trials.push_back(trial_from_json(j["trials"][i], path, i));
+  for (size_t i = 0; i < j["trials"].size(); ++i)
+    r.trials.push_back(trial_from_json(j["trials"][i], path, i));
   j.erase("trials");
   r.meta = j;
   return r;

@@ -16,8 +16,8 @@ nlohmann::json trial_json(const TrialOutcome& t);
 TrialOutcome trial_from_json(const nlohmann::json& j, const std::string& file, size_t i);
 
 struct ResultsFile {
-  std::string kind;   // "table" | "learning"
-  std::string scene;  // scene asset name
+  std::string kind;     // "table" | "learning"
+  std::string scene;    // scene asset name
   nlohmann::json meta;  // everything but the trials
   std::vector<TrialOutcome> trials;
 };

@@ -455,7 +455,7 @@ class HttpConn : public std::enable_shared_from_this<HttpConn> {
   beast::tcp_stream stream_;
   beast::flat_buffer buffer_;
   std::optional<http::request_parser<http::string_body>> parser_;
-  size_t limit_ = 0;  // body limit of the request being read (bytes)
+  size_t limit_ = 0;                   // body limit of the request being read (bytes)
   std::atomic<bool> upgraded_{false};  // the socket went to a viewer
   bool first_ = true;
 };

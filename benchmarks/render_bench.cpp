@@ -1,15 +1,16 @@
-// Rendering and camera tracking: the workbench view at 1280x720 with 10,000-point trajectories and 700 samples,
-// per backend; video encoding; figure generation. Compare rows of one run (shared machine).
+// Rendering and camera tracking: the workbench view at 1280x720 with 10,000-point trajectories and
+// 700 samples, per backend; video encoding; figure generation. Compare rows of one run (shared
+// machine).
 #include <benchmark/benchmark.h>
 
 #include <cmath>
 #include <filesystem>
 
 #include "engine/control/scenario.h"
+#include "engine/core/rng.h"
 #include "engine/deliver/dipole.h"
 #include "engine/tracking/apriltag_tracker.h"
 #include "render/camera_renderer.h"
-#include "engine/core/rng.h"
 #include "render/figures.h"
 #include "render/image_io.h"
 #include "render/raster.h"
@@ -66,7 +67,12 @@ void BM_WorkbenchFrame(benchmark::State& state) {
   }
   state.counters["fps"] = benchmark::Counter(state.iterations(), benchmark::Counter::kIsRate);
 }
-BENCHMARK(BM_WorkbenchFrame)->Arg(0)->Arg(1)->ArgName("egl")->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_WorkbenchFrame)
+    ->Arg(0)
+    ->Arg(1)
+    ->ArgName("egl")
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
 
 void BM_EncodePng(benchmark::State& state) {
   Rasterizer r(GlBackend::kOsMesa);
@@ -79,7 +85,8 @@ void BM_VideoEncode(benchmark::State& state) {
   const bool h264 = state.range(0);
   Rasterizer r(GlBackend::kOsMesa);
   const Image img = r.draw(draw_workbench(heavy_view()));
-  const std::string path = (std::filesystem::temp_directory_path() / (h264 ? "pb-bench.mp4" : "pb-bench.avi")).string();
+  const std::string path =
+      (std::filesystem::temp_directory_path() / (h264 ? "pb-bench.mp4" : "pb-bench.avi")).string();
   auto sink = make_video_sink(path, 30.0);
   state.SetLabel(h264 ? "H.264 mp4" : "MJPG avi");
   for (auto _ : state) sink->write(img);
@@ -87,7 +94,12 @@ void BM_VideoEncode(benchmark::State& state) {
   std::filesystem::remove(path);
   state.counters["fps"] = benchmark::Counter(state.iterations(), benchmark::Counter::kIsRate);
 }
-BENCHMARK(BM_VideoEncode)->Arg(1)->Arg(0)->ArgName("h264")->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_VideoEncode)
+    ->Arg(1)
+    ->Arg(0)
+    ->ArgName("h264")
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
 
 void BM_FigureStrategy(benchmark::State& state) {
   Setup s = load_setup("fig10", "L-shape");
@@ -102,14 +114,16 @@ void BM_FigureStrategy(benchmark::State& state) {
   }
   Rasterizer r(GlBackend::kOsMesa);
   FigureStyle st;  // 6 x 4.5 in at 200 dpi
-  for (auto _ : state) benchmark::DoNotOptimize(encode_png(r.draw(figure_strategy(samples, s.object, st)), st.dpi));
+  for (auto _ : state)
+    benchmark::DoNotOptimize(encode_png(r.draw(figure_strategy(samples, s.object, st)), st.dpi));
 }
 BENCHMARK(BM_FigureStrategy)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 }  // namespace
 
 namespace {
-// What a frame costs before anything is drawn (clear, read-back, flip): the floor under every frame.
+// What a frame costs before anything is drawn (clear, read-back, flip): the floor under every
+// frame.
 void BM_EmptyFrame(benchmark::State& state) {
   pushbench::render::Rasterizer r(pushbench::render::GlBackend::kOsMesa);
   pushbench::render::Canvas c;
@@ -150,10 +164,11 @@ struct CameraScene {
       double x0 = 1e9, y0 = 1e9, x1 = -1e9, y1 = -1e9;
       for (Vec2 c : {Vec2{-1, -1}, Vec2{1, -1}, Vec2{1, 1}, Vec2{-1, 1}}) {
         const Vec2 q = m.project(mk.X_WM.transform(c * (0.5 * mk.size)));
-        x0 = std::min(x0, q.x), x1 = std::max(x1, q.x), y0 = std::min(y0, q.y), y1 = std::max(y1, q.y);
+        x0 = std::min(x0, q.x), x1 = std::max(x1, q.x), y0 = std::min(y0, q.y),
+        y1 = std::max(y1, q.y);
       }
-      out.push_back({int(std::floor(x0 - margin)), int(std::floor(y0 - margin)), int(std::ceil(x1 + margin)),
-                     int(std::ceil(y1 + margin))});
+      out.push_back({int(std::floor(x0 - margin)), int(std::floor(y0 - margin)),
+                     int(std::ceil(x1 + margin)), int(std::ceil(y1 + margin))});
     }
     return out;
   }
@@ -172,10 +187,16 @@ void BM_CameraRender(benchmark::State& state) {
       cam.render(s.view, 0.0, frame);
     benchmark::DoNotOptimize(frame.pixels.data());
   }
-  state.SetLabel(regions ? "3 regions of " + std::to_string(rs[0].x1 - rs[0].x0) + " px, as the tracker reads them"
+  state.SetLabel(regions ? "3 regions of " + std::to_string(rs[0].x1 - rs[0].x0) +
+                               " px, as the tracker reads them"
                          : "full 960x720 frame");
 }
-BENCHMARK(BM_CameraRender)->Arg(0)->Arg(1)->ArgName("regions")->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_CameraRender)
+    ->Arg(0)
+    ->Arg(1)
+    ->ArgName("regions")
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
 
 void BM_Detect(benchmark::State& state) {
   const double noise = static_cast<double>(state.range(0));
@@ -205,8 +226,9 @@ void BM_Detect(benchmark::State& state) {
     tried += 3;
   }
   state.counters["recall"] = static_cast<double>(found) / tried;
-  state.SetLabel(std::string(regions ? "regions" : "full frame") + ", noise " + std::to_string(int(noise)) +
-                 ", quad_sigma " + std::to_string(dopt.sigma).substr(0, 3) + ", min contrast " +
+  state.SetLabel(std::string(regions ? "regions" : "full frame") + ", noise " +
+                 std::to_string(int(noise)) + ", quad_sigma " +
+                 std::to_string(dopt.sigma).substr(0, 3) + ", min contrast " +
                  std::to_string(dopt.min_contrast));
 }
 // Full frame and regions at the library's default contrast (5) and the tracker's (20); quad_sigma
@@ -219,7 +241,10 @@ void detect_args(benchmark::internal::Benchmark* b) {
     }
   for (int noise : {0, 1, 2}) b->Args({noise, 1, 8, 20});
 }
-BENCHMARK(BM_Detect)->Apply(detect_args)->ArgNames({"noise", "regions", "sigma10", "contrast"})->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_Detect)
+    ->Apply(detect_args)
+    ->ArgNames({"noise", "regions", "sigma10", "contrast"})
+    ->Unit(benchmark::kMillisecond);
 
 void BM_DeliverySimPerWall(benchmark::State& state) {
   const bool camera = state.range(0);
@@ -237,5 +262,11 @@ void BM_DeliverySimPerWall(benchmark::State& state) {
   state.counters["sim_s_per_wall_s"] = benchmark::Counter(sim, benchmark::Counter::kIsRate);
   state.SetLabel(camera ? "camera tracker" : "truth tracker");
 }
-BENCHMARK(BM_DeliverySimPerWall)->Arg(0)->Arg(1)->ArgName("camera")->Unit(benchmark::kSecond)->UseRealTime()->MinTime(2.0);
+BENCHMARK(BM_DeliverySimPerWall)
+    ->Arg(0)
+    ->Arg(1)
+    ->ArgName("camera")
+    ->Unit(benchmark::kSecond)
+    ->UseRealTime()
+    ->MinTime(2.0);
 }  // namespace

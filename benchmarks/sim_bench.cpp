@@ -7,7 +7,7 @@ namespace pushbench {
 namespace {
 
 const char* const kObjects[] = {"irregular", "irregular-corner", "L-shape", "wire-cutter",
-                                "scissors", "snake-shape", "disk", "box"};
+                                "scissors",  "snake-shape",      "disk",    "box"};
 
 /// Box2D step plus ground friction while the robot pushes the object at 5 cm/s.
 void BM_PhysicsStep(benchmark::State& state) {
@@ -29,7 +29,8 @@ void BM_PhysicsStep(benchmark::State& state) {
   }
   state.SetLabel(std::string(kObjects[state.range(0)]) + ", " +
                  std::to_string(world.footprint().points.size()) + " support points");
-  state.counters["steps_per_s"] = benchmark::Counter(static_cast<double>(steps), benchmark::Counter::kIsRate);
+  state.counters["steps_per_s"] =
+      benchmark::Counter(static_cast<double>(steps), benchmark::Counter::kIsRate);
   state.counters["sim_s_per_wall_s"] =
       benchmark::Counter(steps * setup.scene.time_step, benchmark::Counter::kIsRate);
 }

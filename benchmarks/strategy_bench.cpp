@@ -26,7 +26,8 @@ void BM_GeneralQuery(benchmark::State& state) {
   Rng rng(2);
   std::vector<std::pair<Vec2, Vec2>> queries(1024);
   for (auto& q : queries)
-    q = {{rng.uniform(-0.3, 0.3), rng.uniform(-0.3, 0.3)}, {rng.uniform(-0.04, 0.04), rng.uniform(-0.04, 0.04)}};
+    q = {{rng.uniform(-0.3, 0.3), rng.uniform(-0.3, 0.3)},
+         {rng.uniform(-0.04, 0.04), rng.uniform(-0.04, 0.04)}};
   reg.general(queries[0].first, queries[0].second);  // build the index outside the loop
   size_t i = 0;
   for (auto _ : state) {
@@ -45,7 +46,8 @@ void BM_SpecialQuery(benchmark::State& state) {
   KernelRegression reg(random_samples(static_cast<int>(state.range(0)), 1), backend);
   Rng rng(3);
   reg.special({0.01, 0.0});
-  for (auto _ : state) benchmark::DoNotOptimize(reg.special({rng.uniform(-0.04, 0.04), rng.uniform(-0.04, 0.04)}));
+  for (auto _ : state)
+    benchmark::DoNotOptimize(reg.special({rng.uniform(-0.04, 0.04), rng.uniform(-0.04, 0.04)}));
   state.SetLabel(state.range(1) ? "kd-tree" : "brute force");
 }
 BENCHMARK(BM_SpecialQuery)->ArgsProduct({{1000, 1000000}, {0, 1}})->Unit(benchmark::kMicrosecond);

@@ -1,12 +1,11 @@
 #include "render/camera_renderer.h"
 
+#include <cmath>
 #include <opencv2/imgproc.hpp>
 
-#include <cmath>
-
 #include "engine/control/rig.h"
-#include "engine/tracking/tag_detector.h"
 #include "engine/core/polygon.h"
+#include "engine/tracking/tag_detector.h"
 #include "render/hard_raster.h"
 
 namespace pushbench::render {
@@ -39,13 +38,15 @@ struct CameraRenderer::Mats {
 
 void CameraRenderer::set_seed(uint64_t seed) { mats_->rng = cv::RNG(seed ? seed : 1); }
 
-CameraRenderer::CameraRenderer(const CameraDef& def) : def_(def), model_(ceiling_camera(def)), mats_(std::make_unique<Mats>()) {
+CameraRenderer::CameraRenderer(const CameraDef& def)
+    : def_(def), model_(ceiling_camera(def)), mats_(std::make_unique<Mats>()) {
   gain_.resize(static_cast<size_t>(def.width) * def.height);
   const double r_max = std::hypot(0.5 * def.width, 0.5 * def.height);
   for (int y = 0; y < def.height; ++y)
     for (int x = 0; x < def.width; ++x) {
       const double dx = x + 0.5 - 0.5 * def.width, dy = y + 0.5 - 0.5 * def.height;
-      gain_[static_cast<size_t>(y) * def.width + x] = static_cast<float>(1.0 - def.vignetting * (dx * dx + dy * dy) / (r_max * r_max));
+      gain_[static_cast<size_t>(y) * def.width + x] =
+          static_cast<float>(1.0 - def.vignetting * (dx * dx + dy * dy) / (r_max * r_max));
     }
   mats_->gain = cv::Mat(def.height, def.width, CV_32F, gain_.data());
 }
@@ -60,7 +61,8 @@ const TagPattern& CameraRenderer::pattern(int id) const {
 }
 
 const CameraRenderer::StaticPx& CameraRenderer::static_px(const SceneView& v) const {
-  if (static_.valid && static_.table_size == v.table_size && static_.obstacles_W == v.obstacles) return static_;
+  if (static_.valid && static_.table_size == v.table_size && static_.obstacles_W == v.obstacles)
+    return static_;
   auto project = [&](const Polygon& p, double step) {
     Polygon out;
     for (Vec2 q : subdivided(p, step)) out.push_back(model_.project(q));
@@ -76,7 +78,8 @@ const CameraRenderer::StaticPx& CameraRenderer::static_px(const SceneView& v) co
   return static_;
 }
 
-Canvas CameraRenderer::draw(const SceneView& v, const std::vector<Polygon>& occluders, PixelRect window) const {
+Canvas CameraRenderer::draw(const SceneView& v, const std::vector<Polygon>& occluders,
+                            PixelRect window) const {
   if (window.empty()) window = {0, 0, def_.width, def_.height};
   Canvas c;
   c.width = (window.x1 - window.x0) * kSuper;
@@ -95,7 +98,9 @@ Canvas CameraRenderer::draw(const SceneView& v, const std::vector<Polygon>& occl
   // row by row for nothing.
   auto overlaps = [&](const std::vector<Px>& pts) {
     double x0 = 1e300, y0 = 1e300, x1 = -1e300, y1 = -1e300;
-    for (Px q : pts) x0 = std::min(x0, q.x), x1 = std::max(x1, q.x), y0 = std::min(y0, q.y), y1 = std::max(y1, q.y);
+    for (Px q : pts)
+      x0 = std::min(x0, q.x), x1 = std::max(x1, q.x), y0 = std::min(y0, q.y),
+      y1 = std::max(y1, q.y);
     return x1 >= 0.0 && y1 >= 0.0 && x0 <= c.width && y0 <= c.height;
   };
   auto fill = [&](std::vector<Px> pts, Rgba colour) {
@@ -109,7 +114,8 @@ Canvas CameraRenderer::draw(const SceneView& v, const std::vector<Polygon>& occl
     return out;
   };
   const Vec2 x0{double(window.x0), double(window.y0)}, x1{double(window.x1), double(window.y1)};
-  if (contains(st.table, x0) && contains(st.table, {x1.x, x0.y}) && contains(st.table, x1) && contains(st.table, {x0.x, x1.y}))
+  if (contains(st.table, x0) && contains(st.table, {x1.x, x0.y}) && contains(st.table, x1) &&
+      contains(st.table, {x0.x, x1.y}))
     c.background = grey(170);  // the window lies on the table
   else
     fill(in_window(st.table), grey(170));
@@ -119,8 +125,11 @@ Canvas CameraRenderer::draw(const SceneView& v, const std::vector<Polygon>& occl
     const TagPattern& t = pattern(m.id);
     const double cell = m.size / t.border_width;  // the marker's size is its black square
     const double half = 0.5 * t.width * cell;
-    auto at = [&](int cx, int cy) { return m.X_WM.transform({-half + cx * cell, half - cy * cell}); };
-    const std::vector<Px> square = poly({at(0, t.width), at(t.width, t.width), at(t.width, 0), at(0, 0)});
+    auto at = [&](int cx, int cy) {
+      return m.X_WM.transform({-half + cx * cell, half - cy * cell});
+    };
+    const std::vector<Px> square =
+        poly({at(0, t.width), at(t.width, t.width), at(t.width, 0), at(0, 0)});
     if (!overlaps(square)) return;
     c.fill(square, grey(235), false);
     // Runs of black cells along each row: fewer, larger quads.
@@ -138,11 +147,13 @@ Canvas CameraRenderer::draw(const SceneView& v, const std::vector<Polygon>& occl
   };
   for (const MarkerView& m : v.markers) marker(m);
   // The goal marker lies on the table: the object and the robot hide it when over it.
-  if (v.notes.has_goal && v.goal_marker_id >= 0) marker({v.goal_marker_id, {v.notes.goal, 0.0}, v.object_marker.size});
+  if (v.notes.has_goal && v.goal_marker_id >= 0)
+    marker({v.goal_marker_id, {v.notes.goal, 0.0}, v.object_marker.size});
   if (!v.object_outline.empty()) fill(poly(subdivided(v.object_outline, 0.01)), grey(205));
   if (v.robot_radius > 0.0) {
     std::vector<Vec2> disc;
-    for (int i = 0; i < 64; ++i) disc.push_back(v.X_WR.p + unit(2.0 * kPi * i / 64) * v.robot_radius);
+    for (int i = 0; i < 64; ++i)
+      disc.push_back(v.X_WR.p + unit(2.0 * kPi * i / 64) * v.robot_radius);
     fill(poly(disc), grey(120));
   }
   marker(v.object_marker);
@@ -151,12 +162,14 @@ Canvas CameraRenderer::draw(const SceneView& v, const std::vector<Polygon>& occl
   return c;
 }
 
-void CameraRenderer::render(const SceneView& v, double time, GrayImage& out, const std::vector<Polygon>& occluders) {
+void CameraRenderer::render(const SceneView& v, double time, GrayImage& out,
+                            const std::vector<Polygon>& occluders) {
   render_regions(v, time, out, occluders, {{0, 0, def_.width, def_.height}});
 }
 
 void CameraRenderer::render_regions(const SceneView& v, double time, GrayImage& out,
-                                    const std::vector<Polygon>& occluders, const std::vector<PixelRect>& regions) {
+                                    const std::vector<Polygon>& occluders,
+                                    const std::vector<PixelRect>& regions) {
   const size_t n = static_cast<size_t>(def_.width) * def_.height;
   if (out.width != def_.width || out.height != def_.height || out.pixels.size() != n) {
     out.width = def_.width;
@@ -171,8 +184,8 @@ void CameraRenderer::render_regions(const SceneView& v, double time, GrayImage& 
     const PixelRect want{std::clamp(r.x0, 0, def_.width), std::clamp(r.y0, 0, def_.height),
                          std::clamp(r.x1, 0, def_.width), std::clamp(r.y1, 0, def_.height)};
     if (want.empty()) continue;
-    const PixelRect w{std::max(0, want.x0 - pad), std::max(0, want.y0 - pad), std::min(def_.width, want.x1 + pad),
-                      std::min(def_.height, want.y1 + pad)};
+    const PixelRect w{std::max(0, want.x0 - pad), std::max(0, want.y0 - pad),
+                      std::min(def_.width, want.x1 + pad), std::min(def_.height, want.y1 + pad)};
     const Canvas canvas = draw(v, occluders, w);
     draw_hard(canvas, mats_->big);
     cv::Mat g_big(canvas.height, canvas.width, CV_8U, mats_->big.data()), g, f;
@@ -231,8 +244,8 @@ void SimCamera::complete(GrayImage& frame) {
   frame_whole_ = true;
 }
 
-CameraRig make_camera_rig(const SceneDef& scene, const ObjectDef& object, const StartPose& start, uint64_t seed,
-                          const CameraTrackerOptions& options) {
+CameraRig make_camera_rig(const SceneDef& scene, const ObjectDef& object, const StartPose& start,
+                          uint64_t seed, const CameraTrackerOptions& options) {
   const RigSeeds seeds = split_rig_seed(seed, scene.tracking.noise_stream);  // as Rig's own
   WorldOptions wo;
   wo.seed = seeds.world;
@@ -241,8 +254,9 @@ CameraRig make_camera_rig(const SceneDef& scene, const ObjectDef& object, const 
   SimCamera* cam = camera.get();
   CameraTrackerOptions o = options;
   o.detector.family = scene.camera.family;
-  auto tracker = std::make_unique<AprilTagTracker>(std::move(camera), cam->model(),
-                                                   MarkerIds{scene.robot.marker_id, object.marker.id, scene.goal_marker_id}, o);
+  auto tracker = std::make_unique<AprilTagTracker>(
+      std::move(camera), cam->model(),
+      MarkerIds{scene.robot.marker_id, object.marker.id, scene.goal_marker_id}, o);
   AprilTagTracker* tr = tracker.get();
   tr->set_goal_mover([cam](Vec2 g) { cam->set_goal(g); });
   CameraRig r;

@@ -10,8 +10,8 @@
 
 #include "engine/control/rig.h"
 #include "engine/core/scene_view.h"
-#include "engine/tracking/apriltag_tracker.h"
 #include "engine/sim/world.h"
+#include "engine/tracking/apriltag_tracker.h"
 #include "engine/tracking/camera_model.h"
 #include "engine/tracking/frame.h"
 #include "engine/tracking/tag_detector.h"
@@ -27,13 +27,15 @@ class CameraRenderer {
   /// The scene as the camera sees it: table, obstacles, object, robot, goal marker, all
   /// markers drawn from their family's code bits. `occluders` (W polygons) hide what is under.
   /// `window` (px, empty = the whole frame) draws only that part of the frame, at its size.
-  Canvas draw(const SceneView& view, const std::vector<Polygon>& occluders = {}, PixelRect window = {}) const;
+  Canvas draw(const SceneView& view, const std::vector<Polygon>& occluders = {},
+              PixelRect window = {}) const;
   /// Fills (2x supersampled, on the CPU: hard_raster.h) and applies blur, vignetting and noise.
-  void render(const SceneView& view, double time, GrayImage& out, const std::vector<Polygon>& occluders = {});
+  void render(const SceneView& view, double time, GrayImage& out,
+              const std::vector<Polygon>& occluders = {});
   /// Renders only `regions` of the frame (the rest stays as it was); each region is processed
   /// like the whole frame (blur, lighting, noise), with a small border for the blur.
-  void render_regions(const SceneView& view, double time, GrayImage& out, const std::vector<Polygon>& occluders,
-                      const std::vector<PixelRect>& regions);
+  void render_regions(const SceneView& view, double time, GrayImage& out,
+                      const std::vector<Polygon>& occluders, const std::vector<PixelRect>& regions);
   const CameraModel& model() const { return model_; }
   const CameraDef& def() const { return def_; }
   void set_seed(uint64_t seed);
@@ -47,7 +49,7 @@ class CameraRenderer {
   const TagPattern& pattern(int id) const;
   struct StaticPx {
     bool valid = false;
-    Vec2 table_size;                 // m, what `table` was made from
+    Vec2 table_size;  // m, what `table` was made from
     std::vector<Polygon> obstacles_W;
     Polygon table;                   // px, full frame, edges split so that distortion bends them
     std::vector<Polygon> obstacles;  // px
@@ -76,11 +78,11 @@ class SimCamera final : public FrameSource {
   CameraRenderer renderer_;
   Vec2 goal_;
   struct Exposure {
-    double time;                      // s
-    SceneView view;                   // the world at exposure
-    std::vector<Polygon> occluders;   // W
+    double time;                     // s
+    SceneView view;                  // the world at exposure
+    std::vector<Polygon> occluders;  // W
   };
-  std::deque<Exposure> queue_;        // exposed, not yet delivered (latency)
+  std::deque<Exposure> queue_;  // exposed, not yet delivered (latency)
   std::vector<std::pair<Polygon, double>> occluders_;
   std::vector<PixelRect> regions_;
   bool use_regions_ = true;
@@ -95,7 +97,7 @@ struct CameraRig {
   AprilTagTracker* tracker = nullptr;
   SimCamera* camera = nullptr;
 };
-CameraRig make_camera_rig(const SceneDef& scene, const ObjectDef& object, const StartPose& start, uint64_t seed,
-                          const CameraTrackerOptions& options = {});
+CameraRig make_camera_rig(const SceneDef& scene, const ObjectDef& object, const StartPose& start,
+                          uint64_t seed, const CameraTrackerOptions& options = {});
 
 }  // namespace pushbench::render

@@ -16,7 +16,9 @@ void Canvas::line(Px a, Px b, Rgba c, double w) { items.push_back(Stroke{{a, b},
 void Canvas::polyline(std::vector<Px> pts, Rgba c, double w, bool closed) {
   items.push_back(Stroke{std::move(pts), c, w, closed});
 }
-void Canvas::fill(std::vector<Px> pts, Rgba c, bool antialias) { items.push_back(Fill{std::move(pts), c, antialias}); }
+void Canvas::fill(std::vector<Px> pts, Rgba c, bool antialias) {
+  items.push_back(Fill{std::move(pts), c, antialias});
+}
 void Canvas::rect(Px min, Px max, Rgba c) { fill({min, {max.x, min.y}, max, {min.x, max.y}}, c); }
 void Canvas::disc(Px c, double r, Rgba fill_colour, Rgba stroke, double w) {
   items.push_back(Disc{c, r, fill_colour, stroke, w});
@@ -40,7 +42,8 @@ double text_width(const std::string& text, double size) {
   static const std::unique_ptr<ImFontAtlas> atlas = [] {
     auto a = std::make_unique<ImFontAtlas>();
     const std::string path = font_path();
-    if (!std::filesystem::exists(path) || !a->AddFontFromFileTTF(path.c_str(), 64.0f)) return std::unique_ptr<ImFontAtlas>();
+    if (!std::filesystem::exists(path) || !a->AddFontFromFileTTF(path.c_str(), 64.0f))
+      return std::unique_ptr<ImFontAtlas>();
     a->Build();
     return a;
   }();

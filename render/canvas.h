@@ -22,31 +22,31 @@ struct Px {
 
 enum class Anchor { kStart, kMiddle, kEnd };  // horizontal text alignment
 
-struct Stroke {                 // an open or closed polyline
+struct Stroke {  // an open or closed polyline
   std::vector<Px> points;
   Rgba colour;
-  double width = 1.0;           // px
+  double width = 1.0;  // px
   bool closed = false;
 };
-struct Fill {                   // a simple polygon, convex or not
+struct Fill {  // a simple polygon, convex or not
   std::vector<Px> points;
   Rgba colour;
-  bool antialias = true;        // false: hard edges, no fringe (seamless tilings, supersampling)
+  bool antialias = true;  // false: hard edges, no fringe (seamless tilings, supersampling)
 };
-struct Disc {                   // a circle, filled and/or outlined
+struct Disc {  // a circle, filled and/or outlined
   Px centre;
-  double radius = 1.0;          // px
-  Rgba fill{0, 0, 0, 0};        // alpha 0: not filled
-  Rgba stroke{0, 0, 0, 0};      // alpha 0: no outline
-  double width = 1.0;           // outline width (px)
+  double radius = 1.0;      // px
+  Rgba fill{0, 0, 0, 0};    // alpha 0: not filled
+  Rgba stroke{0, 0, 0, 0};  // alpha 0: no outline
+  double width = 1.0;       // outline width (px)
 };
 struct Text {
-  Px at;                        // baseline point (px), before rotation
-  std::string text;             // UTF-8
-  double size = 13.0;           // line height, ascent + descent (px)
+  Px at;               // baseline point (px), before rotation
+  std::string text;    // UTF-8
+  double size = 13.0;  // line height, ascent + descent (px)
   Rgba colour;
   Anchor anchor = Anchor::kStart;
-  bool vertical = false;        // rotated 90 degrees counter-clockwise about `at`
+  bool vertical = false;  // rotated 90 degrees counter-clockwise about `at`
 };
 
 using Primitive = std::variant<Stroke, Fill, Disc, Text>;
@@ -63,7 +63,8 @@ struct Canvas {
   void fill(std::vector<Px> pts, Rgba c, bool antialias = true);
   void rect(Px min, Px max, Rgba c);
   void disc(Px c, double r, Rgba fill_colour, Rgba stroke = {0, 0, 0, 0}, double w = 1.0);
-  void text(Px at, std::string s, double size, Rgba c, Anchor a = Anchor::kStart, bool vertical = false);
+  void text(Px at, std::string s, double size, Rgba c, Anchor a = Anchor::kStart,
+            bool vertical = false);
   /// A line with a filled arrow head of length `head` (px) at `b`.
   void arrow(Px a, Px b, Rgba c, double w = 1.0, double head = 6.0);
 };

@@ -25,12 +25,23 @@ Rgba hue(int i, uint8_t alpha = 255) {
   const double x = 1.0 - std::abs(std::fmod(h, 2.0) - 1.0);
   double r = 0, g = 0, b = 0;
   switch (static_cast<int>(h)) {
-    case 0: r = 1, g = x; break;
-    case 1: r = x, g = 1; break;
-    case 2: g = 1, b = x; break;
-    case 3: g = x, b = 1; break;
-    case 4: r = x, b = 1; break;
-    default: r = 1, b = x;
+    case 0:
+      r = 1, g = x;
+      break;
+    case 1:
+      r = x, g = 1;
+      break;
+    case 2:
+      g = 1, b = x;
+      break;
+    case 3:
+      g = x, b = 1;
+      break;
+    case 4:
+      r = x, b = 1;
+      break;
+    default:
+      r = 1, b = x;
   }
   auto ch = [](double v) { return static_cast<uint8_t>(40 + 170 * v); };
   return {ch(r), ch(g), ch(b), alpha};
@@ -53,7 +64,8 @@ double nice_step(double range, int n) {
 
 }  // namespace
 
-Canvas figure_strategy(const std::vector<PushSample>& samples, const ObjectDef& object, const FigureStyle& st) {
+Canvas figure_strategy(const std::vector<PushSample>& samples, const ObjectDef& object,
+                       const FigureStyle& st) {
   Canvas c = blank(st);
   const double ui = st.ui();
   const double caption_h = 30.0 * ui, m = 12.0 * ui;
@@ -88,14 +100,15 @@ Canvas figure_strategy(const std::vector<PushSample>& samples, const ObjectDef& 
   int supplemental = 0;
   for (const PushSample& s : samples) supplemental += s.source == SampleSource::kSupplemental;
   c.text({0.5 * c.width, c.height - 0.35 * caption_h},
-         object.name + ": " + std::to_string(samples.size()) + " samples (" + std::to_string(supplemental) +
+         object.name + ": " + std::to_string(samples.size()) + " samples (" +
+             std::to_string(supplemental) +
              " supplemental); thin: robot displacement, bold: object displacement",
          13.0 * ui, kInk, Anchor::kMiddle);
   return c;
 }
 
-Canvas figure_trajectories(const std::vector<TrajectoryPanel>& panels, Vec2 table, double success_radius,
-                           const FigureStyle& st) {
+Canvas figure_trajectories(const std::vector<TrajectoryPanel>& panels, Vec2 table,
+                           double success_radius, const FigureStyle& st) {
   Canvas c = blank(st);
   const double ui = st.ui();
   const int n = std::max<int>(1, static_cast<int>(panels.size()));
@@ -107,15 +120,16 @@ Canvas figure_trajectories(const std::vector<TrajectoryPanel>& panels, Vec2 tabl
   for (size_t i = 0; i < panels.size(); ++i) {
     const TrajectoryPanel& p = panels[i];
     const double x0 = (i % cols) * pw, y0 = (i / cols) * ph;
-    const WorldToPx w = WorldToPx::fit(-h, h, x0 + m, y0 + m + title_h, pw - 2 * m, ph - 2 * m - title_h);
+    const WorldToPx w =
+        WorldToPx::fit(-h, h, x0 + m, y0 + m + title_h, pw - 2 * m, ph - 2 * m - title_h);
     draw_table(c, w, table, {}, 0.6 * ui);
     draw_goal(c, w, p.goal, success_radius, -1, ui);
     draw_track(c, w, p.object_track, kObjectTrack, 1.5 * ui);
     draw_track(c, w, p.robot_track, kRobotTrack, 1.0 * ui);
     if (!p.object_track.empty()) c.disc(w(p.object_track.front()), 3.0 * ui, kObjectTrack);
     if (!p.robot_track.empty()) c.disc(w(p.robot_track.front()), 3.0 * ui, kRobotTrack);
-    c.text({x0 + 0.5 * pw, y0 + m + 0.8 * title_h}, p.title + (p.success ? "" : " (failed)"), 12.0 * ui, kInk,
-           Anchor::kMiddle);
+    c.text({x0 + 0.5 * pw, y0 + m + 0.8 * title_h}, p.title + (p.success ? "" : " (failed)"),
+           12.0 * ui, kInk, Anchor::kMiddle);
   }
   const double ly = c.height - 0.5 * legend_h;
   double x = 0.5 * c.width - 150.0 * ui;
@@ -150,7 +164,8 @@ Canvas figure_learning(const std::vector<Series>& series, const FigureStyle& st)
     c.text({X(x), top + H + 20 * ui}, fmt("%.0f", x), 12.0 * ui, kInk, Anchor::kMiddle);
   }
   c.polyline({{left, top}, {left, top + H}, {left + W, top + H}}, kInk, 1.2 * ui);
-  c.text({left + 0.5 * W, c.height - 14 * ui}, "number of samples", 14.0 * ui, kInk, Anchor::kMiddle);
+  c.text({left + 0.5 * W, c.height - 14 * ui}, "number of samples", 14.0 * ui, kInk,
+         Anchor::kMiddle);
   c.text({20 * ui, top + 0.5 * H}, "success rate (%)", 14.0 * ui, kInk, Anchor::kMiddle, true);
   std::vector<std::pair<Rgba, std::string>> legend;
   for (size_t i = 0; i < series.size(); ++i) {
@@ -175,31 +190,37 @@ Canvas figure_layout(const SceneDef& scene, const ObjectDef& object, const Figur
   if (starts.empty()) starts["start"] = scene.start;
   for (const auto& [name, sp] : starts) {
     const Pose2 X_WO = sp.object * object.X_BO();
-    draw_object(c, w, transformed(object.outline, sp.object), {object.marker.id, X_WO, object.marker.size}, ui);
+    draw_object(c, w, transformed(object.outline, sp.object),
+                {object.marker.id, X_WO, object.marker.size}, ui);
     const Vec2 to_obj = X_WO.p - sp.robot;
-    const double heading = std::isnan(sp.robot_heading) ? std::atan2(to_obj.y, to_obj.x) : sp.robot_heading;
+    const double heading =
+        std::isnan(sp.robot_heading) ? std::atan2(to_obj.y, to_obj.x) : sp.robot_heading;
     c.disc(w(sp.robot), scene.robot.radius * w.scale, kRobot, kInk, 1.2 * ui);
     c.line(w(Pose2{sp.robot, heading}.transform({0.6 * scene.robot.radius, 0})),
            w(Pose2{sp.robot, heading}.transform({1.1 * scene.robot.radius, 0})), kInk, 2.5 * ui);
     // The letter left of the robot: starts lie near every edge but the left one is far away.
-    c.text(w(sp.robot + Vec2{-scene.robot.radius - 0.012, -0.012}), name, 20.0 * ui, kInk, Anchor::kEnd);
+    c.text(w(sp.robot + Vec2{-scene.robot.radius - 0.012, -0.012}), name, 20.0 * ui, kInk,
+           Anchor::kEnd);
   }
   draw_goal(c, w, scene.goal, 0.022, scene.goal_marker_id, ui);
   draw_scale_bar(c, w, {w({-h.x, -h.y}).x + 10 * ui, w({-h.x, -h.y}).y - 14 * ui}, ui);
   return c;
 }
 
-Canvas figure_table(const std::vector<std::string>& header, const std::vector<std::vector<std::string>>& rows,
-                    const std::string& caption, const FigureStyle& st) {
+Canvas figure_table(const std::vector<std::string>& header,
+                    const std::vector<std::vector<std::string>>& rows, const std::string& caption,
+                    const FigureStyle& st) {
   Canvas c = blank(st);
-  const double ui = st.ui(), size = 12.0 * ui, m = 10.0 * ui, caption_h = caption.empty() ? 0.0 : 28.0 * ui;
+  const double ui = st.ui(), size = 12.0 * ui, m = 10.0 * ui,
+               caption_h = caption.empty() ? 0.0 : 28.0 * ui;
   const size_t ncol = header.size();
   if (ncol == 0) return c;
   std::vector<double> colw(ncol, 0.0);
   auto lines_of = [](const std::string& cell) {
     std::vector<std::string> out;
     size_t a = 0;
-    for (size_t b; (b = cell.find('\n', a)) != std::string::npos; a = b + 1) out.push_back(cell.substr(a, b - a));
+    for (size_t b; (b = cell.find('\n', a)) != std::string::npos; a = b + 1)
+      out.push_back(cell.substr(a, b - a));
     out.push_back(cell.substr(a));
     return out;
   };
@@ -207,7 +228,8 @@ Canvas figure_table(const std::vector<std::string>& header, const std::vector<st
   for (const auto& h : header) header_lines = std::max(header_lines, lines_of(h).size());
   auto measure = [&](const std::vector<std::string>& r) {
     for (size_t i = 0; i < ncol && i < r.size(); ++i)
-      for (const std::string& l : lines_of(r[i])) colw[i] = std::max(colw[i], text_width(l, size) + 2 * m);
+      for (const std::string& l : lines_of(r[i]))
+        colw[i] = std::max(colw[i], text_width(l, size) + 2 * m);
   };
   measure(header);
   for (const auto& r : rows) measure(r);
@@ -216,7 +238,8 @@ Canvas figure_table(const std::vector<std::string>& header, const std::vector<st
   const double scale = std::min(1.0, (c.width - 2 * m) / total);  // squeeze a wide table
   for (double& w : colw) w *= scale;
   total *= scale;
-  const double row_h = std::min(28.0 * ui, (c.height - caption_h - 2 * m) / (rows.size() + header_lines));
+  const double row_h =
+      std::min(28.0 * ui, (c.height - caption_h - 2 * m) / (rows.size() + header_lines));
   const double head_h = row_h * header_lines;
   const double x0 = 0.5 * (c.width - total), y0 = m;
   auto draw_row = [&](const std::vector<std::string>& r, double y, bool head) {
@@ -229,13 +252,15 @@ Canvas figure_table(const std::vector<std::string>& header, const std::vector<st
       if (!head && i > 0 && end && end != cell.c_str() && *end == '\0') {
         const double t = std::clamp(v / 100.0, 0.0, 1.0);  // red (0 %) to green (100 %)
         c.rect({x, y}, {x + colw[i], y + row_h},
-               {static_cast<uint8_t>(250 - 90 * t), static_cast<uint8_t>(170 + 70 * t), static_cast<uint8_t>(160 + 10 * t), 255});
+               {static_cast<uint8_t>(250 - 90 * t), static_cast<uint8_t>(170 + 70 * t),
+                static_cast<uint8_t>(160 + 10 * t), 255});
       }
       if (head) c.rect({x, y}, {x + colw[i], y + h}, {230, 232, 238, 255});
       const std::vector<std::string> lines = lines_of(cell);
       for (size_t k = 0; k < lines.size(); ++k)
-        c.text({x + 0.5 * colw[i], y + 0.5 * h + (k - 0.5 * (lines.size() - 1.0)) * row_h * 0.8 + 0.35 * size}, lines[k],
-               size, kInk, Anchor::kMiddle);
+        c.text({x + 0.5 * colw[i],
+                y + 0.5 * h + (k - 0.5 * (lines.size() - 1.0)) * row_h * 0.8 + 0.35 * size},
+               lines[k], size, kInk, Anchor::kMiddle);
       x += colw[i];
     }
   };
@@ -245,13 +270,15 @@ Canvas figure_table(const std::vector<std::string>& header, const std::vector<st
   const double y1 = y0 + head_h + row_h * rows.size();
   c.line({x0, y0}, {x0 + total, y0}, {120, 120, 120, 255}, ui);
   for (size_t r = 0; r <= rows.size(); ++r)
-    c.line({x0, y0 + head_h + row_h * r}, {x0 + total, y0 + head_h + row_h * r}, {120, 120, 120, 255}, ui);
+    c.line({x0, y0 + head_h + row_h * r}, {x0 + total, y0 + head_h + row_h * r},
+           {120, 120, 120, 255}, ui);
   double x = x0;
   for (size_t i = 0; i <= ncol; ++i) {
     c.line({x, y0}, {x, y1}, {120, 120, 120, 255}, ui);
     if (i < ncol) x += colw[i];
   }
-  if (!caption.empty()) c.text({0.5 * c.width, y1 + 0.75 * caption_h}, caption, 12.0 * ui, kInk, Anchor::kMiddle);
+  if (!caption.empty())
+    c.text({0.5 * c.width, y1 + 0.75 * caption_h}, caption, 12.0 * ui, kInk, Anchor::kMiddle);
   return c;
 }
 

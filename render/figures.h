@@ -26,7 +26,8 @@ struct FigureStyle {
 
 /// Fig. 7: the object outline in its marker frame; per sample an arrow of the robot's
 /// displacement and one of the object's, both from the robot's start, one colour per sample.
-Canvas figure_strategy(const std::vector<PushSample>& samples, const ObjectDef& object, const FigureStyle& style);
+Canvas figure_strategy(const std::vector<PushSample>& samples, const ObjectDef& object,
+                       const FigureStyle& style);
 
 /// One delivery of Fig. 8.
 struct TrajectoryPanel {
@@ -37,8 +38,8 @@ struct TrajectoryPanel {
   bool success = false;
 };
 /// Fig. 8: robot (blue) and object (red) paths of several deliveries, one panel each.
-Canvas figure_trajectories(const std::vector<TrajectoryPanel>& panels, Vec2 table_size, double success_radius,
-                           const FigureStyle& style);
+Canvas figure_trajectories(const std::vector<TrajectoryPanel>& panels, Vec2 table_size,
+                           double success_radius, const FigureStyle& style);
 
 /// Fig. 9: success rate (%) against the number of samples, one line per object.
 struct Series {
@@ -52,7 +53,8 @@ Canvas figure_layout(const SceneDef& scene, const ObjectDef& object, const Figur
 
 /// Fig. 11 as an image: a header row and body rows of text cells; cells holding a number
 /// are tinted from red (0) to green (100); a '\n' in a cell breaks it into lines.
-Canvas figure_table(const std::vector<std::string>& header, const std::vector<std::vector<std::string>>& rows,
-                    const std::string& caption, const FigureStyle& style);
+Canvas figure_table(const std::vector<std::string>& header,
+                    const std::vector<std::vector<std::string>>& rows, const std::string& caption,
+                    const FigureStyle& style);
 
 }  // namespace pushbench::render

@@ -9,8 +9,8 @@
 namespace pushbench::render {
 
 const char* GlApi::load(void* (*get_proc)(const char*)) {
-#define PUSHBENCH_GL_LOAD(ret, fn, params)                               \
-  fn = reinterpret_cast<ret(APIENTRY*) params>(get_proc("gl" #fn));      \
+#define PUSHBENCH_GL_LOAD(ret, fn, params)                          \
+  fn = reinterpret_cast<ret(APIENTRY*) params>(get_proc("gl" #fn)); \
   if (!fn) return "gl" #fn;
   PUSHBENCH_GL_FUNCTIONS(PUSHBENCH_GL_LOAD)
 #undef PUSHBENCH_GL_LOAD

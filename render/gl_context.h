@@ -1,6 +1,7 @@
-// Internal to render/. Off-screen OpenGL contexts: OSMesa (default) and EGL surfaceless, behind one interface.
-// No display, no window system. GL entry points are loaded per context (never linked), so both
-// backends can live in one process: OSMesa and libglvnd would otherwise fight over gl* symbols.
+// Internal to render/. Off-screen OpenGL contexts: OSMesa (default) and EGL surfaceless, behind one
+// interface. No display, no window system. GL entry points are loaded per context (never linked),
+// so both backends can live in one process: OSMesa and libglvnd would otherwise fight over gl*
+// symbols.
 #pragma once
 
 #include <memory>

@@ -26,20 +26,32 @@ class EglContext final : public GlContext {
     const char* client = eglQueryString(EGL_NO_DISPLAY, EGL_EXTENSIONS);
     if (!client || !std::strstr(client, "EGL_MESA_platform_surfaceless"))
       throw RenderError("egl: EGL_MESA_platform_surfaceless is not available");
-    auto get_display = reinterpret_cast<PFNEGLGETPLATFORMDISPLAYEXTPROC>(eglGetProcAddress("eglGetPlatformDisplayEXT"));
+    auto get_display = reinterpret_cast<PFNEGLGETPLATFORMDISPLAYEXTPROC>(
+        eglGetProcAddress("eglGetPlatformDisplayEXT"));
     if (!get_display) throw RenderError("egl: eglGetPlatformDisplayEXT is not available");
     dpy_ = get_display(EGL_PLATFORM_SURFACELESS_MESA, EGL_DEFAULT_DISPLAY, nullptr);
     EGLint major = 0, minor = 0;
-    if (dpy_ == EGL_NO_DISPLAY || !eglInitialize(dpy_, &major, &minor)) throw RenderError(egl_error("eglInitialize failed"));
-    if (!eglBindAPI(EGL_OPENGL_API)) throw RenderError(egl_error("desktop OpenGL is not available"));
-    const EGLint config_attribs[] = {EGL_SURFACE_TYPE, EGL_PBUFFER_BIT, EGL_RENDERABLE_TYPE, EGL_OPENGL_BIT,
-                                     EGL_RED_SIZE, 8, EGL_GREEN_SIZE, 8, EGL_BLUE_SIZE, 8, EGL_NONE};
+    if (dpy_ == EGL_NO_DISPLAY || !eglInitialize(dpy_, &major, &minor))
+      throw RenderError(egl_error("eglInitialize failed"));
+    if (!eglBindAPI(EGL_OPENGL_API))
+      throw RenderError(egl_error("desktop OpenGL is not available"));
+    const EGLint config_attribs[] = {EGL_SURFACE_TYPE,
+                                     EGL_PBUFFER_BIT,
+                                     EGL_RENDERABLE_TYPE,
+                                     EGL_OPENGL_BIT,
+                                     EGL_RED_SIZE,
+                                     8,
+                                     EGL_GREEN_SIZE,
+                                     8,
+                                     EGL_BLUE_SIZE,
+                                     8,
+                                     EGL_NONE};
     EGLConfig config = nullptr;
     EGLint n = 0;
     if (!eglChooseConfig(dpy_, config_attribs, &config, 1, &n) || n < 1)
       throw RenderError(egl_error("no RGB8 OpenGL config"));
-    const EGLint ctx_attribs[] = {EGL_CONTEXT_OPENGL_PROFILE_MASK, EGL_CONTEXT_OPENGL_COMPATIBILITY_PROFILE_BIT,
-                                  EGL_NONE};
+    const EGLint ctx_attribs[] = {EGL_CONTEXT_OPENGL_PROFILE_MASK,
+                                  EGL_CONTEXT_OPENGL_COMPATIBILITY_PROFILE_BIT, EGL_NONE};
     ctx_ = eglCreateContext(dpy_, config, EGL_NO_CONTEXT, ctx_attribs);
     if (ctx_ == EGL_NO_CONTEXT) throw RenderError(egl_error("eglCreateContext failed"));
     make_current();
@@ -53,7 +65,8 @@ class EglContext final : public GlContext {
   }
 
   void make_current() override {
-    if (!eglMakeCurrent(dpy_, EGL_NO_SURFACE, EGL_NO_SURFACE, ctx_)) throw RenderError(egl_error("eglMakeCurrent failed"));
+    if (!eglMakeCurrent(dpy_, EGL_NO_SURFACE, EGL_NO_SURFACE, ctx_))
+      throw RenderError(egl_error("eglMakeCurrent failed"));
   }
 
  private:

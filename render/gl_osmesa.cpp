@@ -13,8 +13,15 @@ void* osmesa_proc(const char* name) { return reinterpret_cast<void*>(OSMesaGetPr
 class OsMesaContext final : public GlContext {
  public:
   OsMesaContext() : GlContext(GlBackend::kOsMesa) {
-    const int attribs[] = {OSMESA_FORMAT, OSMESA_RGBA, OSMESA_DEPTH_BITS, 0, OSMESA_STENCIL_BITS, 0,
-                           OSMESA_PROFILE, OSMESA_COMPAT_PROFILE, 0};
+    const int attribs[] = {OSMESA_FORMAT,
+                           OSMESA_RGBA,
+                           OSMESA_DEPTH_BITS,
+                           0,
+                           OSMESA_STENCIL_BITS,
+                           0,
+                           OSMESA_PROFILE,
+                           OSMESA_COMPAT_PROFILE,
+                           0};
     ctx_ = OSMesaCreateContextAttribs(attribs, nullptr);
     if (!ctx_) throw RenderError("osmesa: OSMesaCreateContextAttribs failed");
     make_current();

@@ -55,7 +55,8 @@ void fill_polygon(const std::vector<Px>& pts, uint8_t value, int width, int heig
 
 void draw_hard(const Canvas& c, std::vector<uint8_t>& grey) {
   if (c.width <= 0 || c.height <= 0)
-    throw RenderError("canvas " + std::to_string(c.width) + "x" + std::to_string(c.height) + " px: nothing to draw");
+    throw RenderError("canvas " + std::to_string(c.width) + "x" + std::to_string(c.height) +
+                      " px: nothing to draw");
   grey.assign(static_cast<size_t>(c.width) * c.height, c.background.r);
   std::vector<Crossing> xs;
   for (const Primitive& p : c.items) {

@@ -14,14 +14,16 @@ struct RenderError : std::runtime_error {
 };
 
 struct Image {
-  int width = 0;   // px
-  int height = 0;  // px
+  int width = 0;              // px
+  int height = 0;             // px
   std::vector<uint8_t> rgba;  // width * height * 4 bytes, top row first
 
   Image() = default;
   Image(int w, int h) : width(w), height(h), rgba(static_cast<size_t>(w) * h * 4, 0) {}
   uint8_t* pixel(int x, int y) { return &rgba[(static_cast<size_t>(y) * width + x) * 4]; }
-  const uint8_t* pixel(int x, int y) const { return &rgba[(static_cast<size_t>(y) * width + x) * 4]; }
+  const uint8_t* pixel(int x, int y) const {
+    return &rgba[(static_cast<size_t>(y) * width + x) * 4];
+  }
 };
 
 }  // namespace pushbench::render

@@ -1,12 +1,11 @@
 #include "render/image_io.h"
 
-#include <opencv2/imgcodecs.hpp>
-#include <opencv2/imgproc.hpp>
-
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
 
 #include "engine/core/atomic_file.h"
 #include "engine/core/error.h"
@@ -80,7 +79,8 @@ Image read_image(const std::string& path) {
   cv::Mat rgba;
   cv::cvtColor(m, rgba, cv::COLOR_BGR2RGBA);
   Image img(rgba.cols, rgba.rows);
-  for (int y = 0; y < rgba.rows; ++y) std::copy_n(rgba.ptr<uint8_t>(y), rgba.cols * 4, img.pixel(0, y));
+  for (int y = 0; y < rgba.rows; ++y)
+    std::copy_n(rgba.ptr<uint8_t>(y), rgba.cols * 4, img.pixel(0, y));
   return img;
 }
 

@@ -27,10 +27,10 @@ uint64_t image_hash(const Image& image);
 
 struct ImageDiff {
   bool same_size = false;
-  long differing = 0;     // pixels with a channel that differs by more than the threshold
-  long total = 0;         // pixels compared
-  int max_delta = 0;      // largest channel difference (grey levels)
-  Image diff;             // differing pixels red over a faded copy of `expected`
+  long differing = 0;  // pixels with a channel that differs by more than the threshold
+  long total = 0;      // pixels compared
+  int max_delta = 0;   // largest channel difference (grey levels)
+  Image diff;          // differing pixels red over a faded copy of `expected`
   double fraction() const { return total ? static_cast<double>(differing) / total : 1.0; }
 };
 /// Compares two images channel by channel against `threshold` (grey levels).

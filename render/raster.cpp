@@ -26,7 +26,8 @@ ImVec2 v2(Px p) { return ImVec2(static_cast<float>(p.x), static_cast<float>(p.y)
 
 double signed_area(const std::vector<Px>& p) {
   double a = 0.0;
-  for (size_t i = 0, n = p.size(); i < n; ++i) a += p[i].x * p[(i + 1) % n].y - p[(i + 1) % n].x * p[i].y;
+  for (size_t i = 0, n = p.size(); i < n; ++i)
+    a += p[i].x * p[(i + 1) % n].y - p[(i + 1) % n].x * p[i].y;
   return 0.5 * a;
 }
 
@@ -46,7 +47,8 @@ bool is_convex(const std::vector<Px>& p) {
 /// A convex polygon's triangles as a fan from vertex 0.
 std::vector<int> fan(size_t n) {
   std::vector<int> t;
-  for (size_t i = 1; i + 1 < n; ++i) t.insert(t.end(), {0, static_cast<int>(i), static_cast<int>(i + 1)});
+  for (size_t i = 1; i + 1 < n; ++i)
+    t.insert(t.end(), {0, static_cast<int>(i), static_cast<int>(i + 1)});
   return t;
 }
 
@@ -65,7 +67,8 @@ std::vector<int> triangulate(const std::vector<Px>& p) {
   while (idx.size() > 3 && guard < 100000) {
     bool clipped = false;
     for (size_t i = 0; i < idx.size(); ++i) {
-      const int a = idx[(i + idx.size() - 1) % idx.size()], b = idx[i], c = idx[(i + 1) % idx.size()];
+      const int a = idx[(i + idx.size() - 1) % idx.size()], b = idx[i],
+                c = idx[(i + 1) % idx.size()];
       if (cross(a, b, c) <= 0) continue;
       bool ear = true;
       for (int q : idx)
@@ -106,8 +109,8 @@ struct Rasterizer::Impl {
     ImFontConfig cfg;
     cfg.OversampleH = 2;
     cfg.OversampleV = 2;
-    ImFont* f = ImGui::GetIO().Fonts->AddFontFromFileTTF(font_file.c_str(), key * 0.5f, &cfg,
-                                                          ImGui::GetIO().Fonts->GetGlyphRangesDefault());
+    ImFont* f = ImGui::GetIO().Fonts->AddFontFromFileTTF(
+        font_file.c_str(), key * 0.5f, &cfg, ImGui::GetIO().Fonts->GetGlyphRangesDefault());
     if (!f) throw RenderError(font_file + ": cannot load the TrueType font");
     fonts[key] = f;
     atlas_dirty = true;
@@ -115,10 +118,12 @@ struct Rasterizer::Impl {
   }
 };
 
-Rasterizer::Rasterizer(GlBackend backend) : gl_(GlContext::create(backend)), impl_(std::make_unique<Impl>()) {
+Rasterizer::Rasterizer(GlBackend backend)
+    : gl_(GlContext::create(backend)), impl_(std::make_unique<Impl>()) {
   impl_->font_file = font_path();
   if (!std::filesystem::exists(impl_->font_file))
-    throw RenderError(impl_->font_file + ": font not found (install fonts-dejavu-core or set PUSHBENCH_FONT)");
+    throw RenderError(impl_->font_file +
+                      ": font not found (install fonts-dejavu-core or set PUSHBENCH_FONT)");
   std::lock_guard lock(imgui_mutex());
   impl_->ctx = ImGui::CreateContext();
   ImGui::SetCurrentContext(impl_->ctx);
@@ -202,9 +207,11 @@ void Rasterizer::draw(const Canvas& c, Image& out, const UiInput& input,
       pts.clear();
       // ImGui's anti-aliased fill wants clockwise points on screen (y down): negative area here.
       const bool ccw = signed_area(f->points) > 0;
-      for (size_t i = 0; i < f->points.size(); ++i) pts.push_back(v2(f->points[ccw ? f->points.size() - 1 - i : i]));
+      for (size_t i = 0; i < f->points.size(); ++i)
+        pts.push_back(v2(f->points[ccw ? f->points.size() - 1 - i : i]));
       if (!f->antialias) {
-        const std::vector<int> tris = is_convex(f->points) ? fan(f->points.size()) : triangulate(f->points);
+        const std::vector<int> tris =
+            is_convex(f->points) ? fan(f->points.size()) : triangulate(f->points);
         const ImVec2 uv = ImGui::GetFontTexUvWhitePixel();
         dl->PrimReserve(static_cast<int>(tris.size()), static_cast<int>(tris.size()));
         for (int i : tris) dl->PrimVtx(v2(f->points[i]), uv, col32(f->colour));
@@ -216,17 +223,22 @@ void Rasterizer::draw(const Canvas& c, Image& out, const UiInput& input,
         dl->PrimReserve(static_cast<int>(tris.size()), static_cast<int>(tris.size()));
         for (int i : tris) dl->PrimVtx(v2(f->points[i]), uv, col32(f->colour));
         // A hairline in the fill colour anti-aliases the edges the raw triangles leave hard.
-        dl->AddPolyline(pts.data(), static_cast<int>(pts.size()), col32(f->colour), ImDrawFlags_Closed, 1.0f);
+        dl->AddPolyline(pts.data(), static_cast<int>(pts.size()), col32(f->colour),
+                        ImDrawFlags_Closed, 1.0f);
       }
     } else if (const Disc* d = std::get_if<Disc>(&prim)) {
-      if (d->fill.a) dl->AddCircleFilled(v2(d->centre), static_cast<float>(d->radius), col32(d->fill));
+      if (d->fill.a)
+        dl->AddCircleFilled(v2(d->centre), static_cast<float>(d->radius), col32(d->fill));
       if (d->stroke.a)
-        dl->AddCircle(v2(d->centre), static_cast<float>(d->radius), col32(d->stroke), 0, static_cast<float>(d->width));
+        dl->AddCircle(v2(d->centre), static_cast<float>(d->radius), col32(d->stroke), 0,
+                      static_cast<float>(d->width));
     } else if (const Text* t = std::get_if<Text>(&prim)) {
       ImFont* font = impl_->font(t->size);
       const float size = static_cast<float>(t->size);
       const ImVec2 extent = font->CalcTextSizeA(size, FLT_MAX, 0.0f, t->text.c_str());
-      const float shift = t->anchor == Anchor::kMiddle ? 0.5f * extent.x : t->anchor == Anchor::kEnd ? extent.x : 0.0f;
+      const float shift = t->anchor == Anchor::kMiddle ? 0.5f * extent.x
+                          : t->anchor == Anchor::kEnd  ? extent.x
+                                                       : 0.0f;
       // `at` is the baseline; ImGui places the top of the line box.
       const float ascent = font->Ascent * size / font->FontSize;
       const ImVec2 top(static_cast<float>(t->at.x) - shift, static_cast<float>(t->at.y) - ascent);
@@ -259,9 +271,11 @@ void Rasterizer::draw(const Canvas& c, Image& out, const UiInput& input,
   // and the software rasterizer fills them several times faster without.
   bool textured = static_cast<bool>(widgets), blended = static_cast<bool>(widgets);
   for (const Primitive& p : c.items) {
-    if (std::holds_alternative<Stroke>(p) || std::holds_alternative<Text>(p)) textured = blended = true;
+    if (std::holds_alternative<Stroke>(p) || std::holds_alternative<Text>(p))
+      textured = blended = true;
     if (std::holds_alternative<Disc>(p)) blended = true;
-    if (const Fill* f = std::get_if<Fill>(&p)) blended = blended || f->antialias || f->colour.a < 255;
+    if (const Fill* f = std::get_if<Fill>(&p))
+      blended = blended || f->antialias || f->colour.a < 255;
   }
   if (blended) {
     gl.Enable(GL_BLEND);
@@ -273,7 +287,10 @@ void Rasterizer::draw(const Canvas& c, Image& out, const UiInput& input,
   gl.Disable(GL_DEPTH_TEST);
   gl.Disable(GL_LIGHTING);
   gl.Enable(GL_SCISSOR_TEST);
-  if (textured) gl.Enable(GL_TEXTURE_2D); else gl.Disable(GL_TEXTURE_2D);
+  if (textured)
+    gl.Enable(GL_TEXTURE_2D);
+  else
+    gl.Disable(GL_TEXTURE_2D);
   gl.ShadeModel(GL_SMOOTH);
   gl.TexEnvi(GL_TEXTURE_ENV, GL_TEXTURE_ENV_MODE, GL_MODULATE);
   gl.EnableClientState(GL_VERTEX_ARRAY);
@@ -300,9 +317,11 @@ void Rasterizer::draw(const Canvas& c, Image& out, const UiInput& input,
       const int y1 = std::clamp(static_cast<int>(cmd.ClipRect.w), 0, c.height);
       if (x1 <= x0 || y1 <= y0) continue;
       gl.Scissor(x0, c.height - y1, x1 - x0, y1 - y0);
-      gl.BindTexture(GL_TEXTURE_2D, static_cast<GLuint>(reinterpret_cast<intptr_t>(cmd.GetTexID())));
+      gl.BindTexture(GL_TEXTURE_2D,
+                     static_cast<GLuint>(reinterpret_cast<intptr_t>(cmd.GetTexID())));
       gl.DrawElements(GL_TRIANGLES, static_cast<GLsizei>(cmd.ElemCount),
-                      sizeof(ImDrawIdx) == 2 ? GL_UNSIGNED_SHORT : GL_UNSIGNED_INT, idx + cmd.IdxOffset);
+                      sizeof(ImDrawIdx) == 2 ? GL_UNSIGNED_SHORT : GL_UNSIGNED_INT,
+                      idx + cmd.IdxOffset);
     }
   }
   gl.DisableClientState(GL_COLOR_ARRAY);
@@ -311,7 +330,8 @@ void Rasterizer::draw(const Canvas& c, Image& out, const UiInput& input,
   gl.Disable(GL_SCISSOR_TEST);
   gl.Finish();
   if (const GLenum e = gl.GetError(); e != GL_NO_ERROR)
-    throw RenderError(std::string(backend_name(gl_->backend())) + ": GL error " + std::to_string(e) + " while drawing");
+    throw RenderError(std::string(backend_name(gl_->backend())) + ": GL error " +
+                      std::to_string(e) + " while drawing");
   gl_->read_pixels(out);
 }
 

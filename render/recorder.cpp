@@ -16,7 +16,8 @@ FrameRecorder::FrameRecorder(const RecorderOptions& o) : opt_(o) {
 
 FrameRecorder::~FrameRecorder() = default;
 
-void FrameRecorder::tick(double t, Vec2 robot, Vec2 object, const std::function<SceneView()>& view) {
+void FrameRecorder::tick(double t, Vec2 robot, Vec2 object,
+                         const std::function<SceneView()>& view) {
   robot_track_.push_back(robot);
   object_track_.push_back(object);
   last_view_ = view;

@@ -18,11 +18,11 @@ class FrameSink;
 class Rasterizer;
 
 struct RecorderOptions {
-  std::string frames_dir;   // PNG per frame here ("" = none)
-  std::string video;        // .mp4 / .avi ("" = none)
-  std::string codec;        // fourcc override ("" = by extension)
-  double fps = 30.0;        // frames per second of video
-  double speed = 1.0;       // simulated seconds per video second (time-lapse above 1)
+  std::string frames_dir;  // PNG per frame here ("" = none)
+  std::string video;       // .mp4 / .avi ("" = none)
+  std::string codec;       // fourcc override ("" = by extension)
+  double fps = 30.0;       // frames per second of video
+  double speed = 1.0;      // simulated seconds per video second (time-lapse above 1)
   ViewStyle style;
   GlBackend backend = GlBackend::kOsMesa;
 };

@@ -3,11 +3,10 @@
 #include <fcntl.h>
 #include <unistd.h>
 
-#include <opencv2/imgproc.hpp>
-#include <opencv2/videoio.hpp>
-
 #include <cstdio>
 #include <filesystem>
+#include <opencv2/imgproc.hpp>
+#include <opencv2/videoio.hpp>
 
 #include "engine/core/error.h"
 #include "render/image_io.h"
@@ -22,8 +21,10 @@ void ensure_writable_dir(const fs::path& dir, const std::string& what) {
   std::error_code ec;
   if (!dir.empty()) fs::create_directories(dir, ec);
   const fs::path d = dir.empty() ? fs::path(".") : dir;
-  if (!fs::is_directory(d)) throw InputError(what + ": cannot create directory '" + d.string() + "'");
-  if (::access(d.c_str(), W_OK) != 0) throw InputError(what + ": directory '" + d.string() + "' is not writable");
+  if (!fs::is_directory(d))
+    throw InputError(what + ": cannot create directory '" + d.string() + "'");
+  if (::access(d.c_str(), W_OK) != 0)
+    throw InputError(what + ": directory '" + d.string() + "' is not writable");
 }
 
 class PngDirSink final : public FrameSink {
@@ -68,11 +69,14 @@ bool codec_opens(const fs::path& scratch, const std::string& fourcc) {
 
 class VideoSink final : public FrameSink {
  public:
-  VideoSink(const std::string& path, double fps, const std::string& fourcc) : final_(path), fps_(fps) {
-    if (!(fps > 0.0)) throw InputError("video frame rate must be positive, got " + std::to_string(fps));
+  VideoSink(const std::string& path, double fps, const std::string& fourcc)
+      : final_(path), fps_(fps) {
+    if (!(fps > 0.0))
+      throw InputError("video frame rate must be positive, got " + std::to_string(fps));
     std::string ext = final_.extension().string();
     if (ext != ".mp4" && ext != ".avi") throw InputError(path + ": video must end in .mp4 or .avi");
-    if (!fourcc.empty() && fourcc.size() != 4) throw InputError("codec '" + fourcc + "': a fourcc has four characters");
+    if (!fourcc.empty() && fourcc.size() != 4)
+      throw InputError("codec '" + fourcc + "': a fourcc has four characters");
     ensure_writable_dir(final_.parent_path(), path);
     fourcc_ = !fourcc.empty() ? fourcc : ext == ".mp4" ? "avc1" : "MJPG";
     if (!codec_opens(temp_for(final_), fourcc_)) {
@@ -102,7 +106,8 @@ class VideoSink final : public FrameSink {
       width_ = w;
       height_ = h;
     }
-    if (w != width_ || h != height_) throw RenderError(final_.string() + ": frame size changed mid-video");
+    if (w != width_ || h != height_)
+      throw RenderError(final_.string() + ": frame size changed mid-video");
     cv::Mat rgba(frame.height, frame.width, CV_8UC4, const_cast<uint8_t*>(frame.rgba.data()));
     cv::cvtColor(rgba(cv::Rect(0, 0, w, h)), bgr_, cv::COLOR_RGBA2BGR);
     writer_.write(bgr_);
@@ -114,7 +119,9 @@ class VideoSink final : public FrameSink {
     writer_.release();
     std::error_code ec;
     fs::rename(temp_, final_, ec);
-    if (ec) throw InputError(final_.string() + ": cannot move the finished video into place: " + ec.message());
+    if (ec)
+      throw InputError(final_.string() +
+                       ": cannot move the finished video into place: " + ec.message());
     done_ = true;
   }
   std::string path() const override { return final_.string(); }
@@ -136,14 +143,19 @@ class VideoSink final : public FrameSink {
 
 }  // namespace
 
-std::unique_ptr<FrameSink> make_png_sink(const std::string& dir) { return std::make_unique<PngDirSink>(dir); }
+std::unique_ptr<FrameSink> make_png_sink(const std::string& dir) {
+  return std::make_unique<PngDirSink>(dir);
+}
 
-std::unique_ptr<FrameSink> make_video_sink(const std::string& path, double fps, const std::string& fourcc) {
+std::unique_ptr<FrameSink> make_video_sink(const std::string& path, double fps,
+                                           const std::string& fourcc) {
   return std::make_unique<VideoSink>(path, fps, fourcc);
 }
 
 bool h264_available() {
-  return codec_opens(fs::temp_directory_path() / ("pushbench-h264-probe-" + std::to_string(::getpid()) + ".mp4"), "avc1");
+  return codec_opens(
+      fs::temp_directory_path() / ("pushbench-h264-probe-" + std::to_string(::getpid()) + ".mp4"),
+      "avc1");
 }
 
 }  // namespace pushbench::render

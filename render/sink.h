@@ -35,7 +35,8 @@ std::unique_ptr<FrameSink> make_png_sink(const std::string& dir);
 /// given), falls back to MJPG in a ".avi" beside it and says so in `note()`.
 /// Throws InputError for an unknown extension or an unwritable directory, RenderError for a
 /// codec that cannot be opened.
-std::unique_ptr<FrameSink> make_video_sink(const std::string& path, double fps, const std::string& fourcc = "");
+std::unique_ptr<FrameSink> make_video_sink(const std::string& path, double fps,
+                                           const std::string& fourcc = "");
 
 /// Whether H.264 in MP4 can be written here (used by tests and the demo).
 bool h264_available();

@@ -8,8 +8,9 @@ namespace pushbench::render {
 
 namespace fs = std::filesystem;
 
-SnapshotCheck check_snapshot(const std::string& name, const Image& actual, const std::string& golden_dir,
-                             const std::string& out_dir, bool update, int threshold, double max_fraction) {
+SnapshotCheck check_snapshot(const std::string& name, const Image& actual,
+                             const std::string& golden_dir, const std::string& out_dir, bool update,
+                             int threshold, double max_fraction) {
   SnapshotCheck r;
   const fs::path golden = fs::path(golden_dir) / (name + ".png");
   if (update) {
@@ -35,14 +36,16 @@ SnapshotCheck check_snapshot(const std::string& name, const Image& actual, const
   }
   const fs::path out(out_dir);
   fs::create_directories(out);
-  const std::string a = (out / (name + ".actual.png")).string(), e = (out / (name + ".expected.png")).string(),
+  const std::string a = (out / (name + ".actual.png")).string(),
+                    e = (out / (name + ".expected.png")).string(),
                     df = (out / (name + ".diff.png")).string();
   write_png(a, actual);
   write_png(e, expected);
   if (d.same_size) write_png(df, d.diff);
   r.message = name + ": " +
-              (d.same_size ? std::to_string(d.differing) + " of " + std::to_string(d.total) + " pixels differ by more than " +
-                                 std::to_string(threshold) + "/255 (max " + std::to_string(d.max_delta) + ")"
+              (d.same_size ? std::to_string(d.differing) + " of " + std::to_string(d.total) +
+                                 " pixels differ by more than " + std::to_string(threshold) +
+                                 "/255 (max " + std::to_string(d.max_delta) + ")"
                            : std::string("size differs")) +
               "; see " + a + ", " + e + (d.same_size ? " and " + df : std::string());
   return r;

@@ -35,11 +35,20 @@ std::string escape(const std::string& t) {
   std::string s;
   for (char c : t) {
     switch (c) {
-      case '&': s += "&amp;"; break;
-      case '<': s += "&lt;"; break;
-      case '>': s += "&gt;"; break;
-      case '"': s += "&quot;"; break;
-      default: s += c;
+      case '&':
+        s += "&amp;";
+        break;
+      case '<':
+        s += "&lt;";
+        break;
+      case '>':
+        s += "&gt;";
+        break;
+      case '"':
+        s += "&quot;";
+        break;
+      default:
+        s += c;
     }
   }
   return s;
@@ -54,30 +63,38 @@ constexpr double kEmPerLineHeight = 1.0 / 1.164;
 std::string to_svg(const Canvas& c, double dpi) {
   std::ostringstream o;
   o << "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n"
-    << "<svg xmlns=\"http://www.w3.org/2000/svg\" version=\"1.1\" width=\"" << num(c.width / dpi) << "in\" height=\""
-    << num(c.height / dpi) << "in\" viewBox=\"0 0 " << c.width << " " << c.height << "\">\n"
+    << "<svg xmlns=\"http://www.w3.org/2000/svg\" version=\"1.1\" width=\"" << num(c.width / dpi)
+    << "in\" height=\"" << num(c.height / dpi) << "in\" viewBox=\"0 0 " << c.width << " "
+    << c.height << "\">\n"
     << "<rect width=\"100%\" height=\"100%\" fill=\"" << colour(c.background) << "\"/>\n";
   for (const Primitive& prim : c.items) {
     if (const Stroke* s = std::get_if<Stroke>(&prim)) {
       o << "<" << (s->closed ? "polygon" : "polyline") << " points=\"" << points(s->points)
-        << "\" fill=\"none\" stroke=\"" << colour(s->colour) << "\"" << opacity("stroke-opacity", s->colour)
-        << " stroke-width=\"" << num(s->width) << "\" stroke-linejoin=\"round\"/>\n";
+        << "\" fill=\"none\" stroke=\"" << colour(s->colour) << "\""
+        << opacity("stroke-opacity", s->colour) << " stroke-width=\"" << num(s->width)
+        << "\" stroke-linejoin=\"round\"/>\n";
     } else if (const Fill* f = std::get_if<Fill>(&prim)) {
       o << "<polygon points=\"" << points(f->points) << "\" fill=\"" << colour(f->colour) << "\""
-        << opacity("fill-opacity", f->colour) << (f->antialias ? "" : " shape-rendering=\"crispEdges\"") << "/>\n";
+        << opacity("fill-opacity", f->colour)
+        << (f->antialias ? "" : " shape-rendering=\"crispEdges\"") << "/>\n";
     } else if (const Disc* d = std::get_if<Disc>(&prim)) {
-      o << "<circle cx=\"" << num(d->centre.x) << "\" cy=\"" << num(d->centre.y) << "\" r=\"" << num(d->radius) << "\" fill=\""
-        << (d->fill.a ? colour(d->fill) : "none") << "\"" << opacity("fill-opacity", d->fill);
+      o << "<circle cx=\"" << num(d->centre.x) << "\" cy=\"" << num(d->centre.y) << "\" r=\""
+        << num(d->radius) << "\" fill=\"" << (d->fill.a ? colour(d->fill) : "none") << "\""
+        << opacity("fill-opacity", d->fill);
       if (d->stroke.a)
-        o << " stroke=\"" << colour(d->stroke) << "\"" << opacity("stroke-opacity", d->stroke) << " stroke-width=\""
-          << num(d->width) << "\"";
+        o << " stroke=\"" << colour(d->stroke) << "\"" << opacity("stroke-opacity", d->stroke)
+          << " stroke-width=\"" << num(d->width) << "\"";
       o << "/>\n";
     } else if (const Text* t = std::get_if<Text>(&prim)) {
-      const char* anchor = t->anchor == Anchor::kMiddle ? "middle" : t->anchor == Anchor::kEnd ? "end" : "start";
-      o << "<text x=\"" << num(t->at.x) << "\" y=\"" << num(t->at.y) << "\" font-family=\"DejaVu Sans\" font-size=\""
-        << num(t->size * kEmPerLineHeight) << "\" fill=\"" << colour(t->colour) << "\"" << opacity("fill-opacity", t->colour)
+      const char* anchor = t->anchor == Anchor::kMiddle ? "middle"
+                           : t->anchor == Anchor::kEnd  ? "end"
+                                                        : "start";
+      o << "<text x=\"" << num(t->at.x) << "\" y=\"" << num(t->at.y)
+        << "\" font-family=\"DejaVu Sans\" font-size=\"" << num(t->size * kEmPerLineHeight)
+        << "\" fill=\"" << colour(t->colour) << "\"" << opacity("fill-opacity", t->colour)
         << " text-anchor=\"" << anchor << "\"";
-      if (t->vertical) o << " transform=\"rotate(-90 " << num(t->at.x) << " " << num(t->at.y) << ")\"";
+      if (t->vertical)
+        o << " transform=\"rotate(-90 " << num(t->at.x) << " " << num(t->at.y) << ")\"";
       o << ">" << escape(t->text) << "</text>\n";
     }
   }

@@ -1,11 +1,10 @@
 #include "render/video_source.h"
 
+#include <chrono>
+#include <filesystem>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 #include <opencv2/videoio.hpp>
-
-#include <chrono>
-#include <filesystem>
 
 #include "engine/core/error.h"
 
@@ -16,15 +15,21 @@ struct VideoSource::Impl {
   cv::Mat bgr, grey;
 };
 
-VideoSource::VideoSource(const std::string& source, int width, int height) : impl_(std::make_unique<Impl>()) {
-  const bool number = !source.empty() && source.find_first_not_of("0123456789") == std::string::npos;
+VideoSource::VideoSource(const std::string& source, int width, int height)
+    : impl_(std::make_unique<Impl>()) {
+  const bool number =
+      !source.empty() && source.find_first_not_of("0123456789") == std::string::npos;
   const bool device = number || source.rfind("/dev/", 0) == 0;
   is_file_ = !device;
-  if (is_file_ && !std::filesystem::is_regular_file(source)) throw InputError(source + ": no such video file");
-  if (device && !number && !std::filesystem::exists(source)) throw InputError(source + ": no such camera device");
+  if (is_file_ && !std::filesystem::is_regular_file(source))
+    throw InputError(source + ": no such video file");
+  if (device && !number && !std::filesystem::exists(source))
+    throw InputError(source + ": no such camera device");
   auto& cap = impl_->cap;
-  const bool ok = number ? cap.open(std::stoi(source), cv::CAP_V4L2) : cap.open(source, device ? cv::CAP_V4L2 : cv::CAP_FFMPEG);
-  if (!ok || !cap.isOpened()) throw InputError(source + ": cannot open " + (device ? "the camera" : "the video"));
+  const bool ok = number ? cap.open(std::stoi(source), cv::CAP_V4L2)
+                         : cap.open(source, device ? cv::CAP_V4L2 : cv::CAP_FFMPEG);
+  if (!ok || !cap.isOpened())
+    throw InputError(source + ": cannot open " + (device ? "the camera" : "the video"));
   if (device && width > 0 && height > 0) {
     // V4L2 cameras start at a default size (OpenCV asks for 640x480); ask for the calibrated one.
     cap.set(cv::CAP_PROP_FRAME_WIDTH, width);
@@ -48,9 +53,13 @@ bool VideoSource::grab(double, GrayImage& out) {
   out.width = impl_->grey.cols;
   out.height = impl_->grey.rows;
   out.pixels.resize(static_cast<size_t>(out.width) * out.height);
-  for (int y = 0; y < out.height; ++y) std::copy_n(impl_->grey.ptr<uint8_t>(y), out.width, &out.pixels[static_cast<size_t>(y) * out.width]);
-  out.time = is_file_ ? index_ / fps()
-                      : std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
+  for (int y = 0; y < out.height; ++y)
+    std::copy_n(impl_->grey.ptr<uint8_t>(y), out.width,
+                &out.pixels[static_cast<size_t>(y) * out.width]);
+  out.time =
+      is_file_ ? index_ / fps()
+               : std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch())
+                     .count();
   ++index_;
   return true;
 }
@@ -63,7 +72,8 @@ GrayImage read_gray(const std::string& path) {
   g.width = m.cols;
   g.height = m.rows;
   g.pixels.resize(static_cast<size_t>(g.width) * g.height);
-  for (int y = 0; y < g.height; ++y) std::copy_n(m.ptr<uint8_t>(y), g.width, &g.pixels[static_cast<size_t>(y) * g.width]);
+  for (int y = 0; y < g.height; ++y)
+    std::copy_n(m.ptr<uint8_t>(y), g.width, &g.pixels[static_cast<size_t>(y) * g.width]);
   return g;
 }
 

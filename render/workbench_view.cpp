@@ -25,7 +25,8 @@ WorldToPx WorldToPx::fit(Vec2 lo, Vec2 hi, double x0, double y0, double w, doubl
   return m;
 }
 
-void draw_table(Canvas& c, const WorldToPx& m, Vec2 size, const std::vector<Polygon>& obstacles, double ui) {
+void draw_table(Canvas& c, const WorldToPx& m, Vec2 size, const std::vector<Polygon>& obstacles,
+                double ui) {
   const Vec2 h = size * 0.5;
   const std::vector<Vec2> corners{{-h.x, -h.y}, {h.x, -h.y}, {h.x, h.y}, {-h.x, h.y}};
   // The software rasterizer pays per covered pixel: when the background is the table's colour
@@ -33,8 +34,10 @@ void draw_table(Canvas& c, const WorldToPx& m, Vec2 size, const std::vector<Poly
   if (!(c.background == kTable)) c.fill(m(corners), kTable);
   // A 10 cm grid helps judge distances in frames and videos.
   const Rgba grid{225, 225, 220, 255};
-  for (double x = -std::floor(h.x * 10) / 10; x <= h.x + 1e-9; x += 0.1) c.line(m({x, -h.y}), m({x, h.y}), grid, ui);
-  for (double y = -std::floor(h.y * 10) / 10; y <= h.y + 1e-9; y += 0.1) c.line(m({-h.x, y}), m({h.x, y}), grid, ui);
+  for (double x = -std::floor(h.x * 10) / 10; x <= h.x + 1e-9; x += 0.1)
+    c.line(m({x, -h.y}), m({x, h.y}), grid, ui);
+  for (double y = -std::floor(h.y * 10) / 10; y <= h.y + 1e-9; y += 0.1)
+    c.line(m({-h.x, y}), m({h.x, y}), grid, ui);
   c.polyline(m(corners), kInk, 2.0 * ui, true);
   for (const Polygon& o : obstacles) {
     c.fill(m(o), kObstacle);
@@ -46,55 +49,67 @@ void draw_marker(Canvas& c, const WorldToPx& m, const MarkerView& k, double ui) 
   if (k.size <= 0.0) return;
   const double h = 0.5 * k.size;
   std::vector<Vec2> sq;
-  for (Vec2 q : {Vec2{-h, -h}, Vec2{h, -h}, Vec2{h, h}, Vec2{-h, h}}) sq.push_back(k.X_WM.transform(q));
+  for (Vec2 q : {Vec2{-h, -h}, Vec2{h, -h}, Vec2{h, h}, Vec2{-h, h}})
+    sq.push_back(k.X_WM.transform(q));
   c.fill(m(sq), kInk);
   std::vector<Vec2> inner;
-  for (Vec2 q : {Vec2{-h, -h}, Vec2{h, -h}, Vec2{h, h}, Vec2{-h, h}}) inner.push_back(k.X_WM.transform(q * 0.62));
+  for (Vec2 q : {Vec2{-h, -h}, Vec2{h, -h}, Vec2{h, h}, Vec2{-h, h}})
+    inner.push_back(k.X_WM.transform(q * 0.62));
   c.fill(m(inner), {255, 255, 255, 255});
   // A notch on the marker's +x edge shows its orientation.
-  c.fill(m(std::vector<Vec2>{k.X_WM.transform({0.62 * h, -0.2 * h}), k.X_WM.transform({h, -0.2 * h}),
-                             k.X_WM.transform({h, 0.2 * h}), k.X_WM.transform({0.62 * h, 0.2 * h})}),
-         {255, 255, 255, 255});
+  c.fill(
+      m(std::vector<Vec2>{k.X_WM.transform({0.62 * h, -0.2 * h}), k.X_WM.transform({h, -0.2 * h}),
+                          k.X_WM.transform({h, 0.2 * h}), k.X_WM.transform({0.62 * h, 0.2 * h})}),
+      {255, 255, 255, 255});
   const double size = std::clamp(0.5 * k.size * m.scale, 8.0 * ui, 22.0 * ui);
   const Px at = m(k.X_WM.p);
   c.text({at.x, at.y + 0.35 * size}, std::to_string(k.id), size, kInk, Anchor::kMiddle);
 }
 
-void draw_object(Canvas& c, const WorldToPx& m, const Polygon& outline, const MarkerView& marker, double ui) {
+void draw_object(Canvas& c, const WorldToPx& m, const Polygon& outline, const MarkerView& marker,
+                 double ui) {
   c.fill(m(outline), kObject);
   c.polyline(m(outline), kInk, 1.5 * ui, true);
   draw_marker(c, m, marker, ui);
 }
 
-void draw_robot(Canvas& c, const WorldToPx& m, const Pose2& X_WR, double radius, const MarkerView& marker, double ui) {
+void draw_robot(Canvas& c, const WorldToPx& m, const Pose2& X_WR, double radius,
+                const MarkerView& marker, double ui) {
   c.disc(m(X_WR.p), radius * m.scale, kRobot, kInk, 1.5 * ui);
   draw_marker(c, m, marker, ui);
   // Heading tick across the bumper.
-  c.line(m(X_WR.transform({0.7 * radius, 0.0})), m(X_WR.transform({1.15 * radius, 0.0})), kInk, 3.0 * ui);
+  c.line(m(X_WR.transform({0.7 * radius, 0.0})), m(X_WR.transform({1.15 * radius, 0.0})), kInk,
+         3.0 * ui);
 }
 
-void draw_goal(Canvas& c, const WorldToPx& m, Vec2 goal, double success_radius, int marker_id, double ui) {
-  if (success_radius > 0.0) c.disc(m(goal), success_radius * m.scale, kGoal.with_alpha(40), kGoal, 1.5 * ui);
+void draw_goal(Canvas& c, const WorldToPx& m, Vec2 goal, double success_radius, int marker_id,
+               double ui) {
+  if (success_radius > 0.0)
+    c.disc(m(goal), success_radius * m.scale, kGoal.with_alpha(40), kGoal, 1.5 * ui);
   const double s = 6.0 * ui;
   const Px g = m(goal);
   c.line({g.x - s, g.y}, {g.x + s, g.y}, kGoal, 2.0 * ui);
   c.line({g.x, g.y - s}, {g.x, g.y + s}, kGoal, 2.0 * ui);
-  if (marker_id >= 0) c.text({g.x + 1.4 * s, g.y - 1.4 * s}, "goal " + std::to_string(marker_id), 13.0 * ui, kGoal);
+  if (marker_id >= 0)
+    c.text({g.x + 1.4 * s, g.y - 1.4 * s}, "goal " + std::to_string(marker_id), 13.0 * ui, kGoal);
 }
 
-void draw_track(Canvas& c, const WorldToPx& m, const std::vector<Vec2>& track, Rgba colour, double width) {
+void draw_track(Canvas& c, const WorldToPx& m, const std::vector<Vec2>& track, Rgba colour,
+                double width) {
   if (track.size() < 2) return;
   // Drop points closer than 3 px: long tracks stay cheap (llvmpipe pays per triangle), and
   // tracking jitter does not turn into spikes at the joins of thick lines.
   std::vector<Px> pts{m(track.front())};
   for (size_t i = 1; i < track.size(); ++i) {
     const Px p = m(track[i]);
-    if (std::hypot(p.x - pts.back().x, p.y - pts.back().y) >= 3.0 || i + 1 == track.size()) pts.push_back(p);
+    if (std::hypot(p.x - pts.back().x, p.y - pts.back().y) >= 3.0 || i + 1 == track.size())
+      pts.push_back(p);
   }
   if (pts.size() >= 2) c.polyline(std::move(pts), colour, width);
 }
 
-void draw_dashed_circle(Canvas& c, const WorldToPx& m, Vec2 centre, double radius, Rgba colour, double width) {
+void draw_dashed_circle(Canvas& c, const WorldToPx& m, Vec2 centre, double radius, Rgba colour,
+                        double width) {
   const int dashes = std::max(12, static_cast<int>(radius * m.scale / 4.0));
   for (int i = 0; i < dashes; ++i) {
     const double a0 = 2.0 * kPi * i / dashes, a1 = a0 + kPi / dashes;
@@ -116,14 +131,16 @@ void draw_scale_bar(Canvas& c, const WorldToPx& m, Px at, double ui) {
   c.text({at.x + px + 6.0 * ui, at.y + 5.0 * ui}, label, 14.0 * ui, kInk);
 }
 
-void draw_legend(Canvas& c, Px top_right, const std::vector<std::pair<Rgba, std::string>>& entries, double ui) {
+void draw_legend(Canvas& c, Px top_right, const std::vector<std::pair<Rgba, std::string>>& entries,
+                 double ui) {
   const double size = 14.0 * ui, row = 20.0 * ui, pad = 8.0 * ui, swatch = 22.0 * ui;
   double w = 0.0;
   for (const auto& e : entries) w = std::max(w, text_width(e.second, size));
   const double bw = pad * 3 + swatch + w, bh = pad * 2 + row * entries.size();
   const Px lo{top_right.x - bw, top_right.y};
   c.rect(lo, {top_right.x, top_right.y + bh}, {255, 255, 255, 225});
-  c.polyline({lo, {top_right.x, lo.y}, {top_right.x, lo.y + bh}, {lo.x, lo.y + bh}}, {160, 160, 160, 255}, ui, true);
+  c.polyline({lo, {top_right.x, lo.y}, {top_right.x, lo.y + bh}, {lo.x, lo.y + bh}},
+             {160, 160, 160, 255}, ui, true);
   for (size_t i = 0; i < entries.size(); ++i) {
     const double y = lo.y + pad + row * (i + 0.5);
     c.line({lo.x + pad, y}, {lo.x + pad + swatch, y}, entries[i].first, 3.0 * ui);
@@ -189,9 +206,11 @@ Canvas draw_workbench(const SceneView& v, const ViewStyle& st) {
   }
   if (n.has_push) c.arrow(m(n.push_from), m(n.push_to), kPush, 2.5 * ui, 10.0 * ui);
 
-  if (st.scale_bar) draw_scale_bar(c, m, {m({-h.x, -h.y}).x + 12.0 * ui, m({-h.x, -h.y}).y - 16.0 * ui}, ui);
+  if (st.scale_bar)
+    draw_scale_bar(c, m, {m({-h.x, -h.y}).x + 12.0 * ui, m({-h.x, -h.y}).y - 16.0 * ui}, ui);
   if (st.legend) {
-    std::vector<std::pair<Rgba, std::string>> e{{kRobotTrack, "robot path"}, {kObjectTrack, "object path"}};
+    std::vector<std::pair<Rgba, std::string>> e{{kRobotTrack, "robot path"},
+                                                {kObjectTrack, "object path"}};
     if (n.has_goal) e.push_back({kGoal, "goal, success radius"});
     if (n.has_push) e.push_back({kPush, "push"});
     if (n.has_circle) e.push_back({kCircle, "bound-all circle"});
@@ -203,9 +222,10 @@ Canvas draw_workbench(const SceneView& v, const ViewStyle& st) {
   }
   if (st.status) {
     char line[256];
-    std::snprintf(line, sizeof line, "t %.1f s   %s%s%s   object %s   samples %d   pushes %d   re-positionings %d", v.time,
-                  n.job.empty() ? "idle" : n.job.c_str(), n.phase.empty() ? "" : " / ", n.phase.c_str(),
-                  v.object_name.c_str(), n.samples, n.pushes, n.repositions);
+    std::snprintf(line, sizeof line,
+                  "t %.1f s   %s%s%s   object %s   samples %d   pushes %d   re-positionings %d",
+                  v.time, n.job.empty() ? "idle" : n.job.c_str(), n.phase.empty() ? "" : " / ",
+                  n.phase.c_str(), v.object_name.c_str(), n.samples, n.pushes, n.repositions);
     c.rect({0, st.height - status_h}, {double(st.width - st.panel_width), double(st.height)},
            {40, 44, 52, 255});
     c.text({margin, st.height - 0.3 * status_h}, line, 16.0 * ui, {235, 235, 235, 255});

@@ -9,7 +9,7 @@ namespace pushbench::render {
 
 /// Maps the table frame W (m, y up) to canvas pixels (y down).
 struct WorldToPx {
-  double scale = 500.0;     // px per m
+  double scale = 500.0;       // px per m
   double cx = 0.0, cy = 0.0;  // pixel of W's origin
   Px operator()(Vec2 p) const { return {cx + p.x * scale, cy - p.y * scale}; }
   std::vector<Px> operator()(const std::vector<Vec2>& ps) const;
@@ -24,8 +24,8 @@ inline constexpr Rgba kTable{250, 250, 246, 255};
 inline constexpr Rgba kObstacle{150, 150, 150, 255};
 inline constexpr Rgba kObject{236, 205, 150, 255};
 inline constexpr Rgba kRobot{170, 200, 240, 255};
-inline constexpr Rgba kRobotTrack{30, 90, 220, 255};    // the paper's Fig. 8: robot blue
-inline constexpr Rgba kObjectTrack{220, 40, 40, 255};   // object red
+inline constexpr Rgba kRobotTrack{30, 90, 220, 255};   // the paper's Fig. 8: robot blue
+inline constexpr Rgba kObjectTrack{220, 40, 40, 255};  // object red
 inline constexpr Rgba kGoal{20, 150, 60, 255};
 inline constexpr Rgba kCircle{240, 140, 0, 255};
 inline constexpr Rgba kPush{120, 40, 170, 255};
@@ -35,9 +35,9 @@ inline constexpr Rgba kChosen{200, 30, 160, 255};  // the regression's chosen sa
 
 /// Sizes of the view; `ui` scales line widths and text (1 at 720 px high).
 struct ViewStyle {
-  int width = 1280;    // px
-  int height = 720;    // px
-  double ui = 1.0;     // scale of strokes and text
+  int width = 1280;  // px
+  int height = 720;  // px
+  double ui = 1.0;   // scale of strokes and text
   bool legend = true;
   bool status = true;
   bool scale_bar = true;
@@ -48,17 +48,24 @@ struct ViewStyle {
 WorldToPx workbench_transform(Vec2 table_size, const ViewStyle& style);
 
 // Pieces, drawn through `m` at UI scale `ui`.
-void draw_table(Canvas& c, const WorldToPx& m, Vec2 table_size, const std::vector<Polygon>& obstacles, double ui);
+void draw_table(Canvas& c, const WorldToPx& m, Vec2 table_size,
+                const std::vector<Polygon>& obstacles, double ui);
 void draw_marker(Canvas& c, const WorldToPx& m, const MarkerView& marker, double ui);
-void draw_object(Canvas& c, const WorldToPx& m, const Polygon& outline_W, const MarkerView& marker, double ui);
-void draw_robot(Canvas& c, const WorldToPx& m, const Pose2& X_WR, double radius, const MarkerView& marker, double ui);
-void draw_goal(Canvas& c, const WorldToPx& m, Vec2 goal, double success_radius, int marker_id, double ui);
-void draw_track(Canvas& c, const WorldToPx& m, const std::vector<Vec2>& track, Rgba colour, double width);
-void draw_dashed_circle(Canvas& c, const WorldToPx& m, Vec2 centre, double radius, Rgba colour, double width);
+void draw_object(Canvas& c, const WorldToPx& m, const Polygon& outline_W, const MarkerView& marker,
+                 double ui);
+void draw_robot(Canvas& c, const WorldToPx& m, const Pose2& X_WR, double radius,
+                const MarkerView& marker, double ui);
+void draw_goal(Canvas& c, const WorldToPx& m, Vec2 goal, double success_radius, int marker_id,
+               double ui);
+void draw_track(Canvas& c, const WorldToPx& m, const std::vector<Vec2>& track, Rgba colour,
+                double width);
+void draw_dashed_circle(Canvas& c, const WorldToPx& m, Vec2 centre, double radius, Rgba colour,
+                        double width);
 /// A scale bar of a round length (cm) with its label, its left end at `at`.
 void draw_scale_bar(Canvas& c, const WorldToPx& m, Px at, double ui);
 /// Legend entries as colour swatches and labels, in a box whose top-right corner is `at`.
-void draw_legend(Canvas& c, Px top_right, const std::vector<std::pair<Rgba, std::string>>& entries, double ui);
+void draw_legend(Canvas& c, Px top_right, const std::vector<std::pair<Rgba, std::string>>& entries,
+                 double ui);
 
 /// The whole view of one frame.
 Canvas draw_workbench(const SceneView& view, const ViewStyle& style = {});

@@ -14,14 +14,19 @@ namespace pushbench::test {
 
 inline std::vector<std::string> asset_names(const std::string& kind) {
   std::vector<std::string> names;
-  for (const auto& e : std::filesystem::directory_iterator(std::filesystem::path(asset_dir()) / kind))
+  for (const auto& e :
+       std::filesystem::directory_iterator(std::filesystem::path(asset_dir()) / kind))
     if (e.path().extension() == ".json") names.push_back(e.path().stem().string());
   std::sort(names.begin(), names.end());
   return names;
 }
 
-inline ObjectDef object(const std::string& name) { return load_object(resolve_asset(name, "objects")); }
-inline SceneDef scene(const std::string& name = "default") { return load_scene(resolve_asset(name, "scenes")); }
+inline ObjectDef object(const std::string& name) {
+  return load_object(resolve_asset(name, "objects"));
+}
+inline SceneDef scene(const std::string& name = "default") {
+  return load_scene(resolve_asset(name, "scenes"));
+}
 
 /// A default scene without tracking or actuation noise, for exact physics checks.
 inline SceneDef quiet_scene() {
@@ -41,6 +46,8 @@ inline std::filesystem::path fresh_temp_dir(const std::string& name) {
   return d;
 }
 
-inline std::string data_file(const std::string& rel) { return std::string(PUSHBENCH_TEST_DATA) + "/" + rel; }
+inline std::string data_file(const std::string& rel) {
+  return std::string(PUSHBENCH_TEST_DATA) + "/" + rel;
+}
 
 }  // namespace pushbench::test

@@ -14,16 +14,16 @@
 namespace pushbench {
 
 struct CollectParams {
-  int samples = 400;              // K initial samples (pushes that moved the object)
-  double max_spin = 1.05;         // random spin within +-this of the current heading (rad)
-  double min_distance = 0.02;     // random forward distance range (m)
+  int samples = 400;           // K initial samples (pushes that moved the object)
+  double max_spin = 1.05;      // random spin within +-this of the current heading (rad)
+  double min_distance = 0.02;  // random forward distance range (m)
   double max_distance = 0.08;
-  double epsilon = 0.002;         // the object did not move if its marker moved less (m)
-  bool evaluate = false;          // run the experimental evaluation after the initial pushes
-  int consecutive = 10;           // stop evaluating after this many successes in a row
-  int max_queries = 80;           // give up evaluating after this many queries
-  double goal_min_distance = 0.3; // random goals at least this far from the object (m)
-  DeliveryParams delivery;        // used by the evaluation queries
+  double epsilon = 0.002;          // the object did not move if its marker moved less (m)
+  bool evaluate = false;           // run the experimental evaluation after the initial pushes
+  int consecutive = 10;            // stop evaluating after this many successes in a row
+  int max_queries = 80;            // give up evaluating after this many queries
+  double goal_min_distance = 0.3;  // random goals at least this far from the object (m)
+  DeliveryParams delivery;         // used by the evaluation queries
 };
 
 /// Progress of a running collection, reported after each sample and each query.
@@ -38,8 +38,8 @@ struct CollectProgress {
 
 struct CollectResult {
   CollectProgress progress;
-  bool converged = false;            // the evaluation reached `consecutive` successes in a row
-  std::vector<bool> query_success;   // outcome of every evaluation query
+  bool converged = false;           // the evaluation reached `consecutive` successes in a row
+  std::vector<bool> query_success;  // outcome of every evaluation query
   int boundary_resets = 0;
   int robot_resets = 0;
 };
@@ -62,8 +62,9 @@ bool reset_robot_obj_boundary(Rig& rig, const DeliveryParams& params, double ins
 
 /// Runs the collection on `rig`; each saved sample goes to `on_sample` (write it to disk there)
 /// and into `regression`; `on_progress` is called after each sample and query.
-CollectResult collect_strategy(Rig& rig, KernelRegression& regression, const CollectParams& params, Rng& rng,
-                               const std::function<void(const PushSample&)>& on_sample = nullptr,
-                               const std::function<void(const CollectProgress&)>& on_progress = nullptr);
+CollectResult collect_strategy(
+    Rig& rig, KernelRegression& regression, const CollectParams& params, Rng& rng,
+    const std::function<void(const PushSample&)>& on_sample = nullptr,
+    const std::function<void(const CollectProgress&)>& on_progress = nullptr);
 
 }  // namespace pushbench

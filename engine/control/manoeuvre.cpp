@@ -17,7 +17,8 @@ MoveResult move_to(Rig& rig, Vec2 target_W) {
   return move_forward(rig, dot(target_W - rig.settle().X_WR.p, unit(rig.settle().X_WR.theta)));
 }
 
-bool walk_bound_all_circle(Rig& rig, const BoundAllCircle& c, double target_angle, const WalkOptions& o) {
+bool walk_bound_all_circle(Rig& rig, const BoundAllCircle& c, double target_angle,
+                           const WalkOptions& o) {
   // Back away first: the robot has usually just pushed, so its front touches the object.
   Vec2 rel = rig.settle().X_WR.p - c.centre;
   if (norm(rel) < c.radius - 0.005) {
@@ -36,7 +37,8 @@ bool walk_bound_all_circle(Rig& rig, const BoundAllCircle& c, double target_angl
     const auto& robot = rig.world().scene().robot;
     const double dir = arc > 0.0 ? 1.0 : -1.0;
     const double t0 = rig.time();
-    const double timeout = (std::abs(arc) * c.radius + (o.separate_step_out ? 0.0 : off0)) / robot.fine_speed + 10.0;
+    const double timeout =
+        (std::abs(arc) * c.radius + (o.separate_step_out ? 0.0 : off0)) / robot.fine_speed + 10.0;
     double left = std::abs(arc), last = phi;
     while (rig.time() - t0 < timeout) {
       const TrackedState& s = rig.state();
@@ -47,16 +49,21 @@ bool walk_bound_all_circle(Rig& rig, const BoundAllCircle& c, double target_angl
       const double off = norm(d) - c.radius;  // m, negative inside
       if (left <= 0.05 && (o.separate_step_out || std::abs(off) < 0.01)) break;
       const Vec2 radial = unit(now);
-      const double along = o.separate_step_out ? 1.0 : left > 0.05 ? std::clamp(1.0 + off / 0.04, 0.0, 1.0) : 0.0;
+      const double along = o.separate_step_out ? 1.0
+                           : left > 0.05       ? std::clamp(1.0 + off / 0.04, 0.0, 1.0)
+                                               : 0.0;
       const Vec2 want = perp(radial) * (dir * along) - radial * (kRadialGain * off);
       const double err = wrap_angle(std::atan2(want.y, want.x) - s.X_WR.theta);
       if (std::abs(err) > 0.5) {
         rig.command(0.0, std::copysign(robot.max_turn_rate, err));
       } else {
         // Slow down for the last part so the stop lands near the target.
-        const double to_go = o.separate_step_out ? left * c.radius : std::max(left * c.radius, std::abs(off));
-        const double speed = std::clamp(to_go / 0.05, robot.fine_speed / robot.max_speed, 1.0) * robot.max_speed;
-        rig.command(speed, std::clamp(3.0 * err + dir * along * speed / c.radius, -robot.max_turn_rate, robot.max_turn_rate));
+        const double to_go =
+            o.separate_step_out ? left * c.radius : std::max(left * c.radius, std::abs(off));
+        const double speed =
+            std::clamp(to_go / 0.05, robot.fine_speed / robot.max_speed, 1.0) * robot.max_speed;
+        rig.command(speed, std::clamp(3.0 * err + dir * along * speed / c.radius,
+                                      -robot.max_turn_rate, robot.max_turn_rate));
       }
       rig.tick();
     }

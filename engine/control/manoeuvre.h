@@ -28,6 +28,7 @@ struct WalkOptions {
 /// From wherever the robot is: back off the object, out to the circle, then along it without
 /// stopping (the shorter way round) to the point at angle `target_angle` (rad, in W around the
 /// centre). Returns false when a move failed (blocked).
-bool walk_bound_all_circle(Rig& rig, const BoundAllCircle& circle, double target_angle, const WalkOptions& options = {});
+bool walk_bound_all_circle(Rig& rig, const BoundAllCircle& circle, double target_angle,
+                           const WalkOptions& options = {});
 
 }  // namespace pushbench

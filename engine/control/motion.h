@@ -18,7 +18,7 @@ struct MotionParams {
   double coarse_band = 0.01;       // below this remaining distance, fine speed (m)
   double coarse_band_angle = 0.1;  // below this remaining angle, fine turn rate (rad)
   int max_corrections = 4;
-  double timeout_margin = 5.0;     // s added to the nominal duration before giving up
+  double timeout_margin = 5.0;  // s added to the nominal duration before giving up
 };
 
 /// Moves forward by `distance` (m; negative moves backward) along the current heading.

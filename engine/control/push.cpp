@@ -26,7 +26,8 @@ bool approach_object(Rig& rig, double epsilon, double max_travel) {
     if (!m.reached && std::abs(m.error) > 0.5 * kStep) return false;  // blocked, not by the object
     // Re-aim at the marker: it may be off the line we started on.
     const Vec2 to = rig.settle().X_WO.p - rig.settle().X_WR.p;
-    if (std::abs(wrap_angle(std::atan2(to.y, to.x) - rig.settle().X_WR.theta)) > 0.05) face(rig, rig.settle().X_WO.p);
+    if (std::abs(wrap_angle(std::atan2(to.y, to.x) - rig.settle().X_WR.theta)) > 0.05)
+      face(rig, rig.settle().X_WO.p);
   }
   return false;
 }

@@ -7,8 +7,8 @@
 namespace pushbench {
 
 struct PushResult {
-  PushSample sample;     // in the object frame at the start of the push
-  SettledPoses before;   // tracked, averaged while still
+  PushSample sample;    // in the object frame at the start of the push
+  SettledPoses before;  // tracked, averaged while still
   SettledPoses after;
   MoveResult spin;
   MoveResult forward;

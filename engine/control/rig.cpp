@@ -31,7 +31,8 @@ Rig::Rig(const SceneDef& scene, const ObjectDef& object, const StartPose& start,
   WorldOptions wo = world_options;
   wo.seed = seeds.world;
   world_ = std::make_unique<World>(scene, object, start, wo);
-  tracker_ = std::make_unique<TruthTracker>(*world_, scene.tracking, scene.goal, Rng(seeds.tracker));
+  tracker_ =
+      std::make_unique<TruthTracker>(*world_, scene.tracking, scene.goal, Rng(seeds.tracker));
   init();
 }
 

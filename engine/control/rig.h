@@ -49,8 +49,8 @@ class Rig {
   /// Stops, waits out the latency, then averages a few reports. Cached until the next motion.
   const SettledPoses& settle();
 
-  double time() const { return world_->time(); }       // simulated s
-  double period() const { return period_; }            // control period (s)
+  double time() const { return world_->time(); }  // simulated s
+  double period() const { return period_; }       // control period (s)
   /// Robot travel (m) and rotation (rad) commanded over the last latency window: what the
   /// tracked pose has not shown yet.
   double pending_travel() const;
@@ -62,7 +62,9 @@ class Rig {
   /// Deadman: when no fresh robot or object pose has arrived for `after` (s), the robot stops at
   /// once and tick() waits (the job pauses) until both are fresh again; after `give_up` (s) of
   /// waiting it returns with tracking_lost() set, and the job fails its query.
-  void set_deadman(double after, double give_up) { deadman_after_ = after, deadman_give_up_ = give_up; }
+  void set_deadman(double after, double give_up) {
+    deadman_after_ = after, deadman_give_up_ = give_up;
+  }
   bool tracking_lost() const { return tracking_lost_; }
   /// A new job starts afresh: a loss that ended an earlier one no longer counts.
   void clear_tracking_lost() { tracking_lost_ = false; }
@@ -74,7 +76,9 @@ class Rig {
   ViewNotes& notes() { return notes_; }
   const ViewNotes& notes() const { return notes_; }
   /// Called after every tick, e.g. to capture frames at the camera rate; one observer at a time.
-  void set_tick_observer(std::function<void(const Rig&)> observer) { observer_ = std::move(observer); }
+  void set_tick_observer(std::function<void(const Rig&)> observer) {
+    observer_ = std::move(observer);
+  }
 
  private:
   void init();
@@ -96,7 +100,7 @@ class Rig {
   double robot_seen_ = 0.0, object_seen_ = 0.0;          // last fresh poses (s)
   bool tracking_lost_ = false;
   long deadman_stops_ = 0;
-  double deadman_time_ = 0.0;                            // s
+  double deadman_time_ = 0.0;  // s
   std::function<void(const Rig&)> observer_;
 };
 

@@ -59,7 +59,8 @@ void write_file_atomically(const std::string& path, const std::string& text) {
   }
 }
 
-SyncedAppender::SyncedAppender(const std::string& path, bool truncate, bool sync) : path_(path), sync_(sync) {
+SyncedAppender::SyncedAppender(const std::string& path, bool truncate, bool sync)
+    : path_(path), sync_(sync) {
   f_ = std::fopen(path.c_str(), truncate ? "wb" : "ab");
   if (!f_) throw InputError(path + ": cannot write: " + std::strerror(errno));
 }

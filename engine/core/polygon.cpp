@@ -40,8 +40,7 @@ bool on_segment(Vec2 a, Vec2 b, Vec2 q) {
          q.y <= std::max(a.y, b.y);
 }
 bool segments_touch(Vec2 a, Vec2 b, Vec2 c, Vec2 d) {
-  const int o1 = orient(a, b, c), o2 = orient(a, b, d), o3 = orient(c, d, a),
-            o4 = orient(c, d, b);
+  const int o1 = orient(a, b, c), o2 = orient(a, b, d), o3 = orient(c, d, a), o4 = orient(c, d, b);
   if (o1 != o2 && o3 != o4) return true;
   return (o1 == 0 && on_segment(a, b, c)) || (o2 == 0 && on_segment(a, b, d)) ||
          (o3 == 0 && on_segment(c, d, a)) || (o4 == 0 && on_segment(c, d, b));

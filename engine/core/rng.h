@@ -10,7 +10,9 @@ namespace pushbench {
 class Rng {
  public:
   explicit Rng(uint64_t seed) : engine_(seed) {}
-  double uniform(double lo, double hi) { return std::uniform_real_distribution<double>(lo, hi)(engine_); }
+  double uniform(double lo, double hi) {
+    return std::uniform_real_distribution<double>(lo, hi)(engine_);
+  }
   double normal(double sigma) {
     return sigma > 0.0 ? std::normal_distribution<double>(0.0, sigma)(engine_) : 0.0;
   }

@@ -11,20 +11,20 @@ namespace pushbench {
 
 /// What a running job wants shown; jobs (deliver, collect) update it, nothing reads it back.
 struct ViewNotes {
-  std::string job;               // "learned", "dipole", "collect", ... (empty: none)
-  std::string phase;             // "general", "re-positioning", "pushing", ...
+  std::string job;    // "learned", "dipole", "collect", ... (empty: none)
+  std::string phase;  // "general", "re-positioning", "pushing", ...
   bool has_goal = false;
-  Vec2 goal;                     // W (m)
-  double success_radius = 0.0;   // m
-  bool has_circle = false;       // the bound-all circle of a re-positioning
-  Vec2 circle_centre;            // W (m)
-  double circle_radius = 0.0;    // m
-  bool has_push = false;         // the push being made
-  Vec2 push_from, push_to;       // W (m)
-  std::vector<Vec2> path;        // a planned path, if any (W, m)
+  Vec2 goal;                    // W (m)
+  double success_radius = 0.0;  // m
+  bool has_circle = false;      // the bound-all circle of a re-positioning
+  Vec2 circle_centre;           // W (m)
+  double circle_radius = 0.0;   // m
+  bool has_push = false;        // the push being made
+  Vec2 push_from, push_to;      // W (m)
+  std::vector<Vec2> path;       // a planned path, if any (W, m)
   int pushes = 0;
   int repositions = 0;
-  int samples = 0;               // strategy size
+  int samples = 0;  // strategy size
 };
 
 /// One marker as the camera would see it.
@@ -48,14 +48,14 @@ struct ChosenSample {
 
 /// Everything drawn in one frame of the workbench view. All in the table frame W (m, rad).
 struct SceneView {
-  double time = 0.0;                 // simulated s
-  Vec2 table_size;                   // m (centred on the origin)
-  std::vector<Polygon> obstacles;    // W
+  double time = 0.0;               // simulated s
+  Vec2 table_size;                 // m (centred on the origin)
+  std::vector<Polygon> obstacles;  // W
   std::string object_name;
-  Polygon object_outline;            // W, at the true pose
+  Polygon object_outline;  // W, at the true pose
   MarkerView object_marker;
-  Pose2 X_WR;                        // robot, true pose
-  double robot_radius = 0.0;         // m
+  Pose2 X_WR;                 // robot, true pose
+  double robot_radius = 0.0;  // m
   MarkerView robot_marker;
   int goal_marker_id = -1;
   std::vector<Vec2> robot_track;     // tracked robot positions (m)

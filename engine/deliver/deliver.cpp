@@ -9,17 +9,22 @@ namespace pushbench {
 
 const char* outcome_name(Outcome o) {
   switch (o) {
-    case Outcome::kSuccess: return "success";
-    case Outcome::kOutOfBounds: return "out_of_bounds";
-    case Outcome::kTimeout: return "timeout";
-    case Outcome::kStuck: return "stuck";
-    case Outcome::kTrackingLost: return "tracking_lost";
+    case Outcome::kSuccess:
+      return "success";
+    case Outcome::kOutOfBounds:
+      return "out_of_bounds";
+    case Outcome::kTimeout:
+      return "timeout";
+    case Outcome::kStuck:
+      return "stuck";
+    case Outcome::kTrackingLost:
+      return "tracking_lost";
   }
   return "?";
 }
 
-std::optional<Outcome> judge(const SceneDef& scene, Vec2 goal, Vec2 object, Vec2 robot, double elapsed,
-                             double success_radius, double time_limit) {
+std::optional<Outcome> judge(const SceneDef& scene, Vec2 goal, Vec2 object, Vec2 robot,
+                             double elapsed, double success_radius, double time_limit) {
   if (norm(goal - object) < success_radius) return Outcome::kSuccess;
   if (!scene.on_table(object) || !scene.on_table(robot)) return Outcome::kOutOfBounds;
   if (elapsed > time_limit) return Outcome::kTimeout;
@@ -81,7 +86,8 @@ SteerEnd steer_general(Rig& rig, const KernelRegression& reg, Vec2 goal, const D
       // One late, noisy frame is not enough: stop and let the caller judge settled poses,
       // unless they disagree, in which case keep steering.
       const SettledPoses& st = rig.settle();
-      if (judge(scene, goal, st.X_WO.p, st.X_WR.p, elapsed, P.success_radius, P.time_limit)) return SteerEnd::kCheck;
+      if (judge(scene, goal, st.X_WO.p, st.X_WR.p, elapsed, P.success_radius, P.time_limit))
+        return SteerEnd::kCheck;
     }
     const Vec2 q = rotate(normalized(to_goal), -s.X_WO.theta) * offset;
     const Vec2 r_W = rotate(reg.general(s.X_WO.inverse_transform(s.X_WR.p), q).r, s.X_WO.theta);
@@ -95,7 +101,8 @@ SteerEnd steer_general(Rig& rig, const KernelRegression& reg, Vec2 goal, const D
       rig.command(0.0, std::copysign(robot.max_turn_rate, err));
     } else {
       const double slow = std::clamp(dist / P.slow_radius, robot.fine_speed / P.speed, 1.0);
-      rig.command(P.speed * slow, std::clamp(P.heading_gain * err, -robot.max_turn_rate, robot.max_turn_rate));
+      rig.command(P.speed * slow,
+                  std::clamp(P.heading_gain * err, -robot.max_turn_rate, robot.max_turn_rate));
     }
     rig.tick();
     const TrackedState& n = rig.state();
@@ -110,7 +117,8 @@ SteerEnd steer_general(Rig& rig, const KernelRegression& reg, Vec2 goal, const D
     rig.notes().pushes = ++res.pushes;
     // Only straight segments are forward pushes like the strategy's own samples; a segment
     // that steered is a curve, and as a sample it would mislead later queries.
-    const bool straight = std::abs(wrap_angle(n.X_WR.theta - seg0.X_WR.theta)) < P.straight_tolerance;
+    const bool straight =
+        std::abs(wrap_angle(n.X_WR.theta - seg0.X_WR.theta)) < P.straight_tolerance;
     if (object_moved && straight && P.sample_segments && on_push) on_push(smp);
     if (!object_moved) return SteerEnd::kSpecial;
     const Vec2 to_goal0 = goal - seg0.X_WO.p;
@@ -134,7 +142,8 @@ DeliveryResult deliver_learned(Rig& rig, KernelRegression& reg, Vec2 goal, const
   TrackRecorder rec(P.record_track, goal);
   const double t0 = rig.time();
   const SceneDef& scene = rig.world().scene();
-  const double offset = P.offset > 0.0 ? P.offset : std::max(0.01, reg.quantile_s(P.offset_quantile));
+  const double offset =
+      P.offset > 0.0 ? P.offset : std::max(0.01, reg.quantile_s(P.offset_quantile));
   bool special = false;
   std::vector<Vec2> avoid;          // special-case stances that led nowhere (object frame)
   std::optional<Vec2> last_stance;  // the last special-case stance (object frame)
@@ -158,7 +167,8 @@ DeliveryResult deliver_learned(Rig& rig, KernelRegression& reg, Vec2 goal, const
       res.outcome = Outcome::kTrackingLost;
       break;
     }
-    if (const auto end = judge(scene, goal, s.X_WO.p, s.X_WR.p, res.time, P.success_radius, P.time_limit)) {
+    if (const auto end =
+            judge(scene, goal, s.X_WO.p, s.X_WR.p, res.time, P.success_radius, P.time_limit)) {
       res.outcome = *end;
       break;
     }
@@ -168,7 +178,8 @@ DeliveryResult deliver_learned(Rig& rig, KernelRegression& reg, Vec2 goal, const
     const double shrink = std::min(1.0, res.final_error / offset);
     if (!special && !follow && P.continuous) {
       const long ticks = rig.ticks();
-      special = steer_general(rig, reg, goal, P, offset, t0, res, rec, on_push) == SteerEnd::kSpecial;
+      special =
+          steer_general(rig, reg, goal, P, offset, t0, res, rec, on_push) == SteerEnd::kSpecial;
       if (rig.ticks() == ticks) rig.tick();  // every round must advance time: no livelock
       continue;
     }
@@ -183,7 +194,8 @@ DeliveryResult deliver_learned(Rig& rig, KernelRegression& reg, Vec2 goal, const
         if (avoid.size() > 4) avoid.erase(avoid.begin());
       }
       // Special case: choose where to stand as well, and walk the bound-all circle there.
-      const SpecialResult sp = reg.special(s_query, P.avoid_failed_stances ? avoid : std::vector<Vec2>{});
+      const SpecialResult sp =
+          reg.special(s_query, P.avoid_failed_stances ? avoid : std::vector<Vec2>{});
       last_stance = sp.p;
       last_stance_error = res.final_error;
       const Vec2 p_W = s.X_WO.transform(sp.p);
@@ -246,7 +258,8 @@ DeliveryResult deliver_learned(Rig& rig, KernelRegression& reg, Vec2 goal, const
       follow_r = r_O;
       special = false;
     } else {
-      if (following && !good) special = false;  // a failed follow-through goes back to the general case
+      if (following && !good)
+        special = false;  // a failed follow-through goes back to the general case
       follow = false;
     }
   }

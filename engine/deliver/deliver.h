@@ -21,9 +21,9 @@ struct DeliveryResult {
   double final_error = 0.0;  // object marker to goal at the end (m)
   double closest = 1e9;      // least tracked distance of the object marker to the goal (m)
   int pushes = 0;
-  int repositions = 0;       // special-case (or dipole circling) manoeuvres
-  double robot_path = 0.0;   // length of the robot's tracked path, frame to frame (m)
-  double object_path = 0.0;  // length of the object's tracked path, frame to frame (m)
+  int repositions = 0;             // special-case (or dipole circling) manoeuvres
+  double robot_path = 0.0;         // length of the robot's tracked path, frame to frame (m)
+  double object_path = 0.0;        // length of the object's tracked path, frame to frame (m)
   std::vector<Vec2> robot_track;   // tracked robot positions, one per control tick (m)
   std::vector<Vec2> object_track;  // tracked marker positions, one per control tick (m)
   bool success() const { return outcome == Outcome::kSuccess; }
@@ -31,38 +31,38 @@ struct DeliveryResult {
 
 struct DeliveryParams {
   RegressionParams regression;
-  double offset = 0.0;             // |s| of the query (m); 0 = a quantile of the strategy's |s|
+  double offset = 0.0;  // |s| of the query (m); 0 = a quantile of the strategy's |s|
   // The paper sets the offset "near the range" of the strategy's |s|. The large pushes'
   // directions are the reliable ones (tracking noise and slip matter less): the 90th percentile
   // delivered every cell of Fig. 11 and fastest, where the median left snake-shape C at 10 %.
   double offset_quantile = 0.9;
-  double success_radius = 0.022;   // m (paper: 10 px)
-  double time_limit = 480.0;       // s (paper: 8 minutes)
-  double away_angle = 1.05;        // rad (60 deg): a push that moved the object further than
-                                   // this off the goal direction triggers the special case
-  double max_push = 0.08;          // cap on one push (m)
-  double min_push = 0.008;         // shortest push near the goal (m)
-  double epsilon = 0.002;          // an object that moved less than this did not move (m)
-  double object_radius = 0.15;     // bounding radius of the object about its marker (m)
-  double circle_margin = 0.03;     // extra space of the bound-all circle (m)
+  double success_radius = 0.022;  // m (paper: 10 px)
+  double time_limit = 480.0;      // s (paper: 8 minutes)
+  double away_angle = 1.05;       // rad (60 deg): a push that moved the object further than
+                                  // this off the goal direction triggers the special case
+  double max_push = 0.08;         // cap on one push (m)
+  double min_push = 0.008;        // shortest push near the goal (m)
+  double epsilon = 0.002;         // an object that moved less than this did not move (m)
+  double object_radius = 0.15;    // bounding radius of the object about its marker (m)
+  double circle_margin = 0.03;    // extra space of the bound-all circle (m)
   bool record_track = true;
   // Continuous general case: the robot steers along the regression's push direction every frame
   // (the paper's "continuous small pushes"), judged and sampled per segment of travel.
   bool continuous = true;
-  double segment = 0.02;           // robot travel per judged segment / supplemental sample (m)
-  double speed = 0.05;             // forward speed far from the goal (m/s)
-  double slow_radius = 0.10;       // slow down within this distance of the goal (m)
-  double turn_in_place = 0.5;      // spin on the spot above this heading error (rad)
-  double heading_gain = 3.0;       // turn rate per rad of heading error while driving (1/s)
-  double segment_timeout = 8.0;    // a segment that takes longer than this counts as stuck (s)
+  double segment = 0.02;              // robot travel per judged segment / supplemental sample (m)
+  double speed = 0.05;                // forward speed far from the goal (m/s)
+  double slow_radius = 0.10;          // slow down within this distance of the goal (m)
+  double turn_in_place = 0.5;         // spin on the spot above this heading error (rad)
+  double heading_gain = 3.0;          // turn rate per rad of heading error while driving (1/s)
+  double segment_timeout = 8.0;       // a segment that takes longer than this counts as stuck (s)
   double straight_tolerance = 0.035;  // heading change below which a segment is a sample (rad)
   // Report straight continuous segments as supplemental samples. Off: measured over seeds 1-3 on
   // scissors and snake-shape, strategies grew half as large and delivered better without them.
   bool sample_segments = false;
-  int strikes = 3;                 // segments in a row off the goal direction before re-positioning
-  bool follow_through = true;      // repeat a working special-case push before the general case
+  int strikes = 3;             // segments in a row off the goal direction before re-positioning
+  bool follow_through = true;  // repeat a working special-case push before the general case
   bool avoid_failed_stances = true;  // special case: skip stances that recently led nowhere
-  double stance_progress = 0.03;   // a stance led somewhere if the goal got this much nearer (m)
+  double stance_progress = 0.03;     // a stance led somewhere if the goal got this much nearer (m)
   // Re-positioning drives out to the bound-all circle and along it in one motion, and on to the
   // stance without stopping on the circle first (the paper: out, along, in, as separate moves).
   bool smooth_walk = true;
@@ -70,8 +70,8 @@ struct DeliveryParams {
 
 /// The end of a delivery, if it has come: the object within `success_radius` of the goal, the
 /// robot or the object off the table, or the time limit passed; nothing while it goes on.
-std::optional<Outcome> judge(const SceneDef& scene, Vec2 goal, Vec2 object, Vec2 robot, double elapsed,
-                             double success_radius, double time_limit);
+std::optional<Outcome> judge(const SceneDef& scene, Vec2 goal, Vec2 object, Vec2 robot,
+                             double elapsed, double success_radius, double time_limit);
 
 /// Bound-all circle around the tracked marker for these parameters and robot.
 BoundAllCircle bound_all(const Rig& rig, Vec2 marker_W, const DeliveryParams& params);

@@ -8,7 +8,8 @@ namespace pushbench {
 Vec2 dipole_direction(Vec2 robot, Vec2 object, Vec2 goal, double a) {
   const Vec2 d = normalized(goal - object);
   const Vec2 rel = robot - object;
-  const double th = std::atan2(cross(d, rel), dot(d, rel));  // robot's angle around the object from d
+  const double th =
+      std::atan2(cross(d, rel), dot(d, rel));  // robot's angle around the object from d
   const double c = std::cos(th), s = std::sin(th);
   return normalized(d * (c * c - a * s * s) + perp(d) * ((1.0 + a) * s * c));
 }
@@ -60,8 +61,10 @@ DeliveryResult deliver_dipole(Rig& rig, Vec2 goal, const DipoleParams& P) {
     if (std::abs(err) > P.turn_in_place) {
       rig.command(0.0, std::copysign(robot.max_turn_rate, err));
     } else {
-      const double slow = std::clamp(res.final_error / P.slow_radius, robot.fine_speed / P.speed, 1.0);
-      rig.command(P.speed * slow, std::clamp(P.heading_gain * err, -robot.max_turn_rate, robot.max_turn_rate));
+      const double slow =
+          std::clamp(res.final_error / P.slow_radius, robot.fine_speed / P.speed, 1.0);
+      rig.command(P.speed * slow,
+                  std::clamp(P.heading_gain * err, -robot.max_turn_rate, robot.max_turn_rate));
     }
     rig.tick();
   }

@@ -43,7 +43,8 @@ uint64_t trial_seed(uint64_t seed, const std::string& object, const std::string&
 std::vector<Vec2> thinned(const std::vector<Vec2>& track, double step) {
   std::vector<Vec2> out;
   for (size_t i = 0; i < track.size(); ++i)
-    if (out.empty() || norm(track[i] - out.back()) >= step || i + 1 == track.size()) out.push_back(track[i]);
+    if (out.empty() || norm(track[i] - out.back()) >= step || i + 1 == track.size())
+      out.push_back(track[i]);
   return out;
 }
 
@@ -57,15 +58,17 @@ TrialOutcome run_one(const ExperimentContext& ctx, const TrialSpec& spec) {
   // the trial stays deterministic); a start that no perturbation frees is bad input.
   for (int tries = 1; !start_problem(ctx.scene, object, start).empty(); ++tries) {
     if (tries == 100) {
-      std::string why = start_problem(ctx.scene, object, named);  // the start itself, else its last draw
+      std::string why =
+          start_problem(ctx.scene, object, named);  // the start itself, else its last draw
       if (why.empty()) why = start_problem(ctx.scene, object, start);
       throw InputError("start " + spec.start + " of scene " + ctx.scene.name + ": " + why);
     }
     start = perturbed_start(named, rng);
   }
   const uint64_t rig_seed = rng.next();
-  std::unique_ptr<Rig> rig_ptr = ctx.make_rig ? ctx.make_rig(ctx.scene, object, start, rig_seed)
-                                              : std::make_unique<Rig>(ctx.scene, object, start, rig_seed);
+  std::unique_ptr<Rig> rig_ptr = ctx.make_rig
+                                     ? ctx.make_rig(ctx.scene, object, start, rig_seed)
+                                     : std::make_unique<Rig>(ctx.scene, object, start, rig_seed);
   Rig& rig = *rig_ptr;
   rig.tracker().set_goal(spec.goal);
   std::unique_ptr<TrialObserver> observer = ctx.observer ? ctx.observer(spec) : nullptr;
@@ -76,9 +79,10 @@ TrialOutcome run_one(const ExperimentContext& ctx, const TrialSpec& spec) {
     out.result = deliver_dipole(rig, spec.goal, p);
   } else {
     const auto& all = ctx.strategies.at(spec.object);
-    const size_t n = spec.samples > 0 ? std::min(all.size(), static_cast<size_t>(spec.samples)) : all.size();
-    KernelRegression reg(std::vector<PushSample>(all.begin(), all.begin() + n), SearchBackend::kKdTree,
-                         ctx.delivery.regression);
+    const size_t n =
+        spec.samples > 0 ? std::min(all.size(), static_cast<size_t>(spec.samples)) : all.size();
+    KernelRegression reg(std::vector<PushSample>(all.begin(), all.begin() + n),
+                         SearchBackend::kKdTree, ctx.delivery.regression);
     DeliveryParams p = ctx.delivery;
     p.object_radius = object.marker_bounding_radius();
     p.record_track = ctx.record_tracks;
@@ -91,8 +95,9 @@ TrialOutcome run_one(const ExperimentContext& ctx, const TrialSpec& spec) {
 }
 }  // namespace
 
-std::vector<TrialOutcome> run_trials(const ExperimentContext& ctx, const std::vector<TrialSpec>& specs,
-                                     const std::function<void(int, int, const TrialOutcome&)>& on_done) {
+std::vector<TrialOutcome> run_trials(
+    const ExperimentContext& ctx, const std::vector<TrialSpec>& specs,
+    const std::function<void(int, int, const TrialOutcome&)>& on_done) {
   std::vector<TrialOutcome> results(specs.size());
   std::atomic<size_t> next{0};
   std::mutex mu;
@@ -105,8 +110,9 @@ std::vector<TrialOutcome> run_trials(const ExperimentContext& ctx, const std::ve
         results[i] = run_one(ctx, specs[i]);
       } catch (const InputError& bad) {
         const TrialSpec& t = specs[i];
-        e = std::make_exception_ptr(
-            InputError("trial " + t.object + " " + t.start + " " + t.method + " #" + std::to_string(t.trial) + ": " + bad.what()));
+        e = std::make_exception_ptr(InputError("trial " + t.object + " " + t.start + " " +
+                                               t.method + " #" + std::to_string(t.trial) + ": " +
+                                               bad.what()));
       } catch (...) {
         e = std::current_exception();
       }
@@ -130,21 +136,25 @@ std::vector<TrialOutcome> run_trials(const ExperimentContext& ctx, const std::ve
   return results;
 }
 
-std::vector<TrialSpec> table_specs(const std::vector<std::string>& objects, const std::vector<std::string>& starts,
-                                   int trials, Vec2 goal, uint64_t seed, const Shard& shard) {
+std::vector<TrialSpec> table_specs(const std::vector<std::string>& objects,
+                                   const std::vector<std::string>& starts, int trials, Vec2 goal,
+                                   uint64_t seed, const Shard& shard) {
   std::vector<TrialSpec> specs;
   size_t index = 0;
   for (const auto& o : objects)
     for (const auto& s : starts)
       for (int t = 0; t < trials; ++t)
         for (const char* m : {"dipole", "learned"}) {
-          if (shard.owns(index++)) specs.push_back({o, s, m, t, 0, goal, trial_seed(seed, o, s, t)});
+          if (shard.owns(index++))
+            specs.push_back({o, s, m, t, 0, goal, trial_seed(seed, o, s, t)});
         }
   return specs;
 }
 
-std::vector<TrialSpec> learning_specs(const SceneDef& scene, const std::vector<std::string>& objects,
-                                      const std::vector<int>& counts, int queries, uint64_t seed, const Shard& shard) {
+std::vector<TrialSpec> learning_specs(const SceneDef& scene,
+                                      const std::vector<std::string>& objects,
+                                      const std::vector<int>& counts, int queries, uint64_t seed,
+                                      const Shard& shard) {
   // The same queries for every object and sample count: goals drawn once from the seed.
   Rng rng(seed);
   const Vec2 half = scene.table_size * 0.5 - Vec2{0.3, 0.3};
@@ -158,18 +168,23 @@ std::vector<TrialSpec> learning_specs(const SceneDef& scene, const std::vector<s
   for (const auto& o : objects)
     for (int n : counts)
       for (int q = 0; q < queries; ++q)
-        if (shard.owns(index++)) specs.push_back({o, "default", "learned", q, n, goals[q], trial_seed(seed, o, "learning", q)});
+        if (shard.owns(index++))
+          specs.push_back(
+              {o, "default", "learned", q, n, goals[q], trial_seed(seed, o, "learning", q)});
   return specs;
 }
 
 namespace {
-std::vector<std::string> ordered(const std::vector<TrialOutcome>& trials, std::string TrialSpec::*field) {
+std::vector<std::string> ordered(const std::vector<TrialOutcome>& trials,
+                                 std::string TrialSpec::*field) {
   std::vector<std::string> out;
   for (const auto& t : trials)
     if (std::find(out.begin(), out.end(), t.spec.*field) == out.end()) out.push_back(t.spec.*field);
   return out;
 }
-std::string percent(int ok, int n) { return n == 0 ? "-" : std::to_string(static_cast<int>(std::lround(100.0 * ok / n))); }
+std::string percent(int ok, int n) {
+  return n == 0 ? "-" : std::to_string(static_cast<int>(std::lround(100.0 * ok / n)));
+}
 }  // namespace
 
 std::string table_markdown(const std::vector<TrialOutcome>& trials) {

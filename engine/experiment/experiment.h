@@ -17,11 +17,11 @@ namespace pushbench {
 /// One delivery of the table or of a learning curve.
 struct TrialSpec {
   std::string object;
-  std::string start;    // named start of the scene
-  std::string method;   // "learned" or "dipole"
-  int trial = 0;        // 0-based repetition
-  int samples = 0;      // learning curve: strategy prefix length (0 = whole strategy)
-  Vec2 goal;            // m
+  std::string start;   // named start of the scene
+  std::string method;  // "learned" or "dipole"
+  int trial = 0;       // 0-based repetition
+  int samples = 0;     // learning curve: strategy prefix length (0 = whole strategy)
+  Vec2 goal;           // m
   uint64_t seed = 0;
 };
 
@@ -54,29 +54,33 @@ class TrialObserver {
 
 struct ExperimentContext {
   SceneDef scene;
-  std::map<std::string, ObjectDef> objects;              // by name
+  std::map<std::string, ObjectDef> objects;                   // by name
   std::map<std::string, std::vector<PushSample>> strategies;  // by object name
-  DeliveryParams delivery;   // object_radius is set per object
+  DeliveryParams delivery;                                    // object_radius is set per object
   DipoleParams dipole;
   int threads = 1;
   bool record_tracks = false;  // keep robot and object tracks (thinned to 5 mm steps) per trial
   std::function<std::unique_ptr<TrialObserver>(const TrialSpec&)> observer;  // optional
   /// Builds each trial's rig (e.g. with the camera tracker); empty = a truth-tracker rig.
-  std::function<std::unique_ptr<Rig>(const SceneDef&, const ObjectDef&, const StartPose&, uint64_t)> make_rig;
+  std::function<std::unique_ptr<Rig>(const SceneDef&, const ObjectDef&, const StartPose&, uint64_t)>
+      make_rig;
 };
 
 /// Runs the given trials (those of the shard) on `threads` workers; results in spec order.
 /// `on_done(done, total)` is called as trials finish (from worker threads, serialised).
-std::vector<TrialOutcome> run_trials(const ExperimentContext& ctx, const std::vector<TrialSpec>& specs,
-                                     const std::function<void(int, int, const TrialOutcome&)>& on_done = nullptr);
+std::vector<TrialOutcome> run_trials(
+    const ExperimentContext& ctx, const std::vector<TrialSpec>& specs,
+    const std::function<void(int, int, const TrialOutcome&)>& on_done = nullptr);
 
 /// The Fig. 11 sweep: objects x starts x trials x {dipole, learned}, goal = the scene's goal.
-std::vector<TrialSpec> table_specs(const std::vector<std::string>& objects, const std::vector<std::string>& starts,
-                                   int trials, Vec2 goal, uint64_t seed, const Shard& shard = {});
+std::vector<TrialSpec> table_specs(const std::vector<std::string>& objects,
+                                   const std::vector<std::string>& starts, int trials, Vec2 goal,
+                                   uint64_t seed, const Shard& shard = {});
 /// The Fig. 9 sweep: for each object and sample count, the same `queries` goal queries.
-std::vector<TrialSpec> learning_specs(const SceneDef& scene, const std::vector<std::string>& objects,
-                                      const std::vector<int>& sample_counts, int queries, uint64_t seed,
-                                      const Shard& shard = {});
+std::vector<TrialSpec> learning_specs(const SceneDef& scene,
+                                      const std::vector<std::string>& objects,
+                                      const std::vector<int>& sample_counts, int queries,
+                                      uint64_t seed, const Shard& shard = {});
 
 /// Markdown in the paper's layout: rows = starts, per object "Dipole Field | Our Method" (%).
 std::string table_markdown(const std::vector<TrialOutcome>& trials);

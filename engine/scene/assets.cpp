@@ -29,9 +29,10 @@ std::string resolve_asset(const std::string& name, const std::string& kind) {
   if (fs::is_regular_file(p, ec)) return p.string();
   std::string known;
   for (const auto& e : fs::directory_iterator(fs::path(asset_dir()) / kind, ec))
-    if (e.path().extension() == ".json") known += (known.empty() ? "" : ", ") + e.path().stem().string();
-  throw InputError("unknown " + kind.substr(0, kind.size() - 1) + " '" + name + "' (known: " +
-                   (known.empty() ? "none found in " + asset_dir() : known) + ")");
+    if (e.path().extension() == ".json")
+      known += (known.empty() ? "" : ", ") + e.path().stem().string();
+  throw InputError("unknown " + kind.substr(0, kind.size() - 1) + " '" + name +
+                   "' (known: " + (known.empty() ? "none found in " + asset_dir() : known) + ")");
 }
 
 std::string read_text_file(const std::string& path) {

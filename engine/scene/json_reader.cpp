@@ -56,9 +56,10 @@ int JsonReader::integer(const char* key, int fallback, bool required) {
     problem(field(key), "expected an integer, found " + std::string(v->type_name()));
     return fallback;
   }
-  const bool fits = v->is_number_unsigned() ? v->get<uint64_t>() <= uint64_t(std::numeric_limits<int>::max())
-                                            : v->get<int64_t>() >= std::numeric_limits<int>::min() &&
-                                                  v->get<int64_t>() <= std::numeric_limits<int>::max();
+  const bool fits = v->is_number_unsigned()
+                        ? v->get<uint64_t>() <= uint64_t(std::numeric_limits<int>::max())
+                        : v->get<int64_t>() >= std::numeric_limits<int>::min() &&
+                              v->get<int64_t>() <= std::numeric_limits<int>::max();
   if (!fits) {
     problem(field(key), "integer out of range");
     return fallback;
@@ -177,8 +178,8 @@ nlohmann::json JsonReader::parse(const std::string& text, const std::string& fil
     if (pos != std::string::npos) what = what.substr(pos);
     problems.push_back({file, "",
                         "invalid JSON at line " + std::to_string(line) + ", column " +
-                            std::to_string(col) + (truncated ? " (file truncated?)" : "") +
-                            ": " + what});
+                            std::to_string(col) + (truncated ? " (file truncated?)" : "") + ": " +
+                            what});
     return nullptr;
   }
 }

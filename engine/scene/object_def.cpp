@@ -22,7 +22,9 @@ constexpr double kMaxExtent = 1.0;  // m; the paper's objects are 10-35 cm
 
 std::vector<Problem> validate(const ObjectDef& d, const std::string& file) {
   std::vector<Problem> ps;
-  auto bad = [&](const std::string& field, const std::string& why) { ps.push_back({file, field, why}); };
+  auto bad = [&](const std::string& field, const std::string& why) {
+    ps.push_back({file, field, why});
+  };
   if (d.name.empty()) bad("name", "must not be empty");
   if (d.outline.size() < 3) {
     bad("outline", "needs at least 3 vertices, has " + std::to_string(d.outline.size()));
@@ -31,8 +33,9 @@ std::vector<Problem> validate(const ObjectDef& d, const std::string& file) {
     for (size_t i = 0; i < d.outline.size(); ++i) {
       const double len = norm(d.outline[(i + 1) % d.outline.size()] - d.outline[i]);
       if (len < kMinEdge) {
-        bad("outline[" + std::to_string(i) + "]",
-            "edge to the next vertex is " + std::to_string(len * 1000) + " mm; at least 2 mm needed");
+        bad("outline[" + std::to_string(i) + "]", "edge to the next vertex is " +
+                                                      std::to_string(len * 1000) +
+                                                      " mm; at least 2 mm needed");
         edges_ok = false;
       }
     }

@@ -28,11 +28,11 @@ struct MarkerDef {
 /// Everything the simulator needs to know about a flat object. The learner never reads it.
 struct ObjectDef {
   std::string name;
-  Polygon outline;                       // body frame, counter-clockwise (m)
-  double mass = 0.25;                    // kg
+  Polygon outline;     // body frame, counter-clockwise (m)
+  double mass = 0.25;  // kg
   std::vector<MassRegion> mass_distribution;
-  double ground_friction = 0.35;         // object-table Coulomb coefficient
-  double contact_friction = 0.30;        // robot-object Coulomb coefficient
+  double ground_friction = 0.35;   // object-table Coulomb coefficient
+  double contact_friction = 0.30;  // robot-object Coulomb coefficient
   MarkerDef marker;
 
   /// Pose of the marker frame O in the body frame B.

@@ -45,7 +45,8 @@ std::vector<Problem> validate(const SceneDef& d, const std::string& file) {
   positive(r.angle_tolerance, "robot.angle_tolerance", "rad");
   if (r.marker_id < 0) bad("robot.marker_id", "must be a non-negative integer");
   positive(r.marker_size, "robot.marker_size", "m");
-  if (r.marker_size > std::sqrt(2.0) * r.radius) bad("robot.marker_size", "must fit on the robot (at most sqrt(2) x radius)");
+  if (r.marker_size > std::sqrt(2.0) * r.radius)
+    bad("robot.marker_size", "must fit on the robot (at most sqrt(2) x radius)");
   if (d.goal_marker_id < 0) bad("goal.marker_id", "must be a non-negative integer");
   if (d.goal_marker_id == r.marker_id) bad("goal.marker_id", "must differ from robot.marker_id");
   const auto& c = d.camera;
@@ -57,10 +58,13 @@ std::vector<Problem> validate(const SceneDef& d, const std::string& file) {
   if (!(c.noise >= 0.0)) bad("camera.noise", "must be non-negative (grey levels)");
   if (!(c.blur >= 0.0 && c.blur <= 5.0)) bad("camera.blur", "must be in [0, 5] px");
   if (!(c.vignetting >= 0.0 && c.vignetting < 1.0)) bad("camera.vignetting", "must be in [0, 1)");
-  if (!(std::abs(c.k1) < 0.5 && std::abs(c.k2) < 0.5)) bad("camera.k1", "distortion must be within +-0.5");
-  if (c.family != "tag36h11" && c.family != "tag25h9" && c.family != "tagStandard41h12" && c.family != "tag36h10")
-    bad("camera.family", c.family == "tag16h5" ? "tag16h5 is refused: its false-positive rate is high"
-                                               : "must be tag36h11, tag36h10, tag25h9 or tagStandard41h12");
+  if (!(std::abs(c.k1) < 0.5 && std::abs(c.k2) < 0.5))
+    bad("camera.k1", "distortion must be within +-0.5");
+  if (c.family != "tag36h11" && c.family != "tag25h9" && c.family != "tagStandard41h12" &&
+      c.family != "tag36h10")
+    bad("camera.family", c.family == "tag16h5"
+                             ? "tag16h5 is refused: its false-positive rate is high"
+                             : "must be tag36h11, tag36h10, tag25h9 or tagStandard41h12");
   const auto& t = d.tracking;
   if (!(t.position_noise >= 0.0)) bad("tracking.position_noise", "must be non-negative (m)");
   if (!(t.heading_noise >= 0.0)) bad("tracking.heading_noise", "must be non-negative (rad)");
@@ -68,7 +72,8 @@ std::vector<Problem> validate(const SceneDef& d, const std::string& file) {
   // Below one camera period every frame would trip it; NaN and infinities are refused too.
   if (!(t.deadman_after >= (c.fps > 0.0 ? 1.0 / c.fps : 0.0) - 1e-9 && t.deadman_after <= 10.0))
     bad("tracking.deadman_after", "must be in [1/fps, 10] s");
-  if (!(t.give_up_after > 0.0 && t.give_up_after <= 3600.0)) bad("tracking.give_up_after", "must be in (0, 3600] s");
+  if (!(t.give_up_after > 0.0 && t.give_up_after <= 3600.0))
+    bad("tracking.give_up_after", "must be in (0, 3600] s");
   if (t.noise_stream < 0) bad("tracking.noise_stream", "must be a non-negative integer");
   if (!(d.time_step > 0.0 && d.time_step <= 0.02)) {
     bad("physics.time_step", "must be in (0, 0.02] s");
@@ -81,9 +86,12 @@ std::vector<Problem> validate(const SceneDef& d, const std::string& file) {
   for (size_t i = 0; i < d.obstacles.size(); ++i) {
     const auto& o = d.obstacles[i];
     const std::string f = "obstacles[" + std::to_string(i) + "]";
-    if (o.size() < 3) bad(f, "needs at least 3 vertices");
-    else if (!is_simple(o)) bad(f, "self-intersecting or repeated vertices");
-    else if (signed_area(o) < 0.0) bad(f, "vertices are clockwise; list them counter-clockwise");
+    if (o.size() < 3)
+      bad(f, "needs at least 3 vertices");
+    else if (!is_simple(o))
+      bad(f, "self-intersecting or repeated vertices");
+    else if (signed_area(o) < 0.0)
+      bad(f, "vertices are clockwise; list them counter-clockwise");
   }
   auto check_start = [&](const StartPose& s, const std::string& f) {
     if (!d.on_table(s.object.p)) bad(f + ".object.at", "object start lies outside the table");
@@ -126,7 +134,8 @@ SceneDef parse_scene(const std::string& text, const std::string& file) {
   d.table_size = table.vec2("size", d.table_size);
   auto rb = r.child("robot");
   rb.allow_only({"radius", "mass", "max_speed", "fine_speed", "max_turn_rate", "fine_turn_rate",
-                 "actuation_noise", "position_tolerance", "angle_tolerance", "marker_id", "marker_size"});
+                 "actuation_noise", "position_tolerance", "angle_tolerance", "marker_id",
+                 "marker_size"});
   auto& R = d.robot;
   R.radius = rb.number("radius", R.radius);
   R.mass = rb.number("mass", R.mass);
@@ -140,8 +149,8 @@ SceneDef parse_scene(const std::string& text, const std::string& file) {
   R.marker_id = rb.integer("marker_id", R.marker_id);
   R.marker_size = rb.number("marker_size", R.marker_size);
   auto cam = r.child("camera");
-  cam.allow_only({"resolution", "fps", "height", "fov_deg", "latency", "noise", "blur", "vignetting", "k1", "k2",
-                  "family"});
+  cam.allow_only({"resolution", "fps", "height", "fov_deg", "latency", "noise", "blur",
+                  "vignetting", "k1", "k2", "family"});
   const Vec2 res = cam.vec2("resolution", {double(d.camera.width), double(d.camera.height)});
   d.camera.width = static_cast<int>(res.x);
   d.camera.height = static_cast<int>(res.y);
@@ -158,7 +167,8 @@ SceneDef parse_scene(const std::string& text, const std::string& file) {
   d.camera.k2 = cam.number("k2", d.camera.k2);
   d.camera.family = cam.string("family", d.camera.family);
   auto tr = r.child("tracking");
-  tr.allow_only({"position_noise", "heading_noise", "latency", "deadman_after", "give_up_after", "noise_stream"});
+  tr.allow_only({"position_noise", "heading_noise", "latency", "deadman_after", "give_up_after",
+                 "noise_stream"});
   d.tracking.position_noise = tr.number("position_noise", d.tracking.position_noise);
   d.tracking.heading_noise = tr.number("heading_noise", d.tracking.heading_noise);
   d.tracking.latency = tr.number("latency", d.tracking.latency);
@@ -175,7 +185,8 @@ SceneDef parse_scene(const std::string& text, const std::string& file) {
       r.problem("obstacles", "expected an array of polygons");
     } else {
       for (size_t i = 0; i < arr.size(); ++i)
-        d.obstacles.push_back(detail::read_polygon(arr[i], "obstacles[" + std::to_string(i) + "]", r));
+        d.obstacles.push_back(
+            detail::read_polygon(arr[i], "obstacles[" + std::to_string(i) + "]", r));
     }
   }
   if (!r.has("start")) r.problem("start", "missing required field");

@@ -77,8 +77,8 @@ struct JobResult {
 struct SessionState {
   std::string scene, object, start, tracker;
   std::vector<std::string> starts;  // the scene's named starts
-  Vec2 table_size;      // m
-  double sim_time = 0;  // s
+  Vec2 table_size;                  // m
+  double sim_time = 0;              // s
   long ticks = 0;
   double speed = 1;          // simulated s per wall s
   double period = 1.0 / 30;  // control period (s, simulated)

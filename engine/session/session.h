@@ -148,7 +148,7 @@ class Session {
   std::vector<float> curve_;
   std::vector<int> curve_samples_;
   bool stop_requested_ = false;
-  bool batch_ = false;  // inside run_job
+  bool batch_ = false;        // inside run_job
   bool idle_failed_ = false;  // the last idle tick threw (logged once)
 
   // Pacing.

@@ -33,7 +33,8 @@ Footprint make_footprint(const ObjectDef& def, int target_points, int subsamples
     for (int j = 0; j < ny; ++j)
       for (int a = 0; a < subsamples; ++a)
         for (int b = 0; b < subsamples; ++b) {
-          const Vec2 q = origin + Vec2{(i * subsamples + a + 0.5) * hs, (j * subsamples + b + 0.5) * hs};
+          const Vec2 q =
+              origin + Vec2{(i * subsamples + a + 0.5) * hs, (j * subsamples + b + 0.5) * hs};
           if (!contains(poly, q)) continue;
           const double rho = def.density_factor(q);
           Cell& c = cells[static_cast<size_t>(i) * ny + j];

@@ -15,7 +15,9 @@ namespace {
 constexpr double kScale = 10.0;  // Box2D length units per metre
 constexpr uintptr_t kRobotTag = 1, kObjectTag = 2, kObstacleTag = 3;
 
-b2Vec2 to_b2(Vec2 p) { return {static_cast<float>(p.x * kScale), static_cast<float>(p.y * kScale)}; }
+b2Vec2 to_b2(Vec2 p) {
+  return {static_cast<float>(p.x * kScale), static_cast<float>(p.y * kScale)};
+}
 Vec2 from_b2(const b2Vec2& p) { return {p.x / kScale, p.y / kScale}; }
 
 /// Robot-object contacts use the asset's robot-object friction, whatever the mixing rule says.
@@ -70,8 +72,12 @@ struct World::Impl {
   std::vector<double> mu_m_g;  // per point: mu_g m_i g (N)
 
   Impl(const SceneDef& s, const ObjectDef& o, const WorldOptions& w)
-      : scene(s), object(o), opt(w), footprint(make_footprint(o, w.support_points)),
-        listener(static_cast<float>(o.contact_friction)), rng(w.seed) {}
+      : scene(s),
+        object(o),
+        opt(w),
+        footprint(make_footprint(o, w.support_points)),
+        listener(static_cast<float>(o.contact_friction)),
+        rng(w.seed) {}
 
   void apply_ground_friction();
   double inertia_com() const { return obj->GetInertia(); }
@@ -91,7 +97,8 @@ World::World(const SceneDef& scene, const ObjectDef& object, const StartPose& st
   od.position = to_b2(start.object.p);
   od.angle = static_cast<float>(start.object.theta);
   m.obj = m.world.CreateBody(&od);
-  add_polygon_fixtures(m.obj, object.outline, static_cast<float>(object.contact_friction), kObjectTag);
+  add_polygon_fixtures(m.obj, object.outline, static_cast<float>(object.contact_friction),
+                       kObjectTag);
   b2MassData md;
   md.mass = static_cast<float>(m.footprint.mass);
   md.center = to_b2(m.footprint.com_B);
@@ -139,15 +146,18 @@ World::World(const SceneDef& scene, const ObjectDef& object, const StartPose& st
 
   b2BodyDef sd;
   b2Body* ground = m.world.CreateBody(&sd);
-  for (const Polygon& obstacle : scene.obstacles) add_polygon_fixtures(ground, obstacle, 0.3f, kObstacleTag);
+  for (const Polygon& obstacle : scene.obstacles)
+    add_polygon_fixtures(ground, obstacle, 0.3f, kObstacleTag);
 
   // Overlap at the start would explode the contact solver: refuse it as bad input.
-  if (const std::string why = start_problem(scene, object, start); !why.empty()) throw InputError(why);
+  if (const std::string why = start_problem(scene, object, start); !why.empty())
+    throw InputError(why);
 }
 
 std::string start_problem(const SceneDef& scene, const ObjectDef& object, const StartPose& start) {
   const Polygon outline_W = transformed(object.outline, start.object);
-  if (contains(outline_W, start.robot) || boundary_distance(outline_W, start.robot) < scene.robot.radius)
+  if (contains(outline_W, start.robot) ||
+      boundary_distance(outline_W, start.robot) < scene.robot.radius)
     return "robot start (" + std::to_string(start.robot.x) + ", " + std::to_string(start.robot.y) +
            ") overlaps the object '" + object.name + "'";
   for (size_t i = 0; i < scene.obstacles.size(); ++i) {
@@ -223,7 +233,8 @@ void World::step() {
                                     static_cast<float>(m.cmd_v * kScale) * std::sin(a)));
   m.robot->SetAngularVelocity(static_cast<float>(m.cmd_w));
   m.apply_ground_friction();
-  m.world.Step(static_cast<float>(m.scene.time_step), m.opt.velocity_iterations, m.opt.position_iterations);
+  m.world.Step(static_cast<float>(m.scene.time_step), m.opt.velocity_iterations,
+               m.opt.position_iterations);
   ++m.steps;
 }
 

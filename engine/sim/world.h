@@ -16,9 +16,9 @@ namespace pushbench {
 struct WorldOptions {
   int velocity_iterations = 8;  // Box2D solver iterations per step
   int position_iterations = 3;
-  int support_points = 96;      // target grid cells; boundary cells add about a third more points
-  double gravity = 9.81;        // m/s^2, for the friction normal load
-  uint64_t seed = 1;            // actuation noise
+  int support_points = 96;  // target grid cells; boundary cells add about a third more points
+  double gravity = 9.81;    // m/s^2, for the friction normal load
+  uint64_t seed = 1;        // actuation noise
 };
 
 /// Why the robot cannot start at `start` (it overlaps the object or an obstacle), or "" when it
@@ -42,13 +42,13 @@ class World {
   /// One physics step: ground friction impulse on the object, then Box2D.
   void step();
 
-  double time() const;       // simulated time since creation (s)
-  double time_step() const;  // s
-  Pose2 robot_pose() const;  // X_WR
-  Pose2 object_body_pose() const;   // X_WB (the outline's frame)
-  Pose2 object_marker_pose() const;  // X_WO (the tracked marker frame)
-  Vec2 object_com() const;           // centre of mass in W (m)
-  Vec2 object_velocity() const;      // of the centre of mass (m/s)
+  double time() const;                     // simulated time since creation (s)
+  double time_step() const;                // s
+  Pose2 robot_pose() const;                // X_WR
+  Pose2 object_body_pose() const;          // X_WB (the outline's frame)
+  Pose2 object_marker_pose() const;        // X_WO (the tracked marker frame)
+  Vec2 object_com() const;                 // centre of mass in W (m)
+  Vec2 object_velocity() const;            // of the centre of mass (m/s)
   double object_angular_velocity() const;  // rad/s
 
   /// Test hooks: set the object's twist; apply a torque (N m).

@@ -1,10 +1,9 @@
 #include "engine/strategy/regression.h"
 
-#include <nanoflann.hpp>
-
 #include <algorithm>
 #include <cassert>
 #include <cmath>
+#include <nanoflann.hpp>
 
 namespace pushbench {
 
@@ -59,17 +58,23 @@ struct Cloud {
     const PushSample& s = (*samples)[i];
     if constexpr (Dim == 4) {
       switch (d) {
-        case 0: return s.p.x;
-        case 1: return s.p.y;
-        case 2: return s.s.x;
-        default: return s.s.y;
+        case 0:
+          return s.p.x;
+        case 1:
+          return s.p.y;
+        case 2:
+          return s.s.x;
+        default:
+          return s.s.y;
       }
     } else {
       return d == 0 ? s.s.x : s.s.y;
     }
   }
   template <class BBox>
-  bool kdtree_get_bbox(BBox&) const { return false; }
+  bool kdtree_get_bbox(BBox&) const {
+    return false;
+  }
 };
 
 template <int Dim>
@@ -100,7 +105,8 @@ class KdTree : public NeighbourSearch {
     out.clear();
     const size_t n = samples_ ? samples_->size() : 0;
     if (n == 0) return;
-    // One extra candidate, so that a tie at the k-th place can be broken by index as brute force does.
+    // One extra candidate, so that a tie at the k-th place can be broken by index as brute force
+    // does.
     const size_t want = std::min(n, static_cast<size_t>(k) + 1);
     size_t idx[16];
     double d2[16];
@@ -109,7 +115,8 @@ class KdTree : public NeighbourSearch {
     rs.init(idx, d2);
     tree.findNeighbors(rs, q, nanoflann::SearchParams());
     const size_t got = rs.size();
-    for (size_t i = 0; i < got; ++i) out.push_back({static_cast<int>(idx[i]), dist2((*samples_)[idx[i]])});
+    for (size_t i = 0; i < got; ++i)
+      out.push_back({static_cast<int>(idx[i]), dist2((*samples_)[idx[i]])});
     // Same distances as brute force (our own sum order), same tie-break.
     std::sort(out.begin(), out.end(), closer);
     if (static_cast<int>(out.size()) > k) out.resize(k);
@@ -128,7 +135,8 @@ std::unique_ptr<NeighbourSearch> make_search(SearchBackend backend) {
   return std::make_unique<KdTree>();
 }
 
-KernelRegression::KernelRegression(std::vector<PushSample> samples, SearchBackend backend, RegressionParams params)
+KernelRegression::KernelRegression(std::vector<PushSample> samples, SearchBackend backend,
+                                   RegressionParams params)
     : samples_(std::move(samples)), params_(params), search_(make_search(backend)) {
   assert(params_.k >= 1 && params_.k <= 15 && params_.candidates <= 15);
 }
@@ -149,7 +157,8 @@ double KernelRegression::quantile_s(double q) const {
   len.reserve(samples_.size());
   for (const auto& s : samples_) len.push_back(norm(s.s));
   if (len.empty()) return 0.0;
-  const size_t i = std::min(len.size() - 1, static_cast<size_t>(std::clamp(q, 0.0, 1.0) * len.size()));
+  const size_t i =
+      std::min(len.size() - 1, static_cast<size_t>(std::clamp(q, 0.0, 1.0) * len.size()));
   std::nth_element(len.begin(), len.begin() + i, len.end());
   return len[i];
 }
@@ -184,7 +193,8 @@ GeneralResult KernelRegression::general(Vec2 p, Vec2 s) const {
 SpecialResult KernelRegression::special(Vec2 s, const std::vector<Vec2>& avoid) const {
   refresh();
   SpecialResult res;
-  search_->knn_special(s, avoid.empty() ? params_.k : std::max(params_.k, params_.candidates), scratch_);
+  search_->knn_special(s, avoid.empty() ? params_.k : std::max(params_.k, params_.candidates),
+                       scratch_);
   if (scratch_.empty()) return res;
   auto avoided = [&](Vec2 p) {
     for (Vec2 a : avoid)

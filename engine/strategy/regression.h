@@ -12,25 +12,25 @@ namespace pushbench {
 enum class SearchBackend { kBruteForce, kKdTree };
 
 struct RegressionParams {
-  int k = 5;                     // neighbours
-  double kernel_width = 0.018;   // Kw (m): the paper's 8 px = 1.8 cm
-  double agreement = 0.03;       // special case: neighbours' p within this of the anchor's (m)
-  int candidates = 15;           // special case with stances to avoid: neighbours by s considered
+  int k = 5;                    // neighbours
+  double kernel_width = 0.018;  // Kw (m): the paper's 8 px = 1.8 cm
+  double agreement = 0.03;      // special case: neighbours' p within this of the anchor's (m)
+  int candidates = 15;          // special case with stances to avoid: neighbours by s considered
 };
 
 /// Result of the general case: push direction for the robot where it stands.
 struct GeneralResult {
-  Vec2 r;                 // weighted mean robot displacement, object frame (m)
-  double nearest = 0.0;   // distance to the nearest sample in (px, py, sx, sy) (m)
-  int used = 0;           // neighbours averaged
+  Vec2 r;                // weighted mean robot displacement, object frame (m)
+  double nearest = 0.0;  // distance to the nearest sample in (px, py, sx, sy) (m)
+  int used = 0;          // neighbours averaged
 };
 
 /// Result of the special case: where to stand and how to push for a wanted object motion.
 struct SpecialResult {
-  Vec2 p;                 // robot position to push from, object frame (m)
-  Vec2 r;                 // robot displacement to make from there (m)
-  double nearest = 0.0;   // distance to the nearest sample in (sx, sy) (m)
-  int used = 0;           // neighbours averaged after the agreement filter
+  Vec2 p;                // robot position to push from, object frame (m)
+  Vec2 r;                // robot displacement to make from there (m)
+  double nearest = 0.0;  // distance to the nearest sample in (sx, sy) (m)
+  int used = 0;          // neighbours averaged after the agreement filter
 };
 
 /// A neighbour of a query: sample index and squared distance (m^2).

@@ -19,6 +19,7 @@ struct PushSample {
 };
 
 /// The sample of a push from tracked poses before (0) and after (1) it.
-PushSample make_sample(const Pose2& X_WR0, const Pose2& X_WO0, const Pose2& X_WR1, const Pose2& X_WO1);
+PushSample make_sample(const Pose2& X_WR0, const Pose2& X_WO0, const Pose2& X_WR1,
+                       const Pose2& X_WO1);
 
 }  // namespace pushbench

@@ -35,8 +35,8 @@ std::string header_text(const std::map<std::string, std::string>& meta) {
 }  // namespace
 
 std::string format_sample(const PushSample& s) {
-  return fmt(s.p.x) + "," + fmt(s.p.y) + "," + fmt(s.r.x) + "," + fmt(s.r.y) + "," + fmt(s.s.x) + "," +
-         fmt(s.s.y) + "," + fmt(s.dtheta) + "," +
+  return fmt(s.p.x) + "," + fmt(s.p.y) + "," + fmt(s.r.x) + "," + fmt(s.r.y) + "," + fmt(s.s.x) +
+         "," + fmt(s.s.y) + "," + fmt(s.dtheta) + "," +
          (s.source == SampleSource::kInitial ? "initial" : "supplemental");
 }
 
@@ -70,8 +70,11 @@ PushStrategy parse_strategy(const std::string& text, const std::string& path,
     if (!line.empty() && line.back() == '\r') line.pop_back();
     if (!seen_magic) {
       if (line.rfind("# pushbench strategy v", 0) == 0 && line != kMagic)
-        fail(path, line_no, 1, "unsupported strategy version '" + line.substr(2) + "' (this build reads v1)");
-      if (line != kMagic) fail(path, line_no, 1, "not a pushbench strategy (first line must be '" + std::string(kMagic) + "')");
+        fail(path, line_no, 1,
+             "unsupported strategy version '" + line.substr(2) + "' (this build reads v1)");
+      if (line != kMagic)
+        fail(path, line_no, 1,
+             "not a pushbench strategy (first line must be '" + std::string(kMagic) + "')");
       seen_magic = true;
       continue;
     }
@@ -83,7 +86,8 @@ PushStrategy parse_strategy(const std::string& text, const std::string& path,
         st.meta[line.substr(2, eq - 2)] = line.substr(eq + 1);
         continue;
       }
-      if (line != kHeader) fail(path, line_no, 1, "wrong header: expected '" + std::string(kHeader) + "'");
+      if (line != kHeader)
+        fail(path, line_no, 1, "wrong header: expected '" + std::string(kHeader) + "'");
       seen_header = true;
       continue;
     }
@@ -100,18 +104,25 @@ PushStrategy parse_strategy(const std::string& text, const std::string& path,
           fail(path, line_no, line.size() + 1, "missing column " + std::to_string(c + 2) + " of 8");
         const std::string cell = line.substr(start, last ? std::string::npos : comma - start);
         if (last) {
-          if (cell == "initial") s.source = SampleSource::kInitial;
-          else if (cell == "supplemental") s.source = SampleSource::kSupplemental;
-          else if (cell.find(',') != std::string::npos) fail(path, line_no, start + cell.find(',') + 1, "too many columns (expected 8)");
-          else fail(path, line_no, start + 1, "source must be 'initial' or 'supplemental', got '" + cell + "'");
+          if (cell == "initial")
+            s.source = SampleSource::kInitial;
+          else if (cell == "supplemental")
+            s.source = SampleSource::kSupplemental;
+          else if (cell.find(',') != std::string::npos)
+            fail(path, line_no, start + cell.find(',') + 1, "too many columns (expected 8)");
+          else
+            fail(path, line_no, start + 1,
+                 "source must be 'initial' or 'supplemental', got '" + cell + "'");
           break;
         }
         const char* b = cell.data();
         const char* e = cell.data() + cell.size();
         auto r = std::from_chars(b, e, v[c]);
         if (cell.empty() || r.ec != std::errc() || r.ptr != e)
-          fail(path, line_no, start + 1, "column " + std::to_string(c + 1) + " is not a number: '" + cell + "'");
-        if (!std::isfinite(v[c])) fail(path, line_no, start + 1, "column " + std::to_string(c + 1) + " is not finite");
+          fail(path, line_no, start + 1,
+               "column " + std::to_string(c + 1) + " is not a number: '" + cell + "'");
+        if (!std::isfinite(v[c]))
+          fail(path, line_no, start + 1, "column " + std::to_string(c + 1) + " is not finite");
         start = comma + 1;
       }
       s.p = {v[0], v[1]};
@@ -122,7 +133,9 @@ PushStrategy parse_strategy(const std::string& text, const std::string& path,
     } catch (const InputError&) {
       if (complete) throw;
       // A crash can cut the last row mid-write: everything before it is good.
-      if (warning) *warning = path + ":" + std::to_string(line_no) + ": incomplete last row ignored (cut mid-write)";
+      if (warning)
+        *warning =
+            path + ":" + std::to_string(line_no) + ": incomplete last row ignored (cut mid-write)";
     }
   }
   if (!seen_magic) fail(path, 1, 1, "empty file, not a pushbench strategy");
@@ -134,7 +147,8 @@ void save_strategy(const PushStrategy& st, const std::string& path) {
   write_file_atomically(path, format_strategy(st));
 }
 
-StrategyWriter::StrategyWriter(const std::string& path, const std::map<std::string, std::string>& meta, bool sync)
+StrategyWriter::StrategyWriter(const std::string& path,
+                               const std::map<std::string, std::string>& meta, bool sync)
     : out_(path, true, sync) {
   out_.write(header_text(meta));
 }

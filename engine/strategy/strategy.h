@@ -15,7 +15,8 @@
 namespace pushbench {
 
 struct PushStrategy {
-  std::map<std::string, std::string> meta;  // object, robot_radius, seed, created, collection_time...
+  std::map<std::string, std::string>
+      meta;  // object, robot_radius, seed, created, collection_time...
   std::vector<PushSample> samples;
 };
 
@@ -38,7 +39,8 @@ std::string format_sample(const PushSample& s);
 class StrategyWriter {
  public:
   /// Creates (truncates) `path` and writes the header. Throws InputError when it cannot.
-  StrategyWriter(const std::string& path, const std::map<std::string, std::string>& meta, bool sync = true);
+  StrategyWriter(const std::string& path, const std::map<std::string, std::string>& meta,
+                 bool sync = true);
   /// Appends rows to an existing, complete strategy file (one save_strategy wrote).
   static std::unique_ptr<StrategyWriter> append_to(const std::string& path, bool sync = true);
   ~StrategyWriter();

@@ -24,8 +24,8 @@ Pose2 marker_pose(const CameraModel& m, const std::array<Vec2, 4>& px) {
   return {centre, std::atan2(x_axis.y, x_axis.x)};
 }
 
-AprilTagTracker::AprilTagTracker(std::unique_ptr<FrameSource> source, CameraModel model, MarkerIds ids,
-                                 CameraTrackerOptions options)
+AprilTagTracker::AprilTagTracker(std::unique_ptr<FrameSource> source, CameraModel model,
+                                 MarkerIds ids, CameraTrackerOptions options)
     : source_(std::move(source)),
       model_(model),
       ids_(ids),
@@ -37,8 +37,9 @@ AprilTagTracker::AprilTagTracker(std::unique_ptr<FrameSource> source, CameraMode
         return d;
       }()) {
   if (ids.robot == ids.object || ids.robot == ids.goal || ids.object == ids.goal)
-    throw InputError("marker IDs must all differ: robot " + std::to_string(ids.robot) + ", object " +
-                     std::to_string(ids.object) + ", goal " + std::to_string(ids.goal));
+    throw InputError("marker IDs must all differ: robot " + std::to_string(ids.robot) +
+                     ", object " + std::to_string(ids.object) + ", goal " +
+                     std::to_string(ids.goal));
 }
 
 void AprilTagTracker::set_goal(Vec2 p) {
@@ -75,7 +76,8 @@ bool AprilTagTracker::accept(Track& t, const Pose2& pose, double time) {
   const double dt = time - t.seen_at;
   if (t.known && dt < opt_.reacquire_after && dt > 0.0) {
     const Vec2 predicted = t.pose.p + t.velocity * dt;
-    const double jump = norm(pose.p - predicted), turn = std::abs(wrap_angle(pose.theta - t.pose.theta));
+    const double jump = norm(pose.p - predicted),
+                 turn = std::abs(wrap_angle(pose.theta - t.pose.theta));
     // A marker cannot move faster than the table's physics allows; 1 cm of slack for noise.
     if (jump > opt_.max_speed * dt + 0.01 || turn > opt_.max_turn_rate * dt + 0.1) {
       ++stats_.rejected_jump;
@@ -115,7 +117,8 @@ TrackedState AprilTagTracker::update(double now) {
       const Track& t = track_[k];
       if (!searched_in_region(k, stats_.frames)) continue;
       ++stats_.region_detections;
-      for (const TagDetection& d : region_detector_.detect(frame_, region_for(t, frame_.time - t.seen_at)))
+      for (const TagDetection& d :
+           region_detector_.detect(frame_, region_for(t, frame_.time - t.seen_at)))
         if (d.id == id_of[k]) by_id[d.id].push_back(d);
     }
   }
@@ -123,7 +126,8 @@ TrackedState AprilTagTracker::update(double now) {
   // moved, too; a goal that has gone missing (often under the object as it arrives) only every
   // few seconds, since its marker rarely moves and its last place is kept meanwhile.
   bool missing = by_id[id_of[0]].empty() || by_id[id_of[1]].empty() || !track_[2].known;
-  if (frame_.time - track_[2].seen_at > 1.0 && frame_.time - last_goal_search_ >= opt_.goal_search_period)
+  if (frame_.time - track_[2].seen_at > 1.0 &&
+      frame_.time - last_goal_search_ >= opt_.goal_search_period)
     missing = true;
   if (missing) {
     last_goal_search_ = frame_.time;

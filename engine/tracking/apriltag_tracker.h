@@ -32,12 +32,12 @@ struct CameraTrackerOptions {
   // prediction misses, and context for the detector's 4 px threshold tiles. Larger regions
   // take in other edges (the robot's rim), which the detector then tries to fit quads to.
   double region_margin = 8.0;
-  double reacquire_after = 0.5; // s without a marker: accept it anywhere again
+  double reacquire_after = 0.5;  // s without a marker: accept it anywhere again
   // The goal marker lies still: its region is read every `goal_every` frames, and the full
   // frame is searched for a missing goal every `goal_search_period` s (and after set_goal).
   int goal_every = 10;
   double goal_search_period = 5.0;  // s
-  bool regions = true;          // false: always detect on the full frame
+  bool regions = true;              // false: always detect on the full frame
   // Gaussian blur (quad_sigma, px) for region detection. Off: in 40 px regions it saves no
   // time, and it cost heading accuracy (95th percentile 0.37 -> 0.46 deg over a delivery). The
   // full-frame search keeps the detector's own sigma, since there the blur loses small markers.
@@ -74,9 +74,9 @@ class AprilTagTracker final : public Tracker {
  private:
   struct Track {
     bool known = false;
-    Pose2 pose;                 // W
-    Vec2 velocity;              // m/s
-    double seen_at = -1e9;      // s
+    Pose2 pose;                   // W
+    Vec2 velocity;                // m/s
+    double seen_at = -1e9;        // s
     std::array<Vec2, 4> corners;  // px, last detection
   };
   PixelRect region_for(const Track& t, double dt) const;

@@ -1,11 +1,10 @@
 #include "engine/tracking/calibrate.h"
 
 #include <Eigen/Dense>
-#include <nlohmann/json.hpp>
-
 #include <cmath>
 #include <limits>
 #include <map>
+#include <nlohmann/json.hpp>
 
 #include "engine/core/error.h"
 #include "engine/scene/assets.h"
@@ -75,8 +74,8 @@ double rms(const CameraModel& m, const std::vector<Vec2>& table, const std::vect
 /// Levenberg-Marquardt over H (H[8] fixed at 1) and k1, k2: the distorted reprojection of the
 /// board corners against where they were seen. Small problem (10 parameters, 8 residuals per
 /// marker), so the Jacobian is numeric.
-int fit_distortion(CameraModel& m, const std::vector<Vec2>& table, const std::vector<Vec2>& seen, Vec2 table_size,
-                   double& corner_sd) {
+int fit_distortion(CameraModel& m, const std::vector<Vec2>& table, const std::vector<Vec2>& seen,
+                   Vec2 table_size, double& corner_sd) {
   constexpr int kP = 10;
   for (double& h : m.H) h /= m.H[8];
   auto get = [](const CameraModel& c) {
@@ -123,7 +122,8 @@ int fit_distortion(CameraModel& m, const std::vector<Vec2>& table, const std::ve
     const int dof = 2 * n - kP;
     if (dof <= 0) return std::numeric_limits<double>::infinity();
     const Eigen::Matrix<double, kP, kP> A = J.transpose() * J;
-    const Eigen::Matrix<double, kP, kP> cov = (cost / dof) * A.completeOrthogonalDecomposition().pseudoInverse();
+    const Eigen::Matrix<double, kP, kP> cov =
+        (cost / dof) * A.completeOrthogonalDecomposition().pseudoInverse();
     double rn = std::hypot(std::max(m.cx, m.width - m.cx), std::max(m.cy, m.height - m.cy)) / m.fx;
     if (table_size.x > 0.0 && table_size.y > 0.0) {
       double rt = 0.0;  // normalised radius of the table's corners (undistorted)
@@ -175,8 +175,9 @@ int fit_distortion(CameraModel& m, const std::vector<Vec2>& table, const std::ve
 
 }  // namespace
 
-CalibrationFit calibrate(const std::vector<TagDetection>& dets, const std::vector<KnownMarker>& board,
-                         const CameraModel& intrinsics, bool distortion, Vec2 table_size) {
+CalibrationFit calibrate(const std::vector<TagDetection>& dets,
+                         const std::vector<KnownMarker>& board, const CameraModel& intrinsics,
+                         bool distortion, Vec2 table_size) {
   std::vector<Vec2> table, px, seen;
   std::string missing;
   int used = 0;
@@ -197,12 +198,14 @@ CalibrationFit calibrate(const std::vector<TagDetection>& dets, const std::vecto
     ++used;
   }
   if (used < 4)
-    throw InputError("calibration: found " + std::to_string(used) + " board markers, need 4 (missing: " + missing + ")");
+    throw InputError("calibration: found " + std::to_string(used) +
+                     " board markers, need 4 (missing: " + missing + ")");
   CalibrationFit f;
   f.model = intrinsics;
   f.model.H = fit_homography(table, px);
   f.markers_used = used;
-  if (distortion) f.iterations = fit_distortion(f.model, table, seen, table_size, f.distortion_sd_px);
+  if (distortion)
+    f.iterations = fit_distortion(f.model, table, seen, table_size, f.distortion_sd_px);
   f.rms_px = rms(f.model, table, seen);
   return f;
 }

@@ -12,9 +12,9 @@ namespace pushbench {
 /// A marker of a calibration board: where it lies on the table.
 struct KnownMarker {
   int id = -1;
-  Vec2 at;            // centre, W (m)
-  double angle = 0;   // heading, W (rad)
-  double size = 0.05; // side of the black square (m)
+  Vec2 at;             // centre, W (m)
+  double angle = 0;    // heading, W (rad)
+  double size = 0.05;  // side of the black square (m)
 };
 
 /// Board file (JSON): {"markers": [{"id": 10, "at": [x, y], "angle": a, "size": s}, ...]}.
@@ -38,7 +38,8 @@ struct CalibrationFit {
 /// image size, focal lengths and principal point (kept: for a camera looking down on a plane
 /// the focal length only scales k1, k2) and the distortion to start from or to keep. Throws
 /// InputError when fewer than 4 board markers are found, naming the ones missing.
-CalibrationFit calibrate(const std::vector<TagDetection>& detections, const std::vector<KnownMarker>& board,
-                         const CameraModel& intrinsics, bool fit_distortion = true, Vec2 table_size = {0, 0});
+CalibrationFit calibrate(const std::vector<TagDetection>& detections,
+                         const std::vector<KnownMarker>& board, const CameraModel& intrinsics,
+                         bool fit_distortion = true, Vec2 table_size = {0, 0});
 
 }  // namespace pushbench

@@ -1,9 +1,8 @@
 #include "engine/tracking/camera_model.h"
 
 #include <Eigen/Dense>
-#include <nlohmann/json.hpp>
-
 #include <cmath>
+#include <nlohmann/json.hpp>
 
 #include "engine/core/error.h"
 #include "engine/scene/assets.h"
@@ -65,8 +64,9 @@ CameraModel ceiling_camera(const CameraDef& c) {
 }
 
 std::string calibration_json(const CameraModel& m) {
-  nlohmann::json j = {{"width", m.width}, {"height", m.height}, {"fx", m.fx}, {"fy", m.fy}, {"cx", m.cx},
-                      {"cy", m.cy},       {"k1", m.k1},         {"k2", m.k2}, {"H", m.H}};
+  nlohmann::json j = {{"width", m.width}, {"height", m.height}, {"fx", m.fx},
+                      {"fy", m.fy},       {"cx", m.cx},         {"cy", m.cy},
+                      {"k1", m.k1},       {"k2", m.k2},         {"H", m.H}};
   return j.dump(2) + "\n";
 }
 
@@ -80,14 +80,16 @@ CameraModel parse_calibration(const std::string& text, const std::string& file) 
   if (!j.is_object()) throw InputError(file + ": a calibration is a JSON object");
   CameraModel m;
   auto num = [&](const char* key) {
-    if (!j.contains(key) || !j[key].is_number()) throw InputError(file + ": " + key + ": missing or not a number");
+    if (!j.contains(key) || !j[key].is_number())
+      throw InputError(file + ": " + key + ": missing or not a number");
     const double v = j[key].get<double>();
     if (!std::isfinite(v)) throw InputError(file + ": " + key + ": not finite");
     return v;
   };
   m.width = static_cast<int>(num("width"));
   m.height = static_cast<int>(num("height"));
-  if (m.width <= 0 || m.height <= 0) throw InputError(file + ": width, height: must be positive (px)");
+  if (m.width <= 0 || m.height <= 0)
+    throw InputError(file + ": width, height: must be positive (px)");
   m.fx = num("fx");
   m.fy = num("fy");
   if (!(m.fx > 0 && m.fy > 0)) throw InputError(file + ": fx, fy: must be positive (px)");
@@ -98,24 +100,29 @@ CameraModel parse_calibration(const std::string& text, const std::string& file) 
   if (!j.contains("H") || !j["H"].is_array() || j["H"].size() != 9)
     throw InputError(file + ": H: must be an array of 9 numbers (row-major 3x3)");
   for (int i = 0; i < 9; ++i) {
-    if (!j["H"][i].is_number()) throw InputError(file + ": H[" + std::to_string(i) + "]: not a number");
+    if (!j["H"][i].is_number())
+      throw InputError(file + ": H[" + std::to_string(i) + "]: not a number");
     m.H[i] = j["H"][i].get<double>();
   }
   Eigen::Matrix3d h;
   h << m.H[0], m.H[1], m.H[2], m.H[3], m.H[4], m.H[5], m.H[6], m.H[7], m.H[8];
   if (!(std::abs(h.determinant()) > 1e-12)) throw InputError(file + ": H: singular homography");
   for (auto it = j.begin(); it != j.end(); ++it)
-    if (it.key() != "width" && it.key() != "height" && it.key() != "fx" && it.key() != "fy" && it.key() != "cx" &&
-        it.key() != "cy" && it.key() != "k1" && it.key() != "k2" && it.key() != "H")
+    if (it.key() != "width" && it.key() != "height" && it.key() != "fx" && it.key() != "fy" &&
+        it.key() != "cx" && it.key() != "cy" && it.key() != "k1" && it.key() != "k2" &&
+        it.key() != "H")
       throw InputError(file + ": " + it.key() + ": unknown key");
   return m;
 }
 
-CameraModel load_calibration(const std::string& path) { return parse_calibration(read_text_file(path), path); }
+CameraModel load_calibration(const std::string& path) {
+  return parse_calibration(read_text_file(path), path);
+}
 
 std::array<double, 9> fit_homography(const std::vector<Vec2>& table, const std::vector<Vec2>& px) {
   if (table.size() != px.size() || table.size() < 4)
-    throw InputError("homography: needs at least 4 point pairs, got " + std::to_string(std::min(table.size(), px.size())));
+    throw InputError("homography: needs at least 4 point pairs, got " +
+                     std::to_string(std::min(table.size(), px.size())));
   // Hartley normalisation of both point sets.
   auto norm_of = [](const std::vector<Vec2>& ps) {
     Vec2 c;
@@ -139,7 +146,8 @@ std::array<double, 9> fit_homography(const std::vector<Vec2>& table, const std::
   }
   Eigen::JacobiSVD<Eigen::MatrixXd> svd(A, Eigen::ComputeFullV);
   const auto sv = svd.singularValues();
-  if (sv(7) < 1e-9 * sv(0)) throw InputError("homography: the points are degenerate (collinear or repeated)");
+  if (sv(7) < 1e-9 * sv(0))
+    throw InputError("homography: the points are degenerate (collinear or repeated)");
   const Eigen::VectorXd h = svd.matrixV().col(8);
   Eigen::Matrix3d Hn;
   Hn << h(0), h(1), h(2), h(3), h(4), h(5), h(6), h(7), h(8);

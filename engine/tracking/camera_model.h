@@ -12,10 +12,10 @@
 namespace pushbench {
 
 struct CameraModel {
-  int width = 960, height = 720;   // px
-  double fx = 831.0, fy = 831.0;   // focal lengths (px)
-  double cx = 480.0, cy = 360.0;   // principal point (px)
-  double k1 = 0.0, k2 = 0.0;       // radial distortion, normalised coordinates
+  int width = 960, height = 720;                       // px
+  double fx = 831.0, fy = 831.0;                       // focal lengths (px)
+  double cx = 480.0, cy = 360.0;                       // principal point (px)
+  double k1 = 0.0, k2 = 0.0;                           // radial distortion, normalised coordinates
   std::array<double, 9> H{1, 0, 0, 0, 1, 0, 0, 0, 1};  // table (m) -> undistorted px, row-major
 
   /// Table point (m) to distorted pixel.
@@ -41,6 +41,7 @@ CameraModel parse_calibration(const std::string& text, const std::string& file);
 
 /// Homography from 4 or more point pairs (table m -> undistorted px), by DLT with
 /// normalisation; throws InputError when the points are degenerate.
-std::array<double, 9> fit_homography(const std::vector<Vec2>& table, const std::vector<Vec2>& pixels);
+std::array<double, 9> fit_homography(const std::vector<Vec2>& table,
+                                     const std::vector<Vec2>& pixels);
 
 }  // namespace pushbench

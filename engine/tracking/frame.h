@@ -8,9 +8,9 @@
 namespace pushbench {
 
 struct GrayImage {
-  int width = 0, height = 0;     // px
-  std::vector<uint8_t> pixels;   // width * height, row-major, top row first
-  double time = 0.0;             // when the frame was exposed (s; simulated or wall)
+  int width = 0, height = 0;    // px
+  std::vector<uint8_t> pixels;  // width * height, row-major, top row first
+  double time = 0.0;            // when the frame was exposed (s; simulated or wall)
   uint8_t at(int x, int y) const { return pixels[static_cast<size_t>(y) * width + x]; }
 };
 

@@ -26,8 +26,10 @@ Family family_of(const std::string& name) {
   if (name == "tag36h10") return {tag36h10_create, tag36h10_destroy};
   if (name == "tag25h9") return {tag25h9_create, tag25h9_destroy};
   if (name == "tagStandard41h12") return {tagStandard41h12_create, tagStandard41h12_destroy};
-  if (name == "tag16h5") throw InputError("family 'tag16h5' is refused: its false-positive rate is high");
-  throw InputError("unknown AprilTag family '" + name + "' (tag36h11, tag36h10, tag25h9, tagStandard41h12)");
+  if (name == "tag16h5")
+    throw InputError("family 'tag16h5' is refused: its false-positive rate is high");
+  throw InputError("unknown AprilTag family '" + name +
+                   "' (tag36h11, tag36h10, tag25h9, tagStandard41h12)");
 }
 
 }  // namespace
@@ -41,9 +43,11 @@ struct TagDetector::Impl {
 
 TagDetector::TagDetector(const DetectorOptions& o) : options_(o), impl_(std::make_unique<Impl>()) {
   impl_->fam = family_of(o.family);
-  if (!(o.decimate >= 1.0f && o.decimate <= 8.0f)) throw InputError("quad_decimate: must be in [1, 8]");
+  if (!(o.decimate >= 1.0f && o.decimate <= 8.0f))
+    throw InputError("quad_decimate: must be in [1, 8]");
   if (o.max_hamming < 0 || o.max_hamming > 2) throw InputError("max_hamming: must be 0, 1 or 2");
-  if (o.min_contrast < 0 || o.min_contrast > 255) throw InputError("min_contrast: must be in [0, 255] grey levels");
+  if (o.min_contrast < 0 || o.min_contrast > 255)
+    throw InputError("min_contrast: must be in [0, 255] grey levels");
   impl_->family = impl_->fam.create();
   impl_->td = apriltag_detector_create();
   apriltag_detector_add_family_bits(impl_->td, impl_->family, o.max_hamming);
@@ -61,7 +65,8 @@ TagDetector::~TagDetector() {
 
 namespace {
 
-std::vector<TagDetection> run(apriltag_detector_t* td, const uint8_t* buf, int w, int h, int stride, Vec2 offset) {
+std::vector<TagDetection> run(apriltag_detector_t* td, const uint8_t* buf, int w, int h, int stride,
+                              Vec2 offset) {
   image_u8_t im{w, h, stride, const_cast<uint8_t*>(buf)};
   zarray_t* found = apriltag_detector_detect(td, &im);
   std::vector<TagDetection> out;
@@ -84,7 +89,8 @@ std::vector<TagDetection> run(apriltag_detector_t* td, const uint8_t* buf, int w
 }  // namespace
 
 std::vector<TagDetection> TagDetector::detect(const GrayImage& img) {
-  if (img.width <= 0 || img.height <= 0 || img.pixels.size() < size_t(img.width) * img.height) return {};
+  if (img.width <= 0 || img.height <= 0 || img.pixels.size() < size_t(img.width) * img.height)
+    return {};
   return run(impl_->td, img.pixels.data(), img.width, img.height, img.width, {});
 }
 
@@ -98,7 +104,8 @@ std::vector<TagDetection> TagDetector::detect(const GrayImage& img, PixelRect r)
   const int w = r.x1 - r.x0, h = r.y1 - r.y0;
   impl_->scratch.resize(static_cast<size_t>(w) * h);
   for (int y = 0; y < h; ++y)
-    std::copy_n(&img.pixels[static_cast<size_t>(r.y0 + y) * img.width + r.x0], w, &impl_->scratch[static_cast<size_t>(y) * w]);
+    std::copy_n(&img.pixels[static_cast<size_t>(r.y0 + y) * img.width + r.x0], w,
+                &impl_->scratch[static_cast<size_t>(y) * w]);
   return run(impl_->td, impl_->scratch.data(), w, h, w, {double(r.x0), double(r.y0)});
 }
 
@@ -108,7 +115,8 @@ TagPattern tag_pattern(const std::string& name, int id) {
   if (id < 0 || id >= static_cast<int>(f->ncodes)) {
     const int n = static_cast<int>(f->ncodes);
     fam.destroy(f);
-    throw InputError("marker id " + std::to_string(id) + " is outside family " + name + " (0.." + std::to_string(n - 1) + ")");
+    throw InputError("marker id " + std::to_string(id) + " is outside family " + name + " (0.." +
+                     std::to_string(n - 1) + ")");
   }
   // The library draws the tag from its code bits (white = 255); we keep its layout exactly.
   image_u8_t* im = apriltag_to_image(f, id);

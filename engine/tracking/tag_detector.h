@@ -23,10 +23,10 @@ struct TagDetection {
 
 struct DetectorOptions {
   std::string family = "tag36h11";
-  float decimate = 1.0f;     // quad_decimate: >1 is faster and less precise
-  float sigma = 0.0f;        // quad_sigma: Gaussian blur before quad detection (px)
+  float decimate = 1.0f;  // quad_decimate: >1 is faster and less precise
+  float sigma = 0.0f;     // quad_sigma: Gaussian blur before quad detection (px)
   bool refine_edges = true;
-  int max_hamming = 1;       // bits the decoder may correct
+  int max_hamming = 1;  // bits the decoder may correct
   // min_white_black_diff (grey levels): tiles whose range is below it are not segmented. The
   // library's 5 lets sensor noise on flat table segment into many small components.
   int min_contrast = 5;
@@ -56,8 +56,8 @@ class TagDetector {
 /// A family's code for `id` as cells: `width` x `width` values, 1 = white, row 0 at the top of
 /// the tag as the camera sees it; the black border spans cells [border, width - border).
 struct TagPattern {
-  int width = 0;            // cells per side, including the white outer ring
-  int border_width = 0;     // cells across the black border square (the marker's size)
+  int width = 0;         // cells per side, including the white outer ring
+  int border_width = 0;  // cells across the black border square (the marker's size)
   std::vector<uint8_t> cells;
 };
 /// Throws InputError for an unknown family or an id outside it.

@@ -12,8 +12,9 @@ TrackedState TruthTracker::update(double now) {
   while (history_.size() > 1 && history_[1].time <= wanted) history_.pop_front();
   const Truth& t = history_.front();
   auto noisy = [&](const Pose2& X) {
-    return Pose2{{X.p.x + rng_.normal(def_.position_noise), X.p.y + rng_.normal(def_.position_noise)},
-                 wrap_angle(X.theta + rng_.normal(def_.heading_noise))};
+    return Pose2{
+        {X.p.x + rng_.normal(def_.position_noise), X.p.y + rng_.normal(def_.position_noise)},
+        wrap_angle(X.theta + rng_.normal(def_.heading_noise))};
   };
   TrackedState s;
   s.time = t.time;

@@ -5,23 +5,22 @@
 //
 // Usage: v4l2_feed OUTPUT_DEV CAPTURE_DEV CLIP SECONDS FPS STEP
 // It waits for a reader to stream from CAPTURE_DEV at the clip's size, then writes
-// every STEP-th frame of the clip (from the first) at FPS, over and over, for SECONDS. (A slow FPS lets a slow
-// reader, such as one under software emulation, see every frame written.)
+// every STEP-th frame of the clip (from the first) at FPS, over and over, for SECONDS. (A slow FPS
+// lets a slow reader, such as one under software emulation, see every frame written.)
 #include <fcntl.h>
 #include <linux/videodev2.h>
 #include <sys/ioctl.h>
 #include <sys/mman.h>
 #include <unistd.h>
 
-#include <opencv2/imgproc.hpp>
-#include <opencv2/videoio.hpp>
-
 #include <algorithm>
+#include <cerrno>
 #include <chrono>
 #include <cmath>
-#include <cerrno>
 #include <cstdio>
 #include <cstring>
+#include <opencv2/imgproc.hpp>
+#include <opencv2/videoio.hpp>
 #include <string>
 #include <thread>
 #include <vector>
@@ -29,18 +28,20 @@
 namespace {
 
 [[noreturn]] void die(const std::string& what) {
-  std::fprintf(stderr, "v4l2_feed: %s: %s\n", what.c_str(), errno ? std::strerror(errno) : "failed");
+  std::fprintf(stderr, "v4l2_feed: %s: %s\n", what.c_str(),
+               errno ? std::strerror(errno) : "failed");
   std::exit(2);
 }
 
 std::string fourcc_text(uint32_t f) {
-  return {static_cast<char>(f & 0xff), static_cast<char>((f >> 8) & 0xff), static_cast<char>((f >> 16) & 0xff),
-          static_cast<char>((f >> 24) & 0xff)};
+  return {static_cast<char>(f & 0xff), static_cast<char>((f >> 8) & 0xff),
+          static_cast<char>((f >> 16) & 0xff), static_cast<char>((f >> 24) & 0xff)};
 }
 
 // One grey frame in the device's pixel format. YUV carries limited-range luma (16-235), as a
 // camera sends it; the reader's conversion back to grey then restores the levels.
-void encode(const cv::Mat& grey, uint32_t fourcc, const v4l2_pix_format& pix, std::vector<uint8_t>& out) {
+void encode(const cv::Mat& grey, uint32_t fourcc, const v4l2_pix_format& pix,
+            std::vector<uint8_t>& out) {
   out.assign(pix.sizeimage, 0);
   for (int y = 0; y < grey.rows; ++y) {
     const uint8_t* g = grey.ptr<uint8_t>(y);
@@ -48,12 +49,24 @@ void encode(const cv::Mat& grey, uint32_t fourcc, const v4l2_pix_format& pix, st
     for (int x = 0; x < grey.cols; ++x) {
       const auto luma = static_cast<uint8_t>(std::lround(16.0 + g[x] * 219.0 / 255.0));
       switch (fourcc) {
-        case V4L2_PIX_FMT_GREY: o[x] = g[x]; break;
-        case V4L2_PIX_FMT_YUYV: o[2 * x] = luma; o[2 * x + 1] = 128; break;
-        case V4L2_PIX_FMT_UYVY: o[2 * x] = 128; o[2 * x + 1] = luma; break;
+        case V4L2_PIX_FMT_GREY:
+          o[x] = g[x];
+          break;
+        case V4L2_PIX_FMT_YUYV:
+          o[2 * x] = luma;
+          o[2 * x + 1] = 128;
+          break;
+        case V4L2_PIX_FMT_UYVY:
+          o[2 * x] = 128;
+          o[2 * x + 1] = luma;
+          break;
         case V4L2_PIX_FMT_RGB24:
-        case V4L2_PIX_FMT_BGR24: o[3 * x] = o[3 * x + 1] = o[3 * x + 2] = g[x]; break;
-        default: errno = 0; die("capture pixel format " + fourcc_text(fourcc) + " is not one this helper writes");
+        case V4L2_PIX_FMT_BGR24:
+          o[3 * x] = o[3 * x + 1] = o[3 * x + 2] = g[x];
+          break;
+        default:
+          errno = 0;
+          die("capture pixel format " + fourcc_text(fourcc) + " is not one this helper writes");
       }
     }
   }
@@ -101,11 +114,14 @@ int main(int argc, char** argv) {
     none.memory = V4L2_MEMORY_MMAP;
     const bool busy = ioctl(cfd, VIDIOC_REQBUFS, &none) < 0 && errno == EBUSY;
     if (ioctl(cfd, VIDIOC_G_FMT, &cap) < 0) die(cap_dev + ": VIDIOC_G_FMT");
-    if (busy && static_cast<int>(cap.fmt.pix.width) == w && static_cast<int>(cap.fmt.pix.height) == h) break;
+    if (busy && static_cast<int>(cap.fmt.pix.width) == w &&
+        static_cast<int>(cap.fmt.pix.height) == h)
+      break;
     if (std::chrono::steady_clock::now() - t0 > std::chrono::seconds(120)) {
       errno = 0;
-      die(cap_dev + (busy ? "" : ": not streaming") + ": " + std::to_string(cap.fmt.pix.width) + "x" +
-          std::to_string(cap.fmt.pix.height) + " after 120 s, not the clip's " + std::to_string(w) + "x" + std::to_string(h));
+      die(cap_dev + (busy ? "" : ": not streaming") + ": " + std::to_string(cap.fmt.pix.width) +
+          "x" + std::to_string(cap.fmt.pix.height) + " after 120 s, not the clip's " +
+          std::to_string(w) + "x" + std::to_string(h));
     }
     std::this_thread::sleep_for(std::chrono::milliseconds(50));
   }
@@ -120,13 +136,14 @@ int main(int argc, char** argv) {
   fmt.fmt.pix.pixelformat = cap.fmt.pix.pixelformat;
   fmt.fmt.pix.field = V4L2_FIELD_NONE;
   if (ioctl(ofd, VIDIOC_S_FMT, &fmt) < 0) die(out_dev + ": VIDIOC_S_FMT");
-  if (fmt.fmt.pix.pixelformat != cap.fmt.pix.pixelformat || static_cast<int>(fmt.fmt.pix.width) != w ||
-      static_cast<int>(fmt.fmt.pix.height) != h) {
+  if (fmt.fmt.pix.pixelformat != cap.fmt.pix.pixelformat ||
+      static_cast<int>(fmt.fmt.pix.width) != w || static_cast<int>(fmt.fmt.pix.height) != h) {
     errno = 0;
-    die(out_dev + ": refused " + fourcc_text(cap.fmt.pix.pixelformat) + " " + std::to_string(w) + "x" + std::to_string(h));
+    die(out_dev + ": refused " + fourcc_text(cap.fmt.pix.pixelformat) + " " + std::to_string(w) +
+        "x" + std::to_string(h));
   }
-  std::fprintf(stderr, "v4l2_feed: %s -> %s, %dx%d %s, every %d. frame at %.1f fps\n", clip.c_str(), out_dev.c_str(),
-               w, h, fourcc_text(fmt.fmt.pix.pixelformat).c_str(), step, fps);
+  std::fprintf(stderr, "v4l2_feed: %s -> %s, %dx%d %s, every %d. frame at %.1f fps\n", clip.c_str(),
+               out_dev.c_str(), w, h, fourcc_text(fmt.fmt.pix.pixelformat).c_str(), step, fps);
 
   // Streaming I/O with mmap'ed buffers, as players do (vivid refuses write() for some formats).
   v4l2_requestbuffers req{};
@@ -148,7 +165,8 @@ int main(int argc, char** argv) {
 
   // Encoded once too; then each write is a copy.
   std::vector<std::vector<uint8_t>> encoded(frames.size());
-  for (size_t i = 0; i < frames.size(); ++i) encode(frames[i], fmt.fmt.pix.pixelformat, fmt.fmt.pix, encoded[i]);
+  for (size_t i = 0; i < frames.size(); ++i)
+    encode(frames[i], fmt.fmt.pix.pixelformat, fmt.fmt.pix, encoded[i]);
   long written = 0;
   const auto start = std::chrono::steady_clock::now();
   const auto period = std::chrono::duration<double>(1.0 / fps);
@@ -158,7 +176,7 @@ int main(int argc, char** argv) {
     b.type = req.type;
     b.memory = V4L2_MEMORY_MMAP;
     if (written < static_cast<long>(req.count)) {
-      b.index = static_cast<unsigned>(written);  // first use of each buffer
+      b.index = static_cast<unsigned>(written);     // first use of each buffer
     } else if (ioctl(ofd, VIDIOC_DQBUF, &b) < 0) {  // blocks until the device is done with one
       die(out_dev + ": VIDIOC_DQBUF");
     }
@@ -171,7 +189,8 @@ int main(int argc, char** argv) {
       if (ioctl(ofd, VIDIOC_STREAMON, &type) < 0) die(out_dev + ": VIDIOC_STREAMON");
     }
     ++written;
-    std::this_thread::sleep_until(start + std::chrono::duration_cast<std::chrono::steady_clock::duration>(period * written));
+    std::this_thread::sleep_until(
+        start + std::chrono::duration_cast<std::chrono::steady_clock::duration>(period * written));
   }
   std::fprintf(stderr, "v4l2_feed: wrote %ld frames\n", written);
   close(ofd);

@@ -12,7 +12,8 @@
 namespace pushbench::render {
 namespace {
 
-SceneView view_at(const SceneDef& scene, const ObjectDef& obj, Pose2 X_WB, Vec2 robot, double heading) {
+SceneView view_at(const SceneDef& scene, const ObjectDef& obj, Pose2 X_WB, Vec2 robot,
+                  double heading) {
   World w(scene, obj, {X_WB, robot, heading});
   SceneView v = make_world_view(w);
   v.notes.has_goal = true;

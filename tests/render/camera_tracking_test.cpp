@@ -39,7 +39,9 @@ TEST(CameraTracking, StaticPosesAcrossTheViewAreAccurate) {
       GrayImage frame;
       cam.render(v, 0.0, frame);
       for (const TagDetection& d : det.detect(frame)) {
-        const MarkerView* truth = d.id == v.object_marker.id ? &v.object_marker : d.id == v.robot_marker.id ? &v.robot_marker : nullptr;
+        const MarkerView* truth = d.id == v.object_marker.id  ? &v.object_marker
+                                  : d.id == v.robot_marker.id ? &v.robot_marker
+                                                              : nullptr;
         if (!truth) continue;
         const Pose2 p = marker_pose(cam.model(), d.corners);
         pos_err.push_back(norm(p.p - truth->X_WM.p));
@@ -52,7 +54,8 @@ TEST(CameraTracking, StaticPosesAcrossTheViewAreAccurate) {
   EXPECT_LT(p95(pos_err), 0.002) << "95th percentile position error (m)";
   EXPECT_LT(p95(head_err), deg2rad(0.5)) << "95th percentile heading error (rad)";
   std::printf("static: %d markers, p95 position %.2f mm, heading %.3f deg, max %.2f mm\n", found,
-              p95(pos_err) * 1000, rad2deg(p95(head_err)), *std::max_element(pos_err.begin(), pos_err.end()) * 1000);
+              p95(pos_err) * 1000, rad2deg(p95(head_err)),
+              *std::max_element(pos_err.begin(), pos_err.end()) * 1000);
 }
 
 TEST(CameraTracking, BoardCalibrationFitsAnUnknownLensDistortion) {
@@ -65,7 +68,8 @@ TEST(CameraTracking, BoardCalibrationFitsAnUnknownLensDistortion) {
   const ObjectDef obj = test::object("disk");
   World w(scene, obj, scene.start);
   SceneView v = make_world_view(w);
-  for (const KnownMarker& k : default_board(scene.table_size)) v.markers.push_back({k.id, {k.at, k.angle}, k.size});
+  for (const KnownMarker& k : default_board(scene.table_size))
+    v.markers.push_back({k.id, {k.at, k.angle}, k.size});
   CameraRenderer cam(scene.camera);
   GrayImage frame;
   cam.render(v, 0.0, frame);
@@ -73,8 +77,10 @@ TEST(CameraTracking, BoardCalibrationFitsAnUnknownLensDistortion) {
   CameraDef assumed = scene.camera;
   assumed.k1 = 0.0;
   const CameraModel guess = ceiling_camera(assumed);
-  const CalibrationFit fit = calibrate(det.detect(frame), default_board(scene.table_size), guess, true, scene.table_size);
-  const CalibrationFit flat = calibrate(det.detect(frame), default_board(scene.table_size), guess, false);
+  const CalibrationFit fit =
+      calibrate(det.detect(frame), default_board(scene.table_size), guess, true, scene.table_size);
+  const CalibrationFit flat =
+      calibrate(det.detect(frame), default_board(scene.table_size), guess, false);
   EXPECT_EQ(fit.markers_used, 8);
   // A board around the table's edge pins the distortion down over the table (calibrate warns
   // above 1 px).
@@ -90,8 +96,10 @@ TEST(CameraTracking, BoardCalibrationFitsAnUnknownLensDistortion) {
       worst_fit = std::max(worst_fit, norm(fit.model.unproject(px) - Vec2{x, y}));
       worst_flat = std::max(worst_flat, norm(flat.model.unproject(px) - Vec2{x, y}));
     }
-  std::printf("calibration: k1 %.4f k2 %.4f, rms %.3f px (flat %.3f); worst table error %.2f mm (flat %.2f mm)\n",
-              fit.model.k1, fit.model.k2, fit.rms_px, flat.rms_px, worst_fit * 1000, worst_flat * 1000);
+  std::printf(
+      "calibration: k1 %.4f k2 %.4f, rms %.3f px (flat %.3f); worst table error %.2f mm (flat %.2f "
+      "mm)\n",
+      fit.model.k1, fit.model.k2, fit.rms_px, flat.rms_px, worst_fit * 1000, worst_flat * 1000);
   EXPECT_LT(worst_fit, 0.001);
   EXPECT_GT(worst_flat, 0.003);
 }
@@ -129,7 +137,8 @@ TEST(CameraTracking, ADeliveryIsTrackedAccuratelyWithFullRecall) {
   p.time_limit = 60.0;
   const DeliveryResult r = deliver_dipole(rig, {0.5, 0.35}, p);
   rig.set_tick_observer(nullptr);
-  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+  const double wall =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
   EXPECT_TRUE(r.success()) << outcome_name(r.outcome);
   ASSERT_GT(frames, 300);
   EXPECT_GE(robot_seen, 0.999 * frames);
@@ -138,12 +147,15 @@ TEST(CameraTracking, ADeliveryIsTrackedAccuratelyWithFullRecall) {
   EXPECT_LT(p95(head_err), deg2rad(0.5));
   EXPECT_EQ(rig.deadman_stops(), 0);
   const auto& st = cr.tracker->stats();
-  std::printf("stats: frames %ld full %ld region %ld rej margin %ld dup %ld jump %ld seen %ld %ld %ld\n", st.frames,
-              st.full_frame_detections, st.region_detections, st.rejected_margin, st.rejected_duplicate, st.rejected_jump,
-              st.seen[0], st.seen[1], st.seen[2]);
-  std::printf("delivery: %ld frames, recall robot %.4f object %.4f, p95 %.2f mm %.3f deg; %.1f sim s in %.1f wall s\n",
-              frames, double(robot_seen) / frames, double(object_seen) / frames, p95(pos_err) * 1000,
-              rad2deg(p95(head_err)), r.time, wall);
+  std::printf(
+      "stats: frames %ld full %ld region %ld rej margin %ld dup %ld jump %ld seen %ld %ld %ld\n",
+      st.frames, st.full_frame_detections, st.region_detections, st.rejected_margin,
+      st.rejected_duplicate, st.rejected_jump, st.seen[0], st.seen[1], st.seen[2]);
+  std::printf(
+      "delivery: %ld frames, recall robot %.4f object %.4f, p95 %.2f mm %.3f deg; %.1f sim s in "
+      "%.1f wall s\n",
+      frames, double(robot_seen) / frames, double(object_seen) / frames, p95(pos_err) * 1000,
+      rad2deg(p95(head_err)), r.time, wall);
 }
 
 }  // namespace
@@ -158,7 +170,8 @@ TEST(CameraTracking, NoiseStreamReseedsTheSensorNoiseOnly) {
   auto run = [](int stream) {
     SceneDef scene = test::scene("fig10");
     scene.tracking.noise_stream = stream;
-    CameraRig cr = make_camera_rig(scene, test::object("disk"), {{{0.1, 0.1}, 0.0}, {-0.2, 0.1}}, 11);
+    CameraRig cr =
+        make_camera_rig(scene, test::object("disk"), {{{0.1, 0.1}, 0.0}, {-0.2, 0.1}}, 11);
     std::vector<double> seen;
     double worst = 0.0;  // m
     for (int i = 0; i < 40; ++i) {
@@ -196,11 +209,13 @@ TEST(CameraTracking, CoveringTheRobotMarkerStopsTheRobotAndTheDeliveryThenComple
     if (!covered && r.time() >= t_cover) {
       // Hide the robot's marker for 0.5 s under an 8 cm square.
       const Vec2 c = now.p;
-      cr.camera->occlude({c + Vec2{-0.04, -0.04}, c + Vec2{0.04, -0.04}, c + Vec2{0.04, 0.04}, c + Vec2{-0.04, 0.04}},
+      cr.camera->occlude({c + Vec2{-0.04, -0.04}, c + Vec2{0.04, -0.04}, c + Vec2{0.04, 0.04},
+                          c + Vec2{-0.04, 0.04}},
                          r.time() + 0.5);
       covered = true;
     }
-    if (covered && last_fresh_covered < 0 && !r.state().robot_fresh) last_fresh_covered = last_fresh;
+    if (covered && last_fresh_covered < 0 && !r.state().robot_fresh)
+      last_fresh_covered = last_fresh;
     // The robot stood still over the tick that ended now: it stopped at the tick before.
     if (covered && last_fresh_covered > 0 && stopped_at < 0 && speed < 1e-3) stopped_at = prev_t;
     prev = now;
@@ -216,8 +231,8 @@ TEST(CameraTracking, CoveringTheRobotMarkerStopsTheRobotAndTheDeliveryThenComple
   EXPECT_GT(rig.deadman_time(), 0.3) << "the job paused while the marker was hidden";
   ASSERT_GT(stopped_at, 0.0);
   // The robot stands still within 100 ms of the last fresh pose of its marker.
-  EXPECT_LE(stopped_at - last_fresh_covered, 0.1 + 1e-6) << "stopped " << stopped_at - last_fresh_covered
-                                                         << " s after the last fresh pose";
+  EXPECT_LE(stopped_at - last_fresh_covered, 0.1 + 1e-6)
+      << "stopped " << stopped_at - last_fresh_covered << " s after the last fresh pose";
   EXPECT_GT(stopped_at - last_fresh_covered, 0.05) << "not before the deadman's 100 ms";
   EXPECT_TRUE(res.success()) << outcome_name(res.outcome);
   EXPECT_FALSE(rig.tracking_lost());

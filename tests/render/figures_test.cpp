@@ -1,7 +1,8 @@
 // Figures: each carries what the paper's figure shows, where it should be.
+#include "render/figures.h"
+
 #include <gtest/gtest.h>
 
-#include "render/figures.h"
 #include "render_test_util.h"
 
 namespace pushbench::render {
@@ -9,7 +10,8 @@ namespace {
 
 const Text* find_text(const Canvas& c, const std::string& part) {
   for (const Primitive& p : c.items)
-    if (const Text* t = std::get_if<Text>(&p); t && t->text.find(part) != std::string::npos) return t;
+    if (const Text* t = std::get_if<Text>(&p); t && t->text.find(part) != std::string::npos)
+      return t;
   return nullptr;
 }
 
@@ -40,11 +42,13 @@ TEST(Figures, StrategyDrawsTwoArrowsPerSampleAndCountsThemInTheCaption) {
   EXPECT_GE(count<Stroke>(c), 2 * 37);
   EXPECT_GE(count<Fill>(c), 2 * 37);
   const Image img = test::rasterizer().draw(c);
-  EXPECT_GT(test::ink_pixels(img, 0, 0, img.width, img.height, {255, 255, 255, 255}), 0.05 * img.width * img.height);
+  EXPECT_GT(test::ink_pixels(img, 0, 0, img.width, img.height, {255, 255, 255, 255}),
+            0.05 * img.width * img.height);
 }
 
 TEST(Figures, LearningCurvePutsFullSuccessOnTheTopGridLine) {
-  const std::vector<Series> series{{"disk", {{25, 0}, {100, 50}, {400, 100}}}, {"box", {{25, 10}, {400, 90}}}};
+  const std::vector<Series> series{{"disk", {{25, 0}, {100, 50}, {400, 100}}},
+                                   {"box", {{25, 10}, {400, 90}}}};
   const Canvas c = figure_learning(series, {.width_in = 6, .height_in = 4, .dpi = 100});
   ASSERT_NE(find_text(c, "number of samples"), nullptr);
   const Text* ylabel = find_text(c, "success rate");
@@ -54,16 +58,20 @@ TEST(Figures, LearningCurvePutsFullSuccessOnTheTopGridLine) {
   // The 100 % tick label and the (400, 100) point share a y.
   const Text* hundred = nullptr;
   for (const Primitive& p : c.items)
-    if (const Text* t = std::get_if<Text>(&p); t && t->text == "100" && t->anchor == Anchor::kEnd) hundred = t;
+    if (const Text* t = std::get_if<Text>(&p); t && t->text == "100" && t->anchor == Anchor::kEnd)
+      hundred = t;
   ASSERT_NE(hundred, nullptr);
   bool found = false;
   for (const Primitive& p : c.items)
-    if (const Disc* d = std::get_if<Disc>(&p); d && std::abs(d->centre.y - (hundred->at.y - 4.5)) < 0.5) found = true;
+    if (const Disc* d = std::get_if<Disc>(&p);
+        d && std::abs(d->centre.y - (hundred->at.y - 4.5)) < 0.5)
+      found = true;
   EXPECT_TRUE(found) << "a point at 100 % lies on the 100 % grid line";
 }
 
 TEST(Figures, TableTintsNumbersFromRedToGreen) {
-  const Canvas c = figure_table({"start", "ours"}, {{"A", "100"}, {"B", "0"}}, "Fig. 11", {.width_in = 3, .height_in = 2, .dpi = 100});
+  const Canvas c = figure_table({"start", "ours"}, {{"A", "100"}, {"B", "0"}}, "Fig. 11",
+                                {.width_in = 3, .height_in = 2, .dpi = 100});
   const Image img = test::rasterizer().draw(c);
   // Find the cell centres through their text anchors.
   const Text* hi = nullptr;

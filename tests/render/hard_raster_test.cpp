@@ -1,12 +1,13 @@
 // The camera's CPU filler: exact coverage on hand-made shapes, the same pixels as the GL
 // rasterizer on a camera frame, and region renders equal to the same part of a whole frame.
+#include "render/hard_raster.h"
+
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <cmath>
 
 #include "render/camera_renderer.h"
-#include "render/hard_raster.h"
 #include "render_test_util.h"
 
 namespace pushbench::render {
@@ -28,9 +29,9 @@ TEST(HardRaster, AxisAlignedSquareCoversExactlyItsPixels) {
   std::vector<uint8_t> g;
   draw_hard(c, g);
   EXPECT_EQ(count(g, 200), 100);
-  EXPECT_EQ(g[5 * 40 + 10], 200);   // top-left pixel is inside
-  EXPECT_EQ(g[15 * 40 + 10], 10);   // the row below the bottom edge is not
-  EXPECT_EQ(g[5 * 40 + 20], 10);    // nor the column right of the right edge
+  EXPECT_EQ(g[5 * 40 + 10], 200);  // top-left pixel is inside
+  EXPECT_EQ(g[15 * 40 + 10], 10);  // the row below the bottom edge is not
+  EXPECT_EQ(g[5 * 40 + 20], 10);   // nor the column right of the right edge
 }
 
 TEST(HardRaster, ConcaveShapesAndClippingKeepTheirArea) {
@@ -49,8 +50,9 @@ TEST(HardRaster, ConcaveShapesAndClippingKeepTheirArea) {
 
 TEST(HardRaster, FarAndNonFinitePointsDoNotOverflow) {
   Canvas c = blank(20, 20);
-  c.fill({{-1e12, -1e12}, {1e12, -1e12}, {1e12, 1e12}, {-1e12, 1e12}}, {50, 0, 0, 255}, false);  // covers all
-  c.fill({{0, 0}, {std::nan(""), 5}, {5, 5}}, {60, 0, 0, 255}, false);                          // skipped
+  c.fill({{-1e12, -1e12}, {1e12, -1e12}, {1e12, 1e12}, {-1e12, 1e12}}, {50, 0, 0, 255},
+         false);                                                        // covers all
+  c.fill({{0, 0}, {std::nan(""), 5}, {5, 5}}, {60, 0, 0, 255}, false);  // skipped
   std::vector<uint8_t> g;
   draw_hard(c, g);
   EXPECT_EQ(count(g, 50), 400);
@@ -83,7 +85,8 @@ TEST(HardRaster, MatchesTheGlRasterizerOnACameraFrame) {
   long differ = 0;
   for (size_t i = 0; i < cpu.size(); ++i) differ += cpu[i] != gl.rgba[4 * i];
   // Only edge pixels may be decided differently (GL snaps vertices to 1/256 px).
-  EXPECT_LT(static_cast<double>(differ) / cpu.size(), 0.002) << differ << " of " << cpu.size() << " pixels differ";
+  EXPECT_LT(static_cast<double>(differ) / cpu.size(), 0.002)
+      << differ << " of " << cpu.size() << " pixels differ";
 }
 
 TEST(HardRaster, ARegionRenderEqualsThatPartOfTheWholeFrame) {
@@ -102,7 +105,8 @@ TEST(HardRaster, ARegionRenderEqualsThatPartOfTheWholeFrame) {
   cam.render_regions(v, 0.0, part, {}, {r});
   long differ = 0;
   for (int y = r.y0; y < r.y1; ++y)
-    for (int x = r.x0; x < r.x1; ++x) differ += whole.pixels[y * whole.width + x] != part.pixels[y * part.width + x];
+    for (int x = r.x0; x < r.x1; ++x)
+      differ += whole.pixels[y * whole.width + x] != part.pixels[y * part.width + x];
   EXPECT_EQ(differ, 0);
 }
 

@@ -2,10 +2,9 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
-#include <opencv2/videoio.hpp>
-
 #include <filesystem>
 #include <fstream>
+#include <opencv2/videoio.hpp>
 
 #include "engine/core/error.h"
 #include "render/image_io.h"
@@ -19,7 +18,8 @@ namespace {
 namespace fs = std::filesystem;
 
 fs::path scratch(const std::string& name) {
-  const fs::path d = fs::temp_directory_path() / ("pushbench-render-test-" + std::to_string(::getpid()));
+  const fs::path d =
+      fs::temp_directory_path() / ("pushbench-render-test-" + std::to_string(::getpid()));
   fs::create_directories(d);
   return d / name;
 }
@@ -29,7 +29,8 @@ Image gradient(int w, int h) {
   for (int y = 0; y < h; ++y)
     for (int x = 0; x < w; ++x) {
       uint8_t* p = img.pixel(x, y);
-      p[0] = static_cast<uint8_t>(x * 255 / w), p[1] = static_cast<uint8_t>(y * 255 / h), p[2] = 77, p[3] = 255;
+      p[0] = static_cast<uint8_t>(x * 255 / w), p[1] = static_cast<uint8_t>(y * 255 / h), p[2] = 77,
+      p[3] = 255;
     }
   return img;
 }
@@ -75,8 +76,9 @@ TEST(ImageIo, UnwritablePathIsAnInputErrorAndLeavesNothing) {
 TEST(ImageIo, CompareCountsPixelsAboveTheThreshold) {
   const Image a = gradient(100, 10);
   Image b = a;
-  for (int x = 0; x < 7; ++x) b.pixel(x, 3)[1] = static_cast<uint8_t>(b.pixel(x, 3)[1] + 9);  // 7 px by 9 levels
-  b.pixel(50, 5)[0] = static_cast<uint8_t>(b.pixel(50, 5)[0] + 4);                             // 1 px by 4 levels
+  for (int x = 0; x < 7; ++x)
+    b.pixel(x, 3)[1] = static_cast<uint8_t>(b.pixel(x, 3)[1] + 9);  // 7 px by 9 levels
+  b.pixel(50, 5)[0] = static_cast<uint8_t>(b.pixel(50, 5)[0] + 4);  // 1 px by 4 levels
   const ImageDiff d = compare_images(b, a, 5);
   EXPECT_TRUE(d.same_size);
   EXPECT_EQ(d.differing, 7);
@@ -122,7 +124,7 @@ TEST(Sink, AnAbandonedVideoLeavesNoFileBehind) {
 
 TEST(Sink, BadVideoRequestsFailUpFrontWithClearErrors) {
   EXPECT_THROW(make_video_sink(scratch("x.mkv").string(), 30.0), InputError);  // unknown extension
-  EXPECT_THROW(make_video_sink("/proc/nope/x.mp4", 30.0), InputError);         // unwritable directory
+  EXPECT_THROW(make_video_sink("/proc/nope/x.mp4", 30.0), InputError);  // unwritable directory
   try {
     make_video_sink(scratch("x.mp4").string(), 30.0, "ZZZZ");
     FAIL() << "a codec that does not exist opened";

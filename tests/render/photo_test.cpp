@@ -5,10 +5,9 @@
 // (pixel boundaries on integers: the top-left pixel's centre is at 0.5, 0.5).
 #include <gtest/gtest.h>
 
+#include <filesystem>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
-
-#include <filesystem>
 
 #include "engine/tracking/tag_detector.h"
 #include "render/video_source.h"
@@ -33,10 +32,13 @@ std::array<Vec2, 4> paste(cv::Mat& photo, const PrintedTag& t) {
   for (int y = 0; y < p.width; ++y)
     for (int x = 0; x < p.width; ++x)
       if (!p.cells[y * p.width + x])
-        cv::rectangle(sheet, cv::Rect(int((x + margin) * t.cell_px), int((y + margin) * t.cell_px), int(t.cell_px), int(t.cell_px)),
+        cv::rectangle(sheet,
+                      cv::Rect(int((x + margin) * t.cell_px), int((y + margin) * t.cell_px),
+                               int(t.cell_px), int(t.cell_px)),
                       cv::Scalar(30), cv::FILLED);
   // OpenCV's warp puts pixel centres on integers; the library puts pixel boundaries there.
-  const std::vector<cv::Point2f> sheet_corners{{-0.5f, -0.5f}, {side - 0.5f, -0.5f}, {side - 0.5f, side - 0.5f}, {-0.5f, side - 0.5f}};
+  const std::vector<cv::Point2f> sheet_corners{
+      {-0.5f, -0.5f}, {side - 0.5f, -0.5f}, {side - 0.5f, side - 0.5f}, {-0.5f, side - 0.5f}};
   std::vector<cv::Point2f> to;
   for (const auto& q : t.photo) to.push_back(q - cv::Point2f(0.5f, 0.5f));
   const cv::Mat M = cv::getPerspectiveTransform(sheet_corners, to);
@@ -68,7 +70,9 @@ TEST(Photo, TagsInAPhotographLikeImageAreFoundWithTheirCorners) {
   // A desk: a smooth gradient with some texture.
   cv::RNG rng(4);
   for (int y = 0; y < photo.rows; ++y)
-    for (int x = 0; x < photo.cols; ++x) photo.at<uint8_t>(y, x) = cv::saturate_cast<uint8_t>(90 + 40.0 * x / photo.cols + 20 * std::sin(y * 0.05));
+    for (int x = 0; x < photo.cols; ++x)
+      photo.at<uint8_t>(y, x) =
+          cv::saturate_cast<uint8_t>(90 + 40.0 * x / photo.cols + 20 * std::sin(y * 0.05));
   const std::vector<PrintedTag> tags{
       {7, 14.0, {{300, 220}, {620, 260}, {600, 600}, {260, 540}}},    // large, tilted and rotated
       {23, 5.0, {{820, 560}, {930, 585}, {915, 690}, {810, 660}}},    // small: about 75 px across
@@ -89,7 +93,8 @@ TEST(Photo, TagsInAPhotographLikeImageAreFoundWithTheirCorners) {
   rng.fill(noise, cv::RNG::NORMAL, 0.0, 3.0 / 255);
   f += noise;
   f.convertTo(photo, CV_8U, 255.0);
-  const std::string path = (std::filesystem::temp_directory_path() / "pushbench_photo_test.jpg").string();
+  const std::string path =
+      (std::filesystem::temp_directory_path() / "pushbench_photo_test.jpg").string();
   ASSERT_TRUE(cv::imwrite(path, photo, {cv::IMWRITE_JPEG_QUALITY, 75}));
 
   TagDetector det;  // the library's defaults, as `pushbench track IMAGE` uses them

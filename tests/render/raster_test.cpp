@@ -11,7 +11,8 @@ using test::ink_pixels;
 using test::near_colour;
 using test::rasterizer;
 
-const testing::Environment* const kClose = testing::AddGlobalTestEnvironment(new test::CloseRasterizers);
+const testing::Environment* const kClose =
+    testing::AddGlobalTestEnvironment(new test::CloseRasterizers);
 
 constexpr Rgba kWhite{255, 255, 255, 255};
 constexpr Rgba kRed{220, 20, 20, 255};
@@ -24,10 +25,10 @@ TEST(Raster, FilledRectangleCoversExactlyItsPixels) {
   const Image img = rasterizer().draw(c);
   ASSERT_EQ(img.width, 200);
   ASSERT_EQ(img.height, 100);
-  EXPECT_TRUE(near_colour(img.pixel(100, 40), kRed, 2));  // inside
-  EXPECT_TRUE(near_colour(img.pixel(52, 22), kRed, 2));   // just inside a corner
-  EXPECT_TRUE(near_colour(img.pixel(47, 40), kWhite, 2)); // outside, left
-  EXPECT_TRUE(near_colour(img.pixel(100, 64), kWhite, 2)); // outside, below: y runs down
+  EXPECT_TRUE(near_colour(img.pixel(100, 40), kRed, 2));    // inside
+  EXPECT_TRUE(near_colour(img.pixel(52, 22), kRed, 2));     // just inside a corner
+  EXPECT_TRUE(near_colour(img.pixel(47, 40), kWhite, 2));   // outside, left
+  EXPECT_TRUE(near_colour(img.pixel(100, 64), kWhite, 2));  // outside, below: y runs down
   // Coverage-weighted area (edge pixels count by how red they are): the anti-aliasing fringe
   // may add at most half a pixel on every side, 101 x 41 px.
   double area = 0.0;
@@ -44,9 +45,9 @@ TEST(Raster, ConcavePolygonLeavesItsNotchEmpty) {
   // An L: the top-right quarter of the square is the notch.
   c.fill({{10, 10}, {50, 10}, {50, 60}, {110, 60}, {110, 110}, {10, 110}}, kRed);
   const Image img = rasterizer().draw(c);
-  EXPECT_TRUE(near_colour(img.pixel(30, 30), kRed, 2));   // vertical arm
-  EXPECT_TRUE(near_colour(img.pixel(90, 90), kRed, 2));   // horizontal arm
-  EXPECT_TRUE(near_colour(img.pixel(85, 30), kWhite, 2)); // notch
+  EXPECT_TRUE(near_colour(img.pixel(30, 30), kRed, 2));    // vertical arm
+  EXPECT_TRUE(near_colour(img.pixel(90, 90), kRed, 2));    // horizontal arm
+  EXPECT_TRUE(near_colour(img.pixel(85, 30), kWhite, 2));  // notch
 }
 
 TEST(Raster, TextIsDrawnWithTheTrueTypeFontAndAnchored) {

@@ -5,13 +5,12 @@
 // light and as frames of a video.
 #include <gtest/gtest.h>
 
-#include <opencv2/imgcodecs.hpp>
-#include <opencv2/imgproc.hpp>
-
+#include <cmath>
 #include <filesystem>
 #include <fstream>
-#include <cmath>
 #include <map>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
 #include <set>
 
 #include "engine/tracking/apriltag_tracker.h"
@@ -52,7 +51,9 @@ std::map<int, KnownMarker> sheet_layout() {
     V3 operator-(const V3& o) const { return {x - o.x, y - o.y, z - o.z}; }
     V3 operator*(double k) const { return {x * k, y * k, z * k}; }
     double dot(const V3& o) const { return x * o.x + y * o.y + z * o.z; }
-    V3 cross(const V3& o) const { return {y * o.z - z * o.y, z * o.x - x * o.z, x * o.y - y * o.x}; }
+    V3 cross(const V3& o) const {
+      return {y * o.z - z * o.y, z * o.x - x * o.z, x * o.y - y * o.x};
+    }
     V3 unit() const { return *this * (1.0 / std::sqrt(dot(*this))); }
   };
   std::ifstream in(kDir / "ground_truth_pose.txt");
@@ -89,9 +90,11 @@ class RealPhoto : public ::testing::Test {
  protected:
   void SetUp() override {
     ASSERT_TRUE(fs::is_regular_file(kDir / "AprilTag.pgm"))
-        << kDir << ": missing; the Debian package visp-images-data provides it (scripts/install-deps.sh)";
+        << kDir
+        << ": missing; the Debian package visp-images-data provides it (scripts/install-deps.sh)";
     ref_ = reference();
-    ASSERT_EQ(ref_.size(), 12u) << "ground_truth_detection.txt: expected the 12 tags of the photograph";
+    ASSERT_EQ(ref_.size(), 12u)
+        << "ground_truth_detection.txt: expected the 12 tags of the photograph";
   }
 
   /// Every reference tag found once, nothing else; returns the worst corner error (px).
@@ -105,7 +108,8 @@ class RealPhoto : public ::testing::Test {
         ADD_FAILURE() << "tag " << d.id << " is not in the photograph";
         continue;
       }
-      for (int k = 0; k < 4; ++k) worst = std::max(worst, norm(d.corners[k] - (it->second[k] - shift)));
+      for (int k = 0; k < 4; ++k)
+        worst = std::max(worst, norm(d.corners[k] - (it->second[k] - shift)));
     }
     for (const auto& [id, c] : ref_) EXPECT_EQ(seen[id], 1) << "tag " << id;
     return worst;
@@ -143,7 +147,8 @@ TEST_F(RealPhoto, FramesOfAVideoPanningOverThePhotographAreTracked) {
   ASSERT_FALSE(photo.empty());
   // A 520x400 window sliding right by 4 px a frame: the camera moving over the desk.
   const int w = 520, h = 400, frames = 30;
-  const fs::path path = fs::temp_directory_path() / (h264_available() ? "pushbench_real_pan.mp4" : "pushbench_real_pan.avi");
+  const fs::path path = fs::temp_directory_path() /
+                        (h264_available() ? "pushbench_real_pan.mp4" : "pushbench_real_pan.avi");
   {
     auto sink = make_video_sink(path.string(), 30.0);
     Image f(w, h);
@@ -170,19 +175,24 @@ TEST_F(RealPhoto, FramesOfAVideoPanningOverThePhotographAreTracked) {
     std::map<int, bool> inside;
     for (const auto& [id, c] : ref_) {
       bool in = true;
-      for (const Vec2& p : c) in = in && p.x - shift.x > 2 && p.x - shift.x < w - 2 && p.y - shift.y > 2 && p.y - shift.y < h - 2;
+      for (const Vec2& p : c)
+        in = in && p.x - shift.x > 2 && p.x - shift.x < w - 2 && p.y - shift.y > 2 &&
+             p.y - shift.y < h - 2;
       inside[id] = in;
       expected += in;
     }
     for (const TagDetection& d : det.detect(g)) {
-      ASSERT_TRUE(ref_.count(d.id)) << "frame " << n << ": tag " << d.id << " is not in the photograph";
+      ASSERT_TRUE(ref_.count(d.id))
+          << "frame " << n << ": tag " << d.id << " is not in the photograph";
       if (!inside[d.id]) continue;
       ++found;
-      for (int k = 0; k < 4; ++k) worst = std::max(worst, norm(d.corners[k] - (ref_[d.id][k] - shift)));
+      for (int k = 0; k < 4; ++k)
+        worst = std::max(worst, norm(d.corners[k] - (ref_[d.id][k] - shift)));
     }
     ++n;
   }
-  std::printf("%d frames, %d of %d tag sightings, worst corner error %.3f px\n", n, found, expected, worst);
+  std::printf("%d frames, %d of %d tag sightings, worst corner error %.3f px\n", n, found, expected,
+              worst);
   EXPECT_EQ(n, frames);
   EXPECT_GT(expected, 8 * frames);  // most tags are in view in most frames
   EXPECT_EQ(found, expected);
@@ -223,9 +233,11 @@ TEST_F(RealPhoto, CalibratingOnHalfTheSheetPlacesTheOtherHalf) {
       worst_deg = std::max(worst_deg, std::abs(wrap_angle(p.theta - m.angle)) * 180.0 / M_PI);
       ++checked;
     }
-    std::printf("distortion %s: board %.2f px rms, k1 %.3f k2 %.3f (+-%.1f px); held-out tags worst %.1f mm, %.2f deg\n",
-                fit_distortion ? "fitted" : "none", fit.rms_px, fit.model.k1, fit.model.k2, fit.distortion_sd_px, worst_mm,
-                worst_deg);
+    std::printf(
+        "distortion %s: board %.2f px rms, k1 %.3f k2 %.3f (+-%.1f px); held-out tags worst %.1f "
+        "mm, %.2f deg\n",
+        fit_distortion ? "fitted" : "none", fit.rms_px, fit.model.k1, fit.model.k2,
+        fit.distortion_sd_px, worst_mm, worst_deg);
     // Six tags known to about a pixel leave k1, k2 unobserved, and the fit says so (calibrate
     // warns above 1 px).
     if (fit_distortion) {

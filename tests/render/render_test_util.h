@@ -42,7 +42,8 @@ inline bool near_colour(const uint8_t* p, render::Rgba c, int tol = 8) {
 inline long ink_pixels(const render::Image& img, int x0, int y0, int x1, int y1, render::Rgba bg) {
   long n = 0;
   for (int y = std::max(0, y0); y < std::min(img.height, y1); ++y)
-    for (int x = std::max(0, x0); x < std::min(img.width, x1); ++x) n += !near_colour(img.pixel(x, y), bg, 3);
+    for (int x = std::max(0, x0); x < std::min(img.width, x1); ++x)
+      n += !near_colour(img.pixel(x, y), bg, 3);
   return n;
 }
 

@@ -2,8 +2,9 @@
 // tests/snapshots/. Exact hash first, then a tolerance (at most 0.1 % of pixels differ by more
 // than 5/255). On failure the actual, expected and diff images are written under the build
 // directory and named in the message. Regenerate with scripts/update-snapshots.sh.
-#include <gtest/gtest.h>
+#include "render/snapshot.h"
 
+#include <gtest/gtest.h>
 #include <unistd.h>
 
 #include <cstdlib>
@@ -12,7 +13,6 @@
 #include "engine/core/rng.h"
 #include "render/figures.h"
 #include "render/image_io.h"
-#include "render/snapshot.h"
 #include "render_test_util.h"
 
 namespace pushbench::render {
@@ -28,8 +28,9 @@ bool updating() {
 }
 
 void expect_matches_golden(const std::string& name, const Canvas& canvas) {
-  const SnapshotCheck r = check_snapshot(name, test::rasterizer().draw(canvas), PUSHBENCH_SNAPSHOT_DIR,
-                                         PUSHBENCH_SNAPSHOT_OUT, updating());
+  const SnapshotCheck r =
+      check_snapshot(name, test::rasterizer().draw(canvas), PUSHBENCH_SNAPSHOT_DIR,
+                     PUSHBENCH_SNAPSHOT_OUT, updating());
   EXPECT_TRUE(r.ok) << r.message;
 }
 
@@ -45,7 +46,8 @@ TEST(Snapshot, EmptyTable) {
   v.object_marker.size = 0.0;
   v.robot_radius = 0.0;
   v.robot_marker.size = 0.0;
-  expect_matches_golden("empty_table", draw_workbench(v, {.width = 640, .height = 360, .ui = 0.5, .legend = false}));
+  expect_matches_golden(
+      "empty_table", draw_workbench(v, {.width = 640, .height = 360, .ui = 0.5, .legend = false}));
 }
 
 class ObjectSnapshot : public testing::TestWithParam<std::string> {};
@@ -53,8 +55,8 @@ TEST_P(ObjectSnapshot, ObjectWithItsMarker) {
   expect_matches_golden("object_" + GetParam(), draw_workbench(still_view(GetParam()), kStyle));
 }
 INSTANTIATE_TEST_SUITE_P(PaperObjects, ObjectSnapshot,
-                         testing::Values("irregular", "irregular-corner", "L-shape", "wire-cutter", "scissors",
-                                         "snake-shape"),
+                         testing::Values("irregular", "irregular-corner", "L-shape", "wire-cutter",
+                                         "scissors", "snake-shape"),
                          [](const auto& info) {
                            std::string n = info.param;
                            for (char& ch : n)
@@ -63,7 +65,8 @@ INSTANTIATE_TEST_SUITE_P(PaperObjects, ObjectSnapshot,
                          });
 
 TEST(Snapshot, TrajectoryOverlay) {
-  expect_matches_golden("trajectory_overlay", draw_workbench(test::pushed_view("L-shape", 8, 5), kStyle));
+  expect_matches_golden("trajectory_overlay",
+                        draw_workbench(test::pushed_view("L-shape", 8, 5), kStyle));
 }
 
 TEST(Snapshot, GoalOverlayWithRepositioningCircle) {
@@ -94,19 +97,25 @@ TEST(Snapshot, StrategyFigure) {
     p.s = p.r * rng.uniform(0.2, 0.8);
     samples.push_back(p);
   }
-  expect_matches_golden("strategy_figure", figure_strategy(samples, object, {.width_in = 6.4, .height_in = 4.8, .dpi = 100}));
+  expect_matches_golden(
+      "strategy_figure",
+      figure_strategy(samples, object, {.width_in = 6.4, .height_in = 4.8, .dpi = 100}));
 }
 
 TEST(SnapshotCheck, SmallDifferencesPassAndLargeOnesWriteTheThreeImages) {
   const fs::path dir = fs::temp_directory_path() / ("pushbench-snap-" + std::to_string(::getpid()));
   fs::remove_all(dir);
   Image golden(100, 100);
-  for (size_t i = 0; i < golden.rgba.size(); ++i) golden.rgba[i] = static_cast<uint8_t>(i % 4 == 3 ? 255 : 128);
-  ASSERT_TRUE(check_snapshot("g", golden, dir.string(), (dir / "out").string(), true).ok);  // create the golden
+  for (size_t i = 0; i < golden.rgba.size(); ++i)
+    golden.rgba[i] = static_cast<uint8_t>(i % 4 == 3 ? 255 : 128);
+  ASSERT_TRUE(check_snapshot("g", golden, dir.string(), (dir / "out").string(), true)
+                  .ok);  // create the golden
   EXPECT_TRUE(check_snapshot("g", golden, dir.string(), (dir / "out").string(), false).exact);
   Image near = golden;
-  for (int x = 0; x < 10; ++x) near.pixel(x, 0)[0] = 140;  // 10 px (0.1 %) differ by 12 levels: allowed
-  for (int x = 0; x < 50; ++x) near.pixel(x, 1)[1] = 131;  // 50 px differ by 3 levels: below the threshold
+  for (int x = 0; x < 10; ++x)
+    near.pixel(x, 0)[0] = 140;  // 10 px (0.1 %) differ by 12 levels: allowed
+  for (int x = 0; x < 50; ++x)
+    near.pixel(x, 1)[1] = 131;  // 50 px differ by 3 levels: below the threshold
   const SnapshotCheck ok = check_snapshot("g", near, dir.string(), (dir / "out").string(), false);
   EXPECT_TRUE(ok.ok) << ok.message;
   EXPECT_FALSE(ok.exact);

@@ -22,7 +22,8 @@ TEST(BoundaryManoeuvre, ReturnsAnObjectPushedOutsideBackInside) {
     ASSERT_TRUE(outside_boundary(scene, rig.settle().X_WO.p, inset)) << name;
     EXPECT_TRUE(reset_robot_obj_boundary(rig, P, inset)) << name;
     const Vec2 after = rig.world().object_marker_pose().p;  // truth, not the tracker's word
-    EXPECT_FALSE(outside_boundary(scene, after, inset)) << name << " at " << after.x << ", " << after.y;
+    EXPECT_FALSE(outside_boundary(scene, after, inset))
+        << name << " at " << after.x << ", " << after.y;
     EXPECT_LT(after.x, 0.9 - inset) << name;
   }
 }
@@ -36,12 +37,13 @@ TEST(Collection, InitialSamplesAllMovedTheObjectAndAreInItsFrame) {
   KernelRegression reg({});
   Rng rng(2);
   int reported = 0;
-  const CollectResult res = collect_strategy(rig, reg, P, rng, [&](const PushSample&) { ++reported; });
+  const CollectResult res =
+      collect_strategy(rig, reg, P, rng, [&](const PushSample&) { ++reported; });
   EXPECT_EQ(res.progress.initial, 60);
   EXPECT_EQ(reported, 60);
   EXPECT_EQ(reg.samples().size(), 60u);
   for (const auto& s : reg.samples()) {
-    EXPECT_GT(norm(s.s), P.epsilon);                       // every kept push moved the object
+    EXPECT_GT(norm(s.s), P.epsilon);                         // every kept push moved the object
     EXPECT_LT(norm(s.p), o.marker_bounding_radius() + 0.2);  // the robot stood near the object
     EXPECT_LE(norm(s.r), P.max_distance + 0.005);
   }

@@ -27,8 +27,8 @@ TEST(Determinism, SameSeedSameTrajectoryAfter200Pushes) {
 }
 
 struct OpenLoopRun {
-  uint64_t trajectory;        // fingerprint of the true poses
-  std::vector<double> seen;   // tracked robot x, y, heading at every tick
+  uint64_t trajectory;       // fingerprint of the true poses
+  std::vector<double> seen;  // tracked robot x, y, heading at every tick
 };
 
 // Drives a fixed command sequence, so the true motion depends on the actuation noise alone.

@@ -34,7 +34,8 @@ TEST(Motion, SpinNinetyDegreesWithinOneDegreeUnderNoise) {
     for (double target : {90.0, -90.0, 200.0}) {
       const double th0 = rig.world().robot_pose().theta;
       const MoveResult m = spin(rig, deg2rad(target));
-      const double turned = rad2deg(wrap_angle(rig.world().robot_pose().theta - th0 - deg2rad(target)));
+      const double turned =
+          rad2deg(wrap_angle(rig.world().robot_pose().theta - th0 - deg2rad(target)));
       EXPECT_TRUE(m.reached) << seed;
       EXPECT_NEAR(turned, 0.0, 1.0) << "seed " << seed << " target " << target;
     }

@@ -17,7 +17,8 @@ TEST(Experiment, ShardsPartitionTheSweep) {
   EXPECT_EQ(all.size(), 2u * 3 * 4 * 2);
   std::multiset<std::tuple<std::string, std::string, std::string, int>> seen;
   for (int i = 0; i < 3; ++i)
-    for (const auto& t : table_specs(kObjects, kStarts, 4, {0.4, 0.0}, 1, parse_shard(std::to_string(i) + "/3")))
+    for (const auto& t :
+         table_specs(kObjects, kStarts, 4, {0.4, 0.0}, 1, parse_shard(std::to_string(i) + "/3")))
       seen.insert({t.object, t.start, t.method, t.trial});
   EXPECT_EQ(seen.size(), all.size());
   for (const auto& t : all) EXPECT_EQ(seen.count({t.object, t.start, t.method, t.trial}), 1u);
@@ -49,7 +50,7 @@ TEST(Experiment, StartPerturbationIsSmall) {
 TEST(Experiment, APerturbationThatPutsTheRobotOnTheObjectIsDrawnAgain) {
   ExperimentContext ctx;
   ctx.scene = test::scene("fig10");
-  ctx.objects["disk"] = test::object("disk");  // 8 cm radius; the robot's is 5 cm
+  ctx.objects["disk"] = test::object("disk");                  // 8 cm radius; the robot's is 5 cm
   ctx.scene.starts["T"] = {{{0.0, 0.0}, 0.0}, {-0.135, 0.0}};  // 5 mm apart, perturbations 1 cm
   ctx.threads = 2;
   ctx.dipole.time_limit = 0.5;
@@ -58,14 +59,17 @@ TEST(Experiment, APerturbationThatPutsTheRobotOnTheObjectIsDrawnAgain) {
   int overlapping = 0;  // first draws that overlap: the test must exercise the redraw
   for (const TrialSpec& t : specs) {
     Rng rng(t.seed);
-    overlapping += !start_problem(ctx.scene, ctx.objects["disk"], perturbed_start(ctx.scene.starts["T"], rng)).empty();
+    overlapping +=
+        !start_problem(ctx.scene, ctx.objects["disk"], perturbed_start(ctx.scene.starts["T"], rng))
+             .empty();
   }
   EXPECT_GE(overlapping, 3);
   std::vector<TrialOutcome> a, b;
   ASSERT_NO_THROW(a = run_trials(ctx, specs));
   ASSERT_NO_THROW(b = run_trials(ctx, specs));
   ASSERT_EQ(a.size(), specs.size());
-  for (size_t i = 0; i < a.size(); ++i) EXPECT_EQ(a[i].result.robot_path, b[i].result.robot_path) << "deterministic";
+  for (size_t i = 0; i < a.size(); ++i)
+    EXPECT_EQ(a[i].result.robot_path, b[i].result.robot_path) << "deterministic";
 }
 
 TEST(Experiment, AStartNoPerturbationFreesFailsTheSweepNamingTheTrial) {
@@ -81,7 +85,11 @@ TEST(Experiment, AStartNoPerturbationFreesFailsTheSweepNamingTheTrial) {
   } catch (const InputError& e) {
     const std::string m = e.what();
     EXPECT_NE(m.find("trial disk X "), std::string::npos) << m;
-    EXPECT_NE(m.find("start X of scene fig10: robot start (0.000000, 0.000000) overlaps the object 'disk'"), std::string::npos) << m;
+    EXPECT_NE(
+        m.find(
+            "start X of scene fig10: robot start (0.000000, 0.000000) overlaps the object 'disk'"),
+        std::string::npos)
+        << m;
   }
 }
 

@@ -21,7 +21,8 @@ TEST(Assets, EveryShippedObjectAndSceneIsValid) {
 }
 
 TEST(Assets, PaperObjectsArePlausible) {
-  for (const char* n : {"irregular", "irregular-corner", "L-shape", "wire-cutter", "scissors", "snake-shape"}) {
+  for (const char* n :
+       {"irregular", "irregular-corner", "L-shape", "wire-cutter", "scissors", "snake-shape"}) {
     const ObjectDef o = test::object(n);
     double extent = 0.0;
     for (Vec2 a : o.outline)
@@ -56,8 +57,10 @@ TEST(Assets, SceneFig10HasStartsAtoF) {
 /// Loads a broken file and returns all its problems joined.
 std::string problems_of(const std::string& file, bool scene = false) {
   try {
-    if (scene) load_scene(test::data_file(file));
-    else load_object(test::data_file(file));
+    if (scene)
+      load_scene(test::data_file(file));
+    else
+      load_object(test::data_file(file));
   } catch (const InputError& e) {
     return e.what();
   }
@@ -98,8 +101,10 @@ TEST(Validation, SceneProblemsAreAllReported) {
 }
 
 TEST(Validation, DeadmanTimesAreReadAndChecked) {
-  const std::string base = R"({"name": "d", "start": {"object": {"at": [0, 0]}, "robot": [-0.3, 0]}, "tracking": )";
-  const SceneDef ok = parse_scene(base + R"({"deadman_after": 0.2, "give_up_after": 3}})", "d.json");
+  const std::string base =
+      R"({"name": "d", "start": {"object": {"at": [0, 0]}, "robot": [-0.3, 0]}, "tracking": )";
+  const SceneDef ok =
+      parse_scene(base + R"({"deadman_after": 0.2, "give_up_after": 3}})", "d.json");
   EXPECT_DOUBLE_EQ(ok.tracking.deadman_after, 0.2);
   EXPECT_DOUBLE_EQ(ok.tracking.give_up_after, 3.0);
   const SceneDef dflt = parse_scene(base + "{}}", "d.json");
@@ -108,7 +113,8 @@ TEST(Validation, DeadmanTimesAreReadAndChecked) {
   EXPECT_EQ(dflt.tracking.noise_stream, 0);
   EXPECT_EQ(parse_scene(base + R"({"noise_stream": 4}})", "d.json").tracking.noise_stream, 4);
   const std::pair<const char*, const char*> bad[] = {
-      {R"({"deadman_after": 0.01})", "tracking.deadman_after: must be in [1/fps, 10] s"},  // under a frame
+      {R"({"deadman_after": 0.01})",
+       "tracking.deadman_after: must be in [1/fps, 10] s"},  // under a frame
       {R"({"deadman_after": 20})", "tracking.deadman_after: must be in [1/fps, 10] s"},
       {R"({"give_up_after": 0})", "tracking.give_up_after: must be in (0, 3600] s"},
       {R"({"give_up_after": "soon"})", "give_up_after: expected a number"},
@@ -132,13 +138,15 @@ TEST(Validation, MissingFileAndUnknownAssetNameTheCulprit) {
     load_object("/nonexistent/thing.json");
     FAIL();
   } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("/nonexistent/thing.json: cannot open"), std::string::npos);
+    EXPECT_NE(std::string(e.what()).find("/nonexistent/thing.json: cannot open"),
+              std::string::npos);
   }
   try {
     resolve_asset("no-such-object", "objects");
     FAIL();
   } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("unknown object 'no-such-object' (known: "), std::string::npos);
+    EXPECT_NE(std::string(e.what()).find("unknown object 'no-such-object' (known: "),
+              std::string::npos);
     EXPECT_NE(std::string(e.what()).find("L-shape"), std::string::npos);
   }
 }

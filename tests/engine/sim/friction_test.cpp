@@ -122,7 +122,8 @@ TEST(Footprint, HasEnoughPointsAndConservesMass) {
     EXPECT_NEAR(f.area, signed_area(o.outline), 0.01 * signed_area(o.outline)) << name;
   }
   const ObjectDef box = test::object("box");
-  EXPECT_NEAR(make_footprint(box).inertia, box.mass * (0.04 + 0.01) / 12.0, 1e-3 * box.mass * 0.05 / 12.0);
+  EXPECT_NEAR(make_footprint(box).inertia, box.mass * (0.04 + 0.01) / 12.0,
+              1e-3 * box.mass * 0.05 / 12.0);
 }
 
 }  // namespace

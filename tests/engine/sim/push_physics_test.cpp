@@ -43,7 +43,7 @@ TEST(PushPhysics, OffCentrePushRotatesAwayFromThePusher) {
     drive(w, 0.10);
     const double th = w.object_body_pose().theta;
     EXPECT_GT(std::abs(th), deg2rad(2.0)) << y;
-    EXPECT_EQ(th < 0.0, y > 0.0) << "y=" << y << " theta=" << th;
+    EXPECT_EQ(th<0.0, y> 0.0) << "y=" << y << " theta=" << th;
   }
 }
 
@@ -99,7 +99,8 @@ TEST(PushPhysics, OffCentreBoxPushMatchesQuasiStaticAnalyticWithinFivePercent) {
   const Vec2 r0 = w.robot_pose().p;
   while (norm(w.robot_pose().p - r0) < 0.01) w.step();
   const double measured = (w.object_body_pose().theta - th0) / norm(w.robot_pose().p - r0);
-  std::printf("rotation per metre pushed: simulated %.3f, analytic %.3f rad/m\n", measured, expected);
+  std::printf("rotation per metre pushed: simulated %.3f, analytic %.3f rad/m\n", measured,
+              expected);
   EXPECT_NEAR(measured, expected, 0.05 * std::abs(expected));
 }
 

@@ -46,18 +46,20 @@ TEST(Regression, GeneralCaseIsTheKernelWeightedMeanOfTheKNearest) {
 }
 
 TEST(Regression, KernelWidthSetsHowFastWeightsFall) {
-  const std::vector<PushSample> d = {sample({0, 0}, {1, 0}, {0, 0}), sample({0.02, 0}, {0, 1}, {0, 0})};
+  const std::vector<PushSample> d = {sample({0, 0}, {1, 0}, {0, 0}),
+                                     sample({0.02, 0}, {0, 1}, {0, 0})};
   RegressionParams narrow, wide;
   narrow.kernel_width = 0.005;
   wide.kernel_width = 0.5;
   const Vec2 rn = KernelRegression(d, SearchBackend::kBruteForce, narrow).general({0, 0}, {0, 0}).r;
   const Vec2 rw = KernelRegression(d, SearchBackend::kBruteForce, wide).general({0, 0}, {0, 0}).r;
-  EXPECT_GT(rn.x, 0.9999);   // exp(-16): the second sample hardly counts
+  EXPECT_GT(rn.x, 0.9999);        // exp(-16): the second sample hardly counts
   EXPECT_NEAR(rw.x, 0.5, 0.001);  // nearly equal weights
 }
 
 TEST(Regression, FarQueriesDoNotUnderflow) {
-  const std::vector<PushSample> d = {sample({0, 0}, {1, 0}, {0, 0}), sample({0.01, 0}, {0, 1}, {0, 0})};
+  const std::vector<PushSample> d = {sample({0, 0}, {1, 0}, {0, 0}),
+                                     sample({0.01, 0}, {0, 1}, {0, 0})};
   const GeneralResult g = KernelRegression(d).general({5.0, 5.0}, {0, 0});  // exp(-d^2/Kw^2) = 0
   EXPECT_TRUE(std::isfinite(g.r.x) && std::isfinite(g.r.y));
   EXPECT_NEAR(g.r.x + g.r.y, 1.0, 1e-12);
@@ -66,12 +68,13 @@ TEST(Regression, FarQueriesDoNotUnderflow) {
 TEST(Regression, QuantilesOfTheObjectDisplacementLength) {
   // |s| = 1, 2, ..., 10 cm in shuffled order: the offset's quantiles pick from the sorted lengths.
   std::vector<PushSample> d;
-  for (int i : {7, 3, 10, 1, 5, 9, 2, 8, 4, 6}) d.push_back(sample({0, 0}, {0, 0}, {0.0, 0.01 * i}));
+  for (int i : {7, 3, 10, 1, 5, 9, 2, 8, 4, 6})
+    d.push_back(sample({0, 0}, {0, 0}, {0.0, 0.01 * i}));
   const KernelRegression reg(d);
-  EXPECT_DOUBLE_EQ(reg.quantile_s(0.5), 0.06);   // element 5 of 0..9
+  EXPECT_DOUBLE_EQ(reg.quantile_s(0.5), 0.06);  // element 5 of 0..9
   EXPECT_DOUBLE_EQ(reg.quantile_s(0.9), 0.10);
   EXPECT_DOUBLE_EQ(reg.quantile_s(0.0), 0.01);
-  EXPECT_DOUBLE_EQ(reg.quantile_s(1.0), 0.10);   // clamped to the largest
+  EXPECT_DOUBLE_EQ(reg.quantile_s(1.0), 0.10);  // clamped to the largest
   EXPECT_DOUBLE_EQ(KernelRegression({}).quantile_s(0.9), 0.0);
 }
 
@@ -97,7 +100,8 @@ TEST(Regression, SpecialCaseAveragesOnlyNeighboursOnTheSameSide) {
   EXPECT_EQ(other.used, 1);
   EXPECT_EQ(other.p, (Vec2{0.20, 0.0}));
   // Avoiding every candidate falls back to the paper's choice.
-  const SpecialResult all = reg.special({0.02, 0.0}, {Vec2{-0.20, 0.0}, Vec2{0.20, 0.0}, Vec2{0.0, 0.2}});
+  const SpecialResult all =
+      reg.special({0.02, 0.0}, {Vec2{-0.20, 0.0}, Vec2{0.20, 0.0}, Vec2{0.0, 0.2}});
   EXPECT_EQ(all.p, sp.p);
 }
 
@@ -107,11 +111,13 @@ TEST(Regression, BruteForceAndKdTreeAgreeOnRandomStrategies) {
     std::vector<PushSample> d;
     const int n = seed == 1 ? 50 : 3000;
     for (int i = 0; i < n; ++i)
-      d.push_back(sample({rng.uniform(-0.3, 0.3), rng.uniform(-0.3, 0.3)}, {rng.uniform(-0.1, 0.1), rng.uniform(-0.1, 0.1)},
+      d.push_back(sample({rng.uniform(-0.3, 0.3), rng.uniform(-0.3, 0.3)},
+                         {rng.uniform(-0.1, 0.1), rng.uniform(-0.1, 0.1)},
                          {rng.uniform(-0.05, 0.05), rng.uniform(-0.05, 0.05)}));
     KernelRegression brute(d, SearchBackend::kBruteForce), kd(d, SearchBackend::kKdTree);
     for (int q = 0; q < 500; ++q) {
-      const Vec2 p{rng.uniform(-0.4, 0.4), rng.uniform(-0.4, 0.4)}, s{rng.uniform(-0.06, 0.06), rng.uniform(-0.06, 0.06)};
+      const Vec2 p{rng.uniform(-0.4, 0.4), rng.uniform(-0.4, 0.4)},
+          s{rng.uniform(-0.06, 0.06), rng.uniform(-0.06, 0.06)};
       const GeneralResult a = brute.general(p, s), b = kd.general(p, s);
       EXPECT_EQ(a.r, b.r) << "seed " << seed << " query " << q;
       const SpecialResult c = brute.special(s), e = kd.special(s);

@@ -15,7 +15,8 @@ namespace pushbench {
 namespace {
 
 std::string temp_path(const std::string& name) {
-  const auto dir = std::filesystem::temp_directory_path() / ("pushbench_test_" + std::to_string(::getpid()));
+  const auto dir =
+      std::filesystem::temp_directory_path() / ("pushbench_test_" + std::to_string(::getpid()));
   std::filesystem::create_directories(dir);
   return (dir / name).string();
 }
@@ -43,10 +44,12 @@ TEST(StrategyFile, RoundTripIsExact) {
   const PushStrategy back = load_strategy(path);
   EXPECT_EQ(back.meta, st.meta);
   ASSERT_EQ(back.samples.size(), st.samples.size());
-  for (size_t i = 0; i < st.samples.size(); ++i) EXPECT_EQ(back.samples[i], st.samples[i]) << i;  // bitwise
+  for (size_t i = 0; i < st.samples.size(); ++i)
+    EXPECT_EQ(back.samples[i], st.samples[i]) << i;  // bitwise
   // No temp file is left beside it.
   int files = 0;
-  for (const auto& e : std::filesystem::directory_iterator(std::filesystem::path(path).parent_path()))
+  for (const auto& e :
+       std::filesystem::directory_iterator(std::filesystem::path(path).parent_path()))
     files += e.path().filename().string().find("roundtrip") != std::string::npos;
   EXPECT_EQ(files, 1);
 }
