@@ -79,11 +79,14 @@ ExperimentContext make_context(const ExperimentOptions& o, bool evaluate, const 
                                int samples) {
   ExperimentContext ctx;
   if (o.k < 1 || o.k > 15) throw InputError("--k: must be in [1, 15]");
-  if (!(o.kernel_width > 0.0)) throw InputError("--kw: must be positive (m)");
+  if (!(o.kernel_width > 0.0 && o.kernel_width <= 0.5))
+    throw InputError("--kw: must be in (0, 0.5] m");
+  if (samples < 1 || samples > 1000000) throw InputError("--samples: must be in [1, 1000000]");
   ctx.delivery.regression.k = o.k;
   ctx.delivery.regression.kernel_width = o.kernel_width;
-  if (o.offset < 0.0)
-    throw InputError("--offset: must be >= 0 (m; 0 = the 90th percentile of the strategy's |s|)");
+  if (!(o.offset >= 0.0 && o.offset <= 0.5))  // NaN fails too
+    throw InputError(
+        "--offset: must be in [0, 0.5] m (0 = the 90th percentile of the strategy's |s|)");
   ctx.delivery.offset = o.offset;
   ctx.scene = load_scene(resolve_asset(o.scene, "scenes"));
   ctx.threads = threads_of(o);

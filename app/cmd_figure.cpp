@@ -2,6 +2,7 @@
 // (at a size and DPI for a paper) or SVG, from the same drawing description.
 #include <spdlog/spdlog.h>
 
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <map>
@@ -39,6 +40,9 @@ struct FigureOptions {
 
 render::FigureStyle style_of(const FigureOptions& o, double w, double h) {
   if (!(o.dpi >= 30.0 && o.dpi <= 1200.0)) throw InputError("--dpi: must be within 30..1200");
+  // NaN is neither "given" nor "default": refuse it instead of falling back quietly.
+  if (std::isnan(o.width_in) || std::isnan(o.height_in))
+    throw InputError("--width/--height: not a number");
   render::FigureStyle st{o.width_in > 0 ? o.width_in : w, o.height_in > 0 ? o.height_in : h, o.dpi};
   if (st.width_in < 1.0 || st.height_in < 1.0 || st.width_in > 40.0 || st.height_in > 40.0)
     throw InputError("--width/--height: figures must be 1..40 inches");

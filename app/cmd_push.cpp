@@ -1,6 +1,7 @@
 // pushbench push: one spin + forward push, printed as a sample in the object frame.
 #include <spdlog/spdlog.h>
 
+#include <cmath>
 #include <cstdio>
 #include <iostream>
 #include <memory>
@@ -28,6 +29,9 @@ void print_pose(const char* label, const Pose2& X) {
 }
 
 int run_push(const PushOptions& o) {
+  // One push, as the paper's robot makes it: a spin of at most a turn, a few table lengths at most.
+  if (!(std::abs(o.spin_deg) <= 360.0)) throw InputError("--spin: must be within [-360, 360] deg");
+  if (!(std::abs(o.forward) <= 5.0)) throw InputError("--forward: must be within [-5, 5] m");
   Setup setup = load_setup(o.scene, o.object);
   StartPose start = setup.scene.start_named(o.start);
   if (!o.robot_at.empty()) {

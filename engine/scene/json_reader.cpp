@@ -181,6 +181,27 @@ nlohmann::json JsonReader::parse(const std::string& text, const std::string& fil
                             std::to_string(col) + (truncated ? " (file truncated?)" : "") + ": " +
                             what});
     return nullptr;
+  } catch (const nlohmann::json::out_of_range& e) {
+    // A number a double cannot hold (1e309): name it and where it stands.
+    const std::string what = e.what();
+    const size_t q0 = what.find('\''), q1 = what.rfind('\'');
+    const std::string token =
+        q0 != std::string::npos && q1 > q0 ? what.substr(q0 + 1, q1 - q0 - 1) : "";
+    const size_t at = token.empty() ? std::string::npos : text.find(token);
+    size_t line = 1, col = 1;
+    for (size_t i = 0; at != std::string::npos && i < at; ++i) {
+      if (text[i] == '\n') {
+        ++line;
+        col = 1;
+      } else {
+        ++col;
+      }
+    }
+    problems.push_back({file, "",
+                        "number out of range at line " + std::to_string(line) + ", column " +
+                            std::to_string(col) + (token.empty() ? "" : ": '" + token + "'") +
+                            " (larger than a double can hold)"});
+    return nullptr;
   }
 }
 

@@ -5,6 +5,7 @@
 #include <charconv>
 #include <cmath>
 #include <cstring>
+#include <filesystem>
 
 #include "engine/core/atomic_file.h"
 #include "engine/core/error.h"
@@ -47,6 +48,17 @@ std::string format_strategy(const PushStrategy& st) {
 }
 
 PushStrategy load_strategy(const std::string& path, std::string* warning) {
+  // Only regular files of a sane size: a directory is no strategy, and /dev/zero never ends.
+  std::error_code ec;
+  const auto st = std::filesystem::status(path, ec);
+  if (!ec && std::filesystem::is_directory(st))
+    throw InputError(path + ": is a directory, not a strategy file");
+  if (!ec && std::filesystem::exists(st) && !std::filesystem::is_regular_file(st))
+    throw InputError(path + ": not a regular file (a strategy is a CSV file)");
+  constexpr uintmax_t kMaxBytes = uintmax_t{1} << 30;  // 1 GiB: some 10 million samples
+  if (!ec && std::filesystem::is_regular_file(st) &&
+      std::filesystem::file_size(path, ec) > kMaxBytes)
+    throw InputError(path + ": larger than 1 GiB, not a strategy this program reads");
   std::FILE* f = std::fopen(path.c_str(), "rb");
   if (!f) throw InputError(path + ": cannot open strategy: " + std::strerror(errno));
   std::string text;

@@ -26,7 +26,7 @@ std::vector<KnownMarker> load_board(const std::string& path) {
   nlohmann::json j;
   try {
     j = nlohmann::json::parse(read_text_file(path));
-  } catch (const nlohmann::json::parse_error& e) {
+  } catch (const nlohmann::json::exception& e) {  // syntax, or a number out of range (1e309)
     throw InputError(path + ": invalid JSON: " + e.what());
   }
   if (!j.is_object() || !j.contains("markers") || !j["markers"].is_array())

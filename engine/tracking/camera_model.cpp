@@ -74,7 +74,7 @@ CameraModel parse_calibration(const std::string& text, const std::string& file) 
   nlohmann::json j;
   try {
     j = nlohmann::json::parse(text);
-  } catch (const nlohmann::json::parse_error& e) {
+  } catch (const nlohmann::json::exception& e) {  // syntax, or a number out of range (1e309)
     throw InputError(file + ": invalid JSON: " + e.what());
   }
   if (!j.is_object()) throw InputError(file + ": a calibration is a JSON object");

@@ -77,7 +77,7 @@ expect 2 'strategy: required' "$PB" deliver --object disk
 expect 2 'goal: lies outside the table' "$PB" deliver --object disk --method dipole --goal=3,0
 expect 2 'offset: must be >= 0' "$PB" deliver --object disk --method dipole --offset=-1
 expect 2 'shard' "$PB" experiment table --shard 2/2 --strategies "$tmp/s" --out "$tmp/t"
-expect 2 'offset: must be >= 0' "$PB" experiment table --offset=-0.01 --strategies "$tmp/s" --out "$tmp/t"
+expect 2 'offset: must be in \[0, 0.5\] m' "$PB" experiment table --offset=-0.01 --strategies "$tmp/s" --out "$tmp/t"
 expect 2 'cannot open' "$PB" experiment merge --out "$tmp/m" "$tmp/missing.json"
 echo '{"kind": "table", "trials": [{"object": 3}]}' > "$tmp/bad.json"
 expect 2 'bad.json: trials\[0\]' "$PB" experiment merge --out "$tmp/m" "$tmp/bad.json"
@@ -239,6 +239,27 @@ sed 's/"latency": 0.030}/"latency": 0.030, "noise_stream": -2}/' "$ASSETS/scenes
 expect 2 'stream.json: tracking.noise_stream: must be a non-negative integer' "$PB" experiment table --scene "$tmp/stream.json" --methods dipole --out "$tmp/never"
 sed 's/"id": 1,/"id": 0,/' "$ASSETS/objects/disk.json" > "$tmp/disk0.json"
 expect 2 'marker IDs must all differ' "$PB" deliver --scene fig10 --object "$tmp/disk0.json" --method dipole --tracker camera
+
+# Hardened inputs (issue 14): every case one clear line and exit 2, never a signal or a hang.
+sed 's/"mass": [0-9.e-]*/"mass": 1e309/' "$ASSETS/objects/disk.json" > "$tmp/huge_mass.json"
+expect 2 'huge_mass.json: number out of range at line [0-9]+, column [0-9]+: .1e309.' "$PB" check "$tmp/huge_mass.json"
+sed 's/"fps": [0-9.]*/"fps": -1e99999/' "$ASSETS/scenes/default.json" > "$tmp/huge_fps.json"
+expect 2 'huge_fps.json: number out of range' "$PB" check "$tmp/huge_fps.json"
+expect 2 'number out of range' "$PB" deliver --scene "$tmp/huge_fps.json" --object disk --method dipole
+mkdir -p "$tmp/strategy_dir"
+expect 2 'strategy_dir: is a directory, not a strategy file' "$PB" deliver --object disk --strategy "$tmp/strategy_dir"
+expect 2 '/dev/zero: not a regular file' timeout 20 "$PB" deliver --object disk --strategy /dev/zero
+expect 2 '--samples: must be in \[1, 1000000\]' "$PB" experiment table --samples 0 --objects disk --starts A --trials 1 --out "$tmp/t0"
+expect 2 '--samples' "$PB" experiment table --samples -5 --objects disk --starts A --trials 1 --out "$tmp/t0"
+expect 2 '--offset: must be in' "$PB" experiment table --offset nan --objects disk --starts A --trials 1 --out "$tmp/t0"
+expect 2 '--width/--height: not a number' "$PB" figure layout --scene fig10 --width nan --out "$tmp/l.png"
+expect 2 '--spin: must be within' timeout 20 "$PB" push --object disk --spin nan --forward 0.1
+expect 2 '--spin: must be within' timeout 20 "$PB" push --object disk --spin 1e12 --forward 0.1
+expect 2 '--forward: must be within' timeout 20 "$PB" push --object disk --forward inf
+expect 2 '--forward: must be within' timeout 20 "$PB" push --object disk --forward 1e6
+for args in "push --object disk --spin nan --forward 0.1" "deliver --object disk --strategy /dev/zero"; do
+  one_line_error timeout 20 "$PB" $args
+done
 
 echo "$passes passed, $fails failed"
 [ "$fails" -eq 0 ]
