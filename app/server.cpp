@@ -97,9 +97,23 @@ struct Server::Impl {
   std::unique_ptr<Router> router;
   std::atomic<int> viewers{0};
   std::atomic<bool> stopping{false};
+  // Open connections and viewers, to close on stop; entries of the ones gone are pruned.
+  struct Open {
+    std::weak_ptr<void> alive;
+    std::function<void()> close;
+  };
   std::mutex conns_mu;
-  std::vector<std::weak_ptr<void>> conns;  // to close on stop
-  std::vector<std::function<void()>> closers;
+  std::vector<Open> open;
+
+  template <class T>
+  void track(const std::shared_ptr<T>& c) {
+    std::lock_guard lk(conns_mu);
+    std::erase_if(open, [](const Open& o) { return o.alive.expired(); });
+    std::weak_ptr<T> w = c;
+    open.push_back({c, [w] {
+                      if (auto p = w.lock()) p->close();
+                    }});
+  }
 
   Impl(ServerOptions o, Backend& b, FrameHub& f)
       : opt(std::move(o)), backend(b), frames(f), workers(std::max(1, opt.workers)) {}
@@ -112,7 +126,7 @@ namespace {
 /// A streaming viewer: WebSocket (frames, state, events) or MJPEG (frames). Newest frame only.
 class Viewer : public std::enable_shared_from_this<Viewer> {
  public:
-  Viewer(Server::Impl& s, bool ws) : s_(s), is_ws_(ws) { ++s_.viewers; }
+  explicit Viewer(Server::Impl& s) : s_(s) { ++s_.viewers; }
   virtual ~Viewer() {
     if (sub_) s_.frames.unsubscribe(sub_);
     --s_.viewers;
@@ -129,7 +143,6 @@ class Viewer : public std::enable_shared_from_this<Viewer> {
 
  protected:
   Server::Impl& s_;
-  bool is_ws_;
   long sub_ = 0;
   long sent_seq_ = 0;
   bool writing_ = false;
@@ -138,7 +151,7 @@ class Viewer : public std::enable_shared_from_this<Viewer> {
 
 class WsViewer final : public Viewer {
  public:
-  WsViewer(Server::Impl& s, beast::tcp_stream&& stream) : Viewer(s, true), ws_(std::move(stream)) {}
+  WsViewer(Server::Impl& s, beast::tcp_stream&& stream) : Viewer(s), ws_(std::move(stream)) {}
   net::any_io_executor executor() override { return ws_.get_executor(); }
 
   void start(http::request<http::string_body> req) {
@@ -238,7 +251,7 @@ class WsViewer final : public Viewer {
 class MjpegViewer final : public Viewer {
  public:
   MjpegViewer(Server::Impl& s, beast::tcp_stream&& stream)
-      : Viewer(s, false), stream_(std::move(stream)) {}
+      : Viewer(s), stream_(std::move(stream)) {}
   net::any_io_executor executor() override { return stream_.get_executor(); }
 
   void start() {
@@ -415,25 +428,17 @@ class HttpConn : public std::enable_shared_from_this<HttpConn> {
         }
         upgraded_ = true;
         auto v = std::make_shared<WsViewer>(s_, std::move(stream_));
-        register_viewer(v);
+        s_.track(v);
         v->start(std::move(req));
       } else {
         upgraded_ = true;
         auto v = std::make_shared<MjpegViewer>(s_, std::move(stream_));
-        register_viewer(v);
+        s_.track(v);
         v->start();
       }
       return;
     }
     write(res, req.keep_alive() && res.status < 500);
-  }
-
-  void register_viewer(const std::shared_ptr<Viewer>& v) {
-    std::lock_guard lk(s_.conns_mu);
-    std::weak_ptr<Viewer> w = v;
-    s_.closers.push_back([w] {
-      if (auto p = w.lock()) p->close();
-    });
   }
 
   void write(const HttpResponse& r, bool keep_alive) {
@@ -467,18 +472,7 @@ void Server::Impl::accept() {
     if (stopping) return;
     if (!ec) {
       auto c = std::make_shared<HttpConn>(*this, std::move(socket));
-      {
-        std::lock_guard lk(conns_mu);
-        std::weak_ptr<HttpConn> w = c;
-        closers.push_back([w] {
-          if (auto p = w.lock()) p->close();
-        });
-        if (closers.size() > 4096) {
-          // Drop closers of connections that are gone.
-          std::vector<std::function<void()>> keep;
-          closers.swap(keep);
-        }
-      }
+      track(c);
       c->start();
     }
     accept();
@@ -529,12 +523,12 @@ void Server::stop() {
   net::post(s.ioc, [&s] {
     beast::error_code ec;
     s.acceptor.close(ec);
-    std::vector<std::function<void()>> closers;
+    std::vector<Impl::Open> open;
     {
       std::lock_guard lk(s.conns_mu);
-      closers.swap(s.closers);
+      open.swap(s.open);
     }
-    for (auto& c : closers) c();
+    for (auto& o : open) o.close();
     // Let the closes run, then end the loop.
     net::post(s.ioc, [&s] { s.ioc.stop(); });
   });

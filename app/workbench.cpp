@@ -84,14 +84,20 @@ Command to_command(const render::PanelAction& a, const SessionState& s) {
 
 Workbench::Workbench(Session& session, FrameHub& hub, WorkbenchOptions options)
     : session_(session), hub_(hub), opt_(std::move(options)) {
-  const render::ViewStyle style{opt_.width, opt_.height, opt_.height / 720.0};
-  render::ViewStyle st = style;
-  st.panel_width = opt_.panels ? static_cast<int>(render::Panels::kWidth * st.ui) : 0;
-  const render::WorldToPx m = render::workbench_transform(session_.state().table_size, st);
+  const render::WorldToPx m = render::workbench_transform(session_.state().table_size, style());
   geometry_ = {opt_.width, opt_.height, m.scale, m.cx, m.cy, "[]"};
 }
 
 Workbench::~Workbench() { stop(); }
+
+render::ViewStyle Workbench::style() const {
+  render::ViewStyle st;
+  st.width = opt_.width;
+  st.height = opt_.height;
+  st.ui = opt_.height / 720.0;
+  st.panel_width = opt_.panels ? static_cast<int>(render::Panels::kWidth * st.ui) : 0;
+  return st;
+}
 
 void Workbench::start() {
   std::future<void> ok = started_.get_future();
@@ -155,11 +161,7 @@ void Workbench::loop() {
     next += period;
     const SessionState st = session_.state();
     const SceneView view = session_.view();
-    render::ViewStyle style;
-    style.width = opt_.width;
-    style.height = opt_.height;
-    style.ui = opt_.height / 720.0;
-    style.panel_width = opt_.panels ? static_cast<int>(render::Panels::kWidth * style.ui) : 0;
+    const render::ViewStyle style = this->style();
     const render::Canvas canvas = render::draw_workbench(view, style);
     // One button change per frame: a press and its release land in two frames.
     render::UiInput in;

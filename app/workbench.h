@@ -19,6 +19,7 @@
 #include "engine/session/session.h"
 #include "render/backend.h"
 #include "render/image.h"
+#include "render/workbench_view.h"
 
 namespace pushbench::app {
 
@@ -48,6 +49,7 @@ class Workbench {
 
  private:
   void loop();
+  render::ViewStyle style() const;  // of the streamed view, panels included
   struct Input {
     float x, y;
     int buttons;

@@ -83,7 +83,6 @@ void Session::load_strategy_file() {
     return;
   }
   if (!fs::exists(strategy_path_)) {
-    if (opt_.require_strategy_file) throw InputError(strategy_path_ + ": no such strategy file");
     event("info", strategy_path_ + ": no strategy yet (collect one)");
     return;
   }

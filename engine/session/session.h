@@ -41,7 +41,6 @@ struct SessionOptions {
   bool sync = true;                    // fsync every strategy row
   bool publish = true;                 // publish state and view (off for batch jobs)
   double publish_period = 1.0 / 60.0;  // s (wall) between routine publications; 0 = every tick
-  bool require_strategy_file = false;  // a missing strategy file is an error (not an empty one)
   RigFactory make_rig;                 // empty: a truth-tracker rig
   std::shared_ptr<const PushStrategy> preloaded;  // use this strategy instead of reading the file
   std::optional<Setup> setup;               // use this scene and object instead of loading them
