@@ -20,6 +20,28 @@ Vec2 parse_vec2(const std::string& text, const std::string& flag) {
   throw InputError(flag + ": expected two numbers 'x,y' in metres, got '" + text + "'");
 }
 
+CLI::Option* add_seed_option(CLI::App* c, uint64_t& seed, const std::string& help) {
+  auto check = [](const std::string& text) -> std::string {
+    const bool digits = !text.empty() && text.size() <= 20 &&
+                        text.find_first_not_of("0123456789") == std::string::npos;
+    // 18446744073709551615 is the largest; compare as text of the same length.
+    if (digits && (text.size() < 20 || text <= "18446744073709551615")) return "";
+    return "must be a whole number in [0, 18446744073709551615], got '" + text + "'";
+  };
+  return c->add_option("--seed", seed, help)
+      ->check(CLI::Validator(check, "UINT64"))
+      ->capture_default_str();
+}
+
+std::string empty_flag_value(int argc, char** argv) {
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    if (a == "--") break;
+    if (a.size() > 3 && a.rfind("--", 0) == 0 && a.back() == '=') return a.substr(0, a.size() - 1);
+  }
+  return "";
+}
+
 nlohmann::json pose_json(const Pose2& X) {
   return {{"x", X.p.x}, {"y", X.p.y}, {"theta", X.theta}};
 }

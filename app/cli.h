@@ -19,6 +19,13 @@ using Action = std::function<int()>;
 /// "x,y" -> Vec2 (m); throws InputError naming the flag.
 Vec2 parse_vec2(const std::string& text, const std::string& flag);
 
+/// A --seed option: a decimal integer in [0, 2^64-1]; anything else (negative, larger, 1e3,
+/// 0x10) is refused by name instead of being clamped or wrapped.
+CLI::Option* add_seed_option(CLI::App* c, uint64_t& seed, const std::string& help = "Random seed");
+
+/// The first "--flag=" with nothing after the '=' in argv, or "" (CLI11 reports it confusingly).
+std::string empty_flag_value(int argc, char** argv);
+
 /// Pose as JSON {x, y, theta} (m, m, rad).
 nlohmann::json pose_json(const Pose2& X);
 

@@ -57,11 +57,16 @@ int run_check(const CheckOptions& o) {
       if (problems.empty())
         std::printf("ok      %s (%s '%s')\n", f.c_str(), entry["kind"].get<std::string>().c_str(),
                     name.c_str());
-      for (const auto& p : problems) std::printf("INVALID %s\n", p.to_string().c_str());
+      // Problems go to stderr, where errors belong; stdout keeps the files that passed.
+      for (const auto& p : problems) std::fprintf(stderr, "INVALID %s\n", p.to_string().c_str());
     }
     out.push_back(entry);
   }
-  if (o.json) std::cout << nlohmann::json{{"files", out}, {"valid", all_ok}}.dump(2) << "\n";
+  // A file name or message that is not UTF-8 is printed with U+FFFD, not refused.
+  if (o.json)
+    std::cout << nlohmann::json{{"files", out}, {"valid", all_ok}}.dump(
+                     2, ' ', false, nlohmann::json::error_handler_t::replace)
+              << "\n";
   return all_ok ? kOk : kBadInput;
 }
 }  // namespace

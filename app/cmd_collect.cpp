@@ -4,7 +4,9 @@
 
 #include <chrono>
 #include <cstdio>
+#include <cstdlib>
 #include <ctime>
+#include <filesystem>
 #include <iostream>
 #include <memory>
 
@@ -29,6 +31,8 @@ struct CollectOptions {
   uint64_t seed = 1;
   bool json = false;
   bool no_sync = false;
+  bool resume = false;  // go on from an existing --out
+  bool force = false;   // overwrite an existing --out
   std::string tracker = "truth";
   RenderFlags render;
 };
@@ -49,13 +53,38 @@ int run_collect(const CollectOptions& o) {
   params.evaluate = o.evaluate;
   params.consecutive = o.consecutive;
   params.max_queries = o.max_queries;
+  if (o.resume && o.force) throw InputError("--resume and --force: give one of them");
   PushStrategy strategy;
-  strategy.meta = strategy_metadata(setup.scene, setup.object, params, o.seed);
-  strategy.meta["created"] = utc_now();
-  // Every sample reaches the disk as it is made; the final save rewrites it atomically.
-  StrategyWriter writer(o.out, strategy.meta, !o.no_sync);
-  KernelRegression regression({});
-  Rng rng(o.seed);
+  std::error_code ec;
+  const bool exists = std::filesystem::exists(o.out, ec);
+  if (exists && !o.resume && !o.force)
+    throw InputError("--out: " + o.out +
+                     " exists; give --resume to go on from its samples or --force to overwrite it");
+  uint64_t rng_seed = o.seed;
+  if (exists && o.resume) {
+    std::string warning;
+    strategy = load_strategy(o.out, &warning);
+    if (!warning.empty()) spdlog::warn("{}", warning);
+    const auto it = strategy.meta.find("object");
+    if (it != strategy.meta.end() && it->second != setup.object.name)
+      throw InputError("--resume: " + o.out + " holds a strategy for '" + it->second + "', not '" +
+                       setup.object.name + "'");
+    const int have = strategy.initial_count();
+    params.samples = std::max(0, o.samples - have);
+    // A resumed run draws its pushes from a stream of its own, fixed by the seed and the count.
+    rng_seed = o.seed + 0x9e3779b97f4a7c15ull * static_cast<uint64_t>(have);
+    spdlog::info("resume: {} has {} initial samples, {} to go (push seed {})", o.out, have,
+                 params.samples, rng_seed);
+  } else {
+    strategy.meta = strategy_metadata(setup.scene, setup.object, params, o.seed);
+    strategy.meta["created"] = utc_now();
+  }
+  // Every sample reaches the disk as it is made; the final save rewrites it atomically. The
+  // file is complete before the first new row, so a kill loses at most the row in flight.
+  save_strategy(strategy, o.out);
+  const std::unique_ptr<StrategyWriter> writer = StrategyWriter::append_to(o.out, !o.no_sync);
+  KernelRegression regression(strategy.samples);
+  Rng rng(rng_seed);
   const auto wall0 = std::chrono::steady_clock::now();
   auto last_print = wall0;
   const bool tty = ::isatty(2);
@@ -73,14 +102,22 @@ int run_collect(const CollectOptions& o) {
   const CollectResult res = collect_strategy(
       rig, regression, params, rng,
       [&](const PushSample& s) {
-        writer.append(s);
+        writer->append(s);
         strategy.samples.push_back(s);
       },
       [&](const CollectProgress& p) { progress(p, false); });
   progress(res.progress, true);
   const double wall =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+  const double before = strategy.meta.count("collection_time")
+                            ? std::atof(strategy.meta["collection_time"].c_str())
+                            : 0.0;
   add_collection_summary(strategy.meta, res);
+  // A resumed run's summary covers the whole file.
+  strategy.meta["collection_time"] = std::to_string(before + res.progress.sim_time);
+  strategy.meta["samples_initial"] = std::to_string(strategy.initial_count());
+  strategy.meta["samples_supplemental"] =
+      std::to_string(strategy.samples.size() - strategy.initial_count());
   save_strategy(strategy, o.out);
   rig.set_tick_observer(nullptr);
   recorder.finish();
@@ -88,13 +125,13 @@ int run_collect(const CollectOptions& o) {
   int last_ok = 0;
   const int last_n = std::min<int>(o.consecutive, res.query_success.size());
   for (int i = 0; i < last_n; ++i) last_ok += res.query_success[res.query_success.size() - 1 - i];
-  const bool ok = res.progress.initial == o.samples && (!o.evaluate || res.converged);
+  const bool ok = strategy.initial_count() >= o.samples && (!o.evaluate || res.converged);
   if (o.json) {
     std::cout << nlohmann::json{{"strategy", o.out},
                                 {"object", setup.object.name},
                                 {"seed", o.seed},
                                 {"samples", strategy.samples.size()},
-                                {"initial", res.progress.initial},
+                                {"initial", strategy.initial_count()},
                                 {"supplemental", res.progress.supplemental},
                                 {"queries", res.progress.queries},
                                 {"converged", res.converged},
@@ -108,9 +145,9 @@ int run_collect(const CollectOptions& o) {
               << "\n";
   } else {
     std::printf("wrote %s: %zu samples (%d initial, %d supplemental) for '%s', seed %llu\n",
-                o.out.c_str(), strategy.samples.size(), res.progress.initial,
-                res.progress.supplemental, setup.object.name.c_str(),
-                static_cast<unsigned long long>(o.seed));
+                o.out.c_str(), strategy.samples.size(), strategy.initial_count(),
+                static_cast<int>(strategy.samples.size()) - strategy.initial_count(),
+                setup.object.name.c_str(), static_cast<unsigned long long>(o.seed));
     std::printf("simulated collection time %.1f min (%d pushes, %d boundary resets), wall %.2f s\n",
                 res.progress.sim_time / 60.0, res.progress.pushes, res.boundary_resets, wall);
     if (o.evaluate)
@@ -138,10 +175,13 @@ void register_collect(CLI::App& app, Action& action) {
       ->capture_default_str();
   c->add_option("--max-queries", o->max_queries, "Give up evaluating after this many queries")
       ->capture_default_str();
-  c->add_option("--seed", o->seed, "Random seed")->capture_default_str();
+  add_seed_option(c, o->seed, "Random seed");
   c->add_option("--out", o->out,
                 "Strategy CSV to write (appended per sample, then saved atomically)")
       ->required();
+  c->add_flag("--resume", o->resume,
+              "Go on from the samples already in --out (a killed run): collect only those missing");
+  c->add_flag("--force", o->force, "Overwrite --out if it exists");
   c->add_flag("--no-sync", o->no_sync, "Do not fsync after each sample (faster in simulation)");
   c->add_option("--tracker", o->tracker,
                 "truth | camera (AprilTag on simulated ceiling-camera frames)")

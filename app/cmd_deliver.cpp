@@ -20,6 +20,7 @@ struct DeliverOptions {
   std::string object;
   std::string strategy;
   std::string goal;
+  bool goal_given = false;  // --goal "" is an error, not the default goal
   std::string method = "learned";
   std::string start;
   uint64_t seed = 1;
@@ -38,13 +39,14 @@ int run_deliver(const DeliverOptions& o) {
     throw InputError("--method: must be 'learned' or 'dipole', got '" + o.method + "'");
   if (o.k < 1 || o.k > 15) throw InputError("--k: must be in [1, 15]");
   if (!(o.kernel_width > 0.0)) throw InputError("--kw: must be positive (m)");
-  if (!(o.time_limit > 0.0)) throw InputError("--time-limit: must be positive (s)");
+  if (!(o.time_limit > 0.0 && o.time_limit <= 86400.0))
+    throw InputError("--time-limit: must be in (0, 86400] s");
   if (!(o.offset >= 0.0))
     throw InputError("--offset: must be >= 0 (m; 0 = the 90th percentile of the strategy's |s|)");
   check_tracker(o.tracker);
   Setup setup = load_setup(o.scene, o.object);
   const StartPose& start = setup.scene.start_named(o.start);
-  const Vec2 goal = o.goal.empty() ? setup.scene.goal : parse_vec2(o.goal, "--goal");
+  const Vec2 goal = o.goal_given ? parse_vec2(o.goal, "--goal") : setup.scene.goal;
   if (!setup.scene.on_table(goal)) throw InputError("--goal: lies outside the table");
   PushStrategy strategy;
   if (o.method == "learned") {
@@ -109,10 +111,11 @@ void register_deliver(CLI::App& app, Action& action) {
   c->add_option("--object", o->object, "Object asset name or path")->required();
   c->add_option("--strategy", o->strategy,
                 "Strategy CSV (from collect); required for --method learned");
-  c->add_option("--goal", o->goal, "Goal x,y in the table frame (m); default: the scene's goal");
+  c->add_option("--goal", o->goal, "Goal x,y in the table frame (m); default: the scene's goal")
+      ->each([o](const std::string&) { o->goal_given = true; });
   c->add_option("--method", o->method, "learned | dipole")->capture_default_str();
   c->add_option("--start", o->start, "Named start pose of the scene (e.g. A..F in fig10)");
-  c->add_option("--seed", o->seed, "Random seed")->capture_default_str();
+  add_seed_option(c, o->seed, "Random seed");
   c->add_option("--k", o->k, "Neighbours of the kernel regression")->capture_default_str();
   c->add_option("--kw", o->kernel_width, "Kernel width Kw (m)")->capture_default_str();
   c->add_option(

@@ -130,7 +130,7 @@ void register_demo(CLI::App& app, Action& action) {
   c->add_option("--out", o->out, "Output directory")->capture_default_str();
   c->add_option("--strategies", o->strategies, "Where the strategy is reused from or saved")
       ->capture_default_str();
-  c->add_option("--seed", o->seed, "Random seed")->capture_default_str();
+  add_seed_option(c, o->seed, "Random seed");
   c->add_option("--samples", o->samples, "Initial samples when the strategy must be collected")
       ->capture_default_str();
   c->add_option("--speed", o->render.speed, "Video time-lapse: simulated s per video s")

@@ -294,7 +294,7 @@ void common_options(CLI::App* c, ExperimentOptions& o) {
   c->add_option("--objects", o.objects, "Objects (asset names)")
       ->delimiter(',')
       ->capture_default_str();
-  c->add_option("--seed", o.seed, "Base seed; each trial derives its own")->capture_default_str();
+  add_seed_option(c, o.seed, "Base seed; each trial derives its own");
   c->add_option("--threads", o.threads, "Worker threads (0 = all cores)")->capture_default_str();
   c->add_option("--shard", o.shard, "Run only trials with index % n == i, as i/n")
       ->capture_default_str();

@@ -99,7 +99,7 @@ void register_push(CLI::App& app, Action& action) {
   c->add_option("--spin", o->spin_deg, "Spin before pushing (deg, counter-clockwise positive)")
       ->capture_default_str();
   c->add_option("--forward", o->forward, "Forward distance (m; negative = backward)")->required();
-  c->add_option("--seed", o->seed, "Random seed (noise)")->capture_default_str();
+  add_seed_option(c, o->seed, "Random seed (noise)");
   c->add_flag("--json", o->json, "Print one JSON object instead of text");
   c->callback([o, &action] { action = [o] { return run_push(*o); }; });
 }

@@ -184,7 +184,7 @@ void register_serve(CLI::App& app, Action& action) {
   c->add_flag("--no-token", o->no_token, "No access token (only with a loopback --bind)");
   c->add_option("--allow-host", o->allow_hosts, "A further Host name clients may use (repeatable)");
   c->add_option("--speed", o->speed, "Simulated seconds per wall second")->capture_default_str();
-  c->add_option("--seed", o->seed, "Random seed")->capture_default_str();
+  add_seed_option(c, o->seed, "Random seed");
   c->add_option("--width", o->width, "Streamed view width (px)")->capture_default_str();
   c->add_option("--height", o->height, "Streamed view height (px)")->capture_default_str();
   c->add_option("--fps", o->fps, "Frames per second of the view (0 = the scene camera's rate)")

@@ -4,6 +4,7 @@
 
 #include <cstdio>
 #include <exception>
+#include <string>
 
 #include "app/cli.h"
 #include "engine/core/error.h"
@@ -28,6 +29,11 @@ int main(int argc, char** argv) {
   app::register_demo(app, action);
   app::register_track(app, action);
   app::register_serve(app, action);
+  if (const std::string flag = app::empty_flag_value(argc, argv); !flag.empty()) {
+    std::fprintf(stderr, "pushbench: error: %s: empty value after '=' (give %s=VALUE)\n",
+                 flag.c_str(), flag.c_str());
+    return app::kBadInput;
+  }
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

@@ -44,7 +44,7 @@ namespace {
 /// then creep until the object moves.
 bool reset_robot(Rig& rig, const DeliveryParams& P, double epsilon) {
   const SettledPoses& s = rig.settle();
-  const double clear = rig.world().scene().robot.radius + P.object_radius + 0.01;
+  const double clear = rig.scene().robot.radius + P.object_radius + 0.01;
   const double gap = norm(s.X_WO.p - s.X_WR.p) - clear;
   if (gap > 0.02) {
     face(rig, s.X_WO.p);
@@ -70,7 +70,7 @@ bool reset_robot_obj_boundary(Rig& rig, const DeliveryParams& P, double inset) {
   for (int attempt = 0; attempt < 3; ++attempt) {
     Vec2 n;
     const SettledPoses s = rig.settle();
-    if (!outside_boundary(rig.world().scene(), s.X_WO.p, inset, &n)) return true;
+    if (!outside_boundary(rig.scene(), s.X_WO.p, inset, &n)) return true;
     // The push-point: on the bound-all circle, on the far side from the table (Fig. 3 c).
     const BoundAllCircle circle = bound_all(rig, s.X_WO.p, P);
     if (!walk_bound_all_circle(rig, circle, std::atan2(n.y, n.x))) continue;
@@ -79,14 +79,14 @@ bool reset_robot_obj_boundary(Rig& rig, const DeliveryParams& P, double inset) {
     if (!reset_robot(rig, P, P.epsilon)) continue;
     for (int k = 0; k < 30; ++k) {
       const SettledPoses& t = rig.settle();
-      if (!outside_boundary(rig.world().scene(), t.X_WO.p, inset + 0.03)) return true;
+      if (!outside_boundary(rig.scene(), t.X_WO.p, inset + 0.03)) return true;
       face(rig, t.X_WO.p);
       const Vec2 before = rig.settle().X_WO.p;
       move_forward(rig, kStep);
       if (norm(rig.settle().X_WO.p - before) < P.epsilon) break;  // lost contact: start over
     }
   }
-  return !outside_boundary(rig.world().scene(), rig.settle().X_WO.p, inset);
+  return !outside_boundary(rig.scene(), rig.settle().X_WO.p, inset);
 }
 
 CollectResult collect_strategy(Rig& rig, KernelRegression& reg, const CollectParams& P, Rng& rng,
@@ -95,7 +95,7 @@ CollectResult collect_strategy(Rig& rig, KernelRegression& reg, const CollectPar
   CollectResult res;
   CollectProgress& pg = res.progress;
   const double t0 = rig.time();
-  const SceneDef& scene = rig.world().scene();
+  const SceneDef& scene = rig.scene();
   const double inset = bound_all(rig, {}, P.delivery).radius;
   auto report = [&] {
     pg.sim_time = rig.time() - t0;

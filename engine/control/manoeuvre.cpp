@@ -12,7 +12,7 @@ constexpr double kRadialGain = 5.0;  // 1/m: heading correction per metre off th
 MoveResult move_to(Rig& rig, Vec2 target_W) {
   const Pose2 X = rig.settle().X_WR;
   const Vec2 d = target_W - X.p;
-  if (norm(d) < rig.world().scene().robot.position_tolerance) return {true, 0.0, 0.0, 0};
+  if (norm(d) < rig.scene().robot.position_tolerance) return {true, 0.0, 0.0, 0};
   face(rig, target_W);
   return move_forward(rig, dot(target_W - rig.settle().X_WR.p, unit(rig.settle().X_WR.theta)));
 }
@@ -34,7 +34,7 @@ bool walk_bound_all_circle(Rig& rig, const BoundAllCircle& c, double target_angl
   if (std::abs(arc) > 0.1 || (!o.separate_step_out && off0 > 0.01)) {
     // Drive along the circle without stopping: steer to the tangent, corrected toward the radius.
     // Well inside the circle (stepping out in the same motion), head straight out first.
-    const auto& robot = rig.world().scene().robot;
+    const auto& robot = rig.scene().robot;
     const double dir = arc > 0.0 ? 1.0 : -1.0;
     const double t0 = rig.time();
     const double timeout =

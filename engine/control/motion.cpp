@@ -50,7 +50,7 @@ MoveResult run_two_level(Rig& rig, double amount, double fast, double slow, doub
 MoveResult move_forward(Rig& rig, double distance, const MotionParams& params) {
   const Pose2 start = rig.settle().X_WR;
   const Vec2 h = unit(start.theta);
-  const auto& r = rig.world().scene().robot;
+  const auto& r = rig.scene().robot;
   auto measure = [&] { return distance - dot(rig.state().X_WR.p - start.p, h); };
   auto settled = [&] { return distance - dot(rig.settle().X_WR.p - start.p, h); };
   return run_two_level(rig, distance, r.max_speed, r.fine_speed, params.coarse_band,
@@ -58,7 +58,7 @@ MoveResult move_forward(Rig& rig, double distance, const MotionParams& params) {
 }
 
 MoveResult spin(Rig& rig, double angle, const MotionParams& params) {
-  const auto& r = rig.world().scene().robot;
+  const auto& r = rig.scene().robot;
   // Accumulate heading changes frame to frame so that spins beyond half a turn work.
   const double start = rig.settle().X_WR.theta;
   double turned = 0.0, last = start;

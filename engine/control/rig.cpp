@@ -42,7 +42,8 @@ Rig::Rig(std::unique_ptr<World> world, std::unique_ptr<Tracker> tracker)
 }
 
 void Rig::init() {
-  const SceneDef& s = world_->scene();
+  scene_ = world_->scene();
+  const SceneDef& s = scene_;
   substeps_ = s.substeps();
   period_ = substeps_ * s.time_step;
   latency_ticks_ = static_cast<int>(std::ceil(s.tracking.latency / period_ - 1e-9));
@@ -71,6 +72,10 @@ void Rig::step_and_track() {
 }
 
 void Rig::tick() {
+  if (world_->time() >= time_limit_ - 1e-9) {
+    world_->set_robot_command(0.0, 0.0);
+    throw TimeLimitReached();
+  }
   step_and_track();
   recent_.emplace_back(cmd_v_, cmd_w_);
   while (static_cast<int>(recent_.size()) > latency_ticks_) recent_.pop_front();
@@ -84,9 +89,10 @@ void Rig::tick() {
   ++deadman_stops_;
   world_->set_robot_command(0.0, 0.0);
   const double t0 = world_->time();
-  while (stale() && world_->time() - t0 < deadman_give_up_) step_and_track();
+  while (stale() && world_->time() - t0 < deadman_give_up_ && world_->time() < time_limit_ - 1e-9)
+    step_and_track();
   deadman_time_ += world_->time() - t0;
-  if (stale()) {
+  if (stale() && world_->time() - t0 >= deadman_give_up_) {
     tracking_lost_ = true;
     return;
   }

@@ -2,10 +2,13 @@
 // Everything above it (motion, collection, delivery) sees only tracked poses through it.
 #pragma once
 
+#include <algorithm>
 #include <cstdint>
 #include <deque>
 #include <functional>
+#include <limits>
 #include <memory>
+#include <stdexcept>
 
 #include "engine/core/hash.h"
 #include "engine/core/scene_view.h"
@@ -29,6 +32,12 @@ struct RigSeeds {
 /// Stream 0 is the trial's own; any other stream changes only the tracker's seed.
 RigSeeds split_rig_seed(uint64_t seed, int noise_stream);
 
+/// Thrown by Rig::tick() at the job's time limit, so that every loop below a job (manoeuvres,
+/// settling, pushes) ends there; the job catches it and reports a timeout.
+struct TimeLimitReached : std::runtime_error {
+  TimeLimitReached() : std::runtime_error("time limit reached") {}
+};
+
 class Rig {
  public:
   /// Builds a world from scene, object and start, with a TruthTracker; all noise from `seed`.
@@ -37,6 +46,10 @@ class Rig {
   /// Uses a world and a tracker built elsewhere (the camera tracker, tests).
   Rig(std::unique_ptr<World> world, std::unique_ptr<Tracker> tracker);
 
+  /// The scene definition the rig was built from: the table, the robot's parameters, the camera.
+  /// Jobs read the scene from here and poses from state()/settle(), never from the world.
+  const SceneDef& scene() const { return scene_; }
+  /// The simulated world, for what is not a job: views of the true scene, tests, the camera.
   World& world() { return *world_; }
   const World& world() const { return *world_; }
   Tracker& tracker() { return *tracker_; }
@@ -66,6 +79,10 @@ class Rig {
     deadman_after_ = after, deadman_give_up_ = give_up;
   }
   bool tracking_lost() const { return tracking_lost_; }
+  /// No tick starts at or after `at` (simulated s; infinity: no limit): tick() throws
+  /// TimeLimitReached instead. The deadman's wait stops there too.
+  void set_time_limit(double at) { time_limit_ = at; }
+  double time_limit() const { return time_limit_; }
   /// A new job starts afresh: a loss that ended an earlier one no longer counts.
   void clear_tracking_lost() { tracking_lost_ = false; }
   /// Times the deadman stopped the robot, and the simulated time spent stopped (s).
@@ -84,6 +101,7 @@ class Rig {
   void init();
   std::unique_ptr<World> world_;
   std::unique_ptr<Tracker> tracker_;
+  SceneDef scene_;
   TrackedState state_;
   double period_ = 1.0 / 30.0;
   int substeps_ = 8;
@@ -99,9 +117,25 @@ class Rig {
   double deadman_after_ = 0.1, deadman_give_up_ = 10.0;  // s; from the scene's tracking block
   double robot_seen_ = 0.0, object_seen_ = 0.0;          // last fresh poses (s)
   bool tracking_lost_ = false;
+  double time_limit_ = std::numeric_limits<double>::infinity();  // s, absolute
   long deadman_stops_ = 0;
   double deadman_time_ = 0.0;  // s
   std::function<void(const Rig&)> observer_;
+};
+
+/// Sets a rig's time limit for a scope (a job) and restores the one before when it ends.
+class TimeLimitScope {
+ public:
+  TimeLimitScope(Rig& rig, double at) : rig_(rig), before_(rig.time_limit()) {
+    rig.set_time_limit(std::min(at, before_));
+  }
+  ~TimeLimitScope() { rig_.set_time_limit(before_); }
+  TimeLimitScope(const TimeLimitScope&) = delete;
+  TimeLimitScope& operator=(const TimeLimitScope&) = delete;
+
+ private:
+  Rig& rig_;
+  double before_;
 };
 
 /// The scene as it is now (true poses, the job's notes); tracks are left for the caller.

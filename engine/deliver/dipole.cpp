@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <deque>
 
 namespace pushbench {
 
@@ -17,10 +18,16 @@ Vec2 dipole_direction(Vec2 robot, Vec2 object, Vec2 goal, double a) {
 DeliveryResult deliver_dipole(Rig& rig, Vec2 goal, const DipoleParams& P) {
   DeliveryResult res;
   TrackRecorder rec(P.record_track, goal);
-  const SceneDef& scene = rig.world().scene();
+  const SceneDef& scene = rig.scene();
   const auto& robot = scene.robot;
   const double t0 = rig.time();
-  bool backing = false, touching = false;
+  bool backing = false, pushing = false;
+  // Pushes are counted from what the camera sees: an episode of the tracked object moving (a
+  // resting object moves only when pushed), with hysteresis against the tracker's noise.
+  constexpr int kWindow = 5;            // frames over which the object's motion is measured
+  constexpr double kMovingOn = 0.003;   // m per window: starts an episode (~4 sigma of noise)
+  constexpr double kMovingOff = 0.001;  // m per window: ends it
+  std::deque<Vec2> recent;              // the object's last tracked positions (m)
   ViewNotes& N = rig.notes();
   N = ViewNotes{};
   N.job = "dipole";
@@ -28,45 +35,53 @@ DeliveryResult deliver_dipole(Rig& rig, Vec2 goal, const DipoleParams& P) {
   N.has_goal = true;
   N.goal = goal;
   N.success_radius = P.success_radius;
-  while (true) {
-    const TrackedState& s = rig.state();
-    rec.sample(rig, res);
-    res.final_error = norm(goal - s.X_WO.p);
-    res.time = rig.time() - t0;
-    auto end = judge(scene, goal, s.X_WO.p, s.X_WR.p, res.time, P.success_radius, P.time_limit);
-    if (end == Outcome::kSuccess) {
-      // Confirm on a settled pose: one noisy, late frame may flatter the approach.
-      const SettledPoses& st = rig.settle();
-      res.final_error = norm(goal - st.X_WO.p);
-      end = judge(scene, goal, st.X_WO.p, st.X_WR.p, res.time, P.success_radius, P.time_limit);
+  const TimeLimitScope limit(rig, t0 + P.time_limit);
+  try {
+    while (true) {
+      const TrackedState& s = rig.state();
+      rec.sample(rig, res);
+      res.final_error = norm(goal - s.X_WO.p);
+      res.time = rig.time() - t0;
+      auto end = judge(scene, goal, s.X_WO.p, s.X_WR.p, res.time, P.success_radius, P.time_limit);
+      if (end == Outcome::kSuccess) {
+        // Confirm on a settled pose: one noisy, late frame may flatter the approach.
+        const SettledPoses& st = rig.settle();
+        res.final_error = norm(goal - st.X_WO.p);
+        end = judge(scene, goal, st.X_WO.p, st.X_WR.p, res.time, P.success_radius, P.time_limit);
+      }
+      if (rig.tracking_lost()) end = Outcome::kTrackingLost;
+      if (end) {
+        res.outcome = *end;
+        break;
+      }
+      const Vec2 v = dipole_direction(s.X_WR.p, s.X_WO.p, goal, P.a);
+      // Count the circling manoeuvres: each time the field turns the robot back from the goal.
+      const bool back = dot(v, normalized(goal - s.X_WO.p)) < 0.0;
+      if (back && !backing) N.repositions = ++res.repositions;
+      backing = back;
+      recent.push_back(s.X_WO.p);
+      if (recent.size() > kWindow) recent.pop_front();
+      const double moved = norm(recent.back() - recent.front());
+      const bool now_pushing = pushing ? moved > kMovingOff : moved > kMovingOn;
+      if (now_pushing && !pushing) N.pushes = ++res.pushes;
+      pushing = now_pushing;
+      N.has_push = true;
+      N.push_from = s.X_WR.p;
+      N.push_to = s.X_WR.p + v * 0.05;
+      const double err = wrap_angle(std::atan2(v.y, v.x) - s.X_WR.theta);
+      if (std::abs(err) > P.turn_in_place) {
+        rig.command(0.0, std::copysign(robot.max_turn_rate, err));
+      } else {
+        const double slow =
+            std::clamp(res.final_error / P.slow_radius, robot.fine_speed / P.speed, 1.0);
+        rig.command(P.speed * slow,
+                    std::clamp(P.heading_gain * err, -robot.max_turn_rate, robot.max_turn_rate));
+      }
+      rig.tick();
     }
-    if (rig.tracking_lost()) end = Outcome::kTrackingLost;
-    if (end) {
-      res.outcome = *end;
-      break;
-    }
-    const Vec2 v = dipole_direction(s.X_WR.p, s.X_WO.p, goal, P.a);
-    // Count the circling manoeuvres: each time the field turns the robot back from the goal.
-    const bool back = dot(v, normalized(goal - s.X_WO.p)) < 0.0;
-    if (back && !backing) N.repositions = ++res.repositions;
-    backing = back;
-    // Pushes: contact episodes between the bumper and the object.
-    const bool touch = rig.world().robot_touches_object();
-    if (touch && !touching) N.pushes = ++res.pushes;
-    N.has_push = true;
-    N.push_from = s.X_WR.p;
-    N.push_to = s.X_WR.p + v * 0.05;
-    touching = touch;
-    const double err = wrap_angle(std::atan2(v.y, v.x) - s.X_WR.theta);
-    if (std::abs(err) > P.turn_in_place) {
-      rig.command(0.0, std::copysign(robot.max_turn_rate, err));
-    } else {
-      const double slow =
-          std::clamp(res.final_error / P.slow_radius, robot.fine_speed / P.speed, 1.0);
-      rig.command(P.speed * slow,
-                  std::clamp(P.heading_gain * err, -robot.max_turn_rate, robot.max_turn_rate));
-    }
-    rig.tick();
+  } catch (const TimeLimitReached&) {
+    res.outcome = Outcome::kTimeout;
+    res.final_error = norm(goal - rig.state().X_WO.p);
   }
   rig.command(0.0, 0.0);
   res.time = rig.time() - t0;

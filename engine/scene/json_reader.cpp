@@ -1,6 +1,7 @@
 #include "engine/scene/json_reader.h"
 
 #include <cmath>
+#include <cstdio>
 #include <limits>
 
 namespace pushbench::detail {
@@ -13,7 +14,7 @@ bool JsonReader::is_object() {
   return false;
 }
 
-void JsonReader::allow_only(std::initializer_list<const char*> allowed) {
+void JsonReader::allow_only(const std::vector<const char*>& allowed) {
   if (!j_.is_object()) return;
   for (const auto& [key, value] : j_.items()) {
     bool known = false;
@@ -203,6 +204,17 @@ nlohmann::json JsonReader::parse(const std::string& text, const std::string& fil
                             " (larger than a double can hold)"});
     return nullptr;
   }
+}
+
+std::string range_text(double lo, double hi, bool lo_open, const char* unit, double got) {
+  auto num = [](double v) {
+    char b[32];
+    std::snprintf(b, sizeof b, "%.6g", v);
+    return std::string(b);
+  };
+  std::string s = "must be in " + std::string(lo_open ? "(" : "[") + num(lo) + ", " + num(hi) + "]";
+  if (unit && *unit) s += std::string(" ") + unit;
+  return s + ", got " + num(got);
 }
 
 }  // namespace pushbench::detail

@@ -1,5 +1,6 @@
 #include "engine/scene/object_def.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include "engine/scene/assets.h"
@@ -15,9 +16,31 @@ double ObjectDef::density_factor(Vec2 q_B) const {
 }
 
 namespace {
+using detail::IntField;
+using detail::NumberField;
+// Each field once: JSON key, member, and the range the simulation can run (Box2D works in
+// floats; a mass of 1e300 or a density ratio of 1e40 aborts inside it).
+const std::vector<NumberField<ObjectDef>> kObject = {
+    {"mass", &ObjectDef::mass, 0.01, 20.0, false, "kg", true},
+    {"ground_friction", &ObjectDef::ground_friction, 0.0, 2.0, false, ""},
+    {"contact_friction", &ObjectDef::contact_friction, 0.0, 2.0, false, ""},
+};
+const std::vector<NumberField<MassRegion>> kRegion = {
+    {"radius", &MassRegion::radius, 0.0, 1.0, true, "m", true},
+    {"factor", &MassRegion::factor, 0.01, 100.0, false, "", true},
+};
+const std::vector<NumberField<MarkerDef>> kMarker = {
+    {"angle", &MarkerDef::angle, -6.3, 6.3, false, "rad"},
+    {"size", &MarkerDef::size, 0.0, 0.5, true, "m"},
+};
+const std::vector<IntField<MarkerDef>> kMarkerInts = {{"id", &MarkerDef::id, 0, 32767, true}};
 // Box2D welds polygon vertices closer than a quarter millimetre at our scale; keep a margin.
-constexpr double kMinEdge = 0.002;  // m
-constexpr double kMaxExtent = 1.0;  // m; the paper's objects are 10-35 cm
+constexpr double kMinEdge = 0.002;                     // m
+constexpr double kMinExtent = 0.02, kMaxExtent = 1.0;  // m; the paper's objects are 10-35 cm
+constexpr double kMinArea = 1e-4;                      // m^2 (1 cm^2)
+constexpr size_t kMaxVertices = 200, kMaxRegions = 16;
+// Overlapping regions multiply: the densest and the lightest part stay within these of the base.
+constexpr double kMaxDensityProduct = 1000.0;
 }  // namespace
 
 std::vector<Problem> validate(const ObjectDef& d, const std::string& file) {
@@ -26,8 +49,9 @@ std::vector<Problem> validate(const ObjectDef& d, const std::string& file) {
     ps.push_back({file, field, why});
   };
   if (d.name.empty()) bad("name", "must not be empty");
-  if (d.outline.size() < 3) {
-    bad("outline", "needs at least 3 vertices, has " + std::to_string(d.outline.size()));
+  if (d.outline.size() < 3 || d.outline.size() > kMaxVertices) {
+    bad("outline", "needs 3 to " + std::to_string(kMaxVertices) + " vertices, has " +
+                       std::to_string(d.outline.size()));
   } else {
     bool edges_ok = true;
     for (size_t i = 0; i < d.outline.size(); ++i) {
@@ -49,31 +73,36 @@ std::vector<Problem> validate(const ObjectDef& d, const std::string& file) {
         double extent = 0.0;
         for (Vec2 a : d.outline)
           for (Vec2 b : d.outline) extent = std::max(extent, norm(a - b));
-        if (extent > kMaxExtent)
-          bad("outline", "object is " + std::to_string(extent) + " m across; at most 1 m allowed");
+        if (extent > kMaxExtent || extent < kMinExtent)
+          bad("outline", "object is " + std::to_string(extent) + " m across; " +
+                             detail::range_text(kMinExtent, kMaxExtent, false, "m", extent));
+        else if (signed_area(d.outline) < kMinArea)
+          bad("outline", "area is " + std::to_string(signed_area(d.outline) * 1e4) +
+                             " cm^2; at least 1 cm^2 needed");
       }
     }
   }
-  if (!(d.mass > 0.0)) bad("mass", "must be positive (kg), got " + std::to_string(d.mass));
-  if (!(d.ground_friction >= 0.0 && d.ground_friction <= 2.0))
-    bad("ground_friction", "must be in [0, 2]");
-  if (!(d.contact_friction >= 0.0 && d.contact_friction <= 2.0))
-    bad("contact_friction", "must be in [0, 2]");
-  const bool outline_ok = ps.empty() || std::none_of(ps.begin(), ps.end(), [](const Problem& p) {
-                            return p.field.rfind("outline", 0) == 0;
-                          });
-  for (size_t i = 0; i < d.mass_distribution.size(); ++i) {
+  detail::check_fields(d, kObject, {}, file, "", ps);
+  const bool outline_ok = std::none_of(
+      ps.begin(), ps.end(), [](const Problem& p) { return p.field.rfind("outline", 0) == 0; });
+  if (d.mass_distribution.size() > kMaxRegions)
+    bad("mass_distribution", "at most " + std::to_string(kMaxRegions) + " regions, has " +
+                                 std::to_string(d.mass_distribution.size()));
+  double heavy = 1.0, light = 1.0;  // products of the factors above and below 1
+  for (size_t i = 0; i < d.mass_distribution.size() && i < kMaxRegions; ++i) {
     const auto& r = d.mass_distribution[i];
     const std::string f = "mass_distribution[" + std::to_string(i) + "]";
-    if (!(r.radius > 0.0)) bad(f + ".radius", "must be positive (m)");
-    if (!(r.factor > 0.0)) bad(f + ".factor", "must be positive");
-    if (outline_ok && d.outline.size() >= 3 && !contains(d.outline, r.at))
-      bad(f + ".at", "centre lies outside the outline");
+    detail::check_fields(r, kRegion, {}, file, f + ".", ps);
+    if (r.factor > 1.0) heavy *= r.factor;
+    if (r.factor > 0.0 && r.factor < 1.0) light *= r.factor;
+    if (outline_ok && !contains(d.outline, r.at)) bad(f + ".at", "centre lies outside the outline");
   }
-  if (d.marker.id < 0) bad("marker.id", "must be a non-negative integer");
-  if (!(d.marker.size > 0.0)) {
-    bad("marker.size", "must be positive (m)");
-  } else if (outline_ok && d.outline.size() >= 3) {
+  if (heavy > kMaxDensityProduct || light < 1.0 / kMaxDensityProduct)
+    bad("mass_distribution",
+        "overlapping regions multiply: the factors above 1 must multiply to at most 1000 and "
+        "those below 1 to at least 0.001");
+  detail::check_fields(d.marker, kMarker, kMarkerInts, file, "marker.", ps);
+  if (outline_ok && d.marker.size > 0.0) {
     const Pose2 X = d.X_BO();
     const double h = 0.5 * d.marker.size;
     for (Vec2 c : {Vec2{-h, -h}, Vec2{h, -h}, Vec2{h, h}, Vec2{-h, h}}) {
@@ -92,27 +121,22 @@ ObjectDef parse_object(const std::string& text, const std::string& file) {
   if (!ps.empty()) throw InputError(ps);
   detail::JsonReader r(j, file, ps);
   if (!r.is_object()) throw InputError(ps);
-  r.allow_only({"name", "outline", "mass", "mass_distribution", "ground_friction",
-                "contact_friction", "marker", "description"});
   ObjectDef d;
+  detail::read_fields(r, d, kObject, {},
+                      {"name", "outline", "mass_distribution", "marker", "description"});
   d.name = r.string("name", "", true);
   d.outline = r.polygon("outline", true);
-  d.mass = r.number("mass", d.mass, true);
   for (auto& m : r.array("mass_distribution")) {
     if (!m.is_object()) continue;
-    m.allow_only({"at", "radius", "factor"});
-    d.mass_distribution.push_back(
-        {m.vec2("at", {}, true), m.number("radius", 0.0, true), m.number("factor", 1.0, true)});
+    MassRegion reg;
+    detail::read_fields(m, reg, kRegion, {}, {"at"});
+    reg.at = m.vec2("at", {}, true);
+    d.mass_distribution.push_back(reg);
   }
-  d.ground_friction = r.number("ground_friction", d.ground_friction);
-  d.contact_friction = r.number("contact_friction", d.contact_friction);
   if (!r.has("marker")) r.problem("marker", "missing required field");
   auto mk = r.child("marker");
-  mk.allow_only({"id", "at", "angle", "size"});
-  d.marker.id = mk.integer("id", d.marker.id, true);
+  detail::read_fields(mk, d.marker, kMarker, kMarkerInts, {"at"});
   d.marker.at = mk.vec2("at", {}, true);
-  d.marker.angle = mk.number("angle", 0.0);
-  d.marker.size = mk.number("size", d.marker.size);
   if (!ps.empty()) throw InputError(ps);  // type errors first: validation would mislead
   ps = validate(d, file);
   if (!ps.empty()) throw InputError(ps);

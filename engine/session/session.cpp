@@ -20,12 +20,6 @@ constexpr size_t kMaxEvents = 500;
 constexpr size_t kMaxResults = 20;
 constexpr size_t kMaxTrack = 20000;  // points per track kept for the view
 
-int count_initial(const PushStrategy& st) {
-  int n = 0;
-  for (const auto& s : st.samples) n += s.source == SampleSource::kInitial;
-  return n;
-}
-
 void push_capped(std::vector<Vec2>& track, Vec2 p) {
   if (track.size() >= kMaxTrack) track.erase(track.begin(), track.begin() + kMaxTrack / 2);
   track.push_back(p);
@@ -536,7 +530,7 @@ JobResult Session::job_collect(const Command& c) {
   res.job = job_id_;
   res.kind = "collect";
   CollectParams cp = collect_params_for(setup_.object);
-  const int have = count_initial(strategy_);
+  const int have = strategy_.initial_count();
   cp.samples = std::max(0, c.samples - have);
   cp.evaluate = c.evaluate;
   const uint64_t seed = opt_.seed + static_cast<uint64_t>(job_id_);
@@ -590,7 +584,7 @@ JobResult Session::job_collect(const Command& c) {
     // Finish the file with what was collected, and say how much that was.
     CollectResult part;
     part.progress.sim_time = rig_->time() - job_t0_;
-    part.progress.initial = count_initial(strategy_);
+    part.progress.initial = strategy_.initial_count();
     part.progress.supplemental = static_cast<int>(strategy_.samples.size()) - part.progress.initial;
     add_collection_summary(strategy_.meta, part);
     strategy_.meta["stopped"] = "true";
@@ -711,7 +705,7 @@ void Session::publish(bool force) {
   s.tracking.rejections = rig_->tracker().rejections();
   s.strategy_path = strategy_path_;
   s.samples = static_cast<int>(strategy_.samples.size());
-  s.initial = count_initial(strategy_);
+  s.initial = strategy_.initial_count();
   s.supplemental = s.samples - s.initial;
   s.collect_target = collect_target_;
   s.queries = queries_;

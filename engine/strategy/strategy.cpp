@@ -9,6 +9,7 @@
 
 #include "engine/core/atomic_file.h"
 #include "engine/core/error.h"
+#include "engine/core/limits.h"
 
 namespace pushbench {
 
@@ -141,6 +142,19 @@ PushStrategy parse_strategy(const std::string& text, const std::string& path,
       s.r = {v[2], v[3]};
       s.s = {v[4], v[5]};
       s.dtheta = v[6];
+      // A row no push on a table could have made would send the robot kilometres away.
+      const char* what[] = {"stance (px, py)", "robot motion (rx, ry)", "object motion (sx, sy)"};
+      const Vec2 vecs[] = {s.p, s.r, s.s};
+      for (int k = 0; k < 3; ++k)
+        if (norm(vecs[k]) > kMaxTableDiagonal)
+          fail(path, line_no, 1,
+               std::string(what[k]) + " is " + std::to_string(norm(vecs[k])) +
+                   " m long; no push on a table of at most 10 m a side makes more than " +
+                   std::to_string(kMaxTableDiagonal) + " m");
+      if (std::abs(s.dtheta) > kPi + 1e-9)
+        fail(path, line_no, 1,
+             "dtheta is " + std::to_string(s.dtheta) +
+                 " rad; a rotation is recorded within [-pi, pi]");
       st.samples.push_back(s);
     } catch (const InputError&) {
       if (complete) throw;

@@ -18,6 +18,12 @@ struct PushStrategy {
   std::map<std::string, std::string>
       meta;  // object, robot_radius, seed, created, collection_time...
   std::vector<PushSample> samples;
+  /// Samples of the random initial collection (the rest are supplemental).
+  int initial_count() const {
+    int n = 0;
+    for (const auto& s : samples) n += s.source == SampleSource::kInitial;
+    return n;
+  }
 };
 
 /// Loads a strategy; throws InputError "FILE:LINE:COLUMN: reason" for the first bad row.

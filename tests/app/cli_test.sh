@@ -32,7 +32,7 @@ expect 0 'ok +.*L-shape' "$PB" check "$ASSETS"/objects/*.json "$ASSETS"/scenes/*
 expect 2 'self-intersecting' "$PB" check "$DATA/broken/self_intersecting.json"
 expect 2 'clockwise' "$PB" check "$DATA/broken/clockwise.json"
 expect 2 'marker: marker off the object' "$PB" check "$DATA/broken/marker_off.json"
-expect 2 'mass: must be positive' "$PB" check "$DATA/broken/negative_mass.json"
+expect 2 'mass: must be in \[0.01, 20\] kg, got -0.2' "$PB" check "$DATA/broken/negative_mass.json"
 expect 2 'colour: unknown key' "$PB" check "$DATA/broken/unknown_key.json"
 expect 2 'invalid JSON at line 3' "$PB" check "$DATA/broken/truncated.json"
 expect 2 'cannot open' "$PB" check "$tmp/missing.json"
@@ -236,7 +236,7 @@ expect 2 'goal.marker_id: must differ from robot.marker_id' "$PB" deliver --scen
 sed 's/"latency": 0.030}/"latency": 0.030, "give_up_after": -1}/' "$ASSETS/scenes/fig10.json" > "$tmp/giveup.json"
 expect 2 'giveup.json: tracking.give_up_after: must be in \(0, 3600\] s' "$PB" deliver --scene "$tmp/giveup.json" --object disk --method dipole --tracker camera
 sed 's/"latency": 0.030}/"latency": 0.030, "noise_stream": -2}/' "$ASSETS/scenes/fig10.json" > "$tmp/stream.json"
-expect 2 'stream.json: tracking.noise_stream: must be a non-negative integer' "$PB" experiment table --scene "$tmp/stream.json" --methods dipole --out "$tmp/never"
+expect 2 'stream.json: tracking.noise_stream: must be an integer in \[0, 1000000000\], got -2' "$PB" experiment table --scene "$tmp/stream.json" --methods dipole --out "$tmp/never"
 sed 's/"id": 1,/"id": 0,/' "$ASSETS/objects/disk.json" > "$tmp/disk0.json"
 expect 2 'marker IDs must all differ' "$PB" deliver --scene fig10 --object "$tmp/disk0.json" --method dipole --tracker camera
 
@@ -260,6 +260,56 @@ expect 2 '--forward: must be within' timeout 20 "$PB" push --object disk --forwa
 for args in "push --object disk --spin nan --forward 0.1" "deliver --object disk --strategy /dev/zero"; do
   one_line_error timeout 20 "$PB" $args
 done
+
+# What Box2D cannot run is refused by check and by the commands that simulate, with its range.
+sed 's/"mass": [0-9.e-]*/"mass": 1e300/' "$ASSETS/objects/disk.json" > "$tmp/heavy.json"
+expect 2 'heavy.json: mass: must be in \[0.01, 20\] kg, got 1e\+300' "$PB" check "$tmp/heavy.json"
+expect 2 'heavy.json: mass: must be in' timeout 60 "$PB" push --object "$tmp/heavy.json" --forward 0.1
+sed 's/"time_step": [0-9.e-]*/"time_step": 3.3333e-7/' "$ASSETS/scenes/default.json" > "$tmp/step.json"
+grep -q 3.3333e-7 "$tmp/step.json" || sed 's/^{/{"physics": {"time_step": 3.3333e-7},/' "$ASSETS/scenes/default.json" > "$tmp/step.json"
+expect 2 'step.json: physics.time_step: must be in \[0.0001, 0.02\] s' timeout 60 "$PB" deliver --scene "$tmp/step.json" --object disk --method dipole
+sed 's/"max_speed": [0-9.e-]*/"max_speed": 1e-9/' "$ASSETS/scenes/default.json" > "$tmp/slow.json"
+grep -q 1e-9 "$tmp/slow.json" || sed 's/"robot": {/"robot": {"max_speed": 1e-9, /' "$ASSETS/scenes/default.json" > "$tmp/slow.json"
+expect 2 'slow.json: robot.max_speed: must be in \[0.001, 2\] m/s, got 1e-09' timeout 60 "$PB" deliver --scene "$tmp/slow.json" --object disk --method dipole
+sed 's/"resolution": \[[0-9, ]*\]/"resolution": [1, 1]/' "$ASSETS/scenes/fig10.json" > "$tmp/tiny_cam.json"
+expect 2 'tiny_cam.json: camera.resolution: each side must be in \[32, 4096\] px, got 1x1' "$PB" check "$tmp/tiny_cam.json"
+sed 's/"resolution": \[[0-9, ]*\]/"resolution": [40000, 30000]/' "$ASSETS/scenes/fig10.json" > "$tmp/huge_cam.json"
+expect 2 'got 40000x30000' timeout 60 "$PB" deliver --scene "$tmp/huge_cam.json" --object disk --method dipole --tracker camera
+
+# A strategy row no push on a table could make is refused by line; the time limit holds.
+{ echo "# pushbench strategy v1"; echo "px,py,rx,ry,sx,sy,dtheta,source"
+  echo "-0.15,0.01,0.05,0,0.03,0.001,0.02,initial"; echo "-1500,100,500,0,300,10,0.02,initial"; } > "$tmp/far.csv"
+expect 2 'far.csv:4:1: stance \(px, py\) is 1503' timeout 60 "$PB" deliver --object disk --strategy "$tmp/far.csv"
+{ echo "# pushbench strategy v1"; echo "px,py,rx,ry,sx,sy,dtheta,source"
+  for a in 0 1 2 3 4 5 6 7; do echo "$(awk -v a=$a 'BEGIN{t=a*0.785398; printf "%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,0,initial", 10*cos(t), 10*sin(t), -0.05*cos(t), -0.05*sin(t), -0.03*cos(t), -0.03*sin(t)}')"; done; } > "$tmp/ten_m.csv"
+expect 1 'timeout' timeout 120 "$PB" deliver --object box --strategy "$tmp/ten_m.csv" --time-limit 10
+expect 1 '"time": (9\.|10\.0)' timeout 120 "$PB" deliver --object box --strategy "$tmp/ten_m.csv" --time-limit 10 --json
+expect 2 '--time-limit: must be in \(0, 86400\] s' "$PB" deliver --object disk --method dipole --time-limit inf
+
+# Seeds are whole numbers in [0, 2^64-1]; empty values are named.
+expect 2 '--seed: must be a whole number in \[0, 18446744073709551615\], got .18446744073709551616.' "$PB" deliver --object disk --method dipole --seed 18446744073709551616
+expect 2 '--seed: must be a whole number' "$PB" collect --object disk --samples 3 --out "$tmp/seed.csv" --seed -1
+expect 2 '--seed: must be a whole number' "$PB" push --object disk --seed 1e3
+expect 0 '' "$PB" push --object disk --forward 0.01 --seed 18446744073709551615
+expect 2 '--goal: empty value after .=. \(give --goal=VALUE\)' "$PB" deliver --object disk --method dipole --goal=
+expect 2 "--goal: expected two numbers 'x,y' in metres, got ''" "$PB" deliver --object disk --method dipole --goal ""
+
+# check: problems on stderr, the files that passed on stdout; --json survives names not UTF-8.
+"$PB" check "$DATA/broken/clockwise.json" "$ASSETS/objects/box.json" >"$tmp/check.out" 2>"$tmp/check.err"
+if grep -q INVALID "$tmp/check.out" || ! grep -q 'INVALID.*clockwise' "$tmp/check.err" || ! grep -q '^ok .*box' "$tmp/check.out"; then
+  echo "FAIL: check must print problems on stderr and ok lines on stdout"; fails=$((fails + 1))
+else passes=$((passes + 1)); fi
+bad_name=$(printf '%s/bad\xff.json' "$tmp"); cp "$DATA/broken/clockwise.json" "$bad_name"
+expect 2 '"valid": false' "$PB" check --json "$bad_name"
+
+# collect onto an existing --out: refused without --resume or --force; --resume goes on.
+expect 2 'x3.csv exists; give --resume to go on from its samples or --force to overwrite it' sh -c "cp '$tmp/cam3.csv' '$tmp/x3.csv' && '$PB' collect --object disk --samples 5 --no-sync --out '$tmp/x3.csv'"
+expect 0 'wrote .*x3.csv: 5 samples \(5 initial' "$PB" collect --object disk --samples 5 --no-sync --out "$tmp/x3.csv" --resume
+grep -c ',initial$' "$tmp/x3.csv" | grep -qx 5 && passes=$((passes + 1)) || { echo "FAIL: --resume must keep 3 and add 2 rows"; fails=$((fails + 1)); }
+head -n -2 "$tmp/x3.csv" > "$tmp/cut.csv"; printf -- '-0.1,0.0' >> "$tmp/cut.csv"  # killed mid-row
+expect 0 'incomplete last row ignored' "$PB" collect --object disk --samples 5 --no-sync --out "$tmp/cut.csv" --resume
+expect 0 'wrote .*x3.csv: 2 samples' "$PB" collect --object disk --samples 2 --no-sync --out "$tmp/x3.csv" --force
+expect 2 "holds a strategy for 'disk', not 'box'" "$PB" collect --object box --samples 5 --no-sync --out "$tmp/x3.csv" --resume
 
 echo "$passes passed, $fails failed"
 [ "$fails" -eq 0 ]

@@ -62,6 +62,48 @@ TEST(Delivery, DipoleDeliversTheDisk) {
   EXPECT_GE(ok, 4);
 }
 
+// A strategy whose stances are far but possible (10 m away) sends the robot off on a long
+// manoeuvre; the time limit still ends the delivery at the limit, not after the manoeuvre.
+TEST(Delivery, TheTimeLimitHoldsInsideManoeuvres) {
+  const SceneDef scene = test::scene();
+  const ObjectDef o = test::object("box");
+  std::vector<PushSample> far;
+  for (int i = 0; i < 20; ++i) {
+    const double a = 2.0 * kPi * i / 20.0;
+    far.push_back({unit(a) * 10.0, unit(a + kPi) * 0.05, unit(a + kPi) * 0.03, 0.0});
+  }
+  for (double limit : {3.0, 10.0}) {
+    Rig rig(scene, o, scene.start, 7);
+    KernelRegression reg(far);
+    DeliveryParams P;
+    P.time_limit = limit;
+    const double t0 = rig.time();
+    const DeliveryResult r = deliver_learned(rig, reg, {0.45, 0.25}, P);
+    EXPECT_EQ(r.outcome, Outcome::kTimeout) << outcome_name(r.outcome);
+    EXPECT_LE(rig.time() - t0, limit + rig.period() + 1e-9);
+    EXPECT_LE(r.time, limit + rig.period() + 1e-9);
+    EXPECT_TRUE(std::isinf(rig.time_limit())) << "the job's limit ends with the job";
+  }
+  Rig rig(scene, o, scene.start, 8);
+  DipoleParams D;
+  D.time_limit = 2.0;
+  const double t0 = rig.time();
+  EXPECT_EQ(deliver_dipole(rig, {0.45, 0.25}, D).outcome, Outcome::kTimeout);
+  EXPECT_LE(rig.time() - t0, 2.0 + rig.period() + 1e-9);
+}
+
+TEST(Delivery, DipoleCountsPushesFromWhatTheCameraSees) {
+  const SceneDef scene = test::scene();
+  const ObjectDef o = test::object("disk");
+  Rig rig(scene, o, scene.start, 201);
+  const DeliveryResult r = deliver_dipole(rig, kGoals[0], DipoleParams{});
+  ASSERT_TRUE(r.success());
+  // At least one push, and far fewer episodes than frames of object motion: noise alone does
+  // not start one.
+  EXPECT_GE(r.pushes, 1);
+  EXPECT_LE(r.pushes, 40);
+}
+
 TEST(Delivery, DipoleFieldPointsWhereTheDesignSays) {
   const Vec2 object{0, 0}, goal{1, 0};
   const Vec2 behind = dipole_direction({-0.2, 0.0}, object, goal, 2.0);

@@ -77,7 +77,7 @@ TEST(Validation, EachBrokenFileGetsItsOwnMessage) {
       {"broken/self_intersecting.json", "outline", "self-intersecting"},
       {"broken/clockwise.json", "outline", "clockwise"},
       {"broken/marker_off.json", "marker", "marker off the object"},
-      {"broken/negative_mass.json", "mass", "must be positive"},
+      {"broken/negative_mass.json", "mass", "must be in [0.01, 20] kg, got -0.2"},
       {"broken/unknown_key.json", "colour", "unknown key"},
       {"broken/truncated.json", "", "invalid JSON at line 3"},
       {"broken/wrong_type.json", "mass", "expected a number, found string"},
@@ -96,7 +96,7 @@ TEST(Validation, EachBrokenFileGetsItsOwnMessage) {
 
 TEST(Validation, SceneProblemsAreAllReported) {
   const std::string msg = problems_of("broken/scene_bad_step.json", true);
-  EXPECT_NE(msg.find("table.size[1]: must be positive"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("table.size[1]: must be in [0.2, 10] m, got -1.3"), std::string::npos) << msg;
   EXPECT_NE(msg.find("physics.time_step: camera period"), std::string::npos) << msg;
 }
 
@@ -114,11 +114,12 @@ TEST(Validation, DeadmanTimesAreReadAndChecked) {
   EXPECT_EQ(parse_scene(base + R"({"noise_stream": 4}})", "d.json").tracking.noise_stream, 4);
   const std::pair<const char*, const char*> bad[] = {
       {R"({"deadman_after": 0.01})",
-       "tracking.deadman_after: must be in [1/fps, 10] s"},  // under a frame
-      {R"({"deadman_after": 20})", "tracking.deadman_after: must be in [1/fps, 10] s"},
+       "tracking.deadman_after: must be at least one camera period (1/fps)"},  // under a frame
+      {R"({"deadman_after": 20})", "tracking.deadman_after: must be in (0, 10] s, got 20"},
       {R"({"give_up_after": 0})", "tracking.give_up_after: must be in (0, 3600] s"},
       {R"({"give_up_after": "soon"})", "give_up_after: expected a number"},
-      {R"({"noise_stream": -1})", "tracking.noise_stream: must be a non-negative integer"},
+      {R"({"noise_stream": -1})",
+       "tracking.noise_stream: must be an integer in [0, 1000000000], got -1"},
       {R"({"noise_stream": 1.5})", "tracking.noise_stream: expected an integer"},
       {R"({"noise_stream": 10000000000})", "tracking.noise_stream: integer out of range"},
   };
@@ -129,6 +130,82 @@ TEST(Validation, DeadmanTimesAreReadAndChecked) {
     } catch (const InputError& e) {
       EXPECT_NE(std::string(e.what()).find(message), std::string::npos) << e.what();
       EXPECT_NE(std::string(e.what()).find("d.json"), std::string::npos) << e.what();
+    }
+  }
+}
+
+// What Box2D or the job loop cannot run is refused by the reader, with the physical range.
+TEST(Validation, ObjectsTheSimulationCannotRunAreRefusedWithTheirRange) {
+  const std::string outline =
+      R"("outline": [[-0.1, -0.05], [0.1, -0.05], [0.1, 0.05], [-0.1, 0.05]])";
+  auto object = [&](const std::string& extra, const std::string& shape = "") {
+    return "{\"name\": \"x\", " + (shape.empty() ? outline : shape) +
+           ", \"marker\": {\"id\": 1, \"at\": [0, 0]}, " + extra + "}";
+  };
+  std::string thousand = "\"mass\": 0.3, \"mass_distribution\": [";
+  for (int i = 0; i < 1000; ++i)
+    thousand += std::string(i ? "," : "") + R"({"at": [0, 0], "radius": 0.02, "factor": 2})";
+  thousand += "]";
+  std::string stacked = "\"mass\": 0.3, \"mass_distribution\": [";
+  for (int i = 0; i < 12; ++i)
+    stacked += std::string(i ? "," : "") + R"({"at": [0, 0], "radius": 0.02, "factor": 5})";
+  stacked += "]";
+  const std::pair<std::string, const char*> bad[] = {
+      {object("\"mass\": 1e300"), "mass: must be in [0.01, 20] kg, got 1e+300"},
+      {object("\"mass\": 1e-9"), "mass: must be in [0.01, 20] kg, got 1e-09"},
+      {object(
+           R"("mass": 0.3, "mass_distribution": [{"at": [0, 0], "radius": 0.02, "factor": 1e-30}])"),
+       "mass_distribution[0].factor: must be in [0.01, 100], got 1e-30"},
+      {object(R"("mass": 0.3, "mass_distribution": [{"at": [0, 0], "radius": 1e6, "factor": 2}])"),
+       "mass_distribution[0].radius: must be in (0, 1] m, got 1e+06"},
+      {object(thousand), "mass_distribution: at most 16 regions, has 1000"},
+      {object(stacked), "mass_distribution: overlapping regions multiply"},
+      {object("\"mass\": 0.3, \"ground_friction\": 50"),
+       "ground_friction: must be in [0, 2], got 50"},
+      {object("\"mass\": 0.3",
+              R"("outline": [[-0.005, -0.005], [0.005, -0.005], [0.005, 0.005], [-0.005, 0.005]])"),
+       "outline: object is 0.014142 m across; must be in [0.02, 1] m"},
+      {object(
+           "\"mass\": 0.3",
+           R"("outline": [[-0.0125, -0.001], [0.0125, -0.001], [0.0125, 0.001], [-0.0125, 0.001]])"),
+       "outline: area is 0.500000 cm^2; at least 1 cm^2 needed"},
+      {object("\"mass\": 0.3, \"marker\": {\"id\": 1, \"at\": [0, 0], \"size\": 1e9}"),
+       "marker.size: must be in (0, 0.5] m, got 1e+09"},  // of duplicate keys, the last counts
+  };
+  for (const auto& [text, message] : bad) {
+    try {
+      parse_object(text, "o.json");
+      ADD_FAILURE() << text.substr(0, 200) << " was accepted";
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find(message), std::string::npos) << e.what();
+      EXPECT_NE(std::string(e.what()).find("o.json"), std::string::npos) << e.what();
+    }
+  }
+}
+
+TEST(Validation, ScenesTheSimulationCannotRunAreRefusedWithTheirRange) {
+  const std::string base =
+      R"({"name": "d", "start": {"object": {"at": [0, 0]}, "robot": [-0.3, 0]})";
+  const std::pair<const char*, const char*> bad[] = {
+      {R"("physics": {"time_step": 3.3333e-7})", "physics.time_step: must be in [0.0001, 0.02] s"},
+      {R"("robot": {"max_speed": 1e-9, "fine_speed": 1e-10})",
+       "robot.max_speed: must be in [0.001, 2] m/s, got 1e-09"},
+      {R"("robot": {"mass": 1e300})", "robot.mass: must be in [0.1, 1000] kg"},
+      {R"("camera": {"resolution": [1, 1]})",
+       "camera.resolution: each side must be in [32, 4096] px, got 1x1"},
+      {R"("camera": {"resolution": [40000, 30000]})",
+       "camera.resolution: each side must be in [32, 4096] px, got 40000x30000"},
+      {R"("camera": {"resolution": [1e300, 5]})",
+       "camera.resolution: each side must be in [32, 4096] px"},
+      {R"("camera": {"fps": 0.001})", "camera.fps: must be in [1, 240] Hz"},
+      {R"("table": {"size": [1e6, 1]})", "table.size[0]: must be in [0.2, 10] m"},
+  };
+  for (const auto& [extra, message] : bad) {
+    try {
+      parse_scene(base + ", " + extra + "}", "d.json");
+      ADD_FAILURE() << extra << " was accepted";
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find(message), std::string::npos) << e.what();
     }
   }
 }

@@ -81,6 +81,27 @@ TEST(StrategyFile, EachKindOfBrokenFileGetsItsOwnMessage) {
   EXPECT_THROW(load_strategy(temp_path("does-not-exist.csv")), InputError);
 }
 
+TEST(StrategyFile, RowsNoPushOnATableCouldMakeAreRefusedByLine) {
+  const std::string head = "# pushbench strategy v1\npx,py,rx,ry,sx,sy,dtheta,source\n";
+  const std::string good = "-0.15,0.01,0.05,0,0.03,0.001,0.02,initial\n";
+  const std::pair<const char*, const char*> bad[] = {
+      {"-1500,100,0.05,0,0.03,0.001,0.02,initial", "stance (px, py) is 1503.3"},
+      {"-0.15,0.01,0.05,20,0.03,0.001,0.02,initial", "robot motion (rx, ry) is 20.0"},
+      {"-0.15,0.01,0.05,0,-30,0.001,0.02,initial", "object motion (sx, sy) is 30.0"},
+      {"-0.15,0.01,0.05,0,0.03,0.001,7,initial", "dtheta is 7.0"},
+  };
+  for (const auto& [row, why] : bad) {
+    try {
+      parse_strategy(head + good + row + "\n", "s.csv");
+      ADD_FAILURE() << row << " accepted";
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find("s.csv:4:"), std::string::npos) << e.what();
+      EXPECT_NE(std::string(e.what()).find(why), std::string::npos) << e.what();
+    }
+  }
+  EXPECT_EQ(parse_strategy(head + good, "s.csv").samples.size(), 1u);
+}
+
 TEST(StrategyFile, UnwritableDestinationIsAnInputError) {
   EXPECT_THROW(save_strategy(random_strategy(3, 1), "/proc/no/such/dir/s.csv"), InputError);
   EXPECT_THROW(StrategyWriter("/proc/no/such/dir/s.csv", {}), InputError);
