@@ -57,9 +57,8 @@ find_package(Boost 1.74 REQUIRED)  # Beast and Asio (header-only): the command s
 set(PUSHBENCH_ASSET_DIR "${CMAKE_CURRENT_SOURCE_DIR}/assets")
 
 add_subdirectory(engine)
-if(PUSHBENCH_BUILD_RENDER)
-  add_subdirectory(render)
-endif()
+# render/ always builds the GL-free simulated camera; the GL renderer only when asked for.
+add_subdirectory(render)
 if(PUSHBENCH_BUILD_APP)
   add_subdirectory(app)
 endif()

@@ -1,13 +1,6 @@
 #include "render/canvas.h"
 
-#include <imgui.h>
-
-#include <cfloat>
 #include <cmath>
-#include <filesystem>
-#include <memory>
-
-#include "render/raster.h"
 
 namespace pushbench::render {
 
@@ -35,20 +28,6 @@ void Canvas::arrow(Px a, Px b, Rgba c, double w, double head) {
   const Px base{b.x - ux * h, b.y - uy * h};
   line(a, base, c, w);
   fill({b, {base.x - uy * half, base.y + ux * half}, {base.x + uy * half, base.y - ux * half}}, c);
-}
-
-double text_width(const std::string& text, double size) {
-  // Metrics of the real font at a reference size (CPU only, no GL); advances scale linearly.
-  static const std::unique_ptr<ImFontAtlas> atlas = [] {
-    auto a = std::make_unique<ImFontAtlas>();
-    const std::string path = font_path();
-    if (!std::filesystem::exists(path) || !a->AddFontFromFileTTF(path.c_str(), 64.0f))
-      return std::unique_ptr<ImFontAtlas>();
-    a->Build();
-    return a;
-  }();
-  if (!atlas) return 0.55 * size * static_cast<double>(text.size());
-  return atlas->Fonts[0]->CalcTextSizeA(static_cast<float>(size), FLT_MAX, 0.0f, text.c_str()).x;
 }
 
 }  // namespace pushbench::render

@@ -69,7 +69,4 @@ struct Canvas {
   void arrow(Px a, Px b, Rgba c, double w = 1.0, double head = 6.0);
 };
 
-/// Approximate advance width of `text` at `size` px in the figure font (DejaVu Sans), for layout.
-double text_width(const std::string& text, double size);
-
 }  // namespace pushbench::render

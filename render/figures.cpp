@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdio>
 
+#include "render/raster.h"
 #include "render/workbench_view.h"
 
 namespace pushbench::render {

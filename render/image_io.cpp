@@ -1,9 +1,12 @@
 #include "render/image_io.h"
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <cstdlib>
+#include <cstring>
 #include <filesystem>
+#include <fstream>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
@@ -72,10 +75,105 @@ void write_png(const std::string& path, const Image& img, double dpi) {
   write_file_atomically(path, encode_png(img, dpi));
 }
 
-Image read_image(const std::string& path) {
-  if (!std::filesystem::is_regular_file(path)) throw InputError(path + ": no such image file");
-  const cv::Mat m = cv::imread(path, cv::IMREAD_COLOR);
+std::optional<std::pair<long long, long long>> peek_image_size(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  unsigned char h[32] = {};
+  in.read(reinterpret_cast<char*>(h), sizeof h);
+  const std::streamsize got = in.gcount();
+  auto be16 = [](const unsigned char* p) { return (long long)p[0] << 8 | p[1]; };
+  auto be32 = [](const unsigned char* p) {
+    return (long long)p[0] << 24 | (long long)p[1] << 16 | (long long)p[2] << 8 | p[3];
+  };
+  auto le32 = [](const unsigned char* p) {
+    return (long long)(int32_t)(uint32_t(p[0]) | uint32_t(p[1]) << 8 | uint32_t(p[2]) << 16 |
+                                uint32_t(p[3]) << 24);
+  };
+  if (got >= 24 && std::memcmp(h, "\x89PNG\r\n\x1a\n", 8) == 0)  // IHDR comes first
+    return std::pair{be32(h + 16), be32(h + 20)};
+  if (got >= 26 && h[0] == 'B' && h[1] == 'M')
+    return std::pair{std::llabs(le32(h + 18)), std::llabs(le32(h + 22))};
+  if (got >= 4 && h[0] == 0xff && h[1] == 0xd8) {
+    // JPEG: walk the segments to the first start-of-frame; its header holds the size.
+    in.clear();
+    in.seekg(2);
+    for (int segments = 0; segments < 1000 && in; ++segments) {
+      unsigned char m[4];
+      if (!in.read(reinterpret_cast<char*>(m), 4) || m[0] != 0xff) return std::nullopt;
+      const int marker = m[1];
+      const long long len = be16(m + 2);
+      const bool sof =
+          marker >= 0xc0 && marker <= 0xcf && marker != 0xc4 && marker != 0xc8 && marker != 0xcc;
+      if (sof) {
+        unsigned char f[5];
+        if (!in.read(reinterpret_cast<char*>(f), 5)) return std::nullopt;
+        return std::pair{be16(f + 3), be16(f + 1)};
+      }
+      if (len < 2) return std::nullopt;
+      in.seekg(len - 2, std::ios::cur);
+    }
+    return std::nullopt;
+  }
+  if (got >= 3 && h[0] == 'P' && h[1] >= '1' && h[1] <= '6') {
+    // PNM: "P5 <ws> width <ws> height", with '#' comments anywhere between.
+    in.clear();
+    in.seekg(2);
+    long long v[2];
+    for (long long& x : v) {
+      int c = in.get();
+      while (in && (std::isspace(c) || c == '#')) {
+        if (c == '#')
+          while (in && c != '\n') c = in.get();
+        c = in.get();
+      }
+      if (!in || !std::isdigit(c)) return std::nullopt;
+      x = 0;
+      while (in && std::isdigit(c) && x < (1LL << 40)) x = x * 10 + (c - '0'), c = in.get();
+    }
+    return std::pair{v[0], v[1]};
+  }
+  return std::nullopt;
+}
+
+void check_image_file(const std::string& path) {
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(path, ec)) throw InputError(path + ": no such image file");
+  if (const auto size = peek_image_size(path)) {
+    const std::string why = frame_size_problem(size->first, size->second);
+    if (!why.empty()) throw InputError(path + ": image " + why);
+  }
+}
+
+DecodedImage decode_image(const std::string& path, bool grey) {
+  check_image_file(path);
+  // Formats whose header is not read here (TIFF, WebP...) stop at OpenCV's own pixel limit,
+  // set to ours before its first use; its assertion becomes a clear error below.
+  static const bool limit_set = [] {
+    return ::setenv("OPENCV_IO_MAX_IMAGE_PIXELS", std::to_string(kMaxFramePixels).c_str(), 0) == 0;
+  }();
+  (void)limit_set;
+  cv::Mat m;
+  try {
+    m = cv::imread(path, grey ? cv::IMREAD_GRAYSCALE : cv::IMREAD_COLOR);
+  } catch (const cv::Exception& e) {
+    throw InputError(path + ": cannot decode the image (" + e.err + ")");
+  }
   if (m.empty()) throw InputError(path + ": not an image OpenCV can read");
+  const std::string why = frame_size_problem(m.cols, m.rows);
+  if (!why.empty()) throw InputError(path + ": image " + why);
+  DecodedImage d;
+  d.width = m.cols;
+  d.height = m.rows;
+  d.channels = m.channels();
+  d.data.resize(static_cast<size_t>(d.width) * d.height * d.channels);
+  for (int y = 0; y < d.height; ++y)
+    std::copy_n(m.ptr<uint8_t>(y), static_cast<size_t>(d.width) * d.channels,
+                &d.data[static_cast<size_t>(y) * d.width * d.channels]);
+  return d;
+}
+
+Image read_image(const std::string& path) {
+  DecodedImage d = decode_image(path, false);
+  cv::Mat m(d.height, d.width, CV_8UC3, d.data.data());
   cv::Mat rgba;
   cv::cvtColor(m, rgba, cv::COLOR_BGR2RGBA);
   Image img(rgba.cols, rgba.rows);

@@ -2,7 +2,9 @@
 #pragma once
 
 #include <cstdint>
+#include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "engine/tracking/frame.h"
@@ -18,6 +20,20 @@ std::string encode_jpeg(const Image& image, int quality = 80);
 void write_png(const std::string& path, const Image& image, double dpi = 0.0);
 /// Reads a PNG (or any format OpenCV reads) as RGBA; throws InputError naming the path.
 Image read_image(const std::string& path);
+
+/// Width and height from an image file's header, without decoding it (PNG, JPEG, PNM, BMP);
+/// nullopt for other formats or a header too short to tell.
+std::optional<std::pair<long long, long long>> peek_image_size(const std::string& path);
+/// Refuses, before any pixel is decoded, a path that is not a regular file or an image whose
+/// header declares a size outside the frame limits (engine/tracking/frame.h). Throws InputError.
+void check_image_file(const std::string& path);
+/// Decodes an image after check_image_file, as grey (`grey`) or BGR, through OpenCV; OpenCV's
+/// own failures become InputError naming the path. Returns rows of `channels` bytes per pixel.
+struct DecodedImage {
+  int width = 0, height = 0, channels = 0;
+  std::vector<uint8_t> data;  // row-major, top row first
+};
+DecodedImage decode_image(const std::string& path, bool grey);
 
 /// A grey camera frame as an RGBA image (to write it as PNG or video).
 Image to_image(const GrayImage& grey);

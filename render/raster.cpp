@@ -3,10 +3,12 @@
 #include <imgui.h>
 
 #include <algorithm>
+#include <cfloat>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <map>
+#include <memory>
 #include <mutex>
 
 #include "render/gl_context.h"
@@ -333,6 +335,20 @@ void Rasterizer::draw(const Canvas& c, Image& out, const UiInput& input,
     throw RenderError(std::string(backend_name(gl_->backend())) + ": GL error " +
                       std::to_string(e) + " while drawing");
   gl_->read_pixels(out);
+}
+
+double text_width(const std::string& text, double size) {
+  // Metrics of the real font at a reference size (CPU only, no GL); advances scale linearly.
+  static const std::unique_ptr<ImFontAtlas> atlas = [] {
+    auto a = std::make_unique<ImFontAtlas>();
+    const std::string path = font_path();
+    if (!std::filesystem::exists(path) || !a->AddFontFromFileTTF(path.c_str(), 64.0f))
+      return std::unique_ptr<ImFontAtlas>();
+    a->Build();
+    return a;
+  }();
+  if (!atlas) return 0.55 * size * static_cast<double>(text.size());
+  return atlas->Fonts[0]->CalcTextSizeA(static_cast<float>(size), FLT_MAX, 0.0f, text.c_str()).x;
 }
 
 }  // namespace pushbench::render

@@ -15,6 +15,9 @@ class GlContext;
 
 /// Path of the TrueType font used everywhere: $PUSHBENCH_FONT, else Debian's DejaVu Sans.
 std::string font_path();
+/// Advance width of `text` at `size` px in the figure font (DejaVu Sans), for layout: measured
+/// by the backend's own font (ImGui's atlas, CPU only), so that canvases need no font code.
+double text_width(const std::string& text, double size);
 
 /// Mouse state for one frame of the ImGui panels, in the view's pixels.
 struct UiInput {

@@ -7,16 +7,19 @@
 #include <opencv2/videoio.hpp>
 
 #include "engine/core/error.h"
+#include "render/image_io.h"
 
 namespace pushbench::render {
 
 struct VideoSource::Impl {
+  std::string source;  // as given, for messages
   cv::VideoCapture cap;
   cv::Mat bgr, grey;
 };
 
 VideoSource::VideoSource(const std::string& source, int width, int height)
     : impl_(std::make_unique<Impl>()) {
+  impl_->source = source;
   const bool number =
       !source.empty() && source.find_first_not_of("0123456789") == std::string::npos;
   const bool device = number || source.rfind("/dev/", 0) == 0;
@@ -46,6 +49,9 @@ double VideoSource::fps() const {
 
 bool VideoSource::grab(double, GrayImage& out) {
   if (!impl_->cap.read(impl_->bgr) || impl_->bgr.empty()) return false;
+  // libapriltag crashes on frames under 3 px high: a video of them is bad input.
+  if (const std::string why = frame_size_problem(impl_->bgr.cols, impl_->bgr.rows); !why.empty())
+    throw InputError(impl_->source + ": frame " + why);
   if (impl_->bgr.channels() == 1)
     impl_->grey = impl_->bgr;
   else
@@ -65,15 +71,11 @@ bool VideoSource::grab(double, GrayImage& out) {
 }
 
 GrayImage read_gray(const std::string& path) {
-  if (!std::filesystem::is_regular_file(path)) throw InputError(path + ": no such image file");
-  const cv::Mat m = cv::imread(path, cv::IMREAD_GRAYSCALE);
-  if (m.empty()) throw InputError(path + ": not an image OpenCV can read");
+  DecodedImage d = decode_image(path, true);
   GrayImage g;
-  g.width = m.cols;
-  g.height = m.rows;
-  g.pixels.resize(static_cast<size_t>(g.width) * g.height);
-  for (int y = 0; y < g.height; ++y)
-    std::copy_n(m.ptr<uint8_t>(y), g.width, &g.pixels[static_cast<size_t>(y) * g.width]);
+  g.width = d.width;
+  g.height = d.height;
+  g.pixels = std::move(d.data);
   return g;
 }
 

@@ -4,6 +4,8 @@
 #include <cmath>
 #include <cstdio>
 
+#include "render/raster.h"
+
 namespace pushbench::render {
 
 using namespace palette;

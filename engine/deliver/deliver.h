@@ -32,9 +32,9 @@ struct DeliveryResult {
 struct DeliveryParams {
   RegressionParams regression;
   double offset = 0.0;  // |s| of the query (m); 0 = a quantile of the strategy's |s|
-  // The paper sets the offset "near the range" of the strategy's |s|. The large pushes'
-  // directions are the reliable ones (tracking noise and slip matter less): the 90th percentile
-  // delivered every cell of Fig. 11 and fastest, where the median left snake-shape C at 10 %.
+  // The paper sets the offset "near the range" of the strategy's |s|. A high quantile, because
+  // the large pushes' directions are the reliable ones (tracking noise and slip matter less);
+  // measured against the median in docs/RESULTS.md ("Parameter choices").
   double offset_quantile = 0.9;
   double success_radius = 0.022;  // m (paper: 10 px)
   double time_limit = 480.0;      // s (paper: 8 minutes)
@@ -56,8 +56,8 @@ struct DeliveryParams {
   double heading_gain = 3.0;          // turn rate per rad of heading error while driving (1/s)
   double segment_timeout = 8.0;       // a segment that takes longer than this counts as stuck (s)
   double straight_tolerance = 0.035;  // heading change below which a segment is a sample (rad)
-  // Report straight continuous segments as supplemental samples. Off: measured over seeds 1-3 on
-  // scissors and snake-shape, strategies grew half as large and delivered better without them.
+  // Report straight continuous segments as supplemental samples. Off, because segments of a
+  // steered curve crowd out the strategy's own pushes (docs/RESULTS.md, "Parameter choices").
   bool sample_segments = false;
   int strikes = 3;             // segments in a row off the goal direction before re-positioning
   bool follow_through = true;  // repeat a working special-case push before the general case

@@ -1,5 +1,5 @@
-// The dipole-field baseline (Igarashi et al., ICRA 2010; DESIGN.md section 6) on the same motion
-// and tracking stack: the robot follows a field around the object that brings it behind the
+// The dipole-field baseline (Igarashi et al., ICRA 2010; docs/DESIGN.md section 5) on the same
+// motion and tracking stack: the robot follows a field around the object that brings it behind the
 // object and pushes toward the goal. Centred on what the tracker sees: the marker.
 #pragma once
 

@@ -1,4 +1,4 @@
-// Object asset definition (DESIGN.md section 7): outline, mass distribution, friction, marker.
+// Object asset definition (docs/DESIGN.md section 7): outline, mass distribution, friction, marker.
 #pragma once
 
 #include <string>

@@ -1,4 +1,5 @@
-// Scene definition (DESIGN.md section 7): table, robot, camera, tracking, goal, obstacles, starts.
+// Scene definition (docs/DESIGN.md section 7): table, robot, camera, tracking, goal, obstacles,
+// starts.
 #pragma once
 
 #include <limits>

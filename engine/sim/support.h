@@ -1,4 +1,4 @@
-// The object's footprint as weighted support points for ground friction (DESIGN.md section 4).
+// The object's footprint as weighted support points for ground friction (docs/DESIGN.md section 4).
 #pragma once
 
 #include <vector>

@@ -184,8 +184,8 @@ void World::set_robot_command(double v, double omega) {
 }
 
 void World::Impl::apply_ground_friction() {
-  // Dissipative impulse (DESIGN.md section 4): sum each support point's Coulomb impulse for the
-  // current twist, then apply the fraction of it that at most brings the twist to rest along
+  // Dissipative impulse (docs/DESIGN.md section 4): sum each support point's Coulomb impulse for
+  // the current twist, then apply the fraction of it that at most brings the twist to rest along
   // that impulse. Friction thus only dissipates and the object settles without chatter.
   const b2Vec2 vb = obj->GetLinearVelocity();
   const Vec2 v{vb.x / kScale, vb.y / kScale};

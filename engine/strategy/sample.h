@@ -1,4 +1,4 @@
-// One push sample (DESIGN.md section 6), all in the object frame O at the start of the push.
+// One push sample (docs/DESIGN.md section 5), all in the object frame O at the start of the push.
 #pragma once
 
 #include "engine/core/geometry.h"

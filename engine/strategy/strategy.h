@@ -1,6 +1,6 @@
 // A pushing strategy: the samples of one object plus metadata, and its CSV file format
-// (DESIGN.md section 7): append-only writes flushed to disk per sample, atomic whole-file saves,
-// a loader that names the line and column of any bad row and loads nothing partial.
+// (docs/DESIGN.md section 7): append-only writes flushed to disk per sample, atomic whole-file
+// saves, a loader that names the line and column of any bad row and loads nothing partial.
 #pragma once
 
 #include <cstdio>

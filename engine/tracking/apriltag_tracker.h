@@ -38,9 +38,9 @@ struct CameraTrackerOptions {
   int goal_every = 10;
   double goal_search_period = 5.0;  // s
   bool regions = true;              // false: always detect on the full frame
-  // Gaussian blur (quad_sigma, px) for region detection. Off: in 40 px regions it saves no
-  // time, and it cost heading accuracy (95th percentile 0.37 -> 0.46 deg over a delivery). The
-  // full-frame search keeps the detector's own sigma, since there the blur loses small markers.
+  // Gaussian blur (quad_sigma, px) for region detection. Off: in 40 px regions it saves no time
+  // and costs heading accuracy (docs/RESULTS.md, "Parameter choices"). The full-frame search
+  // keeps the detector's own sigma, since there the blur loses small markers.
   float region_sigma = 0.0f;
 };
 

@@ -7,6 +7,7 @@
 #include <nlohmann/json.hpp>
 
 #include "engine/core/error.h"
+#include "engine/core/limits.h"
 #include "engine/scene/assets.h"
 
 namespace pushbench {
@@ -22,10 +23,10 @@ std::array<Vec2, 4> corners_of(const KnownMarker& m) {
 
 }  // namespace
 
-std::vector<KnownMarker> load_board(const std::string& path) {
+std::vector<KnownMarker> parse_board(const std::string& text, const std::string& path) {
   nlohmann::json j;
   try {
-    j = nlohmann::json::parse(read_text_file(path));
+    j = nlohmann::json::parse(text);
   } catch (const nlohmann::json::exception& e) {  // syntax, or a number out of range (1e309)
     throw InputError(path + ": invalid JSON: " + e.what());
   }
@@ -38,11 +39,19 @@ std::vector<KnownMarker> load_board(const std::string& path) {
     const std::string where = path + ": markers[" + std::to_string(i) + "]";
     try {
       KnownMarker k;
-      k.id = m.at("id").get<int>();
+      const auto& id = m.at("id");
+      if (!id.is_number_integer() || id.get<long long>() < 0 || id.get<long long>() > 32767)
+        throw InputError(where + ": id: must be an integer in [0, 32767]");
+      k.id = id.get<int>();
       k.at = {m.at("at").at(0).get<double>(), m.at("at").at(1).get<double>()};
       k.angle = m.value("angle", 0.0);
       k.size = m.value("size", 0.05);
-      if (!(k.size > 0.0)) throw InputError(where + ": size: must be positive (m)");
+      if (!(norm(k.at) <= kMaxTableDiagonal))
+        throw InputError(where + ": at: must lie within " + std::to_string(kMaxTableDiagonal) +
+                         " m of the table's centre");
+      if (!(std::abs(k.angle) <= 6.3))
+        throw InputError(where + ": angle: must be in [-6.3, 6.3] rad");
+      if (!(k.size > 0.0 && k.size <= 1.0)) throw InputError(where + ": size: must be in (0, 1] m");
       if (seen[k.id]++) throw InputError(where + ": id " + std::to_string(k.id) + " appears twice");
       out.push_back(k);
     } catch (const nlohmann::json::exception& e) {
@@ -50,6 +59,10 @@ std::vector<KnownMarker> load_board(const std::string& path) {
     }
   }
   return out;
+}
+
+std::vector<KnownMarker> load_board(const std::string& path) {
+  return parse_board(read_text_file(path), path);
 }
 
 std::vector<KnownMarker> default_board(Vec2 t) {

@@ -19,6 +19,8 @@ struct KnownMarker {
 
 /// Board file (JSON): {"markers": [{"id": 10, "at": [x, y], "angle": a, "size": s}, ...]}.
 std::vector<KnownMarker> load_board(const std::string& path);
+/// The same from text; `path` names it in messages. Throws InputError.
+std::vector<KnownMarker> parse_board(const std::string& text, const std::string& path);
 /// Eight 5 cm markers (IDs 10-17) around the table's edge, 15 cm in from it.
 std::vector<KnownMarker> default_board(Vec2 table_size);
 

@@ -6,6 +6,7 @@
 
 #include "engine/core/error.h"
 #include "engine/scene/assets.h"
+#include "engine/tracking/frame.h"
 
 namespace pushbench {
 
@@ -86,23 +87,39 @@ CameraModel parse_calibration(const std::string& text, const std::string& file) 
     if (!std::isfinite(v)) throw InputError(file + ": " + key + ": not finite");
     return v;
   };
-  m.width = static_cast<int>(num("width"));
-  m.height = static_cast<int>(num("height"));
-  if (m.width <= 0 || m.height <= 0)
-    throw InputError(file + ": width, height: must be positive (px)");
+  // Checked before any cast: a double out of an int's range is undefined behaviour.
+  auto pixels = [&](const char* key) {
+    const double v = num(key);
+    if (!(v == std::floor(v) && v >= kMinFrameSide && v <= kMaxFrameSide))
+      throw InputError(file + ": " + key + ": must be whole pixels in [" +
+                       std::to_string(kMinFrameSide) + ", " + std::to_string(kMaxFrameSide) + "]");
+    return static_cast<int>(v);
+  };
+  auto within = [&](const char* key, double lo, double hi, const char* unit) {
+    const double v = num(key);
+    if (!(v >= lo && v <= hi))
+      throw InputError(file + ": " + key + ": must be in [" + std::to_string(lo) + ", " +
+                       std::to_string(hi) + "] " + unit);
+    return v;
+  };
+  m.width = pixels("width");
+  m.height = pixels("height");
   m.fx = num("fx");
   m.fy = num("fy");
-  if (!(m.fx > 0 && m.fy > 0)) throw InputError(file + ": fx, fy: must be positive (px)");
-  m.cx = num("cx");
-  m.cy = num("cy");
-  m.k1 = num("k1");
-  m.k2 = num("k2");
+  if (!(m.fx > 0 && m.fy > 0 && m.fx <= 1e6 && m.fy <= 1e6))
+    throw InputError(file + ": fx, fy: must be in (0, 1e6] px");
+  m.cx = within("cx", -1e6, 1e6, "px");
+  m.cy = within("cy", -1e6, 1e6, "px");
+  m.k1 = within("k1", -10.0, 10.0, "");
+  m.k2 = within("k2", -10.0, 10.0, "");
   if (!j.contains("H") || !j["H"].is_array() || j["H"].size() != 9)
     throw InputError(file + ": H: must be an array of 9 numbers (row-major 3x3)");
   for (int i = 0; i < 9; ++i) {
     if (!j["H"][i].is_number())
       throw InputError(file + ": H[" + std::to_string(i) + "]: not a number");
     m.H[i] = j["H"][i].get<double>();
+    if (!std::isfinite(m.H[i]))
+      throw InputError(file + ": H[" + std::to_string(i) + "]: not finite");
   }
   Eigen::Matrix3d h;
   h << m.H[0], m.H[1], m.H[2], m.H[3], m.H[4], m.H[5], m.H[6], m.H[7], m.H[8];

@@ -3,9 +3,26 @@
 #pragma once
 
 #include <cstdint>
+#include <string>
 #include <vector>
 
 namespace pushbench {
+
+/// Frames the detector takes: libapriltag crashes on images under 3 px high (and no tag fits
+/// in fewer than 8), and a larger frame would take gigabytes to decode.
+constexpr int kMinFrameSide = 8;                  // px
+constexpr int kMaxFrameSide = 16384;              // px
+constexpr long long kMaxFramePixels = 1LL << 27;  // px (134 M: 128 MiB of grey)
+/// "" when a frame of this size is fine, else why not ("is 100x2 px; ...").
+inline std::string frame_size_problem(long long width, long long height) {
+  const std::string size = std::to_string(width) + "x" + std::to_string(height) + " px";
+  if (width < kMinFrameSide || height < kMinFrameSide)
+    return "is " + size + "; at least " + std::to_string(kMinFrameSide) + " px each side needed";
+  if (width > kMaxFrameSide || height > kMaxFrameSide || width * height > kMaxFramePixels)
+    return "is " + size + "; at most " + std::to_string(kMaxFrameSide) + " px a side and " +
+           std::to_string(kMaxFramePixels) + " px in all";
+  return "";
+}
 
 struct GrayImage {
   int width = 0, height = 0;    // px

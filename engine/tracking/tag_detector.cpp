@@ -89,7 +89,9 @@ std::vector<TagDetection> run(apriltag_detector_t* td, const uint8_t* buf, int w
 }  // namespace
 
 std::vector<TagDetection> TagDetector::detect(const GrayImage& img) {
-  if (img.width <= 0 || img.height <= 0 || img.pixels.size() < size_t(img.width) * img.height)
+  // libapriltag crashes on frames under 3 px high; no tag fits in under 8 px anyway.
+  if (img.width < kMinFrameSide || img.height < kMinFrameSide ||
+      img.pixels.size() < size_t(img.width) * img.height)
     return {};
   return run(impl_->td, img.pixels.data(), img.width, img.height, img.width, {});
 }

@@ -311,5 +311,14 @@ expect 0 'incomplete last row ignored' "$PB" collect --object disk --samples 5 -
 expect 0 'wrote .*x3.csv: 2 samples' "$PB" collect --object disk --samples 2 --no-sync --out "$tmp/x3.csv" --force
 expect 2 "holds a strategy for 'disk', not 'box'" "$PB" collect --object box --samples 5 --no-sync --out "$tmp/x3.csv" --resume
 
+# Images the detector cannot take are refused before decoding (libapriltag crashes under 3 px).
+IMG="$DATA/images"
+expect 2 '1x1.png: image is 1x1 px; at least 8 px each side needed' "$PB" track "$IMG/1x1.png"
+expect 2 '100x2.png: image is 100x2 px' "$PB" track "$IMG/100x2.png"
+expect 2 '2x2_16bit.png: image is 2x2 px' "$PB" track --json "$IMG/2x2_16bit.png"
+expect 2 'declares_20000x20000.png: image is 20000x20000 px; at most 16384 px a side' timeout 20 "$PB" track "$IMG/declares_20000x20000.png"
+expect 2 '100x2.avi: frame is 100x2 px' timeout 20 "$PB" track --camera "$IMG/100x2.avi"
+for f in 1x1.png 100x2.png declares_20000x20000.png; do one_line_error timeout 20 "$PB" track "$IMG/$f"; done
+
 echo "$passes passed, $fails failed"
 [ "$fails" -eq 0 ]

@@ -16,6 +16,7 @@
 #include "engine/tracking/apriltag_tracker.h"
 #include "engine/tracking/calibrate.h"
 #include "engine/tracking/tag_detector.h"
+#include "render/image_io.h"
 #include "render/sink.h"
 #include "render/video_source.h"
 
@@ -123,6 +124,55 @@ TEST_F(RealPhoto, EveryTagIsFoundAtTheReferenceCorners) {
   const double worst = check(det.detect(read_gray((kDir / "AprilTag.pgm").string())));
   std::printf("worst corner error against ViSP's reference: %.3f px\n", worst);
   EXPECT_LT(worst, 0.25);
+}
+
+// A still image has no frame budget, so `track IMAGE` detects at full resolution: the same
+// photograph, shrunk until its tags are ~SIDE px across, loses tags at the library's
+// decimation of 2 that full resolution still finds.
+TEST_F(RealPhoto, SmallTagsAreFoundAtFullResolutionNotAtDecimateTwo) {
+  const cv::Mat photo = cv::imread((kDir / "AprilTag.pgm").string(), cv::IMREAD_GRAYSCALE);
+  ASSERT_FALSE(photo.empty());
+  cv::Mat small;
+  cv::resize(photo, small, {}, 0.4, 0.4, cv::INTER_AREA);  // tags ~25 px across
+  const fs::path path = fs::temp_directory_path() / "pushbench_small_tags.png";
+  ASSERT_TRUE(cv::imwrite(path.string(), small));
+  const GrayImage g = read_gray(path.string());
+  fs::remove(path);
+  TagDetector full;  // `pushbench track IMAGE`'s default
+  ASSERT_EQ(full.options().decimate, 1.0f);
+  std::set<int> ids;
+  for (const TagDetection& d : full.detect(g)) ids.insert(d.id);
+  EXPECT_EQ(ids.size(), 12u);
+  EXPECT_EQ(*ids.begin(), 8);
+  EXPECT_EQ(*ids.rbegin(), 19);
+  DetectorOptions d2;
+  d2.decimate = 2.0f;  // `--decimate 2`, the library's own default
+  TagDetector half(d2);
+  const size_t at_half = half.detect(g).size();
+  std::printf("tags ~25 px: full resolution %zu of 12, decimate 2 %zu\n", ids.size(), at_half);
+  EXPECT_LE(at_half, 8u);
+}
+
+// The size check reads headers only; it must read the same size the decoder will.
+TEST(ImageHeader, SizeIsReadWithoutDecodingInEveryFormatChecked) {
+  const cv::Mat img(37, 53, CV_8UC3, cv::Scalar(10, 200, 90));
+  for (const char* ext : {".png", ".jpg", ".pgm", ".ppm", ".bmp"}) {
+    const fs::path path = fs::temp_directory_path() / (std::string("pushbench_header") + ext);
+    cv::Mat out = img;
+    if (std::string(ext) == ".pgm") cv::cvtColor(img, out, cv::COLOR_BGR2GRAY);
+    ASSERT_TRUE(cv::imwrite(path.string(), out)) << ext;
+    const auto size = peek_image_size(path.string());
+    ASSERT_TRUE(size.has_value()) << ext;
+    EXPECT_EQ(size->first, 53) << ext;
+    EXPECT_EQ(size->second, 37) << ext;
+    EXPECT_EQ(read_gray(path.string()).width, 53) << ext;
+    fs::remove(path);
+  }
+  // A text file and a truncated header tell nothing; they are left to the decoder's error.
+  const fs::path junk = fs::temp_directory_path() / "pushbench_header.txt";
+  std::ofstream(junk) << "P5 12";
+  EXPECT_FALSE(peek_image_size(junk.string()).has_value());
+  fs::remove(junk);
 }
 
 TEST_F(RealPhoto, JpegAndDarkerLightKeepTheCorners) {

@@ -62,7 +62,7 @@ TEST(PushPhysics, ObjectStopsWithinOneMillimetreOnceRobotStops) {
   }
 }
 
-/// Quasi-static sticking-contact solution (DESIGN.md section 4) on an independent fine grid:
+/// Quasi-static sticking-contact solution (docs/DESIGN.md section 4) on an independent fine grid:
 /// the rotation rate w (rad/s) for which the ground friction moment about the contact point
 /// vanishes while the contact point moves with the pusher.
 double analytic_rotation_per_metre(double a, double b, Vec2 contact, double speed) {
@@ -90,7 +90,8 @@ double analytic_rotation_per_metre(double a, double b, Vec2 contact, double spee
 
 TEST(PushPhysics, OffCentreBoxPushMatchesQuasiStaticAnalyticWithinFivePercent) {
   const double expected = analytic_rotation_per_metre(0.20, 0.10, {-0.10, 0.03}, kSpeed);
-  EXPECT_NEAR(expected, -2.14, 0.02);  // DESIGN.md's figure, as a check on the oracle itself
+  EXPECT_NEAR(expected, -2.14,
+              0.02);  // the founding design's figure, as a check on the oracle itself
   World w = make_world(test::object("box"), {-0.16, 0.03});
   w.set_robot_command(kSpeed, 0.0);
   while (!w.robot_touches_object()) w.step();

@@ -10,7 +10,7 @@
 #include "engine/tracking/apriltag_tracker.h"
 #include "engine/tracking/calibrate.h"
 #include "render/camera_renderer.h"
-#include "render_test_util.h"
+#include "tests/test_util.h"
 
 namespace pushbench::render {
 namespace {

@@ -6,8 +6,7 @@
 
 #include "engine/tracking/tag_detector.h"
 #include "render/camera_renderer.h"
-#include "render/image_io.h"
-#include "render_test_util.h"
+#include "tests/test_util.h"
 
 namespace pushbench::render {
 namespace {
@@ -33,7 +32,6 @@ TEST(Camera, RenderedMarkersDecodeToTheirIds) {
   for (const auto& d : found) ids.push_back(d.id);
   std::sort(ids.begin(), ids.end());
   EXPECT_EQ(ids, (std::vector<int>{scene.robot.marker_id, obj.marker.id, scene.goal_marker_id}));
-  if (std::getenv("PUSHBENCH_DUMP")) write_png("/tmp/camera_frame.png", to_image(frame));
   for (const auto& d : found) {
     // Corners in the library's order: unprojected, 0 -> 1 runs along the marker's +x axis.
     std::array<Vec2, 4> c;
