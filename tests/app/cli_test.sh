@@ -137,7 +137,8 @@ expect 2 "unknown key 'colour'" "$PB" figure trajectories --trials "$tmp/tr.json
 sweep=(experiment table --objects disk --starts F B --trials 4 --methods dipole --threads 1 --tracker camera --strategies "$tmp/s")
 "$PB" "${sweep[@]}" --out "$tmp/whole" >/dev/null 2>&1
 "$PB" "${sweep[@]}" --out "$tmp/cut" >/dev/null 2>&1 & cut_pid=$!
-for _ in $(seq 1 1000); do [ -f "$tmp/cut.partial.jsonl" ] && [ "$(wc -l < "$tmp/cut.partial.jsonl")" -ge 3 ] && break; sleep 0.02; done
+# wait for a state, not a time: two trials journaled (or the sweep gone, which the check reports)
+while kill -0 $cut_pid 2>/dev/null; do [ -f "$tmp/cut.partial.jsonl" ] && [ "$(wc -l < "$tmp/cut.partial.jsonl")" -ge 3 ] && break; sleep 0.02; done
 kill -9 $cut_pid 2>/dev/null; wait $cut_pid 2>/dev/null
 if [ -f "$tmp/cut.partial.jsonl" ] && [ ! -f "$tmp/cut.json" ]; then
   passes=$((passes + 1))
@@ -248,17 +249,17 @@ expect 2 'huge_fps.json: number out of range' "$PB" check "$tmp/huge_fps.json"
 expect 2 'number out of range' "$PB" deliver --scene "$tmp/huge_fps.json" --object disk --method dipole
 mkdir -p "$tmp/strategy_dir"
 expect 2 'strategy_dir: is a directory, not a strategy file' "$PB" deliver --object disk --strategy "$tmp/strategy_dir"
-expect 2 '/dev/zero: not a regular file' timeout 20 "$PB" deliver --object disk --strategy /dev/zero
+expect 2 '/dev/zero: not a regular file' timeout 60 "$PB" deliver --object disk --strategy /dev/zero
 expect 2 '--samples: must be in \[1, 1000000\]' "$PB" experiment table --samples 0 --objects disk --starts A --trials 1 --out "$tmp/t0"
 expect 2 '--samples' "$PB" experiment table --samples -5 --objects disk --starts A --trials 1 --out "$tmp/t0"
 expect 2 '--offset: must be in' "$PB" experiment table --offset nan --objects disk --starts A --trials 1 --out "$tmp/t0"
 expect 2 '--width/--height: not a number' "$PB" figure layout --scene fig10 --width nan --out "$tmp/l.png"
-expect 2 '--spin: must be within' timeout 20 "$PB" push --object disk --spin nan --forward 0.1
-expect 2 '--spin: must be within' timeout 20 "$PB" push --object disk --spin 1e12 --forward 0.1
-expect 2 '--forward: must be within' timeout 20 "$PB" push --object disk --forward inf
-expect 2 '--forward: must be within' timeout 20 "$PB" push --object disk --forward 1e6
+expect 2 '--spin: must be within' timeout 60 "$PB" push --object disk --spin nan --forward 0.1
+expect 2 '--spin: must be within' timeout 60 "$PB" push --object disk --spin 1e12 --forward 0.1
+expect 2 '--forward: must be within' timeout 60 "$PB" push --object disk --forward inf
+expect 2 '--forward: must be within' timeout 60 "$PB" push --object disk --forward 1e6
 for args in "push --object disk --spin nan --forward 0.1" "deliver --object disk --strategy /dev/zero"; do
-  one_line_error timeout 20 "$PB" $args
+  one_line_error timeout 60 "$PB" $args
 done
 
 # What Box2D cannot run is refused by check and by the commands that simulate, with its range.
@@ -316,9 +317,9 @@ IMG="$DATA/images"
 expect 2 '1x1.png: image is 1x1 px; at least 8 px each side needed' "$PB" track "$IMG/1x1.png"
 expect 2 '100x2.png: image is 100x2 px' "$PB" track "$IMG/100x2.png"
 expect 2 '2x2_16bit.png: image is 2x2 px' "$PB" track --json "$IMG/2x2_16bit.png"
-expect 2 'declares_20000x20000.png: image is 20000x20000 px; at most 16384 px a side' timeout 20 "$PB" track "$IMG/declares_20000x20000.png"
-expect 2 '100x2.avi: frame is 100x2 px' timeout 20 "$PB" track --camera "$IMG/100x2.avi"
-for f in 1x1.png 100x2.png declares_20000x20000.png; do one_line_error timeout 20 "$PB" track "$IMG/$f"; done
+expect 2 'declares_20000x20000.png: image is 20000x20000 px; at most 16384 px a side' timeout 60 "$PB" track "$IMG/declares_20000x20000.png"
+expect 2 '100x2.avi: frame is 100x2 px' timeout 60 "$PB" track --camera "$IMG/100x2.avi"
+for f in 1x1.png 100x2.png declares_20000x20000.png; do one_line_error timeout 60 "$PB" track "$IMG/$f"; done
 
 echo "$passes passed, $fails failed"
 [ "$fails" -eq 0 ]

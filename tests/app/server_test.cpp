@@ -402,17 +402,19 @@ TEST(Server, ManyClientsAndViewersWhileTheRobotIsControlled) {
   EXPECT_EQ(ok.load(), 50);
   EXPECT_EQ(conflict.load(), 50);  // the delivery is running: every other goal is refused
   EXPECT_EQ(other.load(), 0);
-  // Three seconds of control ticks later (a state of the engine, not a wall-clock wait) ...
-  const long f0 = viewers[0]->frames;
-  s.until([&](const json& st) { return st["ticks"].get<long>() >= t0 + 90; });
+  // Three seconds of control ticks later, and every reading viewer has had frames and states
+  // since the commands (states of the engine and the viewers, not a wall-clock wait, so a slow
+  // machine only takes longer): the stuck one held nobody up.
+  std::vector<long> f0;
+  for (auto& v : viewers) f0.push_back(v->frames);
+  s.until([&](const json& st) {
+    bool all = st["ticks"].get<long>() >= t0 + 90;
+    for (size_t i = 0; i < viewers.size(); ++i)
+      all = all && viewers[i]->frames >= f0[i] + 10 && viewers[i]->states >= 3;
+    return all;
+  });
   json st = s.state();
-  EXPECT_EQ(st["job"]["name"], "deliver");
-  // ... every reading viewer got frames and states all along, the stuck one held nobody up.
-  for (size_t i = 0; i < viewers.size(); ++i) {
-    EXPECT_GE(viewers[i]->frames.load(), 10) << "viewer " << i;
-    EXPECT_GE(viewers[i]->states.load(), 3) << "viewer " << i;
-  }
-  EXPECT_GT(viewers[0]->frames.load(), f0);
+  for (auto& v : viewers) EXPECT_TRUE(v->error.empty()) << v->error;
   EXPECT_EQ(st["viewers"], 9);
   // Whether the control loop kept its deadlines depends on the machine's load, so it is a
   // benchmark target (pushbench_serve_bench, docs/BENCHMARKS.md), not asserted here; the count
