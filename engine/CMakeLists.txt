@@ -30,6 +30,14 @@ pushbench_module(strategy SOURCES strategy/sample.cpp strategy/strategy.cpp stra
 pushbench_module(control
   SOURCES control/rig.cpp control/motion.cpp control/push.cpp control/scenario.cpp control/manoeuvre.cpp
   DEPS pushbench::tracking pushbench::strategy)
+# Planning the object's way among obstacles; OMPL stays inside plan/planner.cpp. Debian's
+# omplConfig.cmake lists Boost's and ODE's development symlinks, which libompl-dev does not
+# pull in; libompl.so carries its own runtime dependencies, so find it and its headers directly.
+find_path(OMPL_INCLUDE_DIR ompl/config.h PATH_SUFFIXES ompl-1.5 REQUIRED)
+find_library(OMPL_LIB ompl REQUIRED)
+pushbench_module(plan SOURCES plan/planner.cpp DEPS pushbench::core
+  PRIVATE_DEPS ${OMPL_LIB} Eigen3::Eigen)
+target_include_directories(pushbench_plan SYSTEM PRIVATE ${OMPL_INCLUDE_DIR})
 pushbench_module(deliver SOURCES deliver/deliver.cpp deliver/dipole.cpp DEPS pushbench::control)
 pushbench_module(collect SOURCES collect/collect.cpp DEPS pushbench::deliver)
 

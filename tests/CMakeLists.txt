@@ -13,8 +13,9 @@ add_executable(pushbench_tests
   engine/collect/collect_test.cpp
   engine/deliver/deliver_test.cpp
   engine/experiment/experiment_test.cpp
-  engine/session/session_test.cpp)
-target_link_libraries(pushbench_tests PRIVATE pushbench::session pushbench::experiment pushbench::collect pushbench::deliver
+  engine/session/session_test.cpp
+  engine/plan/planner_test.cpp)
+target_link_libraries(pushbench_tests PRIVATE pushbench::plan pushbench::session pushbench::experiment pushbench::collect pushbench::deliver
   pushbench::control pushbench::sim GTest::gtest_main)
 target_compile_definitions(pushbench_tests PRIVATE PUSHBENCH_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
 gtest_discover_tests(pushbench_tests DISCOVERY_TIMEOUT 60)

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 
 #include "engine/core/limits.h"
 #include "engine/scene/assets.h"
@@ -124,10 +125,25 @@ std::vector<Problem> validate(const SceneDef& d, const std::string& file) {
       bad(f, "self-intersecting or repeated vertices");
     else if (signed_area(o) < 0.0)
       bad(f, "vertices are clockwise; list them counter-clockwise");
+    else if (std::any_of(o.begin(), o.end(), [&](Vec2 v) { return !d.on_table(v); }))
+      bad(f, "reaches outside the table");
   }
+  // A point inside an obstacle: the goal, an object start or a robot start (m, W).
+  auto inside_obstacle = [&](Vec2 p, const std::string& f) {
+    for (size_t i = 0; i < d.obstacles.size() && i < kMaxObstacles; ++i)
+      if (d.obstacles[i].size() >= 3 && contains(d.obstacles[i], p)) {
+        char at[64];
+        std::snprintf(at, sizeof at, "(%.3f, %.3f)", p.x, p.y);
+        bad(f, std::string(at) + " lies inside obstacles[" + std::to_string(i) + "]");
+        return;
+      }
+  };
+  inside_obstacle(d.goal, "goal.at");
   auto check_start = [&](const StartPose& s, const std::string& f) {
     if (!d.on_table(s.object.p)) bad(f + ".object.at", "object start lies outside the table");
     if (!d.on_table(s.robot)) bad(f + ".robot", "robot start lies outside the table");
+    inside_obstacle(s.object.p, f + ".object.at");
+    inside_obstacle(s.robot, f + ".robot");
   };
   check_start(d.start, "start");
   for (const auto& [k, s] : d.starts) check_start(s, "starts." + k);

@@ -210,6 +210,34 @@ TEST(Validation, ScenesTheSimulationCannotRunAreRefusedWithTheirRange) {
   }
 }
 
+TEST(Validation, ObstaclesStayOnTheTableAndHoldNoGoalOrStart) {
+  const std::string base =
+      R"({"name": "o", "goal": {"at": [0.4, 0.2]}, "start": {"object": {"at": [0, 0]}, "robot": [-0.3, 0]}, "obstacles": )";
+  const std::pair<const char*, const char*> bad[] = {
+      {"[[[0.8, 0.5], [1.2, 0.5], [1.2, 0.6], [0.8, 0.6]]]",
+       "obstacles[0]: reaches outside the table"},
+      {"[[[0.3, 0.1], [0.5, 0.1], [0.5, 0.3], [0.3, 0.3]]]",
+       "goal.at: (0.400, 0.200) lies inside obstacles[0]"},
+      {"[[[-0.1, 0.3], [0.1, 0.3], [0.1, 0.4], [-0.1, 0.4]], [[-0.1, -0.1], [0.1, -0.1], [0.1, "
+       "0.1], [-0.1, 0.1]]]",
+       "start.object.at: (0.000, 0.000) lies inside obstacles[1]"},
+      {"[[[-0.4, -0.1], [-0.2, -0.1], [-0.2, 0.1], [-0.4, 0.1]]]",
+       "start.robot: (-0.300, 0.000) lies inside obstacles[0]"},
+  };
+  for (const auto& [obstacles, message] : bad) {
+    try {
+      parse_scene(base + obstacles + "}", "o.json");
+      ADD_FAILURE() << obstacles << " was accepted";
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find(message), std::string::npos) << e.what();
+      EXPECT_NE(std::string(e.what()).find("o.json"), std::string::npos) << e.what();
+    }
+  }
+  EXPECT_EQ(parse_scene(base + "[[[0.6, -0.5], [0.7, -0.5], [0.7, -0.4], [0.6, -0.4]]]}", "o.json")
+                .obstacles.size(),
+            1u);
+}
+
 TEST(Validation, MissingFileAndUnknownAssetNameTheCulprit) {
   try {
     load_object("/nonexistent/thing.json");
