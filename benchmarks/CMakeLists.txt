@@ -1,6 +1,8 @@
 find_package(benchmark REQUIRED)
 add_executable(pushbench_bench sim_bench.cpp strategy_bench.cpp)
 target_link_libraries(pushbench_bench PRIVATE pushbench::collect pushbench::control benchmark::benchmark_main)
+add_executable(pushbench_plan_bench plan_bench.cpp)
+target_link_libraries(pushbench_plan_bench PRIVATE pushbench::plan benchmark::benchmark_main)
 if(PUSHBENCH_BUILD_RENDER)
   add_executable(pushbench_render_bench render_bench.cpp)
   target_link_libraries(pushbench_render_bench PRIVATE pushbench::render pushbench::deliver pushbench::control benchmark::benchmark_main)

@@ -43,8 +43,7 @@ double segment_distance(Vec2 a, Vec2 b, Vec2 c, Vec2 d) {
   };
   const double d1 = cross(b - a, c - a), d2 = cross(b - a, d - a);
   const double d3 = cross(d - c, a - c), d4 = cross(d - c, b - c);
-  if (((d1 > 0) != (d2 > 0)) && ((d3 > 0) != (d4 > 0)) && d1 != 0 && d2 != 0 && d3 != 0 &&
-      d4 != 0)
+  if (((d1 > 0) != (d2 > 0)) && ((d3 > 0) != (d4 > 0)) && d1 != 0 && d2 != 0 && d3 != 0 && d4 != 0)
     return 0.0;  // proper crossing
   return std::min({point_segment(a, c, d), point_segment(b, c, d), point_segment(c, a, b),
                    point_segment(d, a, b)});
@@ -56,8 +55,8 @@ double polygon_distance(const Polygon& p, const Polygon& q) {
   double best = std::numeric_limits<double>::infinity();
   for (size_t i = 0; i < p.size(); ++i)
     for (size_t j = 0; j < q.size(); ++j)
-      best = std::min(best, segment_distance(p[i], p[(i + 1) % p.size()], q[j],
-                                             q[(j + 1) % q.size()]));
+      best = std::min(best,
+                      segment_distance(p[i], p[(i + 1) % p.size()], q[j], q[(j + 1) % q.size()]));
   return best;
 }
 
@@ -140,8 +139,8 @@ PlanResult plan_object_path(const PlanRequest& r) {
   }
   if (goals->getStateCount() == 0) {
     res.status = PlanStatus::kGoalBlocked;
-    res.why = "the object does not fit at the goal, at any of " +
-              std::to_string(r.goal_headings) + " headings, with the clearance";
+    res.why = "the object does not fit at the goal, at any of " + std::to_string(r.goal_headings) +
+              " headings, with the clearance";
     return res;
   }
   space->enforceBounds(start.get());
@@ -167,7 +166,8 @@ PlanResult plan_object_path(const PlanRequest& r) {
   og::PathGeometric dense = path;
   dense.interpolate(std::max<unsigned>(2, static_cast<unsigned>(res.length / step) + 2));
   for (size_t i = 0; i < dense.getStateCount(); ++i)
-    res.min_clearance = std::min(res.min_clearance, footprint_clearance(r, pose_of(dense.getState(i))));
+    res.min_clearance =
+        std::min(res.min_clearance, footprint_clearance(r, pose_of(dense.getState(i))));
   return res;
 }
 

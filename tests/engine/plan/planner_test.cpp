@@ -43,7 +43,8 @@ void expect_valid_all_along(const PlanRequest& r, const PlanResult& p) {
 }
 
 TEST(Planner, AFreeTableGivesTheStraightWay) {
-  const PlanRequest r = request(rect(-0.05, -0.05, 0.05, 0.05), {{-0.5, -0.3}, 0.0}, {0.5, 0.3}, {});
+  const PlanRequest r =
+      request(rect(-0.05, -0.05, 0.05, 0.05), {{-0.5, -0.3}, 0.0}, {0.5, 0.3}, {});
   const PlanResult p = plan_object_path(r);
   ASSERT_TRUE(p.found()) << p.why;
   EXPECT_NEAR(p.length, norm(r.goal - r.start.p), 1e-6);  // simplified to one segment
@@ -63,8 +64,8 @@ TEST(Planner, ABoxInTheWayIsGoneRoundWithTheClearance) {
 
 TEST(Planner, AGapTooNarrowForAnyHeadingIsNoPath) {
   // A 12 cm square needs 12 cm + 2 x 2 cm at any heading; the gap is 14 cm.
-  const PlanRequest r = request(rect(-0.06, -0.06, 0.06, 0.06), {{-0.5, 0.0}, 0.0}, {0.5, 0.0},
-                                wall_with_gap(0.14));
+  const PlanRequest r =
+      request(rect(-0.06, -0.06, 0.06, 0.06), {{-0.5, 0.0}, 0.0}, {0.5, 0.0}, wall_with_gap(0.14));
   PlanRequest quick = r;
   quick.iterations = 3000;
   const PlanResult p = plan_object_path(quick);
