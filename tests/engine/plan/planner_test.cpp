@@ -4,27 +4,12 @@
 
 #include <cmath>
 
+#include "tests/engine/plan/plan_cases.h"
+
 namespace pushbench {
 namespace {
 
-Polygon rect(double x0, double y0, double x1, double y1) {
-  return {{x0, y0}, {x1, y0}, {x1, y1}, {x0, y1}};
-}
-
-/// A wall across the table at x = 0 (2 cm thick) with one gap of `gap` centred on y = 0.
-std::vector<Polygon> wall_with_gap(double gap) {
-  return {rect(-0.01, -0.65, 0.01, -0.5 * gap), rect(-0.01, 0.5 * gap, 0.01, 0.65)};
-}
-
-PlanRequest request(Polygon footprint, Pose2 start, Vec2 goal, std::vector<Polygon> obstacles) {
-  PlanRequest r;
-  r.footprint = std::move(footprint);
-  r.start = start;
-  r.goal = goal;
-  r.obstacles = std::move(obstacles);
-  r.clearance = 0.02;
-  return r;
-}
+using namespace plan_cases;
 
 /// Every pose along the path, at 2 mm, is valid: no wall was stepped over.
 void expect_valid_all_along(const PlanRequest& r, const PlanResult& p) {
@@ -43,8 +28,7 @@ void expect_valid_all_along(const PlanRequest& r, const PlanResult& p) {
 }
 
 TEST(Planner, AFreeTableGivesTheStraightWay) {
-  const PlanRequest r =
-      request(rect(-0.05, -0.05, 0.05, 0.05), {{-0.5, -0.3}, 0.0}, {0.5, 0.3}, {});
+  const PlanRequest r = free_table();
   const PlanResult p = plan_object_path(r);
   ASSERT_TRUE(p.found()) << p.why;
   EXPECT_NEAR(p.length, norm(r.goal - r.start.p), 1e-6);  // simplified to one segment
@@ -52,8 +36,7 @@ TEST(Planner, AFreeTableGivesTheStraightWay) {
 }
 
 TEST(Planner, ABoxInTheWayIsGoneRoundWithTheClearance) {
-  const PlanRequest r = request(rect(-0.05, -0.05, 0.05, 0.05), {{-0.5, 0.0}, 0.0}, {0.5, 0.0},
-                                {rect(-0.15, -0.15, 0.15, 0.15)});
+  const PlanRequest r = detour();
   const PlanResult p = plan_object_path(r);
   ASSERT_TRUE(p.found()) << p.why;
   EXPECT_GT(p.length, 1.0 + 0.01);  // longer than the blocked straight metre
@@ -63,10 +46,7 @@ TEST(Planner, ABoxInTheWayIsGoneRoundWithTheClearance) {
 }
 
 TEST(Planner, AGapTooNarrowForAnyHeadingIsNoPath) {
-  // A 12 cm square needs 12 cm + 2 x 2 cm at any heading; the gap is 14 cm.
-  const PlanRequest r =
-      request(rect(-0.06, -0.06, 0.06, 0.06), {{-0.5, 0.0}, 0.0}, {0.5, 0.0}, wall_with_gap(0.14));
-  PlanRequest quick = r;
+  PlanRequest quick = gap_too_narrow();
   quick.iterations = 3000;
   const PlanResult p = plan_object_path(quick);
   EXPECT_EQ(p.status, PlanStatus::kNoPath) << plan_status_name(p.status);
@@ -76,8 +56,7 @@ TEST(Planner, AGapTooNarrowForAnyHeadingIsNoPath) {
 TEST(Planner, AGapPassableOnlyWhenTurnedIsPassedTurned) {
   // A 30 x 6 cm bar, started across the gap's direction: 6 cm + 2 x 2 cm fits the 14 cm gap only
   // with the bar along x.
-  const PlanRequest r = request(rect(-0.15, -0.03, 0.15, 0.03), {{-0.5, 0.0}, 0.5 * kPi},
-                                {0.5, 0.0}, wall_with_gap(0.14));
+  const PlanRequest r = gap_passable_turned();
   const PlanResult p = plan_object_path(r);
   ASSERT_TRUE(p.found()) << p.why;
   expect_valid_all_along(r, p);
@@ -95,8 +74,7 @@ TEST(Planner, AGapPassableOnlyWhenTurnedIsPassedTurned) {
 
 TEST(Planner, AThinWallIsNotSteppedOver) {
   // A 4 mm wall with no gap but a long way round; the motion check's step stays below it.
-  PlanRequest r = request(rect(-0.03, -0.03, 0.03, 0.03), {{-0.3, 0.0}, 0.0}, {0.3, 0.0},
-                          {rect(-0.002, -0.45, 0.002, 0.65)});
+  const PlanRequest r = thin_wall();
   const PlanResult p = plan_object_path(r);
   ASSERT_TRUE(p.found()) << p.why;
   EXPECT_LE(p.resolution, 0.002 + 1e-12);
