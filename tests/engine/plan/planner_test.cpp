@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "tests/engine/plan/plan_cases.h"
+#include "tests/test_util.h"
 
 namespace pushbench {
 namespace {
@@ -100,6 +101,29 @@ TEST(Planner, ClearanceIsZeroWhenOverlappingAndExactOtherwise) {
   EXPECT_EQ(footprint_clearance(r, {{0.1, 0.0}, 0.0}), 0.0);
   EXPECT_EQ(footprint_clearance(r, {{0.15, 0.0}, 0.3}), 0.0);  // inside: no edge crossing
   EXPECT_TRUE(std::isinf(footprint_clearance(request(r.footprint, {}, {}, {}), {})));
+}
+
+// The obstacle scenes' starts and goals leave every paper object clear of every obstacle (the
+// reader checks points only; the object's size is the scene's promise to these six objects).
+TEST(Planner, ObstacleScenesStartEveryPaperObjectClearOfTheObstacles) {
+  for (const char* name : {"corridor", "l-turn", "clutter", "narrow"}) {
+    const SceneDef scene = test::scene(name);
+    ASSERT_FALSE(scene.obstacles.empty()) << name;
+    ASSERT_EQ(scene.starts.size(), 6u) << name;
+    for (const char* object :
+         {"irregular", "irregular-corner", "L-shape", "wire-cutter", "scissors", "snake-shape"}) {
+      PlanRequest r;
+      r.footprint = test::object(object).outline;  // body frame: posed by the start's X_WB
+      r.obstacles = scene.obstacles;
+      r.table_size = scene.table_size;
+      for (const auto& [start, pose] : scene.starts) {
+        EXPECT_GT(footprint_clearance(r, pose.object), 0.02)
+            << name << " " << start << " " << object;
+        r.clearance = 0.0;
+        EXPECT_TRUE(footprint_valid(r, pose.object)) << name << " " << start << " " << object;
+      }
+    }
+  }
 }
 
 }  // namespace
