@@ -64,6 +64,30 @@ INSTANTIATE_TEST_SUITE_P(PaperObjects, ObjectSnapshot,
                            return n;
                          });
 
+// The obstacle scenes (issue 15) as the workbench draws them: walls and boxes, the L-shape at
+// start F, the goal.
+class SceneSnapshot : public testing::TestWithParam<std::string> {};
+TEST_P(SceneSnapshot, ObstaclesStartAndGoal) {
+  const SceneDef scene = test::scene(GetParam());
+  Rig rig(scene, test::object("L-shape"), scene.start_named("F"), 1);
+  SceneView v = make_scene_view(rig);
+  v.notes.has_goal = true;
+  v.notes.goal = scene.goal;
+  ASSERT_FALSE(v.obstacles.empty());
+  std::string n = GetParam();
+  for (char& ch : n)
+    if (ch == '-') ch = '_';
+  expect_matches_golden("scene_" + n, draw_workbench(v, kStyle));
+}
+INSTANTIATE_TEST_SUITE_P(ObstacleScenes, SceneSnapshot,
+                         testing::Values("corridor", "l-turn", "clutter", "narrow"),
+                         [](const auto& info) {
+                           std::string n = info.param;
+                           for (char& ch : n)
+                             if (ch == '-') ch = '_';
+                           return n;
+                         });
+
 TEST(Snapshot, TrajectoryOverlay) {
   expect_matches_golden("trajectory_overlay",
                         draw_workbench(test::pushed_view("L-shape", 8, 5), kStyle));
