@@ -84,18 +84,28 @@ void seed_once(uint32_t seed) {
 
 }  // namespace
 
-double footprint_clearance(const PlanRequest& r, const Pose2& X_WO) {
-  const Polygon f = transformed(r.footprint, X_WO);
+namespace {
+/// Least distance from a posed footprint to the obstacles, stopping early once it is below
+/// `enough` (the validity check needs only to know that).
+double clearance_of(const PlanRequest& r, const Polygon& f, double enough) {
   double best = std::numeric_limits<double>::infinity();
-  for (const Polygon& o : r.obstacles) best = std::min(best, polygon_distance(f, o));
+  for (const Polygon& o : r.obstacles) {
+    best = std::min(best, polygon_distance(f, o));
+    if (best < enough) break;
+  }
   return best;
+}
+}  // namespace
+
+double footprint_clearance(const PlanRequest& r, const Pose2& X_WO) {
+  return clearance_of(r, transformed(r.footprint, X_WO), 0.0);
 }
 
 bool footprint_valid(const PlanRequest& r, const Pose2& X_WO) {
   const Polygon f = transformed(r.footprint, X_WO);
   for (Vec2 v : f)
     if (std::abs(v.x) > 0.5 * r.table_size.x || std::abs(v.y) > 0.5 * r.table_size.y) return false;
-  return footprint_clearance(r, X_WO) >= r.clearance;
+  return clearance_of(r, f, r.clearance) >= r.clearance;
 }
 
 PlanResult plan_object_path(const PlanRequest& r) {

@@ -15,13 +15,15 @@ constexpr int kMaxFrameSide = 16384;              // px
 constexpr long long kMaxFramePixels = 1LL << 27;  // px (134 M: 128 MiB of grey)
 /// "" when a frame of this size is fine, else why not ("is 100x2 px; ...").
 inline std::string frame_size_problem(long long width, long long height) {
+  const bool small = width < kMinFrameSide || height < kMinFrameSide;
+  const bool large =
+      width > kMaxFrameSide || height > kMaxFrameSide || width * height > kMaxFramePixels;
+  if (!small && !large) return "";  // the common case (every video frame) builds no text
   const std::string size = std::to_string(width) + "x" + std::to_string(height) + " px";
-  if (width < kMinFrameSide || height < kMinFrameSide)
+  if (small)
     return "is " + size + "; at least " + std::to_string(kMinFrameSide) + " px each side needed";
-  if (width > kMaxFrameSide || height > kMaxFrameSide || width * height > kMaxFramePixels)
-    return "is " + size + "; at most " + std::to_string(kMaxFrameSide) + " px a side and " +
-           std::to_string(kMaxFramePixels) + " px in all";
-  return "";
+  return "is " + size + "; at most " + std::to_string(kMaxFrameSide) + " px a side and " +
+         std::to_string(kMaxFramePixels) + " px in all";
 }
 
 struct GrayImage {
