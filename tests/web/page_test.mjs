@@ -126,8 +126,12 @@ test('a click on the table sets the goal there and the object is delivered', asy
   assert.ok(Math.hypot(done.object_pose.x - target.x, done.object_pose.y - target.y) < 0.03);
 });
 
-async function startDelivery(x, y) {
-  const before = (await state()).results.length;
+// A delivery to the table's far side from the object, so that it is still running when the
+// test stops it, however fast it goes on a busy machine.
+async function startDelivery() {
+  const st = await state();
+  const before = st.results.length;
+  const x = st.object_pose.x > 0 ? -0.45 : 0.45, y = st.object_pose.y > 0 ? -0.35 : 0.35;
   const p = await clientPoint(x, y);
   await page.mouse.click(p.x, p.y);
   await waitFor(async () => (await state()).job.name === 'deliver', 'a delivery runs');
@@ -135,7 +139,7 @@ async function startDelivery(x, y) {
 }
 
 test('Stop on the HTML button stops the delivery', async () => {
-  const before = await startDelivery(-0.45, -0.35);
+  const before = await startDelivery();
   await page.click('#stop');
   const s = await waitFor(async () => {
     const st = await state();
@@ -145,7 +149,7 @@ test('Stop on the HTML button stops the delivery', async () => {
 });
 
 test('STOP on the ImGui panel, clicked through the image, stops the delivery', async () => {
-  const before = await startDelivery(0.45, -0.3);
+  const before = await startDelivery();
   const p = await clientOfPanel('stop');
   await page.mouse.click(p.x, p.y);
   const s = await waitFor(async () => {
