@@ -10,6 +10,7 @@
 #include "app/render_flags.h"
 #include "engine/control/scenario.h"
 #include "engine/deliver/dipole.h"
+#include "engine/deliver/planned.h"
 #include "engine/strategy/strategy.h"
 
 namespace pushbench::app {
@@ -21,7 +22,7 @@ struct DeliverOptions {
   std::string strategy;
   std::string goal;
   bool goal_given = false;  // --goal "" is an error, not the default goal
-  std::string method = "learned";
+  std::string method = "auto";
   std::string start;
   uint64_t seed = 1;
   int k = 5;
@@ -34,9 +35,11 @@ struct DeliverOptions {
   RenderFlags render;
 };
 
-int run_deliver(const DeliverOptions& o) {
-  if (o.method != "learned" && o.method != "dipole")
-    throw InputError("--method: must be 'learned' or 'dipole', got '" + o.method + "'");
+int run_deliver(const DeliverOptions& options) {
+  DeliverOptions o = options;
+  if (o.method != "auto" && o.method != "learned" && o.method != "planned" && o.method != "dipole")
+    throw InputError("--method: must be 'auto', 'learned', 'planned' or 'dipole', got '" +
+                     o.method + "'");
   if (o.k < 1 || o.k > 15) throw InputError("--k: must be in [1, 15]");
   if (!(o.kernel_width > 0.0)) throw InputError("--kw: must be positive (m)");
   if (!(o.time_limit > 0.0 && o.time_limit <= 86400.0))
@@ -45,12 +48,19 @@ int run_deliver(const DeliverOptions& o) {
     throw InputError("--offset: must be >= 0 (m; 0 = the 90th percentile of the strategy's |s|)");
   check_tracker(o.tracker);
   Setup setup = load_setup(o.scene, o.object);
+  if (o.method == "auto") o.method = setup.scene.obstacles.empty() ? "learned" : "planned";
   const StartPose& start = setup.scene.start_named(o.start);
   const Vec2 goal = o.goal_given ? parse_vec2(o.goal, "--goal") : setup.scene.goal;
   if (!setup.scene.on_table(goal)) throw InputError("--goal: lies outside the table");
+  // Among obstacles: an object on an obstacle at its start, or (planned) with no room at the
+  // goal, is bad input rather than a failed delivery.
+  if (const std::string why = fit_problem(setup.scene, setup.object, start, goal,
+                                          o.method == "planned" ? PlannedParams{}.clearance : 0.0);
+      !why.empty())
+    throw InputError(why);
   PushStrategy strategy;
-  if (o.method == "learned") {
-    if (o.strategy.empty()) throw InputError("--strategy: required with --method learned");
+  if (o.method != "dipole") {
+    if (o.strategy.empty()) throw InputError("--strategy: required with --method " + o.method);
     std::string warning;
     strategy = load_strategy(o.strategy, &warning);
     if (!warning.empty()) spdlog::warn("{}", warning);
@@ -84,6 +94,8 @@ int run_deliver(const DeliverOptions& o) {
                                 {"time", r.time},
                                 {"pushes", r.pushes},
                                 {"repositions", r.repositions},
+                                {"replans", r.replans},
+                                {"touch_time", r.touch_time},
                                 {"final_error", r.final_error},
                                 {"robot_path", r.robot_path},
                                 {"object_path", r.object_path}}
@@ -110,10 +122,13 @@ void register_deliver(CLI::App& app, Action& action) {
   c->add_option("--scene", o->scene, "Scene asset name or path")->capture_default_str();
   c->add_option("--object", o->object, "Object asset name or path")->required();
   c->add_option("--strategy", o->strategy,
-                "Strategy CSV (from collect); required for --method learned");
+                "Strategy CSV (from collect); required but for --method dipole");
   c->add_option("--goal", o->goal, "Goal x,y in the table frame (m); default: the scene's goal")
       ->each([o](const std::string&) { o->goal_given = true; });
-  c->add_option("--method", o->method, "learned | dipole")->capture_default_str();
+  c->add_option("--method", o->method,
+                "auto (planned among obstacles, else learned) | learned (straight to the goal) | "
+                "planned (learned along the planner's way) | dipole")
+      ->capture_default_str();
   c->add_option("--start", o->start, "Named start pose of the scene (e.g. A..F in fig10)");
   add_seed_option(c, o->seed, "Random seed");
   c->add_option("--k", o->k, "Neighbours of the kernel regression")->capture_default_str();

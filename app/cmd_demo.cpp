@@ -85,7 +85,8 @@ int run_demo(const DemoOptions& o) {
       char title[64];
       std::snprintf(title, sizeof title, "%s, goal (%.2f, %.2f)", name.c_str(), goals[g].x,
                     goals[g].y);
-      panels.push_back({title, r.robot_track, r.object_track, goals[g], r.success()});
+      panels.push_back(
+          {title, r.robot_track, r.object_track, goals[g], r.success(), r.planned_path});
     }
   }
   std::vector<std::string> wrote;
@@ -97,7 +98,8 @@ int run_demo(const DemoOptions& o) {
   const render::FigureStyle fig8{9.0, 6.0, 150.0};
   const std::string fig_traj = (fs::path(o.out) / "demo-trajectories.png").string();
   write_png(fig_traj,
-            raster.draw(render::figure_trajectories(panels, setup.scene.table_size, 0.022, fig8)),
+            raster.draw(render::figure_trajectories(panels, setup.scene.table_size,
+                                                    setup.scene.obstacles, 0.022, fig8)),
             fig8.dpi);
   wrote.push_back(fig_traj + "  (Fig. 8: robot and object paths)");
   for (const std::string& line : recorder.report())

@@ -18,6 +18,7 @@
 #include "engine/core/atomic_file.h"
 #include "engine/core/hash.h"
 #include "engine/experiment/experiment.h"
+#include "engine/plan/planner.h"
 #include "engine/scene/assets.h"
 #include "engine/strategy/strategy.h"
 
@@ -44,6 +45,10 @@ struct ExperimentOptions {
   std::string out;
   std::vector<std::string> inputs;  // merge
   std::vector<std::string> methods = {"dipole", "learned"};
+  std::vector<std::string> scenes = {"corridor", "l-turn", "clutter", "narrow"};  // obstacles
+  std::vector<std::string> obstacle_methods = {"dipole", "learned", "planned"};
+  // The obstacle sweep's ways are 2-3 times Fig. 10's (0.8 m): 2.5 times the paper's 8 minutes.
+  double obstacle_time_limit = 1200.0;  // s
   int k = 5;
   double kernel_width = 0.018;
   double offset = 0.0;  // m; 0 = the 90th percentile of the strategy's |s|
@@ -152,8 +157,11 @@ void write_results(const std::string& prefix, const std::string& kind, const Exp
                       {"shard", o.shard},
                       {"trials", nlohmann::json::array()}};
   for (const auto& t : trials) j["trials"].push_back(trial_json(t));
+  if (kind == "obstacles") j["scenes"] = o.scenes;
   const std::string md = "<!-- " + command + " -->\n" +
-                         (kind == "table" ? table_markdown(trials) : learning_markdown(trials));
+                         (kind == "table"       ? table_markdown(trials)
+                          : kind == "obstacles" ? obstacles_markdown(trials)
+                                                : learning_markdown(trials));
   write_file(prefix + ".json", j.dump(1) + "\n");
   write_file(prefix + ".md", md);
   std::printf("%s", md.c_str());
@@ -162,13 +170,16 @@ void write_results(const std::string& prefix, const std::string& kind, const Exp
 }
 
 std::string command_line(const std::string& kind, const ExperimentOptions& o) {
-  return "pushbench experiment " + kind + " --scene " + o.scene + " --seed " +
-         std::to_string(o.seed) + " --shard " + o.shard;
+  std::string scenes;
+  for (const auto& sc : o.scenes) scenes += (scenes.empty() ? "" : ",") + sc;
+  return "pushbench experiment " + kind +
+         (kind == "obstacles" ? " --scenes " + scenes + " --collect-scene " : " --scene ") +
+         o.scene + " --seed " + std::to_string(o.seed) + " --shard " + o.shard;
 }
 
 /// Fingerprint of the scene and object files: an edited scene (its noise stream, say) makes other
 /// trials under the same options.
-uint64_t input_files_hash(const ExperimentOptions& o) {
+uint64_t input_files_hash(const std::string& kind, const ExperimentOptions& o) {
   Fnv1a h;
   auto add = [&](const std::string& path) {
     const std::string text = read_text_file(path);
@@ -176,6 +187,8 @@ uint64_t input_files_hash(const ExperimentOptions& o) {
   };
   add(resolve_asset(o.scene, "scenes"));
   for (const auto& n : o.objects) add(resolve_asset(n, "objects"));
+  if (kind == "obstacles")
+    for (const auto& sc : o.scenes) add(resolve_asset(sc, "scenes"));
   return h.value() & 0x7fffffffffffffffull;  // fits a JSON integer everywhere
 }
 
@@ -193,10 +206,14 @@ nlohmann::json sweep_options(const std::string& kind, const ExperimentOptions& o
                       {"tracker", o.tracker},
                       {"tracks", o.tracks},
                       {"samples", o.samples},
-                      {"input_files", input_files_hash(o)}};
-  if (kind == "table") {
+                      {"input_files", input_files_hash(kind, o)}};
+  if (kind == "table" || kind == "obstacles") {
     j["starts"] = o.starts;
     j["trials"] = o.trials;
+    if (kind == "obstacles") {
+      j["scenes"] = o.scenes;
+      j["time_limit"] = o.obstacle_time_limit;
+    }
   } else {
     j["counts"] = o.counts;
     j["queries"] = o.queries;
@@ -246,6 +263,47 @@ int run_table(const ExperimentOptions& o) {
   return kOk;
 }
 
+int run_obstacles(const ExperimentOptions& o) {
+  if (o.trials < 1) throw InputError("--trials: must be at least 1");
+  if (o.scenes.empty()) throw InputError("--scenes: give at least one scene");
+  const Shard shard = parse_shard(o.shard);
+  for (const auto& m : o.methods)
+    if (m != "learned" && m != "dipole" && m != "planned")
+      throw InputError("--methods: 'planned', 'learned' or 'dipole', got '" + m + "'");
+  spdlog::info("seed {}", o.seed);
+  // The scenes first, so that a goal with no room fails before any strategy is collected.
+  std::map<std::string, SceneDef> scenes;
+  const PlannedParams planned;
+  for (const auto& name : o.scenes) {
+    SceneDef sc = load_scene(resolve_asset(name, "scenes"));
+    for (const auto& st : o.starts) sc.start_named(st);  // fail early on an unknown start
+    // A goal where an object has no room is bad input, not a table of no_path.
+    for (const auto& oname : o.objects) {
+      const ObjectDef obj = load_object(resolve_asset(oname, "objects"));
+      for (const auto& st : o.starts)
+        if (const std::string why =
+                fit_problem(sc, obj, sc.start_named(st), sc.goal, planned.clearance);
+            !why.empty())
+          throw InputError(why);
+    }
+    scenes[name] = std::move(sc);
+  }
+  if (!(o.obstacle_time_limit > 0.0 && o.obstacle_time_limit <= 86400.0))
+    throw InputError("--time-limit: must be in (0, 86400] s");
+  // Strategies come from the collection scene (an empty table, as in the paper); the trials run
+  // on the obstacle scenes.
+  ExperimentContext ctx = make_context(o, true, "", o.samples);
+  add_outputs(ctx, o);
+  ctx.planned = planned;
+  ctx.planned.seed = static_cast<uint32_t>(o.seed);
+  ctx.delivery.time_limit = ctx.dipole.time_limit = o.obstacle_time_limit;
+  ctx.scenes = std::move(scenes);
+  const auto specs =
+      obstacle_specs(ctx.scenes, o.scenes, o.objects, o.starts, o.trials, o.methods, o.seed, shard);
+  run_journaled("obstacles", o, ctx, specs);
+  return kOk;
+}
+
 int run_learning(const ExperimentOptions& o) {
   if (o.queries < 1) throw InputError("--queries: must be at least 1");
   if (o.counts.empty()) throw InputError("--counts: give at least one sample count");
@@ -265,7 +323,7 @@ int run_merge(const ExperimentOptions& o) {
   if (o.out.empty()) throw InputError("--out: required for merge");
   std::string kind;
   std::vector<TrialOutcome> all;
-  std::set<std::tuple<std::string, std::string, std::string, int, int>> seen;
+  std::set<std::tuple<std::string, std::string, std::string, std::string, int, int>> seen;
   ExperimentOptions meta = o;
   for (const auto& f : o.inputs) {
     const ResultsFile r = load_results(f);
@@ -274,14 +332,17 @@ int run_merge(const ExperimentOptions& o) {
     kind = r.kind;
     meta.scene = r.scene;
     meta.seed = r.meta.value("seed", meta.seed);
+    if (r.meta.contains("scenes")) meta.scenes = r.meta["scenes"].get<std::vector<std::string>>();
     for (const TrialOutcome& t : r.trials)
-      if (seen.insert({t.spec.object, t.spec.start, t.spec.method, t.spec.trial, t.spec.samples})
+      if (seen.insert({t.spec.scene, t.spec.object, t.spec.start, t.spec.method, t.spec.trial,
+                       t.spec.samples})
               .second)
         all.push_back(t);
   }
   std::sort(all.begin(), all.end(), [](const TrialOutcome& a, const TrialOutcome& b) {
-    return std::tie(a.spec.object, a.spec.samples, a.spec.start, a.spec.trial, a.spec.method) <
-           std::tie(b.spec.object, b.spec.samples, b.spec.start, b.spec.trial, b.spec.method);
+    return std::tie(a.spec.scene, a.spec.object, a.spec.samples, a.spec.start, a.spec.trial,
+                    a.spec.method) < std::tie(b.spec.scene, b.spec.object, b.spec.samples,
+                                              b.spec.start, b.spec.trial, b.spec.method);
   });
   meta.shard = "merged";
   write_results(o.out, kind, meta, all,
@@ -324,7 +385,8 @@ void common_options(CLI::App* c, ExperimentOptions& o) {
 void register_experiment(CLI::App& app, Action& action) {
   auto o = std::make_shared<ExperimentOptions>();
   CLI::App* e = app.add_subcommand(
-      "experiment", "The paper's experiments: table (Fig. 11), learning (Fig. 9), merge.");
+      "experiment",
+      "The paper's experiments: table (Fig. 11), learning (Fig. 9); obstacles; merge.");
   e->require_subcommand(1);
   CLI::App* t =
       e->add_subcommand("table", "Fig. 11: every object x starts x trials, learned vs dipole.");
@@ -337,6 +399,34 @@ void register_experiment(CLI::App& app, Action& action) {
   t->add_option("--samples", o->samples, "Initial samples when a strategy must be collected")
       ->capture_default_str();
   t->callback([o, &action] { action = [o] { return run_table(*o); }; });
+  CLI::App* ob = e->add_subcommand(
+      "obstacles",
+      "Among obstacles: scenes x objects x starts x trials, planned vs learned straight to the "
+      "goal vs dipole (strategies collected on --collect-scene).");
+  common_options(ob, *o);
+  ob->remove_option(ob->get_option("--scene"));
+  ob->add_option("--collect-scene", o->scene,
+                 "Scene the strategies are collected on (an empty table, as in the paper)")
+      ->capture_default_str();
+  ob->add_option("--scenes", o->scenes, "Obstacle scenes")->delimiter(',')->capture_default_str();
+  ob->add_option("--starts", o->starts, "Named starts of the scenes")
+      ->delimiter(',')
+      ->capture_default_str();
+  ob->add_option("--trials", o->trials, "Trials per cell")->capture_default_str();
+  ob->add_option("--methods", o->obstacle_methods, "planned | learned (straight) | dipole")
+      ->delimiter(',')
+      ->capture_default_str();
+  ob->add_option("--samples", o->samples, "Initial samples when a strategy must be collected")
+      ->capture_default_str();
+  ob->add_option("--time-limit", o->obstacle_time_limit, "Simulated time per trial (s)")
+      ->capture_default_str();
+  ob->callback([o, &action] {
+    action = [o] {
+      ExperimentOptions x = *o;
+      x.methods = x.obstacle_methods;
+      return run_obstacles(x);
+    };
+  });
   CLI::App* l = e->add_subcommand(
       "learning", "Fig. 9: success on the same goal queries against the number of samples.");
   common_options(l, *o);

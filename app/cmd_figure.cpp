@@ -95,14 +95,15 @@ bool selected(const TrialOutcome& t, const std::vector<std::string>& select) {
     const size_t eq = kv.find('=');
     if (eq == std::string::npos) throw InputError("--select: '" + kv + "' is not key=value");
     const std::string k = kv.substr(0, eq), v = kv.substr(eq + 1);
-    const std::string have = k == "object"   ? t.spec.object
-                             : k == "start"  ? t.spec.start
-                             : k == "method" ? t.spec.method
-                             : k == "trial"  ? std::to_string(t.spec.trial)
-                             : k == "outcome"
-                                 ? outcome_name(t.result.outcome)
-                                 : throw InputError("--select: unknown key '" + k +
-                                                    "' (object, start, method, trial, outcome)");
+    const std::string have =
+        k == "scene"     ? t.spec.scene
+        : k == "object"  ? t.spec.object
+        : k == "start"   ? t.spec.start
+        : k == "method"  ? t.spec.method
+        : k == "trial"   ? std::to_string(t.spec.trial)
+        : k == "outcome" ? outcome_name(t.result.outcome)
+                         : throw InputError("--select: unknown key '" + k +
+                                            "' (scene, object, start, method, trial, outcome)");
     if (have != v) return false;
   }
   return true;
@@ -112,23 +113,31 @@ int run_trajectories(const FigureOptions& o) {
   const ResultsFile r = load_results(o.trials);
   if (o.max_panels < 1 || o.max_panels > 12) throw InputError("--max: must be within 1..12");
   std::vector<render::TrajectoryPanel> panels;
+  std::string trial_scene;  // the scene of the trials drawn, when the file names it per trial
   int with_tracks = 0;
   for (const TrialOutcome& t : r.trials) {
     if (t.result.robot_track.empty()) continue;
     ++with_tracks;
     if (!selected(t, o.select) || static_cast<int>(panels.size()) >= o.max_panels) continue;
+    if (!panels.empty() && t.spec.scene != trial_scene)
+      throw InputError("--select: the trials chosen are on more than one scene; add scene=NAME");
+    trial_scene = t.spec.scene;
     panels.push_back({t.spec.object + " " + t.spec.start + " " +
                           (t.spec.method == "learned" ? "ours" : t.spec.method) + " #" +
                           std::to_string(t.spec.trial),
-                      t.result.robot_track, t.result.object_track, t.spec.goal,
-                      t.result.success()});
+                      t.result.robot_track, t.result.object_track, t.spec.goal, t.result.success(),
+                      t.result.planned_path});
   }
   if (with_tracks == 0)
     throw InputError(o.trials + ": no trial has tracks (run the experiment with --tracks)");
   if (panels.empty()) throw InputError("--select: no trial with tracks matches");
-  const SceneDef scene = load_scene(resolve_asset(o.scene.empty() ? r.scene : o.scene, "scenes"));
+  const std::string scene_name = !o.scene.empty()       ? o.scene
+                                 : !trial_scene.empty() ? trial_scene
+                                                        : r.scene;
+  const SceneDef scene = load_scene(resolve_asset(scene_name, "scenes"));
   const auto st = style_of(o, 9.0, panels.size() > 3 ? 6.0 : 3.6);
-  write_figure(render::figure_trajectories(panels, scene.table_size, 0.022, st), o, st);
+  write_figure(render::figure_trajectories(panels, scene.table_size, scene.obstacles, 0.022, st), o,
+               st);
   return kOk;
 }
 
@@ -265,7 +274,7 @@ void register_figure(CLI::App& app, Action& action) {
         add("trajectories", "Fig. 8: robot and object paths of chosen trials.", run_trajectories);
     c->add_option("--trials", o->trials, "Experiment result JSON made with --tracks")->required();
     c->add_option("--select", o->select,
-                  "Filters key=value (object, start, method, trial, outcome)")
+                  "Filters key=value (scene, object, start, method, trial, outcome)")
         ->delimiter(',');
     c->add_option("--max", o->max_panels, "At most this many panels")->capture_default_str();
     o->scene.clear();

@@ -13,8 +13,10 @@
 namespace pushbench::app {
 
 namespace {
-using Key = std::tuple<std::string, std::string, std::string, int, int>;
-Key key_of(const TrialSpec& s) { return {s.object, s.start, s.method, s.trial, s.samples}; }
+using Key = std::tuple<std::string, std::string, std::string, std::string, int, int>;
+Key key_of(const TrialSpec& s) {
+  return {s.scene, s.object, s.start, s.method, s.trial, s.samples};
+}
 }  // namespace
 
 SweepJournal::SweepJournal(std::string path, const nlohmann::json& options,

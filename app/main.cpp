@@ -29,6 +29,7 @@ int main(int argc, char** argv) {
   app::register_demo(app, action);
   app::register_track(app, action);
   app::register_serve(app, action);
+  app::register_plan(app, action);
   if (const std::string flag = app::empty_flag_value(argc, argv); !flag.empty()) {
     std::fprintf(stderr, "pushbench: error: %s: empty value after '=' (give %s=VALUE)\n",
                  flag.c_str(), flag.c_str());

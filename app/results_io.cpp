@@ -27,6 +27,16 @@ nlohmann::json trial_json(const TrialOutcome& t) {
                       {"closest", r.closest},
                       {"robot_path", r.robot_path},
                       {"object_path", r.object_path}};
+  // Among obstacles (the obstacle sweep): the scene, and what the planner and the plant saw.
+  if (!s.scene.empty()) {
+    j["scene"] = s.scene;
+    j["replans"] = r.replans;
+    j["robot_plans"] = r.robot_plans;
+    j["touch_time"] = r.touch_time;
+    nlohmann::json ms = nlohmann::json::array();
+    for (double v : r.plan_ms) ms.push_back(std::round(v * 100.0) / 100.0);
+    j["plan_ms"] = ms;
+  }
   if (!r.robot_track.empty()) {
     auto track = [](const std::vector<Vec2>& ps) {
       nlohmann::json a = nlohmann::json::array();
@@ -36,6 +46,7 @@ nlohmann::json trial_json(const TrialOutcome& t) {
     };
     j["robot_track"] = track(r.robot_track);
     j["object_track"] = track(r.object_track);
+    if (!r.planned_path.empty()) j["planned_path"] = track(r.planned_path);
   }
   return j;
 }
@@ -55,7 +66,14 @@ TrialOutcome trial_from_json(const nlohmann::json& j, const std::string& file, s
                        : o == "out_of_bounds" ? Outcome::kOutOfBounds
                        : o == "timeout"       ? Outcome::kTimeout
                        : o == "tracking_lost" ? Outcome::kTrackingLost
+                       : o == "no_path"       ? Outcome::kNoPath
                                               : Outcome::kStuck;
+    t.spec.scene = j.value("scene", std::string());
+    t.result.replans = j.value("replans", 0);
+    t.result.robot_plans = j.value("robot_plans", 0);
+    t.result.touch_time = j.value("touch_time", 0.0);
+    if (j.contains("plan_ms"))
+      for (const auto& v : j.at("plan_ms")) t.result.plan_ms.push_back(v.get<double>());
     t.result.time = j.at("time").get<double>();
     t.result.pushes = j.at("pushes").get<int>();
     t.result.repositions = j.at("repositions").get<int>();
@@ -64,9 +82,11 @@ TrialOutcome trial_from_json(const nlohmann::json& j, const std::string& file, s
     t.result.closest = j.contains("closest") ? j.at("closest").get<double>() : t.result.final_error;
     t.result.robot_path = j.at("robot_path").get<double>();
     t.result.object_path = j.at("object_path").get<double>();
-    for (const char* key : {"robot_track", "object_track"}) {
+    for (const char* key : {"robot_track", "object_track", "planned_path"}) {
       if (!j.contains(key)) continue;
-      auto& dst = std::string(key) == "robot_track" ? t.result.robot_track : t.result.object_track;
+      auto& dst = std::string(key) == "robot_track"    ? t.result.robot_track
+                  : std::string(key) == "object_track" ? t.result.object_track
+                                                       : t.result.planned_path;
       for (const auto& p : j.at(key)) dst.push_back({p.at(0).get<double>(), p.at(1).get<double>()});
     }
     return t;

@@ -3,7 +3,12 @@
 // the cost of one deterministic answer.
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
+#include <chrono>
+
+#include "engine/deliver/planned.h"
 #include "engine/plan/planner.h"
+#include "engine/scene/assets.h"
 #include "tests/engine/plan/plan_cases.h"
 
 namespace {
@@ -28,8 +33,51 @@ void BM_PlanNoPath3000Iterations(benchmark::State& s) {
   run(s, r);
 }
 
+/// The obstacle scenes' queries as a delivery asks them first: each paper object from each of
+/// the starts A-F to the goal, with the planned delivery's clearances. Counters: the wall time
+/// of a query, p50, p95 and max over the 36 (ms), and the queries that found a way.
+void BM_PlanScene(benchmark::State& state, const char* scene_name) {
+  const SceneDef scene = load_scene(resolve_asset(scene_name, "scenes"));
+  std::vector<PlanRequest> queries;
+  for (const char* o :
+       {"irregular", "irregular-corner", "L-shape", "wire-cutter", "scissors", "snake-shape"})
+    for (const auto& [name, start] : scene.starts) {
+      PlanRequest r;
+      r.start = start.object * load_object(resolve_asset(o, "objects")).X_BO();
+      r.goal = scene.goal;
+      r.footprint = marker_footprint(load_object(resolve_asset(o, "objects")));
+      r.table_size = scene.table_size;
+      r.obstacles = scene.obstacles;
+      r.start_ramp = PlannedParams{}.start_ramp;
+      queries.push_back(r);
+    }
+  std::vector<double> ms;
+  int found = 0;
+  for (auto _ : state) {
+    ms.clear();
+    found = 0;
+    for (const PlanRequest& r : queries) {
+      const auto t0 = std::chrono::steady_clock::now();
+      found += plan_object_path(r).found();
+      ms.push_back(
+          std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
+    }
+  }
+  std::sort(ms.begin(), ms.end());
+  auto at = [&](double q) { return ms[static_cast<size_t>(q * (ms.size() - 1) + 0.5)]; };
+  state.counters["p50_ms"] = at(0.5);
+  state.counters["p95_ms"] = at(0.95);
+  state.counters["max_ms"] = ms.back();
+  state.counters["found"] = found;
+  state.counters["queries"] = static_cast<double>(queries.size());
+}
+
 }  // namespace
 
+BENCHMARK_CAPTURE(BM_PlanScene, corridor, "corridor")->Unit(benchmark::kMillisecond)->Iterations(3);
+BENCHMARK_CAPTURE(BM_PlanScene, l_turn, "l-turn")->Unit(benchmark::kMillisecond)->Iterations(3);
+BENCHMARK_CAPTURE(BM_PlanScene, clutter, "clutter")->Unit(benchmark::kMillisecond)->Iterations(3);
+BENCHMARK_CAPTURE(BM_PlanScene, narrow, "narrow")->Unit(benchmark::kMillisecond)->Iterations(3);
 BENCHMARK(BM_PlanFreeTable)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_PlanDetourRoundABox)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_PlanGapPassableTurned)->Unit(benchmark::kMillisecond);

@@ -3,6 +3,8 @@
 
 #include "engine/collect/collect.h"
 #include "engine/control/scenario.h"
+#include "engine/deliver/planned.h"
+#include "engine/scene/assets.h"
 #include "engine/strategy/regression.h"
 
 namespace pushbench {
@@ -100,6 +102,39 @@ void BM_Delivery(benchmark::State& state) {
   state.counters["success"] = benchmark::Counter(ok, benchmark::Counter::kAvgIterations);
 }
 BENCHMARK(BM_Delivery)->Unit(benchmark::kMillisecond)->Iterations(10);
+
+/// The same strategy delivered along the planner's way through the corridor scene's gap (start
+/// C), against BM_Delivery on the empty table in the same run: the planner's share of a
+/// delivery's wall time (plans, re-plans, corridor checks every tick).
+void BM_DeliveryPlannedCorridor(benchmark::State& state) {
+  const Setup setup = load_setup("fig10", "L-shape");
+  const SceneDef corridor = load_scene(resolve_asset("corridor", "scenes"));
+  KernelRegression strategy({});
+  CollectParams P;
+  collect400(setup, strategy, P);
+  double sim = 0.0, plan_ms = 0.0;
+  int ok = 0;
+  uint64_t seed = 1;
+  for (auto _ : state) {
+    state.PauseTiming();
+    Rig rig(corridor, setup.object, corridor.start_named("C"), seed++);
+    KernelRegression reg(strategy.samples());
+    PlannedParams pp;
+    pp.delivery = P.delivery;
+    pp.delivery.time_limit = 1200.0;
+    state.ResumeTiming();
+    const DeliveryResult r =
+        deliver_planned(rig, reg, corridor.goal, pp, marker_footprint(setup.object));
+    sim += r.time;
+    ok += r.success();
+    for (double m : r.plan_ms) plan_ms += m;
+  }
+  state.counters["sim_s_per_wall_s"] = benchmark::Counter(sim, benchmark::Counter::kIsRate);
+  state.counters["success"] = benchmark::Counter(ok, benchmark::Counter::kAvgIterations);
+  state.counters["plan_ms_per_delivery"] =
+      benchmark::Counter(plan_ms, benchmark::Counter::kAvgIterations);
+}
+BENCHMARK(BM_DeliveryPlannedCorridor)->Unit(benchmark::kMillisecond)->Iterations(10);
 
 }  // namespace
 }  // namespace pushbench

@@ -1,6 +1,7 @@
 # One library per module; link lines enforce the dependency direction
 #   core <- scene <- sim <- tracking <- control
 #   core <- strategy <- control
+#   core <- plan <- control
 # Nothing here links GL, ImGui or HTTP.
 function(pushbench_module name)
   cmake_parse_arguments(M "" "" "SOURCES;DEPS;PRIVATE_DEPS" ${ARGN})
@@ -27,9 +28,6 @@ pushbench_module(tracking
   PRIVATE_DEPS apriltag::apriltag apriltag::apriltag-utils Eigen3::Eigen nlohmann_json::nlohmann_json)
 pushbench_module(strategy SOURCES strategy/sample.cpp strategy/strategy.cpp strategy/regression.cpp
   DEPS pushbench::core)
-pushbench_module(control
-  SOURCES control/rig.cpp control/motion.cpp control/push.cpp control/scenario.cpp control/manoeuvre.cpp
-  DEPS pushbench::tracking pushbench::strategy)
 # Planning the object's way among obstacles; OMPL stays inside plan/planner.cpp. Debian's
 # omplConfig.cmake lists Boost's and ODE's development symlinks, which libompl-dev does not
 # pull in; libompl.so carries its own runtime dependencies, so find it and its headers directly.
@@ -38,7 +36,12 @@ find_library(OMPL_LIB ompl REQUIRED)
 pushbench_module(plan SOURCES plan/planner.cpp DEPS pushbench::core
   PRIVATE_DEPS ${OMPL_LIB} Eigen3::Eigen)
 target_include_directories(pushbench_plan SYSTEM PRIVATE ${OMPL_INCLUDE_DIR})
-pushbench_module(deliver SOURCES deliver/deliver.cpp deliver/dipole.cpp DEPS pushbench::control)
+pushbench_module(control
+  SOURCES control/rig.cpp control/motion.cpp control/push.cpp control/scenario.cpp control/manoeuvre.cpp
+    control/reposition.cpp
+  DEPS pushbench::tracking pushbench::strategy pushbench::plan)
+pushbench_module(deliver SOURCES deliver/deliver.cpp deliver/dipole.cpp deliver/planned.cpp
+  DEPS pushbench::control)
 pushbench_module(collect SOURCES collect/collect.cpp DEPS pushbench::deliver)
 
 # The job runner with its command queue (pushbench serve, batch deliver); links no networking.

@@ -109,7 +109,8 @@ Canvas figure_strategy(const std::vector<PushSample>& samples, const ObjectDef& 
 }
 
 Canvas figure_trajectories(const std::vector<TrajectoryPanel>& panels, Vec2 table,
-                           double success_radius, const FigureStyle& st) {
+                           const std::vector<Polygon>& obstacles, double success_radius,
+                           const FigureStyle& st) {
   Canvas c = blank(st);
   const double ui = st.ui();
   const int n = std::max<int>(1, static_cast<int>(panels.size()));
@@ -123,8 +124,9 @@ Canvas figure_trajectories(const std::vector<TrajectoryPanel>& panels, Vec2 tabl
     const double x0 = (i % cols) * pw, y0 = (i / cols) * ph;
     const WorldToPx w =
         WorldToPx::fit(-h, h, x0 + m, y0 + m + title_h, pw - 2 * m, ph - 2 * m - title_h);
-    draw_table(c, w, table, {}, 0.6 * ui);
+    draw_table(c, w, table, obstacles, 0.6 * ui);
     draw_goal(c, w, p.goal, success_radius, -1, ui);
+    if (!p.planned_path.empty()) draw_track(c, w, p.planned_path, kPath, 2.0 * ui);
     draw_track(c, w, p.object_track, kObjectTrack, 1.5 * ui);
     draw_track(c, w, p.robot_track, kRobotTrack, 1.0 * ui);
     if (!p.object_track.empty()) c.disc(w(p.object_track.front()), 3.0 * ui, kObjectTrack);
@@ -133,9 +135,15 @@ Canvas figure_trajectories(const std::vector<TrajectoryPanel>& panels, Vec2 tabl
            12.0 * ui, kInk, Anchor::kMiddle);
   }
   const double ly = c.height - 0.5 * legend_h;
-  double x = 0.5 * c.width - 150.0 * ui;
-  for (const auto& [col, label] : std::vector<std::pair<Rgba, std::string>>{
-           {kRobotTrack, "robot"}, {kObjectTrack, "object"}, {kGoal, "goal"}}) {
+  std::vector<std::pair<Rgba, std::string>> legend = {
+      {kRobotTrack, "robot"}, {kObjectTrack, "object"}, {kGoal, "goal"}};
+  for (const TrajectoryPanel& p : panels)
+    if (!p.planned_path.empty()) {
+      legend.push_back({kPath, "planned"});
+      break;
+    }
+  double x = 0.5 * c.width - 50.0 * ui * static_cast<double>(legend.size());
+  for (const auto& [col, label] : legend) {
     c.line({x, ly}, {x + 24 * ui, ly}, col, 3.0 * ui);
     c.text({x + 30 * ui, ly + 4.5 * ui}, label, 13.0 * ui, kInk);
     x += 100.0 * ui;

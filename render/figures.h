@@ -36,10 +36,13 @@ struct TrajectoryPanel {
   std::vector<Vec2> object_track;  // W (m)
   Vec2 goal;                       // W (m)
   bool success = false;
+  std::vector<Vec2> planned_path;  // the planner's first way for the marker, if any (W, m)
 };
-/// Fig. 8: robot (blue) and object (red) paths of several deliveries, one panel each.
+/// Fig. 8: robot (blue) and object (red) paths of several deliveries, one panel each, on the
+/// table with its obstacles; a planned way (teal) beside the object's track where there is one.
 Canvas figure_trajectories(const std::vector<TrajectoryPanel>& panels, Vec2 table_size,
-                           double success_radius, const FigureStyle& style);
+                           const std::vector<Polygon>& obstacles, double success_radius,
+                           const FigureStyle& style);
 
 /// Fig. 9: success rate (%) against the number of samples, one line per object.
 struct Series {

@@ -12,6 +12,7 @@ add_executable(pushbench_tests
   engine/strategy/regression_test.cpp
   engine/collect/collect_test.cpp
   engine/deliver/deliver_test.cpp
+  engine/deliver/planned_test.cpp
   engine/experiment/experiment_test.cpp
   engine/session/session_test.cpp
   engine/plan/planner_test.cpp)

@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "engine/control/push.h"
+#include "engine/control/reposition.h"
 
 namespace pushbench {
 
@@ -73,7 +74,12 @@ bool reset_robot_obj_boundary(Rig& rig, const DeliveryParams& P, double inset) {
     if (!outside_boundary(rig.scene(), s.X_WO.p, inset, &n)) return true;
     // The push-point: on the bound-all circle, on the far side from the table (Fig. 3 c).
     const BoundAllCircle circle = bound_all(rig, s.X_WO.p, P);
-    if (!walk_bound_all_circle(rig, circle, std::atan2(n.y, n.x))) continue;
+    // Among obstacles the walk keeps off them (engine/control/reposition.h).
+    const bool walked = rig.scene().obstacles.empty()
+                            ? walk_bound_all_circle(rig, circle, std::atan2(n.y, n.x))
+                            : reposition(rig, circle, circle.centre + n * circle.radius,
+                                         P.circle_margin, WalkOptions{});
+    if (!walked) continue;
     // Close in on the object, then push toward the marker until it is back inside with some
     // room (Fig. 3 d).
     if (!reset_robot(rig, P, P.epsilon)) continue;

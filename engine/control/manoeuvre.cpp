@@ -29,7 +29,9 @@ bool walk_bound_all_circle(Rig& rig, const BoundAllCircle& c, double target_angl
   double phi = std::atan2(rel.y, rel.x);
   // Out (or in) to the nearest point of the circle.
   if (o.separate_step_out && !move_to(rig, c.centre + unit(phi) * c.radius).reached) return false;
-  const double arc = wrap_angle(target_angle - phi);
+  double arc = wrap_angle(target_angle - phi);
+  if (o.direction > 0 && arc < 0.0) arc += 2.0 * kPi;
+  if (o.direction < 0 && arc > 0.0) arc -= 2.0 * kPi;
   const double off0 = std::abs(norm(rel) - c.radius);
   if (std::abs(arc) > 0.1 || (!o.separate_step_out && off0 > 0.01)) {
     // Drive along the circle without stopping: steer to the tangent, corrected toward the radius.

@@ -23,6 +23,7 @@ struct WalkOptions {
   // End with a straight move exactly onto the circle's point; off when the caller moves on
   // from there at once (the stance inside the circle).
   bool exact_end = true;
+  int direction = 0;  // round the circle: +1 counter-clockwise, -1 clockwise, 0 the shorter way
 };
 
 /// From wherever the robot is: back off the object, out to the circle, then along it without

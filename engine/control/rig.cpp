@@ -62,6 +62,8 @@ void Rig::command(double v, double omega) {
 
 void Rig::step_and_track() {
   for (int i = 0; i < substeps_; ++i) world_->step();
+  if (!scene_.obstacles.empty() && world_->object_touches_obstacle())
+    obstacle_contact_time_ += period_;
   state_ = tracker_->update(world_->time());
   if (state_.robot_fresh) robot_seen_ = world_->time();
   if (state_.object_fresh) object_seen_ = world_->time();

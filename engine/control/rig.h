@@ -88,6 +88,9 @@ class Rig {
   /// Times the deadman stopped the robot, and the simulated time spent stopped (s).
   long deadman_stops() const { return deadman_stops_; }
   double deadman_time() const { return deadman_time_; }
+  /// Simulated time the object has spent touching an obstacle (s), for the experiments' tables:
+  /// a measurement of the plant, never read by a job to decide anything.
+  double obstacle_contact_time() const { return obstacle_contact_time_; }
 
   /// What the running job wants shown (SceneView); jobs write it, the rig never reads it.
   ViewNotes& notes() { return notes_; }
@@ -119,7 +122,8 @@ class Rig {
   bool tracking_lost_ = false;
   double time_limit_ = std::numeric_limits<double>::infinity();  // s, absolute
   long deadman_stops_ = 0;
-  double deadman_time_ = 0.0;  // s
+  double deadman_time_ = 0.0;           // s
+  double obstacle_contact_time_ = 0.0;  // s
   std::function<void(const Rig&)> observer_;
 };
 

@@ -102,6 +102,19 @@ double boundary_distance(const Polygon& poly, Vec2 q) {
   return d;
 }
 
+Vec2 nearest_boundary_point(const Polygon& poly, Vec2 q) {
+  Vec2 best = poly.empty() ? q : poly[0];
+  double d2 = std::numeric_limits<double>::infinity();
+  for (size_t i = 0; i < poly.size(); ++i) {
+    const Vec2 a = poly[i], e = poly[(i + 1) % poly.size()] - a;
+    const double len2 = dot(e, e);
+    const double t = len2 > 0.0 ? std::clamp(dot(q - a, e) / len2, 0.0, 1.0) : 0.0;
+    const Vec2 c = a + e * t;
+    if (dot(q - c, q - c) < d2) d2 = dot(q - c, q - c), best = c;
+  }
+  return best;
+}
+
 double bounding_radius(const Polygon& poly, Vec2 centre) {
   double r = 0.0;
   for (Vec2 v : poly) r = std::max(r, norm(v - centre));

@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "engine/control/push.h"
+#include "engine/control/reposition.h"
 
 namespace pushbench {
 
@@ -19,6 +20,10 @@ const char* outcome_name(Outcome o) {
       return "stuck";
     case Outcome::kTrackingLost:
       return "tracking_lost";
+    case Outcome::kNoPath:
+      return "no_path";
+    case Outcome::kLeft:
+      return "left";
   }
   return "?";
 }
@@ -61,7 +66,29 @@ PushResult push_along(Rig& rig, Vec2 dir_W, double length, double epsilon) {
   return execute_push(rig, wrap_angle(std::atan2(dir_W.y, dir_W.x) - heading), length, epsilon);
 }
 
-enum class SteerEnd { kCheck, kSpecial };
+enum class SteerEnd { kCheck, kSpecial, kLeave };
+
+/// The general case's push (object frame) for the robot at `p_O` and the wanted motion toward
+/// `to_goal_W`. With a corridor, the goal direction turned a little either way is tried, nearest
+/// first, until the predicted object motion stays inside it.
+Vec2 general_push(const KernelRegression& reg, Vec2 p_O, Vec2 to_goal_W, const Pose2& X_WO,
+                  double offset, const DeliveryLeg* leg) {
+  const Vec2 q = rotate(normalized(to_goal_W), -X_WO.theta) * offset;
+  const GeneralResult g = reg.general(p_O, q);
+  if (!leg || !leg->inside) return g.r;
+  auto keeps_inside = [&](const GeneralResult& c) {
+    const double scale = leg->lookahead / std::max(norm(c.s), 1e-3);
+    return leg->inside(
+        {X_WO.p + rotate(c.s, X_WO.theta) * scale, wrap_angle(X_WO.theta + c.dtheta * scale)});
+  };
+  if (keeps_inside(g)) return g.r;
+  for (int k = 1; k <= 3; ++k)
+    for (double sign : {1.0, -1.0}) {
+      const GeneralResult c = reg.general(p_O, rotate(q, sign * leg->turn * k / 3.0));
+      if (keeps_inside(c)) return c.r;
+    }
+  return g.r;
+}
 
 /// The continuous general case: every frame, query the push direction for where the robot is and
 /// steer along it; every `segment` of travel, record a sample and judge the object's motion.
@@ -69,7 +96,8 @@ enum class SteerEnd { kCheck, kSpecial };
 /// kSpecial when a segment moved the object away from the goal (or not at all).
 SteerEnd steer_general(Rig& rig, const KernelRegression& reg, Vec2 goal, const DeliveryParams& P,
                        double offset, double t0, DeliveryResult& res, TrackRecorder& rec,
-                       const std::function<void(const PushSample&)>& on_push) {
+                       const std::function<void(const PushSample&)>& on_push,
+                       const DeliveryLeg* leg) {
   const SceneDef& scene = rig.scene();
   const auto& robot = scene.robot;
   TrackedState seg0 = rig.state();
@@ -82,6 +110,7 @@ SteerEnd steer_general(Rig& rig, const KernelRegression& reg, Vec2 goal, const D
     const double dist = norm(to_goal);
     const double elapsed = rig.time() - t0;
     if (rig.tracking_lost()) return SteerEnd::kCheck;
+    if (leg && leg->leave && leg->leave(s)) return SteerEnd::kLeave;
     if (judge(scene, goal, s.X_WO.p, s.X_WR.p, elapsed, P.success_radius, P.time_limit)) {
       // One late, noisy frame is not enough: stop and let the caller judge settled poses,
       // unless they disagree, in which case keep steering.
@@ -89,8 +118,9 @@ SteerEnd steer_general(Rig& rig, const KernelRegression& reg, Vec2 goal, const D
       if (judge(scene, goal, st.X_WO.p, st.X_WR.p, elapsed, P.success_radius, P.time_limit))
         return SteerEnd::kCheck;
     }
-    const Vec2 q = rotate(normalized(to_goal), -s.X_WO.theta) * offset;
-    const Vec2 r_W = rotate(reg.general(s.X_WO.inverse_transform(s.X_WR.p), q).r, s.X_WO.theta);
+    const Vec2 r_W =
+        rotate(general_push(reg, s.X_WO.inverse_transform(s.X_WR.p), to_goal, s.X_WO, offset, leg),
+               s.X_WO.theta);
     const double err = wrap_angle(std::atan2(r_W.y, r_W.x) - s.X_WR.theta);
     ViewNotes& N = rig.notes();
     N.phase = "general";
@@ -137,7 +167,8 @@ SteerEnd steer_general(Rig& rig, const KernelRegression& reg, Vec2 goal, const D
 }  // namespace
 
 DeliveryResult deliver_learned(Rig& rig, KernelRegression& reg, Vec2 goal, const DeliveryParams& P,
-                               const std::function<void(const PushSample&)>& on_push) {
+                               const std::function<void(const PushSample&)>& on_push,
+                               const DeliveryLeg* leg) {
   DeliveryResult res;
   TrackRecorder rec(P.record_track, goal);
   const double t0 = rig.time();
@@ -148,11 +179,14 @@ DeliveryResult deliver_learned(Rig& rig, KernelRegression& reg, Vec2 goal, const
   std::vector<Vec2> avoid;          // special-case stances that led nowhere (object frame)
   std::optional<Vec2> last_stance;  // the last special-case stance (object frame)
   double last_stance_error = 0.0;   // distance to the goal when it was chosen (m)
+  int unreachable = 0;              // stances in a row the robot could not get to
   bool follow = false;              // repeating a working special-case push
   Vec2 follow_r;                    // that push (object frame, m)
   ViewNotes& N = rig.notes();
+  std::vector<Vec2> path = leg ? std::move(N.path) : std::vector<Vec2>{};  // a leg's planned way
   N = ViewNotes{};
-  N.job = "learned";
+  N.path = std::move(path);
+  N.job = leg ? "planned" : "learned";
   N.has_goal = true;
   N.goal = goal;
   N.success_radius = P.success_radius;
@@ -160,8 +194,13 @@ DeliveryResult deliver_learned(Rig& rig, KernelRegression& reg, Vec2 goal, const
   // Every manoeuvre below stops at the limit, however far a strategy sends the robot.
   const TimeLimitScope limit(rig, t0 + P.time_limit);
   try {
-    while (true) {
-      const SettledPoses s = rig.settle();
+    for (bool first = true;; first = false) {
+      // A leg of a planned delivery goes on from the last without stopping to settle (unless
+      // it may have arrived already: that is judged on settled poses).
+      const TrackedState& now = rig.state();
+      const bool rolling =
+          first && leg && norm(goal - now.X_WO.p) > 2.0 * P.success_radius && !rig.tracking_lost();
+      const SettledPoses s = rolling ? SettledPoses{now.X_WR, now.X_WO, now.p_WG} : rig.settle();
       rec.sample(rig, res);
       const Vec2 to_goal = goal - s.X_WO.p;
       res.final_error = norm(to_goal);
@@ -175,14 +214,22 @@ DeliveryResult deliver_learned(Rig& rig, KernelRegression& reg, Vec2 goal, const
         res.outcome = *end;
         break;
       }
+      if (leg && leg->leave && leg->leave(rig.state())) {
+        res.outcome = Outcome::kLeft;
+        break;
+      }
       // The wanted object displacement, in the object frame.
       const Vec2 s_query = rotate(normalized(to_goal), -s.X_WO.theta) * offset;
       // Near the goal, shorten the push in proportion to the distance left (coarse/fine levels).
       const double shrink = std::min(1.0, res.final_error / offset);
       if (!special && !follow && P.continuous) {
         const long ticks = rig.ticks();
-        special =
-            steer_general(rig, reg, goal, P, offset, t0, res, rec, on_push) == SteerEnd::kSpecial;
+        const SteerEnd end = steer_general(rig, reg, goal, P, offset, t0, res, rec, on_push, leg);
+        if (end == SteerEnd::kLeave) {
+          res.outcome = Outcome::kLeft;
+          break;
+        }
+        special = end == SteerEnd::kSpecial;
         if (rig.ticks() == ticks) rig.tick();  // every round must advance time: no livelock
         continue;
       }
@@ -197,13 +244,22 @@ DeliveryResult deliver_learned(Rig& rig, KernelRegression& reg, Vec2 goal, const
           if (avoid.size() > 4) avoid.erase(avoid.begin());
         }
         // Special case: choose where to stand as well, and walk the bound-all circle there.
-        const SpecialResult sp =
-            reg.special(s_query, P.avoid_failed_stances ? avoid : std::vector<Vec2>{});
+        const std::vector<Vec2> no_avoid;
+        const std::vector<Vec2>& avoiding = P.avoid_failed_stances ? avoid : no_avoid;
+        SpecialResult sp = reg.special(s_query, avoiding);
+        // Among obstacles, where the robot cannot stand for the push wanted, a push turned off
+        // the goal direction (by 30 degrees at a time, up to 90 either way) whose stance it can
+        // reach is taken instead: along a wall first, toward the goal later.
+        for (int k = 1;
+             k <= 6 && !scene.obstacles.empty() && !stance_free(rig, s.X_WO.transform(sp.p)); ++k) {
+          const double turn = deg2rad(30.0) * ((k + 1) / 2) * (k % 2 ? 1.0 : -1.0);
+          const SpecialResult alt = reg.special(rotate(s_query, turn), avoiding);
+          if (stance_free(rig, s.X_WO.transform(alt.p))) sp = alt;
+        }
         last_stance = sp.p;
         last_stance_error = res.final_error;
         const Vec2 p_W = s.X_WO.transform(sp.p);
         const BoundAllCircle circle = bound_all(rig, s.X_WO.p, P);
-        const Vec2 rel = p_W - circle.centre;
         N.repositions = ++res.repositions;
         N.phase = "re-positioning";
         N.has_push = false;
@@ -212,11 +268,24 @@ DeliveryResult deliver_learned(Rig& rig, KernelRegression& reg, Vec2 goal, const
         N.circle_radius = circle.radius;
         WalkOptions walk;
         walk.separate_step_out = walk.exact_end = !P.smooth_walk;
-        if (!walk_bound_all_circle(rig, circle, std::atan2(rel.y, rel.x), walk)) {
+        // The walk and the move in, kept off the obstacles (the same moves on a free table).
+        RepositionStats stats;
+        const bool reached = reposition(rig, circle, p_W, P.circle_margin, walk, &stats);
+        res.robot_plans += stats.planned;
+        if (!reached && !scene.obstacles.empty() && unreachable < 4) {
+          // Among obstacles a stance may lie where the robot cannot stand (against a wall, past
+          // the table's edge): pass it over and choose another.
+          ++unreachable;
+          avoid.push_back(sp.p);
+          if (avoid.size() > 4) avoid.erase(avoid.begin());
+          last_stance.reset();
+          continue;
+        }
+        if (!reached) {
           res.outcome = Outcome::kStuck;
           break;
         }
-        move_to(rig, p_W);
+        unreachable = 0;
         N.has_circle = false;
         N.phase = "special case";
         rec.sample(rig, res);
@@ -227,10 +296,22 @@ DeliveryResult deliver_learned(Rig& rig, KernelRegression& reg, Vec2 goal, const
         r_O = follow_r;  // the stance worked: push the same way again, from where the robot is
       } else {
         const Vec2 p_O = s.X_WO.inverse_transform(s.X_WR.p);
-        r_O = reg.general(p_O, s_query).r;
+        r_O = leg ? general_push(reg, p_O, to_goal, s.X_WO, offset, leg)
+                  : reg.general(p_O, s_query).r;
       }
       const Vec2 r_W = rotate(r_O, rig.settle().X_WO.theta);
-      const double length = std::clamp(norm(r_O) * shrink, P.min_push, P.max_push);
+      double length = std::clamp(norm(r_O) * shrink, P.min_push, P.max_push);
+      if (!scene.obstacles.empty()) {
+        // Among obstacles the ways run nearer the table's edge: a push that would carry the
+        // robot over it stops short (or, when even that is off, is not made).
+        const Vec2 from = rig.settle().X_WR.p, dir = normalized(r_W);
+        while (length > 0.0 && !stance_free(rig, from + dir * length)) length -= 0.005;
+        if (length <= 0.0) {
+          special = true;
+          last_stance.reset();
+          continue;
+        }
+      }
       N.has_push = true;
       N.push_from = rig.settle().X_WR.p;
       N.push_to = N.push_from + normalized(r_W) * length;

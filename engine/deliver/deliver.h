@@ -11,7 +11,9 @@
 
 namespace pushbench {
 
-enum class Outcome { kSuccess, kOutOfBounds, kTimeout, kStuck, kTrackingLost };
+// kNoPath: the planner found no way to the goal. kLeft: a leg of a planned delivery ended at
+// its caller's request (never a delivery's final outcome).
+enum class Outcome { kSuccess, kOutOfBounds, kTimeout, kStuck, kTrackingLost, kNoPath, kLeft };
 const char* outcome_name(Outcome o);
 
 /// What a delivery did, for tables and figures.
@@ -26,6 +28,12 @@ struct DeliveryResult {
   double object_path = 0.0;        // length of the object's tracked path, frame to frame (m)
   std::vector<Vec2> robot_track;   // tracked robot positions, one per control tick (m)
   std::vector<Vec2> object_track;  // tracked marker positions, one per control tick (m)
+  // Among obstacles (deliver_planned):
+  int replans = 0;                 // plans after the first (strayed, or the way was blocked)
+  int robot_plans = 0;             // re-positionings that needed the robot's own planned way
+  double touch_time = 0.0;         // simulated time the object touched an obstacle (s)
+  std::vector<Vec2> planned_path;  // the first planned way of the marker (m)
+  std::vector<double> plan_ms;     // wall time of each object-path query (ms)
   bool success() const { return outcome == Outcome::kSuccess; }
 };
 
@@ -89,10 +97,23 @@ class TrackRecorder {
   Vec2 last_robot_, last_object_;  // m
 };
 
+/// What a planned delivery adds to one leg of it (deliver_learned to a sub-goal).
+struct DeliveryLeg {
+  /// Asked every control tick with the tracked state; true ends the leg (Outcome::kLeft).
+  std::function<bool(const TrackedState&)> leave;
+  /// The free corridor: true when the object may be at this marker pose (W). Among the general
+  /// case's candidate pushes (the goal direction turned by up to `turn` either way), the first
+  /// whose predicted object motion (`lookahead` of it) ends inside is taken.
+  std::function<bool(const Pose2&)> inside;
+  double lookahead = 0.05;  // m of predicted object motion checked against the corridor
+  double turn = 0.7;        // rad: the widest candidate turned off the goal direction
+};
+
 /// Pushes the object to `goal_W` with the strategy in `regression`. Every push is reported to
 /// `on_push` as a supplemental sample; the caller decides whether to keep and add it.
 DeliveryResult deliver_learned(Rig& rig, KernelRegression& regression, Vec2 goal_W,
                                const DeliveryParams& params,
-                               const std::function<void(const PushSample&)>& on_push = nullptr);
+                               const std::function<void(const PushSample&)>& on_push = nullptr,
+                               const DeliveryLeg* leg = nullptr);
 
 }  // namespace pushbench

@@ -7,7 +7,24 @@
 namespace pushbench {
 
 Vec2 dipole_direction(Vec2 robot, Vec2 object, Vec2 goal, double a) {
-  const Vec2 d = normalized(goal - object);
+  return dipole_direction_along(robot, object, normalized(goal - object), a);
+}
+
+Vec2 repulsion(const std::vector<Polygon>& obstacles, Vec2 at, double radius, double range,
+               double gain) {
+  Vec2 sum;
+  for (const Polygon& o : obstacles) {
+    const Vec2 near = nearest_boundary_point(o, at);
+    const bool inside = contains(o, at);
+    const double gap = std::max((inside ? -1.0 : 1.0) * norm(at - near) - radius, 0.005);
+    if (gap >= range) continue;
+    const Vec2 away = normalized(inside ? near - at : at - near);
+    sum += away * (gain * (1.0 / gap - 1.0 / range));
+  }
+  return sum;
+}
+
+Vec2 dipole_direction_along(Vec2 robot, Vec2 object, Vec2 d, double a) {
   const Vec2 rel = robot - object;
   const double th =
       std::atan2(cross(d, rel), dot(d, rel));  // robot's angle around the object from d
@@ -54,7 +71,16 @@ DeliveryResult deliver_dipole(Rig& rig, Vec2 goal, const DipoleParams& P) {
         res.outcome = *end;
         break;
       }
-      const Vec2 v = dipole_direction(s.X_WR.p, s.X_WO.p, goal, P.a);
+      Vec2 v = dipole_direction(s.X_WR.p, s.X_WO.p, goal, P.a);
+      if (!scene.obstacles.empty()) {
+        // The object's way turned off the obstacles near it, and the robot's off those near it.
+        const Vec2 want = normalized(
+            normalized(goal - s.X_WO.p) +
+            repulsion(scene.obstacles, s.X_WO.p, P.object_radius, P.object_range, P.object_gain));
+        v = normalized(
+            dipole_direction_along(s.X_WR.p, s.X_WO.p, want, P.a) +
+            repulsion(scene.obstacles, s.X_WR.p, robot.radius, P.robot_range, P.robot_gain));
+      }
       // Count the circling manoeuvres: each time the field turns the robot back from the goal.
       const bool back = dot(v, normalized(goal - s.X_WO.p)) < 0.0;
       if (back && !backing) N.repositions = ++res.repositions;

@@ -16,10 +16,26 @@ struct DipoleParams {
   double success_radius = 0.022;  // m
   double time_limit = 480.0;      // s
   bool record_track = true;
+  // Among obstacles (the scene's), repulsive fields: the object's wanted direction is turned off
+  // the obstacles within `object_range` of its bounding disk, and the robot's heading off those
+  // within `robot_range` of its bumper; each as gain * (1/d - 1/range), d the gap (m).
+  double object_radius = 0.15;  // bounding radius of the object about its marker (m)
+  double object_range = 0.15;   // m
+  double object_gain = 0.05;    // m: 1 = the goal's pull at a gap of gain / (1 + gain/range)
+  double robot_range = 0.08;    // m
+  double robot_gain = 0.03;     // m
 };
 
 /// The field's direction (unit, W) for a robot at `robot` and an object at `object`, goal `goal`.
 Vec2 dipole_direction(Vec2 robot, Vec2 object, Vec2 goal, double a);
+/// The same among obstacles: the object's wanted direction `want` (unit) in place of the goal's,
+/// so that the robot pushes the object along it.
+Vec2 dipole_direction_along(Vec2 robot, Vec2 object, Vec2 want, double a);
+
+/// Sum over `obstacles` within `range` of a disk of `radius` at `at` of
+/// gain * (1/gap - 1/range) times the unit vector away from the obstacle (W).
+Vec2 repulsion(const std::vector<Polygon>& obstacles, Vec2 at, double radius, double range,
+               double gain);
 
 DeliveryResult deliver_dipole(Rig& rig, Vec2 goal_W, const DipoleParams& params);
 

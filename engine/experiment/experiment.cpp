@@ -51,30 +51,33 @@ std::vector<Vec2> thinned(const std::vector<Vec2>& track, double step) {
 TrialOutcome run_one(const ExperimentContext& ctx, const TrialSpec& spec) {
   TrialOutcome out{spec, {}};
   const ObjectDef& object = ctx.objects.at(spec.object);
+  const SceneDef& scene = spec.scene.empty() ? ctx.scene : ctx.scenes.at(spec.scene);
   Rng rng(spec.seed);
-  const StartPose named = ctx.scene.start_named(spec.start);
+  const StartPose named = scene.start_named(spec.start);
   StartPose start = perturbed_start(named, rng);
   // A perturbation that puts the robot on the object is drawn again (from the same stream, so
   // the trial stays deterministic); a start that no perturbation frees is bad input.
-  for (int tries = 1; !start_problem(ctx.scene, object, start).empty(); ++tries) {
+  for (int tries = 1; !start_problem(scene, object, start).empty(); ++tries) {
     if (tries == 100) {
       std::string why =
-          start_problem(ctx.scene, object, named);  // the start itself, else its last draw
-      if (why.empty()) why = start_problem(ctx.scene, object, start);
-      throw InputError("start " + spec.start + " of scene " + ctx.scene.name + ": " + why);
+          start_problem(scene, object, named);  // the start itself, else its last draw
+      if (why.empty()) why = start_problem(scene, object, start);
+      throw InputError("start " + spec.start + " of scene " + scene.name + ": " + why);
     }
     start = perturbed_start(named, rng);
   }
   const uint64_t rig_seed = rng.next();
   std::unique_ptr<Rig> rig_ptr = ctx.make_rig
-                                     ? ctx.make_rig(ctx.scene, object, start, rig_seed)
-                                     : std::make_unique<Rig>(ctx.scene, object, start, rig_seed);
+                                     ? ctx.make_rig(scene, object, start, rig_seed)
+                                     : std::make_unique<Rig>(scene, object, start, rig_seed);
   Rig& rig = *rig_ptr;
   rig.tracker().set_goal(spec.goal);
   std::unique_ptr<TrialObserver> observer = ctx.observer ? ctx.observer(spec) : nullptr;
   if (observer) observer->attach(rig);
+  const Polygon footprint = marker_footprint(object);
   if (spec.method == "dipole") {
     DipoleParams p = ctx.dipole;
+    p.object_radius = object.marker_bounding_radius();
     p.record_track = ctx.record_tracks;
     out.result = deliver_dipole(rig, spec.goal, p);
   } else {
@@ -86,8 +89,16 @@ TrialOutcome run_one(const ExperimentContext& ctx, const TrialSpec& spec) {
     DeliveryParams p = ctx.delivery;
     p.object_radius = object.marker_bounding_radius();
     p.record_track = ctx.record_tracks;
-    out.result = deliver_learned(rig, reg, spec.goal, p);
+    if (spec.method == "planned") {
+      PlannedParams pp = ctx.planned;
+      pp.delivery = p;
+      out.result = deliver_planned(rig, reg, spec.goal, pp, footprint);
+    } else {
+      out.result = deliver_learned(rig, reg, spec.goal, p);
+    }
   }
+  // Measured by the plant, for the table: how long the object touched an obstacle.
+  out.result.touch_time = rig.obstacle_contact_time();
   out.result.robot_track = thinned(out.result.robot_track, 0.005);
   out.result.object_track = thinned(out.result.object_track, 0.005);
   if (observer) observer->finish(out);
@@ -146,8 +157,27 @@ std::vector<TrialSpec> table_specs(const std::vector<std::string>& objects,
       for (int t = 0; t < trials; ++t)
         for (const char* m : {"dipole", "learned"}) {
           if (shard.owns(index++))
-            specs.push_back({o, s, m, t, 0, goal, trial_seed(seed, o, s, t)});
+            specs.push_back({"", o, s, m, t, 0, goal, trial_seed(seed, o, s, t)});
         }
+  return specs;
+}
+
+std::vector<TrialSpec> obstacle_specs(const std::map<std::string, SceneDef>& scenes,
+                                      const std::vector<std::string>& scene_order,
+                                      const std::vector<std::string>& objects,
+                                      const std::vector<std::string>& starts, int trials,
+                                      const std::vector<std::string>& methods, uint64_t seed,
+                                      const Shard& shard) {
+  std::vector<TrialSpec> specs;
+  size_t index = 0;
+  for (const auto& sc : scene_order)
+    for (const auto& o : objects)
+      for (const auto& s : starts)
+        for (int t = 0; t < trials; ++t)
+          for (const auto& m : methods)
+            if (shard.owns(index++))
+              specs.push_back(
+                  {sc, o, s, m, t, 0, scenes.at(sc).goal, trial_seed(seed, sc + "/" + o, s, t)});
   return specs;
 }
 
@@ -170,7 +200,7 @@ std::vector<TrialSpec> learning_specs(const SceneDef& scene,
       for (int q = 0; q < queries; ++q)
         if (shard.owns(index++))
           specs.push_back(
-              {o, "default", "learned", q, n, goals[q], trial_seed(seed, o, "learning", q)});
+              {"", o, "default", "learned", q, n, goals[q], trial_seed(seed, o, "learning", q)});
   return specs;
 }
 
@@ -238,6 +268,113 @@ std::string learning_markdown(const std::vector<TrialOutcome>& trials) {
           ok += t.result.success();
         }
       md += " " + percent(ok, n) + " |";
+    }
+    md += "\n";
+  }
+  return md;
+}
+
+namespace {
+const char* method_title(const std::string& m) {
+  return m == "planned" ? "planned" : m == "learned" ? "straight" : m.c_str();
+}
+double quantile(std::vector<double> v, double q) {
+  if (v.empty()) return 0.0;
+  std::sort(v.begin(), v.end());
+  return v[std::min(v.size() - 1,
+                    static_cast<size_t>(q * static_cast<double>(v.size() - 1) + 0.5))];
+}
+std::string fixed(double v, int digits) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.*f", digits, v);
+  return buf;
+}
+}  // namespace
+
+std::string obstacles_markdown(const std::vector<TrialOutcome>& trials) {
+  const auto scenes = ordered(trials, &TrialSpec::scene);
+  const auto objects = ordered(trials, &TrialSpec::object);
+  const auto methods = ordered(trials, &TrialSpec::method);
+  auto starts = ordered(trials, &TrialSpec::start);
+  std::sort(starts.begin(), starts.end());
+  std::string md;
+  for (const auto& sc : scenes) {
+    md += "### " + sc + "\n\nSuccess (%) per start; per object: ";
+    for (size_t i = 0; i < methods.size(); ++i)
+      md += std::string(i ? " | " : "") + method_title(methods[i]);
+    md += ".\n\n";
+    for (size_t b = 0; b < objects.size(); b += 3) {
+      const size_t e = std::min(objects.size(), b + 3);
+      md += "| start |";
+      for (size_t i = b; i < e; ++i)
+        for (const auto& m : methods) md += " " + objects[i] + " " + method_title(m) + " |";
+      md += "\n|---|";
+      for (size_t i = b; i < e; ++i)
+        for (size_t k = 0; k < methods.size(); ++k) md += "---|";
+      md += "\n";
+      for (const auto& st : starts) {
+        md += "| " + st + " |";
+        for (size_t i = b; i < e; ++i)
+          for (const auto& m : methods) {
+            int ok = 0, n = 0;
+            for (const auto& t : trials)
+              if (t.spec.scene == sc && t.spec.object == objects[i] && t.spec.start == st &&
+                  t.spec.method == m) {
+                ++n;
+                ok += t.result.success();
+              }
+            md += " " + percent(ok, n) + " |";
+          }
+        md += "\n";
+      }
+      md += "\n";
+    }
+    md +=
+        "| method | trials | success % | worst cell % | success within 480 s % | touching % of "
+        "successes | mean time of successes (s) | pushes | re-plans | robot plans | outcomes "
+        "other than success | planning p50 / p95 / max (ms) |\n"
+        "|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+    for (const auto& m : methods) {
+      int n = 0, ok = 0, ok480 = 0, touching = 0, pushes = 0, replans = 0, robot_plans = 0;
+      double time = 0.0;
+      std::map<std::string, int> other;
+      std::map<std::pair<std::string, std::string>, std::pair<int, int>> cells;
+      std::vector<double> ms;
+      for (const auto& t : trials) {
+        if (t.spec.scene != sc || t.spec.method != m) continue;
+        ++n;
+        auto& cell = cells[{t.spec.object, t.spec.start}];
+        ++cell.second;
+        pushes += t.result.pushes;
+        replans += t.result.replans;
+        robot_plans += t.result.robot_plans;
+        ms.insert(ms.end(), t.result.plan_ms.begin(), t.result.plan_ms.end());
+        if (t.result.success()) {
+          ++ok;
+          ++cell.first;
+          time += t.result.time;
+          ok480 += t.result.time <= 480.0;  // the paper's limit
+          touching += t.result.touch_time > 0.0;
+        } else {
+          ++other[outcome_name(t.result.outcome)];
+        }
+      }
+      int worst = 100;
+      for (const auto& [key, c] : cells)
+        worst = std::min(worst, static_cast<int>(std::lround(100.0 * c.first / c.second)));
+      std::string others;
+      for (const auto& [name, count] : other)
+        others += (others.empty() ? "" : ", ") + name + " " + std::to_string(count);
+      md += "| " + std::string(method_title(m)) + " | " + std::to_string(n) + " | " +
+            percent(ok, n) + " | " + std::to_string(worst) + " | " + percent(ok480, n) + " | " +
+            percent(touching, ok) + " | " + (ok ? fixed(time / ok, 1) : "-") + " | " +
+            fixed(n ? 1.0 * pushes / n : 0, 1) + " | " + fixed(n ? 1.0 * replans / n : 0, 2) +
+            " | " + fixed(n ? 1.0 * robot_plans / n : 0, 2) + " | " +
+            (others.empty() ? "-" : others) + " | " +
+            (ms.empty() ? "-"
+                        : fixed(quantile(ms, 0.5), 1) + " / " + fixed(quantile(ms, 0.95), 1) +
+                              " / " + fixed(*std::max_element(ms.begin(), ms.end()), 1)) +
+            " |\n";
     }
     md += "\n";
   }

@@ -11,14 +11,16 @@
 #include "engine/collect/collect.h"
 #include "engine/control/scenario.h"
 #include "engine/deliver/dipole.h"
+#include "engine/deliver/planned.h"
 
 namespace pushbench {
 
 /// One delivery of the table or of a learning curve.
 struct TrialSpec {
+  std::string scene;  // scene of the trial; empty: the context's (table, learning)
   std::string object;
   std::string start;   // named start of the scene
-  std::string method;  // "learned" or "dipole"
+  std::string method;  // "learned" (straight to the goal), "planned" or "dipole"
   int trial = 0;       // 0-based repetition
   int samples = 0;     // learning curve: strategy prefix length (0 = whole strategy)
   Vec2 goal;           // m
@@ -56,8 +58,10 @@ struct ExperimentContext {
   SceneDef scene;
   std::map<std::string, ObjectDef> objects;                   // by name
   std::map<std::string, std::vector<PushSample>> strategies;  // by object name
+  std::map<std::string, SceneDef> scenes;                     // by name, for specs that name one
   DeliveryParams delivery;                                    // object_radius is set per object
-  DipoleParams dipole;
+  DipoleParams dipole;                                        // object_radius is set per object
+  PlannedParams planned;  // its delivery part is `delivery`; the planner's seed is the sweep's
   int threads = 1;
   bool record_tracks = false;  // keep robot and object tracks (thinned to 5 mm steps) per trial
   std::function<std::unique_ptr<TrialObserver>(const TrialSpec&)> observer;  // optional
@@ -82,8 +86,21 @@ std::vector<TrialSpec> learning_specs(const SceneDef& scene,
                                       const std::vector<int>& sample_counts, int queries,
                                       uint64_t seed, const Shard& shard = {});
 
+/// The obstacle sweep (issue 15): scenes x objects x starts x trials x methods, goal = each
+/// scene's; the same seed for every method of a trial.
+std::vector<TrialSpec> obstacle_specs(const std::map<std::string, SceneDef>& scenes,
+                                      const std::vector<std::string>& scene_order,
+                                      const std::vector<std::string>& objects,
+                                      const std::vector<std::string>& starts, int trials,
+                                      const std::vector<std::string>& methods, uint64_t seed,
+                                      const Shard& shard = {});
+
 /// Markdown in the paper's layout: rows = starts, per object "Dipole Field | Our Method" (%).
 std::string table_markdown(const std::vector<TrialOutcome>& trials);
+/// Markdown of the obstacle sweep: per scene, rows = starts, per object one column per method
+/// (success %); then per scene and method the outcomes, touching, time, pushes, re-plans and
+/// planning times.
+std::string obstacles_markdown(const std::vector<TrialOutcome>& trials);
 /// Markdown: rows = sample counts, columns = objects, success %.
 std::string learning_markdown(const std::vector<TrialOutcome>& trials);
 

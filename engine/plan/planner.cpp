@@ -1,8 +1,11 @@
 #include "engine/plan/planner.h"
 
 #include <ompl/base/goals/GoalStates.h>
+#include <ompl/base/objectives/StateCostIntegralObjective.h>
+#include <ompl/base/spaces/RealVectorStateSpace.h>
 #include <ompl/base/spaces/SE2StateSpace.h>
 #include <ompl/base/terminationconditions/IterationTerminationCondition.h>
+#include <ompl/geometric/PathSimplifier.h>
 #include <ompl/geometric/SimpleSetup.h>
 #include <ompl/geometric/planners/rrt/RRTConnect.h>
 #include <ompl/util/Console.h>
@@ -73,43 +76,190 @@ Pose2 pose_of(const ob::State* s) {
   return {{se2->getX(), se2->getY()}, se2->getYaw()};
 }
 
-void seed_once(uint32_t seed) {
-  // OMPL's seed is global and takes effect only before its first random number generator.
+void quiet_once() {
   static std::once_flag once;
-  std::call_once(once, [seed] {
-    ompl::msg::setLogLevel(ompl::msg::LOG_WARN);
-    ompl::RNG::setSeed(seed);
+  std::call_once(once, [] { ompl::msg::setLogLevel(ompl::msg::LOG_WARN); });
+}
+
+// Determinism: OMPL seeds every generator it makes from one process-wide sequence, so a query's
+// draws would depend on how many queries (in any thread) came before it. Each query here seeds
+// the planner's, the simplifier's and the sampler's generators from its own seed instead.
+
+/// Uniform and near samples of (x, y) in the bounds and, for SE(2), of the heading.
+class SeededSampler : public ob::StateSampler {
+ public:
+  SeededSampler(const ob::StateSpace* space, uint32_t seed, bool se2)
+      : ob::StateSampler(space), se2_(se2) {
+    rng_.setLocalSeed(seed);
+  }
+  void sampleUniform(ob::State* s) override {
+    const ob::RealVectorBounds& b = bounds();
+    set(s, rng_.uniformReal(b.low[0], b.high[0]), rng_.uniformReal(b.low[1], b.high[1]),
+        se2_ ? rng_.uniformReal(-kPi, kPi) : 0.0);
+  }
+  void sampleUniformNear(ob::State* s, const ob::State* near, double d) override {
+    const Pose2 n = get(near);
+    set(s, n.p.x + rng_.uniformReal(-d, d), n.p.y + rng_.uniformReal(-d, d),
+        se2_ ? n.theta + rng_.uniformReal(-d, d) : 0.0);
+    space_->enforceBounds(s);
+  }
+  void sampleGaussian(ob::State* s, const ob::State* mean, double sd) override {
+    const Pose2 m = get(mean);
+    set(s, rng_.gaussian(m.p.x, sd), rng_.gaussian(m.p.y, sd),
+        se2_ ? rng_.gaussian(m.theta, sd) : 0.0);
+    space_->enforceBounds(s);
+  }
+
+ private:
+  const ob::RealVectorBounds& bounds() const {
+    return se2_ ? space_->as<ob::SE2StateSpace>()->getBounds()
+                : space_->as<ob::RealVectorStateSpace>()->getBounds();
+  }
+  Pose2 get(const ob::State* s) const {
+    if (se2_) return pose_of(s);
+    const auto* v = s->as<ob::RealVectorStateSpace::StateType>();
+    return {{v->values[0], v->values[1]}, 0.0};
+  }
+  void set(ob::State* s, double x, double y, double yaw) const {
+    if (se2_) {
+      auto* q = s->as<ob::SE2StateSpace::StateType>();
+      q->setXY(x, y);
+      q->setYaw(wrap_angle(yaw));
+    } else {
+      auto* v = s->as<ob::RealVectorStateSpace::StateType>();
+      v->values[0] = x;
+      v->values[1] = y;
+    }
+  }
+  bool se2_;
+};
+
+class SeededRRTConnect : public og::RRTConnect {
+ public:
+  SeededRRTConnect(const ob::SpaceInformationPtr& si, uint32_t seed) : og::RRTConnect(si) {
+    rng_.setLocalSeed(seed);
+  }
+};
+
+class SeededSimplifier : public og::PathSimplifier {
+ public:
+  SeededSimplifier(const ob::SpaceInformationPtr& si, const ob::GoalPtr& goal,
+                   const ob::OptimizationObjectivePtr& obj, uint32_t seed)
+      : og::PathSimplifier(si, goal, obj) {
+    rng_.setLocalSeed(seed);
+  }
+};
+
+/// Seeds of one query's three generators, from its seed (never 0: OMPL takes 0 as "unset").
+uint32_t sub_seed(uint32_t seed, uint32_t k) {
+  uint64_t z = (static_cast<uint64_t>(seed) << 2 | k) + 0x9e3779b97f4a7c15ull;
+  z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ull;
+  z = (z ^ (z >> 27)) * 0x94d049bb133111ebull;
+  return static_cast<uint32_t>((z ^ (z >> 31)) | 1u);
+}
+
+/// The table's bounds on a space's (x, y), and the query's seeded sampler.
+template <class Space>
+void bound_to_table(Space& space, Vec2 table, uint32_t seed, bool se2) {
+  ob::RealVectorBounds bounds(2);
+  bounds.setLow(0, -0.5 * table.x);
+  bounds.setHigh(0, 0.5 * table.x);
+  bounds.setLow(1, -0.5 * table.y);
+  bounds.setHigh(1, 0.5 * table.y);
+  space.setBounds(bounds);
+  space.setStateSamplerAllocator([s = sub_seed(seed, 0), se2](const ob::StateSpace* sp) {
+    return std::make_shared<SeededSampler>(sp, s, se2);
   });
 }
 
 }  // namespace
 
 namespace {
-/// Least distance from a posed footprint to the obstacles, stopping early once it is below
-/// `enough` (the validity check needs only to know that).
-double clearance_of(const PlanRequest& r, const Polygon& f, double enough) {
-  double best = std::numeric_limits<double>::infinity();
+struct Box {
+  Vec2 lo, hi;  // m
+};
+Box box_of(const Polygon& p) {
+  Box b{p[0], p[0]};
+  for (Vec2 v : p) {
+    b.lo = {std::min(b.lo.x, v.x), std::min(b.lo.y, v.y)};
+    b.hi = {std::max(b.hi.x, v.x), std::max(b.hi.y, v.y)};
+  }
+  return b;
+}
+/// A lower bound of the distance between two polygons: that of their bounding boxes (m).
+double box_distance(const Box& a, const Box& b) {
+  const double dx = std::max({0.0, a.lo.x - b.hi.x, b.lo.x - a.hi.x});
+  const double dy = std::max({0.0, a.lo.y - b.hi.y, b.lo.y - a.hi.y});
+  return std::hypot(dx, dy);
+}
+
+/// Least distance from a posed footprint to the obstacles, up to `cap` (an obstacle whose
+/// bounding box is `cap` away is not measured), stopping early once it is below `enough` (the
+/// validity check needs only to know that).
+double clearance_of(const PlanRequest& r, const Polygon& f, double enough,
+                    double cap = std::numeric_limits<double>::infinity()) {
+  double best = cap;
+  const Box fb = box_of(f);
   for (const Polygon& o : r.obstacles) {
+    if (box_distance(fb, box_of(o)) >= best) continue;
     best = std::min(best, polygon_distance(f, o));
     if (best < enough) break;
   }
   return best;
 }
+
 }  // namespace
 
 double footprint_clearance(const PlanRequest& r, const Pose2& X_WO) {
   return clearance_of(r, transformed(r.footprint, X_WO), 0.0);
 }
 
-bool footprint_valid(const PlanRequest& r, const Pose2& X_WO) {
-  const Polygon f = transformed(r.footprint, X_WO);
+namespace {
+/// Least distance from the posed footprint to the table's edge (m), negative where it overhangs.
+double edge_margin(const PlanRequest& r, const Polygon& f) {
+  double m = std::numeric_limits<double>::infinity();
   for (Vec2 v : f)
-    if (std::abs(v.x) > 0.5 * r.table_size.x || std::abs(v.y) > 0.5 * r.table_size.y) return false;
-  return clearance_of(r, f, r.clearance) >= r.clearance;
+    m = std::min({m, 0.5 * r.table_size.x - std::abs(v.x), 0.5 * r.table_size.y - std::abs(v.y)});
+  return m;
+}
+bool valid_at(const PlanRequest& r, const Pose2& X_WO, double clearance, double edge) {
+  const Polygon f = transformed(r.footprint, X_WO);
+  if (edge_margin(r, f) < edge) return false;
+  return clearance_of(r, f, clearance, clearance) >= clearance;
+}
+}  // namespace
+
+double footprint_edge_margin(const PlanRequest& r, const Pose2& X_WO) {
+  return edge_margin(r, transformed(r.footprint, X_WO));
 }
 
+bool footprint_valid(const PlanRequest& r, const Pose2& X_WO) {
+  return valid_at(r, X_WO, r.clearance, r.edge_clearance);
+}
+
+namespace {
+/// Path length weighted up near obstacles: cost per metre 1 + w (1 - c / (clearance + prefer))
+/// for a footprint clearance c below clearance + prefer. A state cost integral, so that OMPL's
+/// simplifier weighs a shortcut by it.
+class ClearanceCost : public ob::StateCostIntegralObjective {
+ public:
+  ClearanceCost(const ob::SpaceInformationPtr& si, const PlanRequest& r)
+      : ob::StateCostIntegralObjective(si, true), r_(r) {}
+  ob::Cost stateCost(const ob::State* s) const override {
+    const Polygon f = transformed(r_.footprint, pose_of(s));
+    const double soft = r_.clearance + r_.prefer, soft_edge = r_.edge_clearance + r_.prefer;
+    const double near = std::max(std::max(0.0, 1.0 - clearance_of(r_, f, 0.0, soft) / soft),
+                                 std::max(0.0, 1.0 - edge_margin(r_, f) / soft_edge));
+    return ob::Cost(1.0 + r_.clearance_weight * near);
+  }
+
+ private:
+  const PlanRequest& r_;
+};
+}  // namespace
+
 PlanResult plan_object_path(const PlanRequest& r) {
-  seed_once(r.seed);
+  quiet_once();
   PlanResult res;
   // The motion check's step: below the thinnest obstacle, the clearance and the object itself,
   // so that no wall is stepped over (OMPL's default of 1 % of the space is 2 cm here).
@@ -117,21 +267,30 @@ PlanResult plan_object_path(const PlanRequest& r) {
   for (const Polygon& o : r.obstacles) step = std::min(step, thickness(o));
   step = std::max(0.5 * step, 0.002);
   res.resolution = step;
-  if (!footprint_valid(r, r.start)) {
+  // With a ramp, the start needs only to be off the obstacles, and may overhang the table's
+  // edge as far as it does (the marker on the table is what counts as on the table).
+  const double start_clearance = footprint_clearance(r, r.start);
+  const double start_edge = edge_margin(r, transformed(r.footprint, r.start));
+  const bool ramp =
+      r.start_ramp > 0.0 && (start_clearance < r.clearance || start_edge < r.edge_clearance);
+  if (!valid_at(r, r.start, ramp ? 0.0 : r.clearance,
+                ramp ? std::min(start_edge, r.edge_clearance) : r.edge_clearance)) {
     res.status = PlanStatus::kStartBlocked;
-    res.why = "the object's start pose is within the clearance of an obstacle or off the table";
+    res.why = "the object's start pose is within the clearance of an obstacle or the table's edge";
     return res;
   }
   auto space = std::make_shared<ob::SE2StateSpace>();
-  ob::RealVectorBounds bounds(2);
-  bounds.setLow(0, -0.5 * r.table_size.x);
-  bounds.setHigh(0, 0.5 * r.table_size.x);
-  bounds.setLow(1, -0.5 * r.table_size.y);
-  bounds.setHigh(1, 0.5 * r.table_size.y);
-  space->setBounds(bounds);
+  bound_to_table(*space, r.table_size, r.seed, true);
   og::SimpleSetup ss(space);
   const ob::SpaceInformationPtr si = ss.getSpaceInformation();
-  ss.setStateValidityChecker([&r](const ob::State* s) { return footprint_valid(r, pose_of(s)); });
+  ss.setStateValidityChecker([&r, ramp, start_clearance, start_edge](const ob::State* s) {
+    const Pose2 X = pose_of(s);
+    if (!ramp) return valid_at(r, X, r.clearance, r.edge_clearance);
+    // The clearances asked for grow with the distance from the start.
+    const double grown = r.start_ramp * norm(X.p - r.start.p);
+    return valid_at(r, X, std::min(r.clearance, start_clearance + grown),
+                    std::min(r.edge_clearance, start_edge + grown));
+  });
   si->setStateValidityCheckingResolution(step / si->getMaximumExtent());
   ob::ScopedState<ob::SE2StateSpace> start(space);
   start->setXY(r.start.p.x, r.start.p.y);
@@ -156,15 +315,29 @@ PlanResult plan_object_path(const PlanRequest& r) {
   space->enforceBounds(start.get());
   ss.setStartState(start);
   ss.setGoal(goals);
-  ss.setPlanner(std::make_shared<og::RRTConnect>(si));
+  if (r.clearance_weight > 0.0 && !r.obstacles.empty())
+    ss.setOptimizationObjective(std::make_shared<ClearanceCost>(si, r));
+  ss.setPlanner(std::make_shared<SeededRRTConnect>(si, sub_seed(r.seed, 1)));
   const ob::PlannerStatus st = ss.solve(ob::IterationTerminationCondition(r.iterations));
   if (st != ob::PlannerStatus::EXACT_SOLUTION) {
     res.status = PlanStatus::kNoPath;
     res.why = "no way found in " + std::to_string(r.iterations) + " planner iterations";
     return res;
   }
-  ss.simplifySolution();
+  // Simplified with the clearance-aware objective: a shortcut is taken only where it costs less.
   og::PathGeometric path = ss.getSolutionPath();
+  {
+    SeededSimplifier ps(si, goals, ss.getProblemDefinition()->getOptimizationObjective(),
+                        sub_seed(r.seed, 2));
+    if (ss.getProblemDefinition()->hasOptimizationObjective()) {
+      // One pass of each, not simplifyMax: the objective's cost integrals are dear, and the
+      // path's shape is settled after the first shortcuts.
+      ps.reduceVertices(path);
+      ps.shortcutPath(path);
+    } else {
+      ps.simplifyMax(path);
+    }
+  }
   res.status = PlanStatus::kFound;
   res.min_clearance = std::numeric_limits<double>::infinity();
   for (size_t i = 0; i < path.getStateCount(); ++i) {
@@ -175,9 +348,84 @@ PlanResult plan_object_path(const PlanRequest& r) {
   // The clearance along the whole path, at the motion check's step.
   og::PathGeometric dense = path;
   dense.interpolate(std::max<unsigned>(2, static_cast<unsigned>(res.length / step) + 2));
-  for (size_t i = 0; i < dense.getStateCount(); ++i)
-    res.min_clearance =
-        std::min(res.min_clearance, footprint_clearance(r, pose_of(dense.getState(i))));
+  double sum = 0.0;
+  for (size_t i = 0; i < dense.getStateCount(); ++i) {
+    const double c = footprint_clearance(r, pose_of(dense.getState(i)));
+    res.min_clearance = std::min(res.min_clearance, c);
+    sum += std::min(c, 0.5);
+  }
+  res.mean_clearance = sum / static_cast<double>(dense.getStateCount());
+  return res;
+}
+
+namespace {
+double object_disk(const RobotPlanRequest& r) {
+  // Leave the start and the goal out of the object's disk: the robot is often inside it.
+  return std::max(0.0, std::min({r.object_radius, norm(r.start - r.object_centre) - 1e-3,
+                                 norm(r.goal - r.object_centre) - 1e-3}));
+}
+bool point_free(const RobotPlanRequest& r, Vec2 p, double disk) {
+  const double keep = r.radius + r.margin;
+  if (std::abs(p.x) > 0.5 * r.table_size.x - r.radius ||
+      std::abs(p.y) > 0.5 * r.table_size.y - r.radius)
+    return false;
+  if (norm(p - r.object_centre) < disk) return false;
+  for (const Polygon& o : r.obstacles)
+    if (contains(o, p) || boundary_distance(o, p) < keep) return false;
+  return true;
+}
+}  // namespace
+
+bool robot_point_free(const RobotPlanRequest& r, Vec2 p) { return point_free(r, p, 0.0); }
+
+bool robot_segment_free(const RobotPlanRequest& r, Vec2 a, Vec2 b) {
+  const int n = std::max(1, static_cast<int>(std::ceil(norm(b - a) / 0.005)));
+  for (int i = 0; i <= n; ++i)
+    if (!point_free(r, a + (b - a) * (static_cast<double>(i) / n), 0.0)) return false;
+  return true;
+}
+
+RobotPlanResult plan_robot_path(const RobotPlanRequest& r) {
+  quiet_once();
+  RobotPlanResult res;
+  const double disk = object_disk(r);
+  if (!point_free(r, r.start, disk)) {
+    res.why = "the robot's start is within its margin of an obstacle or off the table";
+    return res;
+  }
+  if (!point_free(r, r.goal, disk)) {
+    res.why = "the robot's goal is within its margin of an obstacle or off the table";
+    return res;
+  }
+  auto space = std::make_shared<ob::RealVectorStateSpace>(2);
+  bound_to_table(*space, r.table_size, r.seed, false);
+  og::SimpleSetup ss(space);
+  const ob::SpaceInformationPtr si = ss.getSpaceInformation();
+  auto at = [](const ob::State* s) {
+    const auto* v = s->as<ob::RealVectorStateSpace::StateType>();
+    return Vec2{v->values[0], v->values[1]};
+  };
+  ss.setStateValidityChecker(
+      [&r, disk, at](const ob::State* s) { return point_free(r, at(s), disk); });
+  // Half the thinnest obstacle, as for the object's way, but never below 2 mm.
+  double step = r.radius;
+  for (const Polygon& o : r.obstacles) step = std::min(step, thickness(o));
+  si->setStateValidityCheckingResolution(std::max(0.5 * step, 0.002) / si->getMaximumExtent());
+  ob::ScopedState<> start(space), goal(space);
+  start[0] = r.start.x, start[1] = r.start.y;
+  goal[0] = r.goal.x, goal[1] = r.goal.y;
+  ss.setStartAndGoalStates(start, goal);
+  ss.setPlanner(std::make_shared<SeededRRTConnect>(si, sub_seed(r.seed, 1)));
+  if (ss.solve(ob::IterationTerminationCondition(r.iterations)) !=
+      ob::PlannerStatus::EXACT_SOLUTION) {
+    res.why = "no way for the robot found in " + std::to_string(r.iterations) + " iterations";
+    return res;
+  }
+  og::PathGeometric path = ss.getSolutionPath();
+  SeededSimplifier(si, ss.getProblemDefinition()->getGoal(), nullptr, sub_seed(r.seed, 2))
+      .simplifyMax(path);
+  for (size_t i = 0; i < path.getStateCount(); ++i) res.path.push_back(at(path.getState(i)));
+  res.found = true;
   return res;
 }
 

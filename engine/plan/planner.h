@@ -15,17 +15,30 @@
 namespace pushbench {
 
 struct PlanRequest {
-  Pose2 start;                     // the object's marker pose X_WO now (m, rad)
-  Vec2 goal;                       // where the marker is to go (m); its heading is free
-  Polygon footprint;               // the object's outline in its marker frame O (m)
-  double clearance = 0.12;         // least distance from the footprint to an obstacle (m)
+  Pose2 start;              // the object's marker pose X_WO now (m, rad)
+  Vec2 goal;                // where the marker is to go (m); its heading is free
+  Polygon footprint;        // the object's outline in its marker frame O (m)
+  double clearance = 0.12;  // least distance from the footprint to an obstacle (m)
+  // Least distance from the footprint to the table's edge (m): the robot's radius and a margin,
+  // so that it can stand beside the object there and push it along the edge.
+  double edge_clearance = 0.10;
   Vec2 table_size{1.8, 1.3};       // the table, centred on W's origin (m)
   std::vector<Polygon> obstacles;  // static obstacles in W, counter-clockwise (m)
   // The planner stops after this many of its iterations without a path and reports kNoPath:
   // a count, not a time, so that the answer does not depend on the machine's speed.
   unsigned iterations = 20000;
+  // An object that starts nearer an obstacle than the clearance (pushed against a wall) may
+  // leave it: near the start the clearance asked for grows from what the start has by
+  // `start_ramp` metres per metre of travel (0: the start must have the whole clearance).
+  double start_ramp = 0.0;
   int goal_headings = 16;  // headings tried at the goal position
-  uint32_t seed = 1;       // OMPL's random seed (set once per process: OMPL's seed is global)
+  // Path length plus clearance: simplification shortens the path only where a shortcut does
+  // not cost more than it saves in nearness to obstacles. Each metre of path within
+  // `clearance + prefer` of an obstacle (or `edge_clearance + prefer` of the table's edge) costs
+  // up to `clearance_weight` metres more; 0 = length alone.
+  double prefer = 0.10;           // m
+  double clearance_weight = 2.0;  // 1
+  uint32_t seed = 1;              // the query's random seed: the same request, the same path
 };
 
 enum class PlanStatus { kFound, kNoPath, kStartBlocked, kGoalBlocked };
@@ -33,21 +46,52 @@ const char* plan_status_name(PlanStatus s);  // "found", "no_path", "start_block
 
 struct PlanResult {
   PlanStatus status = PlanStatus::kNoPath;
-  std::vector<Pose2> path;     // marker poses from the start to the goal (m, rad), simplified
-  double length = 0.0;         // length of the path's positions (m)
-  double min_clearance = 0.0;  // least footprint-obstacle distance along the path (m)
-  double resolution = 0.0;     // motion check step (m): below the thinnest obstacle
-  std::string why;             // for anything but kFound: what blocked it, in words
+  std::vector<Pose2> path;      // marker poses from the start to the goal (m, rad), simplified
+  double length = 0.0;          // length of the path's positions (m)
+  double min_clearance = 0.0;   // least footprint-obstacle distance along the path (m)
+  double mean_clearance = 0.0;  // its mean along the path, each point's taken up to 0.5 m (m)
+  double resolution = 0.0;      // motion check step (m): below the thinnest obstacle
+  std::string why;              // for anything but kFound: what blocked it, in words
   bool found() const { return status == PlanStatus::kFound; }
 };
 
 /// Plans; never throws for an unreachable goal (that is kNoPath or kGoalBlocked).
 PlanResult plan_object_path(const PlanRequest& request);
 
+/// The robot's own way (a disk in the plane) from `start` to `goal` among the obstacles and
+/// around the object, which the robot knows only as a disk about its marker.
+struct RobotPlanRequest {
+  Vec2 start, goal;                // the robot's centre (m)
+  double radius = 0.05;            // the robot's (m)
+  double margin = 0.01;            // least gap kept to an obstacle (m)
+  Vec2 object_centre;              // the object's marker (m)
+  double object_radius = 0.0;      // the disk the robot keeps out of, robot radius included (m)
+  Vec2 table_size{1.8, 1.3};       // m
+  std::vector<Polygon> obstacles;  // W (m)
+  unsigned iterations = 20000;
+  uint32_t seed = 1;
+};
+struct RobotPlanResult {
+  bool found = false;
+  std::vector<Vec2> path;  // the robot's centre from start to goal (m), simplified
+  std::string why;         // when not found
+};
+/// Plans the robot's way; a start or goal inside the object's disk is allowed (the robot is
+/// often there, about to push): the disk shrinks to leave them out.
+RobotPlanResult plan_robot_path(const RobotPlanRequest& request);
+/// True when the robot at `p` keeps `margin` from every obstacle and stays on the table.
+bool robot_point_free(const RobotPlanRequest& request, Vec2 p);
+/// True when the straight way from `a` to `b` is free for the robot (sampled every 5 mm).
+bool robot_segment_free(const RobotPlanRequest& request, Vec2 a, Vec2 b);
+
 /// Least distance (m) from the footprint at marker pose `X_WO` to any obstacle: 0 when they
 /// overlap; infinity without obstacles.
 double footprint_clearance(const PlanRequest& request, const Pose2& X_WO);
-/// True when the footprint at `X_WO` lies on the table and at least `clearance` from obstacles.
+/// Least distance (m) from the footprint at `X_WO` to the table's edge, negative where it
+/// overhangs.
+double footprint_edge_margin(const PlanRequest& request, const Pose2& X_WO);
+/// True when the footprint at `X_WO` keeps `edge_clearance` from the table's edge and
+/// `clearance` from every obstacle.
 bool footprint_valid(const PlanRequest& request, const Pose2& X_WO);
 
 }  // namespace pushbench

@@ -18,7 +18,7 @@ struct Command {
   enum class Kind { kDeliver, kCollect, kStop, kReset, kObject, kScene, kStrategy, kParams };
   Kind kind = Kind::kStop;
   Vec2 goal;                       // deliver: goal in W (m)
-  std::string method = "learned";  // deliver: learned | dipole
+  std::string method = "learned";  // deliver: learned | planned | dipole
   int samples = 400;               // collect: initial samples wanted in the strategy (total)
   bool evaluate = true;            // collect: then random goal queries until 10 in a row succeed
   std::string name;                // reset: start name ("" = the scene's default); object; scene

@@ -9,6 +9,7 @@
 #include "engine/core/clock.h"
 #include "engine/core/error.h"
 #include "engine/deliver/dipole.h"
+#include "engine/deliver/planned.h"
 #include "engine/scene/assets.h"
 
 namespace pushbench {
@@ -332,10 +333,10 @@ Reply Session::accept(const Command& c, bool busy) {
   }
   switch (c.kind) {
     case K::kDeliver: {
-      if (c.method != "learned" && c.method != "dipole")
-        return {C::kBadInput, "method: must be 'learned' or 'dipole'", "method", 0};
+      if (c.method != "learned" && c.method != "dipole" && c.method != "planned")
+        return {C::kBadInput, "method: must be 'learned', 'planned' or 'dipole'", "method", 0};
       if (Reply g = validate_goal(c.goal); !g.ok()) return g;
-      if (c.method == "learned" && strategy_.samples.empty())
+      if (c.method != "dipole" && strategy_.samples.empty())
         return {C::kConflict, "no strategy for '" + setup_.object.name + "' yet: collect one first",
                 "strategy", 0};
       break;
@@ -496,7 +497,7 @@ JobResult Session::job_deliver(const Command& c) {
   rig_->tracker().set_goal(c.goal);
   deliver_d0_ = std::max(1e-6, norm(c.goal - rig_->state().X_WO.p));
   DeliveryResult r;
-  if (c.method == "learned") {
+  if (c.method == "learned" || c.method == "planned") {
     DeliveryParams p;
     p.regression.k = k_;
     p.regression.kernel_width = kw_;
@@ -507,7 +508,14 @@ JobResult Session::job_deliver(const Command& c) {
         std::make_unique<KernelRegression>(strategy_.samples, SearchBackend::kKdTree, p.regression);
     query_log_ = QueryLog{};
     regression_->set_log(&query_log_);
-    r = deliver_learned(*rig_, *regression_, c.goal, p);
+    if (c.method == "planned") {
+      PlannedParams pp;
+      pp.delivery = p;
+      pp.seed = static_cast<uint32_t>(opt_.seed);
+      r = deliver_planned(*rig_, *regression_, c.goal, pp, marker_footprint(setup_.object));
+    } else {
+      r = deliver_learned(*rig_, *regression_, c.goal, p);
+    }
   } else {
     DipoleParams p;
     p.time_limit = opt_.time_limit;

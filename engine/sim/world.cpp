@@ -285,6 +285,17 @@ std::vector<Polygon> World::object_fixtures() const {
   return out;
 }
 
+bool World::object_touches_obstacle() const {
+  for (const b2ContactEdge* e = impl_->obj->GetContactList(); e; e = e->next) {
+    if (!e->contact->IsTouching()) continue;
+    b2Contact* c = e->contact;
+    if (c->GetFixtureA()->GetUserData().pointer == kObstacleTag ||
+        c->GetFixtureB()->GetUserData().pointer == kObstacleTag)
+      return true;
+  }
+  return false;
+}
+
 bool World::robot_touches_object() const {
   for (const b2ContactEdge* e = impl_->robot->GetContactList(); e; e = e->next)
     if (e->other == impl_->obj && e->contact->IsTouching()) return true;

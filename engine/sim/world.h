@@ -67,6 +67,8 @@ class World {
   double object_inertia() const;
   /// True when the robot's bumper touches the object this step.
   bool robot_touches_object() const;
+  /// True when the object touches an obstacle this step.
+  bool object_touches_obstacle() const;
 
  private:
   struct Impl;

@@ -171,11 +171,14 @@ GeneralResult KernelRegression::general(Vec2 p, Vec2 s) const {
   const double kw2 = params_.kernel_width * params_.kernel_width;
   const double d0 = scratch_.front().dist2;
   double wsum = 0.0;
-  Vec2 acc;
+  Vec2 acc, acc_s;
+  double acc_dtheta = 0.0;
   if (log_) log_->indices.clear(), log_->weights.clear();
   for (const auto& n : scratch_) {
     const double w = std::exp(-(n.dist2 - d0) / kw2);
     acc += samples_[n.index].r * w;
+    acc_s += samples_[n.index].s * w;
+    acc_dtheta += samples_[n.index].dtheta * w;
     wsum += w;
     if (log_) log_->indices.push_back(n.index), log_->weights.push_back(w);
   }
@@ -185,6 +188,8 @@ GeneralResult KernelRegression::general(Vec2 p, Vec2 s) const {
     ++log_->queries;
   }
   res.r = acc / wsum;
+  res.s = acc_s / wsum;
+  res.dtheta = acc_dtheta / wsum;
   res.nearest = std::sqrt(d0);
   res.used = static_cast<int>(scratch_.size());
   return res;

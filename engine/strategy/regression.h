@@ -21,6 +21,8 @@ struct RegressionParams {
 /// Result of the general case: push direction for the robot where it stands.
 struct GeneralResult {
   Vec2 r;                // weighted mean robot displacement, object frame (m)
+  Vec2 s;                // the same neighbours' object displacement: the predicted motion (m)
+  double dtheta = 0.0;   // and their object rotation (rad)
   double nearest = 0.0;  // distance to the nearest sample in (px, py, sx, sy) (m)
   int used = 0;          // neighbours averaged
 };

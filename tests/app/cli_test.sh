@@ -66,17 +66,48 @@ one_line_error "$PB" push --scene "$tmp/nope.json" --object box --forward 0.1
 expect 0 'wrote .*150 samples' "$PB" collect --object disk --samples 150 --out "$tmp/disk.csv" --no-sync --seed 2
 expect 0 'SUCCESS: learned' "$PB" deliver --object disk --strategy "$tmp/disk.csv" --goal=0.3,0.1
 expect 0 'SUCCESS: dipole' "$PB" deliver --object disk --method dipole --goal=0.3,0.1
+# among obstacles the default method plans: the disk through the corridor's gap (deterministic)
+expect 0 'SUCCESS: planned' "$PB" deliver --scene corridor --start C --object disk --strategy "$tmp/disk.csv" --time-limit 1200
+expect 0 '"replans": [0-9]+' "$PB" deliver --scene corridor --start A --object disk --strategy "$tmp/disk.csv" --time-limit 1200 --json
 expect 0 '"outcome": "success"' "$PB" deliver --object disk --method dipole --goal=0.3,0.1 --json
 expect 2 'samples' "$PB" collect --object disk --samples 0 --out "$tmp/x.csv"
 expect 2 'x.csv: cannot write' "$PB" collect --object disk --samples 5 --out /proc/nope/x.csv
 expect 2 'cannot open strategy' "$PB" deliver --object disk --strategy "$tmp/none.csv"
 expect 2 'nan.csv:4:.*not finite' "$PB" deliver --object disk --strategy "$DATA/strategies/nan.csv"
 expect 2 'wrong_version.csv:1:1: unsupported' "$PB" deliver --object disk --strategy "$DATA/strategies/wrong_version.csv"
-expect 2 "method: must be 'learned' or 'dipole'" "$PB" deliver --object disk --method magic
+expect 2 "method: must be 'auto', 'learned', 'planned' or 'dipole'" "$PB" deliver --object disk --method magic
 expect 2 'strategy: required' "$PB" deliver --object disk
 expect 2 'goal: lies outside the table' "$PB" deliver --object disk --method dipole --goal=3,0
 expect 2 'offset: must be >= 0' "$PB" deliver --object disk --method dipole --offset=-1
 expect 2 'shard' "$PB" experiment table --shard 2/2 --strategies "$tmp/s" --out "$tmp/t"
+
+# plan: the object's way among obstacles (exit 1 when there is none)
+expect 0 'found: [0-9]+ poses' "$PB" plan --scene corridor --object L-shape --start C
+expect 0 '"status": "found"' "$PB" plan --scene narrow --object snake-shape --start A --json
+expect 1 'goal_blocked: the object does not fit at the goal' "$PB" plan --scene corridor --object L-shape --start C --goal=0.05,0.5
+expect 1 'start_blocked' "$PB" plan --scene corridor --object L-shape --from=0.0,0.5,0 --ramp 0
+expect 2 'from: expected x,y,theta_deg' "$PB" plan --scene corridor --object L-shape --from=1,2
+expect 2 'from and --start: give one' "$PB" plan --scene corridor --object L-shape --start A --from=0,0,0
+expect 2 'clearance: must be in \[0, 0.5\] m' "$PB" plan --scene corridor --object L-shape --clearance 2
+expect 2 'iterations: must be in' "$PB" plan --scene corridor --object L-shape --iterations 0
+expect 2 'goal: lies outside the table' "$PB" plan --scene corridor --object L-shape --goal=5,0
+expect 2 'no start' "$PB" plan --scene corridor --object L-shape --start Z
+one_line_error "$PB" plan --scene corridor --object L-shape --from=nan,0,0
+# experiment obstacles: a goal with no room for an object, and unknown methods, are bad input
+cat >"$tmp/tight.json" <<'JSON'
+{"name": "tight", "table": {"size": [1.8, 1.3]},
+ "goal": {"marker_id": 2, "at": [0.5, 0.0]},
+ "obstacles": [[[0.55, -0.3], [0.6, -0.3], [0.6, 0.3], [0.55, 0.3]]],
+ "start": {"object": {"at": [-0.3, 0.0], "angle": 0.0}, "robot": [-0.6, 0.0]},
+ "starts": {"A": {"object": {"at": [-0.3, 0.0], "angle": 0.0}, "robot": [-0.6, 0.0]}}}
+JSON
+expect 2 "scene tight: the goal \(0.500, 0.000\) leaves no room for 'L-shape'" "$PB" experiment obstacles --scenes "$tmp/tight.json" --objects L-shape --starts A --trials 1 --samples 20 --strategies "$tmp/os" --out "$tmp/o"
+expect 2 "scene corridor: the goal \\(0.050, 0.500\\) leaves no room for 'L-shape'" "$PB" deliver --scene corridor --start C --object L-shape --strategy "$tmp/disk.csv" --goal=0.05,0.5
+# a small sweep: one scene, one object, one start, planned only; its table and its figure
+expect 0 '### corridor' "$PB" experiment obstacles --scenes corridor --objects L-shape --starts C --trials 1 --methods planned --samples 150 --tracks --strategies "$tmp/os" --out "$tmp/ob"
+expect 0 '"planned_path"' cat "$tmp/ob.json"
+expect 0 'wrote .*ob.png' "$PB" figure trajectories --trials "$tmp/ob.json" --out "$tmp/ob.png"
+expect 2 "methods: 'planned', 'learned' or 'dipole', got 'magic'" "$PB" experiment obstacles --methods magic --objects L-shape --starts A --trials 1 --samples 20 --strategies "$tmp/os" --out "$tmp/o"
 expect 2 'offset: must be in \[0, 0.5\] m' "$PB" experiment table --offset=-0.01 --strategies "$tmp/s" --out "$tmp/t"
 expect 2 'cannot open' "$PB" experiment merge --out "$tmp/m" "$tmp/missing.json"
 echo '{"kind": "table", "trials": [{"object": 3}]}' > "$tmp/bad.json"

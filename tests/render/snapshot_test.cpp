@@ -11,6 +11,8 @@
 #include <filesystem>
 
 #include "engine/core/rng.h"
+#include "engine/deliver/planned.h"
+#include "engine/plan/planner.h"
 #include "render/figures.h"
 #include "render/image_io.h"
 #include "render_test_util.h"
@@ -65,7 +67,7 @@ INSTANTIATE_TEST_SUITE_P(PaperObjects, ObjectSnapshot,
                          });
 
 // The obstacle scenes (issue 15) as the workbench draws them: walls and boxes, the L-shape at
-// start F, the goal.
+// start F, the goal, and the planner's way between them.
 class SceneSnapshot : public testing::TestWithParam<std::string> {};
 TEST_P(SceneSnapshot, ObstaclesStartAndGoal) {
   const SceneDef scene = test::scene(GetParam());
@@ -74,6 +76,15 @@ TEST_P(SceneSnapshot, ObstaclesStartAndGoal) {
   v.notes.has_goal = true;
   v.notes.goal = scene.goal;
   ASSERT_FALSE(v.obstacles.empty());
+  PlanRequest r;
+  r.start = scene.start_named("F").object * test::object("L-shape").X_BO();  // X_WO
+  r.goal = scene.goal;
+  r.footprint = marker_footprint(test::object("L-shape"));
+  r.table_size = scene.table_size;
+  r.obstacles = scene.obstacles;
+  const PlanResult plan = plan_object_path(r);
+  ASSERT_TRUE(plan.found()) << plan.why;
+  for (const Pose2& X : plan.path) v.notes.path.push_back(X.p);
   std::string n = GetParam();
   for (char& ch : n)
     if (ch == '-') ch = '_';

@@ -1,5 +1,5 @@
 // The planner's hand-made cases, shared by its tests and its benchmark: one place that says
-// what each case is (1.8 x 1.3 m table, 2 cm clearance).
+// what each case is (1.8 x 1.3 m table, 2 cm clearance to obstacles and to the table's edge).
 #pragma once
 
 #include <vector>
@@ -25,6 +25,7 @@ inline PlanRequest request(Polygon footprint, Pose2 start, Vec2 goal,
   r.goal = goal;
   r.obstacles = std::move(obstacles);
   r.clearance = 0.02;
+  r.edge_clearance = 0.02;
   return r;
 }
 

@@ -3,7 +3,10 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <thread>
 
+#include "engine/deliver/planned.h"
+#include "engine/sim/world.h"
 #include "tests/engine/plan/plan_cases.h"
 #include "tests/test_util.h"
 
@@ -120,10 +123,107 @@ TEST(Planner, ObstacleScenesStartEveryPaperObjectClearOfTheObstacles) {
         EXPECT_GT(footprint_clearance(r, pose.object), 0.02)
             << name << " " << start << " " << object;
         r.clearance = 0.0;
+        r.edge_clearance = 0.0;
         EXPECT_TRUE(footprint_valid(r, pose.object)) << name << " " << start << " " << object;
+        // The robot stands clear of the object and the obstacles at every start.
+        EXPECT_EQ(start_problem(scene, test::object(object), pose), "")
+            << name << " " << start << " " << object;
       }
+      // And the goal has room for the object, at some heading, with the robot's clearance.
+      PlanRequest g = r;
+      g.footprint = marker_footprint(test::object(object));
+      g.clearance = PlannedParams{}.clearance;
+      g.edge_clearance = PlanRequest{}.edge_clearance;
+      bool fits = false;
+      for (int k = 0; k < 16 && !fits; ++k) fits = footprint_valid(g, {scene.goal, k * kPi / 8.0});
+      EXPECT_TRUE(fits) << name << " goal, " << object;
     }
   }
+}
+
+TEST(Planner, AnObjectAgainstAWallIsLedOffItWithTheRamp) {
+  // The box touches the wall's face; without a ramp its start lacks the clearance.
+  const std::vector<Polygon> wall = {rect(0.0, -0.65, 0.02, 0.3)};
+  PlanRequest r = request(rect(-0.05, -0.05, 0.05, 0.05), {{-0.05, 0.0}, 0.0}, {0.4, 0.0}, wall);
+  r.clearance = 0.1;
+  EXPECT_EQ(plan_object_path(r).status, PlanStatus::kStartBlocked);
+  r.start_ramp = 0.5;
+  const PlanResult p = plan_object_path(r);
+  ASSERT_TRUE(p.found()) << p.why;
+  // Away from the wall first: by 20 cm of the way the full clearance holds again.
+  for (size_t i = 1; i < p.path.size(); ++i)
+    if (norm(p.path[i].p - r.start.p) > 0.2) {
+      EXPECT_GE(footprint_clearance(r, p.path[i]), r.clearance - 1e-9) << "pose " << i;
+    }
+  EXPECT_GT(p.path.back().p.x, 0.02);  // and round the wall's end to the goal beyond it
+}
+
+TEST(Planner, TheSameRequestGivesTheSamePathWhateverRanBefore) {
+  const PlanRequest r = detour();
+  const PlanResult a = plan_object_path(r);
+  // Other queries in between, in another thread, draw from OMPL's process-wide generators.
+  std::thread other([] {
+    for (int i = 0; i < 3; ++i) plan_object_path(gap_passable_turned());
+  });
+  other.join();
+  const PlanResult b = plan_object_path(r);
+  ASSERT_TRUE(a.found());
+  ASSERT_EQ(a.path.size(), b.path.size());
+  for (size_t i = 0; i < a.path.size(); ++i) {
+    EXPECT_EQ(a.path[i].p.x, b.path[i].p.x);
+    EXPECT_EQ(a.path[i].p.y, b.path[i].p.y);
+    EXPECT_EQ(a.path[i].theta, b.path[i].theta);
+  }
+  PlanRequest other_seed = r;
+  other_seed.seed = 2;
+  EXPECT_NE(plan_object_path(other_seed).path[1].p.x, a.path[1].p.x);  // the seed matters
+}
+
+TEST(Planner, TheTablesEdgeKeepsItsOwnClearance) {
+  PlanRequest r = request(rect(-0.05, -0.05, 0.05, 0.05), {}, {}, {});
+  r.edge_clearance = 0.1;
+  EXPECT_FALSE(footprint_valid(r, {{0.0, 0.55}, 0.0}));  // 5 cm from the edge at y = 0.65
+  EXPECT_TRUE(footprint_valid(r, {{0.0, 0.49}, 0.0}));   // 11 cm
+  EXPECT_NEAR(footprint_edge_margin(r, {{0.0, 0.55}, 0.0}), 0.05, 1e-12);
+  EXPECT_NEAR(footprint_edge_margin(r, {{0.86, 0.0}, 0.0}), -0.01, 1e-12);  // overhangs 1 cm
+}
+
+TEST(RobotPlanner, TheRobotGoesRoundAWallAndKeepsItsMargin) {
+  RobotPlanRequest r;
+  r.start = {-0.3, 0.0};
+  r.goal = {0.3, 0.0};
+  r.obstacles = {rect(-0.01, -0.65, 0.01, 0.3)};  // open above y = 0.3
+  r.object_centre = {0.0, 0.5};
+  r.object_radius = 0.05;  // an object sitting in the way round: kept out of as well
+  const RobotPlanResult p = plan_robot_path(r);
+  ASSERT_TRUE(p.found) << p.why;
+  double length = 0.0;
+  for (size_t i = 0; i + 1 < p.path.size(); ++i) {
+    EXPECT_TRUE(robot_segment_free(r, p.path[i], p.path[i + 1])) << "segment " << i;
+    for (int k = 0; k <= 50; ++k) {
+      const Vec2 q = p.path[i] + (p.path[i + 1] - p.path[i]) * (k / 50.0);
+      EXPECT_GE(norm(q - r.object_centre), r.object_radius - 1e-9);
+    }
+    length += norm(p.path[i + 1] - p.path[i]);
+  }
+  EXPECT_GT(length, 2.0 * std::hypot(0.3, 0.36) - 0.05);  // over the wall's end at y = 0.3
+  EXPECT_LT(length, 2.2);
+  EXPECT_LT(norm(p.path.back() - r.goal), 1e-9);
+}
+
+TEST(RobotPlanner, StartsInsideTheObjectsDiskAreAllowedAndBlockedGoalsAreNot) {
+  RobotPlanRequest r;
+  r.start = {0.0, 0.1};
+  r.goal = {0.0, -0.4};
+  r.object_centre = {0.0, 0.0};
+  r.object_radius = 0.2;  // the robot stands inside it, about to push
+  const RobotPlanResult p = plan_robot_path(r);
+  ASSERT_TRUE(p.found) << p.why;
+  r.obstacles = {rect(-0.1, -0.5, 0.1, -0.3)};  // the goal inside a box
+  const RobotPlanResult q = plan_robot_path(r);
+  EXPECT_FALSE(q.found);
+  EXPECT_NE(q.why.find("goal"), std::string::npos) << q.why;
+  EXPECT_FALSE(robot_point_free(r, {0.0, 0.64}));  // the robot would hang over the edge
 }
 
 }  // namespace

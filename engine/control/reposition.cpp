@@ -1,0 +1,105 @@
+#include "engine/control/reposition.h"
+
+#include <cmath>
+
+#include "engine/plan/planner.h"
+
+namespace pushbench {
+
+namespace {
+
+constexpr double kMargin = 0.01;  // m kept between the robot and an obstacle
+constexpr double kArcStep = 0.02;  // m between checked points of an arc
+
+RobotPlanRequest request_for(const Rig& rig, const BoundAllCircle& c, double circle_margin) {
+  const SceneDef& scene = rig.scene();
+  RobotPlanRequest r;
+  r.radius = scene.robot.radius;
+  r.margin = kMargin;
+  r.object_centre = c.centre;
+  r.object_radius = c.radius - circle_margin;
+  r.table_size = scene.table_size;
+  r.obstacles = scene.obstacles;
+  return r;
+}
+
+/// True when the robot can go along the circle from angle `from` by `arc` (rad, signed).
+bool arc_free(const RobotPlanRequest& r, const BoundAllCircle& c, double from, double arc) {
+  const int n = std::max(1, static_cast<int>(std::ceil(std::abs(arc) * c.radius / kArcStep)));
+  for (int i = 0; i <= n; ++i)
+    if (!robot_point_free(r, c.centre + unit(from + arc * i / n) * c.radius)) return false;
+  return true;
+}
+
+bool follow(Rig& rig, const std::vector<Vec2>& path) {
+  for (size_t i = 1; i < path.size(); ++i)
+    if (!move_to(rig, path[i]).reached) return false;
+  return true;
+}
+
+}  // namespace
+
+bool stance_free(const Rig& rig, Vec2 stance) {
+  return robot_point_free(request_for(rig, {stance, 0.0}, 0.0), stance);
+}
+
+bool reposition(Rig& rig, const BoundAllCircle& c, Vec2 stance, double circle_margin,
+                const WalkOptions& walk, RepositionStats* stats) {
+  const SceneDef& scene = rig.scene();
+  const Vec2 rel_stance = stance - c.centre;
+  const double target = std::atan2(rel_stance.y, rel_stance.x);
+  if (scene.obstacles.empty()) {
+    if (!walk_bound_all_circle(rig, c, target, walk)) return false;
+    move_to(rig, stance);
+    return true;
+  }
+  const RobotPlanRequest base = request_for(rig, c, circle_margin);
+  // Back away from the object first, if the way back is free (as the walk itself does).
+  const Pose2 X = rig.settle().X_WR;
+  if (norm(X.p - c.centre) < c.radius - 0.005 &&
+      robot_segment_free(base, X.p, X.p - unit(X.theta) * 0.02))
+    move_forward(rig, -0.02);
+  const Vec2 at = rig.settle().X_WR.p;
+  const Vec2 rel = at - c.centre;
+  const double phi = std::atan2(rel.y, rel.x);
+  // Where the circle's point at the stance is blocked, approach from the farthest free point of
+  // the ray from the marker through the stance (the circle shrunk there).
+  const double inner = norm(rel_stance);
+  double reach = c.radius;
+  while (reach > inner && !robot_point_free(base, c.centre + unit(target) * reach)) reach -= 0.005;
+  const Vec2 approach = c.centre + unit(target) * std::max(reach, inner);
+  const bool shrunk = reach < c.radius;
+  if (shrunk && stats) ++stats->shrunk;
+  // The arc the walk would take, the shorter way first, then the longer.
+  const double arc = wrap_angle(target - phi);
+  const Vec2 out = c.centre + unit(phi) * c.radius;
+  const bool out_free = robot_segment_free(base, at, out);
+  for (double way : {arc, arc > 0.0 ? arc - 2.0 * kPi : arc + 2.0 * kPi}) {
+    if (shrunk || !out_free || !arc_free(base, c, phi, way)) continue;
+    WalkOptions w = walk;
+    w.direction = way > 0.0 ? 1 : -1;
+    if (!walk_bound_all_circle(rig, c, target, w)) return false;
+    move_to(rig, stance);
+    return true;
+  }
+  // Blocked both ways round, or the circle's point is: plan the robot's own way to the
+  // approach point.
+  // From outside the object's disk where the way straight out is free: a way planned from
+  // inside it could cut across the object, which the robot knows only as that disk.
+  Vec2 from = at;
+  if (norm(at - c.centre) < base.object_radius && out_free) {
+    if (!move_to(rig, out).reached) return false;
+    from = rig.settle().X_WR.p;
+  }
+  RobotPlanRequest r = base;
+  r.start = from;
+  r.goal = approach;
+  const RobotPlanResult plan = plan_robot_path(r);
+  if (!plan.found) return false;
+  if (stats) ++stats->planned;
+  if (!follow(rig, plan.path)) return false;
+  move_to(rig, stance);
+  return true;
+}
+
+}  // namespace pushbench

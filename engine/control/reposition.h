@@ -1,0 +1,25 @@
+// Re-positioning among obstacles: the bound-all circle walk of paper Fig. 3, kept off the
+// obstacles. Where a wall cuts the circle the stance is approached from inside it; where the arc
+// is blocked both ways round, the robot's own way is planned (OMPL, engine/plan).
+#pragma once
+
+#include "engine/control/manoeuvre.h"
+
+namespace pushbench {
+
+struct RepositionStats {
+  int planned = 0;  // walks that needed a planned way (the arc was blocked both ways)
+  int shrunk = 0;   // approaches from inside the circle (its point at the stance was blocked)
+};
+
+/// From wherever the robot is, to the stance `stance_W` inside `circle` (m), the way the robot
+/// knows is free: the scene's obstacles, and the object as the disk of `circle` less
+/// `circle_margin`. On a table without obstacles this is the walk and a straight move in, as
+/// before. Returns false when no way was found or a move failed.
+bool reposition(Rig& rig, const BoundAllCircle& circle, Vec2 stance_W, double circle_margin,
+                const WalkOptions& walk, RepositionStats* stats = nullptr);
+
+/// True when the robot could stand at `stance_W` (m): on the table, clear of every obstacle.
+bool stance_free(const Rig& rig, Vec2 stance_W);
+
+}  // namespace pushbench

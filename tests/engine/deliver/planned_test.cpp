@@ -1,0 +1,157 @@
+#include "engine/deliver/planned.h"
+
+#include <gtest/gtest.h>
+
+#include "engine/collect/collect.h"
+#include "engine/deliver/dipole.h"
+#include "engine/plan/planner.h"
+#include "tests/test_util.h"
+
+namespace pushbench {
+namespace {
+
+Polygon rect(double x0, double y0, double x1, double y1) {
+  return {{x0, y0}, {x1, y0}, {x1, y1}, {x0, y1}};
+}
+
+TEST(PlannedPath, SubGoalsAreSpacedAlongThePathAndEndAtItsEnd) {
+  const std::vector<Vec2> path = {{0.0, 0.0}, {0.25, 0.0}, {0.25, 0.32}};
+  const std::vector<Vec2> g = sub_goals(path, 0.1);
+  // 0.57 m of path: at 0.1, 0.2, (0.3 = 0.25, 0.05), 0.4, 0.5 and the end (0.57).
+  ASSERT_EQ(g.size(), 6u);
+  EXPECT_NEAR(norm(g[0] - Vec2{0.1, 0.0}), 0.0, 1e-12);
+  EXPECT_NEAR(norm(g[2] - Vec2{0.25, 0.05}), 0.0, 1e-12);
+  EXPECT_NEAR(norm(g.back() - path.back()), 0.0, 1e-12);
+  // A last sub-goal closer than half the spacing to the end is dropped for the end itself.
+  EXPECT_EQ(sub_goals({{0.0, 0.0}, {0.23, 0.0}}, 0.1).size(), 2u);
+  EXPECT_EQ(sub_goals({{0.0, 0.0}, {0.05, 0.0}}, 0.1).size(), 1u);
+}
+
+TEST(PlannedPath, ProjectionGivesTheDistanceAndTheArcLength) {
+  const std::vector<Vec2> path = {{0.0, 0.0}, {0.4, 0.0}, {0.4, 0.3}};
+  PathProjection p = project_on_path(path, {0.2, 0.05});
+  EXPECT_NEAR(p.distance, 0.05, 1e-12);
+  EXPECT_NEAR(p.along, 0.2, 1e-12);
+  p = project_on_path(path, {0.5, 0.1});
+  EXPECT_NEAR(p.distance, 0.1, 1e-12);
+  EXPECT_NEAR(p.along, 0.5, 1e-12);
+}
+
+TEST(Dipole, TheRepulsiveFieldPointsAwayAndEndsAtItsRange) {
+  const std::vector<Polygon> wall = {rect(0.0, -0.5, 0.02, 0.5)};
+  const Vec2 near = repulsion(wall, {-0.1, 0.0}, 0.05, 0.15, 0.05);  // a gap of 5 cm
+  EXPECT_LT(near.x, 0.0);
+  EXPECT_NEAR(near.y, 0.0, 1e-12);
+  EXPECT_NEAR(near.x, -0.05 * (1.0 / 0.05 - 1.0 / 0.15), 1e-9);
+  EXPECT_EQ(norm(repulsion(wall, {-0.25, 0.0}, 0.05, 0.15, 0.05)), 0.0);  // a gap of 20 cm
+  EXPECT_GT(repulsion(wall, {0.01, 0.0}, 0.0, 0.15, 0.05).x, 0.0);  // inside: out the near side
+  EXPECT_GT(norm(repulsion(wall, {0.01, 0.0}, 0.0, 0.15, 0.05)), 5.0);
+}
+
+/// An L-shape strategy collected on the empty default table as the experiments collect it (400
+/// pushes, then evaluated on goal queries), once for the suite.
+const std::vector<PushSample>& l_shape_strategy() {
+  static const std::vector<PushSample> samples = [] {
+    const SceneDef scene = test::scene();
+    const ObjectDef o = test::object("L-shape");
+    Rig rig(scene, o, scene.start, 22);
+    CollectParams P = collect_params_for(o);
+    P.samples = 400;
+    P.evaluate = true;
+    KernelRegression reg({});
+    Rng rng(22);
+    collect_strategy(rig, reg, P, rng);
+    return reg.samples();
+  }();
+  return samples;
+}
+
+PlannedParams params_for(const ObjectDef& o) {
+  PlannedParams P;
+  P.delivery.object_radius = o.marker_bounding_radius();
+  P.delivery.time_limit = 900.0;
+  return P;
+}
+
+TEST(PlannedDelivery, CorridorIsDeliveredThroughTheGap) {
+  const SceneDef scene = test::scene("corridor");
+  const ObjectDef o = test::object("L-shape");
+  Rig rig(scene, o, scene.start_named("C"), 7);
+  KernelRegression reg(l_shape_strategy());
+  const DeliveryResult r =
+      deliver_planned(rig, reg, scene.goal, params_for(o), marker_footprint(o));
+  ASSERT_TRUE(r.success()) << outcome_name(r.outcome) << " after " << r.time << " s";
+  EXPECT_LT(norm(rig.world().object_marker_pose().p - scene.goal), 0.025);
+  // The planned way and the object both crossed the wall at x = 0 inside the gap.
+  ASSERT_GE(r.planned_path.size(), 2u);
+  bool crossed = false;
+  for (size_t i = 1; i < r.object_track.size(); ++i)
+    if (r.object_track[i - 1].x < 0.0 && r.object_track[i].x >= 0.0) {
+      crossed = true;
+      EXPECT_GT(r.object_track[i].y, -0.16);
+      EXPECT_LT(r.object_track[i].y, 0.36);
+    }
+  EXPECT_TRUE(crossed);
+  // It may rub along a wall on the way, but not for most of it.
+  EXPECT_LT(r.touch_time, 0.3 * r.time);
+}
+
+TEST(PlannedDelivery, AnObjectKnockedOffItsWayIsPlannedForAgain) {
+  const SceneDef scene = test::scene("corridor");
+  const ObjectDef o = test::object("L-shape");
+  Rig rig(scene, o, scene.start_named("C"), 8);
+  KernelRegression reg(l_shape_strategy());
+  bool knocked = false;
+  // 30 s in, something knocks the object to the table's far corner, 60 cm off the way from
+  // start C (bottom left) to the gap.
+  rig.set_tick_observer([&](const Rig&) {
+    if (knocked || rig.time() < 30.0) return;
+    knocked = true;
+    const Pose2 X_WO{{-0.55, 0.4}, 0.0};
+    rig.world().teleport_object(X_WO * o.X_BO().inverse());
+  });
+  const DeliveryResult r =
+      deliver_planned(rig, reg, scene.goal, params_for(o), marker_footprint(o));
+  ASSERT_TRUE(knocked);
+  EXPECT_GE(r.replans, 1);
+  EXPECT_TRUE(r.success()) << outcome_name(r.outcome) << " after " << r.time << " s";
+}
+
+TEST(PlannedDelivery, ANewObstacleOnTheWayIsPlannedRound) {
+  const SceneDef scene = test::scene();  // an empty table
+  const ObjectDef o = test::object("L-shape");
+  Rig rig(scene, o, scene.start, 9);
+  KernelRegression reg(l_shape_strategy());
+  // Once the object has moved 5 cm, a box appears on its straight way to the goal; the delivery
+  // is told of it (the world does not have it, so only the plan can keep off it).
+  const Polygon box = rect(0.2, -0.08, 0.28, 0.08);
+  const Vec2 goal{0.5, 0.0};
+  bool told = false;
+  const Vec2 start = rig.state().X_WO.p;
+  const auto obstacles = [&] {
+    if (norm(rig.state().X_WO.p - start) > 0.05) told = true;
+    return told ? std::vector<Polygon>{box} : std::vector<Polygon>{};
+  };
+  const DeliveryResult r =
+      deliver_planned(rig, reg, goal, params_for(o), marker_footprint(o), obstacles);
+  ASSERT_TRUE(told);
+  EXPECT_GE(r.replans, 1);
+  EXPECT_TRUE(r.success()) << outcome_name(r.outcome) << " after " << r.time << " s";
+  // The marker never entered the new box.
+  for (Vec2 q : r.object_track) EXPECT_FALSE(contains(box, q)) << q.x << ", " << q.y;
+}
+
+TEST(PlannedDelivery, AGoalWithNoRoomIsNoPathAtOnce) {
+  const SceneDef scene = test::scene("corridor");
+  const ObjectDef o = test::object("L-shape");
+  Rig rig(scene, o, scene.start_named("C"), 10);
+  KernelRegression reg(l_shape_strategy());
+  const DeliveryResult r =
+      deliver_planned(rig, reg, {0.05, 0.5}, params_for(o), marker_footprint(o));  // by the wall
+  EXPECT_EQ(r.outcome, Outcome::kNoPath);
+  EXPECT_EQ(r.pushes, 0);
+  EXPECT_LT(r.time, 1.0);
+}
+
+}  // namespace
+}  // namespace pushbench
