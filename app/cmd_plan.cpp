@@ -30,8 +30,8 @@ struct PlanOptions {
 Pose2 parse_pose(const std::string& text) {
   double x = 0, y = 0, th = 0;
   char extra = 0;
-  if (std::sscanf(text.c_str(), "%lf,%lf,%lf%c", &x, &y, &th, &extra) != 3 ||
-      !std::isfinite(x) || !std::isfinite(y) || !std::isfinite(th))
+  if (std::sscanf(text.c_str(), "%lf,%lf,%lf%c", &x, &y, &th, &extra) != 3 || !std::isfinite(x) ||
+      !std::isfinite(y) || !std::isfinite(th))
     throw InputError("--from: expected x,y,theta_deg (m, m, degrees), got '" + text + "'");
   return {{x, y}, wrap_angle(deg2rad(th))};
 }
@@ -85,8 +85,7 @@ int run_plan(const PlanOptions& o) {
         "found: %zu poses, %.3f m, clearance least %.3f m mean %.3f m, check step %.4f m, %.1f "
         "ms\n",
         p.path.size(), p.length, p.min_clearance, p.mean_clearance, p.resolution, ms);
-    for (const Pose2& X : p.path)
-      std::printf("  %.3f %.3f %.1f\n", X.p.x, X.p.y, rad2deg(X.theta));
+    for (const Pose2& X : p.path) std::printf("  %.3f %.3f %.1f\n", X.p.x, X.p.y, rad2deg(X.theta));
   } else {
     std::printf("%s: %s (%.1f ms)\n", plan_status_name(p.status), p.why.c_str(), ms);
   }
@@ -97,8 +96,9 @@ int run_plan(const PlanOptions& o) {
 void register_plan(CLI::App& app, Action& action) {
   auto o = std::make_shared<PlanOptions>();
   CLI::App* c = app.add_subcommand(
-      "plan", "Plan the object's way to the goal among the scene's obstacles (OMPL), as the "
-              "planned delivery does; exit 1 when there is none.");
+      "plan",
+      "Plan the object's way to the goal among the scene's obstacles (OMPL), as the "
+      "planned delivery does; exit 1 when there is none.");
   c->add_option("--scene", o->scene, "Scene asset name or path")->capture_default_str();
   c->add_option("--object", o->object, "Object asset name or path")->required();
   c->add_option("--start", o->start, "Named start of the scene (default: the scene's start)");

@@ -8,7 +8,7 @@ namespace pushbench {
 
 namespace {
 
-constexpr double kMargin = 0.01;  // m kept between the robot and an obstacle
+constexpr double kMargin = 0.01;   // m kept between the robot and an obstacle
 constexpr double kArcStep = 0.02;  // m between checked points of an arc
 
 RobotPlanRequest request_for(const Rig& rig, const BoundAllCircle& c, double circle_margin) {

@@ -36,8 +36,8 @@ std::string fit_problem(const SceneDef& scene, const ObjectDef& object, const St
     if (footprint_valid(r, {goal, k * kPi / 8.0})) return "";
   char c[32];
   std::snprintf(c, sizeof c, "%.2f", clearance);
-  return "scene " + scene.name + ": the goal " + at(goal) + " leaves no room for '" +
-         object.name + "' at any heading with the robot's clearance of " + c + " m";
+  return "scene " + scene.name + ": the goal " + at(goal) + " leaves no room for '" + object.name +
+         "' at any heading with the robot's clearance of " + c + " m";
 }
 
 PathProjection project_on_path(const std::vector<Vec2>& path, Vec2 p) {
@@ -86,8 +86,8 @@ double ms_since(std::chrono::steady_clock::time_point t0) {
 
 }  // namespace
 
-DeliveryResult deliver_planned(Rig& rig, KernelRegression& reg, Vec2 goal,
-                               const PlannedParams& P, const Polygon& footprint,
+DeliveryResult deliver_planned(Rig& rig, KernelRegression& reg, Vec2 goal, const PlannedParams& P,
+                               const Polygon& footprint,
                                const std::function<std::vector<Polygon>()>& obstacles_now,
                                const std::function<void(const PushSample&)>& on_push) {
   DeliveryResult res;

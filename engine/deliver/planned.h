@@ -17,14 +17,14 @@ struct PlannedParams {
   DeliveryParams delivery;  // each leg's; time_limit is the whole delivery's
   // The footprint's least distance to an obstacle on the planned way: the robot's diameter and
   // a margin, so that the robot can get round the object there.
-  double clearance = 0.12;     // m
-  double start_ramp = 0.5;     // m of clearance per m travelled from a start nearer than that
-  double spacing = 0.10;       // m between sub-goals along the path
+  double clearance = 0.12;      // m
+  double start_ramp = 0.5;      // m of clearance per m travelled from a start nearer than that
+  double spacing = 0.10;        // m between sub-goals along the path
   double coarse_radius = 0.04;  // m: an intermediate sub-goal counts as reached this near
-  double corridor = 0.10;      // m: the object has strayed when its marker is farther off the path
-  double keep_inside = 0.6;    // fraction of the corridor the candidate pushes aim to stay within
-  double keep_clear = 0.5;     // and the fraction of the clearance they aim to keep to obstacles
-  int max_plans = 40;          // plans in one delivery before it gives up as stuck
+  double corridor = 0.10;       // m: the object has strayed when its marker is farther off the path
+  double keep_inside = 0.6;     // fraction of the corridor the candidate pushes aim to stay within
+  double keep_clear = 0.5;      // and the fraction of the clearance they aim to keep to obstacles
+  int max_plans = 40;           // plans in one delivery before it gives up as stuck
   unsigned iterations = 20000;  // planner iterations per query (PlanRequest)
   int goal_headings = 16;
   uint32_t seed = 1;  // the planner's; each query's seed is drawn from it and the query's number
