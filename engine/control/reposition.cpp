@@ -69,7 +69,6 @@ bool reposition(Rig& rig, const BoundAllCircle& c, Vec2 stance, double circle_ma
   while (reach > inner && !robot_point_free(base, c.centre + unit(target) * reach)) reach -= 0.005;
   const Vec2 approach = c.centre + unit(target) * std::max(reach, inner);
   const bool shrunk = reach < c.radius;
-  if (shrunk && stats) ++stats->shrunk;
   // The arc the walk would take, the shorter way first, then the longer.
   const double arc = wrap_angle(target - phi);
   const Vec2 out = c.centre + unit(phi) * c.radius;
@@ -83,9 +82,8 @@ bool reposition(Rig& rig, const BoundAllCircle& c, Vec2 stance, double circle_ma
     return true;
   }
   // Blocked both ways round, or the circle's point is: plan the robot's own way to the
-  // approach point.
-  // From outside the object's disk where the way straight out is free: a way planned from
-  // inside it could cut across the object, which the robot knows only as that disk.
+  // approach point, from outside the object's disk where the way straight out is free (a way
+  // planned from inside it could cut across the object, which the robot knows only as a disk).
   Vec2 from = at;
   if (norm(at - c.centre) < base.object_radius && out_free) {
     if (!move_to(rig, out).reached) return false;

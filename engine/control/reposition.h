@@ -9,7 +9,6 @@ namespace pushbench {
 
 struct RepositionStats {
   int planned = 0;  // walks that needed a planned way (the arc was blocked both ways)
-  int shrunk = 0;   // approaches from inside the circle (its point at the stance was blocked)
 };
 
 /// From wherever the robot is, to the stance `stance_W` inside `circle` (m), the way the robot

@@ -45,13 +45,15 @@ bool segments_touch(Vec2 a, Vec2 b, Vec2 c, Vec2 d) {
   return (o1 == 0 && on_segment(a, b, c)) || (o2 == 0 && on_segment(a, b, d)) ||
          (o3 == 0 && on_segment(c, d, a)) || (o4 == 0 && on_segment(c, d, b));
 }
-double segment_distance(Vec2 a, Vec2 b, Vec2 q) {
+double segment_distance(Vec2 a, Vec2 b, Vec2 q) { return norm(q - nearest_on_segment(a, b, q)); }
+}  // namespace
+
+Vec2 nearest_on_segment(Vec2 a, Vec2 b, Vec2 q) {
   const Vec2 ab = b - a;
   const double len2 = dot(ab, ab);
   const double t = len2 > 0.0 ? std::clamp(dot(q - a, ab) / len2, 0.0, 1.0) : 0.0;
-  return norm(q - (a + ab * t));
+  return a + ab * t;
 }
-}  // namespace
 
 std::optional<std::pair<int, int>> first_crossing(const Polygon& poly) {
   const int n = static_cast<int>(poly.size());
@@ -106,10 +108,7 @@ Vec2 nearest_boundary_point(const Polygon& poly, Vec2 q) {
   Vec2 best = poly.empty() ? q : poly[0];
   double d2 = std::numeric_limits<double>::infinity();
   for (size_t i = 0; i < poly.size(); ++i) {
-    const Vec2 a = poly[i], e = poly[(i + 1) % poly.size()] - a;
-    const double len2 = dot(e, e);
-    const double t = len2 > 0.0 ? std::clamp(dot(q - a, e) / len2, 0.0, 1.0) : 0.0;
-    const Vec2 c = a + e * t;
+    const Vec2 c = nearest_on_segment(poly[i], poly[(i + 1) % poly.size()], q);
     if (dot(q - c, q - c) < d2) d2 = dot(q - c, q - c), best = c;
   }
   return best;

@@ -25,6 +25,8 @@ bool is_convex(const Polygon& poly);
 bool contains(const Polygon& poly, Vec2 q);
 /// Distance from q to the nearest point of the boundary (m).
 double boundary_distance(const Polygon& poly, Vec2 q);
+/// The point of the segment a-b nearest to q (m).
+Vec2 nearest_on_segment(Vec2 a, Vec2 b, Vec2 q);
 /// The point of the boundary nearest to q (m).
 Vec2 nearest_boundary_point(const Polygon& poly, Vec2 q);
 /// Largest distance from `centre` to a vertex (m): the radius of a bounding circle.

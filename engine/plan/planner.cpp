@@ -39,10 +39,7 @@ namespace {
 
 double segment_distance(Vec2 a, Vec2 b, Vec2 c, Vec2 d) {
   auto point_segment = [](Vec2 p, Vec2 s0, Vec2 s1) {
-    const Vec2 e = s1 - s0;
-    const double len2 = dot(e, e);
-    const double t = len2 > 0.0 ? std::clamp(dot(p - s0, e) / len2, 0.0, 1.0) : 0.0;
-    return norm(p - (s0 + e * t));
+    return norm(p - nearest_on_segment(s0, s1, p));
   };
   const double d1 = cross(b - a, c - a), d2 = cross(b - a, d - a);
   const double d3 = cross(d - c, a - c), d4 = cross(d - c, b - c);
