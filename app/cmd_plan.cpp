@@ -22,6 +22,7 @@ struct PlanOptions {
   double clearance = 0.12;
   double ramp = 0.5;
   double weight = PlanRequest{}.clearance_weight;
+  double spin = 0.0;  // m
   unsigned iterations = 20000;
   uint64_t seed = 1;
   bool json = false;
@@ -42,6 +43,8 @@ int run_plan(const PlanOptions& o) {
   if (!(o.ramp >= 0.0 && o.ramp <= 100.0)) throw InputError("--ramp: must be in [0, 100]");
   if (!(o.weight >= 0.0 && o.weight <= 100.0))
     throw InputError("--clearance-weight: must be in [0, 100]");
+  if (!(o.spin >= 0.0 && o.spin <= 0.5))
+    throw InputError("--spin-clearance: must be in [0, 0.5] m");
   if (o.iterations < 1 || o.iterations > 10000000)
     throw InputError("--iterations: must be in [1, 10000000]");
   if (!o.from.empty() && !o.start.empty()) throw InputError("--from and --start: give one");
@@ -57,6 +60,7 @@ int run_plan(const PlanOptions& o) {
   r.clearance = o.clearance;
   r.start_ramp = o.ramp;
   r.clearance_weight = o.weight;
+  r.spin_clearance = o.spin;
   r.table_size = setup.scene.table_size;
   r.obstacles = setup.scene.obstacles;
   r.iterations = o.iterations;
@@ -109,6 +113,11 @@ void register_plan(CLI::App& app, Action& action) {
   c->add_option("--ramp", o->ramp,
                 "A start nearer than the clearance may leave: m of clearance per m travelled "
                 "(0: the start must have it all)")
+      ->capture_default_str();
+  c->add_option("--spin-clearance", o->spin,
+                "Also keep the object's bounding circle about its marker this far from obstacles, "
+                "so that it may turn anywhere on the way (m; a planned delivery asks 0.06 first, "
+                "then 0)")
       ->capture_default_str();
   c->add_option("--clearance-weight", o->weight,
                 "Extra cost per metre of path near an obstacle (0: the path's length alone)")

@@ -35,8 +35,10 @@ void BM_PlanNoPath3000Iterations(benchmark::State& s) {
 
 /// The obstacle scenes' queries as a delivery asks them first: each paper object from each of
 /// the starts A-F to the goal, with the planned delivery's clearances. Counters: the wall time
-/// of a query, p50, p95 and max over the 36 (ms), and the queries that found a way.
-void BM_PlanScene(benchmark::State& state, const char* scene_name) {
+/// of a query, p50, p95 and max over the 36 (ms), and the queries that found a way. With
+/// `spin`, as the delivery asks: first with the spin clearance in a quarter of the budget, then
+/// (where that finds none) plainly, each a query of its own.
+void BM_PlanScene(benchmark::State& state, const char* scene_name, bool spin) {
   const SceneDef scene = load_scene(resolve_asset(scene_name, "scenes"));
   std::vector<PlanRequest> queries;
   for (const char* o :
@@ -52,15 +54,28 @@ void BM_PlanScene(benchmark::State& state, const char* scene_name) {
       queries.push_back(r);
     }
   std::vector<double> ms;
-  int found = 0;
+  int found = 0, spun = 0;
+  auto timed = [&ms](const PlanRequest& r) {
+    const auto t0 = std::chrono::steady_clock::now();
+    const bool ok = plan_object_path(r).found();
+    ms.push_back(
+        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
+    return ok;
+  };
   for (auto _ : state) {
     ms.clear();
-    found = 0;
+    found = spun = 0;
     for (const PlanRequest& r : queries) {
-      const auto t0 = std::chrono::steady_clock::now();
-      found += plan_object_path(r).found();
-      ms.push_back(
-          std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
+      if (spin) {
+        PlanRequest s = r;
+        s.spin_clearance = PlannedParams{}.spin_clearance;
+        s.iterations = r.iterations / 4;
+        if (timed(s)) {
+          ++found, ++spun;
+          continue;
+        }
+      }
+      found += timed(r);
     }
   }
   std::sort(ms.begin(), ms.end());
@@ -69,15 +84,36 @@ void BM_PlanScene(benchmark::State& state, const char* scene_name) {
   state.counters["p95_ms"] = at(0.95);
   state.counters["max_ms"] = ms.back();
   state.counters["found"] = found;
+  if (spin) state.counters["spin_found"] = spun;
   state.counters["queries"] = static_cast<double>(queries.size());
 }
 
 }  // namespace
 
-BENCHMARK_CAPTURE(BM_PlanScene, corridor, "corridor")->Unit(benchmark::kMillisecond)->Iterations(3);
-BENCHMARK_CAPTURE(BM_PlanScene, l_turn, "l-turn")->Unit(benchmark::kMillisecond)->Iterations(3);
-BENCHMARK_CAPTURE(BM_PlanScene, clutter, "clutter")->Unit(benchmark::kMillisecond)->Iterations(3);
-BENCHMARK_CAPTURE(BM_PlanScene, narrow, "narrow")->Unit(benchmark::kMillisecond)->Iterations(3);
+BENCHMARK_CAPTURE(BM_PlanScene, corridor, "corridor", false)
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(3);
+BENCHMARK_CAPTURE(BM_PlanScene, l_turn, "l-turn", false)
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(3);
+BENCHMARK_CAPTURE(BM_PlanScene, clutter, "clutter", false)
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(3);
+BENCHMARK_CAPTURE(BM_PlanScene, narrow, "narrow", false)
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(3);
+BENCHMARK_CAPTURE(BM_PlanScene, corridor_spin, "corridor", true)
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(3);
+BENCHMARK_CAPTURE(BM_PlanScene, l_turn_spin, "l-turn", true)
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(3);
+BENCHMARK_CAPTURE(BM_PlanScene, clutter_spin, "clutter", true)
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(3);
+BENCHMARK_CAPTURE(BM_PlanScene, narrow_spin, "narrow", true)
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(3);
 BENCHMARK(BM_PlanFreeTable)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_PlanDetourRoundABox)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_PlanGapPassableTurned)->Unit(benchmark::kMillisecond);

@@ -44,7 +44,7 @@ bool stance_free(const Rig& rig, Vec2 stance) {
 }
 
 bool reposition(Rig& rig, const BoundAllCircle& c, Vec2 stance, double circle_margin,
-                const WalkOptions& walk, RepositionStats* stats) {
+                const WalkOptions& walk, RepositionStats* stats, const Polygon& outline_W) {
   const SceneDef& scene = rig.scene();
   const Vec2 rel_stance = stance - c.centre;
   const double target = std::atan2(rel_stance.y, rel_stance.x);
@@ -53,7 +53,8 @@ bool reposition(Rig& rig, const BoundAllCircle& c, Vec2 stance, double circle_ma
     move_to(rig, stance);
     return true;
   }
-  const RobotPlanRequest base = request_for(rig, c, circle_margin);
+  RobotPlanRequest base = request_for(rig, c, circle_margin);
+  base.object_outline = outline_W;
   // Back away from the object first, if the way back is free (as the walk itself does).
   const Pose2 X = rig.settle().X_WR;
   if (norm(X.p - c.centre) < c.radius - 0.005 &&
@@ -82,10 +83,11 @@ bool reposition(Rig& rig, const BoundAllCircle& c, Vec2 stance, double circle_ma
     return true;
   }
   // Blocked both ways round, or the circle's point is: plan the robot's own way to the
-  // approach point, from outside the object's disk where the way straight out is free (a way
-  // planned from inside it could cut across the object, which the robot knows only as a disk).
+  // approach point. Known only as a disk, the object is left first where the way straight out
+  // is free (a way planned from inside the disk, which then shrinks, could cut across the
+  // object); its outline, where given, is kept out of all the way.
   Vec2 from = at;
-  if (norm(at - c.centre) < base.object_radius && out_free) {
+  if (outline_W.empty() && norm(at - c.centre) < base.object_radius && out_free) {
     if (!move_to(rig, out).reached) return false;
     from = rig.settle().X_WR.p;
   }

@@ -13,10 +13,12 @@ struct RepositionStats {
 
 /// From wherever the robot is, to the stance `stance_W` inside `circle` (m), the way the robot
 /// knows is free: the scene's obstacles, and the object as the disk of `circle` less
-/// `circle_margin`. On a table without obstacles this is the walk and a straight move in, as
-/// before. Returns false when no way was found or a move failed.
+/// `circle_margin`, or as `outline_W` (m) where that is given. On a table without obstacles
+/// this is the walk and a straight move in, as before. Returns false when no way was found or a
+/// move failed.
 bool reposition(Rig& rig, const BoundAllCircle& circle, Vec2 stance_W, double circle_margin,
-                const WalkOptions& walk, RepositionStats* stats = nullptr);
+                const WalkOptions& walk, RepositionStats* stats = nullptr,
+                const Polygon& outline_W = {});
 
 /// True when the robot could stand at `stance_W` (m): on the table, clear of every obstacle.
 bool stance_free(const Rig& rig, Vec2 stance_W);

@@ -45,7 +45,11 @@ bool segments_touch(Vec2 a, Vec2 b, Vec2 c, Vec2 d) {
   return (o1 == 0 && on_segment(a, b, c)) || (o2 == 0 && on_segment(a, b, d)) ||
          (o3 == 0 && on_segment(c, d, a)) || (o4 == 0 && on_segment(c, d, b));
 }
-double segment_distance(Vec2 a, Vec2 b, Vec2 q) { return norm(q - nearest_on_segment(a, b, q)); }
+// Squared: the planner's validity checks call these in their inner loops, and std::hypot is dear.
+double segment_distance2(Vec2 a, Vec2 b, Vec2 q) {
+  const Vec2 d = q - nearest_on_segment(a, b, q);
+  return dot(d, d);
+}
 }  // namespace
 
 Vec2 nearest_on_segment(Vec2 a, Vec2 b, Vec2 q) {
@@ -90,7 +94,7 @@ bool contains(const Polygon& poly, Vec2 q) {
   bool inside = false;
   for (size_t i = 0, j = n - 1; i < n; j = i++) {
     const Vec2 a = poly[i], b = poly[j];
-    if (segment_distance(a, b, q) < 1e-12) return true;
+    if (segment_distance2(a, b, q) < 1e-24) return true;
     if ((a.y > q.y) != (b.y > q.y) && q.x < (b.x - a.x) * (q.y - a.y) / (b.y - a.y) + a.x)
       inside = !inside;
   }
@@ -98,10 +102,10 @@ bool contains(const Polygon& poly, Vec2 q) {
 }
 
 double boundary_distance(const Polygon& poly, Vec2 q) {
-  double d = std::numeric_limits<double>::infinity();
+  double d2 = std::numeric_limits<double>::infinity();
   for (size_t i = 0; i < poly.size(); ++i)
-    d = std::min(d, segment_distance(poly[i], poly[(i + 1) % poly.size()], q));
-  return d;
+    d2 = std::min(d2, segment_distance2(poly[i], poly[(i + 1) % poly.size()], q));
+  return std::sqrt(d2);
 }
 
 Vec2 nearest_boundary_point(const Polygon& poly, Vec2 q) {

@@ -36,6 +36,16 @@ std::optional<Outcome> judge(const SceneDef& scene, Vec2 goal, Vec2 object, Vec2
   return std::nullopt;
 }
 
+bool StallWatch::stalled(double time, double distance) {
+  if (window_ <= 0.0) return false;
+  if (!started_ || distance < best_ - progress_) {
+    started_ = true;
+    best_ = distance;
+    since_ = time;
+  }
+  return time - since_ > window_;
+}
+
 BoundAllCircle bound_all(const Rig& rig, Vec2 marker_W, const DeliveryParams& p) {
   return {marker_W, rig.scene().robot.radius + p.object_radius + p.circle_margin};
 }
@@ -193,6 +203,7 @@ DeliveryResult deliver_learned(Rig& rig, KernelRegression& reg, Vec2 goal, const
   N.samples = static_cast<int>(reg.samples().size());
   // Every manoeuvre below stops at the limit, however far a strategy sends the robot.
   const TimeLimitScope limit(rig, t0 + P.time_limit);
+  StallWatch stall(leg || scene.obstacles.empty() ? 0.0 : P.stall_time, P.stall_progress);
   try {
     for (bool first = true;; first = false) {
       // A leg of a planned delivery goes on from the last without stopping to settle (unless
@@ -216,6 +227,10 @@ DeliveryResult deliver_learned(Rig& rig, KernelRegression& reg, Vec2 goal, const
       }
       if (leg && leg->leave && leg->leave(rig.state())) {
         res.outcome = Outcome::kLeft;
+        break;
+      }
+      if (stall.stalled(res.time, res.final_error)) {
+        res.outcome = Outcome::kStuck;
         break;
       }
       // The wanted object displacement, in the object frame.
@@ -270,7 +285,8 @@ DeliveryResult deliver_learned(Rig& rig, KernelRegression& reg, Vec2 goal, const
         walk.separate_step_out = walk.exact_end = !P.smooth_walk;
         // The walk and the move in, kept off the obstacles (the same moves on a free table).
         RepositionStats stats;
-        const bool reached = reposition(rig, circle, p_W, P.circle_margin, walk, &stats);
+        const Polygon outline_W = leg ? transformed(leg->footprint, s.X_WO) : Polygon{};
+        const bool reached = reposition(rig, circle, p_W, P.circle_margin, walk, &stats, outline_W);
         res.robot_plans += stats.planned;
         if (!reached && !scene.obstacles.empty() && unreachable < 4) {
           // Among obstacles a stance may lie where the robot cannot stand (against a wall, past

@@ -74,6 +74,11 @@ struct DeliveryParams {
   // Re-positioning drives out to the bound-all circle and along it in one motion, and on to the
   // stance without stopping on the circle first (the paper: out, along, in, as separate moves).
   bool smooth_walk = true;
+  // Among obstacles, a delivery straight to the goal can sit in front of a wall for ever: it
+  // ends as stuck when the object has come no `stall_progress` nearer the goal in `stall_time`
+  // (not for a planned delivery's legs, whose way may lead away from the goal for a while).
+  double stall_time = 300.0;     // s; 0 = never
+  double stall_progress = 0.01;  // m
 };
 
 /// The end of a delivery, if it has come: the object within `success_radius` of the goal, the
@@ -83,6 +88,19 @@ std::optional<Outcome> judge(const SceneDef& scene, Vec2 goal, Vec2 object, Vec2
 
 /// Bound-all circle around the tracked marker for these parameters and robot.
 BoundAllCircle bound_all(const Rig& rig, Vec2 marker_W, const DeliveryParams& params);
+
+/// Watches a delivery's progress: stalled once the distance to the goal has not fallen by
+/// `progress` within `window` (both 0 or less: never).
+class StallWatch {
+ public:
+  StallWatch(double window, double progress) : window_(window), progress_(progress) {}
+  bool stalled(double time, double distance);  // time (s), distance to the goal (m)
+
+ private:
+  double window_, progress_;  // s, m
+  double best_ = 0.0, since_ = 0.0;
+  bool started_ = false;
+};
 
 /// Adds up path lengths per control tick while a delivery runs, and keeps the tracks if `on`.
 class TrackRecorder {
@@ -106,6 +124,7 @@ struct DeliveryLeg {
   /// whose predicted object motion (`lookahead` of it) ends inside is taken.
   std::function<bool(const Pose2&)> inside;
   double lookahead = 0.05;  // m of predicted object motion checked against the corridor
+  Polygon footprint;        // marker frame (m): the outline the robot's own way keeps out of
   double turn = 0.7;        // rad: the widest candidate turned off the goal direction
 };
 

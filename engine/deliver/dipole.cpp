@@ -53,6 +53,7 @@ DeliveryResult deliver_dipole(Rig& rig, Vec2 goal, const DipoleParams& P) {
   N.goal = goal;
   N.success_radius = P.success_radius;
   const TimeLimitScope limit(rig, t0 + P.time_limit);
+  StallWatch stall(scene.obstacles.empty() ? 0.0 : P.stall_time, P.stall_progress);
   try {
     while (true) {
       const TrackedState& s = rig.state();
@@ -67,6 +68,7 @@ DeliveryResult deliver_dipole(Rig& rig, Vec2 goal, const DipoleParams& P) {
         end = judge(scene, goal, st.X_WO.p, st.X_WR.p, res.time, P.success_radius, P.time_limit);
       }
       if (rig.tracking_lost()) end = Outcome::kTrackingLost;
+      if (!end && stall.stalled(res.time, res.final_error)) end = Outcome::kStuck;
       if (end) {
         res.outcome = *end;
         break;

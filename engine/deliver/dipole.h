@@ -24,6 +24,10 @@ struct DipoleParams {
   double object_gain = 0.05;    // m: 1 = the goal's pull at a gap of gain / (1 + gain/range)
   double robot_range = 0.08;    // m
   double robot_gain = 0.03;     // m
+  // Among obstacles the field has local minima in front of walls: the delivery ends as stuck
+  // when the object has come no `stall_progress` nearer the goal in `stall_time`.
+  double stall_time = 300.0;     // s; 0 = never
+  double stall_progress = 0.01;  // m
 };
 
 /// The field's direction (unit, W) for a robot at `robot` and an object at `object`, goal `goal`.

@@ -139,7 +139,18 @@ DeliveryResult deliver_planned(Rig& rig, KernelRegression& reg, Vec2 goal, const
       req.clearance = P.clearance;
       req.start_ramp = P.start_ramp;
       PlanResult plan;
-      for (int attempt = 0; attempt < 2; ++attempt) {
+      if (P.spin_clearance > 0.0 && !obstacles.empty()) {
+        // First a way on which the object may turn freely, in a quarter of the budget: where
+        // there is none (a gap the object passes only at some headings), the plain way.
+        req.spin_clearance = P.spin_clearance;
+        req.iterations = std::max(1u, P.iterations / 4);
+        req.seed = P.seed + static_cast<uint32_t>(2 * plans) + 0x5000u;
+        const auto w0 = std::chrono::steady_clock::now();
+        plan = plan_object_path(req);
+        res.plan_ms.push_back(ms_since(w0));
+        req.spin_clearance = 0.0;
+      }
+      for (int attempt = 0; attempt < 2 && !plan.found(); ++attempt) {
         // A way not found in the budget is looked for once more with four times the budget and
         // other random draws.
         req.iterations = P.iterations * (attempt == 0 ? 1 : 4);
@@ -171,6 +182,7 @@ DeliveryResult deliver_planned(Rig& rig, KernelRegression& reg, Vec2 goal, const
         Leave why = Leave::kNo;
         long checked = rig.ticks();
         DeliveryLeg leg;
+        leg.footprint = footprint;
         leg.leave = [&](const TrackedState& st) {
           const PathProjection pr = project_on_path(path, st.X_WO.p);
           if (pr.distance > P.corridor)

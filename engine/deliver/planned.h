@@ -24,8 +24,10 @@ struct PlannedParams {
   double corridor = 0.10;       // m: the object has strayed when its marker is farther off the path
   double keep_inside = 0.6;     // fraction of the corridor the candidate pushes aim to stay within
   double keep_clear = 0.5;      // and the fraction of the clearance they aim to keep to obstacles
-  int max_plans = 40;           // plans in one delivery before it gives up as stuck
-  unsigned iterations = 20000;  // planner iterations per query (PlanRequest)
+  // Asked of the way first (PlanRequest::spin_clearance), and dropped where it cannot be had.
+  double spin_clearance = 0.06;  // m; 0 = never
+  int max_plans = 40;            // plans in one delivery before it gives up as stuck
+  unsigned iterations = 20000;   // planner iterations per query (PlanRequest)
   int goal_headings = 16;
   uint32_t seed = 1;  // the planner's; each query's seed is drawn from it and the query's number
 };

@@ -37,27 +37,35 @@ const char* plan_status_name(PlanStatus s) {
 
 namespace {
 
-double segment_distance(Vec2 a, Vec2 b, Vec2 c, Vec2 d) {
-  auto point_segment = [](Vec2 p, Vec2 s0, Vec2 s1) {
-    return norm(p - nearest_on_segment(s0, s1, p));
-  };
-  const double d1 = cross(b - a, c - a), d2 = cross(b - a, d - a);
-  const double d3 = cross(d - c, a - c), d4 = cross(d - c, b - c);
-  if (((d1 > 0) != (d2 > 0)) && ((d3 > 0) != (d4 > 0)) && d1 != 0 && d2 != 0 && d3 != 0 && d4 != 0)
-    return 0.0;  // proper crossing
-  return std::min({point_segment(a, c, d), point_segment(b, c, d), point_segment(c, a, b),
-                   point_segment(d, a, b)});
+/// Squared distance from `p` to the segment a-b (m^2): squared, as the validity check's inner
+/// loop compares distances (std::hypot was a third of its time).
+inline double point_segment2(Vec2 p, Vec2 a, Vec2 b) {
+  const Vec2 ab = b - a;
+  const double len2 = dot(ab, ab);
+  const double t = len2 > 0.0 ? std::clamp(dot(p - a, ab) / len2, 0.0, 1.0) : 0.0;
+  const Vec2 d = p - (a + ab * t);
+  return dot(d, d);
 }
 
 /// 0 when the polygons overlap (or touch), else the least distance between their outlines.
+/// Two segments that do not cross are as far apart as the nearest of their ends to the other
+/// segment, so each polygon's vertices against the other's edges cover every pair.
 double polygon_distance(const Polygon& p, const Polygon& q) {
   if (contains(q, p[0]) || contains(p, q[0])) return 0.0;
-  double best = std::numeric_limits<double>::infinity();
-  for (size_t i = 0; i < p.size(); ++i)
-    for (size_t j = 0; j < q.size(); ++j)
-      best = std::min(best,
-                      segment_distance(p[i], p[(i + 1) % p.size()], q[j], q[(j + 1) % q.size()]));
-  return best;
+  double best2 = std::numeric_limits<double>::infinity();
+  for (size_t i = 0; i < p.size(); ++i) {
+    const Vec2 a = p[i], b = p[(i + 1) % p.size()];
+    for (size_t j = 0; j < q.size(); ++j) {
+      const Vec2 c = q[j], d = q[(j + 1) % q.size()];
+      const double d1 = cross(b - a, c - a), d2 = cross(b - a, d - a);
+      const double d3 = cross(d - c, a - c), d4 = cross(d - c, b - c);
+      if (((d1 > 0) != (d2 > 0)) && ((d3 > 0) != (d4 > 0)) && d1 != 0 && d2 != 0 && d3 != 0 &&
+          d4 != 0)
+        return 0.0;  // a proper crossing
+      best2 = std::min({best2, point_segment2(a, c, d), point_segment2(c, a, b)});
+    }
+  }
+  return std::sqrt(best2);
 }
 
 /// About the thickness of a polygon (m): twice its area over its perimeter (a w x h rectangle
@@ -219,6 +227,13 @@ double edge_margin(const PlanRequest& r, const Polygon& f) {
     m = std::min({m, 0.5 * r.table_size.x - std::abs(v.x), 0.5 * r.table_size.y - std::abs(v.y)});
   return m;
 }
+/// Distance from `p` to the nearest obstacle (m; 0 inside one).
+double point_clearance(const PlanRequest& r, Vec2 p) {
+  double best = std::numeric_limits<double>::infinity();
+  for (const Polygon& o : r.obstacles)
+    best = std::min(best, contains(o, p) ? 0.0 : boundary_distance(o, p));
+  return best;
+}
 bool valid_at(const PlanRequest& r, const Pose2& X_WO, double clearance, double edge) {
   const Polygon f = transformed(r.footprint, X_WO);
   if (edge_margin(r, f) < edge) return false;
@@ -280,8 +295,33 @@ PlanResult plan_object_path(const PlanRequest& r) {
   bound_to_table(*space, r.table_size, r.seed, true);
   og::SimpleSetup ss(space);
   const ob::SpaceInformationPtr si = ss.getSpaceInformation();
-  ss.setStateValidityChecker([&r, ramp, start_clearance, start_edge](const ob::State* s) {
+  // The spin disk: the footprint's bounding circle about the marker (the bound-all circle's),
+  // kept spin_clearance from obstacles and edge_clearance from the table's edge (a way squeezed
+  // between the two leaves the learned pushes' lateral error no room). About the centroid
+  // instead, measured in docs/RESULTS.md, it kept the large off-centre objects no clearer.
+  const double bound = bounding_radius(r.footprint, {0.0, 0.0});  // m
+  const bool spin = r.spin_clearance > 0.0 && !r.obstacles.empty();
+  const auto edge_of = [&r](Vec2 p) {
+    return std::min(0.5 * r.table_size.x - std::abs(p.x), 0.5 * r.table_size.y - std::abs(p.y));
+  };
+  // Near the start and the goal, where the disk may not be clear, what is asked grows from what
+  // they have.
+  const double spin_rate = r.start_ramp > 0.0 ? r.start_ramp : 0.5;  // m per m
+  const auto ramped = [&r, spin_rate](double full, double at_start, double at_goal, Vec2 p) {
+    return std::min(
+        {full, at_start + spin_rate * norm(p - r.start.p), at_goal + spin_rate * norm(p - r.goal)});
+  };
+  const double obstacle_start = point_clearance(r, r.start.p),
+               obstacle_goal = point_clearance(r, r.goal);
+  const double edge_start = edge_of(r.start.p), edge_goal = edge_of(r.goal);
+  ss.setStateValidityChecker([&, ramp, start_clearance, start_edge](const ob::State* s) {
     const Pose2 X = pose_of(s);
+    if (spin) {
+      if (point_clearance(r, X.p) <
+          ramped(bound + r.spin_clearance, obstacle_start, obstacle_goal, X.p))
+        return false;
+      if (edge_of(X.p) < ramped(bound + r.edge_clearance, edge_start, edge_goal, X.p)) return false;
+    }
     if (!ramp) return valid_at(r, X, r.clearance, r.edge_clearance);
     // The clearances asked for grow with the distance from the start.
     const double grown = r.start_ramp * norm(X.p - r.start.p);
@@ -356,17 +396,27 @@ PlanResult plan_object_path(const PlanRequest& r) {
 }
 
 namespace {
-double object_disk(const RobotPlanRequest& r) {
-  // Leave the start and the goal out of the object's disk: the robot is often inside it.
+/// How far the robot's centre keeps from the object (m): the disk's radius, or the distance
+/// from the outline; less where the start or the goal is nearer (the robot is often there).
+double object_keep(const RobotPlanRequest& r) {
+  if (!r.object_outline.empty())
+    return std::max(
+        0.0, std::min({r.radius + r.margin, boundary_distance(r.object_outline, r.start) - 1e-3,
+                       boundary_distance(r.object_outline, r.goal) - 1e-3}));
   return std::max(0.0, std::min({r.object_radius, norm(r.start - r.object_centre) - 1e-3,
                                  norm(r.goal - r.object_centre) - 1e-3}));
 }
-bool point_free(const RobotPlanRequest& r, Vec2 p, double disk) {
+bool point_free(const RobotPlanRequest& r, Vec2 p, double keep_object) {
   const double keep = r.radius + r.margin;
   if (std::abs(p.x) > 0.5 * r.table_size.x - r.radius ||
       std::abs(p.y) > 0.5 * r.table_size.y - r.radius)
     return false;
-  if (norm(p - r.object_centre) < disk) return false;
+  if (r.object_outline.empty()) {
+    if (norm(p - r.object_centre) < keep_object) return false;
+  } else if (keep_object > 0.0 && (contains(r.object_outline, p) ||
+                                   boundary_distance(r.object_outline, p) < keep_object)) {
+    return false;
+  }
   for (const Polygon& o : r.obstacles)
     if (contains(o, p) || boundary_distance(o, p) < keep) return false;
   return true;
@@ -385,12 +435,12 @@ bool robot_segment_free(const RobotPlanRequest& r, Vec2 a, Vec2 b) {
 RobotPlanResult plan_robot_path(const RobotPlanRequest& r) {
   quiet_once();
   RobotPlanResult res;
-  const double disk = object_disk(r);
-  if (!point_free(r, r.start, disk)) {
+  const double keep_object = object_keep(r);
+  if (!point_free(r, r.start, keep_object)) {
     res.why = "the robot's start is within its margin of an obstacle or off the table";
     return res;
   }
-  if (!point_free(r, r.goal, disk)) {
+  if (!point_free(r, r.goal, keep_object)) {
     res.why = "the robot's goal is within its margin of an obstacle or off the table";
     return res;
   }
@@ -403,7 +453,7 @@ RobotPlanResult plan_robot_path(const RobotPlanRequest& r) {
     return Vec2{v->values[0], v->values[1]};
   };
   ss.setStateValidityChecker(
-      [&r, disk, at](const ob::State* s) { return point_free(r, at(s), disk); });
+      [&r, keep_object, at](const ob::State* s) { return point_free(r, at(s), keep_object); });
   // Half the thinnest obstacle, as for the object's way, but never below 2 mm.
   double step = r.radius;
   for (const Polygon& o : r.obstacles) step = std::min(step, thickness(o));

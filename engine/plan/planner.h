@@ -32,6 +32,13 @@ struct PlanRequest {
   // `start_ramp` metres per metre of travel (0: the start must have the whole clearance).
   double start_ramp = 0.0;
   int goal_headings = 16;  // headings tried at the goal position
+  // The follower does not steer the object's heading, and a way that fits only at the planned
+  // heading leaves the object near obstacles once it has turned. With this above 0, the marker
+  // also keeps the footprint's radius about it plus `spin_clearance` from every obstacle (and plus
+  // `edge_clearance` from the table's edge), so that the object keeps that much at any heading;
+  // near the start and the goal, where that may not hold, it is asked for growing at
+  // `start_ramp` (or 0.5) metres per metre from them.
+  double spin_clearance = 0.0;  // m; 0 = off
   // Path length plus clearance: simplification shortens the path only where a shortcut does
   // not cost more than it saves in nearness to obstacles. Each metre of path within
   // `clearance + prefer` of an obstacle (or `edge_clearance + prefer` of the table's edge) costs
@@ -59,13 +66,15 @@ struct PlanResult {
 PlanResult plan_object_path(const PlanRequest& request);
 
 /// The robot's own way (a disk in the plane) from `start` to `goal` among the obstacles and
-/// around the object, which the robot knows only as a disk about its marker.
+/// around the object: a disk about its marker, or the object's outline where it is known (a
+/// planned delivery gives it; the disk shrinks near the table's edge and would cut across it).
 struct RobotPlanRequest {
   Vec2 start, goal;                // the robot's centre (m)
   double radius = 0.05;            // the robot's (m)
   double margin = 0.01;            // least gap kept to an obstacle (m)
   Vec2 object_centre;              // the object's marker (m)
   double object_radius = 0.0;      // the disk the robot keeps out of, robot radius included (m)
+  Polygon object_outline;          // W (m): when given, kept out of instead of the disk
   Vec2 table_size{1.8, 1.3};       // m
   std::vector<Polygon> obstacles;  // W (m)
   unsigned iterations = 20000;
@@ -77,7 +86,8 @@ struct RobotPlanResult {
   std::string why;         // when not found
 };
 /// Plans the robot's way; a start or goal inside the object's disk is allowed (the robot is
-/// often there, about to push): the disk shrinks to leave them out.
+/// often there, about to push): the disk shrinks to leave them out. With an outline, the robot
+/// keeps `radius + margin` from it, less where the start or the goal is nearer.
 RobotPlanResult plan_robot_path(const RobotPlanRequest& request);
 /// True when the robot at `p` keeps `margin` from every obstacle and stays on the table.
 bool robot_point_free(const RobotPlanRequest& request, Vec2 p);

@@ -87,6 +87,11 @@ expect 0 '"status": "found"' "$PB" plan --scene narrow --object snake-shape --st
 expect 1 'goal_blocked: the object does not fit at the goal' "$PB" plan --scene corridor --object L-shape --start C --goal=0.05,0.5
 expect 1 'start_blocked' "$PB" plan --scene corridor --object L-shape --from=0.0,0.5,0 --ramp 0
 expect 2 'from: expected x,y,theta_deg' "$PB" plan --scene corridor --object L-shape --from=1,2
+expect 2 'spin-clearance: must be in \[0, 0.5\] m' "$PB" plan --scene corridor --object L-shape --spin-clearance nan
+# l-turn's way exists with the spin clearance; corridor's gap is too narrow for the L-shape's
+# bounding circle (it passes only at some headings), so asked for there it is no way.
+expect 0 '"status": "found"' "$PB" plan --scene l-turn --object L-shape --spin-clearance 0.06 --json
+expect 1 'no_path' "$PB" plan --scene corridor --object L-shape --spin-clearance 0.06 --iterations 5000
 expect 2 'from and --start: give one' "$PB" plan --scene corridor --object L-shape --start A --from=0,0,0
 expect 2 'clearance: must be in \[0, 0.5\] m' "$PB" plan --scene corridor --object L-shape --clearance 2
 expect 2 'iterations: must be in' "$PB" plan --scene corridor --object L-shape --iterations 0

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include "engine/collect/collect.h"
+#include "engine/control/reposition.h"
 #include "engine/deliver/dipole.h"
 #include "engine/plan/planner.h"
 #include "tests/test_util.h"
@@ -48,6 +49,32 @@ TEST(Dipole, TheRepulsiveFieldPointsAwayAndEndsAtItsRange) {
   EXPECT_GT(norm(repulsion(wall, {0.01, 0.0}, 0.0, 0.15, 0.05)), 5.0);
 }
 
+TEST(Stall, NoProgressInTheWindowIsAStallAndProgressStartsItAgain) {
+  StallWatch w(300.0, 0.01);
+  EXPECT_FALSE(w.stalled(0.0, 1.0));
+  EXPECT_FALSE(w.stalled(200.0, 0.995));  // 5 mm nearer: not progress
+  EXPECT_FALSE(w.stalled(250.0, 0.98));   // 2 cm nearer: the window starts again here
+  EXPECT_FALSE(w.stalled(540.0, 0.975));
+  EXPECT_TRUE(w.stalled(551.0, 0.975));
+  StallWatch never(0.0, 0.01);
+  EXPECT_FALSE(never.stalled(0.0, 1.0));
+  EXPECT_FALSE(never.stalled(1e6, 1.0));
+}
+
+TEST(Dipole, AmongObstaclesAFieldThatMakesNoHeadwayEndsAsStuckBeforeTheLimit) {
+  // Round the corner of l-turn the dipole's field sits in front of the wall.
+  const SceneDef scene = test::scene("l-turn");
+  const ObjectDef o = test::object("L-shape");
+  Rig rig(scene, o, scene.start_named("C"), 12);
+  DipoleParams P;
+  P.object_radius = o.marker_bounding_radius();
+  P.time_limit = 1200.0;
+  const DeliveryResult r = deliver_dipole(rig, scene.goal, P);
+  EXPECT_EQ(r.outcome, Outcome::kStuck) << outcome_name(r.outcome);
+  EXPECT_GE(r.time, P.stall_time);
+  EXPECT_LT(r.time, P.time_limit);
+}
+
 /// An L-shape strategy collected on the empty default table as the experiments collect it (400
 /// pushes, then evaluated on goal queries), once for the suite.
 const std::vector<PushSample>& l_shape_strategy() {
@@ -71,6 +98,31 @@ PlannedParams params_for(const ObjectDef& o) {
   P.delivery.object_radius = o.marker_bounding_radius();
   P.delivery.time_limit = 900.0;
   return P;
+}
+
+TEST(Reposition, NearTheTablesEdgeTheRobotGoesRoundTheOutlineNotThroughIt) {
+  // Corridor start C as the sweep perturbs it: irregular-corner's marker is at its left end, the
+  // robot behind it, the table's edge 27 cm away, so the bound-all circle is cut and the robot
+  // cannot step out to it. The stance is past the body's far end: the way there must go round.
+  const SceneDef scene = test::scene("corridor");
+  const ObjectDef o = test::object("irregular-corner");
+  Rig rig(scene, o, scene.start_named("C"), 11);
+  const Pose2 X0 = rig.settle().X_WO;
+  DeliveryParams P;
+  P.object_radius = o.marker_bounding_radius();
+  const BoundAllCircle c = bound_all(rig, X0.p, P);
+  ASSERT_LT(X0.p.x - c.radius, -0.5 * scene.table_size.x);      // the circle is cut by the edge
+  const Vec2 stance = X0.transform({-(c.radius - 0.02), 0.0});  // beyond the far end
+  const Polygon outline = transformed(marker_footprint(o), X0);
+  ASSERT_GT(boundary_distance(outline, stance), scene.robot.radius);
+  RepositionStats stats;
+  ASSERT_TRUE(reposition(rig, c, stance, P.circle_margin, WalkOptions{}, &stats, outline));
+  const SettledPoses s = rig.settle();
+  EXPECT_LT(norm(s.X_WR.p - stance), 0.01);
+  // The object was not driven through: it is where it was.
+  EXPECT_LT(norm(s.X_WO.p - X0.p), 0.005);
+  EXPECT_LT(std::abs(wrap_angle(s.X_WO.theta - X0.theta)), 0.02);
+  EXPECT_EQ(stats.planned, 1);
 }
 
 TEST(PlannedDelivery, CorridorIsDeliveredThroughTheGap) {

@@ -103,6 +103,13 @@ TEST(Planner, ClearanceIsZeroWhenOverlappingAndExactOtherwise) {
   EXPECT_NEAR(footprint_clearance(r, {{0.0, 0.0}, 0.0}), 0.05, 1e-12);
   EXPECT_EQ(footprint_clearance(r, {{0.1, 0.0}, 0.0}), 0.0);
   EXPECT_EQ(footprint_clearance(r, {{0.15, 0.0}, 0.3}), 0.0);  // inside: no edge crossing
+  // Crossed like a plus sign: no vertex of either inside the other, only edges crossing.
+  PlanRequest bar = request(rect(-0.2, -0.01, 0.2, 0.01), {}, {}, {rect(-0.01, -0.2, 0.01, 0.2)});
+  EXPECT_EQ(footprint_clearance(bar, {{0.0, 0.0}, 0.0}), 0.0);
+  // Vertex to edge both ways: the obstacle's corner nearest the footprint's edge, and a turned
+  // footprint's corner nearest the obstacle's edge.
+  EXPECT_NEAR(footprint_clearance(r, {{0.0, 0.2}, 0.0}), std::hypot(0.05, 0.1), 1e-12);
+  EXPECT_NEAR(footprint_clearance(r, {{0.0, 0.0}, 0.25 * kPi}), 0.1 - 0.05 * std::sqrt(2.0), 1e-12);
   EXPECT_TRUE(std::isinf(footprint_clearance(request(r.footprint, {}, {}, {}), {})));
 }
 
@@ -188,6 +195,43 @@ TEST(Planner, TheTablesEdgeKeepsItsOwnClearance) {
   EXPECT_NEAR(footprint_edge_margin(r, {{0.86, 0.0}, 0.0}), -0.01, 1e-12);  // overhangs 1 cm
 }
 
+TEST(Planner, ASpinClearanceKeepsTheObjectClearAtAnyHeading) {
+  // A 30 x 6 cm bar along x passes 7 cm above a long box: clear at its planned heading, but
+  // turned it would sweep 15 cm about its centre, into the box.
+  PlanRequest r = request(rect(-0.15, -0.03, 0.15, 0.03), {{-0.55, 0.0}, 0.0}, {0.55, 0.0},
+                          {rect(-0.3, -0.15, 0.3, -0.10)});
+  const double disk = std::hypot(0.15, 0.03) + 0.02;  // radius about the centre, plus 2 cm
+  auto least_centre_clearance = [&](const PlanResult& p) {
+    double least = 1e9;
+    for (size_t i = 0; i + 1 < p.path.size(); ++i) {
+      const Pose2 a = p.path[i], b = p.path[i + 1];
+      for (int k = 0; k <= 200; ++k) {
+        const double t = k / 200.0;
+        const Pose2 X{a.p + (b.p - a.p) * t, a.theta + wrap_angle(b.theta - a.theta) * t};
+        least = std::min(least, boundary_distance(r.obstacles[0], X.transform({0.0, 0.0})));
+      }
+    }
+    return least;
+  };
+  const PlanResult plain = plan_object_path(r);
+  ASSERT_TRUE(plain.found()) << plain.why;
+  EXPECT_LT(least_centre_clearance(plain), disk - 0.03);  // the straight way, 10 cm above
+  r.spin_clearance = 0.02;
+  const PlanResult spun = plan_object_path(r);
+  ASSERT_TRUE(spun.found()) << spun.why;
+  EXPECT_GE(least_centre_clearance(spun), disk - 0.005);  // checked at the motion resolution
+  expect_valid_all_along(r, spun);
+  // A 20 cm gap, which the bar passes along x but its spin disk (35 cm across) does not: no way
+  // with the spin clearance, the way through without it.
+  r.obstacles = wall_with_gap(0.20);
+  r.start = {{-0.5, 0.0}, 0.0};
+  r.goal = {0.5, 0.0};
+  r.iterations = 3000;
+  EXPECT_EQ(plan_object_path(r).status, PlanStatus::kNoPath);
+  r.spin_clearance = 0.0;
+  EXPECT_TRUE(plan_object_path(r).found());  // the bar alone fits the 20 cm gap along x
+}
+
 TEST(RobotPlanner, TheRobotGoesRoundAWallAndKeepsItsMargin) {
   RobotPlanRequest r;
   r.start = {-0.3, 0.0};
@@ -224,6 +268,42 @@ TEST(RobotPlanner, StartsInsideTheObjectsDiskAreAllowedAndBlockedGoalsAreNot) {
   EXPECT_FALSE(q.found);
   EXPECT_NE(q.why.find("goal"), std::string::npos) << q.why;
   EXPECT_FALSE(robot_point_free(r, {0.0, 0.64}));  // the robot would hang over the edge
+}
+
+TEST(RobotPlanner, AGivenOutlineIsKeptOutOfWhereTheShrunkDiskWouldCutAcrossIt) {
+  // A long object lying along x from its marker: the robot stands behind the marker, its goal
+  // lies past the far end. Inside the object's disk, the disk shrinks to the start's distance
+  // (8 cm) and the way round it cuts across the body; with the outline it does not.
+  RobotPlanRequest r;
+  r.start = {-0.08, 0.0};
+  r.goal = {0.42, 0.0};
+  r.object_centre = {0.0, 0.0};
+  r.object_radius = 0.40;
+  const Polygon body = rect(-0.02, -0.06, 0.35, 0.06);
+  const RobotPlanResult disk = plan_robot_path(r);
+  ASSERT_TRUE(disk.found) << disk.why;
+  bool across = false;
+  for (size_t i = 0; i + 1 < disk.path.size(); ++i)
+    for (int k = 0; k <= 100; ++k)
+      across |= contains(body, disk.path[i] + (disk.path[i + 1] - disk.path[i]) * (k / 100.0));
+  EXPECT_TRUE(across);
+  r.object_outline = body;
+  const RobotPlanResult p = plan_robot_path(r);
+  ASSERT_TRUE(p.found) << p.why;
+  // Every point of the way keeps the robot's radius and margin from the outline, less only
+  // where the start (6 cm from it) is nearer.
+  const double keep = std::min(r.radius + r.margin, 0.06) - 1e-3;
+  double length = 0.0;
+  for (size_t i = 0; i + 1 < p.path.size(); ++i) {
+    for (int k = 0; k <= 100; ++k) {
+      const Vec2 q = p.path[i] + (p.path[i + 1] - p.path[i]) * (k / 100.0);
+      EXPECT_FALSE(contains(r.object_outline, q));
+      EXPECT_GE(boundary_distance(r.object_outline, q), keep - 1e-3) << "segment " << i;
+    }
+    length += norm(p.path[i + 1] - p.path[i]);
+  }
+  EXPECT_GT(length, 0.5 + 0.05);  // round the object, not across it
+  EXPECT_LT(norm(p.path.back() - r.goal), 1e-9);
 }
 
 }  // namespace
