@@ -126,9 +126,18 @@ test('a click on the table sets the goal there and the object is delivered', asy
   assert.ok(Math.hypot(done.object_pose.x - target.x, done.object_pose.y - target.y) < 0.03);
 });
 
-// A delivery to the table's far side from the object, so that it is still running when the
-// test stops it, however fast it goes on a busy machine.
+async function setSpeed(speed) {
+  const status = await page.evaluate(async (v) => (await fetch('/api/params', {
+    method: 'POST', headers: { 'Content-Type': 'application/json' }, body: JSON.stringify({ speed: v }),
+  })).status, speed);
+  assert.equal(status, 200);
+}
+
+// A delivery to the table's far side from the object, in real time (a minute or more), so that
+// it is still running when the test stops it however slowly the click reaches the engine on a
+// busy machine (at 8x, one finished first while the whole suite ran beside other work).
 async function startDelivery() {
+  await setSpeed(1);
   const st = await state();
   const before = st.results.length;
   const x = st.object_pose.x > 0 ? -0.45 : 0.45, y = st.object_pose.y > 0 ? -0.35 : 0.35;
@@ -146,6 +155,7 @@ test('Stop on the HTML button stops the delivery', async () => {
     return st.job.name === 'idle' && st.results.length > before ? st : null;
   }, 'the job ends');
   assert.equal(s.results[s.results.length - 1].outcome, 'stopped');
+  await setSpeed(8);
 });
 
 test('STOP on the ImGui panel, clicked through the image, stops the delivery', async () => {
@@ -159,6 +169,7 @@ test('STOP on the ImGui panel, clicked through the image, stops the delivery', a
   assert.equal(s.results[s.results.length - 1].outcome, 'stopped');
   await waitFor(() => page.evaluate(() => [...document.querySelectorAll('#log li')]
     .some((li) => li.textContent.includes('stop (panel)'))), 'the log names the panel');
+  await setSpeed(8);
 });
 
 test('a goal the engine refuses is shown where the operator looks', async () => {
