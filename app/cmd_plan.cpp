@@ -115,8 +115,9 @@ void register_plan(CLI::App& app, Action& action) {
                 "(0: the start must have it all)")
       ->capture_default_str();
   c->add_option("--spin-clearance", o->spin,
-                "Also keep the object's bounding circle about its marker this far from obstacles, "
-                "so that it may turn anywhere on the way (m; a planned delivery asks 0.06 first, "
+                "Also keep the object's bounding circle about its marker this far from obstacles "
+                "(and the edge clearance from the table's edge), so that it may turn anywhere on "
+                "the way (m; a planned delivery asks 0.06 first, "
                 "then 0)")
       ->capture_default_str();
   c->add_option("--clearance-weight", o->weight,

@@ -45,19 +45,7 @@ bool segments_touch(Vec2 a, Vec2 b, Vec2 c, Vec2 d) {
   return (o1 == 0 && on_segment(a, b, c)) || (o2 == 0 && on_segment(a, b, d)) ||
          (o3 == 0 && on_segment(c, d, a)) || (o4 == 0 && on_segment(c, d, b));
 }
-// Squared: the planner's validity checks call these in their inner loops, and std::hypot is dear.
-double segment_distance2(Vec2 a, Vec2 b, Vec2 q) {
-  const Vec2 d = q - nearest_on_segment(a, b, q);
-  return dot(d, d);
-}
 }  // namespace
-
-Vec2 nearest_on_segment(Vec2 a, Vec2 b, Vec2 q) {
-  const Vec2 ab = b - a;
-  const double len2 = dot(ab, ab);
-  const double t = len2 > 0.0 ? std::clamp(dot(q - a, ab) / len2, 0.0, 1.0) : 0.0;
-  return a + ab * t;
-}
 
 std::optional<std::pair<int, int>> first_crossing(const Polygon& poly) {
   const int n = static_cast<int>(poly.size());

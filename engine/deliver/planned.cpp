@@ -132,32 +132,30 @@ DeliveryResult deliver_planned(Rig& rig, KernelRegression& reg, Vec2 goal, const
       req.footprint = footprint;
       req.table_size = scene.table_size;
       req.obstacles = obstacles;
-      req.iterations = P.iterations;
       req.goal_headings = P.goal_headings;
       // An object already nearer an obstacle than the clearance (pushed there, or started
       // there) is planned for with a clearance that grows as it leaves.
       req.clearance = P.clearance;
       req.start_ramp = P.start_ramp;
       PlanResult plan;
-      if (P.spin_clearance > 0.0 && !obstacles.empty()) {
-        // First a way on which the object may turn freely, in a quarter of the budget: where
-        // there is none (a gap the object passes only at some headings), the plain way.
-        req.spin_clearance = P.spin_clearance;
-        req.iterations = std::max(1u, P.iterations / 4);
-        req.seed = P.seed + static_cast<uint32_t>(2 * plans) + 0x5000u;
+      const auto ask = [&](double spin, unsigned iterations, uint32_t seed) {
+        req.spin_clearance = spin;
+        req.iterations = iterations;
+        req.seed = seed;
         const auto w0 = std::chrono::steady_clock::now();
         plan = plan_object_path(req);
         res.plan_ms.push_back(ms_since(w0));
-        req.spin_clearance = 0.0;
-      }
+      };
+      // First a way on which the object may turn freely, in a quarter of the budget: where
+      // there is none (a gap the object passes only at some headings), the plain way.
+      if (P.spin_clearance > 0.0 && !obstacles.empty())
+        ask(P.spin_clearance, std::max(1u, P.iterations / 4),
+            P.seed + static_cast<uint32_t>(2 * plans) + 0x5000u);
+      // A plain way not found in the budget is looked for once more with four times the budget
+      // and other random draws.
       for (int attempt = 0; attempt < 2 && !plan.found(); ++attempt) {
-        // A way not found in the budget is looked for once more with four times the budget and
-        // other random draws.
-        req.iterations = P.iterations * (attempt == 0 ? 1 : 4);
-        req.seed = P.seed + static_cast<uint32_t>(2 * plans + attempt);
-        const auto w0 = std::chrono::steady_clock::now();
-        plan = plan_object_path(req);
-        res.plan_ms.push_back(ms_since(w0));
+        ask(0.0, P.iterations * (attempt == 0 ? 1 : 4),
+            P.seed + static_cast<uint32_t>(2 * plans + attempt));
         if (plan.status != PlanStatus::kNoPath) break;
       }
       if (!plan.found()) {

@@ -37,19 +37,10 @@ const char* plan_status_name(PlanStatus s) {
 
 namespace {
 
-/// Squared distance from `p` to the segment a-b (m^2): squared, as the validity check's inner
-/// loop compares distances (std::hypot was a third of its time).
-inline double point_segment2(Vec2 p, Vec2 a, Vec2 b) {
-  const Vec2 ab = b - a;
-  const double len2 = dot(ab, ab);
-  const double t = len2 > 0.0 ? std::clamp(dot(p - a, ab) / len2, 0.0, 1.0) : 0.0;
-  const Vec2 d = p - (a + ab * t);
-  return dot(d, d);
-}
-
 /// 0 when the polygons overlap (or touch), else the least distance between their outlines.
 /// Two segments that do not cross are as far apart as the nearest of their ends to the other
-/// segment, so each polygon's vertices against the other's edges cover every pair.
+/// segment, so each polygon's vertices against the other's edges cover every pair. Squared
+/// distances, one square root (std::hypot was a third of the validity check's time).
 double polygon_distance(const Polygon& p, const Polygon& q) {
   if (contains(q, p[0]) || contains(p, q[0])) return 0.0;
   double best2 = std::numeric_limits<double>::infinity();
@@ -62,7 +53,7 @@ double polygon_distance(const Polygon& p, const Polygon& q) {
       if (((d1 > 0) != (d2 > 0)) && ((d3 > 0) != (d4 > 0)) && d1 != 0 && d2 != 0 && d3 != 0 &&
           d4 != 0)
         return 0.0;  // a proper crossing
-      best2 = std::min({best2, point_segment2(a, c, d), point_segment2(c, a, b)});
+      best2 = std::min({best2, segment_distance2(c, d, a), segment_distance2(a, b, c)});
     }
   }
   return std::sqrt(best2);
@@ -220,11 +211,14 @@ double footprint_clearance(const PlanRequest& r, const Pose2& X_WO) {
 }
 
 namespace {
+/// Distance from `p` to the table's edge (m), negative off the table.
+double point_edge_margin(const PlanRequest& r, Vec2 p) {
+  return std::min(0.5 * r.table_size.x - std::abs(p.x), 0.5 * r.table_size.y - std::abs(p.y));
+}
 /// Least distance from the posed footprint to the table's edge (m), negative where it overhangs.
 double edge_margin(const PlanRequest& r, const Polygon& f) {
   double m = std::numeric_limits<double>::infinity();
-  for (Vec2 v : f)
-    m = std::min({m, 0.5 * r.table_size.x - std::abs(v.x), 0.5 * r.table_size.y - std::abs(v.y)});
+  for (Vec2 v : f) m = std::min(m, point_edge_margin(r, v));
   return m;
 }
 /// Distance from `p` to the nearest obstacle (m; 0 inside one).
@@ -301,9 +295,6 @@ PlanResult plan_object_path(const PlanRequest& r) {
   // instead, measured in docs/RESULTS.md, it kept the large off-centre objects no clearer.
   const double bound = bounding_radius(r.footprint, {0.0, 0.0});  // m
   const bool spin = r.spin_clearance > 0.0 && !r.obstacles.empty();
-  const auto edge_of = [&r](Vec2 p) {
-    return std::min(0.5 * r.table_size.x - std::abs(p.x), 0.5 * r.table_size.y - std::abs(p.y));
-  };
   // Near the start and the goal, where the disk may not be clear, what is asked grows from what
   // they have.
   const double spin_rate = r.start_ramp > 0.0 ? r.start_ramp : 0.5;  // m per m
@@ -313,14 +304,16 @@ PlanResult plan_object_path(const PlanRequest& r) {
   };
   const double obstacle_start = point_clearance(r, r.start.p),
                obstacle_goal = point_clearance(r, r.goal);
-  const double edge_start = edge_of(r.start.p), edge_goal = edge_of(r.goal);
+  const double edge_start = point_edge_margin(r, r.start.p),
+               edge_goal = point_edge_margin(r, r.goal);
   ss.setStateValidityChecker([&, ramp, start_clearance, start_edge](const ob::State* s) {
     const Pose2 X = pose_of(s);
     if (spin) {
       if (point_clearance(r, X.p) <
           ramped(bound + r.spin_clearance, obstacle_start, obstacle_goal, X.p))
         return false;
-      if (edge_of(X.p) < ramped(bound + r.edge_clearance, edge_start, edge_goal, X.p)) return false;
+      if (point_edge_margin(r, X.p) < ramped(bound + r.edge_clearance, edge_start, edge_goal, X.p))
+        return false;
     }
     if (!ramp) return valid_at(r, X, r.clearance, r.edge_clearance);
     // The clearances asked for grow with the distance from the start.

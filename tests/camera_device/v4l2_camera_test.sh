@@ -57,7 +57,10 @@ done
 # Every 4th frame of the clip (72) at 15 fps: under software emulation the reader takes about
 # 25 ms a frame (100 ms when busy), and so still sees most frames written.
 timeout 300 "$FEED" \$out \$cap clip.mp4 280 15 4 2> feed.err & feed=\$!
-run device 300 "$PB" track --camera \$cap --calibration hd-cal.json --ids 0,1,2 --frames 300
+# 150 rows: the feed loops the 72 frames (4.8 s a round), so at 25 ms a row 150 rows still see
+# most of them; at the second a row of a guest on a host with both cores loaded, 300 rows hit
+# the 300 s limit (299 rows, exit 124).
+run device 300 "$PB" track --camera \$cap --calibration hd-cal.json --ids 0,1,2 --frames 150
 kill \$feed 2> /dev/null; wait \$feed
 # a video node that captures nothing, and a radio. The limits bound a hang, not the speed: under
 # software emulation on a loaded host, starting pushbench alone took tens of seconds, and a
@@ -121,7 +124,7 @@ awk -F, 'NR==FNR { if (FNR>1 && $9==1 && $10==1) { n++; rx[n]=$3; ry[n]=$4; ox[n
           if (best>worst) worst=best; if (best<0.001) near++; if (!(at in seen)) { seen[at]=1; distinct++ } }
   END { printf "device: %d rows, %d fresh of %d after the first; %d of the clip'"'"'s %d frames seen; %d within 1 mm, worst %.3f mm\n",
                rows, fresh, after, distinct, n, near, worst*1000
-        exit !(rows >= 300 && fresh >= 0.9*after && distinct >= 36 && near >= 0.95*fresh && worst < 0.010) }' "$W/file.csv" "$W/device.out"
+        exit !(rows >= 150 && fresh >= 0.9*after && distinct >= 36 && near >= 0.95*fresh && worst < 0.010) }' "$W/file.csv" "$W/device.out"
 check "the device's poses are the file's, within 1 mm, all through the clip" [ $? -eq 0 ]
 
 echo "v4l2 camera device: $passes passed, $fails failed"
