@@ -5,4 +5,4 @@ target_link_libraries(v4l2_feed PRIVATE pushbench_opencv)
 add_test(NAME camera_device.v4l2_vivid
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/v4l2_camera_test.sh $<TARGET_FILE:pushbench> $<TARGET_FILE:v4l2_feed>
           ${PROJECT_SOURCE_DIR}/assets)
-set_tests_properties(camera_device.v4l2_vivid PROPERTIES TIMEOUT 1500)
+set_tests_properties(camera_device.v4l2_vivid PROPERTIES TIMEOUT 2400)

@@ -56,11 +56,13 @@ for d in \$cap \$out; do
 done
 # Every 4th frame of the clip (72) at 15 fps: under software emulation the reader takes about
 # 25 ms a frame (100 ms when busy), and so still sees most frames written.
-timeout 300 "$FEED" \$out \$cap clip.mp4 280 15 4 2> feed.err & feed=\$!
+# The feed plays until the reader is done (it is killed below): had it stopped first (it once
+# played for 280 s), a slow reader would wait for frames that no longer come.
+timeout 1000 "$FEED" \$out \$cap clip.mp4 900 15 4 2> feed.err & feed=\$!
 # 150 rows: the feed loops the 72 frames (4.8 s a round), so at 25 ms a row 150 rows still see
-# most of them; at the second a row of a guest on a host with both cores loaded, 300 rows hit
-# the 300 s limit (299 rows, exit 124).
-run device 300 "$PB" track --camera \$cap --calibration hd-cal.json --ids 0,1,2 --frames 150
+# most of them. The run ends when it has read them; its limit bounds a hang, not the speed: a
+# guest on a host with both cores loaded read a row every 1-2 s and once took over 300 s.
+run device 900 "$PB" track --camera \$cap --calibration hd-cal.json --ids 0,1,2 --frames 150
 kill \$feed 2> /dev/null; wait \$feed
 # a video node that captures nothing, and a radio. The limits bound a hang, not the speed: under
 # software emulation on a loaded host, starting pushbench alone took tens of seconds, and a
@@ -82,7 +84,8 @@ while kill -0 \$reader 2> /dev/null; do v4l2-ctl -d \$cap -c inject_fatal_stream
 wait
 exit 0
 EOF
-bash "$here/vm_run.sh" "$W" 1200
+# The machine's limit bounds a hang: the sum of the runs' limits above, and its boot.
+bash "$here/vm_run.sh" "$W" 2000
 rc=$?
 if [ "$rc" -ne 0 ]; then
   echo "FAIL: the virtual machine's run (exit $rc):"; sed 's/^/  | /' "$W/guest.log" 2> /dev/null | tail -n 20
