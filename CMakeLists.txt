@@ -57,6 +57,7 @@ find_package(Boost 1.74 REQUIRED)  # Beast and Asio (header-only): the command s
 set(PUSHBENCH_ASSET_DIR "${CMAKE_CURRENT_SOURCE_DIR}/assets")
 
 add_subdirectory(engine)
+add_subdirectory(link)
 # render/ always builds the GL-free simulated camera; the GL renderer only when asked for.
 add_subdirectory(render)
 if(PUSHBENCH_BUILD_APP)

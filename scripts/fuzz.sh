@@ -6,6 +6,7 @@
 #   strategy        the strategy CSV reader
 #   tracking_files  the calibration and board readers
 #   simulate        check-then-simulate: what the readers accept must simulate without a crash
+#   link            the robot link's datagrams and the Create 2 sensor stream
 # New inputs that found new coverage land in build-fuzz/corpus/TARGET; copy the interesting
 # ones into tests/fuzz/corpus/TARGET (CI replays that directory). A crash leaves crash-* here
 # and exits 1. Usage: RUNS=100000 scripts/fuzz.sh asset strategy
@@ -13,7 +14,7 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 RUNS=${RUNS:-1000000}
 targets=("$@")
-[ ${#targets[@]} -eq 0 ] && targets=(router asset strategy tracking_files simulate)
+[ ${#targets[@]} -eq 0 ] && targets=(router asset strategy tracking_files simulate link)
 cmake -S . -B build-fuzz -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_C_COMPILER=clang \
   -DCMAKE_CXX_COMPILER=clang++ -DPUSHBENCH_FUZZ=ON -DPUSHBENCH_BUILD_BENCHMARKS=OFF >/dev/null
 cmake --build build-fuzz -j "${JOBS:-2}" --target "${targets[@]/#/pushbench_fuzz_}"

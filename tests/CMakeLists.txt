@@ -21,6 +21,7 @@ target_link_libraries(pushbench_tests PRIVATE pushbench::plan pushbench::session
 target_compile_definitions(pushbench_tests PRIVATE PUSHBENCH_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
 gtest_discover_tests(pushbench_tests DISCOVERY_TIMEOUT 60)
 
+add_subdirectory(link)
 if(PUSHBENCH_BUILD_APP)
   add_subdirectory(fuzz)
   add_subdirectory(app)
