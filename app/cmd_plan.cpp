@@ -117,8 +117,7 @@ void register_plan(CLI::App& app, Action& action) {
   c->add_option("--spin-clearance", o->spin,
                 "Also keep the object's bounding circle about its marker this far from obstacles "
                 "(and the edge clearance from the table's edge), so that it may turn anywhere on "
-                "the way (m; a planned delivery asks 0.06 first, "
-                "then 0)")
+                "the way (m; a planned delivery asks 0.06 first, then 0.01, then 0)")
       ->capture_default_str();
   c->add_option("--clearance-weight", o->weight,
                 "Extra cost per metre of path near an obstacle (0: the path's length alone)")

@@ -37,7 +37,8 @@ void BM_PlanNoPath3000Iterations(benchmark::State& s) {
 /// the starts A-F to the goal, with the planned delivery's clearances. Counters: the wall time
 /// of a query, p50, p95 and max over the 36 (ms), and the queries that found a way. With
 /// `spin`, as the delivery asks: first with the spin clearance in a quarter of the budget, then
-/// (where that finds none) plainly, each a query of its own.
+/// (where that finds none) with the tight spin clearance in another quarter, then plainly, each
+/// a query of its own.
 void BM_PlanScene(benchmark::State& state, const char* scene_name, bool spin) {
   const SceneDef scene = load_scene(resolve_asset(scene_name, "scenes"));
   std::vector<PlanRequest> queries;
@@ -54,7 +55,7 @@ void BM_PlanScene(benchmark::State& state, const char* scene_name, bool spin) {
       queries.push_back(r);
     }
   std::vector<double> ms;
-  int found = 0, spun = 0;
+  int found = 0, spun = 0, tight = 0;
   auto timed = [&ms](const PlanRequest& r) {
     const auto t0 = std::chrono::steady_clock::now();
     const bool ok = plan_object_path(r).found();
@@ -64,7 +65,7 @@ void BM_PlanScene(benchmark::State& state, const char* scene_name, bool spin) {
   };
   for (auto _ : state) {
     ms.clear();
-    found = spun = 0;
+    found = spun = tight = 0;
     for (const PlanRequest& r : queries) {
       if (spin) {
         PlanRequest s = r;
@@ -72,6 +73,11 @@ void BM_PlanScene(benchmark::State& state, const char* scene_name, bool spin) {
         s.iterations = r.iterations / 4;
         if (timed(s)) {
           ++found, ++spun;
+          continue;
+        }
+        s.spin_clearance = PlannedParams{}.spin_clearance_tight;
+        if (timed(s)) {
+          ++found, ++tight;
           continue;
         }
       }
@@ -85,6 +91,7 @@ void BM_PlanScene(benchmark::State& state, const char* scene_name, bool spin) {
   state.counters["max_ms"] = ms.back();
   state.counters["found"] = found;
   if (spin) state.counters["spin_found"] = spun;
+  if (spin) state.counters["tight_found"] = tight;
   state.counters["queries"] = static_cast<double>(queries.size());
 }
 

@@ -146,11 +146,16 @@ DeliveryResult deliver_planned(Rig& rig, KernelRegression& reg, Vec2 goal, const
         plan = plan_object_path(req);
         res.plan_ms.push_back(ms_since(w0));
       };
-      // First a way on which the object may turn freely, in a quarter of the budget: where
-      // there is none (a gap the object passes only at some headings), the plain way.
+      // First a way on which the object may turn freely with room round it, in a quarter of
+      // the budget; where there is none, one on which it may still turn without touching, in
+      // another quarter; where there is none of either (a gap the object passes only at some
+      // headings), the plain way.
       if (P.spin_clearance > 0.0 && !obstacles.empty())
         ask(P.spin_clearance, std::max(1u, P.iterations / 4),
             P.seed + static_cast<uint32_t>(2 * plans) + 0x5000u);
+      if (!plan.found() && P.spin_clearance_tight > 0.0 && !obstacles.empty())
+        ask(P.spin_clearance_tight, std::max(1u, P.iterations / 4),
+            P.seed + static_cast<uint32_t>(2 * plans) + 0x6000u);
       // A plain way not found in the budget is looked for once more with four times the budget
       // and other random draws.
       for (int attempt = 0; attempt < 2 && !plan.found(); ++attempt) {

@@ -26,8 +26,12 @@ struct PlannedParams {
   double keep_clear = 0.5;      // and the fraction of the clearance they aim to keep to obstacles
   // Asked of the way first (PlanRequest::spin_clearance), and dropped where it cannot be had.
   double spin_clearance = 0.06;  // m; 0 = never
-  int max_plans = 40;            // plans in one delivery before it gives up as stuck
-  unsigned iterations = 20000;   // planner iterations per query (PlanRequest)
+  // Asked next where that cannot be had: the object turns anywhere on the way without touching,
+  // if not with the robot's room all round (the L-shape's and irregular-corner's circles about
+  // their markers fit the scenes' gaps only so; docs/RESULTS.md, "Among obstacles").
+  double spin_clearance_tight = 0.01;  // m; 0 = never
+  int max_plans = 40;                  // plans in one delivery before it gives up as stuck
+  unsigned iterations = 20000;         // planner iterations per query (PlanRequest)
   int goal_headings = 16;
   uint32_t seed = 1;  // the planner's; each query's seed is drawn from it and the query's number
 };

@@ -92,6 +92,8 @@ expect 2 'spin-clearance: must be in \[0, 0.5\] m' "$PB" plan --scene corridor -
 # bounding circle (it passes only at some headings), so asked for there it is no way.
 expect 0 '"status": "found"' "$PB" plan --scene l-turn --object L-shape --spin-clearance 0.06 --json
 expect 1 'no_path' "$PB" plan --scene corridor --object L-shape --spin-clearance 0.06 --iterations 5000
+# ... but it is with the tight one, which a planned delivery asks next
+expect 0 '"status": "found"' "$PB" plan --scene corridor --object L-shape --spin-clearance 0.01 --json
 expect 2 'from and --start: give one' "$PB" plan --scene corridor --object L-shape --start A --from=0,0,0
 expect 2 'clearance: must be in \[0, 0.5\] m' "$PB" plan --scene corridor --object L-shape --clearance 2
 expect 2 'iterations: must be in' "$PB" plan --scene corridor --object L-shape --iterations 0
