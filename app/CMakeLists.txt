@@ -7,7 +7,12 @@ target_include_directories(pushbench_server PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(pushbench_server PUBLIC pushbench_router pushbench::session pushbench::render Threads::Threads
   PRIVATE Boost::headers nlohmann_json::nlohmann_json spdlog::spdlog)
 
+# The simulated robot behind the UDP robot link (pushbench robot-sim).
+add_library(pushbench_robot_sim STATIC robot_sim.cpp)
+target_include_directories(pushbench_robot_sim PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(pushbench_robot_sim PUBLIC pushbench::sim pushbench::link)
+
 add_executable(pushbench main.cpp cmd_serve.cpp cli.cpp cmd_push.cpp cmd_check.cpp cmd_collect.cpp cmd_deliver.cpp cmd_experiment.cpp journal.cpp
-  render_flags.cpp results_io.cpp jobs.cpp cmd_figure.cpp cmd_demo.cpp cmd_track.cpp cmd_plan.cpp)
-target_link_libraries(pushbench PRIVATE pushbench_server pushbench::session pushbench::render pushbench::experiment pushbench::collect pushbench::deliver pushbench::control pushbench::sim
+  render_flags.cpp results_io.cpp jobs.cpp cmd_figure.cpp cmd_demo.cpp cmd_track.cpp cmd_plan.cpp cmd_robot_sim.cpp)
+target_link_libraries(pushbench PRIVATE pushbench_robot_sim pushbench_server pushbench::session pushbench::render pushbench::experiment pushbench::collect pushbench::deliver pushbench::control pushbench::sim
   CLI11::CLI11 nlohmann_json::nlohmann_json spdlog::spdlog)

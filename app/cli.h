@@ -39,5 +39,6 @@ void register_demo(CLI::App& app, Action& action);
 void register_track(CLI::App& app, Action& action);
 void register_serve(CLI::App& app, Action& action);
 void register_plan(CLI::App& app, Action& action);
+void register_robot_sim(CLI::App& app, Action& action);
 
 }  // namespace pushbench::app

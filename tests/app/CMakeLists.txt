@@ -11,6 +11,14 @@ target_link_libraries(pushbench_server_tests PRIVATE pushbench_server Boost::hea
 # The load test asserts the control loop's deadlines: it runs alone, not beside other suites.
 gtest_discover_tests(pushbench_server_tests DISCOVERY_TIMEOUT 60 PROPERTIES RUN_SERIAL TRUE)
 
+# The simulated robot behind the UDP link, in-process on the test's own clock.
+add_executable(pushbench_robot_sim_tests robot_sim_test.cpp)
+target_link_libraries(pushbench_robot_sim_tests PRIVATE pushbench_robot_sim pushbench::scene GTest::gtest_main)
+gtest_discover_tests(pushbench_robot_sim_tests DISCOVERY_TIMEOUT 60)
+# ... and as a process: a controller killed mid-drive, the deadman in the robot's log.
+add_test(NAME cli.robot_sim COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/robot_sim_test.sh $<TARGET_FILE:pushbench>
+  ${PROJECT_SOURCE_DIR}/assets)
+
 # The page in real Chromium (Debian's), driven by playwright-core from tests/web (npm ci by
 # scripts/install-deps.sh). Runs alone: it measures nothing, but a loaded machine slows Chromium.
 add_test(NAME web.page COMMAND node --test --test-timeout=240000 page_test.mjs

@@ -1,0 +1,99 @@
+// pushbench robot-sim: the simulated table's robot as its own process, served over the robot
+// link's UDP line protocol (docs/ROBOT_LINK.md), in real time. It prints its address, then logs
+// every change of what the wheels do, with the robot's clock, to stderr. SIGINT/SIGTERM end it
+// (exit 0); --die-after ends it abruptly (exit 3), as a robot that loses power.
+#include <chrono>
+#include <csignal>
+#include <cstdio>
+#include <cstdlib>
+#include <memory>
+
+#include "app/cli.h"
+#include "app/robot_sim.h"
+#include "engine/control/scenario.h"
+
+namespace pushbench::app {
+
+namespace {
+struct RobotSimCliOptions {
+  std::string scene = "default";
+  std::string object;
+  std::string start;
+  int port = 9000;
+  double drop = 0.0;
+  int delay_ms = 0;
+  double die_after = 0.0;  // s; 0 = never
+  uint64_t seed = 1;
+};
+
+volatile std::sig_atomic_t g_stop = 0;
+void on_signal(int) { g_stop = 1; }
+
+int run_robot_sim(const RobotSimCliOptions& o) {
+  if (o.port < 0 || o.port > 65535) throw InputError("--port: must be in 0-65535 (0: any free)");
+  if (!(o.drop >= 0.0 && o.drop < 1.0)) throw InputError("--drop: must be in [0, 1)");
+  if (o.delay_ms < 0 || o.delay_ms > 10000) throw InputError("--delay-ms: must be in 0-10000");
+  if (!(o.die_after >= 0.0 && o.die_after <= 1e6))
+    throw InputError("--die-after: must be in [0, 1e6] s (0: never)");
+  const Setup setup = load_setup(o.scene, o.object);
+  const StartPose start = setup.scene.start_named(o.start);
+  RobotSimOptions opt;
+  opt.drop = o.drop, opt.delay_ms = o.delay_ms, opt.seed = o.seed;
+  std::unique_ptr<RobotSim> sim;
+  try {
+    sim = std::make_unique<RobotSim>(
+        setup.scene, setup.object, start, static_cast<uint16_t>(o.port), opt,
+        [](const std::string& l) { std::fprintf(stderr, "robot-sim: %s\n", l.c_str()); });
+  } catch (const link::LinkError& e) {
+    throw InputError(std::string("--port: ") + e.what());
+  }
+  std::printf("robot-sim: udp://127.0.0.1:%u (scene %s, object %s)\n", sim->port(),
+              setup.scene.name.c_str(), setup.object.name.c_str());
+  std::fflush(stdout);
+  std::signal(SIGINT, on_signal);
+  std::signal(SIGTERM, on_signal);
+  const auto t0 = std::chrono::steady_clock::now();
+  const auto now_ms = [t0] {
+    return std::chrono::duration_cast<std::chrono::milliseconds>(std::chrono::steady_clock::now() -
+                                                                 t0)
+        .count();
+  };
+  while (!g_stop) {
+    sim->wait(2);  // a datagram, or 2 ms: the physics keeps up with the wall clock
+    const int64_t now = now_ms();
+    sim->advance_to(now);
+    if (o.die_after > 0.0 && now >= o.die_after * 1000.0) {
+      std::fprintf(stderr, "robot-sim: t=%lld ms: dying (--die-after), the wheels as they were\n",
+                   static_cast<long long>(now));
+      std::fflush(stderr);
+      std::_Exit(3);
+    }
+  }
+  std::fprintf(stderr, "robot-sim: t=%lld ms: signal, stopping\n",
+               static_cast<long long>(now_ms()));
+  return 0;
+}
+}  // namespace
+
+void register_robot_sim(CLI::App& app, Action& action) {
+  auto o = std::make_shared<RobotSimCliOptions>();
+  CLI::App* c =
+      app.add_subcommand("robot-sim",
+                         "The simulated robot as its own process, served over the UDP robot link "
+                         "(docs/ROBOT_LINK.md) in real time; logs what its wheels do to stderr");
+  c->add_option("--scene", o->scene, "Scene asset name or path")->capture_default_str();
+  c->add_option("--object", o->object, "Object asset name or path")->required();
+  c->add_option("--start", o->start, "Named start pose of the scene (default start if omitted)");
+  c->add_option("--port", o->port, "UDP port to serve on (0: any free one; printed)")
+      ->capture_default_str();
+  c->add_option("--drop", o->drop, "Fraction of datagrams lost, each way")->capture_default_str();
+  c->add_option("--delay-ms", o->delay_ms, "Delay added to every datagram, each way (ms)")
+      ->capture_default_str();
+  c->add_option("--die-after", o->die_after,
+                "End abruptly after this many seconds, exit 3 (0: never)")
+      ->capture_default_str();
+  add_seed_option(c, o->seed, "The physics' noise and the losses");
+  c->callback([o, &action] { action = [o] { return run_robot_sim(*o); }; });
+}
+
+}  // namespace pushbench::app

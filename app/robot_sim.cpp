@@ -1,0 +1,116 @@
+#include "app/robot_sim.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+
+#include "link/udp_protocol.h"
+
+namespace pushbench::app {
+
+RobotSim::RobotSim(const SceneDef& scene, const ObjectDef& object, const StartPose& start,
+                   uint16_t port, const RobotSimOptions& options,
+                   std::function<void(const std::string&)> log)
+    : world_(std::make_unique<World>(scene, object, start, WorldOptions{.seed = options.seed})),
+      socket_(link::UdpSocket::bind(port)),
+      options_(options),
+      log_(std::move(log)),
+      losses_(options.seed ^ 0x6c6f7373ull),
+      half_base_(0.8 * scene.robot.radius) {}  // the wheels 0.8 radius from the centre
+
+void RobotSim::wait(int timeout_ms) {
+  // Kept for the next advance_to, which stamps it with its own time: the datagram came at some
+  // moment up to then.
+  if (auto d = socket_.receive(timeout_ms)) inbox_.push_back(std::move(*d)), ++received_;
+}
+
+void RobotSim::queue(Pending p) {
+  // In the order they take effect; equal times keep their order.
+  auto at = std::upper_bound(pending_.begin(), pending_.end(), p.at_ms,
+                             [](int64_t t, const Pending& q) { return t < q.at_ms; });
+  pending_.insert(at, std::move(p));
+}
+
+void RobotSim::take(const std::string& d, int64_t now_ms) {
+  if (options_.drop > 0.0 && losses_.uniform(0.0, 1.0) < options_.drop) return;
+  queue({now_ms + options_.delay_ms, d, false});
+}
+
+void RobotSim::note_drive(int64_t ms) {
+  const auto d = state_.drive(ms);
+  if (d.stopped == was_stopped_) return;
+  was_stopped_ = d.stopped;
+  char b[160];
+  if (d.stopped)
+    std::snprintf(b, sizeof b, "t=%lld ms: stopped (%s)", static_cast<long long>(ms),
+                  state_.deadline_ms() >= 0 && ms >= state_.deadline_ms()
+                      ? ("deadman: no VEL since t=" +
+                         std::to_string(state_.deadline_ms() - link::kDeadman_ms) + " ms")
+                            .c_str()
+                      : "STOP");
+  else
+    std::snprintf(b, sizeof b, "t=%lld ms: driving v=%.3f m/s omega=%.3f rad/s",
+                  static_cast<long long>(ms), d.v, d.omega);
+  log_(b);
+}
+
+void RobotSim::step_to(int64_t ms) {
+  const double dt = world_->time_step();
+  while (world_->time() + 0.5 * dt <= 1e-3 * static_cast<double>(ms)) {
+    const auto at = static_cast<int64_t>(std::floor(world_->time() * 1000.0));
+    note_drive(at);
+    const auto d = state_.drive(at);
+    world_->set_robot_command(d.v, d.omega);
+    const Pose2 before = world_->robot_pose();
+    world_->step();
+    const Pose2 after = world_->robot_pose();
+    // Wheel travel from the body's own motion: forward along its heading, and its turn.
+    const double forward =
+        dot(after.p - before.p, {std::cos(before.theta), std::sin(before.theta)});
+    const double turn = wrap_angle(after.theta - before.theta);
+    left_ += forward - half_base_ * turn;
+    right_ += forward + half_base_ * turn;
+  }
+}
+
+void RobotSim::advance_to(int64_t now_ms) {
+  for (const std::string& d : inbox_) take(d, now_ms);
+  inbox_.clear();
+  while (auto d = socket_.receive(0)) take(*d, now_ms), ++received_;
+  // Commands in the order they take effect; the physics runs up to each.
+  while (!pending_.empty() && pending_.front().at_ms <= now_ms) {
+    const Pending p = pending_.front();
+    pending_.pop_front();
+    step_to(p.at_ms);
+    if (p.outgoing) {
+      socket_.send(p.datagram);
+      continue;
+    }
+    link::Ack a;
+    try {
+      const link::Command c = link::parse_command(p.datagram);
+      const bool acted = state_.accept(c, p.at_ms);
+      if (!acted)
+        log_("t=" + std::to_string(p.at_ms) + " ms: ignored seq " + std::to_string(c.seq) +
+             " (not above " + std::to_string(state_.last_seq()) + ")");
+      note_drive(p.at_ms);
+      a.seq = c.seq;
+    } catch (const link::ProtocolError& e) {
+      log_("t=" + std::to_string(p.at_ms) + " ms: refused a datagram: " + e.what());
+      continue;
+    }
+    a.t_ms = static_cast<uint64_t>(p.at_ms);
+    a.left = left_, a.right = right_;
+    a.bumps = world_->robot_touches_object() ? 3 : 0;  // the bumper is what pushes
+    a.stopped = state_.drive(p.at_ms).stopped;
+    if (options_.drop > 0.0 && losses_.uniform(0.0, 1.0) < options_.drop) continue;
+    if (options_.delay_ms > 0)
+      queue({p.at_ms + options_.delay_ms, link::format(a), true});
+    else
+      socket_.send(link::format(a));
+  }
+  step_to(now_ms);
+  now_ms_ = now_ms;
+}
+
+}  // namespace pushbench::app

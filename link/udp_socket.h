@@ -1,0 +1,49 @@
+// A UDP socket for the robot link, IPv4, POSIX underneath (kept in udp_socket.cpp). One per
+// side: the robot binds to its port and answers whoever sent; the controller connects to the
+// robot's address.
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <optional>
+#include <stdexcept>
+#include <string>
+
+namespace pushbench::link {
+
+/// The socket could not be made, bound or used: says which and why (errno's text).
+struct LinkError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+/// "udp://HOST:PORT" split and checked: HOST a dotted IPv4 address or "localhost", PORT 1-65535.
+struct UdpAddress {
+  std::string host;
+  uint16_t port = 0;
+};
+UdpAddress parse_udp_url(const std::string& url);  // throws LinkError naming the url
+
+class UdpSocket {
+ public:
+  /// Bound to `port` on all interfaces (0: any free port; see port()).
+  static UdpSocket bind(uint16_t port);
+  /// Sending to and receiving from `to` only.
+  static UdpSocket connect(const UdpAddress& to);
+  UdpSocket(UdpSocket&&) noexcept;
+  UdpSocket& operator=(UdpSocket&&) noexcept;
+  ~UdpSocket();
+
+  uint16_t port() const;  // the local port
+  /// Sends to the connected address, or (bound) to whoever sent the last datagram received.
+  /// A datagram the network refuses (nobody listening yet) is not an error: UDP may lose any.
+  void send(const std::string& datagram);
+  /// The next datagram, waiting up to `timeout_ms` (0: only what is there); nullopt if none.
+  std::optional<std::string> receive(int timeout_ms);
+
+ private:
+  struct Impl;
+  explicit UdpSocket(std::unique_ptr<Impl> impl);
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace pushbench::link
