@@ -31,8 +31,10 @@ void RobotSim::queue(Pending p) {
   pending_.insert(at, std::move(p));
 }
 
+bool RobotSim::lose() { return options_.drop > 0.0 && losses_.uniform(0.0, 1.0) < options_.drop; }
+
 void RobotSim::take(const std::string& d, int64_t now_ms) {
-  if (options_.drop > 0.0 && losses_.uniform(0.0, 1.0) < options_.drop) return;
+  if (lose()) return;
   queue({now_ms + options_.delay_ms, d, false});
 }
 
@@ -40,18 +42,19 @@ void RobotSim::note_drive(int64_t ms) {
   const auto d = state_.drive(ms);
   if (d.stopped == was_stopped_) return;
   was_stopped_ = d.stopped;
-  char b[160];
-  if (d.stopped)
-    std::snprintf(b, sizeof b, "t=%lld ms: stopped (%s)", static_cast<long long>(ms),
-                  state_.deadline_ms() >= 0 && ms >= state_.deadline_ms()
-                      ? ("deadman: no VEL since t=" +
-                         std::to_string(state_.deadline_ms() - link::kDeadman_ms) + " ms")
-                            .c_str()
-                      : "STOP");
-  else
-    std::snprintf(b, sizeof b, "t=%lld ms: driving v=%.3f m/s omega=%.3f rad/s",
-                  static_cast<long long>(ms), d.v, d.omega);
-  log_(b);
+  const std::string at = "t=" + std::to_string(ms) + " ms: ";
+  if (d.stopped) {
+    const bool deadman = state_.deadline_ms() >= 0 && ms >= state_.deadline_ms();
+    log_(at + "stopped (" +
+         (deadman ? "deadman: no VEL since t=" +
+                        std::to_string(state_.deadline_ms() - link::kDeadman_ms) + " ms"
+                  : std::string("STOP")) +
+         ")");
+    return;
+  }
+  char b[96];
+  std::snprintf(b, sizeof b, "driving v=%.3f m/s omega=%.3f rad/s", d.v, d.omega);
+  log_(at + b);
 }
 
 void RobotSim::step_to(int64_t ms) {
@@ -103,7 +106,7 @@ void RobotSim::advance_to(int64_t now_ms) {
     a.left = left_, a.right = right_;
     a.bumps = world_->robot_touches_object() ? 3 : 0;  // the bumper is what pushes
     a.stopped = state_.drive(p.at_ms).stopped;
-    if (options_.drop > 0.0 && losses_.uniform(0.0, 1.0) < options_.drop) continue;
+    if (lose()) continue;
     if (options_.delay_ms > 0)
       queue({p.at_ms + options_.delay_ms, link::format(a), true});
     else

@@ -49,6 +49,7 @@ class RobotSim {
     std::string datagram;
     bool outgoing;  // an ack waiting for its delay
   };
+  bool lose();  // true for a datagram the --drop fraction loses (draws only when dropping)
   void take(const std::string& datagram, int64_t now_ms);
   void queue(Pending p);
   void step_to(int64_t ms);

@@ -150,12 +150,11 @@ DeliveryResult deliver_planned(Rig& rig, KernelRegression& reg, Vec2 goal, const
       // the budget; where there is none, one on which it may still turn without touching, in
       // another quarter; where there is none of either (a gap the object passes only at some
       // headings), the plain way.
-      if (P.spin_clearance > 0.0 && !obstacles.empty())
-        ask(P.spin_clearance, std::max(1u, P.iterations / 4),
-            P.seed + static_cast<uint32_t>(2 * plans) + 0x5000u);
-      if (!plan.found() && P.spin_clearance_tight > 0.0 && !obstacles.empty())
-        ask(P.spin_clearance_tight, std::max(1u, P.iterations / 4),
-            P.seed + static_cast<uint32_t>(2 * plans) + 0x6000u);
+      const double spins[] = {P.spin_clearance, P.spin_clearance_tight};  // m
+      for (uint32_t k = 0; k < 2 && !plan.found() && !obstacles.empty(); ++k)
+        if (spins[k] > 0.0)
+          ask(spins[k], std::max(1u, P.iterations / 4),
+              P.seed + static_cast<uint32_t>(2 * plans) + 0x5000u + 0x1000u * k);
       // A plain way not found in the budget is looked for once more with four times the budget
       // and other random draws.
       for (int attempt = 0; attempt < 2 && !plan.found(); ++attempt) {

@@ -18,12 +18,13 @@ namespace {
 constexpr int kHang = 10000;  // ms: bounds a hang only
 
 struct Sim {
+  explicit Sim(RobotSimOptions options = {}) : options(options) {}
+  RobotSimOptions options;
   SceneDef scene = load_scene(resolve_asset("default", "scenes"));
   ObjectDef object = load_object(resolve_asset("disk", "objects"));
   std::vector<std::string> log;
-  RobotSim sim{scene, object, scene.start, 0, RobotSimOptions{}, [this](const std::string& l) {
-                 log.push_back(l);
-               }};
+  RobotSim sim{scene, object,  scene.start,
+               0,     options, [this](const std::string& l) { log.push_back(l); }};
   link::UdpRobotLink link{"udp://127.0.0.1:" + std::to_string(sim.port())};
   /// Waits for the robot to have taken `n` datagrams in all (a state), then advances to `ms`.
   void at(int64_t ms, long n) {
@@ -93,26 +94,21 @@ TEST(RobotSim, StopIsObeyedAndALateDatagramIgnored) {
 }
 
 TEST(RobotSim, DelayedDatagramsTakeEffectLate) {
-  SceneDef scene = load_scene(resolve_asset("default", "scenes"));
-  ObjectDef object = load_object(resolve_asset("disk", "objects"));
-  std::vector<std::string> log;
   RobotSimOptions opt;
   opt.delay_ms = 50;
-  RobotSim sim(scene, object, scene.start, 0, opt, [&](const std::string& l) { log.push_back(l); });
-  link::UdpRobotLink link("udp://127.0.0.1:" + std::to_string(sim.port()));
-  link.velocity(0.05, 0.0, 0);
-  for (int i = 0; i < kHang / 10 && sim.received() < 1; ++i) sim.wait(10);
-  sim.advance_to(0);
-  sim.advance_to(49);
-  EXPECT_TRUE(sim.drive().stopped);  // not yet arrived, as far as the robot knows
-  sim.advance_to(60);
-  EXPECT_FALSE(sim.drive().stopped);
-  ASSERT_FALSE(log.empty());
-  EXPECT_EQ(log.front().rfind("t=50 ms: driving", 0), 0u) << log.front();
-  sim.advance_to(99);
-  EXPECT_FALSE(link.poll(0, 99).has_value());  // the answer is delayed too
-  sim.advance_to(100);
-  EXPECT_TRUE(link.poll(kHang, 100).has_value());
+  Sim s(opt);
+  s.link.velocity(0.05, 0.0, 0);
+  s.at(0, 1);
+  s.sim.advance_to(49);
+  EXPECT_TRUE(s.sim.drive().stopped);  // not yet arrived, as far as the robot knows
+  s.sim.advance_to(60);
+  EXPECT_FALSE(s.sim.drive().stopped);
+  ASSERT_FALSE(s.log.empty());
+  EXPECT_EQ(s.log.front().rfind("t=50 ms: driving", 0), 0u) << s.log.front();
+  s.sim.advance_to(99);
+  EXPECT_FALSE(s.link.poll(0, 99).has_value());  // the answer is delayed too
+  s.sim.advance_to(100);
+  EXPECT_TRUE(s.link.poll(kHang, 100).has_value());
 }
 
 }  // namespace
