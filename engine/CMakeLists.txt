@@ -37,7 +37,7 @@ pushbench_module(plan SOURCES plan/planner.cpp DEPS pushbench::core
   PRIVATE_DEPS ${OMPL_LIB} Eigen3::Eigen)
 target_include_directories(pushbench_plan SYSTEM PRIVATE ${OMPL_INCLUDE_DIR})
 pushbench_module(control
-  SOURCES control/rig.cpp control/motion.cpp control/push.cpp control/scenario.cpp control/manoeuvre.cpp
+  SOURCES control/plant.cpp control/rig.cpp control/motion.cpp control/push.cpp control/scenario.cpp control/manoeuvre.cpp
     control/reposition.cpp
   DEPS pushbench::tracking pushbench::strategy pushbench::plan)
 pushbench_module(deliver SOURCES deliver/deliver.cpp deliver/dipole.cpp deliver/planned.cpp

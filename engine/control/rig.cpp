@@ -30,26 +30,40 @@ Rig::Rig(const SceneDef& scene, const ObjectDef& object, const StartPose& start,
   const RigSeeds seeds = split_rig_seed(seed, scene.tracking.noise_stream);
   WorldOptions wo = world_options;
   wo.seed = seeds.world;
-  world_ = std::make_unique<World>(scene, object, start, wo);
-  tracker_ =
-      std::make_unique<TruthTracker>(*world_, scene.tracking, scene.goal, Rng(seeds.tracker));
+  auto world = std::make_unique<World>(scene, object, start, wo);
+  tracker_ = std::make_unique<TruthTracker>(*world, scene.tracking, scene.goal, Rng(seeds.tracker));
+  plant_ = std::make_unique<SimPlant>(std::move(world));
   init();
 }
 
 Rig::Rig(std::unique_ptr<World> world, std::unique_ptr<Tracker> tracker)
-    : world_(std::move(world)), tracker_(std::move(tracker)) {
+    : Rig(std::make_unique<SimPlant>(std::move(world)), std::move(tracker)) {}
+
+Rig::Rig(std::unique_ptr<Plant> plant, std::unique_ptr<Tracker> tracker)
+    : plant_(std::move(plant)), tracker_(std::move(tracker)) {
   init();
 }
 
+World& Rig::world() {
+  World* w = plant_->sim_world();
+  if (!w) throw std::logic_error("Rig::world(): the plant is not simulated");
+  return *w;
+}
+const World& Rig::world() const {
+  const World* w = plant_->sim_world();
+  if (!w) throw std::logic_error("Rig::world(): the plant is not simulated");
+  return *w;
+}
+
 void Rig::init() {
-  scene_ = world_->scene();
+  scene_ = plant_->scene();
   const SceneDef& s = scene_;
   substeps_ = s.substeps();
   period_ = substeps_ * s.time_step;
   latency_ticks_ = static_cast<int>(std::ceil(s.tracking.latency / period_ - 1e-9));
   set_deadman(s.tracking.deadman_after, s.tracking.give_up_after);
-  state_ = tracker_->update(world_->time());
-  robot_seen_ = object_seen_ = world_->time();  // the deadman counts from the start
+  state_ = tracker_->update(plant_->time());
+  robot_seen_ = object_seen_ = plant_->time();  // the deadman counts from the start
   settle();
 }
 
@@ -57,50 +71,53 @@ void Rig::command(double v, double omega) {
   cmd_v_ = v;
   cmd_w_ = omega;
   if (v != 0.0 || omega != 0.0) settled_valid_ = false;
-  world_->set_robot_command(v, omega);
+  plant_->command(v, omega);
 }
 
 void Rig::step_and_track() {
-  for (int i = 0; i < substeps_; ++i) world_->step();
-  if (!scene_.obstacles.empty() && world_->object_touches_obstacle())
+  plant_->advance(substeps_);
+  if (!scene_.obstacles.empty() && plant_->object_touches_obstacle())
     obstacle_contact_time_ += period_;
-  state_ = tracker_->update(world_->time());
-  if (state_.robot_fresh) robot_seen_ = world_->time();
-  if (state_.object_fresh) object_seen_ = world_->time();
-  const Pose2 R = world_->robot_pose(), O = world_->object_body_pose();
+  const double now = plant_->time();
+  state_ = tracker_->update(now);
+  if (state_.robot_fresh) robot_seen_ = now;
+  if (state_.object_fresh) object_seen_ = now;
+  // The truth where known; a real plant's fingerprint is what was tracked.
+  const std::optional<PlantTruth> truth = plant_->truth();
+  const Pose2 R = truth ? truth->X_WR : state_.X_WR, O = truth ? truth->X_WB : state_.X_WO;
   for (double v : {R.p.x, R.p.y, R.theta, O.p.x, O.p.y, O.theta}) hash_.add(v);
   ++ticks_;
   if (observer_) observer_(*this);
 }
 
 void Rig::tick() {
-  if (world_->time() >= time_limit_ - 1e-9) {
-    world_->set_robot_command(0.0, 0.0);
+  if (plant_->time() >= time_limit_ - 1e-9) {
+    plant_->command(0.0, 0.0);
     throw TimeLimitReached();
   }
   step_and_track();
   recent_.emplace_back(cmd_v_, cmd_w_);
   while (static_cast<int>(recent_.size()) > latency_ticks_) recent_.pop_front();
   auto stale = [&] {
-    const double t = world_->time();
+    const double t = plant_->time();
     // At `deadman_after` without a fresh pose, not a frame later: the stop comes within it.
     return t - robot_seen_ >= deadman_after_ - 1e-9 || t - object_seen_ >= deadman_after_ - 1e-9;
   };
   if (!stale() || tracking_lost_) return;
   // Deadman: stop at once, and hold the job here until tracking is back or it is given up.
   ++deadman_stops_;
-  world_->set_robot_command(0.0, 0.0);
-  const double t0 = world_->time();
-  while (stale() && world_->time() - t0 < deadman_give_up_ && world_->time() < time_limit_ - 1e-9)
+  plant_->command(0.0, 0.0);
+  const double t0 = plant_->time();
+  while (stale() && plant_->time() - t0 < deadman_give_up_ && plant_->time() < time_limit_ - 1e-9)
     step_and_track();
-  deadman_time_ += world_->time() - t0;
-  if (stale() && world_->time() - t0 >= deadman_give_up_) {
+  deadman_time_ += plant_->time() - t0;
+  if (stale() && plant_->time() - t0 >= deadman_give_up_) {
     tracking_lost_ = true;
     return;
   }
   recent_.clear();  // the robot stood still: nothing is pending any more
   settled_valid_ = false;
-  world_->set_robot_command(cmd_v_, cmd_w_);
+  plant_->command(cmd_v_, cmd_w_);
 }
 
 double Rig::pending_travel() const {
@@ -136,7 +153,26 @@ const SettledPoses& Rig::settle() {
 }
 
 SceneView make_scene_view(const Rig& rig) {
-  SceneView v = make_world_view(rig.world());
+  const Plant& plant = rig.plant();
+  SceneView v;
+  if (const World* w = plant.sim_world()) {
+    v = make_world_view(*w);
+  } else {
+    // A real plant: the object's outline and the markers where the tracker last saw them.
+    const SceneDef& scene = rig.scene();
+    const ObjectDef& object = rig.object();
+    const TrackedState& s = rig.state();
+    v.time = rig.time();
+    v.table_size = scene.table_size;
+    v.obstacles = scene.obstacles;
+    v.object_name = object.name;
+    v.object_outline = transformed(object.outline, s.X_WO * object.X_BO().inverse());
+    v.object_marker = {object.marker.id, s.X_WO, object.marker.size};
+    v.X_WR = s.X_WR;
+    v.robot_radius = scene.robot.radius;
+    v.robot_marker = {scene.robot.marker_id, v.X_WR, scene.robot.marker_size};
+    v.goal_marker_id = scene.goal_marker_id;
+  }
   v.notes = rig.notes();
   return v;
 }

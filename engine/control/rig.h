@@ -1,5 +1,6 @@
-// The robot rig: simulated world + tracker + the control clock (one tick per camera frame).
-// Everything above it (motion, collection, delivery) sees only tracked poses through it.
+// The robot rig: a plant (the simulated world, or a link to a robot) + tracker + the control
+// clock (one tick per camera frame). Everything above it (motion, collection, delivery) sees
+// only tracked poses and the scene's definition through it.
 #pragma once
 
 #include <algorithm>
@@ -10,6 +11,7 @@
 #include <memory>
 #include <stdexcept>
 
+#include "engine/control/plant.h"
 #include "engine/core/hash.h"
 #include "engine/core/scene_view.h"
 #include "engine/sim/world.h"
@@ -45,13 +47,19 @@ class Rig {
       const WorldOptions& world_options = {});
   /// Uses a world and a tracker built elsewhere (the camera tracker, tests).
   Rig(std::unique_ptr<World> world, std::unique_ptr<Tracker> tracker);
+  /// Drives any plant (a robot over a link), with the tracker that sees it.
+  Rig(std::unique_ptr<Plant> plant, std::unique_ptr<Tracker> tracker);
 
   /// The scene definition the rig was built from: the table, the robot's parameters, the camera.
   /// Jobs read the scene from here and poses from state()/settle(), never from the world.
   const SceneDef& scene() const { return scene_; }
-  /// The simulated world, for what is not a job: views of the true scene, tests, the camera.
-  World& world() { return *world_; }
-  const World& world() const { return *world_; }
+  const ObjectDef& object() const { return plant_->object(); }
+  Plant& plant() { return *plant_; }
+  const Plant& plant() const { return *plant_; }
+  /// The simulated world, for what is not a job: tests and the simulated camera. Throws
+  /// std::logic_error when the plant is not simulated.
+  World& world();
+  const World& world() const;
   Tracker& tracker() { return *tracker_; }
   const TrackedState& state() const { return state_; }
 
@@ -62,7 +70,7 @@ class Rig {
   /// Stops, waits out the latency, then averages a few reports. Cached until the next motion.
   const SettledPoses& settle();
 
-  double time() const { return world_->time(); }  // simulated s
+  double time() const { return plant_->time(); }  // plant s (simulated or wall)
   double period() const { return period_; }       // control period (s)
   /// Robot travel (m) and rotation (rad) commanded over the last latency window: what the
   /// tracked pose has not shown yet.
@@ -102,7 +110,7 @@ class Rig {
 
  private:
   void init();
-  std::unique_ptr<World> world_;
+  std::unique_ptr<Plant> plant_;
   std::unique_ptr<Tracker> tracker_;
   SceneDef scene_;
   TrackedState state_;
@@ -142,7 +150,8 @@ class TimeLimitScope {
   double before_;
 };
 
-/// The scene as it is now (true poses, the job's notes); tracks are left for the caller.
+/// The scene as it is now (true poses where the plant knows them, else the tracked ones; the
+/// job's notes); tracks are left for the caller.
 SceneView make_scene_view(const Rig& rig);
 /// The same from a world alone (no job notes).
 SceneView make_world_view(const World& world);
