@@ -11,6 +11,7 @@
 #include <memory>
 
 #include "app/cli.h"
+#include "app/hardware.h"
 #include "app/render_flags.h"
 #include "engine/collect/collect.h"
 #include "engine/control/scenario.h"
@@ -34,18 +35,28 @@ struct CollectOptions {
   bool resume = false;  // go on from an existing --out
   bool force = false;   // overwrite an existing --out
   std::string tracker = "truth";
+  HardwareFlags hardware;
   RenderFlags render;
 };
 
 int run_collect(const CollectOptions& o) {
   if (o.samples < 1 || o.samples > 1000000) throw InputError("--samples: must be in [1, 1000000]");
   if (o.consecutive < 1) throw InputError("--consecutive: must be at least 1");
+  check_tracker(o.tracker);
+  check_hardware(o.hardware, o.tracker);
+  if (o.hardware.real() && !o.start.empty())
+    throw InputError("--start: with --robot the robot and the object start where they are");
   Setup setup = load_setup(o.scene, o.object);
   const StartPose& start = setup.scene.start_named(o.start);
   render::FrameRecorder recorder(recorder_options(o.render));  // fails now on a bad output
   spdlog::info("seed {}", o.seed);
-  check_tracker(o.tracker);
-  std::unique_ptr<Rig> rig_ptr = make_rig(o.tracker, setup.scene, setup.object, start, o.seed);
+  if (o.resume && o.force) throw InputError("--resume and --force: give one of them");
+  if (!o.resume && !o.force && std::filesystem::exists(o.out))
+    throw InputError("--out: " + o.out +
+                     " exists; give --resume to go on from its samples or --force to overwrite it");
+  std::unique_ptr<Rig> rig_ptr =
+      o.hardware.real() ? make_hardware_rig(o.hardware, setup.scene, setup.object)
+                        : make_rig(o.tracker, setup.scene, setup.object, start, o.seed);
   Rig& rig = *rig_ptr;
   if (o.render.video.size() || o.render.frames.size()) record_rig(rig, recorder);
   CollectParams params = collect_params_for(setup.object);
@@ -53,13 +64,9 @@ int run_collect(const CollectOptions& o) {
   params.evaluate = o.evaluate;
   params.consecutive = o.consecutive;
   params.max_queries = o.max_queries;
-  if (o.resume && o.force) throw InputError("--resume and --force: give one of them");
   PushStrategy strategy;
   std::error_code ec;
   const bool exists = std::filesystem::exists(o.out, ec);
-  if (exists && !o.resume && !o.force)
-    throw InputError("--out: " + o.out +
-                     " exists; give --resume to go on from its samples or --force to overwrite it");
   uint64_t rng_seed = o.seed;
   if (exists && o.resume) {
     std::string warning;
@@ -186,6 +193,7 @@ void register_collect(CLI::App& app, Action& action) {
   c->add_option("--tracker", o->tracker,
                 "truth | camera (AprilTag on simulated ceiling-camera frames)")
       ->capture_default_str();
+  add_hardware_options(c, o->hardware);
   add_render_flags(c, o->render);
   c->add_flag("--json", o->json, "Print one JSON object instead of text");
   c->callback([o, &action] { action = [o] { return run_collect(*o); }; });

@@ -32,6 +32,7 @@ struct DeliverOptions {
   bool json = false;
   std::string tracker = "truth";
   std::string camera_video, track_log;
+  HardwareFlags hardware;
   RenderFlags render;
 };
 
@@ -47,6 +48,9 @@ int run_deliver(const DeliverOptions& options) {
   if (!(o.offset >= 0.0))
     throw InputError("--offset: must be >= 0 (m; 0 = the 90th percentile of the strategy's |s|)");
   check_tracker(o.tracker);
+  check_hardware(o.hardware, o.tracker);
+  if (o.hardware.real() && !o.start.empty())
+    throw InputError("--start: with --robot the robot and the object start where they are");
   Setup setup = load_setup(o.scene, o.object);
   if (o.method == "auto") o.method = setup.scene.obstacles.empty() ? "learned" : "planned";
   const StartPose& start = setup.scene.start_named(o.start);
@@ -54,7 +58,9 @@ int run_deliver(const DeliverOptions& options) {
   if (!setup.scene.on_table(goal)) throw InputError("--goal: lies outside the table");
   // Among obstacles: an object on an obstacle at its start, or (planned) with no room at the
   // goal, is bad input rather than a failed delivery.
-  if (const std::string why = fit_problem(setup.scene, setup.object, start, goal,
+  if (const std::string why =
+          o.hardware.real() ? ""
+                            : fit_problem(setup.scene, setup.object, start, goal,
                                           o.method == "planned" ? PlannedParams{}.clearance : 0.0);
       !why.empty())
     throw InputError(why);
@@ -82,6 +88,7 @@ int run_deliver(const DeliverOptions& options) {
   job.tracker = o.tracker;
   job.camera_video = o.camera_video;
   job.track_log = o.track_log;
+  job.hardware = o.hardware;
   const DeliveryResult r = run_delivery(setup, start, goal, o.seed, job, &recorder);
   for (const std::string& line : recorder.report()) spdlog::info("{}", line);
   if (o.json) {
@@ -143,6 +150,7 @@ void register_deliver(CLI::App& app, Action& action) {
   c->add_option("--tracker", o->tracker,
                 "truth | camera (AprilTag on simulated ceiling-camera frames)")
       ->capture_default_str();
+  add_hardware_options(c, o->hardware);
   c->add_option("--camera-video", o->camera_video,
                 "With --tracker camera: record the camera's frames (.mp4/.avi)");
   c->add_option("--track-log", o->track_log,

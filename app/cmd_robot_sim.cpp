@@ -11,6 +11,8 @@
 #include "app/cli.h"
 #include "app/robot_sim.h"
 #include "engine/control/scenario.h"
+#include "render/camera_renderer.h"
+#include "render/mjpeg.h"
 
 namespace pushbench::app {
 
@@ -22,7 +24,9 @@ struct RobotSimCliOptions {
   int port = 9000;
   double drop = 0.0;
   int delay_ms = 0;
-  double die_after = 0.0;  // s; 0 = never
+  double die_after = 0.0;      // s; 0 = never
+  int camera_port = 8081;      // MJPEG over HTTP; -1 = no camera
+  std::vector<double> freeze;  // AT,FOR (s): the camera sends nothing in [AT, AT+FOR)
   uint64_t seed = 1;
 };
 
@@ -35,6 +39,10 @@ int run_robot_sim(const RobotSimCliOptions& o) {
   if (o.delay_ms < 0 || o.delay_ms > 10000) throw InputError("--delay-ms: must be in 0-10000");
   if (!(o.die_after >= 0.0 && o.die_after <= 1e6))
     throw InputError("--die-after: must be in [0, 1e6] s (0: never)");
+  if (o.camera_port < -1 || o.camera_port > 65535)
+    throw InputError("--camera-port: must be in 0-65535 (0: any free; -1: no camera)");
+  if (!o.freeze.empty() && (o.freeze.size() != 2 || !(o.freeze[0] >= 0) || !(o.freeze[1] > 0)))
+    throw InputError("--freeze-camera: give AT,FOR in seconds (AT >= 0, FOR > 0)");
   const Setup setup = load_setup(o.scene, o.object);
   const StartPose start = setup.scene.start_named(o.start);
   RobotSimOptions opt;
@@ -47,9 +55,27 @@ int run_robot_sim(const RobotSimCliOptions& o) {
   } catch (const link::LinkError& e) {
     throw InputError(std::string("--port: ") + e.what());
   }
+  // The ceiling camera: whole frames at the scene's rate, as JPEG over HTTP.
+  std::unique_ptr<render::MjpegServer> camera_server;
+  std::unique_ptr<render::SimCamera> camera;
+  if (o.camera_port >= 0) {
+    camera_server = std::make_unique<render::MjpegServer>(static_cast<uint16_t>(o.camera_port));
+    camera = std::make_unique<render::SimCamera>(sim->world(), setup.scene.camera, setup.scene.goal,
+                                                 o.seed ^ 0xca3e7aull);
+    camera->set_render_regions(false);
+  }
   std::printf("robot-sim: udp://127.0.0.1:%u (scene %s, object %s)\n", sim->port(),
               setup.scene.name.c_str(), setup.object.name.c_str());
+  if (camera_server)
+    std::printf("robot-sim: camera http://127.0.0.1:%u/stream.mjpg (%dx%d, %g fps)\n",
+                camera_server->port(), setup.scene.camera.width, setup.scene.camera.height,
+                setup.scene.camera.fps);
   std::fflush(stdout);
+  const double frame_period_ms = 1000.0 / setup.scene.camera.fps;
+  double next_frame_ms = 0.0;
+  GrayImage frame;
+  bool frozen = false;
+  int64_t last_frame_ms = -1;
   std::signal(SIGINT, on_signal);
   std::signal(SIGTERM, on_signal);
   const auto t0 = std::chrono::steady_clock::now();
@@ -62,6 +88,22 @@ int run_robot_sim(const RobotSimCliOptions& o) {
     sim->wait(2);  // a datagram, or 2 ms: the physics keeps up with the wall clock
     const int64_t now = now_ms();
     sim->advance_to(now);
+    if (camera && now >= next_frame_ms) {
+      next_frame_ms = std::max(next_frame_ms + frame_period_ms, static_cast<double>(now));
+      const double t = now / 1000.0;
+      const bool freeze = !o.freeze.empty() && t >= o.freeze[0] && t < o.freeze[0] + o.freeze[1];
+      if (freeze != frozen) {
+        std::fprintf(stderr, "robot-sim: t=%lld ms: camera %s (last frame sent at t=%lld ms)\n",
+                     static_cast<long long>(now),
+                     freeze ? "frozen (--freeze-camera)" : "sending again",
+                     static_cast<long long>(last_frame_ms));
+        frozen = freeze;
+      }
+      if (!freeze && camera->grab(sim->world().time(), frame)) {
+        camera_server->publish(frame);
+        last_frame_ms = now;
+      }
+    }
     if (o.die_after > 0.0 && now >= o.die_after * 1000.0) {
       std::fprintf(stderr, "robot-sim: t=%lld ms: dying (--die-after), the wheels as they were\n",
                    static_cast<long long>(now));
@@ -69,8 +111,12 @@ int run_robot_sim(const RobotSimCliOptions& o) {
       std::_Exit(3);
     }
   }
-  std::fprintf(stderr, "robot-sim: t=%lld ms: signal, stopping\n",
-               static_cast<long long>(now_ms()));
+  const World& w = sim->world();
+  const Pose2 R = w.robot_pose(), O = w.object_marker_pose();
+  std::fprintf(stderr,
+               "robot-sim: t=%lld ms: signal, stopping; true poses: robot %.4f,%.4f,%.4f object "
+               "marker %.4f,%.4f,%.4f (m, rad)\n",
+               static_cast<long long>(now_ms()), R.p.x, R.p.y, R.theta, O.p.x, O.p.y, O.theta);
   return 0;
 }
 }  // namespace
@@ -92,6 +138,14 @@ void register_robot_sim(CLI::App& app, Action& action) {
   c->add_option("--die-after", o->die_after,
                 "End abruptly after this many seconds, exit 3 (0: never)")
       ->capture_default_str();
+  c->add_option("--camera-port", o->camera_port,
+                "HTTP port of the ceiling camera's MJPEG stream, /stream.mjpg (0: any free; -1: "
+                "no camera)")
+      ->capture_default_str();
+  c->add_option("--freeze-camera", o->freeze,
+                "AT,FOR: the camera sends no frame from AT s for FOR s (a frozen camera)")
+      ->delimiter(',')
+      ->expected(2);
   add_seed_option(c, o->seed, "The physics' noise and the losses");
   c->callback([o, &action] { action = [o] { return run_robot_sim(*o); }; });
 }

@@ -59,6 +59,7 @@ DeliveryResult run_delivery(const Setup& setup, const StartPose& start, Vec2 goa
   so.preloaded = strategy;
   so.make_rig = [&](const SceneDef& scene, const ObjectDef& object, const StartPose& at,
                     uint64_t s) {
+    if (job.hardware.real()) return make_hardware_rig(job.hardware, scene, object);
     if (job.tracker != "camera") return make_rig(job.tracker, scene, object, at, s);
     render::CameraRig cr = render::make_camera_rig(scene, object, at, s);
     tracker = cr.tracker;

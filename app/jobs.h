@@ -4,6 +4,7 @@
 #include <string>
 #include <vector>
 
+#include "app/hardware.h"
 #include "engine/control/scenario.h"
 #include "engine/deliver/deliver.h"
 #include "render/recorder.h"
@@ -20,6 +21,7 @@ struct DeliveryJob {
   std::string tracker = "truth";  // truth | camera
   std::string camera_video;       // camera tracker: record its frames here
   std::string track_log;          // camera tracker: CSV of the poses per frame
+  HardwareFlags hardware;         // a robot over its link (the start pose is then where it is)
 };
 
 /// The camera tracker's poses per frame as CSV (deliver --track-log, track --ids): the header,

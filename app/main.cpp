@@ -7,6 +7,7 @@
 #include <string>
 
 #include "app/cli.h"
+#include "engine/control/plant.h"
 #include "engine/core/error.h"
 #include "render/image.h"
 
@@ -53,6 +54,10 @@ int main(int argc, char** argv) {
   } catch (const InputError& e) {
     std::fprintf(stderr, "pushbench: error: %s\n", e.what());
     return app::kBadInput;
+  } catch (const PlantFault& e) {
+    // The robot link was lost, or the robot hit something: the robot was told to stop.
+    std::fprintf(stderr, "pushbench: error: %s\n", e.what());
+    return app::kJobFailed;
   } catch (const render::RenderError& e) {
     // Rendering fails on the environment or the outputs asked for (codec, GL, font).
     std::fprintf(stderr, "pushbench: error: %s\n", e.what());

@@ -14,7 +14,9 @@
 
 namespace pushbench::link {
 
-constexpr int kLinkLost_ms = 300;  // nothing heard from the robot this long: the link is lost
+// Nothing heard from the robot this long: the link is lost. 250 ms, so that the job has failed
+// within 300 ms of the robot's last word however the acknowledgements (one a period) fall.
+constexpr int kLinkLost_ms = 250;
 
 class UdpRobotLink {
  public:

@@ -34,6 +34,9 @@ struct Ack {
   bool stopped = false;  // standing: told to stop, or no velocity command for kDeadman_ms
 };
 
+// The bits of Ack::bumps.
+constexpr uint8_t kBumpRight = 1, kBumpLeft = 2, kBumpWheelDropRight = 4, kBumpWheelDropLeft = 8;
+
 constexpr double kMaxSpeed = 1.0;      // m/s: well above any robot this drives (5 cm/s)
 constexpr double kMaxTurnRate = 10.0;  // rad/s
 constexpr int kDeadman_ms = 200;       // the robot stops this long after the last velocity

@@ -12,6 +12,7 @@
 #include "engine/core/geometry.h"
 #include "engine/scene/object_def.h"
 #include "engine/scene/scene_def.h"
+#include "engine/tracking/tracker.h"
 
 namespace pushbench {
 
@@ -47,6 +48,9 @@ class Plant {
   virtual std::optional<PlantTruth> truth() const { return std::nullopt; }
   /// True when the object touches an obstacle now (a measurement; false where unknown).
   virtual bool object_touches_obstacle() const { return false; }
+  /// What the tracker reported after each period, for a plant that checks its robot's sensors
+  /// against it (a bump where the object cannot be is a collision).
+  virtual void tracked(const TrackedState&) {}
   /// The simulated world behind the plant, or nullptr (views and tests only).
   virtual World* sim_world() const { return nullptr; }
 };

@@ -80,6 +80,7 @@ void Rig::step_and_track() {
     obstacle_contact_time_ += period_;
   const double now = plant_->time();
   state_ = tracker_->update(now);
+  plant_->tracked(state_);
   if (state_.robot_fresh) robot_seen_ = now;
   if (state_.object_fresh) object_seen_ = now;
   // The truth where known; a real plant's fingerprint is what was tracked.

@@ -467,6 +467,13 @@ void Session::run_pending_job() {
     res.outcome = "failed";
     finish_job(res, "job_failed", job_ + " failed: " + e.what());
     if (batch_) end_job_and_rethrow();
+  } catch (const PlantFault& e) {
+    // The robot link was lost or the robot hit something: the robot has been told to stop.
+    rig_->command(0.0, 0.0);
+    res.outcome = "failed";
+    res.time = rig_->time() - job_t0_;
+    finish_job(res, "job_failed", job_ + " failed: " + e.what());
+    if (batch_) end_job_and_rethrow();
   } catch (const std::exception& e) {
     rig_->command(0.0, 0.0);
     res.outcome = "failed";

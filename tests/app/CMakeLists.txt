@@ -29,3 +29,11 @@ set_tests_properties(web.page PROPERTIES RUN_SERIAL TRUE TIMEOUT 300
 # serve as a process: bad flags, signals, kill -9 and a restart that goes on from the file.
 add_test(NAME cli.serve COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/serve_test.sh $<TARGET_FILE:pushbench>
   ${PROJECT_SOURCE_DIR}/assets)
+
+# The controller and robot-sim in two processes, in real time: deliveries through the UDP link
+# and the MJPEG camera (disk, L-shape, 10 % loss, 50 ms delay) and the link's faults.
+foreach(case disk lshape drop delay faults)
+  add_test(NAME robot_link.${case} COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/robot_link_test.sh
+    $<TARGET_FILE:pushbench> ${PROJECT_SOURCE_DIR}/assets ${case})
+  set_tests_properties(robot_link.${case} PROPERTIES TIMEOUT 1200)
+endforeach()

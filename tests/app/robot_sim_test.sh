@@ -33,7 +33,7 @@ expect_bad '--delay-ms: must be in 0-10000' --object disk --delay-ms -5
 expect_bad 'object' --port 0
 
 # A robot, and a controller that dies mid-drive.
-"$PB" robot-sim --object disk --port 0 > "$W/sim.out" 2> "$W/sim.log" &
+"$PB" robot-sim --object disk --port 0 --camera-port -1 > "$W/sim.out" 2> "$W/sim.log" &
 sim=$!; pids+=($sim)
 check "robot-sim prints its address" wait_for "$W/sim.out" '^robot-sim: udp://127.0.0.1:[0-9]+'
 port=$(grep -oE '127.0.0.1:[0-9]+' "$W/sim.out" | cut -d: -f2)
@@ -55,7 +55,7 @@ wait $sim; rc=$?
 check "SIGTERM ends it, exit 0 (got $rc)" [ "$rc" -eq 0 ]
 
 # A robot that dies by itself.
-"$PB" robot-sim --object disk --port 0 --die-after 0.5 > "$W/die.out" 2> "$W/die.log" &
+"$PB" robot-sim --object disk --port 0 --camera-port -1 --die-after 0.5 > "$W/die.out" 2> "$W/die.log" &
 die=$!; pids+=($die)
 for _ in $(seq 600); do kill -0 $die 2> /dev/null || break; sleep 0.1; done
 wait $die; rc=$?

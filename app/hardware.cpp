@@ -1,0 +1,90 @@
+#include "app/hardware.h"
+
+#include <CLI/CLI.hpp>
+
+#include "engine/core/error.h"
+#include "engine/tracking/apriltag_tracker.h"
+#include "engine/tracking/camera_model.h"
+#include "link/udp_plant.h"
+#include "render/mjpeg.h"
+#include "render/video_source.h"
+
+namespace pushbench::app {
+
+void add_hardware_options(CLI::App* c, HardwareFlags& f) {
+  c->add_option("--robot", f.robot,
+                "A robot over its link, in real time: udp://HOST:PORT (docs/ROBOT_LINK.md; "
+                "pushbench robot-sim serves one). Needs --camera and --calibration");
+  c->add_option("--camera", f.camera,
+                "With --robot: the ceiling camera, /dev/videoN, N, http://HOST:PORT/PATH "
+                "(MJPEG) or a video file");
+  c->add_option("--calibration", f.calibration,
+                "With --camera: its calibration JSON (pushbench track calibrate)");
+}
+
+void check_hardware(const HardwareFlags& f, const std::string& tracker) {
+  if (!f.real()) {
+    if (!f.camera.empty() || !f.calibration.empty())
+      throw InputError("--camera and --calibration go with --robot (a real or robot-sim robot)");
+    return;
+  }
+  if (f.robot.rfind("udp://", 0) != 0)
+    throw InputError("--robot: '" + f.robot + "' is not udp://HOST:PORT");
+  if (f.camera.empty())
+    throw InputError("--robot: needs --camera (the robot's pose comes from the ceiling camera)");
+  if (f.calibration.empty())
+    throw InputError("--camera: needs --calibration FILE (pushbench track calibrate)");
+  if (tracker != "truth")
+    throw InputError("--tracker: with --robot the tracker is the camera's; leave --tracker out");
+}
+
+std::unique_ptr<Rig> make_hardware_rig(const HardwareFlags& f, const SceneDef& scene,
+                                       const ObjectDef& object) {
+  const CameraModel model = load_calibration(f.calibration);
+  std::unique_ptr<FrameSource> source;
+  render::MjpegSource* stream = nullptr;
+  if (render::is_http_url(f.camera)) {
+    auto m = std::make_unique<render::MjpegSource>(f.camera);
+    stream = m.get();
+    source = std::move(m);
+  } else {
+    source = std::make_unique<render::VideoSource>(f.camera, model.width, model.height);
+  }
+  CameraTrackerOptions o;
+  o.detector.family = scene.camera.family;
+  auto tracker = std::make_unique<AprilTagTracker>(
+      std::move(source), model,
+      MarkerIds{scene.robot.marker_id, object.marker.id, scene.goal_marker_id}, o);
+  AprilTagTracker* tr = tracker.get();
+  auto plant = std::make_unique<link::UdpPlant>(f.robot, scene, object);
+  // A stream says when a frame came: each tick then reads one just come (the deadman counts
+  // from it). A device or file is read at the period, as VideoSource paces it.
+  if (stream) plant->set_frame_clock([stream] { return stream->frame_waiting(); });
+  // The robot stands (the plant sends STOP each period, which keeps the link alive) until the
+  // camera sees it and the object: a robot must not be driven before it can be seen.
+  bool seen = false;
+  for (;;) {
+    plant->advance(scene.substeps());
+    const double t = plant->time();
+    const TrackedState s = tr->update(t);
+    const GrayImage& frame = tr->last_frame();
+    if (frame.width > 0 && (frame.width != model.width || frame.height != model.height))
+      throw InputError("--camera " + f.camera + ": frames are " + std::to_string(frame.width) +
+                       "x" + std::to_string(frame.height) + " px, " + f.calibration +
+                       " was calibrated for " + std::to_string(model.width) + "x" +
+                       std::to_string(model.height));
+    if (s.robot_fresh && s.object_fresh) {
+      seen = true;
+      break;
+    }
+    if (t > 5.0) break;
+  }
+  if (!seen)
+    throw InputError("--camera " + f.camera + ": robot marker " +
+                     std::to_string(scene.robot.marker_id) + " and object marker " +
+                     std::to_string(object.marker.id) + " not both seen within 5 s (" +
+                     std::to_string(tr->stats().frames) + " frames read)");
+  return std::make_unique<Rig>(std::move(plant), std::move(tracker));
+}
+
+}  // namespace pushbench::app

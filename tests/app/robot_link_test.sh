@@ -1,0 +1,169 @@
+#!/usr/bin/env bash
+# The controller and the robot in two processes (issue 16): pushbench robot-sim serves the
+# simulated table's robot over udp:// and its ceiling camera as MJPEG over HTTP; pushbench
+# deliver/collect drive it with --robot/--camera/--calibration in real time. Strategies are
+# collected in-process first (seconds). Every wait is for a state (a line in a file, a process
+# gone), bounded only against a hang.
+# Usage: robot_link_test.sh PUSHBENCH ASSETS CASE
+#   CASE: disk | lshape (a delivery, goal 20 cm away) | drop (10 % of datagrams lost each way) |
+#         delay (50 ms added each way) | faults (bad flags, no robot, garbage, the robot dying,
+#         the camera freezing, collection across processes)
+set -u
+PB=$1
+export PUSHBENCH_ASSETS=$2
+CASE=$3
+W=$(mktemp -d)
+pids=()
+trap 'kill -9 "${pids[@]}" 2> /dev/null; rm -rf "$W"' EXIT
+fails=0 passes=0
+check() {
+  local name=$1; shift
+  if "$@"; then passes=$((passes + 1)); else echo "FAIL: $name"; fails=$((fails + 1)); fi
+}
+wait_for() {  # wait_for FILE REGEX: up to 60 s (a hang bound)
+  for _ in $(seq 600); do grep -qE -- "$2" "$1" 2> /dev/null && return 0; sleep 0.1; done
+  return 1
+}
+wait_gone() {  # wait_gone PID: up to 600 s
+  for _ in $(seq 6000); do kill -0 "$1" 2> /dev/null || return 0; sleep 0.1; done
+  return 1
+}
+"$PB" calibrate --exact --out "$W/cal.json" > /dev/null || exit 1
+
+# start_sim NAME ARGS...: a robot-sim on free ports; sets URL_$NAME, CAM_$NAME, PID_$NAME
+start_sim() {
+  local name=$1; shift
+  "$PB" robot-sim --port 0 --camera-port 0 "$@" > "$W/$name.out" 2> "$W/$name.log" &
+  local pid=$!
+  pids+=($pid)
+  eval "PID_$name=$pid"
+  wait_for "$W/$name.out" '^robot-sim: camera http' || { echo "robot-sim $name did not start"; cat "$W/$name.log"; exit 1; }
+  eval "URL_$name=$(grep -oE 'udp://[0-9.]+:[0-9]+' "$W/$name.out")"
+  eval "CAM_$name=$(grep -oE 'http://[^ ]+' "$W/$name.out")"
+}
+stop_sim() {  # stop_sim NAME: SIGTERM, wait for the true poses in its log
+  local pid
+  eval "pid=\$PID_$1"
+  kill -TERM "$pid" 2> /dev/null
+  wait_gone "$pid"
+  wait "$pid" 2> /dev/null
+}
+# true_error NAME X Y: mm from the object's true marker position (robot-sim's last line) to X,Y
+true_error() {
+  local xy
+  xy=$(grep -oE 'object marker -?[0-9.]+,-?[0-9.]+' "$W/$1.log" | tail -1 | sed -E 's/object marker //')
+  awk -v p="$xy" -v gx="$2" -v gy="$3" 'BEGIN { split(p, a, ","); dx = a[1] - gx; dy = a[2] - gy;
+    printf "%d", sqrt(dx * dx + dy * dy) * 1000 }'
+}
+strategy() {  # strategy OBJECT: collected in-process on the simulated table
+  [ -f "$W/$1.csv" ] || "$PB" collect --object "$1" --out "$W/$1.csv" > /dev/null 2>&1 || exit 1
+  echo "$W/$1.csv"
+}
+
+# deliver_across NAME OBJECT [robot-sim flags...]: a delivery 20 cm along x, through both
+# processes; checks the controller's verdict and the truth in robot-sim's log.
+deliver_across() {
+  local name=$1 object=$2; shift 2
+  local st
+  st=$(strategy "$object")
+  start_sim "$name" --object "$object" "$@"
+  local url cam
+  eval "url=\$URL_$name cam=\$CAM_$name"
+  local t0=$SECONDS
+  "$PB" deliver --object "$object" --strategy "$st" --goal 0.2,0 --time-limit 300 --json \
+    --robot "$url" --camera "$cam" --calibration "$W/cal.json" > "$W/$name.json" 2> "$W/$name.err"
+  local rc=$?
+  stop_sim "$name"
+  local err
+  err=$(true_error "$name" 0.2 0)
+  echo "$name: $object through $url ($*): exit $rc in $((SECONDS - t0)) s;" \
+    "$(grep -oE '"(outcome|time|pushes)": [^,]+' "$W/$name.json" | tr '\n' ' ')true error ${err} mm"
+  check "$name: deliver exits 0 (got $rc)" [ "$rc" -eq 0 ]
+  check "$name: the controller says success" grep -q '"success": true' "$W/$name.json"
+  check "$name: the object truly lies within 30 mm of the goal (${err} mm)" [ "${err:-9999}" -le 30 ]
+  [ "$rc" -eq 0 ] || tail -5 "$W/$name.err"
+}
+
+case "$CASE" in
+disk) deliver_across disk disk ;;
+lshape) deliver_across lshape L-shape ;;
+drop) deliver_across drop disk --drop 0.1 --seed 7 ;;
+delay) deliver_across delay disk --delay-ms 50 ;;
+faults)
+  # Flags that do not go together, before any robot is touched.
+  expect_bad() {  # expect_bad REGEX ARGS...
+    local re=$1; shift
+    "$PB" "$@" > "$W/bad.out" 2> "$W/bad.err"
+    local rc=$?
+    check "$* exits 2 (got $rc)" [ "$rc" -eq 2 ]
+    check "$* says '$re'" grep -qE -- "$re" "$W/bad.err"
+  }
+  st=$(strategy disk)
+  expect_bad '--robot: needs --camera' deliver --object disk --strategy "$st" --robot udp://127.0.0.1:9
+  expect_bad '--camera: needs --calibration' deliver --object disk --strategy "$st" --robot udp://127.0.0.1:9 --camera http://127.0.0.1:9/s
+  expect_bad 'not udp://HOST:PORT' deliver --object disk --strategy "$st" --robot serial:/dev/null --camera x --calibration "$W/cal.json"
+  expect_bad '--camera and --calibration go with --robot' deliver --object disk --strategy "$st" --camera http://127.0.0.1:9/s
+  expect_bad '--start: with --robot' collect --object disk --out "$W/x.csv" --start A --robot udp://127.0.0.1:9 --camera x --calibration "$W/cal.json"
+  expect_bad '--freeze-camera: give AT,FOR' robot-sim --object disk --freeze-camera 1,-1
+  start_sim f --object disk
+  # No camera there; a camera but nobody on the robot's port; a robot that answers garbage.
+  expect_bad 'cannot connect' deliver --object disk --strategy "$st" --robot "$URL_f" --camera http://127.0.0.1:1/stream.mjpg --calibration "$W/cal.json"
+  expect_bad 'no robot answers' deliver --object disk --strategy "$st" --robot udp://127.0.0.1:9 --camera "$CAM_f" --calibration "$W/cal.json"
+  node -e "const s = require('dgram').createSocket('udp4');
+    s.on('message', (m, r) => s.send('HELLO ' + m, r.port, r.address));
+    s.bind(0, '127.0.0.1', () => console.log('port ' + s.address().port));" > "$W/garbage.out" &
+  pids+=($!)
+  wait_for "$W/garbage.out" '^port [0-9]+' || exit 1
+  gport=$(grep -oE '[0-9]+' "$W/garbage.out")
+  expect_bad 'answers, but not in the PB1 protocol' deliver --object disk --strategy "$st" --robot "udp://127.0.0.1:$gport" --camera "$CAM_f" --calibration "$W/cal.json"
+  stop_sim f
+
+  # The camera freezes for 1 s mid-delivery: the robot stops, then goes on and delivers.
+  start_sim freeze --object disk --freeze-camera 6,1
+  "$PB" deliver --object disk --strategy "$st" --goal 0.2,0 --time-limit 300 --json \
+    --robot "$URL_freeze" --camera "$CAM_freeze" --calibration "$W/cal.json" > "$W/freeze.json" 2> "$W/freeze.err"
+  rc=$?
+  stop_sim freeze
+  check "freeze: deliver still succeeds (exit $rc)" [ "$rc" -eq 0 ]
+  frozen=$(grep -E 'camera frozen' "$W/freeze.log" | head -1)
+  last_frame=$(echo "$frozen" | sed -E 's/.*last frame sent at t=([0-9]+) ms.*/\1/')
+  at=$(echo "$frozen" | sed -E 's/^robot-sim: t=([0-9]+) ms.*/\1/')
+  # What the wheels did after the last frame: the first 'stopped' line after it, unless the
+  # robot already stood.
+  state=$(awk -v t="$last_frame" -F'[= ]' '/robot-sim: t=/ { ms = $3 + 0 }
+    /driving|stopped/ { if (ms <= t) last = $0; else if (!after) after = ms " " $0 }
+    END { print (last ~ /stopped/ ? "standing" : "driving"); print after }' "$W/freeze.log")
+  if [ "$(echo "$state" | head -1)" = standing ]; then
+    echo "freeze: frozen at $at ms (last frame $last_frame ms); the robot stood already"
+    check "freeze: it stands while frozen" bash -c "! awk -v a=$at -F'[= ]' '/driving/ && \$3 + 0 > a && \$3 + 0 < a + 1000' '$W/freeze.log' | grep -q ."
+  else
+    stop=$(echo "$state" | sed -n 2p | cut -d' ' -f1)
+    echo "freeze: frozen at $at ms, last frame $last_frame ms, the robot stopped at $stop ms ($((stop - last_frame)) ms after the last frame)"
+    # 100 ms from the last pose the controller read (ticks run on the stream's frames), plus
+    # up to 50 ms for the frame's way: JPEG over loopback, decoding, detection, robot-sim's loop.
+    check "freeze: the deadman stopped the robot 100 ms after the last frame, plus its way ($((stop - last_frame)) ms)" \
+      [ $((stop - last_frame)) -ge 100 -a $((stop - last_frame)) -le 150 ]
+  fi
+
+  # The robot process dies mid-collection: the job fails, exit 1, the samples so far stay.
+  start_sim die --object disk --die-after 12
+  "$PB" collect --object disk --out "$W/live.csv" --samples 400 \
+    --robot "$URL_die" --camera "$CAM_die" --calibration "$W/cal.json" > "$W/die.json" 2> "$W/die.err"
+  rc=$?
+  wait "$PID_die" 2> /dev/null
+  echo "die: $(grep -E 'robot link lost' "$W/die.err")"
+  check "die: collect exits 1 (got $rc)" [ "$rc" -eq 1 ]
+  check "die: it says 'robot link lost'" grep -q 'robot link lost' "$W/die.err"
+  quiet=$(grep -oE 'for [0-9]+ ms' "$W/die.err" | grep -oE '[0-9]+')
+  check "die: ... after 250-300 ms without an answer (${quiet} ms)" [ "${quiet:-0}" -ge 248 -a "${quiet:-999}" -lt 300 ]
+  rows=$(grep -cvE '^(#|px,)' "$W/live.csv")
+  check "die: the samples collected across processes stay ($rows rows)" [ "$rows" -ge 1 ]
+  "$PB" deliver --object disk --strategy "$W/live.csv" --goal 0.1,0 --json > "$W/reload.json" 2> "$W/reload.err"
+  check "die: ... and load as a strategy" grep -q '"outcome"' "$W/reload.json"
+  ;;
+*) echo "unknown case $CASE"; exit 2 ;;
+esac
+
+echo "robot link ($CASE): $passes passed, $fails failed"
+[ "$fails" -eq 0 ] || for f in "$W"/*.log; do echo "== $f"; tail -n 8 "$f"; done
+[ "$fails" -eq 0 ]
