@@ -3,6 +3,13 @@
 namespace pushbench::link {
 
 bool RobotCommandState::accept(const Command& c, int64_t now_ms) {
+  if (c.kind == Command::Kind::kHeartbeat && c.seq == 1) {
+    // A controller starting (anew): its count starts again at 1, and the robot stands.
+    last_seq_ = 1;
+    moving_ = false;
+    ++sessions_;
+    return true;
+  }
   if (c.seq <= last_seq_) return false;  // late or duplicated: must not undo a newer command
   last_seq_ = c.seq;
   switch (c.kind) {

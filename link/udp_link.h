@@ -36,7 +36,8 @@ class UdpRobotLink {
     long acked = 0;      // acknowledgements of them received (each seq once)
     long malformed = 0;  // datagrams that were no ACK
     double last_rtt_ms = 0.0, mean_rtt_ms = 0.0;  // round trips of the acknowledged (ms)
-    std::string last_error;                       // the last malformed datagram's fault
+    double last_rtt_us = 0.0;  // the last round trip on the steady clock (us), for benchmarks
+    std::string last_error;    // the last malformed datagram's fault
   };
   const Stats& stats() const { return stats_; }
   /// True once something was sent and nothing has been heard for kLinkLost_ms: since the last
@@ -48,6 +49,7 @@ class UdpRobotLink {
   UdpSocket socket_;
   uint32_t seq_ = 0;
   std::array<int64_t, 256> sent_at_{};  // send time of seq % 256 (ms)
+  std::array<int64_t, 256> sent_us_{};  // ... on the steady clock (us)
   std::array<uint32_t, 256> acked_{};   // the seq last acknowledged in each slot
   uint32_t newest_acked_ = 0;
   int64_t first_sent_ms_ = -1, heard_ms_ = -1;

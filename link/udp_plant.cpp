@@ -119,12 +119,14 @@ void UdpPlant::advance(int substeps) {
   if (!sent_in_period_) send_held(now_ms());  // at least one command a period: the deadman
   sent_in_period_ = false;
   if (frame_ready_) {
-    // On the camera's clock: the period ends with the next frame (not before half a period),
-    // or at its full length without one, so that a frozen camera's stale ticks fall on the
-    // period grid from the last frame and the deadman fires on time.
-    const double from = last_tick_s_ + 0.5 * period, until = last_tick_s_ + period;
-    read_acks(static_cast<int64_t>(std::ceil(until * 1000.0)), false,
-              static_cast<int64_t>(std::ceil(from * 1000.0)));
+    // On the camera's clock: the period ends with the next frame (not before half a period).
+    // Without one it ends a tenth late after a period a frame ended (a frame on time is not
+    // raced), then at full periods, so that a frozen camera's deadman fires about on time.
+    const double from = last_tick_s_ + 0.5 * period;
+    const double until = last_tick_s_ + (last_had_frame_ ? 1.1 : 1.0) * period;
+    const int64_t until_ms = static_cast<int64_t>(std::ceil(until * 1000.0));
+    read_acks(until_ms, false, static_cast<int64_t>(std::ceil(from * 1000.0)));
+    last_had_frame_ = now_ms() < until_ms;  // it ended before its time: a frame came
     last_tick_s_ = time();
     return;
   }

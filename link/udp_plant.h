@@ -64,6 +64,7 @@ class UdpPlant final : public Plant {
   std::function<void(const Ack&, int64_t)> on_ack_;
   std::function<bool()> frame_ready_;
   double last_tick_s_ = 0.0;  // when the last period ended (wall s)
+  bool last_had_frame_ = false;
   double bump_reach_ = 0.03;  // m: tracking error and the bumper's travel
 };
 

@@ -7,7 +7,7 @@
 # Usage: robot_link_test.sh PUSHBENCH ASSETS CASE
 #   CASE: disk | lshape (a delivery, goal 20 cm away) | drop (10 % of datagrams lost each way) |
 #         delay (50 ms added each way) | faults (bad flags, no robot, garbage, the robot dying,
-#         the camera freezing, collection across processes)
+#         the camera freezing, collection across processes) | check (robot-check)
 set -u
 PB=$1
 export PUSHBENCH_ASSETS=$2
@@ -160,6 +160,44 @@ faults)
   check "die: the samples collected across processes stay ($rows rows)" [ "$rows" -ge 1 ]
   "$PB" deliver --object disk --strategy "$W/live.csv" --goal 0.1,0 --json > "$W/reload.json" 2> "$W/reload.err"
   check "die: ... and load as a strategy" grep -q '"outcome"' "$W/reload.json"
+  ;;
+check)
+  # robot-check on a clean link, and on one losing 10 % each way (19 % of round trips).
+  for drop in 0 0.1; do
+    n=c${drop/./}  # a name bash can use in a variable
+    start_sim "$n" --object disk --drop "$drop" --seed 3
+    eval "url=\$URL_$n cam=\$CAM_$n"
+    "$PB" robot-check --object disk --robot "$url" --camera "$cam" --calibration "$W/cal.json" \
+      --json > "$W/check$drop.json" 2> "$W/check$drop.err"
+    rc=$?
+    stop_sim "$n"
+    echo "robot-check, drop $drop: exit $rc; $(tr -d ' \n' < "$W/check$drop.json" | grep -oE '"link":\{[^}]*\}|"loop":\{[^}]*\}' | tr '\n' ' ')"
+    check "robot-check (drop $drop) exits 0 (got $rc)" [ "$rc" -eq 0 ]
+    ratios=$(grep -oE '"ratio": [0-9.e+-]+' "$W/check$drop.json" | grep -oE '[0-9.e+-]+$' | tr '\n' ' ')
+    check "robot-check (drop $drop): four moving segments, tracked within 5 % of the command ($ratios)" \
+      awk -v r="$ratios" 'BEGIN { n = split(r, a, " "); if (n != 4) exit 1;
+        for (i = 1; i <= n; i++) if (a[i] < 0.95 || a[i] > 1.05) exit 1 }'
+    loss=$(grep -oE '"loss": [0-9.e+-]+' "$W/check$drop.json" | grep -oE '[0-9.e+-]+$')
+    if [ "$drop" = 0 ]; then
+      check "robot-check: no loss on a clean link ($loss)" awk -v l="$loss" 'BEGIN { exit !(l == 0) }'
+    else
+      check "robot-check: 10 % each way is 19 % of round trips, measured within 9-30 % ($loss)" \
+        awk -v l="$loss" 'BEGIN { exit !(l >= 0.09 && l <= 0.30) }'
+    fi
+  done
+  # A controller started again on the same robot (its count restarts at 1): HB 1 opens a session.
+  start_sim again --object disk
+  for run in 1 2; do
+    "$PB" robot-check --object disk --robot "$URL_again" --camera "$CAM_again" \
+      --calibration "$W/cal.json" --json > "$W/again$run.json" 2> "$W/again$run.err"
+    rc=$?
+    check "robot-check run $run on one robot exits 0 (got $rc)" [ "$rc" -eq 0 ]
+    check "... its link lost nothing" grep -q '"loss": 0.0' "$W/again$run.json"
+  done
+  stop_sim again
+  "$PB" robot-check --object disk > "$W/bad.out" 2> "$W/bad.err"
+  check "robot-check without --robot exits 2" [ $? -eq 2 ]
+  check "... naming --robot" grep -q -- '--robot' "$W/bad.err"
   ;;
 *) echo "unknown case $CASE"; exit 2 ;;
 esac

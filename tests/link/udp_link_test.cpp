@@ -46,6 +46,19 @@ TEST(RobotCommandState, LateAndDuplicatedCommandsDoNotUndoNewerOnes) {
   EXPECT_EQ(r.deadline_ms(), -1);
 }
 
+TEST(RobotCommandState, HeartbeatOneOpensASessionForAControllerStartedAgain) {
+  RobotCommandState r;
+  ASSERT_TRUE(r.accept(vel(500, 0.05, 0.0), 0));  // the first controller, far into its count
+  ASSERT_TRUE(r.accept({Command::Kind::kHeartbeat, 1, 0, 0}, 10));  // a new one opens
+  EXPECT_TRUE(r.drive(20).stopped);                                 // opening stops the robot
+  EXPECT_EQ(r.last_seq(), 1u);
+  EXPECT_EQ(r.sessions(), 1);
+  EXPECT_TRUE(r.accept(vel(2, 0.03, 0.0), 30));  // the new count is taken
+  EXPECT_DOUBLE_EQ(r.drive(40).v, 0.03);
+  EXPECT_FALSE(r.accept(vel(1, 0.05, 0.0), 50));  // only HB 1 opens: a VEL 1 is old
+  EXPECT_DOUBLE_EQ(r.drive(60).v, 0.03);
+}
+
 TEST(UdpAddress, UrlsAreCheckedAndBadOnesNamed) {
   const UdpAddress a = parse_udp_url("udp://192.168.1.20:9000");
   EXPECT_EQ(a.host, "192.168.1.20");
