@@ -43,7 +43,8 @@ double slope(const std::vector<double>& t, const std::vector<double>& y) {
   const double n = static_cast<double>(t.size());
   if (n < 3) return 0.0;
   double st = 0, sy = 0, stt = 0, sty = 0;
-  for (size_t i = 0; i < t.size(); ++i) st += t[i], sy += y[i], stt += t[i] * t[i], sty += t[i] * y[i];
+  for (size_t i = 0; i < t.size(); ++i)
+    st += t[i], sy += y[i], stt += t[i] * t[i], sty += t[i] * y[i];
   const double d = n * stt - st * st;
   return d > 0 ? (n * sty - st * sy) / d : 0.0;
 }
@@ -56,14 +57,14 @@ int run_robot_check(const RobotCheckOptions& o) {
   std::unique_ptr<Rig> rig = make_hardware_rig(o.hardware, setup.scene, setup.object);
   auto* plant = dynamic_cast<link::UdpPlant*>(&rig->plant());
   std::vector<double> rtts;  // ms
-  plant->set_ack_observer(
-      [&](const link::Ack&, int64_t) { rtts.push_back(plant->link().stats().last_rtt_us / 1000.0); });
+  plant->set_ack_observer([&](const link::Ack&, int64_t) {
+    rtts.push_back(plant->link().stats().last_rtt_us / 1000.0);
+  });
   const double v = robot.max_speed, w = robot.max_turn_rate * 2.0 / 3.0;
-  const Segment pattern[] = {{"stand", 0, 0, 1.0},       {"forward", v, 0, 2.0},
-                             {"stand", 0, 0, 0.7},       {"back", -v, 0, 2.0},
-                             {"stand", 0, 0, 0.7},       {"turn left", 0, w, 1.5},
-                             {"stand", 0, 0, 0.7},       {"turn right", 0, -w, 1.5},
-                             {"stand", 0, 0, 0.7}};
+  const Segment pattern[] = {
+      {"stand", 0, 0, 1.0}, {"forward", v, 0, 2.0},     {"stand", 0, 0, 0.7},
+      {"back", -v, 0, 2.0}, {"stand", 0, 0, 0.7},       {"turn left", 0, w, 1.5},
+      {"stand", 0, 0, 0.7}, {"turn right", 0, -w, 1.5}, {"stand", 0, 0, 0.7}};
   const long sent0 = plant->link().stats().sent, acked0 = plant->link().stats().acked;
   std::vector<double> ticks;  // plant s at each tick
   nlohmann::json segments = nlohmann::json::array();
@@ -102,8 +103,8 @@ int run_robot_check(const RobotCheckOptions& o) {
                         {"unit", linear ? "m/s" : "rad/s"},
                         {"ratio", ratio},
                         {"ok", ok}});
-    std::fprintf(stderr, "robot-check: %-10s commanded %+.3f %s, tracked %+.3f (%.2fx)%s\n",
-                 s.name, commanded, linear ? "m/s" : "rad/s", measured, ratio,
+    std::fprintf(stderr, "robot-check: %-10s commanded %+.3f %s, tracked %+.3f (%.2fx)%s\n", s.name,
+                 commanded, linear ? "m/s" : "rad/s", measured, ratio,
                  ok ? "" : "  <- off by more than 20 %");
   }
   rig->command(0.0, 0.0);
@@ -113,26 +114,33 @@ int run_robot_check(const RobotCheckOptions& o) {
   double mean = 0, var = 0;
   for (double p : periods) mean += p / periods.size();
   for (double p : periods) var += (p - mean) * (p - mean) / periods.size();
-  const long sent = plant->link().stats().sent - sent0, acked = plant->link().stats().acked - acked0;
+  const long sent = plant->link().stats().sent - sent0,
+             acked = plant->link().stats().acked - acked0;
   const double loss = sent > 0 ? 1.0 - static_cast<double>(acked) / sent : 0.0;
-  const nlohmann::json out = {
-      {"robot", o.hardware.robot},
-      {"camera", o.hardware.camera},
-      {"link", {{"sent", sent}, {"acked", acked}, {"loss", loss},
-                {"rtt_p50_ms", percentile(rtts, 0.5)}, {"rtt_p99_ms", percentile(rtts, 0.99)},
-                {"rtt_max_ms", percentile(rtts, 1.0)}}},
-      {"loop", {{"ticks", ticks.size()}, {"period_mean_ms", mean},
-                {"period_p50_ms", percentile(periods, 0.5)},
-                {"period_p99_ms", percentile(periods, 0.99)},
-                {"jitter_sd_ms", std::sqrt(var)}}},
-      {"segments", segments},
-      {"ok", speeds_ok}};
+  const nlohmann::json out = {{"robot", o.hardware.robot},
+                              {"camera", o.hardware.camera},
+                              {"link",
+                               {{"sent", sent},
+                                {"acked", acked},
+                                {"loss", loss},
+                                {"rtt_p50_ms", percentile(rtts, 0.5)},
+                                {"rtt_p99_ms", percentile(rtts, 0.99)},
+                                {"rtt_max_ms", percentile(rtts, 1.0)}}},
+                              {"loop",
+                               {{"ticks", ticks.size()},
+                                {"period_mean_ms", mean},
+                                {"period_p50_ms", percentile(periods, 0.5)},
+                                {"period_p99_ms", percentile(periods, 0.99)},
+                                {"jitter_sd_ms", std::sqrt(var)}}},
+                              {"segments", segments},
+                              {"ok", speeds_ok}};
   if (o.json) {
     std::cout << out.dump(2) << "\n";
   } else {
-    std::printf("link: %ld commands, %ld acknowledged (%.1f %% lost), round trip p50 %.2f ms, "
-                "p99 %.2f ms\n",
-                sent, acked, loss * 100, percentile(rtts, 0.5), percentile(rtts, 0.99));
+    std::printf(
+        "link: %ld commands, %ld acknowledged (%.1f %% lost), round trip p50 %.2f ms, "
+        "p99 %.2f ms\n",
+        sent, acked, loss * 100, percentile(rtts, 0.5), percentile(rtts, 0.99));
     std::printf("loop: %zu ticks, period %.1f ms (p50 %.1f, p99 %.1f), jitter sd %.1f ms\n",
                 ticks.size(), mean, percentile(periods, 0.5), percentile(periods, 0.99),
                 std::sqrt(var));

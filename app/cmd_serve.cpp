@@ -11,6 +11,7 @@
 #include <thread>
 
 #include "app/cli.h"
+#include "app/hardware.h"
 #include "app/jobs.h"
 #include "app/render_flags.h"
 #include "app/serve_app.h"
@@ -30,6 +31,7 @@ struct ServeOptions {
   std::string strategy;
   std::string strategies = "out/strategies";
   std::string tracker = "truth";
+  HardwareFlags hardware;
   std::string bind = "127.0.0.1";
   int port = 8080;
   std::string token;
@@ -78,6 +80,13 @@ int run_serve(const ServeOptions& o) {
   if (o.max_viewers < 1 || o.max_viewers > 256)
     throw InputError("--max-viewers: must be in [1, 256]");
   check_tracker(o.tracker);
+  check_hardware(o.hardware, o.tracker);
+  if (o.hardware.real() && o.speed != 1.0)
+    throw InputError("--speed: a robot over its link runs in real time (leave --speed out)");
+  if (o.hardware.real() && o.collect_first > 0)
+    throw InputError(
+        "--collect-first: collects on the simulated table; with --robot, collect "
+        "from the page or with pushbench collect --robot");
   std::string token = o.no_token ? "" : o.token.empty() ? random_token() : o.token;
   if (!o.no_token && !o.token.empty()) {
     if (o.token.size() < 8 || o.token.size() > 256 ||
@@ -118,13 +127,19 @@ int run_serve(const ServeOptions& o) {
   so.start = o.start;
   so.strategy = o.strategy;
   so.strategy_dir = o.strategies;
-  so.tracker = o.tracker;
+  so.tracker = o.hardware.real() ? "camera, robot link" : o.tracker;
   so.seed = o.seed;
   so.speed = o.speed;
   so.sync = !o.no_sync;
   const std::string tracker = o.tracker;
-  so.make_rig = [tracker](const SceneDef& scene, const ObjectDef& object, const StartPose& start,
-                          uint64_t seed) { return make_rig(tracker, scene, object, start, seed); };
+  const HardwareFlags hardware = o.hardware;
+  so.make_rig = [tracker, hardware](const SceneDef& scene, const ObjectDef& object,
+                                    const StartPose& start, uint64_t seed) {
+    // A robot: each reset or change of scene or object opens a new session on it (the old
+    // plant's last words are then not obeyed), and the start is where the robot stands.
+    if (hardware.real()) return make_hardware_rig(hardware, scene, object);
+    return make_rig(tracker, scene, object, start, seed);
+  };
   cfg.view.width = o.width;
   cfg.view.height = o.height;
   cfg.view.fps = o.fps;  // 0: the camera rate (the control rate), from the scene
@@ -143,8 +158,9 @@ int run_serve(const ServeOptions& o) {
   const SessionState st = app.session().state();
   std::printf(
       "pushbench serve: '%s' on scene '%s', %s tracker, %gx real time, strategy %s (%d samples)\n",
-      st.object.c_str(), st.scene.c_str(), o.tracker.c_str(), o.speed, st.strategy_path.c_str(),
-      st.samples);
+      st.object.c_str(), st.scene.c_str(),
+      o.hardware.real() ? ("robot " + o.hardware.robot + ", camera").c_str() : o.tracker.c_str(),
+      o.speed, st.strategy_path.c_str(), st.samples);
   std::printf("open %s\n", app.url().c_str());
   std::printf("stop with Ctrl-C (the robot stops first, the strategy file is finished)\n");
   std::fflush(stdout);
@@ -177,6 +193,7 @@ void register_serve(CLI::App& app, Action& action) {
   c->add_option("--tracker", o->tracker,
                 "truth | camera (AprilTag on simulated ceiling-camera frames)")
       ->capture_default_str();
+  add_hardware_options(c, o->hardware);
   c->add_option("--bind", o->bind, "Address to listen on (0.0.0.0: every interface; needs a token)")
       ->capture_default_str();
   c->add_option("--port", o->port, "TCP port (0 = any free port)")->capture_default_str();

@@ -21,7 +21,9 @@ RobotSim::RobotSim(const SceneDef& scene, const ObjectDef& object, const StartPo
 void RobotSim::wait(int timeout_ms) {
   // Kept for the next advance_to, which stamps it with its own time: the datagram came at some
   // moment up to then.
-  if (auto d = socket_.receive(timeout_ms)) inbox_.push_back(std::move(*d)), ++received_;
+  link::UdpPeer from;
+  if (auto d = socket_.receive(timeout_ms, &from))
+    inbox_.emplace_back(std::move(*d), from), ++received_;
 }
 
 void RobotSim::queue(Pending p) {
@@ -33,9 +35,9 @@ void RobotSim::queue(Pending p) {
 
 bool RobotSim::lose() { return options_.drop > 0.0 && losses_.uniform(0.0, 1.0) < options_.drop; }
 
-void RobotSim::take(const std::string& d, int64_t now_ms) {
+void RobotSim::take(const std::string& d, const link::UdpPeer& from, int64_t now_ms) {
   if (lose()) return;
-  queue({now_ms + options_.delay_ms, d, false});
+  queue({now_ms + options_.delay_ms, d, false, from});
 }
 
 void RobotSim::note_drive(int64_t ms) {
@@ -77,21 +79,35 @@ void RobotSim::step_to(int64_t ms) {
 }
 
 void RobotSim::advance_to(int64_t now_ms) {
-  for (const std::string& d : inbox_) take(d, now_ms);
+  for (const auto& [d, from] : inbox_) take(d, from, now_ms);
   inbox_.clear();
-  while (auto d = socket_.receive(0)) take(*d, now_ms), ++received_;
+  link::UdpPeer from;
+  while (auto d = socket_.receive(0, &from)) take(*d, from, now_ms), ++received_;
   // Commands in the order they take effect; the physics runs up to each.
   while (!pending_.empty() && pending_.front().at_ms <= now_ms) {
     const Pending p = pending_.front();
     pending_.pop_front();
     step_to(p.at_ms);
     if (p.outgoing) {
-      socket_.send(p.datagram);
+      socket_.send_to(p.datagram, p.peer);
       continue;
     }
     link::Ack a;
     try {
       const link::Command c = link::parse_command(p.datagram);
+      // One controller at a time: the one that last opened a session (HB 1). Another's
+      // datagrams (an old controller's last STOPs) are not obeyed, nor answered.
+      const bool opens = c.kind == link::Command::Kind::kHeartbeat && c.seq == 1;
+      if (session_ && !(*session_ == p.peer) && !opens) {
+        log_("t=" + std::to_string(p.at_ms) + " ms: ignored seq " + std::to_string(c.seq) +
+             " from " + p.peer.text() + " (not the session's controller " + session_->text() + ")");
+        continue;
+      }
+      if (opens || !session_) {
+        if (!session_ || !(*session_ == p.peer))
+          log_("t=" + std::to_string(p.at_ms) + " ms: session opened by " + p.peer.text());
+        session_ = p.peer;
+      }
       const bool acted = state_.accept(c, p.at_ms);
       if (!acted)
         log_("t=" + std::to_string(p.at_ms) + " ms: ignored seq " + std::to_string(c.seq) +
@@ -108,9 +124,9 @@ void RobotSim::advance_to(int64_t now_ms) {
     a.stopped = state_.drive(p.at_ms).stopped;
     if (lose()) continue;
     if (options_.delay_ms > 0)
-      queue({p.at_ms + options_.delay_ms, link::format(a), true});
+      queue({p.at_ms + options_.delay_ms, link::format(a), true, p.peer});
     else
-      socket_.send(link::format(a));
+      socket_.send_to(link::format(a), p.peer);
   }
   step_to(now_ms);
   now_ms_ = now_ms;

@@ -9,6 +9,7 @@
 #include <deque>
 #include <functional>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -47,10 +48,11 @@ class RobotSim {
   struct Pending {
     int64_t at_ms;  // when it takes effect (arrival plus the delay)
     std::string datagram;
-    bool outgoing;  // an ack waiting for its delay
+    bool outgoing;       // an ack waiting for its delay
+    link::UdpPeer peer;  // who sent it, or whom it goes to
   };
   bool lose();  // true for a datagram the --drop fraction loses (draws only when dropping)
-  void take(const std::string& datagram, int64_t now_ms);
+  void take(const std::string& datagram, const link::UdpPeer& from, int64_t now_ms);
   void queue(Pending p);
   void step_to(int64_t ms);
   void note_drive(int64_t ms);
@@ -61,8 +63,9 @@ class RobotSim {
   std::function<void(const std::string&)> log_;
   Rng losses_;
   link::RobotCommandState state_;
-  std::deque<Pending> pending_;     // by at_ms
-  std::vector<std::string> inbox_;  // received by wait(), not yet stamped
+  std::deque<Pending> pending_;                               // by at_ms
+  std::vector<std::pair<std::string, link::UdpPeer>> inbox_;  // received by wait(), unstamped
+  std::optional<link::UdpPeer> session_;  // the controller obeyed: the last to open with HB 1
   int64_t now_ms_ = 0;
   double left_ = 0.0, right_ = 0.0;  // m
   double half_base_;                 // m: each wheel's distance from the centre

@@ -106,7 +106,24 @@ void UdpSocket::send(const std::string& d) {
     fail("udp: cannot send");
 }
 
-std::optional<std::string> UdpSocket::receive(int timeout_ms) {
+std::string UdpPeer::text() const {
+  return std::to_string(address >> 24) + "." + std::to_string((address >> 16) & 255) + "." +
+         std::to_string((address >> 8) & 255) + "." + std::to_string(address & 255) + ":" +
+         std::to_string(port);
+}
+
+void UdpSocket::send_to(const std::string& d, const UdpPeer& to) {
+  sockaddr_in at{};
+  at.sin_family = AF_INET;
+  at.sin_addr.s_addr = htonl(to.address);
+  at.sin_port = htons(to.port);
+  const ssize_t n = ::sendto(impl_->fd, d.data(), d.size(), MSG_NOSIGNAL,
+                             reinterpret_cast<const sockaddr*>(&at), sizeof at);
+  if (n < 0 && errno != ECONNREFUSED && errno != EAGAIN && errno != EWOULDBLOCK)
+    fail("udp: cannot send");
+}
+
+std::optional<std::string> UdpSocket::receive(int timeout_ms, UdpPeer* sender) {
   while (true) {
     pollfd p{impl_->fd, POLLIN, 0};
     const int ready = ::poll(&p, 1, timeout_ms);
@@ -129,6 +146,7 @@ std::optional<std::string> UdpSocket::receive(int timeout_ms) {
       fail("udp: cannot receive");
     }
     if (!impl_->connected) impl_->peer = from, impl_->have_peer = true;
+    if (sender) *sender = {ntohl(from.sin_addr.s_addr), ntohs(from.sin_port)};
     return std::string(buf, static_cast<size_t>(got));
   }
 }

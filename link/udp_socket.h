@@ -23,6 +23,14 @@ struct UdpAddress {
 };
 UdpAddress parse_udp_url(const std::string& url);  // throws LinkError naming the url
 
+/// Who sent a datagram (IPv4 address and port, host order), for the robot's sessions.
+struct UdpPeer {
+  uint32_t address = 0;
+  uint16_t port = 0;
+  bool operator==(const UdpPeer& o) const { return address == o.address && port == o.port; }
+  std::string text() const;  // "a.b.c.d:port"
+};
+
 class UdpSocket {
  public:
   /// Bound to `port` on all interfaces (0: any free port; see port()).
@@ -37,8 +45,11 @@ class UdpSocket {
   /// Sends to the connected address, or (bound) to whoever sent the last datagram received.
   /// A datagram the network refuses (nobody listening yet) is not an error: UDP may lose any.
   void send(const std::string& datagram);
+  /// Sends to `to` (a bound socket answering one peer among several).
+  void send_to(const std::string& datagram, const UdpPeer& to);
   /// The next datagram, waiting up to `timeout_ms` (0: only what is there); nullopt if none.
-  std::optional<std::string> receive(int timeout_ms);
+  /// `from`, when given, gets its sender.
+  std::optional<std::string> receive(int timeout_ms, UdpPeer* from = nullptr);
 
  private:
   struct Impl;

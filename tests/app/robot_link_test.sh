@@ -7,7 +7,8 @@
 # Usage: robot_link_test.sh PUSHBENCH ASSETS CASE
 #   CASE: disk | lshape (a delivery, goal 20 cm away) | drop (10 % of datagrams lost each way) |
 #         delay (50 ms added each way) | faults (bad flags, no robot, garbage, the robot dying,
-#         the camera freezing, collection across processes) | check (robot-check)
+#         the camera freezing, collection across processes) | check (robot-check) |
+#         serve (the page's goal with --robot)
 set -u
 PB=$1
 export PUSHBENCH_ASSETS=$2
@@ -160,6 +161,37 @@ faults)
   check "die: the samples collected across processes stay ($rows rows)" [ "$rows" -ge 1 ]
   "$PB" deliver --object disk --strategy "$W/live.csv" --goal 0.1,0 --json > "$W/reload.json" 2> "$W/reload.err"
   check "die: ... and load as a strategy" grep -q '"outcome"' "$W/reload.json"
+  ;;
+serve)
+  # The operator's way: serve with --robot, a goal posted as the page posts it.
+  st=$(strategy disk)
+  start_sim srv --object disk
+  "$PB" serve --object disk --strategy "$st" --port 0 --no-token --robot "$URL_srv" \
+    --camera "$CAM_srv" --calibration "$W/cal.json" > "$W/serve.out" 2> "$W/serve.err" &
+  spid=$!
+  pids+=($spid)
+  wait_for "$W/serve.out" '^open http' || { cat "$W/serve.err"; exit 1; }
+  url=$(sed -n 's/^open \(http:[^?]*\).*/\1/p' "$W/serve.out")
+  check "serve names the robot" grep -q "robot $URL_srv" "$W/serve.out"
+  r=$(curl -s -X POST -H 'Content-Type: application/json' -d '{"x": 0.2, "y": 0}' "${url}api/goal")
+  check "the goal is taken ($r)" grep -q '"ok":true' <<< "$r"
+  for _ in $(seq 3000); do
+    curl -s "${url}api/state" > "$W/state.json"
+    grep -q '"kind":"deliver"' "$W/state.json" && break
+    sleep 0.1
+  done
+  result=$(grep -oE '\{[^{}]*"kind":"deliver"[^{}]*\}' "$W/state.json")
+  echo "serve: $result"
+  check "serve: the delivery succeeded" grep -q '"outcome":"success"' <<< "$result"
+  kill -TERM $spid
+  wait_gone $spid
+  wait $spid
+  rc=$?
+  check "serve: SIGTERM ends it, exit 0 (got $rc)" [ "$rc" -eq 0 ]
+  stop_sim srv
+  err=$(true_error srv 0.2 0)
+  check "serve: the object truly lies within 30 mm of the goal (${err} mm)" [ "${err:-9999}" -le 30 ]
+  check "serve: the robot was told to stop at the end" bash -c "tail -3 '$W/srv.log' | grep -q 'stopped'"
   ;;
 check)
   # robot-check on a clean link, and on one losing 10 % each way (19 % of round trips).

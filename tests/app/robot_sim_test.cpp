@@ -78,15 +78,30 @@ TEST(RobotSim, StopIsObeyedAndALateDatagramIgnored) {
   s.at(50, 2);
   EXPECT_TRUE(s.sim.drive().stopped);
   EXPECT_NE(s.log.back().find("stopped (STOP)"), std::string::npos) << s.log.back();
-  // The first velocity again, as a late or duplicated datagram would bring it.
+  // Another controller's datagrams are not obeyed until it opens a session with HB 1.
   link::UdpSocket other = link::UdpSocket::connect({"127.0.0.1", s.sim.port()});
-  other.send("PB1 VEL 1 0.050000 0.500000\n");
-  s.at(60, 3);
+  other.send("PB1 VEL 5 0.050000 0.500000\n");
+  s.at(55, 3);
   EXPECT_TRUE(s.sim.drive().stopped);
-  EXPECT_NE(s.log.back().find("ignored seq 1 (not above 2)"), std::string::npos) << s.log.back();
+  EXPECT_NE(s.log.back().find("ignored seq 5 from 127.0.0.1:"), std::string::npos) << s.log.back();
+  other.send("PB1 HB 1\n");
+  s.at(58, 4);
+  EXPECT_NE(s.log.back().find("session opened by 127.0.0.1:" + std::to_string(other.port())),
+            std::string::npos)
+      << s.log.back();
+  // In the session, a first velocity again, as a late or duplicated datagram would bring it.
+  other.send("PB1 VEL 1 0.050000 0.500000\n");
+  s.at(60, 5);
+  EXPECT_TRUE(s.sim.drive().stopped);
+  EXPECT_NE(s.log.back().find("ignored seq 1 (not above 1)"), std::string::npos) << s.log.back();
+  // And the first controller, no longer the session's, is not obeyed.
+  s.link.velocity(0.05, 0.0, 62);
+  s.at(62, 6);
+  EXPECT_TRUE(s.sim.drive().stopped);
+  EXPECT_NE(s.log.back().find("not the session's controller"), std::string::npos) << s.log.back();
   // A datagram that is no command is refused with the reason, and changes nothing.
   other.send("PB1 VEL 3 9 0\n");
-  s.at(70, 4);
+  s.at(70, 7);
   EXPECT_NE(s.log.back().find("refused a datagram: VEL v (m/s): '9' is beyond +-1"),
             std::string::npos)
       << s.log.back();
@@ -104,7 +119,7 @@ TEST(RobotSim, DelayedDatagramsTakeEffectLate) {
   s.sim.advance_to(60);
   EXPECT_FALSE(s.sim.drive().stopped);
   ASSERT_FALSE(s.log.empty());
-  EXPECT_EQ(s.log.front().rfind("t=50 ms: driving", 0), 0u) << s.log.front();
+  EXPECT_EQ(s.log.back().rfind("t=50 ms: driving", 0), 0u) << s.log.back();
   s.sim.advance_to(99);
   EXPECT_FALSE(s.link.poll(0, 99).has_value());  // the answer is delayed too
   s.sim.advance_to(100);
