@@ -8,7 +8,7 @@ target_link_libraries(pushbench_server PUBLIC pushbench_router pushbench::sessio
   PRIVATE Boost::headers nlohmann_json::nlohmann_json spdlog::spdlog)
 
 # The simulated robot behind the UDP robot link (pushbench robot-sim).
-add_library(pushbench_robot_sim STATIC robot_sim.cpp)
+add_library(pushbench_robot_sim STATIC robot_sim.cpp create2_sim.cpp)
 target_include_directories(pushbench_robot_sim PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(pushbench_robot_sim PUBLIC pushbench::sim pushbench::link pushbench::camera)
 

@@ -13,6 +13,7 @@
 #include "app/cli.h"
 #include "app/hardware.h"
 #include "engine/control/scenario.h"
+#include "link/create2_plant.h"
 #include "link/udp_plant.h"
 
 namespace pushbench::app {
@@ -51,21 +52,28 @@ double slope(const std::vector<double>& t, const std::vector<double>& y) {
 
 int run_robot_check(const RobotCheckOptions& o) {
   check_hardware(o.hardware, "truth");
-  if (!o.hardware.real()) throw InputError("--robot: required (udp://HOST:PORT)");
+  if (!o.hardware.real())
+    throw InputError("--robot: required (udp://HOST:PORT or serial:/dev/ttyX)");
   const Setup setup = load_setup(o.scene, o.object);
   const RobotDef& robot = setup.scene.robot;
   std::unique_ptr<Rig> rig = make_hardware_rig(o.hardware, setup.scene, setup.object);
-  auto* plant = dynamic_cast<link::UdpPlant*>(&rig->plant());
+  // Round trips and loss where the link has them (UDP); a Create 2's stream has neither.
+  auto* udp = dynamic_cast<link::UdpPlant*>(&rig->plant());
+  auto* create2 = dynamic_cast<link::Create2Plant*>(&rig->plant());
   std::vector<double> rtts;  // ms
-  plant->set_ack_observer([&](const link::Ack&, int64_t) {
-    rtts.push_back(plant->link().stats().last_rtt_us / 1000.0);
-  });
+  if (udp)
+    udp->set_ack_observer([&](const link::Ack&, int64_t) {
+      rtts.push_back(udp->link().stats().last_rtt_us / 1000.0);
+    });
+  const long frames0 = create2 ? create2->frames() : 0;
   const double v = robot.max_speed, w = robot.max_turn_rate * 2.0 / 3.0;
   const Segment pattern[] = {
       {"stand", 0, 0, 1.0}, {"forward", v, 0, 2.0},     {"stand", 0, 0, 0.7},
       {"back", -v, 0, 2.0}, {"stand", 0, 0, 0.7},       {"turn left", 0, w, 1.5},
       {"stand", 0, 0, 0.7}, {"turn right", 0, -w, 1.5}, {"stand", 0, 0, 0.7}};
-  const long sent0 = plant->link().stats().sent, acked0 = plant->link().stats().acked;
+  const long sent0 = udp ? udp->link().stats().sent : 0;
+  const long acked0 = udp ? udp->link().stats().acked : 0;
+  const double t_start = rig->time();
   std::vector<double> ticks;  // plant s at each tick
   nlohmann::json segments = nlohmann::json::array();
   bool speeds_ok = true;
@@ -114,18 +122,23 @@ int run_robot_check(const RobotCheckOptions& o) {
   double mean = 0, var = 0;
   for (double p : periods) mean += p / periods.size();
   for (double p : periods) var += (p - mean) * (p - mean) / periods.size();
-  const long sent = plant->link().stats().sent - sent0,
-             acked = plant->link().stats().acked - acked0;
+  const long sent = udp ? udp->link().stats().sent - sent0 : 0;
+  const long acked = udp ? udp->link().stats().acked - acked0 : 0;
   const double loss = sent > 0 ? 1.0 - static_cast<double>(acked) / sent : 0.0;
+  const double span = rig->time() - t_start;
+  const double stream_hz = create2 && span > 0 ? (create2->frames() - frames0) / span : 0.0;
+  const nlohmann::json link =
+      udp ? nlohmann::json{{"sent", sent},
+                           {"acked", acked},
+                           {"loss", loss},
+                           {"rtt_p50_ms", percentile(rtts, 0.5)},
+                           {"rtt_p99_ms", percentile(rtts, 0.99)},
+                           {"rtt_max_ms", percentile(rtts, 1.0)}}
+          : nlohmann::json{{"stream_frames_per_s", stream_hz},
+                           {"bad_frames", create2 ? create2->bad_frames() : 0}};
   const nlohmann::json out = {{"robot", o.hardware.robot},
                               {"camera", o.hardware.camera},
-                              {"link",
-                               {{"sent", sent},
-                                {"acked", acked},
-                                {"loss", loss},
-                                {"rtt_p50_ms", percentile(rtts, 0.5)},
-                                {"rtt_p99_ms", percentile(rtts, 0.99)},
-                                {"rtt_max_ms", percentile(rtts, 1.0)}}},
+                              {"link", link},
                               {"loop",
                                {{"ticks", ticks.size()},
                                 {"period_mean_ms", mean},
@@ -137,10 +150,14 @@ int run_robot_check(const RobotCheckOptions& o) {
   if (o.json) {
     std::cout << out.dump(2) << "\n";
   } else {
-    std::printf(
-        "link: %ld commands, %ld acknowledged (%.1f %% lost), round trip p50 %.2f ms, "
-        "p99 %.2f ms\n",
-        sent, acked, loss * 100, percentile(rtts, 0.5), percentile(rtts, 0.99));
+    if (udp)
+      std::printf(
+          "link: %ld commands, %ld acknowledged (%.1f %% lost), round trip p50 %.2f ms, "
+          "p99 %.2f ms\n",
+          sent, acked, loss * 100, percentile(rtts, 0.5), percentile(rtts, 0.99));
+    else
+      std::printf("link: Create 2 sensor stream at %.1f frames/s (66.7 expected), %ld bad\n",
+                  stream_hz, create2 ? create2->bad_frames() : 0);
     std::printf("loop: %zu ticks, period %.1f ms (p50 %.1f, p99 %.1f), jitter sd %.1f ms\n",
                 ticks.size(), mean, percentile(periods, 0.5), percentile(periods, 0.99),
                 std::sqrt(var));

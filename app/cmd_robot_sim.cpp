@@ -9,6 +9,7 @@
 #include <memory>
 
 #include "app/cli.h"
+#include "app/create2_sim.h"
 #include "app/robot_sim.h"
 #include "engine/control/scenario.h"
 #include "render/camera_renderer.h"
@@ -27,6 +28,7 @@ struct RobotSimCliOptions {
   double die_after = 0.0;      // s; 0 = never
   int camera_port = 8081;      // MJPEG over HTTP; -1 = no camera
   std::vector<double> freeze;  // AT,FOR (s): the camera sends nothing in [AT, AT+FOR)
+  bool serial = false;         // a Create 2 on a pty instead of udp://
   uint64_t seed = 1;
 };
 
@@ -45,27 +47,41 @@ int run_robot_sim(const RobotSimCliOptions& o) {
     throw InputError("--freeze-camera: give AT,FOR in seconds (AT >= 0, FOR > 0)");
   const Setup setup = load_setup(o.scene, o.object);
   const StartPose start = setup.scene.start_named(o.start);
+  if (o.serial && (o.drop > 0.0 || o.delay_ms > 0))
+    throw InputError("--drop and --delay-ms: the UDP link's; a serial line loses nothing");
   RobotSimOptions opt;
   opt.drop = o.drop, opt.delay_ms = o.delay_ms, opt.seed = o.seed;
-  std::unique_ptr<RobotSim> sim;
+  const auto log = [](const std::string& l) { std::fprintf(stderr, "robot-sim: %s\n", l.c_str()); };
+  // One of the two robots: the UDP one, or a Create 2 on a pseudo-terminal.
+  std::unique_ptr<RobotSim> udp;
+  std::unique_ptr<Create2Sim> create2;
   try {
-    sim = std::make_unique<RobotSim>(
-        setup.scene, setup.object, start, static_cast<uint16_t>(o.port), opt,
-        [](const std::string& l) { std::fprintf(stderr, "robot-sim: %s\n", l.c_str()); });
+    if (o.serial)
+      create2 = std::make_unique<Create2Sim>(setup.scene, setup.object, start, o.seed, log);
+    else
+      udp = std::make_unique<RobotSim>(setup.scene, setup.object, start,
+                                       static_cast<uint16_t>(o.port), opt, log);
   } catch (const link::LinkError& e) {
-    throw InputError(std::string("--port: ") + e.what());
+    throw InputError(std::string(o.serial ? "--serial: " : "--port: ") + e.what());
   }
+  const World& world = udp ? udp->world() : create2->world();
+  const auto wait = [&](int ms) { udp ? udp->wait(ms) : create2->wait(ms); };
+  const auto advance_to = [&](int64_t ms) { udp ? udp->advance_to(ms) : create2->advance_to(ms); };
   // The ceiling camera: whole frames at the scene's rate, as JPEG over HTTP.
   std::unique_ptr<render::MjpegServer> camera_server;
   std::unique_ptr<render::SimCamera> camera;
   if (o.camera_port >= 0) {
     camera_server = std::make_unique<render::MjpegServer>(static_cast<uint16_t>(o.camera_port));
-    camera = std::make_unique<render::SimCamera>(sim->world(), setup.scene.camera, setup.scene.goal,
+    camera = std::make_unique<render::SimCamera>(world, setup.scene.camera, setup.scene.goal,
                                                  o.seed ^ 0xca3e7aull);
     camera->set_render_regions(false);
   }
-  std::printf("robot-sim: udp://127.0.0.1:%u (scene %s, object %s)\n", sim->port(),
-              setup.scene.name.c_str(), setup.object.name.c_str());
+  if (udp)
+    std::printf("robot-sim: udp://127.0.0.1:%u (scene %s, object %s)\n", udp->port(),
+                setup.scene.name.c_str(), setup.object.name.c_str());
+  else
+    std::printf("robot-sim: serial:%s (a Create 2, Open Interface; scene %s, object %s)\n",
+                create2->device().c_str(), setup.scene.name.c_str(), setup.object.name.c_str());
   if (camera_server)
     std::printf("robot-sim: camera http://127.0.0.1:%u/stream.mjpg (%dx%d, %g fps)\n",
                 camera_server->port(), setup.scene.camera.width, setup.scene.camera.height,
@@ -85,9 +101,9 @@ int run_robot_sim(const RobotSimCliOptions& o) {
         .count();
   };
   while (!g_stop) {
-    sim->wait(2);  // a datagram, or 2 ms: the physics keeps up with the wall clock
+    wait(2);  // a datagram, or 2 ms: the physics keeps up with the wall clock
     const int64_t now = now_ms();
-    sim->advance_to(now);
+    advance_to(now);
     if (camera && now >= next_frame_ms) {
       next_frame_ms = std::max(next_frame_ms + frame_period_ms, static_cast<double>(now));
       const double t = now / 1000.0;
@@ -99,7 +115,7 @@ int run_robot_sim(const RobotSimCliOptions& o) {
                      static_cast<long long>(last_frame_ms));
         frozen = freeze;
       }
-      if (!freeze && camera->grab(sim->world().time(), frame)) {
+      if (!freeze && camera->grab(world.time(), frame)) {
         camera_server->publish(frame);
         last_frame_ms = now;
       }
@@ -111,7 +127,7 @@ int run_robot_sim(const RobotSimCliOptions& o) {
       std::_Exit(3);
     }
   }
-  const World& w = sim->world();
+  const World& w = world;
   const Pose2 R = w.robot_pose(), O = w.object_marker_pose();
   std::fprintf(stderr,
                "robot-sim: t=%lld ms: signal, stopping; true poses: robot %.4f,%.4f,%.4f object "
@@ -146,6 +162,9 @@ void register_robot_sim(CLI::App& app, Action& action) {
                 "AT,FOR: the camera sends no frame from AT s for FOR s (a frozen camera)")
       ->delimiter(',')
       ->expected(2);
+  c->add_flag("--serial", o->serial,
+              "Serve the robot as an iRobot Create 2 on a pseudo-terminal it creates and prints "
+              "(serial:/dev/pts/N) instead of over UDP");
   add_seed_option(c, o->seed, "The physics' noise and the losses");
   c->callback([o, &action] { action = [o] { return run_robot_sim(*o); }; });
 }

@@ -5,6 +5,7 @@
 #include "engine/core/error.h"
 #include "engine/tracking/apriltag_tracker.h"
 #include "engine/tracking/camera_model.h"
+#include "link/create2_plant.h"
 #include "link/udp_plant.h"
 #include "render/mjpeg.h"
 #include "render/video_source.h"
@@ -13,8 +14,9 @@ namespace pushbench::app {
 
 void add_hardware_options(CLI::App* c, HardwareFlags& f) {
   c->add_option("--robot", f.robot,
-                "A robot over its link, in real time: udp://HOST:PORT (docs/ROBOT_LINK.md; "
-                "pushbench robot-sim serves one). Needs --camera and --calibration");
+                "A robot over its link, in real time: udp://HOST:PORT or serial:/dev/ttyX (an "
+                "iRobot Create 2; docs/ROBOT_LINK.md; pushbench robot-sim serves either). Needs "
+                "--camera and --calibration");
   c->add_option("--camera", f.camera,
                 "With --robot: the ceiling camera, /dev/videoN, N, http://HOST:PORT/PATH "
                 "(MJPEG) or a video file");
@@ -28,8 +30,9 @@ void check_hardware(const HardwareFlags& f, const std::string& tracker) {
       throw InputError("--camera and --calibration go with --robot (a real or robot-sim robot)");
     return;
   }
-  if (f.robot.rfind("udp://", 0) != 0)
-    throw InputError("--robot: '" + f.robot + "' is not udp://HOST:PORT");
+  if (f.robot.rfind("udp://", 0) != 0 && f.robot.rfind("serial:", 0) != 0)
+    throw InputError("--robot: '" + f.robot + "' is neither udp://HOST:PORT nor serial:/dev/ttyX");
+  if (f.robot == "serial:") throw InputError("--robot serial: needs the port, serial:/dev/ttyX");
   if (f.camera.empty())
     throw InputError("--robot: needs --camera (the robot's pose comes from the ceiling camera)");
   if (f.calibration.empty())
@@ -56,7 +59,11 @@ std::unique_ptr<Rig> make_hardware_rig(const HardwareFlags& f, const SceneDef& s
       std::move(source), model,
       MarkerIds{scene.robot.marker_id, object.marker.id, scene.goal_marker_id}, o);
   AprilTagTracker* tr = tracker.get();
-  auto plant = std::make_unique<link::UdpPlant>(f.robot, scene, object);
+  std::unique_ptr<link::LinkPlant> plant;
+  if (f.robot.rfind("serial:", 0) == 0)
+    plant = std::make_unique<link::Create2Plant>(f.robot.substr(7), scene, object);
+  else
+    plant = std::make_unique<link::UdpPlant>(f.robot, scene, object);
   // A stream says when a frame came: each tick then reads one just come (the deadman counts
   // from it). A device or file is read at the period, as VideoSource paces it.
   if (stream) plant->set_frame_clock([stream] { return stream->frame_waiting(); });

@@ -54,6 +54,67 @@ WheelSpeeds wheel_speeds(double v, double omega) {
   return {static_cast<int>(std::lround(right)), static_cast<int>(std::lround(left))};
 }
 
+std::vector<uint8_t> sensor_frame(const Sensors& s) {
+  std::vector<uint8_t> f{kStreamHeader, static_cast<uint8_t>(kPayload)};
+  for (const auto& [id, bytes] : kPackets) {
+    f.push_back(id);
+    if (id == kBumpsAndWheelDrops) {
+      f.push_back(static_cast<uint8_t>(s.bump_right | s.bump_left << 1 | s.drop_right << 2 |
+                                       s.drop_left << 3));
+    } else if (id >= kCliffLeft && id <= kCliffRight) {
+      f.push_back(s.cliff[id - kCliffLeft] ? 1 : 0);
+    } else {
+      const uint16_t c = id == kLeftEncoder ? s.left_count : s.right_count;
+      f.push_back(static_cast<uint8_t>(c >> 8));
+      f.push_back(static_cast<uint8_t>(c & 0xff));
+    }
+  }
+  uint8_t sum = 0;
+  for (uint8_t b : f) sum = static_cast<uint8_t>(sum + b);
+  f.push_back(static_cast<uint8_t>(-sum));
+  return f;
+}
+
+std::vector<OiCommand> CommandParser::feed(const uint8_t* data, size_t n) {
+  buf_.insert(buf_.end(), data, data + n);
+  std::vector<OiCommand> out;
+  size_t at = 0;
+  while (at < buf_.size()) {
+    const uint8_t op = buf_[at];
+    long need;  // data bytes after the opcode; -1: not known yet
+    switch (op) {
+      case kStart:
+      case kSafe:
+      case 132:  // Full mode
+      case kStop:
+        need = 0;
+        break;
+      case kDriveDirect:
+        need = 4;
+        break;
+      case kStream:
+        need = at + 1 < buf_.size() ? 1 + buf_[at + 1] : -1;
+        break;
+      case 150:  // Pause/Resume Stream
+        need = 1;
+        break;
+      default:
+        ++unknown_;
+        ++at;
+        continue;
+    }
+    if (need < 0 || at + 1 + static_cast<size_t>(need) > buf_.size()) break;
+    OiCommand c;
+    c.opcode = op;
+    c.data.assign(buf_.begin() + static_cast<long>(at) + 1,
+                  buf_.begin() + static_cast<long>(at) + 1 + need);
+    out.push_back(std::move(c));
+    at += 1 + static_cast<size_t>(need);
+  }
+  buf_.erase(buf_.begin(), buf_.begin() + static_cast<long>(at));
+  return out;
+}
+
 int count_delta(uint16_t before, uint16_t after) {
   return static_cast<int16_t>(static_cast<uint16_t>(after - before));
 }

@@ -61,6 +61,27 @@ class StreamParser {
   long bad_ = 0;
 };
 
+/// The robot's side: one stream frame of `s` (what a Create 2 sends every 15 ms).
+std::vector<uint8_t> sensor_frame(const Sensors& s);
+
+/// The robot's side: the controller's bytes as Open Interface commands, however they are cut.
+/// Opcodes it does not know are skipped (and counted); their data bytes, if any, then read as
+/// opcodes, as on the robot.
+struct OiCommand {
+  uint8_t opcode = 0;
+  std::vector<uint8_t> data;
+};
+class CommandParser {
+ public:
+  std::vector<OiCommand> feed(const uint8_t* data, size_t n);
+  long unknown() const { return unknown_; }
+
+ private:
+  std::vector<uint8_t> buf_;
+  long unknown_ = 0;
+};
+constexpr uint8_t kStop = 173;  // the OI stops (the robot goes Off, as on power-up)
+
 /// Signed difference of two encoder readings (counts), across the 16-bit wrap.
 int count_delta(uint16_t before, uint16_t after);
 

@@ -8,7 +8,8 @@
 #   CASE: disk | lshape (a delivery, goal 20 cm away) | drop (10 % of datagrams lost each way) |
 #         delay (50 ms added each way) | faults (bad flags, no robot, garbage, the robot dying,
 #         the camera freezing, collection across processes) | check (robot-check) |
-#         serve (the page's goal with --robot)
+#         serve (the page's goal with --robot) | serial-disk | serial-lshape | serial-faults
+#         (the same over serial: robot-sim's Create 2 on a pseudo-terminal)
 set -u
 PB=$1
 export PUSHBENCH_ASSETS=$2
@@ -34,12 +35,12 @@ wait_gone() {  # wait_gone PID: up to 600 s
 # start_sim NAME ARGS...: a robot-sim on free ports; sets URL_$NAME, CAM_$NAME, PID_$NAME
 start_sim() {
   local name=$1; shift
-  "$PB" robot-sim --port 0 --camera-port 0 "$@" > "$W/$name.out" 2> "$W/$name.log" &
+  "$PB" robot-sim --camera-port 0 "$@" > "$W/$name.out" 2> "$W/$name.log" &
   local pid=$!
   pids+=($pid)
   eval "PID_$name=$pid"
   wait_for "$W/$name.out" '^robot-sim: camera http' || { echo "robot-sim $name did not start"; cat "$W/$name.log"; exit 1; }
-  eval "URL_$name=$(grep -oE 'udp://[0-9.]+:[0-9]+' "$W/$name.out")"
+  eval "URL_$name=$(grep -oE 'udp://[0-9.]+:[0-9]+|serial:/[^ ]+' "$W/$name.out")"
   eval "CAM_$name=$(grep -oE 'http://[^ ]+' "$W/$name.out")"
 }
 stop_sim() {  # stop_sim NAME: SIGTERM, wait for the true poses in its log
@@ -86,10 +87,35 @@ deliver_across() {
 }
 
 case "$CASE" in
-disk) deliver_across disk disk ;;
-lshape) deliver_across lshape L-shape ;;
-drop) deliver_across drop disk --drop 0.1 --seed 7 ;;
-delay) deliver_across delay disk --delay-ms 50 ;;
+disk) deliver_across disk disk --port 0 ;;
+lshape) deliver_across lshape L-shape --port 0 ;;
+drop) deliver_across drop disk --port 0 --drop 0.1 --seed 7 ;;
+delay) deliver_across delay disk --port 0 --delay-ms 50 ;;
+serial-disk) deliver_across sdisk disk --serial ;;
+serial-lshape) deliver_across slshape L-shape --serial ;;
+serial-faults)
+  # A Create 2 that loses power mid-collection: its stream stops, the job fails, exit 1.
+  start_sim sdie --object disk --serial --die-after 14
+  # While it runs (its camera answers): a port that is no serial port.
+  "$PB" deliver --object disk --strategy "$(strategy disk)" --robot serial:/dev/null \
+    --camera "$CAM_sdie" --calibration "$W/cal.json" > /dev/null 2> "$W/snull.err"
+  rc=$?
+  check "serial:/dev/null exits 2 (got $rc)" [ "$rc" -eq 2 ]
+  check "... naming it: not a serial port" grep -q 'serial:/dev/null: not a serial port' "$W/snull.err"
+  "$PB" collect --object disk --out "$W/slive.csv" --samples 400 \
+    --robot "$URL_sdie" --camera "$CAM_sdie" --calibration "$W/cal.json" > /dev/null 2> "$W/sdie.err"
+  rc=$?
+  wait "$PID_sdie" 2> /dev/null
+  echo "serial die: $(grep -E 'robot link lost' "$W/sdie.err")"
+  check "serial die: collect exits 1 (got $rc)" [ "$rc" -eq 1 ]
+  quiet=$(grep -oE 'for [0-9]+ ms' "$W/sdie.err" | grep -oE '[0-9]+')
+  check "serial die: 'robot link lost' within 300 ms of the stream's end (${quiet} ms)" \
+    [ "${quiet:-0}" -ge 248 -a "${quiet:-999}" -lt 300 ]
+  rows=$(grep -cvE '^(#|px,)' "$W/slive.csv")
+  check "serial die: the samples so far stay ($rows rows)" [ "$rows" -ge 1 ]
+  "$PB" robot-sim --object disk --serial --drop 0.1 > /dev/null 2> "$W/sdrop.err"
+  check "robot-sim --serial --drop exits 2" [ $? -eq 2 ]
+  ;;
 faults)
   # Flags that do not go together, before any robot is touched.
   expect_bad() {  # expect_bad REGEX ARGS...
@@ -102,11 +128,11 @@ faults)
   st=$(strategy disk)
   expect_bad '--robot: needs --camera' deliver --object disk --strategy "$st" --robot udp://127.0.0.1:9
   expect_bad '--camera: needs --calibration' deliver --object disk --strategy "$st" --robot udp://127.0.0.1:9 --camera http://127.0.0.1:9/s
-  expect_bad 'not udp://HOST:PORT' deliver --object disk --strategy "$st" --robot serial:/dev/null --camera x --calibration "$W/cal.json"
+  expect_bad 'neither udp://HOST:PORT nor serial:' deliver --object disk --strategy "$st" --robot tcp://1.2.3.4:5 --camera x --calibration "$W/cal.json"
   expect_bad '--camera and --calibration go with --robot' deliver --object disk --strategy "$st" --camera http://127.0.0.1:9/s
   expect_bad '--start: with --robot' collect --object disk --out "$W/x.csv" --start A --robot udp://127.0.0.1:9 --camera x --calibration "$W/cal.json"
   expect_bad '--freeze-camera: give AT,FOR' robot-sim --object disk --freeze-camera 1,-1
-  start_sim f --object disk
+  start_sim f --object disk --port 0
   # No camera there; a camera but nobody on the robot's port; a robot that answers garbage.
   expect_bad 'cannot connect' deliver --object disk --strategy "$st" --robot "$URL_f" --camera http://127.0.0.1:1/stream.mjpg --calibration "$W/cal.json"
   expect_bad 'no robot answers' deliver --object disk --strategy "$st" --robot udp://127.0.0.1:9 --camera "$CAM_f" --calibration "$W/cal.json"
@@ -120,7 +146,7 @@ faults)
   stop_sim f
 
   # The camera freezes for 1 s mid-delivery: the robot stops, then goes on and delivers.
-  start_sim freeze --object disk --freeze-camera 6,1
+  start_sim freeze --object disk --port 0 --freeze-camera 6,1
   "$PB" deliver --object disk --strategy "$st" --goal 0.2,0 --time-limit 300 --json \
     --robot "$URL_freeze" --camera "$CAM_freeze" --calibration "$W/cal.json" > "$W/freeze.json" 2> "$W/freeze.err"
   rc=$?
@@ -147,7 +173,7 @@ faults)
   fi
 
   # The robot process dies mid-collection: the job fails, exit 1, the samples so far stay.
-  start_sim die --object disk --die-after 12
+  start_sim die --object disk --port 0 --die-after 12
   "$PB" collect --object disk --out "$W/live.csv" --samples 400 \
     --robot "$URL_die" --camera "$CAM_die" --calibration "$W/cal.json" > "$W/die.json" 2> "$W/die.err"
   rc=$?
@@ -165,7 +191,7 @@ faults)
 serve)
   # The operator's way: serve with --robot, a goal posted as the page posts it.
   st=$(strategy disk)
-  start_sim srv --object disk
+  start_sim srv --object disk --port 0
   "$PB" serve --object disk --strategy "$st" --port 0 --no-token --robot "$URL_srv" \
     --camera "$CAM_srv" --calibration "$W/cal.json" > "$W/serve.out" 2> "$W/serve.err" &
   spid=$!
@@ -197,7 +223,7 @@ check)
   # robot-check on a clean link, and on one losing 10 % each way (19 % of round trips).
   for drop in 0 0.1; do
     n=c${drop/./}  # a name bash can use in a variable
-    start_sim "$n" --object disk --drop "$drop" --seed 3
+    start_sim "$n" --object disk --port 0 --drop "$drop" --seed 3
     eval "url=\$URL_$n cam=\$CAM_$n"
     "$PB" robot-check --object disk --robot "$url" --camera "$cam" --calibration "$W/cal.json" \
       --json > "$W/check$drop.json" 2> "$W/check$drop.err"
@@ -218,7 +244,7 @@ check)
     fi
   done
   # A controller started again on the same robot (its count restarts at 1): HB 1 opens a session.
-  start_sim again --object disk
+  start_sim again --object disk --port 0
   for run in 1 2; do
     "$PB" robot-check --object disk --robot "$URL_again" --camera "$CAM_again" \
       --calibration "$W/cal.json" --json > "$W/again$run.json" 2> "$W/again$run.err"

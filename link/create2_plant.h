@@ -1,0 +1,45 @@
+// A robot over `serial:/dev/ttyXXX` speaking the iRobot Create 2 Open Interface
+// (docs/ROBOT_LINK.md) as the rig's plant: Start, Safe mode and the sensor stream at the
+// start; Drive Direct for each command (and every period); the stream's frames say the robot
+// is there (one every 15 ms) and what its bumpers and wheel drops feel. The Create 2 has no
+// deadman of its own: see ROBOT_LINK.md.
+#pragma once
+
+#include <string>
+
+#include "link/create2_oi.h"
+#include "link/link_plant.h"
+#include "link/serial_port.h"
+
+namespace pushbench::link {
+
+class Create2Plant final : public LinkPlant {
+ public:
+  /// Opens `path` (115200 8N1), starts the OI in Safe mode, asks for the stream and waits up to
+  /// `answer_ms` for a valid frame. Throws InputError naming the port when it cannot be opened,
+  /// nothing comes, or what comes is not the stream; the robot is told to stop either way.
+  Create2Plant(const std::string& path, SceneDef scene, ObjectDef object, int answer_ms = 1000);
+  ~Create2Plant() override;  // Drive Direct 0 0
+
+  long frames() const { return frames_; }  // valid stream frames read
+  long bad_frames() const { return parser_.bad_frames(); }
+  double left() const { return left_; }    // wheel travel from the encoders (m)
+  double right() const { return right_; }  // m
+
+ private:
+  void send(double v, double omega, int64_t now_ms) override;
+  bool receive(int timeout_ms, int64_t now_ms) override;
+  uint8_t bumps() const override { return bumps_; }
+
+  SerialPort port_;
+  oi::StreamParser parser_;
+  long frames_ = 0;
+  long bytes_ = 0;
+  bool have_counts_ = false;
+  uint16_t left_count_ = 0, right_count_ = 0;
+  double left_ = 0.0, right_ = 0.0;
+  uint8_t bumps_ = 0;
+  int last_right_ = 1 << 20, last_left_ = 1 << 20;  // the last Drive Direct (mm/s)
+};
+
+}  // namespace pushbench::link
