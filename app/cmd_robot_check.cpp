@@ -124,7 +124,8 @@ int run_robot_check(const RobotCheckOptions& o) {
   for (double p : periods) var += (p - mean) * (p - mean) / periods.size();
   const long sent = udp ? udp->link().stats().sent - sent0 : 0;
   const long acked = udp ? udp->link().stats().acked - acked0 : 0;
-  const double loss = sent > 0 ? 1.0 - static_cast<double>(acked) / sent : 0.0;
+  // Acknowledgements of commands sent before the pattern can come in it (a delay): at least 0.
+  const double loss = sent > 0 ? std::max(0.0, 1.0 - static_cast<double>(acked) / sent) : 0.0;
   const double span = rig->time() - t_start;
   const double stream_hz = create2 && span > 0 ? (create2->frames() - frames0) / span : 0.0;
   const nlohmann::json link =
