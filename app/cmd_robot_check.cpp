@@ -117,6 +117,33 @@ int run_robot_check(const RobotCheckOptions& o) {
   }
   rig->command(0.0, 0.0);
   rig->tick();
+  // Command to wheel on a Create 2: short pulses from standing, each timed from the Drive
+  // Direct to the first stream frame whose encoders moved (to within the stream's 15 ms). UDP
+  // answers every command at once, so there the round trip bounds it.
+  std::vector<double> to_wheel;  // ms
+  if (create2) {
+    double base = 0.0;
+    int64_t sent_at = -1, moved_at = -1;
+    create2->set_frame_observer([&](double l, double r, int64_t now) {
+      if (sent_at >= 0 && moved_at < 0 && std::abs(l + r - base) > 1e-6) moved_at = now;
+    });
+    for (int pulse = 0; pulse < 12; ++pulse) {
+      for (int i = 0; i < 8; ++i) rig->tick();  // standing: the encoders settle
+      base = create2->left() + create2->right();
+      moved_at = -1;
+      sent_at = static_cast<int64_t>(rig->time() * 1000.0);
+      rig->command(v, 0.0);  // sent at once
+      for (int i = 0; i < 8 && moved_at < 0; ++i) rig->tick();
+      if (moved_at >= 0) to_wheel.push_back(static_cast<double>(moved_at - sent_at));
+      sent_at = -1;
+      rig->command(-v, 0.0);  // and back, so that the robot ends where it was
+      for (int i = 0; i < 3; ++i) rig->tick();
+      rig->command(0.0, 0.0);
+    }
+    create2->set_frame_observer(nullptr);
+  }
+  // The last commands' answers may still be on their way: wait for them before counting.
+  if (udp) udp->drain(100);
   std::vector<double> periods;  // ms
   for (size_t i = 1; i < ticks.size(); ++i) periods.push_back((ticks[i] - ticks[i - 1]) * 1000.0);
   double mean = 0, var = 0;
@@ -136,7 +163,10 @@ int run_robot_check(const RobotCheckOptions& o) {
                            {"rtt_p99_ms", percentile(rtts, 0.99)},
                            {"rtt_max_ms", percentile(rtts, 1.0)}}
           : nlohmann::json{{"stream_frames_per_s", stream_hz},
-                           {"bad_frames", create2 ? create2->bad_frames() : 0}};
+                           {"bad_frames", create2 ? create2->bad_frames() : 0},
+                           {"command_to_wheel_pulses", to_wheel.size()},
+                           {"command_to_wheel_p50_ms", percentile(to_wheel, 0.5)},
+                           {"command_to_wheel_p99_ms", percentile(to_wheel, 0.99)}};
   const nlohmann::json out = {{"robot", o.hardware.robot},
                               {"camera", o.hardware.camera},
                               {"link", link},
@@ -157,8 +187,11 @@ int run_robot_check(const RobotCheckOptions& o) {
           "p99 %.2f ms\n",
           sent, acked, loss * 100, percentile(rtts, 0.5), percentile(rtts, 0.99));
     else
-      std::printf("link: Create 2 sensor stream at %.1f frames/s (66.7 expected), %ld bad\n",
-                  stream_hz, create2 ? create2->bad_frames() : 0);
+      std::printf(
+          "link: Create 2 sensor stream at %.1f frames/s (66.7 expected), %ld bad; "
+          "command to wheel p50 %.0f ms, p99 %.0f ms (%zu pulses)\n",
+          stream_hz, create2 ? create2->bad_frames() : 0, percentile(to_wheel, 0.5),
+          percentile(to_wheel, 0.99), to_wheel.size());
     std::printf("loop: %zu ticks, period %.1f ms (p50 %.1f, p99 %.1f), jitter sd %.1f ms\n",
                 ticks.size(), mean, percentile(periods, 0.5), percentile(periods, 0.99),
                 std::sqrt(var));

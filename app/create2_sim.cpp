@@ -7,6 +7,8 @@
 #include <cmath>
 #include <cstdio>
 
+#include "app/robot_sim.h"  // step_with_odometry
+
 namespace pushbench::app {
 
 namespace oi = link::oi;
@@ -98,15 +100,7 @@ void Create2Sim::step_to(int64_t ms) {
       log_("t=" + std::to_string(at) + " ms: " + b);
       was_stopped_ = stopped;
     }
-    world_->set_robot_command(v, omega);
-    const Pose2 before = world_->robot_pose();
-    world_->step();
-    const Pose2 after = world_->robot_pose();
-    const double forward =
-        dot(after.p - before.p, {std::cos(before.theta), std::sin(before.theta)});
-    const double turn = wrap_angle(after.theta - before.theta);
-    left_ += forward - half_base * turn;
-    right_ += forward + half_base * turn;
+    step_with_odometry(*world_, v, omega, half_base, left_, right_);
   }
 }
 

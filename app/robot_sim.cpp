@@ -59,22 +59,25 @@ void RobotSim::note_drive(int64_t ms) {
   log_(at + b);
 }
 
+void step_with_odometry(World& world, double v, double omega, double half_base, double& left,
+                        double& right) {
+  world.set_robot_command(v, omega);
+  const Pose2 before = world.robot_pose();
+  world.step();
+  const Pose2 after = world.robot_pose();
+  const double forward = dot(after.p - before.p, {std::cos(before.theta), std::sin(before.theta)});
+  const double turn = wrap_angle(after.theta - before.theta);
+  left += forward - half_base * turn;
+  right += forward + half_base * turn;
+}
+
 void RobotSim::step_to(int64_t ms) {
   const double dt = world_->time_step();
   while (world_->time() + 0.5 * dt <= 1e-3 * static_cast<double>(ms)) {
     const auto at = static_cast<int64_t>(std::floor(world_->time() * 1000.0));
     note_drive(at);
     const auto d = state_.drive(at);
-    world_->set_robot_command(d.v, d.omega);
-    const Pose2 before = world_->robot_pose();
-    world_->step();
-    const Pose2 after = world_->robot_pose();
-    // Wheel travel from the body's own motion: forward along its heading, and its turn.
-    const double forward =
-        dot(after.p - before.p, {std::cos(before.theta), std::sin(before.theta)});
-    const double turn = wrap_angle(after.theta - before.theta);
-    left_ += forward - half_base_ * turn;
-    right_ += forward + half_base_ * turn;
+    step_with_odometry(*world_, d.v, d.omega, half_base_, left_, right_);
   }
 }
 

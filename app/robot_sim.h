@@ -26,6 +26,11 @@ struct RobotSimOptions {
   uint64_t seed = 1;  // the physics' noise and the losses
 };
 
+/// One physics step at (v, omega), adding each wheel's travel (m) from the body's own motion:
+/// forward along its heading, and its turn times `half_base` (m, each wheel from the centre).
+void step_with_odometry(World& world, double v, double omega, double half_base, double& left,
+                        double& right);
+
 class RobotSim {
  public:
   /// Binds `port` (0: any free one). `log` gets one line per event, without a newline.

@@ -39,7 +39,7 @@ void Create2Plant::send(double v, double omega, int64_t) {
   port_.write(oi::drive_direct(w.right, w.left));
 }
 
-bool Create2Plant::receive(int timeout_ms, int64_t) {
+bool Create2Plant::receive(int timeout_ms, int64_t now) {
   std::vector<uint8_t> bytes;
   if (!port_.read(timeout_ms, bytes)) return false;  // gone: silence, the link is then lost
   bytes_ += static_cast<long>(bytes.size());
@@ -54,6 +54,7 @@ bool Create2Plant::receive(int timeout_ms, int64_t) {
     left_count_ = s.left_count, right_count_ = s.right_count, have_counts_ = true;
     bumps_ = static_cast<uint8_t>(s.bump_right | s.bump_left << 1 | s.drop_right << 2 |
                                   s.drop_left << 3);
+    if (on_frame_) on_frame_(left_, right_, now);
   }
   return !got.empty();
 }

@@ -5,6 +5,7 @@
 // deadman of its own: see ROBOT_LINK.md.
 #pragma once
 
+#include <functional>
 #include <string>
 
 #include "link/create2_oi.h"
@@ -25,6 +26,10 @@ class Create2Plant final : public LinkPlant {
   long bad_frames() const { return parser_.bad_frames(); }
   double left() const { return left_; }    // wheel travel from the encoders (m)
   double right() const { return right_; }  // m
+  /// Called with each stream frame's wheel travel (m) and the wall time it was read (ms).
+  void set_frame_observer(std::function<void(double left, double right, int64_t now_ms)> f) {
+    on_frame_ = std::move(f);
+  }
 
  private:
   void send(double v, double omega, int64_t now_ms) override;
@@ -39,6 +44,7 @@ class Create2Plant final : public LinkPlant {
   uint16_t left_count_ = 0, right_count_ = 0;
   double left_ = 0.0, right_ = 0.0;
   uint8_t bumps_ = 0;
+  std::function<void(double, double, int64_t)> on_frame_;
   int last_right_ = 1 << 20, last_left_ = 1 << 20;  // the last Drive Direct (mm/s)
 };
 

@@ -28,6 +28,9 @@ class LinkPlant : public Plant {
   /// least half a period), so that each tick reads a frame just come and the deadman counts
   /// from when it came. Without frames, periods go on at their length.
   void set_frame_clock(std::function<bool()> frame_ready) { frame_ready_ = std::move(frame_ready); }
+  /// Reads what comes for `ms` without sending (answers still in flight); throws PlantFault
+  /// when the link is lost meanwhile.
+  void drain(int ms) { read_until(now_ms() + ms); }
   const std::string& url() const { return url_; }
   /// Wall time (ms since the plant was made) the robot was last heard; -1 before.
   int64_t heard_ms() const { return heard_ms_; }

@@ -16,7 +16,7 @@ export PUSHBENCH_ASSETS=$2
 CASE=$3
 W=$(mktemp -d)
 pids=()
-trap 'kill -9 "${pids[@]}" 2> /dev/null; rm -rf "$W"' EXIT
+trap 'kill -9 "${pids[@]}" 2> /dev/null; [ -n "${KEEP:-}" ] || rm -rf "$W"' EXIT
 fails=0 passes=0
 check() {
   local name=$1; shift
@@ -57,6 +57,23 @@ true_error() {
   awk -v p="$xy" -v gx="$2" -v gy="$3" 'BEGIN { split(p, a, ","); dx = a[1] - gx; dy = a[2] - gy;
     printf "%d", sqrt(dx * dx + dy * dy) * 1000 }'
 }
+rows() { local n; n=$(grep -cvE '^(#|px,)' "$1" 2> /dev/null); echo "${n:-0}"; }
+# collect_then_kill NAME OUT: collects on robot-sim NAME in the background and kills robot-sim
+# with -9 (a robot losing power) once OUT holds a sample; sets rc to collect's exit code.
+collect_then_kill() {
+  local url cam pid
+  eval "url=\$URL_$1 cam=\$CAM_$1 pid=\$PID_$1"
+  "$PB" collect --object disk --out "$2" --samples 400 --robot "$url" --camera "$cam" \
+    --calibration "$W/cal.json" > /dev/null 2> "$W/$1.err" &
+  local cpid=$!
+  pids+=($cpid)
+  for _ in $(seq 3000); do [ "$(rows "$2")" -ge 1 ] && break; sleep 0.1; done
+  kill -9 "$pid"
+  wait "$pid" 2> /dev/null
+  wait_gone "$cpid"
+  wait "$cpid"
+  rc=$?
+}
 strategy() {  # strategy OBJECT: collected in-process on the simulated table
   [ -f "$W/$1.csv" ] || "$PB" collect --object "$1" --out "$W/$1.csv" > /dev/null 2>&1 || exit 1
   echo "$W/$1.csv"
@@ -95,24 +112,20 @@ serial-disk) deliver_across sdisk disk --serial ;;
 serial-lshape) deliver_across slshape L-shape --serial ;;
 serial-faults)
   # A Create 2 that loses power mid-collection: its stream stops, the job fails, exit 1.
-  start_sim sdie --object disk --serial --die-after 14
+  start_sim sdie --object disk --serial
   # While it runs (its camera answers): a port that is no serial port.
   "$PB" deliver --object disk --strategy "$(strategy disk)" --robot serial:/dev/null \
     --camera "$CAM_sdie" --calibration "$W/cal.json" > /dev/null 2> "$W/snull.err"
   rc=$?
   check "serial:/dev/null exits 2 (got $rc)" [ "$rc" -eq 2 ]
   check "... naming it: not a serial port" grep -q 'serial:/dev/null: not a serial port' "$W/snull.err"
-  "$PB" collect --object disk --out "$W/slive.csv" --samples 400 \
-    --robot "$URL_sdie" --camera "$CAM_sdie" --calibration "$W/cal.json" > /dev/null 2> "$W/sdie.err"
-  rc=$?
-  wait "$PID_sdie" 2> /dev/null
+  collect_then_kill sdie "$W/slive.csv"
   echo "serial die: $(grep -E 'robot link lost' "$W/sdie.err")"
   check "serial die: collect exits 1 (got $rc)" [ "$rc" -eq 1 ]
   quiet=$(grep -oE 'for [0-9]+ ms' "$W/sdie.err" | grep -oE '[0-9]+')
   check "serial die: 'robot link lost' within 300 ms of the stream's end (${quiet} ms)" \
     [ "${quiet:-0}" -ge 248 -a "${quiet:-999}" -lt 300 ]
-  rows=$(grep -cvE '^(#|px,)' "$W/slive.csv")
-  check "serial die: the samples so far stay ($rows rows)" [ "$rows" -ge 1 ]
+  check "serial die: the samples so far stay ($(rows "$W/slive.csv") rows)" [ "$(rows "$W/slive.csv")" -ge 1 ]
   "$PB" robot-sim --object disk --serial --drop 0.1 > /dev/null 2> "$W/sdrop.err"
   check "robot-sim --serial --drop exits 2" [ $? -eq 2 ]
   ;;
@@ -155,36 +168,33 @@ faults)
   frozen=$(grep -E 'camera frozen' "$W/freeze.log" | head -1)
   last_frame=$(echo "$frozen" | sed -E 's/.*last frame sent at t=([0-9]+) ms.*/\1/')
   at=$(echo "$frozen" | sed -E 's/^robot-sim: t=([0-9]+) ms.*/\1/')
-  # What the wheels did after the last frame: the first 'stopped' line after it, unless the
-  # robot already stood.
-  state=$(awk -v t="$last_frame" -F'[= ]' '/robot-sim: t=/ { ms = $3 + 0 }
-    /driving|stopped/ { if (ms <= t) last = $0; else if (!after) after = ms " " $0 }
-    END { print (last ~ /stopped/ ? "standing" : "driving"); print after }' "$W/freeze.log")
-  if [ "$(echo "$state" | head -1)" = standing ]; then
-    echo "freeze: frozen at $at ms (last frame $last_frame ms); the robot stood already"
-    check "freeze: it stands while frozen" bash -c "! awk -v a=$at -F'[= ]' '/driving/ && \$3 + 0 > a && \$3 + 0 < a + 1000' '$W/freeze.log' | grep -q ."
-  else
-    stop=$(echo "$state" | sed -n 2p | cut -d' ' -f1)
-    echo "freeze: frozen at $at ms, last frame $last_frame ms, the robot stopped at $stop ms ($((stop - last_frame)) ms after the last frame)"
-    # 100 ms from the last pose the controller read (ticks run on the stream's frames), plus
-    # up to 50 ms for the frame's way: JPEG over loopback, decoding, detection, robot-sim's loop.
-    check "freeze: the deadman stopped the robot 100 ms after the last frame, plus its way ($((stop - last_frame)) ms)" \
-      [ $((stop - last_frame)) -ge 100 -a $((stop - last_frame)) -le 150 ]
-  fi
+  # The wheels after the last frame: by 250 ms after it the robot stands, and it stands until the
+  # camera sends again. The deadman counts 100 ms from the last pose the controller read; the
+  # frame's way to that (JPEG over loopback, decoding, detection) and robot-sim's loop add 15-20
+  # ms on an idle machine (stops 115-118 ms after the last frame) and 50 ms with a build and two
+  # `yes` beside it (152 ms): 250 ms bounds that way at 150 ms. It may have started a motion in
+  # the first 100 ms (the last pose was fresh then).
+  verdict=$(awk -v f="$last_frame" -v a="$at" -F'[= ]' '/robot-sim: t=/ { ms = $3 + 0 }
+    /driving|stopped/ {
+      if (ms <= f) { driving = ($0 ~ /driving/) }
+      else if (ms <= f + 250) { driving = ($0 ~ /driving/); if (!driving && !stop) stop = ms }
+      else if (ms < a + 1000 && $0 ~ /driving/) moved = ms }
+    END { printf "%s %s %s", (driving ? "driving" : "standing"), (stop ? stop : "-"), (moved ? moved : "-") }' "$W/freeze.log")
+  read -r at_bound stop moved <<< "$verdict"
+  echo "freeze: frozen at $at ms, last frame $last_frame ms; at +250 ms the robot was $at_bound" \
+    "(a stop at ${stop} ms$( [ "$stop" != - ] && echo ", $((stop - last_frame)) ms after the last frame"))"
+  check "freeze: 250 ms after the last frame the robot stands" [ "$at_bound" = standing ]
+  check "freeze: ... and stands while the camera is frozen (moved at ${moved})" [ "$moved" = - ]
 
   # The robot process dies mid-collection: the job fails, exit 1, the samples so far stay.
-  start_sim die --object disk --port 0 --die-after 12
-  "$PB" collect --object disk --out "$W/live.csv" --samples 400 \
-    --robot "$URL_die" --camera "$CAM_die" --calibration "$W/cal.json" > "$W/die.json" 2> "$W/die.err"
-  rc=$?
-  wait "$PID_die" 2> /dev/null
+  start_sim die --object disk --port 0
+  collect_then_kill die "$W/live.csv"
   echo "die: $(grep -E 'robot link lost' "$W/die.err")"
   check "die: collect exits 1 (got $rc)" [ "$rc" -eq 1 ]
   check "die: it says 'robot link lost'" grep -q 'robot link lost' "$W/die.err"
   quiet=$(grep -oE 'for [0-9]+ ms' "$W/die.err" | grep -oE '[0-9]+')
   check "die: ... after 250-300 ms without an answer (${quiet} ms)" [ "${quiet:-0}" -ge 248 -a "${quiet:-999}" -lt 300 ]
-  rows=$(grep -cvE '^(#|px,)' "$W/live.csv")
-  check "die: the samples collected across processes stay ($rows rows)" [ "$rows" -ge 1 ]
+  check "die: the samples collected across processes stay ($(rows "$W/live.csv") rows)" [ "$(rows "$W/live.csv")" -ge 1 ]
   "$PB" deliver --object disk --strategy "$W/live.csv" --goal 0.1,0 --json > "$W/reload.json" 2> "$W/reload.err"
   check "die: ... and load as a strategy" grep -q '"outcome"' "$W/reload.json"
   ;;
@@ -243,6 +253,21 @@ check)
         awk -v l="$loss" 'BEGIN { exit !(l >= 0.09 && l <= 0.30) }'
     fi
   done
+  # robot-check on a Create 2: the stream's rate and the command-to-wheel pulses.
+  start_sim cs --object disk --serial
+  "$PB" robot-check --object disk --robot "$URL_cs" --camera "$CAM_cs" --calibration "$W/cal.json" \
+    --json > "$W/checks.json" 2> "$W/checks.err"
+  rc=$?
+  stop_sim cs
+  echo "robot-check, serial: exit $rc; $(tr -d ' \n' < "$W/checks.json" | grep -oE '"link":\{[^}]*\}')"
+  check "robot-check (serial) exits 0 (got $rc)" [ "$rc" -eq 0 ]
+  hz=$(grep -oE '"stream_frames_per_s": [0-9.e+-]+' "$W/checks.json" | grep -oE '[0-9.e+-]+$')
+  check "robot-check (serial): the stream at 60-70 frames/s ($hz; 66.7 sent)" \
+    awk -v h="$hz" 'BEGIN { exit !(h >= 60 && h <= 70) }'
+  p99=$(grep -oE '"command_to_wheel_p99_ms": [0-9.e+-]+' "$W/checks.json" | grep -oE '[0-9.e+-]+$')
+  check "robot-check (serial): 12 pulses timed, command to wheel p99 under 100 ms ($p99)" \
+    bash -c "grep -q '\"command_to_wheel_pulses\": 12' '$W/checks.json' && awk -v p='$p99' 'BEGIN { exit !(p > 0 && p < 100) }'"
+
   # A controller started again on the same robot (its count restarts at 1): HB 1 opens a session.
   start_sim again --object disk --port 0
   for run in 1 2; do
