@@ -7,6 +7,7 @@
 #include "engine/tracking/camera_model.h"
 #include "link/create2_plant.h"
 #include "link/udp_plant.h"
+#include "render/live_source.h"
 #include "render/mjpeg.h"
 #include "render/video_source.h"
 
@@ -46,12 +47,21 @@ std::unique_ptr<Rig> make_hardware_rig(const HardwareFlags& f, const SceneDef& s
   const CameraModel model = load_calibration(f.calibration);
   std::unique_ptr<FrameSource> source;
   render::MjpegSource* stream = nullptr;
+  render::LiveSource* live_device = nullptr;
   if (render::is_http_url(f.camera)) {
     auto m = std::make_unique<render::MjpegSource>(f.camera);
     stream = m.get();
     source = std::move(m);
   } else {
-    source = std::make_unique<render::VideoSource>(f.camera, model.width, model.height);
+    auto video = std::make_unique<render::VideoSource>(f.camera, model.width, model.height);
+    if (video->is_file()) {
+      source = std::move(video);  // a recording: read a frame a tick, as `track` plays it
+    } else {
+      // A device: read on its own thread, the newest frame kept, ticks on its frames.
+      auto live = std::make_unique<render::LiveSource>(std::move(video));
+      live_device = live.get();
+      source = std::move(live);
+    }
   }
   CameraTrackerOptions o;
   o.detector.family = scene.camera.family;
@@ -64,9 +74,10 @@ std::unique_ptr<Rig> make_hardware_rig(const HardwareFlags& f, const SceneDef& s
     plant = std::make_unique<link::Create2Plant>(f.robot.substr(7), scene, object);
   else
     plant = std::make_unique<link::UdpPlant>(f.robot, scene, object);
-  // A stream says when a frame came: each tick then reads one just come (the deadman counts
-  // from it). A device or file is read at the period, as VideoSource paces it.
+  // A stream or a device says when a frame came: each tick then reads one just come (the
+  // deadman counts from it). A file is read a frame a period.
   if (stream) plant->set_frame_clock([stream] { return stream->frame_waiting(); });
+  if (live_device) plant->set_frame_clock([live_device] { return live_device->frame_waiting(); });
   // The robot stands (the plant sends STOP each period, which keeps the link alive) until the
   // camera sees it and the object: a robot must not be driven before it can be seen.
   bool seen = false;

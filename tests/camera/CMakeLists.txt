@@ -1,6 +1,6 @@
 # The simulated camera in the loop, linked without the GL renderer: this executable is the
 # proof that pushbench::camera needs no GL, ImGui or display.
-add_executable(pushbench_camera_tests camera_test.cpp camera_tracking_test.cpp)
+add_executable(pushbench_camera_tests camera_test.cpp camera_tracking_test.cpp live_source_test.cpp)
 target_link_libraries(pushbench_camera_tests PRIVATE pushbench::camera pushbench::deliver GTest::gtest_main)
 target_compile_definitions(pushbench_camera_tests PRIVATE PUSHBENCH_TEST_DATA="${PROJECT_SOURCE_DIR}/tests/data")
 gtest_discover_tests(pushbench_camera_tests DISCOVERY_TIMEOUT 60)
