@@ -145,6 +145,9 @@ faults)
   expect_bad '--camera and --calibration go with --robot' deliver --object disk --strategy "$st" --camera http://127.0.0.1:9/s
   expect_bad '--start: with --robot' collect --object disk --out "$W/x.csv" --start A --robot udp://127.0.0.1:9 --camera x --calibration "$W/cal.json"
   expect_bad '--freeze-camera: give AT,FOR' robot-sim --object disk --freeze-camera 1,-1
+  expect_bad '--speed: a robot over its link runs in real time' serve --object disk --port 0 --no-token --speed 4 --robot udp://127.0.0.1:9 --camera x --calibration "$W/cal.json"
+  expect_bad '--collect-first: collects on the simulated table' serve --object disk --port 0 --no-token --collect-first 100 --robot udp://127.0.0.1:9 --camera x --calibration "$W/cal.json"
+  expect_bad '--robot: required' robot-check --object disk
   start_sim f --object disk --port 0
   # No camera there; a camera but nobody on the robot's port; a robot that answers garbage.
   expect_bad 'cannot connect' deliver --object disk --strategy "$st" --robot "$URL_f" --camera http://127.0.0.1:1/stream.mjpg --calibration "$W/cal.json"
