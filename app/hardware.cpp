@@ -1,6 +1,7 @@
 #include "app/hardware.h"
 
 #include <CLI/CLI.hpp>
+#include <functional>
 
 #include "engine/core/error.h"
 #include "engine/tracking/apriltag_tracker.h"
@@ -46,11 +47,12 @@ std::unique_ptr<Rig> make_hardware_rig(const HardwareFlags& f, const SceneDef& s
                                        const ObjectDef& object) {
   const CameraModel model = load_calibration(f.calibration);
   std::unique_ptr<FrameSource> source;
-  render::MjpegSource* stream = nullptr;
-  render::LiveSource* live_device = nullptr;
+  // A stream or a device says when a frame came: each tick then reads one just come (the
+  // deadman counts from it). A file is read a frame a period.
+  std::function<bool()> frame_ready;
   if (render::is_http_url(f.camera)) {
     auto m = std::make_unique<render::MjpegSource>(f.camera);
-    stream = m.get();
+    frame_ready = [s = m.get()] { return s->frame_waiting(); };
     source = std::move(m);
   } else {
     auto video = std::make_unique<render::VideoSource>(f.camera, model.width, model.height);
@@ -59,7 +61,7 @@ std::unique_ptr<Rig> make_hardware_rig(const HardwareFlags& f, const SceneDef& s
     } else {
       // A device: read on its own thread, the newest frame kept, ticks on its frames.
       auto live = std::make_unique<render::LiveSource>(std::move(video));
-      live_device = live.get();
+      frame_ready = [s = live.get()] { return s->frame_waiting(); };
       source = std::move(live);
     }
   }
@@ -74,10 +76,7 @@ std::unique_ptr<Rig> make_hardware_rig(const HardwareFlags& f, const SceneDef& s
     plant = std::make_unique<link::Create2Plant>(f.robot.substr(7), scene, object);
   else
     plant = std::make_unique<link::UdpPlant>(f.robot, scene, object);
-  // A stream or a device says when a frame came: each tick then reads one just come (the
-  // deadman counts from it). A file is read a frame a period.
-  if (stream) plant->set_frame_clock([stream] { return stream->frame_waiting(); });
-  if (live_device) plant->set_frame_clock([live_device] { return live_device->frame_waiting(); });
+  if (frame_ready) plant->set_frame_clock(std::move(frame_ready));
   // The robot stands (the plant sends STOP each period, which keeps the link alive) until the
   // camera sees it and the object: a robot must not be driven before it can be seen.
   bool seen = false;

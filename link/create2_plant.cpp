@@ -35,7 +35,6 @@ Create2Plant::~Create2Plant() { stop_now(); }
 
 void Create2Plant::send(double v, double omega, int64_t) {
   const oi::WheelSpeeds w = oi::wheel_speeds(v, omega);
-  last_right_ = w.right, last_left_ = w.left;
   port_.write(oi::drive_direct(w.right, w.left));
 }
 

@@ -45,7 +45,6 @@ class Create2Plant final : public LinkPlant {
   double left_ = 0.0, right_ = 0.0;
   uint8_t bumps_ = 0;
   std::function<void(double, double, int64_t)> on_frame_;
-  int last_right_ = 1 << 20, last_left_ = 1 << 20;  // the last Drive Direct (mm/s)
 };
 
 }  // namespace pushbench::link

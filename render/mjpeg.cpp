@@ -207,11 +207,6 @@ void MjpegServer::publish(const GrayImage& frame, int quality) {
   impl_->cv.notify_all();
 }
 
-long MjpegServer::published() const {
-  std::lock_guard lk(impl_->mu);
-  return impl_->seq;
-}
-
 // ---- source ----
 
 struct MjpegSource::Impl {

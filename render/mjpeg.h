@@ -23,7 +23,6 @@ class MjpegServer {
   uint16_t port() const;
   /// Encodes `frame` (grey) at `quality` and hands it to every stream; never waits for one.
   void publish(const GrayImage& frame, int quality = 85);
-  long published() const;
 
  private:
   struct Impl;
