@@ -9,68 +9,77 @@ namespace pushbench {
 
 namespace {
 
-double dist2_general(const PushSample& a, Vec2 p, Vec2 s) {
-  const double d0 = a.p.x - p.x, d1 = a.p.y - p.y, d2 = a.s.x - s.x, d3 = a.s.y - s.y;
-  return ((d0 * d0 + d1 * d1) + d2 * d2) + d3 * d3;
+int dims(KeySpace space) {
+  switch (space) {
+    case KeySpace::kGeneral:
+      return 4;
+    case KeySpace::kSpecial:
+      return 2;
+    case KeySpace::kGeneralTurn:
+      return 5;
+    case KeySpace::kSpecialTurn:
+      return 3;
+  }
+  return 0;
 }
-double dist2_special(const PushSample& a, Vec2 s) {
-  const double d0 = a.s.x - s.x, d1 = a.s.y - s.y;
-  return d0 * d0 + d1 * d1;
+
+/// A sample's coordinate `d` in a key space (m).
+double coord(const PushSample& a, KeySpace space, size_t d, double w) {
+  const bool general = space == KeySpace::kGeneral || space == KeySpace::kGeneralTurn;
+  if (general && d < 2) return d == 0 ? a.p.x : a.p.y;
+  if (general) d -= 2;
+  if (d < 2) return d == 0 ? a.s.x : a.s.y;
+  return w * a.dtheta;
 }
+
+/// Squared distance, summed left to right in the key's order (m^2): the same sum in every
+/// backend, so that their neighbours and weights agree bit for bit.
+double dist2(const PushSample& a, KeySpace space, const Key& q, double w) {
+  const int n = dims(space);
+  double acc = 0.0;
+  for (int d = 0; d < n; ++d) {
+    const double e = coord(a, space, d, w) - q.v[d];
+    acc = d == 0 ? e * e : acc + e * e;
+  }
+  return acc;
+}
+
 bool closer(const Neighbour& a, const Neighbour& b) {
   return a.dist2 < b.dist2 || (a.dist2 == b.dist2 && a.index < b.index);
 }
 
 class BruteForce : public NeighbourSearch {
  public:
-  void rebuild(const std::vector<PushSample>& samples) override { samples_ = &samples; }
-  void knn_general(Vec2 p, Vec2 s, int k, std::vector<Neighbour>& out) const override {
-    select([&](const PushSample& a) { return dist2_general(a, p, s); }, k, out);
+  void rebuild(const std::vector<PushSample>& samples, double w) override {
+    samples_ = &samples;
+    w_ = w;
   }
-  void knn_special(Vec2 s, int k, std::vector<Neighbour>& out) const override {
-    select([&](const PushSample& a) { return dist2_special(a, s); }, k, out);
-  }
-
- private:
-  template <typename F>
-  void select(F dist2, int k, std::vector<Neighbour>& out) const {
+  void knn(KeySpace space, const Key& q, int k, std::vector<Neighbour>& out) const override {
     out.clear();
     const int n = static_cast<int>(samples_->size());
     k = std::min(k, n);
     // Keep the k best in a small sorted buffer: O(n k), and k is 5.
     for (int i = 0; i < n; ++i) {
-      const Neighbour c{i, dist2((*samples_)[i])};
+      const Neighbour c{i, dist2((*samples_)[i], space, q, w_)};
       if (static_cast<int>(out.size()) == k && !closer(c, out.back())) continue;
       auto at = std::upper_bound(out.begin(), out.end(), c, closer);
       out.insert(at, c);
       if (static_cast<int>(out.size()) > k) out.pop_back();
     }
   }
+
+ private:
   const std::vector<PushSample>* samples_ = nullptr;
+  double w_ = 0.0;  // m/rad
 };
 
-/// nanoflann adaptor over one of the two key spaces of the samples.
-template <int Dim>
+/// nanoflann adaptor over one key space of the samples.
 struct Cloud {
   const std::vector<PushSample>* samples = nullptr;
+  KeySpace space = KeySpace::kGeneral;
+  double w = 0.0;  // m/rad
   size_t kdtree_get_point_count() const { return samples->size(); }
-  double kdtree_get_pt(size_t i, size_t d) const {
-    const PushSample& s = (*samples)[i];
-    if constexpr (Dim == 4) {
-      switch (d) {
-        case 0:
-          return s.p.x;
-        case 1:
-          return s.p.y;
-        case 2:
-          return s.s.x;
-        default:
-          return s.s.y;
-      }
-    } else {
-      return d == 0 ? s.s.x : s.s.y;
-    }
-  }
+  double kdtree_get_pt(size_t i, size_t d) const { return coord((*samples)[i], space, d, w); }
   template <class BBox>
   bool kdtree_get_bbox(BBox&) const {
     return false;
@@ -78,33 +87,43 @@ struct Cloud {
 };
 
 template <int Dim>
-using Tree = nanoflann::KDTreeSingleIndexAdaptor<nanoflann::L2_Simple_Adaptor<double, Cloud<Dim>>,
-                                                 Cloud<Dim>, Dim, size_t>;
+using Tree = nanoflann::KDTreeSingleIndexAdaptor<nanoflann::L2_Simple_Adaptor<double, Cloud>, Cloud,
+                                                 Dim, size_t>;
 
 class KdTree : public NeighbourSearch {
  public:
-  void rebuild(const std::vector<PushSample>& samples) override {
+  void rebuild(const std::vector<PushSample>& samples, double w) override {
     samples_ = &samples;
-    c4_.samples = c2_.samples = &samples;
-    // The constructors build the trees.
-    t4_ = std::make_unique<Tree<4>>(4, c4_, nanoflann::KDTreeSingleIndexAdaptorParams(10));
-    t2_ = std::make_unique<Tree<2>>(2, c2_, nanoflann::KDTreeSingleIndexAdaptorParams(10));
+    for (int i = 0; i < 4; ++i) clouds_[i] = Cloud{&samples, static_cast<KeySpace>(i), w};
+    // Each tree is built at its space's next query: most runs use two of the four.
+    t4_.reset();
+    t2_.reset();
+    t5_.reset();
+    t3_.reset();
   }
-  void knn_general(Vec2 p, Vec2 s, int k, std::vector<Neighbour>& out) const override {
-    const double q[4] = {p.x, p.y, s.x, s.y};
-    query(*t4_, q, k, out, [&](const PushSample& a) { return dist2_general(a, p, s); });
-  }
-  void knn_special(Vec2 s, int k, std::vector<Neighbour>& out) const override {
-    const double q[2] = {s.x, s.y};
-    query(*t2_, q, k, out, [&](const PushSample& a) { return dist2_special(a, s); });
+  void knn(KeySpace space, const Key& q, int k, std::vector<Neighbour>& out) const override {
+    switch (space) {
+      case KeySpace::kGeneral:
+        return query(t4_, space, q, k, out);
+      case KeySpace::kSpecial:
+        return query(t2_, space, q, k, out);
+      case KeySpace::kGeneralTurn:
+        return query(t5_, space, q, k, out);
+      case KeySpace::kSpecialTurn:
+        return query(t3_, space, q, k, out);
+    }
   }
 
  private:
-  template <typename T, typename F>
-  void query(const T& tree, const double* q, int k, std::vector<Neighbour>& out, F dist2) const {
+  template <int Dim>
+  void query(std::unique_ptr<Tree<Dim>>& tree, KeySpace space, const Key& q, int k,
+             std::vector<Neighbour>& out) const {
     out.clear();
     const size_t n = samples_ ? samples_->size() : 0;
     if (n == 0) return;
+    const Cloud& cloud = clouds_[static_cast<int>(space)];
+    if (!tree)
+      tree = std::make_unique<Tree<Dim>>(Dim, cloud, nanoflann::KDTreeSingleIndexAdaptorParams(10));
     // One extra candidate, so that a tie at the k-th place can be broken by index as brute force
     // does.
     const size_t want = std::min(n, static_cast<size_t>(k) + 1);
@@ -113,19 +132,20 @@ class KdTree : public NeighbourSearch {
     assert(want <= 16);
     nanoflann::KNNResultSet<double, size_t, size_t> rs(want);
     rs.init(idx, d2);
-    tree.findNeighbors(rs, q, nanoflann::SearchParams());
+    tree->findNeighbors(rs, q.v, nanoflann::SearchParams());
     const size_t got = rs.size();
-    for (size_t i = 0; i < got; ++i)
-      out.push_back({static_cast<int>(idx[i]), dist2((*samples_)[idx[i]])});
+    for (size_t j = 0; j < got; ++j)
+      out.push_back({static_cast<int>(idx[j]), dist2((*samples_)[idx[j]], space, q, cloud.w)});
     // Same distances as brute force (our own sum order), same tie-break.
     std::sort(out.begin(), out.end(), closer);
     if (static_cast<int>(out.size()) > k) out.resize(k);
   }
   const std::vector<PushSample>* samples_ = nullptr;
-  Cloud<4> c4_;
-  Cloud<2> c2_;
-  std::unique_ptr<Tree<4>> t4_;
-  std::unique_ptr<Tree<2>> t2_;
+  Cloud clouds_[4];
+  mutable std::unique_ptr<Tree<4>> t4_;
+  mutable std::unique_ptr<Tree<2>> t2_;
+  mutable std::unique_ptr<Tree<5>> t5_;
+  mutable std::unique_ptr<Tree<3>> t3_;
 };
 
 }  // namespace
@@ -143,7 +163,7 @@ KernelRegression::KernelRegression(std::vector<PushSample> samples, SearchBacken
 
 void KernelRegression::refresh() const {
   if (!dirty_) return;
-  search_->rebuild(samples_);
+  search_->rebuild(samples_, params_.rotation_weight);
   dirty_ = false;
 }
 
@@ -164,9 +184,18 @@ double KernelRegression::quantile_s(double q) const {
 }
 
 GeneralResult KernelRegression::general(Vec2 p, Vec2 s) const {
+  return general_in(KeySpace::kGeneral, Key{{p.x, p.y, s.x, s.y, 0}});
+}
+
+GeneralResult KernelRegression::general_turn(Vec2 p, Vec2 s, double dtheta) const {
+  return general_in(KeySpace::kGeneralTurn,
+                    Key{{p.x, p.y, s.x, s.y, params_.rotation_weight * dtheta}});
+}
+
+GeneralResult KernelRegression::general_in(KeySpace space, const Key& q) const {
   refresh();
   GeneralResult res;
-  search_->knn_general(p, s, params_.k, scratch_);
+  search_->knn(space, q, params_.k, scratch_);
   if (scratch_.empty()) return res;
   const double kw2 = params_.kernel_width * params_.kernel_width;
   const double d0 = scratch_.front().dist2;
@@ -196,10 +225,21 @@ GeneralResult KernelRegression::general(Vec2 p, Vec2 s) const {
 }
 
 SpecialResult KernelRegression::special(Vec2 s, const std::vector<Vec2>& avoid) const {
+  return special_in(KeySpace::kSpecial, Key{{s.x, s.y, 0, 0, 0}}, avoid);
+}
+
+SpecialResult KernelRegression::special_turn(Vec2 s, double dtheta,
+                                             const std::vector<Vec2>& avoid) const {
+  return special_in(KeySpace::kSpecialTurn, Key{{s.x, s.y, params_.rotation_weight * dtheta, 0, 0}},
+                    avoid);
+}
+
+SpecialResult KernelRegression::special_in(KeySpace space, const Key& q,
+                                           const std::vector<Vec2>& avoid) const {
   refresh();
   SpecialResult res;
-  search_->knn_special(s, avoid.empty() ? params_.k : std::max(params_.k, params_.candidates),
-                       scratch_);
+  search_->knn(space, q, avoid.empty() ? params_.k : std::max(params_.k, params_.candidates),
+               scratch_);
   if (scratch_.empty()) return res;
   auto avoided = [&](Vec2 p) {
     for (Vec2 a : avoid)
@@ -213,7 +253,8 @@ SpecialResult KernelRegression::special(Vec2 s, const std::vector<Vec2>& avoid) 
   const double d0 = scratch_[anchor].dist2;
   const Vec2 p0 = samples_[scratch_[anchor].index].p;
   double wsum = 0.0;
-  Vec2 pacc, racc;
+  Vec2 pacc, racc, sacc;
+  double tacc = 0.0;
   if (log_) log_->indices.clear(), log_->weights.clear();
   for (size_t i = anchor; i < scratch_.size() && res.used < params_.k; ++i) {
     const PushSample& a = samples_[scratch_[i].index];
@@ -222,6 +263,8 @@ SpecialResult KernelRegression::special(Vec2 s, const std::vector<Vec2>& avoid) 
     const double w = std::exp(-(scratch_[i].dist2 - d0) / kw2);
     pacc += a.p * w;
     racc += a.r * w;
+    sacc += a.s * w;
+    tacc += a.dtheta * w;
     wsum += w;
     ++res.used;
     if (log_) log_->indices.push_back(scratch_[i].index), log_->weights.push_back(w);
@@ -233,6 +276,8 @@ SpecialResult KernelRegression::special(Vec2 s, const std::vector<Vec2>& avoid) 
   }
   res.p = pacc / wsum;
   res.r = racc / wsum;
+  res.s = sacc / wsum;
+  res.dtheta = tacc / wsum;
   res.nearest = std::sqrt(d0);
   return res;
 }

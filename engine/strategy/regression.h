@@ -16,6 +16,10 @@ struct RegressionParams {
   double kernel_width = 0.018;  // Kw (m): the paper's 8 px = 1.8 cm
   double agreement = 0.03;      // special case: neighbours' p within this of the anchor's (m)
   int candidates = 15;          // special case with stances to avoid: neighbours by s considered
+  // Queries with a rotation (general_turn, special_turn) weigh a sample's rotation against its
+  // displacement: a difference of 1 rad counts as this many metres. A push of the strategies
+  // moves the object 3-4 cm and turns it 0.15 rad on average: at 0.1 m/rad the two count alike.
+  double rotation_weight = 0.1;  // m/rad
 };
 
 /// Result of the general case: push direction for the robot where it stands.
@@ -31,6 +35,8 @@ struct GeneralResult {
 struct SpecialResult {
   Vec2 p;                // robot position to push from, object frame (m)
   Vec2 r;                // robot displacement to make from there (m)
+  Vec2 s;                // the same neighbours' object displacement: the predicted motion (m)
+  double dtheta = 0.0;   // and their object rotation (rad)
   double nearest = 0.0;  // distance to the nearest sample in (sx, sy) (m)
   int used = 0;          // neighbours averaged after the agreement filter
 };
@@ -41,15 +47,29 @@ struct Neighbour {
   double dist2;
 };
 
-/// Finds the k nearest samples by (px, py, sx, sy) or by (sx, sy). Ties break by index so that
-/// every backend returns the same set in the same order.
+/// The key spaces searched: (px, py, sx, sy), (sx, sy), and each with the rotation w * dtheta
+/// added (w = RegressionParams::rotation_weight).
+enum class KeySpace { kGeneral, kSpecial, kGeneralTurn, kSpecialTurn };
+
+/// A query point in one key space (m); the unused tail is ignored.
+struct Key {
+  double v[5] = {0, 0, 0, 0, 0};
+};
+
+/// Finds the k nearest samples in a key space. Ties break by index so that every backend
+/// returns the same set in the same order.
 class NeighbourSearch {
  public:
   virtual ~NeighbourSearch() = default;
-  /// Rebuilds after samples were added.
-  virtual void rebuild(const std::vector<PushSample>& samples) = 0;
-  virtual void knn_general(Vec2 p, Vec2 s, int k, std::vector<Neighbour>& out) const = 0;
-  virtual void knn_special(Vec2 s, int k, std::vector<Neighbour>& out) const = 0;
+  /// Rebuilds after samples were added (lazily, per key space, at its next query).
+  virtual void rebuild(const std::vector<PushSample>& samples, double rotation_weight) = 0;
+  virtual void knn(KeySpace space, const Key& q, int k, std::vector<Neighbour>& out) const = 0;
+  void knn_general(Vec2 p, Vec2 s, int k, std::vector<Neighbour>& out) const {
+    knn(KeySpace::kGeneral, Key{{p.x, p.y, s.x, s.y, 0}}, k, out);
+  }
+  void knn_special(Vec2 s, int k, std::vector<Neighbour>& out) const {
+    knn(KeySpace::kSpecial, Key{{s.x, s.y, 0, 0, 0}}, k, out);
+  }
 };
 std::unique_ptr<NeighbourSearch> make_search(SearchBackend backend);
 
@@ -69,10 +89,14 @@ class KernelRegression {
   KernelRegression(std::vector<PushSample> samples, SearchBackend backend = SearchBackend::kKdTree,
                    RegressionParams params = {});
   GeneralResult general(Vec2 p, Vec2 s) const;
+  /// The general case for a wanted displacement `s` and rotation `dtheta` (rad) together.
+  GeneralResult general_turn(Vec2 p, Vec2 s, double dtheta) const;
   /// Special case for a wanted object displacement `s`. Stances in `avoid` (object frame, m)
   /// are passed over: the anchor is the nearest candidate by s whose p is not within
   /// `agreement` of one of them (or the nearest, when none is).
   SpecialResult special(Vec2 s, const std::vector<Vec2>& avoid = {}) const;
+  /// The special case for a wanted displacement `s` and rotation `dtheta` (rad) together.
+  SpecialResult special_turn(Vec2 s, double dtheta, const std::vector<Vec2>& avoid = {}) const;
   /// Adds a supplemental sample, used by the next query.
   void add(const PushSample& sample);
   const std::vector<PushSample>& samples() const { return samples_; }
@@ -85,6 +109,8 @@ class KernelRegression {
 
  private:
   void refresh() const;
+  GeneralResult general_in(KeySpace space, const Key& q) const;
+  SpecialResult special_in(KeySpace space, const Key& q, const std::vector<Vec2>& avoid) const;
   std::vector<PushSample> samples_;
   RegressionParams params_;
   std::unique_ptr<NeighbourSearch> search_;

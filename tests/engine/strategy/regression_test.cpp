@@ -9,11 +9,12 @@
 namespace pushbench {
 namespace {
 
-PushSample sample(Vec2 p, Vec2 r, Vec2 s) {
+PushSample sample(Vec2 p, Vec2 r, Vec2 s, double dtheta = 0.0) {
   PushSample x;
   x.p = p;
   x.r = r;
   x.s = s;
+  x.dtheta = dtheta;
   return x;
 }
 
@@ -105,6 +106,37 @@ TEST(Regression, SpecialCaseAveragesOnlyNeighboursOnTheSameSide) {
   EXPECT_EQ(all.p, sp.p);
 }
 
+TEST(Regression, TurnQueriesWeighTheRotationAgainstTheDisplacement) {
+  // Two stances give the same displacement; only their rotations differ (+0.3 and -0.3 rad).
+  const std::vector<PushSample> d = {
+      sample({-0.20, 0.05}, {0.05, 0.0}, {0.02, 0.0}, 0.3),
+      sample({-0.20, -0.05}, {0.05, 0.0}, {0.02, 0.0}, -0.3),
+  };
+  RegressionParams prm;
+  prm.k = 1;
+  for (SearchBackend b : {SearchBackend::kBruteForce, SearchBackend::kKdTree}) {
+    KernelRegression reg(d, b, prm);
+    // The special case by displacement alone cannot tell them apart; with the rotation it picks
+    // the stance that turns the object the wanted way, and predicts that rotation.
+    EXPECT_EQ(reg.special_turn({0.02, 0.0}, 0.3).p, (Vec2{-0.20, 0.05}));
+    EXPECT_EQ(reg.special_turn({0.02, 0.0}, -0.3).p, (Vec2{-0.20, -0.05}));
+    EXPECT_DOUBLE_EQ(reg.special_turn({0.02, 0.0}, -0.25).dtheta, -0.3);
+    // Distance in the turn space is |dp, ds, w * ddtheta|. Standing on the +0.3 sample and
+    // asking for -0.3 rad: at w = 0.1 m/rad it is 0.06 m away, the other sample 0.1 m (its
+    // stance), so the sample stood on stays nearest; at w = 0.5 m/rad it is 0.3 m away and the
+    // sample with the right rotation wins.
+    const GeneralResult g = reg.general_turn({-0.20, 0.05}, {0.02, 0.0}, -0.3);
+    EXPECT_NEAR(g.nearest, 0.06, 1e-12);
+    EXPECT_DOUBLE_EQ(g.dtheta, 0.3);
+    prm.rotation_weight = 0.5;
+    const GeneralResult h =
+        KernelRegression(d, b, prm).general_turn({-0.20, 0.05}, {0.02, 0.0}, -0.3);
+    EXPECT_NEAR(h.nearest, 0.1, 1e-12);
+    EXPECT_DOUBLE_EQ(h.dtheta, -0.3);
+    prm.rotation_weight = 0.1;
+  }
+}
+
 TEST(Regression, BruteForceAndKdTreeAgreeOnRandomStrategies) {
   for (uint64_t seed : {1, 2, 3}) {
     Rng rng(seed);
@@ -113,7 +145,8 @@ TEST(Regression, BruteForceAndKdTreeAgreeOnRandomStrategies) {
     for (int i = 0; i < n; ++i)
       d.push_back(sample({rng.uniform(-0.3, 0.3), rng.uniform(-0.3, 0.3)},
                          {rng.uniform(-0.1, 0.1), rng.uniform(-0.1, 0.1)},
-                         {rng.uniform(-0.05, 0.05), rng.uniform(-0.05, 0.05)}));
+                         {rng.uniform(-0.05, 0.05), rng.uniform(-0.05, 0.05)},
+                         rng.uniform(-0.4, 0.4)));
     KernelRegression brute(d, SearchBackend::kBruteForce), kd(d, SearchBackend::kKdTree);
     for (int q = 0; q < 500; ++q) {
       const Vec2 p{rng.uniform(-0.4, 0.4), rng.uniform(-0.4, 0.4)},
@@ -125,6 +158,16 @@ TEST(Regression, BruteForceAndKdTreeAgreeOnRandomStrategies) {
       EXPECT_EQ(c.r, e.r);
       const std::vector<Vec2> avoid = {c.p};
       EXPECT_EQ(brute.special(s, avoid).p, kd.special(s, avoid).p);
+      // The rotation-weighted spaces agree too.
+      const double dt = rng.uniform(-0.5, 0.5);
+      const GeneralResult gt = brute.general_turn(p, s, dt), ht = kd.general_turn(p, s, dt);
+      EXPECT_EQ(gt.r, ht.r) << "seed " << seed << " turn query " << q;
+      EXPECT_EQ(gt.nearest, ht.nearest);
+      const SpecialResult st = brute.special_turn(s, dt), ut = kd.special_turn(s, dt);
+      EXPECT_EQ(st.p, ut.p);
+      EXPECT_EQ(st.r, ut.r);
+      EXPECT_EQ(st.dtheta, ut.dtheta);
+      EXPECT_EQ(brute.special_turn(s, dt, {st.p}).p, kd.special_turn(s, dt, {st.p}).p);
     }
     // Samples added later are used by the next query in both.
     const PushSample extra = sample({0.0, 0.0}, {7.0, 7.0}, {0.0, 0.0});
