@@ -36,6 +36,19 @@ std::optional<Outcome> judge(const SceneDef& scene, Vec2 goal, Vec2 object, Vec2
   return std::nullopt;
 }
 
+std::optional<Outcome> judge(const SceneDef& scene, Vec2 goal, const Pose2& object, Vec2 robot,
+                             double elapsed, const DeliveryParams& P) {
+  const bool turned = !P.heading || !P.heading_required ||
+                      std::abs(heading_error(P, object.theta)) < P.heading_tolerance;
+  // Not yet turned: everything but success is judged as before.
+  return judge(scene, goal, object.p, robot, elapsed, turned ? P.success_radius : -1.0,
+               P.time_limit);
+}
+
+double heading_error(const DeliveryParams& P, double theta) {
+  return P.heading ? wrap_angle(*P.heading - theta) : 0.0;
+}
+
 bool StallWatch::stalled(double time, double distance) {
   if (window_ <= 0.0) return false;
   if (!started_ || distance < best_ - progress_) {
@@ -59,6 +72,10 @@ void TrackRecorder::sample(const Rig& rig, DeliveryResult& r) {
     r.object_path += norm(s.X_WO.p - last_object_);
   }
   r.closest = std::min(r.closest, norm(goal_ - s.X_WO.p));
+  if (heading_ && rig.time() >= next_heading_) {
+    r.heading_errors.push_back(std::abs(wrap_angle(*heading_ - s.X_WO.theta)));
+    next_heading_ = (next_heading_ < 0.0 ? rig.time() : next_heading_) + 1.0;
+  }
   last_tick_ = rig.ticks();
   last_robot_ = s.X_WR.p;
   last_object_ = s.X_WO.p;
@@ -76,15 +93,40 @@ PushResult push_along(Rig& rig, Vec2 dir_W, double length, double epsilon) {
   return execute_push(rig, wrap_angle(std::atan2(dir_W.y, dir_W.x) - heading), length, epsilon);
 }
 
-enum class SteerEnd { kCheck, kSpecial, kLeave };
+enum class SteerEnd { kCheck, kSpecial, kLeave, kTurn };
+
+/// The rotation a query asks for (rad): with a goal heading, the whole error within `offset` of
+/// the goal, in proportion to the push before that; 0 without one.
+double wanted_turn(const DeliveryParams& P, double theta, double dist, double offset) {
+  if (!P.heading) return 0.0;
+  const double e = heading_error(P, theta) * std::min(1.0, offset / std::max(dist, 1e-6));
+  return std::clamp(e, -P.max_query_turn, P.max_query_turn);
+}
+
+/// The general case's query, with the rotation term when the goal has a heading.
+GeneralResult query_general(const KernelRegression& reg, const DeliveryParams& P, Vec2 p_O,
+                            Vec2 s_O, double turn) {
+  return P.heading ? reg.general_turn(p_O, s_O, turn) : reg.general(p_O, s_O);
+}
+SpecialResult query_special(const KernelRegression& reg, const DeliveryParams& P, Vec2 s_O,
+                            double turn, const std::vector<Vec2>& avoid) {
+  return P.heading ? reg.special_turn(s_O, turn, avoid) : reg.special(s_O, avoid);
+}
+
+/// Near the goal with the heading still off: turn the object there.
+bool wants_turn(const DeliveryParams& P, const Pose2& X_WO, Vec2 goal) {
+  return P.heading && P.heading_required && norm(goal - X_WO.p) < P.success_radius &&
+         std::abs(heading_error(P, X_WO.theta)) >= P.heading_tolerance;
+}
 
 /// The general case's push (object frame) for the robot at `p_O` and the wanted motion toward
 /// `to_goal_W`. With a corridor, the goal direction turned a little either way is tried, nearest
 /// first, until the predicted object motion stays inside it.
-Vec2 general_push(const KernelRegression& reg, Vec2 p_O, Vec2 to_goal_W, const Pose2& X_WO,
-                  double offset, const DeliveryLeg* leg) {
+Vec2 general_push(const KernelRegression& reg, const DeliveryParams& P, Vec2 p_O, Vec2 to_goal_W,
+                  const Pose2& X_WO, double offset, const DeliveryLeg* leg) {
   const Vec2 q = rotate(normalized(to_goal_W), -X_WO.theta) * offset;
-  const GeneralResult g = reg.general(p_O, q);
+  const double turn = wanted_turn(P, X_WO.theta, norm(to_goal_W), offset);
+  const GeneralResult g = query_general(reg, P, p_O, q, turn);
   if (!leg || !leg->inside) return g.r;
   auto keeps_inside = [&](const GeneralResult& c) {
     const double scale = leg->lookahead / std::max(norm(c.s), 1e-3);
@@ -94,7 +136,8 @@ Vec2 general_push(const KernelRegression& reg, Vec2 p_O, Vec2 to_goal_W, const P
   if (keeps_inside(g)) return g.r;
   for (int k = 1; k <= 3; ++k)
     for (double sign : {1.0, -1.0}) {
-      const GeneralResult c = reg.general(p_O, rotate(q, sign * leg->turn * k / 3.0));
+      const GeneralResult c =
+          query_general(reg, P, p_O, rotate(q, sign * leg->turn * k / 3.0), turn);
       if (keeps_inside(c)) return c.r;
     }
   return g.r;
@@ -121,16 +164,17 @@ SteerEnd steer_general(Rig& rig, const KernelRegression& reg, Vec2 goal, const D
     const double elapsed = rig.time() - t0;
     if (rig.tracking_lost()) return SteerEnd::kCheck;
     if (leg && leg->leave && leg->leave(s)) return SteerEnd::kLeave;
-    if (judge(scene, goal, s.X_WO.p, s.X_WR.p, elapsed, P.success_radius, P.time_limit)) {
+    if (judge(scene, goal, s.X_WO, s.X_WR.p, elapsed, P)) {
       // One late, noisy frame is not enough: stop and let the caller judge settled poses,
       // unless they disagree, in which case keep steering.
       const SettledPoses& st = rig.settle();
-      if (judge(scene, goal, st.X_WO.p, st.X_WR.p, elapsed, P.success_radius, P.time_limit))
-        return SteerEnd::kCheck;
+      if (judge(scene, goal, st.X_WO, st.X_WR.p, elapsed, P)) return SteerEnd::kCheck;
     }
-    const Vec2 r_W =
-        rotate(general_push(reg, s.X_WO.inverse_transform(s.X_WR.p), to_goal, s.X_WO, offset, leg),
-               s.X_WO.theta);
+    if (wants_turn(P, s.X_WO, goal) && wants_turn(P, rig.settle().X_WO, goal))
+      return SteerEnd::kTurn;
+    const Vec2 r_W = rotate(
+        general_push(reg, P, s.X_WO.inverse_transform(s.X_WR.p), to_goal, s.X_WO, offset, leg),
+        s.X_WO.theta);
     const double err = wrap_angle(std::atan2(r_W.y, r_W.x) - s.X_WR.theta);
     ViewNotes& N = rig.notes();
     N.phase = "general";
@@ -180,7 +224,7 @@ DeliveryResult deliver_learned(Rig& rig, KernelRegression& reg, Vec2 goal, const
                                const std::function<void(const PushSample&)>& on_push,
                                const DeliveryLeg* leg) {
   DeliveryResult res;
-  TrackRecorder rec(P.record_track, goal);
+  TrackRecorder rec(P.record_track, goal, P.heading);
   const double t0 = rig.time();
   const SceneDef& scene = rig.scene();
   const double offset =
@@ -204,6 +248,75 @@ DeliveryResult deliver_learned(Rig& rig, KernelRegression& reg, Vec2 goal, const
   // Every manoeuvre below stops at the limit, however far a strategy sends the robot.
   const TimeLimitScope limit(rig, t0 + P.time_limit);
   StallWatch stall(leg || scene.obstacles.empty() ? 0.0 : P.stall_time, P.stall_progress);
+  // Re-positioning: out to the bound-all circle, along it and in to the stance `p_O` (object
+  // frame), kept off the obstacles (the same moves on a free table). False: not reached.
+  auto walk_to = [&](const Pose2& X_WO, Vec2 p_O) {
+    const BoundAllCircle circle = bound_all(rig, X_WO.p, P);
+    N.repositions = ++res.repositions;
+    N.phase = "re-positioning";
+    N.has_push = false;
+    N.has_circle = true;
+    N.circle_centre = circle.centre;
+    N.circle_radius = circle.radius;
+    WalkOptions walk;
+    walk.separate_step_out = walk.exact_end = !P.smooth_walk;
+    RepositionStats stats;
+    const Polygon outline_W = leg ? transformed(leg->footprint, X_WO) : Polygon{};
+    const bool reached =
+        reposition(rig, circle, X_WO.transform(p_O), P.circle_margin, walk, &stats, outline_W);
+    res.robot_plans += stats.planned;
+    return reached;
+  };
+  // At the goal with the heading off: one push chosen for the rotation still wanted and for a
+  // displacement back to the goal's centre; from where the robot stands when its neighbours
+  // there turn the object the right way, else from a stance of the special case. A stance whose
+  // push did not turn the object nearer the heading is passed over for a while.
+  std::vector<Vec2> turn_avoid;     // such stances (object frame, m)
+  std::optional<Vec2> turn_stance;  // the last turning stance walked to (object frame, m)
+  double turn_stance_error = 0.0;   // |heading error| when it was chosen (rad)
+  auto turn_at_goal = [&](const SettledPoses& s) {
+    const double e = heading_error(P, s.X_WO.theta);
+    if (turn_stance && std::abs(e) > turn_stance_error - 0.5 * P.heading_tolerance) {
+      turn_avoid.push_back(*turn_stance);
+      if (turn_avoid.size() > 4) turn_avoid.erase(turn_avoid.begin());
+    }
+    turn_stance.reset();
+    const Vec2 back_O = rotate(goal - s.X_WO.p, -s.X_WO.theta);
+    const Vec2 p_O = s.X_WO.inverse_transform(s.X_WR.p);
+    const GeneralResult g = reg.general_turn(p_O, back_O, e);
+    Vec2 r_O = g.r;
+    double predicted = g.dtheta;  // rad
+    N.phase = "turning";
+    if (g.nearest > P.turn_here || g.dtheta * e <= 0.0) {
+      const SpecialResult sp = reg.special_turn(back_O, e, turn_avoid);
+      if (!walk_to(s.X_WO, sp.p)) {
+        turn_avoid.push_back(sp.p);
+        if (turn_avoid.size() > 4) turn_avoid.erase(turn_avoid.begin());
+        return;  // another stance next round (the time limit bounds the rounds)
+      }
+      N.has_circle = false;
+      N.phase = "turning";
+      turn_stance = sp.p;
+      turn_stance_error = std::abs(e);
+      r_O = sp.r;
+      predicted = sp.dtheta;
+    }
+    // As long as the neighbours' pushes would turn the object by the error left, no longer.
+    const double length =
+        std::clamp(norm(r_O) * std::min(1.0, std::abs(e) / std::max(std::abs(predicted), 0.02)),
+                   P.min_push, P.turn_push);
+    const Vec2 r_W = rotate(r_O, rig.settle().X_WO.theta);
+    N.has_push = true;
+    N.push_from = rig.settle().X_WR.p;
+    N.push_to = N.push_from + normalized(r_W) * length;
+    const PushResult pr = push_along(rig, r_W, length, P.epsilon);
+    rec.sample(rig, res);
+    N.pushes = ++res.pushes;
+    ++res.turns;
+    PushSample smp = pr.sample;
+    smp.source = SampleSource::kSupplemental;
+    if (pr.object_moved && on_push) on_push(smp);
+  };
   try {
     for (bool first = true;; first = false) {
       // A leg of a planned delivery goes on from the last without stopping to settle (unless
@@ -220,8 +333,8 @@ DeliveryResult deliver_learned(Rig& rig, KernelRegression& reg, Vec2 goal, const
         res.outcome = Outcome::kTrackingLost;
         break;
       }
-      if (const auto end =
-              judge(scene, goal, s.X_WO.p, s.X_WR.p, res.time, P.success_radius, P.time_limit)) {
+      res.final_heading_error = heading_error(P, s.X_WO.theta);
+      if (const auto end = judge(scene, goal, s.X_WO, s.X_WR.p, res.time, P)) {
         res.outcome = *end;
         break;
       }
@@ -233,10 +346,18 @@ DeliveryResult deliver_learned(Rig& rig, KernelRegression& reg, Vec2 goal, const
         res.outcome = Outcome::kStuck;
         break;
       }
-      // The wanted object displacement, in the object frame.
+      // The wanted object displacement, in the object frame, and the rotation with it.
       const Vec2 s_query = rotate(normalized(to_goal), -s.X_WO.theta) * offset;
+      const double turn = wanted_turn(P, s.X_WO.theta, res.final_error, offset);
       // Near the goal, shorten the push in proportion to the distance left (coarse/fine levels).
       const double shrink = std::min(1.0, res.final_error / offset);
+      if (wants_turn(P, s.X_WO, goal)) {
+        const long ticks = rig.ticks();
+        turn_at_goal(s);
+        if (rig.ticks() == ticks) rig.tick();  // every round must advance time: no livelock
+        special = follow = false;
+        continue;
+      }
       if (!special && !follow && P.continuous) {
         const long ticks = rig.ticks();
         const SteerEnd end = steer_general(rig, reg, goal, P, offset, t0, res, rec, on_push, leg);
@@ -244,7 +365,7 @@ DeliveryResult deliver_learned(Rig& rig, KernelRegression& reg, Vec2 goal, const
           res.outcome = Outcome::kLeft;
           break;
         }
-        special = end == SteerEnd::kSpecial;
+        special = end == SteerEnd::kSpecial;   // kTurn: the loop's next round turns the object
         if (rig.ticks() == ticks) rig.tick();  // every round must advance time: no livelock
         continue;
       }
@@ -261,33 +382,19 @@ DeliveryResult deliver_learned(Rig& rig, KernelRegression& reg, Vec2 goal, const
         // Special case: choose where to stand as well, and walk the bound-all circle there.
         const std::vector<Vec2> no_avoid;
         const std::vector<Vec2>& avoiding = P.avoid_failed_stances ? avoid : no_avoid;
-        SpecialResult sp = reg.special(s_query, avoiding);
+        SpecialResult sp = query_special(reg, P, s_query, turn, avoiding);
         // Among obstacles, where the robot cannot stand for the push wanted, a push turned off
         // the goal direction (by 30 degrees at a time, up to 90 either way) whose stance it can
         // reach is taken instead: along a wall first, toward the goal later.
         for (int k = 1;
              k <= 6 && !scene.obstacles.empty() && !stance_free(rig, s.X_WO.transform(sp.p)); ++k) {
-          const double turn = deg2rad(30.0) * ((k + 1) / 2) * (k % 2 ? 1.0 : -1.0);
-          const SpecialResult alt = reg.special(rotate(s_query, turn), avoiding);
+          const double side = deg2rad(30.0) * ((k + 1) / 2) * (k % 2 ? 1.0 : -1.0);
+          const SpecialResult alt = query_special(reg, P, rotate(s_query, side), turn, avoiding);
           if (stance_free(rig, s.X_WO.transform(alt.p))) sp = alt;
         }
         last_stance = sp.p;
         last_stance_error = res.final_error;
-        const Vec2 p_W = s.X_WO.transform(sp.p);
-        const BoundAllCircle circle = bound_all(rig, s.X_WO.p, P);
-        N.repositions = ++res.repositions;
-        N.phase = "re-positioning";
-        N.has_push = false;
-        N.has_circle = true;
-        N.circle_centre = circle.centre;
-        N.circle_radius = circle.radius;
-        WalkOptions walk;
-        walk.separate_step_out = walk.exact_end = !P.smooth_walk;
-        // The walk and the move in, kept off the obstacles (the same moves on a free table).
-        RepositionStats stats;
-        const Polygon outline_W = leg ? transformed(leg->footprint, s.X_WO) : Polygon{};
-        const bool reached = reposition(rig, circle, p_W, P.circle_margin, walk, &stats, outline_W);
-        res.robot_plans += stats.planned;
+        const bool reached = walk_to(s.X_WO, sp.p);
         if (!reached && !scene.obstacles.empty() && unreachable < 4) {
           // Among obstacles a stance may lie where the robot cannot stand (against a wall, past
           // the table's edge): pass it over and choose another.
@@ -312,8 +419,8 @@ DeliveryResult deliver_learned(Rig& rig, KernelRegression& reg, Vec2 goal, const
         r_O = follow_r;  // the stance worked: push the same way again, from where the robot is
       } else {
         const Vec2 p_O = s.X_WO.inverse_transform(s.X_WR.p);
-        r_O = leg ? general_push(reg, p_O, to_goal, s.X_WO, offset, leg)
-                  : reg.general(p_O, s_query).r;
+        r_O = leg ? general_push(reg, P, p_O, to_goal, s.X_WO, offset, leg)
+                  : query_general(reg, P, p_O, s_query, turn).r;
       }
       const Vec2 r_W = rotate(r_O, rig.settle().X_WO.theta);
       double length = std::clamp(norm(r_O) * shrink, P.min_push, P.max_push);

@@ -28,6 +28,10 @@ struct DeliveryResult {
   double object_path = 0.0;        // length of the object's tracked path, frame to frame (m)
   std::vector<Vec2> robot_track;   // tracked robot positions, one per control tick (m)
   std::vector<Vec2> object_track;  // tracked marker positions, one per control tick (m)
+  // With a goal heading: |goal heading - tracked heading| once per simulated second (rad).
+  std::vector<double> heading_errors;
+  double final_heading_error = 0.0;  // goal heading less the object's at the end (rad); 0: none
+  int turns = 0;                     // pushes made to turn the object at the goal
   // Among obstacles (deliver_planned):
   int replans = 0;                 // plans after the first (strayed, or the way was blocked)
   int robot_plans = 0;             // re-positionings that needed the robot's own planned way
@@ -79,12 +83,33 @@ struct DeliveryParams {
   // (not for a planned delivery's legs, whose way may lead away from the goal for a while).
   double stall_time = 300.0;     // s; 0 = never
   double stall_progress = 0.01;  // m
+  // A goal with an orientation (issue 18): the object's marker frame turned to `heading` in W.
+  // The queries gain the rotation still wanted (the regression's general_turn/special_turn):
+  // all of it within `offset` of the goal, in proportion to the push before that. Without a
+  // heading every query and every outcome is the position-only one, bit for bit.
+  std::optional<double> heading;                // rad, W; none = the position alone
+  double heading_tolerance = 10.0 * kPi / 180;  // rad: success within this of `heading`
+  // false: the heading steers the pushes but the goal counts as reached on its position alone
+  // (a planned delivery's intermediate sub-goals).
+  bool heading_required = true;
+  double max_query_turn = 0.6;  // rad: the most rotation one query asks for
+  // Near the goal with the heading still off, the object is turned by pushes chosen for their
+  // rotation, each at most this long (m): a turn on the spot, not a journey.
+  double turn_push = 0.04;  // m
+  // The turn is pushed from where the robot stands when its nearest sample there is this near
+  // in the regression's key space, else from a special-case stance.
+  double turn_here = 0.03;  // m
 };
 
 /// The end of a delivery, if it has come: the object within `success_radius` of the goal, the
 /// robot or the object off the table, or the time limit passed; nothing while it goes on.
 std::optional<Outcome> judge(const SceneDef& scene, Vec2 goal, Vec2 object, Vec2 robot,
                              double elapsed, double success_radius, double time_limit);
+/// The same with the object's heading judged too, when `P` has one that is required.
+std::optional<Outcome> judge(const SceneDef& scene, Vec2 goal, const Pose2& object, Vec2 robot,
+                             double elapsed, const DeliveryParams& P);
+/// The heading still to turn (rad, in (-pi, pi]): 0 without a goal heading.
+double heading_error(const DeliveryParams& P, double theta);
 
 /// Bound-all circle around the tracked marker for these parameters and robot.
 BoundAllCircle bound_all(const Rig& rig, Vec2 marker_W, const DeliveryParams& params);
@@ -105,12 +130,15 @@ class StallWatch {
 /// Adds up path lengths per control tick while a delivery runs, and keeps the tracks if `on`.
 class TrackRecorder {
  public:
-  TrackRecorder(bool on, Vec2 goal) : on_(on), goal_(goal) {}
+  TrackRecorder(bool on, Vec2 goal, std::optional<double> heading = std::nullopt)
+      : on_(on), goal_(goal), heading_(heading) {}
   void sample(const Rig& rig, DeliveryResult& r);
 
  private:
   bool on_;
-  Vec2 goal_;  // W (m)
+  Vec2 goal_;                      // W (m)
+  std::optional<double> heading_;  // W (rad)
+  double next_heading_ = -1.0;     // simulated time of the next heading error sample (s)
   long last_tick_ = -1;
   Vec2 last_robot_, last_object_;  // m
 };

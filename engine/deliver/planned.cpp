@@ -206,6 +206,7 @@ DeliveryResult deliver_planned(Rig& rig, KernelRegression& reg, Vec2 goal, const
         dp.time_limit = P.delivery.time_limit - (rig.time() - t0);
         dp.record_track = true;
         if (!last) {
+          dp.heading.reset();  // the goal's heading is the last leg's
           dp.success_radius = P.coarse_radius;
           dp.slow_radius = 1e-3;  // coarse: full speed up to an intermediate sub-goal
         }

@@ -23,7 +23,8 @@ std::vector<PushSample> collect(const ObjectDef& o, int samples, uint64_t seed) 
 
 const Vec2 kGoals[] = {{0.45, 0.25}, {-0.45, 0.20}, {0.35, -0.30}, {-0.40, -0.25}, {0.0, 0.35}};
 
-int deliveries(const char* name, const std::vector<PushSample>& strategy) {
+/// Deliveries to the five goals; with `headings`, goal i also asks for heading i % 4 * 90 deg.
+int deliveries(const char* name, const std::vector<PushSample>& strategy, bool headings = false) {
   const SceneDef scene = test::scene();
   const ObjectDef o = test::object(name);
   int ok = 0;
@@ -32,12 +33,30 @@ int deliveries(const char* name, const std::vector<PushSample>& strategy) {
     KernelRegression reg(strategy);
     DeliveryParams P;
     P.object_radius = o.marker_bounding_radius();
+    if (headings) P.heading = wrap_angle(0.5 * kPi * (i % 4));
     const DeliveryResult r = deliver_learned(rig, reg, kGoals[i], P);
-    const double truth_error = norm(rig.world().object_marker_pose().p - kGoals[i]);
+    const Pose2 truth = rig.world().object_marker_pose();
+    const double truth_error = norm(truth.p - kGoals[i]);
+    // The true heading error, with the tracker's noise allowed for as the position's 3 mm is.
+    const double heading_error = headings ? std::abs(wrap_angle(truth.theta - *P.heading)) : 0.0;
+    const bool within = truth_error < P.success_radius + 0.003 &&
+                        heading_error < P.heading_tolerance + deg2rad(1.0);
     if (r.success()) {
-      EXPECT_LT(truth_error, P.success_radius + 0.003) << name << " goal " << i;
+      EXPECT_TRUE(within) << name << " goal " << i << ": " << truth_error << " m, "
+                          << rad2deg(heading_error) << " deg";
     }
-    ok += r.success() && truth_error < P.success_radius + 0.003;
+    if (r.success() && headings) {
+      // The heading error falls over the delivery: the judge's last sample is within the
+      // tolerance, and it is below the first unless the object started close to the heading.
+      EXPECT_FALSE(r.heading_errors.empty()) << name << " goal " << i;
+      if (r.heading_errors.empty()) continue;
+      EXPECT_LE(r.heading_errors.back(), P.heading_tolerance);
+      EXPECT_NEAR(r.final_heading_error, wrap_angle(*P.heading - truth.theta), deg2rad(1.0));
+      if (r.heading_errors.front() > P.heading_tolerance) {
+        EXPECT_LT(r.heading_errors.back(), r.heading_errors.front());
+      }
+    }
+    ok += r.success() && within;
   }
   return ok;
 }
@@ -47,6 +66,14 @@ TEST(Delivery, CollectedStrategyDeliversDiskAndLShapeToFiveGoals) {
   const int l_shape = deliveries("L-shape", collect(test::object("L-shape"), 300, 22));
   std::printf("learned: disk %d/5, L-shape %d/5\n", disk, l_shape);
   EXPECT_GE(disk, 4);
+  EXPECT_GE(l_shape, 4);
+}
+
+TEST(Delivery, GoalsWithAHeadingAreReachedWithinTheTolerance) {
+  // The L-shape's strategy, asked for four headings in turn: the rotation each sample holds is
+  // enough to finish within 2.2 cm and 10 degrees.
+  const int l_shape = deliveries("L-shape", collect(test::object("L-shape"), 300, 22), true);
+  std::printf("learned with heading: L-shape %d/5\n", l_shape);
   EXPECT_GE(l_shape, 4);
 }
 
