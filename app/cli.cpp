@@ -20,6 +20,37 @@ Vec2 parse_vec2(const std::string& text, const std::string& flag) {
   throw InputError(flag + ": expected two numbers 'x,y' in metres, got '" + text + "'");
 }
 
+GoalArg parse_goal(const std::string& text, const std::string& flag) {
+  // Split on commas; each part must be a whole finite number.
+  std::vector<double> v;
+  size_t from = 0;
+  bool ok = true;
+  while (ok) {
+    const size_t comma = text.find(',', from);
+    const std::string part = text.substr(from, comma == std::string::npos ? comma : comma - from);
+    try {
+      size_t n = 0;
+      const double x = std::stod(part, &n);
+      ok = n == part.size() && std::isfinite(x);
+      v.push_back(x);
+    } catch (const std::exception&) {
+      ok = false;
+    }
+    if (comma == std::string::npos) break;
+    from = comma + 1;
+  }
+  if (!ok || (v.size() != 2 && v.size() != 3))
+    throw InputError(flag + ": expected 'x,y' (m) or 'x,y,theta' (m, m, degrees), got '" + text +
+                     "'");
+  GoalArg g{{v[0], v[1]}, std::nullopt};
+  if (v.size() == 3) {
+    if (std::abs(v[2]) > 360.0)
+      throw InputError(flag + ": the heading must be in [-360, 360] degrees, got '" + text + "'");
+    g.heading = wrap_angle(deg2rad(v[2]));
+  }
+  return g;
+}
+
 CLI::Option* add_seed_option(CLI::App* c, uint64_t& seed, const std::string& help) {
   auto check = [](const std::string& text) -> std::string {
     const bool digits = !text.empty() && text.size() <= 20 &&

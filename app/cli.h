@@ -4,6 +4,7 @@
 #include <CLI/CLI.hpp>
 #include <functional>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <string>
 
 #include "engine/core/geometry.h"
@@ -18,6 +19,14 @@ using Action = std::function<int()>;
 
 /// "x,y" -> Vec2 (m); throws InputError naming the flag.
 Vec2 parse_vec2(const std::string& text, const std::string& flag);
+
+/// A goal: a position, and optionally the object's heading there.
+struct GoalArg {
+  Vec2 p;                         // m
+  std::optional<double> heading;  // rad (given in degrees)
+};
+/// "x,y" or "x,y,theta_deg" -> GoalArg; throws InputError naming the flag.
+GoalArg parse_goal(const std::string& text, const std::string& flag);
 
 /// A --seed option: a decimal integer in [0, 2^64-1]; anything else (negative, larger, 1e3,
 /// 0x10) is refused by name instead of being clamped or wrapped.

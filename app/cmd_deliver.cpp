@@ -54,7 +54,13 @@ int run_deliver(const DeliverOptions& options) {
   Setup setup = load_setup(o.scene, o.object);
   if (o.method == "auto") o.method = setup.scene.obstacles.empty() ? "learned" : "planned";
   const StartPose& start = setup.scene.start_named(o.start);
-  const Vec2 goal = o.goal_given ? parse_vec2(o.goal, "--goal") : setup.scene.goal;
+  const GoalArg goal_arg =
+      o.goal_given ? parse_goal(o.goal, "--goal") : GoalArg{setup.scene.goal, std::nullopt};
+  const Vec2 goal = goal_arg.p;
+  if (goal_arg.heading && o.method == "dipole")
+    throw InputError(
+        "--goal: a heading needs a learned method; the dipole field delivers a "
+        "position only");
   if (!setup.scene.on_table(goal)) throw InputError("--goal: lies outside the table");
   // Among obstacles: an object on an obstacle at its start, or (planned) with no room at the
   // goal, is bad input rather than a failed delivery.
@@ -89,6 +95,7 @@ int run_deliver(const DeliverOptions& options) {
   job.camera_video = o.camera_video;
   job.track_log = o.track_log;
   job.hardware = o.hardware;
+  job.goal_heading = goal_arg.heading;
   const DeliveryResult r = run_delivery(setup, start, goal, o.seed, job, &recorder);
   for (const std::string& line : recorder.report()) spdlog::info("{}", line);
   if (o.json) {
@@ -104,6 +111,10 @@ int run_deliver(const DeliverOptions& options) {
                                 {"replans", r.replans},
                                 {"touch_time", r.touch_time},
                                 {"final_error", r.final_error},
+                                {"goal_heading", goal_arg.heading
+                                                     ? nlohmann::json(rad2deg(*goal_arg.heading))
+                                                     : nlohmann::json()},
+                                {"final_heading_error", rad2deg(r.final_heading_error)},
                                 {"robot_path", r.robot_path},
                                 {"object_path", r.object_path}}
                      .dump(2)
@@ -116,6 +127,9 @@ int run_deliver(const DeliverOptions& options) {
         "time %.1f s, %d pushes, %d re-positionings, final error %.1f mm, paths robot %.2f m "
         "object %.2f m\n",
         r.time, r.pushes, r.repositions, r.final_error * 1000, r.robot_path, r.object_path);
+    if (goal_arg.heading)
+      std::printf("goal heading %.1f deg, final heading error %.1f deg, %d turning pushes\n",
+                  rad2deg(*goal_arg.heading), rad2deg(r.final_heading_error), r.turns);
   }
   return r.success() ? kOk : kJobFailed;
 }
@@ -130,7 +144,9 @@ void register_deliver(CLI::App& app, Action& action) {
   c->add_option("--object", o->object, "Object asset name or path")->required();
   c->add_option("--strategy", o->strategy,
                 "Strategy CSV (from collect); required but for --method dipole");
-  c->add_option("--goal", o->goal, "Goal x,y in the table frame (m); default: the scene's goal")
+  c->add_option("--goal", o->goal,
+                "Goal x,y in the table frame (m), or x,y,theta with the object's heading there "
+                "(degrees, the marker frame's x axis from the table's); default: the scene's goal")
       ->each([o](const std::string&) { o->goal_given = true; });
   c->add_option("--method", o->method,
                 "auto (planned among obstacles, else learned) | learned (straight to the goal) | "

@@ -161,6 +161,7 @@ void write_results(const std::string& prefix, const std::string& kind, const Exp
   const std::string md = "<!-- " + command + " -->\n" +
                          (kind == "table"       ? table_markdown(trials)
                           : kind == "obstacles" ? obstacles_markdown(trials)
+                          : kind == "headings"  ? headings_markdown(trials)
                                                 : learning_markdown(trials));
   write_file(prefix + ".json", j.dump(1) + "\n");
   write_file(prefix + ".md", md);
@@ -207,7 +208,7 @@ nlohmann::json sweep_options(const std::string& kind, const ExperimentOptions& o
                       {"tracks", o.tracks},
                       {"samples", o.samples},
                       {"input_files", input_files_hash(kind, o)}};
-  if (kind == "table" || kind == "obstacles") {
+  if (kind == "table" || kind == "obstacles" || kind == "headings") {
     j["starts"] = o.starts;
     j["trials"] = o.trials;
     if (kind == "obstacles") {
@@ -304,6 +305,18 @@ int run_obstacles(const ExperimentOptions& o) {
   return kOk;
 }
 
+int run_headings(const ExperimentOptions& o) {
+  if (o.trials < 1) throw InputError("--trials: must be at least 1");
+  const Shard shard = parse_shard(o.shard);
+  spdlog::info("seed {}", o.seed);
+  ExperimentContext ctx = make_context(o, true, "", o.samples);
+  add_outputs(ctx, o);
+  for (const auto& s : o.starts) ctx.scene.start_named(s);  // fail early on an unknown start
+  run_journaled("headings", o, ctx,
+                heading_specs(o.objects, o.starts, o.trials, ctx.scene.goal, o.seed, shard));
+  return kOk;
+}
+
 int run_learning(const ExperimentOptions& o) {
   if (o.queries < 1) throw InputError("--queries: must be at least 1");
   if (o.counts.empty()) throw InputError("--counts: give at least one sample count");
@@ -386,7 +399,7 @@ void register_experiment(CLI::App& app, Action& action) {
   auto o = std::make_shared<ExperimentOptions>();
   CLI::App* e = app.add_subcommand(
       "experiment",
-      "The paper's experiments: table (Fig. 11), learning (Fig. 9); obstacles; merge.");
+      "The paper's experiments: table (Fig. 11), learning (Fig. 9); headings; obstacles; merge.");
   e->require_subcommand(1);
   CLI::App* t =
       e->add_subcommand("table", "Fig. 11: every object x starts x trials, learned vs dipole.");
@@ -399,6 +412,19 @@ void register_experiment(CLI::App& app, Action& action) {
   t->add_option("--samples", o->samples, "Initial samples when a strategy must be collected")
       ->capture_default_str();
   t->callback([o, &action] { action = [o] { return run_table(*o); }; });
+  CLI::App* h = e->add_subcommand(
+      "headings",
+      "Goals with an orientation: every object x starts x trials, the learned method to the goal's "
+      "position only against the same to the goal with a heading (0, 90, 180, 270 degrees in "
+      "turn; success within 2.2 cm and 10 degrees).");
+  common_options(h, *o);
+  h->add_option("--starts", o->starts, "Named starts of the scene")
+      ->delimiter(',')
+      ->capture_default_str();
+  h->add_option("--trials", o->trials, "Trials per cell")->capture_default_str();
+  h->add_option("--samples", o->samples, "Initial samples when a strategy must be collected")
+      ->capture_default_str();
+  h->callback([o, &action] { action = [o] { return run_headings(*o); }; });
   CLI::App* ob = e->add_subcommand(
       "obstacles",
       "Among obstacles: scenes x objects x starts x trials, planned vs learned straight to the "

@@ -18,10 +18,11 @@ struct DeliveryJob {
   double kernel_width = 0.018;      // Kw (m)
   double offset = 0.0;        // |s| of the query (m); 0 = the 90th percentile of the strategy's |s|
   double time_limit = 480.0;  // s
-  std::string tracker = "truth";  // truth | camera
-  std::string camera_video;       // camera tracker: record its frames here
-  std::string track_log;          // camera tracker: CSV of the poses per frame
-  HardwareFlags hardware;         // a robot over its link (the start pose is then where it is)
+  std::string tracker = "truth";       // truth | camera
+  std::string camera_video;            // camera tracker: record its frames here
+  std::string track_log;               // camera tracker: CSV of the poses per frame
+  HardwareFlags hardware;              // a robot over its link (the start pose is then where it is)
+  std::optional<double> goal_heading;  // the object's heading at the goal (rad, W); none: any
 };
 
 /// The camera tracker's poses per frame as CSV (deliver --track-log, track --ids): the header,

@@ -27,6 +27,15 @@ nlohmann::json trial_json(const TrialOutcome& t) {
                       {"closest", r.closest},
                       {"robot_path", r.robot_path},
                       {"object_path", r.object_path}};
+  // With a goal heading (the heading sweep): degrees, for people reading the file.
+  if (s.heading) {
+    j["goal_heading"] = *s.heading * 180.0 / kPi;
+    j["final_heading_error"] = r.final_heading_error * 180.0 / kPi;
+    j["turns"] = r.turns;
+    nlohmann::json e = nlohmann::json::array();
+    for (double v : r.heading_errors) e.push_back(std::round(v * 1800.0 / kPi) / 10.0);
+    j["heading_errors"] = e;  // per simulated second (deg)
+  }
   // Among obstacles (the obstacle sweep): the scene, and what the planner and the plant saw.
   if (!s.scene.empty()) {
     j["scene"] = s.scene;
@@ -69,6 +78,13 @@ TrialOutcome trial_from_json(const nlohmann::json& j, const std::string& file, s
                        : o == "no_path"       ? Outcome::kNoPath
                                               : Outcome::kStuck;
     t.spec.scene = j.value("scene", std::string());
+    if (j.contains("goal_heading")) {
+      t.spec.heading = j.at("goal_heading").get<double>() * kPi / 180.0;
+      t.result.final_heading_error = j.at("final_heading_error").get<double>() * kPi / 180.0;
+      t.result.turns = j.at("turns").get<int>();
+      for (const auto& v : j.at("heading_errors"))
+        t.result.heading_errors.push_back(v.get<double>() * kPi / 180.0);
+    }
     t.result.replans = j.value("replans", 0);
     t.result.robot_plans = j.value("robot_plans", 0);
     t.result.touch_time = j.value("touch_time", 0.0);

@@ -89,6 +89,7 @@ TrialOutcome run_one(const ExperimentContext& ctx, const TrialSpec& spec) {
     DeliveryParams p = ctx.delivery;
     p.object_radius = object.marker_bounding_radius();
     p.record_track = ctx.record_tracks;
+    if (spec.method == "pose") p.heading = spec.heading;
     if (spec.method == "planned") {
       PlannedParams pp = ctx.planned;
       pp.delivery = p;
@@ -157,8 +158,25 @@ std::vector<TrialSpec> table_specs(const std::vector<std::string>& objects,
       for (int t = 0; t < trials; ++t)
         for (const char* m : {"dipole", "learned"}) {
           if (shard.owns(index++))
-            specs.push_back({"", o, s, m, t, 0, goal, trial_seed(seed, o, s, t)});
+            specs.push_back({"", o, s, m, t, 0, goal, trial_seed(seed, o, s, t), {}});
         }
+  return specs;
+}
+
+std::vector<TrialSpec> heading_specs(const std::vector<std::string>& objects,
+                                     const std::vector<std::string>& starts, int trials, Vec2 goal,
+                                     uint64_t seed, const Shard& shard) {
+  std::vector<TrialSpec> specs;
+  size_t index = 0;
+  for (const auto& o : objects)
+    for (const auto& s : starts)
+      for (int t = 0; t < trials; ++t)
+        for (const char* m : {"learned", "pose"})
+          if (shard.owns(index++)) {
+            TrialSpec spec{"", o, s, m, t, 0, goal, trial_seed(seed, o, s, t), {}};
+            if (spec.method == "pose") spec.heading = wrap_angle(0.5 * kPi * (t % 4));
+            specs.push_back(spec);
+          }
   return specs;
 }
 
@@ -176,8 +194,15 @@ std::vector<TrialSpec> obstacle_specs(const std::map<std::string, SceneDef>& sce
         for (int t = 0; t < trials; ++t)
           for (const auto& m : methods)
             if (shard.owns(index++))
-              specs.push_back(
-                  {sc, o, s, m, t, 0, scenes.at(sc).goal, trial_seed(seed, sc + "/" + o, s, t)});
+              specs.push_back({sc,
+                               o,
+                               s,
+                               m,
+                               t,
+                               0,
+                               scenes.at(sc).goal,
+                               trial_seed(seed, sc + "/" + o, s, t),
+                               {}});
   return specs;
 }
 
@@ -199,8 +224,15 @@ std::vector<TrialSpec> learning_specs(const SceneDef& scene,
     for (int n : counts)
       for (int q = 0; q < queries; ++q)
         if (shard.owns(index++))
-          specs.push_back(
-              {"", o, "default", "learned", q, n, goals[q], trial_seed(seed, o, "learning", q)});
+          specs.push_back({"",
+                           o,
+                           "default",
+                           "learned",
+                           q,
+                           n,
+                           goals[q],
+                           trial_seed(seed, o, "learning", q),
+                           {}});
   return specs;
 }
 
@@ -245,6 +277,74 @@ std::string table_markdown(const std::vector<TrialOutcome>& trials) {
       md += "\n";
     }
     md += "\n";
+  }
+  return md;
+}
+
+std::string headings_markdown(const std::vector<TrialOutcome>& trials) {
+  const auto objects = ordered(trials, &TrialSpec::object);
+  auto starts = ordered(trials, &TrialSpec::start);
+  std::sort(starts.begin(), starts.end());
+  auto cell = [&](const std::string& o, const std::string* s, const char* m) {
+    int ok = 0, n = 0;
+    for (const auto& t : trials)
+      if (t.spec.object == o && (!s || t.spec.start == *s) && t.spec.method == m) {
+        ++n;
+        ok += t.result.success();
+      }
+    return std::pair<int, int>{ok, n};
+  };
+  std::string md;
+  for (size_t b = 0; b < objects.size(); b += 3) {
+    const size_t e = std::min(objects.size(), b + 3);
+    md += "| Initial position |";
+    for (size_t i = b; i < e; ++i)
+      md += " " + objects[i] + " position | " + objects[i] + " with heading |";
+    md += "\n|---|";
+    for (size_t i = b; i < e; ++i) md += "---|---|";
+    md += "\n";
+    for (const auto& s : starts) {
+      md += "| " + s + " |";
+      for (size_t i = b; i < e; ++i)
+        for (const char* m : {"learned", "pose"}) {
+          const auto [ok, n] = cell(objects[i], &s, m);
+          md += " " + percent(ok, n) + " |";
+        }
+      md += "\n";
+    }
+    md += "\n";
+  }
+  md +=
+      "| object | position % | with heading % | worst cell with heading % | mean time position (s) "
+      "| mean time with heading (s) | ratio | heading error at success, mean / max (deg) | "
+      "turning pushes per success |\n|---|---|---|---|---|---|---|---|---|\n";
+  char buf[512];
+  for (const auto& o : objects) {
+    const auto [okp, np] = cell(o, nullptr, "learned");
+    const auto [okh, nh] = cell(o, nullptr, "pose");
+    double worst = 100.0;
+    for (const auto& s : starts) {
+      const auto [ok, n] = cell(o, &s, "pose");
+      if (n > 0) worst = std::min(worst, 100.0 * ok / n);
+    }
+    double tp = 0, th = 0, emean = 0, emax = 0, turns = 0;
+    for (const auto& t : trials) {
+      if (t.spec.object != o || !t.result.success()) continue;
+      if (t.spec.method == "learned") tp += t.result.time;
+      if (t.spec.method != "pose") continue;
+      th += t.result.time;
+      const double e = std::abs(t.result.final_heading_error) * 180.0 / kPi;
+      emean += e;
+      emax = std::max(emax, e);
+      turns += t.result.turns;
+    }
+    tp /= std::max(1, okp);
+    th /= std::max(1, okh);
+    std::snprintf(buf, sizeof buf,
+                  "| %s | %s | %s | %.0f | %.1f | %.1f | %.2f | %.1f / %.1f | %.1f |\n", o.c_str(),
+                  percent(okp, np).c_str(), percent(okh, nh).c_str(), worst, tp, th,
+                  tp > 0 ? th / tp : 0.0, emean / std::max(1, okh), emax, turns / std::max(1, okh));
+    md += buf;
   }
   return md;
 }

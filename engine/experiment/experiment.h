@@ -5,6 +5,7 @@
 #include <functional>
 #include <map>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -25,6 +26,7 @@ struct TrialSpec {
   int samples = 0;     // learning curve: strategy prefix length (0 = whole strategy)
   Vec2 goal;           // m
   uint64_t seed = 0;
+  std::optional<double> heading;  // the goal's heading (rad, W), for method "pose"
 };
 
 struct TrialOutcome {
@@ -86,6 +88,13 @@ std::vector<TrialSpec> learning_specs(const SceneDef& scene,
                                       const std::vector<int>& sample_counts, int queries,
                                       uint64_t seed, const Shard& shard = {});
 
+/// The heading sweep (issue 18): objects x starts x trials x {learned, pose}, goal = the
+/// scene's; "pose" is the learned method to the goal with a heading, the trial's of four in
+/// turn (0, 90, 180, 270 degrees); the same seed for both methods of a trial.
+std::vector<TrialSpec> heading_specs(const std::vector<std::string>& objects,
+                                     const std::vector<std::string>& starts, int trials, Vec2 goal,
+                                     uint64_t seed, const Shard& shard = {});
+
 /// The obstacle sweep (issue 15): scenes x objects x starts x trials x methods, goal = each
 /// scene's; the same seed for every method of a trial.
 std::vector<TrialSpec> obstacle_specs(const std::map<std::string, SceneDef>& scenes,
@@ -101,6 +110,9 @@ std::string table_markdown(const std::vector<TrialOutcome>& trials);
 /// (success %); then per scene and method the outcomes, touching, time, pushes, re-plans and
 /// planning times.
 std::string obstacles_markdown(const std::vector<TrialOutcome>& trials);
+/// Markdown of the heading sweep: per start and object, success % position-only | with heading;
+/// then per object the mean time of successes of each, their ratio, and the heading error.
+std::string headings_markdown(const std::vector<TrialOutcome>& trials);
 /// Markdown: rows = sample counts, columns = objects, success %.
 std::string learning_markdown(const std::vector<TrialOutcome>& trials);
 

@@ -17,11 +17,12 @@ namespace pushbench {
 struct Command {
   enum class Kind { kDeliver, kCollect, kStop, kReset, kObject, kScene, kStrategy, kParams };
   Kind kind = Kind::kStop;
-  Vec2 goal;                       // deliver: goal in W (m)
-  std::string method = "learned";  // deliver: learned | planned | dipole
-  int samples = 400;               // collect: initial samples wanted in the strategy (total)
-  bool evaluate = true;            // collect: then random goal queries until 10 in a row succeed
-  std::string name;                // reset: start name ("" = the scene's default); object; scene
+  Vec2 goal;                           // deliver: goal in W (m)
+  std::optional<double> goal_heading;  // deliver: the object's heading at the goal (rad, W)
+  std::string method = "learned";      // deliver: learned | planned | dipole
+  int samples = 400;                   // collect: initial samples wanted in the strategy (total)
+  bool evaluate = true;  // collect: then random goal queries until 10 in a row succeed
+  std::string name;      // reset: start name ("" = the scene's default); object; scene
   std::shared_ptr<const PushStrategy> strategy;  // strategy upload, already validated
   std::optional<int> k;                          // params: neighbours of the regression
   std::optional<double> kw;                      // params: kernel width Kw (m)
@@ -68,9 +69,11 @@ struct JobResult {
   std::string outcome;  // success | timeout | stopped | converged | ...
   double time = 0;      // simulated s
   int pushes = 0;
-  double final_error = 0;  // m (deliver)
-  Vec2 goal;               // m (deliver)
-  int samples = 0;         // strategy size afterwards (collect)
+  double final_error = 0;              // m (deliver)
+  Vec2 goal;                           // m (deliver)
+  std::optional<double> goal_heading;  // rad (deliver, when it had one)
+  double final_heading_error = 0;      // rad (deliver with a heading)
+  int samples = 0;                     // strategy size afterwards (collect)
 };
 
 /// Everything `/api/state` reports, copied out of the engine thread.
@@ -90,8 +93,9 @@ struct SessionState {
   // Poses as tracked.
   Pose2 robot, object_pose;
   bool has_goal = false;
-  Vec2 goal;          // m
-  Vec2 default_goal;  // the scene's goal (m)
+  Vec2 goal;                           // m
+  std::optional<double> goal_heading;  // rad, W
+  Vec2 default_goal;                   // the scene's goal (m)
   TrackingHealth tracking;
   // The strategy.
   std::string strategy_path;

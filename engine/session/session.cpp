@@ -26,9 +26,10 @@ void push_capped(std::vector<Vec2>& track, Vec2 p) {
   track.push_back(p);
 }
 
-std::string fmt(const char* f, double a, double b) {
+template <typename... A>
+std::string fmt(const char* f, A... a) {
   char buf[128];
-  std::snprintf(buf, sizeof buf, f, a, b);
+  std::snprintf(buf, sizeof buf, f, a...);
   return buf;
 }
 }  // namespace
@@ -67,6 +68,7 @@ void Session::build_rig(const std::string& start_name) {
   robot_track_.clear();
   object_track_.clear();
   has_goal_ = false;
+  goal_heading_.reset();
   robot_seen_ = object_seen_ = rig_->time();
   paced_ = false;
 }
@@ -499,7 +501,9 @@ JobResult Session::job_deliver(const Command& c) {
   res.job = job_id_;
   res.kind = "deliver";
   res.goal = c.goal;
+  res.goal_heading = c.goal_heading;
   goal_ = c.goal;
+  goal_heading_ = c.goal_heading;
   has_goal_ = true;
   rig_->tracker().set_goal(c.goal);
   deliver_d0_ = std::max(1e-6, norm(c.goal - rig_->state().X_WO.p));
@@ -511,6 +515,7 @@ JobResult Session::job_deliver(const Command& c) {
     p.offset = offset_;
     p.time_limit = opt_.time_limit;
     p.object_radius = setup_.object.marker_bounding_radius();
+    p.heading = c.goal_heading;
     regression_ =
         std::make_unique<KernelRegression>(strategy_.samples, SearchBackend::kKdTree, p.regression);
     query_log_ = QueryLog{};
@@ -534,9 +539,12 @@ JobResult Session::job_deliver(const Command& c) {
   res.time = r.time;
   res.pushes = r.pushes;
   res.final_error = r.final_error;
-  finish_job(res, r.success() ? "job_finished" : "job_failed",
-             "deliver " + c.method + ": " + res.outcome + " in " +
-                 fmt("%.1f s, final error %.1f mm", r.time, r.final_error * 1000.0));
+  res.final_heading_error = r.final_heading_error;
+  finish_job(
+      res, r.success() ? "job_finished" : "job_failed",
+      "deliver " + c.method + ": " + res.outcome + " in " +
+          fmt("%.1f s, final error %.1f mm", r.time, r.final_error * 1000.0) +
+          (c.goal_heading ? fmt(", heading off %.1f deg", rad2deg(r.final_heading_error)) : ""));
   return res;
 }
 
@@ -709,6 +717,7 @@ void Session::publish(bool force) {
   s.object_pose = ts.X_WO;
   s.has_goal = has_goal_;
   s.goal = goal_;
+  s.goal_heading = goal_heading_;
   s.default_goal = setup_.scene.goal;
   s.tracking.robot_fresh = ts.robot_fresh;
   s.tracking.object_fresh = ts.object_fresh;

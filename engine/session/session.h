@@ -139,6 +139,7 @@ class Session {
   double job_t0_ = 0;      // simulated s
   double deliver_d0_ = 1;  // m, object to goal at the start
   Vec2 goal_;
+  std::optional<double> goal_heading_;  // rad, W
   bool has_goal_ = false;
   int k_ = 5;
   double kw_ = 0.018, offset_ = 0.0;  // m

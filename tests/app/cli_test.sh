@@ -331,7 +331,18 @@ expect 2 '--seed: must be a whole number' "$PB" collect --object disk --samples 
 expect 2 '--seed: must be a whole number' "$PB" push --object disk --seed 1e3
 expect 0 '' "$PB" push --object disk --forward 0.01 --seed 18446744073709551615
 expect 2 '--goal: empty value after .=. \(give --goal=VALUE\)' "$PB" deliver --object disk --method dipole --goal=
-expect 2 "--goal: expected two numbers 'x,y' in metres, got ''" "$PB" deliver --object disk --method dipole --goal ""
+expect 2 "--goal: expected 'x,y' \\(m\\) or 'x,y,theta' \\(m, m, degrees\\), got ''" "$PB" deliver --object disk --method dipole --goal ""
+expect 2 "--goal: expected 'x,y' .*got '0.3,0.1,east'" "$PB" deliver --object disk --method dipole --goal=0.3,0.1,east
+expect 2 "--goal: expected 'x,y' .*got '1,2,3,4'" "$PB" deliver --object disk --method dipole --goal=1,2,3,4
+expect 2 "--goal: the heading must be in \\[-360, 360\\] degrees, got '0.3,0.1,400'" "$PB" deliver --object disk --strategy "$tmp/disk.csv" --goal=0.3,0.1,400
+expect 2 '--goal: a heading needs a learned method' "$PB" deliver --object disk --method dipole --goal=0.3,0.1,90
+
+# A goal with a heading: delivered within 2.2 cm and 10 degrees, both reported.
+"$PB" deliver --object disk --strategy "$tmp/disk.csv" --goal=0.3,0.1,180 --json >"$tmp/head.json" 2>/dev/null
+if grep -q '"outcome": "success"' "$tmp/head.json" && grep -q '"goal_heading": 180.0,' "$tmp/head.json" &&
+   awk -F': ' '/"final_heading_error"/ { e = $2 + 0; ok = (e < 0 ? -e : e) <= 10.0 } END { exit !ok }' "$tmp/head.json"; then
+  passes=$((passes + 1))
+else echo "FAIL: deliver --goal=0.3,0.1,180 must succeed within 10 degrees"; cat "$tmp/head.json"; fails=$((fails + 1)); fi
 
 # check: problems on stderr, the files that passed on stdout; --json survives names not UTF-8.
 "$PB" check "$DATA/broken/clockwise.json" "$ASSETS/objects/box.json" >"$tmp/check.out" 2>"$tmp/check.err"

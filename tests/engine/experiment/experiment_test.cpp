@@ -149,7 +149,7 @@ TEST(Experiment, ObstaclesMarkdownCountsCellsTouchingAndPlanningTimes) {
   auto add = [&](const char* method, const char* start, Outcome o, double time, double touch,
                  std::vector<double> ms) {
     TrialOutcome x;
-    x.spec = {"corridor", "L-shape", start, method, 0, 0, {0.5, 0.1}, 1};
+    x.spec = {"corridor", "L-shape", start, method, 0, 0, {0.5, 0.1}, 1, {}};
     x.result.outcome = o;
     x.result.time = time;
     x.result.touch_time = touch;
@@ -171,6 +171,49 @@ TEST(Experiment, ObstaclesMarkdownCountsCellsTouchingAndPlanningTimes) {
   EXPECT_NE(md.find("no_path 1"), std::string::npos) << md;
   EXPECT_NE(md.find("| 3.0 / 40.0 / 40.0 |"), std::string::npos) << md;
   EXPECT_NE(md.find("| dipole | 1 | 0 | 0 | 0 | - | - |"), std::string::npos) << md;
+}
+
+TEST(Experiment, HeadingSpecsPairEachTrialWithAndWithoutItsHeading) {
+  const auto specs = heading_specs({"L-shape"}, {"A", "B"}, 5, {0.4, 0.0}, 7, {0, 1});
+  ASSERT_EQ(specs.size(), 20u);
+  for (size_t i = 0; i < specs.size(); i += 2) {
+    const TrialSpec &pos = specs[i], &pose = specs[i + 1];
+    EXPECT_EQ(pos.method, "learned");
+    EXPECT_FALSE(pos.heading.has_value());
+    EXPECT_EQ(pose.method, "pose");
+    EXPECT_EQ(pose.seed, pos.seed) << "the same start noise with and without the heading";
+    ASSERT_TRUE(pose.heading.has_value());
+    // Headings 0, 90, 180, 270 degrees in turn (270 wraps to -90).
+    const double want[] = {0.0, 0.5 * kPi, kPi, -0.5 * kPi};
+    EXPECT_NEAR(std::abs(wrap_angle(*pose.heading - want[pose.trial % 4])), 0.0, 1e-12);
+  }
+}
+
+TEST(Experiment, HeadingsMarkdownComparesTimesAndReportsTheHeadingError) {
+  std::vector<TrialOutcome> t;
+  auto add = [&](const char* method, const char* start, bool ok, double time, double err_deg,
+                 int turns) {
+    TrialOutcome x;
+    x.spec = {"", "L-shape", start, method, 0, 0, {0.4, 0.0}, 1, {}};
+    x.result.outcome = ok ? Outcome::kSuccess : Outcome::kTimeout;
+    x.result.time = time;
+    x.result.final_heading_error = deg2rad(err_deg);
+    x.result.turns = turns;
+    t.push_back(x);
+  };
+  add("learned", "A", true, 100.0, 0.0, 0);
+  add("learned", "B", true, 50.0, 0.0, 0);
+  add("pose", "A", true, 150.0, -8.0, 2);
+  add("pose", "B", true, 120.0, 4.0, 1);
+  add("pose", "B", false, 600.0, 30.0, 5);  // a failure counts in the cell, not the means
+  const std::string md = headings_markdown(t);
+  EXPECT_NE(md.find("| A | 100 | 100 |"), std::string::npos) << md;
+  EXPECT_NE(md.find("| B | 100 | 50 |"), std::string::npos) << md;
+  // 3 of 3 and 2 of 3; worst cell B at 50 %; mean times 75 and 135 s, ratio 1.80; heading
+  // error |-8| and 4 deg: mean 6.0, max 8.0; 1.5 turning pushes per success.
+  EXPECT_NE(md.find("| L-shape | 100 | 67 | 50 | 75.0 | 135.0 | 1.80 | 6.0 / 8.0 | 1.5 |"),
+            std::string::npos)
+      << md;
 }
 
 }  // namespace
