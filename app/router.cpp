@@ -239,7 +239,7 @@ Command decode_command(const std::string& path, const std::string& body, const V
   try {
     if (path == "/api/goal") {
       c.kind = Command::Kind::kDeliver;
-      only_fields(j, {"x", "y", "u", "v", "method"});
+      only_fields(j, {"x", "y", "u", "v", "theta", "method"});
       const bool metres = j.contains("x") || j.contains("y");
       const bool pixels = j.contains("u") || j.contains("v");
       if (metres == pixels)
@@ -258,6 +258,13 @@ Command decode_command(const std::string& path, const std::string& body, const V
                                  std::to_string(g.height) + " view",
                              "u");
         c.goal = {(u - g.cx) / g.scale, (g.cy - v) / g.scale};
+      }
+      // The heading, as in /api/state's poses: radians in the table frame.
+      if (j.contains("theta")) {
+        const double theta = number(j, "theta");
+        if (std::abs(theta) > 2 * kPi)
+          throw CommandError("theta: the heading must be in [-2 pi, 2 pi] rad", "theta");
+        c.goal_heading = wrap_angle(theta);
       }
       if (j.contains("method")) c.method = text(j, "method");
     } else if (path == "/api/collect") {
@@ -321,7 +328,12 @@ std::string state_json(const SessionState& s, const ViewGeometry& g,
            {"outcome", r.outcome},
            {"time", r.time},
            {"pushes", r.pushes}};
-    if (r.kind == "deliver") e["goal"] = {r.goal.x, r.goal.y}, e["final_error"] = r.final_error;
+    if (r.kind == "deliver") {
+      e["goal"] = {r.goal.x, r.goal.y};
+      e["final_error"] = r.final_error;
+      if (r.goal_heading)
+        e["goal_heading"] = *r.goal_heading, e["final_heading_error"] = r.final_heading_error;
+    }
     if (r.kind == "collect") e["samples"] = r.samples;
     results.push_back(e);
   }
@@ -337,7 +349,9 @@ std::string state_json(const SessionState& s, const ViewGeometry& g,
       {"job", {{"name", s.job}, {"id", s.job_id}, {"phase", s.phase}, {"progress", s.progress}}},
       {"robot", pose(s.robot)},
       {"object_pose", pose(s.object_pose)},
-      {"goal", s.has_goal ? json{{"x", s.goal.x}, {"y", s.goal.y}} : json(nullptr)},
+      {"goal", !s.has_goal      ? json(nullptr)
+               : s.goal_heading ? json{{"x", s.goal.x}, {"y", s.goal.y}, {"theta", *s.goal_heading}}
+                                : json{{"x", s.goal.x}, {"y", s.goal.y}}},
       {"tracking",
        {{"robot_fresh", s.tracking.robot_fresh},
         {"object_fresh", s.tracking.object_fresh},

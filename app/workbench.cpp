@@ -49,6 +49,8 @@ render::PanelModel panel_model(const SessionState& s, const WorkbenchOptions& o)
   m.has_goal = s.has_goal;
   m.goal_x = s.goal.x;
   m.goal_y = s.goal.y;
+  m.has_goal_heading = s.goal_heading.has_value();
+  m.goal_heading = rad2deg(s.goal_heading.value_or(0.0));
   return m;
 }
 
@@ -63,6 +65,7 @@ Command to_command(const render::PanelAction& a, const SessionState& s) {
   } else if (a.command == "deliver") {
     c.kind = Command::Kind::kDeliver;
     c.goal = s.has_goal ? s.goal : s.default_goal;
+    if (s.has_goal) c.goal_heading = s.goal_heading;
   } else if (a.command == "reset") {
     c.kind = Command::Kind::kReset;
   } else if (a.command == "object" || a.command == "scene") {

@@ -63,7 +63,10 @@ std::vector<PanelAction> Panels::build(const PanelModel& m, int width, int heigh
   ImGui::PushStyleColor(ImGuiCol_ButtonHovered, ImVec4(0.88f, 0.22f, 0.2f, 1));
   if (button("STOP", "stop", full, rects)) out.push_back({"stop"});
   ImGui::PopStyleColor(2);
-  if (m.has_goal) ImGui::Text("goal (%.3f, %.3f) m", m.goal_x, m.goal_y);
+  if (m.has_goal && m.has_goal_heading)
+    ImGui::Text("goal (%.3f, %.3f) m, %.0f deg", m.goal_x, m.goal_y, m.goal_heading);
+  else if (m.has_goal)
+    ImGui::Text("goal (%.3f, %.3f) m", m.goal_x, m.goal_y);
 
   // Regression and speed.
   ImGui::Separator();

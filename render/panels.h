@@ -31,6 +31,8 @@ struct PanelModel {
   long deadline_misses = 0;
   bool has_goal = false;
   double goal_x = 0, goal_y = 0;  // m
+  bool has_goal_heading = false;
+  double goal_heading = 0;  // deg
 };
 
 /// One thing the operator did on a panel.

@@ -207,13 +207,21 @@ Canvas draw_workbench(const SceneView& v, const ViewStyle& st) {
     c.disc(p, (3.0 + 6.0 * w) * ui, kChosen.with_alpha(150), kChosen, ui);
   }
   if (n.has_push) c.arrow(m(n.push_from), m(n.push_to), kPush, 2.5 * ui, 10.0 * ui);
+  // The goal's heading, on top of the object that ends over it: the direction the marker's
+  // x axis must point at the end.
+  if (n.has_goal && n.goal_heading) {
+    const Vec2 tip = n.goal + Vec2{std::cos(*n.goal_heading), std::sin(*n.goal_heading)} * 0.08;
+    c.arrow(m(n.goal), m(tip), kGoal, 3.0 * ui, 14.0 * ui);
+  }
 
   if (st.scale_bar)
     draw_scale_bar(c, m, {m({-h.x, -h.y}).x + 12.0 * ui, m({-h.x, -h.y}).y - 16.0 * ui}, ui);
   if (st.legend) {
     std::vector<std::pair<Rgba, std::string>> e{{kRobotTrack, "robot path"},
                                                 {kObjectTrack, "object path"}};
-    if (n.has_goal) e.push_back({kGoal, "goal, success radius"});
+    if (n.has_goal)
+      e.push_back(
+          {kGoal, n.goal_heading ? "goal, success radius, heading" : "goal, success radius"});
     if (n.has_push) e.push_back({kPush, "push"});
     if (n.has_circle) e.push_back({kCircle, "bound-all circle"});
     if (!n.path.empty()) e.push_back({kPath, "planned path"});

@@ -117,12 +117,37 @@ function drawOverlay() {
   g.moveTo(p.u * sx, p.v * sy - 8);
   g.lineTo(p.u * sx, p.v * sy + 8);
   g.stroke();
+  if (page.pendingGoal.theta !== undefined) {
+    // The heading as an arrow of 7 cm, as the engine draws it.
+    const th = page.pendingGoal.theta, len = 0.07 * v.scale * sx;
+    const ex = p.u * sx + len * Math.cos(th), ey = p.v * sy - len * Math.sin(th);
+    g.lineWidth = 3;
+    g.beginPath();
+    g.moveTo(p.u * sx, p.v * sy);
+    g.lineTo(ex, ey);
+    for (const side of [-1, 1]) {
+      g.moveTo(ex, ey);
+      g.lineTo(ex - 12 * Math.cos(th + side * 0.45), ey + 12 * Math.sin(th + side * 0.45));
+    }
+    g.stroke();
+  }
 }
 
-// Mouse on the view: on a panel it drives the ImGui widgets; on the table it sets a goal.
+// Mouse on the view: on a panel it drives the ImGui widgets; on the table a click sets a goal,
+// and a drag from the goal gives it a heading (the direction of the drag).
 let panelDown = false;
+let goalDown = null;          // the press on the table: {t: table point, p: view point}
+const kDragPx = 12;           // view pixels a press must move to count as a drag
+function dragHeading(down, p) {
+  // Heading in the table frame (rad): the view's v axis points down, the table's y up.
+  if (Math.hypot(p.u - down.p.u, p.v - down.p.v) < kDragPx) return undefined;
+  return Math.atan2(down.p.v - p.v, p.u - down.p.u);
+}
+// One input at a time, in order: fetches in flight together may reach the server in any order,
+// and a release that overtakes its press loses the click.
+let uiChain = Promise.resolve();
 function sendUi(p, buttons) {
-  api('POST', '/api/ui', {x: p.u, y: p.v, buttons}).catch(() => {});
+  uiChain = uiChain.then(() => api('POST', '/api/ui', {x: p.u, y: p.v, buttons}).catch(() => {}));
 }
 img.addEventListener('mousedown', (ev) => {
   ev.preventDefault();
@@ -131,12 +156,20 @@ img.addEventListener('mousedown', (ev) => {
   if (panelAt(p)) {
     panelDown = true;
     sendUi(p, 1);
+  } else if (ev.button === 0) {
+    goalDown = {t: toTable(p), p};
   }
 });
 window.addEventListener('mouseup', (ev) => {
-  if (!panelDown || !page.state) return;
-  panelDown = false;
-  sendUi(viewPoint(ev), 0);
+  if (!page.state) return;
+  if (panelDown) {
+    panelDown = false;
+    sendUi(viewPoint(ev), 0);
+  } else if (goalDown) {
+    const down = goalDown;
+    goalDown = null;
+    setGoal(down.t, dragHeading(down, viewPoint(ev)));
+  }
 });
 let lastMove = 0;
 img.addEventListener('mousemove', (ev) => {
@@ -148,24 +181,29 @@ img.addEventListener('mousemove', (ev) => {
     sendUi(p, panelDown ? 1 : 0);
   }
 });
-img.addEventListener('click', async (ev) => {
-  if (!page.state) return;
-  const p = viewPoint(ev);
-  if (panelAt(p)) return;
-  const t = toTable(p);
+// While dragging, the goal and its heading arrow follow the mouse (anywhere in the window).
+window.addEventListener('mousemove', (ev) => {
+  if (!goalDown || !page.state || !onTable(goalDown.t)) return;
+  page.pendingGoal =
+      {x: goalDown.t.x, y: goalDown.t.y, theta: dragHeading(goalDown, viewPoint(ev)), dragging: true};
+  drawOverlay();
+});
+async function setGoal(t, theta) {
   if (!onTable(t)) {
     showError(`goal (${t.x.toFixed(3)}, ${t.y.toFixed(3)}) m is off the table`);
     return;
   }
-  page.pendingGoal = {x: t.x, y: t.y, rejected: false};
+  page.pendingGoal = {x: t.x, y: t.y, theta, rejected: false};
   drawOverlay();
+  const body = {x: t.x, y: t.y, method: $('method').value};
+  if (theta !== undefined) body.theta = theta;
   try {
-    await api('POST', '/api/goal', {x: t.x, y: t.y, method: $('method').value});
+    await api('POST', '/api/goal', body);
   } catch (err) {
     page.pendingGoal.rejected = true;
     drawOverlay();
   }
-});
+}
 img.addEventListener('dragstart', (ev) => ev.preventDefault());
 window.addEventListener('resize', drawOverlay);
 
@@ -250,7 +288,12 @@ function showState(s) {
       `${fmt(s.object_pose.x)}, ${fmt(s.object_pose.y)} m, ${
           fmt(s.object_pose.theta * 180 / Math.PI, 1)} deg`
     ],
-    ['goal', s.goal ? `${fmt(s.goal.x)}, ${fmt(s.goal.y)} m` : 'none'],
+    [
+      'goal',
+      s.goal ? `${fmt(s.goal.x)}, ${fmt(s.goal.y)} m` +
+              (s.goal.theta !== undefined ? `, ${fmt(s.goal.theta * 180 / Math.PI, 1)} deg` : '') :
+               'none'
+    ],
     [
       'tracking',
       `${s.tracker}: robot ${t.robot_fresh ? 'fresh' : 'stale'} (${
@@ -272,7 +315,10 @@ function showState(s) {
       'last result',
       last ? `${last.kind} #${last.job}: ${last.outcome}, ${last.time.toFixed(1)} s` +
               (last.final_error !== undefined ? `, ${(last.final_error * 1000).toFixed(1)} mm` :
-                                                '') :
+                                                '') +
+              (last.final_heading_error !== undefined ?
+                   `, ${(last.final_heading_error * 180 / Math.PI).toFixed(1)} deg` :
+                   '') :
                                                 '-'
     ],
     ['engine', `${s.engine.deadline_misses} late ticks, ${s.viewers} viewers`],

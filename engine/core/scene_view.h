@@ -2,6 +2,7 @@
 // runs on it. The renderer reads only this; the engine never includes anything of render/.
 #pragma once
 
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -14,14 +15,15 @@ struct ViewNotes {
   std::string job;    // "learned", "dipole", "collect", ... (empty: none)
   std::string phase;  // "general", "re-positioning", "pushing", ...
   bool has_goal = false;
-  Vec2 goal;                    // W (m)
-  double success_radius = 0.0;  // m
-  bool has_circle = false;      // the bound-all circle of a re-positioning
-  Vec2 circle_centre;           // W (m)
-  double circle_radius = 0.0;   // m
-  bool has_push = false;        // the push being made
-  Vec2 push_from, push_to;      // W (m)
-  std::vector<Vec2> path;       // a planned path, if any (W, m)
+  Vec2 goal;                           // W (m)
+  std::optional<double> goal_heading;  // rad, W; none: a position-only goal
+  double success_radius = 0.0;         // m
+  bool has_circle = false;             // the bound-all circle of a re-positioning
+  Vec2 circle_centre;                  // W (m)
+  double circle_radius = 0.0;          // m
+  bool has_push = false;               // the push being made
+  Vec2 push_from, push_to;             // W (m)
+  std::vector<Vec2> path;              // a planned path, if any (W, m)
   int pushes = 0;
   int repositions = 0;
   int samples = 0;  // strategy size

@@ -243,6 +243,7 @@ DeliveryResult deliver_learned(Rig& rig, KernelRegression& reg, Vec2 goal, const
   N.job = leg ? "planned" : "learned";
   N.has_goal = true;
   N.goal = goal;
+  N.goal_heading = P.heading;
   N.success_radius = P.success_radius;
   N.samples = static_cast<int>(reg.samples().size());
   // Every manoeuvre below stops at the limit, however far a strategy sends the robot.

@@ -338,6 +338,11 @@ Reply Session::accept(const Command& c, bool busy) {
       if (c.method != "learned" && c.method != "dipole" && c.method != "planned")
         return {C::kBadInput, "method: must be 'learned', 'planned' or 'dipole'", "method", 0};
       if (Reply g = validate_goal(c.goal); !g.ok()) return g;
+      if (c.goal_heading && c.method == "dipole")
+        return {
+            C::kBadInput,
+            "theta: a heading needs a learned method; the dipole field delivers a position only",
+            "theta", 0};
       if (c.method != "dipole" && strategy_.samples.empty())
         return {C::kConflict, "no strategy for '" + setup_.object.name + "' yet: collect one first",
                 "strategy", 0};
@@ -682,6 +687,7 @@ void Session::publish(bool force) {
   if (has_goal_ && !v.notes.has_goal) {
     v.notes.has_goal = true;
     v.notes.goal = goal_;
+    v.notes.goal_heading = goal_heading_;
     v.notes.success_radius = 0.022;
   }
   if (job_ == "idle") {

@@ -220,6 +220,13 @@ TEST(Server, BadRequestsGetClearErrors) {
   expect(request(s.port, "POST", "/api/goal", R"({"x": 3.0, "y": 0.1})"), 422, "goal",
          "off the table");
   expect(request(s.port, "POST", "/api/goal", R"({"u": 5000, "v": 10})"), 400, "u", "outside");
+  expect(request(s.port, "POST", "/api/goal", R"({"x": 0.1, "y": 0.1, "theta": "north"})"), 400,
+         "theta", "number");
+  expect(request(s.port, "POST", "/api/goal", R"({"x": 0.1, "y": 0.1, "theta": 7})"), 400, "theta",
+         "[-2 pi, 2 pi] rad");
+  expect(request(s.port, "POST", "/api/goal",
+                 R"({"x": 0.1, "y": 0.1, "theta": 1.5, "method": "dipole"})"),
+         400, "theta", "a heading needs a learned method");
   expect(request(s.port, "POST", "/api/goal", R"({"x": 0.1, "y": 0.1})"), 409, "strategy",
          "collect one first");
   expect(request(s.port, "POST", "/api/collect", R"({"samples": 2.5})"), 400, "samples", "integer");

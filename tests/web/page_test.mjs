@@ -126,6 +126,41 @@ test('a click on the table sets the goal there and the object is delivered', asy
   assert.ok(Math.hypot(done.object_pose.x - target.x, done.object_pose.y - target.y) < 0.03);
 });
 
+test('a drag from the goal gives it a heading, and the object arrives turned that way', async () => {
+  // The object is where the last test left it; a goal 0.3 m across the table, heading 90 deg
+  // (the drag goes up the view, which is +y on the table).
+  const st0 = await state();
+  const target = { x: st0.object_pose.x > 0 ? -0.1 : 0.1, y: -0.15 };
+  const before = st0.results.length;
+  const p = await clientPoint(target.x, target.y);
+  await page.mouse.move(p.x, p.y);
+  await page.mouse.down();
+  await page.mouse.move(p.x, p.y - 60, { steps: 5 });
+  // The arrow is drawn while the button is held, before anything is sent.
+  const dragging = await page.evaluate(() => window.pushbench.pendingGoal);
+  assert.ok(dragging && dragging.dragging, `drawn while dragging: ${JSON.stringify(dragging)}`);
+  assert.ok(Math.abs(dragging.theta - Math.PI / 2) < 0.05, `drawn heading ${dragging.theta}`);
+  await page.mouse.up();
+  const s = await waitFor(async () => {
+    const st = await state();
+    return st.goal && st.goal.theta !== undefined && st.job.name === 'deliver' ? st : null;
+  }, 'the delivery with a heading starts');
+  assert.ok(Math.hypot(s.goal.x - target.x, s.goal.y - target.y) < 0.01, `engine goal ${JSON.stringify(s.goal)}`);
+  assert.ok(Math.abs(s.goal.theta - Math.PI / 2) < 0.05, `engine heading ${s.goal.theta}`);
+  const done = await waitFor(async () => {
+    const st = await state();
+    return st.job.name === 'idle' && st.results.length > before ? st : null;
+  }, 'the delivery ends');
+  const r = done.results[done.results.length - 1];
+  assert.equal(r.outcome, 'success', JSON.stringify(r));
+  assert.ok(Math.abs(r.final_heading_error) <= 10 * Math.PI / 180, JSON.stringify(r));
+  const off = Math.atan2(Math.sin(done.object_pose.theta - Math.PI / 2), Math.cos(done.object_pose.theta - Math.PI / 2));
+  assert.ok(Math.abs(off) < 12 * Math.PI / 180, `object heading ${done.object_pose.theta}`);
+  // The state table says it too.
+  assert.match(await page.textContent('#state'), /goal\s*[-0-9.]+, [-0-9.]+ m, 90\.0 deg/);
+  await page.locator('#view').screenshot({ path: path.join(os.tmpdir(), 'pushbench-heading-view.png') });
+});
+
 async function setSpeed(speed) {
   const status = await page.evaluate(async (v) => (await fetch('/api/params', {
     method: 'POST', headers: { 'Content-Type': 'application/json' }, body: JSON.stringify({ speed: v }),
