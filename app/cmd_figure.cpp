@@ -163,6 +163,36 @@ int run_learning(const FigureOptions& o) {
   return kOk;
 }
 
+int run_headings(const FigureOptions& o) {
+  const ResultsFile r = load_results(o.results);
+  if (r.kind != "headings")
+    throw InputError(o.results + ": a '" + r.kind + "' result, not 'headings'");
+  std::vector<render::Series> series;
+  double top = 0.0;
+  for (const HeadingCurve& c : heading_curves(r.trials)) {
+    render::Series s{c.object, {}};
+    for (size_t i = 0; i < c.median.size(); ++i) {
+      s.points.push_back({double(i), rad2deg(c.median[i])});
+      top = std::max(top, rad2deg(c.median[i]));
+    }
+    series.push_back(std::move(s));
+  }
+  if (series.empty())
+    throw InputError(o.results +
+                     ": no trial has a heading error record (run `experiment headings`)");
+  const double step = top > 90.0 ? 30.0 : top > 45.0 ? 15.0 : 10.0;
+  const render::LineChart chart{"simulated time (s)",
+                                "median heading error (deg)",
+                                step * std::ceil(top / step),
+                                step,
+                                false,
+                                10.0,
+                                "success: within 10 deg"};
+  const auto st = style_of(o, 7.0, 4.0);
+  write_figure(render::figure_lines(series, chart, st), o, st);
+  return kOk;
+}
+
 /// Splits the table Markdown (blocks of "| a | b |" rows) into one header and rows, joining the
 /// blocks side by side by their first column.
 void parse_markdown_table(const std::string& md, std::vector<std::string>& header,
@@ -249,10 +279,11 @@ void common(CLI::App* c, FigureOptions& o) {
 }  // namespace
 
 void register_figure(CLI::App& app, Action& action) {
-  CLI::App* f =
-      app.add_subcommand("figure",
-                         "The paper's figures as PNG or SVG: strategy (Fig. 7), trajectories "
-                         "(Fig. 8), learning (Fig. 9), layout (Fig. 10), table (Fig. 11).");
+  CLI::App* f = app.add_subcommand(
+      "figure",
+      "The paper's figures as PNG or SVG: strategy (Fig. 7), trajectories "
+      "(Fig. 8), learning (Fig. 9), layout (Fig. 10), table (Fig. 11); headings (the "
+      "heading error over deliveries to goals with a heading).");
   f->require_subcommand(1);
   auto add = [&](const char* name, const char* help, int (*run)(const FigureOptions&)) {
     auto o = std::make_shared<FigureOptions>();
@@ -284,6 +315,13 @@ void register_figure(CLI::App& app, Action& action) {
     auto [c, o] =
         add("learning", "Fig. 9: success rate against the number of samples.", run_learning);
     c->add_option("--results", o->results, "Result JSON of `experiment learning`")->required();
+  }
+  {
+    auto [c, o] = add("headings",
+                      "How the heading error falls over the deliveries to goals with a heading: "
+                      "the median over each object's trials, per simulated second.",
+                      run_headings);
+    c->add_option("--results", o->results, "Result JSON of `experiment headings`")->required();
   }
   {
     auto [c, o] = add(

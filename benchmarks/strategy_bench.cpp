@@ -17,6 +17,7 @@ std::vector<PushSample> random_samples(int n, uint64_t seed) {
     s.p = {rng.uniform(-0.3, 0.3), rng.uniform(-0.3, 0.3)};
     s.r = {rng.uniform(-0.08, 0.08), rng.uniform(-0.08, 0.08)};
     s.s = {rng.uniform(-0.04, 0.04), rng.uniform(-0.04, 0.04)};
+    s.dtheta = rng.uniform(-0.3, 0.3);
   }
   return d;
 }
@@ -53,6 +54,25 @@ void BM_SpecialQuery(benchmark::State& state) {
   state.SetLabel(state.range(1) ? "kd-tree" : "brute force");
 }
 BENCHMARK(BM_SpecialQuery)->ArgsProduct({{1000, 1000000}, {0, 1}})->Unit(benchmark::kMicrosecond);
+
+/// Queries of a goal with a heading: the general case in (px, py, sx, sy, w dtheta) and the
+/// special case in (sx, sy, w dtheta); argument: strategy size, backend.
+void BM_TurnQuery(benchmark::State& state) {
+  const auto backend = state.range(1) ? SearchBackend::kKdTree : SearchBackend::kBruteForce;
+  KernelRegression reg(random_samples(static_cast<int>(state.range(0)), 1), backend);
+  Rng rng(4);
+  reg.general_turn({0, 0}, {0.01, 0}, 0.1);  // build both indexes outside the loop
+  reg.special_turn({0.01, 0}, 0.1);
+  for (auto _ : state) {
+    const Vec2 p{rng.uniform(-0.3, 0.3), rng.uniform(-0.3, 0.3)},
+        s{rng.uniform(-0.04, 0.04), rng.uniform(-0.04, 0.04)};
+    const double dt = rng.uniform(-0.3, 0.3);
+    benchmark::DoNotOptimize(reg.general_turn(p, s, dt));
+    benchmark::DoNotOptimize(reg.special_turn(s, dt));
+  }
+  state.SetLabel(state.range(1) ? "kd-tree, general + special" : "brute force, general + special");
+}
+BENCHMARK(BM_TurnQuery)->ArgsProduct({{1000, 1000000}, {0, 1}})->Unit(benchmark::kMicrosecond);
 
 /// 400 initial samples (Algorithm 1) of the setup's object from its default start.
 CollectResult collect400(const Setup& setup, KernelRegression& reg, CollectParams& P) {

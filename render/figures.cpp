@@ -152,6 +152,12 @@ Canvas figure_trajectories(const std::vector<TrajectoryPanel>& panels, Vec2 tabl
 }
 
 Canvas figure_learning(const std::vector<Series>& series, const FigureStyle& st) {
+  return figure_lines(series,
+                      {"number of samples", "success rate (%)", 100.0, 20.0, true, -1.0, ""}, st);
+}
+
+Canvas figure_lines(const std::vector<Series>& series, const LineChart& chart,
+                    const FigureStyle& st) {
   Canvas c = blank(st);
   const double ui = st.ui();
   const double left = 70.0 * ui, right = 170.0 * ui, top = 20.0 * ui, bottom = 60.0 * ui;
@@ -162,9 +168,9 @@ Canvas figure_learning(const std::vector<Series>& series, const FigureStyle& st)
   const double xstep = nice_step(xmax, 6);
   xmax = std::ceil(xmax / xstep) * xstep;
   auto X = [&](double x) { return left + W * x / xmax; };
-  auto Y = [&](double y) { return top + H * (1.0 - y / 100.0); };
+  auto Y = [&](double y) { return top + H * (1.0 - std::min(y, chart.y_max) / chart.y_max); };
   const Rgba grid{225, 225, 225, 255};
-  for (double y = 0; y <= 100.0 + 1e-9; y += 20.0) {
+  for (double y = 0; y <= chart.y_max + 1e-9; y += chart.y_step) {
     c.line({left, Y(y)}, {left + W, Y(y)}, grid, ui);
     c.text({left - 8 * ui, Y(y) + 4.5 * ui}, fmt("%.0f", y), 12.0 * ui, kInk, Anchor::kEnd);
   }
@@ -173,16 +179,23 @@ Canvas figure_learning(const std::vector<Series>& series, const FigureStyle& st)
     c.text({X(x), top + H + 20 * ui}, fmt("%.0f", x), 12.0 * ui, kInk, Anchor::kMiddle);
   }
   c.polyline({{left, top}, {left, top + H}, {left + W, top + H}}, kInk, 1.2 * ui);
-  c.text({left + 0.5 * W, c.height - 14 * ui}, "number of samples", 14.0 * ui, kInk,
-         Anchor::kMiddle);
-  c.text({20 * ui, top + 0.5 * H}, "success rate (%)", 14.0 * ui, kInk, Anchor::kMiddle, true);
+  c.text({left + 0.5 * W, c.height - 14 * ui}, chart.x_label, 14.0 * ui, kInk, Anchor::kMiddle);
+  c.text({20 * ui, top + 0.5 * H}, chart.y_label, 14.0 * ui, kInk, Anchor::kMiddle, true);
+  if (chart.threshold >= 0.0) {
+    // Dashes of 8 px: the line is a bound, not data.
+    const double y = Y(chart.threshold), dash = 8.0 * ui;
+    for (double x = left; x < left + W; x += 2 * dash)
+      c.line({x, y}, {std::min(x + dash, left + W), y}, kInk, 1.2 * ui);
+    c.text({left + W - 4 * ui, y - 6 * ui}, chart.threshold_label, 12.0 * ui, kInk, Anchor::kEnd);
+  }
   std::vector<std::pair<Rgba, std::string>> legend;
   for (size_t i = 0; i < series.size(); ++i) {
     const Rgba col = hue(static_cast<int>(i) * 2 + 1);
     std::vector<Px> pts;
     for (auto [x, y] : series[i].points) pts.push_back({X(x), Y(y)});
     if (pts.size() >= 2) c.polyline(pts, col, 2.0 * ui);
-    for (Px p : pts) c.disc(p, 3.5 * ui, col);
+    if (chart.markers)
+      for (Px p : pts) c.disc(p, 3.5 * ui, col);
     legend.push_back({col, series[i].name});
   }
   if (!legend.empty()) draw_legend(c, {static_cast<double>(c.width) - 8 * ui, top}, legend, ui);

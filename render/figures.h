@@ -51,6 +51,18 @@ struct Series {
 };
 Canvas figure_learning(const std::vector<Series>& series, const FigureStyle& style);
 
+/// A line chart's axes: x from 0 to the data's largest x, y from 0 to `y_max`.
+struct LineChart {
+  std::string x_label, y_label;
+  double y_max = 100.0;
+  double y_step = 20.0;         // grid and tick spacing of y
+  bool markers = true;          // a dot at every point (off for dense series)
+  double threshold = -1.0;      // a dashed horizontal line at this y (< 0: none)
+  std::string threshold_label;  // its label, right-aligned above it
+};
+Canvas figure_lines(const std::vector<Series>& series, const LineChart& chart,
+                    const FigureStyle& style);
+
 /// Fig. 10: the table, the start poses with their letters, and the goal.
 Canvas figure_layout(const SceneDef& scene, const ObjectDef& object, const FigureStyle& style);
 

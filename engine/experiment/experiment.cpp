@@ -349,6 +349,32 @@ std::string headings_markdown(const std::vector<TrialOutcome>& trials) {
   return md;
 }
 
+std::vector<HeadingCurve> heading_curves(const std::vector<TrialOutcome>& trials) {
+  std::vector<HeadingCurve> out;
+  for (const auto& o : ordered(trials, &TrialSpec::object)) {
+    std::vector<const std::vector<double>*> runs;
+    for (const auto& t : trials)
+      if (t.spec.object == o && !t.result.heading_errors.empty())
+        runs.push_back(&t.result.heading_errors);
+    if (runs.empty()) continue;
+    std::vector<size_t> lengths;
+    for (const auto* r : runs) lengths.push_back(r->size());
+    std::sort(lengths.begin(), lengths.end());
+    const size_t end = lengths[std::min(lengths.size() - 1, lengths.size() * 9 / 10)];
+    HeadingCurve c{o, {}};
+    std::vector<double> at(runs.size());
+    for (size_t s = 0; s < end; ++s) {
+      for (size_t i = 0; i < runs.size(); ++i)
+        at[i] = std::abs((*runs[i])[std::min(s, runs[i]->size() - 1)]);
+      // The lower median of an even count: a value some trial had, not a mean of two.
+      std::nth_element(at.begin(), at.begin() + (at.size() - 1) / 2, at.end());
+      c.median.push_back(at[(at.size() - 1) / 2]);
+    }
+    out.push_back(std::move(c));
+  }
+  return out;
+}
+
 std::string learning_markdown(const std::vector<TrialOutcome>& trials) {
   const auto objects = ordered(trials, &TrialSpec::object);
   std::set<int> counts;

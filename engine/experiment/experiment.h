@@ -116,4 +116,13 @@ std::string headings_markdown(const std::vector<TrialOutcome>& trials);
 /// Markdown: rows = sample counts, columns = objects, success %.
 std::string learning_markdown(const std::vector<TrialOutcome>& trials);
 
+/// How the heading error falls over the deliveries to a goal with a heading, per object: at each
+/// simulated second, the median of |heading error| over its trials, a trial that has ended held
+/// at its last value (the object rests there). Up to the 90th percentile of the trials' lengths.
+struct HeadingCurve {
+  std::string object;
+  std::vector<double> median;  // rad, one per simulated second from 0
+};
+std::vector<HeadingCurve> heading_curves(const std::vector<TrialOutcome>& trials);
+
 }  // namespace pushbench

@@ -163,6 +163,12 @@ expect 0 'wrote .*f10.png' "$PB" figure layout --scene fig10 --out "$tmp/f10.png
 expect 0 'wrote .*f11.png' "$PB" figure table --results "$tmp/m.json" --out "$tmp/f11.png"
 check_file "$tmp/f11.md"
 expect 2 "a 'table' result, not 'learning'" "$PB" figure learning --results "$tmp/m.json" --out "$tmp/f9.png"
+# experiment headings and its figure: the same trials with and without a heading, then how the
+# heading error falls.
+mkdir -p "$tmp/hs" && cp "$tmp/disk.csv" "$tmp/hs/disk.csv"
+expect 0 '\| disk \| 100 \| 100 \| 100 \|' "$PB" experiment headings --objects disk --starts A --trials 2 --strategies "$tmp/hs" --out "$tmp/hd"
+expect 0 'wrote .*fh.png' "$PB" figure headings --results "$tmp/hd.json" --out "$tmp/fh.png"
+expect 2 "a 'table' result, not 'headings'" "$PB" figure headings --results "$tmp/m.json" --out "$tmp/fh.png"
 expect 2 'no trial has tracks' "$PB" figure trajectories --trials "$tmp/m.json" --out "$tmp/f8.png"
 expect 2 'bad.json: trials\[0\]' "$PB" figure table --results "$tmp/bad.json"
 expect 2 'invalid JSON' "$PB" figure table --results "$DATA/broken/truncated.json"

@@ -216,5 +216,29 @@ TEST(Experiment, HeadingsMarkdownComparesTimesAndReportsTheHeadingError) {
       << md;
 }
 
+TEST(Experiment, HeadingCurvesHoldEndedTrialsAtTheirLastValue) {
+  std::vector<TrialOutcome> t;
+  auto add = [&](const char* object, std::vector<double> errors) {
+    TrialOutcome x;
+    x.spec.object = object;
+    x.spec.method = "pose";
+    x.result.heading_errors = std::move(errors);
+    t.push_back(x);
+  };
+  add("L-shape", {1.0, 0.5, 0.1});
+  add("L-shape", {-2.0, -1.0, -0.6, -0.3, -0.05});  // signed errors count by their size
+  add("L-shape", {0.8, 0.2});
+  add("disk", {});  // a trial without a heading: no curve
+  const auto curves = heading_curves(t);
+  ASSERT_EQ(curves.size(), 1u);
+  EXPECT_EQ(curves[0].object, "L-shape");
+  // Lengths 2, 3, 5: the curve runs to the 90th percentile, 5 s. Second 0: {1.0, 2.0, 0.8} -> 1.0;
+  // second 1: {0.5, 1.0, 0.2} -> 0.5; second 2: {0.1, 0.6, 0.2} -> 0.2; second 3: {0.1, 0.3, 0.2}
+  // -> 0.2; second 4: {0.1, 0.05, 0.2} -> 0.1.
+  const std::vector<double> want = {1.0, 0.5, 0.2, 0.2, 0.1};
+  ASSERT_EQ(curves[0].median.size(), want.size());
+  for (size_t i = 0; i < want.size(); ++i) EXPECT_DOUBLE_EQ(curves[0].median[i], want[i]) << i;
+}
+
 }  // namespace
 }  // namespace pushbench
