@@ -55,6 +55,21 @@ PathProjection project_on_path(const std::vector<Vec2>& path, Vec2 p) {
   return best;
 }
 
+double heading_along(const std::vector<Pose2>& way, double along) {
+  if (way.empty()) return 0.0;
+  double start = 0.0;
+  for (size_t i = 0; i + 1 < way.size(); ++i) {
+    const double len = norm(way[i + 1].p - way[i].p);
+    // A turn on the spot (no length) belongs to the position it is made at.
+    if (start + len > along || i + 2 == way.size()) {
+      const double f = len > 1e-9 ? std::clamp((along - start) / len, 0.0, 1.0) : 1.0;
+      return wrap_angle(way[i].theta + f * wrap_angle(way[i + 1].theta - way[i].theta));
+    }
+    start += len;
+  }
+  return way.back().theta;
+}
+
 std::vector<Vec2> sub_goals(const std::vector<Vec2>& path, double spacing) {
   std::vector<Vec2> out;
   double since = 0.0;  // m travelled since the last sub-goal
@@ -206,7 +221,27 @@ DeliveryResult deliver_planned(Rig& rig, KernelRegression& reg, Vec2 goal, const
         dp.time_limit = P.delivery.time_limit - (rig.time() - t0);
         dp.record_track = true;
         if (!last) {
-          dp.heading.reset();  // the goal's heading is the last leg's
+          // The goal's heading is the last leg's; on the way, the way's own.
+          dp.heading.reset();
+          if (P.heading_lookahead >= 0.0) {
+            // Only where the heading matters: a sub-goal within the window where some heading
+            // would not fit. Elsewhere the way's heading is the planner's random choice, and
+            // steering it everywhere slowed the long objects (scissors) to timeouts.
+            auto tight = [&](Vec2 g) {
+              if (obstacles.empty()) return false;
+              for (int h = 0; h < 8; ++h)
+                if (footprint_clearance(req, Pose2{g, kPi * h / 4.0}) < P.tight_clear * P.clearance)
+                  return true;
+              return false;
+            };
+            for (size_t j = i;
+                 j < goals.size() && goal_along[j] <= goal_along[i] + P.heading_window; ++j)
+              if (tight(goals[j])) {
+                dp.heading = heading_along(plan.path, goal_along[j] + P.heading_lookahead);
+                dp.heading_required = false;
+                break;
+              }
+          }
           dp.success_radius = P.coarse_radius;
           dp.slow_radius = 1e-3;  // coarse: full speed up to an intermediate sub-goal
         }

@@ -33,6 +33,13 @@ struct PlannedParams {
   int max_plans = 40;                  // plans in one delivery before it gives up as stuck
   unsigned iterations = 20000;         // planner iterations per query (PlanRequest)
   int goal_headings = 16;
+  // Each intermediate sub-goal asks for the way's heading this far past it (a soft goal: the
+  // leg is judged on position; the queries ask for the rotation). Without it the follower
+  // steered the position only and reached a gap with whatever heading it had. < 0: off.
+  double heading_lookahead = 0.0;  // m
+  double heading_window = 0.3;     // m: how far ahead a tight place makes a leg steer for it
+  double tight_clear = 0.5;        // a place is tight where some heading leaves less than this
+                                   // fraction of the clearances
   uint32_t seed = 1;  // the planner's; each query's seed is drawn from it and the query's number
 };
 
@@ -63,5 +70,9 @@ PathProjection project_on_path(const std::vector<Vec2>& path, Vec2 p);
 
 /// Points along `path` every `spacing` (m), ending with its last point; the first left out.
 std::vector<Vec2> sub_goals(const std::vector<Vec2>& path, double spacing);
+
+/// The way's heading (rad) at arc length `along` (m) of its positions, interpolated between its
+/// poses; a turn made on the spot counts at the position where it is made.
+double heading_along(const std::vector<Pose2>& way, double along);
 
 }  // namespace pushbench

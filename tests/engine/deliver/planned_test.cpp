@@ -28,6 +28,26 @@ TEST(PlannedPath, SubGoalsAreSpacedAlongThePathAndEndAtItsEnd) {
   EXPECT_EQ(sub_goals({{0.0, 0.0}, {0.05, 0.0}}, 0.1).size(), 1u);
 }
 
+TEST(PlannedPath, TheWaysHeadingIsInterpolatedAlongItsLength) {
+  // 0.2 m turning from 0 to 0.4 rad, a turn on the spot to 2.0 rad, then 0.1 m across the wrap
+  // from 3.0 to -3.0 rad (0.28 rad the short way).
+  const std::vector<Pose2> way = {{{0.0, 0.0}, 0.0},
+                                  {{0.2, 0.0}, 0.4},
+                                  {{0.2, 0.0}, 2.0},
+                                  {{0.2, 0.1}, 3.0},
+                                  {{0.2, 0.2}, -3.0}};
+  EXPECT_NEAR(heading_along(way, 0.0), 0.0, 1e-12);
+  EXPECT_NEAR(heading_along(way, 0.1), 0.2, 1e-12);
+  // Past the turn on the spot, its heading counts.
+  EXPECT_NEAR(heading_along(way, 0.2), 2.0, 1e-12);
+  EXPECT_NEAR(heading_along(way, 0.25), 2.5, 1e-12);
+  // Half way across the wrap: pi, not 0.
+  EXPECT_NEAR(std::abs(wrap_angle(heading_along(way, 0.35) - kPi)), 0.0, 1e-12);
+  // Beyond the end, the last pose's.
+  EXPECT_NEAR(heading_along(way, 9.0), -3.0, 1e-12);
+  EXPECT_EQ(heading_along({}, 0.1), 0.0);
+}
+
 TEST(PlannedPath, ProjectionGivesTheDistanceAndTheArcLength) {
   const std::vector<Vec2> path = {{0.0, 0.0}, {0.4, 0.0}, {0.4, 0.3}};
   PathProjection p = project_on_path(path, {0.2, 0.05});
