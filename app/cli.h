@@ -40,6 +40,7 @@ nlohmann::json pose_json(const Pose2& X);
 
 void register_push(CLI::App& app, Action& action);
 void register_check(CLI::App& app, Action& action);
+void register_generate(CLI::App& app, Action& action);
 void register_collect(CLI::App& app, Action& action);
 void register_deliver(CLI::App& app, Action& action);
 void register_experiment(CLI::App& app, Action& action);

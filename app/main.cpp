@@ -23,6 +23,7 @@ int main(int argc, char** argv) {
   app::Action action;
   app::register_push(app, action);
   app::register_check(app, action);
+  app::register_generate(app, action);
   app::register_collect(app, action);
   app::register_deliver(app, action);
   app::register_experiment(app, action);

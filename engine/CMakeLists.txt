@@ -14,6 +14,7 @@ endfunction()
 pushbench_module(core SOURCES core/polygon.cpp core/atomic_file.cpp)
 pushbench_module(scene
   SOURCES scene/object_def.cpp scene/scene_def.cpp scene/json_reader.cpp scene/assets.cpp
+    scene/random_object.cpp
   DEPS pushbench::core
   PRIVATE_DEPS nlohmann_json::nlohmann_json)
 target_compile_definitions(pushbench_scene PRIVATE PUSHBENCH_ASSET_DIR="${PUSHBENCH_ASSET_DIR}")

@@ -3,6 +3,7 @@ include(GoogleTest)
 add_executable(pushbench_tests
   engine/core/polygon_test.cpp
   engine/scene/validation_test.cpp
+  engine/scene/random_object_test.cpp
   engine/sim/decompose_test.cpp
   engine/sim/friction_test.cpp
   engine/sim/push_physics_test.cpp

@@ -237,6 +237,14 @@ std::vector<TrialSpec> learning_specs(const SceneDef& scene,
 }
 
 namespace {
+/// How an object is named in a table: its file's stem when it was given as a path.
+std::string label(const std::string& object) {
+  if (object.find('/') == std::string::npos && !object.ends_with(".json")) return object;
+  std::string stem = object.substr(object.find_last_of('/') + 1);
+  if (stem.ends_with(".json")) stem.resize(stem.size() - 5);
+  return stem;
+}
+
 std::vector<std::string> ordered(const std::vector<TrialOutcome>& trials,
                                  std::string TrialSpec::*field) {
   std::vector<std::string> out;
@@ -258,7 +266,8 @@ std::string table_markdown(const std::vector<TrialOutcome>& trials) {
   for (size_t b = 0; b < objects.size(); b += 3) {
     const size_t e = std::min(objects.size(), b + 3);
     md += "| Initial position |";
-    for (size_t i = b; i < e; ++i) md += " " + objects[i] + " dipole | " + objects[i] + " ours |";
+    for (size_t i = b; i < e; ++i)
+      md += " " + label(objects[i]) + " dipole | " + label(objects[i]) + " ours |";
     md += "\n|---|";
     for (size_t i = b; i < e; ++i) md += "---|---|";
     md += "\n";
@@ -299,7 +308,7 @@ std::string headings_markdown(const std::vector<TrialOutcome>& trials) {
     const size_t e = std::min(objects.size(), b + 3);
     md += "| Initial position |";
     for (size_t i = b; i < e; ++i)
-      md += " " + objects[i] + " position | " + objects[i] + " with heading |";
+      md += " " + label(objects[i]) + " position | " + label(objects[i]) + " with heading |";
     md += "\n|---|";
     for (size_t i = b; i < e; ++i) md += "---|---|";
     md += "\n";
@@ -340,10 +349,10 @@ std::string headings_markdown(const std::vector<TrialOutcome>& trials) {
     }
     tp /= std::max(1, okp);
     th /= std::max(1, okh);
-    std::snprintf(buf, sizeof buf,
-                  "| %s | %s | %s | %.0f | %.1f | %.1f | %.2f | %.1f / %.1f | %.1f |\n", o.c_str(),
-                  percent(okp, np).c_str(), percent(okh, nh).c_str(), worst, tp, th,
-                  tp > 0 ? th / tp : 0.0, emean / std::max(1, okh), emax, turns / std::max(1, okh));
+    std::snprintf(
+        buf, sizeof buf, "| %s | %s | %s | %.0f | %.1f | %.1f | %.2f | %.1f / %.1f | %.1f |\n",
+        label(o).c_str(), percent(okp, np).c_str(), percent(okh, nh).c_str(), worst, tp, th,
+        tp > 0 ? th / tp : 0.0, emean / std::max(1, okh), emax, turns / std::max(1, okh));
     md += buf;
   }
   return md;
@@ -380,7 +389,7 @@ std::string learning_markdown(const std::vector<TrialOutcome>& trials) {
   std::set<int> counts;
   for (const auto& t : trials) counts.insert(t.spec.samples);
   std::string md = "| samples |";
-  for (const auto& o : objects) md += " " + o + " |";
+  for (const auto& o : objects) md += " " + label(o) + " |";
   md += "\n|---|";
   for (size_t i = 0; i < objects.size(); ++i) md += "---|";
   md += "\n";
@@ -433,7 +442,7 @@ std::string obstacles_markdown(const std::vector<TrialOutcome>& trials) {
       const size_t e = std::min(objects.size(), b + 3);
       md += "| start |";
       for (size_t i = b; i < e; ++i)
-        for (const auto& m : methods) md += " " + objects[i] + " " + method_title(m) + " |";
+        for (const auto& m : methods) md += " " + label(objects[i]) + " " + method_title(m) + " |";
       md += "\n|---|";
       for (size_t i = b; i < e; ++i)
         for (size_t k = 0; k < methods.size(); ++k) md += "---|";

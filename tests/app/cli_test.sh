@@ -350,6 +350,16 @@ if grep -q '"outcome": "success"' "$tmp/head.json" && grep -q '"goal_heading": 1
   passes=$((passes + 1))
 else echo "FAIL: deliver --goal=0.3,0.1,180 must succeed within 10 degrees"; cat "$tmp/head.json"; fails=$((fails + 1)); fi
 
+# generate-objects: valid object files, the same for the same seed; never overwritten silently.
+expect 0 'wrote .*unseen-02.json: [0-9]+ vertices' "$PB" generate-objects --count 3 --seed 5 --out "$tmp/gen"
+expect 0 'ok .*unseen-00' "$PB" check "$tmp/gen/unseen-00.json" "$tmp/gen/unseen-02.json"
+cp "$tmp/gen/unseen-01.json" "$tmp/gen1.json"
+expect 2 'unseen-00.json exists; give --force' "$PB" generate-objects --count 3 --seed 5 --out "$tmp/gen"
+expect 0 'wrote' "$PB" generate-objects --count 3 --seed 5 --out "$tmp/gen" --force
+if cmp -s "$tmp/gen/unseen-01.json" "$tmp/gen1.json"; then passes=$((passes + 1))
+else echo "FAIL: generate-objects must give the same objects for the same seed"; fails=$((fails + 1)); fi
+expect 2 '--count: must be in \[1, 100\], got 0' "$PB" generate-objects --count 0 --out "$tmp/gen"
+
 # check: problems on stderr, the files that passed on stdout; --json survives names not UTF-8.
 "$PB" check "$DATA/broken/clockwise.json" "$ASSETS/objects/box.json" >"$tmp/check.out" 2>"$tmp/check.err"
 if grep -q INVALID "$tmp/check.out" || ! grep -q 'INVALID.*clockwise' "$tmp/check.err" || ! grep -q '^ok .*box' "$tmp/check.out"; then

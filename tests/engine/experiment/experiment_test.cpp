@@ -240,5 +240,14 @@ TEST(Experiment, HeadingCurvesHoldEndedTrialsAtTheirLastValue) {
   for (size_t i = 0; i < want.size(); ++i) EXPECT_DOUBLE_EQ(curves[0].median[i], want[i]) << i;
 }
 
+TEST(Experiment, ObjectsGivenAsFilesAreNamedByTheirStemInTables) {
+  TrialOutcome x;
+  x.spec = {"", "out/unseen/unseen-03.json", "A", "learned", 0, 0, {0.4, 0.0}, 1, {}};
+  x.result.outcome = Outcome::kSuccess;
+  const std::string md = table_markdown({x});
+  EXPECT_NE(md.find("| unseen-03 dipole | unseen-03 ours |"), std::string::npos) << md;
+  EXPECT_EQ(md.find("out/unseen"), std::string::npos) << md;
+}
+
 }  // namespace
 }  // namespace pushbench
