@@ -63,8 +63,8 @@ int run_generate(const GenerateOptions& o) {
     double across = 0.0;
     for (Vec2 a : d.outline)
       for (Vec2 b : d.outline) across = std::max(across, norm(a - b));
-    std::printf("wrote %s: %zu vertices, %.0f cm across, %.2f kg\n", path.c_str(),
-                d.outline.size(), across * 100.0, d.mass);
+    std::printf("wrote %s: %zu vertices, %.0f cm across, %.2f kg\n", path.c_str(), d.outline.size(),
+                across * 100.0, d.mass);
   }
   return kOk;
 }

@@ -46,8 +46,9 @@ ObjectDef random_object(uint64_t seed, int index, const RandomObjectParams& P) {
     d.contact_friction = rng.uniform(0.2, 0.4);
     // Points inside, by rejection in the bounding box.
     Vec2 lo{1e9, 1e9}, hi{-1e9, -1e9};
-    for (Vec2 v : outline) lo = {std::min(lo.x, v.x), std::min(lo.y, v.y)},
-                           hi = {std::max(hi.x, v.x), std::max(hi.y, v.y)};
+    for (Vec2 v : outline)
+      lo = {std::min(lo.x, v.x), std::min(lo.y, v.y)},
+      hi = {std::max(hi.x, v.x), std::max(hi.y, v.y)};
     auto inside = [&]() -> std::optional<Vec2> {
       for (int t = 0; t < 200; ++t) {
         const Vec2 q{rng.uniform(lo.x, hi.x), rng.uniform(lo.y, hi.y)};
