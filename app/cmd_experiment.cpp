@@ -1,6 +1,7 @@
 // pushbench experiment table|learning|merge: the paper's Fig. 11 and Fig. 9, as JSON + Markdown.
 #include <spdlog/spdlog.h>
 
+#include <atomic>
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
@@ -20,6 +21,7 @@
 #include "engine/experiment/experiment.h"
 #include "engine/plan/planner.h"
 #include "engine/scene/assets.h"
+#include "engine/scene/random_object.h"
 #include "engine/strategy/strategy.h"
 
 namespace fs = std::filesystem;
@@ -55,6 +57,8 @@ struct ExperimentOptions {
   bool tracks = false;
   bool resume = false;
   std::string tracker = "truth";
+  std::vector<double> scales = {0.8, 1.25};  // transfer
+  int deliveries = 120;                      // transfer
   RenderFlags render;
 };
 
@@ -332,6 +336,99 @@ int run_learning(const ExperimentOptions& o) {
   return kOk;
 }
 
+int run_transfer_cmd(const ExperimentOptions& o) {
+  if (o.out.empty()) throw InputError("--out: required");
+  if (o.deliveries < 20 || o.deliveries > 10000)
+    throw InputError("--deliveries: must be in [20, 10000]");
+  if (o.objects.size() < 2) throw InputError("--objects: give at least two (a shape's neighbour)");
+  spdlog::info("seed {}", o.seed);
+  ExperimentContext ctx = make_context(o, true, "", o.samples);
+  for (const auto& s : o.starts) ctx.scene.start_named(s);  // fail early on an unknown start
+  // Each source's strategy on its scaled copies and on the next object of the list.
+  std::vector<std::pair<std::string, std::string>> pairs;  // (target, source)
+  for (size_t i = 0; i < o.objects.size(); ++i) {
+    const std::string& src = o.objects[i];
+    for (double k : o.scales) {
+      const ObjectDef copy = scaled_object(ctx.objects.at(src), k);
+      ctx.objects[copy.name] = copy;
+      pairs.push_back({copy.name, src});
+    }
+    pairs.push_back({o.objects[(i + 1) % o.objects.size()], src});
+  }
+  const int threads = ctx.threads;
+  ctx.threads = 1;  // one pair per worker: the adapting run is sequential anyway
+  std::vector<TransferOutcome> results(pairs.size());
+  std::atomic<size_t> next{0};
+  std::mutex mu;
+  std::exception_ptr error;
+  int done = 0;
+  auto worker = [&] {
+    for (size_t i; (i = next.fetch_add(1)) < pairs.size();) {
+      try {
+        // A start where the copy would lie on the robot is left out for that copy (logged).
+        std::vector<std::string> starts;
+        for (const auto& s : o.starts) {
+          const std::string why =
+              start_problem(ctx.scene, ctx.objects.at(pairs[i].first), ctx.scene.start_named(s));
+          if (why.empty())
+            starts.push_back(s);
+          else
+            spdlog::warn("{}: start {} left out: {}", pairs[i].first, s, why);
+        }
+        if (starts.empty()) throw InputError(pairs[i].first + ": no start of the scene fits it");
+        results[i] =
+            run_transfer(ctx, pairs[i].first, pairs[i].second, starts, o.deliveries, o.seed);
+        std::lock_guard<std::mutex> lock(mu);
+        int f = 0, a = 0;
+        for (const auto& t : results[i].frozen) f += t.result.success();
+        for (const auto& t : results[i].adapting) a += t.result.success();
+        std::printf("pair %d/%zu  %s with the strategy of %s: frozen %d/%d, adapting %d/%d\n",
+                    ++done, pairs.size(), pairs[i].first.c_str(), pairs[i].second.c_str(), f,
+                    o.deliveries, a, o.deliveries);
+        std::fflush(stdout);
+      } catch (...) {
+        std::lock_guard<std::mutex> lock(mu);
+        if (!error) error = std::current_exception();
+        next = pairs.size();
+      }
+    }
+  };
+  std::vector<std::thread> pool;
+  for (int t = 0; t < std::min<int>(threads, pairs.size()); ++t) pool.emplace_back(worker);
+  for (auto& t : pool) t.join();
+  if (error) std::rethrow_exception(error);
+  nlohmann::json j{{"kind", "transfer"},
+                   {"scene", o.scene},
+                   {"seed", o.seed},
+                   {"deliveries", o.deliveries},
+                   {"pairs", nlohmann::json::array()}};
+  auto outcomes = [](const std::vector<TrialOutcome>& v) {
+    nlohmann::json a = nlohmann::json::array();
+    for (const auto& t : v)
+      a.push_back({{"start", t.spec.start},
+                   {"trial", t.spec.trial},
+                   {"outcome", outcome_name(t.result.outcome)},
+                   {"time", t.result.time}});
+    return a;
+  };
+  for (const auto& r : results)
+    j["pairs"].push_back({{"target", r.target},
+                          {"source", r.source},
+                          {"samples_before", r.samples_before},
+                          {"samples_after", r.samples_after},
+                          {"to_95", r.to_95},
+                          {"frozen", outcomes(r.frozen)},
+                          {"adapting", outcomes(r.adapting)}});
+  const std::string md = "<!-- pushbench experiment transfer --scene " + o.scene + " --seed " +
+                         std::to_string(o.seed) + " -->\n" + transfer_markdown(results);
+  write_file(o.out + ".json", j.dump(1) + "\n");
+  write_file(o.out + ".md", md);
+  std::printf("%s", md.c_str());
+  std::printf("wrote %s.json (%zu pairs) and %s.md\n", o.out.c_str(), results.size(),
+              o.out.c_str());
+  return kOk;
+}
+
 int run_merge(const ExperimentOptions& o) {
   if (o.out.empty()) throw InputError("--out: required for merge");
   std::string kind;
@@ -459,6 +556,25 @@ void register_experiment(CLI::App& app, Action& action) {
   l->add_option("--counts", o->counts, "Sample counts")->delimiter(',')->capture_default_str();
   l->add_option("--queries", o->queries, "Goal queries per count")->capture_default_str();
   l->callback([o, &action] { action = [o] { return run_learning(*o); }; });
+  CLI::App* tr = e->add_subcommand(
+      "transfer",
+      "A strategy learned on one object, started on another: each object's strategy on its "
+      "scaled copies (--scales) and on the next object of --objects, as it is (frozen) and "
+      "adapting (each delivery's supplemental samples kept for the next).");
+  common_options(tr, *o);
+  tr->remove_option(tr->get_option("--shard"));
+  tr->remove_option(tr->get_option("--resume"));
+  tr->add_option("--starts", o->starts, "Named starts, in turn")
+      ->delimiter(',')
+      ->capture_default_str();
+  tr->add_option("--scales", o->scales, "Scaled copies of each object")
+      ->delimiter(',')
+      ->capture_default_str();
+  tr->add_option("--deliveries", o->deliveries, "Deliveries per pair, frozen and adapting")
+      ->capture_default_str();
+  tr->add_option("--samples", o->samples, "Initial samples when a strategy must be collected")
+      ->capture_default_str();
+  tr->callback([o, &action] { action = [o] { return run_transfer_cmd(*o); }; });
   CLI::App* m = e->add_subcommand("merge", "Merge shard results (JSON) into one result and table.");
   m->add_option("files", o->inputs, "Result JSON files of the shards")->required();
   m->add_option("--out", o->out, "Output prefix")->required();

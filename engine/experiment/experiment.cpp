@@ -95,7 +95,7 @@ TrialOutcome run_one(const ExperimentContext& ctx, const TrialSpec& spec) {
       pp.delivery = p;
       out.result = deliver_planned(rig, reg, spec.goal, pp, footprint);
     } else {
-      out.result = deliver_learned(rig, reg, spec.goal, p);
+      out.result = deliver_learned(rig, reg, spec.goal, p, ctx.on_push);
     }
   }
   // Measured by the plant, for the table: how long the object touched an obstacle.
@@ -354,6 +354,70 @@ std::string headings_markdown(const std::vector<TrialOutcome>& trials) {
         label(o).c_str(), percent(okp, np).c_str(), percent(okh, nh).c_str(), worst, tp, th,
         tp > 0 ? th / tp : 0.0, emean / std::max(1, okh), emax, turns / std::max(1, okh));
     md += buf;
+  }
+  return md;
+}
+
+TransferOutcome run_transfer(const ExperimentContext& ctx, const std::string& target,
+                             const std::string& source, const std::vector<std::string>& starts,
+                             int deliveries, uint64_t seed) {
+  TransferOutcome out{target, source, {}, {}, 0, 0, -1};
+  std::vector<TrialSpec> specs;
+  for (int i = 0; i < deliveries; ++i) {
+    const std::string& s = starts[i % starts.size()];
+    const int t = i / static_cast<int>(starts.size());
+    specs.push_back(
+        {"", target, s, "learned", t, 0, ctx.scene.goal, trial_seed(seed, target, s, t), {}});
+  }
+  ExperimentContext c = ctx;
+  c.strategies[target] = ctx.strategies.at(source);
+  c.on_push = nullptr;
+  out.samples_before = c.strategies[target].size();
+  out.frozen = run_trials(c, specs);
+  std::vector<PushSample> added;
+  c.on_push = [&](const PushSample& smp) { added.push_back(smp); };
+  c.threads = 1;
+  int ok_window = 0;
+  for (size_t i = 0; i < specs.size(); ++i) {
+    added.clear();
+    out.adapting.push_back(run_one(c, specs[i]));
+    auto& strategy = c.strategies[target];
+    strategy.insert(strategy.end(), added.begin(), added.end());
+    ok_window += out.adapting.back().result.success();
+    if (i >= 20) ok_window -= out.adapting[i - 20].result.success();
+    if (out.to_95 < 0 && i + 1 >= 20 && ok_window >= 19) out.to_95 = static_cast<int>(i + 1);
+  }
+  out.samples_after = c.strategies[target].size();
+  return out;
+}
+
+std::string transfer_markdown(const std::vector<TransferOutcome>& results) {
+  size_t n = 0;
+  for (const auto& r : results) n = std::max(n, r.adapting.size());
+  std::string md = "| object | strategy of | frozen % | adapting % |";
+  for (size_t b = 0; b < n; b += 20)
+    md += " " + std::to_string(b + 1) + "-" + std::to_string(std::min(n, b + 20)) + " |";
+  md += " deliveries to 95 % | samples before / after |\n|---|---|---|---|";
+  for (size_t b = 0; b < n; b += 20) md += "---|";
+  md += "---|---|\n";
+  auto ok = [](const std::vector<TrialOutcome>& v, size_t from, size_t to) {
+    int k = 0;
+    for (size_t i = from; i < to && i < v.size(); ++i) k += v[i].result.success();
+    return k;
+  };
+  for (const auto& r : results) {
+    md += "| " + label(r.target) + " | " + label(r.source) + " | " +
+          percent(ok(r.frozen, 0, r.frozen.size()), static_cast<int>(r.frozen.size())) + " | " +
+          percent(ok(r.adapting, 0, r.adapting.size()), static_cast<int>(r.adapting.size())) + " |";
+    for (size_t b = 0; b < n; b += 20) {
+      const size_t e = std::min(r.adapting.size(), b + 20);
+      md += " " + (b < e ? percent(ok(r.adapting, b, e), static_cast<int>(e - b)) : "-") + " |";
+    }
+    md += " " +
+          (r.to_95 > 0 ? std::to_string(r.to_95)
+                       : "not within " + std::to_string(r.adapting.size())) +
+          " | " + std::to_string(r.samples_before) + " / " + std::to_string(r.samples_after) +
+          " |\n";
   }
   return md;
 }

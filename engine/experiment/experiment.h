@@ -70,6 +70,9 @@ struct ExperimentContext {
   /// Builds each trial's rig (e.g. with the camera tracker); empty = a truth-tracker rig.
   std::function<std::unique_ptr<Rig>(const SceneDef&, const ObjectDef&, const StartPose&, uint64_t)>
       make_rig;
+  // The supplemental samples of a straight learned delivery, for a caller that keeps them
+  // (the transfer experiment); called on the trial's own thread.
+  std::function<void(const PushSample&)> on_push;
 };
 
 /// Runs the given trials (those of the shard) on `threads` workers; results in spec order.
@@ -115,6 +118,23 @@ std::string obstacles_markdown(const std::vector<TrialOutcome>& trials);
 std::string headings_markdown(const std::vector<TrialOutcome>& trials);
 /// Markdown: rows = sample counts, columns = objects, success %.
 std::string learning_markdown(const std::vector<TrialOutcome>& trials);
+
+/// A strategy learned on one object, started on another (issue 18). `frozen`: the deliveries
+/// with the source's strategy as it is (in parallel); `adapting`: the same deliveries (the same
+/// seeds) one after another, each delivery's supplemental samples added to the strategy before
+/// the next, as the workbench keeps them.
+struct TransferOutcome {
+  std::string target, source;  // object names (keys of the context's objects / strategies)
+  std::vector<TrialOutcome> frozen, adapting;
+  size_t samples_before = 0, samples_after = 0;
+  int to_95 = -1;  // deliveries until 19 of the last 20 had succeeded (-1: not within the run)
+};
+/// Deliveries cycle through `starts`; delivery i is trial i / starts.size() of its start.
+TransferOutcome run_transfer(const ExperimentContext& ctx, const std::string& target,
+                             const std::string& source, const std::vector<std::string>& starts,
+                             int deliveries, uint64_t seed);
+/// Markdown: per pair, frozen success, adapting success in blocks of 20, deliveries to 95 %.
+std::string transfer_markdown(const std::vector<TransferOutcome>& results);
 
 /// How the heading error falls over the deliveries to a goal with a heading, per object: at each
 /// simulated second, the median of |heading error| over its trials, a trial that has ended held

@@ -6,6 +6,7 @@
 #include <optional>
 #include <stdexcept>
 
+#include "engine/core/error.h"
 #include "engine/core/rng.h"
 
 namespace pushbench {
@@ -73,6 +74,24 @@ ObjectDef random_object(uint64_t seed, int index, const RandomObjectParams& P) {
     if (placed) return d;
   }
   throw std::runtime_error("random_object: no valid object in 1000 attempts");
+}
+
+ObjectDef scaled_object(const ObjectDef& object, double k) {
+  if (!(k >= 0.2 && k <= 5.0))
+    throw InputError("scale " + std::to_string(k) + ": must be in [0.2, 5]");
+  ObjectDef d = object;
+  for (Vec2& v : d.outline) v = v * k;
+  for (MassRegion& r : d.mass_distribution) r.at = r.at * k, r.radius *= k;
+  d.marker.at = d.marker.at * k;
+  d.mass *= k * k;
+  char suffix[32];
+  std::snprintf(suffix, sizeof suffix, "-x%g", k);
+  d.name += suffix;
+  // The same tag where it still fits; a copy too small for it gets a scaled tag.
+  if (!validate(d, d.name).empty()) d.marker.size *= std::min(1.0, k);
+  const auto problems = validate(d, d.name);
+  if (!problems.empty()) throw InputError(problems.front().to_string());
+  return d;
 }
 
 }  // namespace pushbench

@@ -20,4 +20,11 @@ struct RandomObjectParams {
 /// `validate`; the same seed and index give the same object.
 ObjectDef random_object(uint64_t seed, int index, const RandomObjectParams& params = {});
 
+/// `object` scaled by `k` about its body origin: outline, mass regions and the marker's place
+/// scaled, the marker's size kept (the same tag) unless it no longer fits (then scaled too),
+/// the mass by k^2 (the same density). Named
+/// "<name>-x<k>". Throws InputError when the copy is not a valid object (a tag that no longer
+/// fits).
+ObjectDef scaled_object(const ObjectDef& object, double k);
+
 }  // namespace pushbench

@@ -350,6 +350,13 @@ if grep -q '"outcome": "success"' "$tmp/head.json" && grep -q '"goal_heading": 1
   passes=$((passes + 1))
 else echo "FAIL: deliver --goal=0.3,0.1,180 must succeed within 10 degrees"; cat "$tmp/head.json"; fails=$((fails + 1)); fi
 
+# experiment transfer: each strategy on its scaled copy and on the next object, frozen and adapting.
+expect 0 '\| disk-x1.25 \| disk \| [0-9]+ \| [0-9]+ \|' "$PB" experiment transfer --objects disk,box --scales 1.25 --deliveries 20 --starts A,F --strategies "$tmp/trs" --out "$tmp/tr"
+expect 0 '"to_95"' cat "$tmp/tr.json"
+expect 2 '--deliveries: must be in \[20, 10000\]' "$PB" experiment transfer --objects disk,box --deliveries 5 --out "$tmp/tr"
+expect 2 '--objects: give at least two' "$PB" experiment transfer --objects disk --out "$tmp/tr"
+expect 2 'scale 9.*must be in \[0.2, 5\]' "$PB" experiment transfer --objects disk,box --scales 9 --strategies "$tmp/trs" --out "$tmp/tr"
+
 # generate-objects: valid object files, the same for the same seed; never overwritten silently.
 expect 0 'wrote .*unseen-02.json: [0-9]+ vertices' "$PB" generate-objects --count 3 --seed 5 --out "$tmp/gen"
 expect 0 'ok .*unseen-00' "$PB" check "$tmp/gen/unseen-00.json" "$tmp/gen/unseen-02.json"

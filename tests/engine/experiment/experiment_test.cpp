@@ -4,6 +4,8 @@
 
 #include <set>
 
+#include "engine/collect/collect.h"
+#include "engine/scene/random_object.h"
 #include "tests/test_util.h"
 
 namespace pushbench {
@@ -247,6 +249,49 @@ TEST(Experiment, ObjectsGivenAsFilesAreNamedByTheirStemInTables) {
   const std::string md = table_markdown({x});
   EXPECT_NE(md.find("| unseen-03 dipole | unseen-03 ours |"), std::string::npos) << md;
   EXPECT_EQ(md.find("out/unseen"), std::string::npos) << md;
+}
+
+TEST(Experiment, TransferAdaptsFromTheSameFirstDeliveryAndCountsTheWindow) {
+  // The disk's strategy (collected here, 150 samples on fig10) on a copy 1.25 times its size.
+  ExperimentContext ctx;
+  ctx.scene = test::scene("fig10");
+  const ObjectDef disk = test::object("disk");
+  ctx.objects["disk"] = disk;
+  const ObjectDef big = scaled_object(disk, 1.25);
+  ctx.objects[big.name] = big;
+  {
+    Rig rig(ctx.scene, disk, ctx.scene.start, 4);
+    CollectParams P = collect_params_for(disk);
+    P.samples = 150;
+    KernelRegression reg({});
+    Rng rng(4);
+    collect_strategy(rig, reg, P, rng);
+    ctx.strategies["disk"] = reg.samples();
+  }
+  ctx.threads = 2;
+  const TransferOutcome r = run_transfer(ctx, big.name, "disk", {"A", "F"}, 24, 3);
+  ASSERT_EQ(r.frozen.size(), 24u);
+  ASSERT_EQ(r.adapting.size(), 24u);
+  EXPECT_EQ(r.samples_before, 150u);
+  EXPECT_GT(r.samples_after, r.samples_before) << "deliveries add their pushes";
+  // The first adapting delivery has nothing added yet: it is the frozen one, bit for bit.
+  EXPECT_EQ(r.adapting[0].result.time, r.frozen[0].result.time);
+  EXPECT_EQ(r.adapting[0].result.outcome, r.frozen[0].result.outcome);
+  // Starts in turn; delivery i is trial i / 2 of its start, with the same seed in both runs.
+  EXPECT_EQ(r.adapting[3].spec.start, "F");
+  EXPECT_EQ(r.adapting[3].spec.trial, 1);
+  EXPECT_EQ(r.adapting[3].spec.seed, r.frozen[3].spec.seed);
+  // to_95: the first n >= 20 with 19 of deliveries n-19..n successes, counted here again.
+  int want = -1;
+  for (int n = 20; n <= 24 && want < 0; ++n) {
+    int ok = 0;
+    for (int i = n - 20; i < n; ++i) ok += r.adapting[i].result.success();
+    if (ok >= 19) want = n;
+  }
+  EXPECT_EQ(r.to_95, want);
+  const std::string md = transfer_markdown({r});
+  EXPECT_NE(md.find("| disk-x1.25 | disk |"), std::string::npos) << md;
+  EXPECT_NE(md.find("| 1-20 | 21-24 |"), std::string::npos) << md;
 }
 
 }  // namespace

@@ -4,6 +4,8 @@
 
 #include <algorithm>
 
+#include "engine/core/error.h"
+
 namespace pushbench {
 namespace {
 
@@ -40,6 +42,28 @@ TEST(RandomObject, TheSameSeedAndIndexGiveTheSameObject) {
   // Another index or another seed: another object.
   EXPECT_NE(random_object(7, 4).outline.front(), a.outline.front());
   EXPECT_NE(random_object(8, 3).outline.front(), a.outline.front());
+}
+
+TEST(RandomObject, AScaledCopyScalesItsOutlineMassAndMarkerPlace) {
+  ObjectDef box;
+  box.name = "box";
+  box.outline = {{-0.1, -0.05}, {0.1, -0.05}, {0.1, 0.05}, {-0.1, 0.05}};
+  box.mass = 0.4;
+  box.mass_distribution = {{{0.05, 0.0}, 0.02, 2.0}};
+  box.marker.at = {0.02, 0.01};
+  box.marker.size = 0.05;
+  const ObjectDef big = scaled_object(box, 1.25);
+  EXPECT_EQ(big.name, "box-x1.25");
+  EXPECT_NEAR(big.outline[2].x, 0.125, 1e-12);
+  EXPECT_NEAR(big.mass, 0.4 * 1.5625, 1e-12);
+  EXPECT_NEAR(big.mass_distribution[0].at.x, 0.0625, 1e-12);
+  EXPECT_NEAR(big.mass_distribution[0].radius, 0.025, 1e-12);
+  EXPECT_NEAR(big.marker.at.x, 0.025, 1e-12);
+  EXPECT_DOUBLE_EQ(big.marker.size, 0.05);  // the same tag
+  // At 0.5 the 5 cm tag no longer fits the 5 cm wide box: it is scaled with the copy.
+  EXPECT_DOUBLE_EQ(scaled_object(box, 0.5).marker.size, 0.025);
+  EXPECT_THROW(scaled_object(box, 0.0), InputError);
+  EXPECT_THROW(scaled_object(box, 0.1), InputError);  // below [0.2, 5]
 }
 
 }  // namespace
