@@ -250,13 +250,20 @@ void run_journaled(const std::string& kind, const ExperimentOptions& o,
   journal.remove();
 }
 
-int run_table(const ExperimentOptions& o) {
+/// The context of a sweep over the scene's starts (table, headings), its options checked.
+ExperimentContext starts_context(const ExperimentOptions& o) {
   if (o.trials < 1) throw InputError("--trials: must be at least 1");
-  const Shard shard = parse_shard(o.shard);
+  parse_shard(o.shard);
   spdlog::info("seed {}", o.seed);
   ExperimentContext ctx = make_context(o, true, "", o.samples);
   add_outputs(ctx, o);
   for (const auto& s : o.starts) ctx.scene.start_named(s);  // fail early on an unknown start
+  return ctx;
+}
+
+int run_table(const ExperimentOptions& o) {
+  ExperimentContext ctx = starts_context(o);
+  const Shard shard = parse_shard(o.shard);
   for (const auto& m : o.methods)
     if (m != "learned" && m != "dipole")
       throw InputError("--methods: 'learned' or 'dipole', got '" + m + "'");
@@ -310,12 +317,8 @@ int run_obstacles(const ExperimentOptions& o) {
 }
 
 int run_headings(const ExperimentOptions& o) {
-  if (o.trials < 1) throw InputError("--trials: must be at least 1");
+  ExperimentContext ctx = starts_context(o);
   const Shard shard = parse_shard(o.shard);
-  spdlog::info("seed {}", o.seed);
-  ExperimentContext ctx = make_context(o, true, "", o.samples);
-  add_outputs(ctx, o);
-  for (const auto& s : o.starts) ctx.scene.start_named(s);  // fail early on an unknown start
   run_journaled("headings", o, ctx,
                 heading_specs(o.objects, o.starts, o.trials, ctx.scene.goal, o.seed, shard));
   return kOk;

@@ -275,6 +275,20 @@ DeliveryResult deliver_learned(Rig& rig, KernelRegression& reg, Vec2 goal, const
   std::vector<Vec2> turn_avoid;     // such stances (object frame, m)
   std::optional<Vec2> turn_stance;  // the last turning stance walked to (object frame, m)
   double turn_stance_error = 0.0;   // |heading error| when it was chosen (rad)
+  // One discrete push of `length` along `r_W` from where the robot stands, shown and counted;
+  // what it did is recorded as a supplemental sample when `keep` and the object moved.
+  auto discrete_push = [&](Vec2 r_W, double length, bool keep) {
+    N.has_push = true;
+    N.push_from = rig.settle().X_WR.p;
+    N.push_to = N.push_from + normalized(r_W) * length;
+    const PushResult pr = push_along(rig, r_W, length, P.epsilon);
+    rec.sample(rig, res);
+    N.pushes = ++res.pushes;
+    PushSample smp = pr.sample;
+    smp.source = SampleSource::kSupplemental;
+    if (pr.object_moved && on_push && keep) on_push(smp);
+    return pr;
+  };
   auto turn_at_goal = [&](const SettledPoses& s) {
     const double e = heading_error(P, s.X_WO.theta);
     if (turn_stance && std::abs(e) > turn_stance_error - 0.5 * P.heading_tolerance) {
@@ -307,16 +321,8 @@ DeliveryResult deliver_learned(Rig& rig, KernelRegression& reg, Vec2 goal, const
         std::clamp(norm(r_O) * std::min(1.0, std::abs(e) / std::max(std::abs(predicted), 0.02)),
                    P.min_push, P.turn_push);
     const Vec2 r_W = rotate(r_O, rig.settle().X_WO.theta);
-    N.has_push = true;
-    N.push_from = rig.settle().X_WR.p;
-    N.push_to = N.push_from + normalized(r_W) * length;
-    const PushResult pr = push_along(rig, r_W, length, P.epsilon);
-    rec.sample(rig, res);
-    N.pushes = ++res.pushes;
+    discrete_push(r_W, length, true);
     ++res.turns;
-    PushSample smp = pr.sample;
-    smp.source = SampleSource::kSupplemental;
-    if (pr.object_moved && on_push) on_push(smp);
   };
   try {
     for (bool first = true;; first = false) {
@@ -436,17 +442,9 @@ DeliveryResult deliver_learned(Rig& rig, KernelRegression& reg, Vec2 goal, const
           continue;
         }
       }
-      N.has_push = true;
-      N.push_from = rig.settle().X_WR.p;
-      N.push_to = N.push_from + normalized(r_W) * length;
-      const PushResult pr = push_along(rig, r_W, length, P.epsilon);
-      rec.sample(rig, res);
-      N.pushes = ++res.pushes;
-      PushSample smp = pr.sample;
-      smp.source = SampleSource::kSupplemental;
       // A follow-through push repeats one the strategy already holds; as a sample it would only
       // pile copies of it into the strategy.
-      if (pr.object_moved && on_push && !following) on_push(smp);
+      const PushResult pr = discrete_push(r_W, length, !following);
       // Judge the push by the angle between the object's motion and the goal direction, not by
       // the distance alone (which lets the object orbit the goal for ever).
       const Vec2 moved = pr.after.X_WO.p - pr.before.X_WO.p;

@@ -1,6 +1,7 @@
 #include "engine/experiment/experiment.h"
 
 #include <algorithm>
+#include <array>
 #include <atomic>
 #include <cmath>
 #include <cstdio>
@@ -148,35 +149,36 @@ std::vector<TrialOutcome> run_trials(
   return results;
 }
 
-std::vector<TrialSpec> table_specs(const std::vector<std::string>& objects,
-                                   const std::vector<std::string>& starts, int trials, Vec2 goal,
-                                   uint64_t seed, const Shard& shard) {
+namespace {
+/// objects x starts x trials x the two methods, both methods of a trial with its seed.
+std::vector<TrialSpec> paired_specs(const std::vector<std::string>& objects,
+                                    const std::vector<std::string>& starts, int trials, Vec2 goal,
+                                    uint64_t seed, const Shard& shard,
+                                    const std::array<const char*, 2>& methods) {
   std::vector<TrialSpec> specs;
   size_t index = 0;
   for (const auto& o : objects)
     for (const auto& s : starts)
       for (int t = 0; t < trials; ++t)
-        for (const char* m : {"dipole", "learned"}) {
+        for (const char* m : methods)
           if (shard.owns(index++))
             specs.push_back({"", o, s, m, t, 0, goal, trial_seed(seed, o, s, t), {}});
-        }
   return specs;
+}
+}  // namespace
+
+std::vector<TrialSpec> table_specs(const std::vector<std::string>& objects,
+                                   const std::vector<std::string>& starts, int trials, Vec2 goal,
+                                   uint64_t seed, const Shard& shard) {
+  return paired_specs(objects, starts, trials, goal, seed, shard, {"dipole", "learned"});
 }
 
 std::vector<TrialSpec> heading_specs(const std::vector<std::string>& objects,
                                      const std::vector<std::string>& starts, int trials, Vec2 goal,
                                      uint64_t seed, const Shard& shard) {
-  std::vector<TrialSpec> specs;
-  size_t index = 0;
-  for (const auto& o : objects)
-    for (const auto& s : starts)
-      for (int t = 0; t < trials; ++t)
-        for (const char* m : {"learned", "pose"})
-          if (shard.owns(index++)) {
-            TrialSpec spec{"", o, s, m, t, 0, goal, trial_seed(seed, o, s, t), {}};
-            if (spec.method == "pose") spec.heading = wrap_angle(0.5 * kPi * (t % 4));
-            specs.push_back(spec);
-          }
+  auto specs = paired_specs(objects, starts, trials, goal, seed, shard, {"learned", "pose"});
+  for (TrialSpec& spec : specs)
+    if (spec.method == "pose") spec.heading = wrap_angle(0.5 * kPi * (spec.trial % 4));
   return specs;
 }
 
@@ -257,27 +259,31 @@ std::string percent(int ok, int n) {
 }
 }  // namespace
 
-std::string table_markdown(const std::vector<TrialOutcome>& trials) {
+namespace {
+/// Rows = starts, columns = objects x `methods` (method, column title), in blocks of three
+/// objects as the paper prints them; each cell the success % of its trials.
+std::string per_start_blocks(const std::vector<TrialOutcome>& trials,
+                             const std::vector<std::pair<std::string, std::string>>& methods) {
   const auto objects = ordered(trials, &TrialSpec::object);
   auto starts = ordered(trials, &TrialSpec::start);
   std::sort(starts.begin(), starts.end());
   std::string md;
-  // The paper prints three objects per block.
   for (size_t b = 0; b < objects.size(); b += 3) {
     const size_t e = std::min(objects.size(), b + 3);
     md += "| Initial position |";
     for (size_t i = b; i < e; ++i)
-      md += " " + label(objects[i]) + " dipole | " + label(objects[i]) + " ours |";
+      for (const auto& m : methods) md += " " + label(objects[i]) + " " + m.second + " |";
     md += "\n|---|";
-    for (size_t i = b; i < e; ++i) md += "---|---|";
+    for (size_t i = b; i < e; ++i)
+      for (size_t k = 0; k < methods.size(); ++k) md += "---|";
     md += "\n";
     for (const auto& s : starts) {
       md += "| " + s + " |";
       for (size_t i = b; i < e; ++i)
-        for (const char* m : {"dipole", "learned"}) {
+        for (const auto& m : methods) {
           int ok = 0, n = 0;
           for (const auto& t : trials)
-            if (t.spec.object == objects[i] && t.spec.start == s && t.spec.method == m) {
+            if (t.spec.object == objects[i] && t.spec.start == s && t.spec.method == m.first) {
               ++n;
               ok += t.result.success();
             }
@@ -288,6 +294,11 @@ std::string table_markdown(const std::vector<TrialOutcome>& trials) {
     md += "\n";
   }
   return md;
+}
+}  // namespace
+
+std::string table_markdown(const std::vector<TrialOutcome>& trials) {
+  return per_start_blocks(trials, {{"dipole", "dipole"}, {"learned", "ours"}});
 }
 
 std::string headings_markdown(const std::vector<TrialOutcome>& trials) {
@@ -303,26 +314,7 @@ std::string headings_markdown(const std::vector<TrialOutcome>& trials) {
       }
     return std::pair<int, int>{ok, n};
   };
-  std::string md;
-  for (size_t b = 0; b < objects.size(); b += 3) {
-    const size_t e = std::min(objects.size(), b + 3);
-    md += "| Initial position |";
-    for (size_t i = b; i < e; ++i)
-      md += " " + label(objects[i]) + " position | " + label(objects[i]) + " with heading |";
-    md += "\n|---|";
-    for (size_t i = b; i < e; ++i) md += "---|---|";
-    md += "\n";
-    for (const auto& s : starts) {
-      md += "| " + s + " |";
-      for (size_t i = b; i < e; ++i)
-        for (const char* m : {"learned", "pose"}) {
-          const auto [ok, n] = cell(objects[i], &s, m);
-          md += " " + percent(ok, n) + " |";
-        }
-      md += "\n";
-    }
-    md += "\n";
-  }
+  std::string md = per_start_blocks(trials, {{"learned", "position"}, {"pose", "with heading"}});
   md +=
       "| object | position % | with heading % | worst cell with heading % | mean time position (s) "
       "| mean time with heading (s) | ratio | heading error at success, mean / max (deg) | "
