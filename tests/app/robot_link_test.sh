@@ -35,7 +35,10 @@ wait_gone() {  # wait_gone PID: up to 600 s
 # start_sim NAME ARGS...: a robot-sim on free ports; sets URL_$NAME, CAM_$NAME, PID_$NAME
 start_sim() {
   local name=$1; shift
-  "$PB" robot-sim --camera-port 0 "$@" > "$W/$name.out" 2> "$W/$name.log" &
+  # The simulated robot stands in for one with a processor of its own: above the other work of
+  # a shared machine (as root; elsewhere nice only warns), so that rendering its camera beside
+  # a busy test suite does not starve its replies past the link's 250 ms (a CI run lost it so).
+  nice -n -10 "$PB" robot-sim --camera-port 0 "$@" > "$W/$name.out" 2> "$W/$name.log" &
   local pid=$!
   pids+=($pid)
   eval "PID_$name=$pid"
