@@ -60,9 +60,7 @@ int run_generate(const GenerateOptions& o) {
     const std::string text = object_json(d, o.seed, i).dump(2) + "\n";
     parse_object(text, path);  // what is written reads back valid
     write_file_atomically(path, text);
-    double across = 0.0;
-    for (Vec2 a : d.outline)
-      for (Vec2 b : d.outline) across = std::max(across, norm(a - b));
+    const double across = extent(d.outline);
     std::printf("wrote %s: %zu vertices, %.0f cm across, %.2f kg\n", path.c_str(), d.outline.size(),
                 across * 100.0, d.mass);
   }

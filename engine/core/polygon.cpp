@@ -119,4 +119,11 @@ Polygon transformed(const Polygon& poly, const Pose2& X) {
   return out;
 }
 
+double extent(const Polygon& poly) {
+  double e = 0.0;
+  for (Vec2 a : poly)
+    for (Vec2 b : poly) e = std::max(e, norm(a - b));
+  return e;
+}
+
 }  // namespace pushbench

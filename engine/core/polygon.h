@@ -43,6 +43,8 @@ inline double segment_distance2(Vec2 a, Vec2 b, Vec2 q) {
 Vec2 nearest_boundary_point(const Polygon& poly, Vec2 q);
 /// Largest distance from `centre` to a vertex (m): the radius of a bounding circle.
 double bounding_radius(const Polygon& poly, Vec2 centre);
+/// The largest distance between two vertices (m): how far across the polygon is.
+double extent(const Polygon& poly);
 /// Polygon moved by a pose (vertices X * v).
 Polygon transformed(const Polygon& poly, const Pose2& X);
 

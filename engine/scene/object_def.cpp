@@ -70,12 +70,10 @@ std::vector<Problem> validate(const ObjectDef& d, const std::string& file) {
       } else if (signed_area(d.outline) < 0.0) {
         bad("outline", "vertices are clockwise; list them counter-clockwise");
       } else {
-        double extent = 0.0;
-        for (Vec2 a : d.outline)
-          for (Vec2 b : d.outline) extent = std::max(extent, norm(a - b));
-        if (extent > kMaxExtent || extent < kMinExtent)
-          bad("outline", "object is " + std::to_string(extent) + " m across; " +
-                             detail::range_text(kMinExtent, kMaxExtent, false, "m", extent));
+        const double across = extent(d.outline);
+        if (across > kMaxExtent || across < kMinExtent)
+          bad("outline", "object is " + std::to_string(across) + " m across; " +
+                             detail::range_text(kMinExtent, kMaxExtent, false, "m", across));
         else if (signed_area(d.outline) < kMinArea)
           bad("outline", "area is " + std::to_string(signed_area(d.outline) * 1e4) +
                              " cm^2; at least 1 cm^2 needed");

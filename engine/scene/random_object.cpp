@@ -11,15 +11,6 @@
 
 namespace pushbench {
 
-namespace {
-double extent_of(const Polygon& poly) {
-  double e = 0.0;
-  for (Vec2 a : poly)
-    for (Vec2 b : poly) e = std::max(e, norm(a - b));
-  return e;
-}
-}  // namespace
-
 ObjectDef random_object(uint64_t seed, int index, const RandomObjectParams& P) {
   // Each object its own stream: the tenth does not depend on how many draws the first took.
   Rng rng(seed * 0x9E3779B97F4A7C15ull + static_cast<uint64_t>(index) + 1);
@@ -39,7 +30,7 @@ ObjectDef random_object(uint64_t seed, int index, const RandomObjectParams& P) {
       const double r = rng.uniform(0.45, 1.0);
       outline.push_back({r * std::cos(a) * stretch, r * std::sin(a)});
     }
-    const double k = across / extent_of(outline);
+    const double k = across / extent(outline);
     for (Vec2& v : outline) v = v * k;
     d.outline = outline;
     d.mass = rng.uniform(0.15, 0.5);
