@@ -27,6 +27,7 @@ struct CollectOptions {
   std::string out;
   int samples = 400;
   bool evaluate = false;
+  bool active = false;
   int consecutive = 10;
   int max_queries = 80;
   uint64_t seed = 1;
@@ -62,6 +63,7 @@ int run_collect(const CollectOptions& o) {
   CollectParams params = collect_params_for(setup.object);
   params.samples = o.samples;
   params.evaluate = o.evaluate;
+  params.active = o.active;
   params.consecutive = o.consecutive;
   params.max_queries = o.max_queries;
   PushStrategy strategy;
@@ -76,6 +78,12 @@ int run_collect(const CollectOptions& o) {
     if (it != strategy.meta.end() && it->second != setup.object.name)
       throw InputError("--resume: " + o.out + " holds a strategy for '" + it->second + "', not '" +
                        setup.object.name + "'");
+    const std::string was = collection_of(strategy.meta);
+    if (was != (o.active ? "active" : "random"))
+      throw InputError("--resume: " + o.out + " was collected with " +
+                       (was == "active" ? "--active" : "random pushes") + "; " +
+                       (was == "active" ? "give --active" : "leave out --active") +
+                       " to go on with it");
     const int have = strategy.initial_count();
     params.samples = std::max(0, o.samples - have);
     // A resumed run draws its pushes from a stream of its own, fixed by the seed and the count.
@@ -119,7 +127,7 @@ int run_collect(const CollectOptions& o) {
   const double before = strategy.meta.count("collection_time")
                             ? std::atof(strategy.meta["collection_time"].c_str())
                             : 0.0;
-  add_collection_summary(strategy.meta, res);
+  add_collection_summary(strategy.meta, res, strategy.samples, params.coverage);
   // A resumed run's summary covers the whole file.
   strategy.meta["collection_time"] = std::to_string(before + res.progress.sim_time);
   strategy.meta["samples_initial"] = std::to_string(strategy.initial_count());
@@ -133,6 +141,7 @@ int run_collect(const CollectOptions& o) {
   const int last_n = std::min<int>(o.consecutive, res.query_success.size());
   for (int i = 0; i < last_n; ++i) last_ok += res.query_success[res.query_success.size() - 1 - i];
   const bool ok = strategy.initial_count() >= o.samples && (!o.evaluate || res.converged);
+  const Coverage cov = coverage_of(strategy.samples, params.coverage);
   if (o.json) {
     std::cout << nlohmann::json{{"strategy", o.out},
                                 {"object", setup.object.name},
@@ -147,7 +156,18 @@ int run_collect(const CollectOptions& o) {
                                 {"sim_time", res.progress.sim_time},
                                 {"wall_time", wall},
                                 {"pushes", res.progress.pushes},
-                                {"boundary_resets", res.boundary_resets}}
+                                {"boundary_resets", res.boundary_resets},
+                                {"collection", o.active ? "active" : "random"},
+                                {"walks", res.walks},
+                                {"refills", res.refills},
+                                {"coverage",
+                                 {{"filled", cov.control_filled()},
+                                  {"motion_filled", cov.motion_filled()},
+                                  {"min", cov.control_min()},
+                                  {"max", cov.control_max()},
+                                  {"bins", cov.control},
+                                  {"contact_bins", cov.params.contact_bins},
+                                  {"direction_bins", cov.params.direction_bins}}}}
                      .dump(2)
               << "\n";
   } else {
@@ -157,6 +177,8 @@ int run_collect(const CollectOptions& o) {
                 setup.object.name.c_str(), static_cast<unsigned long long>(o.seed));
     std::printf("simulated collection time %.1f min (%d pushes, %d boundary resets), wall %.2f s\n",
                 res.progress.sim_time / 60.0, res.progress.pushes, res.boundary_resets, wall);
+    std::printf("%s collection; %s\n%s", o.active ? "active" : "random", cov.summary().c_str(),
+                cov.text_map().c_str());
     if (o.evaluate)
       std::printf("evaluation: %d queries, last %d: %d succeeded%s\n", res.progress.queries, last_n,
                   last_ok, res.converged ? " (converged)" : " (did NOT converge)");
@@ -178,6 +200,9 @@ void register_collect(CLI::App& app, Action& action) {
   c->add_flag("--evaluate", o->evaluate,
               "Then solve random goal queries, adding supplemental samples, "
               "until --consecutive successes in a row");
+  c->add_flag("--active", o->active,
+              "Choose each initial push to fill the least covered stance x push-direction bin "
+              "(and, while evaluating, the region of each failed query) instead of at random");
   c->add_option("--consecutive", o->consecutive, "Successes in a row that end the evaluation")
       ->capture_default_str();
   c->add_option("--max-queries", o->max_queries, "Give up evaluating after this many queries")

@@ -40,6 +40,8 @@ struct ExperimentOptions {
   int trials = 10;
   int queries = 10;
   int samples = 400;
+  int active_samples = 0;  // initial samples of an active strategy (table); 0 = --samples
+  std::vector<std::string> collections = {"random"};  // learning: random and/or active
   uint64_t seed = 1;
   int threads = 0;
   std::string shard = "0/1";
@@ -77,15 +79,11 @@ int threads_of(const ExperimentOptions& o) {
   return o.threads > 0 ? o.threads : std::max(1u, std::thread::hardware_concurrency());
 }
 
-/// Loads DIR/NAME.csv, or collects it (with --evaluate) and saves it there.
-std::vector<PushSample> strategy_for(const ExperimentOptions& o, const SceneDef& scene,
-                                     const ObjectDef& object, const std::string& file,
-                                     bool evaluate, int samples) {
-  return load_or_collect(scene, object, file, evaluate, samples, o.seed);
-}
-
+/// The strategies a sweep's methods need, collected (or loaded) into the context: the random
+/// ones as DIR/NAME<suffix>.csv unless every method is "active", the active ones as
+/// DIR/NAME-active<suffix>.csv where a method is "active" (collect --active).
 ExperimentContext make_context(const ExperimentOptions& o, bool evaluate, const std::string& suffix,
-                               int samples) {
+                               int samples, const std::vector<std::string>& methods = {"learned"}) {
   ExperimentContext ctx;
   if (o.k < 1 || o.k > 15) throw InputError("--k: must be in [1, 15]");
   if (!(o.kernel_width > 0.0 && o.kernel_width <= 0.5))
@@ -102,28 +100,43 @@ ExperimentContext make_context(const ExperimentOptions& o, bool evaluate, const 
   std::error_code ec;
   fs::create_directories(o.strategies, ec);
   if (ec) throw InputError(o.strategies + ": cannot create directory: " + ec.message());
-  std::vector<std::string> names = o.objects;
-  for (const auto& n : names) ctx.objects[n] = load_object(resolve_asset(n, "objects"));
-  // Collect (or load) the strategies in parallel, one object per worker.
+  for (const auto& n : o.objects) ctx.objects[n] = load_object(resolve_asset(n, "objects"));
+  const bool random = std::any_of(methods.begin(), methods.end(),
+                                  [](const std::string& m) { return m != "active"; });
+  const bool active = std::find(methods.begin(), methods.end(), "active") != methods.end();
+  struct Job {
+    std::string object;
+    bool active;
+  };
+  std::vector<Job> jobs;
+  for (const auto& n : o.objects) {
+    if (random) jobs.push_back({n, false});
+    if (active) jobs.push_back({n, true});
+  }
+  // Collect (or load) the strategies in parallel, one per worker.
   std::mutex mu;
   std::vector<std::thread> pool;
   std::atomic<size_t> next{0};
   std::exception_ptr error;
   auto worker = [&] {
-    for (size_t i; (i = next.fetch_add(1)) < names.size();) {
+    for (size_t i; (i = next.fetch_add(1)) < jobs.size();) {
       try {
-        const ObjectDef& obj = ctx.objects.at(names[i]);
-        auto samples_of = strategy_for(
-            o, ctx.scene, obj, o.strategies + "/" + obj.name + suffix + ".csv", evaluate, samples);
+        const Job& job = jobs[i];
+        const ObjectDef& obj = ctx.objects.at(job.object);
+        const std::string file =
+            o.strategies + "/" + obj.name + (job.active ? "-active" : "") + suffix + ".csv";
+        const int n = job.active && o.active_samples > 0 && evaluate ? o.active_samples : samples;
+        auto samples_of = load_or_collect(ctx.scene, obj, file, evaluate, n, o.seed, job.active);
         std::lock_guard<std::mutex> lock(mu);
-        ctx.strategies[names[i]] = std::move(samples_of);
+        ctx.strategies[strategy_key(job.object, job.active ? "active" : "learned")] =
+            std::move(samples_of);
       } catch (...) {
         std::lock_guard<std::mutex> lock(mu);
         if (!error) error = std::current_exception();
       }
     }
   };
-  for (int t = 0; t < std::min<int>(ctx.threads, names.size()); ++t) pool.emplace_back(worker);
+  for (int t = 0; t < std::min<int>(ctx.threads, jobs.size()); ++t) pool.emplace_back(worker);
   for (auto& t : pool) t.join();
   if (error) std::rethrow_exception(error);
   return ctx;
@@ -153,8 +166,36 @@ std::function<void(int, int, const TrialOutcome&)> progress_printer() {
   };
 }
 
+/// The strategies a table or learning sweep used: samples, and what they cover.
+std::string strategies_markdown(const ExperimentContext& ctx,
+                                const std::vector<std::string>& objects) {
+  std::string md =
+      "| strategy | collection | samples (supplemental) | stance x direction bins filled | "
+      "samples per bin | object motion directions |\n|---|---|---|---|---|---|\n";
+  char b[256];
+  std::vector<std::string> keys;  // in the objects' order, random before active
+  for (const auto& n : objects)
+    for (const std::string& key : {strategy_key(n, "learned"), strategy_key(n, "active")})
+      if (ctx.strategies.count(key)) keys.push_back(key);
+  for (const std::string& key : keys) {
+    const auto& samples = ctx.strategies.at(key);
+    const Coverage c = coverage_of(samples);
+    int supplemental = 0;
+    for (const auto& smp : samples) supplemental += smp.source == SampleSource::kSupplemental;
+    const bool active = key.ends_with("@active");
+    std::snprintf(b, sizeof b, "| %s | %s | %zu (%d) | %.0f %% | %d-%d | %.0f %% |\n",
+                  active ? key.substr(0, key.size() - 7).c_str() : key.c_str(),
+                  active ? "active" : "random", samples.size(), supplemental,
+                  100.0 * c.control_filled(), c.control_min(), c.control_max(),
+                  100.0 * c.motion_filled());
+    md += b;
+  }
+  return md;
+}
+
 void write_results(const std::string& prefix, const std::string& kind, const ExperimentOptions& o,
-                   const std::vector<TrialOutcome>& trials, const std::string& command) {
+                   const std::vector<TrialOutcome>& trials, const std::string& command,
+                   const std::string& appendix = "") {
   nlohmann::json j = {{"kind", kind},
                       {"scene", o.scene},
                       {"seed", o.seed},
@@ -166,7 +207,8 @@ void write_results(const std::string& prefix, const std::string& kind, const Exp
                          (kind == "table"       ? table_markdown(trials)
                           : kind == "obstacles" ? obstacles_markdown(trials)
                           : kind == "headings"  ? headings_markdown(trials)
-                                                : learning_markdown(trials));
+                                                : learning_markdown(trials)) +
+                         appendix;
   write_file(prefix + ".json", j.dump(1) + "\n");
   write_file(prefix + ".md", md);
   std::printf("%s", md.c_str());
@@ -175,11 +217,21 @@ void write_results(const std::string& prefix, const std::string& kind, const Exp
 }
 
 std::string command_line(const std::string& kind, const ExperimentOptions& o) {
-  std::string scenes;
-  for (const auto& sc : o.scenes) scenes += (scenes.empty() ? "" : ",") + sc;
+  auto joined = [](const std::vector<std::string>& v) {
+    std::string out;
+    for (const auto& x : v) out += (out.empty() ? "" : ",") + x;
+    return out;
+  };
+  std::string extra;
+  if (kind == "table") {
+    extra = " --methods " + joined(o.methods) + " --samples " + std::to_string(o.samples);
+    if (o.active_samples > 0) extra += " --active-samples " + std::to_string(o.active_samples);
+  }
+  if (kind == "learning") extra = " --collections " + joined(o.collections);
   return "pushbench experiment " + kind +
-         (kind == "obstacles" ? " --scenes " + scenes + " --collect-scene " : " --scene ") +
-         o.scene + " --seed " + std::to_string(o.seed) + " --shard " + o.shard;
+         (kind == "obstacles" ? " --scenes " + joined(o.scenes) + " --collect-scene "
+                              : " --scene ") +
+         o.scene + " --seed " + std::to_string(o.seed) + " --shard " + o.shard + extra;
 }
 
 /// Fingerprint of the scene and object files: an edited scene (its noise stream, say) makes other
@@ -211,6 +263,8 @@ nlohmann::json sweep_options(const std::string& kind, const ExperimentOptions& o
                       {"tracker", o.tracker},
                       {"tracks", o.tracks},
                       {"samples", o.samples},
+                      {"active_samples", o.active_samples},
+                      {"collections", o.collections},
                       {"input_files", input_files_hash(kind, o)}};
   if (kind == "table" || kind == "obstacles" || kind == "headings") {
     j["starts"] = o.starts;
@@ -246,31 +300,39 @@ void run_journaled(const std::string& kind, const ExperimentOptions& o,
         journal.record(t);
         progress(before + done, before + total, t);
       });
-  write_results(prefix, kind, o, journal.all(fresh), command_line(kind, o));
+  write_results(prefix, kind, o, journal.all(fresh), command_line(kind, o),
+                kind == "table" || kind == "learning" ? strategies_markdown(ctx, o.objects) : "");
   journal.remove();
 }
 
 /// The context of a sweep over the scene's starts (table, headings), its options checked.
-ExperimentContext starts_context(const ExperimentOptions& o) {
+ExperimentContext starts_context(const ExperimentOptions& o,
+                                 const std::vector<std::string>& methods = {"learned"}) {
   if (o.trials < 1) throw InputError("--trials: must be at least 1");
   parse_shard(o.shard);
+  if (o.active_samples < 0 || o.active_samples > 1000000)
+    throw InputError("--active-samples: must be in [0, 1000000] (0 = --samples)");
   spdlog::info("seed {}", o.seed);
-  ExperimentContext ctx = make_context(o, true, "", o.samples);
+  ExperimentContext ctx = make_context(o, true, "", o.samples, methods);
   add_outputs(ctx, o);
   for (const auto& s : o.starts) ctx.scene.start_named(s);  // fail early on an unknown start
   return ctx;
 }
 
 int run_table(const ExperimentOptions& o) {
-  ExperimentContext ctx = starts_context(o);
-  const Shard shard = parse_shard(o.shard);
   for (const auto& m : o.methods)
-    if (m != "learned" && m != "dipole")
-      throw InputError("--methods: 'learned' or 'dipole', got '" + m + "'");
-  auto specs = table_specs(o.objects, o.starts, o.trials, ctx.scene.goal, o.seed, shard);
-  std::erase_if(specs, [&](const TrialSpec& t) {
-    return std::find(o.methods.begin(), o.methods.end(), t.method) == o.methods.end();
-  });
+    if (m != "learned" && m != "dipole" && m != "active")
+      throw InputError("--methods: 'learned', 'active' or 'dipole', got '" + m + "'");
+  if (o.methods.empty()) throw InputError("--methods: give at least one");
+  ExperimentContext ctx = starts_context(o, o.methods);
+  const Shard shard = parse_shard(o.shard);
+  // In the order dipole, learned, active whatever the flag's order, so that a trial's index
+  // (its shard) does not depend on how the flag was written.
+  std::vector<std::string> methods;
+  for (const char* m : {"dipole", "learned", "active"})
+    if (std::find(o.methods.begin(), o.methods.end(), m) != o.methods.end()) methods.push_back(m);
+  const auto specs =
+      table_specs(o.objects, o.starts, o.trials, ctx.scene.goal, o.seed, shard, methods);
   run_journaled("table", o, ctx, specs);
   return kOk;
 }
@@ -331,10 +393,19 @@ int run_learning(const ExperimentOptions& o) {
     if (c < 1) throw InputError("--counts: every count must be at least 1");
   const Shard shard = parse_shard(o.shard);
   spdlog::info("seed {}", o.seed);
+  std::vector<std::string> methods;  // the collections, as the trials' methods
+  for (const auto& c : o.collections) {
+    if (c != "random" && c != "active")
+      throw InputError("--collections: 'random' or 'active', got '" + c + "'");
+    const std::string m = c == "random" ? "learned" : "active";
+    if (std::find(methods.begin(), methods.end(), m) == methods.end()) methods.push_back(m);
+  }
+  if (methods.empty()) throw InputError("--collections: give at least one");
   const int max_count = *std::max_element(o.counts.begin(), o.counts.end());
-  ExperimentContext ctx = make_context(o, false, "-initial", max_count);
+  ExperimentContext ctx = make_context(o, false, "-initial", max_count, methods);
   add_outputs(ctx, o);
-  const auto specs = learning_specs(ctx.scene, o.objects, o.counts, o.queries, o.seed, shard);
+  const auto specs =
+      learning_specs(ctx.scene, o.objects, o.counts, o.queries, o.seed, shard, methods);
   run_journaled("learning", o, ctx, specs);
   return kOk;
 }
@@ -508,8 +579,15 @@ void register_experiment(CLI::App& app, Action& action) {
       ->delimiter(',')
       ->capture_default_str();
   t->add_option("--trials", o->trials, "Trials per cell")->capture_default_str();
-  t->add_option("--methods", o->methods, "Methods to run")->delimiter(',')->capture_default_str();
+  t->add_option("--methods", o->methods,
+                "Methods to run: dipole, learned (a strategy collected at random, as in the "
+                "paper), active (one collected with collect --active)")
+      ->delimiter(',')
+      ->capture_default_str();
   t->add_option("--samples", o->samples, "Initial samples when a strategy must be collected")
+      ->capture_default_str();
+  t->add_option("--active-samples", o->active_samples,
+                "Initial samples of the active strategies (0 = --samples)")
       ->capture_default_str();
   t->callback([o, &action] { action = [o] { return run_table(*o); }; });
   CLI::App* h = e->add_subcommand(
@@ -558,6 +636,11 @@ void register_experiment(CLI::App& app, Action& action) {
   common_options(l, *o);
   l->add_option("--counts", o->counts, "Sample counts")->delimiter(',')->capture_default_str();
   l->add_option("--queries", o->queries, "Goal queries per count")->capture_default_str();
+  l->add_option("--collections", o->collections,
+                "random (the paper's initial pushes) and/or active (collect --active), side by "
+                "side on the same queries")
+      ->delimiter(',')
+      ->capture_default_str();
   l->callback([o, &action] { action = [o] { return run_learning(*o); }; });
   CLI::App* tr = e->add_subcommand(
       "transfer",

@@ -34,7 +34,8 @@ struct FigureOptions {
   double dpi = 200.0;
   std::string gl;
   std::string strategy, object, trials, results, scene = "fig10";
-  std::vector<std::string> select;  // key=value filters for trajectories
+  std::vector<std::string> strategies;  // coverage
+  std::vector<std::string> select;      // key=value filters for trajectories
   int max_panels = 6;
 };
 
@@ -70,6 +71,37 @@ std::string write_figure(const render::Canvas& c, const FigureOptions& o,
   }
   std::printf("wrote %s (%d x %d px, %.0f dpi)\n", path.c_str(), c.width, c.height, st.dpi);
   return path;
+}
+
+int run_coverage(const FigureOptions& o) {
+  if (o.strategies.empty()) throw InputError("--strategy: give at least one");
+  if (o.strategies.size() > 4) throw InputError("--strategy: at most four");
+  std::vector<render::CoveragePanel> panels;
+  std::string object = o.object;
+  for (const std::string& file : o.strategies) {
+    std::string warning;
+    const PushStrategy s = load_strategy(file, &warning);
+    if (!warning.empty()) spdlog::warn("{}", warning);
+    if (s.samples.empty()) throw InputError(file + ": strategy has no samples");
+    const auto it = s.meta.find("object");
+    if (object.empty()) {
+      if (it == s.meta.end())
+        throw InputError("--object: required (" + file + " does not name its object)");
+      object = it->second;
+    } else if (o.object.empty() && it != s.meta.end() && it->second != object) {
+      throw InputError(file + ": a strategy for '" + it->second + "', not '" + object +
+                       "' (give --object to draw them on one outline anyway)");
+    }
+    render::CoveragePanel p{fs::path(file).stem().string() + " (" + collection_of(s.meta) + ")",
+                            coverage_of(s.samples),
+                            {}};
+    for (const PushSample& smp : s.samples) p.stances.push_back(smp.p);
+    panels.push_back(std::move(p));
+  }
+  const ObjectDef obj = load_object(resolve_asset(object, "objects"));
+  const auto st = style_of(o, 8.0, 4.0 * panels.size());
+  write_figure(render::figure_coverage(panels, obj, st), o, st);
+  return kOk;
 }
 
 int run_strategy(const FigureOptions& o) {
@@ -145,18 +177,37 @@ int run_learning(const FigureOptions& o) {
   const ResultsFile r = load_results(o.results);
   if (r.kind != "learning")
     throw InputError(o.results + ": a '" + r.kind + "' result, not 'learning'");
-  std::map<std::string, std::map<int, std::pair<int, int>>> tally;  // object -> samples -> (ok, n)
+  // (object, collection) -> samples -> (ok, n); the collection is the trials' method.
+  std::map<std::pair<std::string, std::string>, std::map<int, std::pair<int, int>>> tally;
+  std::set<std::string> objects, methods;
   for (const TrialOutcome& t : r.trials) {
-    auto& c = tally[t.spec.object][t.spec.samples];
+    auto& c = tally[{t.spec.object, t.spec.method}][t.spec.samples];
     c.first += t.result.success();
     ++c.second;
+    objects.insert(t.spec.object);
+    methods.insert(t.spec.method);
   }
   if (tally.empty()) throw InputError(o.results + ": no trials");
+  // With both collections, an object keeps its colour in both panels.
+  const bool both = methods.size() > 1;
   std::vector<render::Series> series;
-  for (const auto& [object, counts] : tally) {
-    render::Series s{object, {}};
+  for (const auto& [key, counts] : tally) {
+    const bool active = key.second == "active";
+    render::Series s{key.first + (both ? (active ? " active" : " random") : ""), {}};
+    s.colour = static_cast<int>(std::distance(objects.begin(), objects.find(key.first)));
     for (const auto& [n, c] : counts) s.points.push_back({double(n), 100.0 * c.first / c.second});
     series.push_back(s);
+  }
+  if (both) {  // the two collections in panels of their own, side by side
+    std::vector<render::Series> random, active;
+    for (auto& s : series) {
+      const bool is_active = s.name.ends_with(" active");
+      s.name.resize(s.name.size() - 7);  // " active" or " random"
+      (is_active ? active : random).push_back(s);
+    }
+    const auto st = style_of(o, 11.0, 4.0);
+    write_figure(render::figure_learning_pair(random, active, st), o, st);
+    return kOk;
   }
   const auto st = style_of(o, 6.0, 4.0);
   write_figure(render::figure_learning(series, st), o, st);
@@ -283,7 +334,8 @@ void register_figure(CLI::App& app, Action& action) {
       "figure",
       "The paper's figures as PNG or SVG: strategy (Fig. 7), trajectories "
       "(Fig. 8), learning (Fig. 9), layout (Fig. 10), table (Fig. 11); headings (the "
-      "heading error over deliveries to goals with a heading).");
+      "heading error over deliveries to goals with a heading); coverage (what a strategy "
+      "covers).");
   f->require_subcommand(1);
   auto add = [&](const char* name, const char* help, int (*run)(const FigureOptions&)) {
     auto o = std::make_shared<FigureOptions>();
@@ -299,6 +351,15 @@ void register_figure(CLI::App& app, Action& action) {
             run_strategy);
     c->add_option("--strategy", o->strategy, "Strategy CSV")->required();
     c->add_option("--object", o->object, "Object asset (default: the strategy's)");
+  }
+  {
+    auto [c, o] = add("coverage",
+                      "What a strategy covers: where round the object the robot stood, which way "
+                      "it pushed and which way the object went (binned in the marker frame); "
+                      "give --strategy twice to set two collections side by side.",
+                      run_coverage);
+    c->add_option("--strategy", o->strategies, "Strategy CSV (up to four)")->required();
+    c->add_option("--object", o->object, "Object asset (default: the strategies')");
   }
   {
     auto [c, o] =

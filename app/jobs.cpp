@@ -106,7 +106,7 @@ DeliveryResult run_delivery(const Setup& setup, const StartPose& start, Vec2 goa
 
 std::vector<PushSample> load_or_collect(const SceneDef& scene, const ObjectDef& object,
                                         const std::string& file, bool evaluate, int samples,
-                                        uint64_t seed) {
+                                        uint64_t seed, bool active) {
   if (fs::exists(file)) {
     try {
       PushStrategy st = load_strategy(file);
@@ -116,6 +116,9 @@ std::vector<PushSample> load_or_collect(const SceneDef& scene, const ObjectDef& 
       if (named != st.meta.end() && named->second != object.name) {
         spdlog::warn("{} was collected for '{}', not '{}': collecting again", file, named->second,
                      object.name);
+      } else if (collection_of(st.meta) != (active ? "active" : "random")) {
+        spdlog::warn("{} was collected {}: collecting again", file,
+                     collection_of(st.meta) == "active" ? "actively" : "at random");
       } else if (initial >= samples) {
         spdlog::info("reusing {} ({} samples)", file, st.samples.size());
         return st.samples;
@@ -131,16 +134,18 @@ std::vector<PushSample> load_or_collect(const SceneDef& scene, const ObjectDef& 
   CollectParams cp = collect_params_for(object);
   cp.samples = samples;
   cp.evaluate = evaluate;
+  cp.active = active;
   KernelRegression reg({});
   Rng rng(seed);
   PushStrategy st;
   st.meta = strategy_metadata(scene, object, cp, seed);
   const CollectResult res =
       collect_strategy(rig, reg, cp, rng, [&](const PushSample& s) { st.samples.push_back(s); });
-  add_collection_summary(st.meta, res);
+  add_collection_summary(st.meta, res, st.samples, cp.coverage);
   save_strategy(st, file);
-  spdlog::info("collected {}: {} samples ({} supplemental), {:.0f} simulated min{}", file,
-               st.samples.size(), res.progress.supplemental, res.progress.sim_time / 60.0,
+  spdlog::info("collected {}{}: {} samples ({} supplemental), {:.0f} simulated min{}", file,
+               active ? " (active)" : "", st.samples.size(), res.progress.supplemental,
+               res.progress.sim_time / 60.0,
                evaluate ? (res.converged ? ", converged" : ", evaluation did NOT converge") : "");
   return st.samples;
 }

@@ -35,10 +35,11 @@ std::string track_log_line(long frame, const TrackedState& s);
 DeliveryResult run_delivery(const Setup& setup, const StartPose& start, Vec2 goal, uint64_t seed,
                             const DeliveryJob& job, render::FrameRecorder* recorder);
 
-/// The strategy in `file` if it is valid and has at least `samples` initial samples; otherwise
-/// collects one (Algorithm 1, with the experimental evaluation if `evaluate`) and saves it there.
+/// The strategy in `file` if it is valid, collected the same way (random or `active`) and has at
+/// least `samples` initial samples; otherwise collects one (Algorithm 1, with the experimental
+/// evaluation if `evaluate`) and saves it there.
 std::vector<PushSample> load_or_collect(const SceneDef& scene, const ObjectDef& object,
                                         const std::string& file, bool evaluate, int samples,
-                                        uint64_t seed);
+                                        uint64_t seed, bool active = false);
 
 }  // namespace pushbench::app

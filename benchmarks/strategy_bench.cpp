@@ -75,15 +75,19 @@ void BM_TurnQuery(benchmark::State& state) {
 BENCHMARK(BM_TurnQuery)->ArgsProduct({{1000, 1000000}, {0, 1}})->Unit(benchmark::kMicrosecond);
 
 /// 400 initial samples (Algorithm 1) of the setup's object from its default start.
-CollectResult collect400(const Setup& setup, KernelRegression& reg, CollectParams& P) {
+CollectResult collect400(const Setup& setup, KernelRegression& reg, CollectParams& P,
+                         bool active = false) {
   Rig rig(setup.scene, setup.object, setup.scene.start, 5);
   P = collect_params_for(setup.object);
   P.samples = 400;
+  P.active = active;
   Rng rng(5);
   return collect_strategy(rig, reg, P, rng);
 }
 
 /// A 400-sample initial collection of the L-shape with the truth tracker.
+/// Arg 1: the same with collect --active, whose walks to each chosen stance cost simulated
+/// time per sample (on the real robot, time the operator waits).
 void BM_Collect400(benchmark::State& state) {
   const Setup setup = load_setup("default", "L-shape");
   double sim = 0.0;
@@ -91,14 +95,16 @@ void BM_Collect400(benchmark::State& state) {
   for (auto _ : state) {
     KernelRegression reg({});
     CollectParams P;
-    const CollectResult r = collect400(setup, reg, P);
+    const CollectResult r = collect400(setup, reg, P, state.range(0) != 0);
     sim += r.progress.sim_time;
     samples += r.progress.initial;
   }
   state.counters["samples_per_wall_s"] = benchmark::Counter(samples, benchmark::Counter::kIsRate);
   state.counters["sim_s_per_wall_s"] = benchmark::Counter(sim, benchmark::Counter::kIsRate);
+  state.counters["sim_s_per_sample"] = sim / std::max(1, samples);
+  state.SetLabel(state.range(0) ? "active" : "random");
 }
-BENCHMARK(BM_Collect400)->Unit(benchmark::kSecond)->Iterations(2);
+BENCHMARK(BM_Collect400)->Arg(0)->Arg(1)->Unit(benchmark::kSecond)->Iterations(2);
 
 /// One learned delivery (fig10 start A to the goal) with a 400-sample strategy.
 void BM_Delivery(benchmark::State& state) {

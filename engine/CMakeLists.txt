@@ -28,6 +28,7 @@ pushbench_module(tracking
   DEPS pushbench::sim
   PRIVATE_DEPS apriltag::apriltag apriltag::apriltag-utils Eigen3::Eigen nlohmann_json::nlohmann_json)
 pushbench_module(strategy SOURCES strategy/sample.cpp strategy/strategy.cpp strategy/regression.cpp
+  strategy/coverage.cpp
   DEPS pushbench::core)
 # Planning the object's way among obstacles; OMPL stays inside plan/planner.cpp. Debian's
 # omplConfig.cmake lists Boost's and ODE's development symlinks, which libompl-dev does not

@@ -48,6 +48,16 @@ Rgba hue(int i, uint8_t alpha = 255) {
   return {ch(r), ch(g), ch(b), alpha};
 }
 
+/// Line colours that stay apart for up to ten series (the golden-angle hues put three of six
+/// objects in greens).
+Rgba line_colour(int i) {
+  static constexpr Rgba kLines[] = {{31, 119, 180, 255},  {255, 127, 14, 255},  {44, 160, 44, 255},
+                                    {214, 39, 40, 255},   {148, 103, 189, 255}, {140, 86, 75, 255},
+                                    {227, 119, 194, 255}, {127, 127, 127, 255}, {188, 189, 34, 255},
+                                    {23, 190, 207, 255}};
+  return kLines[((i % 10) + 10) % 10];
+}
+
 std::string fmt(const char* f, double v) {
   char b[64];
   std::snprintf(b, sizeof b, f, v);
@@ -108,6 +118,94 @@ Canvas figure_strategy(const std::vector<PushSample>& samples, const ObjectDef& 
   return c;
 }
 
+namespace {
+/// White (0) to deep blue (`max` and more); an empty bin a pale red.
+Rgba count_colour(int n, int max) {
+  if (n <= 0) return {250, 215, 210, 255};
+  const double t = std::clamp(static_cast<double>(n) / std::max(1, max), 0.0, 1.0);
+  return {static_cast<uint8_t>(235 - 205 * t), static_cast<uint8_t>(240 - 170 * t),
+          static_cast<uint8_t>(250 - 60 * t), 255};
+}
+}  // namespace
+
+Canvas figure_coverage(const std::vector<CoveragePanel>& panels, const ObjectDef& object,
+                       const FigureStyle& st) {
+  Canvas c = blank(st);
+  const double ui = st.ui();
+  const double m = 10.0 * ui, title_h = 22.0 * ui, caption_h = 26.0 * ui;
+  const int n = std::max<int>(1, static_cast<int>(panels.size()));
+  const double row_h = (c.height - caption_h) / n;
+  const Pose2 X_OB = object.X_BO().inverse();
+  const Polygon outline = transformed(object.outline, X_OB);
+  for (int i = 0; i < static_cast<int>(panels.size()); ++i) {
+    const CoveragePanel& P = panels[i];
+    const Coverage& cov = P.coverage;
+    const CoverageParams& cp = cov.params;
+    const double y0 = i * row_h;
+    c.text({m, y0 + title_h - 6.0 * ui}, P.title + " - " + cov.summary(), 11.0 * ui, kInk);
+    // Left: the ring round the object. Its inner radius clears every stance.
+    double reach = 0.0;
+    for (Vec2 q : outline) reach = std::max(reach, norm(q));
+    for (Vec2 q : P.stances) reach = std::max(reach, norm(q));
+    const double r_in = reach * 1.08, r_out = reach * 1.6;
+    const double side = std::min(0.5 * c.width, row_h - title_h) - 2 * m;
+    const WorldToPx w =
+        WorldToPx::fit({-r_out, -r_out}, {r_out, r_out}, m, y0 + title_h, side, side);
+    int max_n = 1;
+    for (int k : cov.control) max_n = std::max(max_n, k);
+    const double sector = 2.0 * kPi / cp.contact_bins;
+    for (int b = 0; b < cp.contact_bins; ++b)
+      for (int d = 0; d < cp.direction_bins; ++d) {
+        const double a0 = cov.contact_centre(b) - 0.5 * sector, a1 = a0 + sector;
+        const double q0 = r_in + (r_out - r_in) * d / cp.direction_bins;
+        const double q1 = r_in + (r_out - r_in) * (d + 1) / cp.direction_bins;
+        std::vector<Vec2> cell;
+        for (int k = 0; k <= 8; ++k) cell.push_back(unit(a0 + (a1 - a0) * k / 8) * q0);
+        for (int k = 8; k >= 0; --k) cell.push_back(unit(a0 + (a1 - a0) * k / 8) * q1);
+        const int count = cov.control[b * cp.direction_bins + d];
+        c.fill(w(cell), count_colour(count, max_n));
+        c.polyline(w(cell), {255, 255, 255, 255}, 0.8 * ui, true);
+        if (count > 0) {
+          const Vec2 mid = unit(0.5 * (a0 + a1)) * (0.5 * (q0 + q1));
+          c.text({w(mid).x, w(mid).y + 3.5 * ui}, std::to_string(count), 8.0 * ui,
+                 count > 0.6 * max_n ? Rgba{255, 255, 255, 255} : kInk, Anchor::kMiddle);
+        }
+      }
+    c.fill(w(outline), kObject);
+    c.polyline(w(outline), kInk, 1.2 * ui, true);
+    draw_marker(c, w, {object.marker.id, {}, object.marker.size}, ui);
+    for (Vec2 q : P.stances) c.disc(w(q), 1.3 * ui, kRobotTrack.with_alpha(160));
+    // Right: stance bin (rows) against the object motion's direction (columns).
+    const double gx0 = 0.5 * c.width + 4 * m, gy0 = y0 + title_h + 2 * m;
+    const double gw = 0.5 * c.width - 5 * m, gh = row_h - title_h - 6 * m;
+    const double cw = gw / cp.motion_bins, ch = gh / cp.contact_bins;
+    int max_m = 1;
+    for (int k : cov.contact_motion) max_m = std::max(max_m, k);
+    for (int b = 0; b < cp.contact_bins; ++b) {
+      for (int k = 0; k < cp.motion_bins; ++k) {
+        const Px lo{gx0 + k * cw, gy0 + b * ch};
+        c.rect(lo, {lo.x + cw - 1.0 * ui, lo.y + ch - 1.0 * ui},
+               count_colour(cov.contact_motion[b * cp.motion_bins + k], max_m));
+      }
+      if (b % 2 == 0)
+        c.text({gx0 - 3 * ui, gy0 + (b + 0.5) * ch + 3.5 * ui},
+               fmt("%.0f", rad2deg(cov.contact_centre(b))), 8.0 * ui, kInk, Anchor::kEnd);
+    }
+    for (int k = 0; k < cp.motion_bins; k += 2)
+      c.text({gx0 + (k + 0.5) * cw, gy0 + gh + 11.0 * ui},
+             fmt("%.0f", rad2deg(wrap_angle(2.0 * kPi * k / cp.motion_bins))), 8.0 * ui, kInk,
+             Anchor::kMiddle);
+    c.text({gx0 + 0.5 * gw, gy0 + gh + 24.0 * ui}, "object motion direction (deg, O)", 9.0 * ui,
+           kInk, Anchor::kMiddle);
+    c.text({gx0 - 30.0 * ui, gy0 - 6.0 * ui}, "stance (deg, O)", 9.0 * ui, kInk);
+  }
+  c.text({0.5 * c.width, c.height - 0.4 * caption_h},
+         "ring: stance round the marker x push direction (inner: pushing right of the marker, "
+         "outer: left); red: no sample",
+         10.0 * ui, kInk, Anchor::kMiddle);
+  return c;
+}
+
 Canvas figure_trajectories(const std::vector<TrajectoryPanel>& panels, Vec2 table,
                            const std::vector<Polygon>& obstacles, double success_radius,
                            const FigureStyle& st) {
@@ -156,6 +254,45 @@ Canvas figure_learning(const std::vector<Series>& series, const FigureStyle& st)
                       {"number of samples", "success rate (%)", 100.0, 20.0, true, -1.0, ""}, st);
 }
 
+namespace {
+/// Paints `src`'s primitives onto `dst`, shifted by `at` (px).
+void place(Canvas& dst, const Canvas& src, Px at) {
+  auto shift = [&](Px p) { return Px{p.x + at.x, p.y + at.y}; };
+  for (Primitive item : src.items) {
+    std::visit(
+        [&](auto& x) {
+          using T = std::decay_t<decltype(x)>;
+          if constexpr (std::is_same_v<T, Stroke> || std::is_same_v<T, Fill>) {
+            for (Px& p : x.points) p = shift(p);
+          } else if constexpr (std::is_same_v<T, Disc>) {
+            x.centre = shift(x.centre);
+          } else {
+            x.at = shift(x.at);
+          }
+        },
+        item);
+    dst.items.push_back(std::move(item));
+  }
+}
+}  // namespace
+
+Canvas figure_learning_pair(const std::vector<Series>& random, const std::vector<Series>& active,
+                            const FigureStyle& st) {
+  Canvas c = blank(st);
+  const double ui = st.ui(), title_h = 24.0 * ui;
+  FigureStyle half = st;
+  half.width_in = 0.5 * st.width_in;
+  half.height_in = st.height_in - title_h / st.dpi;
+  const LineChart chart{"number of samples", "success rate (%)", 100.0, 20.0, true, -1.0, ""};
+  place(c, figure_lines(random, chart, half), {0.0, title_h});
+  place(c, figure_lines(active, chart, half), {0.5 * c.width, title_h});
+  c.text({0.25 * c.width, 17.0 * ui}, "random collection (the paper's)", 14.0 * ui, kInk,
+         Anchor::kMiddle);
+  c.text({0.75 * c.width, 17.0 * ui}, "active collection (collect --active)", 14.0 * ui, kInk,
+         Anchor::kMiddle);
+  return c;
+}
+
 Canvas figure_lines(const std::vector<Series>& series, const LineChart& chart,
                     const FigureStyle& st) {
   Canvas c = blank(st);
@@ -190,13 +327,14 @@ Canvas figure_lines(const std::vector<Series>& series, const LineChart& chart,
   }
   std::vector<std::pair<Rgba, std::string>> legend;
   for (size_t i = 0; i < series.size(); ++i) {
-    const Rgba col = hue(static_cast<int>(i) * 2 + 1);
+    const Series& se = series[i];
+    const Rgba col = line_colour(se.colour >= 0 ? se.colour : static_cast<int>(i));
     std::vector<Px> pts;
-    for (auto [x, y] : series[i].points) pts.push_back({X(x), Y(y)});
+    for (auto [x, y] : se.points) pts.push_back({X(x), Y(y)});
     if (pts.size() >= 2) c.polyline(pts, col, 2.0 * ui);
     if (chart.markers)
       for (Px p : pts) c.disc(p, 3.5 * ui, col);
-    legend.push_back({col, series[i].name});
+    legend.push_back({col, se.name});
   }
   if (!legend.empty()) draw_legend(c, {static_cast<double>(c.width) - 8 * ui, top}, legend, ui);
   return c;

@@ -9,6 +9,7 @@
 
 #include "engine/scene/object_def.h"
 #include "engine/scene/scene_def.h"
+#include "engine/strategy/coverage.h"
 #include "engine/strategy/sample.h"
 #include "render/canvas.h"
 
@@ -48,8 +49,14 @@ Canvas figure_trajectories(const std::vector<TrajectoryPanel>& panels, Vec2 tabl
 struct Series {
   std::string name;
   std::vector<std::pair<double, double>> points;  // (samples, success %)
+  int colour = -1;  // colour index (series that belong together share one); -1: its position
 };
 Canvas figure_learning(const std::vector<Series>& series, const FigureStyle& style);
+
+/// Fig. 9 for two collections side by side on one y scale: left the random collection (the
+/// paper's), right the active one; an object keeps its colour (Series::colour) in both.
+Canvas figure_learning_pair(const std::vector<Series>& random, const std::vector<Series>& active,
+                            const FigureStyle& style);
 
 /// A line chart's axes: x from 0 to the data's largest x, y from 0 to `y_max`.
 struct LineChart {
@@ -62,6 +69,18 @@ struct LineChart {
 };
 Canvas figure_lines(const std::vector<Series>& series, const LineChart& chart,
                     const FigureStyle& style);
+
+/// What a strategy covers (issue 18), one row per strategy: left, the object in its marker
+/// frame inside a ring of stance bins, each cut into push-direction bins (inner: pushing to the
+/// robot's right of the marker ... outer: to its left), shaded by sample count, empty bins
+/// hatched red; right, stance bin against the direction the object moved, shaded the same way.
+struct CoveragePanel {
+  std::string title;
+  Coverage coverage;
+  std::vector<Vec2> stances;  // each sample's p (m, O)
+};
+Canvas figure_coverage(const std::vector<CoveragePanel>& panels, const ObjectDef& object,
+                       const FigureStyle& style);
 
 /// Fig. 10: the table, the start poses with their letters, and the goal.
 Canvas figure_layout(const SceneDef& scene, const ObjectDef& object, const FigureStyle& style);

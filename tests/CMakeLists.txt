@@ -11,6 +11,7 @@ add_executable(pushbench_tests
   engine/control/determinism_test.cpp
   engine/strategy/strategy_test.cpp
   engine/strategy/regression_test.cpp
+  engine/strategy/coverage_test.cpp
   engine/collect/collect_test.cpp
   engine/deliver/deliver_test.cpp
   engine/deliver/planned_test.cpp

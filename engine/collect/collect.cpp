@@ -1,6 +1,7 @@
 #include "engine/collect/collect.h"
 
 #include <cmath>
+#include <cstdio>
 
 #include "engine/control/push.h"
 #include "engine/control/reposition.h"
@@ -19,13 +20,25 @@ std::map<std::string, std::string> strategy_metadata(const SceneDef& scene, cons
           {"scene", scene.name},
           {"robot_radius", std::to_string(scene.robot.radius)},
           {"object_radius", std::to_string(params.delivery.object_radius)},
-          {"seed", std::to_string(seed)}};
+          {"seed", std::to_string(seed)},
+          {"collection", params.active ? "active" : "random"}};
 }
 
-void add_collection_summary(std::map<std::string, std::string>& meta, const CollectResult& r) {
+void add_collection_summary(std::map<std::string, std::string>& meta, const CollectResult& r,
+                            const std::vector<PushSample>& samples, const CoverageParams& cp) {
   meta["collection_time"] = std::to_string(r.progress.sim_time);
   meta["samples_initial"] = std::to_string(r.progress.initial);
   meta["samples_supplemental"] = std::to_string(r.progress.supplemental);
+  if (!samples.empty()) {
+    const Coverage c = coverage_of(samples, cp);
+    char b[32];
+    std::snprintf(b, sizeof b, "%.3f", c.control_filled());
+    meta["coverage_filled"] = b;
+    std::snprintf(b, sizeof b, "%.3f", c.motion_filled());
+    meta["coverage_motion_filled"] = b;
+    meta["coverage_min"] = std::to_string(c.control_min());
+    meta["coverage_max"] = std::to_string(c.control_max());
+  }
 }
 
 bool outside_boundary(const SceneDef& scene, Vec2 p, double inset, Vec2* normal) {
@@ -62,6 +75,59 @@ Vec2 random_goal(Rng& rng, const SceneDef& scene, double inset, Vec2 object, dou
     if (norm(g - object) >= min_distance) break;
   }
   return g;
+}
+
+/// Active collection: the stance x direction bin to push in next. From where the robot stands in
+/// contact, it pushes on when a least covered bin is there; otherwise it goes to the least
+/// covered bin nearest round the circle (the shorter walk), ties drawn at random.
+struct Choice {
+  int contact = 0, direction = 0;
+  bool walk = true;  // go round the circle to the stance first
+};
+Choice choose_bin(const Coverage& cov, Rng& rng, bool in_contact, Vec2 robot_O) {
+  const int D = cov.params.direction_bins, C = cov.params.contact_bins;
+  const int least = cov.control_min();
+  const int here = cov.contact_bin(robot_O);
+  if (in_contact)
+    for (int d = 0; d < D; ++d)
+      if (cov.control[here * D + d] == least) return {here, d, false};
+  std::vector<std::pair<int, int>> best;  // (contact, direction) at the least count and distance
+  int best_dist = C;
+  for (int c = 0; c < C; ++c)
+    for (int d = 0; d < D; ++d) {
+      if (cov.control[c * D + d] != least) continue;
+      const int dist = std::min((c - here + C) % C, (here - c + C) % C);
+      if (dist < best_dist) best.clear(), best_dist = dist;
+      if (dist == best_dist) best.push_back({c, d});
+    }
+  const auto& pick = best[std::min<size_t>(best.size() - 1, rng.uniform(0.0, best.size()))];
+  return {pick.first, pick.second, true};
+}
+
+/// Walks to the stance of `contact` (its bin's angle, jittered within it) on the bound-all circle,
+/// closes in on the marker, then pushes at `direction` (jittered within its bin).
+PushResult active_push(Rig& rig, const CollectParams& P, const Coverage& cov, Rng& rng,
+                       const Choice& ch) {
+  const double half_c = kPi / cov.params.contact_bins, half_d = 0.5 * cov.direction_width();
+  const double jitter_c = rng.uniform(-half_c, half_c);
+  const double jitter_d = rng.uniform(-half_d, half_d);
+  const double distance = rng.uniform(P.min_distance, P.max_distance);
+  if (ch.walk) {
+    const SettledPoses s = rig.settle();
+    const BoundAllCircle circle = bound_all(rig, s.X_WO.p, P.delivery);
+    const double angle = s.X_WO.theta + cov.contact_centre(ch.contact) + jitter_c;
+    if (rig.scene().obstacles.empty())
+      walk_bound_all_circle(rig, circle, angle);
+    else
+      reposition(rig, circle, circle.centre + unit(angle) * circle.radius, P.delivery.circle_margin,
+                 WalkOptions{});
+    approach_object(rig, P.epsilon);
+  }
+  const SettledPoses& s = rig.settle();
+  const Vec2 to_marker = s.X_WO.p - s.X_WR.p;
+  const double heading =
+      std::atan2(to_marker.y, to_marker.x) + cov.direction_centre(ch.direction) + jitter_d;
+  return execute_push(rig, wrap_angle(heading - s.X_WR.theta), distance, P.epsilon);
 }
 
 }  // namespace
@@ -107,12 +173,14 @@ CollectResult collect_strategy(Rig& rig, KernelRegression& reg, const CollectPar
     pg.sim_time = rig.time() - t0;
     if (on_progress) on_progress(pg);
   };
+  Coverage cov = coverage_of(reg.samples(), P.coverage);  // a resumed run's samples count
   auto keep = [&](PushSample smp, SampleSource source) {
     smp.source = source;
     reg.add(smp);
     rig.notes().samples = static_cast<int>(reg.samples().size());
     if (on_sample) on_sample(smp);
     (source == SampleSource::kInitial ? pg.initial : pg.supplemental)++;
+    cov.add(smp);
   };
 
   // Initial data collection (Algorithm 1, lines 1-9).
@@ -122,7 +190,7 @@ CollectResult collect_strategy(Rig& rig, KernelRegression& reg, const CollectPar
   bool moved = false;  // start with reset_robot(): the robot may not touch the object yet
   const int max_pushes = 20 * P.samples + 100;
   while (pg.initial < P.samples && pg.pushes < max_pushes) {
-    if (!moved) {
+    if (!moved && !P.active) {  // an active push makes its own way to its stance
       reset_robot(rig, P.delivery, P.epsilon);
       ++res.robot_resets;
     }
@@ -131,14 +199,25 @@ CollectResult collect_strategy(Rig& rig, KernelRegression& reg, const CollectPar
       ++res.boundary_resets;
       reset_robot(rig, P.delivery, P.epsilon);
     }
-    const double spin_angle = rng.uniform(-P.max_spin, P.max_spin);
-    const double distance = rng.uniform(P.min_distance, P.max_distance);
     ViewNotes& N = rig.notes();
-    const Pose2 X_WR = rig.settle().X_WR;
-    N.has_push = true;
-    N.push_from = X_WR.p;
-    N.push_to = X_WR.p + unit(X_WR.theta + spin_angle) * distance;
-    const PushResult pr = execute_push(rig, spin_angle, distance, P.epsilon);
+    PushResult pr;
+    if (P.active) {
+      const SettledPoses& s = rig.settle();
+      const Choice ch = choose_bin(cov, rng, moved, s.X_WO.inverse().transform(s.X_WR.p));
+      res.walks += ch.walk;
+      pr = active_push(rig, P, cov, rng, ch);
+      N.has_push = true;
+      N.push_from = pr.before.X_WR.p;
+      N.push_to = pr.after.X_WR.p;
+    } else {
+      const double spin_angle = rng.uniform(-P.max_spin, P.max_spin);
+      const double distance = rng.uniform(P.min_distance, P.max_distance);
+      const Pose2 X_WR = rig.settle().X_WR;
+      N.has_push = true;
+      N.push_from = X_WR.p;
+      N.push_to = X_WR.p + unit(X_WR.theta + spin_angle) * distance;
+      pr = execute_push(rig, spin_angle, distance, P.epsilon);
+    }
     N.pushes = ++pg.pushes;
     moved = pr.object_moved;
     // A push that missed tells nothing about the object; only pushes that moved it are kept.
@@ -172,6 +251,31 @@ CollectResult collect_strategy(Rig& rig, KernelRegression& reg, const CollectPar
       if (pg.in_a_row >= P.consecutive) {
         res.converged = true;
         break;
+      }
+      if (!d.success() && P.active) {
+        // The region this query failed in: the stances that push the object the way it still
+        // had to go (the side opposite that direction, as seen from the marker), and their
+        // neighbours; a push there for each, in its least covered direction.
+        const SettledPoses& s = rig.settle();
+        const Vec2 need_O = rotate(goal - s.X_WO.p, -s.X_WO.theta);
+        const int C = cov.params.contact_bins, D = cov.params.direction_bins;
+        const int centre = cov.contact_bin(-need_O);
+        for (int k = 0; k < P.refill; ++k) {
+          if (outside_boundary(scene, rig.settle().X_WO.p, inset)) {
+            reset_robot_obj_boundary(rig, P.delivery, inset);
+            ++res.boundary_resets;
+          }
+          const int c = (centre + (k % 3 == 1 ? 1 : k % 3 == 2 ? C - 1 : 0)) % C;
+          int d = 0;
+          for (int j = 1; j < D; ++j)
+            if (cov.control[c * D + j] < cov.control[c * D + d]) d = j;
+          const PushResult pr = active_push(rig, P, cov, rng, {c, d, true});
+          ++pg.pushes;
+          ++res.walks;
+          ++res.refills;
+          if (pr.object_moved) keep(pr.sample, SampleSource::kSupplemental);
+        }
+        report();
       }
       if (!d.success()) reset_robot(rig, P.delivery, P.epsilon);
     }

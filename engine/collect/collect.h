@@ -9,6 +9,7 @@
 
 #include "engine/core/rng.h"
 #include "engine/deliver/deliver.h"
+#include "engine/strategy/coverage.h"
 #include "engine/strategy/strategy.h"
 
 namespace pushbench {
@@ -24,6 +25,12 @@ struct CollectParams {
   int max_queries = 80;            // give up evaluating after this many queries
   double goal_min_distance = 0.3;  // random goals at least this far from the object (m)
   DeliveryParams delivery;         // used by the evaluation queries
+  // Active collection (issue 18): each initial push fills the least covered stance x direction
+  // bin instead of going where the last push left the robot; after a failed evaluation query,
+  // `refill` pushes go to the stances that move the object the way that query needed.
+  bool active = false;
+  CoverageParams coverage;  // the bins
+  int refill = 3;           // pushes after a failed query (active only)
 };
 
 /// Progress of a running collection, reported after each sample and each query.
@@ -42,6 +49,8 @@ struct CollectResult {
   std::vector<bool> query_success;  // outcome of every evaluation query
   int boundary_resets = 0;
   int robot_resets = 0;
+  int walks = 0;    // active: walks round the bound-all circle to a chosen stance
+  int refills = 0;  // active: pushes made after failed queries
 };
 
 /// Parameters for collecting `object`: the learner is told its bounding radius (paper III-A).
@@ -51,7 +60,10 @@ CollectParams collect_params_for(const ObjectDef& object);
 std::map<std::string, std::string> strategy_metadata(const SceneDef& scene, const ObjectDef& object,
                                                      const CollectParams& params, uint64_t seed);
 /// Adds what the collection did (simulated time, sample counts) to strategy metadata.
-void add_collection_summary(std::map<std::string, std::string>& meta, const CollectResult& result);
+/// Adds the strategy's coverage too (the counts per bin, as numbers a reader can check).
+void add_collection_summary(std::map<std::string, std::string>& meta, const CollectResult& result,
+                            const std::vector<PushSample>& samples = {},
+                            const CoverageParams& coverage = {});
 
 /// Is the marker outside the table shrunk by `inset` (m)? Gives the outward normal if so.
 bool outside_boundary(const SceneDef& scene, Vec2 p_W, double inset, Vec2* normal = nullptr);

@@ -82,7 +82,7 @@ TrialOutcome run_one(const ExperimentContext& ctx, const TrialSpec& spec) {
     p.record_track = ctx.record_tracks;
     out.result = deliver_dipole(rig, spec.goal, p);
   } else {
-    const auto& all = ctx.strategies.at(spec.object);
+    const auto& all = ctx.strategies.at(strategy_key(spec.object, spec.method));
     const size_t n =
         spec.samples > 0 ? std::min(all.size(), static_cast<size_t>(spec.samples)) : all.size();
     KernelRegression reg(std::vector<PushSample>(all.begin(), all.begin() + n),
@@ -107,6 +107,10 @@ TrialOutcome run_one(const ExperimentContext& ctx, const TrialSpec& spec) {
   return out;
 }
 }  // namespace
+
+std::string strategy_key(const std::string& object, const std::string& method) {
+  return method == "active" ? object + "@active" : object;
+}
 
 std::vector<TrialOutcome> run_trials(
     const ExperimentContext& ctx, const std::vector<TrialSpec>& specs,
@@ -154,13 +158,13 @@ namespace {
 std::vector<TrialSpec> paired_specs(const std::vector<std::string>& objects,
                                     const std::vector<std::string>& starts, int trials, Vec2 goal,
                                     uint64_t seed, const Shard& shard,
-                                    const std::array<const char*, 2>& methods) {
+                                    const std::vector<std::string>& methods) {
   std::vector<TrialSpec> specs;
   size_t index = 0;
   for (const auto& o : objects)
     for (const auto& s : starts)
       for (int t = 0; t < trials; ++t)
-        for (const char* m : methods)
+        for (const auto& m : methods)
           if (shard.owns(index++))
             specs.push_back({"", o, s, m, t, 0, goal, trial_seed(seed, o, s, t), {}});
   return specs;
@@ -169,8 +173,9 @@ std::vector<TrialSpec> paired_specs(const std::vector<std::string>& objects,
 
 std::vector<TrialSpec> table_specs(const std::vector<std::string>& objects,
                                    const std::vector<std::string>& starts, int trials, Vec2 goal,
-                                   uint64_t seed, const Shard& shard) {
-  return paired_specs(objects, starts, trials, goal, seed, shard, {"dipole", "learned"});
+                                   uint64_t seed, const Shard& shard,
+                                   const std::vector<std::string>& methods) {
+  return paired_specs(objects, starts, trials, goal, seed, shard, methods);
 }
 
 std::vector<TrialSpec> heading_specs(const std::vector<std::string>& objects,
@@ -211,7 +216,7 @@ std::vector<TrialSpec> obstacle_specs(const std::map<std::string, SceneDef>& sce
 std::vector<TrialSpec> learning_specs(const SceneDef& scene,
                                       const std::vector<std::string>& objects,
                                       const std::vector<int>& counts, int queries, uint64_t seed,
-                                      const Shard& shard) {
+                                      const Shard& shard, const std::vector<std::string>& methods) {
   // The same queries for every object and sample count: goals drawn once from the seed.
   Rng rng(seed);
   const Vec2 half = scene.table_size * 0.5 - Vec2{0.3, 0.3};
@@ -223,18 +228,12 @@ std::vector<TrialSpec> learning_specs(const SceneDef& scene,
   std::vector<TrialSpec> specs;
   size_t index = 0;
   for (const auto& o : objects)
-    for (int n : counts)
-      for (int q = 0; q < queries; ++q)
-        if (shard.owns(index++))
-          specs.push_back({"",
-                           o,
-                           "default",
-                           "learned",
-                           q,
-                           n,
-                           goals[q],
-                           trial_seed(seed, o, "learning", q),
-                           {}});
+    for (const auto& m : methods)
+      for (int n : counts)
+        for (int q = 0; q < queries; ++q)
+          if (shard.owns(index++))
+            specs.push_back(
+                {"", o, "default", m, q, n, goals[q], trial_seed(seed, o, "learning", q), {}});
   return specs;
 }
 
@@ -298,7 +297,13 @@ std::string per_start_blocks(const std::vector<TrialOutcome>& trials,
 }  // namespace
 
 std::string table_markdown(const std::vector<TrialOutcome>& trials) {
-  return per_start_blocks(trials, {{"dipole", "dipole"}, {"learned", "ours"}});
+  std::vector<std::pair<std::string, std::string>> methods;
+  for (const auto& m : std::vector<std::pair<std::string, std::string>>{
+           {"dipole", "dipole"}, {"learned", "ours"}, {"active", "ours, active"}})
+    if (std::any_of(trials.begin(), trials.end(),
+                    [&](const TrialOutcome& t) { return t.spec.method == m.first; }))
+      methods.push_back(m);
+  return per_start_blocks(trials, methods);
 }
 
 std::string headings_markdown(const std::vector<TrialOutcome>& trials) {
@@ -444,22 +449,28 @@ std::string learning_markdown(const std::vector<TrialOutcome>& trials) {
   const auto objects = ordered(trials, &TrialSpec::object);
   std::set<int> counts;
   for (const auto& t : trials) counts.insert(t.spec.samples);
+  // One column per object, or per object and collection when both are there.
+  const auto methods = ordered(trials, &TrialSpec::method);
+  const bool both = methods.size() > 1;
   std::string md = "| samples |";
-  for (const auto& o : objects) md += " " + label(o) + " |";
+  for (const auto& o : objects)
+    for (const auto& m : methods)
+      md += " " + label(o) + (both ? (m == "active" ? " active" : " random") : "") + " |";
   md += "\n|---|";
-  for (size_t i = 0; i < objects.size(); ++i) md += "---|";
+  for (size_t i = 0; i < objects.size() * methods.size(); ++i) md += "---|";
   md += "\n";
   for (int c : counts) {
     md += "| " + std::to_string(c) + " |";
-    for (const auto& o : objects) {
-      int ok = 0, n = 0;
-      for (const auto& t : trials)
-        if (t.spec.object == o && t.spec.samples == c) {
-          ++n;
-          ok += t.result.success();
-        }
-      md += " " + percent(ok, n) + " |";
-    }
+    for (const auto& o : objects)
+      for (const auto& m : methods) {
+        int ok = 0, n = 0;
+        for (const auto& t : trials)
+          if (t.spec.object == o && t.spec.samples == c && t.spec.method == m) {
+            ++n;
+            ok += t.result.success();
+          }
+        md += " " + percent(ok, n) + " |";
+      }
     md += "\n";
   }
   return md;

@@ -21,7 +21,8 @@ struct TrialSpec {
   std::string scene;  // scene of the trial; empty: the context's (table, learning)
   std::string object;
   std::string start;   // named start of the scene
-  std::string method;  // "learned" (straight to the goal), "planned" or "dipole"
+  std::string method;  // "learned" (straight to the goal), "active" (the same with an actively
+                       // collected strategy), "planned", "dipole" or "pose"
   int trial = 0;       // 0-based repetition
   int samples = 0;     // learning curve: strategy prefix length (0 = whole strategy)
   Vec2 goal;           // m
@@ -59,7 +60,7 @@ class TrialObserver {
 struct ExperimentContext {
   SceneDef scene;
   std::map<std::string, ObjectDef> objects;                   // by name
-  std::map<std::string, std::vector<PushSample>> strategies;  // by object name
+  std::map<std::string, std::vector<PushSample>> strategies;  // by strategy_key()
   std::map<std::string, SceneDef> scenes;                     // by name, for specs that name one
   DeliveryParams delivery;                                    // object_radius is set per object
   DipoleParams dipole;                                        // object_radius is set per object
@@ -75,21 +76,29 @@ struct ExperimentContext {
   std::function<void(const PushSample&)> on_push;
 };
 
+/// The key of a trial's strategy in ExperimentContext::strategies: the object's name, with
+/// "@active" for the method "active" (its strategy was collected with collect --active).
+std::string strategy_key(const std::string& object, const std::string& method);
+
 /// Runs the given trials (those of the shard) on `threads` workers; results in spec order.
 /// `on_done(done, total)` is called as trials finish (from worker threads, serialised).
 std::vector<TrialOutcome> run_trials(
     const ExperimentContext& ctx, const std::vector<TrialSpec>& specs,
     const std::function<void(int, int, const TrialOutcome&)>& on_done = nullptr);
 
-/// The Fig. 11 sweep: objects x starts x trials x {dipole, learned}, goal = the scene's goal.
+/// The Fig. 11 sweep: objects x starts x trials x methods (dipole, learned, active), goal = the
+/// scene's goal; every method of a trial with the trial's seed.
 std::vector<TrialSpec> table_specs(const std::vector<std::string>& objects,
                                    const std::vector<std::string>& starts, int trials, Vec2 goal,
-                                   uint64_t seed, const Shard& shard = {});
-/// The Fig. 9 sweep: for each object and sample count, the same `queries` goal queries.
+                                   uint64_t seed, const Shard& shard = {},
+                                   const std::vector<std::string>& methods = {"dipole", "learned"});
+/// The Fig. 9 sweep: for each object, method (learned: random collection; active) and sample
+/// count, the same `queries` goal queries.
 std::vector<TrialSpec> learning_specs(const SceneDef& scene,
                                       const std::vector<std::string>& objects,
                                       const std::vector<int>& sample_counts, int queries,
-                                      uint64_t seed, const Shard& shard = {});
+                                      uint64_t seed, const Shard& shard = {},
+                                      const std::vector<std::string>& methods = {"learned"});
 
 /// The heading sweep (issue 18): objects x starts x trials x {learned, pose}, goal = the
 /// scene's; "pose" is the learned method to the goal with a heading, the trial's of four in
@@ -107,7 +116,8 @@ std::vector<TrialSpec> obstacle_specs(const std::map<std::string, SceneDef>& sce
                                       const std::vector<std::string>& methods, uint64_t seed,
                                       const Shard& shard = {});
 
-/// Markdown in the paper's layout: rows = starts, per object "Dipole Field | Our Method" (%).
+/// Markdown in the paper's layout: rows = starts, per object "Dipole Field | Our Method" (%),
+/// and "ours, active" where the trials have the method "active"; methods absent are left out.
 std::string table_markdown(const std::vector<TrialOutcome>& trials);
 /// Markdown of the obstacle sweep: per scene, rows = starts, per object one column per method
 /// (success %); then per scene and method the outcomes, touching, time, pushes, re-plans and
@@ -116,7 +126,8 @@ std::string obstacles_markdown(const std::vector<TrialOutcome>& trials);
 /// Markdown of the heading sweep: per start and object, success % position-only | with heading;
 /// then per object the mean time of successes of each, their ratio, and the heading error.
 std::string headings_markdown(const std::vector<TrialOutcome>& trials);
-/// Markdown: rows = sample counts, columns = objects, success %.
+/// Markdown: rows = sample counts, columns = objects (x "random" | "active" where both
+/// collections are in the trials), success %.
 std::string learning_markdown(const std::vector<TrialOutcome>& trials);
 
 /// A strategy learned on one object, started on another (issue 18). `frozen`: the deliveries

@@ -187,4 +187,9 @@ StrategyWriter::~StrategyWriter() = default;
 
 void StrategyWriter::append(const PushSample& s) { out_.write(format_sample(s) + "\n"); }
 
+std::string collection_of(const std::map<std::string, std::string>& meta) {
+  const auto it = meta.find("collection");
+  return it == meta.end() ? "random" : it->second;
+}
+
 }  // namespace pushbench

@@ -35,6 +35,10 @@ PushStrategy parse_strategy(const std::string& text, const std::string& path,
 /// Writes the whole file atomically: temp file in the same directory, fsync, rename.
 /// Throws InputError when the directory is not writable.
 void save_strategy(const PushStrategy& strategy, const std::string& path);
+
+/// How a strategy was collected, from its metadata: "random" (the paper's; also every strategy
+/// written before the field existed) or "active" (collect --active).
+std::string collection_of(const std::map<std::string, std::string>& meta);
 /// The CSV text of a strategy (what save_strategy writes).
 std::string format_strategy(const PushStrategy& strategy);
 /// One data row, without the newline; round-trips doubles exactly.

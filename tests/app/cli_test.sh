@@ -123,7 +123,7 @@ one_line_error "$PB" deliver --object disk --strategy "$DATA/strategies/not_a_nu
 # a shard run and its merge give a table
 expect 0 'wrote .*t0.json' "$PB" experiment table --objects disk --starts F --trials 2 --methods dipole --shard 0/2 --strategies "$tmp/s" --out "$tmp/t0"
 expect 0 'wrote .*t1.json' "$PB" experiment table --objects disk --starts F --trials 2 --methods dipole --shard 1/2 --strategies "$tmp/s" --out "$tmp/t1"
-expect 0 '\| F \| [0-9]+ \| - \|' "$PB" experiment merge --out "$tmp/m" "$tmp/t0.json" "$tmp/t1.json"
+expect 0 '\| F \| [0-9]+ \|$' "$PB" experiment merge --out "$tmp/m" "$tmp/t0.json" "$tmp/t1.json"
 if grep -c '"method": "dipole"' "$tmp/m.json" | grep -qx 2; then passes=$((passes + 1)); else echo "FAIL: merge kept $(grep -c dipole "$tmp/m.json") trials"; fails=$((fails + 1)); fi
 
 # --- rendering: videos, frames, figures, demo (issue 4) ---
@@ -263,7 +263,7 @@ if [ "$(grep -o '"id":[0-9]*' "$tmp/real.json" | sort -t: -k2 -n | tr '\n' ' ')"
   passes=$((passes + 1)); else echo "FAIL: track on the real photograph"; sed 's/^/  | /' "$tmp/real.json" "$tmp/real.err"; fails=$((fails + 1)); fi
 # every job runs with the camera tracker
 expect 0 'wrote .*cam3.csv: 3 samples' "$PB" collect --object disk --samples 3 --no-sync --tracker camera --out "$tmp/cam3.csv"
-expect 0 '\| F \| [0-9]+ \| - \|' "$PB" experiment table --tracker camera --objects disk --starts F --trials 1 --methods dipole --strategies "$tmp/s" --out "$tmp/tcam"
+expect 0 '\| F \| [0-9]+ \|$' "$PB" experiment table --tracker camera --objects disk --starts F --trials 1 --methods dipole --strategies "$tmp/s" --out "$tmp/tcam"
 # bad input: one clear line, exit 2
 echo "not an image" > "$tmp/junk.jpg"
 expect 2 'junk.jpg: not an image' "$PB" track "$tmp/junk.jpg"
@@ -383,6 +383,23 @@ head -n -2 "$tmp/x3.csv" > "$tmp/cut.csv"; printf -- '-0.1,0.0' >> "$tmp/cut.csv
 expect 0 'incomplete last row ignored' "$PB" collect --object disk --samples 5 --no-sync --out "$tmp/cut.csv" --resume
 expect 0 'wrote .*x3.csv: 2 samples' "$PB" collect --object disk --samples 2 --no-sync --out "$tmp/x3.csv" --force
 expect 2 "holds a strategy for 'disk', not 'box'" "$PB" collect --object box --samples 5 --no-sync --out "$tmp/x3.csv" --resume
+
+# collect --active (issue 18): the pushes fill the stance x direction bins; the summary shows them
+expect 0 'active collection; coverage: (3[0-6]) of 36 stance x direction bins filled' "$PB" collect --object irregular --samples 36 --active --no-sync --out "$tmp/act.csv"
+expect 0 '"collection": "active"' "$PB" collect --object irregular --samples 40 --active --no-sync --out "$tmp/act.csv" --resume --json
+expect 0 'random collection; coverage: ' "$PB" collect --object irregular --samples 36 --no-sync --out "$tmp/rnd.csv"
+expect 2 'rnd.csv was collected with random pushes; leave out --active to go on with it' "$PB" collect --object irregular --samples 40 --active --no-sync --out "$tmp/rnd.csv" --resume
+expect 2 'act.csv was collected with --active; give --active to go on with it' "$PB" collect --object irregular --samples 40 --no-sync --out "$tmp/act.csv" --resume
+expect 0 'wrote .*cov.png \(1600 x 1600 px' "$PB" figure coverage --strategy "$tmp/rnd.csv" --strategy "$tmp/act.csv" --out "$tmp/cov.png"
+expect 2 "x3.csv: a strategy for 'disk', not 'irregular'" "$PB" figure coverage --strategy "$tmp/act.csv" --strategy "$tmp/x3.csv" --out "$tmp/cov2.png"
+expect 2 'strategy is required' "$PB" figure coverage --out "$tmp/cov3.png"
+expect 2 'cannot open strategy' "$PB" figure coverage --strategy "$tmp/none.csv"
+# Fig. 9 at 50 samples, active beside random on the same queries: the issue's bound (>= 90 %)
+expect 0 '\| 50 \| [0-9]+ \| (90|100) \|' "$PB" experiment learning --objects irregular --counts 50 --collections random,active --strategies "$tmp/ls" --out "$tmp/la"
+expect 0 '\| irregular \| active \| 50 \(0\) \| (8[0-9]|9[0-9]|100) %' cat "$tmp/la.md"
+expect 2 "collections: 'random' or 'active', got 'magic'" "$PB" experiment learning --collections magic --strategies "$tmp/ls" --out "$tmp/la"
+expect 2 "methods: 'learned', 'active' or 'dipole', got 'magic'" "$PB" experiment table --methods magic --strategies "$tmp/ls" --out "$tmp/la"
+expect 2 'active-samples: must be in' "$PB" experiment table --active-samples -1 --strategies "$tmp/ls" --out "$tmp/la"
 
 # Images the detector cannot take are refused before decoding (libapriltag crashes under 3 px).
 IMG="$DATA/images"

@@ -100,5 +100,58 @@ TEST(Figures, LayoutLabelsEveryStart) {
   EXPECT_NE(find_text(c, "goal"), nullptr);
 }
 
+TEST(Figures, LearningPairPutsEachCollectionInItsPanelWithTheObjectsColours) {
+  const std::vector<Series> random{{"box", {{25, 0}, {50, 40}}, 0}, {"disk", {{25, 10}}, 1}};
+  const std::vector<Series> active{{"box", {{25, 100}, {50, 100}}, 0}, {"disk", {{25, 90}}, 1}};
+  const Canvas c =
+      figure_learning_pair(random, active, {.width_in = 10, .height_in = 4, .dpi = 100});
+  const Text* left = find_text(c, "random collection");
+  const Text* right = find_text(c, "active collection");
+  ASSERT_NE(left, nullptr);
+  ASSERT_NE(right, nullptr);
+  EXPECT_LT(left->at.x, 0.5 * c.width);
+  EXPECT_GT(right->at.x, 0.5 * c.width);
+  // The box's points: the random ones left of the middle, the active ones right; one colour.
+  std::vector<const Disc*> dots;
+  for (const Primitive& p : c.items)
+    if (const Disc* d = std::get_if<Disc>(&p); d && d->fill.a == 255) dots.push_back(d);
+  ASSERT_EQ(dots.size(), 6u);
+  int left_dots = 0;
+  for (const Disc* d : dots) left_dots += d->centre.x < 0.5 * c.width;
+  EXPECT_EQ(left_dots, 3);
+  EXPECT_EQ(dots[0]->fill, dots[3]->fill);  // the box in both panels
+  EXPECT_NE(dots[0]->fill, dots[2]->fill);  // the box and the disk apart
+  // Active's (25, 100) lies above random's (25, 0).
+  EXPECT_LT(dots[3]->centre.y, dots[0]->centre.y - 100.0);
+}
+
+TEST(Figures, CoverageShadesEveryBinAndMarksTheEmptyOnesRed) {
+  const ObjectDef box = test::object("box");
+  std::vector<PushSample> samples;
+  for (int k = 0; k < 4; ++k) {  // four stances, all pushed straight at the marker
+    PushSample s;
+    s.p = unit(k * 0.5 * kPi) * 0.15;
+    s.r = -s.p * 0.2;
+    s.s = -s.p * 0.1;
+    samples.push_back(s);
+  }
+  CoveragePanel panel{"box", coverage_of(samples), {}};
+  for (const auto& s : samples) panel.stances.push_back(s.p);
+  const Canvas c = figure_coverage({panel}, box, {.width_in = 8, .height_in = 4, .dpi = 100});
+  // 36 ring cells and 144 grid cells; 4 of the ring's and 4 of the grid's hold a sample.
+  const Rgba empty{250, 215, 210, 255};
+  int empty_cells = 0, filled_cells = 0;
+  for (const Primitive& p : c.items)
+    if (const Fill* f = std::get_if<Fill>(&p)) {
+      if (f->colour == empty)
+        ++empty_cells;
+      else if (f->colour.b > f->colour.r + 20)
+        ++filled_cells;
+    }
+  EXPECT_EQ(empty_cells, 32 + 140);
+  EXPECT_EQ(filled_cells, 4 + 4);
+  ASSERT_NE(find_text(c, "4 of 36 stance x direction bins filled"), nullptr);
+}
+
 }  // namespace
 }  // namespace pushbench::render

@@ -120,9 +120,59 @@ TEST(Experiment, TrialsAreDeterministicAndTableMarkdownCountsThem) {
   const std::string md = table_markdown(a);
   int ok_b = 0;
   for (const auto& t : a) ok_b += t.spec.start == "B" && t.result.success();
-  const std::string cell_b = "| B | " + std::to_string(ok_b * 50) + " | - |";
+  const std::string cell_b = "| B | " + std::to_string(ok_b * 50) + " |\n";
   EXPECT_NE(md.find(cell_b), std::string::npos) << md;
-  EXPECT_NE(md.find("| Initial position | disk dipole | disk ours |"), std::string::npos) << md;
+  // Only the methods that ran have columns.
+  EXPECT_NE(md.find("| Initial position | disk dipole |\n"), std::string::npos) << md;
+  EXPECT_EQ(md.find("ours"), std::string::npos) << md;
+}
+
+TEST(Experiment, ActiveCollectionRunsBesideRandomOnTheSameTrialsAndQueries) {
+  EXPECT_EQ(strategy_key("L-shape", "learned"), "L-shape");
+  EXPECT_EQ(strategy_key("L-shape", "active"), "L-shape@active");
+  EXPECT_EQ(strategy_key("L-shape", "pose"), "L-shape");
+  const SceneDef scene = test::scene("fig10");
+  const auto table = table_specs({"box"}, {"A", "B"}, 2, scene.goal, 7, {}, {"learned", "active"});
+  ASSERT_EQ(table.size(), 8u);
+  for (size_t i = 0; i < table.size(); i += 2) {
+    EXPECT_EQ(table[i].method, "learned");
+    EXPECT_EQ(table[i + 1].method, "active");
+    EXPECT_EQ(table[i].seed, table[i + 1].seed);
+  }
+  const auto learning = learning_specs(scene, {"box"}, {25, 50}, 3, 7, {}, {"learned", "active"});
+  ASSERT_EQ(learning.size(), 12u);
+  for (size_t i = 0; i < 6; ++i) {  // the same queries, in the same order, for both collections
+    EXPECT_EQ(learning[i].method, "learned");
+    EXPECT_EQ(learning[i + 6].method, "active");
+    EXPECT_EQ(learning[i].goal, learning[i + 6].goal);
+    EXPECT_EQ(learning[i].seed, learning[i + 6].seed);
+    EXPECT_EQ(learning[i].samples, learning[i + 6].samples);
+  }
+  // Markdown: a column per collection; 1 of 3 random and 3 of 3 active at 25.
+  std::vector<TrialOutcome> outcomes;
+  for (const auto& spec : learning) {
+    TrialOutcome t;
+    t.spec = spec;
+    const bool ok = spec.method == "active" || spec.samples == 50 || spec.trial == 0;
+    t.result.outcome = ok ? Outcome::kSuccess : Outcome::kTimeout;
+    outcomes.push_back(t);
+  }
+  const std::string md = learning_markdown(outcomes);
+  EXPECT_NE(md.find("| samples | box random | box active |"), std::string::npos) << md;
+  EXPECT_NE(md.find("| 25 | 33 | 100 |"), std::string::npos) << md;
+  EXPECT_NE(md.find("| 50 | 100 | 100 |"), std::string::npos) << md;
+  std::vector<TrialOutcome> cells;
+  for (const auto& spec : table) {
+    TrialOutcome t;
+    t.spec = spec;
+    t.result.outcome =
+        spec.method == "active" || spec.start == "A" ? Outcome::kSuccess : Outcome::kOutOfBounds;
+    cells.push_back(t);
+  }
+  const std::string tmd = table_markdown(cells);
+  EXPECT_NE(tmd.find("| Initial position | box ours | box ours, active |"), std::string::npos)
+      << tmd;
+  EXPECT_NE(tmd.find("| B | 0 | 100 |"), std::string::npos) << tmd;
 }
 
 TEST(Experiment, ObstacleSpecsShareASeedAcrossMethodsAndNameTheirScene) {
@@ -247,7 +297,7 @@ TEST(Experiment, ObjectsGivenAsFilesAreNamedByTheirStemInTables) {
   x.spec = {"", "out/unseen/unseen-03.json", "A", "learned", 0, 0, {0.4, 0.0}, 1, {}};
   x.result.outcome = Outcome::kSuccess;
   const std::string md = table_markdown({x});
-  EXPECT_NE(md.find("| unseen-03 dipole | unseen-03 ours |"), std::string::npos) << md;
+  EXPECT_NE(md.find("| unseen-03 ours |"), std::string::npos) << md;
   EXPECT_EQ(md.find("out/unseen"), std::string::npos) << md;
 }
 
