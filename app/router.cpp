@@ -269,7 +269,7 @@ Command decode_command(const std::string& path, const std::string& body, const V
       if (j.contains("method")) c.method = text(j, "method");
     } else if (path == "/api/collect") {
       c.kind = Command::Kind::kCollect;
-      only_fields(j, {"samples", "evaluate"});
+      only_fields(j, {"samples", "evaluate", "active"});
       if (j.contains("samples")) {
         if (!j["samples"].is_number_integer())
           throw CommandError("samples: must be an integer", "samples");
@@ -281,6 +281,11 @@ Command decode_command(const std::string& path, const std::string& body, const V
         if (!j["evaluate"].is_boolean())
           throw CommandError("evaluate: must be true or false", "evaluate");
         c.evaluate = j["evaluate"].get<bool>();
+      }
+      if (j.contains("active")) {
+        if (!j["active"].is_boolean())
+          throw CommandError("active: must be true or false", "active");
+        c.active = j["active"].get<bool>();
       }
     } else if (path == "/api/stop") {
       c.kind = Command::Kind::kStop;

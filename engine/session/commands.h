@@ -22,6 +22,7 @@ struct Command {
   std::string method = "learned";      // deliver: learned | planned | dipole
   int samples = 400;                   // collect: initial samples wanted in the strategy (total)
   bool evaluate = true;  // collect: then random goal queries until 10 in a row succeed
+  bool active = false;   // collect: each push fills the least covered bin (collect --active)
   std::string name;      // reset: start name ("" = the scene's default); object; scene
   std::shared_ptr<const PushStrategy> strategy;  // strategy upload, already validated
   std::optional<int> k;                          // params: neighbours of the regression

@@ -561,10 +561,15 @@ JobResult Session::job_collect(const Command& c) {
   const int have = strategy_.initial_count();
   cp.samples = std::max(0, c.samples - have);
   cp.evaluate = c.evaluate;
+  cp.active = c.active;
   const uint64_t seed = opt_.seed + static_cast<uint64_t>(job_id_);
   if (strategy_.meta.empty()) {
     strategy_.meta = strategy_metadata(setup_.scene, setup_.object, cp, seed);
     strategy_.meta["created"] = utc_now();
+  } else if (collection_of(strategy_.meta) != (c.active ? "active" : "random")) {
+    // Samples of both kinds: the file says so, and experiments will not take it for either.
+    strategy_.meta["collection"] =
+        strategy_.samples.empty() ? (c.active ? "active" : "random") : "mixed";
   }
   collect_target_ = c.samples;
   queries_ = in_a_row_ = 0;
@@ -573,7 +578,7 @@ JobResult Session::job_collect(const Command& c) {
   query_ok_.clear();
   event("info", "collect: seed " + std::to_string(seed) + ", " + std::to_string(have) +
                     " initial samples already, " + std::to_string(cp.samples) + " to go" +
-                    (cp.evaluate ? ", then evaluation" : ""));
+                    (cp.evaluate ? ", then evaluation" : "") + (cp.active ? " (active)" : ""));
   // The file is complete before the first new row: appending continues a valid strategy, and
   // kill -9 loses at most the row in flight.
   fs::create_directories(fs::path(strategy_path_).parent_path().empty()
@@ -614,13 +619,13 @@ JobResult Session::job_collect(const Command& c) {
     part.progress.sim_time = rig_->time() - job_t0_;
     part.progress.initial = strategy_.initial_count();
     part.progress.supplemental = static_cast<int>(strategy_.samples.size()) - part.progress.initial;
-    add_collection_summary(strategy_.meta, part);
+    add_collection_summary(strategy_.meta, part, strategy_.samples);
     strategy_.meta["stopped"] = "true";
     save_strategy(strategy_, strategy_path_);
     publish_strategy();
     throw;
   }
-  add_collection_summary(strategy_.meta, cr);
+  add_collection_summary(strategy_.meta, cr, strategy_.samples);
   save_strategy(strategy_, strategy_path_);
   publish_strategy();
   res.outcome = !cp.evaluate ? "done" : cr.converged ? "converged" : "not_converged";

@@ -234,6 +234,8 @@ TEST(Server, BadRequestsGetClearErrors) {
          "[1, 100000]");
   expect(request(s.port, "POST", "/api/collect", R"({"evaluate": "yes"})"), 400, "evaluate",
          "true or false");
+  expect(request(s.port, "POST", "/api/collect", R"({"active": 1})"), 400, "active",
+         "true or false");
   expect(request(s.port, "POST", "/api/params", R"({"k": 99})"), 400, "k", "[1, 15]");
   expect(request(s.port, "POST", "/api/params", R"({"speed": 0})"), 400, "speed", "");
   expect(request(s.port, "POST", "/api/object", R"({"name": "../../etc/passwd"})"), 400, "name",

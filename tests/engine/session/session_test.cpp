@@ -207,6 +207,36 @@ TEST(Session, CollectionIsOnDiskAsItGoesAndARestartGoesOnFromIt) {
   }
 }
 
+TEST(Session, ActiveCollectionFillsTheBinsAndSaysSoInTheFile) {
+  const fs::path dir = temp_dir("active");
+  const std::string file = (dir / "L-shape.csv").string();
+  {
+    Running r(options("L-shape", dir));
+    Command c = simple(Command::Kind::kCollect);
+    c.samples = 40;
+    c.evaluate = false;
+    c.active = true;
+    ASSERT_TRUE(r.session.submit(c).ok());
+    const SessionState s =
+        r.until([](const SessionState& s) { return s.job == "idle" && !s.results.empty(); });
+    EXPECT_EQ(s.results.back().outcome, "done");
+  }
+  const PushStrategy st = load_strategy(file);
+  ASSERT_EQ(st.samples.size(), 40u);
+  EXPECT_EQ(collection_of(st.meta), "active");
+  EXPECT_GE(coverage_of(st.samples).control_filled(), 0.9);
+  EXPECT_GE(std::stod(st.meta.at("coverage_filled")), 0.9);
+  {
+    Running r(options("L-shape", dir));  // then random pushes on top: a mixed strategy
+    Command c = simple(Command::Kind::kCollect);
+    c.samples = 45;
+    c.evaluate = false;
+    ASSERT_TRUE(r.session.submit(c).ok());
+    r.until([](const SessionState& s) { return s.job == "idle" && !s.results.empty(); });
+  }
+  EXPECT_EQ(collection_of(load_strategy(file).meta), "mixed");
+}
+
 TEST(Session, LearnedDeliveryShowsTheChosenSamples) {
   const fs::path dir = temp_dir("learned");
   // A small strategy collected on the spot.
