@@ -117,8 +117,8 @@ std::vector<PushSample> load_or_collect(const SceneDef& scene, const ObjectDef& 
         spdlog::warn("{} was collected for '{}', not '{}': collecting again", file, named->second,
                      object.name);
       } else if (collection_of(st.meta) != (active ? "active" : "random")) {
-        spdlog::warn("{} was collected {}: collecting again", file,
-                     collection_of(st.meta) == "active" ? "actively" : "at random");
+        spdlog::warn("{} is a collection={} strategy, {} wanted: collecting again", file,
+                     collection_of(st.meta), active ? "active" : "random");
       } else if (initial >= samples) {
         spdlog::info("reusing {} ({} samples)", file, st.samples.size());
         return st.samples;
