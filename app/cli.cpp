@@ -77,4 +77,10 @@ nlohmann::json pose_json(const Pose2& X) {
   return {{"x", X.p.x}, {"y", X.p.y}, {"theta", X.theta}};
 }
 
+CLI::Option* add_perturb_option(CLI::App* c, std::string& perturb, const std::string& help) {
+  return c->add_option("--perturb", perturb, help)->check([](const std::string& v) {
+    return v.empty() ? std::string("give ground=, contact= or com=") : std::string();
+  });
+}
+
 }  // namespace pushbench::app

@@ -32,6 +32,9 @@ GoalArg parse_goal(const std::string& text, const std::string& flag);
 /// 0x10) is refused by name instead of being clamped or wrapped.
 CLI::Option* add_seed_option(CLI::App* c, uint64_t& seed, const std::string& help = "Random seed");
 
+/// A --perturb option (engine/sim/perturb.h): refuses an empty value; parsed where it is used.
+CLI::Option* add_perturb_option(CLI::App* c, std::string& perturb, const std::string& help);
+
 /// The first "--flag=" with nothing after the '=' in argv, or "" (CLI11 reports it confusingly).
 std::string empty_flag_value(int argc, char** argv);
 

@@ -32,6 +32,7 @@ struct DeliverOptions {
   bool json = false;
   std::string tracker = "truth";
   std::string camera_video, track_log;
+  std::string perturb;  // the simulated object changed after learning (issue 17)
   HardwareFlags hardware;
   RenderFlags render;
 };
@@ -51,7 +52,10 @@ int run_deliver(const DeliverOptions& options) {
   check_hardware(o.hardware, o.tracker);
   if (o.hardware.real() && !o.start.empty())
     throw InputError("--start: with --robot the robot and the object start where they are");
+  if (o.hardware.real() && !o.perturb.empty())
+    throw InputError("--perturb: changes the simulated object; with --robot the object is real");
   Setup setup = load_setup(o.scene, o.object);
+  apply_perturbation(setup.object, o.perturb, o.seed);
   if (o.method == "auto") o.method = setup.scene.obstacles.empty() ? "learned" : "planned";
   const StartPose& start = setup.scene.start_named(o.start);
   const GoalArg goal_arg =
@@ -154,6 +158,11 @@ void register_deliver(CLI::App& app, Action& action) {
       ->capture_default_str();
   c->add_option("--start", o->start, "Named start pose of the scene (e.g. A..F in fig10)");
   add_seed_option(c, o->seed, "Random seed");
+  add_perturb_option(
+      c, o->perturb,
+      "Change the simulated object after learning, e.g. ground=0.7,contact=2,com=0.02 "
+      "(friction factors; centre of mass moved, m, towards a direction drawn from "
+      "the seed or com=0.02@90 in degrees)");
   c->add_option("--k", o->k, "Neighbours of the kernel regression")->capture_default_str();
   c->add_option("--kw", o->kernel_width, "Kernel width Kw (m)")->capture_default_str();
   c->add_option(

@@ -22,6 +22,7 @@
 #include "engine/plan/planner.h"
 #include "engine/scene/assets.h"
 #include "engine/scene/random_object.h"
+#include "engine/sim/perturb.h"
 #include "engine/strategy/strategy.h"
 
 namespace fs = std::filesystem;
@@ -42,6 +43,7 @@ struct ExperimentOptions {
   int samples = 400;
   int active_samples = 0;  // initial samples of an active strategy (table); 0 = --samples
   std::vector<std::string> collections = {"random"};  // learning: random and/or active
+  std::string perturb;  // table: the objects changed after their strategies were learned
   uint64_t seed = 1;
   int threads = 0;
   std::string shard = "0/1";
@@ -226,6 +228,7 @@ std::string command_line(const std::string& kind, const ExperimentOptions& o) {
   if (kind == "table") {
     extra = " --methods " + joined(o.methods) + " --samples " + std::to_string(o.samples);
     if (o.active_samples > 0) extra += " --active-samples " + std::to_string(o.active_samples);
+    if (!o.perturb.empty()) extra += " --perturb " + o.perturb;
   }
   if (kind == "learning") extra = " --collections " + joined(o.collections);
   return "pushbench experiment " + kind +
@@ -265,6 +268,7 @@ nlohmann::json sweep_options(const std::string& kind, const ExperimentOptions& o
                       {"samples", o.samples},
                       {"active_samples", o.active_samples},
                       {"collections", o.collections},
+                      {"perturb", o.perturb},
                       {"input_files", input_files_hash(kind, o)}};
   if (kind == "table" || kind == "obstacles" || kind == "headings") {
     j["starts"] = o.starts;
@@ -324,7 +328,14 @@ int run_table(const ExperimentOptions& o) {
     if (m != "learned" && m != "dipole" && m != "active")
       throw InputError("--methods: 'learned', 'active' or 'dipole', got '" + m + "'");
   if (o.methods.empty()) throw InputError("--methods: give at least one");
+  if (!o.perturb.empty()) {  // bad input fails before any strategy is collected
+    const Perturbation p = parse_perturbation(o.perturb);
+    for (const auto& n : o.objects)
+      perturbed_object(load_object(resolve_asset(n, "objects")), p, o.seed);
+  }
   ExperimentContext ctx = starts_context(o, o.methods);
+  // Strategies were learned on the objects as they are; the trials run on the changed ones.
+  for (auto& [name, object] : ctx.objects) apply_perturbation(object, o.perturb, o.seed);
   const Shard shard = parse_shard(o.shard);
   // In the order dipole, learned, active whatever the flag's order, so that a trial's index
   // (its shard) does not depend on how the flag was written.
@@ -414,20 +425,36 @@ int run_transfer_cmd(const ExperimentOptions& o) {
   if (o.out.empty()) throw InputError("--out: required");
   if (o.deliveries < 20 || o.deliveries > 10000)
     throw InputError("--deliveries: must be in [20, 10000]");
-  if (o.objects.size() < 2) throw InputError("--objects: give at least two (a shape's neighbour)");
+  if (o.objects.size() < 2 && o.perturb.empty())
+    throw InputError("--objects: give at least two (a shape's neighbour)");
+  const std::optional<Perturbation> perturb =
+      o.perturb.empty() ? std::nullopt : std::optional(parse_perturbation(o.perturb));
+  if (o.collections.size() != 1 || (o.collections[0] != "random" && o.collections[0] != "active"))
+    throw InputError("--collections: 'random' or 'active' (one of them) for transfer");
+  const std::string method = o.collections[0] == "active" ? "active" : "learned";
+  if (o.active_samples < 0 || o.active_samples > 1000000)
+    throw InputError("--active-samples: must be in [0, 1000000] (0 = --samples)");
   spdlog::info("seed {}", o.seed);
-  ExperimentContext ctx = make_context(o, true, "", o.samples);
+  ExperimentContext ctx = make_context(o, true, "", o.samples, {method});
   for (const auto& s : o.starts) ctx.scene.start_named(s);  // fail early on an unknown start
-  // Each source's strategy on its scaled copies and on the next object of the list.
+  // Each source's strategy on its scaled copies and on the next object of the list; with
+  // --perturb, on the same object changed after learning, only.
   std::vector<std::pair<std::string, std::string>> pairs;  // (target, source)
-  for (size_t i = 0; i < o.objects.size(); ++i) {
+  for (size_t i = 0; i < o.objects.size() && perturb; ++i) {
+    ObjectDef changed = ctx.objects.at(o.objects[i]);
+    apply_perturbation(changed, o.perturb, o.seed);
+    changed.name += "-perturbed";
+    ctx.objects[changed.name] = changed;
+    pairs.push_back({changed.name, strategy_key(o.objects[i], method)});
+  }
+  for (size_t i = 0; i < o.objects.size() && !perturb; ++i) {
     const std::string& src = o.objects[i];
     for (double k : o.scales) {
       const ObjectDef copy = scaled_object(ctx.objects.at(src), k);
       ctx.objects[copy.name] = copy;
-      pairs.push_back({copy.name, src});
+      pairs.push_back({copy.name, strategy_key(src, method)});
     }
-    pairs.push_back({o.objects[(i + 1) % o.objects.size()], src});
+    pairs.push_back({o.objects[(i + 1) % o.objects.size()], strategy_key(src, method)});
   }
   const int threads = ctx.threads;
   ctx.threads = 1;  // one pair per worker: the adapting run is sequential anyway
@@ -493,8 +520,11 @@ int run_transfer_cmd(const ExperimentOptions& o) {
                           {"to_95", r.to_95},
                           {"frozen", outcomes(r.frozen)},
                           {"adapting", outcomes(r.adapting)}});
+  if (perturb) j["perturb"] = o.perturb;
   const std::string md = "<!-- pushbench experiment transfer --scene " + o.scene + " --seed " +
-                         std::to_string(o.seed) + " -->\n" + transfer_markdown(results);
+                         std::to_string(o.seed) +
+                         (perturb ? " --perturb " + o.perturb : std::string()) + " -->\n" +
+                         transfer_markdown(results);
   write_file(o.out + ".json", j.dump(1) + "\n");
   write_file(o.out + ".md", md);
   std::printf("%s", md.c_str());
@@ -589,6 +619,10 @@ void register_experiment(CLI::App& app, Action& action) {
   t->add_option("--active-samples", o->active_samples,
                 "Initial samples of the active strategies (0 = --samples)")
       ->capture_default_str();
+  add_perturb_option(
+      t, o->perturb,
+      "Deliver objects changed after their strategies were learned, e.g. ground=0.7, "
+      "contact=2, com=0.02 (see deliver --help)");
   t->callback([o, &action] { action = [o] { return run_table(*o); }; });
   CLI::App* h = e->add_subcommand(
       "headings",
@@ -660,6 +694,15 @@ void register_experiment(CLI::App& app, Action& action) {
       ->capture_default_str();
   tr->add_option("--samples", o->samples, "Initial samples when a strategy must be collected")
       ->capture_default_str();
+  tr->add_option("--collections", o->collections,
+                 "The strategies' collection: random (the paper's) or active (collect --active)")
+      ->capture_default_str();
+  tr->add_option("--active-samples", o->active_samples,
+                 "Initial samples of the active strategies (0 = --samples)")
+      ->capture_default_str();
+  add_perturb_option(tr, o->perturb,
+                     "Instead: each object's strategy on the object changed after learning (see "
+                     "deliver --help), frozen and adapting");
   tr->callback([o, &action] { action = [o] { return run_transfer_cmd(*o); }; });
   CLI::App* m = e->add_subcommand("merge", "Merge shard results (JSON) into one result and table.");
   m->add_option("files", o->inputs, "Result JSON files of the shards")->required();

@@ -10,6 +10,7 @@
 #include "engine/core/error.h"
 #include "engine/deliver/dipole.h"
 #include "engine/session/session.h"
+#include "engine/sim/perturb.h"
 #include "engine/strategy/strategy.h"
 #include "render/camera_renderer.h"
 #include "render/image_io.h"
@@ -102,6 +103,13 @@ DeliveryResult run_delivery(const Setup& setup, const StartPose& start, Vec2 goa
     spdlog::info("wrote {}", job.track_log);
   }
   return r;
+}
+
+void apply_perturbation(ObjectDef& object, const std::string& text, uint64_t seed) {
+  if (text.empty()) return;
+  std::string what;
+  object = perturbed_object(object, parse_perturbation(text), seed, &what);
+  spdlog::info("perturb {}", what);
 }
 
 std::vector<PushSample> load_or_collect(const SceneDef& scene, const ObjectDef& object,

@@ -35,6 +35,10 @@ std::string track_log_line(long frame, const TrackedState& s);
 DeliveryResult run_delivery(const Setup& setup, const StartPose& start, Vec2 goal, uint64_t seed,
                             const DeliveryJob& job, render::FrameRecorder* recorder);
 
+/// --perturb TEXT on `object` (engine/sim/perturb.h), the change logged; nothing when `text` is
+/// empty. Throws InputError naming the flag.
+void apply_perturbation(ObjectDef& object, const std::string& text, uint64_t seed);
+
 /// The strategy in `file` if it is valid, collected the same way (random or `active`) and has at
 /// least `samples` initial samples; otherwise collects one (Algorithm 1, with the experimental
 /// evaluation if `evaluate`) and saves it there.

@@ -19,7 +19,7 @@ pushbench_module(scene
   PRIVATE_DEPS nlohmann_json::nlohmann_json)
 target_compile_definitions(pushbench_scene PRIVATE PUSHBENCH_ASSET_DIR="${PUSHBENCH_ASSET_DIR}")
 pushbench_module(sim
-  SOURCES sim/decompose.cpp sim/support.cpp sim/world.cpp
+  SOURCES sim/decompose.cpp sim/support.cpp sim/world.cpp sim/perturb.cpp
   DEPS pushbench::scene
   PRIVATE_DEPS box2d::box2d CGAL::CGAL)
 pushbench_module(tracking

@@ -7,6 +7,7 @@ add_executable(pushbench_tests
   engine/sim/decompose_test.cpp
   engine/sim/friction_test.cpp
   engine/sim/push_physics_test.cpp
+  engine/sim/perturb_test.cpp
   engine/control/motion_test.cpp
   engine/control/determinism_test.cpp
   engine/strategy/strategy_test.cpp

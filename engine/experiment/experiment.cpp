@@ -403,7 +403,9 @@ std::string transfer_markdown(const std::vector<TransferOutcome>& results) {
     return k;
   };
   for (const auto& r : results) {
-    md += "| " + label(r.target) + " | " + label(r.source) + " | " +
+    std::string source = label(r.source);  // a strategy key: "NAME@active" for an active one
+    if (source.ends_with("@active")) source = source.substr(0, source.size() - 7) + " (active)";
+    md += "| " + label(r.target) + " | " + source + " | " +
           percent(ok(r.frozen, 0, r.frozen.size()), static_cast<int>(r.frozen.size())) + " | " +
           percent(ok(r.adapting, 0, r.adapting.size()), static_cast<int>(r.adapting.size())) + " |";
     for (size_t b = 0; b < n; b += 20) {

@@ -70,6 +70,16 @@ expect 0 'SUCCESS: dipole' "$PB" deliver --object disk --method dipole --goal=0.
 expect 0 'SUCCESS: planned' "$PB" deliver --scene corridor --start C --object disk --strategy "$tmp/disk.csv" --time-limit 1200
 expect 0 '"replans": [0-9]+' "$PB" deliver --scene corridor --start A --object disk --strategy "$tmp/disk.csv" --time-limit 1200 --json
 expect 0 '"outcome": "success"' "$PB" deliver --object disk --method dipole --goal=0.3,0.1 --json
+# --perturb (issue 17): the simulated object changed after learning, logged (a 1 s run times
+# out: exit 1); bad parts refused
+expect 0 'perturb disk: ground friction 0.[0-9]+ -> 0.[0-9]+; contact friction' "$PB" deliver --object disk --strategy "$tmp/disk.csv" --goal=0.3,0.1 --perturb ground=0.7,contact=2
+expect 1 'centre of mass moved 1[0-9].[0-9] mm towards 90 deg' "$PB" deliver --object disk --strategy "$tmp/disk.csv" --goal=0.3,0.1 --perturb com=0.015@90 --time-limit 1
+expect 2 "perturb: unknown key 'mass'" "$PB" deliver --object disk --strategy "$tmp/disk.csv" --perturb mass=2
+expect 2 'perturb: ground: the factor must be in \[0.05, 20\]' "$PB" deliver --object disk --method dipole --perturb ground=100
+expect 2 'disk: the centre of mass cannot move 100 mm towards 0 deg' "$PB" deliver --object disk --method dipole --perturb com=0.1@0
+expect 2 'perturb: give ground=, contact= or com=' "$PB" deliver --object disk --method dipole --perturb ''
+expect 2 "perturb: contact: 'x' is not a number" "$PB" experiment table --perturb contact=x --strategies "$tmp/never" --out "$tmp/p"
+[ ! -e "$tmp/never" ] && passes=$((passes + 1)) || { echo "FAIL: a bad --perturb must fail before collecting"; fails=$((fails + 1)); }
 expect 2 'samples' "$PB" collect --object disk --samples 0 --out "$tmp/x.csv"
 expect 2 'x.csv: cannot write' "$PB" collect --object disk --samples 5 --out /proc/nope/x.csv
 expect 2 'cannot open strategy' "$PB" deliver --object disk --strategy "$tmp/none.csv"
@@ -125,6 +135,9 @@ expect 0 'wrote .*t0.json' "$PB" experiment table --objects disk --starts F --tr
 expect 0 'wrote .*t1.json' "$PB" experiment table --objects disk --starts F --trials 2 --methods dipole --shard 1/2 --strategies "$tmp/s" --out "$tmp/t1"
 expect 0 '\| F \| [0-9]+ \|$' "$PB" experiment merge --out "$tmp/m" "$tmp/t0.json" "$tmp/t1.json"
 if grep -c '"method": "dipole"' "$tmp/m.json" | grep -qx 2; then passes=$((passes + 1)); else echo "FAIL: merge kept $(grep -c dipole "$tmp/m.json") trials"; fails=$((fails + 1)); fi
+# the strategy on its own object changed after learning, frozen and adapting (issue 17)
+expect 0 '\| disk-perturbed \| disk \| [0-9]+ \|' "$PB" experiment transfer --objects disk --starts F --deliveries 20 --perturb contact=0.5 --strategies "$tmp/s" --out "$tmp/tp"
+expect 0 '"perturb": "contact=0.5"' cat "$tmp/tp.json"
 
 # --- rendering: videos, frames, figures, demo (issue 4) ---
 # check_file PATH: the file exists and is not empty
