@@ -53,6 +53,7 @@ void register_track(CLI::App& app, Action& action);
 void register_serve(CLI::App& app, Action& action);
 void register_robot_check(CLI::App& app, Action& action);
 void register_plan(CLI::App& app, Action& action);
+void register_fidelity(CLI::App& app, Action& action);
 void register_robot_sim(CLI::App& app, Action& action);
 
 }  // namespace pushbench::app

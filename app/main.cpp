@@ -32,6 +32,7 @@ int main(int argc, char** argv) {
   app::register_track(app, action);
   app::register_serve(app, action);
   app::register_plan(app, action);
+  app::register_fidelity(app, action);
   app::register_robot_sim(app, action);
   app::register_robot_check(app, action);
   if (const std::string flag = app::empty_flag_value(argc, argv); !flag.empty()) {

@@ -51,3 +51,6 @@ pushbench_module(commands SOURCES session/commands.cpp DEPS pushbench::strategy)
 pushbench_module(session SOURCES session/session.cpp DEPS pushbench::commands pushbench::collect Threads::Threads)
 
 pushbench_module(experiment SOURCES experiment/experiment.cpp DEPS pushbench::collect Threads::Threads)
+
+# Quasi-static pushing computed from the pressure distribution: the oracle of `pushbench fidelity`.
+pushbench_module(fidelity SOURCES fidelity/analytic.cpp fidelity/pushes.cpp DEPS pushbench::sim)

@@ -8,6 +8,8 @@ add_executable(pushbench_tests
   engine/sim/friction_test.cpp
   engine/sim/push_physics_test.cpp
   engine/sim/perturb_test.cpp
+  engine/fidelity/analytic_test.cpp
+  engine/fidelity/pushes_test.cpp
   engine/control/motion_test.cpp
   engine/control/determinism_test.cpp
   engine/strategy/strategy_test.cpp
@@ -19,7 +21,7 @@ add_executable(pushbench_tests
   engine/experiment/experiment_test.cpp
   engine/session/session_test.cpp
   engine/plan/planner_test.cpp)
-target_link_libraries(pushbench_tests PRIVATE pushbench::plan pushbench::session pushbench::experiment pushbench::collect pushbench::deliver
+target_link_libraries(pushbench_tests PRIVATE pushbench::fidelity pushbench::plan pushbench::session pushbench::experiment pushbench::collect pushbench::deliver
   pushbench::control pushbench::sim GTest::gtest_main)
 target_compile_definitions(pushbench_tests PRIVATE PUSHBENCH_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
 gtest_discover_tests(pushbench_tests DISCOVERY_TIMEOUT 60)

@@ -91,6 +91,14 @@ expect 2 'goal: lies outside the table' "$PB" deliver --object disk --method dip
 expect 2 'offset: must be >= 0' "$PB" deliver --object disk --method dipole --offset=-1
 expect 2 'shard' "$PB" experiment table --shard 2/2 --strategies "$tmp/s" --out "$tmp/t"
 
+# fidelity (issue 17): the canonical pushes against the quasi-static oracle; exit 0 = bounds met
+expect 0 '"sticking_within_5_percent": 2[0-9]' "$PB" fidelity --json
+expect 0 'box y=\+0 cm, towards \+y \| 5[0-9].[0-9] \| 5[0-9].[0-9]' "$PB" fidelity --objects box --out "$tmp/fid"
+expect 0 'motion cone' cat "$tmp/fid.md"
+expect 2 'distance: must be in' "$PB" fidelity --distance 1
+expect 2 'speed: must be in' "$PB" fidelity --speed 0
+expect 2 'unknown object|cannot open' "$PB" fidelity --objects nothing
+
 # plan: the object's way among obstacles (exit 1 when there is none)
 expect 0 'found: [0-9]+ poses' "$PB" plan --scene corridor --object L-shape --start C
 expect 0 '"status": "found"' "$PB" plan --scene narrow --object snake-shape --start A --json

@@ -1,0 +1,60 @@
+// The pushbench side of the fidelity table (issue 17), asserted with the issue's bounds.
+#include "engine/fidelity/pushes.h"
+
+#include <gtest/gtest.h>
+
+#include "tests/test_util.h"
+
+namespace pushbench {
+namespace {
+
+TEST(Fidelity, CanonicalPushesCoverTheBoxDiskLShapeAndScissors) {
+  const auto pushes = canonical_pushes({test::object("box"), test::object("disk"),
+                                        test::object("L-shape"), test::object("scissors")});
+  int box = 0, disk = 0, other = 0;
+  for (const auto& p : pushes) (p.object == "box" ? box : p.object == "disk" ? disk : other)++;
+  EXPECT_EQ(box, 20);  // five offsets x four angles
+  EXPECT_EQ(disk, 2);
+  EXPECT_GE(other, 5);  // four sides each, less those a 5 cm pusher cannot stand at
+}
+
+TEST(Fidelity, PushbenchIsWithinFivePercentOfTheOracleOnEveryStickingPushAndStopsDead) {
+  const SceneDef scene = test::quiet_scene();
+  std::vector<ObjectDef> objects = {test::object("box"), test::object("disk"),
+                                    test::object("L-shape"), test::object("scissors")};
+  int sticking = 0;
+  for (const auto& p : canonical_pushes(objects, scene.robot.radius)) {
+    const ObjectDef& o = *std::find_if(objects.begin(), objects.end(),
+                                       [&](const ObjectDef& x) { return x.name == p.object; });
+    const PushMotion a = quasi_static_push(analytic_push(o, p, scene.robot.radius),
+                                           rotate(p.normal, p.angle) * 0.05);
+    const PushRun r = simulate_push(scene, o, p, 0.05, 0.005);
+    EXPECT_LT(r.drift, 0.001) << p.name;
+    if (!a.sticking) continue;
+    ++sticking;
+    EXPECT_LT(std::abs(r.slip), 0.15) << p.name << ": the oracle says it sticks";
+    if (std::abs(a.rotation_per_metre) < 0.1)
+      EXPECT_NEAR(r.rotation_per_metre, a.rotation_per_metre, 0.05) << p.name;
+    else
+      EXPECT_NEAR(r.rotation_per_metre, a.rotation_per_metre, 0.05 * std::abs(a.rotation_per_metre))
+          << p.name;
+  }
+  EXPECT_GE(sticking, 15);
+}
+
+TEST(Fidelity, SlidingStartsWithinFiveDegreesOfTheMotionCone) {
+  const SceneDef scene = test::quiet_scene();
+  const ObjectDef box = test::object("box");
+  double left = 1e9;
+  for (Vec2 q : box.outline) left = std::min(left, q.x);
+  CanonicalPush p{"", "box", {left, 0.0}, {1, 0}, 0.0};
+  const double cone = motion_cone(analytic_push(box, p, scene.robot.radius)).left_angle;
+  // Inside by 5 degrees it sticks, outside by 5 it slides.
+  p.angle = cone - deg2rad(5.0);
+  EXPECT_LT(std::abs(simulate_push(scene, box, p, 0.05, 0.02).slip), 0.15);
+  p.angle = cone + deg2rad(5.0);
+  EXPECT_GT(std::abs(simulate_push(scene, box, p, 0.05, 0.02).slip), 0.15);
+}
+
+}  // namespace
+}  // namespace pushbench
