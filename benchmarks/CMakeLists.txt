@@ -13,3 +13,17 @@ if(PUSHBENCH_BUILD_APP)
   target_include_directories(pushbench_serve_bench PRIVATE ${PROJECT_SOURCE_DIR})
   target_link_libraries(pushbench_serve_bench PRIVATE Boost::headers nlohmann_json::nlohmann_json Threads::Threads)
 endif()
+
+# MuJoCo on the canonical pushes, beside pushbench and the oracle (issue 17). Built only where
+# libmujoco-dev is installed; Debian's mujocoConfig.cmake names /usr/include/libqhull_r, which
+# the package does not ship, so the header and library are found directly.
+find_path(MUJOCO_INCLUDE_DIR mujoco/mujoco.h)
+find_library(MUJOCO_LIB mujoco)
+if(MUJOCO_INCLUDE_DIR AND MUJOCO_LIB)
+  add_executable(pushbench_mujoco_fidelity mujoco_fidelity.cpp)
+  target_include_directories(pushbench_mujoco_fidelity SYSTEM PRIVATE ${MUJOCO_INCLUDE_DIR})
+  target_link_libraries(pushbench_mujoco_fidelity PRIVATE pushbench::fidelity pushbench::control
+    ${MUJOCO_LIB})
+else()
+  message(STATUS "libmujoco-dev not found: pushbench_mujoco_fidelity is not built")
+endif()

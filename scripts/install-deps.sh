@@ -22,6 +22,7 @@ PACKAGES=(
   libopencv-core-dev libopencv-imgproc-dev libopencv-imgcodecs-dev libopencv-videoio-dev
   # tests and benchmarks
   libgtest-dev libgmock-dev libbenchmark-dev
+  libmujoco-dev     # benchmarks only: the fidelity pushes in MuJoCo 2.2 (the engine never links it)
   visp-images-data  # real photographs of AprilTags with reference corners (tests)
   # the page in a real browser (tests): Debian's Chromium, driven by playwright-core from npm
   chromium

@@ -1,0 +1,251 @@
+// The canonical pushes of `pushbench fidelity` in MuJoCo 2.2 (issue 17), beside pushbench's own
+// physics and the quasi-static oracle, in one run. A benchmark-only program: the engine never
+// links MuJoCo. MuJoCo's side is reported, not asserted.
+//
+// The model, per push (settings also in docs/RESULTS.md), in two variants:
+// - the object: a free body of one mesh geom per convex piece of pushbench's decomposition,
+//   extruded 1 cm, its mass and inertia given explicitly from the footprint pushbench uses;
+// - "meshes": the floor (a plane) touches the meshes; object-floor friction mu_g with torsional
+//   friction on (condim 4), its coefficient mu_g times the object's mean support radius, so that
+//   a spinning object meets about the friction moment the support points give;
+// - "support spheres": the floor touches 1 mm spheres at pushbench's support points instead (its
+//   pressure distribution as contact points), condim 3; the meshes are kept for the pusher;
+// - the pusher: a cylinder of the robot's radius on two slide joints, 10 kg, its velocity set
+//   every step (a mocap body is teleported and MuJoCo's friction would see it at rest);
+//   object-pusher friction mu_c (a contact's friction is the larger geom's: the object carries 0);
+// - options: timestep 1 ms, elliptic friction cones, impratio 10, Newton solver, noslip
+//   iterations 10 (MuJoCo's advice against creeping contacts), default solref and solimp.
+#include <mujoco/mujoco.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "engine/control/scenario.h"
+#include "engine/fidelity/pushes.h"
+#include "engine/sim/decompose.h"
+#include "engine/sim/support.h"
+
+using namespace pushbench;
+
+namespace {
+
+struct MjRun {
+  double rotation_per_metre = 0.0, slip = 0.0, drift = 0.0, sim_time = 0.0, wall_time = 0.0;
+  bool ok = false;
+};
+
+/// `supports`: the floor touches small spheres at pushbench's support points (its pressure
+/// distribution) instead of the meshes' faces, the meshes kept for the pusher only.
+std::string model_xml(const ObjectDef& o, const Footprint& fp, double R, Vec2 robot, double mu_g,
+                      double mu_c, bool supports) {
+  std::ostringstream x;
+  x.precision(9);
+  double mean_r = 0.0;
+  for (const auto& p : fp.points) mean_r += p.mass * norm(p.r_B - fp.com_B);
+  mean_r /= fp.mass;
+  const double h = 0.01;
+  x << "<mujoco model='push'>\n"
+    << "<option timestep='0.001' cone='elliptic' impratio='10' solver='Newton' "
+       "noslip_iterations='10' gravity='0 0 -9.81'/>\n"
+    << "<size nconmax='" << (supports ? 400 : 100) << "' njmax='" << (supports ? 4000 : 1000)
+    << "'/>\n<asset>\n";
+  const auto pieces = convex_decompose(o.outline);
+  for (size_t i = 0; i < pieces.size(); ++i) {
+    x << "<mesh name='m" << i << "' vertex='";
+    for (Vec2 q : pieces[i])
+      x << q.x << " " << q.y << " 0 " << q.x << " " << q.y << " " << h << " ";
+    x << "'/>\n";
+  }
+  x << "</asset>\n<worldbody>\n"
+    << "<geom type='plane' size='2 2 0.1' friction='" << mu_g << " "
+    << (supports ? 0.0 : mu_g * mean_r) << " 0' condim='" << (supports ? 3 : 4)
+    << "' contype='1' conaffinity='1'/>\n"
+    << "<body name='object' pos='0 0 0'>\n<freejoint/>\n"
+    << "<inertial pos='" << fp.com_B.x << " " << fp.com_B.y << " " << h / 2 << "' mass='" << fp.mass
+    << "' diaginertia='" << fp.inertia / 2 + fp.mass * h * h / 12 << " "
+    << fp.inertia / 2 + fp.mass * h * h / 12 << " " << fp.inertia << "'/>\n";
+  // contype/conaffinity: the floor (1) meets the meshes or the spheres, the pusher (2) the meshes.
+  for (size_t i = 0; i < pieces.size(); ++i)
+    x << "<geom type='mesh' mesh='m" << i << "' friction='0 0 0' condim='4' mass='0' contype='"
+      << (supports ? 2 : 3) << "' conaffinity='" << (supports ? 2 : 3) << "'/>\n";
+  if (supports)
+    for (const auto& p : fp.points)
+      x << "<geom type='sphere' size='0.001' pos='" << p.r_B.x << " " << p.r_B.y
+        << " 0.001' friction='0 0 0' condim='3' mass='0' contype='1' conaffinity='1'/>\n";
+  // The pusher on two slide joints, its velocity set every step (a heavy drive, as pushbench's
+  // robot): a mocap body would be teleported, and MuJoCo's friction would see it at rest.
+  x << "</body>\n<body name='pusher' pos='" << robot.x << " " << robot.y << " " << h / 2 + 0.003
+    << "'>\n<joint name='px' type='slide' axis='1 0 0'/><joint name='py' type='slide' "
+       "axis='0 1 0'/>\n<inertial pos='0 0 0' mass='10' diaginertia='0.01 0.01 0.01'/>\n<geom "
+       "type='cylinder' size='"
+    << R << " " << h / 2 << "' friction='" << mu_c
+    << " 0 0' condim='3' contype='2' conaffinity='2' "
+       "mass='0'/>\n</body>\n</worldbody>\n</mujoco>\n";
+  return x.str();
+}
+
+MjRun mujoco_push(const ObjectDef& o, const CanonicalPush& push, double R, double speed,
+                  double distance, bool supports) {
+  MjRun out;
+  const Footprint fp = make_footprint(o);
+  const Vec2 dir = rotate(push.normal, push.angle);
+  const Vec2 start = push.contact - push.normal * R - dir * 0.005;
+  const std::string path = (std::filesystem::temp_directory_path() /
+                            ("pushbench-mj-" + std::to_string(::getpid()) + ".xml"))
+                               .string();
+  {
+    std::ofstream f(path);
+    f << model_xml(o, fp, R, start, o.ground_friction, o.contact_friction, supports);
+  }
+  char err[1000] = "";
+  mjModel* m = mj_loadXML(path.c_str(), nullptr, err, sizeof err);
+  std::filesystem::remove(path);
+  if (!m) {
+    std::fprintf(stderr, "mujoco: %s\n", err);
+    return out;
+  }
+  mjData* d = mj_makeData(m);
+  const int obj = mj_name2id(m, mjOBJ_BODY, "object");
+  const int pusher_geom = m->body_geomadr[mj_name2id(m, mjOBJ_BODY, "pusher")];
+  const auto wall0 = std::chrono::steady_clock::now();
+  // Settle the object on the floor first.
+  for (int i = 0; i < 200; ++i) mj_step(m, d);
+  auto yaw = [&] {
+    const mjtNum* q = d->xquat + 4 * obj;
+    return std::atan2(2 * (q[0] * q[3] + q[1] * q[2]), 1 - 2 * (q[2] * q[2] + q[3] * q[3]));
+  };
+  auto touching = [&] {
+    for (int i = 0; i < d->ncon; ++i)
+      if (d->contact[i].geom1 == pusher_geom || d->contact[i].geom2 == pusher_geom) return true;
+    return false;
+  };
+  Vec2 pos = start;
+  const double dt = m->opt.timestep;
+  const int px = m->jnt_dofadr[mj_name2id(m, mjOBJ_JOINT, "px")];
+  const int py = m->jnt_dofadr[mj_name2id(m, mjOBJ_JOINT, "py")];
+  const int pqx = m->jnt_qposadr[mj_name2id(m, mjOBJ_JOINT, "px")];
+  const int pqy = m->jnt_qposadr[mj_name2id(m, mjOBJ_JOINT, "py")];
+  auto advance = [&] {
+    d->qvel[px] = dir.x * speed;
+    d->qvel[py] = dir.y * speed;
+    mj_step(m, d);
+    pos = start + Vec2{d->qpos[pqx], d->qpos[pqy]};
+  };
+  const double t0 = d->time;
+  while (!touching() && d->time - t0 < 2.0) advance();
+  for (int i = 0; i < 25; ++i)
+    advance();  // let the contact establish (25 ms, as pushbench's 6 ticks)
+  const double th0 = yaw();
+  const Vec2 p0 = pos;
+  double slid = 0.0;
+  while (norm(pos - p0) < distance) {
+    advance();
+    // The touching point: the contact between pusher and object, if any this step.
+    for (int i = 0; i < d->ncon; ++i) {
+      const mjContact& c = d->contact[i];
+      if (c.geom1 != pusher_geom && c.geom2 != pusher_geom) continue;
+      const Vec2 cp{c.pos[0], c.pos[1]};
+      const Vec2 n = normalized(cp - pos);
+      const Vec2 t{-n.y, n.x};
+      // The object's velocity at cp from its free joint (world-frame linear velocity of the
+      // body origin and angular velocity).
+      mjtNum vel[6];
+      mj_objectVelocity(m, d, mjOBJ_BODY, obj, vel, 0);
+      const Vec2 origin{d->xipos[3 * obj],
+                        d->xipos[3 * obj + 1]};  // mjOBJ_BODY: its centre of mass
+      const Vec2 v_obj = Vec2{vel[3], vel[4]} + cross(vel[2], cp - origin);
+      slid += dot(Vec2{d->qvel[px], d->qvel[py]} - v_obj, t) * dt;
+      break;
+    }
+  }
+  out.rotation_per_metre = wrap_angle(yaw() - th0) / norm(pos - p0);
+  out.slip = slid / norm(pos - p0);
+  const Vec2 at_stop{d->xipos[3 * obj], d->xipos[3 * obj + 1]};
+  for (int i = 0; i < 1000; ++i) {  // the pusher stopped: 1 s
+    d->qvel[px] = d->qvel[py] = 0.0;
+    mj_step(m, d);
+  }
+  out.drift = norm(Vec2{d->xipos[3 * obj], d->xipos[3 * obj + 1]} - at_stop);
+  out.sim_time = d->time;
+  out.wall_time = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+  out.ok = true;
+  mj_deleteData(d);
+  mj_deleteModel(m);
+  return out;
+}
+
+}  // namespace
+
+int main() {
+  const double speed = 0.05, distance = 0.005;
+  const Setup s = load_setup("default", "box");
+  std::vector<ObjectDef> objects;
+  for (const char* n : {"box", "disk", "L-shape", "scissors"})
+    objects.push_back(load_setup("default", n).object);
+  const double R = s.scene.robot.radius;
+  std::printf(
+      "| push | oracle | oracle (rad/m) | pushbench (rad/m) | MuJoCo, meshes (rad/m) | MuJoCo, "
+      "support spheres (rad/m) | error pushbench / meshes / spheres | slip pushbench / meshes / "
+      "spheres | drift pushbench / meshes / spheres (mm) "
+      "|\n|---|---|---|---|---|---|---|---|---|\n");
+  double pb_sim = 0, pb_wall = 0, mj_sim = 0, mj_wall = 0, sp_sim = 0, sp_wall = 0;
+  int sticking = 0, pb_in = 0, mj_in = 0, sp_in = 0;
+  for (const CanonicalPush& p : canonical_pushes(objects, R)) {
+    const ObjectDef& o = *std::find_if(objects.begin(), objects.end(),
+                                       [&](const ObjectDef& x) { return x.name == p.object; });
+    const PushMotion a =
+        quasi_static_push(analytic_push(o, p, R), rotate(p.normal, p.angle) * speed);
+    const PushRun r = simulate_push(s.scene, o, p, speed, distance);
+    const MjRun mj = mujoco_push(o, p, R, speed, distance, false);
+    const MjRun sp = mujoco_push(o, p, R, speed, distance, true);
+    auto err = [&](double v) {
+      return std::abs(a.rotation_per_metre) < 0.1 ? std::abs(v - a.rotation_per_metre)
+                                                  : std::abs(v / a.rotation_per_metre - 1.0);
+    };
+    const bool small = std::abs(a.rotation_per_metre) < 0.1;
+    auto shown = [&](double e) {
+      char b[32];
+      std::snprintf(b, sizeof b, small ? "%.3f rad/m" : "%.1f %%", small ? e : 100 * e);
+      return std::string(b);
+    };
+    if (a.sticking) {
+      ++sticking;
+      pb_in += err(r.rotation_per_metre) <= (small ? 0.05 : 0.05);
+      mj_in += mj.ok && err(mj.rotation_per_metre) <= 0.05;
+      sp_in += sp.ok && err(sp.rotation_per_metre) <= 0.05;
+    }
+    sp_sim += sp.sim_time;
+    sp_wall += sp.wall_time;
+    pb_sim += r.sim_time;
+    pb_wall += r.wall_time;
+    mj_sim += mj.sim_time;
+    mj_wall += mj.wall_time;
+    auto rot = [](const MjRun& x) {
+      char b[32];
+      std::snprintf(b, sizeof b, "%+.3f", x.rotation_per_metre);
+      return x.ok ? std::string(b) : std::string("failed");
+    };
+    std::printf(
+        "| %s | %s | %+.3f | %+.3f | %s | %s | %s / %s / %s | %+.2f / %+.2f / %+.2f | "
+        "%.2f / %.2f / %.2f |\n",
+        p.name.c_str(), a.sticking ? "sticks" : "slides", a.rotation_per_metre,
+        r.rotation_per_metre, rot(mj).c_str(), rot(sp).c_str(),
+        shown(err(r.rotation_per_metre)).c_str(),
+        mj.ok ? shown(err(mj.rotation_per_metre)).c_str() : "-",
+        sp.ok ? shown(err(sp.rotation_per_metre)).c_str() : "-", r.slip, mj.slip, sp.slip,
+        1000 * r.drift, 1000 * mj.drift, 1000 * sp.drift);
+  }
+  std::printf(
+      "\nsticking pushes within 5 %% of the oracle: pushbench %d of %d, MuJoCo meshes %d, support "
+      "spheres %d; simulated s per wall s: pushbench %.0f (240 Hz), MuJoCo meshes %.0f, spheres "
+      "%.0f (1 kHz); pushbench / MuJoCo %.1f and %.1f\n",
+      pb_in, sticking, mj_in, sp_in, pb_sim / pb_wall, mj_sim / mj_wall, sp_sim / sp_wall,
+      (pb_sim / pb_wall) / (mj_sim / mj_wall), (pb_sim / pb_wall) / (sp_sim / sp_wall));
+  return 0;
+}
