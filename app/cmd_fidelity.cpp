@@ -21,7 +21,7 @@ struct FidelityOptions {
   std::string scene = "default";
   std::string out;
   bool json = false;
-  double speed = 0.05;     // m/s
+  double speed = 0.05;  // m/s
   // The oracle's rotation is instantaneous: measured over 5 mm after contact, where the contact
   // has not yet moved along a curved outline (the disk 3 cm off: 2.5 % at 5 mm, 5.0 % at 1 cm,
   // 9.6 % at 2 cm). Sliding needs some travel to show: the cone is found over 2 cm.
@@ -68,8 +68,8 @@ int run_fidelity(const FidelityOptions& o) {
                            : std::abs(r.rotation_per_metre / a.rotation_per_metre - 1.0);
     // On a sticking push with (near) no rotation, the error is absolute (rad/m), else relative.
     const bool small = std::abs(a.rotation_per_metre) < 0.1;
-    const bool ok = small ? std::abs(r.rotation_per_metre - a.rotation_per_metre) < 0.05
-                          : err <= 0.05;
+    const bool ok =
+        small ? std::abs(r.rotation_per_metre - a.rotation_per_metre) < 0.05 : err <= 0.05;
     if (a.sticking) {
       ++sticking;
       within += ok;
@@ -97,8 +97,9 @@ int run_fidelity(const FidelityOptions& o) {
   }
   // The boundary of the motion cone: the box pushed at its face's centre and 2 cm off, the
   // angle where pushbench's contact starts to slide (bisection) against the oracle's.
-  md += "\n| face push | motion cone, oracle (deg) | sliding starts, pushbench (deg) | "
-        "difference (deg) |\n|---|---|---|---|\n";
+  md +=
+      "\n| face push | motion cone, oracle (deg) | sliding starts, pushbench (deg) | "
+      "difference (deg) |\n|---|---|---|---|\n";
   nlohmann::json cones = nlohmann::json::array();
   double worst_cone = 0.0;
   for (const ObjectDef& obj : objects) {
@@ -111,7 +112,8 @@ int run_fidelity(const FidelityOptions& o) {
       double lo = 0.0, hi = deg2rad(70.0);
       for (int k = 0; k < 12; ++k) {
         p.angle = 0.5 * (lo + hi);
-        (std::abs(simulate_push(scene, obj, p, o.speed, o.cone_distance).slip) < kStuck ? lo : hi) = p.angle;
+        (std::abs(simulate_push(scene, obj, p, o.speed, o.cone_distance).slip) < kStuck ? lo : hi) =
+            p.angle;
       }
       const double found = 0.5 * (lo + hi);
       const double diff = rad2deg(found - cone.left_angle);

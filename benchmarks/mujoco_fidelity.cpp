@@ -183,6 +183,8 @@ MjRun mujoco_push(const ObjectDef& o, const CanonicalPush& push, double R, doubl
 }  // namespace
 
 int main() {
+  // MuJoCo's warnings to stderr, not to a MUJOCO_LOG.TXT in whatever directory this runs in.
+  mju_user_warning = [](const char* msg) { std::fprintf(stderr, "mujoco: %s\n", msg); };
   const double speed = 0.05, distance = 0.005;
   const Setup s = load_setup("default", "box");
   std::vector<ObjectDef> objects;

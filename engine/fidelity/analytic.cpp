@@ -46,9 +46,7 @@ Twist twist_for_force(const PointPush& P, Vec2 dir) {
     const double a0 = std::atan2(dir.y, dir.x);
     return unit(bisect(off, a0 - 0.5 * kPi, a0 + 0.5 * kPi));
   };
-  auto moment = [&](double w) {
-    return ground_friction(P, {aligned(w), w}, P.contact).m;
-  };
+  auto moment = [&](double w) { return ground_friction(P, {aligned(w), w}, P.contact).m; };
   const double wmax = 50.0 / std::max(scale, 1e-3);
   const double w = bisect(moment, -wmax, wmax);
   return {aligned(w), w};
@@ -78,20 +76,18 @@ MotionCone motion_cone(const PointPush& P) {
 PushMotion quasi_static_push(const PointPush& P, Vec2 pusher_v) {
   PushMotion out;
   const double speed = norm(pusher_v);
-  const double a = wrap_angle(std::atan2(pusher_v.y, pusher_v.x) -
-                              std::atan2(P.normal.y, P.normal.x));
+  const double a =
+      wrap_angle(std::atan2(pusher_v.y, pusher_v.x) - std::atan2(P.normal.y, P.normal.x));
   const MotionCone cone = motion_cone(P);
   if (a < cone.left_angle && a > cone.right_angle) {
     // Sticking: the contact point moves with the pusher; the rotation rate is where ground
     // friction has no moment about the contact (the contact force passes through it).
-    auto twist_of = [&](double w) {
-      return Twist{pusher_v - cross(w, P.contact - P.com), w};
-    };
+    auto twist_of = [&](double w) { return Twist{pusher_v - cross(w, P.contact - P.com), w}; };
     double scale = 0.0;
     for (const auto& q : P.support) scale = std::max(scale, norm(q.r - P.com));
     const double wmax = 50.0 * speed / std::max(scale, 1e-3);
-    const double w = bisect(
-        [&](double x) { return ground_friction(P, twist_of(x), P.contact).m; }, -wmax, wmax);
+    const double w =
+        bisect([&](double x) { return ground_friction(P, twist_of(x), P.contact).m; }, -wmax, wmax);
     out.sticking = true;
     out.twist = twist_of(w);
   } else {

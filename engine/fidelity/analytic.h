@@ -12,8 +12,8 @@
 namespace pushbench {
 
 struct PressurePoint {
-  Vec2 r;     // position, body frame (m)
-  double w;   // share of the normal load (any unit; only ratios matter)
+  Vec2 r;    // position, body frame (m)
+  double w;  // share of the normal load (any unit; only ratios matter)
 };
 
 struct PointPush {
@@ -42,16 +42,16 @@ Wrench ground_friction(const PointPush& P, const Twist& t, Vec2 about);
 /// speed along the normal), and the pusher directions (rad, against the inward normal, positive
 /// counter-clockwise) at which sticking ends on each side.
 struct MotionCone {
-  Twist left, right;          // twist for the edge force rotated +atan(mu) / -atan(mu) off n
-  double left_angle = 0.0;    // pusher directions in (right_angle, left_angle) stick
+  Twist left, right;        // twist for the edge force rotated +atan(mu) / -atan(mu) off n
+  double left_angle = 0.0;  // pusher directions in (right_angle, left_angle) stick
   double right_angle = 0.0;
 };
 MotionCone motion_cone(const PointPush& P);
 
 struct PushMotion {
   bool sticking = false;
-  Twist twist;                  // for the pusher's velocity
-  double rotation_per_metre;    // rad per metre the pusher travels
+  Twist twist;                // for the pusher's velocity
+  double rotation_per_metre;  // rad per metre the pusher travels
 };
 /// The object's quasi-static motion for a pusher moving at `pusher_v` (body frame, m/s) at the
 /// contact: sticking where the pusher's direction lies inside the motion cone, otherwise sliding

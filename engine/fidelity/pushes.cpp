@@ -106,7 +106,10 @@ std::vector<CanonicalPush> canonical_pushes(const std::vector<ObjectDef>& object
       for (Vec2 q : o.outline) left = std::min(left, q.x);
       for (double y : {-0.04, -0.02, 0.0, 0.02, 0.04})
         for (double deg : {0.0, 15.0, 30.0, 45.0})
-          out.push_back({fmt("box y=%+.0fcm %.0fdeg", y * 100, deg), o.name, {left, y}, {1, 0},
+          out.push_back({fmt("box y=%+.0fcm %.0fdeg", y * 100, deg),
+                         o.name,
+                         {left, y},
+                         {1, 0},
                          deg2rad(deg)});
     } else if (o.name == "disk") {
       for (double y : {0.0, 0.03}) {

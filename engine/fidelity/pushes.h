@@ -28,9 +28,9 @@ std::vector<CanonicalPush> canonical_pushes(const std::vector<ObjectDef>& object
 
 struct PushRun {
   double rotation_per_metre = 0.0;  // rad per metre the pusher travelled
-  double slip = 0.0;  // the contact's sliding along the face per metre pushed (signed; 0: stuck)
-  double drift = 0.0;     // the object's travel after the pusher stopped (m)
-  double sim_time = 0.0;  // s simulated
+  double slip = 0.0;   // the contact's sliding along the face per metre pushed (signed; 0: stuck)
+  double drift = 0.0;  // the object's travel after the pusher stopped (m)
+  double sim_time = 0.0;   // s simulated
   double wall_time = 0.0;  // s
 };
 
