@@ -275,7 +275,8 @@ function showState(s) {
   setInput('offset', (s.params.offset * 100).toFixed(1));
   setInput('speed', s.params.speed);
   $('strategy').textContent =
-      `${s.strategy.samples} samples (${s.strategy.initial} initial) in ${s.strategy.path}`;
+      `${s.strategy.samples} samples (${s.strategy.initial} initial, ` +
+      `${s.strategy.collection}) in ${s.strategy.path}`;
   const t = s.tracking;
   const last = s.results.length ? s.results[s.results.length - 1] : null;
   const rows = [
@@ -361,7 +362,8 @@ function showEvents(events) {
 $('stop').onclick = () => api('POST', '/api/stop', {}).catch(() => {});
 $('collect').onclick = () => api('POST', '/api/collect', {
                                samples: Number($('samples').value),
-                               evaluate: $('evaluate').checked
+                               evaluate: $('evaluate').checked,
+                               active: $('active').checked
                              }).catch(() => {});
 $('reset').onclick = () => {
   page.pendingGoal = null;

@@ -100,6 +100,7 @@ struct SessionState {
   TrackingHealth tracking;
   // The strategy.
   std::string strategy_path;
+  std::string collection = "random";  // how the strategy was collected: random, active, mixed
   int samples = 0, initial = 0, supplemental = 0;
   // Collection progress (while collecting, and the last one after).
   int collect_target = 0, queries = 0, in_a_row = 0;

@@ -739,6 +739,7 @@ void Session::publish(bool force) {
   s.tracking.lost = rig.tracking_lost();
   s.tracking.rejections = rig_->tracker().rejections();
   s.strategy_path = strategy_path_;
+  s.collection = collection_of(strategy_.meta);
   s.samples = static_cast<int>(strategy_.samples.size());
   s.initial = strategy_.initial_count();
   s.supplemental = s.samples - s.initial;

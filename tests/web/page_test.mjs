@@ -245,6 +245,29 @@ function compare(actualBuf, expectedBuf) {
   return { ok: fraction <= 0.001, why: `${bad} pixels (${(fraction * 100).toFixed(3)} %) differ by more than 5/255`, diff };
 }
 
+test('Collect with active ticked goes on with active pushes, and the strategy says so', async () => {
+  const s0 = await state();
+  assert.equal(s0.strategy.collection, 'random');
+  const results = s0.results.length;
+  await page.fill('#samples', String(s0.strategy.initial + 6));
+  await page.uncheck('#evaluate');
+  await page.check('#active');
+  await page.click('#collect');
+  const s = await waitFor(async () => {
+    const st = await state();
+    return st.job.name === 'idle' && st.results.length > results ? st : null;
+  }, 'the collection ends');
+  assert.equal(s.results[s.results.length - 1].outcome, 'done');
+  assert.equal(s.strategy.initial, s0.strategy.initial + 6);
+  // Random samples and active ones in one strategy: the page and the file say so.
+  assert.equal(s.strategy.collection, 'mixed');
+  await waitFor(async () => (await page.textContent('#strategy')).includes('mixed'), 'the panel');
+  await page.uncheck('#active');
+  await page.check('#evaluate');
+  await page.fill('#samples', '400');
+  await page.locator('#samples').blur();
+});
+
 test('the page looks like its golden', async () => {
   await page.evaluate(() => { document.getElementById('error').hidden = true; });
   // What changes from run to run (the live view, numbers, paths, the log) is masked.
