@@ -179,36 +179,29 @@ int run_learning(const FigureOptions& o) {
     throw InputError(o.results + ": a '" + r.kind + "' result, not 'learning'");
   // (object, collection) -> samples -> (ok, n); the collection is the trials' method.
   std::map<std::pair<std::string, std::string>, std::map<int, std::pair<int, int>>> tally;
-  std::set<std::string> objects, methods;
+  std::set<std::string> objects;
   for (const TrialOutcome& t : r.trials) {
     auto& c = tally[{t.spec.object, t.spec.method}][t.spec.samples];
     c.first += t.result.success();
     ++c.second;
     objects.insert(t.spec.object);
-    methods.insert(t.spec.method);
   }
   if (tally.empty()) throw InputError(o.results + ": no trials");
-  // With both collections, an object keeps its colour in both panels.
-  const bool both = methods.size() > 1;
-  std::vector<render::Series> series;
+  // One series per object; with both collections, a panel per collection, an object keeping
+  // its colour in both.
+  std::vector<render::Series> random, active;
   for (const auto& [key, counts] : tally) {
-    const bool active = key.second == "active";
-    render::Series s{key.first + (both ? (active ? " active" : " random") : ""), {}};
+    render::Series s{key.first, {}};
     s.colour = static_cast<int>(std::distance(objects.begin(), objects.find(key.first)));
     for (const auto& [n, c] : counts) s.points.push_back({double(n), 100.0 * c.first / c.second});
-    series.push_back(s);
+    (key.second == "active" ? active : random).push_back(s);
   }
-  if (both) {  // the two collections in panels of their own, side by side
-    std::vector<render::Series> random, active;
-    for (auto& s : series) {
-      const bool is_active = s.name.ends_with(" active");
-      s.name.resize(s.name.size() - 7);  // " active" or " random"
-      (is_active ? active : random).push_back(s);
-    }
+  if (!random.empty() && !active.empty()) {
     const auto st = style_of(o, 11.0, 4.0);
     write_figure(render::figure_learning_pair(random, active, st), o, st);
     return kOk;
   }
+  const auto& series = random.empty() ? active : random;
   const auto st = style_of(o, 6.0, 4.0);
   write_figure(render::figure_learning(series, st), o, st);
   return kOk;
