@@ -8,6 +8,7 @@ add_executable(pushbench_tests
   engine/sim/friction_test.cpp
   engine/sim/push_physics_test.cpp
   engine/sim/perturb_test.cpp
+  engine/sim/free_steps_test.cpp
   engine/fidelity/analytic_test.cpp
   engine/fidelity/pushes_test.cpp
   engine/control/motion_test.cpp

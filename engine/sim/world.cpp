@@ -64,6 +64,12 @@ struct World::Impl {
   b2Body* robot = nullptr;
   b2Body* obj = nullptr;
   long steps = 0;
+  long free_steps = 0;
+  // How far (m) the robot may still drive before its gap to the object and the obstacles must
+  // be measured again; negative: not known. Valid only while the object rests.
+  double free_budget = -1.0;
+  bool full_step = false;  // the next step must be a Box2D step (a torque is pending)
+  double reach = 0.0;      // the support points' largest distance from the centre of mass (m)
   double cmd_v = 0.0, cmd_w = 0.0;  // noisy command in force (m/s, rad/s)
   Rng rng;
   // Support points relative to the centre of mass, body frame (m), as separate x and y arrays
@@ -80,6 +86,10 @@ struct World::Impl {
         rng(w.seed) {}
 
   void apply_ground_friction();
+  bool object_in_contact() const;
+  void bring_to_rest();
+  double robot_gap() const;
+  bool free_step();
   double inertia_com() const { return obj->GetInertia(); }
 };
 
@@ -110,6 +120,7 @@ World::World(const SceneDef& scene, const ObjectDef& object, const StartPose& st
     m.rx_B.push_back(sp.r_B.x - m.footprint.com_B.x);
     m.ry_B.push_back(sp.r_B.y - m.footprint.com_B.y);
     m.mu_m_g.push_back(object.ground_friction * sp.mass * options.gravity);
+    m.reach = std::max(m.reach, std::hypot(m.rx_B.back(), m.ry_B.back()));
   }
   while (m.rx_B.size() % 4 != 0) {  // pad for the four-lane friction loop
     m.rx_B.push_back(0.0);
@@ -232,12 +243,73 @@ void World::step() {
   m.robot->SetLinearVelocity(b2Vec2(static_cast<float>(m.cmd_v * kScale) * std::cos(a),
                                     static_cast<float>(m.cmd_v * kScale) * std::sin(a)));
   m.robot->SetAngularVelocity(static_cast<float>(m.cmd_w));
+  ++m.steps;
+  if (m.opt.skip_free_steps && !m.full_step) {
+    m.bring_to_rest();
+    if (m.free_step()) return;
+    m.free_budget = -1.0;
+  }
   m.apply_ground_friction();
   m.world.Step(static_cast<float>(m.scene.time_step), m.opt.velocity_iterations,
                m.opt.position_iterations);
-  ++m.steps;
+  m.full_step = false;
 }
 
+bool World::Impl::object_in_contact() const {
+  for (const b2ContactEdge* e = obj->GetContactList(); e; e = e->next)
+    if (e->contact->IsTouching()) return true;
+  return false;
+}
+
+void World::Impl::bring_to_rest() {
+  // Without a contact, friction stops an object whose fastest point moves at under kRest within
+  // the step (mu g dt is about 1e-2 m/s); the dissipative impulse would leave a residue of order
+  // 1e-13 m/s for ever, and a resting object is what lets the robot drive without Box2D.
+  constexpr double kRest = 1e-4;  // m/s
+  const b2Vec2 vb = obj->GetLinearVelocity();
+  const float w = obj->GetAngularVelocity();
+  if (vb.x == 0.0f && vb.y == 0.0f && w == 0.0f) return;
+  const double speed = std::hypot(vb.x, vb.y) / kScale + std::abs(w) * reach;
+  if (speed >= kRest || object_in_contact()) return;
+  obj->SetLinearVelocity(b2Vec2(0.0f, 0.0f));
+  obj->SetAngularVelocity(0.0f);
+}
+
+double World::Impl::robot_gap() const {
+  // Box2D's polygons carry a skin of b2_polygonRadius: contacts start that far out.
+  const Vec2 c = from_b2(robot->GetPosition());
+  const double R = scene.robot.radius + b2_polygonRadius / kScale;
+  const Pose2 X_WB{from_b2(obj->GetPosition()), obj->GetAngle()};
+  const Vec2 c_B = X_WB.inverse_transform(c);
+  double gap = contains(object.outline, c_B) ? 0.0 : boundary_distance(object.outline, c_B) - R;
+  for (const Polygon& ob : scene.obstacles)
+    gap = std::min(gap, contains(ob, c) ? 0.0 : boundary_distance(ob, c) - R);
+  return gap;
+}
+
+bool World::Impl::free_step() {
+  const b2Vec2 vo = obj->GetLinearVelocity();
+  if (vo.x != 0.0f || vo.y != 0.0f || obj->GetAngularVelocity() != 0.0f) return false;
+  // Box2D integrates a lone body as c += h v, a += h w in float; the same here, exactly.
+  const float h = static_cast<float>(scene.time_step);
+  const b2Vec2 v = robot->GetLinearVelocity();
+  const float w = robot->GetAngularVelocity();
+  const double travel = std::hypot(v.x, v.y) * h / kScale;
+  constexpr double kMargin = 0.002;  // m kept clear besides the step's travel
+  if (free_budget < travel) free_budget = robot_gap() - kMargin;
+  if (free_budget < travel) return false;
+  free_budget -= travel;
+  b2Vec2 c = robot->GetWorldCenter();
+  float a = robot->GetAngle();
+  c += h * v;
+  a += h * w;
+  robot->SetTransform(c, a);
+  ++free_steps;
+  return true;
+}
+
+long World::steps() const { return impl_->steps; }
+long World::free_steps() const { return impl_->free_steps; }
 double World::time() const { return impl_->steps * impl_->scene.time_step; }
 double World::time_step() const { return impl_->scene.time_step; }
 
@@ -257,16 +329,19 @@ void World::set_object_velocity(Vec2 v_W, double w) {
   impl_->obj->SetAngularVelocity(static_cast<float>(w));
 }
 void World::apply_object_torque(double torque) {
+  impl_->full_step = true;  // a torque acts in the next Box2D step: it must be taken
   impl_->obj->ApplyTorque(static_cast<float>(torque * kScale * kScale), true);
 }
 void World::teleport_robot(const Pose2& X) {
   impl_->robot->SetTransform(to_b2(X.p), static_cast<float>(X.theta));
   impl_->robot->SetLinearVelocity(b2Vec2(0, 0));
   impl_->robot->SetAngularVelocity(0);
+  impl_->free_budget = -1.0;
 }
 void World::teleport_object(const Pose2& X) {
   impl_->obj->SetTransform(to_b2(X.p), static_cast<float>(X.theta));
   set_object_velocity({}, 0.0);
+  impl_->free_budget = -1.0;
 }
 
 const SceneDef& World::scene() const { return impl_->scene; }

@@ -19,6 +19,9 @@ struct WorldOptions {
   int support_points = 96;  // target grid cells; boundary cells add about a third more points
   double gravity = 9.81;    // m/s^2, for the friction normal load
   uint64_t seed = 1;        // actuation noise
+  // Steps where the object rests and the robot is too far from it and from every obstacle to
+  // touch anything move the robot kinematically, as Box2D would, without a Box2D step.
+  bool skip_free_steps = true;
 };
 
 /// Why the robot cannot start at `start` (it overlaps the object or an obstacle), or "" when it
@@ -69,6 +72,9 @@ class World {
   bool robot_touches_object() const;
   /// True when the object touches an obstacle this step.
   bool object_touches_obstacle() const;
+  /// Steps taken so far in all, and how many of them moved the robot alone without Box2D.
+  long steps() const;
+  long free_steps() const;
 
  private:
   struct Impl;

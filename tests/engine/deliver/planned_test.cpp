@@ -192,16 +192,23 @@ TEST(PlannedDelivery, AnObjectKnockedOffItsWayIsPlannedForAgain) {
 TEST(PlannedDelivery, ANewObstacleOnTheWayIsPlannedRound) {
   const SceneDef scene = test::scene();  // an empty table
   const ObjectDef o = test::object("L-shape");
-  Rig rig(scene, o, scene.start, 9);
+  StartPose from;
+  from.object = {{-0.45, 0.0}, 0.0};
+  from.robot = {-0.75, 0.0};
+  Rig rig(scene, o, from, 9);
   KernelRegression reg(l_shape_strategy());
-  // Once the object has moved 5 cm, a box appears on its straight way to the goal; the delivery
-  // is told of it (the world does not have it, so only the plan can keep off it).
-  const Polygon box = rect(0.2, -0.08, 0.28, 0.08);
+  // Once the object has moved 2 cm, a box appears on its straight way to the goal; the delivery
+  // is told of it (the world does not have it, so only the plan can keep off it). The delivery
+  // asks between legs, and the first may carry the object 10 cm: the box is far enough for the
+  // L-shape (radius 23 cm about its marker) not to overlap it by then, since no way leaves an
+  // overlap; and far enough from the goal for the object to fit there at any heading with the
+  // clearance (a goal it fits only at some headings made single runs end on either side).
+  const Polygon box = rect(0.0, -0.08, 0.08, 0.08);
   const Vec2 goal{0.5, 0.0};
   bool told = false;
   const Vec2 start = rig.state().X_WO.p;
   const auto obstacles = [&] {
-    if (norm(rig.state().X_WO.p - start) > 0.05) told = true;
+    if (norm(rig.state().X_WO.p - start) > 0.02) told = true;
     return told ? std::vector<Polygon>{box} : std::vector<Polygon>{};
   };
   const DeliveryResult r =
