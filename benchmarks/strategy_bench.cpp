@@ -75,9 +75,35 @@ void BM_TurnQuery(benchmark::State& state) {
 BENCHMARK(BM_TurnQuery)->ArgsProduct({{1000, 1000000}, {0, 1}})->Unit(benchmark::kMicrosecond);
 
 /// 400 initial samples (Algorithm 1) of the setup's object from its default start.
-CollectResult collect400(const Setup& setup, KernelRegression& reg, CollectParams& P,
-                         bool active = false) {
-  Rig rig(setup.scene, setup.object, setup.scene.start, 5);
+/// The stepping a benchmark's second argument names: 0 Box2D every step at 240 Hz (before issue
+/// 17), 1 free steps at 240 Hz, 2 free steps at 120 Hz (the lowest rate that keeps the fidelity
+/// bounds, docs/RESULTS.md).
+struct Stepping {
+  double time_step;
+  bool free;
+  const char* label;
+};
+Stepping stepping(int64_t mode) {
+  switch (mode) {
+    case 0:
+      return {1.0 / 240.0, false, "240 Hz, Box2D every step"};
+    case 1:
+      return {1.0 / 240.0, true, "240 Hz, free steps"};
+    default:
+      return {1.0 / 120.0, true, "120 Hz, free steps"};
+  }
+}
+Setup with_stepping(Setup setup, const Stepping& st) {
+  setup.scene.time_step = st.time_step;
+  return setup;
+}
+
+CollectResult collect400(const Setup& setup_in, KernelRegression& reg, CollectParams& P,
+                         bool active = false, int64_t mode = 1) {
+  const Stepping st = stepping(mode);
+  const Setup setup = with_stepping(setup_in, st);
+  Rig rig(setup.scene, setup.object, setup.scene.start, 5,
+          WorldOptions{.skip_free_steps = st.free});
   P = collect_params_for(setup.object);
   P.samples = 400;
   P.active = active;
@@ -86,8 +112,8 @@ CollectResult collect400(const Setup& setup, KernelRegression& reg, CollectParam
 }
 
 /// A 400-sample initial collection of the L-shape with the truth tracker.
-/// Arg 1: the same with collect --active, whose walks to each chosen stance cost simulated
-/// time per sample (on the real robot, time the operator waits).
+/// First arg 1: the same with collect --active, whose walks to each chosen stance cost simulated
+/// time per sample (on the real robot, time the operator waits). Second arg: the stepping.
 void BM_Collect400(benchmark::State& state) {
   const Setup setup = load_setup("default", "L-shape");
   double sim = 0.0;
@@ -95,29 +121,33 @@ void BM_Collect400(benchmark::State& state) {
   for (auto _ : state) {
     KernelRegression reg({});
     CollectParams P;
-    const CollectResult r = collect400(setup, reg, P, state.range(0) != 0);
+    const CollectResult r = collect400(setup, reg, P, state.range(0) != 0, state.range(1));
     sim += r.progress.sim_time;
     samples += r.progress.initial;
   }
   state.counters["samples_per_wall_s"] = benchmark::Counter(samples, benchmark::Counter::kIsRate);
   state.counters["sim_s_per_wall_s"] = benchmark::Counter(sim, benchmark::Counter::kIsRate);
   state.counters["sim_s_per_sample"] = sim / std::max(1, samples);
-  state.SetLabel(state.range(0) ? "active" : "random");
+  state.SetLabel(std::string(state.range(0) ? "active, " : "random, ") +
+                 stepping(state.range(1)).label);
 }
-BENCHMARK(BM_Collect400)->Arg(0)->Arg(1)->Unit(benchmark::kSecond)->Iterations(2);
+BENCHMARK(BM_Collect400)->ArgsProduct({{0, 1}, {0, 1, 2}})->Unit(benchmark::kSecond)->Iterations(2);
 
-/// One learned delivery (fig10 start A to the goal) with a 400-sample strategy.
+/// One learned delivery (fig10 start A to the goal) with a 400-sample strategy collected at the
+/// same stepping (the arg, as BM_Collect400's second).
 void BM_Delivery(benchmark::State& state) {
-  const Setup setup = load_setup("fig10", "L-shape");
+  const Stepping st = stepping(state.range(0));
+  const Setup setup = with_stepping(load_setup("fig10", "L-shape"), st);
   KernelRegression strategy({});
   CollectParams P;
-  collect400(setup, strategy, P);
+  collect400(setup, strategy, P, false, state.range(0));
   double sim = 0.0;
   int ok = 0;
   uint64_t seed = 1;
   for (auto _ : state) {
     state.PauseTiming();
-    Rig rig(setup.scene, setup.object, setup.scene.start_named("A"), seed++);
+    Rig rig(setup.scene, setup.object, setup.scene.start_named("A"), seed++,
+            WorldOptions{.skip_free_steps = st.free});
     KernelRegression reg(strategy.samples());
     state.ResumeTiming();
     const DeliveryResult r = deliver_learned(rig, reg, setup.scene.goal, P.delivery);
@@ -126,8 +156,9 @@ void BM_Delivery(benchmark::State& state) {
   }
   state.counters["sim_s_per_wall_s"] = benchmark::Counter(sim, benchmark::Counter::kIsRate);
   state.counters["success"] = benchmark::Counter(ok, benchmark::Counter::kAvgIterations);
+  state.SetLabel(st.label);
 }
-BENCHMARK(BM_Delivery)->Unit(benchmark::kMillisecond)->Iterations(10);
+BENCHMARK(BM_Delivery)->Arg(0)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->Iterations(10);
 
 /// The same strategy delivered along the planner's way through the corridor scene's gap (start
 /// C), against BM_Delivery on the empty table in the same run: the planner's share of a

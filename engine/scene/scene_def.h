@@ -76,7 +76,7 @@ struct SceneDef {
   std::vector<Polygon> obstacles;           // static, CCW (m)
   StartPose start;                          // default start
   std::map<std::string, StartPose> starts;  // named starts ("A".."F")
-  double time_step = 1.0 / 240.0;           // physics step (s)
+  double time_step = 1.0 / 120.0;           // physics step (s)
 
   /// Physics steps per control tick (camera frame).
   int substeps() const;
