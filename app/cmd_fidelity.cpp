@@ -10,6 +10,7 @@
 
 #include "app/cli.h"
 #include "engine/core/atomic_file.h"
+#include "engine/fidelity/paths.h"
 #include "engine/fidelity/pushes.h"
 #include "engine/scene/assets.h"
 
@@ -27,6 +28,9 @@ struct FidelityOptions {
   // 9.6 % at 2 cm). Sliding needs some travel to show: the cone is found over 2 cm.
   double distance = 0.005;      // m
   double cone_distance = 0.02;  // m
+  double rate = 0.0;            // physics steps per s; 0: the scene's
+  std::string paths;            // write each push's path over path_distance here
+  double path_distance = 0.05;  // m
 };
 
 // A contact that slides by less than this share of the pusher's travel counts as stuck: a round
@@ -46,7 +50,20 @@ int run_fidelity(const FidelityOptions& o) {
     throw InputError("--distance: must be in [0.002, 0.1] m");
   if (!(o.cone_distance >= 0.005 && o.cone_distance <= 0.1))
     throw InputError("--cone-distance: must be in [0.005, 0.1] m");
-  const SceneDef scene = load_scene(resolve_asset(o.scene, "scenes"));
+  if (!(o.path_distance >= 0.005 && o.path_distance <= 0.3))
+    throw InputError("--path-distance: must be in [0.005, 0.3] m");
+  SceneDef scene = load_scene(resolve_asset(o.scene, "scenes"));
+  if (o.rate != 0.0) {
+    // The same rule as a scene file's physics.time_step: whole steps per camera frame.
+    const double per_frame = o.rate / scene.camera.fps;
+    if (!(o.rate >= 10.0 && o.rate <= 10000.0) ||
+        std::abs(per_frame - std::round(per_frame)) > 1e-9)
+      throw InputError(
+          "--rate: must be in [10, 10000] Hz and a whole multiple of the scene's camera "
+          "rate (" +
+          f("%g", scene.camera.fps) + " Hz)");
+    scene.time_step = 1.0 / o.rate;
+  }
   std::vector<ObjectDef> objects;
   for (const auto& n : o.objects) objects.push_back(load_object(resolve_asset(n, "objects")));
   const auto pushes = canonical_pushes(objects, scene.robot.radius);
@@ -131,9 +148,9 @@ int run_fidelity(const FidelityOptions& o) {
                 "\nSticking pushes within 5 %% of the oracle's rotation (0.05 rad/m where it is "
                 "under 0.1): %d of %d; sticking or sliding as the oracle says: %d of %zu; largest "
                 "drift after the pusher stopped %.2f mm; largest motion-cone difference %.1f deg; "
-                "pushbench ran %.0f simulated s per wall s.\n",
+                "pushbench ran %.0f simulated s per wall s at %.0f steps per s.\n",
                 within, sticking, agree, pushes.size(), 1000.0 * worst_drift, worst_cone,
-                wall > 0 ? sim / wall : 0.0);
+                wall > 0 ? sim / wall : 0.0, 1.0 / scene.time_step);
   md += b;
   if (o.json) {
     std::cout << nlohmann::json{{"pushes", rows},
@@ -143,7 +160,8 @@ int run_fidelity(const FidelityOptions& o) {
                                 {"agree", agree},
                                 {"worst_drift", worst_drift},
                                 {"worst_cone_deg", worst_cone},
-                                {"sim_per_wall", wall > 0 ? sim / wall : 0.0}}
+                                {"sim_per_wall", wall > 0 ? sim / wall : 0.0},
+                                {"rate", 1.0 / scene.time_step}}
                      .dump(2)
               << "\n";
   } else {
@@ -152,6 +170,20 @@ int run_fidelity(const FidelityOptions& o) {
   if (!o.out.empty()) {
     write_file_atomically(o.out + ".md", md);
     std::fprintf(stderr, "wrote %s.md\n", o.out.c_str());
+  }
+  if (!o.paths.empty()) {
+    // Longer pushes than the rates' (5 mm shows nothing in a figure), one path per push.
+    std::vector<PathRun> runs;
+    for (const CanonicalPush& p : pushes) {
+      const ObjectDef& obj = *std::find_if(objects.begin(), objects.end(),
+                                           [&](const ObjectDef& x) { return x.name == p.object; });
+      PushRun r = simulate_push(scene, obj, p, o.speed, o.path_distance);
+      runs.push_back(
+          {p.name, p.object, "pushbench", std::move(r.object_path), std::move(r.pusher_path)});
+    }
+    write_file_atomically(o.paths, push_paths_json(runs, o.path_distance));
+    std::fprintf(stderr, "wrote %s (%zu paths; pushbench figure pushes --paths %s)\n",
+                 o.paths.c_str(), runs.size(), o.paths.c_str());
   }
   const bool met = within == sticking && worst_drift < 0.001 && worst_cone <= 5.0;
   return met ? kOk : kJobFailed;
@@ -177,7 +209,15 @@ void register_fidelity(CLI::App& app, Action& action) {
   c->add_option("--cone-distance", o->cone_distance,
                 "Distance pushed for finding where sliding starts (m)")
       ->capture_default_str();
+  c->add_option("--rate", o->rate,
+                "Physics steps per second instead of the scene's (a whole multiple of its camera "
+                "rate), to find the lowest rate that keeps the bounds");
   c->add_option("--out", o->out, "Also write the table to PREFIX.md");
+  c->add_option("--paths", o->paths,
+                "Also push each object --path-distance and write the paths as JSON (for "
+                "`pushbench figure pushes`)");
+  c->add_option("--path-distance", o->path_distance, "Distance pushed for --paths (m)")
+      ->capture_default_str();
   c->add_flag("--json", o->json, "Print JSON instead of the table");
   c->callback([o, &action] { action = [o] { return run_fidelity(*o); }; });
 }

@@ -14,6 +14,7 @@
 #include "app/render_flags.h"
 #include "app/results_io.h"
 #include "engine/core/atomic_file.h"
+#include "engine/fidelity/paths.h"
 #include "engine/scene/assets.h"
 #include "engine/strategy/strategy.h"
 #include "render/figures.h"
@@ -35,6 +36,7 @@ struct FigureOptions {
   std::string gl;
   std::string strategy, object, trials, results, scene = "fig10";
   std::vector<std::string> strategies;  // coverage
+  std::vector<std::string> paths;       // pushes
   std::vector<std::string> select;      // key=value filters for trajectories
   int max_panels = 6;
 };
@@ -101,6 +103,33 @@ int run_coverage(const FigureOptions& o) {
   const ObjectDef obj = load_object(resolve_asset(object, "objects"));
   const auto st = style_of(o, 8.0, 4.0 * panels.size());
   write_figure(render::figure_coverage(panels, obj, st), o, st);
+  return kOk;
+}
+
+int run_pushes(const FigureOptions& o) {
+  if (o.paths.empty()) throw InputError("--paths: give at least one");
+  // Panels in the order of the first file's pushes; later files add their tracks to them.
+  std::vector<render::PushPathPanel> panels;
+  std::map<std::string, ObjectDef> objects;
+  std::map<std::string, int> colour_of;  // a label keeps its colour
+  for (const std::string& file : o.paths) {
+    for (PathRun& r : parse_push_paths(read_text_file(file), file)) {
+      auto it = std::find_if(panels.begin(), panels.end(),
+                             [&](const render::PushPathPanel& p) { return p.title == r.push; });
+      if (it == panels.end()) {
+        if (!objects.count(r.object))
+          objects.emplace(r.object, load_object(resolve_asset(r.object, "objects")));
+        panels.push_back({r.push, objects.at(r.object).outline, 0.05, {}});
+        it = panels.end() - 1;
+      }
+      const int colour =
+          colour_of.emplace(r.label, static_cast<int>(colour_of.size())).first->second;
+      it->tracks.push_back({r.label, std::move(r.object_path), std::move(r.pusher_path), colour});
+    }
+  }
+  if (panels.empty()) throw InputError(o.paths.front() + ": no runs");
+  const auto st = style_of(o, 14.0, 9.0);
+  write_figure(render::figure_push_paths(panels, st), o, st);
   return kOk;
 }
 
@@ -381,6 +410,16 @@ void register_figure(CLI::App& app, Action& action) {
     auto [c, o] = add(
         "table", "Fig. 11 as an image, and the Markdown it came from (beside it, .md).", run_table);
     c->add_option("--results", o->results, "Result JSON of `experiment table`")->required();
+  }
+  {
+    auto [c, o] = add("pushes",
+                      "The canonical pushes of `pushbench fidelity`: the object's and the "
+                      "pusher's paths in each simulator, one panel per push.",
+                      run_pushes);
+    c->add_option("--paths", o->paths,
+                  "Push paths JSON (pushbench fidelity --paths, pushbench_mujoco_fidelity "
+                  "--paths); give it again to overlay another simulator")
+        ->required();
   }
   {
     auto [c, o] =

@@ -27,6 +27,8 @@
 #include <vector>
 
 #include "engine/control/scenario.h"
+#include "engine/core/atomic_file.h"
+#include "engine/fidelity/paths.h"
 #include "engine/fidelity/pushes.h"
 #include "engine/sim/decompose.h"
 #include "engine/sim/support.h"
@@ -38,6 +40,9 @@ namespace {
 struct MjRun {
   double rotation_per_metre = 0.0, slip = 0.0, drift = 0.0, sim_time = 0.0, wall_time = 0.0;
   bool ok = false;
+  // From first contact on, every 1/30 s: the object's body pose and the pusher's centre.
+  std::vector<Pose2> object_path;
+  std::vector<Vec2> pusher_path;
 };
 
 /// `supports`: the floor touches small spheres at pushbench's support points (its pressure
@@ -143,9 +148,17 @@ MjRun mujoco_push(const ObjectDef& o, const CanonicalPush& push, double R, doubl
     advance();  // let the contact establish (25 ms, as pushbench's 6 ticks)
   const double th0 = yaw();
   const Vec2 p0 = pos;
+  long n = 0;
+  const auto record = [&] {
+    if (n++ % 33 != 0) return;  // 1 kHz steps: about 30 Hz
+    out.object_path.push_back({{d->xpos[3 * obj], d->xpos[3 * obj + 1]}, yaw()});
+    out.pusher_path.push_back(pos);
+  };
+  record();
   double slid = 0.0;
   while (norm(pos - p0) < distance) {
     advance();
+    record();
     // The touching point: the contact between pusher and object, if any this step.
     for (int i = 0; i < d->ncon; ++i) {
       const mjContact& c = d->contact[i];
@@ -170,6 +183,7 @@ MjRun mujoco_push(const ObjectDef& o, const CanonicalPush& push, double R, doubl
   for (int i = 0; i < 1000; ++i) {  // the pusher stopped: 1 s
     d->qvel[px] = d->qvel[py] = 0.0;
     mj_step(m, d);
+    record();
   }
   out.drift = norm(Vec2{d->xipos[3 * obj], d->xipos[3 * obj + 1]} - at_stop);
   out.sim_time = d->time;
@@ -182,7 +196,19 @@ MjRun mujoco_push(const ObjectDef& o, const CanonicalPush& push, double R, doubl
 
 }  // namespace
 
-int main() {
+int main(int argc, char** argv) {
+  // --paths FILE: also push each object 5 cm in both simulators and write the paths there
+  // (pushbench figure pushes --paths FILE).
+  std::string paths_file;
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    if (a == "--paths" && i + 1 < argc) {
+      paths_file = argv[++i];
+    } else {
+      std::fprintf(stderr, "usage: %s [--paths FILE.json]\n", argv[0]);
+      return 2;
+    }
+  }
   // MuJoCo's warnings to stderr, not to a MUJOCO_LOG.TXT in whatever directory this runs in.
   mju_user_warning = [](const char* msg) { std::fprintf(stderr, "mujoco: %s\n", msg); };
   const double speed = 0.05, distance = 0.005;
@@ -245,9 +271,34 @@ int main() {
   }
   std::printf(
       "\nsticking pushes within 5 %% of the oracle: pushbench %d of %d, MuJoCo meshes %d, support "
-      "spheres %d; simulated s per wall s: pushbench %.0f (240 Hz), MuJoCo meshes %.0f, spheres "
+      "spheres %d; simulated s per wall s: pushbench %.0f (%.0f Hz), MuJoCo meshes %.0f, spheres "
       "%.0f (1 kHz); pushbench / MuJoCo %.1f and %.1f\n",
-      pb_in, sticking, mj_in, sp_in, pb_sim / pb_wall, mj_sim / mj_wall, sp_sim / sp_wall,
-      (pb_sim / pb_wall) / (mj_sim / mj_wall), (pb_sim / pb_wall) / (sp_sim / sp_wall));
+      pb_in, sticking, mj_in, sp_in, pb_sim / pb_wall, 1.0 / s.scene.time_step, mj_sim / mj_wall,
+      sp_sim / sp_wall, (pb_sim / pb_wall) / (mj_sim / mj_wall),
+      (pb_sim / pb_wall) / (sp_sim / sp_wall));
+  if (!paths_file.empty()) {
+    const double path_distance = 0.05;
+    std::vector<PathRun> runs;
+    for (const CanonicalPush& p : canonical_pushes(objects, R)) {
+      const ObjectDef& o = *std::find_if(objects.begin(), objects.end(),
+                                         [&](const ObjectDef& x) { return x.name == p.object; });
+      PushRun r = simulate_push(s.scene, o, p, speed, path_distance);
+      runs.push_back(
+          {p.name, p.object, "pushbench", std::move(r.object_path), std::move(r.pusher_path)});
+      for (bool supports : {false, true}) {
+        MjRun mj = mujoco_push(o, p, R, speed, path_distance, supports);
+        if (!mj.ok) continue;
+        runs.push_back({p.name, p.object, supports ? "MuJoCo, support spheres" : "MuJoCo, meshes",
+                        std::move(mj.object_path), std::move(mj.pusher_path)});
+      }
+    }
+    try {
+      write_file_atomically(paths_file, push_paths_json(runs, path_distance));
+    } catch (const std::exception& e) {
+      std::fprintf(stderr, "%s\n", e.what());
+      return 1;
+    }
+    std::fprintf(stderr, "wrote %s (%zu paths)\n", paths_file.c_str(), runs.size());
+  }
   return 0;
 }

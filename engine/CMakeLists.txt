@@ -53,4 +53,5 @@ pushbench_module(session SOURCES session/session.cpp DEPS pushbench::commands pu
 pushbench_module(experiment SOURCES experiment/experiment.cpp DEPS pushbench::collect Threads::Threads)
 
 # Quasi-static pushing computed from the pressure distribution: the oracle of `pushbench fidelity`.
-pushbench_module(fidelity SOURCES fidelity/analytic.cpp fidelity/pushes.cpp DEPS pushbench::sim)
+pushbench_module(fidelity SOURCES fidelity/analytic.cpp fidelity/pushes.cpp fidelity/paths.cpp DEPS pushbench::sim
+  PRIVATE_DEPS nlohmann_json::nlohmann_json)

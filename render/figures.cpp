@@ -249,6 +249,67 @@ Canvas figure_trajectories(const std::vector<TrajectoryPanel>& panels, Vec2 tabl
   return c;
 }
 
+Canvas figure_push_paths(const std::vector<PushPathPanel>& panels, const FigureStyle& st) {
+  Canvas c = blank(st);
+  const double ui = st.ui();
+  const int n = std::max<int>(1, static_cast<int>(panels.size()));
+  const int cols = std::max(1, static_cast<int>(std::ceil(std::sqrt(1.6 * n))));
+  const int rows = (n + cols - 1) / cols;
+  const double legend_h = 28.0 * ui, title_h = 16.0 * ui, m = 6.0 * ui;
+  const double pw = static_cast<double>(c.width) / cols, ph = (c.height - legend_h) / rows;
+  std::vector<std::pair<Rgba, std::string>> legend;
+  for (size_t i = 0; i < panels.size(); ++i) {
+    const PushPathPanel& P = panels[i];
+    const double x0 = (i % cols) * pw, y0 = (i / cols) * ph;
+    // The panel shows everything that moved: the start outline, each run's end outline and
+    // its pusher's path with the disk round it.
+    Vec2 lo{1e9, 1e9}, hi{-1e9, -1e9};
+    const auto grow = [&](Vec2 q, double r) {
+      lo = {std::min(lo.x, q.x - r), std::min(lo.y, q.y - r)};
+      hi = {std::max(hi.x, q.x + r), std::max(hi.y, q.y + r)};
+    };
+    for (Vec2 q : P.outline) grow(q, 0.0);
+    for (const PushPathTrack& t : P.tracks) {
+      if (!t.object_path.empty())
+        for (Vec2 q : transformed(P.outline, t.object_path.back())) grow(q, 0.0);
+      for (Vec2 q : t.pusher_path) grow(q, P.pusher_radius);
+    }
+    const Vec2 pad{0.01, 0.01};
+    const WorldToPx w = WorldToPx::fit(lo - pad, hi + pad, x0 + m, y0 + m + title_h, pw - 2 * m,
+                                       ph - 2 * m - title_h);
+    c.fill(w(P.outline), kObject);
+    c.polyline(w(P.outline), kInk.with_alpha(120), 0.8 * ui, true);
+    const Vec2 centre = centroid(P.outline);
+    for (size_t k = 0; k < P.tracks.size(); ++k) {
+      const PushPathTrack& t = P.tracks[k];
+      const Rgba col = line_colour(t.colour >= 0 ? t.colour : static_cast<int>(k));
+      if (std::none_of(legend.begin(), legend.end(),
+                       [&](const auto& e) { return e.second == t.label; }))
+        legend.push_back({col, t.label});
+      if (!t.pusher_path.empty()) {
+        draw_track(c, w, t.pusher_path, col.with_alpha(110), 1.0 * ui);
+        c.disc(w(t.pusher_path.back()), P.pusher_radius * w.scale, {0, 0, 0, 0},
+               col.with_alpha(110), 1.0 * ui);
+      }
+      if (t.object_path.empty()) continue;
+      std::vector<Vec2> track;
+      for (const Pose2& X : t.object_path) track.push_back(X.transform(centre));
+      c.polyline(w(transformed(P.outline, t.object_path.back())), col, 1.4 * ui, true);
+      draw_track(c, w, track, col, 1.8 * ui);
+      c.disc(w(track.back()), 2.0 * ui, col);
+    }
+    c.text({x0 + 0.5 * pw, y0 + m + 0.8 * title_h}, P.title, 10.0 * ui, kInk, Anchor::kMiddle);
+  }
+  const double ly = c.height - 0.5 * legend_h;
+  double x = 0.5 * c.width - 75.0 * ui * static_cast<double>(legend.size());
+  for (const auto& [col, label] : legend) {
+    c.line({x, ly}, {x + 24 * ui, ly}, col, 3.0 * ui);
+    c.text({x + 30 * ui, ly + 4.5 * ui}, label, 12.0 * ui, kInk);
+    x += 150.0 * ui;
+  }
+  return c;
+}
+
 Canvas figure_learning(const std::vector<Series>& series, const FigureStyle& st) {
   return figure_lines(series,
                       {"number of samples", "success rate (%)", 100.0, 20.0, true, -1.0, ""}, st);

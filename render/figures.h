@@ -82,6 +82,25 @@ struct CoveragePanel {
 Canvas figure_coverage(const std::vector<CoveragePanel>& panels, const ObjectDef& object,
                        const FigureStyle& style);
 
+/// One simulator's run of a canonical push (issue 17): the object's body poses (the outline's
+/// frame, m, rad) and the pusher's centre (m), from first contact to the end of the run.
+struct PushPathTrack {
+  std::string label;  // the legend's name, e.g. "pushbench" or "MuJoCo, meshes"
+  std::vector<Pose2> object_path;
+  std::vector<Vec2> pusher_path;
+  int colour = -1;  // index into the line palette; -1: the track's position
+};
+struct PushPathPanel {
+  std::string title;            // the push, e.g. "box y=+2cm 15deg"
+  Polygon outline;              // the object's outline in its body frame (m)
+  double pusher_radius = 0.05;  // m
+  std::vector<PushPathTrack> tracks;
+};
+/// The canonical pushes side by side: per panel the object at its start (shaded), and per
+/// simulator its outline where the run ended, its centroid's path and the pusher's path and
+/// final disk, in that simulator's colour; a legend of the simulators below.
+Canvas figure_push_paths(const std::vector<PushPathPanel>& panels, const FigureStyle& style);
+
 /// Fig. 10: the table, the start poses with their letters, and the goal.
 Canvas figure_layout(const SceneDef& scene, const ObjectDef& object, const FigureStyle& style);
 

@@ -175,12 +175,22 @@ PushRun simulate_push(const SceneDef& scene_in, const ObjectDef& object, const C
   for (int i = 0; i < 6; ++i) w.step();  // let the contact establish
   const Pose2 X0 = w.object_body_pose();
   const Vec2 r0 = w.robot_pose().p;
+  PushRun out;
+  const int every = std::max(1, static_cast<int>(std::lround(1.0 / (30.0 * w.time_step()))));
+  long n = 0;
+  const auto record = [&] {
+    if (n++ % every != 0) return;
+    out.object_path.push_back(w.object_body_pose());
+    out.pusher_path.push_back(w.robot_pose().p);
+  };
+  record();
   // Slip: the tangential speed of the pusher's surface against the object's at the touching
   // point (the outline's point nearest the pusher's centre), integrated over the push.
   double slid = 0.0;
   Vec2 prev = r0;
   while (norm(w.robot_pose().p - r0) < distance && w.time() < t_give_up + 2 * distance / speed) {
     w.step();
+    record();
     const Vec2 rc = w.robot_pose().p;
     const Vec2 v_robot = (rc - prev) * (1.0 / w.time_step());
     prev = rc;
@@ -193,12 +203,14 @@ PushRun simulate_push(const SceneDef& scene_in, const ObjectDef& object, const C
   }
   const Pose2 X1 = w.object_body_pose();
   const double travel = norm(w.robot_pose().p - r0);
-  PushRun out;
   out.rotation_per_metre = travel > 0 ? wrap_angle(X1.theta - X0.theta) / travel : 0.0;
   out.slip = travel > 0 ? slid / travel : 0.0;
   w.set_robot_command(0.0, 0.0);
   const Vec2 at_stop = w.object_com();
-  for (int i = 0; i < static_cast<int>(1.0 / w.time_step()); ++i) w.step();
+  for (int i = 0; i < static_cast<int>(1.0 / w.time_step()); ++i) {
+    w.step();
+    record();
+  }
   out.drift = norm(w.object_com() - at_stop);
   out.sim_time = w.time();
   out.wall_time = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();

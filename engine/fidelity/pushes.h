@@ -32,6 +32,10 @@ struct PushRun {
   double drift = 0.0;  // the object's travel after the pusher stopped (m)
   double sim_time = 0.0;   // s simulated
   double wall_time = 0.0;  // s
+  // From first contact to the end of the watch after stopping, every 1/30 s: the object's body
+  // pose (its outline's frame; the object starts at the origin) and the pusher's centre (m).
+  std::vector<Pose2> object_path;
+  std::vector<Vec2> pusher_path;
 };
 
 /// Runs one push in a World on `scene` (its tracking and actuation noise are not used): the

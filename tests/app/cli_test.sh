@@ -98,6 +98,13 @@ expect 0 'motion cone' cat "$tmp/fid.md"
 expect 2 'distance: must be in' "$PB" fidelity --distance 1
 expect 2 'speed: must be in' "$PB" fidelity --speed 0
 expect 2 'unknown object|cannot open' "$PB" fidelity --objects nothing
+expect 0 'wrote .*p.json \(6 paths' "$PB" fidelity --objects L-shape,scissors --paths "$tmp/p.json"
+expect 0 'wrote .*pushes.png' "$PB" figure pushes --paths "$tmp/p.json" --out "$tmp/pushes.png" --dpi 50
+expect 2 'fid.md: not JSON' "$PB" figure pushes --paths "$tmp/fid.md"
+expect 2 'path-distance: must be in' "$PB" fidelity --path-distance 1 --paths "$tmp/q.json"
+# At 60 steps per second the off-centre disk turns 8 % too fast: a bound missed is exit 1.
+expect 1 '21 of 22.*at 60 steps per s' "$PB" fidelity --rate 60
+expect 2 'rate: must be in .* whole multiple of .*30 Hz' "$PB" fidelity --rate 100
 
 # plan: the object's way among obstacles (exit 1 when there is none)
 expect 0 'found: [0-9]+ poses' "$PB" plan --scene corridor --object L-shape --start C

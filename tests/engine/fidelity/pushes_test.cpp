@@ -3,6 +3,8 @@
 
 #include <gtest/gtest.h>
 
+#include "engine/core/error.h"
+#include "engine/fidelity/paths.h"
 #include "tests/test_util.h"
 
 namespace pushbench {
@@ -54,6 +56,59 @@ TEST(Fidelity, SlidingStartsWithinFiveDegreesOfTheMotionCone) {
   EXPECT_LT(std::abs(simulate_push(scene, box, p, 0.05, 0.02).slip), 0.15);
   p.angle = cone + deg2rad(5.0);
   EXPECT_GT(std::abs(simulate_push(scene, box, p, 0.05, 0.02).slip), 0.15);
+}
+
+TEST(Fidelity, APushsPathRunsFromContactToRestAndSurvivesTheFile) {
+  const SceneDef scene = test::quiet_scene();
+  const ObjectDef box = test::object("box");
+  double left = 1e9;
+  for (Vec2 q : box.outline) left = std::min(left, q.x);
+  const CanonicalPush p{"box centre", "box", {left, 0.0}, {1, 0}, 0.0};
+  const PushRun r = simulate_push(scene, box, p, 0.05, 0.05);
+  ASSERT_GE(r.object_path.size(), 30u);  // 1 s pushing and 1 s watching at 30 Hz
+  ASSERT_EQ(r.object_path.size(), r.pusher_path.size());
+  // A centred push: the box goes straight on along +x by about the pusher's travel, unturned.
+  const double pushed = r.pusher_path.back().x - r.pusher_path.front().x;
+  EXPECT_NEAR(pushed, 0.05, 0.002);
+  EXPECT_NEAR(r.object_path.back().p.x - r.object_path.front().p.x, pushed, 0.002);
+  EXPECT_NEAR(r.object_path.back().p.y, 0.0, 1e-3);
+  EXPECT_NEAR(r.object_path.back().theta, 0.0, 0.01);
+
+  const std::string text =
+      push_paths_json({{p.name, "box", "pushbench", r.object_path, r.pusher_path}}, 0.05);
+  const auto back = parse_push_paths(text, "mem.json");
+  ASSERT_EQ(back.size(), 1u);
+  EXPECT_EQ(back[0].label, "pushbench");
+  ASSERT_EQ(back[0].object_path.size(), r.object_path.size());
+  EXPECT_DOUBLE_EQ(back[0].object_path.back().p.x, r.object_path.back().p.x);
+  EXPECT_DOUBLE_EQ(back[0].pusher_path.back().x, r.pusher_path.back().x);
+}
+
+TEST(Fidelity, BadPathFilesNameWhatIsWrong) {
+  const auto error = [](const std::string& text) {
+    try {
+      parse_push_paths(text, "p.json");
+    } catch (const InputError& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  EXPECT_NE(error("{").find("p.json: not JSON"), std::string::npos);
+  EXPECT_NE(error(R"({"runs": []})").find("not a push paths file"), std::string::npos);
+  const std::string head = R"({"format": "pushbench push paths v1", "runs": [)";
+  EXPECT_NE(error(head + R"({"push": "a", "object": "box", "label": "x",
+                             "object_path": [[0, 0, 0], [1, "y", 0]], "pusher_path": [[0, 0]]}]})")
+                .find("runs[0].object_path[1]: not a finite number"),
+            std::string::npos);
+  EXPECT_NE(error(head + R"({"push": "a", "object": "box", "label": "x", "object_path": [[0, 0]],
+                             "pusher_path": [[0, 0]]}]})")
+                .find("runs[0].object_path[0]: not [x, y, theta]"),
+            std::string::npos);
+  EXPECT_NE(error(head + R"({"push": "a", "label": "x"}]})").find("runs[0].object: missing"),
+            std::string::npos);
+  EXPECT_NE(error(head + R"({"push": "a", "object": "box", "label": "x", "object_path": []}]})")
+                .find("runs[0].object_path: missing or empty"),
+            std::string::npos);
 }
 
 }  // namespace
