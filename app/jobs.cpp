@@ -112,6 +112,15 @@ void apply_perturbation(ObjectDef& object, const std::string& text, uint64_t see
   spdlog::info("perturb {}", what);
 }
 
+namespace {
+/// The physics rate a strategy was collected at (Hz): files from before it was recorded were
+/// all collected at 240 Hz.
+std::string physics_rate_of(const std::map<std::string, std::string>& meta) {
+  const auto it = meta.find("physics_rate");
+  return it == meta.end() ? "240" : it->second;
+}
+}  // namespace
+
 std::vector<PushSample> load_or_collect(const SceneDef& scene, const ObjectDef& object,
                                         const std::string& file, bool evaluate, int samples,
                                         uint64_t seed, bool active) {
@@ -127,6 +136,13 @@ std::vector<PushSample> load_or_collect(const SceneDef& scene, const ObjectDef& 
       } else if (collection_of(st.meta) != (active ? "active" : "random")) {
         spdlog::warn("{} is a collection={} strategy, {} wanted: collecting again", file,
                      collection_of(st.meta), active ? "active" : "random");
+      } else if (const std::string rate = physics_rate_of(st.meta),
+                 want = std::to_string(std::lround(1.0 / scene.time_step));
+                 rate != want) {
+        spdlog::warn(
+            "{} was collected with the physics at {} Hz, the scene runs {} Hz: collecting "
+            "again",
+            file, rate, want);
       } else if (initial >= samples) {
         spdlog::info("reusing {} ({} samples)", file, st.samples.size());
         return st.samples;

@@ -21,7 +21,8 @@ std::map<std::string, std::string> strategy_metadata(const SceneDef& scene, cons
           {"robot_radius", std::to_string(scene.robot.radius)},
           {"object_radius", std::to_string(params.delivery.object_radius)},
           {"seed", std::to_string(seed)},
-          {"collection", params.active ? "active" : "random"}};
+          {"collection", params.active ? "active" : "random"},
+          {"physics_rate", std::to_string(std::lround(1.0 / scene.time_step))}};
 }
 
 void add_collection_summary(std::map<std::string, std::string>& meta, const CollectResult& r,

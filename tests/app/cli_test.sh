@@ -146,6 +146,14 @@ echo '{"kind": "table", "trials": [{"object": 3}]}' > "$tmp/bad.json"
 expect 2 'bad.json: trials\[0\]' "$PB" experiment merge --out "$tmp/m" "$tmp/bad.json"
 one_line_error "$PB" deliver --object disk --strategy "$DATA/strategies/not_a_number.csv"
 # a shard run and its merge give a table
+# a strategy collected at another physics rate (all of them before issue 17 were at 240 Hz) is
+# collected again, one at the scene's rate reused
+small=(experiment table --objects disk --starts F --trials 1 --methods learned --samples 10 --strategies "$tmp/sr" --out "$tmp/sr")
+expect 0 'collected .*sr/disk.csv' "$PB" "${small[@]}"
+expect 0 '# physics_rate=120' cat "$tmp/sr/disk.csv"
+expect 0 'reusing .*sr/disk.csv' "$PB" "${small[@]}"
+sed -i 's/^# physics_rate=.*/# physics_rate=240/' "$tmp/sr/disk.csv"
+expect 0 'disk.csv was collected with the physics at 240 Hz, the scene runs 120 Hz: collecting again' "$PB" "${small[@]}"
 expect 0 'wrote .*t0.json' "$PB" experiment table --objects disk --starts F --trials 2 --methods dipole --shard 0/2 --strategies "$tmp/s" --out "$tmp/t0"
 expect 0 'wrote .*t1.json' "$PB" experiment table --objects disk --starts F --trials 2 --methods dipole --shard 1/2 --strategies "$tmp/s" --out "$tmp/t1"
 expect 0 '\| F \| [0-9]+ \|$' "$PB" experiment merge --out "$tmp/m" "$tmp/t0.json" "$tmp/t1.json"
