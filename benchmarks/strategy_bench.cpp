@@ -161,14 +161,14 @@ void BM_Delivery(benchmark::State& state) {
 BENCHMARK(BM_Delivery)->Arg(0)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->Iterations(10);
 
 /// The same strategy delivered along the planner's way through the corridor scene's gap (start
-/// C), against BM_Delivery on the empty table in the same run: the planner's share of a
+/// C), against BM_Delivery/2 on the empty table in the same run: the planner's share of a
 /// delivery's wall time (plans, re-plans, corridor checks every tick).
 void BM_DeliveryPlannedCorridor(benchmark::State& state) {
   const Setup setup = load_setup("fig10", "L-shape");
   const SceneDef corridor = load_scene(resolve_asset("corridor", "scenes"));
   KernelRegression strategy({});
   CollectParams P;
-  collect400(setup, strategy, P);
+  collect400(setup, strategy, P, false, 2);  // the scenes' stepping: 120 Hz, free steps
   double sim = 0.0, plan_ms = 0.0;
   int ok = 0;
   uint64_t seed = 1;

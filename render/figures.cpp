@@ -206,6 +206,20 @@ Canvas figure_coverage(const std::vector<CoveragePanel>& panels, const ObjectDef
   return c;
 }
 
+namespace {
+/// A legend centred on the canvas at height `y`: a short line of each colour and its label, one
+/// entry every `pitch` px.
+void legend_row(Canvas& c, const std::vector<std::pair<Rgba, std::string>>& legend, double y,
+                double pitch, double text_size, double ui) {
+  double x = 0.5 * c.width - 0.5 * pitch * static_cast<double>(legend.size());
+  for (const auto& [col, label] : legend) {
+    c.line({x, y}, {x + 24 * ui, y}, col, 3.0 * ui);
+    c.text({x + 30 * ui, y + 4.5 * ui}, label, text_size, kInk);
+    x += pitch;
+  }
+}
+}  // namespace
+
 Canvas figure_trajectories(const std::vector<TrajectoryPanel>& panels, Vec2 table,
                            const std::vector<Polygon>& obstacles, double success_radius,
                            const FigureStyle& st) {
@@ -240,12 +254,7 @@ Canvas figure_trajectories(const std::vector<TrajectoryPanel>& panels, Vec2 tabl
       legend.push_back({kPath, "planned"});
       break;
     }
-  double x = 0.5 * c.width - 50.0 * ui * static_cast<double>(legend.size());
-  for (const auto& [col, label] : legend) {
-    c.line({x, ly}, {x + 24 * ui, ly}, col, 3.0 * ui);
-    c.text({x + 30 * ui, ly + 4.5 * ui}, label, 13.0 * ui, kInk);
-    x += 100.0 * ui;
-  }
+  legend_row(c, legend, ly, 100.0 * ui, 13.0 * ui, ui);
   return c;
 }
 
@@ -301,12 +310,7 @@ Canvas figure_push_paths(const std::vector<PushPathPanel>& panels, const FigureS
     c.text({x0 + 0.5 * pw, y0 + m + 0.8 * title_h}, P.title, 10.0 * ui, kInk, Anchor::kMiddle);
   }
   const double ly = c.height - 0.5 * legend_h;
-  double x = 0.5 * c.width - 75.0 * ui * static_cast<double>(legend.size());
-  for (const auto& [col, label] : legend) {
-    c.line({x, ly}, {x + 24 * ui, ly}, col, 3.0 * ui);
-    c.text({x + 30 * ui, ly + 4.5 * ui}, label, 12.0 * ui, kInk);
-    x += 150.0 * ui;
-  }
+  legend_row(c, legend, ly, 150.0 * ui, 12.0 * ui, ui);
   return c;
 }
 
