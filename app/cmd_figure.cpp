@@ -357,7 +357,7 @@ void register_figure(CLI::App& app, Action& action) {
       "The paper's figures as PNG or SVG: strategy (Fig. 7), trajectories "
       "(Fig. 8), learning (Fig. 9), layout (Fig. 10), table (Fig. 11); headings (the "
       "heading error over deliveries to goals with a heading); coverage (what a strategy "
-      "covers).");
+      "covers); pushes (each fidelity push's path, in pushbench and MuJoCo).");
   f->require_subcommand(1);
   auto add = [&](const char* name, const char* help, int (*run)(const FigureOptions&)) {
     auto o = std::make_shared<FigureOptions>();
