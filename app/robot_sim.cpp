@@ -8,21 +8,10 @@
 
 namespace pushbench::app {
 
-namespace {
-/// The robot's own loop runs at least at 240 Hz (a whole number of the scene's steps): its
-/// deadman acts at a step, and 200 ms must not become 208 at the scenes' 120 Hz.
-SceneDef robot_loop_scene(SceneDef scene) {
-  const double k = std::ceil(scene.time_step * 240.0 - 1e-9);
-  if (k > 1.0) scene.time_step /= k;
-  return scene;
-}
-}  // namespace
-
 RobotSim::RobotSim(const SceneDef& scene, const ObjectDef& object, const StartPose& start,
                    uint16_t port, const RobotSimOptions& options,
                    std::function<void(const std::string&)> log)
-    : world_(std::make_unique<World>(robot_loop_scene(scene), object, start,
-                                     WorldOptions{.seed = options.seed})),
+    : world_(std::make_unique<World>(scene, object, start, WorldOptions{.seed = options.seed})),
       socket_(link::UdpSocket::bind(port)),
       options_(options),
       log_(std::move(log)),

@@ -247,6 +247,7 @@ check)
     stop_sim "$n"
     echo "robot-check, drop $drop: exit $rc; $(tr -d ' \n' < "$W/check$drop.json" | grep -oE '"link":\{[^}]*\}|"loop":\{[^}]*\}' | tr '\n' ' ')"
     check "robot-check (drop $drop) exits 0 (got $rc)" [ "$rc" -eq 0 ]
+    [ "$rc" -eq 0 ] || sed 's/^/  robot-check | /' "$W/check$drop.err" | tail -n 5
     ratios=$(grep -oE '"ratio": [0-9.e+-]+' "$W/check$drop.json" | grep -oE '[0-9.e+-]+$' | tr '\n' ' ')
     check "robot-check (drop $drop): four moving segments, tracked within 5 % of the command ($ratios)" \
       awk -v r="$ratios" 'BEGIN { n = split(r, a, " "); if (n != 4) exit 1;

@@ -47,8 +47,9 @@ line=$(grep -E 'stopped \(deadman: no VEL since t=[0-9]+ ms\)' "$W/sim.log" | he
 stop=$(echo "$line" | sed -E 's/^robot-sim: t=([0-9]+) ms.*/\1/')
 last=$(echo "$line" | sed -E 's/.*since t=([0-9]+) ms.*/\1/')
 echo "robot-sim: last VEL at $last ms, stopped at $stop ms"
-check "... 200 ms after the last velocity, by the robot's clock (within a 4.2 ms physics step)" \
-  [ $((stop - last)) -ge 200 -a $((stop - last)) -le 205 ]
+# The robot acts at its physics steps: 8.3 ms at the scenes' 120 Hz.
+check "... 200 ms after the last velocity, by the robot's clock (within an 8.3 ms physics step)" \
+  [ $((stop - last)) -ge 200 -a $((stop - last)) -le 209 ]
 kill -TERM $sim
 for _ in $(seq 600); do kill -0 $sim 2> /dev/null || break; sleep 0.1; done
 wait $sim; rc=$?
