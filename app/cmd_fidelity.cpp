@@ -74,8 +74,7 @@ int run_fidelity(const FidelityOptions& o) {
   int sticking = 0, within = 0, agree = 0;
   double worst_drift = 0.0, sim = 0.0, wall = 0.0;
   for (const CanonicalPush& p : pushes) {
-    const ObjectDef& obj = *std::find_if(objects.begin(), objects.end(),
-                                         [&](const ObjectDef& x) { return x.name == p.object; });
+    const ObjectDef& obj = object_of(objects, p);
     const PointPush P = analytic_push(obj, p, scene.robot.radius);
     const PushMotion a = quasi_static_push(P, rotate(p.normal, p.angle) * o.speed);
     const PushRun r = simulate_push(scene, obj, p, o.speed, o.distance);
@@ -175,8 +174,7 @@ int run_fidelity(const FidelityOptions& o) {
     // Longer pushes than the rates' (5 mm shows nothing in a figure), one path per push.
     std::vector<PathRun> runs;
     for (const CanonicalPush& p : pushes) {
-      const ObjectDef& obj = *std::find_if(objects.begin(), objects.end(),
-                                           [&](const ObjectDef& x) { return x.name == p.object; });
+      const ObjectDef& obj = object_of(objects, p);
       PushRun r = simulate_push(scene, obj, p, o.speed, o.path_distance);
       runs.push_back(
           {p.name, p.object, "pushbench", std::move(r.object_path), std::move(r.pusher_path)});

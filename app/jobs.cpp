@@ -137,7 +137,7 @@ std::vector<PushSample> load_or_collect(const SceneDef& scene, const ObjectDef& 
         spdlog::warn("{} is a collection={} strategy, {} wanted: collecting again", file,
                      collection_of(st.meta), active ? "active" : "random");
       } else if (const std::string rate = physics_rate_of(st.meta),
-                 want = std::to_string(std::lround(1.0 / scene.time_step));
+                 want = std::to_string(scene.physics_rate());
                  rate != want) {
         spdlog::warn(
             "{} was collected with the physics at {} Hz, the scene runs {} Hz: collecting "

@@ -225,8 +225,7 @@ int main(int argc, char** argv) {
   double pb_sim = 0, pb_wall = 0, mj_sim = 0, mj_wall = 0, sp_sim = 0, sp_wall = 0;
   int sticking = 0, pb_in = 0, mj_in = 0, sp_in = 0;
   for (const CanonicalPush& p : canonical_pushes(objects, R)) {
-    const ObjectDef& o = *std::find_if(objects.begin(), objects.end(),
-                                       [&](const ObjectDef& x) { return x.name == p.object; });
+    const ObjectDef& o = object_of(objects, p);
     const PushMotion a =
         quasi_static_push(analytic_push(o, p, R), rotate(p.normal, p.angle) * speed);
     const PushRun r = simulate_push(s.scene, o, p, speed, distance);
@@ -280,8 +279,7 @@ int main(int argc, char** argv) {
     const double path_distance = 0.05;
     std::vector<PathRun> runs;
     for (const CanonicalPush& p : canonical_pushes(objects, R)) {
-      const ObjectDef& o = *std::find_if(objects.begin(), objects.end(),
-                                         [&](const ObjectDef& x) { return x.name == p.object; });
+      const ObjectDef& o = object_of(objects, p);
       PushRun r = simulate_push(s.scene, o, p, speed, path_distance);
       runs.push_back(
           {p.name, p.object, "pushbench", std::move(r.object_path), std::move(r.pusher_path)});

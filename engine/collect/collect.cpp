@@ -22,7 +22,7 @@ std::map<std::string, std::string> strategy_metadata(const SceneDef& scene, cons
           {"object_radius", std::to_string(params.delivery.object_radius)},
           {"seed", std::to_string(seed)},
           {"collection", params.active ? "active" : "random"},
-          {"physics_rate", std::to_string(std::lround(1.0 / scene.time_step))}};
+          {"physics_rate", std::to_string(scene.physics_rate())}};
 }
 
 void add_collection_summary(std::map<std::string, std::string>& meta, const CollectResult& r,

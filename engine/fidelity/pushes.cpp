@@ -3,6 +3,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <stdexcept>
 
 #include "engine/sim/world.h"
 
@@ -139,6 +140,12 @@ std::vector<CanonicalPush> canonical_pushes(const std::vector<ObjectDef>& object
     }
   }
   return out;
+}
+
+const ObjectDef& object_of(const std::vector<ObjectDef>& objects, const CanonicalPush& push) {
+  for (const ObjectDef& o : objects)
+    if (o.name == push.object) return o;
+  throw std::logic_error("no object '" + push.object + "' for the push '" + push.name + "'");
 }
 
 PointPush analytic_push(const ObjectDef& object, const CanonicalPush& push, double robot_radius) {

@@ -26,6 +26,9 @@ struct CanonicalPush {
 std::vector<CanonicalPush> canonical_pushes(const std::vector<ObjectDef>& objects,
                                             double robot_radius = 0.05);
 
+/// The object of `push` among `objects` (those canonical_pushes was given).
+const ObjectDef& object_of(const std::vector<ObjectDef>& objects, const CanonicalPush& push);
+
 struct PushRun {
   double rotation_per_metre = 0.0;  // rad per metre the pusher travelled
   double slip = 0.0;   // the contact's sliding along the face per metre pushed (signed; 0: stuck)

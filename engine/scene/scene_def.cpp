@@ -10,6 +10,8 @@
 
 namespace pushbench {
 
+long SceneDef::physics_rate() const { return std::lround(1.0 / time_step); }
+
 int SceneDef::substeps() const {
   return std::max(1, static_cast<int>(std::lround(1.0 / (camera.fps * time_step))));
 }

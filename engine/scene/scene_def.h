@@ -80,6 +80,8 @@ struct SceneDef {
 
   /// Physics steps per control tick (camera frame).
   int substeps() const;
+  /// Physics steps per second (Hz), as strategies record it.
+  long physics_rate() const;
   /// True when a point lies inside the table boundary.
   bool on_table(Vec2 p_W) const {
     return std::abs(p_W.x) <= 0.5 * table_size.x && std::abs(p_W.y) <= 0.5 * table_size.y;

@@ -26,8 +26,7 @@ TEST(Fidelity, PushbenchIsWithinFivePercentOfTheOracleOnEveryStickingPushAndStop
                                     test::object("L-shape"), test::object("scissors")};
   int sticking = 0;
   for (const auto& p : canonical_pushes(objects, scene.robot.radius)) {
-    const ObjectDef& o = *std::find_if(objects.begin(), objects.end(),
-                                       [&](const ObjectDef& x) { return x.name == p.object; });
+    const ObjectDef& o = object_of(objects, p);
     const PushMotion a = quasi_static_push(analytic_push(o, p, scene.robot.radius),
                                            rotate(p.normal, p.angle) * 0.05);
     const PushRun r = simulate_push(scene, o, p, 0.05, 0.005);
