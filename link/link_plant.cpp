@@ -33,6 +33,7 @@ void LinkPlant::command(double v, double omega) {
 
 void LinkPlant::send_held(int64_t now) {
   sent_in_period_ = true;
+  ++unanswered_;
   send(v_, omega_, now);
 }
 
@@ -53,14 +54,18 @@ void LinkPlant::read_until(int64_t until_ms, bool first_only, int64_t frame_from
     if (receive(now < until_ms ? 1 : 0, now)) {
       heard_ms_ = now;
       heard_ = true;
+      unanswered_ = 0;
       if (first_only) return;
     }
     if (first_only && heard_) return;
     const int64_t t = now_ms();
-    if (!first_only && t - (heard_ms_ >= 0 ? heard_ms_ : 0) >= kLinkLost_ms)
+    // Silence is the robot's when it lasted kLinkLost_ms and a period's commands went
+    // unanswered in it; the controller's own (a stall, a drain) is not.
+    if (!first_only && t - (heard_ms_ >= 0 ? heard_ms_ : 0) >= kLinkLost_ms &&
+        unanswered_ >= lost_after_sends_)
       fail("robot link lost: nothing heard from " + url_ + " for " +
            std::to_string(t - std::max<int64_t>(0, heard_ms_)) + " ms (at t=" + std::to_string(t) +
-           " ms)");
+           " ms; " + std::to_string(unanswered_) + " commands unanswered)");
     if (now >= until_ms) return;
     if (frame_from_ms >= 0 && now >= frame_from_ms && frame_ready_()) return;
   }
@@ -88,6 +93,8 @@ void LinkPlant::tracked(const TrackedState& s) {
 
 void LinkPlant::advance(int substeps) {
   const double period = substeps * scene_.time_step;
+  // At one command a period, the silence of kLinkLost_ms spans this many (7 at 30 Hz).
+  lost_after_sends_ = std::max(1, static_cast<int>(kLinkLost_ms / (1000.0 * period)));
   const double now = time();
   if (!sent_in_period_) send_held(now_ms());  // at least one command a period: the deadman
   sent_in_period_ = false;

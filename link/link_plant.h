@@ -1,7 +1,8 @@
 // What every robot link's plant shares: the wall clock, the pacing of control periods (by the
 // clock, or by the camera stream's frames), the held command sent at least once a period, the
-// link lost after kLinkLost_ms of silence, and the robot's sensors checked against what was
-// tracked. A transport (UdpPlant, Create2Plant) says how a command goes out and what comes back.
+// link lost after kLinkLost_ms of silence while it was spoken to, and the robot's sensors
+// checked against what was tracked. A transport (UdpPlant, Create2Plant) says how a command goes
+// out and what comes back.
 #pragma once
 
 #include <chrono>
@@ -62,6 +63,11 @@ class LinkPlant : public Plant {
   double v_ = 0.0, omega_ = 0.0;  // held command (m/s, rad/s)
   bool sent_in_period_ = false;
   int64_t heard_ms_ = -1;
+  // Commands sent since the robot was last heard, and how many make a silence the robot's: a
+  // period's worth for each period in kLinkLost_ms. A controller that sent nothing (stalled on
+  // a slow frame, or draining) has not been refused an answer.
+  int unanswered_ = 0;
+  int lost_after_sends_ = 1;
   std::function<bool()> frame_ready_;
   double last_tick_s_ = 0.0;  // when the last period ended (wall s)
   bool last_had_frame_ = false;

@@ -118,6 +118,22 @@ TEST(UdpPlant, ALinkGoneQuietFailsWithin300msOfTheLastAckAndSendsStop) {
   EXPECT_GT(r.stops.load(), stops_before);
 }
 
+TEST(UdpPlant, TheControllersOwnSilenceIsNotALostLink) {
+  // A controller stalled (a slow frame on a busy machine) sent nothing for longer than the
+  // link's 250 ms: the robot was not refused an answer, so the link is not lost. Before, the
+  // drain after such a stall failed at once; a CI run lost robot-check's link so.
+  FakeRobot r;
+  SceneDef scene;
+  UdpPlant p(url_of(r.socket), scene, disk());
+  p.command(0.05, 0.0);
+  for (int i = 0; i < 3; ++i) p.advance(scene.substeps());
+  const long acked = p.link().stats().acked;
+  std::this_thread::sleep_for(std::chrono::milliseconds(kLinkLost_ms + 150));
+  EXPECT_NO_THROW(p.drain(20));
+  EXPECT_NO_THROW(for (int i = 0; i < 3; ++i) p.advance(scene.substeps()));
+  EXPECT_GT(p.link().stats().acked, acked);  // and the robot, spoken to again, answered
+}
+
 TEST(UdpPlant, ABumpAwayFromTheObjectOrAWheelDropStopsTheJob) {
   FakeRobot r;
   SceneDef scene;
