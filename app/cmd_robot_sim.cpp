@@ -2,6 +2,7 @@
 // link's UDP line protocol (docs/ROBOT_LINK.md), in real time. It prints its address, then logs
 // every change of what the wheels do, with the robot's clock, to stderr. SIGINT/SIGTERM end it
 // (exit 0); --die-after ends it abruptly (exit 3), as a robot that loses power.
+#include <atomic>
 #include <chrono>
 #include <csignal>
 #include <cstdio>
@@ -13,6 +14,7 @@
 #include "app/robot_sim.h"
 #include "engine/control/scenario.h"
 #include "render/camera_renderer.h"
+#include "render/camera_thread.h"
 #include "render/mjpeg.h"
 
 namespace pushbench::app {
@@ -68,13 +70,27 @@ int run_robot_sim(const RobotSimCliOptions& o) {
   const auto wait = [&](int ms) { udp ? udp->wait(ms) : create2->wait(ms); };
   const auto advance_to = [&](int64_t ms) { udp ? udp->advance_to(ms) : create2->advance_to(ms); };
   // The ceiling camera: whole frames at the scene's rate, as JPEG over HTTP.
+  // The loop only exposes the world; the frames are drawn and encoded on the camera's own
+  // thread, so that a slow frame on a busy machine never holds up an acknowledgement.
   std::unique_ptr<render::MjpegServer> camera_server;
   std::unique_ptr<render::SimCamera> camera;
+  std::unique_ptr<render::CameraThread> camera_thread;
+  std::atomic<int64_t> last_frame_ms{-1};  // wall ms the newest frame was sent
+  const auto t0 = std::chrono::steady_clock::now();
+  const auto now_ms = [t0] {
+    return std::chrono::duration_cast<std::chrono::milliseconds>(std::chrono::steady_clock::now() -
+                                                                 t0)
+        .count();
+  };
   if (o.camera_port >= 0) {
     camera_server = std::make_unique<render::MjpegServer>(static_cast<uint16_t>(o.camera_port));
-    camera = std::make_unique<render::SimCamera>(world, setup.scene.camera, setup.scene.goal,
-                                                 o.seed ^ 0xca3e7aull);
-    camera->set_render_regions(false);
+    const uint64_t seed = o.seed ^ 0xca3e7aull;
+    camera = std::make_unique<render::SimCamera>(world, setup.scene.camera, setup.scene.goal, seed);
+    camera_thread = std::make_unique<render::CameraThread>(setup.scene.camera, seed,
+                                                           [&](const GrayImage& frame, double) {
+                                                             camera_server->publish(frame);
+                                                             last_frame_ms = now_ms();
+                                                           });
   }
   if (udp)
     std::printf("robot-sim: udp://127.0.0.1:%u (scene %s, object %s)\n", udp->port(),
@@ -89,17 +105,9 @@ int run_robot_sim(const RobotSimCliOptions& o) {
   std::fflush(stdout);
   const double frame_period_ms = 1000.0 / setup.scene.camera.fps;
   double next_frame_ms = 0.0;
-  GrayImage frame;
   bool frozen = false;
-  int64_t last_frame_ms = -1;
   std::signal(SIGINT, on_signal);
   std::signal(SIGTERM, on_signal);
-  const auto t0 = std::chrono::steady_clock::now();
-  const auto now_ms = [t0] {
-    return std::chrono::duration_cast<std::chrono::milliseconds>(std::chrono::steady_clock::now() -
-                                                                 t0)
-        .count();
-  };
   while (!g_stop) {
     wait(2);  // a datagram, or 2 ms: the physics keeps up with the wall clock
     const int64_t now = now_ms();
@@ -109,16 +117,16 @@ int run_robot_sim(const RobotSimCliOptions& o) {
       const double t = now / 1000.0;
       const bool freeze = !o.freeze.empty() && t >= o.freeze[0] && t < o.freeze[0] + o.freeze[1];
       if (freeze != frozen) {
+        if (freeze) camera_thread->flush();  // the frame last sent is the one it names
         std::fprintf(stderr, "robot-sim: t=%lld ms: camera %s (last frame sent at t=%lld ms)\n",
                      static_cast<long long>(now),
                      freeze ? "frozen (--freeze-camera)" : "sending again",
-                     static_cast<long long>(last_frame_ms));
+                     static_cast<long long>(last_frame_ms.load()));
         frozen = freeze;
       }
-      if (!freeze && camera->grab(world.time(), frame)) {
-        camera_server->publish(frame);
-        last_frame_ms = now;
-      }
+      // Exposed while frozen too, so that the first frame after a freeze is not from before it.
+      auto due = camera->expose(world.time());
+      if (!freeze && due) camera_thread->draw(std::move(*due));
     }
     if (o.die_after > 0.0 && now >= o.die_after * 1000.0) {
       std::fprintf(stderr, "robot-sim: t=%lld ms: dying (--die-after), the wheels as they were\n",

@@ -12,7 +12,7 @@ target_link_libraries(pushbench_opencv INTERFACE ${OPENCV_LIBS})
 # The simulated ceiling camera (CPU-filled canvases, AprilTag codes, lens, noise) and the
 # camera rig: GL-free, between the engine and the renderer, so that a build without GL still
 # runs the camera in the loop (tests/camera links nothing else).
-add_library(pushbench_camera STATIC canvas.cpp hard_raster.cpp camera_renderer.cpp mjpeg.cpp live_source.cpp)
+add_library(pushbench_camera STATIC canvas.cpp hard_raster.cpp camera_renderer.cpp camera_thread.cpp mjpeg.cpp live_source.cpp)
 add_library(pushbench::camera ALIAS pushbench_camera)
 target_include_directories(pushbench_camera PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(pushbench_camera PUBLIC pushbench::control PRIVATE pushbench_opencv Threads::Threads)

@@ -210,10 +210,8 @@ SimCamera::SimCamera(const World& world, const CameraDef& def, Vec2 goal, uint64
   renderer_.set_seed(seed);
 }
 
-bool SimCamera::grab(double now, GrayImage& out) {
-  // Expose the world as it is now; deliver the newest exposure at least `latency` old. The
-  // image is drawn on delivery, from the exposure's snapshot, so that only the regions the
-  // tracker will read need drawing.
+std::optional<SimCamera::Exposure> SimCamera::expose(double now) {
+  // Expose the world as it is now; deliver the newest exposure at least `latency` old.
   Exposure e{world_.time(), make_world_view(world_), {}};
   e.view.notes.has_goal = true;
   e.view.notes.goal = goal_;
@@ -221,13 +219,20 @@ bool SimCamera::grab(double now, GrayImage& out) {
     if (now < until) e.occluders.push_back(p);
   queue_.push_back(std::move(e));
   const double latency = renderer_.def().latency;
-  bool got = false;
+  std::optional<Exposure> due;
   while (!queue_.empty() && queue_.front().time <= now - latency + 1e-9) {
-    last_ = std::move(queue_.front());
+    due = std::move(queue_.front());
     queue_.pop_front();
-    got = true;
   }
-  if (!got) return false;
+  return due;
+}
+
+bool SimCamera::grab(double now, GrayImage& out) {
+  // The image is drawn on delivery, from the exposure's snapshot, so that only the regions the
+  // tracker will read need drawing.
+  std::optional<Exposure> due = expose(now);
+  if (!due) return false;
+  last_ = std::move(*due);
   if (use_regions_ && !regions_.empty()) {
     renderer_.render_regions(last_.view, last_.time, out, last_.occluders, regions_);
     frame_whole_ = false;

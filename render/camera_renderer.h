@@ -7,6 +7,7 @@
 #include <deque>
 #include <map>
 #include <memory>
+#include <optional>
 
 #include "engine/control/rig.h"
 #include "engine/core/scene_view.h"
@@ -73,15 +74,19 @@ class SimCamera final : public FrameSource {
   void occlude(Polygon polygon, double until) { occluders_.push_back({std::move(polygon), until}); }
   const CameraModel& model() const { return renderer_.model(); }
 
- private:
-  const World& world_;
-  CameraRenderer renderer_;
-  Vec2 goal_;
   struct Exposure {
     double time;                     // s
     SceneView view;                  // the world at exposure
     std::vector<Polygon> occluders;  // W
   };
+  /// grab() without the drawing: exposes the world at `now` (s) and returns the newest exposure
+  /// at least `latency` old, when one came due. For a camera drawn elsewhere (CameraThread).
+  std::optional<Exposure> expose(double now);
+
+ private:
+  const World& world_;
+  CameraRenderer renderer_;
+  Vec2 goal_;
   std::deque<Exposure> queue_;  // exposed, not yet delivered (latency)
   std::vector<std::pair<Polygon, double>> occluders_;
   std::vector<PixelRect> regions_;

@@ -3,9 +3,11 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <mutex>
 
 #include "engine/tracking/tag_detector.h"
 #include "render/camera_renderer.h"
+#include "render/camera_thread.h"
 #include "tests/test_util.h"
 
 namespace pushbench::render {
@@ -41,6 +43,53 @@ TEST(Camera, RenderedMarkersDecodeToTheirIds) {
     std::printf("id %d margin %.1f heading %.4f centre %.4f %.4f\n", d.id, d.margin, heading,
                 cam.model().unproject(d.centre).x, cam.model().unproject(d.centre).y);
   }
+}
+
+TEST(CameraThread, DrawsTheFramesGrabWouldAndDropsOnlyWhatANewerOneReplaced) {
+  // Two cameras over one world see the same exposures fall due: one draws them in grab(), the
+  // other hands them to the thread.
+  const SceneDef scene = test::scene("fig10");
+  const ObjectDef obj = test::object("disk");
+  World w(scene, obj, scene.start_named(""));
+  SimCamera grabbed(w, scene.camera, scene.goal, 7), exposed(w, scene.camera, scene.goal, 7);
+  grabbed.set_render_regions(false);
+  std::mutex mu;
+  std::vector<std::pair<double, GrayImage>> got;  // (exposure time s, frame), as delivered
+  std::vector<double> sent;                       // exposure times handed over (s)
+  std::vector<GrayImage> want;                    // grab()'s frame of each
+  {
+    CameraThread thread(scene.camera, 7, [&](const GrayImage& f, double t) {
+      std::lock_guard lk(mu);
+      got.emplace_back(t, f);
+    });
+    w.set_robot_command(0.05, 0.3);
+    for (int i = 0; i < 40; ++i) {
+      for (int k = 0; k < scene.substeps(); ++k) w.step();
+      GrayImage f;
+      const bool g = grabbed.grab(w.time(), f);
+      auto e = exposed.expose(w.time());
+      ASSERT_EQ(g, e.has_value()) << "at step " << i;
+      if (!e) continue;
+      sent.push_back(e->time), want.push_back(f);
+      thread.draw(std::move(*e));
+      if (i % 2 == 0) thread.flush();  // every other one is waited for: it cannot be dropped
+    }
+    thread.flush();
+    ASSERT_GE(sent.size(), 30u);
+    EXPECT_EQ(thread.drawn() + thread.dropped(), static_cast<long>(sent.size()));
+    EXPECT_LE(thread.dropped(), static_cast<long>(sent.size()) / 2);
+  }
+  // Each delivered frame is, pixel for pixel, the frame grab() drew of the same exposure, and
+  // they come in order.
+  size_t j = 0;
+  for (const auto& [t, f] : got) {
+    while (j < sent.size() && sent[j] != t) ++j;
+    ASSERT_LT(j, sent.size()) << "a frame of an exposure not handed over (or out of order), t="
+                              << t;
+    EXPECT_EQ(f.pixels, want[j].pixels) << "frame at t=" << t;
+    ++j;
+  }
+  EXPECT_GE(got.size(), sent.size() / 2);
 }
 
 }  // namespace
