@@ -30,7 +30,7 @@ MoveResult run_two_level(Rig& rig, double amount, double fast, double slow, doub
       bias = res.error - measure();  // correct from the averaged pose, not from one noisy frame
       continue;
     }
-    if (rig.time() - t0 > timeout) {
+    if (rig.time() - t0 > timeout || (params.stop_if && params.stop_if())) {
       rig.settle();
       res.error = settled_remaining();
       break;

@@ -3,6 +3,8 @@
 // low speed, and overshoot corrected by moving back.
 #pragma once
 
+#include <functional>
+
 #include "engine/control/rig.h"
 
 namespace pushbench {
@@ -19,6 +21,8 @@ struct MotionParams {
   double coarse_band_angle = 0.1;  // below this remaining angle, fine turn rate (rad)
   int max_corrections = 4;
   double timeout_margin = 5.0;  // s added to the nominal duration before giving up
+  // Asked every tick; true stops the motion there, short of its target (the caller's guard).
+  std::function<bool()> stop_if;
 };
 
 /// Moves forward by `distance` (m; negative moves backward) along the current heading.

@@ -4,11 +4,14 @@
 
 namespace pushbench {
 
-PushResult execute_push(Rig& rig, double spin_angle, double distance, double epsilon) {
+PushResult execute_push(Rig& rig, double spin_angle, double distance, double epsilon,
+                        const std::function<bool()>& stop_if) {
   PushResult res;
   res.before = rig.settle();
   res.spin = spin(rig, spin_angle);
-  res.forward = move_forward(rig, distance);
+  MotionParams forward;
+  forward.stop_if = stop_if;
+  res.forward = move_forward(rig, distance, forward);
   res.after = rig.settle();
   res.sample = make_sample(res.before.X_WR, res.before.X_WO, res.after.X_WR, res.after.X_WO);
   res.object_moved = norm(res.after.X_WO.p - res.before.X_WO.p) > epsilon;

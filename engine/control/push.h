@@ -15,8 +15,10 @@ struct PushResult {
   bool object_moved = false;  // the marker moved by more than epsilon
 };
 
-/// Spins by `spin_angle` (rad), moves forward by `distance` (m), settles and measures.
-PushResult execute_push(Rig& rig, double spin_angle, double distance, double epsilon = 0.002);
+/// Spins by `spin_angle` (rad), moves forward by `distance` (m), settles and measures. `stop_if`,
+/// asked every tick of the forward motion, ends it early.
+PushResult execute_push(Rig& rig, double spin_angle, double distance, double epsilon = 0.002,
+                        const std::function<bool()>& stop_if = nullptr);
 
 /// The paper's reset_robot(): face the object's marker and creep forward until the object
 /// moves by `epsilon` (m). Gives up after `max_travel` (m). Returns true on contact.

@@ -87,10 +87,14 @@ void TrackRecorder::sample(const Rig& rig, DeliveryResult& r) {
 
 namespace {
 
-/// Spin toward a direction given in W and push forward `length`; returns the sample.
-PushResult push_along(Rig& rig, Vec2 dir_W, double length, double epsilon) {
+/// Spin toward a direction given in W and push forward `length` (stopped early when the leg's
+/// guard says so); returns the sample.
+PushResult push_along(Rig& rig, Vec2 dir_W, double length, double epsilon, const DeliveryLeg* leg) {
   const double heading = rig.settle().X_WR.theta;
-  return execute_push(rig, wrap_angle(std::atan2(dir_W.y, dir_W.x) - heading), length, epsilon);
+  std::function<bool()> stop_if;
+  if (leg && leg->guard) stop_if = [&rig, leg] { return leg->guard(rig.state()); };
+  return execute_push(rig, wrap_angle(std::atan2(dir_W.y, dir_W.x) - heading), length, epsilon,
+                      stop_if);
 }
 
 enum class SteerEnd { kCheck, kSpecial, kLeave, kTurn };
@@ -163,7 +167,7 @@ SteerEnd steer_general(Rig& rig, const KernelRegression& reg, Vec2 goal, const D
     const double dist = norm(to_goal);
     const double elapsed = rig.time() - t0;
     if (rig.tracking_lost()) return SteerEnd::kCheck;
-    if (leg && leg->leave && leg->leave(s)) return SteerEnd::kLeave;
+    if (leg && leg->ends(s)) return SteerEnd::kLeave;
     if (judge(scene, goal, s.X_WO, s.X_WR.p, elapsed, P)) {
       // One late, noisy frame is not enough: stop and let the caller judge settled poses,
       // unless they disagree, in which case keep steering.
@@ -229,7 +233,7 @@ DeliveryResult deliver_learned(Rig& rig, KernelRegression& reg, Vec2 goal, const
   const SceneDef& scene = rig.scene();
   const double offset =
       P.offset > 0.0 ? P.offset : std::max(0.01, reg.quantile_s(P.offset_quantile));
-  bool special = false;
+  bool special = leg && leg->start_special;
   std::vector<Vec2> avoid;          // special-case stances that led nowhere (object frame)
   std::optional<Vec2> last_stance;  // the last special-case stance (object frame)
   double last_stance_error = 0.0;   // distance to the goal when it was chosen (m)
@@ -281,7 +285,7 @@ DeliveryResult deliver_learned(Rig& rig, KernelRegression& reg, Vec2 goal, const
     N.has_push = true;
     N.push_from = rig.settle().X_WR.p;
     N.push_to = N.push_from + normalized(r_W) * length;
-    const PushResult pr = push_along(rig, r_W, length, P.epsilon);
+    const PushResult pr = push_along(rig, r_W, length, P.epsilon, leg);
     rec.sample(rig, res);
     N.pushes = ++res.pushes;
     PushSample smp = pr.sample;
@@ -345,7 +349,7 @@ DeliveryResult deliver_learned(Rig& rig, KernelRegression& reg, Vec2 goal, const
         res.outcome = *end;
         break;
       }
-      if (leg && leg->leave && leg->leave(rig.state())) {
+      if (leg && leg->ends(rig.state())) {
         res.outcome = Outcome::kLeft;
         break;
       }
@@ -437,8 +441,15 @@ DeliveryResult deliver_learned(Rig& rig, KernelRegression& reg, Vec2 goal, const
         const Vec2 from = rig.settle().X_WR.p, dir = normalized(r_W);
         while (length > 0.0 && !stance_free(rig, from + dir * length)) length -= 0.005;
         if (length <= 0.0) {
+          // A special-case stance whose push cannot be made is passed over for a while, and
+          // time passes: the same stance, chosen again at once, looped without end.
+          if (came_from_special && last_stance) {
+            avoid.push_back(*last_stance);
+            if (avoid.size() > 4) avoid.erase(avoid.begin());
+          }
           special = true;
           last_stance.reset();
+          rig.tick();
           continue;
         }
       }

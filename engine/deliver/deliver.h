@@ -147,13 +147,18 @@ class TrackRecorder {
 struct DeliveryLeg {
   /// Asked every control tick with the tracked state; true ends the leg (Outcome::kLeft).
   std::function<bool(const TrackedState&)> leave;
+  /// Asked every control tick, also within a push; true stops the push there and ends the leg
+  /// (Outcome::kLeft) as `leave` does: the object closing on an obstacle.
+  std::function<bool(const TrackedState&)> guard;
+  bool ends(const TrackedState& s) const { return (leave && leave(s)) || (guard && guard(s)); }
   /// The free corridor: true when the object may be at this marker pose (W). Among the general
   /// case's candidate pushes (the goal direction turned by up to `turn` either way), the first
   /// whose predicted object motion (`lookahead` of it) ends inside is taken.
   std::function<bool(const Pose2&)> inside;
-  double lookahead = 0.05;  // m of predicted object motion checked against the corridor
-  Polygon footprint;        // marker frame (m): the outline the robot's own way keeps out of
-  double turn = 0.7;        // rad: the widest candidate turned off the goal direction
+  double lookahead = 0.05;     // m of predicted object motion checked against the corridor
+  Polygon footprint;           // marker frame (m): the outline the robot's own way keeps out of
+  double turn = 0.7;           // rad: the widest candidate turned off the goal direction
+  bool start_special = false;  // begin with the special case: choose a stance, walk there
 };
 
 /// Pushes the object to `goal_W` with the strategy in `regression`. Every push is reported to

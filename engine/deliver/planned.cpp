@@ -93,7 +93,7 @@ std::vector<Vec2> sub_goals(const std::vector<Vec2>& path, double spacing) {
 
 namespace {
 
-enum class Leave { kNo, kReached, kStrayed, kObstacles };
+enum class Leave { kNo, kReached, kStrayed, kObstacles, kClosing };
 
 double ms_since(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
@@ -132,6 +132,7 @@ DeliveryResult deliver_planned(Rig& rig, KernelRegression& reg, Vec2 goal, const
                               leg.object_track.end());
     }
   };
+  bool closing_before = false;  // the last leg ended with the object closing on an obstacle
   try {
     for (int plans = 0;; ++plans) {
       if (plans >= P.max_plans) return finish(Outcome::kStuck);
@@ -200,6 +201,18 @@ DeliveryResult deliver_planned(Rig& rig, KernelRegression& reg, Vec2 goal, const
         long checked = rig.ticks();
         DeliveryLeg leg;
         leg.footprint = footprint;
+        // Stopped short of an obstacle, the robot stood where its pushes drove the object
+        // there: the next leg starts from a stance chosen for it.
+        leg.start_special = closing_before;
+        closing_before = false;
+        const double clear0 = obstacles.empty() ? 0.0 : footprint_clearance(req, rig.state().X_WO);
+        leg.guard = [&](const TrackedState& st) {
+          if (obstacles.empty() || P.guard <= 0.0) return false;
+          const double c = footprint_clearance(req, st.X_WO);
+          if (c >= P.guard || c >= clear0 - P.guard_drop) return false;
+          why = Leave::kClosing;
+          return true;
+        };
         leg.leave = [&](const TrackedState& st) {
           const PathProjection pr = project_on_path(path, st.X_WO.p);
           if (pr.distance > P.corridor)
@@ -254,6 +267,7 @@ DeliveryResult deliver_planned(Rig& rig, KernelRegression& reg, Vec2 goal, const
         }
         if (r.outcome == Outcome::kLeft) {
           if (why == Leave::kReached) continue;
+          closing_before = why == Leave::kClosing;
           if (why == Leave::kObstacles) obstacles = current_obstacles();
           replan = true;
           continue;

@@ -30,8 +30,13 @@ struct PlannedParams {
   // if not with the robot's room all round (the L-shape's and irregular-corner's circles about
   // their markers fit the scenes' gaps only so; docs/RESULTS.md, "Among obstacles").
   double spin_clearance_tight = 0.01;  // m; 0 = never
-  int max_plans = 40;                  // plans in one delivery before it gives up as stuck
-  unsigned iterations = 20000;         // planner iterations per query (PlanRequest)
+  // A push stops, and the way is planned again, when the object's outline comes nearer an
+  // obstacle than this and nearer than it was when the leg began (less `guard_drop`): a push
+  // that would press it against the obstacle ends before, and the new way leads it off.
+  double guard = 0.02;          // m; 0 = off
+  double guard_drop = 0.003;    // m
+  int max_plans = 40;           // plans in one delivery before it gives up as stuck
+  unsigned iterations = 20000;  // planner iterations per query (PlanRequest)
   int goal_headings = 16;
   // Each intermediate sub-goal asks for the way's heading this far past it (a soft goal: the
   // leg is judged on position; the queries ask for the rotation). Without it the follower

@@ -26,6 +26,27 @@ TEST(Motion, ForwardTenCentimetresWithinTwoMillimetresUnderNoise) {
   }
 }
 
+TEST(Motion, AGuardStopsTheMoveShortOfItsTarget) {
+  const SceneDef s = test::scene();
+  const ObjectDef o = test::object("box");
+  Rig rig(s, o, s.start, 3);
+  const Pose2 X0 = rig.world().robot_pose();
+  MotionParams p;
+  int asked = 0;
+  p.stop_if = [&] {
+    ++asked;
+    return dot(rig.state().X_WR.p - X0.p, unit(X0.theta)) < -0.04;
+  };
+  const MoveResult m = move_forward(rig, -0.15, p);  // backward, away from the object
+  const double travelled = dot(rig.world().robot_pose().p - X0.p, unit(X0.theta));
+  EXPECT_FALSE(m.reached);
+  EXPECT_GT(asked, 10);  // every tick
+  // Stopped within a tick or two (5 cm/s, 30 Hz, the tracking's delay) of the guard's 4 cm.
+  EXPECT_LT(travelled, -0.04);
+  EXPECT_GT(travelled, -0.055);
+  EXPECT_NEAR(m.error, -0.15 - travelled, 0.003);
+}
+
 TEST(Motion, SpinNinetyDegreesWithinOneDegreeUnderNoise) {
   const SceneDef s = test::scene();
   const ObjectDef o = test::object("box");

@@ -2,9 +2,12 @@
 
 #include <gtest/gtest.h>
 
+#include <cstdio>
+
 #include "engine/collect/collect.h"
 #include "engine/control/reposition.h"
 #include "engine/deliver/dipole.h"
+#include "engine/experiment/experiment.h"
 #include "engine/plan/planner.h"
 #include "tests/test_util.h"
 
@@ -166,6 +169,73 @@ TEST(PlannedDelivery, CorridorIsDeliveredThroughTheGap) {
   EXPECT_TRUE(crossed);
   // It may rub along a wall on the way, but not for most of it.
   EXPECT_LT(r.touch_time, 0.3 * r.time);
+}
+
+/// The obstacle sweep's context as `experiment obstacles` makes it for one object and scene:
+/// its strategy collected on fig10 with seed 1, the planner's seed 1, the 1200 s limit.
+ExperimentContext sweep_context(const std::string& object, const std::string& scene) {
+  const SceneDef fig10 = test::scene("fig10");
+  const ObjectDef o = test::object(object);
+  ExperimentContext ctx;
+  ctx.scene = fig10;
+  ctx.objects[o.name] = o;
+  Rig rig(fig10, o, fig10.start, 1);
+  CollectParams cp = collect_params_for(o);
+  cp.samples = 400;
+  cp.evaluate = true;
+  KernelRegression reg({});
+  Rng rng(1);
+  std::vector<PushSample>& st = ctx.strategies[strategy_key(o.name, "planned")];
+  collect_strategy(rig, reg, cp, rng, [&](const PushSample& s) { st.push_back(s); });
+  ctx.scenes[scene] = test::scene(scene);
+  ctx.planned.seed = 1;
+  ctx.delivery.time_limit = ctx.dipole.time_limit = 1200.0;
+  ctx.threads = 2;
+  return ctx;
+}
+
+TEST(PlannedDelivery, APushClosingOnAnObstacleStopsShortAndTheObjectIsLedOff) {
+  // The obstacle sweep's cell corridor / irregular-corner / F, as `experiment obstacles` runs
+  // it. Without the guard the robot's pushes swung the object's far corner (15 cm from its
+  // marker) onto the wall's end, where it lay while the robot walked round it: 7 of these 10
+  // trials touched, 27-31 s each. With it, the push stops 2 cm short and the next leg starts
+  // from a stance chosen for it.
+  ExperimentContext ctx = sweep_context("irregular-corner", "corridor");
+  const std::string object = "irregular-corner";
+  const auto specs = obstacle_specs(ctx.scenes, {"corridor"}, {object}, {"F"}, 10, {"planned"}, 1);
+  const auto count = [&](double guard) {
+    ctx.planned.guard = guard;
+    int successes = 0, touched = 0;
+    for (const TrialOutcome& t : run_trials(ctx, specs)) {
+      successes += t.result.success();
+      touched += t.result.success() && t.result.touch_time > 0.0;
+    }
+    std::printf("guard %.3f m: %d of 10 delivered, %d of them touching\n", guard, successes,
+                touched);
+    return std::pair{successes, touched};
+  };
+  const auto [off_ok, off_touched] = count(0.0);
+  const auto [on_ok, on_touched] = count(PlannedParams{}.guard);
+  EXPECT_GE(off_touched, 4);  // the case is one the guard is for
+  EXPECT_GE(on_ok, 9);
+  EXPECT_LE(on_touched, 1);  // the sweep's target: at most 5 % of successes touch
+}
+
+TEST(PlannedDelivery, AStanceWhosePushCannotBeMadeIsPassedOverAndTimeGoesOn) {
+  // clutter / irregular-corner / A, trial 25 of the sweep: at 345 s the special case chose a
+  // stance whose push would carry the robot off the table or into a box, so it was not made; the
+  // same stance was chosen again at once, for ever, the simulated clock standing still (the
+  // 30-trial re-run hung there). Now that stance is passed over and the delivery ends.
+  const ExperimentContext ctx = sweep_context("irregular-corner", "clutter");
+  const auto specs = obstacle_specs(ctx.scenes, {"clutter"}, {"irregular-corner"}, {"A"}, 26,
+                                    {"planned"}, 1, {25, 26});
+  ASSERT_EQ(specs.size(), 1u);
+  ASSERT_EQ(specs[0].trial, 25);
+  const std::vector<TrialOutcome> r = run_trials(ctx, specs);
+  ASSERT_EQ(r.size(), 1u);
+  EXPECT_TRUE(r[0].result.success()) << outcome_name(r[0].result.outcome);
+  EXPECT_GT(r[0].result.time, 345.0);  // it went on past where it hung
+  EXPECT_LE(r[0].result.time, 1200.0);
 }
 
 TEST(PlannedDelivery, AnObjectKnockedOffItsWayIsPlannedForAgain) {
