@@ -98,21 +98,23 @@ TEST(Dipole, AmongObstaclesAFieldThatMakesNoHeadwayEndsAsStuckBeforeTheLimit) {
   EXPECT_LT(r.time, P.time_limit);
 }
 
-/// An L-shape strategy collected on the empty default table as the experiments collect it (400
-/// pushes, then evaluated on goal queries), once for the suite.
+/// A strategy collected on an empty table as the experiments collect it (400 pushes, then
+/// evaluated on goal queries).
+std::vector<PushSample> collected(const SceneDef& scene, const ObjectDef& o, uint64_t seed) {
+  Rig rig(scene, o, scene.start, seed);
+  CollectParams P = collect_params_for(o);
+  P.samples = 400;
+  P.evaluate = true;
+  KernelRegression reg({});
+  Rng rng(seed);
+  collect_strategy(rig, reg, P, rng);
+  return reg.samples();
+}
+
+/// The L-shape's on the default table, once for the suite.
 const std::vector<PushSample>& l_shape_strategy() {
-  static const std::vector<PushSample> samples = [] {
-    const SceneDef scene = test::scene();
-    const ObjectDef o = test::object("L-shape");
-    Rig rig(scene, o, scene.start, 22);
-    CollectParams P = collect_params_for(o);
-    P.samples = 400;
-    P.evaluate = true;
-    KernelRegression reg({});
-    Rng rng(22);
-    collect_strategy(rig, reg, P, rng);
-    return reg.samples();
-  }();
+  static const std::vector<PushSample> samples =
+      collected(test::scene(), test::object("L-shape"), 22);
   return samples;
 }
 
@@ -179,14 +181,7 @@ ExperimentContext sweep_context(const std::string& object, const std::string& sc
   ExperimentContext ctx;
   ctx.scene = fig10;
   ctx.objects[o.name] = o;
-  Rig rig(fig10, o, fig10.start, 1);
-  CollectParams cp = collect_params_for(o);
-  cp.samples = 400;
-  cp.evaluate = true;
-  KernelRegression reg({});
-  Rng rng(1);
-  std::vector<PushSample>& st = ctx.strategies[strategy_key(o.name, "planned")];
-  collect_strategy(rig, reg, cp, rng, [&](const PushSample& s) { st.push_back(s); });
+  ctx.strategies[strategy_key(o.name, "planned")] = collected(fig10, o, 1);
   ctx.scenes[scene] = test::scene(scene);
   ctx.planned.seed = 1;
   ctx.delivery.time_limit = ctx.dipole.time_limit = 1200.0;
