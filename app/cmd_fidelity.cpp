@@ -172,13 +172,8 @@ int run_fidelity(const FidelityOptions& o) {
   }
   if (!o.paths.empty()) {
     // Longer pushes than the rates' (5 mm shows nothing in a figure), one path per push.
-    std::vector<PathRun> runs;
-    for (const CanonicalPush& p : pushes) {
-      const ObjectDef& obj = object_of(objects, p);
-      PushRun r = simulate_push(scene, obj, p, o.speed, o.path_distance);
-      runs.push_back(
-          {p.name, p.object, "pushbench", std::move(r.object_path), std::move(r.pusher_path)});
-    }
+    const std::vector<PathRun> runs =
+        pushbench_paths(scene, objects, pushes, o.speed, o.path_distance);
     write_file_atomically(o.paths, push_paths_json(runs, o.path_distance));
     std::fprintf(stderr, "wrote %s (%zu paths; pushbench figure pushes --paths %s)\n",
                  o.paths.c_str(), runs.size(), o.paths.c_str());

@@ -277,12 +277,10 @@ int main(int argc, char** argv) {
       (pb_sim / pb_wall) / (sp_sim / sp_wall));
   if (!paths_file.empty()) {
     const double path_distance = 0.05;
-    std::vector<PathRun> runs;
-    for (const CanonicalPush& p : canonical_pushes(objects, R)) {
+    const std::vector<CanonicalPush> pushes = canonical_pushes(objects, R);
+    std::vector<PathRun> runs = pushbench_paths(s.scene, objects, pushes, speed, path_distance);
+    for (const CanonicalPush& p : pushes) {
       const ObjectDef& o = object_of(objects, p);
-      PushRun r = simulate_push(s.scene, o, p, speed, path_distance);
-      runs.push_back(
-          {p.name, p.object, "pushbench", std::move(r.object_path), std::move(r.pusher_path)});
       for (bool supports : {false, true}) {
         MjRun mj = mujoco_push(o, p, R, speed, path_distance, supports);
         if (!mj.ok) continue;

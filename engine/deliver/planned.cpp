@@ -206,13 +206,13 @@ DeliveryResult deliver_planned(Rig& rig, KernelRegression& reg, Vec2 goal, const
         leg.start_special = closing_before;
         closing_before = false;
         const double clear0 = obstacles.empty() ? 0.0 : footprint_clearance(req, rig.state().X_WO);
-        leg.guard = [&](const TrackedState& st) {
-          if (obstacles.empty() || P.guard <= 0.0) return false;
-          const double c = footprint_clearance(req, st.X_WO);
-          if (c >= P.guard || c >= clear0 - P.guard_drop) return false;
-          why = Leave::kClosing;
-          return true;
-        };
+        if (!obstacles.empty() && P.guard > 0.0)
+          leg.guard = [&](const TrackedState& st) {
+            const double c = footprint_clearance(req, st.X_WO);
+            if (c >= P.guard || c >= clear0 - P.guard_drop) return false;
+            why = Leave::kClosing;
+            return true;
+          };
         leg.leave = [&](const TrackedState& st) {
           const PathProjection pr = project_on_path(path, st.X_WO.p);
           if (pr.distance > P.corridor)

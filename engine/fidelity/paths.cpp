@@ -11,6 +11,18 @@ namespace {
 constexpr const char* kFormat = "pushbench push paths v1";
 }
 
+std::vector<PathRun> pushbench_paths(const SceneDef& scene, const std::vector<ObjectDef>& objects,
+                                     const std::vector<CanonicalPush>& pushes, double speed,
+                                     double distance) {
+  std::vector<PathRun> runs;
+  for (const CanonicalPush& p : pushes) {
+    PushRun r = simulate_push(scene, object_of(objects, p), p, speed, distance);
+    runs.push_back(
+        {p.name, p.object, "pushbench", std::move(r.object_path), std::move(r.pusher_path)});
+  }
+  return runs;
+}
+
 std::string push_paths_json(const std::vector<PathRun>& runs, double distance) {
   nlohmann::json out = {{"format", kFormat}, {"distance", distance}};
   nlohmann::json list = nlohmann::json::array();

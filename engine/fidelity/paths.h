@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "engine/core/geometry.h"
+#include "engine/fidelity/pushes.h"
 
 namespace pushbench {
 
@@ -22,6 +23,12 @@ struct PathRun {
   std::vector<Pose2> object_path;
   std::vector<Vec2> pusher_path;
 };
+
+/// pushbench's run of each of `pushes` (simulate_push at `speed`, `distance` past contact),
+/// labelled "pushbench"; `objects` are those canonical_pushes was given.
+std::vector<PathRun> pushbench_paths(const SceneDef& scene, const std::vector<ObjectDef>& objects,
+                                     const std::vector<CanonicalPush>& pushes, double speed,
+                                     double distance);
 
 std::string push_paths_json(const std::vector<PathRun>& runs, double distance);
 /// Parses a paths file's text; throws InputError naming `where` and what is wrong.
