@@ -188,6 +188,11 @@ SteerEnd steer_general(Rig& rig, const KernelRegression& reg, Vec2 goal, const D
     if (std::abs(err) > P.turn_in_place) {
       rig.command(0.0, std::copysign(robot.max_turn_rate, err));
     } else {
+      // Among obstacles the ways run nearer the table's edge and the boxes: steering that
+      // would carry the robot onto them hands over to the special case, as a discrete push
+      // stops short of them.
+      if (!scene.obstacles.empty() && !stance_free(rig, s.X_WR.p + unit(s.X_WR.theta) * P.segment))
+        return SteerEnd::kSpecial;
       const double slow = std::clamp(dist / P.slow_radius, robot.fine_speed / P.speed, 1.0);
       rig.command(P.speed * slow,
                   std::clamp(P.heading_gain * err, -robot.max_turn_rate, robot.max_turn_rate));
@@ -238,6 +243,9 @@ DeliveryResult deliver_learned(Rig& rig, KernelRegression& reg, Vec2 goal, const
   std::optional<Vec2> last_stance;  // the last special-case stance (object frame)
   double last_stance_error = 0.0;   // distance to the goal when it was chosen (m)
   int unreachable = 0;              // stances in a row the robot could not get to
+  std::vector<Vec2> unreached;      // stances (W, m) it could not get to, with the object at
+  Pose2 unreached_at;               // this pose (W)
+  double along_side = 0.0;          // the way the last stance off the goal direction turned (+-1)
   bool follow = false;              // repeating a working special-case push
   Vec2 follow_r;                    // that push (object frame, m)
   ViewNotes& N = rig.notes();
@@ -252,7 +260,10 @@ DeliveryResult deliver_learned(Rig& rig, KernelRegression& reg, Vec2 goal, const
   N.samples = static_cast<int>(reg.samples().size());
   // Every manoeuvre below stops at the limit, however far a strategy sends the robot.
   const TimeLimitScope limit(rig, t0 + P.time_limit);
-  StallWatch stall(leg || scene.obstacles.empty() ? 0.0 : P.stall_time, P.stall_progress);
+  StallWatch stall(scene.obstacles.empty() ? 0.0
+                   : leg                   ? P.leg_stall_time
+                                           : P.stall_time,
+                   P.stall_progress);
   // Re-positioning: out to the bound-all circle, along it and in to the stance `p_O` (object
   // frame), kept off the obstacles (the same moves on a free table). False: not reached.
   auto walk_to = [&](const Pose2& X_WO, Vec2 p_O) {
@@ -394,24 +405,51 @@ DeliveryResult deliver_learned(Rig& rig, KernelRegression& reg, Vec2 goal, const
         const std::vector<Vec2> no_avoid;
         const std::vector<Vec2>& avoiding = P.avoid_failed_stances ? avoid : no_avoid;
         SpecialResult sp = query_special(reg, P, s_query, turn, avoiding);
-        // Among obstacles, where the robot cannot stand for the push wanted, a push turned off
-        // the goal direction (by 30 degrees at a time, up to 90 either way) whose stance it can
-        // reach is taken instead: along a wall first, toward the goal later.
-        for (int k = 1;
-             k <= 6 && !scene.obstacles.empty() && !stance_free(rig, s.X_WO.transform(sp.p)); ++k) {
-          const double side = deg2rad(30.0) * ((k + 1) / 2) * (k % 2 ? 1.0 : -1.0);
+        // Stances the robot could not get to stay out of reach while the object lies where it
+        // was then (a slot between the object and a box is free as a point but closed).
+        if (norm(s.X_WO.p - unreached_at.p) > P.unreached_move ||
+            std::abs(wrap_angle(s.X_WO.theta - unreached_at.theta)) > P.unreached_turn)
+          unreached.clear();
+        auto usable = [&](Vec2 p_O) {
+          const Vec2 W = s.X_WO.transform(p_O);
+          if (!stance_free(rig, W)) return false;
+          for (Vec2 u : unreached)
+            if (norm(W - u) < P.unreached_radius) return false;
+          return true;
+        };
+        // Among obstacles, where the robot cannot stand for the push wanted, or could not get
+        // there, a push turned off the goal direction (by 30 degrees at a time either way) whose
+        // stance it can reach is taken instead: along a wall first, toward the goal later; up to
+        // 90 degrees, and past that only once the stances nearer the goal were out of reach
+        // (out of a pocket the object must come back before it goes on). The side taken last is
+        // tried first: against a box's face, pushes along it one way and then the other undid
+        // each other for ever.
+        const int turns = unreached.empty() ? 6 : 11;
+        const bool straight_usable = scene.obstacles.empty() || usable(sp.p);
+        if (straight_usable) along_side = 0.0;
+        for (int k = 1; k <= turns && !straight_usable; ++k) {
+          const double sign = (k % 2 ? 1.0 : -1.0) * (along_side < 0.0 ? -1.0 : 1.0);
+          const double side = deg2rad(30.0) * ((k + 1) / 2) * sign;
           const SpecialResult alt = query_special(reg, P, rotate(s_query, side), turn, avoiding);
-          if (stance_free(rig, s.X_WO.transform(alt.p))) sp = alt;
+          if (usable(alt.p)) {
+            sp = alt;
+            along_side = sign;
+            break;
+          }
         }
         last_stance = sp.p;
         last_stance_error = res.final_error;
         const bool reached = walk_to(s.X_WO, sp.p);
         if (!reached && !scene.obstacles.empty() && unreachable < 4) {
           // Among obstacles a stance may lie where the robot cannot stand (against a wall, past
-          // the table's edge): pass it over and choose another.
+          // the table's edge) or get to: pass it over and choose another.
           ++unreachable;
           avoid.push_back(sp.p);
           if (avoid.size() > 4) avoid.erase(avoid.begin());
+          if (P.unreached_radius > 0.0) {
+            if (unreached.empty()) unreached_at = s.X_WO;
+            unreached.push_back(s.X_WO.transform(sp.p));
+          }
           last_stance.reset();
           continue;
         }

@@ -75,14 +75,22 @@ struct DeliveryParams {
   bool follow_through = true;  // repeat a working special-case push before the general case
   bool avoid_failed_stances = true;  // special case: skip stances that recently led nowhere
   double stance_progress = 0.03;     // a stance led somewhere if the goal got this much nearer (m)
+  // Among obstacles, a stance the robot could not get to rules out others this near it (m)
+  // until the object has moved this far (m) or turned this much (rad).
+  double unreached_radius = 0.04;
+  double unreached_move = 0.01;
+  double unreached_turn = 0.1;
   // Re-positioning drives out to the bound-all circle and along it in one motion, and on to the
   // stance without stopping on the circle first (the paper: out, along, in, as separate moves).
   bool smooth_walk = true;
   // Among obstacles, a delivery straight to the goal can sit in front of a wall for ever: it
-  // ends as stuck when the object has come no `stall_progress` nearer the goal in `stall_time`
-  // (not for a planned delivery's legs, whose way may lead away from the goal for a while).
+  // ends as stuck when the object has come no `stall_progress` nearer the goal in `stall_time`.
   double stall_time = 300.0;     // s; 0 = never
   double stall_progress = 0.01;  // m
+  // A leg of a planned delivery likewise (nearer its sub-goal), sooner: the sub-goal is near,
+  // and a new way is planned from where the object lies (one jammed against a box was pushed
+  // to and fro along it until the time ran out).
+  double leg_stall_time = 150.0;  // s; 0 = never
   // A goal with an orientation (issue 18): the object's marker frame turned to `heading` in W.
   // The queries gain the rotation still wanted (the regression's general_turn/special_turn):
   // all of it within `offset` of the goal, in proportion to the push before that. Without a

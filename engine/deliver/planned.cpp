@@ -206,10 +206,18 @@ DeliveryResult deliver_planned(Rig& rig, KernelRegression& reg, Vec2 goal, const
         leg.start_special = closing_before;
         closing_before = false;
         const double clear0 = obstacles.empty() ? 0.0 : footprint_clearance(req, rig.state().X_WO);
+        auto edge_of = [&](Vec2 p) {  // the marker's distance from the table's edge (m)
+          return std::min(0.5 * scene.table_size.x - std::abs(p.x),
+                          0.5 * scene.table_size.y - std::abs(p.y));
+        };
+        const double edge0 = edge_of(rig.state().X_WO.p);
         if (!obstacles.empty() && P.guard > 0.0)
           leg.guard = [&](const TrackedState& st) {
             const double c = footprint_clearance(req, st.X_WO);
-            if (c >= P.guard || c >= clear0 - P.guard_drop) return false;
+            const double e = edge_of(st.X_WO.p);
+            const bool obstacle = c < P.guard && c < clear0 - P.guard_drop;
+            const bool edge = e < P.guard_edge && e < edge0 - P.guard_drop;
+            if (!obstacle && !edge) return false;
             why = Leave::kClosing;
             return true;
           };

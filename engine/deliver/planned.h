@@ -33,8 +33,11 @@ struct PlannedParams {
   // A push stops, and the way is planned again, when the object's outline comes nearer an
   // obstacle than this and nearer than it was when the leg began (less `guard_drop`): a push
   // that would press it against the obstacle ends before, and the new way leads it off.
-  double guard = 0.02;          // m; 0 = off
-  double guard_drop = 0.003;    // m
+  double guard = 0.02;        // m; 0 = off
+  double guard_drop = 0.003;  // m
+  // Likewise when the marker comes nearer the table's edge than this (the object is lost over
+  // the edge once the marker is past it; at a goal near the edge the outline may overhang).
+  double guard_edge = 0.05;     // m; 0 = off
   int max_plans = 40;           // plans in one delivery before it gives up as stuck
   unsigned iterations = 20000;  // planner iterations per query (PlanRequest)
   int goal_headings = 16;

@@ -2,7 +2,9 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstdio>
+#include <functional>
 
 #include "engine/collect/collect.h"
 #include "engine/control/reposition.h"
@@ -231,6 +233,78 @@ TEST(PlannedDelivery, AStanceWhosePushCannotBeMadeIsPassedOverAndTimeGoesOn) {
   EXPECT_TRUE(r[0].result.success()) << outcome_name(r[0].result.outcome);
   EXPECT_GT(r[0].result.time, 345.0);  // it went on past where it hung
   EXPECT_LE(r[0].result.time, 1200.0);
+}
+
+/// The outcomes of clutter's `trials` of `object` from `start`, as the sweep runs them, with
+/// `change` applied to the context (its delivery and planned parameters) first.
+std::vector<Outcome> clutter_trials(const std::string& object, const std::string& start,
+                                    const std::vector<int>& trials,
+                                    const std::function<void(ExperimentContext&)>& change) {
+  ExperimentContext ctx = sweep_context(object, "clutter");
+  change(ctx);
+  std::vector<TrialSpec> specs;
+  for (int t : trials)  // of t + 1 trials, the one with index t
+    for (const TrialSpec& s : obstacle_specs(ctx.scenes, {"clutter"}, {object}, {start}, t + 1,
+                                             {"planned"}, 1, {t, t + 1}))
+      specs.push_back(s);
+  std::vector<Outcome> out;
+  for (const TrialOutcome& t : run_trials(ctx, specs)) {
+    out.push_back(t.result.outcome);
+    std::printf("clutter %s %s #%d: %s in %.0f s\n", object.c_str(), start.c_str(), t.spec.trial,
+                outcome_name(t.result.outcome), t.result.time);
+  }
+  return out;
+}
+
+int count_of(const std::vector<Outcome>& v, Outcome o) {
+  return static_cast<int>(std::count(v.begin(), v.end(), o));
+}
+
+TEST(PlannedDelivery, AStanceOutOfReachRulesOutItsNeighboursWhileTheObjectLiesThere) {
+  // clutter / L-shape / A, trials 8 and 9 of the sweep: the special case chose a stance free as
+  // a point but closed off (between the object and the table's edge, or a box), the robot could
+  // not get there, and the stances chosen next were the same within millimetres, 40 plans over.
+  // Both end stuck so. Ruling out a stance's neighbours (4 cm) while the object lies there, and
+  // turning the push off the goal direction until a stance is usable, delivers them.
+  const auto off = clutter_trials("L-shape", "A", {8, 9},
+                                  [](ExperimentContext& c) { c.delivery.unreached_radius = 0.0; });
+  const auto on = clutter_trials("L-shape", "A", {8, 9}, [](ExperimentContext&) {});
+  ASSERT_EQ(on.size(), 2u);
+  EXPECT_EQ(count_of(off, Outcome::kSuccess), 0);  // the case is one the rule is for
+  EXPECT_EQ(count_of(on, Outcome::kSuccess), 2);
+}
+
+TEST(PlannedDelivery, SteeringStopsShortOfTheTablesEdge) {
+  // clutter / L-shape / E, trial 25: the general case steered the robot on past the goal's
+  // pocket and off the table's edge (out of bounds 7 cm from the goal). Steering that would
+  // carry it within its radius of the edge hands over to the special case.
+  const auto r = clutter_trials("L-shape", "E", {25}, [](ExperimentContext&) {});
+  ASSERT_EQ(r.size(), 1u);
+  EXPECT_EQ(r[0], Outcome::kSuccess) << outcome_name(r[0]);
+}
+
+TEST(PlannedDelivery, APushTowardTheTablesEdgeStopsShort) {
+  // clutter / irregular-corner / F, trial 0: the way ran 10 cm inside the table's edge below a
+  // box, and a push drove the marker over the edge. The guard now also stops a push when the
+  // marker comes within 5 cm of the edge (and nearer than the leg began).
+  const auto off = clutter_trials("irregular-corner", "F", {0},
+                                  [](ExperimentContext& c) { c.planned.guard_edge = 0.0; });
+  const auto on = clutter_trials("irregular-corner", "F", {0}, [](ExperimentContext&) {});
+  ASSERT_EQ(on.size(), 1u);
+  EXPECT_EQ(off[0], Outcome::kOutOfBounds) << outcome_name(off[0]);
+  EXPECT_EQ(on[0], Outcome::kSuccess) << outcome_name(on[0]);
+}
+
+TEST(PlannedDelivery, ALegThatMakesNoHeadwayIsPlannedAgain) {
+  // clutter / scissors / F, trials 7 and 8: the object lay against a box's face and the pushes
+  // took it to and fro along it, one leg for 700 s, until the 1200 s ran out. A leg that brings
+  // the object no 1 cm nearer its sub-goal in 150 s now ends, and a new way is planned.
+  const auto off = clutter_trials("scissors", "F", {7, 8},
+                                  [](ExperimentContext& c) { c.delivery.leg_stall_time = 0.0; });
+  const auto on = clutter_trials("scissors", "F", {7, 8}, [](ExperimentContext&) {});
+  ASSERT_EQ(on.size(), 2u);
+  EXPECT_EQ(count_of(off, Outcome::kTimeout), 2);
+  EXPECT_EQ(count_of(on, Outcome::kSuccess), 2);
 }
 
 TEST(PlannedDelivery, AnObjectKnockedOffItsWayIsPlannedForAgain) {
