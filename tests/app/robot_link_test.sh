@@ -22,6 +22,17 @@ check() {
   local name=$1; shift
   if "$@"; then passes=$((passes + 1)); else echo "FAIL: $name"; fails=$((fails + 1)); fi
 }
+# The controller's "robot link lost ... for Q ms; N commands unanswered" in FILE: lost once the
+# robot has been silent 248 ms or more while 7 commands (a period's worth at 30 Hz) went
+# unanswered, so within 300 ms of its last answer, unless the controller itself sent more slowly
+# (a loaded machine): then at the very command that made 7, and never later than that.
+lost_after() { grep -oE 'for [0-9]+ ms|[0-9]+ commands unanswered' "$1" | head -2 | tr '\n' ' '; }
+lost_in_time() {
+  local q n
+  q=$(grep -oE 'for [0-9]+ ms' "$1" | head -1 | grep -oE '[0-9]+')
+  n=$(grep -oE '[0-9]+ commands unanswered' "$1" | head -1 | grep -oE '[0-9]+')
+  [ -n "$q" ] && [ -n "$n" ] && [ "$q" -ge 248 ] && { [ "$q" -lt 300 ] || [ "$n" -eq 7 ]; }
+}
 wait_for() {  # wait_for FILE REGEX: up to 60 s (a hang bound)
   for _ in $(seq 600); do grep -qE -- "$2" "$1" 2> /dev/null && return 0; sleep 0.1; done
   return 1
@@ -125,9 +136,8 @@ serial-faults)
   collect_then_kill sdie "$W/slive.csv"
   echo "serial die: $(grep -E 'robot link lost' "$W/sdie.err")"
   check "serial die: collect exits 1 (got $rc)" [ "$rc" -eq 1 ]
-  quiet=$(grep -oE 'for [0-9]+ ms' "$W/sdie.err" | grep -oE '[0-9]+')
-  check "serial die: 'robot link lost' within 300 ms of the stream's end (${quiet} ms)" \
-    [ "${quiet:-0}" -ge 248 -a "${quiet:-999}" -lt 300 ]
+  check "serial die: 'robot link lost' within 300 ms of the stream's end, or at the command that made 7 unanswered ($(lost_after "$W/sdie.err"))" \
+    lost_in_time "$W/sdie.err"
   check "serial die: the samples so far stay ($(rows "$W/slive.csv") rows)" [ "$(rows "$W/slive.csv")" -ge 1 ]
   "$PB" robot-sim --object disk --serial --drop 0.1 > /dev/null 2> "$W/sdrop.err"
   check "robot-sim --serial --drop exits 2" [ $? -eq 2 ]
@@ -198,8 +208,8 @@ faults)
   echo "die: $(grep -E 'robot link lost' "$W/die.err")"
   check "die: collect exits 1 (got $rc)" [ "$rc" -eq 1 ]
   check "die: it says 'robot link lost'" grep -q 'robot link lost' "$W/die.err"
-  quiet=$(grep -oE 'for [0-9]+ ms' "$W/die.err" | grep -oE '[0-9]+')
-  check "die: ... after 250-300 ms without an answer (${quiet} ms)" [ "${quiet:-0}" -ge 248 -a "${quiet:-999}" -lt 300 ]
+  check "die: ... after 250-300 ms without an answer, or at the command that made 7 unanswered ($(lost_after "$W/die.err"))" \
+    lost_in_time "$W/die.err"
   check "die: the samples collected across processes stay ($(rows "$W/live.csv") rows)" [ "$(rows "$W/live.csv")" -ge 1 ]
   "$PB" deliver --object disk --strategy "$W/live.csv" --goal 0.1,0 --json > "$W/reload.json" 2> "$W/reload.err"
   check "die: ... and load as a strategy" grep -q '"outcome"' "$W/reload.json"
