@@ -55,19 +55,32 @@ bool reposition(Rig& rig, const BoundAllCircle& c, Vec2 stance, double circle_ma
   }
   RobotPlanRequest base = request_for(rig, c, circle_margin);
   base.object_outline = outline_W;
-  // Back away from the object first, if the way back is free (as the walk itself does).
+  // Back away from the object first, if the way back is free (as the walk itself does); and
+  // from an obstacle the robot was pressed against (no way is planned from there).
   const Pose2 X = rig.settle().X_WR;
   if (norm(X.p - c.centre) < c.radius - 0.005 &&
-      robot_segment_free(base, X.p, X.p - unit(X.theta) * 0.02))
+      robot_segment_free(base, X.p, X.p - unit(X.theta) * 0.02)) {
     move_forward(rig, -0.02);
+  } else if (!robot_point_free(base, X.p)) {
+    for (double back : {0.02, 0.04})
+      if (robot_point_free(base, X.p - unit(X.theta) * back)) {
+        move_forward(rig, -back);
+        break;
+      }
+  }
   const Vec2 at = rig.settle().X_WR.p;
   const Vec2 rel = at - c.centre;
   const double phi = std::atan2(rel.y, rel.x);
-  // Where the circle's point at the stance is blocked, approach from the farthest free point of
-  // the ray from the marker through the stance (the circle shrunk there).
+  // Where the circle's point at the stance is blocked, or the straight way in from it to the
+  // stance is (a wall between them), approach from the farthest point of the ray from the
+  // marker through the stance from which it is not (the circle shrunk there).
   const double inner = norm(rel_stance);
+  auto approach_free = [&](double r) {
+    const Vec2 a = c.centre + unit(target) * r;
+    return robot_point_free(base, a) && robot_segment_free(base, a, stance);
+  };
   double reach = c.radius;
-  while (reach > inner && !robot_point_free(base, c.centre + unit(target) * reach)) reach -= 0.005;
+  while (reach > inner && !approach_free(reach)) reach -= 0.005;
   const Vec2 approach = c.centre + unit(target) * std::max(reach, inner);
   const bool shrunk = reach < c.radius;
   // The arc the walk would take, the shorter way first, then the longer.

@@ -243,11 +243,11 @@ DeliveryResult deliver_learned(Rig& rig, KernelRegression& reg, Vec2 goal, const
   std::optional<Vec2> last_stance;  // the last special-case stance (object frame)
   double last_stance_error = 0.0;   // distance to the goal when it was chosen (m)
   int unreachable = 0;              // stances in a row the robot could not get to
-  std::vector<Vec2> unreached;      // stances (W, m) it could not get to, with the object at
-  Pose2 unreached_at;               // this pose (W)
-  double along_side = 0.0;          // the way the last stance off the goal direction turned (+-1)
-  bool follow = false;              // repeating a working special-case push
-  Vec2 follow_r;                    // that push (object frame, m)
+  UnreachedStances own_unreached;   // stances it could not get to (a leg's are its delivery's)
+  UnreachedStances& U = leg && leg->unreached ? *leg->unreached : own_unreached;
+  double along_side = 0.0;  // the way the last stance off the goal direction turned (+-1)
+  bool follow = false;      // repeating a working special-case push
+  Vec2 follow_r;            // that push (object frame, m)
   ViewNotes& N = rig.notes();
   std::vector<Vec2> path = leg ? std::move(N.path) : std::vector<Vec2>{};  // a leg's planned way
   N = ViewNotes{};
@@ -407,13 +407,13 @@ DeliveryResult deliver_learned(Rig& rig, KernelRegression& reg, Vec2 goal, const
         SpecialResult sp = query_special(reg, P, s_query, turn, avoiding);
         // Stances the robot could not get to stay out of reach while the object lies where it
         // was then (a slot between the object and a box is free as a point but closed).
-        if (norm(s.X_WO.p - unreached_at.p) > P.unreached_move ||
-            std::abs(wrap_angle(s.X_WO.theta - unreached_at.theta)) > P.unreached_turn)
-          unreached.clear();
+        if (norm(s.X_WO.p - U.object.p) > P.unreached_move ||
+            std::abs(wrap_angle(s.X_WO.theta - U.object.theta)) > P.unreached_turn)
+          U.stances.clear();
         auto usable = [&](Vec2 p_O) {
           const Vec2 W = s.X_WO.transform(p_O);
           if (!stance_free(rig, W)) return false;
-          for (Vec2 u : unreached)
+          for (Vec2 u : U.stances)
             if (norm(W - u) < P.unreached_radius) return false;
           return true;
         };
@@ -424,7 +424,7 @@ DeliveryResult deliver_learned(Rig& rig, KernelRegression& reg, Vec2 goal, const
         // (out of a pocket the object must come back before it goes on). The side taken last is
         // tried first: against a box's face, pushes along it one way and then the other undid
         // each other for ever.
-        const int turns = unreached.empty() ? 6 : 11;
+        const int turns = U.stances.empty() ? 6 : 11;
         const bool straight_usable = scene.obstacles.empty() || usable(sp.p);
         if (straight_usable) along_side = 0.0;
         for (int k = 1; k <= turns && !straight_usable; ++k) {
@@ -447,8 +447,8 @@ DeliveryResult deliver_learned(Rig& rig, KernelRegression& reg, Vec2 goal, const
           avoid.push_back(sp.p);
           if (avoid.size() > 4) avoid.erase(avoid.begin());
           if (P.unreached_radius > 0.0) {
-            if (unreached.empty()) unreached_at = s.X_WO;
-            unreached.push_back(s.X_WO.transform(sp.p));
+            if (U.stances.empty()) U.object = s.X_WO;
+            U.stances.push_back(s.X_WO.transform(sp.p));
           }
           last_stance.reset();
           continue;

@@ -152,6 +152,13 @@ class TrackRecorder {
 };
 
 /// What a planned delivery adds to one leg of it (deliver_learned to a sub-goal).
+/// Special-case stances the robot could not get to, and where the object lay then: among
+/// obstacles they rule out their neighbours until the object has moved.
+struct UnreachedStances {
+  std::vector<Vec2> stances;  // W (m)
+  Pose2 object;               // X_WO when the first was recorded (m, rad)
+};
+
 struct DeliveryLeg {
   /// Asked every control tick with the tracked state; true ends the leg (Outcome::kLeft).
   std::function<bool(const TrackedState&)> leave;
@@ -167,6 +174,8 @@ struct DeliveryLeg {
   Polygon footprint;           // marker frame (m): the outline the robot's own way keeps out of
   double turn = 0.7;           // rad: the widest candidate turned off the goal direction
   bool start_special = false;  // begin with the special case: choose a stance, walk there
+  // Kept from leg to leg (a leg that ends stuck on them is followed by one from the same pose).
+  UnreachedStances* unreached = nullptr;
 };
 
 /// Pushes the object to `goal_W` with the strategy in `regression`. Every push is reported to

@@ -133,6 +133,7 @@ DeliveryResult deliver_planned(Rig& rig, KernelRegression& reg, Vec2 goal, const
     }
   };
   bool closing_before = false;  // the last leg ended with the object closing on an obstacle
+  UnreachedStances unreached;   // the legs' stances out of reach, kept across legs and plans
   try {
     for (int plans = 0;; ++plans) {
       if (plans >= P.max_plans) return finish(Outcome::kStuck);
@@ -178,6 +179,20 @@ DeliveryResult deliver_planned(Rig& rig, KernelRegression& reg, Vec2 goal, const
             P.seed + static_cast<uint32_t>(2 * plans + attempt));
         if (plan.status != PlanStatus::kNoPath) break;
       }
+      if (!plan.found() && plan.status == PlanStatus::kNoPath &&
+          norm(goal - s.X_WO.p) < P.direct_radius) {
+        // Near the goal, pushed where the clearances leave no way (into the goal's pocket by
+        // the table's edge), the straight way is taken if the object, moved along it as it
+        // lies, would touch nothing: the goal is in reach, not beyond a way.
+        bool free = true;
+        for (int k = 0; k <= 20 && free; ++k)
+          free = footprint_clearance(
+                     req, Pose2{s.X_WO.p + (goal - s.X_WO.p) * (k / 20.0), s.X_WO.theta}) > 0.0;
+        if (free) {
+          plan.status = PlanStatus::kFound;
+          plan.path = {s.X_WO, Pose2{goal, s.X_WO.theta}};
+        }
+      }
       if (!plan.found()) {
         // With nowhere to go from here, the delivery ends: no way (or no room at the goal) is an
         // answer, not something to retry.
@@ -204,6 +219,7 @@ DeliveryResult deliver_planned(Rig& rig, KernelRegression& reg, Vec2 goal, const
         // Stopped short of an obstacle, the robot stood where its pushes drove the object
         // there: the next leg starts from a stance chosen for it.
         leg.start_special = closing_before;
+        leg.unreached = &unreached;
         closing_before = false;
         const double clear0 = obstacles.empty() ? 0.0 : footprint_clearance(req, rig.state().X_WO);
         auto edge_of = [&](Vec2 p) {  // the marker's distance from the table's edge (m)

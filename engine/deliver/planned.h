@@ -21,6 +21,8 @@ struct PlannedParams {
   double start_ramp = 0.5;      // m of clearance per m travelled from a start nearer than that
   double spacing = 0.10;        // m between sub-goals along the path
   double coarse_radius = 0.04;  // m: an intermediate sub-goal counts as reached this near
+  // No way found this near the goal: the straight way, where the object would touch nothing.
+  double direct_radius = 0.20;  // m; 0 = never
   double corridor = 0.10;       // m: the object has strayed when its marker is farther off the path
   double keep_inside = 0.6;     // fraction of the corridor the candidate pushes aim to stay within
   double keep_clear = 0.5;      // and the fraction of the clearance they aim to keep to obstacles

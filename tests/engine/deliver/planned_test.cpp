@@ -152,6 +152,35 @@ TEST(Reposition, NearTheTablesEdgeTheRobotGoesRoundTheOutlineNotThroughIt) {
   EXPECT_EQ(stats.planned, 1);
 }
 
+TEST(Reposition, AStanceWithAWallBetweenItAndItsCirclePointIsApproachedFromItsOwnSide) {
+  // corridor / L-shape / E, trial 29 of the 30-trial sweep: the object lay 20 cm west of the
+  // wall, the stance between them, and the stance's point on the bound-all circle beyond the
+  // wall. The robot's way went round to that point and then straight in, into the wall, where
+  // it stayed: no way is planned from a start against a wall, and the 40 plans ran out.
+  const SceneDef scene = test::scene("corridor");
+  const ObjectDef o = test::object("L-shape");
+  StartPose start;
+  start.object = Pose2{{-0.20, -0.40}, kPi} * o.X_BO().inverse();  // the marker at (-0.20, -0.40)
+  start.robot = {-0.65, -0.40};
+  Rig rig(scene, o, start, 3);
+  const Pose2 X0 = rig.settle().X_WO;
+  DeliveryParams P;
+  P.object_radius = o.marker_bounding_radius();
+  const BoundAllCircle c = bound_all(rig, X0.p, P);
+  const Polygon outline = transformed(marker_footprint(o), X0);
+  // The stance: east of the outline, 6 cm clear of the wall (x -0.02..0.02).
+  const Vec2 stance{-0.085, X0.p.y};
+  ASSERT_GT(boundary_distance(outline, stance), scene.robot.radius + 0.005);
+  ASSERT_FALSE(contains(outline, stance));
+  ASSERT_TRUE(stance_free(rig, stance));
+  ASSERT_GT(X0.p.x + c.radius, 0.02 + scene.robot.radius);  // its circle point is past the wall
+  RepositionStats stats;
+  ASSERT_TRUE(reposition(rig, c, stance, P.circle_margin, WalkOptions{}, &stats, outline));
+  const SettledPoses s = rig.settle();
+  EXPECT_LT(norm(s.X_WR.p - stance), 0.01);
+  EXPECT_LT(norm(s.X_WO.p - X0.p), 0.005);  // and the object was not driven through
+}
+
 TEST(PlannedDelivery, CorridorIsDeliveredThroughTheGap) {
   const SceneDef scene = test::scene("corridor");
   const ObjectDef o = test::object("L-shape");
@@ -305,6 +334,19 @@ TEST(PlannedDelivery, ALegThatMakesNoHeadwayIsPlannedAgain) {
   ASSERT_EQ(on.size(), 2u);
   EXPECT_EQ(count_of(off, Outcome::kTimeout), 2);
   EXPECT_EQ(count_of(on, Outcome::kSuccess), 2);
+}
+
+TEST(PlannedDelivery, NearTheGoalWhereNoWayIsFoundTheStraightWayIsTaken) {
+  // clutter / irregular-corner / C, trial 19: at 508 s the object lay 10 cm from the goal, in the
+  // goal's pocket by the table's edge, where the clearances leave the planner no way (100,000
+  // iterations); the delivery ended no_path with the goal in reach. Within 20 cm, where the
+  // object moved straight would touch nothing, the straight way is taken.
+  const auto off = clutter_trials("irregular-corner", "C", {19},
+                                  [](ExperimentContext& c) { c.planned.direct_radius = 0.0; });
+  const auto on = clutter_trials("irregular-corner", "C", {19}, [](ExperimentContext&) {});
+  ASSERT_EQ(on.size(), 1u);
+  EXPECT_EQ(off[0], Outcome::kNoPath) << outcome_name(off[0]);
+  EXPECT_EQ(on[0], Outcome::kSuccess) << outcome_name(on[0]);
 }
 
 TEST(PlannedDelivery, AnObjectKnockedOffItsWayIsPlannedForAgain) {
