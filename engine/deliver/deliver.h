@@ -75,11 +75,11 @@ struct DeliveryParams {
   bool follow_through = true;  // repeat a working special-case push before the general case
   bool avoid_failed_stances = true;  // special case: skip stances that recently led nowhere
   double stance_progress = 0.03;     // a stance led somewhere if the goal got this much nearer (m)
-  // Among obstacles, a stance the robot could not get to rules out others this near it (m)
-  // until the object has moved this far (m) or turned this much (rad).
-  double unreached_radius = 0.04;
-  double unreached_move = 0.01;
-  double unreached_turn = 0.1;
+  // Among obstacles, a stance the robot could not get to rules out the others this near it
+  // until the object has moved or turned this much.
+  double unreached_radius = 0.04;  // m; 0 = off
+  double unreached_move = 0.01;    // m
+  double unreached_turn = 0.1;     // rad
   // Re-positioning drives out to the bound-all circle and along it in one motion, and on to the
   // stance without stopping on the circle first (the paper: out, along, in, as separate moves).
   bool smooth_walk = true;
@@ -151,7 +151,6 @@ class TrackRecorder {
   Vec2 last_robot_, last_object_;  // m
 };
 
-/// What a planned delivery adds to one leg of it (deliver_learned to a sub-goal).
 /// Special-case stances the robot could not get to, and where the object lay then: among
 /// obstacles they rule out their neighbours until the object has moved.
 struct UnreachedStances {
@@ -159,6 +158,7 @@ struct UnreachedStances {
   Pose2 object;               // X_WO when the first was recorded (m, rad)
 };
 
+/// What a planned delivery adds to one leg of it (deliver_learned to a sub-goal).
 struct DeliveryLeg {
   /// Asked every control tick with the tracked state; true ends the leg (Outcome::kLeft).
   std::function<bool(const TrackedState&)> leave;
