@@ -99,6 +99,12 @@ PushResult push_along(Rig& rig, Vec2 dir_W, double length, double epsilon, const
 
 enum class SteerEnd { kCheck, kSpecial, kLeave, kTurn };
 
+/// Adds a stance to be passed over for a while: the last four are kept.
+void pass_over(std::vector<Vec2>& stances, Vec2 p) {
+  stances.push_back(p);
+  if (stances.size() > 4) stances.erase(stances.begin());
+}
+
 /// The rotation a query asks for (rad): with a goal heading, the whole error within `offset` of
 /// the goal, in proportion to the push before that; 0 without one.
 double wanted_turn(const DeliveryParams& P, double theta, double dist, double offset) {
@@ -307,8 +313,7 @@ DeliveryResult deliver_learned(Rig& rig, KernelRegression& reg, Vec2 goal, const
   auto turn_at_goal = [&](const SettledPoses& s) {
     const double e = heading_error(P, s.X_WO.theta);
     if (turn_stance && std::abs(e) > turn_stance_error - 0.5 * P.heading_tolerance) {
-      turn_avoid.push_back(*turn_stance);
-      if (turn_avoid.size() > 4) turn_avoid.erase(turn_avoid.begin());
+      pass_over(turn_avoid, *turn_stance);
     }
     turn_stance.reset();
     const Vec2 back_O = rotate(goal - s.X_WO.p, -s.X_WO.theta);
@@ -320,8 +325,7 @@ DeliveryResult deliver_learned(Rig& rig, KernelRegression& reg, Vec2 goal, const
     if (g.nearest > P.turn_here || g.dtheta * e <= 0.0) {
       const SpecialResult sp = reg.special_turn(back_O, e, turn_avoid);
       if (!walk_to(s.X_WO, sp.p)) {
-        turn_avoid.push_back(sp.p);
-        if (turn_avoid.size() > 4) turn_avoid.erase(turn_avoid.begin());
+        pass_over(turn_avoid, sp.p);
         return;  // another stance next round (the time limit bounds the rounds)
       }
       N.has_circle = false;
@@ -398,8 +402,7 @@ DeliveryResult deliver_learned(Rig& rig, KernelRegression& reg, Vec2 goal, const
         // A stance whose push and the pushing after it did not bring the object nearer is not
         // chosen again for a while (a departure from the paper: it breaks re-positioning loops).
         if (last_stance && res.final_error > last_stance_error - P.stance_progress) {
-          avoid.push_back(*last_stance);
-          if (avoid.size() > 4) avoid.erase(avoid.begin());
+          pass_over(avoid, *last_stance);
         }
         // Special case: choose where to stand as well, and walk the bound-all circle there.
         const std::vector<Vec2> no_avoid;
@@ -444,8 +447,7 @@ DeliveryResult deliver_learned(Rig& rig, KernelRegression& reg, Vec2 goal, const
           // Among obstacles a stance may lie where the robot cannot stand (against a wall, past
           // the table's edge) or get to: pass it over and choose another.
           ++unreachable;
-          avoid.push_back(sp.p);
-          if (avoid.size() > 4) avoid.erase(avoid.begin());
+          pass_over(avoid, sp.p);
           if (P.unreached_radius > 0.0) {
             if (U.stances.empty()) U.object = s.X_WO;
             U.stances.push_back(s.X_WO.transform(sp.p));
@@ -482,8 +484,7 @@ DeliveryResult deliver_learned(Rig& rig, KernelRegression& reg, Vec2 goal, const
           // A special-case stance whose push cannot be made is passed over for a while, and
           // time passes: the same stance, chosen again at once, looped without end.
           if (came_from_special && last_stance) {
-            avoid.push_back(*last_stance);
-            if (avoid.size() > 4) avoid.erase(avoid.begin());
+            pass_over(avoid, *last_stance);
           }
           special = true;
           last_stance.reset();

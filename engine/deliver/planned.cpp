@@ -222,15 +222,11 @@ DeliveryResult deliver_planned(Rig& rig, KernelRegression& reg, Vec2 goal, const
         leg.unreached = &unreached;
         closing_before = false;
         const double clear0 = obstacles.empty() ? 0.0 : footprint_clearance(req, rig.state().X_WO);
-        auto edge_of = [&](Vec2 p) {  // the marker's distance from the table's edge (m)
-          return std::min(0.5 * scene.table_size.x - std::abs(p.x),
-                          0.5 * scene.table_size.y - std::abs(p.y));
-        };
-        const double edge0 = edge_of(rig.state().X_WO.p);
+        const double edge0 = point_edge_margin(req, rig.state().X_WO.p);
         if (!obstacles.empty() && P.guard > 0.0)
           leg.guard = [&](const TrackedState& st) {
             const double c = footprint_clearance(req, st.X_WO);
-            const double e = edge_of(st.X_WO.p);
+            const double e = point_edge_margin(req, st.X_WO.p);
             const bool obstacle = c < P.guard && c < clear0 - P.guard_drop;
             const bool edge = e < P.guard_edge && e < edge0 - P.guard_drop;
             if (!obstacle && !edge) return false;

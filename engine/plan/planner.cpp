@@ -210,11 +210,11 @@ double footprint_clearance(const PlanRequest& r, const Pose2& X_WO) {
   return clearance_of(r, transformed(r.footprint, X_WO), 0.0);
 }
 
-namespace {
-/// Distance from `p` to the table's edge (m), negative off the table.
 double point_edge_margin(const PlanRequest& r, Vec2 p) {
   return std::min(0.5 * r.table_size.x - std::abs(p.x), 0.5 * r.table_size.y - std::abs(p.y));
 }
+
+namespace {
 /// Least distance from the posed footprint to the table's edge (m), negative where it overhangs.
 double edge_margin(const PlanRequest& r, const Polygon& f) {
   double m = std::numeric_limits<double>::infinity();

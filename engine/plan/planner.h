@@ -100,6 +100,8 @@ double footprint_clearance(const PlanRequest& request, const Pose2& X_WO);
 /// Least distance (m) from the footprint at `X_WO` to the table's edge, negative where it
 /// overhangs.
 double footprint_edge_margin(const PlanRequest& request, const Pose2& X_WO);
+/// Distance from the point `p` (W, m) to the table's edge (m), negative off the table.
+double point_edge_margin(const PlanRequest& request, Vec2 p);
 /// True when the footprint at `X_WO` keeps `edge_clearance` from the table's edge and
 /// `clearance` from every obstacle.
 bool footprint_valid(const PlanRequest& request, const Pose2& X_WO);
