@@ -45,20 +45,23 @@ TEST(Camera, RenderedMarkersDecodeToTheirIds) {
   }
 }
 
-TEST(CameraThread, DrawsTheFramesGrabWouldAndDropsOnlyWhatANewerOneReplaced) {
-  // Two cameras over one world see the same exposures fall due: one draws them in grab(), the
-  // other hands them to the thread.
+/// Runs 40 steps of a moving robot with two cameras over one world: one draws each exposure
+/// in grab(), the other hands it to a CameraThread (flushed after every exposure when
+/// `flush_each`, else after every other one, so that the thread may drop one that a newer one
+/// replaced). Checks that each delivered frame is grab()'s frame of the same exposure, pixel for
+/// pixel, in order.
+void check_camera_thread(CameraDef def, bool flush_each) {
   const SceneDef scene = test::scene("fig10");
   const ObjectDef obj = test::object("disk");
   World w(scene, obj, scene.start_named(""));
-  SimCamera grabbed(w, scene.camera, scene.goal, 7), exposed(w, scene.camera, scene.goal, 7);
+  SimCamera grabbed(w, def, scene.goal, 7), exposed(w, def, scene.goal, 7);
   grabbed.set_render_regions(false);
   std::mutex mu;
   std::vector<std::pair<double, GrayImage>> got;  // (exposure time s, frame), as delivered
   std::vector<double> sent;                       // exposure times handed over (s)
   std::vector<GrayImage> want;                    // grab()'s frame of each
   {
-    CameraThread thread(scene.camera, 7, [&](const GrayImage& f, double t) {
+    CameraThread thread(def, 7, [&](const GrayImage& f, double t) {
       std::lock_guard lk(mu);
       got.emplace_back(t, f);
     });
@@ -72,15 +75,14 @@ TEST(CameraThread, DrawsTheFramesGrabWouldAndDropsOnlyWhatANewerOneReplaced) {
       if (!e) continue;
       sent.push_back(e->time), want.push_back(f);
       thread.draw(std::move(*e));
-      if (i % 2 == 0) thread.flush();  // every other one is waited for: it cannot be dropped
+      if (flush_each || i % 2 == 0) thread.flush();  // waited for: it cannot be dropped
     }
     thread.flush();
     ASSERT_GE(sent.size(), 30u);
     EXPECT_EQ(thread.drawn() + thread.dropped(), static_cast<long>(sent.size()));
     EXPECT_LE(thread.dropped(), static_cast<long>(sent.size()) / 2);
+    if (flush_each) EXPECT_EQ(thread.dropped(), 0);
   }
-  // Each delivered frame is, pixel for pixel, the frame grab() drew of the same exposure, and
-  // they come in order.
   size_t j = 0;
   for (const auto& [t, f] : got) {
     while (j < sent.size() && sent[j] != t) ++j;
@@ -90,6 +92,19 @@ TEST(CameraThread, DrawsTheFramesGrabWouldAndDropsOnlyWhatANewerOneReplaced) {
     ++j;
   }
   EXPECT_GE(got.size(), sent.size() / 2);
+}
+
+TEST(CameraThread, DrawsTheFramesGrabWouldAndDropsOnlyWhatANewerOneReplaced) {
+  // With the sensor noise: every exposure waited for, so none is dropped, and the thread's
+  // noise stream is grab()'s, frame for frame.
+  const SceneDef scene = test::scene("fig10");
+  check_camera_thread(scene.camera, true);
+  // Without it, frames may be dropped (how many depends on the machine's load; a dropped frame
+  // draws no noise, so with noise the streams would part there), and every frame delivered is
+  // still grab()'s of its exposure.
+  CameraDef quiet = scene.camera;
+  quiet.noise = 0.0;
+  check_camera_thread(quiet, false);
 }
 
 }  // namespace
