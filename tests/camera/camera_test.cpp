@@ -81,7 +81,9 @@ void check_camera_thread(CameraDef def, bool flush_each) {
     ASSERT_GE(sent.size(), 30u);
     EXPECT_EQ(thread.drawn() + thread.dropped(), static_cast<long>(sent.size()));
     EXPECT_LE(thread.dropped(), static_cast<long>(sent.size()) / 2);
-    if (flush_each) EXPECT_EQ(thread.dropped(), 0);
+    if (flush_each) {
+      EXPECT_EQ(thread.dropped(), 0);
+    }
   }
   size_t j = 0;
   for (const auto& [t, f] : got) {
