@@ -56,12 +56,40 @@ find_package(Boost 1.74 REQUIRED)  # Beast and Asio (header-only): the command s
 # Where the shipped assets live; the app also honours $PUSHBENCH_ASSETS.
 set(PUSHBENCH_ASSET_DIR "${CMAKE_CURRENT_SOURCE_DIR}/assets")
 
+# Debian ships OpenCV's components without CMake or pkg-config files (those come with the
+# heavy libopencv-dev meta package), so find the headers and the four libraries directly.
+find_path(OPENCV_INCLUDE_DIR opencv2/core.hpp PATH_SUFFIXES opencv4 REQUIRED)
+foreach(m core imgproc imgcodecs videoio)
+  find_library(OPENCV_${m}_LIB opencv_${m} REQUIRED)
+  list(APPEND OPENCV_LIBS ${OPENCV_${m}_LIB})
+endforeach()
+add_library(pushbench_opencv INTERFACE)
+target_include_directories(pushbench_opencv SYSTEM INTERFACE ${OPENCV_INCLUDE_DIR})
+target_link_libraries(pushbench_opencv INTERFACE ${OPENCV_LIBS})
+
+# The house (docs/DESIGN.md section 1): one module per folder, each may use only what it names.
+include(cmake/modules.cmake)
+# The helpers the tests and benchmarks share: tests/test_util.h (shipped assets, temporary
+# folders) and the test folders' own headers, included as "tests/...".
+add_library(pushbench_test_util INTERFACE)
+pushbench_expose(pushbench_test_util INTERFACE tests)
+target_compile_definitions(pushbench_test_util INTERFACE
+  PUSHBENCH_TEST_DATA="${PROJECT_SOURCE_DIR}/tests/data"
+  PUSHBENCH_VISP_IMAGES="${PUSHBENCH_VISP_IMAGES}")
 add_subdirectory(engine)
 add_subdirectory(link)
-# render/ always builds the GL-free simulated camera; the GL renderer only when asked for.
-add_subdirectory(render)
-if(PUSHBENCH_BUILD_APP)
-  add_subdirectory(app)
+add_subdirectory(draw)
+add_subdirectory(media)
+add_subdirectory(camera)
+add_subdirectory(robot_sim)
+add_subdirectory(server)
+# The GL renderer, and what needs it (the served workbench, the executable), only when asked for.
+if(PUSHBENCH_BUILD_RENDER)
+  add_subdirectory(render)
+  add_subdirectory(serve)
+  if(PUSHBENCH_BUILD_APP)
+    add_subdirectory(app)
+  endif()
 endif()
 if(PUSHBENCH_BUILD_TESTS)
   enable_testing()
@@ -70,3 +98,4 @@ endif()
 if(PUSHBENCH_BUILD_BENCHMARKS)
   add_subdirectory(benchmarks)
 endif()
+pushbench_write_modules()

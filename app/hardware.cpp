@@ -3,14 +3,14 @@
 #include <CLI/CLI.hpp>
 #include <functional>
 
+#include "camera/live_source.h"
+#include "camera/mjpeg.h"
+#include "camera/video_source.h"
 #include "engine/core/error.h"
 #include "engine/tracking/apriltag_tracker.h"
 #include "engine/tracking/camera_model.h"
-#include "link/create2_plant.h"
-#include "link/udp_plant.h"
-#include "render/live_source.h"
-#include "render/mjpeg.h"
-#include "render/video_source.h"
+#include "link/plant/create2_plant.h"
+#include "link/plant/udp_plant.h"
 
 namespace pushbench::app {
 
@@ -50,17 +50,17 @@ std::unique_ptr<Rig> make_hardware_rig(const HardwareFlags& f, const SceneDef& s
   // A stream or a device says when a frame came: each tick then reads one just come (the
   // deadman counts from it). A file is read a frame a period.
   std::function<bool()> frame_ready;
-  if (render::is_http_url(f.camera)) {
-    auto m = std::make_unique<render::MjpegSource>(f.camera);
+  if (camera::is_http_url(f.camera)) {
+    auto m = std::make_unique<camera::MjpegSource>(f.camera);
     frame_ready = [s = m.get()] { return s->frame_waiting(); };
     source = std::move(m);
   } else {
-    auto video = std::make_unique<render::VideoSource>(f.camera, model.width, model.height);
+    auto video = std::make_unique<camera::VideoSource>(f.camera, model.width, model.height);
     if (video->is_file()) {
       source = std::move(video);  // a recording: read a frame a tick, as `track` plays it
     } else {
       // A device: read on its own thread, the newest frame kept, ticks on its frames.
-      auto live = std::make_unique<render::LiveSource>(std::move(video));
+      auto live = std::make_unique<camera::LiveSource>(std::move(video));
       frame_ready = [s = live.get()] { return s->frame_waiting(); };
       source = std::move(live);
     }

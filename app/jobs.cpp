@@ -5,6 +5,7 @@
 #include <filesystem>
 
 #include "app/render_flags.h"
+#include "camera/sim_camera.h"
 #include "engine/collect/collect.h"
 #include "engine/core/atomic_file.h"
 #include "engine/core/error.h"
@@ -12,9 +13,8 @@
 #include "engine/session/session.h"
 #include "engine/sim/perturb.h"
 #include "engine/strategy/strategy.h"
-#include "render/camera_renderer.h"
-#include "render/image_io.h"
-#include "render/sink.h"
+#include "media/image_io.h"
+#include "media/sink.h"
 
 namespace fs = std::filesystem;
 
@@ -38,7 +38,7 @@ DeliveryResult run_delivery(const Setup& setup, const StartPose& start, Vec2 goa
                             const DeliveryJob& job, render::FrameRecorder* recorder) {
   if ((!job.camera_video.empty() || !job.track_log.empty()) && job.tracker != "camera")
     throw InputError("--camera-video and --track-log need --tracker camera");
-  std::unique_ptr<render::FrameSink> camera_sink;
+  std::unique_ptr<media::FrameSink> camera_sink;
   std::string log;
   const AprilTagTracker* tracker = nullptr;
   const bool logging = !job.track_log.empty();
@@ -62,12 +62,12 @@ DeliveryResult run_delivery(const Setup& setup, const StartPose& start, Vec2 goa
                     uint64_t s) {
     if (job.hardware.real()) return make_hardware_rig(job.hardware, scene, object);
     if (job.tracker != "camera") return make_rig(job.tracker, scene, object, at, s);
-    render::CameraRig cr = render::make_camera_rig(scene, object, at, s);
+    camera::CameraRig cr = camera::make_camera_rig(scene, object, at, s);
     tracker = cr.tracker;
     if (!job.camera_video.empty()) {
       // Whole frames for the video: the tracker still reads its regions.
       cr.camera->set_render_regions(false);
-      camera_sink = render::make_video_sink(job.camera_video, scene.camera.fps);
+      camera_sink = media::make_video_sink(job.camera_video, scene.camera.fps);
     }
     return std::move(cr.rig);
   };
@@ -78,7 +78,7 @@ DeliveryResult run_delivery(const Setup& setup, const StartPose& start, Vec2 goa
                      [&r] { return make_scene_view(r); });
     if (tracker) {
       const GrayImage& f = tracker->last_frame();
-      if (camera_sink && f.width > 0) camera_sink->write(render::to_image(f));
+      if (camera_sink && f.width > 0) camera_sink->write(media::to_image(f));
     }
     if (logging) log += track_log_line(frame, r.state());
     ++frame;

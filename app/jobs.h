@@ -7,7 +7,7 @@
 #include "app/hardware.h"
 #include "engine/control/scenario.h"
 #include "engine/deliver/deliver.h"
-#include "render/recorder.h"
+#include "render/view/recorder.h"
 
 namespace pushbench::app {
 

@@ -7,9 +7,9 @@
 #include <string>
 
 #include "app/cli.h"
+#include "draw/image.h"
 #include "engine/control/plant.h"
 #include "engine/core/error.h"
-#include "render/image.h"
 
 int main(int argc, char** argv) {
   using namespace pushbench;
@@ -61,7 +61,7 @@ int main(int argc, char** argv) {
     // The robot link was lost, or the robot hit something: the robot was told to stop.
     std::fprintf(stderr, "pushbench: error: %s\n", e.what());
     return app::kJobFailed;
-  } catch (const render::RenderError& e) {
+  } catch (const draw::RenderError& e) {
     // Rendering fails on the environment or the outputs asked for (codec, GL, font).
     std::fprintf(stderr, "pushbench: error: %s\n", e.what());
     return app::kBadInput;

@@ -4,8 +4,8 @@
 
 #include <filesystem>
 
+#include "camera/sim_camera.h"
 #include "engine/core/error.h"
-#include "render/camera_renderer.h"
 
 namespace pushbench::app {
 
@@ -38,7 +38,7 @@ std::unique_ptr<Rig> make_rig(const std::string& tracker, const SceneDef& scene,
                               const ObjectDef& object, const StartPose& start, uint64_t seed) {
   check_tracker(tracker);
   if (tracker == "truth") return std::make_unique<Rig>(scene, object, start, seed);
-  return render::make_camera_rig(scene, object, start, seed).rig;
+  return camera::make_camera_rig(scene, object, start, seed).rig;
 }
 
 render::GlBackend backend_of(const std::string& gl) {

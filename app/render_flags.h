@@ -8,7 +8,7 @@
 
 #include "engine/control/rig.h"
 #include "engine/experiment/experiment.h"
-#include "render/recorder.h"
+#include "render/view/recorder.h"
 
 namespace pushbench::app {
 

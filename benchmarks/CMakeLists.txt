@@ -1,17 +1,19 @@
 find_package(benchmark REQUIRED)
 add_executable(pushbench_bench sim_bench.cpp strategy_bench.cpp)
-target_link_libraries(pushbench_bench PRIVATE pushbench::collect pushbench::control benchmark::benchmark_main)
+target_link_libraries(pushbench_bench PRIVATE pushbench::collect benchmark::benchmark_main)
 add_executable(pushbench_plan_bench plan_bench.cpp)
-target_link_libraries(pushbench_plan_bench PRIVATE pushbench::plan pushbench::deliver benchmark::benchmark_main)
+target_link_libraries(pushbench_plan_bench PRIVATE pushbench::deliver pushbench_test_util
+  benchmark::benchmark_main)
 if(PUSHBENCH_BUILD_RENDER)
   add_executable(pushbench_render_bench render_bench.cpp)
-  target_link_libraries(pushbench_render_bench PRIVATE pushbench::render pushbench::deliver pushbench::control benchmark::benchmark_main)
+  target_link_libraries(pushbench_render_bench PRIVATE pushbench::render_figures pushbench::camera
+    pushbench::deliver benchmark::benchmark_main)
 endif()
 if(PUSHBENCH_BUILD_APP)
   # `pushbench serve` end to end: round trips, frames per viewer, deadlines, CPU per viewer.
   add_executable(pushbench_serve_bench serve_bench.cpp)
-  target_include_directories(pushbench_serve_bench PRIVATE ${PROJECT_SOURCE_DIR})
-  target_link_libraries(pushbench_serve_bench PRIVATE Boost::headers nlohmann_json::nlohmann_json Threads::Threads)
+  target_link_libraries(pushbench_serve_bench PRIVATE pushbench_test_util pushbench::server Boost::headers
+    nlohmann_json::nlohmann_json Threads::Threads)
 endif()
 
 # MuJoCo on the canonical pushes, beside pushbench and the oracle (issue 17). Built only where
@@ -25,5 +27,6 @@ if(MUJOCO_INCLUDE_DIR AND MUJOCO_LIB)
   target_link_libraries(pushbench_mujoco_fidelity PRIVATE pushbench::fidelity pushbench::control
     ${MUJOCO_LIB})
 else()
-  message(STATUS "libmujoco-dev not found: pushbench_mujoco_fidelity is not built")
+  message(WARNING "libmujoco-dev not found: the MuJoCo fidelity benchmark "
+    "(pushbench_mujoco_fidelity) is not built; scripts/install-deps.sh installs it")
 endif()

@@ -48,7 +48,7 @@ void BM_PlanScene(benchmark::State& state, const char* scene_name, bool spin) {
       PlanRequest r;
       r.start = start.object * load_object(resolve_asset(o, "objects")).X_BO();
       r.goal = scene.goal;
-      r.footprint = marker_footprint(load_object(resolve_asset(o, "objects")));
+      r.footprint = load_object(resolve_asset(o, "objects")).marker_footprint();
       r.table_size = scene.table_size;
       r.obstacles = scene.obstacles;
       r.start_ramp = PlannedParams{}.start_ramp;

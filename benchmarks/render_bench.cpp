@@ -6,21 +6,24 @@
 #include <cmath>
 #include <filesystem>
 
+#include "camera/sim_camera.h"
 #include "engine/control/scenario.h"
 #include "engine/core/rng.h"
 #include "engine/deliver/dipole.h"
 #include "engine/tracking/apriltag_tracker.h"
-#include "render/camera_renderer.h"
-#include "render/figures.h"
-#include "render/image_io.h"
-#include "render/raster.h"
-#include "render/sink.h"
-#include "render/workbench_view.h"
+#include "media/image_io.h"
+#include "media/sink.h"
+#include "render/figures/figures.h"
+#include "render/gl/raster.h"
+#include "render/view/workbench_view.h"
 
 namespace {
 
 using namespace pushbench;
 using namespace pushbench::render;
+using namespace pushbench::draw;
+using namespace pushbench::media;
+using namespace pushbench::camera;
 
 SceneView heavy_view() {
   Setup s = load_setup("fig10", "L-shape");
@@ -126,10 +129,10 @@ namespace {
 // frame.
 void BM_EmptyFrame(benchmark::State& state) {
   pushbench::render::Rasterizer r(pushbench::render::GlBackend::kOsMesa);
-  pushbench::render::Canvas c;
+  pushbench::draw::Canvas c;
   c.width = 1280;
   c.height = 720;
-  pushbench::render::Image frame;
+  pushbench::draw::Image frame;
   for (auto _ : state) {
     r.draw(c, frame);
     benchmark::DoNotOptimize(frame.rgba.data());
@@ -142,6 +145,9 @@ BENCHMARK(BM_EmptyFrame)->Unit(benchmark::kMillisecond)->UseRealTime();
 namespace {
 using namespace pushbench;
 using namespace pushbench::render;
+using namespace pushbench::draw;
+using namespace pushbench::media;
+using namespace pushbench::camera;
 
 struct CameraScene {
   SceneDef scene = load_setup("fig10", "L-shape").scene;

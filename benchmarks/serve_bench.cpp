@@ -17,8 +17,8 @@
 #include <thread>
 #include <vector>
 
-#include "tests/app/http_client.h"
-#include "tests/app/ws_client.h"
+#include "tests/server/http_client.h"
+#include "tests/server/ws_client.h"
 
 namespace {
 

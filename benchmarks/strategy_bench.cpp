@@ -181,7 +181,7 @@ void BM_DeliveryPlannedCorridor(benchmark::State& state) {
     pp.delivery.time_limit = 1200.0;
     state.ResumeTiming();
     const DeliveryResult r =
-        deliver_planned(rig, reg, corridor.goal, pp, marker_footprint(setup.object));
+        deliver_planned(rig, reg, corridor.goal, pp, setup.object.marker_footprint());
     sim += r.time;
     ok += r.success();
     for (double m : r.plan_ms) plan_ms += m;

@@ -1,57 +1,54 @@
-# One library per module; link lines enforce the dependency direction
-#   core <- scene <- sim <- tracking <- control
-#   core <- strategy <- control
-#   core <- plan <- control
-# Nothing here links GL, ImGui or HTTP.
-function(pushbench_module name)
-  cmake_parse_arguments(M "" "" "SOURCES;DEPS;PRIVATE_DEPS" ${ARGN})
-  add_library(pushbench_${name} STATIC ${M_SOURCES})
-  add_library(pushbench::${name} ALIAS pushbench_${name})
-  target_include_directories(pushbench_${name} PUBLIC ${PROJECT_SOURCE_DIR})
-  target_link_libraries(pushbench_${name} PUBLIC ${M_DEPS} PRIVATE ${M_PRIVATE_DEPS})
-endfunction()
+# The engine: headless modules, each one folder and one library (cmake/modules.cmake). Nothing
+# here links GL, ImGui, OpenCV or any networking.
 
-pushbench_module(core SOURCES core/polygon.cpp core/atomic_file.cpp)
-pushbench_module(scene
-  SOURCES scene/object_def.cpp scene/scene_def.cpp scene/json_reader.cpp scene/assets.cpp
-    scene/random_object.cpp
-  DEPS pushbench::core
-  PRIVATE_DEPS nlohmann_json::nlohmann_json)
+pushbench_module(core FOLDER engine/core SOURCES polygon.cpp atomic_file.cpp)
+pushbench_module(scene FOLDER engine/scene
+  SOURCES object_def.cpp scene_def.cpp json_reader.cpp assets.cpp random_object.cpp
+  USES core
+  PRIVATE_EXTERNAL nlohmann_json::nlohmann_json)
 target_compile_definitions(pushbench_scene PRIVATE PUSHBENCH_ASSET_DIR="${PUSHBENCH_ASSET_DIR}")
-pushbench_module(sim
-  SOURCES sim/decompose.cpp sim/support.cpp sim/world.cpp sim/perturb.cpp
-  DEPS pushbench::scene
-  PRIVATE_DEPS box2d::box2d CGAL::CGAL)
-pushbench_module(tracking
-  SOURCES tracking/truth_tracker.cpp tracking/camera_model.cpp tracking/tag_detector.cpp
-    tracking/apriltag_tracker.cpp tracking/calibrate.cpp
-  DEPS pushbench::sim
-  PRIVATE_DEPS apriltag::apriltag apriltag::apriltag-utils Eigen3::Eigen nlohmann_json::nlohmann_json)
-pushbench_module(strategy SOURCES strategy/sample.cpp strategy/strategy.cpp strategy/regression.cpp
-  strategy/coverage.cpp
-  DEPS pushbench::core)
+pushbench_module(sim FOLDER engine/sim
+  SOURCES decompose.cpp support.cpp world.cpp perturb.cpp
+  USES scene
+  PRIVATE_EXTERNAL box2d::box2d CGAL::CGAL)
+pushbench_module(tracking FOLDER engine/tracking
+  SOURCES camera_model.cpp tag_detector.cpp apriltag_tracker.cpp calibrate.cpp
+  USES scene
+  PRIVATE_EXTERNAL apriltag::apriltag apriltag::apriltag-utils Eigen3::Eigen
+    nlohmann_json::nlohmann_json)
+pushbench_module(strategy FOLDER engine/strategy
+  SOURCES sample.cpp strategy.cpp regression.cpp coverage.cpp
+  USES core)
 # Planning the object's way among obstacles; OMPL stays inside plan/planner.cpp. Debian's
 # omplConfig.cmake lists Boost's and ODE's development symlinks, which libompl-dev does not
 # pull in; libompl.so carries its own runtime dependencies, so find it and its headers directly.
 find_path(OMPL_INCLUDE_DIR ompl/config.h PATH_SUFFIXES ompl-1.5 REQUIRED)
 find_library(OMPL_LIB ompl REQUIRED)
-pushbench_module(plan SOURCES plan/planner.cpp DEPS pushbench::core
-  PRIVATE_DEPS ${OMPL_LIB} Eigen3::Eigen)
+pushbench_module(plan FOLDER engine/plan SOURCES planner.cpp
+  USES core
+  PRIVATE_EXTERNAL ${OMPL_LIB} Eigen3::Eigen)
 target_include_directories(pushbench_plan SYSTEM PRIVATE ${OMPL_INCLUDE_DIR})
-pushbench_module(control
-  SOURCES control/plant.cpp control/rig.cpp control/motion.cpp control/push.cpp control/scenario.cpp control/manoeuvre.cpp
-    control/reposition.cpp
-  DEPS pushbench::tracking pushbench::strategy pushbench::plan)
-pushbench_module(deliver SOURCES deliver/deliver.cpp deliver/dipole.cpp deliver/planned.cpp
-  DEPS pushbench::control)
-pushbench_module(collect SOURCES collect/collect.cpp DEPS pushbench::deliver)
-
-# The job runner with its command queue (pushbench serve, batch deliver); links no networking.
-pushbench_module(commands SOURCES session/commands.cpp DEPS pushbench::strategy)
-pushbench_module(session SOURCES session/session.cpp DEPS pushbench::commands pushbench::collect Threads::Threads)
-
-pushbench_module(experiment SOURCES experiment/experiment.cpp DEPS pushbench::collect Threads::Threads)
-
+pushbench_module(control FOLDER engine/control
+  SOURCES plant.cpp truth_tracker.cpp rig.cpp motion.cpp push.cpp scenario.cpp manoeuvre.cpp
+    reposition.cpp
+  USES sim tracking strategy plan)
+pushbench_module(deliver FOLDER engine/deliver SOURCES deliver.cpp dipole.cpp planned.cpp
+  USES control)
+pushbench_module(collect FOLDER engine/collect SOURCES collect.cpp USES deliver)
 # Quasi-static pushing computed from the pressure distribution: the oracle of `pushbench fidelity`.
-pushbench_module(fidelity SOURCES fidelity/analytic.cpp fidelity/pushes.cpp fidelity/paths.cpp DEPS pushbench::sim
-  PRIVATE_DEPS nlohmann_json::nlohmann_json)
+pushbench_module(fidelity FOLDER engine/fidelity SOURCES analytic.cpp pushes.cpp paths.cpp
+  USES sim
+  PRIVATE_EXTERNAL nlohmann_json::nlohmann_json)
+# The sweeps, their result files and journals.
+pushbench_module(experiment FOLDER engine/experiment
+  SOURCES experiment.cpp results.cpp journal.cpp
+  USES collect
+  EXTERNAL nlohmann_json::nlohmann_json Threads::Threads
+  PRIVATE_EXTERNAL spdlog::spdlog)
+# The commands a session takes and what it reports: plain data, so that the command socket's
+# router (and its fuzzer) needs nothing more of the engine.
+pushbench_module(command FOLDER engine/command SOURCES commands.cpp USES strategy)
+# The job runner with its command queue (pushbench serve, batch deliver); links no networking.
+pushbench_module(session FOLDER engine/session SOURCES session.cpp
+  USES command collect
+  EXTERNAL Threads::Threads)

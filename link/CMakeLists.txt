@@ -1,7 +1,14 @@
-# The robot link (docs/ROBOT_LINK.md): its protocols' messages, the robot's command rule, and
-# the UDP transport (POSIX sockets inside udp_socket.cpp). The engine never links this.
-add_library(pushbench_link STATIC udp_protocol.cpp create2_oi.cpp robot_state.cpp udp_socket.cpp
-  udp_link.cpp link_plant.cpp udp_plant.cpp serial_port.cpp create2_plant.cpp)
-add_library(pushbench::link ALIAS pushbench_link)
-target_include_directories(pushbench_link PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(pushbench_link PUBLIC pushbench::control)
+# The robot link (docs/ROBOT_LINK.md). The engine never links it.
+# Messages of the UDP line protocol and the Create 2 Open Interface, and the robot's command
+# rule: plain bytes and rules, no I/O.
+pushbench_module(link_protocol FOLDER link/protocol
+  SOURCES udp_protocol.cpp create2_oi.cpp robot_state.cpp)
+# The transports: a UDP socket and the controller's end of the UDP link, the serial port and
+# pseudo-terminals (POSIX sockets and termios stay in these .cpp files).
+pushbench_module(link_transport FOLDER link/transport
+  SOURCES udp_socket.cpp udp_link.cpp serial_port.cpp
+  USES link_protocol)
+# The plants the rig drives over a link: real time, the link's faults, the bump check.
+pushbench_module(link_plant FOLDER link/plant
+  SOURCES link_plant.cpp udp_plant.cpp create2_plant.cpp
+  USES link_protocol link_transport control)

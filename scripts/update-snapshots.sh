@@ -5,6 +5,6 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 BUILD=${BUILD:-build}
-cmake --build "$BUILD" -j2 --target pushbench_render_tests
-PUSHBENCH_UPDATE_SNAPSHOTS=1 "$BUILD/tests/render/pushbench_render_tests" --gtest_filter='*Snapshot*'
+cmake --build "$BUILD" -j2 --target pushbench_frames_tests
+PUSHBENCH_UPDATE_SNAPSHOTS=1 "$BUILD/tests/pushbench_frames_tests" --gtest_filter='*Snapshot*'
 git status --short tests/snapshots/

@@ -3,12 +3,14 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <string>
 #include <vector>
 
-#include "engine/control/scenario.h"
 #include "engine/scene/assets.h"
+#include "engine/scene/object_def.h"
+#include "engine/scene/scene_def.h"
 
 namespace pushbench::test {
 

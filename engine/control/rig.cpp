@@ -2,7 +2,7 @@
 
 #include <cmath>
 
-#include "engine/tracking/truth_tracker.h"
+#include "engine/control/truth_tracker.h"
 
 namespace pushbench {
 

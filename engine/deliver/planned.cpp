@@ -10,15 +10,11 @@
 
 namespace pushbench {
 
-Polygon marker_footprint(const ObjectDef& object) {
-  return transformed(object.outline, object.X_BO().inverse());
-}
-
 std::string fit_problem(const SceneDef& scene, const ObjectDef& object, const StartPose& start,
                         Vec2 goal, double clearance) {
   if (scene.obstacles.empty()) return "";
   PlanRequest r;
-  r.footprint = marker_footprint(object);
+  r.footprint = object.marker_footprint();
   r.table_size = scene.table_size;
   r.obstacles = scene.obstacles;
   r.clearance = clearance;

@@ -62,9 +62,6 @@ DeliveryResult deliver_planned(Rig& rig, KernelRegression& regression, Vec2 goal
                                const std::function<std::vector<Polygon>()>& obstacles = nullptr,
                                const std::function<void(const PushSample&)>& on_push = nullptr);
 
-/// The object's outline in its marker frame O (m): what the planner is given.
-Polygon marker_footprint(const ObjectDef& object);
-
 /// Why `object` cannot be delivered among the scene's obstacles from `start` to `goal`, or "":
 /// its outline overlaps an obstacle at the start, or (with `clearance` > 0) it has no room at the
 /// goal at any of 16 headings with that clearance. Names the scene and the point.

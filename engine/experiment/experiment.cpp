@@ -75,7 +75,7 @@ TrialOutcome run_one(const ExperimentContext& ctx, const TrialSpec& spec) {
   rig.tracker().set_goal(spec.goal);
   std::unique_ptr<TrialObserver> observer = ctx.observer ? ctx.observer(spec) : nullptr;
   if (observer) observer->attach(rig);
-  const Polygon footprint = marker_footprint(object);
+  const Polygon footprint = object.marker_footprint();
   if (spec.method == "dipole") {
     DipoleParams p = ctx.dipole;
     p.object_radius = object.marker_bounding_radius();

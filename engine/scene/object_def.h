@@ -42,6 +42,8 @@ struct ObjectDef {
   /// Radius of the bounding circle about the marker (m): what an operator measures and the
   /// learner is given (paper section III-A); the outline itself stays hidden from it.
   double marker_bounding_radius() const { return bounding_radius(outline, marker.at); }
+  /// The outline in the marker frame O (m): what the planner is given.
+  Polygon marker_footprint() const { return transformed(outline, X_BO().inverse()); }
 };
 
 /// All problems of a definition; `file` prefixes each. Empty when valid.

@@ -529,7 +529,7 @@ JobResult Session::job_deliver(const Command& c) {
       PlannedParams pp;
       pp.delivery = p;
       pp.seed = static_cast<uint32_t>(opt_.seed);
-      r = deliver_planned(*rig_, *regression_, c.goal, pp, marker_footprint(setup_.object));
+      r = deliver_planned(*rig_, *regression_, c.goal, pp, setup_.object.marker_footprint());
     } else {
       r = deliver_learned(*rig_, *regression_, c.goal, p);
     }

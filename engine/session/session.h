@@ -16,10 +16,10 @@
 #include <string>
 #include <vector>
 
+#include "engine/command/commands.h"
 #include "engine/control/scenario.h"
 #include "engine/core/scene_view.h"
 #include "engine/deliver/deliver.h"
-#include "engine/session/commands.h"
 #include "engine/strategy/strategy.h"
 
 namespace pushbench {

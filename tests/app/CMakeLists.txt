@@ -3,18 +3,6 @@ add_test(NAME cli.end_to_end
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.sh $<TARGET_FILE:pushbench>
           ${PROJECT_SOURCE_DIR}/assets ${PROJECT_SOURCE_DIR}/tests/data ${PUSHBENCH_VISP_IMAGES})
 
-# The command socket through real sockets on an ephemeral port (in-process server).
-add_executable(pushbench_server_tests server_test.cpp)
-target_compile_definitions(pushbench_server_tests PRIVATE PUSHBENCH_TEST_DATA="${PROJECT_SOURCE_DIR}/tests/data")
-target_link_libraries(pushbench_server_tests PRIVATE pushbench_server Boost::headers nlohmann_json::nlohmann_json
-  GTest::gtest_main)
-# The load test asserts the control loop's deadlines: it runs alone, not beside other suites.
-gtest_discover_tests(pushbench_server_tests DISCOVERY_TIMEOUT 60 PROPERTIES RUN_SERIAL TRUE)
-
-# The simulated robot behind the UDP link, in-process on the test's own clock.
-add_executable(pushbench_robot_sim_tests robot_sim_test.cpp)
-target_link_libraries(pushbench_robot_sim_tests PRIVATE pushbench_robot_sim pushbench::scene GTest::gtest_main)
-gtest_discover_tests(pushbench_robot_sim_tests DISCOVERY_TIMEOUT 60)
 # ... and as a process: a controller killed mid-drive, the deadman in the robot's log.
 add_test(NAME cli.robot_sim COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/robot_sim_test.sh $<TARGET_FILE:pushbench>
   ${PROJECT_SOURCE_DIR}/assets)

@@ -5,12 +5,12 @@
 #include <algorithm>
 #include <mutex>
 
+#include "camera/camera_thread.h"
+#include "camera/sim_camera.h"
 #include "engine/tracking/tag_detector.h"
-#include "render/camera_renderer.h"
-#include "render/camera_thread.h"
 #include "tests/test_util.h"
 
-namespace pushbench::render {
+namespace pushbench::camera {
 namespace {
 
 SceneView view_at(const SceneDef& scene, const ObjectDef& obj, Pose2 X_WB, Vec2 robot,
@@ -25,7 +25,7 @@ SceneView view_at(const SceneDef& scene, const ObjectDef& obj, Pose2 X_WB, Vec2 
 TEST(Camera, RenderedMarkersDecodeToTheirIds) {
   const SceneDef scene = test::scene("fig10");
   const ObjectDef obj = test::object("L-shape");
-  CameraRenderer cam(scene.camera);
+  camera::CameraRenderer cam(scene.camera);
   GrayImage frame;
   cam.render(view_at(scene, obj, {{-0.2, 0.1}, 0.3}, {-0.45, 0.1}, 0.0), 0.0, frame);
   TagDetector det;
@@ -54,14 +54,14 @@ void check_camera_thread(CameraDef def, bool flush_each) {
   const SceneDef scene = test::scene("fig10");
   const ObjectDef obj = test::object("disk");
   World w(scene, obj, scene.start_named(""));
-  SimCamera grabbed(w, def, scene.goal, 7), exposed(w, def, scene.goal, 7);
+  camera::SimCamera grabbed(w, def, scene.goal, 7), exposed(w, def, scene.goal, 7);
   grabbed.set_render_regions(false);
   std::mutex mu;
   std::vector<std::pair<double, GrayImage>> got;  // (exposure time s, frame), as delivered
   std::vector<double> sent;                       // exposure times handed over (s)
   std::vector<GrayImage> want;                    // grab()'s frame of each
   {
-    CameraThread thread(def, 7, [&](const GrayImage& f, double t) {
+    camera::CameraThread thread(def, 7, [&](const GrayImage& f, double t) {
       std::lock_guard lk(mu);
       got.emplace_back(t, f);
     });
@@ -110,4 +110,4 @@ TEST(CameraThread, DrawsTheFramesGrabWouldAndDropsOnlyWhatANewerOneReplaced) {
 }
 
 }  // namespace
-}  // namespace pushbench::render
+}  // namespace pushbench::camera

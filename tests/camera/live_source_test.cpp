@@ -1,6 +1,6 @@
 // LiveSource: a blocking camera read on its own thread, the newest frame kept. Waits are for
 // states (frames counted), bounded only against a hang.
-#include "render/live_source.h"
+#include "camera/live_source.h"
 
 #include <gtest/gtest.h>
 
@@ -8,7 +8,7 @@
 #include <chrono>
 #include <thread>
 
-namespace pushbench::render {
+namespace pushbench::camera {
 namespace {
 
 /// A camera whose read blocks 5 ms and whose frames carry their number in every pixel; it
@@ -36,7 +36,7 @@ bool wait_until(F f) {
 }
 
 TEST(LiveSource, GrabGivesTheNewestFrameOnceAndSaysWhenOneCame) {
-  LiveSource live(std::make_unique<NumberedCamera>(200));
+  camera::LiveSource live(std::make_unique<NumberedCamera>(200));
   GrayImage f;
   ASSERT_TRUE(wait_until([&] { return live.frames() >= 5; }));
   ASSERT_TRUE(live.frame_waiting());
@@ -63,4 +63,4 @@ TEST(LiveSource, GrabGivesTheNewestFrameOnceAndSaysWhenOneCame) {
 }
 
 }  // namespace
-}  // namespace pushbench::render
+}  // namespace pushbench::camera

@@ -8,8 +8,8 @@
 #include <cstdlib>
 #include <string>
 
-#include "link/create2_oi.h"
-#include "link/udp_protocol.h"
+#include "link/protocol/create2_oi.h"
+#include "link/protocol/udp_protocol.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   using namespace pushbench::link;

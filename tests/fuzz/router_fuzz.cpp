@@ -8,12 +8,12 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
-#include "app/router.h"
+#include "server/router/router.h"
 
 namespace {
 
 using namespace pushbench;
-using namespace pushbench::app;
+using namespace pushbench::server;
 
 /// A backend that accepts everything and holds a little state, without an engine.
 struct FakeBackend final : Backend {

@@ -1,7 +1,7 @@
 // The Create 2 side of the link: the robot's stream frames and command reading (what
 // robot-sim's Create 2 speaks) against the controller's parser and drive commands, and the
 // controller's plant on a pseudo-terminal with nobody there and with a line of garbage.
-#include "link/create2_plant.h"
+#include "link/plant/create2_plant.h"
 
 #include <gtest/gtest.h>
 

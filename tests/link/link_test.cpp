@@ -5,8 +5,8 @@
 #include <cmath>
 #include <string>
 
-#include "link/create2_oi.h"
-#include "link/udp_protocol.h"
+#include "link/protocol/create2_oi.h"
+#include "link/protocol/udp_protocol.h"
 
 namespace pushbench::link {
 namespace {

@@ -1,14 +1,14 @@
 // The robot's command rule on an exact clock, and the UDP link over the loopback interface.
 // Nothing here waits for a time: the socket tests wait for a datagram, with a limit that only
 // bounds a hang.
-#include "link/udp_link.h"
+#include "link/transport/udp_link.h"
 
 #include <gtest/gtest.h>
 
 #include <string>
 
-#include "link/robot_state.h"
-#include "link/udp_socket.h"
+#include "link/protocol/robot_state.h"
+#include "link/transport/udp_socket.h"
 
 namespace pushbench::link {
 namespace {

@@ -2,7 +2,7 @@
 // faults (nobody there, the wrong protocol, the link going quiet, a bump where the object
 // cannot be, a wheel dropped) and the stop it sends each time. The waits are for datagrams;
 // their limits only bound a hang.
-#include "link/udp_plant.h"
+#include "link/plant/udp_plant.h"
 
 #include <gtest/gtest.h>
 
@@ -11,7 +11,7 @@
 #include <thread>
 
 #include "engine/core/error.h"
-#include "link/udp_socket.h"
+#include "link/transport/udp_socket.h"
 
 namespace pushbench::link {
 namespace {

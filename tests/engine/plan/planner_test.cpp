@@ -5,8 +5,7 @@
 #include <cmath>
 #include <thread>
 
-#include "engine/deliver/planned.h"
-#include "engine/sim/world.h"
+#include "engine/scene/object_def.h"
 #include "tests/engine/plan/plan_cases.h"
 #include "tests/test_util.h"
 
@@ -111,41 +110,6 @@ TEST(Planner, ClearanceIsZeroWhenOverlappingAndExactOtherwise) {
   EXPECT_NEAR(footprint_clearance(r, {{0.0, 0.2}, 0.0}), std::hypot(0.05, 0.1), 1e-12);
   EXPECT_NEAR(footprint_clearance(r, {{0.0, 0.0}, 0.25 * kPi}), 0.1 - 0.05 * std::sqrt(2.0), 1e-12);
   EXPECT_TRUE(std::isinf(footprint_clearance(request(r.footprint, {}, {}, {}), {})));
-}
-
-// The obstacle scenes' starts and goals leave every paper object clear of every obstacle (the
-// reader checks points only; the object's size is the scene's promise to these six objects).
-TEST(Planner, ObstacleScenesStartEveryPaperObjectClearOfTheObstacles) {
-  for (const char* name : {"corridor", "l-turn", "clutter", "narrow"}) {
-    const SceneDef scene = test::scene(name);
-    ASSERT_FALSE(scene.obstacles.empty()) << name;
-    ASSERT_EQ(scene.starts.size(), 6u) << name;
-    for (const char* object :
-         {"irregular", "irregular-corner", "L-shape", "wire-cutter", "scissors", "snake-shape"}) {
-      PlanRequest r;
-      r.footprint = test::object(object).outline;  // body frame: posed by the start's X_WB
-      r.obstacles = scene.obstacles;
-      r.table_size = scene.table_size;
-      for (const auto& [start, pose] : scene.starts) {
-        EXPECT_GT(footprint_clearance(r, pose.object), 0.02)
-            << name << " " << start << " " << object;
-        r.clearance = 0.0;
-        r.edge_clearance = 0.0;
-        EXPECT_TRUE(footprint_valid(r, pose.object)) << name << " " << start << " " << object;
-        // The robot stands clear of the object and the obstacles at every start.
-        EXPECT_EQ(start_problem(scene, test::object(object), pose), "")
-            << name << " " << start << " " << object;
-      }
-      // And the goal has room for the object, at some heading, with the robot's clearance.
-      PlanRequest g = r;
-      g.footprint = marker_footprint(test::object(object));
-      g.clearance = PlannedParams{}.clearance;
-      g.edge_clearance = PlanRequest{}.edge_clearance;
-      bool fits = false;
-      for (int k = 0; k < 16 && !fits; ++k) fits = footprint_valid(g, {scene.goal, k * kPi / 8.0});
-      EXPECT_TRUE(fits) << name << " goal, " << object;
-    }
-  }
 }
 
 TEST(Planner, AnObjectAgainstAWallIsLedOffItWithTheRamp) {

@@ -256,12 +256,5 @@ TEST(Validation, MissingFileAndUnknownAssetNameTheCulprit) {
   }
 }
 
-TEST(Validation, RobotStartOverlappingObjectIsRefused) {
-  SceneDef s = test::scene();
-  StartPose st = s.start;
-  st.robot = {-0.12, 0.0};  // box half-length 0.10 + radius 0.05 > 0.12
-  EXPECT_THROW(World(s, test::object("box"), st), InputError);
-}
-
 }  // namespace
 }  // namespace pushbench

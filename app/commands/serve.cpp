@@ -1,0 +1,224 @@
+// pushbench serve: the operator's workbench. One engine thread (the session), one render thread
+// (the view with its ImGui panels, as JPEG), and the command socket (HTTP + WebSocket) with the
+// browser page. SIGINT/SIGTERM stop the robot, finish the strategy file and exit 0.
+#include <pthread.h>
+#include <signal.h>
+#include <spdlog/spdlog.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <random>
+#include <thread>
+
+#include "app/cli.h"
+#include "app/hardware.h"
+#include "app/jobs.h"
+#include "app/render_flags.h"
+#include "engine/core/error.h"
+#include "engine/scene/assets.h"
+#include "serve/serve_app.h"
+
+namespace pushbench::app {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+struct ServeOptions {
+  std::string scene = "default";
+  std::string object = "L-shape";
+  std::string start;
+  std::string strategy;
+  std::string strategies = "out/strategies";
+  std::string tracker = "truth";
+  HardwareFlags hardware;
+  std::string bind = "127.0.0.1";
+  int port = 8080;
+  std::string token;
+  bool no_token = false;
+  std::vector<std::string> allow_hosts;
+  double speed = 1.0;
+  uint64_t seed = 1;
+  int width = 1280, height = 720;
+  double fps = 0;  // 0 = the scene camera's rate
+  int jpeg_quality = 80;
+  int max_viewers = 16;
+  std::string gl;
+  std::string web;
+  bool no_sync = false;
+  bool no_panels = false;
+  int collect_first = 0;  // collect a strategy of this many samples first when none is valid
+};
+
+std::string random_token() {
+  std::random_device rd;  // the kernel's entropy pool
+  static const char* hexd = "0123456789abcdef";
+  std::string t;
+  for (int i = 0; i < 24; ++i) {
+    const unsigned v = rd() & 0xff;
+    t += hexd[v >> 4];
+    t += hexd[v & 15];
+  }
+  return t;
+}
+
+bool loopback(const std::string& bind) {
+  return bind == "127.0.0.1" || bind == "::1" || bind.rfind("127.", 0) == 0;
+}
+
+int run_serve(const ServeOptions& o) {
+  if (!(o.speed >= 0.1 && o.speed <= 1000))
+    throw InputError("--speed: must be in [0.1, 1000] (simulated s per wall s)");
+  if (o.port < 0 || o.port > 65535)
+    throw InputError("--port: must be in [0, 65535] (0 = any free port)");
+  if (o.width < 640 || o.height < 360 || o.width > 3840 || o.height > 2160)
+    throw InputError("--width/--height: the view must be 640x360 to 3840x2160 px");
+  if (o.fps < 0 || o.fps > 120 || std::isnan(o.fps))
+    throw InputError("--fps: must be in (0, 120] (0 = the camera rate)");
+  if (o.jpeg_quality < 10 || o.jpeg_quality > 100)
+    throw InputError("--jpeg-quality: must be in [10, 100]");
+  if (o.max_viewers < 1 || o.max_viewers > 256)
+    throw InputError("--max-viewers: must be in [1, 256]");
+  check_tracker(o.tracker);
+  check_hardware(o.hardware, o.tracker);
+  if (o.hardware.real() && o.speed != 1.0)
+    throw InputError("--speed: a robot over its link runs in real time (leave --speed out)");
+  if (o.hardware.real() && o.collect_first > 0)
+    throw InputError(
+        "--collect-first: collects on the simulated table; with --robot, collect "
+        "from the page or with pushbench collect --robot");
+  std::string token = o.no_token ? "" : o.token.empty() ? random_token() : o.token;
+  if (!o.no_token && !o.token.empty()) {
+    if (o.token.size() < 8 || o.token.size() > 256 ||
+        o.token.find_first_not_of(
+            "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789-._~") !=
+            std::string::npos)
+      throw InputError("--token: 8 to 256 characters of A-Z, a-z, 0-9, '-', '.', '_', '~'");
+  }
+  if (token.empty() && !loopback(o.bind))
+    throw InputError("--bind " + o.bind +
+                     ": refusing to serve beyond this machine without a token (drop --no-token)");
+
+  // Signals are taken by sigwait in this thread; every thread started after this inherits the
+  // block.
+  sigset_t signals;
+  sigemptyset(&signals);
+  sigaddset(&signals, SIGINT);
+  sigaddset(&signals, SIGTERM);
+  pthread_sigmask(SIG_BLOCK, &signals, nullptr);
+
+  if (o.collect_first < 0 || o.collect_first > 100000)
+    throw InputError("--collect-first: must be in [0, 100000]");
+  if (o.collect_first > 0) {
+    // The main job's first start: a strategy collected at full speed beats an hour in real time.
+    const Setup setup = load_setup(o.scene, o.object);
+    const std::string file = o.strategy.empty()
+                                 ? (fs::path(o.strategies) / (setup.object.name + ".csv")).string()
+                                 : o.strategy;
+    fs::create_directories(fs::path(file).parent_path().empty() ? fs::path(".")
+                                                                : fs::path(file).parent_path());
+    load_or_collect(setup.scene, setup.object, file, true, o.collect_first, o.seed);
+  }
+
+  serve::ServeConfig cfg;
+  SessionOptions& so = cfg.session;
+  so.scene = o.scene;
+  so.object = o.object;
+  so.start = o.start;
+  so.strategy = o.strategy;
+  so.strategy_dir = o.strategies;
+  so.tracker = o.hardware.real() ? "camera, robot link" : o.tracker;
+  so.seed = o.seed;
+  so.speed = o.speed;
+  so.sync = !o.no_sync;
+  const std::string tracker = o.tracker;
+  const HardwareFlags hardware = o.hardware;
+  so.make_rig = [tracker, hardware](const SceneDef& scene, const ObjectDef& object,
+                                    const StartPose& start, uint64_t seed) {
+    // A robot: each reset or change of scene or object opens a new session on it (the old
+    // plant's last words are then not obeyed), and the start is where the robot stands.
+    if (hardware.real()) return make_hardware_rig(hardware, scene, object);
+    return make_rig(tracker, scene, object, start, seed);
+  };
+  cfg.view.width = o.width;
+  cfg.view.height = o.height;
+  cfg.view.fps = o.fps;  // 0: the camera rate (the control rate), from the scene
+  cfg.view.jpeg_quality = o.jpeg_quality;
+  cfg.view.backend = backend_of(o.gl);
+  cfg.view.panels = !o.no_panels;
+  cfg.server.bind = o.bind;
+  cfg.server.port = o.port;
+  cfg.server.router.token = token;
+  if (!o.web.empty()) cfg.server.router.files = serve::web_files(o.web);
+  cfg.server.allow_hosts = o.allow_hosts;
+  cfg.server.max_viewers = o.max_viewers;
+  spdlog::info("seed {}", o.seed);
+  serve::ServeApp app(cfg);
+  app.start();
+  const SessionState st = app.session().state();
+  std::printf(
+      "pushbench serve: '%s' on scene '%s', %s tracker, %gx real time, strategy %s (%d samples)\n",
+      st.object.c_str(), st.scene.c_str(),
+      o.hardware.real() ? ("robot " + o.hardware.robot + ", camera").c_str() : o.tracker.c_str(),
+      o.speed, st.strategy_path.c_str(), st.samples);
+  std::printf("open %s\n", app.url().c_str());
+  std::printf("stop with Ctrl-C (the robot stops first, the strategy file is finished)\n");
+  std::fflush(stdout);
+  int sig = 0;
+  sigwait(&signals, &sig);
+  spdlog::info("{}: stopping the robot", sig == SIGINT ? "SIGINT" : "SIGTERM");
+  app.stop();
+  const SessionState end = app.session().state();
+  spdlog::info("stopped: {} frames drawn; strategy {} has {} samples", app.workbench().frames(),
+               end.strategy_path, end.samples);
+  return kOk;
+}
+
+}  // namespace
+
+void register_serve(CLI::App& app, Action& action) {
+  auto o = std::make_shared<ServeOptions>();
+  CLI::App* c = app.add_subcommand(
+      "serve",
+      "The operator's workbench: a live view of the table in a browser page, goals set by "
+      "clicking, "
+      "collection and delivery as jobs, controlled over HTTP (and the ImGui panels in the view).");
+  c->add_option("--scene", o->scene, "Scene asset name or path")->capture_default_str();
+  c->add_option("--object", o->object, "Object asset name or path")->capture_default_str();
+  c->add_option("--start", o->start, "Named start pose of the scene");
+  c->add_option("--strategy", o->strategy,
+                "Strategy CSV (default: STRATEGIES/OBJECT.csv); collections append to it");
+  c->add_option("--strategies", o->strategies, "Directory of strategies, one per object")
+      ->capture_default_str();
+  c->add_option("--tracker", o->tracker,
+                "truth | camera (AprilTag on simulated ceiling-camera frames)")
+      ->capture_default_str();
+  add_hardware_options(c, o->hardware);
+  c->add_option("--bind", o->bind, "Address to listen on (0.0.0.0: every interface; needs a token)")
+      ->capture_default_str();
+  c->add_option("--port", o->port, "TCP port (0 = any free port)")->capture_default_str();
+  c->add_option("--token", o->token, "Access token (default: a random one, printed in the URL)");
+  c->add_flag("--no-token", o->no_token, "No access token (only with a loopback --bind)");
+  c->add_option("--allow-host", o->allow_hosts, "A further Host name clients may use (repeatable)");
+  c->add_option("--speed", o->speed, "Simulated seconds per wall second")->capture_default_str();
+  add_seed_option(c, o->seed, "Random seed");
+  c->add_option("--width", o->width, "Streamed view width (px)")->capture_default_str();
+  c->add_option("--height", o->height, "Streamed view height (px)")->capture_default_str();
+  c->add_option("--fps", o->fps, "Frames per second of the view (0 = the scene camera's rate)")
+      ->capture_default_str();
+  c->add_option("--jpeg-quality", o->jpeg_quality, "JPEG quality of streamed frames")
+      ->capture_default_str();
+  c->add_option("--max-viewers", o->max_viewers, "Streams (WebSocket + MJPEG) at once")
+      ->capture_default_str();
+  c->add_option("--gl", o->gl, "osmesa | egl (default: $PUSHBENCH_GL or osmesa)");
+  c->add_option("--web", o->web, "Directory of the page (default: the assets' web/)");
+  c->add_flag("--no-sync", o->no_sync, "Do not fsync after each collected sample");
+  c->add_flag("--no-panels", o->no_panels, "No ImGui panels in the view");
+  c->add_option("--collect-first", o->collect_first,
+                "When the strategy is missing, not valid or has fewer initial samples, collect "
+                "this many first "
+                "(with the evaluation, at full speed)");
+  c->callback([o, &action] { action = [o] { return run_serve(*o); }; });
+}
+
+}  // namespace pushbench::app

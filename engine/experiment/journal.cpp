@@ -1,0 +1,104 @@
+#include "engine/experiment/journal.h"
+
+#include <spdlog/spdlog.h>
+
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <tuple>
+
+#include "engine/core/error.h"
+#include "engine/experiment/results.h"
+
+namespace pushbench {
+
+namespace {
+using SpecKey = std::tuple<std::string, std::string, std::string, std::string, int, int>;
+SpecKey key_of(const TrialSpec& s) {
+  return {s.scene, s.object, s.start, s.method, s.trial, s.samples};
+}
+}  // namespace
+
+SweepJournal::SweepJournal(std::string path, const nlohmann::json& options,
+                           const std::vector<TrialSpec>& specs, bool resume)
+    : path_(std::move(path)), specs_(specs) {
+  namespace fs = std::filesystem;
+  const bool exists = fs::exists(path_);
+  if (exists && !resume)
+    throw InputError(
+        path_ +
+        ": an interrupted run of this sweep left its trials here; --resume continues it, or "
+        "delete the file to start again");
+  if (exists) {
+    std::ifstream in(path_);
+    std::vector<std::string> lines;
+    for (std::string line; std::getline(in, line);) lines.push_back(line);
+    const nlohmann::json head =
+        lines.empty() ? nlohmann::json() : nlohmann::json::parse(lines[0], nullptr, false);
+    if (!head.is_object() || !head.contains("sweep"))
+      throw InputError(path_ +
+                       ":1: not a sweep journal (no \"sweep\" line); delete it to start again");
+    if (head.at("sweep") != options)
+      throw InputError(path_ + ": was started with other options (" + head.at("sweep").dump() +
+                       "); delete it or rerun with those");
+    std::map<SpecKey, const TrialSpec*> wanted;
+    for (const TrialSpec& s : specs_) wanted[key_of(s)] = &s;
+    for (size_t i = 1; i < lines.size(); ++i) {
+      const std::string where = path_ + ":" + std::to_string(i + 1);
+      const nlohmann::json j = nlohmann::json::parse(lines[i], nullptr, false);
+      if (j.is_discarded()) {
+        // A crash while writing leaves at most the last line half-written.
+        if (i + 1 == lines.size()) {
+          spdlog::warn("{}: dropping a half-written last line", where);
+          break;
+        }
+        throw InputError(where + ": invalid JSON; delete the journal to start again");
+      }
+      TrialOutcome t = trial_from_json(j, where, 0);
+      const auto it = wanted.find(key_of(t.spec));
+      if (it == wanted.end() || it->second->seed != t.spec.seed)
+        throw InputError(where + ": trial " + t.spec.object + " " + t.spec.start + " " +
+                         t.spec.method + " #" + std::to_string(t.spec.trial) +
+                         " is not one of this sweep's");
+      wanted.erase(it);
+      done_.push_back(std::move(t));
+    }
+    // Rewrite what was read, so that a dropped half line does not stay in the middle.
+    std::string text = nlohmann::json{{"sweep", options}}.dump() + "\n";
+    for (const TrialOutcome& t : done_) text += trial_json(t).dump() + "\n";
+    write_file_atomically(path_, text);
+    out_ = std::make_unique<SyncedAppender>(path_, false);
+  } else {
+    out_ = std::make_unique<SyncedAppender>(path_, true);
+    out_->write(nlohmann::json{{"sweep", options}}.dump() + "\n");
+  }
+}
+
+std::vector<TrialSpec> SweepJournal::remaining() const {
+  std::map<SpecKey, bool> have;
+  for (const TrialOutcome& t : done_) have[key_of(t.spec)] = true;
+  std::vector<TrialSpec> out;
+  for (const TrialSpec& s : specs_)
+    if (!have.count(key_of(s))) out.push_back(s);
+  return out;
+}
+
+void SweepJournal::record(const TrialOutcome& t) { out_->write(trial_json(t).dump() + "\n"); }
+
+std::vector<TrialOutcome> SweepJournal::all(const std::vector<TrialOutcome>& fresh) const {
+  std::map<SpecKey, const TrialOutcome*> by;
+  for (const TrialOutcome& t : done_) by[key_of(t.spec)] = &t;
+  for (const TrialOutcome& t : fresh) by[key_of(t.spec)] = &t;
+  std::vector<TrialOutcome> out;
+  for (const TrialSpec& s : specs_)
+    if (const auto it = by.find(key_of(s)); it != by.end()) out.push_back(*it->second);
+  return out;
+}
+
+void SweepJournal::remove() {
+  out_.reset();
+  std::error_code ec;
+  std::filesystem::remove(path_, ec);
+}
+
+}  // namespace pushbench

@@ -1,0 +1,42 @@
+// The journal of a running sweep (PREFIX.partial.jsonl): a first line with the sweep's options,
+// then each trial as it finishes, synced to disk. An interrupted sweep loses at most the trials
+// in flight, and `--resume` runs only the ones it lacks.
+#pragma once
+
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "engine/core/atomic_file.h"
+#include "engine/experiment/experiment.h"
+
+namespace pushbench {
+
+class SweepJournal {
+ public:
+  /// Starts the journal at `path` for `specs`, or with `resume` takes the trials an earlier run
+  /// of the same sweep (same `options`) left there. Throws InputError when a journal is there
+  /// and `resume` is not given, when its options differ, or when a line (other than a last,
+  /// half-written one) is malformed or foreign to the sweep.
+  SweepJournal(std::string path, const nlohmann::json& options, const std::vector<TrialSpec>& specs,
+               bool resume);
+  /// The specs no earlier run finished, in order.
+  std::vector<TrialSpec> remaining() const;
+  int resumed() const { return static_cast<int>(done_.size()); }
+  /// Appends a finished trial (synced).
+  void record(const TrialOutcome& t);
+  /// The earlier trials and `fresh` together, in the order of the specs.
+  std::vector<TrialOutcome> all(const std::vector<TrialOutcome>& fresh) const;
+  /// Deletes the journal, once the results are safely written.
+  void remove();
+  const std::string& path() const { return path_; }
+
+ private:
+  std::string path_;
+  std::vector<TrialSpec> specs_;
+  std::vector<TrialOutcome> done_;
+  std::unique_ptr<SyncedAppender> out_;
+};
+
+}  // namespace pushbench

@@ -1,0 +1,134 @@
+// Experiment result files: JSON read and written by the app.
+#include "engine/experiment/results.h"
+
+#include <cmath>
+
+#include "engine/core/error.h"
+#include "engine/scene/assets.h"
+
+namespace pushbench {
+
+nlohmann::json trial_json(const TrialOutcome& t) {
+  const auto& s = t.spec;
+  const auto& r = t.result;
+  nlohmann::json j = {{"object", s.object},
+                      {"start", s.start},
+                      {"method", s.method},
+                      {"trial", s.trial},
+                      {"samples", s.samples},
+                      {"goal", {s.goal.x, s.goal.y}},
+                      {"seed", s.seed},
+                      {"outcome", outcome_name(r.outcome)},
+                      {"success", r.success()},
+                      {"time", r.time},
+                      {"pushes", r.pushes},
+                      {"repositions", r.repositions},
+                      {"final_error", r.final_error},
+                      {"closest", r.closest},
+                      {"robot_path", r.robot_path},
+                      {"object_path", r.object_path}};
+  // With a goal heading (the heading sweep): degrees, for people reading the file.
+  if (s.heading) {
+    j["goal_heading"] = *s.heading * 180.0 / kPi;
+    j["final_heading_error"] = r.final_heading_error * 180.0 / kPi;
+    j["turns"] = r.turns;
+    nlohmann::json e = nlohmann::json::array();
+    for (double v : r.heading_errors) e.push_back(std::round(v * 1800.0 / kPi) / 10.0);
+    j["heading_errors"] = e;  // per simulated second (deg)
+  }
+  // Among obstacles (the obstacle sweep): the scene, and what the planner and the plant saw.
+  if (!s.scene.empty()) {
+    j["scene"] = s.scene;
+    j["replans"] = r.replans;
+    j["robot_plans"] = r.robot_plans;
+    j["touch_time"] = r.touch_time;
+    nlohmann::json ms = nlohmann::json::array();
+    for (double v : r.plan_ms) ms.push_back(std::round(v * 100.0) / 100.0);
+    j["plan_ms"] = ms;
+  }
+  if (!r.robot_track.empty()) {
+    auto track = [](const std::vector<Vec2>& ps) {
+      nlohmann::json a = nlohmann::json::array();
+      // 0.1 mm is far below what any figure shows, and keeps files small.
+      for (Vec2 p : ps) a.push_back({std::round(p.x * 1e4) / 1e4, std::round(p.y * 1e4) / 1e4});
+      return a;
+    };
+    j["robot_track"] = track(r.robot_track);
+    j["object_track"] = track(r.object_track);
+    if (!r.planned_path.empty()) j["planned_path"] = track(r.planned_path);
+  }
+  return j;
+}
+
+TrialOutcome trial_from_json(const nlohmann::json& j, const std::string& file, size_t i) {
+  try {
+    TrialOutcome t;
+    t.spec.object = j.at("object").get<std::string>();
+    t.spec.start = j.at("start").get<std::string>();
+    t.spec.method = j.at("method").get<std::string>();
+    t.spec.trial = j.at("trial").get<int>();
+    t.spec.samples = j.at("samples").get<int>();
+    t.spec.goal = {j.at("goal").at(0).get<double>(), j.at("goal").at(1).get<double>()};
+    t.spec.seed = j.at("seed").get<uint64_t>();
+    const std::string o = j.at("outcome").get<std::string>();
+    t.result.outcome = o == "success"         ? Outcome::kSuccess
+                       : o == "out_of_bounds" ? Outcome::kOutOfBounds
+                       : o == "timeout"       ? Outcome::kTimeout
+                       : o == "tracking_lost" ? Outcome::kTrackingLost
+                       : o == "no_path"       ? Outcome::kNoPath
+                                              : Outcome::kStuck;
+    t.spec.scene = j.value("scene", std::string());
+    if (j.contains("goal_heading")) {
+      t.spec.heading = j.at("goal_heading").get<double>() * kPi / 180.0;
+      t.result.final_heading_error = j.at("final_heading_error").get<double>() * kPi / 180.0;
+      t.result.turns = j.at("turns").get<int>();
+      for (const auto& v : j.at("heading_errors"))
+        t.result.heading_errors.push_back(v.get<double>() * kPi / 180.0);
+    }
+    t.result.replans = j.value("replans", 0);
+    t.result.robot_plans = j.value("robot_plans", 0);
+    t.result.touch_time = j.value("touch_time", 0.0);
+    if (j.contains("plan_ms"))
+      for (const auto& v : j.at("plan_ms")) t.result.plan_ms.push_back(v.get<double>());
+    t.result.time = j.at("time").get<double>();
+    t.result.pushes = j.at("pushes").get<int>();
+    t.result.repositions = j.at("repositions").get<int>();
+    t.result.final_error = j.at("final_error").get<double>();
+    // Results written before "closest" existed: the final error is all that is known.
+    t.result.closest = j.contains("closest") ? j.at("closest").get<double>() : t.result.final_error;
+    t.result.robot_path = j.at("robot_path").get<double>();
+    t.result.object_path = j.at("object_path").get<double>();
+    for (const char* key : {"robot_track", "object_track", "planned_path"}) {
+      if (!j.contains(key)) continue;
+      auto& dst = std::string(key) == "robot_track"    ? t.result.robot_track
+                  : std::string(key) == "object_track" ? t.result.object_track
+                                                       : t.result.planned_path;
+      for (const auto& p : j.at(key)) dst.push_back({p.at(0).get<double>(), p.at(1).get<double>()});
+    }
+    return t;
+  } catch (const nlohmann::json::exception& e) {
+    throw InputError(file + ": trials[" + std::to_string(i) + "]: " + e.what());
+  }
+}
+
+ResultsFile load_results(const std::string& path) {
+  nlohmann::json j;
+  try {
+    j = nlohmann::json::parse(read_text_file(path));
+  } catch (const nlohmann::json::exception& e) {  // syntax, or a number out of range (1e309)
+    throw InputError(path + ": invalid JSON: " + e.what());
+  }
+  if (!j.is_object() || !j.contains("kind") || !j.contains("trials") || !j["trials"].is_array() ||
+      !j["kind"].is_string())
+    throw InputError(path + ": not a pushbench experiment result (needs \"kind\" and \"trials\")");
+  ResultsFile r;
+  r.kind = j["kind"].get<std::string>();
+  r.scene = j.value("scene", std::string("fig10"));
+  for (size_t i = 0; i < j["trials"].size(); ++i)
+    r.trials.push_back(trial_from_json(j["trials"][i], path, i));
+  j.erase("trials");
+  r.meta = j;
+  return r;
+}
+
+}  // namespace pushbench
