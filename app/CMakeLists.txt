@@ -7,5 +7,5 @@ add_executable(pushbench main.cpp cli.cpp hardware.cpp jobs.cpp render_flags.cpp
   commands/serve.cpp commands/track.cpp)
 pushbench_expose(pushbench PRIVATE app)
 target_link_libraries(pushbench PRIVATE pushbench::fidelity pushbench::robot_sim pushbench::link_plant
-  pushbench::camera pushbench::serve pushbench::experiment pushbench::render_figures
+  pushbench::camera pushbench::serve pushbench::report pushbench::render_figures
   CLI11::CLI11 nlohmann_json::nlohmann_json spdlog::spdlog)

@@ -77,6 +77,24 @@ nlohmann::json pose_json(const Pose2& X) {
   return {{"x", X.p.x}, {"y", X.p.y}, {"theta", X.theta}};
 }
 
+CLI::Option* add_scene_option(CLI::App* c, std::string& scene, const std::string& help) {
+  return c->add_option("--scene", scene, help)->capture_default_str();
+}
+
+CLI::Option* add_object_option(CLI::App* c, std::string& object, bool required,
+                               const std::string& help) {
+  CLI::Option* o = c->add_option("--object", object, help);
+  return required ? o->required() : o->capture_default_str();
+}
+
+CLI::Option* add_start_option(CLI::App* c, std::string& start, const std::string& help) {
+  return c->add_option("--start", start, help);
+}
+
+CLI::Option* add_json_flag(CLI::App* c, bool& json, const std::string& help) {
+  return c->add_flag("--json", json, help);
+}
+
 CLI::Option* add_perturb_option(CLI::App* c, std::string& perturb, const std::string& help) {
   return c->add_option("--perturb", perturb, help)->check([](const std::string& v) {
     return v.empty() ? std::string("give ground=, contact= or com=") : std::string();

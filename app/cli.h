@@ -32,6 +32,19 @@ GoalArg parse_goal(const std::string& text, const std::string& flag);
 /// 0x10) is refused by name instead of being clamped or wrapped.
 CLI::Option* add_seed_option(CLI::App* c, uint64_t& seed, const std::string& help = "Random seed");
 
+/// --scene: a scene asset name or a path; `scene` holds the default, shown in --help.
+CLI::Option* add_scene_option(CLI::App* c, std::string& scene,
+                              const std::string& help = "Scene asset name or path");
+/// --object: an object asset name or a path; required, or with `object`'s default shown.
+CLI::Option* add_object_option(CLI::App* c, std::string& object, bool required,
+                               const std::string& help = "Object asset name or path");
+/// --start: a named start of the scene ("" = the scene's default start).
+CLI::Option* add_start_option(CLI::App* c, std::string& start,
+                              const std::string& help = "Named start pose of the scene");
+/// --json: one JSON object on standard output instead of text.
+CLI::Option* add_json_flag(CLI::App* c, bool& json,
+                           const std::string& help = "Print one JSON object instead of text");
+
 /// A --perturb option (engine/sim/perturb.h): refuses an empty value; parsed where it is used.
 CLI::Option* add_perturb_option(CLI::App* c, std::string& perturb, const std::string& help);
 

@@ -4,7 +4,7 @@
 #include <functional>
 
 #include "camera/live_source.h"
-#include "camera/mjpeg.h"
+#include "camera/mjpeg_source.h"
 #include "camera/video_source.h"
 #include "engine/core/error.h"
 #include "engine/tracking/apriltag_tracker.h"

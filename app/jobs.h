@@ -39,11 +39,4 @@ DeliveryResult run_delivery(const Setup& setup, const StartPose& start, Vec2 goa
 /// empty. Throws InputError naming the flag.
 void apply_perturbation(ObjectDef& object, const std::string& text, uint64_t seed);
 
-/// The strategy in `file` if it is valid, collected the same way (random or `active`) and has at
-/// least `samples` initial samples; otherwise collects one (Algorithm 1, with the experimental
-/// evaluation if `evaluate`) and saves it there.
-std::vector<PushSample> load_or_collect(const SceneDef& scene, const ObjectDef& object,
-                                        const std::string& file, bool evaluate, int samples,
-                                        uint64_t seed, bool active = false);
-
 }  // namespace pushbench::app

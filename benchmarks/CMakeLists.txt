@@ -12,7 +12,8 @@ endif()
 if(PUSHBENCH_BUILD_APP)
   # `pushbench serve` end to end: round trips, frames per viewer, deadlines, CPU per viewer.
   add_executable(pushbench_serve_bench serve_bench.cpp)
-  target_link_libraries(pushbench_serve_bench PRIVATE pushbench_test_util pushbench::server Boost::headers
+  target_link_libraries(pushbench_serve_bench PRIVATE pushbench_test_util pushbench::server pushbench::core
+    Boost::headers
     nlohmann_json::nlohmann_json Threads::Threads)
 endif()
 

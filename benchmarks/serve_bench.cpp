@@ -17,6 +17,7 @@
 #include <thread>
 #include <vector>
 
+#include "engine/core/stats.h"
 #include "tests/server/http_client.h"
 #include "tests/server/ws_client.h"
 
@@ -43,12 +44,6 @@ double cpu_seconds(pid_t pid) {
     if (i == 15) stime = std::stod(field);
   }
   return (utime + stime) / static_cast<double>(sysconf(_SC_CLK_TCK));
-}
-
-double percentile(std::vector<double> v, double q) {
-  if (v.empty()) return 0;
-  std::sort(v.begin(), v.end());
-  return v[std::min(v.size() - 1, static_cast<size_t>(q * v.size()))];
 }
 
 std::string cpu_model() {
@@ -194,11 +189,12 @@ int main(int argc, char** argv) {
   }
   std::printf("\n| round trip (4 viewers) | n | p50 | p99 |\n|---|---|---|---|\n");
   std::printf("| POST /api/stop (robot command set to zero) | %zu | %.2f ms | %.2f ms |\n",
-              stop_rt.size(), 1e3 * percentile(stop_rt, 0.5), 1e3 * percentile(stop_rt, 0.99));
+              stop_rt.size(), 1e3 * pushbench::quantile(stop_rt, 0.5),
+              1e3 * pushbench::quantile(stop_rt, 0.99));
   std::printf("| POST /api/goal (delivery accepted) | %zu | %.2f ms | %.2f ms |\n", goal_rt.size(),
-              1e3 * percentile(goal_rt, 0.5), 1e3 * percentile(goal_rt, 0.99));
+              1e3 * pushbench::quantile(goal_rt, 0.5), 1e3 * pushbench::quantile(goal_rt, 0.99));
   std::printf("| GET /api/state | %zu | %.2f ms | %.2f ms |\n", state_rt.size(),
-              1e3 * percentile(state_rt, 0.5), 1e3 * percentile(state_rt, 0.99));
+              1e3 * pushbench::quantile(state_rt, 0.5), 1e3 * pushbench::quantile(state_rt, 0.99));
   const json end = state();
   std::printf("\nmissed deadlines over the whole run: %ld of %ld ticks (max lateness %.1f ms)\n",
               end["engine"]["deadline_misses"].get<long>(), end["ticks"].get<long>(),

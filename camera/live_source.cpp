@@ -1,17 +1,16 @@
 #include "camera/live_source.h"
 
 #include <atomic>
-#include <mutex>
 #include <thread>
+
+#include "camera/frame_latch.h"
 
 namespace pushbench::camera {
 
 struct LiveSource::Impl {
   std::unique_ptr<FrameSource> source;
   std::atomic<bool> stop{false}, ended{false};
-  mutable std::mutex mu;
-  GrayImage newest;
-  long seq = 0, taken = 0;
+  FrameLatch frames;
   std::thread reader;
 };
 
@@ -24,9 +23,7 @@ LiveSource::LiveSource(std::unique_ptr<FrameSource> source) : impl_(std::make_un
         impl_->ended = true;
         return;
       }
-      std::lock_guard lk(impl_->mu);
-      std::swap(impl_->newest, f);
-      ++impl_->seq;
+      impl_->frames.put(f);
     }
   });
 }
@@ -36,24 +33,11 @@ LiveSource::~LiveSource() {
   impl_->reader.join();  // a blocked device read returns with its next frame (or its end)
 }
 
-bool LiveSource::grab(double now, GrayImage& out) {
-  std::lock_guard lk(impl_->mu);
-  if (impl_->seq == impl_->taken) return false;
-  impl_->taken = impl_->seq;
-  out = impl_->newest;
-  out.time = now;
-  return true;
-}
+bool LiveSource::grab(double now, GrayImage& out) { return impl_->frames.take(now, out); }
 
-bool LiveSource::frame_waiting() const {
-  std::lock_guard lk(impl_->mu);
-  return impl_->seq != impl_->taken;
-}
+bool LiveSource::frame_waiting() const { return impl_->frames.waiting(); }
 
-long LiveSource::frames() const {
-  std::lock_guard lk(impl_->mu);
-  return impl_->seq;
-}
+long LiveSource::frames() const { return impl_->frames.frames(); }
 
 bool LiveSource::ended() const { return impl_->ended; }
 

@@ -1,7 +1,7 @@
 # The engine: headless modules, each one folder and one library (cmake/modules.cmake). Nothing
 # here links GL, ImGui, OpenCV or any networking.
 
-pushbench_module(core FOLDER engine/core SOURCES polygon.cpp atomic_file.cpp)
+pushbench_module(core FOLDER engine/core SOURCES polygon.cpp atomic_file.cpp stats.cpp)
 pushbench_module(scene FOLDER engine/scene
   SOURCES object_def.cpp scene_def.cpp json_reader.cpp assets.cpp random_object.cpp
   USES core
@@ -39,16 +39,19 @@ pushbench_module(collect FOLDER engine/collect SOURCES collect.cpp USES deliver)
 pushbench_module(fidelity FOLDER engine/fidelity SOURCES analytic.cpp pushes.cpp paths.cpp
   USES sim
   PRIVATE_EXTERNAL nlohmann_json::nlohmann_json)
-# The sweeps, their result files and journals.
+# The sweeps: their trials on one worker pool, their strategies, result files and journals.
 pushbench_module(experiment FOLDER engine/experiment
-  SOURCES experiment.cpp results.cpp journal.cpp
+  SOURCES experiment.cpp pool.cpp provision.cpp sweep.cpp results.cpp journal.cpp
   USES collect
   EXTERNAL nlohmann_json::nlohmann_json Threads::Threads
   PRIVATE_EXTERNAL spdlog::spdlog)
-# The commands a session takes and what it reports: plain data, so that the command socket's
+# The sweeps' results as tables: the Markdown reports and what the table figures draw.
+pushbench_module(report FOLDER engine/report SOURCES table.cpp sweeps.cpp USES experiment)
+# What a user asks of the engine and what it answers: commands, replies, the published state,
+# the user's parameters and their ranges (one validator). Plain data, so that the command socket's
 # router (and its fuzzer) needs nothing more of the engine.
-pushbench_module(command FOLDER engine/command SOURCES commands.cpp USES strategy)
+pushbench_module(api FOLDER engine/api SOURCES commands.cpp params.cpp USES strategy)
 # The job runner with its command queue (pushbench serve, batch deliver); links no networking.
 pushbench_module(session FOLDER engine/session SOURCES session.cpp
-  USES command collect
+  USES api collect
   EXTERNAL Threads::Threads)

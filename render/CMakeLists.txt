@@ -12,7 +12,7 @@ pushbench_module(render_gl FOLDER render/gl
   PRIVATE_EXTERNAL PkgConfig::OSMESA PkgConfig::EGL PkgConfig::IMGUI)
 pushbench_module(render_view FOLDER render/view
   SOURCES workbench_view.cpp panels.cpp recorder.cpp snapshot.cpp
-  USES render_gl media
+  USES render_gl media api
   PRIVATE_EXTERNAL PkgConfig::IMGUI)
 pushbench_module(render_figures FOLDER render/figures SOURCES figures.cpp
   USES render_view scene strategy)

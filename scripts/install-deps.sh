@@ -7,6 +7,7 @@ PACKAGES=(
   # toolchain
   build-essential cmake ninja-build ccache pkg-config git
   curl              # the serve tests talk to the server as a user would
+  python3           # scripts: the layering check, the output comparison
   clang-format      # scripts/check-format.sh (CI fails on an unformatted file)
   # engine
   libbox2d-dev      # physics (box2d::box2d)

@@ -113,7 +113,7 @@ std::string ServeApp::url() const {
   const std::string host = b == "0.0.0.0" || b == "::"        ? "127.0.0.1"
                            : b.find(':') != std::string::npos ? "[" + b + "]"
                                                               : b;
-  const std::string& token = cfg_.server.router.token;
+  const std::string& token = cfg_.server.router.access.token;
   return "http://" + host + ":" + std::to_string(port_) + "/" +
          (token.empty() ? "" : "?token=" + token);
 }

@@ -15,76 +15,6 @@
 
 namespace pushbench::serve {
 
-namespace {
-
-render::PanelModel panel_model(const SessionState& s, const WorkbenchOptions& o) {
-  render::PanelModel m;
-  m.job = s.job;
-  m.job_id = s.job_id;
-  m.phase = s.phase;
-  m.progress = s.progress;
-  m.object = s.object;
-  m.scene = s.scene;
-  m.tracker = s.tracker;
-  m.objects = o.objects;
-  m.scenes = o.scenes;
-  m.k = s.k;
-  m.kw = s.kw;
-  m.offset = s.offset;
-  m.speed = s.speed;
-  m.samples = s.samples;
-  m.initial = s.initial;
-  m.collect_target = s.collect_target;
-  m.queries = s.queries;
-  m.in_a_row = s.in_a_row;
-  m.curve = s.success_curve;
-  m.robot_fresh = s.tracking.robot_fresh;
-  m.object_fresh = s.tracking.object_fresh;
-  m.robot_age = s.tracking.robot_age;
-  m.object_age = s.tracking.object_age;
-  m.rejections = s.tracking.rejections;
-  m.deadman_stops = s.tracking.deadman_stops;
-  m.sim_time = s.sim_time;
-  m.deadline_misses = s.deadline_misses;
-  m.has_goal = s.has_goal;
-  m.goal_x = s.goal.x;
-  m.goal_y = s.goal.y;
-  m.has_goal_heading = s.goal_heading.has_value();
-  m.goal_heading = rad2deg(s.goal_heading.value_or(0.0));
-  return m;
-}
-
-/// A panel action as the command the page's button would send.
-Command to_command(const render::PanelAction& a, const SessionState& s) {
-  Command c;
-  c.source = "panel";
-  if (a.command == "collect" || a.command == "evaluate") {
-    c.kind = Command::Kind::kCollect;
-    c.samples = std::max(400, s.initial);
-    c.evaluate = a.command == "evaluate";
-  } else if (a.command == "deliver") {
-    c.kind = Command::Kind::kDeliver;
-    c.goal = s.has_goal ? s.goal : s.default_goal;
-    if (s.has_goal) c.goal_heading = s.goal_heading;
-  } else if (a.command == "reset") {
-    c.kind = Command::Kind::kReset;
-  } else if (a.command == "object" || a.command == "scene") {
-    c.kind = a.command == "object" ? Command::Kind::kObject : Command::Kind::kScene;
-    c.name = a.name;
-  } else if (a.command == "params") {
-    c.kind = Command::Kind::kParams;
-    if (a.k > 0) c.k = a.k;
-    if (a.kw > 0) c.kw = a.kw;
-    if (a.offset >= 0) c.offset = a.offset;
-    if (a.speed > 0) c.speed = a.speed;
-  } else {
-    c.kind = Command::Kind::kStop;
-  }
-  return c;
-}
-
-}  // namespace
-
 Workbench::Workbench(Session& session, server::FrameHub& hub, WorkbenchOptions options)
     : session_(session), hub_(hub), opt_(std::move(options)) {
   const render::WorldToPx m = render::workbench_transform(session_.state().table_size, style());
@@ -183,13 +113,13 @@ void Workbench::loop() {
       for (int b = 0; b < 3; ++b) in.down[b] = (current_.buttons >> b) & 1;
       in.wheel = current_.wheel;
     }
-    std::vector<render::PanelAction> actions;
+    std::vector<Command> clicked;
     std::vector<render::PanelRect> rects;
-    const render::PanelModel model = panel_model(st, opt_);
     try {
       if (opt_.panels)
         raster->draw(canvas, frame, in, [&] {
-          actions = panels.build(model, opt_.width, opt_.height, style.ui, &rects);
+          clicked = panels.build(st, {opt_.objects, opt_.scenes}, opt_.width, opt_.height, style.ui,
+                                 &rects);
         });
       else
         raster->draw(canvas, frame);
@@ -209,7 +139,7 @@ void Workbench::loop() {
     } catch (const std::exception& e) {
       spdlog::error("render thread: {}", e.what());
     }
-    for (const auto& a : actions) pending.push_back(session_.post(to_command(a, st)));
+    for (Command& c : clicked) pending.push_back(session_.post(std::move(c)));
     // Panel commands the engine refused are shown in the job log, where the operator looks.
     for (auto it = pending.begin(); it != pending.end();) {
       if (it->wait_for(std::chrono::seconds(0)) != std::future_status::ready) {

@@ -12,7 +12,7 @@ endfunction()
 
 # --- the engine's modules ---
 set(E ${CMAKE_CURRENT_SOURCE_DIR}/engine)
-pushbench_module_tests(core SOURCES ${E}/core/polygon_test.cpp)
+pushbench_module_tests(core SOURCES ${E}/core/polygon_test.cpp ${E}/core/stats_test.cpp)
 pushbench_module_tests(scene SOURCES ${E}/scene/validation_test.cpp ${E}/scene/random_object_test.cpp)
 pushbench_module_tests(sim SOURCES ${E}/sim/decompose_test.cpp ${E}/sim/friction_test.cpp
   ${E}/sim/push_physics_test.cpp ${E}/sim/perturb_test.cpp ${E}/sim/free_steps_test.cpp
@@ -24,8 +24,10 @@ pushbench_module_tests(fidelity SOURCES ${E}/fidelity/analytic_test.cpp ${E}/fid
 pushbench_module_tests(control SOURCES ${E}/control/motion_test.cpp ${E}/control/determinism_test.cpp)
 pushbench_module_tests(collect SOURCES ${E}/collect/collect_test.cpp)
 pushbench_module_tests(experiment SOURCES ${E}/experiment/experiment_test.cpp)
+pushbench_module_tests(report SOURCES ${E}/report/report_test.cpp)
 pushbench_module_tests(session SOURCES ${E}/session/session_test.cpp)
-foreach(m core scene sim strategy plan fidelity control collect experiment session)
+pushbench_module_tests(api SOURCES ${E}/api/params_test.cpp)
+foreach(m core scene sim strategy plan fidelity control collect experiment report session api)
   pushbench_discover(${m})
 endforeach()
 
@@ -96,7 +98,7 @@ foreach(probe
     "control|engine/plan/planner.h|engine/collect/collect.h"
     "deliver|engine/sim/world.h|engine/session/session.h"
     "camera|engine/control/rig.h|render/gl/raster.h"
-    "router|engine/command/commands.h|engine/session/session.h"
+    "router|engine/api/commands.h|engine/session/session.h"
     "link_transport|link/protocol/udp_protocol.h|link/plant/udp_plant.h"
     "media|draw/image.h|camera/sim_camera.h")
   string(REPLACE "|" ";" p "${probe}")

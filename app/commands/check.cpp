@@ -77,7 +77,7 @@ void register_check(CLI::App& app, Action& action) {
                                    "Validate object and scene files; print each problem "
                                    "with file, field and reason. Exit 0 if all valid, else 2.");
   c->add_option("files", o->files, "Object or scene JSON files")->required();
-  c->add_flag("--json", o->json, "Print one JSON object instead of text");
+  add_json_flag(c, o->json);
   c->callback([o, &action] { action = [o] { return run_check(*o); }; });
 }
 

@@ -15,6 +15,7 @@
 #include "app/cli.h"
 #include "app/hardware.h"
 #include "app/render_flags.h"
+#include "engine/api/params.h"
 #include "engine/control/scenario.h"
 #include "engine/core/clock.h"
 
@@ -42,7 +43,8 @@ struct CollectOptions {
 };
 
 int run_collect(const CollectOptions& o) {
-  if (o.samples < 1 || o.samples > 1000000) throw InputError("--samples: must be in [1, 1000000]");
+  if (const std::string p = range_problem(param::kSamples, o.samples, "--"); !p.empty())
+    throw InputError(p);
   if (o.consecutive < 1) throw InputError("--consecutive: must be at least 1");
   check_tracker(o.tracker);
   check_hardware(o.hardware, o.tracker);
@@ -193,9 +195,9 @@ void register_collect(CLI::App& app, Action& action) {
   CLI::App* c = app.add_subcommand("collect",
                                    "Collect a pushing strategy: random pushes (paper Algorithm 1), "
                                    "optionally evaluated on random goal queries.");
-  c->add_option("--scene", o->scene, "Scene asset name or path")->capture_default_str();
-  c->add_option("--object", o->object, "Object asset name or path")->required();
-  c->add_option("--start", o->start, "Named start pose of the scene");
+  add_scene_option(c, o->scene);
+  add_object_option(c, o->object, true);
+  add_start_option(c, o->start);
   c->add_option("--samples", o->samples, "Initial samples K (pushes that moved the object)")
       ->capture_default_str();
   c->add_flag("--evaluate", o->evaluate,
@@ -221,7 +223,7 @@ void register_collect(CLI::App& app, Action& action) {
       ->capture_default_str();
   add_hardware_options(c, o->hardware);
   add_render_flags(c, o->render);
-  c->add_flag("--json", o->json, "Print one JSON object instead of text");
+  add_json_flag(c, o->json);
   c->callback([o, &action] { action = [o] { return run_collect(*o); }; });
 }
 

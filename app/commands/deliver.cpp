@@ -8,9 +8,11 @@
 #include "app/cli.h"
 #include "app/jobs.h"
 #include "app/render_flags.h"
+#include "engine/api/params.h"
 #include "engine/control/scenario.h"
 #include "engine/deliver/dipole.h"
 #include "engine/deliver/planned.h"
+#include "engine/experiment/results.h"
 #include "engine/strategy/strategy.h"
 
 namespace pushbench::app {
@@ -42,12 +44,9 @@ int run_deliver(const DeliverOptions& options) {
   if (o.method != "auto" && o.method != "learned" && o.method != "planned" && o.method != "dipole")
     throw InputError("--method: must be 'auto', 'learned', 'planned' or 'dipole', got '" +
                      o.method + "'");
-  if (o.k < 1 || o.k > 15) throw InputError("--k: must be in [1, 15]");
-  if (!(o.kernel_width > 0.0)) throw InputError("--kw: must be positive (m)");
-  if (!(o.time_limit > 0.0 && o.time_limit <= 86400.0))
-    throw InputError("--time-limit: must be in (0, 86400] s");
-  if (!(o.offset >= 0.0))
-    throw InputError("--offset: must be >= 0 (m; 0 = the 90th percentile of the strategy's |s|)");
+  if (const std::string p = options_problem({o.k, o.kernel_width, o.offset, o.time_limit}, "--");
+      !p.empty())
+    throw InputError(p);
   check_tracker(o.tracker);
   check_hardware(o.hardware, o.tracker);
   if (o.hardware.real() && !o.start.empty())
@@ -103,26 +102,12 @@ int run_deliver(const DeliverOptions& options) {
   const DeliveryResult r = run_delivery(setup, start, goal, o.seed, job, &recorder);
   for (const std::string& line : recorder.report()) spdlog::info("{}", line);
   if (o.json) {
-    std::cout << nlohmann::json{{"method", o.method},
-                                {"object", setup.object.name},
-                                {"goal", {goal.x, goal.y}},
-                                {"seed", o.seed},
-                                {"outcome", outcome_name(r.outcome)},
-                                {"success", r.success()},
-                                {"time", r.time},
-                                {"pushes", r.pushes},
-                                {"repositions", r.repositions},
-                                {"replans", r.replans},
-                                {"touch_time", r.touch_time},
-                                {"final_error", r.final_error},
-                                {"goal_heading", goal_arg.heading
-                                                     ? nlohmann::json(rad2deg(*goal_arg.heading))
-                                                     : nlohmann::json()},
-                                {"final_heading_error", rad2deg(r.final_heading_error)},
-                                {"robot_path", r.robot_path},
-                                {"object_path", r.object_path}}
-                     .dump(2)
-              << "\n";
+    nlohmann::json j = delivery_json(r, goal_arg.heading, !setup.scene.obstacles.empty());
+    j.update({{"method", o.method},
+              {"object", setup.object.name},
+              {"goal", {goal.x, goal.y}},
+              {"seed", o.seed}});
+    std::cout << j.dump(2) << "\n";
   } else {
     std::printf("%s: %s delivered '%s' to (%.3f, %.3f): %s\n", r.success() ? "SUCCESS" : "FAILED",
                 o.method.c_str(), setup.object.name.c_str(), goal.x, goal.y,
@@ -144,8 +129,8 @@ void register_deliver(CLI::App& app, Action& action) {
   CLI::App* c = app.add_subcommand("deliver",
                                    "Deliver the object to a goal with a learned strategy "
                                    "(paper Algorithm 2) or the dipole-field baseline.");
-  c->add_option("--scene", o->scene, "Scene asset name or path")->capture_default_str();
-  c->add_option("--object", o->object, "Object asset name or path")->required();
+  add_scene_option(c, o->scene);
+  add_object_option(c, o->object, true);
   c->add_option("--strategy", o->strategy,
                 "Strategy CSV (from collect); required but for --method dipole");
   c->add_option("--goal", o->goal,
@@ -156,7 +141,7 @@ void register_deliver(CLI::App& app, Action& action) {
                 "auto (planned among obstacles, else learned) | learned (straight to the goal) | "
                 "planned (learned along the planner's way) | dipole")
       ->capture_default_str();
-  c->add_option("--start", o->start, "Named start pose of the scene (e.g. A..F in fig10)");
+  add_start_option(c, o->start, "Named start pose of the scene (e.g. A..F in fig10)");
   add_seed_option(c, o->seed, "Random seed");
   add_perturb_option(
       c, o->perturb,
@@ -171,7 +156,7 @@ void register_deliver(CLI::App& app, Action& action) {
       ->capture_default_str();
   c->add_option("--time-limit", o->time_limit, "Fail after this much simulated time (s)")
       ->capture_default_str();
-  c->add_flag("--json", o->json, "Print one JSON object instead of text");
+  add_json_flag(c, o->json);
   c->add_option("--tracker", o->tracker,
                 "truth | camera (AprilTag on simulated ceiling-camera frames)")
       ->capture_default_str();

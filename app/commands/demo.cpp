@@ -12,6 +12,7 @@
 #include "app/jobs.h"
 #include "app/render_flags.h"
 #include "engine/core/atomic_file.h"
+#include "engine/experiment/provision.h"
 #include "media/image_io.h"
 #include "render/figures/figures.h"
 #include "render/gl/raster.h"
@@ -128,8 +129,8 @@ void register_demo(CLI::App& app, Action& action) {
       app.add_subcommand("demo",
                          "The main job: learn (or reuse) a strategy, deliver to three goals with "
                          "ours and the dipole, write figures, a video and a summary.");
-  c->add_option("--scene", o->scene, "Scene asset name or path")->capture_default_str();
-  c->add_option("--object", o->object, "Object asset name or path")->capture_default_str();
+  add_scene_option(c, o->scene);
+  add_object_option(c, o->object, false);
   c->add_option("--out", o->out, "Output directory")->capture_default_str();
   c->add_option("--strategies", o->strategies, "Where the strategy is reused from or saved")
       ->capture_default_str();

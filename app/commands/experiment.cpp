@@ -1,26 +1,26 @@
-// pushbench experiment table|learning|merge: the paper's Fig. 11 and Fig. 9, as JSON + Markdown.
-#include "engine/experiment/experiment.h"
+// pushbench experiment table|learning|headings|obstacles|transfer|merge: the sweeps, as JSON
+// and Markdown.
 
 #include <spdlog/spdlog.h>
 
-#include <atomic>
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
 #include <memory>
-#include <mutex>
 #include <set>
-#include <thread>
 
 #include "app/cli.h"
 #include "app/jobs.h"
 #include "app/render_flags.h"
+#include "engine/api/params.h"
 #include "engine/core/atomic_file.h"
-#include "engine/core/hash.h"
-#include "engine/experiment/journal.h"
+#include "engine/experiment/pool.h"
+#include "engine/experiment/provision.h"
 #include "engine/experiment/results.h"
+#include "engine/experiment/sweep.h"
 #include "engine/plan/planner.h"
+#include "engine/report/sweeps.h"
 #include "engine/scene/assets.h"
 #include "engine/scene/random_object.h"
 #include "engine/sim/perturb.h"
@@ -31,37 +31,14 @@ namespace fs = std::filesystem;
 namespace pushbench::app {
 
 namespace {
-const std::vector<std::string> kPaperObjects = {"irregular",   "irregular-corner", "L-shape",
-                                                "wire-cutter", "scissors",         "snake-shape"};
-
-struct ExperimentOptions {
-  std::string scene = "fig10";
-  std::vector<std::string> objects = kPaperObjects;
-  std::vector<std::string> starts = {"A", "B", "C", "D", "E", "F"};
-  std::vector<int> counts = {25, 50, 100, 200, 400};
-  int trials = 10;
-  int queries = 10;
-  int samples = 400;
-  int active_samples = 0;  // initial samples of an active strategy (table); 0 = --samples
-  std::vector<std::string> collections = {"random"};  // learning: random and/or active
-  std::string perturb;  // table: the objects changed after their strategies were learned
-  uint64_t seed = 1;
+/// The sweep's options and what only the command line has: where files go, threads, outputs.
+struct ExperimentOptions : SweepOptions {
   int threads = 0;
-  std::string shard = "0/1";
   std::string strategies = "out/strategies";
   std::string out;
   std::vector<std::string> inputs;  // merge
-  std::vector<std::string> methods = {"dipole", "learned"};
-  std::vector<std::string> scenes = {"corridor", "l-turn", "clutter", "narrow"};  // obstacles
   std::vector<std::string> obstacle_methods = {"dipole", "learned", "planned"};
-  // The obstacle sweep's ways are 2-3 times Fig. 10's (0.8 m): 2.5 times the paper's 8 minutes.
-  double obstacle_time_limit = 1200.0;  // s
-  int k = 5;
-  double kernel_width = 0.018;
-  double offset = 0.0;  // m; 0 = the 90th percentile of the strategy's |s|
-  bool tracks = false;
   bool resume = false;
-  std::string tracker = "truth";
   std::vector<double> scales = {0.8, 1.25};  // transfer
   int deliveries = 120;                      // transfer
   RenderFlags render;
@@ -69,17 +46,13 @@ struct ExperimentOptions {
 
 /// Writes a result file atomically, creating its directory.
 void write_file(const std::string& path, const std::string& text) {
-  const fs::path p(path);
-  if (p.has_parent_path()) {
-    std::error_code ec;
-    fs::create_directories(p.parent_path(), ec);
-  }
+  make_parent_directories(path);
   write_file_atomically(path, text);
 }
 
 int threads_of(const ExperimentOptions& o) {
   if (o.threads < 0) throw InputError("--threads: must be >= 0 (0 = all cores)");
-  return o.threads > 0 ? o.threads : std::max(1u, std::thread::hardware_concurrency());
+  return worker_count(o.threads);
 }
 
 /// The strategies a sweep's methods need, collected (or loaded) into the context: the random
@@ -88,15 +61,12 @@ int threads_of(const ExperimentOptions& o) {
 ExperimentContext make_context(const ExperimentOptions& o, bool evaluate, const std::string& suffix,
                                int samples, const std::vector<std::string>& methods = {"learned"}) {
   ExperimentContext ctx;
-  if (o.k < 1 || o.k > 15) throw InputError("--k: must be in [1, 15]");
-  if (!(o.kernel_width > 0.0 && o.kernel_width <= 0.5))
-    throw InputError("--kw: must be in (0, 0.5] m");
-  if (samples < 1 || samples > 1000000) throw InputError("--samples: must be in [1, 1000000]");
+  if (const std::string p = options_problem({o.k, o.kernel_width, o.offset}, "--"); !p.empty())
+    throw InputError(p);
+  if (const std::string p = range_problem(param::kSamples, samples, "--"); !p.empty())
+    throw InputError(p);
   ctx.delivery.regression.k = o.k;
   ctx.delivery.regression.kernel_width = o.kernel_width;
-  if (!(o.offset >= 0.0 && o.offset <= 0.5))  // NaN fails too
-    throw InputError(
-        "--offset: must be in [0, 0.5] m (0 = the 90th percentile of the strategy's |s|)");
   ctx.delivery.offset = o.offset;
   ctx.scene = load_scene(resolve_asset(o.scene, "scenes"));
   ctx.threads = threads_of(o);
@@ -107,41 +77,16 @@ ExperimentContext make_context(const ExperimentOptions& o, bool evaluate, const 
   const bool random = std::any_of(methods.begin(), methods.end(),
                                   [](const std::string& m) { return m != "active"; });
   const bool active = std::find(methods.begin(), methods.end(), "active") != methods.end();
-  struct Job {
-    std::string object;
-    bool active;
-  };
-  std::vector<Job> jobs;
-  for (const auto& n : o.objects) {
-    if (random) jobs.push_back({n, false});
-    if (active) jobs.push_back({n, true});
-  }
-  // Collect (or load) the strategies in parallel, one per worker.
-  std::mutex mu;
-  std::vector<std::thread> pool;
-  std::atomic<size_t> next{0};
-  std::exception_ptr error;
-  auto worker = [&] {
-    for (size_t i; (i = next.fetch_add(1)) < jobs.size();) {
-      try {
-        const Job& job = jobs[i];
-        const ObjectDef& obj = ctx.objects.at(job.object);
-        const std::string file =
-            o.strategies + "/" + obj.name + (job.active ? "-active" : "") + suffix + ".csv";
-        const int n = job.active && o.active_samples > 0 && evaluate ? o.active_samples : samples;
-        auto samples_of = load_or_collect(ctx.scene, obj, file, evaluate, n, o.seed, job.active);
-        std::lock_guard<std::mutex> lock(mu);
-        ctx.strategies[strategy_key(job.object, job.active ? "active" : "learned")] =
-            std::move(samples_of);
-      } catch (...) {
-        std::lock_guard<std::mutex> lock(mu);
-        if (!error) error = std::current_exception();
+  std::vector<StrategyNeed> needs;
+  for (const auto& n : o.objects)
+    for (const bool a : {false, true})
+      if (a ? active : random) {
+        const ObjectDef& obj = ctx.objects.at(n);
+        needs.push_back({n, a,
+                         o.strategies + "/" + obj.name + (a ? "-active" : "") + suffix + ".csv",
+                         a && o.active_samples > 0 && evaluate ? o.active_samples : samples});
       }
-    }
-  };
-  for (int t = 0; t < std::min<int>(ctx.threads, jobs.size()); ++t) pool.emplace_back(worker);
-  for (auto& t : pool) t.join();
-  if (error) std::rethrow_exception(error);
+  provision_strategies(ctx, needs, evaluate, o.seed);
   return ctx;
 }
 
@@ -169,145 +114,38 @@ std::function<void(int, int, const TrialOutcome&)> progress_printer() {
   };
 }
 
-/// The strategies a table or learning sweep used: samples, and what they cover.
-std::string strategies_markdown(const ExperimentContext& ctx,
-                                const std::vector<std::string>& objects) {
-  std::string md =
-      "| strategy | collection | samples (supplemental) | stance x direction bins filled | "
-      "samples per bin | object motion directions |\n|---|---|---|---|---|---|\n";
-  char b[256];
-  std::vector<std::string> keys;  // in the objects' order, random before active
-  for (const auto& n : objects)
-    for (const std::string& key : {strategy_key(n, "learned"), strategy_key(n, "active")})
-      if (ctx.strategies.count(key)) keys.push_back(key);
-  for (const std::string& key : keys) {
-    const auto& samples = ctx.strategies.at(key);
-    const Coverage c = coverage_of(samples);
-    int supplemental = 0;
-    for (const auto& smp : samples) supplemental += smp.source == SampleSource::kSupplemental;
-    const bool active = key.ends_with("@active");
-    std::snprintf(b, sizeof b, "| %s | %s | %zu (%d) | %.0f %% | %d-%d | %.0f %% |\n",
-                  active ? key.substr(0, key.size() - 7).c_str() : key.c_str(),
-                  active ? "active" : "random", samples.size(), supplemental,
-                  100.0 * c.control_filled(), c.control_min(), c.control_max(),
-                  100.0 * c.motion_filled());
-    md += b;
-  }
-  return md;
-}
-
-void write_results(const std::string& prefix, const std::string& kind, const ExperimentOptions& o,
-                   const std::vector<TrialOutcome>& trials, const std::string& command,
-                   const std::string& appendix = "") {
-  nlohmann::json j = {{"kind", kind},
-                      {"scene", o.scene},
-                      {"seed", o.seed},
-                      {"shard", o.shard},
-                      {"trials", nlohmann::json::array()}};
-  for (const auto& t : trials) j["trials"].push_back(trial_json(t));
-  if (kind == "obstacles") j["scenes"] = o.scenes;
+/// PREFIX.json and PREFIX.md: the trials, and their table under a comment naming the command
+/// (and `appendix` after it).
+void write_sweep_files(const std::string& prefix, const std::string& kind, const SweepOptions& o,
+                       const std::vector<TrialOutcome>& trials, const std::string& command,
+                       const std::string& appendix = "") {
+  save_sweep_results(prefix, kind, o, trials);
   const std::string md = "<!-- " + command + " -->\n" +
                          (kind == "table"       ? table_markdown(trials)
                           : kind == "obstacles" ? obstacles_markdown(trials)
                           : kind == "headings"  ? headings_markdown(trials)
                                                 : learning_markdown(trials)) +
                          appendix;
-  write_file(prefix + ".json", j.dump(1) + "\n");
   write_file(prefix + ".md", md);
   std::printf("%s", md.c_str());
   std::printf("wrote %s.json (%zu trials) and %s.md\n", prefix.c_str(), trials.size(),
               prefix.c_str());
 }
 
-std::string command_line(const std::string& kind, const ExperimentOptions& o) {
-  auto joined = [](const std::vector<std::string>& v) {
-    std::string out;
-    for (const auto& x : v) out += (out.empty() ? "" : ",") + x;
-    return out;
-  };
-  std::string extra;
-  if (kind == "table") {
-    extra = " --methods " + joined(o.methods) + " --samples " + std::to_string(o.samples);
-    if (o.active_samples > 0) extra += " --active-samples " + std::to_string(o.active_samples);
-    if (!o.perturb.empty()) extra += " --perturb " + o.perturb;
-  }
-  if (kind == "learning") extra = " --collections " + joined(o.collections);
-  return "pushbench experiment " + kind +
-         (kind == "obstacles" ? " --scenes " + joined(o.scenes) + " --collect-scene "
-                              : " --scene ") +
-         o.scene + " --seed " + std::to_string(o.seed) + " --shard " + o.shard + extra;
-}
-
-/// Fingerprint of the scene and object files: an edited scene (its noise stream, say) makes other
-/// trials under the same options.
-uint64_t input_files_hash(const std::string& kind, const ExperimentOptions& o) {
-  Fnv1a h;
-  auto add = [&](const std::string& path) {
-    const std::string text = read_text_file(path);
-    h.add(text.data(), text.size());
-  };
-  add(resolve_asset(o.scene, "scenes"));
-  for (const auto& n : o.objects) add(resolve_asset(n, "objects"));
-  if (kind == "obstacles")
-    for (const auto& sc : o.scenes) add(resolve_asset(sc, "scenes"));
-  return h.value() & 0x7fffffffffffffffull;  // fits a JSON integer everywhere
-}
-
-/// What makes a sweep's trials what they are; a journal is resumed only under the same.
-nlohmann::json sweep_options(const std::string& kind, const ExperimentOptions& o) {
-  nlohmann::json j = {{"kind", kind},
-                      {"scene", o.scene},
-                      {"objects", o.objects},
-                      {"seed", o.seed},
-                      {"shard", o.shard},
-                      {"methods", o.methods},
-                      {"k", o.k},
-                      {"kw", o.kernel_width},
-                      {"offset", o.offset},
-                      {"tracker", o.tracker},
-                      {"tracks", o.tracks},
-                      {"samples", o.samples},
-                      {"active_samples", o.active_samples},
-                      {"collections", o.collections},
-                      {"perturb", o.perturb},
-                      {"input_files", input_files_hash(kind, o)}};
-  if (kind == "table" || kind == "obstacles" || kind == "headings") {
-    j["starts"] = o.starts;
-    j["trials"] = o.trials;
-    if (kind == "obstacles") {
-      j["scenes"] = o.scenes;
-      j["time_limit"] = o.obstacle_time_limit;
-    }
-  } else {
-    j["counts"] = o.counts;
-    j["queries"] = o.queries;
-  }
-  return j;
-}
-
-/// Runs `specs` with a journal beside the results (PREFIX.partial.jsonl), so that an
-/// interrupted sweep can be resumed; writes the results and then drops the journal.
-void run_journaled(const std::string& kind, const ExperimentOptions& o,
-                   const ExperimentContext& ctx, const std::vector<TrialSpec>& specs) {
+/// Runs `specs` beside a journal (resumable) and writes the sweep's files; the table and
+/// learning sweeps list the strategies they used after their table.
+void run_sweep(const std::string& kind, const ExperimentOptions& o, const ExperimentContext& ctx,
+               const std::vector<TrialSpec>& specs) {
   const std::string prefix = o.out.empty() ? "out/" + kind : o.out;
-  if (const fs::path dir = fs::path(prefix).parent_path(); !dir.empty()) {
-    std::error_code ec;
-    fs::create_directories(dir, ec);
-  }
-  SweepJournal journal(prefix + ".partial.jsonl", sweep_options(kind, o), specs, o.resume);
-  if (journal.resumed() > 0)
-    spdlog::info("resuming {}: {} of {} trials were done", journal.path(), journal.resumed(),
-                 specs.size());
-  auto progress = progress_printer();
-  const int before = journal.resumed();
-  const auto fresh =
-      run_trials(ctx, journal.remaining(), [&](int done, int total, const TrialOutcome& t) {
-        journal.record(t);
-        progress(before + done, before + total, t);
-      });
-  write_results(prefix, kind, o, journal.all(fresh), command_line(kind, o),
-                kind == "table" || kind == "learning" ? strategies_markdown(ctx, o.objects) : "");
-  journal.remove();
+  run_journaled(
+      kind, o, prefix, o.resume, ctx, specs,
+      [&](const std::vector<TrialOutcome>& trials) {
+        write_sweep_files(prefix, kind, o, trials, sweep_command(kind, o),
+                          kind == "table" || kind == "learning"
+                              ? strategies_markdown(ctx.strategies, o.objects)
+                              : "");
+      },
+      progress_printer());
 }
 
 /// The context of a sweep over the scene's starts (table, headings), its options checked.
@@ -315,8 +153,9 @@ ExperimentContext starts_context(const ExperimentOptions& o,
                                  const std::vector<std::string>& methods = {"learned"}) {
   if (o.trials < 1) throw InputError("--trials: must be at least 1");
   parse_shard(o.shard);
-  if (o.active_samples < 0 || o.active_samples > 1000000)
-    throw InputError("--active-samples: must be in [0, 1000000] (0 = --samples)");
+  if (const std::string p = range_problem(param::kActiveSamples, o.active_samples, "--");
+      !p.empty())
+    throw InputError(p);
   spdlog::info("seed {}", o.seed);
   ExperimentContext ctx = make_context(o, true, "", o.samples, methods);
   add_outputs(ctx, o);
@@ -345,7 +184,7 @@ int run_table(const ExperimentOptions& o) {
     if (std::find(o.methods.begin(), o.methods.end(), m) != o.methods.end()) methods.push_back(m);
   const auto specs =
       table_specs(o.objects, o.starts, o.trials, ctx.scene.goal, o.seed, shard, methods);
-  run_journaled("table", o, ctx, specs);
+  run_sweep("table", o, ctx, specs);
   return kOk;
 }
 
@@ -374,8 +213,9 @@ int run_obstacles(const ExperimentOptions& o) {
     }
     scenes[name] = std::move(sc);
   }
-  if (!(o.obstacle_time_limit > 0.0 && o.obstacle_time_limit <= 86400.0))
-    throw InputError("--time-limit: must be in (0, 86400] s");
+  if (const std::string p = range_problem(param::kTimeLimit, o.obstacle_time_limit, "--");
+      !p.empty())
+    throw InputError(p);
   // Strategies come from the collection scene (an empty table, as in the paper); the trials run
   // on the obstacle scenes.
   ExperimentContext ctx = make_context(o, true, "", o.samples);
@@ -386,15 +226,15 @@ int run_obstacles(const ExperimentOptions& o) {
   ctx.scenes = std::move(scenes);
   const auto specs =
       obstacle_specs(ctx.scenes, o.scenes, o.objects, o.starts, o.trials, o.methods, o.seed, shard);
-  run_journaled("obstacles", o, ctx, specs);
+  run_sweep("obstacles", o, ctx, specs);
   return kOk;
 }
 
 int run_headings(const ExperimentOptions& o) {
   ExperimentContext ctx = starts_context(o);
   const Shard shard = parse_shard(o.shard);
-  run_journaled("headings", o, ctx,
-                heading_specs(o.objects, o.starts, o.trials, ctx.scene.goal, o.seed, shard));
+  run_sweep("headings", o, ctx,
+            heading_specs(o.objects, o.starts, o.trials, ctx.scene.goal, o.seed, shard));
   return kOk;
 }
 
@@ -418,7 +258,7 @@ int run_learning(const ExperimentOptions& o) {
   add_outputs(ctx, o);
   const auto specs =
       learning_specs(ctx.scene, o.objects, o.counts, o.queries, o.seed, shard, methods);
-  run_journaled("learning", o, ctx, specs);
+  run_sweep("learning", o, ctx, specs);
   return kOk;
 }
 
@@ -433,8 +273,9 @@ int run_transfer_cmd(const ExperimentOptions& o) {
   if (o.collections.size() != 1 || (o.collections[0] != "random" && o.collections[0] != "active"))
     throw InputError("--collections: 'random' or 'active' (one of them) for transfer");
   const std::string method = o.collections[0] == "active" ? "active" : "learned";
-  if (o.active_samples < 0 || o.active_samples > 1000000)
-    throw InputError("--active-samples: must be in [0, 1000000] (0 = --samples)");
+  if (const std::string p = range_problem(param::kActiveSamples, o.active_samples, "--");
+      !p.empty())
+    throw InputError(p);
   spdlog::info("seed {}", o.seed);
   ExperimentContext ctx = make_context(o, true, "", o.samples, {method});
   for (const auto& s : o.starts) ctx.scene.start_named(s);  // fail early on an unknown start
@@ -457,48 +298,31 @@ int run_transfer_cmd(const ExperimentOptions& o) {
     }
     pairs.push_back({o.objects[(i + 1) % o.objects.size()], strategy_key(src, method)});
   }
-  const int threads = ctx.threads;
-  ctx.threads = 1;  // one pair per worker: the adapting run is sequential anyway
-  std::vector<TransferOutcome> results(pairs.size());
-  std::atomic<size_t> next{0};
-  std::mutex mu;
-  std::exception_ptr error;
-  int done = 0;
-  auto worker = [&] {
-    for (size_t i; (i = next.fetch_add(1)) < pairs.size();) {
-      try {
-        // A start where the copy would lie on the robot is left out for that copy (logged).
-        std::vector<std::string> starts;
-        for (const auto& s : o.starts) {
-          const std::string why =
-              start_problem(ctx.scene, ctx.objects.at(pairs[i].first), ctx.scene.start_named(s));
-          if (why.empty())
-            starts.push_back(s);
-          else
-            spdlog::warn("{}: start {} left out: {}", pairs[i].first, s, why);
-        }
-        if (starts.empty()) throw InputError(pairs[i].first + ": no start of the scene fits it");
-        results[i] =
-            run_transfer(ctx, pairs[i].first, pairs[i].second, starts, o.deliveries, o.seed);
-        std::lock_guard<std::mutex> lock(mu);
-        int f = 0, a = 0;
-        for (const auto& t : results[i].frozen) f += t.result.success();
-        for (const auto& t : results[i].adapting) a += t.result.success();
-        std::printf("pair %d/%zu  %s with the strategy of %s: frozen %d/%d, adapting %d/%d\n",
-                    ++done, pairs.size(), pairs[i].first.c_str(), pairs[i].second.c_str(), f,
-                    o.deliveries, a, o.deliveries);
-        std::fflush(stdout);
-      } catch (...) {
-        std::lock_guard<std::mutex> lock(mu);
-        if (!error) error = std::current_exception();
-        next = pairs.size();
-      }
+  std::vector<TransferPair> work;
+  for (const auto& [target, source] : pairs) {
+    // A start where the copy would lie on the robot is left out for that copy (logged).
+    std::vector<std::string> starts;
+    for (const auto& s : o.starts) {
+      const std::string why =
+          start_problem(ctx.scene, ctx.objects.at(target), ctx.scene.start_named(s));
+      if (why.empty())
+        starts.push_back(s);
+      else
+        spdlog::warn("{}: start {} left out: {}", target, s, why);
     }
-  };
-  std::vector<std::thread> pool;
-  for (int t = 0; t < std::min<int>(threads, pairs.size()); ++t) pool.emplace_back(worker);
-  for (auto& t : pool) t.join();
-  if (error) std::rethrow_exception(error);
+    if (starts.empty()) throw InputError(target + ": no start of the scene fits it");
+    work.push_back({target, source, starts});
+  }
+  const std::vector<TransferOutcome> results =
+      run_transfers(ctx, work, o.deliveries, o.seed, [&](int done, const TransferOutcome& r) {
+        int f = 0, a = 0;
+        for (const auto& t : r.frozen) f += t.result.success();
+        for (const auto& t : r.adapting) a += t.result.success();
+        std::printf("pair %d/%zu  %s with the strategy of %s: frozen %d/%d, adapting %d/%d\n", done,
+                    work.size(), r.target.c_str(), r.source.c_str(), f, o.deliveries, a,
+                    o.deliveries);
+        std::fflush(stdout);
+      });
   nlohmann::json j{{"kind", "transfer"},
                    {"scene", o.scene},
                    {"seed", o.seed},
@@ -560,13 +384,13 @@ int run_merge(const ExperimentOptions& o) {
                                               b.spec.start, b.spec.trial, b.spec.method);
   });
   meta.shard = "merged";
-  write_results(o.out, kind, meta, all,
-                "pushbench experiment merge of " + std::to_string(o.inputs.size()) + " files");
+  write_sweep_files(o.out, kind, meta, all,
+                    "pushbench experiment merge of " + std::to_string(o.inputs.size()) + " files");
   return kOk;
 }
 
 void common_options(CLI::App* c, ExperimentOptions& o) {
-  c->add_option("--scene", o.scene, "Scene asset name or path")->capture_default_str();
+  add_scene_option(c, o.scene);
   c->add_option("--objects", o.objects, "Objects (asset names)")
       ->delimiter(',')
       ->capture_default_str();

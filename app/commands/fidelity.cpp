@@ -194,7 +194,7 @@ void register_fidelity(CLI::App& app, Action& action) {
   c->add_option("--objects", o->objects, "Objects (asset names)")
       ->delimiter(',')
       ->capture_default_str();
-  c->add_option("--scene", o->scene, "Scene (its robot)")->capture_default_str();
+  add_scene_option(c, o->scene, "Scene (its robot)");
   c->add_option("--speed", o->speed, "Pusher speed (m/s)")->capture_default_str();
   c->add_option("--distance", o->distance,
                 "Distance pushed after contact for the rotation rates (m)")
@@ -211,7 +211,7 @@ void register_fidelity(CLI::App& app, Action& action) {
                 "`pushbench figure pushes`)");
   c->add_option("--path-distance", o->path_distance, "Distance pushed for --paths (m)")
       ->capture_default_str();
-  c->add_flag("--json", o->json, "Print JSON instead of the table");
+  add_json_flag(c, o->json, "Print JSON instead of the table");
   c->callback([o, &action] { action = [o] { return run_fidelity(*o); }; });
 }
 

@@ -16,6 +16,7 @@
 #include "engine/core/atomic_file.h"
 #include "engine/experiment/results.h"
 #include "engine/fidelity/paths.h"
+#include "engine/report/sweeps.h"
 #include "engine/scene/assets.h"
 #include "engine/strategy/strategy.h"
 #include "media/image_io.h"
@@ -266,54 +267,13 @@ int run_headings(const FigureOptions& o) {
   return kOk;
 }
 
-/// Splits the table Markdown (blocks of "| a | b |" rows) into one header and rows, joining the
-/// blocks side by side by their first column.
-void parse_markdown_table(const std::string& md, std::vector<std::string>& header,
-                          std::vector<std::vector<std::string>>& rows) {
-  std::vector<std::string> order;
-  std::map<std::string, std::vector<std::string>> by_key;
-  std::istringstream in(md);
-  bool expect_header = true;
-  for (std::string line; std::getline(in, line);) {
-    if (line.rfind("|", 0) != 0) {
-      expect_header = true;
-      continue;
-    }
-    if (line.rfind("|---", 0) == 0) continue;
-    std::vector<std::string> cells;
-    std::stringstream ss(line.substr(1));
-    for (std::string cell; std::getline(ss, cell, '|');) {
-      const size_t a = cell.find_first_not_of(' '), b = cell.find_last_not_of(' ');
-      cells.push_back(a == std::string::npos ? "" : cell.substr(a, b - a + 1));
-    }
-    if (!cells.empty() && cells.back().empty()) cells.pop_back();
-    if (cells.empty()) continue;
-    if (expect_header) {
-      if (header.empty()) header.push_back(cells[0]);
-      header.insert(header.end(), cells.begin() + 1, cells.end());
-      expect_header = false;
-      continue;
-    }
-    if (!by_key.count(cells[0])) order.push_back(cells[0]);
-    auto& row = by_key[cells[0]];
-    row.insert(row.end(), cells.begin() + 1, cells.end());
-  }
-  for (const auto& k : order) {
-    std::vector<std::string> row{k};
-    row.insert(row.end(), by_key[k].begin(), by_key[k].end());
-    rows.push_back(row);
-  }
-}
-
 int run_table(const FigureOptions& o) {
   const ResultsFile r = load_results(o.results);
   if (r.kind != "table") throw InputError(o.results + ": a '" + r.kind + "' result, not 'table'");
   if (r.trials.empty()) throw InputError(o.results + ": no trials");
-  const std::string md = table_markdown(r.trials);
-  std::vector<std::string> header;
-  std::vector<std::vector<std::string>> rows;
-  parse_markdown_table(md, header, rows);
-  for (std::string& h : header) {
+  const std::vector<Table> blocks = table_blocks(r.trials);
+  Table table = side_by_side(blocks);
+  for (std::string& h : table.header) {
     const size_t sp = h.rfind(' ');
     if (sp != std::string::npos && (h.substr(sp + 1) == "dipole" || h.substr(sp + 1) == "ours"))
       h = h.substr(0, sp) + (h.substr(sp + 1) == "ours" ? "\nours" : "\ndipole");
@@ -323,9 +283,10 @@ int run_table(const FigureOptions& o) {
   for (const auto& t : r.trials) ok += t.result.success() && t.spec.method == "learned";
   const std::string caption = "Success rate (%) over " + std::to_string(r.trials.size()) +
                               " trials; seed " + r.meta.value("seed", nlohmann::json(0)).dump();
-  const std::string path = write_figure(render::figure_table(header, rows, caption, st), o, st);
+  const std::string path =
+      write_figure(render::figure_table(table.header, table.rows, caption, st), o, st);
   const std::string md_path = (fs::path(path).replace_extension(".md")).string();
-  write_file_atomically(md_path, md);
+  write_file_atomically(md_path, table_markdown(r.trials));
   std::printf("wrote %s (the Markdown of the image)\n", md_path.c_str());
   return kOk;
 }
@@ -424,7 +385,7 @@ void register_figure(CLI::App& app, Action& action) {
   {
     auto [c, o] =
         add("layout", "Fig. 10: the table, the start poses A-F and the goal.", run_layout);
-    c->add_option("--scene", o->scene, "Scene asset name or path")->capture_default_str();
+    add_scene_option(c, o->scene);
     c->add_option("--object", o->object, "Object drawn at the starts (default L-shape)");
   }
 }

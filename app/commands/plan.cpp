@@ -103,9 +103,9 @@ void register_plan(CLI::App& app, Action& action) {
       "plan",
       "Plan the object's way to the goal among the scene's obstacles (OMPL), as the "
       "planned delivery does; exit 1 when there is none.");
-  c->add_option("--scene", o->scene, "Scene asset name or path")->capture_default_str();
-  c->add_option("--object", o->object, "Object asset name or path")->required();
-  c->add_option("--start", o->start, "Named start of the scene (default: the scene's start)");
+  add_scene_option(c, o->scene);
+  add_object_option(c, o->object, true);
+  add_start_option(c, o->start, "Named start of the scene (default: the scene's start)");
   c->add_option("--from", o->from, "The object's marker pose instead: x,y,theta_deg (m, m, deg)");
   c->add_option("--goal", o->goal, "Goal x,y (m); default: the scene's goal");
   c->add_option("--clearance", o->clearance, "Least footprint-obstacle distance (m)")
@@ -125,7 +125,7 @@ void register_plan(CLI::App& app, Action& action) {
   c->add_option("--iterations", o->iterations, "Planner iterations before no_path")
       ->capture_default_str();
   add_seed_option(c, o->seed, "The planner's random seed");
-  c->add_flag("--json", o->json, "Print one JSON object instead of text");
+  add_json_flag(c, o->json);
   c->callback([o, &action] { action = [o] { return run_plan(*o); }; });
 }
 

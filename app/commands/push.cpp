@@ -91,16 +91,16 @@ void register_push(CLI::App& app, Action& action) {
   CLI::App* c = app.add_subcommand("push",
                                    "Run one push (spin, then forward) and print the sample "
                                    "px,py,rx,ry,sx,sy,dtheta in the object frame.");
-  c->add_option("--scene", o->scene, "Scene asset name or path")->capture_default_str();
-  c->add_option("--object", o->object, "Object asset name or path")->required();
-  c->add_option("--start", o->start, "Named start pose of the scene (default start if omitted)");
+  add_scene_option(c, o->scene);
+  add_object_option(c, o->object, true);
+  add_start_option(c, o->start, "Named start pose of the scene (default start if omitted)");
   c->add_option("--robot-at", o->robot_at,
                 "Robot start x,y in the table frame (m); faces the object");
   c->add_option("--spin", o->spin_deg, "Spin before pushing (deg, counter-clockwise positive)")
       ->capture_default_str();
   c->add_option("--forward", o->forward, "Forward distance (m; negative = backward)")->required();
   add_seed_option(c, o->seed, "Random seed (noise)");
-  c->add_flag("--json", o->json, "Print one JSON object instead of text");
+  add_json_flag(c, o->json);
   c->callback([o, &action] { action = [o] { return run_push(*o); }; });
 }
 

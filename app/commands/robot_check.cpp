@@ -13,6 +13,7 @@
 #include "app/cli.h"
 #include "app/hardware.h"
 #include "engine/control/scenario.h"
+#include "engine/core/stats.h"
 #include "link/plant/create2_plant.h"
 #include "link/plant/udp_plant.h"
 
@@ -31,13 +32,6 @@ struct Segment {
   double v, omega;  // m/s, rad/s
   double seconds;
 };
-
-double percentile(std::vector<double> v, double q) {
-  if (v.empty()) return 0.0;
-  std::sort(v.begin(), v.end());
-  const size_t i = std::min(v.size() - 1, static_cast<size_t>(std::ceil(q * v.size())) - 1);
-  return v[i];
-}
 
 /// Least-squares slope of y over t.
 double slope(const std::vector<double>& t, const std::vector<double>& y) {
@@ -159,22 +153,22 @@ int run_robot_check(const RobotCheckOptions& o) {
       udp ? nlohmann::json{{"sent", sent},
                            {"acked", acked},
                            {"loss", loss},
-                           {"rtt_p50_ms", percentile(rtts, 0.5)},
-                           {"rtt_p99_ms", percentile(rtts, 0.99)},
-                           {"rtt_max_ms", percentile(rtts, 1.0)}}
+                           {"rtt_p50_ms", quantile(rtts, 0.5)},
+                           {"rtt_p99_ms", quantile(rtts, 0.99)},
+                           {"rtt_max_ms", quantile(rtts, 1.0)}}
           : nlohmann::json{{"stream_frames_per_s", stream_hz},
                            {"bad_frames", create2 ? create2->bad_frames() : 0},
                            {"command_to_wheel_pulses", to_wheel.size()},
-                           {"command_to_wheel_p50_ms", percentile(to_wheel, 0.5)},
-                           {"command_to_wheel_p99_ms", percentile(to_wheel, 0.99)}};
+                           {"command_to_wheel_p50_ms", quantile(to_wheel, 0.5)},
+                           {"command_to_wheel_p99_ms", quantile(to_wheel, 0.99)}};
   const nlohmann::json out = {{"robot", o.hardware.robot},
                               {"camera", o.hardware.camera},
                               {"link", link},
                               {"loop",
                                {{"ticks", ticks.size()},
                                 {"period_mean_ms", mean},
-                                {"period_p50_ms", percentile(periods, 0.5)},
-                                {"period_p99_ms", percentile(periods, 0.99)},
+                                {"period_p50_ms", quantile(periods, 0.5)},
+                                {"period_p99_ms", quantile(periods, 0.99)},
                                 {"jitter_sd_ms", std::sqrt(var)}}},
                               {"segments", segments},
                               {"ok", speeds_ok}};
@@ -185,15 +179,15 @@ int run_robot_check(const RobotCheckOptions& o) {
       std::printf(
           "link: %ld commands, %ld acknowledged (%.1f %% lost), round trip p50 %.2f ms, "
           "p99 %.2f ms\n",
-          sent, acked, loss * 100, percentile(rtts, 0.5), percentile(rtts, 0.99));
+          sent, acked, loss * 100, quantile(rtts, 0.5), quantile(rtts, 0.99));
     else
       std::printf(
           "link: Create 2 sensor stream at %.1f frames/s (66.7 expected), %ld bad; "
           "command to wheel p50 %.0f ms, p99 %.0f ms (%zu pulses)\n",
-          stream_hz, create2 ? create2->bad_frames() : 0, percentile(to_wheel, 0.5),
-          percentile(to_wheel, 0.99), to_wheel.size());
+          stream_hz, create2 ? create2->bad_frames() : 0, quantile(to_wheel, 0.5),
+          quantile(to_wheel, 0.99), to_wheel.size());
     std::printf("loop: %zu ticks, period %.1f ms (p50 %.1f, p99 %.1f), jitter sd %.1f ms\n",
-                ticks.size(), mean, percentile(periods, 0.5), percentile(periods, 0.99),
+                ticks.size(), mean, quantile(periods, 0.5), quantile(periods, 0.99),
                 std::sqrt(var));
     std::printf("%s\n", speeds_ok ? "OK: the robot moves as commanded"
                                   : "FAILED: a tracked speed is off its command by more than 20 % "
@@ -214,7 +208,7 @@ void register_robot_check(CLI::App& app, Action& action) {
   c->add_option("--object", o->object, "The object on the table (its marker must be seen)")
       ->required();
   add_hardware_options(c, o->hardware);
-  c->add_flag("--json", o->json, "Print one JSON object");
+  add_json_flag(c, o->json, "Print one JSON object");
   c->callback([o, &action] { action = [o] { return run_robot_check(*o); }; });
 }
 

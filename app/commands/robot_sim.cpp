@@ -13,7 +13,7 @@
 
 #include "app/cli.h"
 #include "camera/camera_thread.h"
-#include "camera/mjpeg.h"
+#include "camera/mjpeg_server.h"
 #include "camera/sim_camera.h"
 #include "engine/control/scenario.h"
 #include "robot_sim/create2_sim.h"
@@ -153,9 +153,9 @@ void register_robot_sim(CLI::App& app, Action& action) {
       app.add_subcommand("robot-sim",
                          "The simulated robot as its own process, served over the UDP robot link "
                          "(docs/ROBOT_LINK.md) in real time; logs what its wheels do to stderr");
-  c->add_option("--scene", o->scene, "Scene asset name or path")->capture_default_str();
-  c->add_option("--object", o->object, "Object asset name or path")->required();
-  c->add_option("--start", o->start, "Named start pose of the scene (default start if omitted)");
+  add_scene_option(c, o->scene);
+  add_object_option(c, o->object, true);
+  add_start_option(c, o->start, "Named start pose of the scene (default start if omitted)");
   c->add_option("--port", o->port, "UDP port to serve on (0: any free one; printed)")
       ->capture_default_str();
   c->add_option("--drop", o->drop, "Fraction of datagrams lost, each way")->capture_default_str();

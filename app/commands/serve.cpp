@@ -14,7 +14,9 @@
 #include "app/hardware.h"
 #include "app/jobs.h"
 #include "app/render_flags.h"
+#include "engine/api/params.h"
 #include "engine/core/error.h"
+#include "engine/experiment/provision.h"
 #include "engine/scene/assets.h"
 #include "serve/serve_app.h"
 
@@ -67,8 +69,8 @@ bool loopback(const std::string& bind) {
 }
 
 int run_serve(const ServeOptions& o) {
-  if (!(o.speed >= 0.1 && o.speed <= 1000))
-    throw InputError("--speed: must be in [0.1, 1000] (simulated s per wall s)");
+  if (const std::string p = range_problem(param::kSpeed, o.speed, "--"); !p.empty())
+    throw InputError(p);
   if (o.port < 0 || o.port > 65535)
     throw InputError("--port: must be in [0, 65535] (0 = any free port)");
   if (o.width < 640 || o.height < 360 || o.width > 3840 || o.height > 2160)
@@ -148,7 +150,7 @@ int run_serve(const ServeOptions& o) {
   cfg.view.panels = !o.no_panels;
   cfg.server.bind = o.bind;
   cfg.server.port = o.port;
-  cfg.server.router.token = token;
+  cfg.server.router.access.token = token;
   if (!o.web.empty()) cfg.server.router.files = serve::web_files(o.web);
   cfg.server.allow_hosts = o.allow_hosts;
   cfg.server.max_viewers = o.max_viewers;
@@ -183,9 +185,9 @@ void register_serve(CLI::App& app, Action& action) {
       "The operator's workbench: a live view of the table in a browser page, goals set by "
       "clicking, "
       "collection and delivery as jobs, controlled over HTTP (and the ImGui panels in the view).");
-  c->add_option("--scene", o->scene, "Scene asset name or path")->capture_default_str();
-  c->add_option("--object", o->object, "Object asset name or path")->capture_default_str();
-  c->add_option("--start", o->start, "Named start pose of the scene");
+  add_scene_option(c, o->scene);
+  add_object_option(c, o->object, false);
+  add_start_option(c, o->start);
   c->add_option("--strategy", o->strategy,
                 "Strategy CSV (default: STRATEGIES/OBJECT.csv); collections append to it");
   c->add_option("--strategies", o->strategies, "Directory of strategies, one per object")

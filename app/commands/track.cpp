@@ -294,7 +294,7 @@ void register_track(CLI::App& app, Action& action) {
   c->add_option("--decimate", o->decimate, "quad_decimate: >1 is faster, less precise")
       ->capture_default_str();
   c->add_option("--frames", o->max_frames, "Stop after this many frames (0 = all)");
-  c->add_flag("--json", o->json, "JSON lines instead of text/CSV");
+  add_json_flag(c, o->json, "JSON lines instead of text/CSV");
   c->add_option("--ids", o->ids,
                 "ROBOT,OBJECT,GOAL marker IDs: with --camera and --calibration, run the closed "
                 "loop's tracker (regions, rejections) and print the three poses per frame");
@@ -318,7 +318,7 @@ void register_track(CLI::App& app, Action& action) {
   cal->add_option("--board", k->board,
                   "Board JSON {\"markers\": [{\"id\", \"at\": [x, y], \"angle\", \"size\"}]}; "
                   "default: IDs 10-17, 5 cm, 15 cm inside the table's edge");
-  cal->add_option("--object", k->object, "Object in that frame")->capture_default_str();
+  add_object_option(cal, k->object, false, "Object in that frame");
   cal->callback([k, &action] { action = [k] { return run_calibrate(*k); }; });
 }
 

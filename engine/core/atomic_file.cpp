@@ -75,4 +75,12 @@ void SyncedAppender::write(const std::string& text) {
   if (sync_) ::fdatasync(::fileno(f_));
 }
 
+void make_parent_directories(const std::string& path) {
+  const std::filesystem::path dir = std::filesystem::path(path).parent_path();
+  if (dir.empty()) return;
+  std::error_code ec;
+  std::filesystem::create_directories(dir, ec);
+  if (ec) throw InputError(dir.string() + ": cannot create directory: " + ec.message());
+}
+
 }  // namespace pushbench

@@ -11,6 +11,10 @@ namespace pushbench {
 /// directory. Throws InputError naming `path` when any step fails; the temp file is removed.
 void write_file_atomically(const std::string& path, const std::string& text);
 
+/// Makes the directories `path` lies in (none when it names no directory). Throws InputError
+/// naming the directory when it cannot be made.
+void make_parent_directories(const std::string& path);
+
 /// A file written by appending, each write flushed and (with `sync`) synced to disk, so that a
 /// crash loses at most the write in flight.
 class SyncedAppender {

@@ -2,15 +2,13 @@
 
 #include <algorithm>
 #include <array>
-#include <atomic>
 #include <cmath>
 #include <cstdio>
-#include <exception>
 #include <mutex>
 #include <set>
-#include <thread>
 
 #include "engine/core/hash.h"
+#include "engine/experiment/pool.h"
 
 namespace pushbench {
 
@@ -116,40 +114,20 @@ std::vector<TrialOutcome> run_trials(
     const ExperimentContext& ctx, const std::vector<TrialSpec>& specs,
     const std::function<void(int, int, const TrialOutcome&)>& on_done) {
   std::vector<TrialOutcome> results(specs.size());
-  std::atomic<size_t> next{0};
   std::mutex mu;
   int done = 0;
-  std::exception_ptr failure;  // the first trial that threw; the others stop taking trials
-  auto worker = [&] {
-    for (size_t i; (i = next.fetch_add(1)) < specs.size();) {
-      std::exception_ptr e;
-      try {
-        results[i] = run_one(ctx, specs[i]);
-      } catch (const InputError& bad) {
-        const TrialSpec& t = specs[i];
-        e = std::make_exception_ptr(InputError("trial " + t.object + " " + t.start + " " +
-                                               t.method + " #" + std::to_string(t.trial) + ": " +
-                                               bad.what()));
-      } catch (...) {
-        e = std::current_exception();
-      }
-      if (e) {
-        std::lock_guard<std::mutex> lock(mu);
-        if (!failure) failure = e;
-        next = specs.size();
-        return;
-      }
-      std::lock_guard<std::mutex> lock(mu);
-      ++done;
-      if (on_done) on_done(done, static_cast<int>(specs.size()), results[i]);
+  parallel_for(specs.size(), ctx.threads, [&](size_t i) {
+    const TrialSpec& t = specs[i];
+    try {
+      results[i] = run_one(ctx, t);
+    } catch (const InputError& bad) {
+      throw InputError("trial " + t.object + " " + t.start + " " + t.method + " #" +
+                       std::to_string(t.trial) + ": " + bad.what());
     }
-  };
-  const int n = std::max(1, std::min<int>(ctx.threads, static_cast<int>(specs.size())));
-  std::vector<std::thread> pool;
-  for (int t = 1; t < n; ++t) pool.emplace_back(worker);
-  worker();
-  for (auto& t : pool) t.join();
-  if (failure) std::rethrow_exception(failure);
+    std::lock_guard<std::mutex> lock(mu);
+    ++done;
+    if (on_done) on_done(done, static_cast<int>(specs.size()), results[i]);
+  });
   return results;
 }
 
@@ -237,124 +215,6 @@ std::vector<TrialSpec> learning_specs(const SceneDef& scene,
   return specs;
 }
 
-namespace {
-/// How an object is named in a table: its file's stem when it was given as a path.
-std::string label(const std::string& object) {
-  if (object.find('/') == std::string::npos && !object.ends_with(".json")) return object;
-  std::string stem = object.substr(object.find_last_of('/') + 1);
-  if (stem.ends_with(".json")) stem.resize(stem.size() - 5);
-  return stem;
-}
-
-std::vector<std::string> ordered(const std::vector<TrialOutcome>& trials,
-                                 std::string TrialSpec::*field) {
-  std::vector<std::string> out;
-  for (const auto& t : trials)
-    if (std::find(out.begin(), out.end(), t.spec.*field) == out.end()) out.push_back(t.spec.*field);
-  return out;
-}
-std::string percent(int ok, int n) {
-  return n == 0 ? "-" : std::to_string(static_cast<int>(std::lround(100.0 * ok / n)));
-}
-}  // namespace
-
-namespace {
-/// Rows = starts, columns = objects x `methods` (method, column title), in blocks of three
-/// objects as the paper prints them; each cell the success % of its trials.
-std::string per_start_blocks(const std::vector<TrialOutcome>& trials,
-                             const std::vector<std::pair<std::string, std::string>>& methods) {
-  const auto objects = ordered(trials, &TrialSpec::object);
-  auto starts = ordered(trials, &TrialSpec::start);
-  std::sort(starts.begin(), starts.end());
-  std::string md;
-  for (size_t b = 0; b < objects.size(); b += 3) {
-    const size_t e = std::min(objects.size(), b + 3);
-    md += "| Initial position |";
-    for (size_t i = b; i < e; ++i)
-      for (const auto& m : methods) md += " " + label(objects[i]) + " " + m.second + " |";
-    md += "\n|---|";
-    for (size_t i = b; i < e; ++i)
-      for (size_t k = 0; k < methods.size(); ++k) md += "---|";
-    md += "\n";
-    for (const auto& s : starts) {
-      md += "| " + s + " |";
-      for (size_t i = b; i < e; ++i)
-        for (const auto& m : methods) {
-          int ok = 0, n = 0;
-          for (const auto& t : trials)
-            if (t.spec.object == objects[i] && t.spec.start == s && t.spec.method == m.first) {
-              ++n;
-              ok += t.result.success();
-            }
-          md += " " + percent(ok, n) + " |";
-        }
-      md += "\n";
-    }
-    md += "\n";
-  }
-  return md;
-}
-}  // namespace
-
-std::string table_markdown(const std::vector<TrialOutcome>& trials) {
-  std::vector<std::pair<std::string, std::string>> methods;
-  for (const auto& m : std::vector<std::pair<std::string, std::string>>{
-           {"dipole", "dipole"}, {"learned", "ours"}, {"active", "ours, active"}})
-    if (std::any_of(trials.begin(), trials.end(),
-                    [&](const TrialOutcome& t) { return t.spec.method == m.first; }))
-      methods.push_back(m);
-  return per_start_blocks(trials, methods);
-}
-
-std::string headings_markdown(const std::vector<TrialOutcome>& trials) {
-  const auto objects = ordered(trials, &TrialSpec::object);
-  auto starts = ordered(trials, &TrialSpec::start);
-  std::sort(starts.begin(), starts.end());
-  auto cell = [&](const std::string& o, const std::string* s, const char* m) {
-    int ok = 0, n = 0;
-    for (const auto& t : trials)
-      if (t.spec.object == o && (!s || t.spec.start == *s) && t.spec.method == m) {
-        ++n;
-        ok += t.result.success();
-      }
-    return std::pair<int, int>{ok, n};
-  };
-  std::string md = per_start_blocks(trials, {{"learned", "position"}, {"pose", "with heading"}});
-  md +=
-      "| object | position % | with heading % | worst cell with heading % | mean time position (s) "
-      "| mean time with heading (s) | ratio | heading error at success, mean / max (deg) | "
-      "turning pushes per success |\n|---|---|---|---|---|---|---|---|---|\n";
-  char buf[512];
-  for (const auto& o : objects) {
-    const auto [okp, np] = cell(o, nullptr, "learned");
-    const auto [okh, nh] = cell(o, nullptr, "pose");
-    double worst = 100.0;
-    for (const auto& s : starts) {
-      const auto [ok, n] = cell(o, &s, "pose");
-      if (n > 0) worst = std::min(worst, 100.0 * ok / n);
-    }
-    double tp = 0, th = 0, emean = 0, emax = 0, turns = 0;
-    for (const auto& t : trials) {
-      if (t.spec.object != o || !t.result.success()) continue;
-      if (t.spec.method == "learned") tp += t.result.time;
-      if (t.spec.method != "pose") continue;
-      th += t.result.time;
-      const double e = std::abs(t.result.final_heading_error) * 180.0 / kPi;
-      emean += e;
-      emax = std::max(emax, e);
-      turns += t.result.turns;
-    }
-    tp /= std::max(1, okp);
-    th /= std::max(1, okh);
-    std::snprintf(
-        buf, sizeof buf, "| %s | %s | %s | %.0f | %.1f | %.1f | %.2f | %.1f / %.1f | %.1f |\n",
-        label(o).c_str(), percent(okp, np).c_str(), percent(okh, nh).c_str(), worst, tp, th,
-        tp > 0 ? th / tp : 0.0, emean / std::max(1, okh), emax, turns / std::max(1, okh));
-    md += buf;
-  }
-  return md;
-}
-
 TransferOutcome run_transfer(const ExperimentContext& ctx, const std::string& target,
                              const std::string& source, const std::vector<std::string>& starts,
                              int deliveries, uint64_t seed) {
@@ -388,201 +248,21 @@ TransferOutcome run_transfer(const ExperimentContext& ctx, const std::string& ta
   return out;
 }
 
-std::string transfer_markdown(const std::vector<TransferOutcome>& results) {
-  size_t n = 0;
-  for (const auto& r : results) n = std::max(n, r.adapting.size());
-  std::string md = "| object | strategy of | frozen % | adapting % |";
-  for (size_t b = 0; b < n; b += 20)
-    md += " " + std::to_string(b + 1) + "-" + std::to_string(std::min(n, b + 20)) + " |";
-  md += " deliveries to 95 % | samples before / after |\n|---|---|---|---|";
-  for (size_t b = 0; b < n; b += 20) md += "---|";
-  md += "---|---|\n";
-  auto ok = [](const std::vector<TrialOutcome>& v, size_t from, size_t to) {
-    int k = 0;
-    for (size_t i = from; i < to && i < v.size(); ++i) k += v[i].result.success();
-    return k;
-  };
-  for (const auto& r : results) {
-    std::string source = label(r.source);  // a strategy key: "NAME@active" for an active one
-    if (source.ends_with("@active")) source = source.substr(0, source.size() - 7) + " (active)";
-    md += "| " + label(r.target) + " | " + source + " | " +
-          percent(ok(r.frozen, 0, r.frozen.size()), static_cast<int>(r.frozen.size())) + " | " +
-          percent(ok(r.adapting, 0, r.adapting.size()), static_cast<int>(r.adapting.size())) + " |";
-    for (size_t b = 0; b < n; b += 20) {
-      const size_t e = std::min(r.adapting.size(), b + 20);
-      md += " " + (b < e ? percent(ok(r.adapting, b, e), static_cast<int>(e - b)) : "-") + " |";
-    }
-    md += " " +
-          (r.to_95 > 0 ? std::to_string(r.to_95)
-                       : "not within " + std::to_string(r.adapting.size())) +
-          " | " + std::to_string(r.samples_before) + " / " + std::to_string(r.samples_after) +
-          " |\n";
-  }
-  return md;
-}
-
-std::vector<HeadingCurve> heading_curves(const std::vector<TrialOutcome>& trials) {
-  std::vector<HeadingCurve> out;
-  for (const auto& o : ordered(trials, &TrialSpec::object)) {
-    std::vector<const std::vector<double>*> runs;
-    for (const auto& t : trials)
-      if (t.spec.object == o && !t.result.heading_errors.empty())
-        runs.push_back(&t.result.heading_errors);
-    if (runs.empty()) continue;
-    std::vector<size_t> lengths;
-    for (const auto* r : runs) lengths.push_back(r->size());
-    std::sort(lengths.begin(), lengths.end());
-    const size_t end = lengths[std::min(lengths.size() - 1, lengths.size() * 9 / 10)];
-    HeadingCurve c{o, {}};
-    std::vector<double> at(runs.size());
-    for (size_t s = 0; s < end; ++s) {
-      for (size_t i = 0; i < runs.size(); ++i)
-        at[i] = std::abs((*runs[i])[std::min(s, runs[i]->size() - 1)]);
-      // The lower median of an even count: a value some trial had, not a mean of two.
-      std::nth_element(at.begin(), at.begin() + (at.size() - 1) / 2, at.end());
-      c.median.push_back(at[(at.size() - 1) / 2]);
-    }
-    out.push_back(std::move(c));
-  }
-  return out;
-}
-
-std::string learning_markdown(const std::vector<TrialOutcome>& trials) {
-  const auto objects = ordered(trials, &TrialSpec::object);
-  std::set<int> counts;
-  for (const auto& t : trials) counts.insert(t.spec.samples);
-  // One column per object, or per object and collection when both are there.
-  const auto methods = ordered(trials, &TrialSpec::method);
-  const bool both = methods.size() > 1;
-  std::string md = "| samples |";
-  for (const auto& o : objects)
-    for (const auto& m : methods)
-      md += " " + label(o) + (both ? (m == "active" ? " active" : " random") : "") + " |";
-  md += "\n|---|";
-  for (size_t i = 0; i < objects.size() * methods.size(); ++i) md += "---|";
-  md += "\n";
-  for (int c : counts) {
-    md += "| " + std::to_string(c) + " |";
-    for (const auto& o : objects)
-      for (const auto& m : methods) {
-        int ok = 0, n = 0;
-        for (const auto& t : trials)
-          if (t.spec.object == o && t.spec.samples == c && t.spec.method == m) {
-            ++n;
-            ok += t.result.success();
-          }
-        md += " " + percent(ok, n) + " |";
-      }
-    md += "\n";
-  }
-  return md;
-}
-
-namespace {
-const char* method_title(const std::string& m) {
-  return m == "planned" ? "planned" : m == "learned" ? "straight" : m.c_str();
-}
-double quantile(std::vector<double> v, double q) {
-  if (v.empty()) return 0.0;
-  std::sort(v.begin(), v.end());
-  return v[std::min(v.size() - 1,
-                    static_cast<size_t>(q * static_cast<double>(v.size() - 1) + 0.5))];
-}
-std::string fixed(double v, int digits) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.*f", digits, v);
-  return buf;
-}
-}  // namespace
-
-std::string obstacles_markdown(const std::vector<TrialOutcome>& trials) {
-  const auto scenes = ordered(trials, &TrialSpec::scene);
-  const auto objects = ordered(trials, &TrialSpec::object);
-  const auto methods = ordered(trials, &TrialSpec::method);
-  auto starts = ordered(trials, &TrialSpec::start);
-  std::sort(starts.begin(), starts.end());
-  std::string md;
-  for (const auto& sc : scenes) {
-    md += "### " + sc + "\n\nSuccess (%) per start; per object: ";
-    for (size_t i = 0; i < methods.size(); ++i)
-      md += std::string(i ? " | " : "") + method_title(methods[i]);
-    md += ".\n\n";
-    for (size_t b = 0; b < objects.size(); b += 3) {
-      const size_t e = std::min(objects.size(), b + 3);
-      md += "| start |";
-      for (size_t i = b; i < e; ++i)
-        for (const auto& m : methods) md += " " + label(objects[i]) + " " + method_title(m) + " |";
-      md += "\n|---|";
-      for (size_t i = b; i < e; ++i)
-        for (size_t k = 0; k < methods.size(); ++k) md += "---|";
-      md += "\n";
-      for (const auto& st : starts) {
-        md += "| " + st + " |";
-        for (size_t i = b; i < e; ++i)
-          for (const auto& m : methods) {
-            int ok = 0, n = 0;
-            for (const auto& t : trials)
-              if (t.spec.scene == sc && t.spec.object == objects[i] && t.spec.start == st &&
-                  t.spec.method == m) {
-                ++n;
-                ok += t.result.success();
-              }
-            md += " " + percent(ok, n) + " |";
-          }
-        md += "\n";
-      }
-      md += "\n";
-    }
-    md +=
-        "| method | trials | success % | worst cell % | success within 480 s % | touching % of "
-        "successes | mean time of successes (s) | pushes | re-plans | robot plans | outcomes "
-        "other than success | planning p50 / p95 / max (ms) |\n"
-        "|---|---|---|---|---|---|---|---|---|---|---|---|\n";
-    for (const auto& m : methods) {
-      int n = 0, ok = 0, ok480 = 0, touching = 0, pushes = 0, replans = 0, robot_plans = 0;
-      double time = 0.0;
-      std::map<std::string, int> other;
-      std::map<std::pair<std::string, std::string>, std::pair<int, int>> cells;
-      std::vector<double> ms;
-      for (const auto& t : trials) {
-        if (t.spec.scene != sc || t.spec.method != m) continue;
-        ++n;
-        auto& cell = cells[{t.spec.object, t.spec.start}];
-        ++cell.second;
-        pushes += t.result.pushes;
-        replans += t.result.replans;
-        robot_plans += t.result.robot_plans;
-        ms.insert(ms.end(), t.result.plan_ms.begin(), t.result.plan_ms.end());
-        if (t.result.success()) {
-          ++ok;
-          ++cell.first;
-          time += t.result.time;
-          ok480 += t.result.time <= 480.0;  // the paper's limit
-          touching += t.result.touch_time > 0.0;
-        } else {
-          ++other[outcome_name(t.result.outcome)];
-        }
-      }
-      int worst = 100;
-      for (const auto& [key, c] : cells)
-        worst = std::min(worst, static_cast<int>(std::lround(100.0 * c.first / c.second)));
-      std::string others;
-      for (const auto& [name, count] : other)
-        others += (others.empty() ? "" : ", ") + name + " " + std::to_string(count);
-      md += "| " + std::string(method_title(m)) + " | " + std::to_string(n) + " | " +
-            percent(ok, n) + " | " + std::to_string(worst) + " | " + percent(ok480, n) + " | " +
-            percent(touching, ok) + " | " + (ok ? fixed(time / ok, 1) : "-") + " | " +
-            fixed(n ? 1.0 * pushes / n : 0, 1) + " | " + fixed(n ? 1.0 * replans / n : 0, 2) +
-            " | " + fixed(n ? 1.0 * robot_plans / n : 0, 2) + " | " +
-            (others.empty() ? "-" : others) + " | " +
-            (ms.empty() ? "-"
-                        : fixed(quantile(ms, 0.5), 1) + " / " + fixed(quantile(ms, 0.95), 1) +
-                              " / " + fixed(*std::max_element(ms.begin(), ms.end()), 1)) +
-            " |\n";
-    }
-    md += "\n";
-  }
-  return md;
+std::vector<TransferOutcome> run_transfers(
+    const ExperimentContext& ctx, const std::vector<TransferPair>& pairs, int deliveries,
+    uint64_t seed, const std::function<void(int, const TransferOutcome&)>& on_pair) {
+  ExperimentContext c = ctx;
+  c.threads = 1;  // one pair per worker: the adapting run is sequential anyway
+  std::vector<TransferOutcome> results(pairs.size());
+  std::mutex mu;
+  int done = 0;
+  parallel_for(pairs.size(), ctx.threads, [&](size_t i) {
+    results[i] =
+        run_transfer(c, pairs[i].target, pairs[i].source, pairs[i].starts, deliveries, seed);
+    std::lock_guard<std::mutex> lock(mu);
+    if (on_pair) on_pair(++done, results[i]);
+  });
+  return results;
 }
 
 }  // namespace pushbench

@@ -1,5 +1,6 @@
-// The paper's experiments: the Fig. 11 comparison table and the Fig. 9 learning curves.
-// Trials run in parallel, each deterministic from its own seed, and can be sharded.
+// The sweeps: the Fig. 11 table, the Fig. 9 learning curves, goal headings, the obstacle sweep
+// and strategy transfer. Trials run in parallel, each deterministic from its own seed, and can be
+// sharded; their reports are engine/report's.
 #pragma once
 
 #include <functional>
@@ -116,20 +117,6 @@ std::vector<TrialSpec> obstacle_specs(const std::map<std::string, SceneDef>& sce
                                       const std::vector<std::string>& methods, uint64_t seed,
                                       const Shard& shard = {});
 
-/// Markdown in the paper's layout: rows = starts, per object "Dipole Field | Our Method" (%),
-/// and "ours, active" where the trials have the method "active"; methods absent are left out.
-std::string table_markdown(const std::vector<TrialOutcome>& trials);
-/// Markdown of the obstacle sweep: per scene, rows = starts, per object one column per method
-/// (success %); then per scene and method the outcomes, touching, time, pushes, re-plans and
-/// planning times.
-std::string obstacles_markdown(const std::vector<TrialOutcome>& trials);
-/// Markdown of the heading sweep: per start and object, success % position-only | with heading;
-/// then per object the mean time of successes of each, their ratio, and the heading error.
-std::string headings_markdown(const std::vector<TrialOutcome>& trials);
-/// Markdown: rows = sample counts, columns = objects (x "random" | "active" where both
-/// collections are in the trials), success %.
-std::string learning_markdown(const std::vector<TrialOutcome>& trials);
-
 /// A strategy learned on one object, started on another (issue 18). `frozen`: the deliveries
 /// with the source's strategy as it is (in parallel); `adapting`: the same deliveries (the same
 /// seeds) one after another, each delivery's supplemental samples added to the strategy before
@@ -144,16 +131,16 @@ struct TransferOutcome {
 TransferOutcome run_transfer(const ExperimentContext& ctx, const std::string& target,
                              const std::string& source, const std::vector<std::string>& starts,
                              int deliveries, uint64_t seed);
-/// Markdown: per pair, frozen success, adapting success in blocks of 20, deliveries to 95 %.
-std::string transfer_markdown(const std::vector<TransferOutcome>& results);
 
-/// How the heading error falls over the deliveries to a goal with a heading, per object: at each
-/// simulated second, the median of |heading error| over its trials, a trial that has ended held
-/// at its last value (the object rests there). Up to the 90th percentile of the trials' lengths.
-struct HeadingCurve {
-  std::string object;
-  std::vector<double> median;  // rad, one per simulated second from 0
+/// One pair of a transfer sweep: the object delivered, the strategy's key, the starts it uses.
+struct TransferPair {
+  std::string target, source;
+  std::vector<std::string> starts;
 };
-std::vector<HeadingCurve> heading_curves(const std::vector<TrialOutcome>& trials);
-
+/// Every pair's run_transfer, one pair per worker of `ctx.threads` (each pair's trials on its
+/// worker); results in the pairs' order. `on_pair(done, outcome)` is called as each finishes
+/// (serialised).
+std::vector<TransferOutcome> run_transfers(
+    const ExperimentContext& ctx, const std::vector<TransferPair>& pairs, int deliveries,
+    uint64_t seed, const std::function<void(int, const TransferOutcome&)>& on_pair = nullptr);
 }  // namespace pushbench

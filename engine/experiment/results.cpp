@@ -8,17 +8,9 @@
 
 namespace pushbench {
 
-nlohmann::json trial_json(const TrialOutcome& t) {
-  const auto& s = t.spec;
-  const auto& r = t.result;
-  nlohmann::json j = {{"object", s.object},
-                      {"start", s.start},
-                      {"method", s.method},
-                      {"trial", s.trial},
-                      {"samples", s.samples},
-                      {"goal", {s.goal.x, s.goal.y}},
-                      {"seed", s.seed},
-                      {"outcome", outcome_name(r.outcome)},
+nlohmann::json delivery_json(const DeliveryResult& r, std::optional<double> heading,
+                             bool among_obstacles) {
+  nlohmann::json j = {{"outcome", outcome_name(r.outcome)},
                       {"success", r.success()},
                       {"time", r.time},
                       {"pushes", r.pushes},
@@ -27,18 +19,17 @@ nlohmann::json trial_json(const TrialOutcome& t) {
                       {"closest", r.closest},
                       {"robot_path", r.robot_path},
                       {"object_path", r.object_path}};
-  // With a goal heading (the heading sweep): degrees, for people reading the file.
-  if (s.heading) {
-    j["goal_heading"] = *s.heading * 180.0 / kPi;
+  // Headings in degrees, for people reading the file.
+  if (heading) {
+    j["goal_heading"] = *heading * 180.0 / kPi;
     j["final_heading_error"] = r.final_heading_error * 180.0 / kPi;
     j["turns"] = r.turns;
     nlohmann::json e = nlohmann::json::array();
     for (double v : r.heading_errors) e.push_back(std::round(v * 1800.0 / kPi) / 10.0);
     j["heading_errors"] = e;  // per simulated second (deg)
   }
-  // Among obstacles (the obstacle sweep): the scene, and what the planner and the plant saw.
-  if (!s.scene.empty()) {
-    j["scene"] = s.scene;
+  // Among obstacles: what the planner and the plant saw.
+  if (among_obstacles) {
     j["replans"] = r.replans;
     j["robot_plans"] = r.robot_plans;
     j["touch_time"] = r.touch_time;
@@ -57,6 +48,20 @@ nlohmann::json trial_json(const TrialOutcome& t) {
     j["object_track"] = track(r.object_track);
     if (!r.planned_path.empty()) j["planned_path"] = track(r.planned_path);
   }
+  return j;
+}
+
+nlohmann::json trial_json(const TrialOutcome& t) {
+  const auto& s = t.spec;
+  nlohmann::json j = delivery_json(t.result, s.heading, !s.scene.empty());
+  j.update({{"object", s.object},
+            {"start", s.start},
+            {"method", s.method},
+            {"trial", s.trial},
+            {"samples", s.samples},
+            {"goal", {s.goal.x, s.goal.y}},
+            {"seed", s.seed}});
+  if (!s.scene.empty()) j["scene"] = s.scene;
   return j;
 }
 

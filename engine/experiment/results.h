@@ -1,8 +1,9 @@
 // Experiment result files (JSON): one trial per object, written by `experiment` and read back by
-// `experiment merge` and `figure`.
+// `experiment merge` and `figure`; the one JSON form of a delivery's result.
 #pragma once
 
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -10,7 +11,15 @@
 
 namespace pushbench {
 
-/// A trial as JSON; the tracks ("robot_track", "object_track": [[x, y], ...] in m) only if kept.
+/// What a delivery did, as JSON: the outcome, time, pushes, errors (m) and paths (m); with a goal
+/// `heading` (rad) the goal's heading, the final heading error and the error per simulated second
+/// (deg), and the turning pushes; `among_obstacles`, the re-plans, the robot's own plans and the
+/// time the object touched an obstacle (s); the tracks ([[x, y], ...] in m) when they were kept.
+/// The one writer of a DeliveryResult: `deliver --json` and the sweeps' trials.
+nlohmann::json delivery_json(const DeliveryResult& r, std::optional<double> heading,
+                             bool among_obstacles);
+/// A trial as JSON: its spec and delivery_json; the tracks ("robot_track", "object_track": [[x, y],
+/// ...] in m) only if kept.
 nlohmann::json trial_json(const TrialOutcome& t);
 /// Parses trials[i] of `file`; throws InputError naming the file, the index and the field.
 TrialOutcome trial_from_json(const nlohmann::json& j, const std::string& file, size_t i);

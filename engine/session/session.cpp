@@ -309,15 +309,8 @@ Reply Session::accept(const Command& c, bool busy) {
     rig_->command(0.0, 0.0);
     return {};
   }
+  if (Reply r = validate(c); !r.ok()) return r;
   if (c.kind == K::kParams) {
-    if (c.k && (*c.k < 1 || *c.k > 15)) return {C::kBadInput, "k: must be in [1, 15]", "k", 0};
-    if (c.kw && !(*c.kw > 0.0 && *c.kw <= 0.5))
-      return {C::kBadInput, "kw: must be in (0, 0.5] m", "kw", 0};
-    if (c.offset && !(*c.offset >= 0.0 && *c.offset <= 0.5))
-      return {C::kBadInput, "offset: must be in [0, 0.5] m (0 = the 90th percentile of |s|)",
-              "offset", 0};
-    if (c.speed && !(*c.speed >= 0.1 && *c.speed <= 1000.0))
-      return {C::kBadInput, "speed: must be in [0.1, 1000] simulated s per wall s", "speed", 0};
     if (c.k) k_ = *c.k;
     if (c.kw) kw_ = *c.kw;
     if (c.offset) offset_ = *c.offset;
@@ -335,22 +328,13 @@ Reply Session::accept(const Command& c, bool busy) {
   }
   switch (c.kind) {
     case K::kDeliver: {
-      if (c.method != "learned" && c.method != "dipole" && c.method != "planned")
-        return {C::kBadInput, "method: must be 'learned', 'planned' or 'dipole'", "method", 0};
       if (Reply g = validate_goal(c.goal); !g.ok()) return g;
-      if (c.goal_heading && c.method == "dipole")
-        return {
-            C::kBadInput,
-            "theta: a heading needs a learned method; the dipole field delivers a position only",
-            "theta", 0};
       if (c.method != "dipole" && strategy_.samples.empty())
         return {C::kConflict, "no strategy for '" + setup_.object.name + "' yet: collect one first",
                 "strategy", 0};
       break;
     }
     case K::kCollect:
-      if (c.samples < 1 || c.samples > 100000)
-        return {C::kBadInput, "samples: must be in [1, 100000]", "samples", 0};
       break;
     case K::kReset:
       if (!c.name.empty() && c.name != "default" && !setup_.scene.starts.count(c.name)) {

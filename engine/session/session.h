@@ -16,7 +16,7 @@
 #include <string>
 #include <vector>
 
-#include "engine/command/commands.h"
+#include "engine/api/commands.h"
 #include "engine/control/scenario.h"
 #include "engine/core/scene_view.h"
 #include "engine/deliver/deliver.h"

@@ -5,6 +5,8 @@
 #include <cmath>
 #include <nanoflann.hpp>
 
+#include "engine/core/stats.h"
+
 namespace pushbench {
 
 namespace {
@@ -176,11 +178,7 @@ double KernelRegression::quantile_s(double q) const {
   std::vector<double> len;
   len.reserve(samples_.size());
   for (const auto& s : samples_) len.push_back(norm(s.s));
-  if (len.empty()) return 0.0;
-  const size_t i =
-      std::min(len.size() - 1, static_cast<size_t>(std::clamp(q, 0.0, 1.0) * len.size()));
-  std::nth_element(len.begin(), len.begin() + i, len.end());
-  return len[i];
+  return quantile(std::move(len), q);
 }
 
 GeneralResult KernelRegression::general(Vec2 p, Vec2 s) const {

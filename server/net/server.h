@@ -1,6 +1,7 @@
 // The command socket: HTTP/1.1 and one WebSocket on Boost.Beast (asynchronous: a viewer that
 // stops reading costs no thread). Requests go to the Router on a small worker pool, so no I/O
-// thread ever waits for the engine. Beast and Asio types stay in server.cpp.
+// thread ever waits for the engine. Beast and Asio types stay in server/net's .cpp files and its
+// inner headers (server_impl.h, http_connection.h, viewer.h, ws_viewer.h, mjpeg_viewer.h).
 #pragma once
 
 #include <atomic>

@@ -88,7 +88,7 @@ expect 2 'wrong_version.csv:1:1: unsupported' "$PB" deliver --object disk --stra
 expect 2 "method: must be 'auto', 'learned', 'planned' or 'dipole'" "$PB" deliver --object disk --method magic
 expect 2 'strategy: required' "$PB" deliver --object disk
 expect 2 'goal: lies outside the table' "$PB" deliver --object disk --method dipole --goal=3,0
-expect 2 'offset: must be >= 0' "$PB" deliver --object disk --method dipole --offset=-1
+expect 2 'offset: must be in \[0, 0.5\] m \(0 = the 90th percentile' "$PB" deliver --object disk --method dipole --offset=-1
 expect 2 'shard' "$PB" experiment table --shard 2/2 --strategies "$tmp/s" --out "$tmp/t"
 
 # fidelity (issue 17): the canonical pushes against the quasi-static oracle; exit 0 = bounds met

@@ -16,8 +16,8 @@ namespace {
 
 constexpr int kW = 1280, kH = 720;
 
-PanelModel model(const std::string& job = "idle") {
-  PanelModel m;
+SessionState model(const std::string& job = "idle") {
+  SessionState m;
   m.job = job;
   m.job_id = job == "idle" ? 0 : 3;
   m.phase = job == "idle" ? "" : "general";
@@ -25,35 +25,35 @@ PanelModel model(const std::string& job = "idle") {
   m.object = "L-shape";
   m.scene = "fig10";
   m.tracker = "truth";
-  m.objects = {"L-shape", "disk", "scissors"};
-  m.scenes = {"default", "fig10"};
   m.samples = 422;
   m.initial = 400;
   m.collect_target = 400;
   m.queries = 12;
   m.in_a_row = 10;
-  m.curve = {0.0f, 0.5f, 0.33f, 0.5f, 0.6f, 0.67f, 0.71f, 0.75f, 0.78f, 0.8f, 0.9f, 1.0f};
-  m.robot_fresh = m.object_fresh = true;
+  m.success_curve = {0.0f, 0.5f, 0.33f, 0.5f, 0.6f, 0.67f, 0.71f, 0.75f, 0.78f, 0.8f, 0.9f, 1.0f};
+  m.tracking.robot_fresh = m.tracking.object_fresh = true;
   m.sim_time = 123.4;
   m.has_goal = true;
-  m.goal_x = 0.4;
+  m.goal = {0.4, 0.0};
   return m;
 }
+const PanelPickers kPickers{{"L-shape", "disk", "scissors"}, {"default", "fig10"}};
 
 /// Draws frames as the render thread does; returns the actions of the last one.
 struct Frames {
   Panels panels;
   std::vector<PanelRect> rects;
   draw::Image img;
-  std::vector<PanelAction> frame(const PanelModel& m, UiInput in) {
-    std::vector<PanelAction> actions;
+  std::vector<Command> frame(const SessionState& m, UiInput in) {
+    std::vector<Command> actions;
     rects.clear();
     ViewStyle st;
     st.panel_width = Panels::kWidth;
     SceneView v;
     v.table_size = {1.8, 1.3};
     const draw::Canvas c = draw_workbench(v, st);
-    test::rasterizer().draw(c, img, in, [&] { actions = panels.build(m, kW, kH, 1.0, &rects); });
+    test::rasterizer().draw(c, img, in,
+                            [&] { actions = panels.build(m, kPickers, kW, kH, 1.0, &rects); });
     return actions;
   }
   UiInput at(const std::string& id, float fx = 0.5f, bool down = false) const {
@@ -81,7 +81,8 @@ TEST(Panels, AButtonActsOnReleaseAfterAPressSeenInAFrameOfItsOwn) {
   EXPECT_TRUE(f.frame(model("deliver"), f.at("stop", 0.5f, true)).empty());
   const auto a = f.frame(model("deliver"), f.at("stop"));
   ASSERT_EQ(a.size(), 1u);
-  EXPECT_EQ(a[0].command, "stop");
+  EXPECT_EQ(a[0].kind, Command::Kind::kStop);
+  EXPECT_EQ(a[0].source, "panel");
   // A press and a release that never showed in a frame of their own do nothing: why the render
   // thread latches each button change for a frame.
   EXPECT_TRUE(f.frame(model("deliver"), f.at("stop")).empty());
@@ -98,7 +99,9 @@ TEST(Panels, JobButtonsAreDisabledWhileAJobRuns) {
   f.frame(model(), f.at("collect", 0.5f, true));
   const auto a = f.frame(model(), f.at("collect"));
   ASSERT_EQ(a.size(), 1u);
-  EXPECT_EQ(a[0].command, "collect");
+  EXPECT_EQ(a[0].kind, Command::Kind::kCollect);
+  EXPECT_EQ(a[0].samples, 400);  // the strategy's initial samples, at least 400
+  EXPECT_FALSE(a[0].evaluate);
 }
 
 TEST(Panels, ASliderSendsItsValueWhenLetGo) {
@@ -110,10 +113,11 @@ TEST(Panels, ASliderSendsItsValueWhenLetGo) {
   EXPECT_TRUE(f.frame(model(), f.at("k", 0.92f, true)).empty());
   const auto a = f.frame(model(), f.at("k", 0.92f));
   ASSERT_EQ(a.size(), 1u);
-  EXPECT_EQ(a[0].command, "params");
-  EXPECT_GE(a[0].k, 13);
-  EXPECT_LE(a[0].k, 15);
-  EXPECT_NEAR(a[0].kw, 0.018, 1e-6);  // the others as they were
+  EXPECT_EQ(a[0].kind, Command::Kind::kParams);
+  ASSERT_TRUE(a[0].k && a[0].kw);
+  EXPECT_GE(*a[0].k, 13);
+  EXPECT_LE(*a[0].k, 15);
+  EXPECT_NEAR(*a[0].kw, 0.018, 1e-6);  // the others as they were
 }
 
 TEST(Snapshot, WorkbenchWithPanelsAndChosenSamples) {
@@ -142,7 +146,7 @@ TEST(Snapshot, WorkbenchWithPanelsAndChosenSamples) {
   Panels panels;
   draw::Image img;
   test::rasterizer().draw(draw_workbench(v, st), img, {},
-                          [&] { panels.build(model("deliver"), kW, kH, 1.0, nullptr); });
+                          [&] { panels.build(model("deliver"), kPickers, kW, kH, 1.0, nullptr); });
   const char* e = std::getenv("PUSHBENCH_UPDATE_SNAPSHOTS");
   const SnapshotCheck c = check_snapshot("workbench_panels", img, PUSHBENCH_SNAPSHOT_DIR,
                                          PUSHBENCH_SNAPSHOT_OUT, e && std::string(e) == "1");

@@ -83,9 +83,9 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   static FakeBackend backend;
   static const Router router = [] {
     RouterOptions o;
-    o.token = "fuzz-token-1234";
-    o.hosts = {"127.0.0.1", "localhost"};
-    o.port = 8080;
+    o.access.token = "fuzz-token-1234";
+    o.access.hosts = {"127.0.0.1", "localhost"};
+    o.access.port = 8080;
     o.files = {{"/", "<html></html>"}, {"/app.js", "//"}};
     return Router(o, backend);
   }();
@@ -106,7 +106,11 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
       if (c.kind == Command::Kind::kDeliver &&
           (!std::isfinite(c.goal.x) || !std::isfinite(c.goal.y)))
         std::abort();
-      if (c.k && (*c.k < 1 || *c.k > 15)) std::abort();
+      // The one validator admits only what is in range.
+      if (validate(c).ok() &&
+          ((c.k && (*c.k < 1 || *c.k > 15)) ||
+           (c.kind == Command::Kind::kCollect && (c.samples < 1 || c.samples > 1000000))))
+        std::abort();
     } catch (const CommandError&) {
     }
   }

@@ -48,7 +48,7 @@ struct Served {
     c.session.speed = speed;
     c.session.sync = false;
     c.server.port = 0;
-    c.server.router.token = kToken;
+    c.server.router.access.token = kToken;
     c.server.max_viewers = max_viewers;
     c.server.read_timeout = 2.0;
     app = std::make_unique<serve::ServeApp>(c);
@@ -231,7 +231,7 @@ TEST(Server, BadRequestsGetClearErrors) {
          "collect one first");
   expect(request(s.port, "POST", "/api/collect", R"({"samples": 2.5})"), 400, "samples", "integer");
   expect(request(s.port, "POST", "/api/collect", R"({"samples": -3})"), 400, "samples",
-         "[1, 100000]");
+         "[1, 1000000]");
   expect(request(s.port, "POST", "/api/collect", R"({"evaluate": "yes"})"), 400, "evaluate",
          "true or false");
   expect(request(s.port, "POST", "/api/collect", R"({"active": 1})"), 400, "active",
@@ -486,8 +486,8 @@ struct ThrowingBackend : server::Backend {
 TEST(Router, AHandlerThatThrowsAnswers500) {
   ThrowingBackend b;
   server::RouterOptions o;
-  o.port = 80;
-  o.hosts = {"127.0.0.1"};
+  o.access.port = 80;
+  o.access.hosts = {"127.0.0.1"};
   server::Router router(o, b);
   for (const char* path : {"/api/state", "/api/events", "/api/strategy"}) {
     const server::HttpResponse r = router.handle({"GET", path, {{"host", "127.0.0.1"}}, ""});

@@ -1,8 +1,9 @@
 // The world refuses what it cannot simulate from the start.
+#include "engine/sim/world.h"
+
 #include <gtest/gtest.h>
 
 #include "engine/core/error.h"
-#include "engine/sim/world.h"
 #include "tests/test_util.h"
 
 namespace pushbench {

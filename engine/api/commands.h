@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "engine/api/params.h"
 #include "engine/core/geometry.h"
 #include "engine/strategy/strategy.h"
 
@@ -43,6 +44,12 @@ struct Reply {
   long tick = 0;      // the rig's tick count when the engine took the command
   bool ok() const { return code == Code::kOk; }
 };
+
+/// A command's own fields against their ranges (param::kK, kKw, kOffset, kSpeed for params;
+/// kSamples for a collection; the method and whether it takes a heading for a delivery): the
+/// reply names the field, or is ok. What depends on the table (the goal on it, a start's name, an
+/// asset's existence, the strategy) is the session's to check.
+Reply validate(const Command& c);
 
 /// One line of the job log.
 struct SessionEvent {

@@ -1,0 +1,122 @@
+#include "engine/experiment/sweep.h"
+
+#include <spdlog/spdlog.h>
+
+#include "engine/core/atomic_file.h"
+#include "engine/core/hash.h"
+#include "engine/experiment/journal.h"
+#include "engine/experiment/results.h"
+#include "engine/scene/assets.h"
+
+namespace pushbench {
+
+const std::vector<std::string>& paper_objects() {
+  static const std::vector<std::string> objects = {
+      "irregular", "irregular-corner", "L-shape", "wire-cutter", "scissors", "snake-shape"};
+  return objects;
+}
+
+namespace {
+/// Fingerprint of the scene and object files.
+uint64_t input_files_hash(const std::string& kind, const SweepOptions& o) {
+  Fnv1a h;
+  auto add = [&](const std::string& path) {
+    const std::string text = read_text_file(path);
+    h.add(text.data(), text.size());
+  };
+  add(resolve_asset(o.scene, "scenes"));
+  for (const auto& n : o.objects) add(resolve_asset(n, "objects"));
+  if (kind == "obstacles")
+    for (const auto& sc : o.scenes) add(resolve_asset(sc, "scenes"));
+  return h.value() & 0x7fffffffffffffffull;  // fits a JSON integer everywhere
+}
+
+std::string joined(const std::vector<std::string>& v) {
+  std::string out;
+  for (const auto& x : v) out += (out.empty() ? "" : ",") + x;
+  return out;
+}
+
+}  // namespace
+
+nlohmann::json sweep_identity(const std::string& kind, const SweepOptions& o) {
+  nlohmann::json j = {{"kind", kind},
+                      {"scene", o.scene},
+                      {"objects", o.objects},
+                      {"seed", o.seed},
+                      {"shard", o.shard},
+                      {"methods", o.methods},
+                      {"k", o.k},
+                      {"kw", o.kernel_width},
+                      {"offset", o.offset},
+                      {"tracker", o.tracker},
+                      {"tracks", o.tracks},
+                      {"samples", o.samples},
+                      {"active_samples", o.active_samples},
+                      {"collections", o.collections},
+                      {"perturb", o.perturb},
+                      {"input_files", input_files_hash(kind, o)}};
+  if (kind == "table" || kind == "obstacles" || kind == "headings") {
+    j["starts"] = o.starts;
+    j["trials"] = o.trials;
+    if (kind == "obstacles") {
+      j["scenes"] = o.scenes;
+      j["time_limit"] = o.obstacle_time_limit;
+    }
+  } else {
+    j["counts"] = o.counts;
+    j["queries"] = o.queries;
+  }
+  return j;
+}
+
+std::string sweep_command(const std::string& kind, const SweepOptions& o) {
+  std::string extra;
+  if (kind == "table") {
+    extra = " --methods " + joined(o.methods) + " --samples " + std::to_string(o.samples);
+    if (o.active_samples > 0) extra += " --active-samples " + std::to_string(o.active_samples);
+    if (!o.perturb.empty()) extra += " --perturb " + o.perturb;
+  }
+  if (kind == "learning") extra = " --collections " + joined(o.collections);
+  return "pushbench experiment " + kind +
+         (kind == "obstacles" ? " --scenes " + joined(o.scenes) + " --collect-scene "
+                              : " --scene ") +
+         o.scene + " --seed " + std::to_string(o.seed) + " --shard " + o.shard + extra;
+}
+
+void save_sweep_results(const std::string& prefix, const std::string& kind, const SweepOptions& o,
+                        const std::vector<TrialOutcome>& trials) {
+  nlohmann::json j = {{"kind", kind},
+                      {"scene", o.scene},
+                      {"seed", o.seed},
+                      {"shard", o.shard},
+                      {"trials", nlohmann::json::array()}};
+  for (const auto& t : trials) j["trials"].push_back(trial_json(t));
+  if (kind == "obstacles") j["scenes"] = o.scenes;
+  make_parent_directories(prefix + ".json");
+  write_file_atomically(prefix + ".json", j.dump(1) + "\n");
+}
+
+std::vector<TrialOutcome> run_journaled(
+    const std::string& kind, const SweepOptions& o, const std::string& prefix, bool resume,
+    const ExperimentContext& ctx, const std::vector<TrialSpec>& specs,
+    const std::function<void(const std::vector<TrialOutcome>&)>& save,
+    const std::function<void(int, int, const TrialOutcome&)>& on_trial) {
+  make_parent_directories(prefix + ".partial.jsonl");
+  SweepJournal journal(prefix + ".partial.jsonl", sweep_identity(kind, o), specs, resume);
+  if (journal.resumed() > 0)
+    spdlog::info("resuming {}: {} of {} trials were done", journal.path(), journal.resumed(),
+                 specs.size());
+  const int before = journal.resumed();
+  const auto fresh =
+      run_trials(ctx, journal.remaining(), [&](int done, int total, const TrialOutcome& t) {
+        journal.record(t);
+        if (on_trial) on_trial(before + done, before + total, t);
+      });
+  const std::vector<TrialOutcome> all = journal.all(fresh);
+  save(all);
+  journal.remove();
+  return all;
+}
+
+}  // namespace pushbench

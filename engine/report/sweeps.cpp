@@ -1,0 +1,357 @@
+#include "engine/report/sweeps.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <set>
+
+#include "engine/core/stats.h"
+#include "engine/strategy/coverage.h"
+
+namespace pushbench {
+
+std::string object_label(const std::string& object) {
+  if (object.find('/') == std::string::npos && !object.ends_with(".json")) return object;
+  std::string stem = object.substr(object.find_last_of('/') + 1);
+  if (stem.ends_with(".json")) stem.resize(stem.size() - 5);
+  return stem;
+}
+
+namespace {
+
+/// The values of `field` in the order the trials first give them.
+std::vector<std::string> ordered(const std::vector<TrialOutcome>& trials,
+                                 std::string TrialSpec::*field) {
+  std::vector<std::string> out;
+  for (const auto& t : trials)
+    if (std::find(out.begin(), out.end(), t.spec.*field) == out.end()) out.push_back(t.spec.*field);
+  return out;
+}
+
+std::vector<std::string> sorted_starts(const std::vector<TrialOutcome>& trials) {
+  auto starts = ordered(trials, &TrialSpec::start);
+  std::sort(starts.begin(), starts.end());
+  return starts;
+}
+
+/// Successes and trials of those that `match`.
+template <class Match>
+std::pair<int, int> count(const std::vector<TrialOutcome>& trials, Match match) {
+  int ok = 0, n = 0;
+  for (const auto& t : trials)
+    if (match(t.spec)) {
+      ++n;
+      ok += t.result.success();
+    }
+  return {ok, n};
+}
+
+struct Method {
+  std::string name;   // the trials' method
+  std::string title;  // its column's title
+};
+
+/// Rows = starts, columns = objects x `methods`, three objects to a table; each cell the
+/// success % of the trials that `in` keeps with that object, start and method.
+template <class In>
+std::vector<Table> per_start(const std::vector<TrialOutcome>& trials,
+                             const std::vector<Method>& methods, const std::string& first, In in) {
+  const auto objects = ordered(trials, &TrialSpec::object);
+  const auto starts = sorted_starts(trials);
+  std::vector<Table> blocks;
+  for (size_t b = 0; b < objects.size(); b += 3) {
+    const size_t e = std::min(objects.size(), b + 3);
+    Table t;
+    t.header.push_back(first);
+    for (size_t i = b; i < e; ++i)
+      for (const auto& m : methods) t.header.push_back(object_label(objects[i]) + " " + m.title);
+    for (const auto& s : starts) {
+      std::vector<std::string> row{s};
+      for (size_t i = b; i < e; ++i)
+        for (const auto& m : methods) {
+          const auto [ok, n] = count(trials, [&](const TrialSpec& x) {
+            return in(x) && x.object == objects[i] && x.start == s && x.method == m.name;
+          });
+          row.push_back(percent(ok, n));
+        }
+      t.rows.push_back(std::move(row));
+    }
+    blocks.push_back(std::move(t));
+  }
+  return blocks;
+}
+
+/// Each table as Markdown, a blank line after each.
+std::string markdown_blocks(const std::vector<Table>& blocks) {
+  std::string md;
+  for (const Table& t : blocks) md += markdown(t) + "\n";
+  return md;
+}
+
+bool any_trial(const TrialSpec&) { return true; }
+
+}  // namespace
+
+std::vector<Table> table_blocks(const std::vector<TrialOutcome>& trials) {
+  std::vector<Method> methods;
+  for (const Method& m :
+       std::vector<Method>{{"dipole", "dipole"}, {"learned", "ours"}, {"active", "ours, active"}})
+    if (std::any_of(trials.begin(), trials.end(),
+                    [&](const TrialOutcome& t) { return t.spec.method == m.name; }))
+      methods.push_back(m);
+  return per_start(trials, methods, "Initial position", any_trial);
+}
+
+std::string table_markdown(const std::vector<TrialOutcome>& trials) {
+  return markdown_blocks(table_blocks(trials));
+}
+
+std::string headings_markdown(const std::vector<TrialOutcome>& trials) {
+  const auto objects = ordered(trials, &TrialSpec::object);
+  const auto starts = sorted_starts(trials);
+  std::string md = markdown_blocks(per_start(
+      trials, {{"learned", "position"}, {"pose", "with heading"}}, "Initial position", any_trial));
+  md +=
+      "| object | position % | with heading % | worst cell with heading % | mean time position (s) "
+      "| mean time with heading (s) | ratio | heading error at success, mean / max (deg) | "
+      "turning pushes per success |\n|---|---|---|---|---|---|---|---|---|\n";
+  char buf[512];
+  for (const auto& o : objects) {
+    const auto [okp, np] =
+        count(trials, [&](const TrialSpec& x) { return x.object == o && x.method == "learned"; });
+    const auto [okh, nh] =
+        count(trials, [&](const TrialSpec& x) { return x.object == o && x.method == "pose"; });
+    double worst = 100.0;
+    for (const auto& s : starts) {
+      const auto [ok, n] = count(trials, [&](const TrialSpec& x) {
+        return x.object == o && x.start == s && x.method == "pose";
+      });
+      if (n > 0) worst = std::min(worst, 100.0 * ok / n);
+    }
+    double tp = 0, th = 0, emean = 0, emax = 0, turns = 0;
+    for (const auto& t : trials) {
+      if (t.spec.object != o || !t.result.success()) continue;
+      if (t.spec.method == "learned") tp += t.result.time;
+      if (t.spec.method != "pose") continue;
+      th += t.result.time;
+      const double e = std::abs(t.result.final_heading_error) * 180.0 / kPi;
+      emean += e;
+      emax = std::max(emax, e);
+      turns += t.result.turns;
+    }
+    tp /= std::max(1, okp);
+    th /= std::max(1, okh);
+    std::snprintf(
+        buf, sizeof buf, "| %s | %s | %s | %.0f | %.1f | %.1f | %.2f | %.1f / %.1f | %.1f |\n",
+        object_label(o).c_str(), percent(okp, np).c_str(), percent(okh, nh).c_str(), worst, tp, th,
+        tp > 0 ? th / tp : 0.0, emean / std::max(1, okh), emax, turns / std::max(1, okh));
+    md += buf;
+  }
+  return md;
+}
+
+Table learning_table(const std::vector<TrialOutcome>& trials) {
+  const auto objects = ordered(trials, &TrialSpec::object);
+  std::set<int> counts;
+  for (const auto& t : trials) counts.insert(t.spec.samples);
+  // One column per object, or per object and collection when both are there.
+  const auto methods = ordered(trials, &TrialSpec::method);
+  const bool both = methods.size() > 1;
+  Table t;
+  t.header.push_back("samples");
+  for (const auto& o : objects)
+    for (const auto& m : methods)
+      t.header.push_back(object_label(o) + (both ? (m == "active" ? " active" : " random") : ""));
+  for (int c : counts) {
+    std::vector<std::string> row{std::to_string(c)};
+    for (const auto& o : objects)
+      for (const auto& m : methods) {
+        const auto [ok, n] = count(trials, [&](const TrialSpec& x) {
+          return x.object == o && x.samples == c && x.method == m;
+        });
+        row.push_back(percent(ok, n));
+      }
+    t.rows.push_back(std::move(row));
+  }
+  return t;
+}
+
+std::string learning_markdown(const std::vector<TrialOutcome>& trials) {
+  return markdown(learning_table(trials));
+}
+
+namespace {
+std::string method_title(const std::string& m) {
+  return m == "planned" ? "planned" : m == "learned" ? "straight" : m;
+}
+
+/// Per method of one scene: outcomes, touching, time, pushes, re-plans, planning times.
+Table obstacle_summary(const std::vector<TrialOutcome>& trials, const std::string& scene,
+                       const std::vector<std::string>& methods) {
+  Table table;
+  table.header = {"method",
+                  "trials",
+                  "success %",
+                  "worst cell %",
+                  "success within 480 s %",
+                  "touching % of successes",
+                  "mean time of successes (s)",
+                  "pushes",
+                  "re-plans",
+                  "robot plans",
+                  "outcomes other than success",
+                  "planning p50 / p95 / max (ms)"};
+  for (const auto& m : methods) {
+    int n = 0, ok = 0, ok480 = 0, touching = 0, pushes = 0, replans = 0, robot_plans = 0;
+    double time = 0.0;
+    std::map<std::string, int> other;
+    std::map<std::pair<std::string, std::string>, std::pair<int, int>> cells;
+    std::vector<double> ms;
+    for (const auto& t : trials) {
+      if (t.spec.scene != scene || t.spec.method != m) continue;
+      ++n;
+      auto& cell = cells[{t.spec.object, t.spec.start}];
+      ++cell.second;
+      pushes += t.result.pushes;
+      replans += t.result.replans;
+      robot_plans += t.result.robot_plans;
+      ms.insert(ms.end(), t.result.plan_ms.begin(), t.result.plan_ms.end());
+      if (t.result.success()) {
+        ++ok;
+        ++cell.first;
+        time += t.result.time;
+        ok480 += t.result.time <= 480.0;  // the paper's limit
+        touching += t.result.touch_time > 0.0;
+      } else {
+        ++other[outcome_name(t.result.outcome)];
+      }
+    }
+    int worst = 100;
+    for (const auto& [key, c] : cells)
+      worst = std::min(worst, static_cast<int>(std::lround(100.0 * c.first / c.second)));
+    std::string others;
+    for (const auto& [name, number] : other)
+      others += (others.empty() ? "" : ", ") + name + " " + std::to_string(number);
+    table.rows.push_back({method_title(m), std::to_string(n), percent(ok, n), std::to_string(worst),
+                          percent(ok480, n), percent(touching, ok), ok ? fixed(time / ok, 1) : "-",
+                          fixed(n ? 1.0 * pushes / n : 0, 1), fixed(n ? 1.0 * replans / n : 0, 2),
+                          fixed(n ? 1.0 * robot_plans / n : 0, 2), others.empty() ? "-" : others,
+                          ms.empty()
+                              ? "-"
+                              : fixed(quantile(ms, 0.5), 1) + " / " + fixed(quantile(ms, 0.95), 1) +
+                                    " / " + fixed(*std::max_element(ms.begin(), ms.end()), 1)});
+  }
+  return table;
+}
+}  // namespace
+
+std::string obstacles_markdown(const std::vector<TrialOutcome>& trials) {
+  const auto scenes = ordered(trials, &TrialSpec::scene);
+  const auto method_names = ordered(trials, &TrialSpec::method);
+  std::vector<Method> methods;
+  for (const auto& m : method_names) methods.push_back({m, method_title(m)});
+  std::string md;
+  for (const auto& sc : scenes) {
+    md += "### " + sc + "\n\nSuccess (%) per start; per object: ";
+    for (size_t i = 0; i < methods.size(); ++i) md += (i ? " | " : "") + methods[i].title;
+    md += ".\n\n";
+    md += markdown_blocks(
+        per_start(trials, methods, "start", [&](const TrialSpec& x) { return x.scene == sc; }));
+    md += markdown(obstacle_summary(trials, sc, method_names)) + "\n";
+  }
+  return md;
+}
+
+std::string transfer_markdown(const std::vector<TransferOutcome>& results) {
+  size_t n = 0;
+  for (const auto& r : results) n = std::max(n, r.adapting.size());
+  Table t;
+  t.header = {"object", "strategy of", "frozen %", "adapting %"};
+  for (size_t b = 0; b < n; b += 20)
+    t.header.push_back(std::to_string(b + 1) + "-" + std::to_string(std::min(n, b + 20)));
+  t.header.push_back("deliveries to 95 %");
+  t.header.push_back("samples before / after");
+  auto ok = [](const std::vector<TrialOutcome>& v, size_t from, size_t to) {
+    int k = 0;
+    for (size_t i = from; i < to && i < v.size(); ++i) k += v[i].result.success();
+    return k;
+  };
+  for (const auto& r : results) {
+    std::string source = object_label(r.source);  // a strategy key: "NAME@active" if active
+    if (source.ends_with("@active")) source = source.substr(0, source.size() - 7) + " (active)";
+    std::vector<std::string> row{
+        object_label(r.target), source,
+        percent(ok(r.frozen, 0, r.frozen.size()), static_cast<int>(r.frozen.size())),
+        percent(ok(r.adapting, 0, r.adapting.size()), static_cast<int>(r.adapting.size()))};
+    for (size_t b = 0; b < n; b += 20) {
+      const size_t e = std::min(r.adapting.size(), b + 20);
+      row.push_back(b < e ? percent(ok(r.adapting, b, e), static_cast<int>(e - b)) : "-");
+    }
+    row.push_back(r.to_95 > 0 ? std::to_string(r.to_95)
+                              : "not within " + std::to_string(r.adapting.size()));
+    row.push_back(std::to_string(r.samples_before) + " / " + std::to_string(r.samples_after));
+    t.rows.push_back(std::move(row));
+  }
+  return markdown(t);
+}
+
+std::string strategies_markdown(const std::map<std::string, std::vector<PushSample>>& strategies,
+                                const std::vector<std::string>& objects) {
+  Table t;
+  t.header = {"strategy",
+              "collection",
+              "samples (supplemental)",
+              "stance x direction bins filled",
+              "samples per bin",
+              "object motion directions"};
+  char b[256];
+  for (const auto& n : objects)
+    for (const std::string& key : {strategy_key(n, "learned"), strategy_key(n, "active")}) {
+      const auto it = strategies.find(key);
+      if (it == strategies.end()) continue;
+      const auto& samples = it->second;
+      const Coverage c = coverage_of(samples);
+      int supplemental = 0;
+      for (const auto& smp : samples) supplemental += smp.source == SampleSource::kSupplemental;
+      const bool active = key.ends_with("@active");
+      std::snprintf(b, sizeof b, "%zu (%d)", samples.size(), supplemental);
+      std::vector<std::string> row{active ? key.substr(0, key.size() - 7) : key,
+                                   active ? "active" : "random", b};
+      std::snprintf(b, sizeof b, "%.0f %%", 100.0 * c.control_filled());
+      row.push_back(b);
+      std::snprintf(b, sizeof b, "%d-%d", c.control_min(), c.control_max());
+      row.push_back(b);
+      std::snprintf(b, sizeof b, "%.0f %%", 100.0 * c.motion_filled());
+      row.push_back(b);
+      t.rows.push_back(std::move(row));
+    }
+  return markdown(t);
+}
+
+std::vector<HeadingCurve> heading_curves(const std::vector<TrialOutcome>& trials) {
+  std::vector<HeadingCurve> out;
+  for (const auto& o : ordered(trials, &TrialSpec::object)) {
+    std::vector<const std::vector<double>*> runs;
+    for (const auto& t : trials)
+      if (t.spec.object == o && !t.result.heading_errors.empty())
+        runs.push_back(&t.result.heading_errors);
+    if (runs.empty()) continue;
+    std::vector<size_t> lengths;
+    for (const auto* r : runs) lengths.push_back(r->size());
+    std::sort(lengths.begin(), lengths.end());
+    const size_t end = lengths[std::min(lengths.size() - 1, lengths.size() * 9 / 10)];
+    HeadingCurve c{o, {}};
+    std::vector<double> at(runs.size());
+    for (size_t s = 0; s < end; ++s) {
+      for (size_t i = 0; i < runs.size(); ++i)
+        at[i] = std::abs((*runs[i])[std::min(s, runs[i]->size() - 1)]);
+      // The lower median of an even count: a value some trial had, not a mean of two.
+      std::nth_element(at.begin(), at.begin() + (at.size() - 1) / 2, at.end());
+      c.median.push_back(at[(at.size() - 1) / 2]);
+    }
+    out.push_back(std::move(c));
+  }
+  return out;
+}
+
+}  // namespace pushbench

@@ -1,0 +1,164 @@
+#include "server/net/http_connection.h"
+
+#include "server/net/mjpeg_viewer.h"
+#include "server/net/ws_viewer.h"
+
+namespace pushbench::server {
+
+namespace {
+
+http::response<http::string_body> to_beast(const HttpResponse& r, unsigned version,
+                                           bool keep_alive) {
+  http::response<http::string_body> res{static_cast<http::status>(r.status), version};
+  res.set(http::field::server, "pushbench");
+  res.set(http::field::content_type, r.content_type);
+  res.set("X-Content-Type-Options", "nosniff");
+  res.set("X-Frame-Options", "DENY");
+  for (const auto& [k, v] : r.headers) res.set(k, v);
+  res.body() = r.body;
+  res.keep_alive(keep_alive);
+  res.prepare_payload();
+  return res;
+}
+
+HttpRequest from_beast(const http::request<http::string_body>& req) {
+  HttpRequest r;
+  r.method = std::string(req.method_string());
+  r.target = std::string(req.target());
+  for (const auto& f : req) {
+    std::string name(f.name_string());
+    for (char& c : name) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+    // Repeated headers: the first wins (a second Host or Origin cannot override the first).
+    r.headers.emplace(std::move(name), std::string(f.value()));
+  }
+  r.body = req.body();
+  return r;
+}
+
+}  // namespace
+
+void HttpConn::close() {
+  if (upgraded_) return;  // the stream now belongs to a viewer, which closes itself
+  auto self = shared_from_this();
+  net::post(stream_.get_executor(), [self] {
+    beast::error_code ec;
+    self->stream_.socket().shutdown(tcp::socket::shutdown_both, ec);
+    self->stream_.close();
+  });
+}
+
+void HttpConn::read() {
+  parser_.emplace();
+  parser_->header_limit(static_cast<std::uint32_t>(s_.opt.header_limit));
+  // Beast checks a Content-Length against the limit while it reads the header, before the
+  // route is known: let the largest route's through here and check the route's below.
+  parser_->body_limit(std::max(s_.opt.router.max_body, s_.opt.router.max_strategy));
+  // The whole request (headers and body) within the read timeout: slow clients are dropped.
+  stream_.expires_after(first_ ? ms(s_.opt.read_timeout) : ms(s_.opt.idle_timeout));
+  first_ = false;
+  auto self = shared_from_this();
+  http::async_read_header(stream_, buffer_, *parser_,
+                          [self](beast::error_code ec, size_t) { self->on_header(ec); });
+}
+
+void HttpConn::on_header(beast::error_code ec) {
+  if (ec) return fail(ec);
+  stream_.expires_after(ms(s_.opt.read_timeout));
+  const auto& h = parser_->get();
+  limit_ = body_limit_for(std::string(h.method_string()), std::string(h.target()), s_.opt.router);
+  if (const auto len = parser_->content_length(); len && *len > limit_)
+    return fail(http::error::body_limit);
+  parser_->body_limit(limit_);  // counts chunked bodies as they come
+  if (parser_->is_done()) return on_request();
+  auto self = shared_from_this();
+  http::async_read(stream_, buffer_, *parser_, [self](beast::error_code e, size_t) {
+    if (e) return self->fail(e);
+    self->on_request();
+  });
+}
+
+void HttpConn::fail(beast::error_code ec) {
+  // Answer what can be answered, then close; timeouts and closed sockets just close.
+  if (ec == http::error::body_limit)
+    return reply_and_close(
+        413, "request body too large (at most " + std::to_string(limit_) + " bytes here)");
+  if (ec == http::error::header_limit) return reply_and_close(431, "request headers too large");
+  if (ec == http::error::end_of_stream || ec == beast::error::timeout ||
+      ec == net::error::operation_aborted || ec == net::error::connection_reset ||
+      ec == net::error::eof) {
+    beast::error_code e;
+    stream_.socket().shutdown(tcp::socket::shutdown_both, e);
+    return;
+  }
+  reply_and_close(400, "malformed request: " + ec.message());
+}
+
+void HttpConn::reply_and_close(int status, const std::string& message) {
+  HttpResponse r;
+  r.status = status;
+  r.body = error_json(message);
+  write(r, false);
+}
+
+void HttpConn::on_request() {
+  http::request<http::string_body> req = parser_->release();
+  const HttpRequest plain = from_beast(req);
+  auto self = shared_from_this();
+  // The router may wait for the engine (one tick at most): never on an I/O thread.
+  net::post(s_.workers, [self, plain, req = std::move(req)]() mutable {
+    HttpResponse res = self->s_.router->handle(plain);
+    net::post(self->stream_.get_executor(),
+              [self, res = std::move(res), req = std::move(req)]() mutable {
+                self->respond(res, std::move(req));
+              });
+  });
+}
+
+void HttpConn::respond(HttpResponse& res, http::request<http::string_body> req) {
+  if (res.upgrade != Upgrade::kNone) {
+    if (s_.viewers.load() >= s_.opt.max_viewers) {
+      HttpResponse busy;
+      busy.status = 503;
+      busy.body = error_json("too many viewers (" + std::to_string(s_.opt.max_viewers) +
+                             "); close one and retry");
+      busy.headers.push_back({"Retry-After", "5"});
+      return write(busy, req.keep_alive());
+    }
+    if (res.upgrade == Upgrade::kWebSocket) {
+      if (!websocket::is_upgrade(req)) {
+        HttpResponse bad;
+        bad.status = 400;
+        bad.body = error_json("/ws needs a WebSocket upgrade request", "upgrade");
+        return write(bad, req.keep_alive());
+      }
+      upgraded_ = true;
+      auto v = std::make_shared<WsViewer>(s_, std::move(stream_));
+      s_.track(v);
+      v->start(std::move(req));
+    } else {
+      upgraded_ = true;
+      auto v = std::make_shared<MjpegViewer>(s_, std::move(stream_));
+      s_.track(v);
+      v->start();
+    }
+    return;
+  }
+  write(res, req.keep_alive() && res.status < 500);
+}
+
+void HttpConn::write(const HttpResponse& r, bool keep_alive) {
+  auto res = std::make_shared<http::response<http::string_body>>(
+      to_beast(r, 11, keep_alive && !s_.stopping));
+  auto self = shared_from_this();
+  stream_.expires_after(ms(s_.opt.write_timeout));
+  http::async_write(stream_, *res, [self, res](beast::error_code ec, size_t) {
+    if (ec || !res->keep_alive()) {
+      beast::error_code e;
+      self->stream_.socket().shutdown(tcp::socket::shutdown_send, e);
+      return;
+    }
+    self->read();
+  });
+}
+
+}  // namespace pushbench::server

@@ -1,0 +1,46 @@
+#include "server/router/access.h"
+
+namespace pushbench::server {
+
+std::optional<HttpResponse> check_access(const AccessRules& rules, const HttpRequest& req,
+                                         const std::string& path,
+                                         const std::map<std::string, std::string>& query) {
+  // DNS rebinding: a page on another name that resolves here must not reach the API.
+  const std::string* host = header(req, "host");
+  if (!host) return error_response(400, "missing Host header", "host");
+  const auto [name, port] = split_host(*host);
+  if (port != rules.port || !rules.hosts.count(name))
+    return error_response(403, "Host '" + *host + "' is not a name of this server", "host");
+  // Cross-site requests: the browser names the page that sent them.
+  const bool command = req.method != "GET" && req.method != "HEAD";
+  if (const std::string* origin = header(req, "origin"); origin && (command || path == "/ws")) {
+    const std::string o = lower(*origin);
+    bool same = false;
+    if (o.rfind("http://", 0) == 0) {
+      const auto [oname, oport] = split_host(o.substr(7));
+      same = oport == rules.port && rules.hosts.count(oname);
+    }
+    if (!same)
+      return error_response(403, "Origin '" + *origin + "' is not this server's page", "origin");
+  }
+  if (rules.token.empty()) return std::nullopt;
+  std::string given;
+  if (const std::string* auth = header(req, "authorization")) {
+    if (auth->rfind("Bearer ", 0) != 0)
+      return error_response(401, "Authorization: expected 'Bearer TOKEN'", "authorization");
+    given = auth->substr(7);
+  } else if (auto q = query.find("token"); q != query.end()) {
+    given = q->second;
+  } else if (const std::string* cookies = header(req, "cookie")) {
+    given = cookie_value(*cookies, kTokenCookie);
+  }
+  if (given.empty())
+    return error_response(
+        401,
+        "a token is needed: open the URL the server printed, or send 'Authorization: Bearer TOKEN'",
+        "token");
+  if (!same_secret(given, rules.token)) return error_response(403, "wrong token", "token");
+  return std::nullopt;
+}
+
+}  // namespace pushbench::server

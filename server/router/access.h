@@ -1,0 +1,30 @@
+// Who may use the command socket: the Host must be a name of this server at its port (DNS
+// rebinding), a command's or the WebSocket's Origin this server's page (cross-site requests),
+// and with a token the token, from the Authorization header, the query or the login cookie.
+#pragma once
+
+#include <map>
+#include <optional>
+#include <set>
+#include <string>
+
+#include "server/router/http.h"
+
+namespace pushbench::server {
+
+/// The login cookie's name.
+inline constexpr const char* kTokenCookie = "pushbench_token";
+
+struct AccessRules {
+  std::string token;            // "" = no authentication (loopback only)
+  std::set<std::string> hosts;  // allowed Host names (no port), lower-case
+  int port = 0;                 // the bound port: Host must carry it
+};
+
+/// Why `req` for `path` (with its decoded `query`) is refused, as the answer to send; nothing
+/// when it may go on.
+std::optional<HttpResponse> check_access(const AccessRules& rules, const HttpRequest& req,
+                                         const std::string& path,
+                                         const std::map<std::string, std::string>& query);
+
+}  // namespace pushbench::server
