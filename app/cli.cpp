@@ -95,6 +95,15 @@ CLI::Option* add_json_flag(CLI::App* c, bool& json, const std::string& help) {
   return c->add_flag("--json", json, help);
 }
 
+void add_regression_options(CLI::App* c, int& k, double& kw, double& offset) {
+  c->add_option("--k", k, "Neighbours of the kernel regression")->capture_default_str();
+  c->add_option("--kw", kw, "Kernel width Kw (m)")->capture_default_str();
+  c->add_option(
+       "--offset", offset,
+       "Length of the query displacement s (m); 0 = the 90th percentile of the strategy's |s|")
+      ->capture_default_str();
+}
+
 CLI::Option* add_perturb_option(CLI::App* c, std::string& perturb, const std::string& help) {
   return c->add_option("--perturb", perturb, help)->check([](const std::string& v) {
     return v.empty() ? std::string("give ground=, contact= or com=") : std::string();

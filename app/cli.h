@@ -45,6 +45,10 @@ CLI::Option* add_start_option(CLI::App* c, std::string& start,
 CLI::Option* add_json_flag(CLI::App* c, bool& json,
                            const std::string& help = "Print one JSON object instead of text");
 
+/// --k, --kw and --offset: the regression's neighbours and kernel width and the query's |s|
+/// (checked where they are used, against engine/api/params.h's ranges).
+void add_regression_options(CLI::App* c, int& k, double& kw, double& offset);
+
 /// A --perturb option (engine/sim/perturb.h): refuses an empty value; parsed where it is used.
 CLI::Option* add_perturb_option(CLI::App* c, std::string& perturb, const std::string& help);
 

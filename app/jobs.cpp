@@ -51,10 +51,7 @@ DeliveryResult run_delivery(const Setup& setup, const StartPose& start, Vec2 goa
   so.speed = 0;
   so.publish = false;
   so.tracker = job.tracker;
-  so.k = job.k;
-  so.kw = job.kernel_width;
-  so.offset = job.offset;
-  so.time_limit = job.time_limit;
+  so.delivery = job.options;
   auto strategy = std::make_shared<PushStrategy>();
   strategy->samples = job.samples;
   so.preloaded = strategy;

@@ -12,12 +12,9 @@
 namespace pushbench::app {
 
 struct DeliveryJob {
-  std::string method = "learned";   // learned | dipole
-  std::vector<PushSample> samples;  // the strategy (learned)
-  int k = 5;                        // neighbours
-  double kernel_width = 0.018;      // Kw (m)
-  double offset = 0.0;        // |s| of the query (m); 0 = the 90th percentile of the strategy's |s|
-  double time_limit = 480.0;  // s
+  std::string method = "learned";      // learned | dipole
+  std::vector<PushSample> samples;     // the strategy (learned)
+  DeliveryOptions options;             // k, Kw, offset, time limit
   std::string tracker = "truth";       // truth | camera
   std::string camera_video;            // camera tracker: record its frames here
   std::string track_log;               // camera tracker: CSV of the poses per frame

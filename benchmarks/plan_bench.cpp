@@ -51,7 +51,7 @@ void BM_PlanScene(benchmark::State& state, const char* scene_name, bool spin) {
       r.footprint = load_object(resolve_asset(o, "objects")).marker_footprint();
       r.table_size = scene.table_size;
       r.obstacles = scene.obstacles;
-      r.start_ramp = PlannedParams{}.start_ramp;
+      r.start_ramp = kStartRamp;
       queries.push_back(r);
     }
   std::vector<double> ms;
@@ -69,13 +69,13 @@ void BM_PlanScene(benchmark::State& state, const char* scene_name, bool spin) {
     for (const PlanRequest& r : queries) {
       if (spin) {
         PlanRequest s = r;
-        s.spin_clearance = PlannedParams{}.spin_clearance;
+        s.spin_clearance = kSpinClearance;
         s.iterations = r.iterations / 4;
         if (timed(s)) {
           ++found, ++spun;
           continue;
         }
-        s.spin_clearance = PlannedParams{}.spin_clearance_tight;
+        s.spin_clearance = kSpinClearanceTight;
         if (timed(s)) {
           ++found, ++tight;
           continue;

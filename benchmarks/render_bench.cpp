@@ -42,13 +42,13 @@ SceneView heavy_view() {
     v.samples.push_back({p, p + Vec2{rng.uniform(-0.05, 0.05), rng.uniform(-0.05, 0.05)},
                          p + Vec2{rng.uniform(-0.03, 0.03), rng.uniform(-0.03, 0.03)}});
   }
-  v.notes.has_goal = true;
-  v.notes.goal = s.scene.goal;
-  v.notes.success_radius = 0.022;
-  v.notes.has_circle = true;
-  v.notes.circle_centre = v.object_marker.X_WM.p;
-  v.notes.circle_radius = 0.2;
-  v.notes.job = "learned";
+  v.activity.has_goal = true;
+  v.activity.goal = s.scene.goal;
+  v.activity.success_radius = 0.022;
+  v.activity.has_circle = true;
+  v.activity.circle_centre = v.object_marker.X_WM.p;
+  v.activity.circle_radius = 0.2;
+  v.activity.job = "learned";
   return v;
 }
 
@@ -157,15 +157,15 @@ struct CameraScene {
     scene.camera.noise = noise;
     World w(scene, object, scene.start_named("A"));
     view = make_world_view(w);
-    view.notes.has_goal = true;
-    view.notes.goal = scene.goal;
+    view.activity.has_goal = true;
+    view.activity.goal = scene.goal;
   }
   /// Regions around the three markers as the tracker asks for them: the marker's square in the
   /// image and the tracker's margin around it.
   std::vector<PixelRect> regions(const CameraModel& m) const {
     std::vector<PixelRect> out;
     const double margin = CameraTrackerOptions{}.region_margin;
-    const MarkerView goal{scene.goal_marker_id, {view.notes.goal, 0.0}, view.object_marker.size};
+    const MarkerView goal{scene.goal_marker_id, {view.activity.goal, 0.0}, view.object_marker.size};
     for (const MarkerView& mk : {view.robot_marker, view.object_marker, goal}) {
       double x0 = 1e9, y0 = 1e9, x1 = -1e9, y1 = -1e9;
       for (Vec2 c : {Vec2{-1, -1}, Vec2{1, -1}, Vec2{1, 1}, Vec2{-1, 1}}) {
@@ -261,9 +261,9 @@ void BM_DeliverySimPerWall(benchmark::State& state) {
     std::unique_ptr<Rig> rig = camera ? make_camera_rig(s.scene, s.object, start, 11).rig
                                       : std::make_unique<Rig>(s.scene, s.object, start, 11);
     rig->tracker().set_goal({0.5, 0.35});
-    DipoleParams p;
-    p.time_limit = 60.0;
-    sim += deliver_dipole(*rig, {0.5, 0.35}, p).time;
+    DeliveryRequest p = delivery_to({0.5, 0.35});
+    p.options.time_limit = 60.0;
+    sim += deliver_dipole(*rig, p).time;
   }
   state.counters["sim_s_per_wall_s"] = benchmark::Counter(sim, benchmark::Counter::kIsRate);
   state.SetLabel(camera ? "camera tracker" : "truth tracker");

@@ -1,6 +1,8 @@
 // Regression query latency (brute force vs KD-tree), collection throughput, one delivery.
 #include <benchmark/benchmark.h>
 
+#include <chrono>
+
 #include "engine/collect/collect.h"
 #include "engine/control/scenario.h"
 #include "engine/deliver/planned.h"
@@ -150,7 +152,9 @@ void BM_Delivery(benchmark::State& state) {
             WorldOptions{.skip_free_steps = st.free});
     KernelRegression reg(strategy.samples());
     state.ResumeTiming();
-    const DeliveryResult r = deliver_learned(rig, reg, setup.scene.goal, P.delivery);
+    DeliveryRequest request = delivery_to(setup.scene.goal);
+    request.object_radius = P.object_radius;
+    const DeliveryResult r = deliver_learned(rig, reg, request);
     sim += r.time;
     ok += r.success();
   }
@@ -176,15 +180,22 @@ void BM_DeliveryPlannedCorridor(benchmark::State& state) {
     state.PauseTiming();
     Rig rig(corridor, setup.object, corridor.start_named("C"), seed++);
     KernelRegression reg(strategy.samples());
-    PlannedParams pp;
-    pp.delivery = P.delivery;
-    pp.delivery.time_limit = 1200.0;
+    DeliveryRequest request = delivery_to(corridor.goal);
+    request.object_radius = P.object_radius;
+    request.options.time_limit = 1200.0;
+    PlannedInputs in;
+    in.footprint = setup.object.marker_footprint();
+    in.planner = [&plan_ms](const PlanRequest& q) {
+      const auto t0 = std::chrono::steady_clock::now();
+      PlanResult p = plan_object_path(q);
+      plan_ms +=
+          std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+      return p;
+    };
     state.ResumeTiming();
-    const DeliveryResult r =
-        deliver_planned(rig, reg, corridor.goal, pp, setup.object.marker_footprint());
+    const DeliveryResult r = deliver_planned(rig, reg, request, in);
     sim += r.time;
     ok += r.success();
-    for (double m : r.plan_ms) plan_ms += m;
   }
   state.counters["sim_s_per_wall_s"] = benchmark::Counter(sim, benchmark::Counter::kIsRate);
   state.counters["success"] = benchmark::Counter(ok, benchmark::Counter::kAvgIterations);

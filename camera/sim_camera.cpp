@@ -147,8 +147,8 @@ draw::Canvas CameraRenderer::draw(const SceneView& v, const std::vector<Polygon>
   };
   for (const MarkerView& m : v.markers) marker(m);
   // The goal marker lies on the table: the object and the robot hide it when over it.
-  if (v.notes.has_goal && v.goal_marker_id >= 0)
-    marker({v.goal_marker_id, {v.notes.goal, 0.0}, v.object_marker.size});
+  if (v.activity.has_goal && v.goal_marker_id >= 0)
+    marker({v.goal_marker_id, {v.activity.goal, 0.0}, v.object_marker.size});
   if (!v.object_outline.empty()) fill(poly(subdivided(v.object_outline, 0.01)), grey(205));
   if (v.robot_radius > 0.0) {
     std::vector<Vec2> disc;
@@ -213,8 +213,8 @@ SimCamera::SimCamera(const World& world, const CameraDef& def, Vec2 goal, uint64
 std::optional<SimCamera::Exposure> SimCamera::expose(double now) {
   // Expose the world as it is now; deliver the newest exposure at least `latency` old.
   Exposure e{world_.time(), make_world_view(world_), {}};
-  e.view.notes.has_goal = true;
-  e.view.notes.goal = goal_;
+  e.view.activity.has_goal = true;
+  e.view.activity.goal = goal_;
   for (const auto& [p, until] : occluders_)
     if (now < until) e.occluders.push_back(p);
   queue_.push_back(std::move(e));

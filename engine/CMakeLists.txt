@@ -33,7 +33,7 @@ pushbench_module(control FOLDER engine/control
     reposition.cpp
   USES sim tracking strategy plan)
 pushbench_module(deliver FOLDER engine/deliver SOURCES deliver.cpp dipole.cpp planned.cpp
-  USES control)
+  USES control api)
 pushbench_module(collect FOLDER engine/collect SOURCES collect.cpp USES deliver)
 # Quasi-static pushing computed from the pressure distribution: the oracle of `pushbench fidelity`.
 pushbench_module(fidelity FOLDER engine/fidelity SOURCES analytic.cpp pushes.cpp paths.cpp

@@ -3,7 +3,8 @@
 #   compare-outputs.sh OUTDIR_A OUTDIR_B
 # JSON files are compared after dropping the fields that are wall-clock time by nature
 # (plan_ms, wall_time, sim_per_wall) and Markdown after dropping the text that reports them
-# (planning times, simulated s per wall s); every other byte must be the same. Exits 1 on any
+# (the obstacle tables' planning-time column, simulated s per wall s); every other byte must be
+# the same. Exits 1 on any
 # difference, naming the file and the first differing line.
 set -euo pipefail
 if [ $# -ne 2 ]; then
@@ -25,11 +26,16 @@ def strip(j):
 
 def md_lines(text):
     out = []
+    timing_table = False
     for line in text.splitlines():
-        # The obstacle tables' last column is the planner's wall time; fidelity's last sentence
-        # names its stepping speed.
-        line = re.sub(r"\| [0-9.]+ / [0-9.]+ / [0-9.]+ \|$", "| (timing) |", line)
-        line = re.sub(r"planning p50 / p95 / max \(ms\) \|$", "(timing) |", line)
+        # The obstacle tables once ended in a column of the planner's wall time: dropped, as the
+        # column is now; fidelity's last sentence names its stepping speed.
+        if line.endswith("planning p50 / p95 / max (ms) |"):
+            timing_table = True
+        if not line.startswith("|"):
+            timing_table = False
+        if timing_table:
+            line = line[: line.rstrip("|").rstrip().rfind("|") + 1]
         line = re.sub(r"pushbench ran [0-9]+ simulated s per wall s", "pushbench ran (timing)", line)
         out.append(line)
     return out

@@ -27,14 +27,11 @@ struct DeliverOptions {
   std::string method = "auto";
   std::string start;
   uint64_t seed = 1;
-  int k = 5;
-  double kernel_width = 0.018;
-  double offset = 0.0;
-  double time_limit = 480.0;
+  DeliveryOptions delivery;  // --k, --kw, --offset, --time-limit
   bool json = false;
   std::string tracker = "truth";
   std::string camera_video, track_log;
-  std::string perturb;  // the simulated object changed after learning (issue 17)
+  std::string perturb;  // the simulated object changed after learning
   HardwareFlags hardware;
   RenderFlags render;
 };
@@ -44,9 +41,7 @@ int run_deliver(const DeliverOptions& options) {
   if (o.method != "auto" && o.method != "learned" && o.method != "planned" && o.method != "dipole")
     throw InputError("--method: must be 'auto', 'learned', 'planned' or 'dipole', got '" +
                      o.method + "'");
-  if (const std::string p = options_problem({o.k, o.kernel_width, o.offset, o.time_limit}, "--");
-      !p.empty())
-    throw InputError(p);
+  if (const std::string p = options_problem(o.delivery, "--"); !p.empty()) throw InputError(p);
   check_tracker(o.tracker);
   check_hardware(o.hardware, o.tracker);
   if (o.hardware.real() && !o.start.empty())
@@ -67,10 +62,10 @@ int run_deliver(const DeliverOptions& options) {
   if (!setup.scene.on_table(goal)) throw InputError("--goal: lies outside the table");
   // Among obstacles: an object on an obstacle at its start, or (planned) with no room at the
   // goal, is bad input rather than a failed delivery.
-  if (const std::string why =
-          o.hardware.real() ? ""
-                            : fit_problem(setup.scene, setup.object, start, goal,
-                                          o.method == "planned" ? PlannedParams{}.clearance : 0.0);
+  if (const std::string why = o.hardware.real()
+                                  ? ""
+                                  : fit_problem(setup.scene, setup.object, start, goal,
+                                                o.method == "planned" ? kPlanClearance : 0.0);
       !why.empty())
     throw InputError(why);
   PushStrategy strategy;
@@ -90,10 +85,7 @@ int run_deliver(const DeliverOptions& options) {
   DeliveryJob job;
   job.method = o.method;
   job.samples = std::move(strategy.samples);
-  job.k = o.k;
-  job.kernel_width = o.kernel_width;
-  job.offset = o.offset;
-  job.time_limit = o.time_limit;
+  job.options = o.delivery;
   job.tracker = o.tracker;
   job.camera_video = o.camera_video;
   job.track_log = o.track_log;
@@ -148,13 +140,8 @@ void register_deliver(CLI::App& app, Action& action) {
       "Change the simulated object after learning, e.g. ground=0.7,contact=2,com=0.02 "
       "(friction factors; centre of mass moved, m, towards a direction drawn from "
       "the seed or com=0.02@90 in degrees)");
-  c->add_option("--k", o->k, "Neighbours of the kernel regression")->capture_default_str();
-  c->add_option("--kw", o->kernel_width, "Kernel width Kw (m)")->capture_default_str();
-  c->add_option(
-       "--offset", o->offset,
-       "Length of the query displacement s (m); 0 = the 90th percentile of the strategy's |s|")
-      ->capture_default_str();
-  c->add_option("--time-limit", o->time_limit, "Fail after this much simulated time (s)")
+  add_regression_options(c, o->delivery.k, o->delivery.kw, o->delivery.offset);
+  c->add_option("--time-limit", o->delivery.time_limit, "Fail after this much simulated time (s)")
       ->capture_default_str();
   add_json_flag(c, o->json);
   c->add_option("--tracker", o->tracker,

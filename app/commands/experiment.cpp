@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <iostream>
 #include <memory>
+#include <mutex>
 #include <set>
 
 #include "app/cli.h"
@@ -15,6 +16,7 @@
 #include "app/render_flags.h"
 #include "engine/api/params.h"
 #include "engine/core/atomic_file.h"
+#include "engine/core/stats.h"
 #include "engine/experiment/pool.h"
 #include "engine/experiment/provision.h"
 #include "engine/experiment/results.h"
@@ -65,9 +67,9 @@ ExperimentContext make_context(const ExperimentOptions& o, bool evaluate, const 
     throw InputError(p);
   if (const std::string p = range_problem(param::kSamples, samples, "--"); !p.empty())
     throw InputError(p);
-  ctx.delivery.regression.k = o.k;
-  ctx.delivery.regression.kernel_width = o.kernel_width;
-  ctx.delivery.offset = o.offset;
+  ctx.options.k = o.k;
+  ctx.options.kw = o.kernel_width;
+  ctx.options.offset = o.offset;
   ctx.scene = load_scene(resolve_asset(o.scene, "scenes"));
   ctx.threads = threads_of(o);
   std::error_code ec;
@@ -198,7 +200,6 @@ int run_obstacles(const ExperimentOptions& o) {
   spdlog::info("seed {}", o.seed);
   // The scenes first, so that a goal with no room fails before any strategy is collected.
   std::map<std::string, SceneDef> scenes;
-  const PlannedParams planned;
   for (const auto& name : o.scenes) {
     SceneDef sc = load_scene(resolve_asset(name, "scenes"));
     for (const auto& st : o.starts) sc.start_named(st);  // fail early on an unknown start
@@ -207,7 +208,7 @@ int run_obstacles(const ExperimentOptions& o) {
       const ObjectDef obj = load_object(resolve_asset(oname, "objects"));
       for (const auto& st : o.starts)
         if (const std::string why =
-                fit_problem(sc, obj, sc.start_named(st), sc.goal, planned.clearance);
+                fit_problem(sc, obj, sc.start_named(st), sc.goal, kPlanClearance);
             !why.empty())
           throw InputError(why);
     }
@@ -220,13 +221,27 @@ int run_obstacles(const ExperimentOptions& o) {
   // on the obstacle scenes.
   ExperimentContext ctx = make_context(o, true, "", o.samples);
   add_outputs(ctx, o);
-  ctx.planned = planned;
-  ctx.planned.seed = static_cast<uint32_t>(o.seed);
-  ctx.delivery.time_limit = ctx.dipole.time_limit = o.obstacle_time_limit;
+  ctx.plan_seed = static_cast<uint32_t>(o.seed);
+  ctx.options.time_limit = o.obstacle_time_limit;
   ctx.scenes = std::move(scenes);
   const auto specs =
       obstacle_specs(ctx.scenes, o.scenes, o.objects, o.starts, o.trials, o.methods, o.seed, shard);
+  // The planner's wall time per query: this machine's speed, so beside the results, not in them.
+  std::mutex mu;
+  std::map<std::string, std::vector<double>> plan_ms;  // by scene
+  ctx.planner = [&](const TrialSpec& t, const PlanRequest& r) {
+    const auto t0 = std::chrono::steady_clock::now();
+    PlanResult p = plan_object_path(r);
+    const double ms =
+        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+    std::lock_guard<std::mutex> lock(mu);
+    plan_ms[t.scene].push_back(ms);
+    return p;
+  };
   run_sweep("obstacles", o, ctx, specs);
+  for (const auto& [scene, ms] : plan_ms)
+    std::printf("planning %s: %zu queries, wall time p50 %.1f / p95 %.1f / max %.1f ms\n",
+                scene.c_str(), ms.size(), quantile(ms, 0.5), quantile(ms, 0.95), quantile(ms, 1.0));
   return kOk;
 }
 
@@ -402,12 +417,7 @@ void common_options(CLI::App* c, ExperimentOptions& o) {
                 "Directory of strategies (reused if valid, else collected)")
       ->capture_default_str();
   c->add_option("--out", o.out, "Output prefix: writes PREFIX.json and PREFIX.md");
-  c->add_option("--k", o.k, "Neighbours of the kernel regression")->capture_default_str();
-  c->add_option("--kw", o.kernel_width, "Kernel width Kw (m)")->capture_default_str();
-  c->add_option(
-       "--offset", o.offset,
-       "Length of the query displacement s (m); 0 = the 90th percentile of the strategy's |s|")
-      ->capture_default_str();
+  add_regression_options(c, o.k, o.kernel_width, o.offset);
   c->add_flag("--tracks", o.tracks,
               "Keep each trial's robot and object tracks in the JSON (for figure trajectories)");
   c->add_flag("--resume", o.resume,

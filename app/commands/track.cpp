@@ -264,8 +264,8 @@ int run_calibrate(const CalibrateOptions& o) {
     SceneView v = make_world_view(world);
     for (const KnownMarker& k : default_board(scene.table_size))
       v.markers.push_back({k.id, {k.at, k.angle}, k.size});
-    v.notes.has_goal = true;
-    v.notes.goal = scene.goal;
+    v.activity.has_goal = true;
+    v.activity.goal = scene.goal;
     camera::CameraRenderer cam(scene.camera);
     GrayImage g;
     cam.render(v, 0.0, g);

@@ -10,7 +10,7 @@ namespace pushbench {
 
 CollectParams collect_params_for(const ObjectDef& object) {
   CollectParams p;
-  p.delivery.object_radius = object.marker_bounding_radius();
+  p.object_radius = object.marker_bounding_radius();
   return p;
 }
 
@@ -19,7 +19,7 @@ std::map<std::string, std::string> strategy_metadata(const SceneDef& scene, cons
   return {{"object", object.name},
           {"scene", scene.name},
           {"robot_radius", std::to_string(scene.robot.radius)},
-          {"object_radius", std::to_string(params.delivery.object_radius)},
+          {"object_radius", std::to_string(params.object_radius)},
           {"seed", std::to_string(seed)},
           {"collection", params.active ? "active" : "random"},
           {"physics_rate", std::to_string(scene.physics_rate())}};
@@ -57,9 +57,9 @@ namespace {
 
 /// reset_robot() with a fast first leg: drive at full speed up to the object's bounding circle,
 /// then creep until the object moves.
-bool reset_robot(Rig& rig, const DeliveryParams& P, double epsilon) {
+bool reset_robot(Rig& rig, double object_radius, double epsilon) {
   const SettledPoses& s = rig.settle();
-  const double clear = rig.scene().robot.radius + P.object_radius + 0.01;
+  const double clear = rig.scene().robot.radius + object_radius + 0.01;
   const double gap = norm(s.X_WO.p - s.X_WR.p) - clear;
   if (gap > 0.02) {
     face(rig, s.X_WO.p);
@@ -115,12 +115,12 @@ PushResult active_push(Rig& rig, const CollectParams& P, const Coverage& cov, Rn
   const double distance = rng.uniform(P.min_distance, P.max_distance);
   if (ch.walk) {
     const SettledPoses s = rig.settle();
-    const BoundAllCircle circle = bound_all(rig, s.X_WO.p, P.delivery);
+    const BoundAllCircle circle = bound_all(rig, s.X_WO.p, P.object_radius);
     const double angle = s.X_WO.theta + cov.contact_centre(ch.contact) + jitter_c;
     if (rig.scene().obstacles.empty())
       walk_bound_all_circle(rig, circle, angle);
     else
-      reposition(rig, circle, circle.centre + unit(angle) * circle.radius, P.delivery.circle_margin,
+      reposition(rig, circle, circle.centre + unit(angle) * circle.radius, kCircleMargin,
                  WalkOptions{});
     approach_object(rig, P.epsilon);
   }
@@ -133,30 +133,31 @@ PushResult active_push(Rig& rig, const CollectParams& P, const Coverage& cov, Rn
 
 }  // namespace
 
-bool reset_robot_obj_boundary(Rig& rig, const DeliveryParams& P, double inset) {
-  constexpr double kStep = 0.04;  // m per push back in
+bool reset_robot_obj_boundary(Rig& rig, double object_radius, double inset) {
+  constexpr double kStep = 0.04;      // m per push back in
+  constexpr double kEpsilon = 0.002;  // m: an object that moved less did not move
   for (int attempt = 0; attempt < 3; ++attempt) {
     Vec2 n;
     const SettledPoses s = rig.settle();
     if (!outside_boundary(rig.scene(), s.X_WO.p, inset, &n)) return true;
     // The push-point: on the bound-all circle, on the far side from the table (Fig. 3 c).
-    const BoundAllCircle circle = bound_all(rig, s.X_WO.p, P);
+    const BoundAllCircle circle = bound_all(rig, s.X_WO.p, object_radius);
     // Among obstacles the walk keeps off them (engine/control/reposition.h).
     const bool walked = rig.scene().obstacles.empty()
                             ? walk_bound_all_circle(rig, circle, std::atan2(n.y, n.x))
                             : reposition(rig, circle, circle.centre + n * circle.radius,
-                                         P.circle_margin, WalkOptions{});
+                                         kCircleMargin, WalkOptions{});
     if (!walked) continue;
     // Close in on the object, then push toward the marker until it is back inside with some
     // room (Fig. 3 d).
-    if (!reset_robot(rig, P, P.epsilon)) continue;
+    if (!reset_robot(rig, object_radius, kEpsilon)) continue;
     for (int k = 0; k < 30; ++k) {
       const SettledPoses& t = rig.settle();
       if (!outside_boundary(rig.scene(), t.X_WO.p, inset + 0.03)) return true;
       face(rig, t.X_WO.p);
       const Vec2 before = rig.settle().X_WO.p;
       move_forward(rig, kStep);
-      if (norm(rig.settle().X_WO.p - before) < P.epsilon) break;  // lost contact: start over
+      if (norm(rig.settle().X_WO.p - before) < kEpsilon) break;  // lost contact: start over
     }
   }
   return !outside_boundary(rig.scene(), rig.settle().X_WO.p, inset);
@@ -169,7 +170,7 @@ CollectResult collect_strategy(Rig& rig, KernelRegression& reg, const CollectPar
   CollectProgress& pg = res.progress;
   const double t0 = rig.time();
   const SceneDef& scene = rig.scene();
-  const double inset = bound_all(rig, {}, P.delivery).radius;
+  const double inset = bound_all(rig, {}, P.object_radius).radius;
   auto report = [&] {
     pg.sim_time = rig.time() - t0;
     if (on_progress) on_progress(pg);
@@ -178,29 +179,29 @@ CollectResult collect_strategy(Rig& rig, KernelRegression& reg, const CollectPar
   auto keep = [&](PushSample smp, SampleSource source) {
     smp.source = source;
     reg.add(smp);
-    rig.notes().samples = static_cast<int>(reg.samples().size());
+    rig.activity().samples = static_cast<int>(reg.samples().size());
     if (on_sample) on_sample(smp);
     (source == SampleSource::kInitial ? pg.initial : pg.supplemental)++;
     cov.add(smp);
   };
 
   // Initial data collection (Algorithm 1, lines 1-9).
-  rig.notes() = ViewNotes{};
-  rig.notes().job = "collect";
-  rig.notes().phase = "initial";
+  rig.activity() = JobActivity{};
+  rig.activity().job = "collect";
+  rig.activity().phase = "initial";
   bool moved = false;  // start with reset_robot(): the robot may not touch the object yet
   const int max_pushes = 20 * P.samples + 100;
   while (pg.initial < P.samples && pg.pushes < max_pushes) {
     if (!moved && !P.active) {  // an active push makes its own way to its stance
-      reset_robot(rig, P.delivery, P.epsilon);
+      reset_robot(rig, P.object_radius, P.epsilon);
       ++res.robot_resets;
     }
     if (outside_boundary(scene, rig.settle().X_WO.p, inset)) {
-      reset_robot_obj_boundary(rig, P.delivery, inset);
+      reset_robot_obj_boundary(rig, P.object_radius, inset);
       ++res.boundary_resets;
-      reset_robot(rig, P.delivery, P.epsilon);
+      reset_robot(rig, P.object_radius, P.epsilon);
     }
-    ViewNotes& N = rig.notes();
+    JobActivity& N = rig.activity();
     PushResult pr;
     if (P.active) {
       const SettledPoses& s = rig.settle();
@@ -230,18 +231,21 @@ CollectResult collect_strategy(Rig& rig, KernelRegression& reg, const CollectPar
 
   // Experimental evaluation (Algorithm 1, lines 10-18).
   if (P.evaluate) {
-    reset_robot(rig, P.delivery, P.epsilon);
+    reset_robot(rig, P.object_radius, P.epsilon);
     while (pg.queries < P.max_queries) {
       if (outside_boundary(scene, rig.settle().X_WO.p, inset)) {
-        reset_robot_obj_boundary(rig, P.delivery, inset);
+        reset_robot_obj_boundary(rig, P.object_radius, inset);
         ++res.boundary_resets;
-        reset_robot(rig, P.delivery, P.epsilon);
+        reset_robot(rig, P.object_radius, P.epsilon);
       }
       const Vec2 goal = random_goal(rng, scene, inset, rig.settle().X_WO.p, P.goal_min_distance);
       rig.tracker().set_goal(goal);
-      DeliveryParams dp = P.delivery;
-      dp.record_track = false;
-      const DeliveryResult d = deliver_learned(rig, reg, goal, dp, [&](const PushSample& smp) {
+      DeliveryRequest query;
+      query.goal.position = goal;
+      query.options = P.evaluation;
+      query.object_radius = P.object_radius;
+      query.record_track = false;
+      const DeliveryResult d = deliver_learned(rig, reg, query, [&](const PushSample& smp) {
         keep(smp, SampleSource::kSupplemental);
         pg.pushes++;
       });
@@ -263,7 +267,7 @@ CollectResult collect_strategy(Rig& rig, KernelRegression& reg, const CollectPar
         const int centre = cov.contact_bin(-need_O);
         for (int k = 0; k < P.refill; ++k) {
           if (outside_boundary(scene, rig.settle().X_WO.p, inset)) {
-            reset_robot_obj_boundary(rig, P.delivery, inset);
+            reset_robot_obj_boundary(rig, P.object_radius, inset);
             ++res.boundary_resets;
           }
           const int c = (centre + (k % 3 == 1 ? 1 : k % 3 == 2 ? C - 1 : 0)) % C;
@@ -278,7 +282,7 @@ CollectResult collect_strategy(Rig& rig, KernelRegression& reg, const CollectPar
         }
         report();
       }
-      if (!d.success()) reset_robot(rig, P.delivery, P.epsilon);
+      if (!d.success()) reset_robot(rig, P.object_radius, P.epsilon);
     }
   }
   pg.sim_time = rig.time() - t0;

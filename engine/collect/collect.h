@@ -24,7 +24,9 @@ struct CollectParams {
   int consecutive = 10;            // stop evaluating after this many successes in a row
   int max_queries = 80;            // give up evaluating after this many queries
   double goal_min_distance = 0.3;  // random goals at least this far from the object (m)
-  DeliveryParams delivery;         // used by the evaluation queries
+  // The object's bounding radius about its marker (m): all the learner is told of its shape.
+  double object_radius = 0.15;
+  DeliveryOptions evaluation;  // the evaluation queries' offset and time limit
   // Active collection (issue 18): each initial push fills the least covered stance x direction
   // bin instead of going where the last push left the robot; after a failed evaluation query,
   // `refill` pushes go to the stances that move the object the way that query needed.
@@ -70,7 +72,7 @@ bool outside_boundary(const SceneDef& scene, Vec2 p_W, double inset, Vec2* norma
 
 /// reset_robot_obj_boundary(): go round the bound-all circle to the push-point opposite the
 /// violated boundary and push the object back inside (paper Fig. 3). Returns true when inside.
-bool reset_robot_obj_boundary(Rig& rig, const DeliveryParams& params, double inset);
+bool reset_robot_obj_boundary(Rig& rig, double object_radius, double inset);
 
 /// Runs the collection on `rig`; each saved sample goes to `on_sample` (write it to disk there)
 /// and into `regression`; `on_progress` is called after each sample and query.

@@ -85,4 +85,14 @@ MoveResult face(Rig& rig, Vec2 target_W, const MotionParams& params) {
   return spin(rig, wrap_angle(std::atan2(d.y, d.x) - X.theta), params);
 }
 
+Steering steer_toward(const RobotDef& robot, double err, double distance, double slow_radius) {
+  constexpr double kTurnInPlace = 0.5;  // rad
+  constexpr double kSpeed = 0.05;       // m/s
+  constexpr double kHeadingGain = 3.0;  // 1/s
+  if (std::abs(err) > kTurnInPlace) return {0.0, std::copysign(robot.max_turn_rate, err), false};
+  const double slow = std::clamp(distance / slow_radius, robot.fine_speed / kSpeed, 1.0);
+  return {kSpeed * slow, std::clamp(kHeadingGain * err, -robot.max_turn_rate, robot.max_turn_rate),
+          true};
+}
+
 }  // namespace pushbench

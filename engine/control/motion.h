@@ -34,4 +34,18 @@ void stop(Rig& rig);
 /// Spins to face a table point; returns the spin result.
 MoveResult face(Rig& rig, Vec2 target_W, const MotionParams& params = {});
 
+/// The robot's cruise toward a goal, slowed within this of it (m).
+inline constexpr double kSteerSlowRadius = 0.10;
+
+/// A command that steers the robot along a wanted heading: on the spot (`forward` false) when
+/// the heading is more than half a radian off, else forward at the cruise speed of 5 cm/s,
+/// slowed within `slow_radius` (m) of a goal `distance` (m) away down to the robot's fine
+/// speed, turning in proportion to the error (3 rad/s per rad, within its turn rate).
+struct Steering {
+  double v = 0.0, omega = 0.0;  // m/s, rad/s
+  bool forward = false;
+};
+Steering steer_toward(const RobotDef& robot, double heading_error, double distance,
+                      double slow_radius = kSteerSlowRadius);
+
 }  // namespace pushbench

@@ -174,7 +174,7 @@ SceneView make_scene_view(const Rig& rig) {
     v.robot_marker = {scene.robot.marker_id, v.X_WR, scene.robot.marker_size};
     v.goal_marker_id = scene.goal_marker_id;
   }
-  v.notes = rig.notes();
+  v.activity = rig.activity();
   return v;
 }
 

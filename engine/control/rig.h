@@ -100,9 +100,10 @@ class Rig {
   /// a measurement of the plant, never read by a job to decide anything.
   double obstacle_contact_time() const { return obstacle_contact_time_; }
 
-  /// What the running job wants shown (SceneView); jobs write it, the rig never reads it.
-  ViewNotes& notes() { return notes_; }
-  const ViewNotes& notes() const { return notes_; }
+  /// What the running job is doing (SceneView::activity): the job writes it, the view and the
+  /// session's state read it.
+  JobActivity& activity() { return activity_; }
+  const JobActivity& activity() const { return activity_; }
   /// Called after every tick, e.g. to capture frames at the camera rate; one observer at a time.
   void set_tick_observer(std::function<void(const Rig&)> observer) {
     observer_ = std::move(observer);
@@ -124,7 +125,7 @@ class Rig {
   Fnv1a hash_;
   long ticks_ = 0;
   void step_and_track();
-  ViewNotes notes_;
+  JobActivity activity_;
   double deadman_after_ = 0.1, deadman_give_up_ = 10.0;  // s; from the scene's tracking block
   double robot_seen_ = 0.0, object_seen_ = 0.0;          // last fresh poses (s)
   bool tracking_lost_ = false;
@@ -151,9 +152,9 @@ class TimeLimitScope {
 };
 
 /// The scene as it is now (true poses where the plant knows them, else the tracked ones; the
-/// job's notes); tracks are left for the caller.
+/// job's activity); tracks are left for the caller.
 SceneView make_scene_view(const Rig& rig);
-/// The same from a world alone (no job notes).
+/// The same from a world alone (no job).
 SceneView make_world_view(const World& world);
 
 }  // namespace pushbench

@@ -10,8 +10,9 @@
 
 namespace pushbench {
 
-/// What a running job wants shown; jobs (deliver, collect) update it, nothing reads it back.
-struct ViewNotes {
+/// What the running job is doing, as it publishes it for whoever shows it (the view, the
+/// session's state): the job writes it as it goes and never reads it back.
+struct JobActivity {
   std::string job;    // "learned", "dipole", "collect", ... (empty: none)
   std::string phase;  // "general", "re-positioning", "pushing", ...
   bool has_goal = false;
@@ -27,6 +28,11 @@ struct ViewNotes {
   int pushes = 0;
   int repositions = 0;
   int samples = 0;  // strategy size
+  /// Starts a job's activity afresh.
+  void start(const std::string& name) {
+    *this = JobActivity{};
+    job = name;
+  }
 };
 
 /// One marker as the camera would see it.
@@ -65,7 +71,7 @@ struct SceneView {
   std::vector<SampleView> samples;   // strategy samples to overlay on the object (O frame)
   std::vector<ChosenSample> chosen;  // the k samples of the current push (O frame), drawn strong
   std::vector<MarkerView> markers;   // further markers on the table (a calibration board)
-  ViewNotes notes;
+  JobActivity activity;              // the running job's
 };
 
 }  // namespace pushbench

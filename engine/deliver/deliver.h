@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "engine/api/params.h"
 #include "engine/control/manoeuvre.h"
 #include "engine/strategy/regression.h"
 
@@ -37,93 +38,60 @@ struct DeliveryResult {
   int robot_plans = 0;             // re-positionings that needed the robot's own planned way
   double touch_time = 0.0;         // simulated time the object touched an obstacle (s)
   std::vector<Vec2> planned_path;  // the first planned way of the marker (m)
-  std::vector<double> plan_ms;     // wall time of each object-path query (ms)
   bool success() const { return outcome == Outcome::kSuccess; }
 };
 
-struct DeliveryParams {
-  RegressionParams regression;
-  double offset = 0.0;  // |s| of the query (m); 0 = a quantile of the strategy's |s|
-  // The paper sets the offset "near the range" of the strategy's |s|. A high quantile, because
-  // the large pushes' directions are the reliable ones (tracking noise and slip matter less);
-  // measured against the median in docs/RESULTS.md ("Parameter choices").
-  double offset_quantile = 0.9;
-  double success_radius = 0.022;  // m (paper: 10 px)
-  double time_limit = 480.0;      // s (paper: 8 minutes)
-  double away_angle = 1.05;       // rad (60 deg): a push that moved the object further than
-                                  // this off the goal direction triggers the special case
-  double max_push = 0.08;         // cap on one push (m)
-  double min_push = 0.008;        // shortest push near the goal (m)
-  double epsilon = 0.002;         // an object that moved less than this did not move (m)
-  double object_radius = 0.15;    // bounding radius of the object about its marker (m)
-  double circle_margin = 0.03;    // extra space of the bound-all circle (m)
-  bool record_track = true;
-  // Continuous general case: the robot steers along the regression's push direction every frame
-  // (the paper's "continuous small pushes"), judged and sampled per segment of travel.
-  bool continuous = true;
-  double segment = 0.02;              // robot travel per judged segment / supplemental sample (m)
-  double speed = 0.05;                // forward speed far from the goal (m/s)
-  double slow_radius = 0.10;          // slow down within this distance of the goal (m)
-  double turn_in_place = 0.5;         // spin on the spot above this heading error (rad)
-  double heading_gain = 3.0;          // turn rate per rad of heading error while driving (1/s)
-  double segment_timeout = 8.0;       // a segment that takes longer than this counts as stuck (s)
-  double straight_tolerance = 0.035;  // heading change below which a segment is a sample (rad)
-  // Report straight continuous segments as supplemental samples. Off, because segments of a
-  // steered curve crowd out the strategy's own pushes (docs/RESULTS.md, "Parameter choices").
-  bool sample_segments = false;
-  int strikes = 3;             // segments in a row off the goal direction before re-positioning
-  bool follow_through = true;  // repeat a working special-case push before the general case
-  bool avoid_failed_stances = true;  // special case: skip stances that recently led nowhere
-  double stance_progress = 0.03;     // a stance led somewhere if the goal got this much nearer (m)
-  // Among obstacles, a stance the robot could not get to rules out the others this near it
-  // until the object has moved or turned this much.
-  double unreached_radius = 0.04;  // m; 0 = off
-  double unreached_move = 0.01;    // m
-  double unreached_turn = 0.1;     // rad
-  // Re-positioning drives out to the bound-all circle and along it in one motion, and on to the
-  // stance without stopping on the circle first (the paper: out, along, in, as separate moves).
-  bool smooth_walk = true;
-  // Among obstacles, a delivery straight to the goal can sit in front of a wall for ever: it
-  // ends as stuck when the object has come no `stall_progress` nearer the goal in `stall_time`.
-  double stall_time = 300.0;     // s; 0 = never
-  double stall_progress = 0.01;  // m
-  // A leg of a planned delivery likewise (nearer its sub-goal), sooner: the sub-goal is near,
-  // and a new way is planned from where the object lies (one jammed against a box was pushed
-  // to and fro along it until the time ran out).
-  double leg_stall_time = 150.0;  // s; 0 = never
-  // A goal with an orientation (issue 18): the object's marker frame turned to `heading` in W.
-  // The queries gain the rotation still wanted (the regression's general_turn/special_turn):
-  // all of it within `offset` of the goal, in proportion to the push before that. Without a
-  // heading every query and every outcome is the position-only one, bit for bit.
-  std::optional<double> heading;                // rad, W; none = the position alone
-  double heading_tolerance = 10.0 * kPi / 180;  // rad: success within this of `heading`
-  // false: the heading steers the pushes but the goal counts as reached on its position alone
-  // (a planned delivery's intermediate sub-goals).
-  bool heading_required = true;
-  double max_query_turn = 0.6;  // rad: the most rotation one query asks for
-  // Near the goal with the heading still off, the object is turned by pushes chosen for their
-  // rotation, each at most this long (m): a turn on the spot, not a journey.
-  double turn_push = 0.04;  // m
-  // The turn is pushed from where the robot stands when its nearest sample there is this near
-  // in the regression's key space, else from a special-case stance.
-  double turn_here = 0.03;  // m
+/// A delivery succeeds with the object's marker this near its goal (m): the paper's 10 px ...
+inline constexpr double kSuccessRadius = 0.022;
+/// ... and, with a goal heading, the marker frame's heading this near it (rad).
+inline constexpr double kHeadingTolerance = 10.0 * kPi / 180.0;
+/// The bound-all circle's room beyond the robot's and the object's radii (m).
+inline constexpr double kCircleMargin = 0.03;
+
+/// Where a delivery is to end, and how near counts as there.
+struct Goal {
+  Vec2 position;                                 // W (m)
+  std::optional<double> heading;                 // the marker frame's there (rad, W); none: any
+  double tolerance = kSuccessRadius;             // m
+  double heading_tolerance = kHeadingTolerance;  // rad
 };
 
-/// The end of a delivery, if it has come: the object within `success_radius` of the goal, the
-/// robot or the object off the table, or the time limit passed; nothing while it goes on.
-std::optional<Outcome> judge(const SceneDef& scene, Vec2 goal, Vec2 object, Vec2 robot,
-                             double elapsed, double success_radius, double time_limit);
-/// The same with the object's heading judged too, when `P` has one that is required.
-std::optional<Outcome> judge(const SceneDef& scene, Vec2 goal, const Pose2& object, Vec2 robot,
-                             double elapsed, const DeliveryParams& P);
-/// The heading still to turn (rad, in (-pi, pi]): 0 without a goal heading.
-double heading_error(const DeliveryParams& P, double theta);
+/// One delivery as it is asked for.
+struct DeliveryRequest {
+  Goal goal;
+  DeliveryOptions options;  // k and Kw (the caller's regression's), the offset, the time limit
+  // The object's bounding radius about its marker (m): all the learner is told of its shape.
+  double object_radius = 0.15;
+  bool record_track = true;  // keep the tracks in the result
+};
 
-/// Bound-all circle around the tracked marker for these parameters and robot.
-BoundAllCircle bound_all(const Rig& rig, Vec2 marker_W, const DeliveryParams& params);
+/// A request to deliver to `position` with the defaults otherwise.
+inline DeliveryRequest delivery_to(Vec2 position) {
+  DeliveryRequest r;
+  r.goal.position = position;
+  return r;
+}
+
+/// The regression parameters the options ask for.
+RegressionParams regression_params(const DeliveryOptions& options);
+
+/// The end of a delivery, if it has come: the object within `radius` of `goal`, the robot or
+/// the object off the table, or the time limit passed; nothing while it goes on.
+std::optional<Outcome> judge(const SceneDef& scene, Vec2 goal, Vec2 object, Vec2 robot,
+                             double elapsed, double radius, double time_limit);
+/// The same for a goal with its tolerances, the heading judged too when it has one and
+/// `heading_judged`.
+std::optional<Outcome> judge(const SceneDef& scene, const Goal& goal, const Pose2& object,
+                             Vec2 robot, double elapsed, double time_limit,
+                             bool heading_judged = true);
+/// The heading still to turn (rad, in (-pi, pi]): 0 without a goal heading.
+double heading_error(const Goal& goal, double theta);
+
+/// The bound-all circle around the tracked marker for an object of `object_radius` (m).
+BoundAllCircle bound_all(const Rig& rig, Vec2 marker_W, double object_radius);
 
 /// Watches a delivery's progress: stalled once the distance to the goal has not fallen by
-/// `progress` within `window` (both 0 or less: never).
+/// `progress` (m) within `window` (s).
 class StallWatch {
  public:
   StallWatch(double window, double progress) : window_(window), progress_(progress) {}
@@ -152,10 +120,17 @@ class TrackRecorder {
 };
 
 /// Special-case stances the robot could not get to, and where the object lay then: among
-/// obstacles they rule out their neighbours until the object has moved.
+/// obstacles they rule out their neighbours (a slot between the object and a box is free as a
+/// point but closed) until the object has moved.
 struct UnreachedStances {
   std::vector<Vec2> stances;  // W (m)
   Pose2 object;               // X_WO when the first was recorded (m, rad)
+  /// Records `stance_W` as out of reach with the object at `X_WO`.
+  void add(Vec2 stance_W, const Pose2& X_WO);
+  /// Forgets them once the object lies more than 1 cm or 0.1 rad from where it lay then.
+  void forget_if_moved(const Pose2& X_WO);
+  /// True when `stance_W` lies within 4 cm of one of them.
+  bool rules_out(Vec2 stance_W) const;
 };
 
 /// What a planned delivery adds to one leg of it (deliver_learned to a sub-goal).
@@ -167,21 +142,21 @@ struct DeliveryLeg {
   std::function<bool(const TrackedState&)> guard;
   bool ends(const TrackedState& s) const { return (leave && leave(s)) || (guard && guard(s)); }
   /// The free corridor: true when the object may be at this marker pose (W). Among the general
-  /// case's candidate pushes (the goal direction turned by up to `turn` either way), the first
-  /// whose predicted object motion (`lookahead` of it) ends inside is taken.
+  /// case's candidate pushes (the goal direction turned a little either way), the first whose
+  /// predicted object motion ends inside is taken.
   std::function<bool(const Pose2&)> inside;
-  double lookahead = 0.05;     // m of predicted object motion checked against the corridor
   Polygon footprint;           // marker frame (m): the outline the robot's own way keeps out of
-  double turn = 0.7;           // rad: the widest candidate turned off the goal direction
   bool start_special = false;  // begin with the special case: choose a stance, walk there
+  bool coarse = false;         // an intermediate sub-goal: full speed up to it, no fine approach
+  bool heading_judged = true;  // false: the goal's heading steers the pushes, not the ending
   // Kept from leg to leg (a leg that ends stuck on them is followed by one from the same pose).
   UnreachedStances* unreached = nullptr;
 };
 
-/// Pushes the object to `goal_W` with the strategy in `regression`. Every push is reported to
-/// `on_push` as a supplemental sample; the caller decides whether to keep and add it.
-DeliveryResult deliver_learned(Rig& rig, KernelRegression& regression, Vec2 goal_W,
-                               const DeliveryParams& params,
+/// Pushes the object to the request's goal with the strategy in `regression`. Every push is
+/// reported to `on_push` as a supplemental sample; the caller decides whether to keep it.
+DeliveryResult deliver_learned(Rig& rig, KernelRegression& regression,
+                               const DeliveryRequest& request,
                                const std::function<void(const PushSample&)>& on_push = nullptr,
                                const DeliveryLeg* leg = nullptr);
 

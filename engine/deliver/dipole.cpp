@@ -32,56 +32,71 @@ Vec2 dipole_direction_along(Vec2 robot, Vec2 object, Vec2 d, double a) {
   return normalized(d * (c * c - a * s * s) + perp(d) * ((1.0 + a) * s * c));
 }
 
-DeliveryResult deliver_dipole(Rig& rig, Vec2 goal, const DipoleParams& P) {
+namespace {
+// The repulsive fields among obstacles, each gain * (1/d - 1/range), d the gap (m): the
+// object's wanted direction turned off the obstacles within kObjectRange of its bounding disk,
+// the robot's heading off those within kRobotRange of its bumper. A gain is the gap (m) at which
+// the repulsion equals the goal's pull, about.
+constexpr double kObjectRange = 0.15;  // m
+constexpr double kObjectGain = 0.05;   // m
+constexpr double kRobotRange = 0.08;   // m
+constexpr double kRobotGain = 0.03;    // m
+// In front of a wall the field has local minima: no kStallProgress nearer in kStallTime is stuck.
+constexpr double kStallTime = 300.0;     // s
+constexpr double kStallProgress = 0.01;  // m
+// Pushes are counted from what the camera sees: an episode of the tracked object moving (a
+// resting object moves only when pushed), with hysteresis against the tracker's noise.
+constexpr int kWindow = 5;            // frames over which the object's motion is measured
+constexpr double kMovingOn = 0.003;   // m per window: starts an episode (~4 sigma of noise)
+constexpr double kMovingOff = 0.001;  // m per window: ends it
+}  // namespace
+
+DeliveryResult deliver_dipole(Rig& rig, const DeliveryRequest& request) {
   DeliveryResult res;
-  TrackRecorder rec(P.record_track, goal);
+  const Vec2 goal = request.goal.position;
+  const double radius = request.goal.tolerance, time_limit = request.options.time_limit;
+  TrackRecorder rec(request.record_track, goal);
   const SceneDef& scene = rig.scene();
   const auto& robot = scene.robot;
   const double t0 = rig.time();
   bool backing = false, pushing = false;
-  // Pushes are counted from what the camera sees: an episode of the tracked object moving (a
-  // resting object moves only when pushed), with hysteresis against the tracker's noise.
-  constexpr int kWindow = 5;            // frames over which the object's motion is measured
-  constexpr double kMovingOn = 0.003;   // m per window: starts an episode (~4 sigma of noise)
-  constexpr double kMovingOff = 0.001;  // m per window: ends it
-  std::deque<Vec2> recent;              // the object's last tracked positions (m)
-  ViewNotes& N = rig.notes();
-  N = ViewNotes{};
-  N.job = "dipole";
+  std::deque<Vec2> recent;  // the object's last tracked positions (m)
+  JobActivity& N = rig.activity();
+  N.start("dipole");
   N.phase = "field";
   N.has_goal = true;
   N.goal = goal;
-  N.success_radius = P.success_radius;
-  const TimeLimitScope limit(rig, t0 + P.time_limit);
-  StallWatch stall(scene.obstacles.empty() ? 0.0 : P.stall_time, P.stall_progress);
+  N.success_radius = radius;
+  const TimeLimitScope limit(rig, t0 + time_limit);
+  std::optional<StallWatch> stall;
+  if (!scene.obstacles.empty()) stall.emplace(kStallTime, kStallProgress);
   try {
     while (true) {
       const TrackedState& s = rig.state();
       rec.sample(rig, res);
       res.final_error = norm(goal - s.X_WO.p);
       res.time = rig.time() - t0;
-      auto end = judge(scene, goal, s.X_WO.p, s.X_WR.p, res.time, P.success_radius, P.time_limit);
+      auto end = judge(scene, goal, s.X_WO.p, s.X_WR.p, res.time, radius, time_limit);
       if (end == Outcome::kSuccess) {
         // Confirm on a settled pose: one noisy, late frame may flatter the approach.
         const SettledPoses& st = rig.settle();
         res.final_error = norm(goal - st.X_WO.p);
-        end = judge(scene, goal, st.X_WO.p, st.X_WR.p, res.time, P.success_radius, P.time_limit);
+        end = judge(scene, goal, st.X_WO.p, st.X_WR.p, res.time, radius, time_limit);
       }
       if (rig.tracking_lost()) end = Outcome::kTrackingLost;
-      if (!end && stall.stalled(res.time, res.final_error)) end = Outcome::kStuck;
+      if (!end && stall && stall->stalled(res.time, res.final_error)) end = Outcome::kStuck;
       if (end) {
         res.outcome = *end;
         break;
       }
-      Vec2 v = dipole_direction(s.X_WR.p, s.X_WO.p, goal, P.a);
+      Vec2 v = dipole_direction(s.X_WR.p, s.X_WO.p, goal);
       if (!scene.obstacles.empty()) {
         // The object's way turned off the obstacles near it, and the robot's off those near it.
         const Vec2 want = normalized(
             normalized(goal - s.X_WO.p) +
-            repulsion(scene.obstacles, s.X_WO.p, P.object_radius, P.object_range, P.object_gain));
-        v = normalized(
-            dipole_direction_along(s.X_WR.p, s.X_WO.p, want, P.a) +
-            repulsion(scene.obstacles, s.X_WR.p, robot.radius, P.robot_range, P.robot_gain));
+            repulsion(scene.obstacles, s.X_WO.p, request.object_radius, kObjectRange, kObjectGain));
+        v = normalized(dipole_direction_along(s.X_WR.p, s.X_WO.p, want) +
+                       repulsion(scene.obstacles, s.X_WR.p, robot.radius, kRobotRange, kRobotGain));
       }
       // Count the circling manoeuvres: each time the field turns the robot back from the goal.
       const bool back = dot(v, normalized(goal - s.X_WO.p)) < 0.0;
@@ -96,15 +111,9 @@ DeliveryResult deliver_dipole(Rig& rig, Vec2 goal, const DipoleParams& P) {
       N.has_push = true;
       N.push_from = s.X_WR.p;
       N.push_to = s.X_WR.p + v * 0.05;
-      const double err = wrap_angle(std::atan2(v.y, v.x) - s.X_WR.theta);
-      if (std::abs(err) > P.turn_in_place) {
-        rig.command(0.0, std::copysign(robot.max_turn_rate, err));
-      } else {
-        const double slow =
-            std::clamp(res.final_error / P.slow_radius, robot.fine_speed / P.speed, 1.0);
-        rig.command(P.speed * slow,
-                    std::clamp(P.heading_gain * err, -robot.max_turn_rate, robot.max_turn_rate));
-      }
+      const Steering st =
+          steer_toward(robot, wrap_angle(std::atan2(v.y, v.x) - s.X_WR.theta), res.final_error);
+      rig.command(st.v, st.omega);
       rig.tick();
     }
   } catch (const TimeLimitReached&) {

@@ -1,12 +1,11 @@
 #include "engine/deliver/planned.h"
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <limits>
-
-#include "engine/plan/planner.h"
+#include <optional>
+#include <variant>
 
 namespace pushbench {
 
@@ -87,218 +86,285 @@ std::vector<Vec2> sub_goals(const std::vector<Vec2>& path, double spacing) {
   return out;
 }
 
+bool closing_in(double clearance, double clearance0, double edge, double edge0) {
+  const bool obstacle = clearance < kGuard && clearance < clearance0 - kGuardDrop;
+  const bool at_edge = edge < kGuardEdge && edge < edge0 - kGuardDrop;
+  return obstacle || at_edge;
+}
+
+bool straight_way_free(const PlanRequest& request, const Pose2& X_WO, Vec2 goal) {
+  for (int k = 0; k <= 20; ++k)
+    if (footprint_clearance(request, Pose2{X_WO.p + (goal - X_WO.p) * (k / 20.0), X_WO.theta}) <=
+        0.0)
+      return false;
+  return true;
+}
+
 namespace {
+
+constexpr int kMaxPlans = 40;             // plans in one delivery before it gives up as stuck
+constexpr unsigned kIterations = 20000;   // planner iterations per query (PlanRequest)
+constexpr int kGoalHeadings = 16;         // headings tried at the goal
+constexpr double kSpacing = 0.10;         // m between sub-goals along the path
+constexpr double kCoarseRadius = 0.04;    // m: an intermediate sub-goal counts as reached
+constexpr double kCorridor = 0.10;        // m: the object has strayed farther off the path
+constexpr double kKeepInside = 0.6;       // the corridor's part the candidate pushes aim within
+constexpr double kKeepClear = 0.5;        // and the clearance's part they aim to keep
+constexpr long kObstacleCheckTicks = 15;  // twice a second is often enough for a change
+// An intermediate sub-goal asks for the way's heading where the next kHeadingWindow of
+// sub-goals hold a tight place (one where some of 8 headings leaves less than kTightClear of
+// the clearance), as a soft goal: the queries ask for the rotation, the leg is judged on
+// position. Elsewhere the way's heading is the planner's random choice, and steering it
+// everywhere slowed the long objects (scissors) to timeouts.
+constexpr double kHeadingWindow = 0.3;  // m
+constexpr double kTightClear = 0.5;
 
 enum class Leave { kNo, kReached, kStrayed, kObstacles, kClosing };
 
-double ms_since(std::chrono::steady_clock::time_point t0) {
-  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+/// One planned delivery as it runs: ways planned, legs pushed along them, plans again.
+class PlannedDelivery {
+ public:
+  PlannedDelivery(Rig& rig, KernelRegression& reg, const DeliveryRequest& request,
+                  const PlannedInputs& in, const std::function<void(const PushSample&)>& on_push)
+      : rig_(rig),
+        reg_(reg),
+        rq_(request),
+        in_(in),
+        on_push_(on_push),
+        scene_(rig.scene()),
+        goal_(request.goal.position),
+        t0_(rig.time()),
+        touch0_(rig.obstacle_contact_time()),
+        obstacles_(current_obstacles()) {}
+
+  DeliveryResult run();
+
+ private:
+  std::vector<Polygon> current_obstacles() const {
+    return in_.obstacles ? in_.obstacles() : scene_.obstacles;
+  }
+  DeliveryResult finish(Outcome o);
+  void absorb(const DeliveryResult& leg);
+  PlanResult plan(const SettledPoses& s, int plans);
+  /// Pushes along the way leg by leg; true when the way is to be planned again, an outcome
+  /// when the delivery has ended.
+  std::variant<bool, Outcome> follow(const PlanResult& plan);
+  std::optional<double> leg_heading(const std::vector<Vec2>& goals,
+                                    const std::vector<double>& goal_along, size_t i,
+                                    const PlanResult& plan) const;
+
+  Rig& rig_;
+  KernelRegression& reg_;
+  const DeliveryRequest& rq_;
+  const PlannedInputs& in_;
+  const std::function<void(const PushSample&)>& on_push_;
+  const SceneDef& scene_;
+  const Vec2 goal_;                 // W (m)
+  const double t0_, touch0_;        // s
+  std::vector<Polygon> obstacles_;  // as the delivery knows them
+  DeliveryResult res_;
+  PlanRequest req_;
+  bool closing_before_ = false;  // the last leg ended with the object closing on an obstacle
+  UnreachedStances unreached_;   // the legs' stances out of reach, kept across legs and plans
+};
+
+DeliveryResult PlannedDelivery::finish(Outcome o) {
+  res_.outcome = o;
+  res_.time = rig_.time() - t0_;
+  res_.touch_time = rig_.obstacle_contact_time() - touch0_;
+  res_.final_error = norm(goal_ - rig_.state().X_WO.p);
+  return res_;
 }
 
-}  // namespace
+void PlannedDelivery::absorb(const DeliveryResult& leg) {
+  res_.pushes += leg.pushes;
+  res_.repositions += leg.repositions;
+  res_.robot_plans += leg.robot_plans;
+  res_.robot_path += leg.robot_path;
+  res_.object_path += leg.object_path;
+  for (Vec2 q : leg.object_track) res_.closest = std::min(res_.closest, norm(goal_ - q));
+  if (rq_.record_track) {
+    res_.robot_track.insert(res_.robot_track.end(), leg.robot_track.begin(), leg.robot_track.end());
+    res_.object_track.insert(res_.object_track.end(), leg.object_track.begin(),
+                             leg.object_track.end());
+  }
+}
 
-DeliveryResult deliver_planned(Rig& rig, KernelRegression& reg, Vec2 goal, const PlannedParams& P,
-                               const Polygon& footprint,
-                               const std::function<std::vector<Polygon>()>& obstacles_now,
-                               const std::function<void(const PushSample&)>& on_push) {
-  DeliveryResult res;
-  const SceneDef& scene = rig.scene();
-  const double t0 = rig.time();
-  const double touch0 = rig.obstacle_contact_time();
-  auto current_obstacles = [&] { return obstacles_now ? obstacles_now() : scene.obstacles; };
-  std::vector<Polygon> obstacles = current_obstacles();
-  const TimeLimitScope limit(rig, t0 + P.delivery.time_limit);
-  auto finish = [&](Outcome o) {
-    res.outcome = o;
-    res.time = rig.time() - t0;
-    res.touch_time = rig.obstacle_contact_time() - touch0;
-    res.final_error = norm(goal - rig.state().X_WO.p);
-    return res;
+/// A way from the settled pose: first one on which the object may turn freely with room round
+/// it, in a quarter of the budget; where there is none, one on which it may still turn without
+/// touching, in another quarter; where there is none of either (a gap the object passes only at
+/// some headings), the plain way, once more with four times the budget when not found. Near the
+/// goal, where no way is found, the straight way when it touches nothing.
+PlanResult PlannedDelivery::plan(const SettledPoses& s, int plans) {
+  req_ = PlanRequest{};
+  req_.start = s.X_WO;
+  req_.goal = goal_;
+  req_.footprint = in_.footprint;
+  req_.table_size = scene_.table_size;
+  req_.obstacles = obstacles_;
+  req_.goal_headings = kGoalHeadings;
+  // An object already nearer an obstacle than the clearance (pushed there, or started there)
+  // is planned for with a clearance that grows as it leaves.
+  req_.clearance = kPlanClearance;
+  req_.start_ramp = kStartRamp;
+  PlanResult plan;
+  const auto ask = [&](double spin, unsigned iterations, uint32_t seed) {
+    req_.spin_clearance = spin;
+    req_.iterations = iterations;
+    req_.seed = seed;
+    plan = in_.planner ? in_.planner(req_) : plan_object_path(req_);
   };
-  auto absorb = [&](DeliveryResult& leg) {
-    res.pushes += leg.pushes;
-    res.repositions += leg.repositions;
-    res.robot_plans += leg.robot_plans;
-    res.robot_path += leg.robot_path;
-    res.object_path += leg.object_path;
-    for (Vec2 q : leg.object_track) res.closest = std::min(res.closest, norm(goal - q));
-    if (P.delivery.record_track) {
-      res.robot_track.insert(res.robot_track.end(), leg.robot_track.begin(), leg.robot_track.end());
-      res.object_track.insert(res.object_track.end(), leg.object_track.begin(),
-                              leg.object_track.end());
+  const double spins[] = {kSpinClearance, kSpinClearanceTight};  // m
+  for (uint32_t k = 0; k < 2 && !plan.found() && !obstacles_.empty(); ++k)
+    ask(spins[k], std::max(1u, kIterations / 4),
+        in_.seed + static_cast<uint32_t>(2 * plans) + 0x5000u + 0x1000u * k);
+  for (int attempt = 0; attempt < 2 && !plan.found(); ++attempt) {
+    ask(0.0, kIterations * (attempt == 0 ? 1 : 4),
+        in_.seed + static_cast<uint32_t>(2 * plans + attempt));
+    if (plan.status != PlanStatus::kNoPath) break;
+  }
+  // Pushed where the clearances leave no way (into the goal's pocket by the table's edge), the
+  // goal is in reach, not beyond a way.
+  if (!plan.found() && plan.status == PlanStatus::kNoPath &&
+      norm(goal_ - s.X_WO.p) < kDirectRadius && straight_way_free(req_, s.X_WO, goal_)) {
+    plan.status = PlanStatus::kFound;
+    plan.path = {s.X_WO, Pose2{goal_, s.X_WO.theta}};
+  }
+  return plan;
+}
+
+/// The heading an intermediate leg asks for, softly: the way's, where it matters.
+std::optional<double> PlannedDelivery::leg_heading(const std::vector<Vec2>& goals,
+                                                   const std::vector<double>& goal_along, size_t i,
+                                                   const PlanResult& plan) const {
+  auto tight = [&](Vec2 g) {
+    if (obstacles_.empty()) return false;
+    for (int h = 0; h < 8; ++h)
+      if (footprint_clearance(req_, Pose2{g, kPi * h / 4.0}) < kTightClear * kPlanClearance)
+        return true;
+    return false;
+  };
+  for (size_t j = i; j < goals.size() && goal_along[j] <= goal_along[i] + kHeadingWindow; ++j)
+    if (tight(goals[j])) return heading_along(plan.path, goal_along[j]);
+  return std::nullopt;
+}
+
+std::variant<bool, Outcome> PlannedDelivery::follow(const PlanResult& plan) {
+  std::vector<Vec2> path;
+  for (const Pose2& X : plan.path) path.push_back(X.p);
+  rig_.activity().path = path;
+  const std::vector<Vec2> goals = sub_goals(path, kSpacing);
+  std::vector<double> goal_along;  // arc length of each sub-goal (m)
+  for (Vec2 g : goals) goal_along.push_back(project_on_path(path, g).along);
+  bool replan = false;
+  for (size_t i = 0; i < goals.size() && !replan; ++i) {
+    const bool last = i + 1 == goals.size();
+    Leave why = Leave::kNo;
+    long checked = rig_.ticks();
+    DeliveryLeg leg;
+    leg.footprint = in_.footprint;
+    // Stopped short of an obstacle, the robot stood where its pushes drove the object there:
+    // the next leg starts from a stance chosen for it.
+    leg.start_special = closing_before_;
+    leg.unreached = &unreached_;
+    closing_before_ = false;
+    const double clear0 = obstacles_.empty() ? 0.0 : footprint_clearance(req_, rig_.state().X_WO);
+    const double edge0 = point_edge_margin(req_, rig_.state().X_WO.p);
+    if (!obstacles_.empty())
+      leg.guard = [&](const TrackedState& st) {
+        if (!closing_in(footprint_clearance(req_, st.X_WO), clear0,
+                        point_edge_margin(req_, st.X_WO.p), edge0))
+          return false;
+        why = Leave::kClosing;
+        return true;
+      };
+    leg.leave = [&](const TrackedState& st) {
+      const PathProjection pr = project_on_path(path, st.X_WO.p);
+      if (pr.distance > kCorridor)
+        why = Leave::kStrayed;
+      else if (!last && pr.along >= goal_along[i] - kCoarseRadius)
+        why = Leave::kReached;
+      else if (in_.obstacles && rig_.ticks() - checked >= kObstacleCheckTicks) {
+        checked = rig_.ticks();
+        if (current_obstacles() != obstacles_) why = Leave::kObstacles;
+      }
+      return why != Leave::kNo;
+    };
+    leg.inside = [&](const Pose2& X) {
+      return project_on_path(path, X.p).distance < kKeepInside * kCorridor &&
+             footprint_edge_margin(req_, X) >= kKeepClear * req_.edge_clearance &&
+             (obstacles_.empty() || footprint_clearance(req_, X) >= kKeepClear * kPlanClearance);
+    };
+    DeliveryRequest lr = rq_;
+    lr.goal.position = goals[i];
+    lr.options.time_limit = rq_.options.time_limit - (rig_.time() - t0_);
+    lr.record_track = true;
+    if (!last) {
+      // The goal's heading is the last leg's; on the way, the way's own where it matters.
+      lr.goal.heading = leg_heading(goals, goal_along, i, plan);
+      leg.heading_judged = false;
+      lr.goal.tolerance = kCoarseRadius;
+      leg.coarse = true;  // full speed up to an intermediate sub-goal
     }
-  };
-  bool closing_before = false;  // the last leg ended with the object closing on an obstacle
-  UnreachedStances unreached;   // the legs' stances out of reach, kept across legs and plans
+    const DeliveryResult r = deliver_learned(rig_, reg_, lr, on_push_, &leg);
+    absorb(r);
+    if (r.outcome == Outcome::kSuccess) {
+      if (last) return Outcome::kSuccess;
+      continue;
+    }
+    if (r.outcome == Outcome::kLeft) {
+      if (why == Leave::kReached) continue;
+      closing_before_ = why == Leave::kClosing;
+      if (why == Leave::kObstacles) obstacles_ = current_obstacles();
+      replan = true;
+      continue;
+    }
+    if (r.outcome == Outcome::kStuck) {
+      replan = true;  // a stuck leg may have its way from where the object is now
+      continue;
+    }
+    return r.outcome;
+  }
+  if (!replan) return Outcome::kStuck;  // every sub-goal passed, not at the goal
+  return true;
+}
+
+DeliveryResult PlannedDelivery::run() {
+  JobActivity& N = rig_.activity();
+  N.start("planned");
+  const TimeLimitScope limit(rig_, t0_ + rq_.options.time_limit);
   try {
     for (int plans = 0;; ++plans) {
-      if (plans >= P.max_plans) return finish(Outcome::kStuck);
-      const SettledPoses s = rig.settle();
-      res.closest = std::min(res.closest, norm(goal - s.X_WO.p));
-      if (rig.tracking_lost()) return finish(Outcome::kTrackingLost);
-      if (const auto end = judge(scene, goal, s.X_WO.p, s.X_WR.p, rig.time() - t0,
-                                 P.delivery.success_radius, P.delivery.time_limit))
+      if (plans >= kMaxPlans) return finish(Outcome::kStuck);
+      const SettledPoses s = rig_.settle();
+      res_.closest = std::min(res_.closest, norm(goal_ - s.X_WO.p));
+      if (rig_.tracking_lost()) return finish(Outcome::kTrackingLost);
+      if (const auto end = judge(scene_, goal_, s.X_WO.p, s.X_WR.p, rig_.time() - t0_,
+                                 rq_.goal.tolerance, rq_.options.time_limit))
         return finish(*end);
-      PlanRequest req;
-      req.start = s.X_WO;
-      req.goal = goal;
-      req.footprint = footprint;
-      req.table_size = scene.table_size;
-      req.obstacles = obstacles;
-      req.goal_headings = P.goal_headings;
-      // An object already nearer an obstacle than the clearance (pushed there, or started
-      // there) is planned for with a clearance that grows as it leaves.
-      req.clearance = P.clearance;
-      req.start_ramp = P.start_ramp;
-      PlanResult plan;
-      const auto ask = [&](double spin, unsigned iterations, uint32_t seed) {
-        req.spin_clearance = spin;
-        req.iterations = iterations;
-        req.seed = seed;
-        const auto w0 = std::chrono::steady_clock::now();
-        plan = plan_object_path(req);
-        res.plan_ms.push_back(ms_since(w0));
-      };
-      // First a way on which the object may turn freely with room round it, in a quarter of
-      // the budget; where there is none, one on which it may still turn without touching, in
-      // another quarter; where there is none of either (a gap the object passes only at some
-      // headings), the plain way.
-      const double spins[] = {P.spin_clearance, P.spin_clearance_tight};  // m
-      for (uint32_t k = 0; k < 2 && !plan.found() && !obstacles.empty(); ++k)
-        if (spins[k] > 0.0)
-          ask(spins[k], std::max(1u, P.iterations / 4),
-              P.seed + static_cast<uint32_t>(2 * plans) + 0x5000u + 0x1000u * k);
-      // A plain way not found in the budget is looked for once more with four times the budget
-      // and other random draws.
-      for (int attempt = 0; attempt < 2 && !plan.found(); ++attempt) {
-        ask(0.0, P.iterations * (attempt == 0 ? 1 : 4),
-            P.seed + static_cast<uint32_t>(2 * plans + attempt));
-        if (plan.status != PlanStatus::kNoPath) break;
-      }
-      if (!plan.found() && plan.status == PlanStatus::kNoPath &&
-          norm(goal - s.X_WO.p) < P.direct_radius) {
-        // Near the goal, pushed where the clearances leave no way (into the goal's pocket by
-        // the table's edge), the straight way is taken if the object, moved along it as it
-        // lies, would touch nothing: the goal is in reach, not beyond a way.
-        bool free = true;
-        for (int k = 0; k <= 20 && free; ++k)
-          free = footprint_clearance(
-                     req, Pose2{s.X_WO.p + (goal - s.X_WO.p) * (k / 20.0), s.X_WO.theta}) > 0.0;
-        if (free) {
-          plan.status = PlanStatus::kFound;
-          plan.path = {s.X_WO, Pose2{goal, s.X_WO.theta}};
-        }
-      }
-      if (!plan.found()) {
-        // With nowhere to go from here, the delivery ends: no way (or no room at the goal) is an
-        // answer, not something to retry.
-        return finish(plan.status == PlanStatus::kStartBlocked ? Outcome::kStuck
-                                                               : Outcome::kNoPath);
-      }
-      std::vector<Vec2> path;
-      for (const Pose2& X : plan.path) path.push_back(X.p);
+      const PlanResult way = plan(s, plans);
+      // With nowhere to go from here, the delivery ends: no way (or no room at the goal) is an
+      // answer, not something to retry.
+      if (!way.found())
+        return finish(way.status == PlanStatus::kStartBlocked ? Outcome::kStuck : Outcome::kNoPath);
       if (plans == 0)
-        res.planned_path = path;
+        for (const Pose2& X : way.path) res_.planned_path.push_back(X.p);
       else
-        ++res.replans;
-      ViewNotes& N = rig.notes();
-      const std::vector<Vec2> goals = sub_goals(path, P.spacing);
-      std::vector<double> goal_along;  // arc length of each sub-goal (m)
-      for (Vec2 g : goals) goal_along.push_back(project_on_path(path, g).along);
-      bool replan = false;
-      for (size_t i = 0; i < goals.size() && !replan; ++i) {
-        const bool last = i + 1 == goals.size();
-        Leave why = Leave::kNo;
-        long checked = rig.ticks();
-        DeliveryLeg leg;
-        leg.footprint = footprint;
-        // Stopped short of an obstacle, the robot stood where its pushes drove the object
-        // there: the next leg starts from a stance chosen for it.
-        leg.start_special = closing_before;
-        leg.unreached = &unreached;
-        closing_before = false;
-        const double clear0 = obstacles.empty() ? 0.0 : footprint_clearance(req, rig.state().X_WO);
-        const double edge0 = point_edge_margin(req, rig.state().X_WO.p);
-        if (!obstacles.empty() && P.guard > 0.0)
-          leg.guard = [&](const TrackedState& st) {
-            const double c = footprint_clearance(req, st.X_WO);
-            const double e = point_edge_margin(req, st.X_WO.p);
-            const bool obstacle = c < P.guard && c < clear0 - P.guard_drop;
-            const bool edge = e < P.guard_edge && e < edge0 - P.guard_drop;
-            if (!obstacle && !edge) return false;
-            why = Leave::kClosing;
-            return true;
-          };
-        leg.leave = [&](const TrackedState& st) {
-          const PathProjection pr = project_on_path(path, st.X_WO.p);
-          if (pr.distance > P.corridor)
-            why = Leave::kStrayed;
-          else if (!last && pr.along >= goal_along[i] - P.coarse_radius)
-            why = Leave::kReached;
-          else if (obstacles_now && rig.ticks() - checked >= 15) {
-            checked = rig.ticks();  // twice a second is often enough for a change of obstacles
-            if (current_obstacles() != obstacles) why = Leave::kObstacles;
-          }
-          return why != Leave::kNo;
-        };
-        leg.inside = [&](const Pose2& X) {
-          return project_on_path(path, X.p).distance < P.keep_inside * P.corridor &&
-                 footprint_edge_margin(req, X) >= P.keep_clear * req.edge_clearance &&
-                 (obstacles.empty() || footprint_clearance(req, X) >= P.keep_clear * P.clearance);
-        };
-        DeliveryParams dp = P.delivery;
-        dp.time_limit = P.delivery.time_limit - (rig.time() - t0);
-        dp.record_track = true;
-        if (!last) {
-          // The goal's heading is the last leg's; on the way, the way's own.
-          dp.heading.reset();
-          if (P.heading_lookahead >= 0.0) {
-            // Only where the heading matters: a sub-goal within the window where some heading
-            // would not fit. Elsewhere the way's heading is the planner's random choice, and
-            // steering it everywhere slowed the long objects (scissors) to timeouts.
-            auto tight = [&](Vec2 g) {
-              if (obstacles.empty()) return false;
-              for (int h = 0; h < 8; ++h)
-                if (footprint_clearance(req, Pose2{g, kPi * h / 4.0}) < P.tight_clear * P.clearance)
-                  return true;
-              return false;
-            };
-            for (size_t j = i;
-                 j < goals.size() && goal_along[j] <= goal_along[i] + P.heading_window; ++j)
-              if (tight(goals[j])) {
-                dp.heading = heading_along(plan.path, goal_along[j] + P.heading_lookahead);
-                dp.heading_required = false;
-                break;
-              }
-          }
-          dp.success_radius = P.coarse_radius;
-          dp.slow_radius = 1e-3;  // coarse: full speed up to an intermediate sub-goal
-        }
-        N.path = path;
-        DeliveryResult r = deliver_learned(rig, reg, goals[i], dp, on_push, &leg);
-        absorb(r);
-        if (r.outcome == Outcome::kSuccess) {
-          if (last) return finish(Outcome::kSuccess);
-          continue;
-        }
-        if (r.outcome == Outcome::kLeft) {
-          if (why == Leave::kReached) continue;
-          closing_before = why == Leave::kClosing;
-          if (why == Leave::kObstacles) obstacles = current_obstacles();
-          replan = true;
-          continue;
-        }
-        if (r.outcome == Outcome::kStuck) {
-          replan = true;  // a stuck leg may have its way from where the object is now
-          continue;
-        }
-        return finish(r.outcome);
-      }
-      if (!replan) return finish(Outcome::kStuck);  // every sub-goal passed, not at the goal
+        ++res_.replans;
+      const auto next = follow(way);
+      if (const Outcome* end = std::get_if<Outcome>(&next)) return finish(*end);
     }
   } catch (const TimeLimitReached&) {
     return finish(Outcome::kTimeout);
   }
+}
+
+}  // namespace
+
+DeliveryResult deliver_planned(Rig& rig, KernelRegression& regression,
+                               const DeliveryRequest& request, const PlannedInputs& inputs,
+                               const std::function<void(const PushSample&)>& on_push) {
+  return PlannedDelivery(rig, regression, request, inputs, on_push).run();
 }
 
 }  // namespace pushbench

@@ -73,28 +73,28 @@ TrialOutcome run_one(const ExperimentContext& ctx, const TrialSpec& spec) {
   rig.tracker().set_goal(spec.goal);
   std::unique_ptr<TrialObserver> observer = ctx.observer ? ctx.observer(spec) : nullptr;
   if (observer) observer->attach(rig);
-  const Polygon footprint = object.marker_footprint();
+  DeliveryRequest request;
+  request.goal.position = spec.goal;
+  if (spec.method == "pose") request.goal.heading = spec.heading;
+  request.options = ctx.options;
+  request.object_radius = object.marker_bounding_radius();
+  request.record_track = ctx.record_tracks;
   if (spec.method == "dipole") {
-    DipoleParams p = ctx.dipole;
-    p.object_radius = object.marker_bounding_radius();
-    p.record_track = ctx.record_tracks;
-    out.result = deliver_dipole(rig, spec.goal, p);
+    out.result = deliver_dipole(rig, request);
   } else {
     const auto& all = ctx.strategies.at(strategy_key(spec.object, spec.method));
     const size_t n =
         spec.samples > 0 ? std::min(all.size(), static_cast<size_t>(spec.samples)) : all.size();
     KernelRegression reg(std::vector<PushSample>(all.begin(), all.begin() + n),
-                         SearchBackend::kKdTree, ctx.delivery.regression);
-    DeliveryParams p = ctx.delivery;
-    p.object_radius = object.marker_bounding_radius();
-    p.record_track = ctx.record_tracks;
-    if (spec.method == "pose") p.heading = spec.heading;
+                         SearchBackend::kKdTree, regression_params(ctx.options));
     if (spec.method == "planned") {
-      PlannedParams pp = ctx.planned;
-      pp.delivery = p;
-      out.result = deliver_planned(rig, reg, spec.goal, pp, footprint);
+      PlannedInputs in;
+      in.footprint = object.marker_footprint();
+      in.seed = ctx.plan_seed;
+      if (ctx.planner) in.planner = [&](const PlanRequest& r) { return ctx.planner(spec, r); };
+      out.result = deliver_planned(rig, reg, request, in);
     } else {
-      out.result = deliver_learned(rig, reg, spec.goal, p, ctx.on_push);
+      out.result = deliver_learned(rig, reg, request, ctx.on_push);
     }
   }
   // Measured by the plant, for the table: how long the object touched an obstacle.

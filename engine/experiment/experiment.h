@@ -63,15 +63,17 @@ struct ExperimentContext {
   std::map<std::string, ObjectDef> objects;                   // by name
   std::map<std::string, std::vector<PushSample>> strategies;  // by strategy_key()
   std::map<std::string, SceneDef> scenes;                     // by name, for specs that name one
-  DeliveryParams delivery;                                    // object_radius is set per object
-  DipoleParams dipole;                                        // object_radius is set per object
-  PlannedParams planned;  // its delivery part is `delivery`; the planner's seed is the sweep's
+  DeliveryOptions options;  // k, Kw, offset and time limit of every trial (dipole: the limit)
+  uint32_t plan_seed = 1;   // the planner's: the sweep's seed
   int threads = 1;
   bool record_tracks = false;  // keep robot and object tracks (thinned to 5 mm steps) per trial
   std::function<std::unique_ptr<TrialObserver>(const TrialSpec&)> observer;  // optional
   /// Builds each trial's rig (e.g. with the camera tracker); empty = a truth-tracker rig.
   std::function<std::unique_ptr<Rig>(const SceneDef&, const ObjectDef&, const StartPose&, uint64_t)>
       make_rig;
+  /// Answers a planned trial's queries for a way (empty: plan_object_path); called on the
+  /// trial's own thread.
+  std::function<PlanResult(const TrialSpec&, const PlanRequest&)> planner;
   // The supplemental samples of a straight learned delivery, for a caller that keeps them
   // (the transfer experiment); called on the trial's own thread.
   std::function<void(const PushSample&)> on_push;

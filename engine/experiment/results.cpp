@@ -33,9 +33,6 @@ nlohmann::json delivery_json(const DeliveryResult& r, std::optional<double> head
     j["replans"] = r.replans;
     j["robot_plans"] = r.robot_plans;
     j["touch_time"] = r.touch_time;
-    nlohmann::json ms = nlohmann::json::array();
-    for (double v : r.plan_ms) ms.push_back(std::round(v * 100.0) / 100.0);
-    j["plan_ms"] = ms;
   }
   if (!r.robot_track.empty()) {
     auto track = [](const std::vector<Vec2>& ps) {
@@ -93,8 +90,6 @@ TrialOutcome trial_from_json(const nlohmann::json& j, const std::string& file, s
     t.result.replans = j.value("replans", 0);
     t.result.robot_plans = j.value("robot_plans", 0);
     t.result.touch_time = j.value("touch_time", 0.0);
-    if (j.contains("plan_ms"))
-      for (const auto& v : j.at("plan_ms")) t.result.plan_ms.push_back(v.get<double>());
     t.result.time = j.at("time").get<double>();
     t.result.pushes = j.at("pushes").get<int>();
     t.result.repositions = j.at("repositions").get<int>();

@@ -5,7 +5,6 @@
 #include <cstdio>
 #include <set>
 
-#include "engine/core/stats.h"
 #include "engine/strategy/coverage.h"
 
 namespace pushbench {
@@ -185,7 +184,7 @@ std::string method_title(const std::string& m) {
   return m == "planned" ? "planned" : m == "learned" ? "straight" : m;
 }
 
-/// Per method of one scene: outcomes, touching, time, pushes, re-plans, planning times.
+/// Per method of one scene: outcomes, touching, time, pushes and re-plans.
 Table obstacle_summary(const std::vector<TrialOutcome>& trials, const std::string& scene,
                        const std::vector<std::string>& methods) {
   Table table;
@@ -199,14 +198,12 @@ Table obstacle_summary(const std::vector<TrialOutcome>& trials, const std::strin
                   "pushes",
                   "re-plans",
                   "robot plans",
-                  "outcomes other than success",
-                  "planning p50 / p95 / max (ms)"};
+                  "outcomes other than success"};
   for (const auto& m : methods) {
     int n = 0, ok = 0, ok480 = 0, touching = 0, pushes = 0, replans = 0, robot_plans = 0;
     double time = 0.0;
     std::map<std::string, int> other;
     std::map<std::pair<std::string, std::string>, std::pair<int, int>> cells;
-    std::vector<double> ms;
     for (const auto& t : trials) {
       if (t.spec.scene != scene || t.spec.method != m) continue;
       ++n;
@@ -215,7 +212,6 @@ Table obstacle_summary(const std::vector<TrialOutcome>& trials, const std::strin
       pushes += t.result.pushes;
       replans += t.result.replans;
       robot_plans += t.result.robot_plans;
-      ms.insert(ms.end(), t.result.plan_ms.begin(), t.result.plan_ms.end());
       if (t.result.success()) {
         ++ok;
         ++cell.first;
@@ -235,11 +231,7 @@ Table obstacle_summary(const std::vector<TrialOutcome>& trials, const std::strin
     table.rows.push_back({method_title(m), std::to_string(n), percent(ok, n), std::to_string(worst),
                           percent(ok480, n), percent(touching, ok), ok ? fixed(time / ok, 1) : "-",
                           fixed(n ? 1.0 * pushes / n : 0, 1), fixed(n ? 1.0 * replans / n : 0, 2),
-                          fixed(n ? 1.0 * robot_plans / n : 0, 2), others.empty() ? "-" : others,
-                          ms.empty()
-                              ? "-"
-                              : fixed(quantile(ms, 0.5), 1) + " / " + fixed(quantile(ms, 0.95), 1) +
-                                    " / " + fixed(*std::max_element(ms.begin(), ms.end()), 1)});
+                          fixed(n ? 1.0 * robot_plans / n : 0, 2), others.empty() ? "-" : others});
   }
   return table;
 }

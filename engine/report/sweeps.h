@@ -31,7 +31,7 @@ Table learning_table(const std::vector<TrialOutcome>& trials);
 std::string learning_markdown(const std::vector<TrialOutcome>& trials);
 
 /// The obstacle sweep: per scene, rows = starts, per object one column per method (success %);
-/// then per scene and method the outcomes, touching, time, pushes, re-plans and planning times.
+/// then per scene and method the outcomes, touching, time, pushes and re-plans.
 std::string obstacles_markdown(const std::vector<TrialOutcome>& trials);
 
 /// Strategy transfer: per pair, frozen success, adapting success in blocks of 20, deliveries to

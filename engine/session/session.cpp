@@ -41,9 +41,7 @@ Session::Session(SessionOptions options) : opt_(std::move(options)) {
   object_spec_ = opt_.object;
   setup_ = opt_.setup ? *opt_.setup : load_setup(scene_spec_, object_spec_);
   speed_ = opt_.speed;
-  k_ = opt_.k;
-  kw_ = opt_.kw;
-  offset_ = opt_.offset;
+  delivery_ = opt_.delivery;
   strategy_path_ = opt_.strategy.empty()
                        ? (fs::path(opt_.strategy_dir) / (setup_.object.name + ".csv")).string()
                        : opt_.strategy;
@@ -311,9 +309,9 @@ Reply Session::accept(const Command& c, bool busy) {
   }
   if (Reply r = validate(c); !r.ok()) return r;
   if (c.kind == K::kParams) {
-    if (c.k) k_ = *c.k;
-    if (c.kw) kw_ = *c.kw;
-    if (c.offset) offset_ = *c.offset;
+    if (c.k) delivery_.k = *c.k;
+    if (c.kw) delivery_.kw = *c.kw;
+    if (c.offset) delivery_.offset = *c.offset;
     if (c.speed && speed_ > 0.0) {
       speed_ = *c.speed;
       paced_ = false;  // re-anchor the schedule at the new rate
@@ -496,31 +494,28 @@ JobResult Session::job_deliver(const Command& c) {
   has_goal_ = true;
   rig_->tracker().set_goal(c.goal);
   deliver_d0_ = std::max(1e-6, norm(c.goal - rig_->state().X_WO.p));
+  DeliveryRequest request;
+  request.goal.position = c.goal;
+  request.goal.heading = c.goal_heading;
+  request.options = delivery_;
+  request.object_radius = setup_.object.marker_bounding_radius();
+  goal_tolerance_ = request.goal.tolerance;
   DeliveryResult r;
   if (c.method == "learned" || c.method == "planned") {
-    DeliveryParams p;
-    p.regression.k = k_;
-    p.regression.kernel_width = kw_;
-    p.offset = offset_;
-    p.time_limit = opt_.time_limit;
-    p.object_radius = setup_.object.marker_bounding_radius();
-    p.heading = c.goal_heading;
-    regression_ =
-        std::make_unique<KernelRegression>(strategy_.samples, SearchBackend::kKdTree, p.regression);
+    regression_ = std::make_unique<KernelRegression>(strategy_.samples, SearchBackend::kKdTree,
+                                                     regression_params(request.options));
     query_log_ = QueryLog{};
     regression_->set_log(&query_log_);
     if (c.method == "planned") {
-      PlannedParams pp;
-      pp.delivery = p;
-      pp.seed = static_cast<uint32_t>(opt_.seed);
-      r = deliver_planned(*rig_, *regression_, c.goal, pp, setup_.object.marker_footprint());
+      PlannedInputs in;
+      in.footprint = setup_.object.marker_footprint();
+      in.seed = static_cast<uint32_t>(opt_.seed);
+      r = deliver_planned(*rig_, *regression_, request, in);
     } else {
-      r = deliver_learned(*rig_, *regression_, c.goal, p);
+      r = deliver_learned(*rig_, *regression_, request);
     }
   } else {
-    DipoleParams p;
-    p.time_limit = opt_.time_limit;
-    r = deliver_dipole(*rig_, c.goal, p);
+    r = deliver_dipole(*rig_, request);
   }
   regression_.reset();
   last_delivery_ = r;
@@ -673,18 +668,18 @@ void Session::publish(bool force) {
       v.chosen.push_back({{s.p, s.p + s.r, s.p + s.s}, query_log_.weights[i]});
     }
   }
-  if (has_goal_ && !v.notes.has_goal) {
-    v.notes.has_goal = true;
-    v.notes.goal = goal_;
-    v.notes.goal_heading = goal_heading_;
-    v.notes.success_radius = 0.022;
+  if (has_goal_ && !v.activity.has_goal) {
+    v.activity.has_goal = true;
+    v.activity.goal = goal_;
+    v.activity.goal_heading = goal_heading_;
+    v.activity.success_radius = goal_tolerance_;
   }
   if (job_ == "idle") {
-    v.notes.job.clear();
-    v.notes.phase.clear();
-    v.notes.has_push = v.notes.has_circle = false;
+    v.activity.job.clear();
+    v.activity.phase.clear();
+    v.activity.has_push = v.activity.has_circle = false;
   }
-  v.notes.samples = static_cast<int>(strategy_.samples.size());
+  v.activity.samples = static_cast<int>(strategy_.samples.size());
 
   std::lock_guard lk(pub_mu_);
   v.samples = sample_views_;
@@ -703,7 +698,7 @@ void Session::publish(bool force) {
   s.period = rig.period();
   s.job = job_;
   s.job_id = job_ == "idle" ? 0 : job_id_;
-  s.phase = job_ == "idle" ? "" : !phase_.empty() ? phase_ : rig.notes().phase;
+  s.phase = job_ == "idle" ? "" : !phase_.empty() ? phase_ : rig.activity().phase;
   if (job_ == "deliver")
     progress_ = std::clamp(1.0 - norm(goal_ - ts.X_WO.p) / deliver_d0_, 0.0, 1.0);
   s.progress = job_ == "idle" ? 0.0 : progress_;
@@ -732,9 +727,9 @@ void Session::publish(bool force) {
   s.in_a_row = in_a_row_;
   s.success_curve = curve_;
   s.curve_samples = curve_samples_;
-  s.k = k_;
-  s.kw = kw_;
-  s.offset = offset_;
+  s.k = delivery_.k;
+  s.kw = delivery_.kw;
+  s.offset = delivery_.offset;
   s.results = results_;
   s.deadline_misses = misses_;
   s.max_lateness = max_late_;

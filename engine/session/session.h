@@ -43,13 +43,10 @@ struct SessionOptions {
   double publish_period = 1.0 / 60.0;  // s (wall) between routine publications; 0 = every tick
   RigFactory make_rig;                 // empty: a truth-tracker rig
   std::shared_ptr<const PushStrategy> preloaded;  // use this strategy instead of reading the file
-  std::optional<Setup> setup;               // use this scene and object instead of loading them
-  std::optional<StartPose> start_pose;      // the first rig starts here instead of at `start`
-  int k = 5;                                // regression neighbours
-  double kw = 0.018;                        // kernel width Kw (m)
-  double offset = 0.0;                      // |s| of the query (m); 0 = the 90th percentile of |s|
+  std::optional<Setup> setup;           // use this scene and object instead of loading them
+  std::optional<StartPose> start_pose;  // the first rig starts here instead of at `start`
+  DeliveryOptions delivery;  // k, Kw, offset (the first; /api/params changes them), time limit
   std::function<void(const Rig&)> on_tick;  // extra listener per tick (recorders), engine thread
-  double time_limit = 480.0;                // s per delivery
 };
 
 /// Thrown inside a job when the operator stops it or the server shuts down.
@@ -139,10 +136,10 @@ class Session {
   double job_t0_ = 0;      // simulated s
   double deliver_d0_ = 1;  // m, object to goal at the start
   Vec2 goal_;
-  std::optional<double> goal_heading_;  // rad, W
+  std::optional<double> goal_heading_;      // rad, W
+  double goal_tolerance_ = kSuccessRadius;  // m
   bool has_goal_ = false;
-  int k_ = 5;
-  double kw_ = 0.018, offset_ = 0.0;  // m
+  DeliveryOptions delivery_;  // of the next delivery
   int collect_target_ = 0, queries_ = 0, in_a_row_ = 0;
   std::vector<bool> query_ok_;
   std::vector<float> curve_;

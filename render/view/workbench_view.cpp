@@ -178,7 +178,7 @@ draw::Canvas draw_workbench(const SceneView& v, const ViewStyle& st) {
   c.rect({hi.x, lo.y}, {W, hi.y}, surround);
   draw_table(c, m, v.table_size, v.obstacles, ui);
 
-  const ViewNotes& n = v.notes;
+  const JobActivity& n = v.activity;
   if (!n.path.empty()) c.polyline(m(n.path), kPath, 2.0 * ui);
   draw_track(c, m, v.object_track, kObjectTrack, 2.0 * ui);
   draw_track(c, m, v.robot_track, kRobotTrack, 2.0 * ui);

@@ -17,8 +17,8 @@ SceneView view_at(const SceneDef& scene, const ObjectDef& obj, Pose2 X_WB, Vec2 
                   double heading) {
   World w(scene, obj, {X_WB, robot, heading});
   SceneView v = make_world_view(w);
-  v.notes.has_goal = true;
-  v.notes.goal = scene.goal;
+  v.activity.has_goal = true;
+  v.activity.goal = scene.goal;
   return v;
 }
 

@@ -73,8 +73,8 @@ TEST(HardRaster, MatchesTheGlRasterizerOnACameraFrame) {
   const ObjectDef obj = test::object("L-shape");
   World w(scene, obj, {{{-0.2, 0.1}, 0.3}, {-0.45, 0.1}, 0.0});
   SceneView v = make_world_view(w);
-  v.notes.has_goal = true;
-  v.notes.goal = scene.goal;
+  v.activity.has_goal = true;
+  v.activity.goal = scene.goal;
   camera::CameraRenderer cam(scene.camera);
   const draw::Canvas c = cam.draw(v);
   std::vector<uint8_t> cpu;
@@ -95,8 +95,8 @@ TEST(HardRaster, ARegionRenderEqualsThatPartOfTheWholeFrame) {
   const ObjectDef obj = test::object("L-shape");
   World w(scene, obj, scene.start_named("A"));
   SceneView v = make_world_view(w);
-  v.notes.has_goal = true;
-  v.notes.goal = scene.goal;
+  v.activity.has_goal = true;
+  v.activity.goal = scene.goal;
   camera::CameraRenderer cam(scene.camera);
   GrayImage whole, part;
   cam.render(v, 0.0, whole);

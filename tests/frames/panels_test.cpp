@@ -124,15 +124,15 @@ TEST(Snapshot, WorkbenchWithPanelsAndChosenSamples) {
   const SceneDef scene = test::scene("fig10");
   Rig rig(scene, test::object("L-shape"), scene.start_named("F"), 1);
   SceneView v = make_scene_view(rig);
-  v.notes.job = "learned";
-  v.notes.phase = "general";
-  v.notes.has_goal = true;
-  v.notes.goal = scene.goal;
-  v.notes.success_radius = 0.022;
+  v.activity.job = "learned";
+  v.activity.phase = "general";
+  v.activity.has_goal = true;
+  v.activity.goal = scene.goal;
+  v.activity.success_radius = 0.022;
   const Vec2 r = v.X_WR.p, o = v.object_marker.X_WM.p;
-  v.notes.has_push = true;
-  v.notes.push_from = r;
-  v.notes.push_to = r + normalized(o - r) * 0.06;
+  v.activity.has_push = true;
+  v.activity.push_from = r;
+  v.activity.push_to = r + normalized(o - r) * 0.06;
   // Five chosen samples around where the robot stands, in the marker frame, with their weights.
   const Vec2 p = v.object_marker.X_WM.inverse_transform(r);
   const double w[5] = {0.4, 0.25, 0.15, 0.12, 0.08};

@@ -73,8 +73,8 @@ TEST_P(SceneSnapshot, ObstaclesStartAndGoal) {
   const SceneDef scene = test::scene(GetParam());
   Rig rig(scene, test::object("L-shape"), scene.start_named("F"), 1);
   SceneView v = make_scene_view(rig);
-  v.notes.has_goal = true;
-  v.notes.goal = scene.goal;
+  v.activity.has_goal = true;
+  v.activity.goal = scene.goal;
   ASSERT_FALSE(v.obstacles.empty());
   PlanRequest r;
   r.start = scene.start_named("F").object * test::object("L-shape").X_BO();  // X_WO
@@ -84,7 +84,7 @@ TEST_P(SceneSnapshot, ObstaclesStartAndGoal) {
   r.obstacles = scene.obstacles;
   const PlanResult plan = plan_object_path(r);
   ASSERT_TRUE(plan.found()) << plan.why;
-  for (const Pose2& X : plan.path) v.notes.path.push_back(X.p);
+  for (const Pose2& X : plan.path) v.activity.path.push_back(X.p);
   std::string n = GetParam();
   for (char& ch : n)
     if (ch == '-') ch = '_';
@@ -106,17 +106,17 @@ TEST(Snapshot, TrajectoryOverlay) {
 
 TEST(Snapshot, GoalOverlayWithRepositioningCircle) {
   SceneView v = still_view("irregular");
-  v.notes.job = "learned";
-  v.notes.phase = "re-positioning";
-  v.notes.has_goal = true;
-  v.notes.goal = {0.4, 0.0};
-  v.notes.success_radius = 0.022;
-  v.notes.has_circle = true;
-  v.notes.circle_centre = v.object_marker.X_WM.p;
-  v.notes.circle_radius = 0.21;
-  v.notes.has_push = true;
-  v.notes.push_from = v.X_WR.p;
-  v.notes.push_to = v.X_WR.p + Vec2{0.06, 0.0};
+  v.activity.job = "learned";
+  v.activity.phase = "re-positioning";
+  v.activity.has_goal = true;
+  v.activity.goal = {0.4, 0.0};
+  v.activity.success_radius = 0.022;
+  v.activity.has_circle = true;
+  v.activity.circle_centre = v.object_marker.X_WM.p;
+  v.activity.circle_radius = 0.21;
+  v.activity.has_push = true;
+  v.activity.push_from = v.X_WR.p;
+  v.activity.push_to = v.X_WR.p + Vec2{0.06, 0.0};
   expect_matches_golden("goal_overlay", draw_workbench(v, kStyle));
 }
 

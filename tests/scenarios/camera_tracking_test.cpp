@@ -133,9 +133,9 @@ TEST(CameraTracking, ADeliveryIsTrackedAccuratelyWithFullRecall) {
     }
   });
   rig.tracker().set_goal({0.5, 0.35});
-  DipoleParams p;
-  p.time_limit = 60.0;
-  const DeliveryResult r = deliver_dipole(rig, {0.5, 0.35}, p);
+  DeliveryRequest p = delivery_to({0.5, 0.35});
+  p.options.time_limit = 60.0;
+  const DeliveryResult r = deliver_dipole(rig, p);
   rig.set_tick_observer(nullptr);
   const double wall =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
@@ -222,9 +222,9 @@ TEST(CameraTracking, CoveringTheRobotMarkerStopsTheRobotAndTheDeliveryThenComple
     prev_t = r.time();
   });
   rig.tracker().set_goal({0.5, 0.35});
-  DipoleParams p;
-  p.time_limit = 60.0;
-  const DeliveryResult res = deliver_dipole(rig, {0.5, 0.35}, p);
+  DeliveryRequest p = delivery_to({0.5, 0.35});
+  p.options.time_limit = 60.0;
+  const DeliveryResult res = deliver_dipole(rig, p);
   rig.set_tick_observer(nullptr);
   ASSERT_TRUE(covered) << "the delivery ended before the cover";
   EXPECT_GE(rig.deadman_stops(), 1);
@@ -248,9 +248,9 @@ TEST(CameraTracking, TrackingLostForLongerThanTheScenesGiveUpTimeFailsTheQuery) 
     Rig& rig = *cr.rig;
     // The whole table hidden from now on.
     cr.camera->occlude({{-1, -1}, {1, -1}, {1, 1}, {-1, 1}}, 1e9);
-    DipoleParams p;
-    p.time_limit = 60.0;
-    const DeliveryResult res = deliver_dipole(rig, {0.5, 0.35}, p);
+    DeliveryRequest p = delivery_to({0.5, 0.35});
+    p.options.time_limit = 60.0;
+    const DeliveryResult res = deliver_dipole(rig, p);
     EXPECT_EQ(res.outcome, Outcome::kTrackingLost);
     // It waits the give-up time after the deadman (0.1 s) and then fails, without a hang.
     EXPECT_GE(res.time, give_up + 0.1 - 1e-6) << "give up " << give_up;

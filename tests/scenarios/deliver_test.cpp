@@ -31,16 +31,18 @@ int deliveries(const char* name, const std::vector<PushSample>& strategy, bool h
   for (int i = 0; i < 5; ++i) {
     Rig rig(scene, o, scene.start, 100 + i);
     KernelRegression reg(strategy);
-    DeliveryParams P;
+    DeliveryRequest P;
+    P.goal.position = kGoals[i];
     P.object_radius = o.marker_bounding_radius();
-    if (headings) P.heading = wrap_angle(0.5 * kPi * (i % 4));
-    const DeliveryResult r = deliver_learned(rig, reg, kGoals[i], P);
+    if (headings) P.goal.heading = wrap_angle(0.5 * kPi * (i % 4));
+    const DeliveryResult r = deliver_learned(rig, reg, P);
     const Pose2 truth = rig.world().object_marker_pose();
     const double truth_error = norm(truth.p - kGoals[i]);
     // The true heading error, with the tracker's noise allowed for as the position's 3 mm is.
-    const double heading_error = headings ? std::abs(wrap_angle(truth.theta - *P.heading)) : 0.0;
-    const bool within = truth_error < P.success_radius + 0.003 &&
-                        heading_error < P.heading_tolerance + deg2rad(1.0);
+    const double heading_error =
+        headings ? std::abs(wrap_angle(truth.theta - *P.goal.heading)) : 0.0;
+    const bool within = truth_error < P.goal.tolerance + 0.003 &&
+                        heading_error < P.goal.heading_tolerance + deg2rad(1.0);
     if (r.success()) {
       EXPECT_TRUE(within) << name << " goal " << i << ": " << truth_error << " m, "
                           << rad2deg(heading_error) << " deg";
@@ -50,9 +52,9 @@ int deliveries(const char* name, const std::vector<PushSample>& strategy, bool h
       // tolerance, and it is below the first unless the object started close to the heading.
       EXPECT_FALSE(r.heading_errors.empty()) << name << " goal " << i;
       if (r.heading_errors.empty()) continue;
-      EXPECT_LE(r.heading_errors.back(), P.heading_tolerance);
-      EXPECT_NEAR(r.final_heading_error, wrap_angle(*P.heading - truth.theta), deg2rad(1.0));
-      if (r.heading_errors.front() > P.heading_tolerance) {
+      EXPECT_LE(r.heading_errors.back(), P.goal.heading_tolerance);
+      EXPECT_NEAR(r.final_heading_error, wrap_angle(*P.goal.heading - truth.theta), deg2rad(1.0));
+      if (r.heading_errors.front() > P.goal.heading_tolerance) {
         EXPECT_LT(r.heading_errors.back(), r.heading_errors.front());
       }
     }
@@ -83,7 +85,7 @@ TEST(Delivery, DipoleDeliversTheDisk) {
   int ok = 0;
   for (int i = 0; i < 5; ++i) {
     Rig rig(scene, o, scene.start, 200 + i);
-    ok += deliver_dipole(rig, kGoals[i], DipoleParams{}).success();
+    ok += deliver_dipole(rig, delivery_to(kGoals[i])).success();
   }
   std::printf("dipole: disk %d/5\n", ok);
   EXPECT_GE(ok, 4);
@@ -102,20 +104,22 @@ TEST(Delivery, TheTimeLimitHoldsInsideManoeuvres) {
   for (double limit : {3.0, 10.0}) {
     Rig rig(scene, o, scene.start, 7);
     KernelRegression reg(far);
-    DeliveryParams P;
-    P.time_limit = limit;
+    DeliveryRequest P;
+    P.goal.position = {0.45, 0.25};
+    P.options.time_limit = limit;
     const double t0 = rig.time();
-    const DeliveryResult r = deliver_learned(rig, reg, {0.45, 0.25}, P);
+    const DeliveryResult r = deliver_learned(rig, reg, P);
     EXPECT_EQ(r.outcome, Outcome::kTimeout) << outcome_name(r.outcome);
     EXPECT_LE(rig.time() - t0, limit + rig.period() + 1e-9);
     EXPECT_LE(r.time, limit + rig.period() + 1e-9);
     EXPECT_TRUE(std::isinf(rig.time_limit())) << "the job's limit ends with the job";
   }
   Rig rig(scene, o, scene.start, 8);
-  DipoleParams D;
-  D.time_limit = 2.0;
+  DeliveryRequest D;
+  D.goal.position = {0.45, 0.25};
+  D.options.time_limit = 2.0;
   const double t0 = rig.time();
-  EXPECT_EQ(deliver_dipole(rig, {0.45, 0.25}, D).outcome, Outcome::kTimeout);
+  EXPECT_EQ(deliver_dipole(rig, D).outcome, Outcome::kTimeout);
   EXPECT_LE(rig.time() - t0, 2.0 + rig.period() + 1e-9);
 }
 
@@ -123,7 +127,9 @@ TEST(Delivery, DipoleCountsPushesFromWhatTheCameraSees) {
   const SceneDef scene = test::scene();
   const ObjectDef o = test::object("disk");
   Rig rig(scene, o, scene.start, 201);
-  const DeliveryResult r = deliver_dipole(rig, kGoals[0], DipoleParams{});
+  DeliveryRequest D;
+  D.goal.position = kGoals[0];
+  const DeliveryResult r = deliver_dipole(rig, D);
   ASSERT_TRUE(r.success());
   // At least one push, and far fewer episodes than frames of object motion: noise alone does
   // not start one.
@@ -167,11 +173,11 @@ TEST(Delivery, SpecialCaseRepositionsAndThenGainsOnTheGoal) {
   // from_right ones (p matches exactly), so the first push moves the object away from the goal.
   const Vec2 goal{0.40, 0.0};
   KernelRegression reg(d);
-  DeliveryParams P;
+  DeliveryRequest P;
+  P.goal.position = goal;
   P.object_radius = o.marker_bounding_radius();
-  P.continuous = false;  // one discrete push at a time, so each step can be inspected
-  P.time_limit = 200.0;
-  const DeliveryResult r = deliver_learned(rig, reg, goal, P);
+  P.options.time_limit = 200.0;
+  const DeliveryResult r = deliver_learned(rig, reg, P);
   EXPECT_GE(r.repositions, 1);
   EXPECT_TRUE(r.success()) << outcome_name(r.outcome) << " error " << r.final_error;
   EXPECT_LT(norm(rig.world().object_marker_pose().p - goal), 0.03);

@@ -36,7 +36,7 @@ TEST(Planner, ObstacleScenesStartEveryPaperObjectClearOfTheObstacles) {
       // And the goal has room for the object, at some heading, with the robot's clearance.
       PlanRequest g = r;
       g.footprint = test::object(object).marker_footprint();
-      g.clearance = PlannedParams{}.clearance;
+      g.clearance = kPlanClearance;
       g.edge_clearance = PlanRequest{}.edge_clearance;
       bool fits = false;
       for (int k = 0; k < 16 && !fits; ++k) fits = footprint_valid(g, {scene.goal, k * kPi / 8.0});

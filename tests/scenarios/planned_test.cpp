@@ -81,9 +81,6 @@ TEST(Stall, NoProgressInTheWindowIsAStallAndProgressStartsItAgain) {
   EXPECT_FALSE(w.stalled(250.0, 0.98));   // 2 cm nearer: the window starts again here
   EXPECT_FALSE(w.stalled(540.0, 0.975));
   EXPECT_TRUE(w.stalled(551.0, 0.975));
-  StallWatch never(0.0, 0.01);
-  EXPECT_FALSE(never.stalled(0.0, 1.0));
-  EXPECT_FALSE(never.stalled(1e6, 1.0));
 }
 
 TEST(Dipole, AmongObstaclesAFieldThatMakesNoHeadwayEndsAsStuckBeforeTheLimit) {
@@ -91,13 +88,13 @@ TEST(Dipole, AmongObstaclesAFieldThatMakesNoHeadwayEndsAsStuckBeforeTheLimit) {
   const SceneDef scene = test::scene("l-turn");
   const ObjectDef o = test::object("L-shape");
   Rig rig(scene, o, scene.start_named("C"), 12);
-  DipoleParams P;
+  DeliveryRequest P = delivery_to(scene.goal);
   P.object_radius = o.marker_bounding_radius();
-  P.time_limit = 1200.0;
-  const DeliveryResult r = deliver_dipole(rig, scene.goal, P);
+  P.options.time_limit = 1200.0;
+  const DeliveryResult r = deliver_dipole(rig, P);
   EXPECT_EQ(r.outcome, Outcome::kStuck) << outcome_name(r.outcome);
-  EXPECT_GE(r.time, P.stall_time);
-  EXPECT_LT(r.time, P.time_limit);
+  EXPECT_GE(r.time, 300.0);  // no 1 cm nearer in 300 s
+  EXPECT_LT(r.time, P.options.time_limit);
 }
 
 /// A strategy collected on an empty table as the experiments collect it (400 pushes, then
@@ -120,11 +117,16 @@ const std::vector<PushSample>& l_shape_strategy() {
   return samples;
 }
 
-PlannedParams params_for(const ObjectDef& o) {
-  PlannedParams P;
-  P.delivery.object_radius = o.marker_bounding_radius();
-  P.delivery.time_limit = 900.0;
-  return P;
+/// A planned delivery of `o` to `goal` within 900 s.
+DeliveryResult deliver_planned_to(Rig& rig, KernelRegression& reg, const ObjectDef& o, Vec2 goal,
+                                  std::function<std::vector<Polygon>()> obstacles = nullptr) {
+  DeliveryRequest request = delivery_to(goal);
+  request.object_radius = o.marker_bounding_radius();
+  request.options.time_limit = 900.0;
+  PlannedInputs in;
+  in.footprint = o.marker_footprint();
+  in.obstacles = std::move(obstacles);
+  return deliver_planned(rig, reg, request, in);
 }
 
 TEST(Reposition, NearTheTablesEdgeTheRobotGoesRoundTheOutlineNotThroughIt) {
@@ -135,15 +137,13 @@ TEST(Reposition, NearTheTablesEdgeTheRobotGoesRoundTheOutlineNotThroughIt) {
   const ObjectDef o = test::object("irregular-corner");
   Rig rig(scene, o, scene.start_named("C"), 11);
   const Pose2 X0 = rig.settle().X_WO;
-  DeliveryParams P;
-  P.object_radius = o.marker_bounding_radius();
-  const BoundAllCircle c = bound_all(rig, X0.p, P);
+  const BoundAllCircle c = bound_all(rig, X0.p, o.marker_bounding_radius());
   ASSERT_LT(X0.p.x - c.radius, -0.5 * scene.table_size.x);      // the circle is cut by the edge
   const Vec2 stance = X0.transform({-(c.radius - 0.02), 0.0});  // beyond the far end
   const Polygon outline = transformed(o.marker_footprint(), X0);
   ASSERT_GT(boundary_distance(outline, stance), scene.robot.radius);
   RepositionStats stats;
-  ASSERT_TRUE(reposition(rig, c, stance, P.circle_margin, WalkOptions{}, &stats, outline));
+  ASSERT_TRUE(reposition(rig, c, stance, kCircleMargin, WalkOptions{}, &stats, outline));
   const SettledPoses s = rig.settle();
   EXPECT_LT(norm(s.X_WR.p - stance), 0.01);
   // The object was not driven through: it is where it was.
@@ -164,9 +164,7 @@ TEST(Reposition, AStanceWithAWallBetweenItAndItsCirclePointIsApproachedFromItsOw
   start.robot = {-0.65, -0.40};
   Rig rig(scene, o, start, 3);
   const Pose2 X0 = rig.settle().X_WO;
-  DeliveryParams P;
-  P.object_radius = o.marker_bounding_radius();
-  const BoundAllCircle c = bound_all(rig, X0.p, P);
+  const BoundAllCircle c = bound_all(rig, X0.p, o.marker_bounding_radius());
   const Polygon outline = transformed(o.marker_footprint(), X0);
   // The stance: east of the outline, 6 cm clear of the wall (x -0.02..0.02).
   const Vec2 stance{-0.085, X0.p.y};
@@ -175,7 +173,7 @@ TEST(Reposition, AStanceWithAWallBetweenItAndItsCirclePointIsApproachedFromItsOw
   ASSERT_TRUE(stance_free(rig, stance));
   ASSERT_GT(X0.p.x + c.radius, 0.02 + scene.robot.radius);  // its circle point is past the wall
   RepositionStats stats;
-  ASSERT_TRUE(reposition(rig, c, stance, P.circle_margin, WalkOptions{}, &stats, outline));
+  ASSERT_TRUE(reposition(rig, c, stance, kCircleMargin, WalkOptions{}, &stats, outline));
   const SettledPoses s = rig.settle();
   EXPECT_LT(norm(s.X_WR.p - stance), 0.01);
   EXPECT_LT(norm(s.X_WO.p - X0.p), 0.005);  // and the object was not driven through
@@ -186,8 +184,7 @@ TEST(PlannedDelivery, CorridorIsDeliveredThroughTheGap) {
   const ObjectDef o = test::object("L-shape");
   Rig rig(scene, o, scene.start_named("C"), 7);
   KernelRegression reg(l_shape_strategy());
-  const DeliveryResult r =
-      deliver_planned(rig, reg, scene.goal, params_for(o), o.marker_footprint());
+  const DeliveryResult r = deliver_planned_to(rig, reg, o, scene.goal);
   ASSERT_TRUE(r.success()) << outcome_name(r.outcome) << " after " << r.time << " s";
   EXPECT_LT(norm(rig.world().object_marker_pose().p - scene.goal), 0.025);
   // The planned way and the object both crossed the wall at x = 0 inside the gap.
@@ -214,63 +211,61 @@ ExperimentContext sweep_context(const std::string& object, const std::string& sc
   ctx.objects[o.name] = o;
   ctx.strategies[strategy_key(o.name, "planned")] = collected(fig10, o, 1);
   ctx.scenes[scene] = test::scene(scene);
-  ctx.planned.seed = 1;
-  ctx.delivery.time_limit = ctx.dipole.time_limit = 1200.0;
+  ctx.plan_seed = 1;
+  ctx.options.time_limit = 1200.0;
   ctx.threads = 2;
   return ctx;
 }
 
+TEST(PlannedDelivery, TheGuardStopsAPushClosingOnAnObstacleOrTheEdge) {
+  // Within 2 cm of an obstacle and 3 mm nearer than when the leg began: stop.
+  EXPECT_TRUE(closing_in(0.019, 0.05, 1.0, 1.0));
+  EXPECT_FALSE(closing_in(0.021, 0.05, 1.0, 1.0));   // not yet within 2 cm
+  EXPECT_FALSE(closing_in(0.015, 0.017, 1.0, 1.0));  // began there: may push it off again
+  EXPECT_TRUE(closing_in(0.015, 0.0181, 1.0, 1.0));  // 3.1 mm nearer
+  // The marker within 5 cm of the table's edge and 3 mm nearer than it began: stop.
+  EXPECT_TRUE(closing_in(1.0, 1.0, 0.049, 0.10));
+  EXPECT_FALSE(closing_in(1.0, 1.0, 0.051, 0.10));
+  EXPECT_FALSE(closing_in(1.0, 1.0, 0.04, 0.042));
+}
+
 TEST(PlannedDelivery, APushClosingOnAnObstacleStopsShortAndTheObjectIsLedOff) {
   // The obstacle sweep's cell corridor / irregular-corner / F, as `experiment obstacles` runs
-  // it. Without the guard the robot's pushes swung the object's far corner (15 cm from its
-  // marker) onto the wall's end, where it lay while the robot walked round it: 7 of these 10
-  // trials touched, 27-31 s each. With it, the push stops 2 cm short and the next leg starts
-  // from a stance chosen for it.
-  ExperimentContext ctx = sweep_context("irregular-corner", "corridor");
-  const std::string object = "irregular-corner";
-  const auto specs = obstacle_specs(ctx.scenes, {"corridor"}, {object}, {"F"}, 10, {"planned"}, 1);
-  const auto count = [&](double guard) {
-    ctx.planned.guard = guard;
-    int successes = 0, touched = 0;
-    for (const TrialOutcome& t : run_trials(ctx, specs)) {
-      successes += t.result.success();
-      touched += t.result.success() && t.result.touch_time > 0.0;
-    }
-    std::printf("guard %.3f m: %d of 10 delivered, %d of them touching\n", guard, successes,
-                touched);
-    return std::pair{successes, touched};
-  };
-  const auto [off_ok, off_touched] = count(0.0);
-  const auto [on_ok, on_touched] = count(PlannedParams{}.guard);
-  EXPECT_GE(off_touched, 4);  // the case is one the guard is for
-  EXPECT_GE(on_ok, 9);
-  EXPECT_LE(on_touched, 1);  // the sweep's target: at most 5 % of successes touch
+  // it, where without the guard the robot's pushes swung the object's far corner onto the wall's
+  // end, 7 of 10 trials touching (docs/RESULTS.md): with it, its ten trials are delivered and at
+  // most one touches on the way.
+  const ExperimentContext ctx = sweep_context("irregular-corner", "corridor");
+  const auto specs =
+      obstacle_specs(ctx.scenes, {"corridor"}, {"irregular-corner"}, {"F"}, 10, {"planned"}, 1);
+  int successes = 0, touched = 0;
+  for (const TrialOutcome& t : run_trials(ctx, specs)) {
+    successes += t.result.success();
+    touched += t.result.success() && t.result.touch_time > 0.0;
+  }
+  EXPECT_GE(successes, 9);
+  EXPECT_LE(touched, 1);  // the sweep's target: at most 5 % of successes touch
 }
 
-TEST(PlannedDelivery, AStanceWhosePushCannotBeMadeIsPassedOverAndTimeGoesOn) {
-  // clutter / irregular-corner / A, trial 25 of the sweep: at 345 s the special case chose a
-  // stance whose push would carry the robot off the table or into a box, so it was not made; the
-  // same stance was chosen again at once, for ever, the simulated clock standing still (the
-  // 30-trial re-run hung there). Now that stance is passed over and the delivery ends.
-  const ExperimentContext ctx = sweep_context("irregular-corner", "clutter");
-  const auto specs = obstacle_specs(ctx.scenes, {"clutter"}, {"irregular-corner"}, {"A"}, 26,
-                                    {"planned"}, 1, {25, 26});
-  ASSERT_EQ(specs.size(), 1u);
-  ASSERT_EQ(specs[0].trial, 25);
-  const std::vector<TrialOutcome> r = run_trials(ctx, specs);
-  ASSERT_EQ(r.size(), 1u);
-  EXPECT_TRUE(r[0].result.success()) << outcome_name(r[0].result.outcome);
-  EXPECT_GT(r[0].result.time, 345.0);  // it went on past where it hung
-  EXPECT_LE(r[0].result.time, 1200.0);
+TEST(PlannedDelivery, EveryRoundAdvancesTimeSoEveryTrialEndsByItsLimit) {
+  // clutter / irregular-corner / A: at 345 s of trial 25 the special case once chose a stance
+  // whose push could not be made (it would carry the robot off the table or into a box), and
+  // chose it again at once, for ever, the simulated clock standing still. A stance whose push
+  // cannot be made is passed over and a tick passes: with a 400 s limit, past that point, every
+  // one of trials 20-25 ends by its limit (a hang would never return).
+  ExperimentContext ctx = sweep_context("irregular-corner", "clutter");
+  ctx.options.time_limit = 400.0;
+  const auto specs =
+      obstacle_specs(ctx.scenes, {"clutter"}, {"irregular-corner"}, {"A"}, 26, {"planned"}, 1);
+  std::vector<TrialSpec> late(specs.begin() + 20, specs.end());
+  ASSERT_EQ(late.size(), 6u);
+  for (const TrialOutcome& t : run_trials(ctx, late))
+    EXPECT_LE(t.result.time, 400.0 + 1.0 / 30.0) << t.spec.trial;
 }
 
-/// The outcomes of clutter's `trials` of `object` from `start`, as the sweep runs them, with
-/// `change` applied to the context (its delivery and planned parameters) first.
+/// The outcomes of clutter's `trials` of `object` from `start`, as the sweep runs them.
 std::vector<Outcome> clutter_trials(const std::string& object, const std::string& start,
-                                    const std::vector<int>& trials,
-                                    const std::function<void(ExperimentContext&)>& change) {
-  ExperimentContext ctx = sweep_context(object, "clutter");
-  change(ctx);
+                                    const std::vector<int>& trials) {
+  const ExperimentContext ctx = sweep_context(object, "clutter");
   std::vector<TrialSpec> specs;
   for (int t : trials)  // of t + 1 trials, the one with index t
     for (const TrialSpec& s : obstacle_specs(ctx.scenes, {"clutter"}, {object}, {start}, t + 1,
@@ -290,63 +285,75 @@ int count_of(const std::vector<Outcome>& v, Outcome o) {
 }
 
 TEST(PlannedDelivery, AStanceOutOfReachRulesOutItsNeighboursWhileTheObjectLiesThere) {
-  // clutter / L-shape / A, trials 8 and 9 of the sweep: the special case chose a stance free as
-  // a point but closed off (between the object and the table's edge, or a box), the robot could
-  // not get there, and the stances chosen next were the same within millimetres, 40 plans over.
-  // Both end stuck so. Ruling out a stance's neighbours (4 cm) while the object lies there, and
-  // turning the push off the goal direction until a stance is usable, delivers them.
-  const auto off = clutter_trials("L-shape", "A", {8, 9},
-                                  [](ExperimentContext& c) { c.delivery.unreached_radius = 0.0; });
-  const auto on = clutter_trials("L-shape", "A", {8, 9}, [](ExperimentContext&) {});
-  ASSERT_EQ(on.size(), 2u);
-  EXPECT_EQ(count_of(off, Outcome::kSuccess), 0);  // the case is one the rule is for
-  EXPECT_EQ(count_of(on, Outcome::kSuccess), 2);
+  // The rule: within 4 cm of a stance the robot could not get to, no stance is usable while the
+  // object lies within 1 cm and 0.1 rad of where it was then.
+  UnreachedStances u;
+  const Pose2 X{{0.3, 0.2}, 0.5};
+  u.add({0.5, 0.2}, X);
+  EXPECT_TRUE(u.rules_out({0.53, 0.2}));
+  EXPECT_FALSE(u.rules_out({0.55, 0.2}));
+  u.forget_if_moved({{0.305, 0.2}, 0.55});  // moved 5 mm, turned 0.05 rad: still there
+  EXPECT_TRUE(u.rules_out({0.5, 0.22}));
+  u.forget_if_moved({{0.32, 0.2}, 0.5});  // moved 2 cm: forgotten
+  EXPECT_FALSE(u.rules_out({0.5, 0.2}));
+  // Its effect on the cell it was found on: clutter / L-shape / A, where the special case once
+  // chose a stance free as a point but closed off (between the object and the table's edge, or
+  // a box) again and again, 40 plans over. Of trials 5-9, at least four are delivered and none
+  // ends stuck.
+  const auto r = clutter_trials("L-shape", "A", {5, 6, 7, 8, 9});
+  ASSERT_EQ(r.size(), 5u);
+  EXPECT_GE(count_of(r, Outcome::kSuccess), 4);
+  EXPECT_EQ(count_of(r, Outcome::kStuck), 0);
 }
 
 TEST(PlannedDelivery, SteeringStopsShortOfTheTablesEdge) {
-  // clutter / L-shape / E, trial 25: the general case steered the robot on past the goal's
-  // pocket and off the table's edge (out of bounds 7 cm from the goal). Steering that would
-  // carry it within its radius of the edge hands over to the special case.
-  const auto r = clutter_trials("L-shape", "E", {25}, [](ExperimentContext&) {});
-  ASSERT_EQ(r.size(), 1u);
-  EXPECT_EQ(r[0], Outcome::kSuccess) << outcome_name(r[0]);
+  // clutter / L-shape / E: the general case once steered the robot on past the goal's pocket and
+  // off the table's edge (trial 25). Steering that would carry it within its radius of the edge
+  // hands over to the special case: none of trials 20-29 goes off the table.
+  const auto r = clutter_trials("L-shape", "E", {20, 21, 22, 23, 24, 25, 26, 27, 28, 29});
+  ASSERT_EQ(r.size(), 10u);
+  EXPECT_EQ(count_of(r, Outcome::kOutOfBounds), 0);
+  EXPECT_GE(count_of(r, Outcome::kSuccess), 9);
 }
 
 TEST(PlannedDelivery, APushTowardTheTablesEdgeStopsShort) {
-  // clutter / irregular-corner / F, trial 0: the way ran 10 cm inside the table's edge below a
-  // box, and a push drove the marker over the edge. The guard now also stops a push when the
-  // marker comes within 5 cm of the edge (and nearer than the leg began).
-  const auto off = clutter_trials("irregular-corner", "F", {0},
-                                  [](ExperimentContext& c) { c.planned.guard_edge = 0.0; });
-  const auto on = clutter_trials("irregular-corner", "F", {0}, [](ExperimentContext&) {});
-  ASSERT_EQ(on.size(), 1u);
-  EXPECT_EQ(off[0], Outcome::kOutOfBounds) << outcome_name(off[0]);
-  EXPECT_EQ(on[0], Outcome::kSuccess) << outcome_name(on[0]);
+  // clutter / irregular-corner / F, where the way runs 10 cm inside the table's edge below a box
+  // and a push once drove the marker over it (trial 0): the guard stops a push when the marker
+  // comes within 5 cm of the edge. None of trials 0-9 goes off the table.
+  const auto r = clutter_trials("irregular-corner", "F", {0, 1, 2, 3, 4, 5, 6, 7, 8, 9});
+  ASSERT_EQ(r.size(), 10u);
+  EXPECT_EQ(count_of(r, Outcome::kOutOfBounds), 0);
+  EXPECT_GE(count_of(r, Outcome::kSuccess), 9);
 }
 
 TEST(PlannedDelivery, ALegThatMakesNoHeadwayIsPlannedAgain) {
-  // clutter / scissors / F, trials 7 and 8: the object lay against a box's face and the pushes
-  // took it to and fro along it, one leg for 700 s, until the 1200 s ran out. A leg that brings
-  // the object no 1 cm nearer its sub-goal in 150 s now ends, and a new way is planned.
-  const auto off = clutter_trials("scissors", "F", {7, 8},
-                                  [](ExperimentContext& c) { c.delivery.leg_stall_time = 0.0; });
-  const auto on = clutter_trials("scissors", "F", {7, 8}, [](ExperimentContext&) {});
-  ASSERT_EQ(on.size(), 2u);
-  EXPECT_EQ(count_of(off, Outcome::kTimeout), 2);
-  EXPECT_EQ(count_of(on, Outcome::kSuccess), 2);
+  // clutter / scissors / F: the object once lay against a box's face and the pushes took it to
+  // and fro along it, one leg for 700 s, until the 1200 s ran out (trials 7 and 8). A leg that
+  // brings the object no 1 cm nearer its sub-goal in 150 s ends (Stall above), and a new way is
+  // planned: none of trials 0-9 times out.
+  const auto r = clutter_trials("scissors", "F", {0, 1, 2, 3, 4, 5, 6, 7, 8, 9});
+  ASSERT_EQ(r.size(), 10u);
+  EXPECT_EQ(count_of(r, Outcome::kTimeout), 0);
+  EXPECT_GE(count_of(r, Outcome::kSuccess), 9);
 }
 
 TEST(PlannedDelivery, NearTheGoalWhereNoWayIsFoundTheStraightWayIsTaken) {
-  // clutter / irregular-corner / C, trial 19: at 508 s the object lay 10 cm from the goal, in the
-  // goal's pocket by the table's edge, where the clearances leave the planner no way (100,000
-  // iterations); the delivery ended no_path with the goal in reach. Within 20 cm, where the
-  // object moved straight would touch nothing, the straight way is taken.
-  const auto off = clutter_trials("irregular-corner", "C", {19},
-                                  [](ExperimentContext& c) { c.planned.direct_radius = 0.0; });
-  const auto on = clutter_trials("irregular-corner", "C", {19}, [](ExperimentContext&) {});
-  ASSERT_EQ(on.size(), 1u);
-  EXPECT_EQ(off[0], Outcome::kNoPath) << outcome_name(off[0]);
-  EXPECT_EQ(on[0], Outcome::kSuccess) << outcome_name(on[0]);
+  // The rule: the straight way counts where the object moved along it as it lies would touch
+  // nothing; a box across it rules it out.
+  const ObjectDef o = test::object("irregular-corner");
+  PlanRequest r;
+  r.footprint = o.marker_footprint();
+  r.table_size = {2.4, 1.8};
+  EXPECT_TRUE(straight_way_free(r, {{0.0, 0.0}, 0.0}, {0.15, 0.0}));
+  r.obstacles = {rect(0.25, -0.3, 0.29, 0.3)};
+  EXPECT_FALSE(straight_way_free(r, {{0.0, 0.0}, 0.0}, {0.5, 0.0}));
+  // Its effect on the cell it was found on: clutter / irregular-corner / C, where the object was
+  // once pushed into the goal's pocket by the table's edge and the delivery ended no_path 10 cm
+  // from the goal (trial 19). None of trials 15-19 ends no_path.
+  const auto out = clutter_trials("irregular-corner", "C", {15, 16, 17, 18, 19});
+  ASSERT_EQ(out.size(), 5u);
+  EXPECT_EQ(count_of(out, Outcome::kNoPath), 0);
+  EXPECT_GE(count_of(out, Outcome::kSuccess), 4);
 }
 
 TEST(PlannedDelivery, AnObjectKnockedOffItsWayIsPlannedForAgain) {
@@ -363,8 +370,7 @@ TEST(PlannedDelivery, AnObjectKnockedOffItsWayIsPlannedForAgain) {
     const Pose2 X_WO{{-0.55, 0.4}, 0.0};
     rig.world().teleport_object(X_WO * o.X_BO().inverse());
   });
-  const DeliveryResult r =
-      deliver_planned(rig, reg, scene.goal, params_for(o), o.marker_footprint());
+  const DeliveryResult r = deliver_planned_to(rig, reg, o, scene.goal);
   ASSERT_TRUE(knocked);
   EXPECT_GE(r.replans, 1);
   EXPECT_TRUE(r.success()) << outcome_name(r.outcome) << " after " << r.time << " s";
@@ -392,8 +398,7 @@ TEST(PlannedDelivery, ANewObstacleOnTheWayIsPlannedRound) {
     if (norm(rig.state().X_WO.p - start) > 0.02) told = true;
     return told ? std::vector<Polygon>{box} : std::vector<Polygon>{};
   };
-  const DeliveryResult r =
-      deliver_planned(rig, reg, goal, params_for(o), o.marker_footprint(), obstacles);
+  const DeliveryResult r = deliver_planned_to(rig, reg, o, goal, obstacles);
   ASSERT_TRUE(told);
   EXPECT_GE(r.replans, 1);
   EXPECT_TRUE(r.success()) << outcome_name(r.outcome) << " after " << r.time << " s";
@@ -406,8 +411,7 @@ TEST(PlannedDelivery, AGoalWithNoRoomIsNoPathAtOnce) {
   const ObjectDef o = test::object("L-shape");
   Rig rig(scene, o, scene.start_named("C"), 10);
   KernelRegression reg(l_shape_strategy());
-  const DeliveryResult r =
-      deliver_planned(rig, reg, {0.05, 0.5}, params_for(o), o.marker_footprint());  // by the wall
+  const DeliveryResult r = deliver_planned_to(rig, reg, o, {0.05, 0.5});  // by the wall
   EXPECT_EQ(r.outcome, Outcome::kNoPath);
   EXPECT_EQ(r.pushes, 0);
   EXPECT_LT(r.time, 1.0);

@@ -13,16 +13,15 @@ TEST(BoundaryManoeuvre, ReturnsAnObjectPushedOutsideBackInside) {
   const SceneDef scene = test::scene();
   for (const char* name : {"box", "L-shape"}) {
     const ObjectDef o = test::object(name);
-    DeliveryParams P;
-    P.object_radius = o.marker_bounding_radius();
+    const double radius = o.marker_bounding_radius();
     // Object near the right edge, beyond the inset the collection keeps; robot on its left.
     StartPose st;
     st.object = {{0.80, 0.10}, 0.3};
     st.robot = {0.45, 0.10};
     Rig rig(scene, o, st, 4);
-    const double inset = rig.world().scene().robot.radius + P.object_radius + P.circle_margin;
+    const double inset = rig.world().scene().robot.radius + radius + kCircleMargin;
     ASSERT_TRUE(outside_boundary(scene, rig.settle().X_WO.p, inset)) << name;
-    EXPECT_TRUE(reset_robot_obj_boundary(rig, P, inset)) << name;
+    EXPECT_TRUE(reset_robot_obj_boundary(rig, radius, inset)) << name;
     const Vec2 after = rig.world().object_marker_pose().p;  // truth, not the tracker's word
     EXPECT_FALSE(outside_boundary(scene, after, inset))
         << name << " at " << after.x << ", " << after.y;
@@ -120,7 +119,7 @@ TEST(ActiveCollection, EvaluationRefillsTheRegionOfAFailedQuery) {
   P.active = true;
   P.evaluate = true;
   P.max_queries = 3;
-  P.delivery.time_limit = 20.0;
+  P.evaluation.time_limit = 20.0;
   KernelRegression reg({});
   Rng rng(6);
   const CollectResult res = collect_strategy(rig, reg, P, rng);

@@ -55,7 +55,7 @@ TEST(Experiment, APerturbationThatPutsTheRobotOnTheObjectIsDrawnAgain) {
   ctx.objects["disk"] = test::object("disk");                  // 8 cm radius; the robot's is 5 cm
   ctx.scene.starts["T"] = {{{0.0, 0.0}, 0.0}, {-0.135, 0.0}};  // 5 mm apart, perturbations 1 cm
   ctx.threads = 2;
-  ctx.dipole.time_limit = 0.5;
+  ctx.options.time_limit = 0.5;
   auto specs = table_specs({"disk"}, {"T"}, 20, ctx.scene.goal, 5);
   std::erase_if(specs, [](const TrialSpec& t) { return t.method != "dipole"; });
   int overlapping = 0;  // first draws that overlap: the test must exercise the redraw

@@ -93,32 +93,30 @@ TEST(Report, ActiveCollectionRunsBesideRandomOnTheSameTrialsAndQueries) {
   EXPECT_NE(tmd.find("| B | 0 | 100 |"), std::string::npos) << tmd;
 }
 
-TEST(Report, ObstaclesMarkdownCountsCellsTouchingAndPlanningTimes) {
+TEST(Report, ObstaclesMarkdownCountsCellsAndTouchingAndHoldsNoWallTime) {
   std::vector<TrialOutcome> t;
-  auto add = [&](const char* method, const char* start, Outcome o, double time, double touch,
-                 std::vector<double> ms) {
+  auto add = [&](const char* method, const char* start, Outcome o, double time, double touch) {
     TrialOutcome x;
     x.spec = {"corridor", "L-shape", start, method, 0, 0, {0.5, 0.1}, 1, {}};
     x.result.outcome = o;
     x.result.time = time;
     x.result.touch_time = touch;
-    x.result.plan_ms = std::move(ms);
     t.push_back(x);
   };
-  add("planned", "A", Outcome::kSuccess, 100.0, 0.0, {1.0, 2.0});
-  add("planned", "A", Outcome::kSuccess, 600.0, 3.0, {3.0});
-  add("planned", "B", Outcome::kNoPath, 1.0, 0.0, {40.0});
-  add("planned", "B", Outcome::kSuccess, 200.0, 0.0, {4.0});
-  add("dipole", "A", Outcome::kTimeout, 1200.0, 50.0, {});
+  add("planned", "A", Outcome::kSuccess, 100.0, 0.0);
+  add("planned", "A", Outcome::kSuccess, 600.0, 3.0);
+  add("planned", "B", Outcome::kNoPath, 1.0, 0.0);
+  add("planned", "B", Outcome::kSuccess, 200.0, 0.0);
+  add("dipole", "A", Outcome::kTimeout, 1200.0, 50.0);
   const std::string md = obstacles_markdown(t);
   EXPECT_NE(md.find("### corridor"), std::string::npos) << md;
   EXPECT_NE(md.find("| A | 100 | 0 |"), std::string::npos) << md;  // planned, then dipole
   EXPECT_NE(md.find("| B | 50 | - |"), std::string::npos) << md;
   // 3 of 4 succeed, the worst cell (B) at 50 %, 2 of 4 within 480 s, 1 of 3 successes touched,
-  // mean time of the successes 300 s; planning p50 3 ms, p95 and max 40 ms over 5 queries.
+  // mean time of the successes 300 s.
   EXPECT_NE(md.find("| planned | 4 | 75 | 50 | 50 | 33 | 300.0 |"), std::string::npos) << md;
   EXPECT_NE(md.find("no_path 1"), std::string::npos) << md;
-  EXPECT_NE(md.find("| 3.0 / 40.0 / 40.0 |"), std::string::npos) << md;
+  EXPECT_EQ(md.find("ms"), std::string::npos) << md;  // nothing of the machine's speed
   EXPECT_NE(md.find("| dipole | 1 | 0 | 0 | 0 | - | - |"), std::string::npos) << md;
 }
 

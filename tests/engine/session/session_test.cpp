@@ -297,8 +297,9 @@ TEST(Session, BatchJobGivesTheResultOfTheDirectCall) {
   ASSERT_TRUE(rep.ok());
   Rig rig(setup.scene, setup.object, start, 11);
   rig.tracker().set_goal(setup.scene.goal);
-  DipoleParams P;
-  const DeliveryResult direct = deliver_dipole(rig, setup.scene.goal, P);
+  DeliveryRequest P = delivery_to(setup.scene.goal);
+  P.object_radius = setup.object.marker_bounding_radius();
+  const DeliveryResult direct = deliver_dipole(rig, P);
   EXPECT_EQ(session.last_delivery().outcome, direct.outcome);
   EXPECT_EQ(session.last_delivery().pushes, direct.pushes);
   EXPECT_EQ(session.last_delivery().time, direct.time);
