@@ -50,7 +50,7 @@ DeliveryResult run_delivery(const Setup& setup, const StartPose& start, Vec2 goa
   so.seed = seed;
   so.speed = 0;
   so.publish = false;
-  so.tracker = job.tracker;
+  so.tracker_label = job.tracker;
   so.delivery = job.options;
   auto strategy = std::make_shared<PushStrategy>();
   strategy->samples = job.samples;

@@ -1,7 +1,8 @@
 # The engine: headless modules, each one folder and one library (cmake/modules.cmake). Nothing
 # here links GL, ImGui, OpenCV or any networking.
 
-pushbench_module(core FOLDER engine/core SOURCES polygon.cpp atomic_file.cpp stats.cpp)
+pushbench_module(core FOLDER engine/core SOURCES polygon.cpp atomic_file.cpp stats.cpp clock.cpp
+  EXTERNAL Threads::Threads)
 pushbench_module(scene FOLDER engine/scene
   SOURCES object_def.cpp scene_def.cpp json_reader.cpp assets.cpp random_object.cpp
   USES core
@@ -32,7 +33,8 @@ pushbench_module(control FOLDER engine/control
   SOURCES plant.cpp truth_tracker.cpp rig.cpp motion.cpp push.cpp scenario.cpp manoeuvre.cpp
     reposition.cpp
   USES sim tracking strategy plan)
-pushbench_module(deliver FOLDER engine/deliver SOURCES deliver.cpp dipole.cpp planned.cpp
+pushbench_module(deliver FOLDER engine/deliver SOURCES deliver.cpp learned.cpp stances.cpp dipole.cpp
+    planned.cpp
   USES control api)
 pushbench_module(collect FOLDER engine/collect SOURCES collect.cpp USES deliver)
 # Quasi-static pushing computed from the pressure distribution: the oracle of `pushbench fidelity`.
@@ -52,6 +54,8 @@ pushbench_module(report FOLDER engine/report SOURCES table.cpp sweeps.cpp USES e
 # router (and its fuzzer) needs nothing more of the engine.
 pushbench_module(api FOLDER engine/api SOURCES commands.cpp params.cpp USES strategy)
 # The job runner with its command queue (pushbench serve, batch deliver); links no networking.
-pushbench_module(session FOLDER engine/session SOURCES session.cpp
+pushbench_module(session FOLDER engine/session
+  SOURCES session.cpp session_jobs.cpp session_publish.cpp command_queue.cpp pacer.cpp
+    strategy_store.cpp published.cpp
   USES api collect
   EXTERNAL Threads::Threads)

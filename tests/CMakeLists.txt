@@ -25,7 +25,7 @@ pushbench_module_tests(control SOURCES ${E}/control/motion_test.cpp ${E}/control
 pushbench_module_tests(collect SOURCES ${E}/collect/collect_test.cpp)
 pushbench_module_tests(experiment SOURCES ${E}/experiment/experiment_test.cpp)
 pushbench_module_tests(report SOURCES ${E}/report/report_test.cpp)
-pushbench_module_tests(session SOURCES ${E}/session/session_test.cpp)
+pushbench_module_tests(session SOURCES ${E}/session/session_test.cpp ${E}/session/pacer_test.cpp)
 pushbench_module_tests(api SOURCES ${E}/api/params_test.cpp)
 foreach(m core scene sim strategy plan fidelity control collect experiment report session api)
   pushbench_discover(${m})
@@ -78,8 +78,7 @@ if(PUSHBENCH_BUILD_RENDER)
   pushbench_module_tests(serve SOURCES server/server_test.cpp EXTERNAL Boost::headers
     nlohmann_json::nlohmann_json)
   target_link_libraries(pushbench_serve_tests PRIVATE pushbench::server)
-  # The load test asserts the control loop's deadlines: it runs alone, not beside other suites.
-  pushbench_discover(serve PROPERTIES RUN_SERIAL TRUE)
+  pushbench_discover(serve)
 endif()
 
 # The layering: the modules CMake builds and what each may use are those of docs/DESIGN.md.

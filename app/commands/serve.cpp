@@ -129,7 +129,7 @@ int run_serve(const ServeOptions& o) {
   so.start = o.start;
   so.strategy = o.strategy;
   so.strategy_dir = o.strategies;
-  so.tracker = o.hardware.real() ? "camera, robot link" : o.tracker;
+  so.tracker_label = o.hardware.real() ? "camera, robot link" : o.tracker;
   so.seed = o.seed;
   so.speed = o.speed;
   so.sync = !o.no_sync;

@@ -1,25 +1,29 @@
 // The job runner behind `pushbench serve` and the batch `deliver`: one engine thread owns the rig
-// and runs jobs (deliver, collect, reset, change object or scene, load a strategy); commands
-// from any thread go through one queue into it; state, the view and job events come out as
-// copies. No networking here: the server (app/) and the tests talk to it through this header.
+// and runs jobs (deliver, collect, reset, change object or scene, load a strategy). Its parts:
+// the command queue (command_queue.h) that commands from any thread go through, the pacer
+// (pacer.h) that keeps the ticks at the wanted speed on a clock it is given, the strategy store
+// (strategy_store.h) and what it publishes (published.h: state, view, job log). Commands are
+// checked by the one validator (engine/api). No networking here: the server and the tests talk
+// to it through this header.
 #pragma once
 
-#include <chrono>
-#include <condition_variable>
 #include <cstdint>
-#include <deque>
 #include <functional>
 #include <future>
 #include <memory>
-#include <mutex>
 #include <optional>
 #include <string>
 #include <vector>
 
 #include "engine/api/commands.h"
 #include "engine/control/scenario.h"
+#include "engine/core/clock.h"
 #include "engine/core/scene_view.h"
 #include "engine/deliver/deliver.h"
+#include "engine/session/command_queue.h"
+#include "engine/session/pacer.h"
+#include "engine/session/published.h"
+#include "engine/session/strategy_store.h"
 #include "engine/strategy/strategy.h"
 
 namespace pushbench {
@@ -28,25 +32,30 @@ namespace pushbench {
 using RigFactory = std::function<std::unique_ptr<Rig>(const SceneDef&, const ObjectDef&,
                                                       const StartPose&, uint64_t seed)>;
 
-/// Everything the engine runs with.
+/// What a session runs with: where its scene, object and strategy come from, how it runs, and
+/// what a caller hooks in.
 struct SessionOptions {
+  // Sources.
   std::string scene = "default";  // asset name or path
   std::string object;             // asset name or path
   std::string start;              // named start ("" = the scene's default)
   std::string strategy;           // strategy CSV ("" = strategy_dir/OBJECT.csv)
   std::string strategy_dir = "out/strategies";
-  std::string tracker = "truth";  // for the state only; `make_rig` decides
-  uint64_t seed = 1;
-  double speed = 1.0;                  // simulated s per wall s; 0 = unpaced (batch jobs)
-  bool sync = true;                    // fsync every strategy row
-  bool publish = true;                 // publish state and view (off for batch jobs)
-  double publish_period = 1.0 / 60.0;  // s (wall) between routine publications; 0 = every tick
-  RigFactory make_rig;                 // empty: a truth-tracker rig
   std::shared_ptr<const PushStrategy> preloaded;  // use this strategy instead of reading the file
   std::optional<Setup> setup;           // use this scene and object instead of loading them
   std::optional<StartPose> start_pose;  // the first rig starts here instead of at `start`
+  // How it runs.
+  uint64_t seed = 1;
+  double speed = 1.0;        // simulated s per wall s; 0 = unpaced (batch jobs)
   DeliveryOptions delivery;  // k, Kw, offset (the first; /api/params changes them), time limit
+  bool sync = true;          // fsync every strategy row
+  bool publish = true;       // publish state and view (off for batch jobs)
+  double publish_period = 1.0 / 60.0;     // s (wall) between routine publications; 0 = every tick
+  const MonotonicClock* clock = nullptr;  // the pace's and the publications' (none: steady)
+  // Hooks.
+  RigFactory make_rig;                      // empty: a truth-tracker rig
   std::function<void(const Rig&)> on_tick;  // extra listener per tick (recorders), engine thread
+  std::string tracker_label = "truth";      // the tracker as the state names it
 };
 
 /// Thrown inside a job when the operator stops it or the server shuts down.
@@ -64,22 +73,22 @@ class Session {
 
   // --- any thread ---
   /// Queues a command; the future is set by the engine thread (within one tick).
-  std::future<Reply> post(Command c);
+  std::future<Reply> post(Command c) { return queue_.post(std::move(c)); }
   /// post() and wait for the answer.
   Reply submit(Command c) { return post(std::move(c)).get(); }
-  SessionState state() const;
+  SessionState state() const { return published_.state(); }
   /// The latest view (true poses, tracks, samples, the regression's chosen neighbours).
-  SceneView view() const;
+  SceneView view() const { return published_.view(); }
   /// Job log lines after `seq` (at most the last 500 are kept).
-  std::vector<SessionEvent> events_since(long seq) const;
+  std::vector<SessionEvent> events_since(long seq) const { return published_.events_since(seq); }
   /// The strategy as it is now (a copy made when it changed).
-  std::shared_ptr<const PushStrategy> strategy() const;
+  std::shared_ptr<const PushStrategy> strategy() const { return published_.strategy(); }
   /// Adds a line to the job log (e.g. a panel command the engine refused).
-  void note(const std::string& kind, const std::string& text);
+  void note(const std::string& kind, const std::string& text) { event(kind, text); }
   /// Stops the robot and the job, finishes the strategy file; run() returns soon after.
-  void shutdown();
+  void shutdown() { queue_.shutdown(); }
   /// Ticks so far (cheap; for tests waiting on a state).
-  long ticks() const;
+  long ticks() const { return published_.ticks(); }
 
   // --- the engine thread ---
   /// Serves the queue until shutdown(): idle ticks at the paced rate, jobs as commanded.
@@ -91,36 +100,37 @@ class Session {
   Rig& rig() { return *rig_; }
 
  private:
-  struct Pending {
-    Command cmd;
-    std::promise<Reply> reply;
-  };
   void build_rig(const std::string& start);
-  void load_strategy_file();
+  void load_strategy();
   void on_tick(const Rig& rig);
   void pace();
   void handle_commands();
-  bool shutting_down() const;
   Reply accept(const Command& c, bool busy);
+  Reply accept_stop(const Command& c, bool busy);
+  Reply check_job(const Command& c) const;
+  Reply check_goal(Vec2 goal) const;
   void run_pending_job();
+  JobResult run_command(const Command& c);
   [[noreturn]] void end_job_and_rethrow();  // inside a catch block
   JobResult job_deliver(const Command& c);
+  DeliveryResult deliver(const Command& c, const DeliveryRequest& request);
   JobResult job_collect(const Command& c);
+  JobResult job_setup(const Command& c);
   void publish(bool force);
+  SceneView current_view() const;
+  SessionState current_state() const;
   void publish_strategy();
   void event(const std::string& kind, const std::string& text);
   void finish_job(const JobResult& r, const std::string& kind, const std::string& text);
-  Reply validate_goal(Vec2 goal) const;
 
   SessionOptions opt_;
+  const MonotonicClock& clock_;
   Setup setup_;
   std::string scene_spec_, object_spec_;  // as given (asset name or path), to reload
   std::unique_ptr<Rig> rig_;
-  std::string start_;      // start name of the last reset
-  long resets_ = 0;        // rigs built; each gets seed + this
-  PushStrategy strategy_;  // engine thread's own
-  std::string strategy_path_;
-  bool strategy_dirty_ = false;                   // samples added since the last publish_strategy
+  std::string start_;  // start name of the last reset
+  long resets_ = 0;    // rigs built; each gets seed + this
+  StrategyStore store_;
   std::unique_ptr<KernelRegression> regression_;  // of the running delivery, for the view
   QueryLog query_log_;
   DeliveryResult last_delivery_;
@@ -148,30 +158,11 @@ class Session {
   bool batch_ = false;        // inside run_job
   bool idle_failed_ = false;  // the last idle tick threw (logged once)
 
-  // Pacing.
-  using Clock = std::chrono::steady_clock;
-  double speed_ = 1.0;
-  Clock::time_point due_;
-  bool paced_ = false;
-  long misses_ = 0;
-  double max_late_ = 0;  // s
-  Clock::time_point last_publish_;
-
-  // The queue.
-  mutable std::mutex q_mu_;
-  std::condition_variable q_cv_;
-  std::deque<Pending> queue_;
-  bool shutdown_ = false;
-
-  // What is published.
-  mutable std::mutex pub_mu_;
-  SessionState state_;
-  SceneView view_;
-  std::vector<SampleView> sample_views_;
-  std::deque<SessionEvent> events_;
-  long event_seq_ = 0;
-  std::shared_ptr<const PushStrategy> strategy_pub_;
-  std::vector<JobResult> results_;
+  double speed_ = 1.0;  // simulated s per wall s
+  Pacer pacer_;
+  double last_publish_ = -1e9;  // clock s
+  CommandQueue queue_;
+  Published published_;
 };
 
 }  // namespace pushbench

@@ -13,6 +13,7 @@
 #include <nlohmann/json.hpp>
 #include <thread>
 
+#include "engine/core/clock.h"
 #include "engine/strategy/strategy.h"
 #include "serve/serve_app.h"
 #include "server/net/beast.h"
@@ -40,10 +41,14 @@ fs::path temp_dir(const std::string& name) { return test::fresh_temp_dir("server
 
 /// A running `serve` on an ephemeral port with the L-shape and no strategy.
 struct Served {
-  explicit Served(double speed = 1.0, int max_viewers = 16, const std::string& object = "L-shape") {
+  explicit Served(double speed = 1.0, int max_viewers = 16, const std::string& object = "L-shape",
+                  const MonotonicClock* engine_clock = nullptr) {
     dir = temp_dir(object + std::to_string(speed));
     serve::ServeConfig c;
     c.session.object = object;
+    c.session.clock = engine_clock;
+    // On a clock the test moves, every tick is published: the ticks it waits for are the engine's.
+    if (engine_clock) c.session.publish_period = 0.0;
     c.session.strategy_dir = dir.string();
     c.session.speed = speed;
     c.session.sync = false;
@@ -371,7 +376,10 @@ TEST(Server, TokensHostsAndOrigins) {
 }
 
 TEST(Server, ManyClientsAndViewersWhileTheRobotIsControlled) {
-  Served s(1.0);
+  // The engine at 1x on a clock the test moves: the delivery cannot end while the clients are
+  // answered, and the engine's deadlines are a state the test can assert.
+  ManualClock clock;
+  Served s(1.0, 16, "L-shape", &clock);
   // A slow viewer that never reads: a raw WebSocket upgrade with a tiny receive buffer.
   const int stuck = ::socket(AF_INET, SOCK_STREAM, 0);
   int small = 4096;
@@ -391,11 +399,11 @@ TEST(Server, ManyClientsAndViewersWhileTheRobotIsControlled) {
   for (auto& v : viewers)
     while (!v->connected && !v->done) std::this_thread::yield();
   for (auto& v : viewers) ASSERT_TRUE(v->error.empty()) << v->error;
-  // A delivery runs (the dipole needs no strategy) while 50 clients send commands at once.
+  // A delivery runs (the dipole needs no strategy) while 50 clients send commands at once; no
+  // simulated time passes meanwhile, so every other goal finds it running.
   ASSERT_EQ(
       request(s.port, "POST", "/api/goal", R"({"x": -0.5, "y": -0.4, "method": "dipole"})").status,
       202);
-  const long t0 = s.state()["ticks"].get<long>();
   std::atomic<int> ok{0}, conflict{0}, other{0};
   std::vector<std::thread> clients;
   for (int i = 0; i < 50; ++i)
@@ -411,13 +419,21 @@ TEST(Server, ManyClientsAndViewersWhileTheRobotIsControlled) {
   EXPECT_EQ(ok.load(), 50);
   EXPECT_EQ(conflict.load(), 50);  // the delivery is running: every other goal is refused
   EXPECT_EQ(other.load(), 0);
-  // Three seconds of control ticks later, and every reading viewer has had frames and states
-  // since the commands (states of the engine and the viewers, not a wall-clock wait, so a slow
-  // machine only takes longer): the stuck one held nobody up.
+  // Three seconds of control ticks, the clock moved a period at a time once the engine has
+  // taken the last: the delivery runs on, and no tick started late.
+  const long t0 = s.state()["ticks"].get<long>();
+  const double period = s.state()["engine"]["period"].get<double>();
+  for (long k = 1; k <= 90; ++k) {
+    clock.advance(period);
+    s.until([&](const json& st) { return st["ticks"].get<long>() >= t0 + k; });
+  }
+  // And every reading viewer has had frames and states since the commands (states of the
+  // viewers, not a wall-clock wait, so a slow machine only takes longer): the stuck one held
+  // nobody up.
   std::vector<long> f0;
   for (auto& v : viewers) f0.push_back(v->frames);
-  s.until([&](const json& st) {
-    bool all = st["ticks"].get<long>() >= t0 + 90;
+  s.until([&](const json&) {
+    bool all = true;
     for (size_t i = 0; i < viewers.size(); ++i)
       all = all && viewers[i]->frames >= f0[i] + 10 && viewers[i]->states >= 3;
     return all;
@@ -425,10 +441,8 @@ TEST(Server, ManyClientsAndViewersWhileTheRobotIsControlled) {
   json st = s.state();
   for (auto& v : viewers) EXPECT_TRUE(v->error.empty()) << v->error;
   EXPECT_EQ(st["viewers"], 9);
-  // Whether the control loop kept its deadlines depends on the machine's load, so it is a
-  // benchmark target (pushbench_serve_bench, docs/BENCHMARKS.md), not asserted here; the count
-  // is reported.
-  EXPECT_TRUE(st["engine"]["deadline_misses"].is_number_integer()) << st["engine"].dump();
+  EXPECT_EQ(st["job"]["name"], "deliver");
+  EXPECT_EQ(st["engine"]["deadline_misses"], 0) << st["engine"].dump();
   EXPECT_EQ(request(s.port, "POST", "/api/stop").status, 200);
   ::close(stuck);
 }
