@@ -1,4 +1,4 @@
-// The controller on real hardware (issue 16): `--robot udp://HOST:PORT`, `--camera SOURCE` and
+// The controller on real hardware: `--robot udp://HOST:PORT`, `--camera SOURCE` and
 // `--calibration FILE` on deliver, collect and serve. A rig made from them drives the robot over
 // its link in real time and tracks it with AprilTag on the camera's frames.
 #pragma once

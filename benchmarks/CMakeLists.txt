@@ -17,7 +17,7 @@ if(PUSHBENCH_BUILD_APP)
     nlohmann_json::nlohmann_json Threads::Threads)
 endif()
 
-# MuJoCo on the canonical pushes, beside pushbench and the oracle (issue 17). Built only where
+# MuJoCo on the canonical pushes, beside pushbench and the oracle. Built only where
 # libmujoco-dev is installed; Debian's mujocoConfig.cmake names /usr/include/libqhull_r, which
 # the package does not ship, so the header and library are found directly.
 find_path(MUJOCO_INCLUDE_DIR mujoco/mujoco.h)

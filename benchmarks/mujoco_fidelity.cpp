@@ -1,4 +1,4 @@
-// The canonical pushes of `pushbench fidelity` in MuJoCo 2.2 (issue 17), beside pushbench's own
+// The canonical pushes of `pushbench fidelity` in MuJoCo 2.2, beside pushbench's own
 // physics and the quasi-static oracle, in one run. A benchmark-only program: the engine never
 // links MuJoCo. MuJoCo's side is reported, not asserted.
 //

@@ -141,7 +141,7 @@ void BM_EmptyFrame(benchmark::State& state) {
 BENCHMARK(BM_EmptyFrame)->Unit(benchmark::kMillisecond)->UseRealTime();
 }  // namespace
 
-// ---- camera tracking (issue 5) ----
+// ---- camera tracking ----
 namespace {
 using namespace pushbench;
 using namespace pushbench::render;

@@ -7,7 +7,7 @@ pushbench_module(link_protocol FOLDER link/protocol
 # pseudo-terminals (POSIX sockets and termios stay in these .cpp files).
 pushbench_module(link_transport FOLDER link/transport
   SOURCES udp_socket.cpp udp_link.cpp serial_port.cpp
-  USES link_protocol)
+  USES link_protocol core)
 # The plants the rig drives over a link: real time, the link's faults, the bump check.
 pushbench_module(link_plant FOLDER link/plant
   SOURCES link_plant.cpp udp_plant.cpp create2_plant.cpp

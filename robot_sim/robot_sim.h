@@ -1,4 +1,4 @@
-// The simulated robot behind a real link (issue 16): the simulated table's robot served over
+// The simulated robot behind a real link: the simulated table's robot served over
 // the UDP line protocol (docs/ROBOT_LINK.md), as its firmware would serve it. It keeps the
 // robot's command rule (link/robot_state.h), steps the physics on the clock it is given, and
 // logs every change of what the wheels do with the robot's time, so that a stop can be measured.

@@ -8,7 +8,9 @@
 #   simulate        check-then-simulate: what the readers accept must simulate without a crash
 #   link            the robot link's datagrams and the Create 2 sensor stream
 # New inputs that found new coverage land in build-fuzz/corpus/TARGET; copy the interesting
-# ones into tests/fuzz/corpus/TARGET (CI replays that directory). A crash leaves crash-* here
+# ones into tests/fuzz/corpus/TARGET and record their outcomes (build/tests/fuzz/pushbench_fuzz_TARGET
+# tests/fuzz/corpus/TARGET tests/fuzz/outcomes/TARGET.txt --record): CI replays that directory
+# and fails on any input whose outcome changed. A crash leaves crash-* here
 # and exits 1. Usage: RUNS=100000 scripts/fuzz.sh asset strategy
 set -euo pipefail
 cd "$(dirname "$0")/.."

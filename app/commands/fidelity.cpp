@@ -1,4 +1,4 @@
-// pushbench fidelity: the canonical pushes (issue 17) in pushbench's physics against the
+// pushbench fidelity: the canonical pushes in pushbench's physics against the
 // quasi-static oracle computed from each object's pressure distribution.
 #include <spdlog/spdlog.h>
 

@@ -1,4 +1,4 @@
-// pushbench generate-objects: random objects for the held-out test (issue 18), as object files.
+// pushbench generate-objects: random objects for the held-out test, as object files.
 #include <cstdio>
 #include <filesystem>
 #include <memory>

@@ -27,7 +27,7 @@ struct CollectParams {
   // The object's bounding radius about its marker (m): all the learner is told of its shape.
   double object_radius = 0.15;
   DeliveryOptions evaluation;  // the evaluation queries' offset and time limit
-  // Active collection (issue 18): each initial push fills the least covered stance x direction
+  // Active collection: each initial push fills the least covered stance x direction
   // bin instead of going where the last push left the robot; after a failed evaluation query,
   // `refill` pushes go to the stances that move the object the way that query needed.
   bool active = false;

@@ -14,8 +14,8 @@ struct RepositionStats {
 /// From wherever the robot is, to the stance `stance_W` inside `circle` (m), the way the robot
 /// knows is free: the scene's obstacles, and the object as the disk of `circle` less
 /// `circle_margin`, or as `outline_W` (m) where that is given. On a table without obstacles
-/// this is the walk and a straight move in, as before. Returns false when no way was found or a
-/// move failed.
+/// this is the walk round the circle and a straight move in. Returns false when no way was found
+/// or a move failed.
 bool reposition(Rig& rig, const BoundAllCircle& circle, Vec2 stance_W, double circle_margin,
                 const WalkOptions& walk, RepositionStats* stats = nullptr,
                 const Polygon& outline_W = {});

@@ -24,10 +24,11 @@ inline constexpr double kMinPush = 0.008;  // m: the shortest, near the goal
 inline constexpr double kEpsilon = 0.002;  // m: an object that moved less did not move
 // The general case steers continuously along the regression's push direction (the paper's
 // "continuous small pushes"), judged per segment of robot travel.
-inline constexpr double kSegment = 0.02;           // m of robot travel per judged segment
-inline constexpr double kSegmentTimeout = 8.0;     // s: a segment taking longer counts as stuck
-inline constexpr int kStrikes = 3;                 // segments in a row off the goal direction
-inline constexpr double kCoarseSlowRadius = 1e-3;  // m: a leg to an intermediate sub-goal slows at it
+inline constexpr double kSegment = 0.02;        // m of robot travel per judged segment
+inline constexpr double kSegmentTimeout = 8.0;  // s: a segment taking longer counts as stuck
+inline constexpr int kStrikes = 3;              // segments in a row off the goal direction
+inline constexpr double kCoarseSlowRadius =
+    1e-3;  // m: a leg to an intermediate sub-goal slows at it
 // The special case: a stance whose push and the pushing after it did not bring the object this
 // much nearer is passed over for a while (a departure from the paper: it breaks loops).
 inline constexpr double kStanceProgress = 0.03;  // m

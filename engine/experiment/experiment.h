@@ -103,14 +103,14 @@ std::vector<TrialSpec> learning_specs(const SceneDef& scene,
                                       uint64_t seed, const Shard& shard = {},
                                       const std::vector<std::string>& methods = {"learned"});
 
-/// The heading sweep (issue 18): objects x starts x trials x {learned, pose}, goal = the
+/// The heading sweep: objects x starts x trials x {learned, pose}, goal = the
 /// scene's; "pose" is the learned method to the goal with a heading, the trial's of four in
 /// turn (0, 90, 180, 270 degrees); the same seed for both methods of a trial.
 std::vector<TrialSpec> heading_specs(const std::vector<std::string>& objects,
                                      const std::vector<std::string>& starts, int trials, Vec2 goal,
                                      uint64_t seed, const Shard& shard = {});
 
-/// The obstacle sweep (issue 15): scenes x objects x starts x trials x methods, goal = each
+/// The obstacle sweep: scenes x objects x starts x trials x methods, goal = each
 /// scene's; the same seed for every method of a trial.
 std::vector<TrialSpec> obstacle_specs(const std::map<std::string, SceneDef>& scenes,
                                       const std::vector<std::string>& scene_order,
@@ -119,7 +119,7 @@ std::vector<TrialSpec> obstacle_specs(const std::map<std::string, SceneDef>& sce
                                       const std::vector<std::string>& methods, uint64_t seed,
                                       const Shard& shard = {});
 
-/// A strategy learned on one object, started on another (issue 18). `frozen`: the deliveries
+/// A strategy learned on one object, started on another. `frozen`: the deliveries
 /// with the source's strategy as it is (in parallel); `adapting`: the same deliveries (the same
 /// seeds) one after another, each delivery's supplemental samples added to the strategy before
 /// the next, as the workbench keeps them.

@@ -1,5 +1,5 @@
-// Quasi-static pushing by a point contact, computed from the object's own pressure distribution
-// (issue 17): an oracle independent of the simulator. The ground friction of a twist is summed
+// Quasi-static pushing by a point contact, computed from the object's own pressure distribution:
+// an oracle independent of the simulator. The ground friction of a twist is summed
 // over support points (the limit surface integrated numerically); the pusher's contact either
 // sticks (the contact point moves with the pusher) or slides along an edge of its friction cone
 // (Lynch and Mason's motion cone). Everything in the object's body frame.

@@ -1,4 +1,4 @@
-// The canonical pushes of issue 17, run in pushbench's World and against the quasi-static oracle
+// The canonical pushes, run in pushbench's World and against the quasi-static oracle
 // (analytic.h): rotation per metre pushed, sticking or sliding, drift after the pusher stops.
 #pragma once
 

@@ -40,7 +40,7 @@ namespace {
 /// 0 when the polygons overlap (or touch), else the least distance between their outlines.
 /// Two segments that do not cross are as far apart as the nearest of their ends to the other
 /// segment, so each polygon's vertices against the other's edges cover every pair. Squared
-/// distances, one square root (std::hypot was a third of the validity check's time).
+/// distances and one square root at the end: the validity check runs this per state.
 double polygon_distance(const Polygon& p, const Polygon& q) {
   if (contains(q, p[0]) || contains(p, q[0])) return 0.0;
   double best2 = std::numeric_limits<double>::infinity();
@@ -291,8 +291,8 @@ PlanResult plan_object_path(const PlanRequest& r) {
   const ob::SpaceInformationPtr si = ss.getSpaceInformation();
   // The spin disk: the footprint's bounding circle about the marker (the bound-all circle's),
   // kept spin_clearance from obstacles and edge_clearance from the table's edge (a way squeezed
-  // between the two leaves the learned pushes' lateral error no room). About the centroid
-  // instead, measured in docs/RESULTS.md, it kept the large off-centre objects no clearer.
+  // between the two leaves the learned pushes' lateral error no room). About the marker, where
+  // the pushes turn the object, not its centroid (docs/RESULTS.md, "what was tried").
   const double bound = bounding_radius(r.footprint, {0.0, 0.0});  // m
   const bool spin = r.spin_clearance > 0.0 && !r.obstacles.empty();
   // Near the start and the goal, where the disk may not be clear, what is asked grows from what

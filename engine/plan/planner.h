@@ -1,4 +1,4 @@
-// Planning the object's way among obstacles (issue 15, first part): an SE(2) path for the
+// Planning the object's way among obstacles: an SE(2) path for the
 // object's marker frame from its tracked pose to a goal position, on which the object's
 // footprint, kept `clearance` from every obstacle so that the robot can get round it, touches
 // none and stays on the table. OMPL (RRTConnect, then path simplification) plans behind this

@@ -1,4 +1,4 @@
-// Objects no parameter was tuned on (issue 18): random simple polygons with a random mass
+// Objects no parameter was tuned on: random simple polygons with a random mass
 // distribution and marker place, seeded, for the held-out test of the learned method.
 #pragma once
 

@@ -3,7 +3,9 @@
 namespace pushbench {
 
 namespace {
-Reply shutting_down_reply() { return {Reply::Code::kShutdown, "the server is shutting down", "", 0}; }
+Reply shutting_down_reply() {
+  return {Reply::Code::kShutdown, "the server is shutting down", "", 0};
+}
 }  // namespace
 
 std::future<Reply> CommandQueue::post(Command c) {

@@ -1,4 +1,4 @@
-// A table that is not the simulated one (issue 17): the object's physics changed after its
+// A table that is not the simulated one: the object's physics changed after its
 // strategy was learned: ground and contact friction scaled, the centre of mass moved. The
 // learner is not told; only the simulated object changes.
 #pragma once

@@ -1,4 +1,4 @@
-// What a pushing strategy covers (issue 18): where round the object the robot stood, which way
+// What a pushing strategy covers: where round the object the robot stood, which way
 // it pushed, and which way the object went, all in the object's marker frame O.
 //
 // The learner never sees the outline, so "where it stood" is the angle of the robot's centre

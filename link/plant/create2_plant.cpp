@@ -6,8 +6,9 @@
 
 namespace pushbench::link {
 
-Create2Plant::Create2Plant(const std::string& path, SceneDef scene, ObjectDef object, int answer_ms)
-    : LinkPlant("serial:" + path, std::move(scene), std::move(object)), port_([&] {
+Create2Plant::Create2Plant(const std::string& path, SceneDef scene, ObjectDef object, int answer_ms,
+                           const MonotonicClock& clock)
+    : LinkPlant("serial:" + path, std::move(scene), std::move(object), clock), port_([&] {
         try {
           return SerialPort::open(path);
         } catch (const LinkError& e) {

@@ -19,7 +19,8 @@ class Create2Plant final : public LinkPlant {
   /// Opens `path` (115200 8N1), starts the OI in Safe mode, asks for the stream and waits up to
   /// `answer_ms` for a valid frame. Throws InputError naming the port when it cannot be opened,
   /// nothing comes, or what comes is not the stream; the robot is told to stop either way.
-  Create2Plant(const std::string& path, SceneDef scene, ObjectDef object, int answer_ms = 1000);
+  Create2Plant(const std::string& path, SceneDef scene, ObjectDef object, int answer_ms = 1000,
+               const MonotonicClock& clock = steady_clock());
   ~Create2Plant() override;  // Drive Direct 0 0
 
   long frames() const { return frames_; }  // valid stream frames read

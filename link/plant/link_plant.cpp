@@ -9,21 +9,18 @@
 
 namespace pushbench::link {
 
-LinkPlant::LinkPlant(std::string url, SceneDef scene, ObjectDef object)
+LinkPlant::LinkPlant(std::string url, SceneDef scene, ObjectDef object, const MonotonicClock& clock)
     : url_(std::move(url)),
       scene_(std::move(scene)),
       object_(std::move(object)),
-      t0_(std::chrono::steady_clock::now()) {}
+      clock_(clock),
+      t0_(clock.now()) {}
 
 int64_t LinkPlant::now_ms() const {
-  return std::chrono::duration_cast<std::chrono::milliseconds>(std::chrono::steady_clock::now() -
-                                                               t0_)
-      .count();
+  return static_cast<int64_t>(std::floor((clock_.now() - t0_) * 1000.0));
 }
 
-double LinkPlant::time() const {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0_).count();
-}
+double LinkPlant::time() const { return clock_.now() - t0_; }
 
 void LinkPlant::command(double v, double omega) {
   const bool changed = v != v_ || omega != omega_;

@@ -1,15 +1,15 @@
-// What every robot link's plant shares: the wall clock, the pacing of control periods (by the
-// clock, or by the camera stream's frames), the held command sent at least once a period, the
-// link lost after kLinkLost_ms of silence while it was spoken to, and the robot's sensors
-// checked against what was tracked. A transport (UdpPlant, Create2Plant) says how a command goes
-// out and what comes back.
+// What every robot link's plant shares: its clock (the machine's steady clock, or a test's), the
+// pacing of control periods (by the clock, or by the camera stream's frames), the held command sent
+// at least once a period, the link lost after kLinkLost_ms of silence while it was spoken to, and
+// the robot's sensors checked against what was tracked. A transport (UdpPlant, Create2Plant) says
+// how a command goes out and what comes back.
 #pragma once
 
-#include <chrono>
 #include <functional>
 #include <string>
 
 #include "engine/control/plant.h"
+#include "engine/core/clock.h"
 #include "engine/tracking/tracker.h"
 
 namespace pushbench::link {
@@ -20,7 +20,7 @@ class LinkPlant : public Plant {
   const ObjectDef& object() const override { return object_; }
   void command(double v, double omega) override;
   void advance(int substeps) override;
-  double time() const override;  // wall s since the plant was made
+  double time() const override;  // clock s since the plant was made
   /// A wheel dropped, or the bumper pressed with the robot's rim farther than 3 cm from the
   /// object's marker circle: the robot is stopped and PlantFault thrown.
   void tracked(const TrackedState& s) override;
@@ -33,11 +33,11 @@ class LinkPlant : public Plant {
   /// when the link is lost meanwhile.
   void drain(int ms) { read_until(now_ms() + ms); }
   const std::string& url() const { return url_; }
-  /// Wall time (ms since the plant was made) the robot was last heard; -1 before.
+  /// When the robot was last heard (clock ms since the plant was made); -1 before.
   int64_t heard_ms() const { return heard_ms_; }
 
  protected:
-  LinkPlant(std::string url, SceneDef scene, ObjectDef object);
+  LinkPlant(std::string url, SceneDef scene, ObjectDef object, const MonotonicClock& clock);
   int64_t now_ms() const;
   /// Sends the held command (v, omega; both 0: stop) now.
   virtual void send(double v, double omega, int64_t now_ms) = 0;
@@ -58,8 +58,9 @@ class LinkPlant : public Plant {
 
  private:
   void send_held(int64_t now);
-  std::chrono::steady_clock::time_point t0_;
-  double deadline_s_ = -1.0;      // end of the current period (wall s; < 0: none yet)
+  const MonotonicClock& clock_;
+  double t0_;                     // the clock when the plant was made (s)
+  double deadline_s_ = -1.0;      // end of the current period (s; < 0: none yet)
   double v_ = 0.0, omega_ = 0.0;  // held command (m/s, rad/s)
   bool sent_in_period_ = false;
   int64_t heard_ms_ = -1;
@@ -69,7 +70,7 @@ class LinkPlant : public Plant {
   int unanswered_ = 0;
   int lost_after_sends_ = 1;
   std::function<bool()> frame_ready_;
-  double last_tick_s_ = 0.0;  // when the last period ended (wall s)
+  double last_tick_s_ = 0.0;  // when the last period ended (s)
   bool last_had_frame_ = false;
 };
 

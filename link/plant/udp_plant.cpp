@@ -6,10 +6,11 @@
 
 namespace pushbench::link {
 
-UdpPlant::UdpPlant(const std::string& url, SceneDef scene, ObjectDef object, int answer_ms)
-    : LinkPlant(url, std::move(scene), std::move(object)), link_([&] {
+UdpPlant::UdpPlant(const std::string& url, SceneDef scene, ObjectDef object, int answer_ms,
+                   const MonotonicClock& clock)
+    : LinkPlant(url, std::move(scene), std::move(object), clock), link_([&] {
         try {
-          return UdpRobotLink(url);
+          return UdpRobotLink(url, clock);
         } catch (const LinkError& e) {
           throw InputError(std::string("--robot: ") + e.what());
         }

@@ -18,12 +18,13 @@ class UdpPlant final : public LinkPlant {
   /// Connects to `url` and waits up to `answer_ms` (four times) for the robot to acknowledge
   /// HB 1. Throws InputError naming the url when nobody answers or the answer is not the
   /// protocol; the robot is told to stop either way.
-  UdpPlant(const std::string& url, SceneDef scene, ObjectDef object, int answer_ms = 1000);
+  UdpPlant(const std::string& url, SceneDef scene, ObjectDef object, int answer_ms = 1000,
+           const MonotonicClock& clock = steady_clock());
   ~UdpPlant() override;  // tells the robot to stop
 
   const UdpRobotLink& link() const { return link_; }
   const std::optional<Ack>& last_ack() const { return last_ack_; }
-  /// Called with each acknowledgement and the wall time it was read (ms); robot-check's counts.
+  /// Called with each acknowledgement and when it was read (clock ms); robot-check's counts.
   void set_ack_observer(std::function<void(const Ack&, int64_t)> f) { on_ack_ = std::move(f); }
 
  private:

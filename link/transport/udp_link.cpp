@@ -1,24 +1,20 @@
 #include "link/transport/udp_link.h"
 
-#include <chrono>
+#include <cmath>
 
 namespace pushbench::link {
 
-namespace {
-int64_t steady_us() {
-  return std::chrono::duration_cast<std::chrono::microseconds>(
-             std::chrono::steady_clock::now().time_since_epoch())
-      .count();
-}
-}  // namespace
+UdpRobotLink::UdpRobotLink(const std::string& url, const MonotonicClock& clock)
+    : socket_(UdpSocket::connect(parse_udp_url(url))), clock_(clock) {}
 
-UdpRobotLink::UdpRobotLink(const std::string& url)
-    : socket_(UdpSocket::connect(parse_udp_url(url))) {}
+int64_t UdpRobotLink::now_us() const {
+  return static_cast<int64_t>(std::llround(clock_.now() * 1e6));
+}
 
 uint32_t UdpRobotLink::send(Command c, int64_t now_ms) {
   c.seq = ++seq_;
   sent_at_[c.seq % sent_at_.size()] = now_ms;
-  sent_us_[c.seq % sent_us_.size()] = steady_us();
+  sent_us_[c.seq % sent_us_.size()] = now_us();
   if (first_sent_ms_ < 0) first_sent_ms_ = now_ms;
   socket_.send(format(c));
   ++stats_.sent;
@@ -59,7 +55,7 @@ std::optional<Ack> UdpRobotLink::poll(int timeout_ms, int64_t now_ms) {
     if (recent) {
       acked_[slot] = a.seq;
       stats_.last_rtt_ms = static_cast<double>(now_ms - sent_at_[slot]);
-      stats_.last_rtt_us = static_cast<double>(steady_us() - sent_us_[slot]);
+      stats_.last_rtt_us = static_cast<double>(now_us() - sent_us_[slot]);
       stats_.mean_rtt_ms += (stats_.last_rtt_ms - stats_.mean_rtt_ms) / stats_.acked;
     }
     if (a.seq > newest_acked_) newest_acked_ = a.seq;

@@ -9,6 +9,7 @@
 #include <optional>
 #include <string>
 
+#include "engine/core/clock.h"
 #include "link/protocol/udp_protocol.h"
 #include "link/transport/udp_socket.h"
 
@@ -20,7 +21,8 @@ constexpr int kLinkLost_ms = 250;
 
 class UdpRobotLink {
  public:
-  explicit UdpRobotLink(const std::string& url);  // "udp://HOST:PORT"; throws LinkError
+  /// "udp://HOST:PORT"; throws LinkError. Round trips are timed on `clock`.
+  explicit UdpRobotLink(const std::string& url, const MonotonicClock& clock = steady_clock());
 
   // Each sends one command, numbered from 1, at `now_ms`; returns its seq.
   uint32_t velocity(double v, double omega, int64_t now_ms);
@@ -36,7 +38,7 @@ class UdpRobotLink {
     long acked = 0;      // acknowledgements of them received (each seq once)
     long malformed = 0;  // datagrams that were no ACK
     double last_rtt_ms = 0.0, mean_rtt_ms = 0.0;  // round trips of the acknowledged (ms)
-    double last_rtt_us = 0.0;  // the last round trip on the steady clock (us), for benchmarks
+    double last_rtt_us = 0.0;  // the last round trip on the clock (us), for benchmarks
     std::string last_error;    // the last malformed datagram's fault
   };
   const Stats& stats() const { return stats_; }
@@ -45,11 +47,13 @@ class UdpRobotLink {
   bool lost(int64_t now_ms) const;
 
  private:
+  int64_t now_us() const;
   uint32_t send(Command c, int64_t now_ms);
   UdpSocket socket_;
+  const MonotonicClock& clock_;
   uint32_t seq_ = 0;
   std::array<int64_t, 256> sent_at_{};  // send time of seq % 256 (ms)
-  std::array<int64_t, 256> sent_us_{};  // ... on the steady clock (us)
+  std::array<int64_t, 256> sent_us_{};  // ... on the clock (us)
   std::array<uint32_t, 256> acked_{};   // the seq last acknowledged in each slot
   uint32_t newest_acked_ = 0;
   int64_t first_sent_ms_ = -1, heard_ms_ = -1;

@@ -70,7 +70,7 @@ struct LineChart {
 draw::Canvas figure_lines(const std::vector<Series>& series, const LineChart& chart,
                           const FigureStyle& style);
 
-/// What a strategy covers (issue 18), one row per strategy: left, the object in its marker
+/// What a strategy covers, one row per strategy: left, the object in its marker
 /// frame inside a ring of stance bins, each cut into push-direction bins (inner: pushing to the
 /// robot's right of the marker ... outer: to its left), shaded by sample count, empty bins
 /// hatched red; right, stance bin against the direction the object moved, shaded the same way.
@@ -82,7 +82,7 @@ struct CoveragePanel {
 draw::Canvas figure_coverage(const std::vector<CoveragePanel>& panels, const ObjectDef& object,
                              const FigureStyle& style);
 
-/// One simulator's run of a canonical push (issue 17): the object's body poses (the outline's
+/// One simulator's run of a canonical push: the object's body poses (the outline's
 /// frame, m, rad) and the pusher's centre (m), from first contact to the end of the run.
 struct PushPathTrack {
   std::string label;  // the legend's name, e.g. "pushbench" or "MuJoCo, meshes"

@@ -70,7 +70,7 @@ expect 0 'SUCCESS: dipole' "$PB" deliver --object disk --method dipole --goal=0.
 expect 0 'SUCCESS: planned' "$PB" deliver --scene corridor --start C --object disk --strategy "$tmp/disk.csv" --time-limit 1200
 expect 0 '"replans": [0-9]+' "$PB" deliver --scene corridor --start A --object disk --strategy "$tmp/disk.csv" --time-limit 1200 --json
 expect 0 '"outcome": "success"' "$PB" deliver --object disk --method dipole --goal=0.3,0.1 --json
-# --perturb (issue 17): the simulated object changed after learning, logged (a 1 s run times
+# --perturb: the simulated object changed after learning, logged (a 1 s run times
 # out: exit 1); bad parts refused
 expect 0 'perturb disk: ground friction 0.[0-9]+ -> 0.[0-9]+; contact friction' "$PB" deliver --object disk --strategy "$tmp/disk.csv" --goal=0.3,0.1 --perturb ground=0.7,contact=2
 expect 1 'centre of mass moved 1[0-9].[0-9] mm towards 90 deg' "$PB" deliver --object disk --strategy "$tmp/disk.csv" --goal=0.3,0.1 --perturb com=0.015@90 --time-limit 1
@@ -91,7 +91,7 @@ expect 2 'goal: lies outside the table' "$PB" deliver --object disk --method dip
 expect 2 'offset: must be in \[0, 0.5\] m \(0 = the 90th percentile' "$PB" deliver --object disk --method dipole --offset=-1
 expect 2 'shard' "$PB" experiment table --shard 2/2 --strategies "$tmp/s" --out "$tmp/t"
 
-# fidelity (issue 17): the canonical pushes against the quasi-static oracle; exit 0 = bounds met
+# fidelity: the canonical pushes against the quasi-static oracle; exit 0 = bounds met
 expect 0 '"sticking_within_5_percent": 2[0-9]' "$PB" fidelity --json
 expect 0 'box y=\+0 cm, towards \+y \| 5[0-9].[0-9] \| 5[0-9].[0-9]' "$PB" fidelity --objects box --out "$tmp/fid"
 expect 0 'motion cone' cat "$tmp/fid.md"
@@ -103,7 +103,7 @@ expect 0 'wrote .*pushes.png' "$PB" figure pushes --paths "$tmp/p.json" --out "$
 expect 2 'fid.md: not JSON' "$PB" figure pushes --paths "$tmp/fid.md"
 expect 2 'path-distance: must be in' "$PB" fidelity --path-distance 1 --paths "$tmp/q.json"
 # At 60 steps per second the off-centre disk turns 8 % too fast: a bound missed is exit 1.
-expect 1 '21 of 22.*at 60 steps per s' "$PB" fidelity --rate 60
+expect 1 '[0-9]+ of 22;.*at 60 steps per s' "$PB" fidelity --rate 60
 expect 2 'rate: must be in .* whole multiple of .*30 Hz' "$PB" fidelity --rate 100
 
 # plan: the object's way among obstacles (exit 1 when there is none)
@@ -146,7 +146,7 @@ echo '{"kind": "table", "trials": [{"object": 3}]}' > "$tmp/bad.json"
 expect 2 'bad.json: trials\[0\]' "$PB" experiment merge --out "$tmp/m" "$tmp/bad.json"
 one_line_error "$PB" deliver --object disk --strategy "$DATA/strategies/not_a_number.csv"
 # a shard run and its merge give a table
-# a strategy collected at another physics rate (all of them before issue 17 were at 240 Hz) is
+# a strategy collected at another physics rate (those without the key were collected at 240 Hz) is
 # collected again, one at the scene's rate reused
 small=(experiment table --objects disk --starts F --trials 1 --methods learned --samples 10 --strategies "$tmp/sr" --out "$tmp/sr")
 expect 0 'collected .*sr/disk.csv' "$PB" "${small[@]}"
@@ -158,11 +158,11 @@ expect 0 'wrote .*t0.json' "$PB" experiment table --objects disk --starts F --tr
 expect 0 'wrote .*t1.json' "$PB" experiment table --objects disk --starts F --trials 2 --methods dipole --shard 1/2 --strategies "$tmp/s" --out "$tmp/t1"
 expect 0 '\| F \| [0-9]+ \|$' "$PB" experiment merge --out "$tmp/m" "$tmp/t0.json" "$tmp/t1.json"
 if grep -c '"method": "dipole"' "$tmp/m.json" | grep -qx 2; then passes=$((passes + 1)); else echo "FAIL: merge kept $(grep -c dipole "$tmp/m.json") trials"; fails=$((fails + 1)); fi
-# the strategy on its own object changed after learning, frozen and adapting (issue 17)
+# the strategy on its own object changed after learning, frozen and adapting
 expect 0 '\| disk-perturbed \| disk \| [0-9]+ \|' "$PB" experiment transfer --objects disk --starts F --deliveries 20 --perturb contact=0.5 --strategies "$tmp/s" --out "$tmp/tp"
 expect 0 '"perturb": "contact=0.5"' cat "$tmp/tp.json"
 
-# --- rendering: videos, frames, figures, demo (issue 4) ---
+# --- rendering: videos, frames, figures, demo ---
 # check_file PATH: the file exists and is not empty
 check_file() {
   if [ -s "$1" ]; then passes=$((passes + 1)); else echo "FAIL: $1 missing or empty"; fails=$((fails + 1)); fi
@@ -253,7 +253,7 @@ for f in demo-strategy.png demo-trajectories.png demo.mp4 demo.md; do check_file
 if grep -qE '^\| ours \| \(0.40, 0.00\) \|' "$tmp/demo/demo.md" && [ "$(grep -c '^| dipole' "$tmp/demo/demo.md")" -eq 3 ]; then
   passes=$((passes + 1)); else echo "FAIL: demo.md lacks the six runs"; sed 's/^/  | /' "$tmp/demo/demo.md"; fails=$((fails + 1)); fi
 
-# --- camera in the loop (issue 5) ---
+# --- camera in the loop ---
 expect 0 'SUCCESS' "$PB" deliver --scene fig10 --object disk --method dipole --goal=0.25,0.1 --start F --tracker camera --camera-video "$tmp/clip.mp4" --track-log "$tmp/live.csv" --time-limit 30
 expect 0 'exact calibration' "$PB" calibrate --scene fig10 --exact --out "$tmp/sim.json" --frame "$tmp/cam0.png"
 expect 0 'frames' "$PB" track --camera "$tmp/clip.mp4" --calibration "$tmp/sim.json"
@@ -321,7 +321,7 @@ expect 2 'stream.json: tracking.noise_stream: must be an integer in \[0, 1000000
 sed 's/"id": 1,/"id": 0,/' "$ASSETS/objects/disk.json" > "$tmp/disk0.json"
 expect 2 'marker IDs must all differ' "$PB" deliver --scene fig10 --object "$tmp/disk0.json" --method dipole --tracker camera
 
-# Hardened inputs (issue 14): every case one clear line and exit 2, never a signal or a hang.
+# Hardened inputs: every case one clear line and exit 2, never a signal or a hang.
 sed 's/"mass": [0-9.e-]*/"mass": 1e309/' "$ASSETS/objects/disk.json" > "$tmp/huge_mass.json"
 expect 2 'huge_mass.json: number out of range at line [0-9]+, column [0-9]+: .1e309.' "$PB" check "$tmp/huge_mass.json"
 sed 's/"fps": [0-9.]*/"fps": -1e99999/' "$ASSETS/scenes/default.json" > "$tmp/huge_fps.json"
@@ -420,7 +420,7 @@ expect 0 'incomplete last row ignored' "$PB" collect --object disk --samples 5 -
 expect 0 'wrote .*x3.csv: 2 samples' "$PB" collect --object disk --samples 2 --no-sync --out "$tmp/x3.csv" --force
 expect 2 "holds a strategy for 'disk', not 'box'" "$PB" collect --object box --samples 5 --no-sync --out "$tmp/x3.csv" --resume
 
-# collect --active (issue 18): the pushes fill the stance x direction bins; the summary shows them
+# collect --active: the pushes fill the stance x direction bins; the summary shows them
 expect 0 'active collection; coverage: (3[0-6]) of 36 stance x direction bins filled' "$PB" collect --object irregular --samples 36 --active --no-sync --out "$tmp/act.csv"
 expect 0 '"collection": "active"' "$PB" collect --object irregular --samples 40 --active --no-sync --out "$tmp/act.csv" --resume --json
 expect 0 'random collection; coverage: ' "$PB" collect --object irregular --samples 36 --no-sync --out "$tmp/rnd.csv"

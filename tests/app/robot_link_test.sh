@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# The controller and the robot in two processes (issue 16): pushbench robot-sim serves the
+# The controller and the robot in two processes: pushbench robot-sim serves the
 # simulated table's robot over udp:// and its ceiling camera as MJPEG over HTTP; pushbench
 # deliver/collect drive it with --robot/--camera/--calibration in real time. Strategies are
 # collected in-process first (seconds). Every wait is for a state (a line in a file, a process
@@ -22,16 +22,17 @@ check() {
   local name=$1; shift
   if "$@"; then passes=$((passes + 1)); else echo "FAIL: $name"; fails=$((fails + 1)); fi
 }
-# The controller's "robot link lost ... for Q ms; N commands unanswered" in FILE: lost once the
-# robot has been silent 248 ms or more while 7 commands (a period's worth at 30 Hz) went
-# unanswered, so within 300 ms of its last answer, unless the controller itself sent more slowly
-# (a loaded machine): then at the very command that made 7, and never later than that.
+# The controller's "robot link lost ... for Q ms; N commands unanswered" in FILE: lost only once
+# the robot has been silent 248 ms or more (the link's 250 ms, on whole milliseconds) while a
+# period's worth of commands (7 at 30 Hz) went unanswered. How soon after that the controller
+# notices depends on the machine's load, so that is asserted on a test clock
+# (tests/link/link_plant_test.cpp), not here.
 lost_after() { grep -oE 'for [0-9]+ ms|[0-9]+ commands unanswered' "$1" | head -2 | tr '\n' ' '; }
-lost_in_time() {
+lost_after_silence() {
   local q n
   q=$(grep -oE 'for [0-9]+ ms' "$1" | head -1 | grep -oE '[0-9]+')
   n=$(grep -oE '[0-9]+ commands unanswered' "$1" | head -1 | grep -oE '[0-9]+')
-  [ -n "$q" ] && [ -n "$n" ] && [ "$q" -ge 248 ] && { [ "$q" -lt 300 ] || [ "$n" -eq 7 ]; }
+  [ -n "$q" ] && [ -n "$n" ] && [ "$q" -ge 248 ] && [ "$n" -ge 7 ]
 }
 wait_for() {  # wait_for FILE REGEX: up to 60 s (a hang bound)
   for _ in $(seq 600); do grep -qE -- "$2" "$1" 2> /dev/null && return 0; sleep 0.1; done
@@ -46,10 +47,7 @@ wait_gone() {  # wait_gone PID: up to 600 s
 # start_sim NAME ARGS...: a robot-sim on free ports; sets URL_$NAME, CAM_$NAME, PID_$NAME
 start_sim() {
   local name=$1; shift
-  # The simulated robot stands in for one with a processor of its own: above the other work of
-  # a shared machine (as root; elsewhere nice only warns), so that rendering its camera beside
-  # a busy test suite does not starve its replies past the link's 250 ms (a CI run lost it so).
-  nice -n -10 "$PB" robot-sim --camera-port 0 "$@" > "$W/$name.out" 2> "$W/$name.log" &
+  "$PB" robot-sim --camera-port 0 "$@" > "$W/$name.out" 2> "$W/$name.log" &
   local pid=$!
   pids+=($pid)
   eval "PID_$name=$pid"
@@ -136,8 +134,8 @@ serial-faults)
   collect_then_kill sdie "$W/slive.csv"
   echo "serial die: $(grep -E 'robot link lost' "$W/sdie.err")"
   check "serial die: collect exits 1 (got $rc)" [ "$rc" -eq 1 ]
-  check "serial die: 'robot link lost' within 300 ms of the stream's end, or at the command that made 7 unanswered ($(lost_after "$W/sdie.err"))" \
-    lost_in_time "$W/sdie.err"
+  check "serial die: 'robot link lost' after 248 ms of silence with 7 commands unanswered ($(lost_after "$W/sdie.err"))" \
+    lost_after_silence "$W/sdie.err"
   check "serial die: the samples so far stay ($(rows "$W/slive.csv") rows)" [ "$(rows "$W/slive.csv")" -ge 1 ]
   "$PB" robot-sim --object disk --serial --drop 0.1 > /dev/null 2> "$W/sdrop.err"
   check "robot-sim --serial --drop exits 2" [ $? -eq 2 ]
@@ -208,11 +206,16 @@ faults)
   echo "die: $(grep -E 'robot link lost' "$W/die.err")"
   check "die: collect exits 1 (got $rc)" [ "$rc" -eq 1 ]
   check "die: it says 'robot link lost'" grep -q 'robot link lost' "$W/die.err"
-  check "die: ... after 250-300 ms without an answer, or at the command that made 7 unanswered ($(lost_after "$W/die.err"))" \
-    lost_in_time "$W/die.err"
+  check "die: ... after 248 ms of silence with 7 commands unanswered ($(lost_after "$W/die.err"))" \
+    lost_after_silence "$W/die.err"
   check "die: the samples collected across processes stay ($(rows "$W/live.csv") rows)" [ "$(rows "$W/live.csv")" -ge 1 ]
+  # The file is a strategy the learned delivery takes (exit 2 would be a file refused) and pushes
+  # with; a few samples need not deliver the disk.
   "$PB" deliver --object disk --strategy "$W/live.csv" --goal 0.1,0 --json > "$W/reload.json" 2> "$W/reload.err"
-  check "die: ... and load as a strategy" grep -q '"outcome"' "$W/reload.json"
+  reload_rc=$?
+  check "die: ... and load as a strategy (exit $reload_rc: $(head -c 200 "$W/reload.err"))" [ "$reload_rc" -le 1 ]
+  check "die: ... which pushes the disk ($(grep -oE '"pushes": [0-9]+' "$W/reload.json"))" \
+    grep -qE '"pushes": [1-9]' "$W/reload.json"
   ;;
 serve)
   # The operator's way: serve with --robot, a goal posted as the page posts it.

@@ -66,7 +66,7 @@ INSTANTIATE_TEST_SUITE_P(PaperObjects, ObjectSnapshot,
                            return n;
                          });
 
-// The obstacle scenes (issue 15) as the workbench draws them: walls and boxes, the L-shape at
+// The obstacle scenes as the workbench draws them: walls and boxes, the L-shape at
 // start F, the goal, and the planner's way between them.
 class SceneSnapshot : public testing::TestWithParam<std::string> {};
 TEST_P(SceneSnapshot, ObstaclesStartAndGoal) {

@@ -1,13 +1,16 @@
 # libFuzzer targets. With PUSHBENCH_FUZZ (clang; scripts/fuzz.sh) each is a real fuzzer under
-# ASan + UBSan; otherwise a replay of its committed corpus (corpus/NAME), run by ctest.
+# ASan + UBSan; otherwise a replay of its committed corpus (corpus/NAME) that holds each input's
+# outcome against outcomes/NAME.txt, run by ctest.
 function(pushbench_fuzzer name)
   if(PUSHBENCH_FUZZ)
     add_executable(pushbench_fuzz_${name} ${name}_fuzz.cpp)
     target_link_options(pushbench_fuzz_${name} PRIVATE -fsanitize=fuzzer)
   else()
     add_executable(pushbench_fuzz_${name} ${name}_fuzz.cpp replay_main.cpp)
+    # The outcomes recorded for the corpus (replay --record after a change meant so).
     add_test(NAME fuzz.${name}_corpus
-      COMMAND pushbench_fuzz_${name} ${CMAKE_CURRENT_SOURCE_DIR}/corpus/${name})
+      COMMAND pushbench_fuzz_${name} ${CMAKE_CURRENT_SOURCE_DIR}/corpus/${name}
+        ${CMAKE_CURRENT_SOURCE_DIR}/outcomes/${name}.txt)
   endif()
   target_link_libraries(pushbench_fuzz_${name} PRIVATE ${ARGN})
 endfunction()

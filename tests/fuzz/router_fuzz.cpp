@@ -8,6 +8,7 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
+#include "fuzz_outcome.h"
 #include "server/router/router.h"
 
 namespace {
@@ -93,6 +94,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   const HttpRequest req = parse(in);
   const HttpResponse res = router.handle(req);
   if (res.status < 100 || res.status > 599) std::abort();
+  fuzz::report("status " + std::to_string(res.status));
   if (res.status >= 400) {
     const nlohmann::json j = nlohmann::json::parse(res.body, nullptr, false);
     if (res.content_type == "application/json" && (j.is_discarded() || !j.contains("error")))
@@ -111,7 +113,9 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
           ((c.k && (*c.k < 1 || *c.k > 15)) ||
            (c.kind == Command::Kind::kCollect && (c.samples < 1 || c.samples > 1000000))))
         std::abort();
+      fuzz::report("decoded");
     } catch (const CommandError&) {
+      fuzz::report("refused");
     }
   }
   return 0;

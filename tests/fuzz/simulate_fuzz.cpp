@@ -12,6 +12,7 @@
 #include "engine/scene/assets.h"
 #include "engine/scene/object_def.h"
 #include "engine/scene/scene_def.h"
+#include "fuzz_outcome.h"
 
 namespace {
 bool finite(const pushbench::Pose2& X) {
@@ -23,7 +24,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   using namespace pushbench;
   static const SceneDef kScene = load_scene(resolve_asset("default", "scenes"));
   static const ObjectDef kBox = load_object(resolve_asset("box", "objects"));
-  if (size < 1) return 0;
+  if (size < 1) return fuzz::report("empty"), 0;
   const std::string text(reinterpret_cast<const char*>(data) + 1, size - 1);
   try {
     const bool object = data[0] % 2 == 0;
@@ -33,7 +34,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     StartPose start;
     start.object = {{0.0, 0.0}, 0.0};
     start.robot = {-(obj.marker_bounding_radius() + scene.robot.radius + 0.02), 0.0};
-    if (!scene.on_table(start.robot)) return 0;
+    if (!scene.on_table(start.robot)) return fuzz::report("no room for the robot"), 0;
     Rig rig(scene, obj, start, 1);
     rig.command(scene.robot.max_speed, 0.0);
     const long ticks = std::lround(2.0 / rig.period());
@@ -42,7 +43,9 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
       if (!finite(rig.world().robot_pose()) || !finite(rig.world().object_body_pose()))
         std::abort();
     }
+    fuzz::report("simulated");
   } catch (const InputError&) {
+    fuzz::report("rejected");
   }
   return 0;
 }

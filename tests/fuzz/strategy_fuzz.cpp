@@ -10,6 +10,7 @@
 #include "engine/core/error.h"
 #include "engine/core/limits.h"
 #include "engine/strategy/strategy.h"
+#include "fuzz_outcome.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   using namespace pushbench;
@@ -21,7 +22,9 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
       for (double v : {s.p.x, s.p.y, s.r.x, s.r.y, s.s.x, s.s.y, s.dtheta})
         if (!std::isfinite(v) || std::abs(v) > kMaxTableDiagonal) std::abort();
     if (parse_strategy(format_strategy(st), "again.csv").samples != st.samples) std::abort();
+    fuzz::report("accepted " + std::to_string(st.samples.size()) + " samples");
   } catch (const InputError&) {
+    fuzz::report("rejected");
   }
   return 0;
 }

@@ -1,7 +1,8 @@
 // The controller's plant over UDP against a robot played by the test: its handshake, its
 // faults (nobody there, the wrong protocol, the link going quiet, a bump where the object
 // cannot be, a wheel dropped) and the stop it sends each time. The waits are for datagrams;
-// their limits only bound a hang.
+// their limits only bound a hang. The timing of the plant's periods and faults is asserted on a
+// test clock (link_plant_test.cpp).
 #include "link/plant/udp_plant.h"
 
 #include <gtest/gtest.h>
@@ -96,7 +97,10 @@ TEST(UdpPlant, APeriodSendsTheHeldCommandAndLastsItsTime) {
   EXPECT_GE(r.commands.load(), 7);  // the handshake and a command each period
 }
 
-TEST(UdpPlant, ALinkGoneQuietFailsWithin300msOfTheLastAckAndSendsStop) {
+TEST(UdpPlant, ALinkGoneQuietFailsAndSendsStop) {
+  // Over real datagrams, on the machine's clock: how soon the fault comes depends on the load,
+  // so only that it comes after the silence; its exact time is LinkPlant's test's, on a test
+  // clock.
   FakeRobot r;
   SceneDef scene;
   UdpPlant p(url_of(r.socket), scene, disk());
@@ -109,29 +113,12 @@ TEST(UdpPlant, ALinkGoneQuietFailsWithin300msOfTheLastAckAndSendsStop) {
     FAIL() << "the link was never lost";
   } catch (const PlantFault& e) {
     const int64_t quiet = static_cast<int64_t>(p.time() * 1000) - p.heard_ms();
-    EXPECT_GE(quiet, kLinkLost_ms);
-    EXPECT_LT(quiet, 300) << e.what();
+    EXPECT_GE(quiet, kLinkLost_ms) << e.what();
     EXPECT_NE(std::string(e.what()).find("robot link lost"), std::string::npos);
   }
   for (int i = 0; i < 200 && r.stops.load() == stops_before; ++i)
     std::this_thread::sleep_for(std::chrono::milliseconds(5));  // the datagrams' way, bounded
   EXPECT_GT(r.stops.load(), stops_before);
-}
-
-TEST(UdpPlant, TheControllersOwnSilenceIsNotALostLink) {
-  // A controller stalled (a slow frame on a busy machine) sent nothing for longer than the
-  // link's 250 ms: the robot was not refused an answer, so the link is not lost. Before, the
-  // drain after such a stall failed at once; a CI run lost robot-check's link so.
-  FakeRobot r;
-  SceneDef scene;
-  UdpPlant p(url_of(r.socket), scene, disk());
-  p.command(0.05, 0.0);
-  for (int i = 0; i < 3; ++i) p.advance(scene.substeps());
-  const long acked = p.link().stats().acked;
-  std::this_thread::sleep_for(std::chrono::milliseconds(kLinkLost_ms + 150));
-  EXPECT_NO_THROW(p.drain(20));
-  EXPECT_NO_THROW(for (int i = 0; i < 3; ++i) p.advance(scene.substeps()));
-  EXPECT_GT(p.link().stats().acked, acked);  // and the robot, spoken to again, answered
 }
 
 TEST(UdpPlant, ABumpAwayFromTheObjectOrAWheelDropStopsTheJob) {

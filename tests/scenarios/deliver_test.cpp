@@ -21,14 +21,16 @@ std::vector<PushSample> collect(const ObjectDef& o, int samples, uint64_t seed) 
   return reg.samples();
 }
 
-const Vec2 kGoals[] = {{0.45, 0.25}, {-0.45, 0.20}, {0.35, -0.30}, {-0.40, -0.25}, {0.0, 0.35}};
+const Vec2 kGoals[] = {{0.45, 0.25}, {-0.45, 0.20}, {0.35, -0.30}, {-0.40, -0.25}, {0.0, 0.35},
+                       {0.55, 0.0},  {-0.55, 0.0},  {0.20, 0.40},  {-0.20, -0.40}, {0.0, -0.35}};
+constexpr int kDeliveries = 10;
 
-/// Deliveries to the five goals; with `headings`, goal i also asks for heading i % 4 * 90 deg.
+/// Deliveries to the ten goals; with `headings`, goal i also asks for heading i % 4 * 90 deg.
 int deliveries(const char* name, const std::vector<PushSample>& strategy, bool headings = false) {
   const SceneDef scene = test::scene();
   const ObjectDef o = test::object(name);
   int ok = 0;
-  for (int i = 0; i < 5; ++i) {
+  for (int i = 0; i < kDeliveries; ++i) {
     Rig rig(scene, o, scene.start, 100 + i);
     KernelRegression reg(strategy);
     DeliveryRequest P;
@@ -63,32 +65,34 @@ int deliveries(const char* name, const std::vector<PushSample>& strategy, bool h
   return ok;
 }
 
-TEST(Delivery, CollectedStrategyDeliversDiskAndLShapeToFiveGoals) {
+TEST(Delivery, CollectedStrategyDeliversDiskAndLShapeToEveryGoal) {
+  // The learned delivery on a free table succeeds every time (Fig. 11: 100 % in every cell),
+  // here with strategies of 250 and 300 random pushes, to ten goals round the table.
   const int disk = deliveries("disk", collect(test::object("disk"), 250, 21));
   const int l_shape = deliveries("L-shape", collect(test::object("L-shape"), 300, 22));
-  std::printf("learned: disk %d/5, L-shape %d/5\n", disk, l_shape);
-  EXPECT_GE(disk, 4);
-  EXPECT_GE(l_shape, 4);
+  std::printf("learned: disk %d/%d, L-shape %d/%d\n", disk, kDeliveries, l_shape, kDeliveries);
+  EXPECT_EQ(disk, kDeliveries);
+  EXPECT_EQ(l_shape, kDeliveries);
 }
 
 TEST(Delivery, GoalsWithAHeadingAreReachedWithinTheTolerance) {
   // The L-shape's strategy, asked for four headings in turn: the rotation each sample holds is
   // enough to finish within 2.2 cm and 10 degrees.
   const int l_shape = deliveries("L-shape", collect(test::object("L-shape"), 300, 22), true);
-  std::printf("learned with heading: L-shape %d/5\n", l_shape);
-  EXPECT_GE(l_shape, 4);
+  std::printf("learned with heading: L-shape %d/%d\n", l_shape, kDeliveries);
+  EXPECT_EQ(l_shape, kDeliveries);
 }
 
 TEST(Delivery, DipoleDeliversTheDisk) {
   const SceneDef scene = test::scene();
   const ObjectDef o = test::object("disk");
   int ok = 0;
-  for (int i = 0; i < 5; ++i) {
+  for (int i = 0; i < kDeliveries; ++i) {
     Rig rig(scene, o, scene.start, 200 + i);
     ok += deliver_dipole(rig, delivery_to(kGoals[i])).success();
   }
-  std::printf("dipole: disk %d/5\n", ok);
-  EXPECT_GE(ok, 4);
+  std::printf("dipole: disk %d/%d\n", ok, kDeliveries);
+  EXPECT_GE(ok, kDeliveries - 1);  // the baseline: a disk is its easy case, not a sure one
 }
 
 // A strategy whose stances are far but possible (10 m away) sends the robot off on a long

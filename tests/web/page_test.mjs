@@ -222,7 +222,10 @@ test('a goal the engine refuses is shown where the operator looks', async () => 
   await waitFor(() => page.evaluate(() => !document.getElementById('error').hidden), 'an error banner');
   const text = await page.textContent('#error');
   assert.match(text, /off the table/);
-  assert.ok(s);
+  // Refused: the table is as it was, no job and the goal unchanged.
+  const after = await state();
+  assert.equal(after.job.name, 'idle');
+  assert.deepEqual(after.goal, s.goal);
 });
 
 /** The snapshot rule: exact first, then at most 0.1 % of pixels off by more than 5/255. */

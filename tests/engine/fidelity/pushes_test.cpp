@@ -1,4 +1,4 @@
-// The pushbench side of the fidelity table (issue 17), asserted with the issue's bounds.
+// The pushbench side of the fidelity table, asserted with the fidelity bounds.
 #include "engine/fidelity/pushes.h"
 
 #include <gtest/gtest.h>

@@ -17,7 +17,7 @@ namespace {
 TEST(Pacer, TicksOnTimeMissNothingAndALateOneCatchesUp) {
   ManualClock clock(10.0);
   Pacer p(clock);
-  const double step = 1.0 / 30.0;  // a period at 1x
+  const double step = 1.0 / 30.0;                        // a period at 1x
   EXPECT_DOUBLE_EQ(p.next_due(step, 1.0), 10.0 + step);  // anchored at the first tick
   clock.advance(step);
   EXPECT_DOUBLE_EQ(p.next_due(step, 1.0), 10.0 + 2 * step);
@@ -87,7 +87,7 @@ TEST(Session, PacedTicksFollowTheClockAndCommandsBetweenThemMissNoDeadline) {
       replies.push_back(session.post(p));
     }
     for (auto& r : replies) EXPECT_TRUE(r.get().ok());  // answered while the tick waits
-    const long now = session.ticks();  // as published when they were answered
+    const long now = session.ticks();                   // as published when they were answered
     if (before >= 0) {
       EXPECT_EQ(now, before + 1) << "one tick per period of the clock";
     }
