@@ -28,8 +28,8 @@
 
 #include "engine/control/scenario.h"
 #include "engine/core/atomic_file.h"
+#include "engine/fidelity/check.h"
 #include "engine/fidelity/paths.h"
-#include "engine/fidelity/pushes.h"
 #include "engine/sim/decompose.h"
 #include "engine/sim/support.h"
 
@@ -95,103 +95,163 @@ std::string model_xml(const ObjectDef& o, const Footprint& fp, double R, Vec2 ro
   return x.str();
 }
 
-MjRun mujoco_push(const ObjectDef& o, const CanonicalPush& push, double R, double speed,
-                  double distance, bool supports) {
-  MjRun out;
-  const Footprint fp = make_footprint(o);
-  const Vec2 dir = rotate(push.normal, push.angle);
-  const Vec2 start = push.contact - push.normal * R - dir * 0.005;
+/// A loaded model and its data, with the pusher driven along `dir` at `speed` (m/s).
+class MjScene {
+ public:
+  MjScene(mjModel* m, Vec2 start, Vec2 dir, double speed)
+      : m_(m), d_(mj_makeData(m)), start_(start), dir_(dir), speed_(speed), pos_(start) {
+    obj_ = mj_name2id(m, mjOBJ_BODY, "object");
+    pusher_geom_ = m->body_geomadr[mj_name2id(m, mjOBJ_BODY, "pusher")];
+    px_ = m->jnt_dofadr[mj_name2id(m, mjOBJ_JOINT, "px")];
+    py_ = m->jnt_dofadr[mj_name2id(m, mjOBJ_JOINT, "py")];
+    pqx_ = m->jnt_qposadr[mj_name2id(m, mjOBJ_JOINT, "px")];
+    pqy_ = m->jnt_qposadr[mj_name2id(m, mjOBJ_JOINT, "py")];
+  }
+  ~MjScene() {
+    mj_deleteData(d_);
+    mj_deleteModel(m_);
+  }
+  MjScene(const MjScene&) = delete;
+  MjScene& operator=(const MjScene&) = delete;
+
+  double time() const { return d_->time; }
+  Vec2 pusher() const { return pos_; }
+  double yaw() const {
+    const mjtNum* q = d_->xquat + 4 * obj_;
+    return std::atan2(2 * (q[0] * q[3] + q[1] * q[2]), 1 - 2 * (q[2] * q[2] + q[3] * q[3]));
+  }
+  Pose2 object_pose() const { return {{d_->xpos[3 * obj_], d_->xpos[3 * obj_ + 1]}, yaw()}; }
+  /// The object's centre of mass (m).
+  Vec2 object_com() const { return {d_->xipos[3 * obj_], d_->xipos[3 * obj_ + 1]}; }
+  /// The pusher and the object touch this step.
+  bool touching() const { return contact() != nullptr; }
+  /// One step with the pusher held at its speed (or still).
+  void step(bool drive = true) {
+    d_->qvel[px_] = drive ? dir_.x * speed_ : 0.0;
+    d_->qvel[py_] = drive ? dir_.y * speed_ : 0.0;
+    mj_step(m_, d_);
+    pos_ = start_ + Vec2{d_->qpos[pqx_], d_->qpos[pqy_]};
+  }
+  void settle(int steps) {
+    for (int i = 0; i < steps; ++i) mj_step(m_, d_);
+  }
+  /// The pusher's velocity along the contact's tangent relative to the object's surface there
+  /// (m/s), 0 without a contact: the sliding of the contact this step.
+  double slip_speed() const {
+    const mjContact* c = contact();
+    if (!c) return 0.0;
+    const Vec2 cp{c->pos[0], c->pos[1]};
+    const Vec2 n = normalized(cp - pos_);
+    const Vec2 t{-n.y, n.x};
+    // The object's velocity at cp from its free joint (world-frame linear velocity of the body's
+    // centre of mass, and angular velocity).
+    mjtNum vel[6];
+    mj_objectVelocity(m_, d_, mjOBJ_BODY, obj_, vel, 0);
+    const Vec2 v_obj = Vec2{vel[3], vel[4]} + cross(vel[2], cp - object_com());
+    return dot(Vec2{d_->qvel[px_], d_->qvel[py_]} - v_obj, t);
+  }
+  double timestep() const { return m_->opt.timestep; }
+
+ private:
+  const mjContact* contact() const {
+    for (int i = 0; i < d_->ncon; ++i)
+      if (d_->contact[i].geom1 == pusher_geom_ || d_->contact[i].geom2 == pusher_geom_)
+        return &d_->contact[i];
+    return nullptr;
+  }
+  mjModel* m_;
+  mjData* d_;
+  const Vec2 start_, dir_;
+  const double speed_;
+  Vec2 pos_;
+  int obj_ = 0, pusher_geom_ = 0, px_ = 0, py_ = 0, pqx_ = 0, pqy_ = 0;
+};
+
+/// The model of `o` pushed from `start`, through a temporary XML file; nullptr (logged) if MuJoCo
+/// refuses it.
+mjModel* load_model(const ObjectDef& o, double R, Vec2 start, bool supports) {
   const std::string path = (std::filesystem::temp_directory_path() /
                             ("pushbench-mj-" + std::to_string(::getpid()) + ".xml"))
                                .string();
   {
     std::ofstream f(path);
-    f << model_xml(o, fp, R, start, o.ground_friction, o.contact_friction, supports);
+    f << model_xml(o, make_footprint(o), R, start, o.ground_friction, o.contact_friction, supports);
   }
   char err[1000] = "";
   mjModel* m = mj_loadXML(path.c_str(), nullptr, err, sizeof err);
   std::filesystem::remove(path);
-  if (!m) {
-    std::fprintf(stderr, "mujoco: %s\n", err);
-    return out;
-  }
-  mjData* d = mj_makeData(m);
-  const int obj = mj_name2id(m, mjOBJ_BODY, "object");
-  const int pusher_geom = m->body_geomadr[mj_name2id(m, mjOBJ_BODY, "pusher")];
+  if (!m) std::fprintf(stderr, "mujoco: %s\n", err);
+  return m;
+}
+
+MjRun mujoco_push(const ObjectDef& o, const CanonicalPush& push, double R, double speed,
+                  double distance, bool supports) {
+  MjRun out;
+  const Vec2 dir = rotate(push.normal, push.angle);
+  const Vec2 start = push.contact - push.normal * R - dir * 0.005;
+  mjModel* m = load_model(o, R, start, supports);
+  if (!m) return out;
+  MjScene sc(m, start, dir, speed);
   const auto wall0 = std::chrono::steady_clock::now();
-  // Settle the object on the floor first.
-  for (int i = 0; i < 200; ++i) mj_step(m, d);
-  auto yaw = [&] {
-    const mjtNum* q = d->xquat + 4 * obj;
-    return std::atan2(2 * (q[0] * q[3] + q[1] * q[2]), 1 - 2 * (q[2] * q[2] + q[3] * q[3]));
-  };
-  auto touching = [&] {
-    for (int i = 0; i < d->ncon; ++i)
-      if (d->contact[i].geom1 == pusher_geom || d->contact[i].geom2 == pusher_geom) return true;
-    return false;
-  };
-  Vec2 pos = start;
-  const double dt = m->opt.timestep;
-  const int px = m->jnt_dofadr[mj_name2id(m, mjOBJ_JOINT, "px")];
-  const int py = m->jnt_dofadr[mj_name2id(m, mjOBJ_JOINT, "py")];
-  const int pqx = m->jnt_qposadr[mj_name2id(m, mjOBJ_JOINT, "px")];
-  const int pqy = m->jnt_qposadr[mj_name2id(m, mjOBJ_JOINT, "py")];
-  auto advance = [&] {
-    d->qvel[px] = dir.x * speed;
-    d->qvel[py] = dir.y * speed;
-    mj_step(m, d);
-    pos = start + Vec2{d->qpos[pqx], d->qpos[pqy]};
-  };
-  const double t0 = d->time;
-  while (!touching() && d->time - t0 < 2.0) advance();
+  sc.settle(200);  // the object on the floor first
+  const double t0 = sc.time();
+  while (!sc.touching() && sc.time() - t0 < 2.0) sc.step();
   for (int i = 0; i < 25; ++i)
-    advance();  // let the contact establish (25 ms, as pushbench's 6 ticks)
-  const double th0 = yaw();
-  const Vec2 p0 = pos;
+    sc.step();  // let the contact establish (25 ms, as pushbench's 6 ticks)
+  const double th0 = sc.yaw();
+  const Vec2 p0 = sc.pusher();
   long n = 0;
   const auto record = [&] {
     if (n++ % 33 != 0) return;  // 1 kHz steps: about 30 Hz
-    out.object_path.push_back({{d->xpos[3 * obj], d->xpos[3 * obj + 1]}, yaw()});
-    out.pusher_path.push_back(pos);
+    out.object_path.push_back(sc.object_pose());
+    out.pusher_path.push_back(sc.pusher());
   };
   record();
   double slid = 0.0;
-  while (norm(pos - p0) < distance) {
-    advance();
+  while (norm(sc.pusher() - p0) < distance) {
+    sc.step();
     record();
-    // The touching point: the contact between pusher and object, if any this step.
-    for (int i = 0; i < d->ncon; ++i) {
-      const mjContact& c = d->contact[i];
-      if (c.geom1 != pusher_geom && c.geom2 != pusher_geom) continue;
-      const Vec2 cp{c.pos[0], c.pos[1]};
-      const Vec2 n = normalized(cp - pos);
-      const Vec2 t{-n.y, n.x};
-      // The object's velocity at cp from its free joint (world-frame linear velocity of the
-      // body origin and angular velocity).
-      mjtNum vel[6];
-      mj_objectVelocity(m, d, mjOBJ_BODY, obj, vel, 0);
-      const Vec2 origin{d->xipos[3 * obj],
-                        d->xipos[3 * obj + 1]};  // mjOBJ_BODY: its centre of mass
-      const Vec2 v_obj = Vec2{vel[3], vel[4]} + cross(vel[2], cp - origin);
-      slid += dot(Vec2{d->qvel[px], d->qvel[py]} - v_obj, t) * dt;
-      break;
-    }
+    slid += sc.slip_speed() * sc.timestep();
   }
-  out.rotation_per_metre = wrap_angle(yaw() - th0) / norm(pos - p0);
-  out.slip = slid / norm(pos - p0);
-  const Vec2 at_stop{d->xipos[3 * obj], d->xipos[3 * obj + 1]};
+  const double pushed = norm(sc.pusher() - p0);
+  out.rotation_per_metre = wrap_angle(sc.yaw() - th0) / pushed;
+  out.slip = slid / pushed;
+  const Vec2 at_stop = sc.object_com();
   for (int i = 0; i < 1000; ++i) {  // the pusher stopped: 1 s
-    d->qvel[px] = d->qvel[py] = 0.0;
-    mj_step(m, d);
+    sc.step(false);
     record();
   }
-  out.drift = norm(Vec2{d->xipos[3 * obj], d->xipos[3 * obj + 1]} - at_stop);
-  out.sim_time = d->time;
+  out.drift = norm(sc.object_com() - at_stop);
+  out.sim_time = sc.time();
   out.wall_time = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
   out.ok = true;
-  mj_deleteData(d);
-  mj_deleteModel(m);
   return out;
+}
+
+/// Each canonical push 5 cm long in pushbench and in MuJoCo (meshes, support spheres), the paths
+/// written to `file`; false (logged) when it cannot be written.
+bool write_paths(const std::string& file, const SceneDef& scene,
+                 const std::vector<ObjectDef>& objects, double speed) {
+  const double R = scene.robot.radius, path_distance = 0.05;
+  const std::vector<CanonicalPush> pushes = canonical_pushes(objects, R);
+  std::vector<PathRun> runs = pushbench_paths(scene, objects, pushes, speed, path_distance);
+  for (const CanonicalPush& p : pushes) {
+    const ObjectDef& o = object_of(objects, p);
+    for (bool supports : {false, true}) {
+      MjRun mj = mujoco_push(o, p, R, speed, path_distance, supports);
+      if (!mj.ok) continue;
+      runs.push_back({p.name, p.object, supports ? "MuJoCo, support spheres" : "MuJoCo, meshes",
+                      std::move(mj.object_path), std::move(mj.pusher_path)});
+    }
+  }
+  try {
+    write_file_atomically(file, push_paths_json(runs, path_distance));
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "%s\n", e.what());
+    return false;
+  }
+  std::fprintf(stderr, "wrote %s (%zu paths)\n", file.c_str(), runs.size());
+  return true;
 }
 
 }  // namespace
@@ -231,21 +291,18 @@ int main(int argc, char** argv) {
     const PushRun r = simulate_push(s.scene, o, p, speed, distance);
     const MjRun mj = mujoco_push(o, p, R, speed, distance, false);
     const MjRun sp = mujoco_push(o, p, R, speed, distance, true);
-    auto err = [&](double v) {
-      return std::abs(a.rotation_per_metre) < 0.1 ? std::abs(v - a.rotation_per_metre)
-                                                  : std::abs(v / a.rotation_per_metre - 1.0);
-    };
-    const bool small = std::abs(a.rotation_per_metre) < 0.1;
-    auto shown = [&](double e) {
+    auto err = [&](double v) { return rotation_error(a.rotation_per_metre, v); };
+    auto shown = [&](RotationError e) {
       char b[32];
-      std::snprintf(b, sizeof b, small ? "%.3f rad/m" : "%.1f %%", small ? e : 100 * e);
+      std::snprintf(b, sizeof b, e.absolute ? "%.3f rad/m" : "%.1f %%",
+                    e.absolute ? e.value : 100 * e.value);
       return std::string(b);
     };
     if (a.sticking) {
       ++sticking;
-      pb_in += err(r.rotation_per_metre) <= (small ? 0.05 : 0.05);
-      mj_in += mj.ok && err(mj.rotation_per_metre) <= 0.05;
-      sp_in += sp.ok && err(sp.rotation_per_metre) <= 0.05;
+      pb_in += err(r.rotation_per_metre).within();
+      mj_in += mj.ok && err(mj.rotation_per_metre).within();
+      sp_in += sp.ok && err(sp.rotation_per_metre).within();
     }
     sp_sim += sp.sim_time;
     sp_wall += sp.wall_time;
@@ -275,26 +332,6 @@ int main(int argc, char** argv) {
       pb_in, sticking, mj_in, sp_in, pb_sim / pb_wall, 1.0 / s.scene.time_step, mj_sim / mj_wall,
       sp_sim / sp_wall, (pb_sim / pb_wall) / (mj_sim / mj_wall),
       (pb_sim / pb_wall) / (sp_sim / sp_wall));
-  if (!paths_file.empty()) {
-    const double path_distance = 0.05;
-    const std::vector<CanonicalPush> pushes = canonical_pushes(objects, R);
-    std::vector<PathRun> runs = pushbench_paths(s.scene, objects, pushes, speed, path_distance);
-    for (const CanonicalPush& p : pushes) {
-      const ObjectDef& o = object_of(objects, p);
-      for (bool supports : {false, true}) {
-        MjRun mj = mujoco_push(o, p, R, speed, path_distance, supports);
-        if (!mj.ok) continue;
-        runs.push_back({p.name, p.object, supports ? "MuJoCo, support spheres" : "MuJoCo, meshes",
-                        std::move(mj.object_path), std::move(mj.pusher_path)});
-      }
-    }
-    try {
-      write_file_atomically(paths_file, push_paths_json(runs, path_distance));
-    } catch (const std::exception& e) {
-      std::fprintf(stderr, "%s\n", e.what());
-      return 1;
-    }
-    std::fprintf(stderr, "wrote %s (%zu paths)\n", paths_file.c_str(), runs.size());
-  }
+  if (!paths_file.empty() && !write_paths(paths_file, s.scene, objects, speed)) return 1;
   return 0;
 }

@@ -7,6 +7,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
@@ -54,26 +55,14 @@ std::string cpu_model() {
   return "?";
 }
 
-}  // namespace
-
-int main(int argc, char** argv) {
-  if (argc < 2) {
-    std::fprintf(stderr, "usage: serve_bench PUSHBENCH [SECONDS_PER_CASE]\n");
-    return 2;
-  }
-  const std::string pb = argv[1];
-  const double window = argc > 2 ? std::stod(argv[2]) : 6.0;
-  const std::filesystem::path dir = std::filesystem::temp_directory_path() /
-                                    ("pushbench-serve-bench-" + std::to_string(getpid()));
-  std::filesystem::create_directories(dir);
-  const std::string strategy = (dir / "L-shape.csv").string();
-  const std::string collect =
-      pb + " collect --object L-shape --samples 400 --evaluate --no-sync --out " + strategy +
-      " >/dev/null 2>&1";
-  if (std::system(collect.c_str()) != 0) return 1;
-
+/// `pushbench serve` started as a child process, its port read from what it prints.
+struct ServeProcess {
+  pid_t pid = -1;
+  int port = 0;
+};
+ServeProcess start_serve(const std::string& pb, const std::filesystem::path& dir) {
   int out[2];
-  if (pipe(out) != 0) return 1;
+  if (pipe(out) != 0) return {};
   const pid_t pid = fork();
   if (pid == 0) {
     dup2(out[1], 1);
@@ -84,45 +73,24 @@ int main(int argc, char** argv) {
   }
   close(out[1]);
   std::string printed;
-  int port = 0;
   char buf[4096];
-  while (!port) {
+  while (true) {
     const ssize_t n = read(out[0], buf, sizeof buf);
-    if (n <= 0) return 1;
+    if (n <= 0) return {pid, 0};
     printed.append(buf, static_cast<size_t>(n));
     const size_t at = printed.find("open http://127.0.0.1:");
     if (at != std::string::npos && printed.find('/', at + 22) != std::string::npos)
-      port = std::stoi(printed.substr(at + 22));
+      return {pid, std::stoi(printed.substr(at + 22))};
   }
-  auto state = [&] {
-    return json::parse(http_request(port, "GET", "/api/state", "", {}, kToken).body, nullptr,
-                       false);
-  };
-  while (http_request(port, "GET", "/api/frame.jpg", "", {}, kToken).status != 200)
-    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+}
 
-  // Keeps a learned delivery running between two far goals.
-  std::atomic<bool> stop_keeper{false};
-  std::atomic<bool> paused{false};
-  std::thread keeper([&] {
-    int g = 0;
-    while (!stop_keeper) {
-      if (!paused) {
-        const json st = state();
-        if (st.is_object() && st["job"]["name"] == "idle") {
-          const char* goal = g++ % 2 ? R"({"x": -0.55, "y": -0.4})" : R"({"x": 0.55, "y": 0.4})";
-          http_request(port, "POST", "/api/goal", goal, {}, kToken);
-        }
-      }
-      std::this_thread::sleep_for(std::chrono::milliseconds(100));
-    }
-  });
+json state_of(int port) {
+  return json::parse(http_request(port, "GET", "/api/state", "", {}, kToken).body, nullptr, false);
+}
 
-  std::printf(
-      "# pushbench serve benchmark\n\nmachine: %u cores, %s; view 1280x720 at 30 fps, JPEG q80, "
-      "real time, "
-      "truth tracker, learned deliveries of the L-shape running; %.0f s per case\n\n",
-      std::thread::hardware_concurrency(), cpu_model().c_str(), window);
+/// Frames per second to 0, 1, 4 and 8 WebSocket viewers over `window` s each, with the server's
+/// CPU and the control loop's missed deadlines, as a Markdown table on stdout.
+void viewer_table(const ServeProcess& serve, double window) {
   std::printf(
       "| viewers | fps per viewer (min / mean) | server CPU (%% of a core) | CPU per viewer | "
       "missed deadlines / ticks |\n"
@@ -130,19 +98,19 @@ int main(int argc, char** argv) {
   double cpu0 = 0;
   for (int viewers : {0, 1, 4, 8}) {
     std::vector<std::unique_ptr<WsViewer>> vs;
-    for (int i = 0; i < viewers; ++i) vs.push_back(std::make_unique<WsViewer>(port, kToken));
+    for (int i = 0; i < viewers; ++i) vs.push_back(std::make_unique<WsViewer>(serve.port, kToken));
     for (auto& v : vs)
       while (!v->connected && !v->done) std::this_thread::yield();
     std::this_thread::sleep_for(std::chrono::milliseconds(500));  // settle
     std::vector<long> f0;
     for (auto& v : vs) f0.push_back(v->frames);
-    const json s0 = state();
-    const double c0 = cpu_seconds(pid);
+    const json s0 = state_of(serve.port);
+    const double c0 = cpu_seconds(serve.pid);
     const auto t0 = Clock::now();
     std::this_thread::sleep_for(std::chrono::duration<double>(window));
     const double wall = seconds_since(t0);
-    const double cpu = (cpu_seconds(pid) - c0) / wall;
-    const json s1 = state();
+    const double cpu = (cpu_seconds(serve.pid) - c0) / wall;
+    const json s1 = state_of(serve.port);
     double fmin = 1e9, fsum = 0;
     for (size_t i = 0; i < vs.size(); ++i) {
       const double fps = (vs[i]->frames - f0[i]) / wall;
@@ -162,12 +130,13 @@ int main(int argc, char** argv) {
                 ticks);
     std::fflush(stdout);
   }
+}
 
-  // Round trips with 4 viewers watching: POST /api/stop is answered after the robot's command was
-  // set to zero, so its round trip bounds the time from the POST to the robot's command changing.
+/// Round trips with 4 viewers watching: POST /api/stop is answered after the robot's command was
+/// set to zero, so its round trip bounds the time from the POST to the robot's command changing.
+void round_trips(int port) {
   std::vector<std::unique_ptr<WsViewer>> vs;
   for (int i = 0; i < 4; ++i) vs.push_back(std::make_unique<WsViewer>(port, kToken));
-  paused = true;
   std::vector<double> stop_rt, goal_rt, state_rt;
   for (int i = 0; i < 200; ++i) {
     auto t = Clock::now();
@@ -175,16 +144,16 @@ int main(int argc, char** argv) {
         http_request(port, "POST", "/api/goal",
                      i % 2 ? R"({"x": -0.5, "y": 0.3})" : R"({"x": 0.5, "y": -0.3})", {}, kToken);
     if (g.status == 202) goal_rt.push_back(seconds_since(t));
-    while (state()["job"]["name"] != "deliver")
+    while (state_of(port)["job"]["name"] != "deliver")
       std::this_thread::sleep_for(std::chrono::milliseconds(2));
     std::this_thread::sleep_for(std::chrono::milliseconds(50));
     t = Clock::now();
     if (http_request(port, "POST", "/api/stop", "", {}, kToken).status == 200)
       stop_rt.push_back(seconds_since(t));
     t = Clock::now();
-    state();
+    state_of(port);
     state_rt.push_back(seconds_since(t));
-    while (state()["job"]["name"] != "idle")
+    while (state_of(port)["job"]["name"] != "idle")
       std::this_thread::sleep_for(std::chrono::milliseconds(2));
   }
   std::printf("\n| round trip (4 viewers) | n | p50 | p99 |\n|---|---|---|---|\n");
@@ -195,16 +164,62 @@ int main(int argc, char** argv) {
               1e3 * pushbench::quantile(goal_rt, 0.5), 1e3 * pushbench::quantile(goal_rt, 0.99));
   std::printf("| GET /api/state | %zu | %.2f ms | %.2f ms |\n", state_rt.size(),
               1e3 * pushbench::quantile(state_rt, 0.5), 1e3 * pushbench::quantile(state_rt, 0.99));
-  const json end = state();
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  if (argc < 2) {
+    std::fprintf(stderr, "usage: serve_bench PUSHBENCH [SECONDS_PER_CASE]\n");
+    return 2;
+  }
+  const std::string pb = argv[1];
+  const double window = argc > 2 ? std::stod(argv[2]) : 6.0;
+  const std::filesystem::path dir = std::filesystem::temp_directory_path() /
+                                    ("pushbench-serve-bench-" + std::to_string(getpid()));
+  std::filesystem::create_directories(dir);
+  const std::string strategy = (dir / "L-shape.csv").string();
+  const std::string collect =
+      pb + " collect --object L-shape --samples 400 --evaluate --no-sync --out " + strategy +
+      " >/dev/null 2>&1";
+  if (std::system(collect.c_str()) != 0) return 1;
+  const ServeProcess serve = start_serve(pb, dir);
+  if (!serve.port) return 1;
+  while (http_request(serve.port, "GET", "/api/frame.jpg", "", {}, kToken).status != 200)
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+
+  // Keeps a learned delivery running between two far goals.
+  std::atomic<bool> stop_keeper{false};
+  std::atomic<bool> paused{false};
+  std::thread keeper([&] {
+    int g = 0;
+    while (!stop_keeper) {
+      if (!paused) {
+        const json st = state_of(serve.port);
+        if (st.is_object() && st["job"]["name"] == "idle") {
+          const char* goal = g++ % 2 ? R"({"x": -0.55, "y": -0.4})" : R"({"x": 0.55, "y": 0.4})";
+          http_request(serve.port, "POST", "/api/goal", goal, {}, kToken);
+        }
+      }
+      std::this_thread::sleep_for(std::chrono::milliseconds(100));
+    }
+  });
+  std::printf(
+      "# pushbench serve benchmark\n\nmachine: %u cores, %s; view 1280x720 at 30 fps, JPEG q80, "
+      "real time, truth tracker, learned deliveries of the L-shape running; %.0f s per case\n\n",
+      std::thread::hardware_concurrency(), cpu_model().c_str(), window);
+  viewer_table(serve, window);
+  paused = true;
+  round_trips(serve.port);
+  const json end = state_of(serve.port);
   std::printf("\nmissed deadlines over the whole run: %ld of %ld ticks (max lateness %.1f ms)\n",
               end["engine"]["deadline_misses"].get<long>(), end["ticks"].get<long>(),
               1e3 * end["engine"]["max_lateness"].get<double>());
-  vs.clear();
   stop_keeper = true;
   keeper.join();
-  kill(pid, SIGINT);
+  kill(serve.pid, SIGINT);
   int status = 0;
-  waitpid(pid, &status, 0);
+  waitpid(serve.pid, &status, 0);
   std::filesystem::remove_all(dir);
   return WIFEXITED(status) && WEXITSTATUS(status) == 0 ? 0 : 1;
 }

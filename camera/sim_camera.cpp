@@ -78,51 +78,43 @@ const CameraRenderer::StaticPx& CameraRenderer::static_px(const SceneView& v) co
   return static_;
 }
 
-draw::Canvas CameraRenderer::draw(const SceneView& v, const std::vector<Polygon>& occluders,
-                                  PixelRect window) const {
-  if (window.empty()) window = {0, 0, def_.width, def_.height};
-  draw::Canvas c;
-  c.width = (window.x1 - window.x0) * kSuper;
-  c.height = (window.y1 - window.y0) * kSuper;
-  c.background = grey(60);  // the floor around the table
-  auto px = [&](Vec2 p_W) {
-    const Vec2 q = model_.project(p_W);
-    return draw::Px{(q.x - window.x0) * kSuper, (q.y - window.y0) * kSuper};
-  };
-  auto poly = [&](const std::vector<Vec2>& ps) {
+namespace {
+
+/// Paints one window of a camera frame, supersampled: table metres through the camera model to
+/// the window's pixels, shapes the window does not see dropped rather than scanned row by row.
+class FramePainter {
+ public:
+  FramePainter(draw::Canvas& c, const CameraModel& model, PixelRect window)
+      : c_(c), model_(model), window_(window) {}
+
+  draw::Px px(Vec2 p_W) const { return in_window(model_.project(p_W)); }
+  draw::Px in_window(Vec2 q) const {
+    return {(q.x - window_.x0) * kSuper, (q.y - window_.y0) * kSuper};
+  }
+  std::vector<draw::Px> poly(const std::vector<Vec2>& ps) const {
     std::vector<draw::Px> out;
     for (Vec2 p : ps) out.push_back(px(p));
     return out;
-  };
-  // A region sees a few of the scene's shapes: the rest are dropped here rather than scanned
-  // row by row for nothing.
-  auto overlaps = [&](const std::vector<draw::Px>& pts) {
+  }
+  /// A polygon already in frame pixels, in the window's.
+  std::vector<draw::Px> frame_poly(const Polygon& frame_px) const {
+    std::vector<draw::Px> out;
+    for (Vec2 q : frame_px) out.push_back(in_window(q));
+    return out;
+  }
+  bool overlaps(const std::vector<draw::Px>& pts) const {
     double x0 = 1e300, y0 = 1e300, x1 = -1e300, y1 = -1e300;
     for (draw::Px q : pts)
       x0 = std::min(x0, q.x), x1 = std::max(x1, q.x), y0 = std::min(y0, q.y),
       y1 = std::max(y1, q.y);
-    return x1 >= 0.0 && y1 >= 0.0 && x0 <= c.width && y0 <= c.height;
-  };
-  auto fill = [&](std::vector<draw::Px> pts, draw::Rgba colour) {
-    if (overlaps(pts)) c.fill(std::move(pts), colour, false);
-  };
-  // The table and the obstacles do not move: their outlines in frame pixels are kept.
-  const StaticPx& st = static_px(v);
-  auto in_window = [&](const Polygon& frame_px) {
-    std::vector<draw::Px> out;
-    for (Vec2 q : frame_px) out.push_back({(q.x - window.x0) * kSuper, (q.y - window.y0) * kSuper});
-    return out;
-  };
-  const Vec2 x0{double(window.x0), double(window.y0)}, x1{double(window.x1), double(window.y1)};
-  if (contains(st.table, x0) && contains(st.table, {x1.x, x0.y}) && contains(st.table, x1) &&
-      contains(st.table, {x0.x, x1.y}))
-    c.background = grey(170);  // the window lies on the table
-  else
-    fill(in_window(st.table), grey(170));
-  for (const Polygon& o : st.obstacles) fill(in_window(o), grey(110));
-  auto marker = [&](const MarkerView& m) {
-    if (m.size <= 0.0 || m.id < 0) return;
-    const TagPattern& t = pattern(m.id);
+    return x1 >= 0.0 && y1 >= 0.0 && x0 <= c_.width && y0 <= c_.height;
+  }
+  void fill(std::vector<draw::Px> pts, draw::Rgba colour) {
+    if (overlaps(pts)) c_.fill(std::move(pts), colour, false);
+  }
+  /// A marker of pattern `t`: its white square, then runs of black cells along each row (fewer,
+  /// larger quads).
+  void marker(const MarkerView& m, const TagPattern& t) {
     const double cell = m.size / t.border_width;  // the marker's size is its black square
     const double half = 0.5 * t.width * cell;
     auto at = [&](int cx, int cy) {
@@ -131,8 +123,7 @@ draw::Canvas CameraRenderer::draw(const SceneView& v, const std::vector<Polygon>
     const std::vector<draw::Px> square =
         poly({at(0, t.width), at(t.width, t.width), at(t.width, 0), at(0, 0)});
     if (!overlaps(square)) return;
-    c.fill(square, grey(235), false);
-    // Runs of black cells along each row: fewer, larger quads.
+    c_.fill(square, grey(235), false);
     for (int y = 0; y < t.width; ++y)
       for (int x = 0; x < t.width;) {
         if (t.cells[y * t.width + x]) {
@@ -144,21 +135,51 @@ draw::Canvas CameraRenderer::draw(const SceneView& v, const std::vector<Polygon>
         fill(poly({at(x, y + 1), at(e, y + 1), at(e, y), at(x, y)}), grey(25));
         x = e;
       }
+  }
+
+ private:
+  draw::Canvas& c_;
+  const CameraModel& model_;
+  const PixelRect window_;
+};
+
+}  // namespace
+
+draw::Canvas CameraRenderer::draw(const SceneView& v, const std::vector<Polygon>& occluders,
+                                  PixelRect window) const {
+  if (window.empty()) window = {0, 0, def_.width, def_.height};
+  draw::Canvas c;
+  c.width = (window.x1 - window.x0) * kSuper;
+  c.height = (window.y1 - window.y0) * kSuper;
+  c.background = grey(60);  // the floor around the table
+  FramePainter paint(c, model_, window);
+  // The table and the obstacles do not move: their outlines in frame pixels are kept.
+  const StaticPx& st = static_px(v);
+  const Vec2 x0{double(window.x0), double(window.y0)}, x1{double(window.x1), double(window.y1)};
+  if (contains(st.table, x0) && contains(st.table, {x1.x, x0.y}) && contains(st.table, x1) &&
+      contains(st.table, {x0.x, x1.y}))
+    c.background = grey(170);  // the window lies on the table
+  else
+    paint.fill(paint.frame_poly(st.table), grey(170));
+  for (const Polygon& o : st.obstacles) paint.fill(paint.frame_poly(o), grey(110));
+  auto marker = [&](const MarkerView& m) {
+    if (m.size > 0.0 && m.id >= 0) paint.marker(m, pattern(m.id));
   };
   for (const MarkerView& m : v.markers) marker(m);
   // The goal marker lies on the table: the object and the robot hide it when over it.
   if (v.activity.has_goal && v.goal_marker_id >= 0)
     marker({v.goal_marker_id, {v.activity.goal, 0.0}, v.object_marker.size});
-  if (!v.object_outline.empty()) fill(poly(subdivided(v.object_outline, 0.01)), grey(205));
+  if (!v.object_outline.empty())
+    paint.fill(paint.poly(subdivided(v.object_outline, 0.01)), grey(205));
   if (v.robot_radius > 0.0) {
     std::vector<Vec2> disc;
     for (int i = 0; i < 64; ++i)
       disc.push_back(v.X_WR.p + unit(2.0 * kPi * i / 64) * v.robot_radius);
-    fill(poly(disc), grey(120));
+    paint.fill(paint.poly(disc), grey(120));
   }
   marker(v.object_marker);
   marker(v.robot_marker);
-  for (const Polygon& o : occluders) fill(poly(subdivided(o, 0.01)), grey(90));
+  for (const Polygon& o : occluders) paint.fill(paint.poly(subdivided(o, 0.01)), grey(90));
   return c;
 }
 

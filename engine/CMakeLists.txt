@@ -20,12 +20,12 @@ pushbench_module(tracking FOLDER engine/tracking
 pushbench_module(strategy FOLDER engine/strategy
   SOURCES sample.cpp strategy.cpp regression.cpp coverage.cpp
   USES core)
-# Planning the object's way among obstacles; OMPL stays inside plan/planner.cpp. Debian's
-# omplConfig.cmake lists Boost's and ODE's development symlinks, which libompl-dev does not
+# Planning the object's way among obstacles; OMPL stays inside the plan module's .cpp files.
+# Debian's omplConfig.cmake lists Boost's and ODE's development symlinks, which libompl-dev does not
 # pull in; libompl.so carries its own runtime dependencies, so find it and its headers directly.
 find_path(OMPL_INCLUDE_DIR ompl/config.h PATH_SUFFIXES ompl-1.5 REQUIRED)
 find_library(OMPL_LIB ompl REQUIRED)
-pushbench_module(plan FOLDER engine/plan SOURCES planner.cpp
+pushbench_module(plan FOLDER engine/plan SOURCES planner.cpp robot_planner.cpp clearance.cpp
   USES core
   PRIVATE_EXTERNAL ${OMPL_LIB} Eigen3::Eigen)
 target_include_directories(pushbench_plan SYSTEM PRIVATE ${OMPL_INCLUDE_DIR})
@@ -38,7 +38,7 @@ pushbench_module(deliver FOLDER engine/deliver SOURCES deliver.cpp learned.cpp s
   USES control api)
 pushbench_module(collect FOLDER engine/collect SOURCES collect.cpp USES deliver)
 # Quasi-static pushing computed from the pressure distribution: the oracle of `pushbench fidelity`.
-pushbench_module(fidelity FOLDER engine/fidelity SOURCES analytic.cpp pushes.cpp paths.cpp
+pushbench_module(fidelity FOLDER engine/fidelity SOURCES analytic.cpp pushes.cpp paths.cpp check.cpp
   USES sim
   PRIVATE_EXTERNAL nlohmann_json::nlohmann_json)
 # The sweeps: their trials on one worker pool, their strategies, result files and journals.

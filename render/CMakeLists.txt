@@ -14,5 +14,6 @@ pushbench_module(render_view FOLDER render/view
   SOURCES workbench_view.cpp panels.cpp recorder.cpp snapshot.cpp
   USES render_gl media api
   PRIVATE_EXTERNAL PkgConfig::IMGUI)
-pushbench_module(render_figures FOLDER render/figures SOURCES figures.cpp
+pushbench_module(render_figures FOLDER render/figures
+  SOURCES figure_parts.cpp strategy_figures.cpp path_figures.cpp chart_figures.cpp
   USES render_view scene strategy)

@@ -72,6 +72,57 @@ void Workbench::ui_input(double x, double y, int buttons, double wheel) {
       {static_cast<float>(x), static_cast<float>(y), buttons, static_cast<float>(wheel)});
 }
 
+render::UiInput Workbench::next_input() {
+  // One button change per frame: a press and its release land in two frames.
+  render::UiInput in;
+  std::lock_guard lk(mu_);
+  current_.wheel = 0;
+  while (!input_.empty()) {
+    const Input next_in = input_.front();
+    const bool change = next_in.buttons != current_.buttons;
+    current_ = next_in;
+    input_.pop_front();
+    if (change) break;
+  }
+  in.x = current_.x;
+  in.y = current_.y;
+  for (int b = 0; b < 3; ++b) in.down[b] = (current_.buttons >> b) & 1;
+  in.wheel = current_.wheel;
+  return in;
+}
+
+std::vector<Command> Workbench::draw_frame(render::Rasterizer& raster, render::Panels& panels,
+                                           draw::Image& frame) {
+  const SessionState st = session_.state();
+  const SceneView view = session_.view();
+  const render::ViewStyle style = this->style();
+  const draw::Canvas canvas = render::draw_workbench(view, style);
+  const render::UiInput in = next_input();
+  std::vector<Command> clicked;
+  std::vector<render::PanelRect> rects;
+  if (opt_.panels)
+    raster.draw(canvas, frame, in, [&] {
+      clicked =
+          panels.build(st, {opt_.objects, opt_.scenes}, opt_.width, opt_.height, style.ui, &rects);
+    });
+  else
+    raster.draw(canvas, frame);
+  auto jpeg = std::make_shared<const std::string>(media::encode_jpeg(frame, opt_.jpeg_quality));
+  nlohmann::json pj = nlohmann::json::array();
+  for (const auto& r : rects)
+    pj.push_back({{"id", r.id}, {"x", r.x}, {"y", r.y}, {"w", r.w}, {"h", r.h}});
+  const render::WorldToPx m = render::workbench_transform(view.table_size, style);
+  {
+    std::lock_guard lk(mu_);
+    geometry_ = {opt_.width, opt_.height, m.scale, m.cx, m.cy, pj.dump()};
+    image_ = std::make_shared<const draw::Image>(frame);
+    ++image_seq_;
+  }
+  hub_.publish(std::move(jpeg));
+  ++frames_;
+  return clicked;
+}
+
 void Workbench::loop() {
   std::unique_ptr<render::Rasterizer> raster;
   try {
@@ -92,50 +143,9 @@ void Workbench::loop() {
   auto next = Clock::now();
   while (!stop_) {
     next += period;
-    const SessionState st = session_.state();
-    const SceneView view = session_.view();
-    const render::ViewStyle style = this->style();
-    const draw::Canvas canvas = render::draw_workbench(view, style);
-    // One button change per frame: a press and its release land in two frames.
-    render::UiInput in;
-    {
-      std::lock_guard lk(mu_);
-      current_.wheel = 0;
-      while (!input_.empty()) {
-        const Input next_in = input_.front();
-        const bool change = next_in.buttons != current_.buttons;
-        current_ = next_in;
-        input_.pop_front();
-        if (change) break;
-      }
-      in.x = current_.x;
-      in.y = current_.y;
-      for (int b = 0; b < 3; ++b) in.down[b] = (current_.buttons >> b) & 1;
-      in.wheel = current_.wheel;
-    }
     std::vector<Command> clicked;
-    std::vector<render::PanelRect> rects;
     try {
-      if (opt_.panels)
-        raster->draw(canvas, frame, in, [&] {
-          clicked = panels.build(st, {opt_.objects, opt_.scenes}, opt_.width, opt_.height, style.ui,
-                                 &rects);
-        });
-      else
-        raster->draw(canvas, frame);
-      auto jpeg = std::make_shared<const std::string>(media::encode_jpeg(frame, opt_.jpeg_quality));
-      nlohmann::json pj = nlohmann::json::array();
-      for (const auto& r : rects)
-        pj.push_back({{"id", r.id}, {"x", r.x}, {"y", r.y}, {"w", r.w}, {"h", r.h}});
-      const render::WorldToPx m = render::workbench_transform(view.table_size, style);
-      {
-        std::lock_guard lk(mu_);
-        geometry_ = {opt_.width, opt_.height, m.scale, m.cx, m.cy, pj.dump()};
-        image_ = std::make_shared<const draw::Image>(frame);
-        ++image_seq_;
-      }
-      hub_.publish(std::move(jpeg));
-      ++frames_;
+      clicked = draw_frame(*raster, panels, frame);
     } catch (const std::exception& e) {
       spdlog::error("render thread: {}", e.what());
     }

@@ -21,6 +21,12 @@
 #include "server/net/frame_hub.h"
 #include "server/router/router.h"
 
+namespace pushbench::render {
+class Rasterizer;
+class Panels;
+struct UiInput;
+}  // namespace pushbench::render
+
 namespace pushbench::serve {
 
 struct WorkbenchOptions {
@@ -49,6 +55,11 @@ class Workbench {
 
  private:
   void loop();
+  /// The page's pointer for this frame: queued moves up to the next button change.
+  render::UiInput next_input();
+  /// Draws the session's view (and the panels), publishes it as JPEG; what the operator clicked.
+  std::vector<Command> draw_frame(render::Rasterizer& raster, render::Panels& panels,
+                                  draw::Image& frame);
   render::ViewStyle style() const;  // of the streamed view, panels included
   struct Input {
     float x, y;

@@ -42,6 +42,10 @@ foreach(m link_protocol link_transport link_plant robot_sim)
   pushbench_discover(${m})
 endforeach()
 
+# --- the command socket's router, without sockets ---
+pushbench_module_tests(router SOURCES server/router_test.cpp EXTERNAL nlohmann_json::nlohmann_json)
+pushbench_discover(router)
+
 # --- the camera, without GL: this executable is the proof that the camera needs no GL ---
 set(C ${CMAKE_CURRENT_SOURCE_DIR}/camera)
 pushbench_module_tests(camera SOURCES ${C}/camera_test.cpp ${C}/live_source_test.cpp
@@ -76,7 +80,8 @@ if(PUSHBENCH_BUILD_RENDER)
   pushbench_discover(frames)
 
   # --- pushbench serve: the command socket through real sockets on an ephemeral port ---
-  pushbench_module_tests(serve SOURCES server/server_test.cpp EXTERNAL Boost::headers
+  pushbench_module_tests(serve SOURCES server/server_test.cpp server/server_load_test.cpp
+    EXTERNAL Boost::headers
     nlohmann_json::nlohmann_json)
   target_link_libraries(pushbench_serve_tests PRIVATE pushbench::server)
   pushbench_discover(serve)

@@ -33,6 +33,27 @@ struct DemoOptions {
   RenderFlags render;
 };
 
+/// Fig. 7 (the strategy) and Fig. 8 (the deliveries' paths) as PNG in --out; what was written.
+std::vector<std::string> write_figures(const DemoOptions& o, const Setup& setup,
+                                       const std::vector<PushSample>& samples,
+                                       const std::vector<render::TrajectoryPanel>& panels,
+                                       render::Rasterizer& raster) {
+  std::vector<std::string> wrote;
+  const render::FigureStyle fig{6.0, 5.0, 150.0};
+  const std::string fig_strategy = (fs::path(o.out) / "demo-strategy.png").string();
+  media::write_png(fig_strategy, raster.draw(render::figure_strategy(samples, setup.object, fig)),
+                   fig.dpi);
+  wrote.push_back(fig_strategy + "  (Fig. 7: the strategy)");
+  const render::FigureStyle fig8{9.0, 6.0, 150.0};
+  const std::string fig_traj = (fs::path(o.out) / "demo-trajectories.png").string();
+  media::write_png(fig_traj,
+                   raster.draw(render::figure_trajectories(panels, setup.scene.table_size,
+                                                           setup.scene.obstacles, 0.022, fig8)),
+                   fig8.dpi);
+  wrote.push_back(fig_traj + "  (Fig. 8: robot and object paths)");
+  return wrote;
+}
+
 int run_demo(const DemoOptions& o) {
   const auto wall0 = std::chrono::steady_clock::now();
   const Setup setup = load_setup(o.scene, o.object);
@@ -90,20 +111,7 @@ int run_demo(const DemoOptions& o) {
           {title, r.robot_track, r.object_track, goals[g], r.success(), r.planned_path});
     }
   }
-  std::vector<std::string> wrote;
-  const render::FigureStyle fig{6.0, 5.0, 150.0};
-  const std::string fig_strategy = (fs::path(o.out) / "demo-strategy.png").string();
-  media::write_png(fig_strategy,
-                   raster.draw(render::figure_strategy(learned.samples, setup.object, fig)),
-                   fig.dpi);
-  wrote.push_back(fig_strategy + "  (Fig. 7: the strategy)");
-  const render::FigureStyle fig8{9.0, 6.0, 150.0};
-  const std::string fig_traj = (fs::path(o.out) / "demo-trajectories.png").string();
-  media::write_png(fig_traj,
-                   raster.draw(render::figure_trajectories(panels, setup.scene.table_size,
-                                                           setup.scene.obstacles, 0.022, fig8)),
-                   fig8.dpi);
-  wrote.push_back(fig_traj + "  (Fig. 8: robot and object paths)");
+  std::vector<std::string> wrote = write_figures(o, setup, learned.samples, panels, raster);
   for (const std::string& line : recorder.report())
     wrote.push_back(line.rfind("wrote ", 0) == 0 ? line.substr(6) : line);
   const std::string summary = (fs::path(o.out) / "demo.md").string();

@@ -9,6 +9,7 @@
 #include <csignal>
 #include <cstdio>
 #include <cstdlib>
+#include <functional>
 #include <memory>
 
 #include "app/cli.h"
@@ -38,7 +39,7 @@ struct RobotSimCliOptions {
 volatile std::sig_atomic_t g_stop = 0;
 void on_signal(int) { g_stop = 1; }
 
-int run_robot_sim(const RobotSimCliOptions& o) {
+void check_options(const RobotSimCliOptions& o) {
   if (o.port < 0 || o.port > 65535) throw InputError("--port: must be in 0-65535 (0: any free)");
   if (!(o.drop >= 0.0 && o.drop < 1.0)) throw InputError("--drop: must be in [0, 1)");
   if (o.delay_ms < 0 || o.delay_ms > 10000) throw InputError("--delay-ms: must be in 0-10000");
@@ -48,88 +49,129 @@ int run_robot_sim(const RobotSimCliOptions& o) {
     throw InputError("--camera-port: must be in 0-65535 (0: any free; -1: no camera)");
   if (!o.freeze.empty() && (o.freeze.size() != 2 || !(o.freeze[0] >= 0) || !(o.freeze[1] > 0)))
     throw InputError("--freeze-camera: give AT,FOR in seconds (AT >= 0, FOR > 0)");
-  const Setup setup = load_setup(o.scene, o.object);
-  const StartPose start = setup.scene.start_named(o.start);
   if (o.serial && (o.drop > 0.0 || o.delay_ms > 0))
     throw InputError("--drop and --delay-ms: the UDP link's; a serial line loses nothing");
-  robot_sim::RobotSimOptions opt;
-  opt.drop = o.drop, opt.delay_ms = o.delay_ms, opt.seed = o.seed;
-  const auto log = [](const std::string& l) { std::fprintf(stderr, "robot-sim: %s\n", l.c_str()); };
-  // One of the two robots: the UDP one, or a Create 2 on a pseudo-terminal.
-  std::unique_ptr<robot_sim::RobotSim> udp;
-  std::unique_ptr<robot_sim::Create2Sim> create2;
-  try {
-    if (o.serial)
-      create2 =
-          std::make_unique<robot_sim::Create2Sim>(setup.scene, setup.object, start, o.seed, log);
-    else
-      udp = std::make_unique<robot_sim::RobotSim>(setup.scene, setup.object, start,
-                                                  static_cast<uint16_t>(o.port), opt, log);
-  } catch (const link::LinkError& e) {
-    throw InputError(std::string(o.serial ? "--serial: " : "--port: ") + e.what());
+}
+
+/// One of the two robots: the UDP one, or a Create 2 on a pseudo-terminal.
+class SimRobot {
+ public:
+  SimRobot(const RobotSimCliOptions& o, const Setup& setup, const StartPose& start) {
+    robot_sim::RobotSimOptions opt;
+    opt.drop = o.drop, opt.delay_ms = o.delay_ms, opt.seed = o.seed;
+    const auto log = [](const std::string& l) {
+      std::fprintf(stderr, "robot-sim: %s\n", l.c_str());
+    };
+    try {
+      if (o.serial)
+        create2_ =
+            std::make_unique<robot_sim::Create2Sim>(setup.scene, setup.object, start, o.seed, log);
+      else
+        udp_ = std::make_unique<robot_sim::RobotSim>(setup.scene, setup.object, start,
+                                                     static_cast<uint16_t>(o.port), opt, log);
+    } catch (const link::LinkError& e) {
+      throw InputError(std::string(o.serial ? "--serial: " : "--port: ") + e.what());
+    }
   }
-  const World& world = udp ? udp->world() : create2->world();
-  const auto wait = [&](int ms) { udp ? udp->wait(ms) : create2->wait(ms); };
-  const auto advance_to = [&](int64_t ms) { udp ? udp->advance_to(ms) : create2->advance_to(ms); };
-  // The ceiling camera: whole frames at the scene's rate, as JPEG over HTTP.
-  // The loop only exposes the world; the frames are drawn and encoded on the camera's own
-  // thread, so that a slow frame on a busy machine never holds up an acknowledgement.
-  std::unique_ptr<camera::MjpegServer> camera_server;
-  std::unique_ptr<camera::SimCamera> camera;
-  std::unique_ptr<camera::CameraThread> camera_thread;
-  std::atomic<int64_t> last_frame_ms{-1};  // wall ms the newest frame was sent
+  const World& world() const { return udp_ ? udp_->world() : create2_->world(); }
+  /// Until a datagram (or serial bytes) arrive, at most `ms`.
+  void wait(int ms) { udp_ ? udp_->wait(ms) : create2_->wait(ms); }
+  /// Runs the physics up to the link's clock `ms`.
+  void advance_to(int64_t ms) { udp_ ? udp_->advance_to(ms) : create2_->advance_to(ms); }
+  /// Where a controller reaches it, as robot-sim prints it.
+  std::string address() const {
+    if (udp_) return "udp://127.0.0.1:" + std::to_string(udp_->port());
+    return "serial:" + create2_->device();
+  }
+  bool serial() const { return create2_ != nullptr; }
+
+ private:
+  std::unique_ptr<robot_sim::RobotSim> udp_;
+  std::unique_ptr<robot_sim::Create2Sim> create2_;
+};
+
+/// The ceiling camera: whole frames at the scene's rate, as JPEG over HTTP. The loop only exposes
+/// the world; the frames are drawn and encoded on the camera's own thread, so that a slow frame
+/// on a busy machine never holds up an acknowledgement.
+class CameraFeed {
+ public:
+  CameraFeed(const RobotSimCliOptions& o, const Setup& setup, const World& world,
+             std::function<int64_t()> now_ms)
+      : now_ms_(std::move(now_ms)),
+        freeze_(o.freeze),
+        period_ms_(1000.0 / setup.scene.camera.fps),
+        server_(static_cast<uint16_t>(o.camera_port)),
+        camera_(world, setup.scene.camera, setup.scene.goal, o.seed ^ 0xca3e7aull),
+        thread_(setup.scene.camera, o.seed ^ 0xca3e7aull, [this](const GrayImage& frame, double) {
+          server_.publish(frame);
+          last_frame_ms_ = now_ms_();
+        }) {}
+  uint16_t port() const { return server_.port(); }
+
+  /// At the loop's wall clock `now` (ms): exposes a frame when one is due, unless --freeze-camera
+  /// holds it back now.
+  void tick(int64_t now, const World& world) {
+    if (now < next_ms_) return;
+    next_ms_ = std::max(next_ms_ + period_ms_, static_cast<double>(now));
+    const double t = now / 1000.0;
+    const bool freeze = !freeze_.empty() && t >= freeze_[0] && t < freeze_[0] + freeze_[1];
+    if (freeze != frozen_) {
+      if (freeze) thread_.flush();  // the frame last sent is the one it names
+      std::fprintf(stderr, "robot-sim: t=%lld ms: camera %s (last frame sent at t=%lld ms)\n",
+                   static_cast<long long>(now),
+                   freeze ? "frozen (--freeze-camera)" : "sending again",
+                   static_cast<long long>(last_frame_ms_.load()));
+      frozen_ = freeze;
+    }
+    // Exposed while frozen too, so that the first frame after a freeze is not from before it.
+    auto due = camera_.expose(world.time());
+    if (!freeze && due) thread_.draw(std::move(*due));
+  }
+
+ private:
+  const std::function<int64_t()> now_ms_;  // the loop's wall clock (ms)
+  const std::vector<double> freeze_;       // AT, FOR (s)
+  const double period_ms_;                 // ms between frames
+  double next_ms_ = 0.0;                   // ms, when the next frame is due
+  bool frozen_ = false;
+  std::atomic<int64_t> last_frame_ms_{-1};  // wall ms the newest frame was sent
+  camera::MjpegServer server_;
+  camera::SimCamera camera_;
+  camera::CameraThread thread_;  // last: it stops before what it uses goes
+};
+
+int run_robot_sim(const RobotSimCliOptions& o) {
+  check_options(o);
+  const Setup setup = load_setup(o.scene, o.object);
+  const StartPose start = setup.scene.start_named(o.start);
+  SimRobot robot(o, setup, start);
+  const World& world = robot.world();
   const auto t0 = std::chrono::steady_clock::now();
   const auto now_ms = [t0] {
     return std::chrono::duration_cast<std::chrono::milliseconds>(std::chrono::steady_clock::now() -
                                                                  t0)
         .count();
   };
-  if (o.camera_port >= 0) {
-    camera_server = std::make_unique<camera::MjpegServer>(static_cast<uint16_t>(o.camera_port));
-    const uint64_t seed = o.seed ^ 0xca3e7aull;
-    camera = std::make_unique<camera::SimCamera>(world, setup.scene.camera, setup.scene.goal, seed);
-    camera_thread = std::make_unique<camera::CameraThread>(setup.scene.camera, seed,
-                                                           [&](const GrayImage& frame, double) {
-                                                             camera_server->publish(frame);
-                                                             last_frame_ms = now_ms();
-                                                           });
-  }
-  if (udp)
-    std::printf("robot-sim: udp://127.0.0.1:%u (scene %s, object %s)\n", udp->port(),
-                setup.scene.name.c_str(), setup.object.name.c_str());
+  std::unique_ptr<CameraFeed> camera;
+  if (o.camera_port >= 0) camera = std::make_unique<CameraFeed>(o, setup, world, now_ms);
+  if (robot.serial())
+    std::printf("robot-sim: %s (a Create 2, Open Interface; scene %s, object %s)\n",
+                robot.address().c_str(), setup.scene.name.c_str(), setup.object.name.c_str());
   else
-    std::printf("robot-sim: serial:%s (a Create 2, Open Interface; scene %s, object %s)\n",
-                create2->device().c_str(), setup.scene.name.c_str(), setup.object.name.c_str());
-  if (camera_server)
+    std::printf("robot-sim: %s (scene %s, object %s)\n", robot.address().c_str(),
+                setup.scene.name.c_str(), setup.object.name.c_str());
+  if (camera)
     std::printf("robot-sim: camera http://127.0.0.1:%u/stream.mjpg (%dx%d, %g fps)\n",
-                camera_server->port(), setup.scene.camera.width, setup.scene.camera.height,
+                camera->port(), setup.scene.camera.width, setup.scene.camera.height,
                 setup.scene.camera.fps);
   std::fflush(stdout);
-  const double frame_period_ms = 1000.0 / setup.scene.camera.fps;
-  double next_frame_ms = 0.0;
-  bool frozen = false;
   std::signal(SIGINT, on_signal);
   std::signal(SIGTERM, on_signal);
   while (!g_stop) {
-    wait(2);  // a datagram, or 2 ms: the physics keeps up with the wall clock
+    robot.wait(2);  // a datagram, or 2 ms: the physics keeps up with the wall clock
     const int64_t now = now_ms();
-    advance_to(now);
-    if (camera && now >= next_frame_ms) {
-      next_frame_ms = std::max(next_frame_ms + frame_period_ms, static_cast<double>(now));
-      const double t = now / 1000.0;
-      const bool freeze = !o.freeze.empty() && t >= o.freeze[0] && t < o.freeze[0] + o.freeze[1];
-      if (freeze != frozen) {
-        if (freeze) camera_thread->flush();  // the frame last sent is the one it names
-        std::fprintf(stderr, "robot-sim: t=%lld ms: camera %s (last frame sent at t=%lld ms)\n",
-                     static_cast<long long>(now),
-                     freeze ? "frozen (--freeze-camera)" : "sending again",
-                     static_cast<long long>(last_frame_ms.load()));
-        frozen = freeze;
-      }
-      // Exposed while frozen too, so that the first frame after a freeze is not from before it.
-      auto due = camera->expose(world.time());
-      if (!freeze && due) camera_thread->draw(std::move(*due));
-    }
+    robot.advance_to(now);
+    if (camera) camera->tick(now, world);
     if (o.die_after > 0.0 && now >= o.die_after * 1000.0) {
       std::fprintf(stderr, "robot-sim: t=%lld ms: dying (--die-after), the wheels as they were\n",
                    static_cast<long long>(now));
@@ -137,8 +179,7 @@ int run_robot_sim(const RobotSimCliOptions& o) {
       std::_Exit(3);
     }
   }
-  const World& w = world;
-  const Pose2 R = w.robot_pose(), O = w.object_marker_pose();
+  const Pose2 R = world.robot_pose(), O = world.object_marker_pose();
   std::fprintf(stderr,
                "robot-sim: t=%lld ms: signal, stopping; true poses: robot %.4f,%.4f,%.4f object "
                "marker %.4f,%.4f,%.4f (m, rad)\n",

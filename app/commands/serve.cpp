@@ -68,7 +68,8 @@ bool loopback(const std::string& bind) {
   return bind == "127.0.0.1" || bind == "::1" || bind.rfind("127.", 0) == 0;
 }
 
-int run_serve(const ServeOptions& o) {
+/// Checks the flags; the access token to use ("" with --no-token).
+std::string checked_token(const ServeOptions& o) {
   if (const std::string p = range_problem(param::kSpeed, o.speed, "--"); !p.empty())
     throw InputError(p);
   if (o.port < 0 || o.port > 65535)
@@ -85,6 +86,8 @@ int run_serve(const ServeOptions& o) {
   check_hardware(o.hardware, o.tracker);
   if (o.hardware.real() && o.speed != 1.0)
     throw InputError("--speed: a robot over its link runs in real time (leave --speed out)");
+  if (o.collect_first < 0 || o.collect_first > 100000)
+    throw InputError("--collect-first: must be in [0, 100000]");
   if (o.hardware.real() && o.collect_first > 0)
     throw InputError(
         "--collect-first: collects on the simulated table; with --robot, collect "
@@ -100,28 +103,21 @@ int run_serve(const ServeOptions& o) {
   if (token.empty() && !loopback(o.bind))
     throw InputError("--bind " + o.bind +
                      ": refusing to serve beyond this machine without a token (drop --no-token)");
+  return token;
+}
 
-  // Signals are taken by sigwait in this thread; every thread started after this inherits the
-  // block.
-  sigset_t signals;
-  sigemptyset(&signals);
-  sigaddset(&signals, SIGINT);
-  sigaddset(&signals, SIGTERM);
-  pthread_sigmask(SIG_BLOCK, &signals, nullptr);
+/// --collect-first: a strategy collected at full speed before serving beats an hour in real time.
+void collect_first(const ServeOptions& o) {
+  const Setup setup = load_setup(o.scene, o.object);
+  const std::string file = o.strategy.empty()
+                               ? (fs::path(o.strategies) / (setup.object.name + ".csv")).string()
+                               : o.strategy;
+  fs::create_directories(fs::path(file).parent_path().empty() ? fs::path(".")
+                                                              : fs::path(file).parent_path());
+  load_or_collect(setup.scene, setup.object, file, true, o.collect_first, o.seed);
+}
 
-  if (o.collect_first < 0 || o.collect_first > 100000)
-    throw InputError("--collect-first: must be in [0, 100000]");
-  if (o.collect_first > 0) {
-    // The main job's first start: a strategy collected at full speed beats an hour in real time.
-    const Setup setup = load_setup(o.scene, o.object);
-    const std::string file = o.strategy.empty()
-                                 ? (fs::path(o.strategies) / (setup.object.name + ".csv")).string()
-                                 : o.strategy;
-    fs::create_directories(fs::path(file).parent_path().empty() ? fs::path(".")
-                                                                : fs::path(file).parent_path());
-    load_or_collect(setup.scene, setup.object, file, true, o.collect_first, o.seed);
-  }
-
+serve::ServeConfig serve_config(const ServeOptions& o, const std::string& token) {
   serve::ServeConfig cfg;
   SessionOptions& so = cfg.session;
   so.scene = o.scene;
@@ -154,8 +150,21 @@ int run_serve(const ServeOptions& o) {
   if (!o.web.empty()) cfg.server.router.files = serve::web_files(o.web);
   cfg.server.allow_hosts = o.allow_hosts;
   cfg.server.max_viewers = o.max_viewers;
+  return cfg;
+}
+
+int run_serve(const ServeOptions& o) {
+  const std::string token = checked_token(o);
+  // Signals are taken by sigwait in this thread; every thread started after this inherits the
+  // block.
+  sigset_t signals;
+  sigemptyset(&signals);
+  sigaddset(&signals, SIGINT);
+  sigaddset(&signals, SIGTERM);
+  pthread_sigmask(SIG_BLOCK, &signals, nullptr);
+  if (o.collect_first > 0) collect_first(o);
   spdlog::info("seed {}", o.seed);
-  serve::ServeApp app(cfg);
+  serve::ServeApp app(serve_config(o, token));
   app.start();
   const SessionState st = app.session().state();
   std::printf(
@@ -183,8 +192,8 @@ void register_serve(CLI::App& app, Action& action) {
   CLI::App* c = app.add_subcommand(
       "serve",
       "The operator's workbench: a live view of the table in a browser page, goals set by "
-      "clicking, "
-      "collection and delivery as jobs, controlled over HTTP (and the ImGui panels in the view).");
+      "clicking, collection and delivery as jobs, controlled over HTTP (and the ImGui panels in "
+      "the view).");
   add_scene_option(c, o->scene);
   add_object_option(c, o->object, false);
   add_start_option(c, o->start);
@@ -218,8 +227,7 @@ void register_serve(CLI::App& app, Action& action) {
   c->add_flag("--no-panels", o->no_panels, "No ImGui panels in the view");
   c->add_option("--collect-first", o->collect_first,
                 "When the strategy is missing, not valid or has fewer initial samples, collect "
-                "this many first "
-                "(with the evaluation, at full speed)");
+                "this many first (with the evaluation, at full speed)");
   c->callback([o, &action] { action = [o] { return run_serve(*o); }; });
 }
 

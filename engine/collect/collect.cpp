@@ -163,130 +163,188 @@ bool reset_robot_obj_boundary(Rig& rig, double object_radius, double inset) {
   return !outside_boundary(rig.scene(), rig.settle().X_WO.p, inset);
 }
 
-CollectResult collect_strategy(Rig& rig, KernelRegression& reg, const CollectParams& P, Rng& rng,
-                               const std::function<void(const PushSample&)>& on_sample,
-                               const std::function<void(const CollectProgress&)>& on_progress) {
-  CollectResult res;
-  CollectProgress& pg = res.progress;
-  const double t0 = rig.time();
-  const SceneDef& scene = rig.scene();
-  const double inset = bound_all(rig, {}, P.object_radius).radius;
-  auto report = [&] {
-    pg.sim_time = rig.time() - t0;
-    if (on_progress) on_progress(pg);
-  };
-  Coverage cov = coverage_of(reg.samples(), P.coverage);  // a resumed run's samples count
-  auto keep = [&](PushSample smp, SampleSource source) {
-    smp.source = source;
-    reg.add(smp);
-    rig.activity().samples = static_cast<int>(reg.samples().size());
-    if (on_sample) on_sample(smp);
-    (source == SampleSource::kInitial ? pg.initial : pg.supplemental)++;
-    cov.add(smp);
-  };
+namespace {
 
-  // Initial data collection (Algorithm 1, lines 1-9).
-  rig.activity() = JobActivity{};
-  rig.activity().job = "collect";
-  rig.activity().phase = "initial";
-  bool moved = false;  // start with reset_robot(): the robot may not touch the object yet
-  const int max_pushes = 20 * P.samples + 100;
-  while (pg.initial < P.samples && pg.pushes < max_pushes) {
-    if (!moved && !P.active) {  // an active push makes its own way to its stance
-      reset_robot(rig, P.object_radius, P.epsilon);
-      ++res.robot_resets;
-    }
-    if (outside_boundary(scene, rig.settle().X_WO.p, inset)) {
-      reset_robot_obj_boundary(rig, P.object_radius, inset);
-      ++res.boundary_resets;
-      reset_robot(rig, P.object_radius, P.epsilon);
-    }
-    JobActivity& N = rig.activity();
-    PushResult pr;
-    if (P.active) {
-      const SettledPoses& s = rig.settle();
-      const Choice ch = choose_bin(cov, rng, moved, s.X_WO.inverse().transform(s.X_WR.p));
-      res.walks += ch.walk;
-      pr = active_push(rig, P, cov, rng, ch);
-      N.has_push = true;
-      N.push_from = pr.before.X_WR.p;
-      N.push_to = pr.after.X_WR.p;
-    } else {
-      const double spin_angle = rng.uniform(-P.max_spin, P.max_spin);
-      const double distance = rng.uniform(P.min_distance, P.max_distance);
-      const Pose2 X_WR = rig.settle().X_WR;
-      N.has_push = true;
-      N.push_from = X_WR.p;
-      N.push_to = X_WR.p + unit(X_WR.theta + spin_angle) * distance;
-      pr = execute_push(rig, spin_angle, distance, P.epsilon);
-    }
-    N.pushes = ++pg.pushes;
-    moved = pr.object_moved;
-    // A push that missed tells nothing about the object; only pushes that moved it are kept.
-    if (moved) {
-      keep(pr.sample, SampleSource::kInitial);
-      report();
+/// The push sampler (Algorithm 1, line 4): a random push from where the robot stands, as a turn
+/// in place (rad) and a distance (m).
+struct RandomPush {
+  double spin = 0.0;      // rad
+  double distance = 0.0;  // m
+};
+RandomPush random_push(Rng& rng, const CollectParams& P) {
+  RandomPush r;
+  r.spin = rng.uniform(-P.max_spin, P.max_spin);
+  r.distance = rng.uniform(P.min_distance, P.max_distance);
+  return r;
+}
+
+/// One run of Algorithm 1: the initial pushes, then the evaluation's queries, on one rig.
+class Collection {
+ public:
+  Collection(Rig& rig, KernelRegression& reg, const CollectParams& P, Rng& rng,
+             const std::function<void(const PushSample&)>& on_sample,
+             const std::function<void(const CollectProgress&)>& on_progress)
+      : rig_(rig),
+        reg_(reg),
+        P_(P),
+        rng_(rng),
+        on_sample_(on_sample),
+        on_progress_(on_progress),
+        t0_(rig.time()),
+        inset_(bound_all(rig, {}, P.object_radius).radius),
+        cov_(coverage_of(reg.samples(), P.coverage)) {}  // a resumed run's samples count
+
+  CollectResult run() {
+    initial();
+    if (P_.evaluate) evaluate();
+    res_.progress.sim_time = rig_.time() - t0_;
+    return res_;
+  }
+
+ private:
+  /// Initial data collection (Algorithm 1, lines 1-9).
+  void initial() {
+    rig_.activity() = JobActivity{};
+    rig_.activity().job = "collect";
+    rig_.activity().phase = "initial";
+    CollectProgress& pg = res_.progress;
+    bool moved = false;  // start with reset_robot(): the robot may not touch the object yet
+    const int max_pushes = 20 * P_.samples + 100;
+    while (pg.initial < P_.samples && pg.pushes < max_pushes) {
+      if (!moved && !P_.active) {  // an active push makes its own way to its stance
+        reset_robot(rig_, P_.object_radius, P_.epsilon);
+        ++res_.robot_resets;
+      }
+      bring_back_if_outside(true);
+      const PushResult pr = P_.active ? active_sample(moved) : random_sample();
+      rig_.activity().pushes = ++pg.pushes;
+      moved = pr.object_moved;
+      // A push that missed tells nothing about the object; only pushes that moved it are kept.
+      if (moved) {
+        keep(pr.sample, SampleSource::kInitial);
+        report();
+      }
     }
   }
 
-  // Experimental evaluation (Algorithm 1, lines 10-18).
-  if (P.evaluate) {
-    reset_robot(rig, P.object_radius, P.epsilon);
-    while (pg.queries < P.max_queries) {
-      if (outside_boundary(scene, rig.settle().X_WO.p, inset)) {
-        reset_robot_obj_boundary(rig, P.object_radius, inset);
-        ++res.boundary_resets;
-        reset_robot(rig, P.object_radius, P.epsilon);
-      }
-      const Vec2 goal = random_goal(rng, scene, inset, rig.settle().X_WO.p, P.goal_min_distance);
-      rig.tracker().set_goal(goal);
+  PushResult random_sample() {
+    const RandomPush push = random_push(rng_, P_);
+    const Pose2 X_WR = rig_.settle().X_WR;
+    JobActivity& N = rig_.activity();
+    N.has_push = true;
+    N.push_from = X_WR.p;
+    N.push_to = X_WR.p + unit(X_WR.theta + push.spin) * push.distance;
+    return execute_push(rig_, push.spin, push.distance, P_.epsilon);
+  }
+
+  PushResult active_sample(bool in_contact) {
+    const SettledPoses& s = rig_.settle();
+    const Choice ch = choose_bin(cov_, rng_, in_contact, s.X_WO.inverse().transform(s.X_WR.p));
+    res_.walks += ch.walk;
+    const PushResult pr = active_push(rig_, P_, cov_, rng_, ch);
+    JobActivity& N = rig_.activity();
+    N.has_push = true;
+    N.push_from = pr.before.X_WR.p;
+    N.push_to = pr.after.X_WR.p;
+    return pr;
+  }
+
+  /// Experimental evaluation (Algorithm 1, lines 10-18): random goal queries, each delivery's
+  /// pushes kept as supplemental samples, until `consecutive` successes in a row.
+  void evaluate() {
+    CollectProgress& pg = res_.progress;
+    reset_robot(rig_, P_.object_radius, P_.epsilon);
+    while (pg.queries < P_.max_queries) {
+      bring_back_if_outside(true);
+      const Vec2 goal =
+          random_goal(rng_, rig_.scene(), inset_, rig_.settle().X_WO.p, P_.goal_min_distance);
+      rig_.tracker().set_goal(goal);
       DeliveryRequest query;
       query.goal.position = goal;
-      query.options = P.evaluation;
-      query.object_radius = P.object_radius;
+      query.options = P_.evaluation;
+      query.object_radius = P_.object_radius;
       query.record_track = false;
-      const DeliveryResult d = deliver_learned(rig, reg, query, [&](const PushSample& smp) {
+      const DeliveryResult d = deliver_learned(rig_, reg_, query, [&](const PushSample& smp) {
         keep(smp, SampleSource::kSupplemental);
         pg.pushes++;
       });
       ++pg.queries;
-      res.query_success.push_back(d.success());
+      res_.query_success.push_back(d.success());
       pg.in_a_row = d.success() ? pg.in_a_row + 1 : 0;
       report();
-      if (pg.in_a_row >= P.consecutive) {
-        res.converged = true;
+      if (pg.in_a_row >= P_.consecutive) {
+        res_.converged = true;
         break;
       }
-      if (!d.success() && P.active) {
-        // The region this query failed in: the stances that push the object the way it still
-        // had to go (the side opposite that direction, as seen from the marker), and their
-        // neighbours; a push there for each, in its least covered direction.
-        const SettledPoses& s = rig.settle();
-        const Vec2 need_O = rotate(goal - s.X_WO.p, -s.X_WO.theta);
-        const int C = cov.params.contact_bins, D = cov.params.direction_bins;
-        const int centre = cov.contact_bin(-need_O);
-        for (int k = 0; k < P.refill; ++k) {
-          if (outside_boundary(scene, rig.settle().X_WO.p, inset)) {
-            reset_robot_obj_boundary(rig, P.object_radius, inset);
-            ++res.boundary_resets;
-          }
-          const int c = (centre + (k % 3 == 1 ? 1 : k % 3 == 2 ? C - 1 : 0)) % C;
-          int d = 0;
-          for (int j = 1; j < D; ++j)
-            if (cov.control[c * D + j] < cov.control[c * D + d]) d = j;
-          const PushResult pr = active_push(rig, P, cov, rng, {c, d, true});
-          ++pg.pushes;
-          ++res.walks;
-          ++res.refills;
-          if (pr.object_moved) keep(pr.sample, SampleSource::kSupplemental);
-        }
-        report();
-      }
-      if (!d.success()) reset_robot(rig, P.object_radius, P.epsilon);
+      if (!d.success() && P_.active) refill(goal);
+      if (!d.success()) reset_robot(rig_, P_.object_radius, P_.epsilon);
     }
   }
-  pg.sim_time = rig.time() - t0;
-  return res;
+
+  /// Active collection after a failed query: the region it failed in is the stances that push
+  /// the object the way it still had to go (the side opposite that direction, as seen from the
+  /// marker) and their neighbours; a push there for each, in its least covered direction.
+  void refill(Vec2 goal) {
+    const SettledPoses& s = rig_.settle();
+    const Vec2 need_O = rotate(goal - s.X_WO.p, -s.X_WO.theta);
+    const int C = cov_.params.contact_bins, D = cov_.params.direction_bins;
+    const int centre = cov_.contact_bin(-need_O);
+    for (int k = 0; k < P_.refill; ++k) {
+      bring_back_if_outside(false);
+      const int c = (centre + (k % 3 == 1 ? 1 : k % 3 == 2 ? C - 1 : 0)) % C;
+      int d = 0;
+      for (int j = 1; j < D; ++j)
+        if (cov_.control[c * D + j] < cov_.control[c * D + d]) d = j;
+      const PushResult pr = active_push(rig_, P_, cov_, rng_, {c, d, true});
+      ++res_.progress.pushes;
+      ++res_.walks;
+      ++res_.refills;
+      if (pr.object_moved) keep(pr.sample, SampleSource::kSupplemental);
+    }
+    report();
+  }
+
+  /// An object pushed off the table's inner boundary is pushed back (Fig. 3 c, d); then, when
+  /// `then_approach`, the robot closes in on it again.
+  void bring_back_if_outside(bool then_approach) {
+    if (!outside_boundary(rig_.scene(), rig_.settle().X_WO.p, inset_)) return;
+    reset_robot_obj_boundary(rig_, P_.object_radius, inset_);
+    ++res_.boundary_resets;
+    if (then_approach) reset_robot(rig_, P_.object_radius, P_.epsilon);
+  }
+
+  void keep(PushSample smp, SampleSource source) {
+    smp.source = source;
+    reg_.add(smp);
+    rig_.activity().samples = static_cast<int>(reg_.samples().size());
+    if (on_sample_) on_sample_(smp);
+    (source == SampleSource::kInitial ? res_.progress.initial : res_.progress.supplemental)++;
+    cov_.add(smp);
+  }
+
+  void report() {
+    res_.progress.sim_time = rig_.time() - t0_;
+    if (on_progress_) on_progress_(res_.progress);
+  }
+
+  Rig& rig_;
+  KernelRegression& reg_;
+  const CollectParams& P_;
+  Rng& rng_;
+  const std::function<void(const PushSample&)>& on_sample_;
+  const std::function<void(const CollectProgress&)>& on_progress_;
+  const double t0_;     // s, the rig's time at the start
+  const double inset_;  // m, the table's inner boundary: the bound-all circle's radius
+  Coverage cov_;
+  CollectResult res_;
+};
+
+}  // namespace
+
+CollectResult collect_strategy(Rig& rig, KernelRegression& reg, const CollectParams& P, Rng& rng,
+                               const std::function<void(const PushSample&)>& on_sample,
+                               const std::function<void(const CollectProgress&)>& on_progress) {
+  return Collection(rig, reg, P, rng, on_sample, on_progress).run();
 }
 
 }  // namespace pushbench

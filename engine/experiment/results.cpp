@@ -111,6 +111,35 @@ TrialOutcome trial_from_json(const nlohmann::json& j, const std::string& file, s
   }
 }
 
+nlohmann::json transfer_results_json(const std::string& scene, uint64_t seed, int deliveries,
+                                     const std::string& perturb,
+                                     const std::vector<TransferOutcome>& results) {
+  nlohmann::json j{{"kind", "transfer"},
+                   {"scene", scene},
+                   {"seed", seed},
+                   {"deliveries", deliveries},
+                   {"pairs", nlohmann::json::array()}};
+  auto outcomes = [](const std::vector<TrialOutcome>& v) {
+    nlohmann::json a = nlohmann::json::array();
+    for (const auto& t : v)
+      a.push_back({{"start", t.spec.start},
+                   {"trial", t.spec.trial},
+                   {"outcome", outcome_name(t.result.outcome)},
+                   {"time", t.result.time}});
+    return a;
+  };
+  for (const auto& r : results)
+    j["pairs"].push_back({{"target", r.target},
+                          {"source", r.source},
+                          {"samples_before", r.samples_before},
+                          {"samples_after", r.samples_after},
+                          {"to_95", r.to_95},
+                          {"frozen", outcomes(r.frozen)},
+                          {"adapting", outcomes(r.adapting)}});
+  if (!perturb.empty()) j["perturb"] = perturb;
+  return j;
+}
+
 ResultsFile load_results(const std::string& path) {
   nlohmann::json j;
   try {

@@ -24,6 +24,13 @@ nlohmann::json trial_json(const TrialOutcome& t);
 /// Parses trials[i] of `file`; throws InputError naming the file, the index and the field.
 TrialOutcome trial_from_json(const nlohmann::json& j, const std::string& file, size_t i);
 
+/// A transfer sweep's result file: its scene, seed, deliveries per pair and perturbation ("" when
+/// none), and per pair the strategy's samples before and after, the deliveries to 95 % and each
+/// delivery's start, trial, outcome and time (s), frozen and adapting.
+nlohmann::json transfer_results_json(const std::string& scene, uint64_t seed, int deliveries,
+                                     const std::string& perturb,
+                                     const std::vector<TransferOutcome>& results);
+
 struct ResultsFile {
   std::string kind;     // "table" | "learning"
   std::string scene;    // scene asset name

@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "engine/api/commands.h"
+#include "engine/collect/collect.h"
 #include "engine/control/scenario.h"
 #include "engine/core/clock.h"
 #include "engine/core/scene_view.h"
@@ -115,6 +116,10 @@ class Session {
   JobResult job_deliver(const Command& c);
   DeliveryResult deliver(const Command& c, const DeliveryRequest& request);
   JobResult job_collect(const Command& c);
+  /// The collection's parameters for `c`, the strategy's metadata, the curve reset.
+  CollectParams begin_collection(const Command& c, uint64_t seed);
+  /// The published progress, phase and success curve of a running collection.
+  void collection_progress(const CollectProgress& p, const CollectParams& cp);
   JobResult job_setup(const Command& c);
   void publish(bool force);
   SceneView current_view() const;

@@ -184,17 +184,13 @@ JobResult Session::job_deliver(const Command& c) {
   return res;
 }
 
-JobResult Session::job_collect(const Command& c) {
-  JobResult res;
-  res.job = job_id_;
-  res.kind = "collect";
+CollectParams Session::begin_collection(const Command& c, uint64_t seed) {
   PushStrategy& st = store_.strategy();
   CollectParams cp = collect_params_for(setup_.object);
   const int have = st.initial_count();
   cp.samples = std::max(0, c.samples - have);
   cp.evaluate = c.evaluate;
   cp.active = c.active;
-  const uint64_t seed = opt_.seed + static_cast<uint64_t>(job_id_);
   if (st.meta.empty()) {
     st.meta = strategy_metadata(setup_.scene, setup_.object, cp, seed);
     st.meta["created"] = utc_now();
@@ -210,6 +206,33 @@ JobResult Session::job_collect(const Command& c) {
   event("info", "collect: seed " + std::to_string(seed) + ", " + std::to_string(have) +
                     " initial samples already, " + std::to_string(cp.samples) + " to go" +
                     (cp.evaluate ? ", then evaluation" : "") + (cp.active ? " (active)" : ""));
+  return cp;
+}
+
+void Session::collection_progress(const CollectProgress& p, const CollectParams& cp) {
+  if (p.queries > queries_) {
+    // The success curve: the share of the last 10 queries that succeeded, after each query.
+    query_ok_.push_back(p.in_a_row > 0);
+    const size_t n = std::min<size_t>(10, query_ok_.size());
+    int ok = 0;
+    for (size_t i = query_ok_.size() - n; i < query_ok_.size(); ++i) ok += query_ok_[i];
+    curve_.push_back(static_cast<float>(ok) / n);
+    curve_samples_.push_back(static_cast<int>(store_.strategy().samples.size()));
+  }
+  queries_ = p.queries;
+  in_a_row_ = p.in_a_row;
+  phase_ = p.queries > 0 || p.initial >= cp.samples ? "evaluation" : "initial";
+  progress_ = phase_ == "initial" ? (cp.samples ? double(p.initial) / cp.samples : 1.0)
+                                  : double(p.in_a_row) / cp.consecutive;
+}
+
+JobResult Session::job_collect(const Command& c) {
+  JobResult res;
+  res.job = job_id_;
+  res.kind = "collect";
+  PushStrategy& st = store_.strategy();
+  const uint64_t seed = opt_.seed + static_cast<uint64_t>(job_id_);
+  const CollectParams cp = begin_collection(c, seed);
   // The file is complete before the first new row: appending continues a valid strategy, and
   // kill -9 loses at most the row in flight.
   store_.save();
@@ -218,21 +241,6 @@ JobResult Session::job_collect(const Command& c) {
   KernelRegression reg(st.samples);
   Rng rng(seed);
   CollectResult cr;
-  auto on_progress = [&](const CollectProgress& p) {
-    if (p.queries > queries_) {
-      query_ok_.push_back(p.in_a_row > 0);
-      const size_t n = std::min<size_t>(10, query_ok_.size());
-      int ok = 0;
-      for (size_t i = query_ok_.size() - n; i < query_ok_.size(); ++i) ok += query_ok_[i];
-      curve_.push_back(static_cast<float>(ok) / n);
-      curve_samples_.push_back(static_cast<int>(st.samples.size()));
-    }
-    queries_ = p.queries;
-    in_a_row_ = p.in_a_row;
-    phase_ = p.queries > 0 || p.initial >= cp.samples ? "evaluation" : "initial";
-    progress_ = phase_ == "initial" ? (cp.samples ? double(p.initial) / cp.samples : 1.0)
-                                    : double(p.in_a_row) / cp.consecutive;
-  };
   try {
     cr = collect_strategy(
         *rig_, reg, cp, rng,
@@ -241,7 +249,7 @@ JobResult Session::job_collect(const Command& c) {
           st.samples.push_back(s);
           store_.set_dirty(true);
         },
-        on_progress);
+        [&](const CollectProgress& p) { collection_progress(p, cp); });
   } catch (const JobStopped&) {
     // Finish the file with what was collected, and say how much that was.
     CollectResult part;

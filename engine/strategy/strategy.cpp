@@ -69,6 +69,72 @@ PushStrategy load_strategy(const std::string& path, std::string* warning) {
   return parse_strategy(text, path, warning);
 }
 
+namespace {
+
+/// One sample row: seven numbers and a source word; throws InputError naming line and column.
+PushSample parse_row(const std::string& line, const std::string& path, size_t line_no) {
+  PushSample s;
+  double v[kNumbers];
+  size_t start = 0;
+  for (int c = 0; c <= kNumbers; ++c) {
+    const size_t comma = line.find(',', start);
+    const bool last = c == kNumbers;
+    if (!last && comma == std::string::npos)
+      fail(path, line_no, line.size() + 1, "missing column " + std::to_string(c + 2) + " of 8");
+    const std::string cell = line.substr(start, last ? std::string::npos : comma - start);
+    if (last) {
+      if (cell == "initial")
+        s.source = SampleSource::kInitial;
+      else if (cell == "supplemental")
+        s.source = SampleSource::kSupplemental;
+      else if (cell.find(',') != std::string::npos)
+        fail(path, line_no, start + cell.find(',') + 1, "too many columns (expected 8)");
+      else
+        fail(path, line_no, start + 1,
+             "source must be 'initial' or 'supplemental', got '" + cell + "'");
+      break;
+    }
+    const char* b = cell.data();
+    const char* e = cell.data() + cell.size();
+    auto r = std::from_chars(b, e, v[c]);
+    if (cell.empty() || r.ec != std::errc() || r.ptr != e)
+      fail(path, line_no, start + 1,
+           "column " + std::to_string(c + 1) + " is not a number: '" + cell + "'");
+    if (!std::isfinite(v[c]))
+      fail(path, line_no, start + 1, "column " + std::to_string(c + 1) + " is not finite");
+    start = comma + 1;
+  }
+  s.p = {v[0], v[1]};
+  s.r = {v[2], v[3]};
+  s.s = {v[4], v[5]};
+  s.dtheta = v[6];
+  // A row no push on a table could have made would send the robot kilometres away.
+  const char* what[] = {"stance (px, py)", "robot motion (rx, ry)", "object motion (sx, sy)"};
+  const Vec2 vecs[] = {s.p, s.r, s.s};
+  for (int k = 0; k < 3; ++k)
+    if (norm(vecs[k]) > kMaxTableDiagonal)
+      fail(path, line_no, 1,
+           std::string(what[k]) + " is " + std::to_string(norm(vecs[k])) +
+               " m long; no push on a table of at most 10 m a side makes more than " +
+               std::to_string(kMaxTableDiagonal) + " m");
+  if (std::abs(s.dtheta) > kPi + 1e-9)
+    fail(path, line_no, 1,
+         "dtheta is " + std::to_string(s.dtheta) + " rad; a rotation is recorded within [-pi, pi]");
+  return s;
+}
+
+/// The first line: the magic of this version.
+void check_magic(const std::string& line, const std::string& path, size_t line_no) {
+  if (line.rfind("# pushbench strategy v", 0) == 0 && line != kMagic)
+    fail(path, line_no, 1,
+         "unsupported strategy version '" + line.substr(2) + "' (this build reads v1)");
+  if (line != kMagic)
+    fail(path, line_no, 1,
+         "not a pushbench strategy (first line must be '" + std::string(kMagic) + "')");
+}
+
+}  // namespace
+
 PushStrategy parse_strategy(const std::string& text, const std::string& path,
                             std::string* warning) {
   PushStrategy st;
@@ -82,12 +148,7 @@ PushStrategy parse_strategy(const std::string& text, const std::string& path,
     ++line_no;
     if (!line.empty() && line.back() == '\r') line.pop_back();
     if (!seen_magic) {
-      if (line.rfind("# pushbench strategy v", 0) == 0 && line != kMagic)
-        fail(path, line_no, 1,
-             "unsupported strategy version '" + line.substr(2) + "' (this build reads v1)");
-      if (line != kMagic)
-        fail(path, line_no, 1,
-             "not a pushbench strategy (first line must be '" + std::string(kMagic) + "')");
+      check_magic(line, path, line_no);
       seen_magic = true;
       continue;
     }
@@ -106,56 +167,7 @@ PushStrategy parse_strategy(const std::string& text, const std::string& path,
     }
     if (line.empty()) continue;
     try {
-      // Parse one row: seven numbers and a source word.
-      PushSample s;
-      double v[kNumbers];
-      size_t start = 0;
-      for (int c = 0; c <= kNumbers; ++c) {
-        const size_t comma = line.find(',', start);
-        const bool last = c == kNumbers;
-        if (!last && comma == std::string::npos)
-          fail(path, line_no, line.size() + 1, "missing column " + std::to_string(c + 2) + " of 8");
-        const std::string cell = line.substr(start, last ? std::string::npos : comma - start);
-        if (last) {
-          if (cell == "initial")
-            s.source = SampleSource::kInitial;
-          else if (cell == "supplemental")
-            s.source = SampleSource::kSupplemental;
-          else if (cell.find(',') != std::string::npos)
-            fail(path, line_no, start + cell.find(',') + 1, "too many columns (expected 8)");
-          else
-            fail(path, line_no, start + 1,
-                 "source must be 'initial' or 'supplemental', got '" + cell + "'");
-          break;
-        }
-        const char* b = cell.data();
-        const char* e = cell.data() + cell.size();
-        auto r = std::from_chars(b, e, v[c]);
-        if (cell.empty() || r.ec != std::errc() || r.ptr != e)
-          fail(path, line_no, start + 1,
-               "column " + std::to_string(c + 1) + " is not a number: '" + cell + "'");
-        if (!std::isfinite(v[c]))
-          fail(path, line_no, start + 1, "column " + std::to_string(c + 1) + " is not finite");
-        start = comma + 1;
-      }
-      s.p = {v[0], v[1]};
-      s.r = {v[2], v[3]};
-      s.s = {v[4], v[5]};
-      s.dtheta = v[6];
-      // A row no push on a table could have made would send the robot kilometres away.
-      const char* what[] = {"stance (px, py)", "robot motion (rx, ry)", "object motion (sx, sy)"};
-      const Vec2 vecs[] = {s.p, s.r, s.s};
-      for (int k = 0; k < 3; ++k)
-        if (norm(vecs[k]) > kMaxTableDiagonal)
-          fail(path, line_no, 1,
-               std::string(what[k]) + " is " + std::to_string(norm(vecs[k])) +
-                   " m long; no push on a table of at most 10 m a side makes more than " +
-                   std::to_string(kMaxTableDiagonal) + " m");
-      if (std::abs(s.dtheta) > kPi + 1e-9)
-        fail(path, line_no, 1,
-             "dtheta is " + std::to_string(s.dtheta) +
-                 " rad; a rotation is recorded within [-pi, pi]");
-      st.samples.push_back(s);
+      st.samples.push_back(parse_row(line, path, line_no));
     } catch (const InputError&) {
       if (complete) throw;
       // A crash can cut the last row mid-write: everything before it is good.

@@ -84,55 +84,61 @@ double rms(const CameraModel& m, const std::vector<Vec2>& table, const std::vect
   return std::sqrt(se / table.size());
 }
 
-/// Levenberg-Marquardt over H (H[8] fixed at 1) and k1, k2: the distorted reprojection of the
-/// board corners against where they were seen. Small problem (10 parameters, 8 residuals per
-/// marker), so the Jacobian is numeric.
-int fit_distortion(CameraModel& m, const std::vector<Vec2>& table, const std::vector<Vec2>& seen,
-                   Vec2 table_size, double& corner_sd) {
-  constexpr int kP = 10;
-  for (double& h : m.H) h /= m.H[8];
-  auto get = [](const CameraModel& c) {
-    Eigen::Matrix<double, kP, 1> x;
+/// The distortion fit's least-squares problem: the parameters H (H[8] fixed at 1) and k1, k2 of a
+/// camera model, and the board corners' distorted reprojection against where they were seen.
+class DistortionProblem {
+ public:
+  static constexpr int kP = 10;
+  using Params = Eigen::Matrix<double, kP, 1>;
+
+  DistortionProblem(const CameraModel& m, const std::vector<Vec2>& table,
+                    const std::vector<Vec2>& seen)
+      : base_(m), table_(table), seen_(seen), n_(static_cast<int>(table.size())) {}
+
+  static Params get(const CameraModel& c) {
+    Params x;
     for (int i = 0; i < 8; ++i) x[i] = c.H[i];
     x[8] = c.k1;
     x[9] = c.k2;
     return x;
-  };
-  auto set = [](CameraModel& c, const Eigen::Matrix<double, kP, 1>& x) {
+  }
+  /// The model with parameters `x` (the rest as the model the fit started from).
+  CameraModel model(const Params& x) const {
+    CameraModel c = base_;
     for (int i = 0; i < 8; ++i) c.H[i] = x[i];
     c.k1 = x[8];
     c.k2 = x[9];
-  };
-  const int n = static_cast<int>(table.size());
-  auto residuals = [&](const CameraModel& c) {
-    Eigen::VectorXd r(2 * n);
-    for (int i = 0; i < n; ++i) {
-      const Vec2 e = c.project(table[i]) - seen[i];
+    return c;
+  }
+  Eigen::VectorXd residuals(const CameraModel& c) const {
+    Eigen::VectorXd r(2 * n_);
+    for (int i = 0; i < n_; ++i) {
+      const Vec2 e = c.project(table_[i]) - seen_[i];
       r[2 * i] = e.x;
       r[2 * i + 1] = e.y;
     }
     return r;
-  };
-  auto jacobian = [&](const Eigen::Matrix<double, kP, 1>& x) {
-    Eigen::MatrixXd J(2 * n, kP);
+  }
+  /// Central differences: a small problem (10 parameters, 8 residuals per marker).
+  Eigen::MatrixXd jacobian(const Params& x) const {
+    Eigen::MatrixXd J(2 * n_, kP);
     for (int j = 0; j < kP; ++j) {
       const double h = 1e-7 * std::max(1.0, std::abs(x[j]));
-      Eigen::Matrix<double, kP, 1> xp = x, xm = x;
+      Params xp = x, xm = x;
       xp[j] += h;
       xm[j] -= h;
-      CameraModel cp = m, cm = m;
-      set(cp, xp);
-      set(cm, xm);
-      J.col(j) = (residuals(cp) - residuals(cm)) / (2.0 * h);
+      J.col(j) = (residuals(model(xp)) - residuals(model(xm))) / (2.0 * h);
     }
     return J;
-  };
-  // How well the board pins the distortion down: the standard error, from the fit's covariance
-  // s^2 (J^T J)^-1, of the distortion's displacement at the table's farthest corner in the
-  // image (or the image's corner, if the table reaches past it), in px.
-  auto corner_uncertainty = [&](const Eigen::Matrix<double, kP, 1>& x, double cost) {
+  }
+  /// How well the board pins the distortion down: the standard error, from the fit's covariance
+  /// s^2 (J^T J)^-1, of the distortion's displacement at the table's farthest corner in the image
+  /// (or the image's corner, if the table reaches past it), in px, for the fitted model `m` (its
+  /// parameters `x`, its squared residuals `cost`).
+  double corner_uncertainty(const CameraModel& m, const Params& x, double cost,
+                            Vec2 table_size) const {
     const Eigen::MatrixXd J = jacobian(x);
-    const int dof = 2 * n - kP;
+    const int dof = 2 * n_ - kP;
     if (dof <= 0) return std::numeric_limits<double>::infinity();
     const Eigen::Matrix<double, kP, kP> A = J.transpose() * J;
     const Eigen::Matrix<double, kP, kP> cov =
@@ -149,24 +155,40 @@ int fit_distortion(CameraModel& m, const std::vector<Vec2>& table, const std::ve
     const Eigen::Vector2d g(m.fx * rn * rn * rn, m.fx * std::pow(rn, 5));  // d(shift px)/d(k1, k2)
     const double var = g.dot(cov.block<2, 2>(8, 8) * g);
     return std::sqrt(std::max(0.0, var));
-  };
-  Eigen::Matrix<double, kP, 1> x = get(m);
-  Eigen::VectorXd r = residuals(m);
+  }
+
+ private:
+  const CameraModel base_;  // fx, fy, cx, cy, the image's size
+  const std::vector<Vec2>& table_;
+  const std::vector<Vec2>& seen_;
+  const int n_;
+};
+
+/// Levenberg-Marquardt over H (H[8] fixed at 1) and k1, k2: the distorted reprojection of the
+/// board corners against where they were seen. Returns the iterations; `corner_sd` gets
+/// corner_uncertainty at the fit (px).
+int fit_distortion(CameraModel& m, const std::vector<Vec2>& table, const std::vector<Vec2>& seen,
+                   Vec2 table_size, double& corner_sd) {
+  using Params = DistortionProblem::Params;
+  constexpr int kP = DistortionProblem::kP;
+  for (double& h : m.H) h /= m.H[8];
+  const DistortionProblem problem(m, table, seen);
+  Params x = DistortionProblem::get(m);
+  Eigen::VectorXd r = problem.residuals(m);
   double cost = r.squaredNorm(), lambda = 1e-3;
   int it = 0;
   bool converged = false;
   for (; it < 100 && !converged; ++it) {
-    const Eigen::MatrixXd J = jacobian(x);
+    const Eigen::MatrixXd J = problem.jacobian(x);
     const Eigen::Matrix<double, kP, kP> A = J.transpose() * J;
-    const Eigen::Matrix<double, kP, 1> g = J.transpose() * r;
+    const Params g = J.transpose() * r;
     bool improved = false;
     for (int tries = 0; tries < 10 && !improved; ++tries) {
       Eigen::Matrix<double, kP, kP> D = A;
       D.diagonal() += lambda * A.diagonal();
-      const Eigen::Matrix<double, kP, 1> dx = D.ldlt().solve(-g);
-      CameraModel c = m;
-      set(c, x + dx);
-      const Eigen::VectorXd rn = residuals(c);
+      const Params dx = D.ldlt().solve(-g);
+      const CameraModel c = problem.model(x + dx);
+      const Eigen::VectorXd rn = problem.residuals(c);
       if (rn.squaredNorm() < cost) {
         const double gain = cost - rn.squaredNorm();
         x += dx;
@@ -182,7 +204,7 @@ int fit_distortion(CameraModel& m, const std::vector<Vec2>& table, const std::ve
     }
     if (!improved) break;
   }
-  corner_sd = corner_uncertainty(x, cost);
+  corner_sd = problem.corner_uncertainty(m, x, cost, table_size);
   return it;
 }
 

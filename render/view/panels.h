@@ -23,6 +23,15 @@ struct PanelRect {
   float x = 0, y = 0, w = 0, h = 0;
 };
 
+/// The sliders' values while the operator edits them: kept while a slider is held, refreshed from
+/// the session's state otherwise.
+struct PanelEdits {
+  int k = 5;
+  float kw_cm = 1.8f, offset_cm = 0.0f;  // cm
+  float speed = 1.0f;                    // simulated s per wall s
+  bool editing = false;
+};
+
 class Panels {
  public:
   /// Width of the panel column at UI scale 1 (px).
@@ -34,10 +43,7 @@ class Panels {
                              int height, double ui, std::vector<PanelRect>* rects);
 
  private:
-  // Values being edited: kept while a slider is held, refreshed from the model otherwise.
-  int k_ = 5;
-  float kw_cm_ = 1.8f, offset_cm_ = 0.0f, speed_ = 1.0f;
-  bool editing_ = false;
+  PanelEdits edits_;
 };
 
 }  // namespace pushbench::render

@@ -158,24 +158,83 @@ WorldToPx workbench_transform(Vec2 table_size, const ViewStyle& st) {
                         st.height - 2 * margin - status_h);
 }
 
+namespace {
+
+/// Grey bands round the table (cheaper than a full-frame fill under it).
+void draw_surround(draw::Canvas& c, const WorldToPx& m, Vec2 half, const ViewStyle& st) {
+  const draw::Rgba surround{214, 216, 220, 255};
+  const draw::Px lo = m({-half.x, half.y}), hi = m({half.x, -half.y});
+  const double W = st.width, H = st.height;
+  c.rect({0, 0}, {W, lo.y}, surround);
+  c.rect({0, hi.y}, {W, H}, surround);
+  c.rect({0, lo.y}, {lo.x, hi.y}, surround);
+  c.rect({hi.x, lo.y}, {W, hi.y}, surround);
+}
+
+/// Strategy samples, faint, in the object's current frame: where pushes were learned.
+void draw_samples(draw::Canvas& c, const WorldToPx& m, const SceneView& v, double ui) {
+  const Pose2& X = v.object_marker.X_WM;
+  for (const SampleView& sv : v.samples) {
+    c.line(m(X.transform(sv.p)), m(X.transform(sv.p_plus_r)), kPush.with_alpha(70), ui);
+    c.line(m(X.transform(sv.p)), m(X.transform(sv.p_plus_s)), kObjectTrack.with_alpha(90), ui);
+  }
+}
+
+/// The samples the regression chose for this push, strong, sized by their weights: why the robot
+/// pushes where it does.
+void draw_chosen(draw::Canvas& c, const WorldToPx& m, const SceneView& v, double ui) {
+  const Pose2& X = v.object_marker.X_WM;
+  for (const ChosenSample& cs : v.chosen) {
+    const double w = std::clamp(cs.weight, 0.0, 1.0);
+    const draw::Px p = m(X.transform(cs.sample.p));
+    c.arrow(p, m(X.transform(cs.sample.p_plus_r)), kChosen, (1.5 + 3.0 * w) * ui, 8.0 * ui);
+    c.line(p, m(X.transform(cs.sample.p_plus_s)), kObjectTrack, (1.0 + 2.0 * w) * ui);
+    c.disc(p, (3.0 + 6.0 * w) * ui, kChosen.with_alpha(150), kChosen, ui);
+  }
+}
+
+/// The legend of what the frame shows, inside the table's top-right corner (clear of any panel).
+void draw_view_legend(draw::Canvas& c, const WorldToPx& m, Vec2 half, const SceneView& v,
+                      double ui) {
+  const JobActivity& n = v.activity;
+  std::vector<std::pair<draw::Rgba, std::string>> e{{kRobotTrack, "robot path"},
+                                                    {kObjectTrack, "object path"}};
+  if (n.has_goal)
+    e.push_back({kGoal, n.goal_heading ? "goal, success radius, heading" : "goal, success radius"});
+  if (n.has_push) e.push_back({kPush, "push"});
+  if (n.has_circle) e.push_back({kCircle, "bound-all circle"});
+  if (!n.path.empty()) e.push_back({kPath, "planned path"});
+  if (!v.samples.empty()) e.push_back({kPush.with_alpha(120), "samples (robot, object)"});
+  if (!v.chosen.empty()) e.push_back({kChosen, "chosen samples (by weight)"});
+  const draw::Px tr = m({half.x, half.y});
+  draw_legend(c, {tr.x - 10.0 * ui, tr.y + 10.0 * ui}, e, ui);
+}
+
+/// The status line under the table: time, job and phase, object, counts.
+void draw_status(draw::Canvas& c, const SceneView& v, const ViewStyle& st) {
+  const JobActivity& n = v.activity;
+  const double status_h = 30.0 * st.ui, margin = 16.0 * st.ui;
+  char line[256];
+  std::snprintf(line, sizeof line,
+                "t %.1f s   %s%s%s   object %s   samples %d   pushes %d   re-positionings %d",
+                v.time, n.job.empty() ? "idle" : n.job.c_str(), n.phase.empty() ? "" : " / ",
+                n.phase.c_str(), v.object_name.c_str(), n.samples, n.pushes, n.repositions);
+  c.rect({0, st.height - status_h}, {double(st.width - st.panel_width), double(st.height)},
+         {40, 44, 52, 255});
+  c.text({margin, st.height - 0.3 * status_h}, line, 16.0 * st.ui, {235, 235, 235, 255});
+}
+
+}  // namespace
+
 draw::Canvas draw_workbench(const SceneView& v, const ViewStyle& st) {
   draw::Canvas c;
   c.width = st.width;
   c.height = st.height;
   c.background = kTable;
   const double ui = st.ui;
-  const double status_h = st.status ? 30.0 * ui : 0.0;
-  const double margin = 16.0 * ui;
   const Vec2 h = v.table_size * 0.5;
   const WorldToPx m = workbench_transform(v.table_size, st);
-  // Surround the table with grey bands (cheaper than a full-frame fill under it).
-  const draw::Rgba surround{214, 216, 220, 255};
-  const draw::Px lo = m({-h.x, h.y}), hi = m({h.x, -h.y});
-  const double W = st.width, H = st.height;
-  c.rect({0, 0}, {W, lo.y}, surround);
-  c.rect({0, hi.y}, {W, H}, surround);
-  c.rect({0, lo.y}, {lo.x, hi.y}, surround);
-  c.rect({hi.x, lo.y}, {W, hi.y}, surround);
+  draw_surround(c, m, h, st);
   draw_table(c, m, v.table_size, v.obstacles, ui);
 
   const JobActivity& n = v.activity;
@@ -187,25 +246,11 @@ draw::Canvas draw_workbench(const SceneView& v, const ViewStyle& st) {
     // Goal direction: from the object's marker to the goal.
     c.arrow(m(v.object_marker.X_WM.p), m(n.goal), kGoal.with_alpha(150), 1.5 * ui, 10.0 * ui);
   }
-  // Strategy samples, faint, in the object's current frame: where pushes were learned.
-  for (const SampleView& sv : v.samples) {
-    const Pose2& X = v.object_marker.X_WM;
-    c.line(m(X.transform(sv.p)), m(X.transform(sv.p_plus_r)), kPush.with_alpha(70), ui);
-    c.line(m(X.transform(sv.p)), m(X.transform(sv.p_plus_s)), kObjectTrack.with_alpha(90), ui);
-  }
+  draw_samples(c, m, v, ui);
   if (n.has_circle) draw_dashed_circle(c, m, n.circle_centre, n.circle_radius, kCircle, 2.0 * ui);
   draw_object(c, m, v.object_outline, v.object_marker, ui);
   draw_robot(c, m, v.X_WR, v.robot_radius, v.robot_marker, ui);
-  // The samples the regression chose for this push, strong, sized by their weights: why the
-  // robot pushes where it does. On top of the robot: they start where it stands.
-  for (const ChosenSample& cs : v.chosen) {
-    const Pose2& X = v.object_marker.X_WM;
-    const double w = std::clamp(cs.weight, 0.0, 1.0);
-    const draw::Px p = m(X.transform(cs.sample.p));
-    c.arrow(p, m(X.transform(cs.sample.p_plus_r)), kChosen, (1.5 + 3.0 * w) * ui, 8.0 * ui);
-    c.line(p, m(X.transform(cs.sample.p_plus_s)), kObjectTrack, (1.0 + 2.0 * w) * ui);
-    c.disc(p, (3.0 + 6.0 * w) * ui, kChosen.with_alpha(150), kChosen, ui);
-  }
+  draw_chosen(c, m, v, ui);  // on top of the robot: they start where it stands
   if (n.has_push) c.arrow(m(n.push_from), m(n.push_to), kPush, 2.5 * ui, 10.0 * ui);
   // The goal's heading, on top of the object that ends over it: the direction the marker's
   // x axis must point at the end.
@@ -213,33 +258,10 @@ draw::Canvas draw_workbench(const SceneView& v, const ViewStyle& st) {
     const Vec2 tip = n.goal + Vec2{std::cos(*n.goal_heading), std::sin(*n.goal_heading)} * 0.08;
     c.arrow(m(n.goal), m(tip), kGoal, 3.0 * ui, 14.0 * ui);
   }
-
   if (st.scale_bar)
     draw_scale_bar(c, m, {m({-h.x, -h.y}).x + 12.0 * ui, m({-h.x, -h.y}).y - 16.0 * ui}, ui);
-  if (st.legend) {
-    std::vector<std::pair<draw::Rgba, std::string>> e{{kRobotTrack, "robot path"},
-                                                      {kObjectTrack, "object path"}};
-    if (n.has_goal)
-      e.push_back(
-          {kGoal, n.goal_heading ? "goal, success radius, heading" : "goal, success radius"});
-    if (n.has_push) e.push_back({kPush, "push"});
-    if (n.has_circle) e.push_back({kCircle, "bound-all circle"});
-    if (!n.path.empty()) e.push_back({kPath, "planned path"});
-    if (!v.samples.empty()) e.push_back({kPush.with_alpha(120), "samples (robot, object)"});
-    if (!v.chosen.empty()) e.push_back({kChosen, "chosen samples (by weight)"});
-    const draw::Px tr = m({h.x, h.y});  // inside the table's top-right corner, clear of any panel
-    draw_legend(c, {tr.x - 10.0 * ui, tr.y + 10.0 * ui}, e, ui);
-  }
-  if (st.status) {
-    char line[256];
-    std::snprintf(line, sizeof line,
-                  "t %.1f s   %s%s%s   object %s   samples %d   pushes %d   re-positionings %d",
-                  v.time, n.job.empty() ? "idle" : n.job.c_str(), n.phase.empty() ? "" : " / ",
-                  n.phase.c_str(), v.object_name.c_str(), n.samples, n.pushes, n.repositions);
-    c.rect({0, st.height - status_h}, {double(st.width - st.panel_width), double(st.height)},
-           {40, 44, 52, 255});
-    c.text({margin, st.height - 0.3 * status_h}, line, 16.0 * ui, {235, 235, 235, 255});
-  }
+  if (st.legend) draw_view_legend(c, m, h, v, ui);
+  if (st.status) draw_status(c, v, st);
   return c;
 }
 

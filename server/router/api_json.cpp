@@ -92,90 +92,117 @@ HttpResponse from_reply(const Reply& r, const char* command, bool starts_job) {
   return ok_json(j, starts_job ? 202 : 200);
 }
 
+namespace {
+
+Command decode_goal(const json& j, const ViewGeometry& g) {
+  Command c;
+  c.kind = Command::Kind::kDeliver;
+  only_fields(j, {"x", "y", "u", "v", "theta", "method"});
+  const bool metres = j.contains("x") || j.contains("y");
+  const bool pixels = j.contains("u") || j.contains("v");
+  if (metres == pixels)
+    throw CommandError("give either x, y (table metres) or u, v (pixels of the view)", "x");
+  if (metres) {
+    if (!j.contains("x") || !j.contains("y"))
+      throw CommandError("x and y: both are needed", j.contains("x") ? "y" : "x");
+    c.goal = {number(j, "x"), number(j, "y")};
+  } else {
+    if (!j.contains("u") || !j.contains("v"))
+      throw CommandError("u and v: both are needed", j.contains("u") ? "v" : "u");
+    if (!(g.scale > 0)) throw CommandError("no view yet to map pixels onto the table", "u");
+    const double u = number(j, "u"), v = number(j, "v");
+    if (u < 0 || v < 0 || u > g.width || v > g.height)
+      throw CommandError(
+          "u, v: outside the " + std::to_string(g.width) + "x" + std::to_string(g.height) + " view",
+          "u");
+    c.goal = {(u - g.cx) / g.scale, (g.cy - v) / g.scale};
+  }
+  // The heading, as in /api/state's poses: radians in the table frame.
+  if (j.contains("theta")) {
+    const double theta = number(j, "theta");
+    if (std::abs(theta) > 2 * kPi)
+      throw CommandError("theta: the heading must be in [-2 pi, 2 pi] rad", "theta");
+    c.goal_heading = wrap_angle(theta);
+  }
+  if (j.contains("method")) c.method = text(j, "method");
+  return c;
+}
+
+bool flag(const json& j, const char* field) {
+  if (!j[field].is_boolean())
+    throw CommandError(std::string(field) + ": must be true or false", field);
+  return j[field].get<bool>();
+}
+
+/// A whole number; its range is validate()'s.
+int integer(const json& j, const char* field) {
+  if (!j[field].is_number_integer())
+    throw CommandError(std::string(field) + ": must be an integer", field);
+  return whole(j[field].get<long long>());
+}
+
+Command decode_collect(const json& j) {
+  Command c;
+  c.kind = Command::Kind::kCollect;
+  only_fields(j, {"samples", "evaluate", "active"});
+  if (j.contains("samples")) c.samples = integer(j, "samples");
+  if (j.contains("evaluate")) c.evaluate = flag(j, "evaluate");
+  if (j.contains("active")) c.active = flag(j, "active");
+  return c;
+}
+
+Command decode_reset(const json& j) {
+  Command c;
+  c.kind = Command::Kind::kReset;
+  only_fields(j, {"start"});
+  if (j.contains("start")) c.name = text(j, "start", 64);
+  return c;
+}
+
+Command decode_asset(const json& j, Command::Kind kind) {
+  Command c;
+  c.kind = kind;
+  only_fields(j, {"name"});
+  if (!j.contains("name")) throw CommandError("name: required", "name");
+  c.name = text(j, "name", 100);
+  // Asset names only: a path would let a page read any JSON file of the machine.
+  if (c.name.empty() || c.name.find_first_of("/\\") != std::string::npos || c.name[0] == '.')
+    throw CommandError("name: must be an asset name (see /api/state: objects, scenes)", "name");
+  return c;
+}
+
+Command decode_params(const json& j) {
+  Command c;
+  c.kind = Command::Kind::kParams;
+  only_fields(j, {"k", "kw", "offset", "speed"});
+  if (j.contains("k")) c.k = integer(j, "k");
+  c.kw = opt_number(j, "kw");
+  c.offset = opt_number(j, "offset");
+  c.speed = opt_number(j, "speed");
+  return c;
+}
+
+}  // namespace
+
 Command decode_command(const std::string& path, const std::string& body, const ViewGeometry& g) {
   const json j = parse_object(body);
-  Command c;
   try {
-    if (path == "/api/goal") {
-      c.kind = Command::Kind::kDeliver;
-      only_fields(j, {"x", "y", "u", "v", "theta", "method"});
-      const bool metres = j.contains("x") || j.contains("y");
-      const bool pixels = j.contains("u") || j.contains("v");
-      if (metres == pixels)
-        throw CommandError("give either x, y (table metres) or u, v (pixels of the view)", "x");
-      if (metres) {
-        if (!j.contains("x") || !j.contains("y"))
-          throw CommandError("x and y: both are needed", j.contains("x") ? "y" : "x");
-        c.goal = {number(j, "x"), number(j, "y")};
-      } else {
-        if (!j.contains("u") || !j.contains("v"))
-          throw CommandError("u and v: both are needed", j.contains("u") ? "v" : "u");
-        if (!(g.scale > 0)) throw CommandError("no view yet to map pixels onto the table", "u");
-        const double u = number(j, "u"), v = number(j, "v");
-        if (u < 0 || v < 0 || u > g.width || v > g.height)
-          throw CommandError("u, v: outside the " + std::to_string(g.width) + "x" +
-                                 std::to_string(g.height) + " view",
-                             "u");
-        c.goal = {(u - g.cx) / g.scale, (g.cy - v) / g.scale};
-      }
-      // The heading, as in /api/state's poses: radians in the table frame.
-      if (j.contains("theta")) {
-        const double theta = number(j, "theta");
-        if (std::abs(theta) > 2 * kPi)
-          throw CommandError("theta: the heading must be in [-2 pi, 2 pi] rad", "theta");
-        c.goal_heading = wrap_angle(theta);
-      }
-      if (j.contains("method")) c.method = text(j, "method");
-    } else if (path == "/api/collect") {
-      c.kind = Command::Kind::kCollect;
-      only_fields(j, {"samples", "evaluate", "active"});
-      if (j.contains("samples")) {
-        if (!j["samples"].is_number_integer())
-          throw CommandError("samples: must be an integer", "samples");
-        c.samples = whole(j["samples"].get<long long>());  // its range: validate()
-      }
-      if (j.contains("evaluate")) {
-        if (!j["evaluate"].is_boolean())
-          throw CommandError("evaluate: must be true or false", "evaluate");
-        c.evaluate = j["evaluate"].get<bool>();
-      }
-      if (j.contains("active")) {
-        if (!j["active"].is_boolean())
-          throw CommandError("active: must be true or false", "active");
-        c.active = j["active"].get<bool>();
-      }
-    } else if (path == "/api/stop") {
-      c.kind = Command::Kind::kStop;
+    if (path == "/api/goal") return decode_goal(j, g);
+    if (path == "/api/collect") return decode_collect(j);
+    if (path == "/api/reset") return decode_reset(j);
+    if (path == "/api/object") return decode_asset(j, Command::Kind::kObject);
+    if (path == "/api/scene") return decode_asset(j, Command::Kind::kScene);
+    if (path == "/api/params") return decode_params(j);
+    if (path == "/api/stop") {
       only_fields(j, {});
-    } else if (path == "/api/reset") {
-      c.kind = Command::Kind::kReset;
-      only_fields(j, {"start"});
-      if (j.contains("start")) c.name = text(j, "start", 64);
-    } else if (path == "/api/object" || path == "/api/scene") {
-      c.kind = path == "/api/object" ? Command::Kind::kObject : Command::Kind::kScene;
-      only_fields(j, {"name"});
-      if (!j.contains("name")) throw CommandError("name: required", "name");
-      c.name = text(j, "name", 100);
-      // Asset names only: a path would let a page read any JSON file of the machine.
-      if (c.name.empty() || c.name.find_first_of("/\\") != std::string::npos || c.name[0] == '.')
-        throw CommandError("name: must be an asset name (see /api/state: objects, scenes)", "name");
-    } else if (path == "/api/params") {
-      c.kind = Command::Kind::kParams;
-      only_fields(j, {"k", "kw", "offset", "speed"});
-      if (j.contains("k")) {
-        if (!j["k"].is_number_integer()) throw CommandError("k: must be an integer", "k");
-        c.k = whole(j["k"].get<long long>());  // its range: validate()
-      }
-      c.kw = opt_number(j, "kw");
-      c.offset = opt_number(j, "offset");
-      c.speed = opt_number(j, "speed");
-    } else {
-      throw CommandError("no command at " + path, "");
+      Command c;
+      c.kind = Command::Kind::kStop;
+      return c;
     }
   } catch (const json::exception& e) {
     throw CommandError(std::string("bad command: ") + e.what(), "");
   }
-  return c;
+  throw CommandError("no command at " + path, "");
 }
 
 std::string state_json(const SessionState& s, const ViewGeometry& g,

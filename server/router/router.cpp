@@ -8,19 +8,14 @@ namespace pushbench::server {
 
 using json = nlohmann::json;
 
-namespace {
+/// One request on its way through the router: the request, its path and its decoded query.
+struct Router::Call {
+  const HttpRequest& req;
+  const std::string& path;
+  const std::map<std::string, std::string>& query;
+};
 
-struct RouteInfo {
-  const char* path;
-  const char* allow;  // methods, for 405
-};
-constexpr RouteInfo kRoutes[] = {
-    {"/api/state", "GET"},     {"/api/events", "GET"},      {"/api/frame.jpg", "GET"},
-    {"/api/frame.png", "GET"}, {"/api/stream.mjpg", "GET"}, {"/ws", "GET"},
-    {"/api/goal", "POST"},     {"/api/collect", "POST"},    {"/api/stop", "POST"},
-    {"/api/reset", "POST"},    {"/api/object", "POST"},     {"/api/scene", "POST"},
-    {"/api/params", "POST"},   {"/api/ui", "POST"},         {"/api/strategy", "GET, PUT"},
-};
+namespace {
 
 HttpResponse ok_json(const json& j) {
   HttpResponse r;
@@ -28,7 +23,39 @@ HttpResponse ok_json(const json& j) {
   return r;
 }
 
+HttpResponse method_not_allowed(const std::string& method, const std::string& path,
+                                const std::string& allow) {
+  HttpResponse r = error_response(
+      405, method + " is not allowed on " + path + " (allowed: " + allow + ")", "method");
+  r.headers.push_back({"Allow", allow});
+  return r;
+}
+
 }  // namespace
+
+const std::vector<Router::Route>& Router::routes() {
+  // The API: each path with each method it answers, and the handler that answers it.
+  static const std::vector<Route> table = {
+      {"/api/state", "GET", &Router::get_state},
+      {"/api/events", "GET", &Router::get_events},
+      {"/api/frame.jpg", "GET", &Router::get_frame},
+      {"/api/frame.png", "GET", &Router::get_frame},
+      {"/api/stream.mjpg", "GET", &Router::upgrade},
+      {"/ws", "GET", &Router::upgrade},
+      {"/api/strategy", "GET", &Router::get_strategy},
+      {"/api/strategy", "PUT", &Router::put_strategy},
+      {"/api/ui", "POST", &Router::post_ui},
+      // Commands: the body decodes to a Command (api_json.cpp, decode_command) for the session.
+      {"/api/goal", "POST", &Router::post_command},
+      {"/api/collect", "POST", &Router::post_command},
+      {"/api/stop", "POST", &Router::post_command},
+      {"/api/reset", "POST", &Router::post_command},
+      {"/api/object", "POST", &Router::post_command},
+      {"/api/scene", "POST", &Router::post_command},
+      {"/api/params", "POST", &Router::post_command},
+  };
+  return table;
+}
 
 size_t body_limit_for(const std::string& method, const std::string& target,
                       const RouterOptions& o) {
@@ -53,147 +80,155 @@ HttpResponse Router::route(const HttpRequest& req) const {
     return error_response(
         415, "compressed request bodies are not accepted (Content-Encoding: " + *enc + ")",
         "content-encoding");
+  const Call call{req, path, query};
 
-  // Known path, wrong method: 405 with Allow.
-  const RouteInfo* info = nullptr;
-  for (const RouteInfo& r : kRoutes)
-    if (path == r.path) info = &r;
-  const bool file = opt_.files.count(path) > 0;
-  if (!info && !file) {
+  const Route* match = nullptr;
+  std::string allow;  // the methods of a known path, for 405
+  for (const Route& r : routes()) {
+    if (path != r.path) continue;
+    allow += (allow.empty() ? "" : ", ") + std::string(r.method);
+    if (req.method == r.method) match = &r;
+  }
+  if (opt_.files.count(path)) {
+    if (req.method != "GET") return method_not_allowed(req.method, path, "GET");
+    return get_file(call);
+  }
+  if (allow.empty()) {
     // Unknown paths are not secret, but say nothing about the API before the token is checked.
     if (auto denied = check_access(req, path, query)) return *denied;
     return error_response(404, "no such resource: " + path, "path");
   }
-  const std::string allow = info ? info->allow : "GET";
-  const bool allowed = allow.find(req.method) != std::string::npos && !req.method.empty();
-  if (!allowed) {
-    HttpResponse r = error_response(
-        405, req.method + " is not allowed on " + path + " (allowed: " + allow + ")", "method");
-    r.headers.push_back({"Allow", allow});
-    return r;
-  }
-
-  // The page logs in with ?token= and gets an HttpOnly cookie; the token leaves the address bar.
-  if (file) {
-    const std::string* host = header(req, "host");
-    if (!host) return error_response(400, "missing Host header", "host");
-    if (path == "/" && !opt_.access.token.empty() && query.count("token")) {
-      if (auto denied = check_access(req, path, query)) return *denied;
-      HttpResponse r;
-      r.status = 303;
-      r.content_type = "text/plain";
-      r.body = "logged in\n";
-      r.headers.push_back({"Location", "/"});
-      r.headers.push_back({"Set-Cookie", std::string(kTokenCookie) + "=" + query.at("token") +
-                                             "; Path=/; HttpOnly; SameSite=Strict"});
-      return r;
-    }
-    if (auto denied = check_access(req, path, query)) {
-      if (denied->status == 401 && path == "/") {
-        denied->content_type = "text/html; charset=utf-8";
-        denied->body =
-            "<!doctype html><title>pushbench: token needed</title><h1>pushbench</h1><p>Open the "
-            "URL that "
-            "<code>pushbench serve</code> printed (it ends in <code>?token=...</code>).</p>";
-      }
-      return *denied;
-    }
-    HttpResponse r;
-    r.content_type = mime_type(path);
-    r.body = opt_.files.at(path);
-    r.headers.push_back({"Cache-Control", "no-cache"});
-    return r;
-  }
+  if (!match) return method_not_allowed(req.method, path, allow);
   if (auto denied = check_access(req, path, query)) return *denied;
+  return (this->*(match->handler))(call);
+}
 
-  if (path == "/ws" || path == "/api/stream.mjpg") {
+HttpResponse Router::get_file(const Call& c) const {
+  if (!header(c.req, "host")) return error_response(400, "missing Host header", "host");
+  // The page logs in with ?token= and gets an HttpOnly cookie; the token leaves the address bar.
+  if (c.path == "/" && !opt_.access.token.empty() && c.query.count("token")) {
+    if (auto denied = check_access(c.req, c.path, c.query)) return *denied;
     HttpResponse r;
-    r.status = 101;
-    r.upgrade = path == "/ws" ? Upgrade::kWebSocket : Upgrade::kMjpeg;
+    r.status = 303;
+    r.content_type = "text/plain";
+    r.body = "logged in\n";
+    r.headers.push_back({"Location", "/"});
+    r.headers.push_back({"Set-Cookie", std::string(kTokenCookie) + "=" + c.query.at("token") +
+                                           "; Path=/; HttpOnly; SameSite=Strict"});
     return r;
   }
-  if (path == "/api/state") {
-    HttpResponse r;
-    r.body = state_json(backend_.state(), backend_.geometry(), backend_.objects(),
-                        backend_.scenes(), backend_.viewers());
-    r.headers.push_back({"Cache-Control", "no-store"});
-    return r;
-  }
-  if (path == "/api/events") {
-    long since = 0;
-    if (auto q = query.find("since"); q != query.end()) {
-      const std::string& v = q->second;
-      if (v.empty() || v.size() > 18 || !std::all_of(v.begin(), v.end(), ::isdigit))
-        return error_response(400, "since: must be a non-negative integer", "since");
-      since = std::stol(v);
+  if (auto denied = check_access(c.req, c.path, c.query)) {
+    if (denied->status == 401 && c.path == "/") {
+      denied->content_type = "text/html; charset=utf-8";
+      denied->body =
+          "<!doctype html><title>pushbench: token needed</title><h1>pushbench</h1><p>Open the "
+          "URL that <code>pushbench serve</code> printed (it ends in "
+          "<code>?token=...</code>).</p>";
     }
-    HttpResponse r;
-    r.body = events_json(backend_.events_since(since));
-    return r;
+    return *denied;
   }
-  if (path == "/api/frame.jpg" || path == "/api/frame.png") {
-    const bool jpg = path == "/api/frame.jpg";
-    const std::shared_ptr<const std::string> f = jpg ? backend_.frame_jpeg() : backend_.frame_png();
-    if (!f) return error_response(503, "no frame rendered yet; try again", "");
-    HttpResponse r;
-    r.content_type = jpg ? "image/jpeg" : "image/png";
-    r.body = *f;
-    r.headers.push_back({"Cache-Control", "no-store"});
-    return r;
+  HttpResponse r;
+  r.content_type = mime_type(c.path);
+  r.body = opt_.files.at(c.path);
+  r.headers.push_back({"Cache-Control", "no-cache"});
+  return r;
+}
+
+HttpResponse Router::upgrade(const Call& c) const {
+  HttpResponse r;
+  r.status = 101;
+  r.upgrade = c.path == "/ws" ? Upgrade::kWebSocket : Upgrade::kMjpeg;
+  return r;
+}
+
+HttpResponse Router::get_state(const Call&) const {
+  HttpResponse r;
+  r.body = state_json(backend_.state(), backend_.geometry(), backend_.objects(), backend_.scenes(),
+                      backend_.viewers());
+  r.headers.push_back({"Cache-Control", "no-store"});
+  return r;
+}
+
+HttpResponse Router::get_events(const Call& c) const {
+  long since = 0;
+  if (auto q = c.query.find("since"); q != c.query.end()) {
+    const std::string& v = q->second;
+    if (v.empty() || v.size() > 18 || !std::all_of(v.begin(), v.end(), ::isdigit))
+      return error_response(400, "since: must be a non-negative integer", "since");
+    since = std::stol(v);
   }
-  if (path == "/api/strategy") {
-    if (req.method == "GET") {
-      const auto st = backend_.strategy();
-      HttpResponse r;
-      r.content_type = "text/csv; charset=utf-8";
-      r.body = st ? format_strategy(*st) : "";
-      r.headers.push_back(
-          {"Content-Disposition", "attachment; filename=\"" + backend_.state().object + ".csv\""});
-      return r;
-    }
-    PushStrategy st;
-    try {
-      st = parse_strategy(req.body, "PUT /api/strategy");
-    } catch (const InputError& e) {
-      return error_response(400, e.what(), "body");
-    }
-    Command c;
-    c.kind = Command::Kind::kStrategy;
-    c.strategy = std::make_shared<const PushStrategy>(std::move(st));
-    return from_reply(backend_.submit(c), "strategy", true);
-  }
-  if (path == "/api/ui") {
-    try {
-      const json j = parse_object(req.body);
-      only_fields(j, {"x", "y", "buttons", "wheel"});
-      const double x = j.contains("x") ? number(j, "x") : -1,
-                   y = j.contains("y") ? number(j, "y") : -1;
-      int buttons = 0;
-      if (j.contains("buttons")) {
-        if (!j["buttons"].is_number_integer())
-          throw CommandError("buttons: must be an integer bit mask", "buttons");
-        const long long b = j["buttons"].get<long long>();
-        if (b < 0 || b > 7)
-          throw CommandError("buttons: must be in [0, 7] (1 left, 2 right, 4 middle)", "buttons");
-        buttons = static_cast<int>(b);
-      }
-      const double wheel = j.contains("wheel") ? std::clamp(number(j, "wheel"), -10.0, 10.0) : 0.0;
-      backend_.ui_input(x, y, buttons, wheel);
-    } catch (const CommandError& e) {
-      return error_response(400, e.what(), e.field);
-    }
-    return ok_json({{"ok", true}});
-  }
-  // The commands.
-  Command c;
+  HttpResponse r;
+  r.body = events_json(backend_.events_since(since));
+  return r;
+}
+
+HttpResponse Router::get_frame(const Call& c) const {
+  const bool jpg = c.path == "/api/frame.jpg";
+  const std::shared_ptr<const std::string> f = jpg ? backend_.frame_jpeg() : backend_.frame_png();
+  if (!f) return error_response(503, "no frame rendered yet; try again", "");
+  HttpResponse r;
+  r.content_type = jpg ? "image/jpeg" : "image/png";
+  r.body = *f;
+  r.headers.push_back({"Cache-Control", "no-store"});
+  return r;
+}
+
+HttpResponse Router::get_strategy(const Call&) const {
+  const auto st = backend_.strategy();
+  HttpResponse r;
+  r.content_type = "text/csv; charset=utf-8";
+  r.body = st ? format_strategy(*st) : "";
+  r.headers.push_back(
+      {"Content-Disposition", "attachment; filename=\"" + backend_.state().object + ".csv\""});
+  return r;
+}
+
+HttpResponse Router::put_strategy(const Call& c) const {
+  PushStrategy st;
   try {
-    c = decode_command(path, req.body, backend_.geometry());
+    st = parse_strategy(c.req.body, "PUT /api/strategy");
+  } catch (const InputError& e) {
+    return error_response(400, e.what(), "body");
+  }
+  Command cmd;
+  cmd.kind = Command::Kind::kStrategy;
+  cmd.strategy = std::make_shared<const PushStrategy>(std::move(st));
+  return from_reply(backend_.submit(cmd), "strategy", true);
+}
+
+HttpResponse Router::post_ui(const Call& c) const {
+  try {
+    const json j = parse_object(c.req.body);
+    only_fields(j, {"x", "y", "buttons", "wheel"});
+    const double x = j.contains("x") ? number(j, "x") : -1,
+                 y = j.contains("y") ? number(j, "y") : -1;
+    int buttons = 0;
+    if (j.contains("buttons")) {
+      if (!j["buttons"].is_number_integer())
+        throw CommandError("buttons: must be an integer bit mask", "buttons");
+      const long long b = j["buttons"].get<long long>();
+      if (b < 0 || b > 7)
+        throw CommandError("buttons: must be in [0, 7] (1 left, 2 right, 4 middle)", "buttons");
+      buttons = static_cast<int>(b);
+    }
+    const double wheel = j.contains("wheel") ? std::clamp(number(j, "wheel"), -10.0, 10.0) : 0.0;
+    backend_.ui_input(x, y, buttons, wheel);
   } catch (const CommandError& e) {
     return error_response(400, e.what(), e.field);
   }
-  c.source = "api";
-  const bool job = c.kind != Command::Kind::kStop && c.kind != Command::Kind::kParams;
-  return from_reply(backend_.submit(c), command_name(c.kind), job);
+  return ok_json({{"ok", true}});
+}
+
+HttpResponse Router::post_command(const Call& c) const {
+  Command cmd;
+  try {
+    cmd = decode_command(c.path, c.req.body, backend_.geometry());
+  } catch (const CommandError& e) {
+    return error_response(400, e.what(), e.field);
+  }
+  cmd.source = "api";
+  const bool job = cmd.kind != Command::Kind::kStop && cmd.kind != Command::Kind::kParams;
+  return from_reply(backend_.submit(cmd), command_name(cmd.kind), job);
 }
 
 }  // namespace pushbench::server

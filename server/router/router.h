@@ -52,11 +52,33 @@ class Router {
   const RouterOptions& options() const { return opt_; }
 
  private:
+  struct Call;
+  using Handler = HttpResponse (Router::*)(const Call&) const;
+  /// One row of the route table: a path, one method it answers, and the handler.
+  struct Route {
+    const char* path;
+    const char* method;
+    Handler handler;
+  };
+  /// The route table (router.cpp): every path of the API and its handlers.
+  static const std::vector<Route>& routes();
+
   HttpResponse route(const HttpRequest& req) const;
   std::optional<HttpResponse> check_access(const HttpRequest& req, const std::string& path,
                                            const std::map<std::string, std::string>& query) const {
     return server::check_access(opt_.access, req, path, query);
   }
+  HttpResponse get_file(const Call& c) const;
+  HttpResponse upgrade(const Call& c) const;
+  HttpResponse get_state(const Call& c) const;
+  HttpResponse get_events(const Call& c) const;
+  HttpResponse get_frame(const Call& c) const;
+  HttpResponse get_strategy(const Call& c) const;
+  HttpResponse put_strategy(const Call& c) const;
+  HttpResponse post_ui(const Call& c) const;
+  /// The commands: decode_command (api_json.cpp) turns the body into a Command for the session.
+  HttpResponse post_command(const Call& c) const;
+
   RouterOptions opt_;
   Backend& backend_;
 };

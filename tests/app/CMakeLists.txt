@@ -2,6 +2,10 @@
 add_test(NAME cli.end_to_end
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.sh $<TARGET_FILE:pushbench>
           ${PROJECT_SOURCE_DIR}/assets ${PROJECT_SOURCE_DIR}/tests/data ${PUSHBENCH_VISP_IMAGES})
+# ... with the camera in the loop: tracking, calibration, images.
+add_test(NAME cli.camera
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_camera_test.sh $<TARGET_FILE:pushbench>
+          ${PROJECT_SOURCE_DIR}/assets ${PROJECT_SOURCE_DIR}/tests/data ${PUSHBENCH_VISP_IMAGES})
 
 # ... and as a process: a controller killed mid-drive, the deadman in the robot's log.
 add_test(NAME cli.robot_sim COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/robot_sim_test.sh $<TARGET_FILE:pushbench>

@@ -72,27 +72,9 @@ void encode(const cv::Mat& grey, uint32_t fourcc, const v4l2_pix_format& pix,
   }
 }
 
-}  // namespace
-
-int main(int argc, char** argv) {
-  if (argc != 7) {
-    std::fprintf(stderr, "usage: v4l2_feed OUTPUT_DEV CAPTURE_DEV CLIP SECONDS FPS STEP\n");
-    return 2;
-  }
-  const std::string out_dev = argv[1], cap_dev = argv[2], clip = argv[3];
-  const double seconds = std::atof(argv[4]), fps = std::atof(argv[5]);
-  const int step = std::atoi(argv[6]);
-  if (!(seconds > 0 && fps > 0 && step >= 1)) {
-    std::fprintf(stderr, "v4l2_feed: SECONDS and FPS must be positive, STEP at least 1\n");
-    return 2;
-  }
-  cv::VideoCapture video(clip, cv::CAP_FFMPEG);
-  if (!video.isOpened()) die(clip + ": cannot open");
-  const int w = static_cast<int>(video.get(cv::CAP_PROP_FRAME_WIDTH));
-  const int h = static_cast<int>(video.get(cv::CAP_PROP_FRAME_HEIGHT));
+/// Every STEP-th frame of the clip, grey (decoding is slow under emulation: done once, first).
+std::vector<cv::Mat> decode_frames(cv::VideoCapture& video, const std::string& clip, int step) {
   long index = 0;
-
-  // Decoding is slow under emulation: decode the frames to play first, once.
   std::vector<cv::Mat> frames;
   for (cv::Mat frame, grey; video.read(frame) && !frame.empty();) {
     if (index++ % step) continue;
@@ -100,9 +82,13 @@ int main(int argc, char** argv) {
     frames.push_back(grey.clone());
   }
   if (frames.empty()) die(clip + ": no frames");
+  return frames;
+}
 
-  // The reader sets the capture format, then allocates buffers: wait for both. Another handle's
-  // buffers make VIDIOC_REQBUFS (count 0, which claims nothing) fail with EBUSY.
+/// The capture side's format once a reader streams from it at w x h. The reader sets the format,
+/// then allocates buffers: wait for both. Another handle's buffers make VIDIOC_REQBUFS (count 0,
+/// which claims nothing) fail with EBUSY.
+v4l2_format wait_for_reader(const std::string& cap_dev, int w, int h) {
   const int cfd = open(cap_dev.c_str(), O_RDWR);
   if (cfd < 0) die(cap_dev);
   v4l2_format cap{};
@@ -126,27 +112,33 @@ int main(int argc, char** argv) {
     std::this_thread::sleep_for(std::chrono::milliseconds(50));
   }
   close(cfd);
+  return cap;
+}
 
+/// The output device opened and set to the capture side's pixel format at w x h.
+int open_output(const std::string& out_dev, int w, int h, uint32_t pixelformat, v4l2_format& fmt) {
   const int ofd = open(out_dev.c_str(), O_RDWR);
   if (ofd < 0) die(out_dev);
-  v4l2_format fmt{};
+  fmt = {};
   fmt.type = V4L2_BUF_TYPE_VIDEO_OUTPUT;
   fmt.fmt.pix.width = w;
   fmt.fmt.pix.height = h;
-  fmt.fmt.pix.pixelformat = cap.fmt.pix.pixelformat;
+  fmt.fmt.pix.pixelformat = pixelformat;
   fmt.fmt.pix.field = V4L2_FIELD_NONE;
   if (ioctl(ofd, VIDIOC_S_FMT, &fmt) < 0) die(out_dev + ": VIDIOC_S_FMT");
-  if (fmt.fmt.pix.pixelformat != cap.fmt.pix.pixelformat ||
-      static_cast<int>(fmt.fmt.pix.width) != w || static_cast<int>(fmt.fmt.pix.height) != h) {
+  if (fmt.fmt.pix.pixelformat != pixelformat || static_cast<int>(fmt.fmt.pix.width) != w ||
+      static_cast<int>(fmt.fmt.pix.height) != h) {
     errno = 0;
-    die(out_dev + ": refused " + fourcc_text(cap.fmt.pix.pixelformat) + " " + std::to_string(w) +
-        "x" + std::to_string(h));
+    die(out_dev + ": refused " + fourcc_text(pixelformat) + " " + std::to_string(w) + "x" +
+        std::to_string(h));
   }
-  std::fprintf(stderr, "v4l2_feed: %s -> %s, %dx%d %s, every %d. frame at %.1f fps\n", clip.c_str(),
-               out_dev.c_str(), w, h, fourcc_text(fmt.fmt.pix.pixelformat).c_str(), step, fps);
+  return ofd;
+}
 
-  // Streaming I/O with mmap'ed buffers, as players do (vivid refuses write() for some formats).
-  v4l2_requestbuffers req{};
+/// Streaming I/O with mmap'ed buffers, as players do (vivid refuses write() for some formats).
+std::vector<std::pair<uint8_t*, size_t>> map_buffers(int ofd, const std::string& out_dev,
+                                                     v4l2_requestbuffers& req) {
+  req = {};
   req.count = 4;
   req.type = V4L2_BUF_TYPE_VIDEO_OUTPUT;
   req.memory = V4L2_MEMORY_MMAP;
@@ -162,7 +154,35 @@ int main(int argc, char** argv) {
     if (p == MAP_FAILED) die(out_dev + ": mmap");
     maps.emplace_back(static_cast<uint8_t*>(p), b.length);
   }
+  return maps;
+}
 
+}  // namespace
+
+int main(int argc, char** argv) {
+  if (argc != 7) {
+    std::fprintf(stderr, "usage: v4l2_feed OUTPUT_DEV CAPTURE_DEV CLIP SECONDS FPS STEP\n");
+    return 2;
+  }
+  const std::string out_dev = argv[1], cap_dev = argv[2], clip = argv[3];
+  const double seconds = std::atof(argv[4]), fps = std::atof(argv[5]);
+  const int step = std::atoi(argv[6]);
+  if (!(seconds > 0 && fps > 0 && step >= 1)) {
+    std::fprintf(stderr, "v4l2_feed: SECONDS and FPS must be positive, STEP at least 1\n");
+    return 2;
+  }
+  cv::VideoCapture video(clip, cv::CAP_FFMPEG);
+  if (!video.isOpened()) die(clip + ": cannot open");
+  const int w = static_cast<int>(video.get(cv::CAP_PROP_FRAME_WIDTH));
+  const int h = static_cast<int>(video.get(cv::CAP_PROP_FRAME_HEIGHT));
+  const std::vector<cv::Mat> frames = decode_frames(video, clip, step);
+  const v4l2_format cap = wait_for_reader(cap_dev, w, h);
+  v4l2_format fmt;
+  const int ofd = open_output(out_dev, w, h, cap.fmt.pix.pixelformat, fmt);
+  std::fprintf(stderr, "v4l2_feed: %s -> %s, %dx%d %s, every %d. frame at %.1f fps\n", clip.c_str(),
+               out_dev.c_str(), w, h, fourcc_text(fmt.fmt.pix.pixelformat).c_str(), step, fps);
+  v4l2_requestbuffers req;
+  const std::vector<std::pair<uint8_t*, size_t>> maps = map_buffers(ofd, out_dev, req);
   // Encoded once too; then each write is a copy.
   std::vector<std::vector<uint8_t>> encoded(frames.size());
   for (size_t i = 0; i < frames.size(); ++i)

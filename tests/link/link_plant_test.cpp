@@ -11,24 +11,17 @@
 #include "engine/core/clock.h"
 #include "link/protocol/udp_protocol.h"
 #include "link/transport/udp_link.h"
+#include "tests/link/test_disk.h"
 
 namespace pushbench::link {
 namespace {
-
-ObjectDef disk() {
-  ObjectDef o;
-  o.name = "test-disk";
-  for (int i = 0; i < 16; ++i)
-    o.outline.push_back({0.05 * std::cos(i * M_PI / 8), 0.05 * std::sin(i * M_PI / 8)});
-  return o;
-}
 
 /// A plant over a robot played by the test on `clock`: each command sent is answered at the
 /// plant's next read while `answering`; a read of `timeout_ms` moves the clock by that much.
 class ScriptedPlant final : public LinkPlant {
  public:
   explicit ScriptedPlant(ManualClock& clock)
-      : LinkPlant("test:robot", SceneDef{}, disk(), clock), clock_(clock) {}
+      : LinkPlant("test:robot", SceneDef{}, test_disk(), clock), clock_(clock) {}
   bool answering = true;
   uint8_t bits = 0;
   int sends = 0, stops = 0, pending = 0;

@@ -13,18 +13,10 @@
 
 #include "engine/core/error.h"
 #include "link/transport/udp_socket.h"
+#include "tests/link/test_disk.h"
 
 namespace pushbench::link {
 namespace {
-
-ObjectDef disk() {
-  ObjectDef o;
-  o.name = "test-disk";
-  for (int i = 0; i < 16; ++i)
-    o.outline.push_back({0.05 * std::cos(i * M_PI / 8), 0.05 * std::sin(i * M_PI / 8)});
-  o.marker.id = 1;
-  return o;
-}
 
 std::string url_of(const UdpSocket& s) { return "udp://127.0.0.1:" + std::to_string(s.port()); }
 
@@ -67,7 +59,7 @@ struct FakeRobot {
 TEST(UdpPlant, NobodyThereAndTheWrongProtocolAreBadInputNamingTheUrl) {
   UdpSocket nobody = UdpSocket::bind(0);  // bound, never answers
   try {
-    UdpPlant p(url_of(nobody), SceneDef{}, disk(), 50);
+    UdpPlant p(url_of(nobody), SceneDef{}, test_disk(), 50);
     FAIL() << "no error";
   } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find("no robot answers"), std::string::npos) << e.what();
@@ -76,18 +68,18 @@ TEST(UdpPlant, NobodyThereAndTheWrongProtocolAreBadInputNamingTheUrl) {
   FakeRobot r;
   r.garbage = true;
   try {
-    UdpPlant p(url_of(r.socket), SceneDef{}, disk(), 1000);
+    UdpPlant p(url_of(r.socket), SceneDef{}, test_disk(), 1000);
     FAIL() << "no error";
   } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find("not in the PB1 protocol"), std::string::npos) << e.what();
   }
-  EXPECT_THROW(UdpPlant("udp://robot:1", SceneDef{}, disk()), InputError);
+  EXPECT_THROW(UdpPlant("udp://robot:1", SceneDef{}, test_disk()), InputError);
 }
 
 TEST(UdpPlant, APeriodSendsTheHeldCommandAndLastsItsTime) {
   FakeRobot r;
   SceneDef scene;
-  UdpPlant p(url_of(r.socket), scene, disk());
+  UdpPlant p(url_of(r.socket), scene, test_disk());
   p.command(0.05, 0.0);
   const double t0 = p.time();
   for (int i = 0; i < 6; ++i) p.advance(scene.substeps());
@@ -103,7 +95,7 @@ TEST(UdpPlant, ALinkGoneQuietFailsAndSendsStop) {
   // clock.
   FakeRobot r;
   SceneDef scene;
-  UdpPlant p(url_of(r.socket), scene, disk());
+  UdpPlant p(url_of(r.socket), scene, test_disk());
   p.command(0.05, 0.0);
   for (int i = 0; i < 3; ++i) p.advance(scene.substeps());
   r.quiet = true;
@@ -124,7 +116,7 @@ TEST(UdpPlant, ALinkGoneQuietFailsAndSendsStop) {
 TEST(UdpPlant, ABumpAwayFromTheObjectOrAWheelDropStopsTheJob) {
   FakeRobot r;
   SceneDef scene;
-  UdpPlant p(url_of(r.socket), scene, disk());
+  UdpPlant p(url_of(r.socket), scene, test_disk());
   TrackedState touching;  // robot rim on the disk's edge
   touching.X_WR = {{-(scene.robot.radius + 0.05), 0.0}, 0.0};
   TrackedState far = touching;

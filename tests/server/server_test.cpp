@@ -1,5 +1,5 @@
 // The command socket on an ephemeral port, through real sockets: every route, bad requests of
-// every kind, the security checks, many clients and slow viewers. Waits for states, not times.
+// every kind, the security checks. Waits for states, not times.
 #include <arpa/inet.h>
 #include <gtest/gtest.h>
 #include <netinet/in.h>
@@ -19,6 +19,7 @@
 #include "server/net/beast.h"
 #include "server/router/router.h"
 #include "tests/server/http_client.h"
+#include "tests/server/served.h"
 #include "tests/server/ws_client.h"
 #include "tests/test_util.h"
 
@@ -27,54 +28,7 @@ namespace {
 
 namespace fs = std::filesystem;
 using json = nlohmann::json;
-const std::string kToken = "test-token-0123456789";
 using namespace pushbench::test;
-Resp request(int port, const std::string& method, const std::string& target,
-             const std::string& body = "", const std::vector<std::string>& headers = {},
-             bool auth = true) {
-  return http_request(port, method, target, body, headers, auth ? kToken : "");
-}
-
-json body_json(const Resp& r) { return json::parse(r.body, nullptr, false); }
-
-fs::path temp_dir(const std::string& name) { return test::fresh_temp_dir("server-" + name); }
-
-/// A running `serve` on an ephemeral port with the L-shape and no strategy.
-struct Served {
-  explicit Served(double speed = 1.0, int max_viewers = 16, const std::string& object = "L-shape",
-                  const MonotonicClock* engine_clock = nullptr) {
-    dir = temp_dir(object + std::to_string(speed));
-    serve::ServeConfig c;
-    c.session.object = object;
-    c.session.clock = engine_clock;
-    // On a clock the test moves, every tick is published: the ticks it waits for are the engine's.
-    if (engine_clock) c.session.publish_period = 0.0;
-    c.session.strategy_dir = dir.string();
-    c.session.speed = speed;
-    c.session.sync = false;
-    c.server.port = 0;
-    c.server.router.access.token = kToken;
-    c.server.max_viewers = max_viewers;
-    c.server.read_timeout = 2.0;
-    app = std::make_unique<serve::ServeApp>(c);
-    port = app->start();
-    // The first frame is there before the tests look (a state, not a time).
-    while (!app->frames().latest().jpeg) std::this_thread::yield();
-  }
-  ~Served() { app->stop(); }
-  json state() { return body_json(request(port, "GET", "/api/state")); }
-  template <class P>
-  json until(P pred) {
-    while (true) {
-      json s = state();
-      if (pred(s)) return s;
-      std::this_thread::sleep_for(std::chrono::milliseconds(5));
-    }
-  }
-  fs::path dir;
-  std::unique_ptr<serve::ServeApp> app;
-  int port = 0;
-};
 
 TEST(Server, PageLoginSetsAnHttpOnlyStrictCookie) {
   Served s;
@@ -373,145 +327,6 @@ TEST(Server, TokensHostsAndOrigins) {
   EXPECT_FALSE(server::same_secret("abd", "abc"));
   EXPECT_FALSE(server::same_secret("ab", "abc"));
   EXPECT_FALSE(server::same_secret("abcd", "abc"));
-}
-
-TEST(Server, ManyClientsAndViewersWhileTheRobotIsControlled) {
-  // The engine at 1x on a clock the test moves: the delivery cannot end while the clients are
-  // answered, and the engine's deadlines are a state the test can assert.
-  ManualClock clock;
-  Served s(1.0, 16, "L-shape", &clock);
-  // A slow viewer that never reads: a raw WebSocket upgrade with a tiny receive buffer.
-  const int stuck = ::socket(AF_INET, SOCK_STREAM, 0);
-  int small = 4096;
-  setsockopt(stuck, SOL_SOCKET, SO_RCVBUF, &small, sizeof small);
-  sockaddr_in a{};
-  a.sin_family = AF_INET;
-  a.sin_port = htons(static_cast<uint16_t>(s.port));
-  a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
-  ASSERT_EQ(::connect(stuck, reinterpret_cast<sockaddr*>(&a), sizeof a), 0);
-  send_all(stuck, "GET /ws HTTP/1.1\r\nHost: 127.0.0.1:" + std::to_string(s.port) +
-                      "\r\nAuthorization: Bearer " + kToken +
-                      "\r\nUpgrade: websocket\r\nConnection: Upgrade\r\nSec-WebSocket-Key: "
-                      "dGhlIHNhbXBsZSBub25jZQ==\r\n"
-                      "Sec-WebSocket-Version: 13\r\n\r\n");
-  std::vector<std::unique_ptr<WsViewer>> viewers;
-  for (int i = 0; i < 8; ++i) viewers.push_back(std::make_unique<WsViewer>(s.port, kToken));
-  for (auto& v : viewers)
-    while (!v->connected && !v->done) std::this_thread::yield();
-  for (auto& v : viewers) ASSERT_TRUE(v->error.empty()) << v->error;
-  // A delivery runs (the dipole needs no strategy) while 50 clients send commands at once; no
-  // simulated time passes meanwhile, so every other goal finds it running.
-  ASSERT_EQ(
-      request(s.port, "POST", "/api/goal", R"({"x": -0.5, "y": -0.4, "method": "dipole"})").status,
-      202);
-  std::atomic<int> ok{0}, conflict{0}, other{0};
-  std::vector<std::thread> clients;
-  for (int i = 0; i < 50; ++i)
-    clients.emplace_back([&, i] {
-      const Resp p = request(s.port, "POST", "/api/params", json{{"k", i % 15 + 1}}.dump());
-      const Resp g =
-          request(s.port, "POST", "/api/goal", R"({"x": 0.1, "y": 0.1, "method": "dipole"})");
-      const Resp st = request(s.port, "GET", "/api/state");
-      (p.status == 200 && st.status == 200 ? ok : other)++;
-      (g.status == 409 ? conflict : other)++;
-    });
-  for (auto& c : clients) c.join();
-  EXPECT_EQ(ok.load(), 50);
-  EXPECT_EQ(conflict.load(), 50);  // the delivery is running: every other goal is refused
-  EXPECT_EQ(other.load(), 0);
-  // Three seconds of control ticks, the clock moved a period at a time once the engine has
-  // taken the last: the delivery runs on, and no tick started late.
-  const long t0 = s.state()["ticks"].get<long>();
-  const double period = s.state()["engine"]["period"].get<double>();
-  for (long k = 1; k <= 90; ++k) {
-    clock.advance(period);
-    s.until([&](const json& st) { return st["ticks"].get<long>() >= t0 + k; });
-  }
-  // And every reading viewer has had frames and states since the commands (states of the
-  // viewers, not a wall-clock wait, so a slow machine only takes longer): the stuck one held
-  // nobody up.
-  std::vector<long> f0;
-  for (auto& v : viewers) f0.push_back(v->frames);
-  s.until([&](const json&) {
-    bool all = true;
-    for (size_t i = 0; i < viewers.size(); ++i)
-      all = all && viewers[i]->frames >= f0[i] + 10 && viewers[i]->states >= 3;
-    return all;
-  });
-  json st = s.state();
-  for (auto& v : viewers) EXPECT_TRUE(v->error.empty()) << v->error;
-  EXPECT_EQ(st["viewers"], 9);
-  EXPECT_EQ(st["job"]["name"], "deliver");
-  EXPECT_EQ(st["engine"]["deadline_misses"], 0) << st["engine"].dump();
-  EXPECT_EQ(request(s.port, "POST", "/api/stop").status, 200);
-  ::close(stuck);
-}
-
-TEST(Server, TooManyViewersGet503) {
-  Served s(1.0, 2);
-  WsViewer a(s.port, kToken), b(s.port, kToken);
-  while ((!a.connected && !a.done) || (!b.connected && !b.done)) std::this_thread::yield();
-  s.until([](const json& st) { return st["viewers"] == 2; });
-  const Resp r = request(s.port, "GET", "/api/stream.mjpg");
-  EXPECT_EQ(r.status, 503);
-  EXPECT_NE(body_json(r)["error"].get<std::string>().find("too many viewers"), std::string::npos);
-}
-
-TEST(Server, ImGuiStopButtonThroughTheView) {
-  Served s(1.0);
-  ASSERT_EQ(
-      request(s.port, "POST", "/api/goal", R"({"x": -0.5, "y": -0.4, "method": "dipole"})").status,
-      202);
-  json st = s.until([](const json& st) { return st["job"]["name"] == "deliver"; });
-  json stop;
-  for (const json& p : st["panels"])
-    if (p["id"] == "stop") stop = p;
-  ASSERT_FALSE(stop.is_null()) << st["panels"].dump();
-  const double x = stop["x"].get<double>() + 0.5 * stop["w"].get<double>();
-  const double y = stop["y"].get<double>() + 0.5 * stop["h"].get<double>();
-  // Press and release in one go, faster than a frame: the latch keeps the press for a frame.
-  EXPECT_EQ(
-      request(s.port, "POST", "/api/ui", json{{"x", x}, {"y", y}, {"buttons", 1}}.dump()).status,
-      200);
-  EXPECT_EQ(
-      request(s.port, "POST", "/api/ui", json{{"x", x}, {"y", y}, {"buttons", 0}}.dump()).status,
-      200);
-  st = s.until([](const json& st) { return st["job"]["name"] == "idle"; });
-  EXPECT_EQ(st["results"].back()["outcome"], "stopped");
-  const std::string log = request(s.port, "GET", "/api/events").body;
-  EXPECT_NE(log.find("stop (panel)"), std::string::npos) << log;
-}
-
-/// A backend whose every call throws: the router answers 500 and nothing else breaks.
-struct ThrowingBackend : server::Backend {
-  Reply submit(Command) override { throw std::runtime_error("boom"); }
-  SessionState state() override { throw std::runtime_error("boom"); }
-  std::vector<SessionEvent> events_since(long) override { throw std::logic_error("boom"); }
-  std::shared_ptr<const PushStrategy> strategy() override { throw 42; }
-  server::ViewGeometry geometry() override { return {}; }
-  std::shared_ptr<const std::string> frame_jpeg() override { return nullptr; }
-  std::shared_ptr<const std::string> frame_png() override { return nullptr; }
-  void ui_input(double, double, int, double) override {}
-  std::vector<std::string> objects() override { return {}; }
-  std::vector<std::string> scenes() override { return {}; }
-  int viewers() override { return 0; }
-};
-
-TEST(Router, AHandlerThatThrowsAnswers500) {
-  ThrowingBackend b;
-  server::RouterOptions o;
-  o.access.port = 80;
-  o.access.hosts = {"127.0.0.1"};
-  server::Router router(o, b);
-  for (const char* path : {"/api/state", "/api/events", "/api/strategy"}) {
-    const server::HttpResponse r = router.handle({"GET", path, {{"host", "127.0.0.1"}}, ""});
-    EXPECT_EQ(r.status, 500) << path;
-    EXPECT_EQ(r.body.find("boom"), std::string::npos);  // no internals leak
-  }
-  const server::HttpResponse r =
-      router.handle({"POST", "/api/stop", {{"host", "127.0.0.1"}}, "{}"});
-  EXPECT_EQ(r.status, 500);
-  EXPECT_EQ(router.handle({"GET", "/api/frame.jpg", {{"host", "127.0.0.1"}}, ""}).status, 503);
 }
 
 }  // namespace

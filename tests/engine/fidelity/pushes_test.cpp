@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include "engine/core/error.h"
+#include "engine/fidelity/check.h"
 #include "engine/fidelity/paths.h"
 #include "tests/test_util.h"
 
@@ -20,27 +21,42 @@ TEST(Fidelity, CanonicalPushesCoverTheBoxDiskLShapeAndScissors) {
   EXPECT_GE(other, 5);  // four sides each, less those a 5 cm pusher cannot stand at
 }
 
+TEST(Fidelity, RotationErrorIsAbsoluteNearZeroAndRelativeElsewhere) {
+  const RotationError near_zero = rotation_error(0.05, 0.09);
+  EXPECT_TRUE(near_zero.absolute);
+  EXPECT_NEAR(near_zero.value, 0.04, 1e-12);
+  EXPECT_TRUE(near_zero.within());
+  EXPECT_FALSE(rotation_error(0.0, 0.06).within());  // 0.06 rad/m where none is due
+  const RotationError large = rotation_error(2.0, 2.08);
+  EXPECT_FALSE(large.absolute);
+  EXPECT_NEAR(large.value, 0.04, 1e-12);
+  EXPECT_TRUE(large.within());
+  EXPECT_FALSE(rotation_error(2.0, 1.88).within());  // 6 % short
+  EXPECT_FALSE(rotation_error(-2.0, 2.0).within());  // the wrong way round
+}
+
 TEST(Fidelity, PushbenchIsWithinFivePercentOfTheOracleOnEveryStickingPushAndStopsDead) {
   const SceneDef scene = test::quiet_scene();
-  std::vector<ObjectDef> objects = {test::object("box"), test::object("disk"),
-                                    test::object("L-shape"), test::object("scissors")};
+  const std::vector<ObjectDef> objects = {test::object("box"), test::object("disk"),
+                                          test::object("L-shape"), test::object("scissors")};
+  const FidelityCheck check = check_fidelity(scene, objects, FidelityPushes{});
+  EXPECT_EQ(check.pushes.size(), canonical_pushes(objects, scene.robot.radius).size());
   int sticking = 0;
-  for (const auto& p : canonical_pushes(objects, scene.robot.radius)) {
-    const ObjectDef& o = object_of(objects, p);
-    const PushMotion a = quasi_static_push(analytic_push(o, p, scene.robot.radius),
-                                           rotate(p.normal, p.angle) * 0.05);
-    const PushRun r = simulate_push(scene, o, p, 0.05, 0.005);
-    EXPECT_LT(r.drift, 0.001) << p.name;
-    if (!a.sticking) continue;
+  for (const PushCheck& c : check.pushes) {
+    EXPECT_LT(c.run.drift, 0.001) << c.push.name;
+    if (!c.oracle.sticking) continue;
     ++sticking;
-    EXPECT_LT(std::abs(r.slip), 0.15) << p.name << ": the oracle says it sticks";
-    if (std::abs(a.rotation_per_metre) < 0.1)
-      EXPECT_NEAR(r.rotation_per_metre, a.rotation_per_metre, 0.05) << p.name;
-    else
-      EXPECT_NEAR(r.rotation_per_metre, a.rotation_per_metre, 0.05 * std::abs(a.rotation_per_metre))
-          << p.name;
+    const double a = c.oracle.rotation_per_metre, r = c.run.rotation_per_metre;
+    EXPECT_LT(std::abs(c.run.slip), 0.15) << c.push.name << ": the oracle says it sticks";
+    EXPECT_NEAR(r, a, std::abs(a) < 0.1 ? 0.05 : 0.05 * std::abs(a)) << c.push.name;
   }
   EXPECT_GE(sticking, 15);
+  EXPECT_EQ(check.sticking, sticking);
+  EXPECT_EQ(check.within, sticking);
+  // The box's cone at its face's centre and 2 cm off, each within 5 degrees.
+  ASSERT_EQ(check.cones.size(), 2u);
+  for (const ConeCheck& k : check.cones) EXPECT_LE(std::abs(k.difference), 5.0) << k.offset;
+  EXPECT_TRUE(check.met());
 }
 
 TEST(Fidelity, SlidingStartsWithinFiveDegreesOfTheMotionCone) {

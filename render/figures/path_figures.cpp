@@ -1,0 +1,138 @@
+// The path figures: Fig. 8's deliveries on the table, the canonical pushes' paths, a scene's
+// layout.
+#include <algorithm>
+#include <cmath>
+#include <map>
+
+#include "render/figures/figure_parts.h"
+#include "render/figures/figures.h"
+#include "render/view/workbench_view.h"
+
+namespace pushbench::render {
+
+using namespace palette;
+using namespace figure_detail;
+
+draw::Canvas figure_trajectories(const std::vector<TrajectoryPanel>& panels, Vec2 table,
+                                 const std::vector<Polygon>& obstacles, double success_radius,
+                                 const FigureStyle& st) {
+  draw::Canvas c = blank(st);
+  const double ui = st.ui();
+  const int n = std::max<int>(1, static_cast<int>(panels.size()));
+  const int cols = n <= 1 ? 1 : n <= 4 ? 2 : 3;
+  const int rows = (n + cols - 1) / cols;
+  const double legend_h = 28.0 * ui, title_h = 22.0 * ui, m = 8.0 * ui;
+  const double pw = static_cast<double>(c.width) / cols, ph = (c.height - legend_h) / rows;
+  const Vec2 h = table * 0.5;
+  for (size_t i = 0; i < panels.size(); ++i) {
+    const TrajectoryPanel& p = panels[i];
+    const double x0 = (i % cols) * pw, y0 = (i / cols) * ph;
+    const WorldToPx w =
+        WorldToPx::fit(-h, h, x0 + m, y0 + m + title_h, pw - 2 * m, ph - 2 * m - title_h);
+    draw_table(c, w, table, obstacles, 0.6 * ui);
+    draw_goal(c, w, p.goal, success_radius, -1, ui);
+    if (!p.planned_path.empty()) draw_track(c, w, p.planned_path, kPath, 2.0 * ui);
+    draw_track(c, w, p.object_track, kObjectTrack, 1.5 * ui);
+    draw_track(c, w, p.robot_track, kRobotTrack, 1.0 * ui);
+    if (!p.object_track.empty()) c.disc(w(p.object_track.front()), 3.0 * ui, kObjectTrack);
+    if (!p.robot_track.empty()) c.disc(w(p.robot_track.front()), 3.0 * ui, kRobotTrack);
+    c.text({x0 + 0.5 * pw, y0 + m + 0.8 * title_h}, p.title + (p.success ? "" : " (failed)"),
+           12.0 * ui, kInk, draw::Anchor::kMiddle);
+  }
+  const double ly = c.height - 0.5 * legend_h;
+  std::vector<std::pair<draw::Rgba, std::string>> legend = {
+      {kRobotTrack, "robot"}, {kObjectTrack, "object"}, {kGoal, "goal"}};
+  for (const TrajectoryPanel& p : panels)
+    if (!p.planned_path.empty()) {
+      legend.push_back({kPath, "planned"});
+      break;
+    }
+  legend_row(c, legend, ly, 100.0 * ui, 13.0 * ui, ui);
+  return c;
+}
+
+draw::Canvas figure_push_paths(const std::vector<PushPathPanel>& panels, const FigureStyle& st) {
+  draw::Canvas c = blank(st);
+  const double ui = st.ui();
+  const int n = std::max<int>(1, static_cast<int>(panels.size()));
+  const int cols = std::max(1, static_cast<int>(std::ceil(std::sqrt(1.6 * n))));
+  const int rows = (n + cols - 1) / cols;
+  const double legend_h = 28.0 * ui, title_h = 16.0 * ui, m = 6.0 * ui;
+  const double pw = static_cast<double>(c.width) / cols, ph = (c.height - legend_h) / rows;
+  std::vector<std::pair<draw::Rgba, std::string>> legend;
+  for (size_t i = 0; i < panels.size(); ++i) {
+    const PushPathPanel& P = panels[i];
+    const double x0 = (i % cols) * pw, y0 = (i / cols) * ph;
+    // The panel shows everything that moved: the start outline, each run's end outline and
+    // its pusher's path with the disk round it.
+    Vec2 lo{1e9, 1e9}, hi{-1e9, -1e9};
+    const auto grow = [&](Vec2 q, double r) {
+      lo = {std::min(lo.x, q.x - r), std::min(lo.y, q.y - r)};
+      hi = {std::max(hi.x, q.x + r), std::max(hi.y, q.y + r)};
+    };
+    for (Vec2 q : P.outline) grow(q, 0.0);
+    for (const PushPathTrack& t : P.tracks) {
+      if (!t.object_path.empty())
+        for (Vec2 q : transformed(P.outline, t.object_path.back())) grow(q, 0.0);
+      for (Vec2 q : t.pusher_path) grow(q, P.pusher_radius);
+    }
+    const Vec2 pad{0.01, 0.01};
+    const WorldToPx w = WorldToPx::fit(lo - pad, hi + pad, x0 + m, y0 + m + title_h, pw - 2 * m,
+                                       ph - 2 * m - title_h);
+    c.fill(w(P.outline), kObject);
+    c.polyline(w(P.outline), kInk.with_alpha(120), 0.8 * ui, true);
+    const Vec2 centre = centroid(P.outline);
+    for (size_t k = 0; k < P.tracks.size(); ++k) {
+      const PushPathTrack& t = P.tracks[k];
+      const draw::Rgba col = line_colour(t.colour >= 0 ? t.colour : static_cast<int>(k));
+      if (std::none_of(legend.begin(), legend.end(),
+                       [&](const auto& e) { return e.second == t.label; }))
+        legend.push_back({col, t.label});
+      if (!t.pusher_path.empty()) {
+        draw_track(c, w, t.pusher_path, col.with_alpha(110), 1.0 * ui);
+        c.disc(w(t.pusher_path.back()), P.pusher_radius * w.scale, {0, 0, 0, 0},
+               col.with_alpha(110), 1.0 * ui);
+      }
+      if (t.object_path.empty()) continue;
+      std::vector<Vec2> track;
+      for (const Pose2& X : t.object_path) track.push_back(X.transform(centre));
+      c.polyline(w(transformed(P.outline, t.object_path.back())), col, 1.4 * ui, true);
+      draw_track(c, w, track, col, 1.8 * ui);
+      c.disc(w(track.back()), 2.0 * ui, col);
+    }
+    c.text({x0 + 0.5 * pw, y0 + m + 0.8 * title_h}, P.title, 10.0 * ui, kInk,
+           draw::Anchor::kMiddle);
+  }
+  const double ly = c.height - 0.5 * legend_h;
+  legend_row(c, legend, ly, 150.0 * ui, 12.0 * ui, ui);
+  return c;
+}
+
+draw::Canvas figure_layout(const SceneDef& scene, const ObjectDef& object, const FigureStyle& st) {
+  draw::Canvas c = blank(st);
+  const double ui = st.ui(), m = 12.0 * ui;
+  const Vec2 h = scene.table_size * 0.5;
+  const WorldToPx w = WorldToPx::fit(-h, h, m, m, c.width - 2 * m, c.height - 2 * m);
+  draw_table(c, w, scene.table_size, scene.obstacles, ui);
+  std::map<std::string, StartPose> starts = scene.starts;
+  if (starts.empty()) starts["start"] = scene.start;
+  for (const auto& [name, sp] : starts) {
+    const Pose2 X_WO = sp.object * object.X_BO();
+    draw_object(c, w, transformed(object.outline, sp.object),
+                {object.marker.id, X_WO, object.marker.size}, ui);
+    const Vec2 to_obj = X_WO.p - sp.robot;
+    const double heading =
+        std::isnan(sp.robot_heading) ? std::atan2(to_obj.y, to_obj.x) : sp.robot_heading;
+    c.disc(w(sp.robot), scene.robot.radius * w.scale, kRobot, kInk, 1.2 * ui);
+    c.line(w(Pose2{sp.robot, heading}.transform({0.6 * scene.robot.radius, 0})),
+           w(Pose2{sp.robot, heading}.transform({1.1 * scene.robot.radius, 0})), kInk, 2.5 * ui);
+    // The letter left of the robot: starts lie near every edge but the left one is far away.
+    c.text(w(sp.robot + Vec2{-scene.robot.radius - 0.012, -0.012}), name, 20.0 * ui, kInk,
+           draw::Anchor::kEnd);
+  }
+  draw_goal(c, w, scene.goal, 0.022, scene.goal_marker_id, ui);
+  draw_scale_bar(c, w, {w({-h.x, -h.y}).x + 10 * ui, w({-h.x, -h.y}).y - 14 * ui}, ui);
+  return c;
+}
+
+}  // namespace pushbench::render
