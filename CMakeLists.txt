@@ -67,7 +67,7 @@ add_library(pushbench_opencv INTERFACE)
 target_include_directories(pushbench_opencv SYSTEM INTERFACE ${OPENCV_INCLUDE_DIR})
 target_link_libraries(pushbench_opencv INTERFACE ${OPENCV_LIBS})
 
-# The house (docs/DESIGN.md section 1): one module per folder, each may use only what it names.
+# The house (docs/DESIGN.md section 2): one module per folder, each may use only what it names.
 include(cmake/modules.cmake)
 # The helpers the tests and benchmarks share: tests/test_util.h (shipped assets, temporary
 # folders) and the test folders' own headers, included as "tests/...".

@@ -5,7 +5,7 @@
 # uses: a wrong include fails to build. The project root is never an include directory.
 #
 # Every module and what it may use is written to build/modules.txt; the test layering.design
-# holds it against the table in docs/DESIGN.md section 1, so the document and the build agree.
+# holds it against the table in docs/DESIGN.md section 2, so the document and the build agree.
 
 set(PUSHBENCH_INCLUDE_ROOT ${PROJECT_BINARY_DIR}/include)
 set_property(GLOBAL PROPERTY PUSHBENCH_MODULES "")

@@ -1,10 +1,12 @@
 #!/usr/bin/env bash
 # Holds the modules the build makes (build/modules.txt, written by cmake/modules.cmake) against
-# the table of modules in docs/DESIGN.md section 1:
+# the table of modules in docs/DESIGN.md section 2:
 #   check-layering.sh build/modules.txt docs/DESIGN.md
 # Fails (exit 1), naming the module, when a module is in one and not the other, when what it may
 # use differs, when the modules' uses make a circle, or when a module's tests link a module that
-# uses it (a test reaching up past the module it tests) or one the table does not give them.
+# uses it (a test reaching up past the module it tests) or one the table does not give them, and
+# when the drawing of the floors ("floor N  module module ...") puts a module on another floor
+# than its uses make it (one above the highest it uses; floor 1 uses nothing).
 set -euo pipefail
 if [ $# -ne 2 ]; then
   echo "usage: check-layering.sh MODULES_TXT DESIGN_MD" >&2
@@ -69,6 +71,28 @@ for name, uses in sorted(tests.items()):
             bad.append(f"the tests of {name} link {u}, which uses {name}: a test above its module")
         elif u not in design[name][2]:
             bad.append(f"{design_md}:{design[name][3]}: the tests of {name} link {u}, which the table does not give them")
+
+def floor(name, memo={}):
+    if name not in memo:
+        memo[name] = 1 + max((floor(u) for u in built[name][1] if u in built), default=0)
+    return memo[name]
+
+drawn = {}
+for n, line in enumerate(open(design_md), 1):
+    m = re.match(r"\s*floor (\d+)\s+(.*)$", line)
+    if m:
+        for name in re.findall(r"[a-z_]+", m.group(2)):
+            drawn[name] = (int(m.group(1)), n)
+if not drawn:
+    bad.append(f"{design_md}: no drawing of the floors ('floor N  module ...')")
+for name in sorted(built):
+    if name not in drawn:
+        bad.append(f"{design_md}: module {name} is on no floor of the drawing")
+    elif drawn[name][0] != floor(name):
+        bad.append(f"{design_md}:{drawn[name][1]}: {name} is drawn on floor {drawn[name][0]}, "
+                   f"its uses put it on floor {floor(name)}")
+for name in sorted(set(drawn) - set(built)):
+    bad.append(f"{design_md}:{drawn[name][1]}: the drawing has {name}, which is not built")
 
 for b in bad:
     print("check-layering: " + b)
