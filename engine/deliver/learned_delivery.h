@@ -13,7 +13,7 @@ namespace pushbench::learned {
 
 // The query's |s| when the options leave it to the strategy: a high quantile of the strategy's
 // |s|, because the large pushes' directions are the reliable ones (tracking noise and slip
-// matter less); measured against the median in docs/RESULTS.md ("Parameter choices").
+// matter less); measured against the median in docs/RESULTS.md (Fig. 11, "What was tried").
 inline constexpr double kOffsetQuantile = 0.9;
 inline constexpr double kMinOffset = 0.01;  // m
 // A push that moved the object further than this off the goal direction calls for the special

@@ -39,7 +39,7 @@ struct CameraTrackerOptions {
   double goal_search_period = 5.0;  // s
   bool regions = true;              // false: always detect on the full frame
   // Gaussian blur (quad_sigma, px) for region detection. Off: in 40 px regions it saves no time
-  // and costs heading accuracy (docs/RESULTS.md, "Parameter choices"). The full-frame search
+  // and costs heading accuracy (docs/RESULTS.md, "Camera tracking accuracy"). The full-frame search
   // keeps the detector's own sigma, since there the blur loses small markers.
   float region_sigma = 0.0f;
 };

@@ -158,17 +158,19 @@ TEST(Server, CommandsRunJobsAndABusyEngineAnswers409) {
   EXPECT_EQ(request(s.port, "POST", "/api/stop").status, 200);
 }
 
-TEST(Server, BadRequestsGetClearErrors) {
+/// The answer has `status` and a JSON error naming `field` (unless empty) with `part` in it.
+void expect(const Resp& r, int status, const std::string& field, const std::string& part) {
+  EXPECT_EQ(r.status, status) << r.body;
+  const json j = body_json(r);
+  ASSERT_TRUE(j.is_object()) << r.body;
+  if (!field.empty()) {
+    EXPECT_EQ(j.value("field", ""), field) << r.body;
+  }
+  EXPECT_NE(j.value("error", "").find(part), std::string::npos) << r.body;
+}
+
+TEST(Server, BadCommandsGetClearErrorsNamingTheField) {
   Served s;
-  auto expect = [&](const Resp& r, int status, const std::string& field, const std::string& part) {
-    EXPECT_EQ(r.status, status) << r.body;
-    const json j = body_json(r);
-    ASSERT_TRUE(j.is_object()) << r.body;
-    if (!field.empty()) {
-      EXPECT_EQ(j.value("field", ""), field) << r.body;
-    }
-    EXPECT_NE(j.value("error", "").find(part), std::string::npos) << r.body;
-  };
   expect(request(s.port, "POST", "/api/goal", "{\"x\": 0.3,"), 400, "", "malformed JSON");
   expect(request(s.port, "POST", "/api/goal", "[1, 2]"), 400, "", "JSON object");
   expect(request(s.port, "POST", "/api/goal", R"({"x": "left", "y": 0})"), 400, "x", "number");
@@ -203,6 +205,12 @@ TEST(Server, BadRequestsGetClearErrors) {
   expect(request(s.port, "POST", "/api/reset", R"({"start": "Q"})"), 422, "start", "not in scene");
   expect(request(s.port, "POST", "/api/ui", R"({"buttons": 99})"), 400, "buttons", "");
   expect(request(s.port, "POST", "/api/ui", "{"), 400, "", "malformed JSON");
+  // The server goes on.
+  EXPECT_EQ(request(s.port, "GET", "/api/state").status, 200);
+}
+
+TEST(Server, WrongMethodsPathsEncodingsAndStrategyUploadsGetClearErrors) {
+  Served s;
   // Wrong methods name the allowed ones.
   Resp r = request(s.port, "DELETE", "/api/state");
   expect(r, 405, "method", "allowed: GET");
