@@ -4,7 +4,7 @@
 pushbench_module(core FOLDER engine/core SOURCES polygon.cpp atomic_file.cpp stats.cpp clock.cpp
   EXTERNAL Threads::Threads)
 pushbench_module(scene FOLDER engine/scene
-  SOURCES object_def.cpp scene_def.cpp json_reader.cpp assets.cpp random_object.cpp
+  SOURCES object_def.cpp scene_def.cpp json_reader.cpp assets.cpp random_object.cpp random_scene.cpp
   USES core
   PRIVATE_EXTERNAL nlohmann_json::nlohmann_json)
 target_compile_definitions(pushbench_scene PRIVATE PUSHBENCH_ASSET_DIR="${PUSHBENCH_ASSET_DIR}")

@@ -13,7 +13,8 @@ endfunction()
 # --- the engine's modules ---
 set(E ${CMAKE_CURRENT_SOURCE_DIR}/engine)
 pushbench_module_tests(core SOURCES ${E}/core/polygon_test.cpp ${E}/core/stats_test.cpp)
-pushbench_module_tests(scene SOURCES ${E}/scene/validation_test.cpp ${E}/scene/random_object_test.cpp)
+pushbench_module_tests(scene SOURCES ${E}/scene/validation_test.cpp ${E}/scene/random_object_test.cpp
+  ${E}/scene/random_scene_test.cpp)
 pushbench_module_tests(sim SOURCES ${E}/sim/decompose_test.cpp ${E}/sim/friction_test.cpp
   ${E}/sim/push_physics_test.cpp ${E}/sim/perturb_test.cpp ${E}/sim/free_steps_test.cpp
   ${E}/sim/world_test.cpp)
@@ -61,7 +62,7 @@ add_test(NAME camera.links_no_gl
 # in the loop) ---
 set(S ${CMAKE_CURRENT_SOURCE_DIR}/scenarios)
 add_executable(pushbench_scenarios_tests ${S}/deliver_test.cpp ${S}/planned_test.cpp
-  ${S}/camera_tracking_test.cpp ${S}/obstacle_scenes_test.cpp)
+  ${S}/camera_tracking_test.cpp ${S}/obstacle_scenes_test.cpp ${S}/layouts_test.cpp)
 target_link_libraries(pushbench_scenarios_tests PRIVATE pushbench::experiment pushbench::camera
   pushbench_test_util GTest::gtest_main)
 pushbench_discover(scenarios)

@@ -27,7 +27,8 @@ struct DeliverOptions {
   std::string method = "auto";
   std::string start;
   uint64_t seed = 1;
-  DeliveryOptions delivery;  // --k, --kw, --offset, --time-limit
+  DeliveryOptions delivery;       // --k, --kw, --offset, --time-limit
+  bool time_limit_given = false;  // among obstacles the default follows the way
   bool json = false;
   std::string tracker = "truth";
   std::string camera_video, track_log;
@@ -68,6 +69,20 @@ int run_deliver(const DeliverOptions& options) {
                                                 o.method == "planned" ? kPlanClearance : 0.0);
       !why.empty())
     throw InputError(why);
+  // Among obstacles the default limit follows the way from the start (Fig. 10's 480 s per
+  // 0.8 m); on the empty table, with a real robot (whose start is wherever it stands) or with an
+  // explicit --time-limit, the limit is the option's.
+  double way = 0.0;  // m
+  if (!setup.scene.obstacles.empty() && !o.hardware.real()) {
+    const PlanResult p = admissible_way(setup.scene, setup.object, start, goal, 100000,
+                                        static_cast<uint32_t>(o.seed));
+    way = p.found() ? p.length : 0.0;
+    if (!o.time_limit_given) o.delivery.time_limit = way_time_limit(way);
+    spdlog::info(
+        "time limit {:.0f} s{}; the planned way from the start is {:.2f} m", o.delivery.time_limit,
+        o.time_limit_given ? " (--time-limit)" : " (480 s per 0.8 m of the way, at least 480 s)",
+        way);
+  }
   PushStrategy strategy;
   if (o.method != "dipole") {
     if (o.strategy.empty()) throw InputError("--strategy: required with --method " + o.method);
@@ -91,7 +106,9 @@ int run_deliver(const DeliverOptions& options) {
   job.track_log = o.track_log;
   job.hardware = o.hardware;
   job.goal_heading = goal_arg.heading;
-  const DeliveryResult r = run_delivery(setup, start, goal, o.seed, job, &recorder);
+  DeliveryResult r = run_delivery(setup, start, goal, o.seed, job, &recorder);
+  r.way_length = way;
+  r.time_limit = o.delivery.time_limit;
   for (const std::string& line : recorder.report()) spdlog::info("{}", line);
   if (o.json) {
     nlohmann::json j = delivery_json(r, goal_arg.heading, !setup.scene.obstacles.empty());
@@ -108,6 +125,8 @@ int run_deliver(const DeliverOptions& options) {
         "time %.1f s, %d pushes, %d re-positionings, final error %.1f mm, paths robot %.2f m "
         "object %.2f m\n",
         r.time, r.pushes, r.repositions, r.final_error * 1000, r.robot_path, r.object_path);
+    if (!setup.scene.obstacles.empty())
+      std::printf("time limit %.0f s, the way from the start %.2f m\n", r.time_limit, r.way_length);
     if (goal_arg.heading)
       std::printf("goal heading %.1f deg, final heading error %.1f deg, %d turning pushes\n",
                   rad2deg(*goal_arg.heading), rad2deg(r.final_heading_error), r.turns);
@@ -141,8 +160,10 @@ void register_deliver(CLI::App& app, Action& action) {
       "(friction factors; centre of mass moved, m, towards a direction drawn from "
       "the seed or com=0.02@90 in degrees)");
   add_regression_options(c, o->delivery.k, o->delivery.kw, o->delivery.offset);
-  c->add_option("--time-limit", o->delivery.time_limit, "Fail after this much simulated time (s)")
-      ->capture_default_str();
+  c->add_option("--time-limit", o->delivery.time_limit,
+                "Fail after this much simulated time (s); default 480, among obstacles 480 per "
+                "0.8 m of the planned way from the start (at least 480)")
+      ->each([o](const std::string&) { o->time_limit_given = true; });
   add_json_flag(c, o->json);
   c->add_option("--tracker", o->tracker,
                 "truth | camera (AprilTag on simulated ceiling-camera frames)")

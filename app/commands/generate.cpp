@@ -1,12 +1,17 @@
-// pushbench generate-objects: random objects for the held-out test, as object files.
+// pushbench generate-objects and generate-scenes: random objects and obstacle layouts for the
+// held-out tests, as object and scene files.
 #include <cstdio>
 #include <filesystem>
 #include <memory>
 
 #include "app/cli.h"
 #include "engine/core/atomic_file.h"
+#include "engine/deliver/planned.h"
+#include "engine/experiment/sweep.h"
+#include "engine/scene/assets.h"
 #include "engine/scene/object_def.h"
 #include "engine/scene/random_object.h"
+#include "engine/scene/random_scene.h"
 
 namespace fs = std::filesystem;
 
@@ -66,6 +71,61 @@ int run_generate(const GenerateOptions& o) {
   }
   return kOk;
 }
+
+struct SceneGenOptions {
+  int count = 20;
+  uint64_t seed = 1;
+  std::string out;
+  std::string base = "fig10";  // robot, camera, tracking and physics
+  unsigned iterations = 100000;
+  int attempts = 200;
+  bool force = false;
+};
+
+int run_generate_scenes(const SceneGenOptions& o) {
+  if (o.count < 1 || o.count > 100)
+    throw InputError("--count: must be in [1, 100], got " + std::to_string(o.count));
+  if (o.iterations < 1000 || o.iterations > 10000000)
+    throw InputError("--iterations: must be in [1000, 10000000], got " +
+                     std::to_string(o.iterations));
+  if (o.attempts < 1 || o.attempts > 10000)
+    throw InputError("--attempts: must be in [1, 10000], got " + std::to_string(o.attempts));
+  const SceneDef base = load_scene(resolve_asset(o.base, "scenes"));
+  std::vector<ObjectDef> objects;
+  for (const std::string& n : paper_objects())
+    objects.push_back(load_object(resolve_asset(n, "objects")));
+  std::error_code ec;
+  fs::create_directories(o.out, ec);
+  if (ec) throw InputError("--out: " + o.out + ": cannot create directory: " + ec.message());
+  auto path_of = [&](int i) {
+    char n[48];
+    std::snprintf(n, sizeof n, "gen%llu-%02d.json", static_cast<unsigned long long>(o.seed), i);
+    return (fs::path(o.out) / n).string();
+  };
+  for (int i = 0; i < o.count && !o.force; ++i)
+    if (fs::exists(path_of(i), ec))
+      throw InputError(path_of(i) + " exists; give --force to overwrite it");
+  for (int i = 0; i < o.count; ++i) {
+    bool written = false;
+    for (int attempt = 0; attempt < o.attempts && !written; ++attempt) {
+      const RandomScene r = random_scene(base, o.seed, i, attempt);
+      if (!validate(r.scene, path_of(i)).empty()) continue;
+      if (!layout_problem(r.scene, objects, o.iterations).empty()) continue;
+      const std::string text = scene_json_text(r.scene, r.description);
+      parse_scene(text, path_of(i));  // what is written reads back valid
+      write_file_atomically(path_of(i), text);
+      std::printf("wrote %s (draw %d): %s\n", path_of(i).c_str(), attempt + 1,
+                  r.description.c_str());
+      std::fflush(stdout);
+      written = true;
+    }
+    if (!written)
+      throw InputError("layout " + std::to_string(i) + " of seed " + std::to_string(o.seed) +
+                       ": no draw of " + std::to_string(o.attempts) +
+                       " admits a way for every paper object from every start; raise --attempts");
+  }
+  return kOk;
+}
 }  // namespace
 
 void register_generate(CLI::App& app, Action& action) {
@@ -79,6 +139,27 @@ void register_generate(CLI::App& app, Action& action) {
   c->add_option("--out", o->out, "Directory to write them into")->required();
   c->add_flag("--force", o->force, "Overwrite object files already there");
   c->callback([o, &action] { action = [o] { return run_generate(*o); }; });
+
+  auto g = std::make_shared<SceneGenOptions>();
+  CLI::App* sc = app.add_subcommand(
+      "generate-scenes",
+      "Random obstacle layouts no rule was tuned on: tables of the paper's size and larger with "
+      "walls from the edges and free-standing ones, gaps narrow to wide, L and U walls, pockets, "
+      "dead ends and clutter; starts A-F and a goal, each checked to admit a way for every paper "
+      "object (the planner with a generous budget); one scene file each (genSEED-NN.json). Seed 1 "
+      "is the tuning set, seed 2 the report set.");
+  sc->add_option("--count", g->count, "How many layouts")->capture_default_str();
+  add_seed_option(sc, g->seed, "Seed of the set: the same seed gives the same layouts");
+  sc->add_option("--out", g->out, "Directory to write them into")->required();
+  sc->add_option("--base", g->base, "Scene whose robot, camera, tracking and physics they take")
+      ->capture_default_str();
+  sc->add_option("--iterations", g->iterations,
+                 "Planner iterations per start and object when checking a layout")
+      ->capture_default_str();
+  sc->add_option("--attempts", g->attempts, "Draws per layout before giving up")
+      ->capture_default_str();
+  sc->add_flag("--force", g->force, "Overwrite scene files already there");
+  sc->callback([g, &action] { action = [g] { return run_generate_scenes(*g); }; });
 }
 
 }  // namespace pushbench::app

@@ -38,6 +38,8 @@ struct DeliveryResult {
   int robot_plans = 0;             // re-positionings that needed the robot's own planned way
   double touch_time = 0.0;         // simulated time the object touched an obstacle (s)
   std::vector<Vec2> planned_path;  // the first planned way of the marker (m)
+  double way_length = 0.0;  // the way a planned delivery would take from the start (m); 0: none
+  double time_limit = 0.0;  // the simulated time the delivery was given (s)
   bool success() const { return outcome == Outcome::kSuccess; }
 };
 

@@ -35,6 +35,49 @@ std::string fit_problem(const SceneDef& scene, const ObjectDef& object, const St
          "' at any heading with the robot's clearance of " + c + " m";
 }
 
+PlanResult admissible_way(const SceneDef& scene, const ObjectDef& object, const StartPose& start,
+                          Vec2 goal, unsigned iterations, uint32_t seed) {
+  PlanRequest r;
+  r.start = start.object * object.X_BO();
+  r.goal = goal;
+  r.footprint = object.marker_footprint();
+  r.table_size = scene.table_size;
+  r.obstacles = scene.obstacles;
+  r.clearance = kPlanClearance;
+  r.start_ramp = kStartRamp;
+  r.iterations = iterations;
+  r.seed = seed;
+  return plan_object_path(r);
+}
+
+namespace {
+/// True when the robot at `p` comes within `margin` (m) of the polygon.
+bool near(const Polygon& poly, Vec2 p, double margin) {
+  return contains(poly, p) || boundary_distance(poly, p) < margin;
+}
+}  // namespace
+
+std::string layout_problem(const SceneDef& scene, const std::vector<ObjectDef>& objects,
+                           unsigned iterations) {
+  const double margin = scene.robot.radius + 0.02;  // the start's perturbation is +-1 cm (m)
+  for (const auto& [name, st] : scene.starts)
+    for (const Polygon& o : scene.obstacles)
+      if (near(o, st.robot, margin)) return "start " + name + ": the robot touches an obstacle";
+  uint32_t query = 0;
+  for (const ObjectDef& obj : objects)
+    for (const auto& [name, st] : scene.starts) {
+      if (near(transformed(obj.outline, st.object), st.robot, margin))
+        return "start " + name + ": the robot touches " + obj.name;
+      const std::string fit = fit_problem(scene, obj, st, scene.goal, kPlanClearance);
+      if (!fit.empty()) return "start " + name + ": " + fit;
+      const PlanResult p = admissible_way(scene, obj, st, scene.goal, iterations, ++query);
+      if (!p.found())
+        return "start " + name + ", " + obj.name + ": " + plan_status_name(p.status) + " (" +
+               p.why + ")";
+    }
+  return "";
+}
+
 PathProjection project_on_path(const std::vector<Vec2>& path, Vec2 p) {
   PathProjection best{std::numeric_limits<double>::infinity(), 0.0};
   if (path.size() == 1) return {norm(p - path[0]), 0.0};

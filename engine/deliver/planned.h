@@ -5,6 +5,7 @@
 // stuck or the obstacles change.
 #pragma once
 
+#include <algorithm>
 #include <functional>
 #include <string>
 #include <vector>
@@ -49,6 +50,25 @@ DeliveryResult deliver_planned(Rig& rig, KernelRegression& regression,
 /// goal at any of 16 headings with that clearance. Names the scene and the point.
 std::string fit_problem(const SceneDef& scene, const ObjectDef& object, const StartPose& start,
                         Vec2 goal, double clearance);
+
+/// The default time limit among obstacles for a way of `way_length` (m): Fig. 10's 480 s for its
+/// 0.8 m, pro rata, never less than 480 s.
+inline double way_time_limit(double way_length) {
+  return std::max(480.0, 480.0 / 0.8 * way_length);
+}
+
+/// The way a planned delivery would take from `start` to `goal` with a generous budget
+/// (`iterations` of the planner, the delivery's clearance and start ramp, no spin clearance):
+/// what decides whether a layout admits a delivery at all. `seed` is the planner's.
+PlanResult admissible_way(const SceneDef& scene, const ObjectDef& object, const StartPose& start,
+                          Vec2 goal, unsigned iterations, uint32_t seed);
+
+/// Why `scene` admits no delivery of some of `objects` from its named starts to its goal, or "":
+/// a robot start within the trials' perturbation (1 cm) of an obstacle or of an object, an
+/// object or the goal without room, or no admissible way in `iterations`. Names the start, the
+/// object and the planner's reason.
+std::string layout_problem(const SceneDef& scene, const std::vector<ObjectDef>& objects,
+                           unsigned iterations);
 
 /// Distance from `p` to the polyline `path` (m) and the arc length at its nearest point (m).
 struct PathProjection {

@@ -29,6 +29,10 @@ StartPose perturbed_start(const StartPose& s, Rng& rng) {
 }
 
 namespace {
+// Planner iterations of the way a trial is measured against: generous, so that a way exists
+// wherever the layout admits one.
+constexpr unsigned kWayIterations = 100000;
+
 uint64_t trial_seed(uint64_t seed, const std::string& object, const std::string& start, int trial) {
   Fnv1a h;
   h.add(&seed, sizeof seed);
@@ -79,6 +83,15 @@ TrialOutcome run_one(const ExperimentContext& ctx, const TrialSpec& spec) {
   request.options = ctx.options;
   request.object_radius = object.marker_bounding_radius();
   request.record_track = ctx.record_tracks;
+  // Among obstacles, every method's trial is measured against the way a planned delivery would
+  // take from this start (and, by default, given time in proportion to it).
+  double way_length = 0.0;
+  if (!spec.scene.empty()) {
+    const PlanResult way =
+        admissible_way(scene, object, start, spec.goal, kWayIterations, ctx.plan_seed);
+    way_length = way.found() ? way.length : 0.0;
+    if (ctx.way_time_limit) request.options.time_limit = way_time_limit(way_length);
+  }
   if (spec.method == "dipole") {
     out.result = deliver_dipole(rig, request);
   } else {
@@ -99,6 +112,8 @@ TrialOutcome run_one(const ExperimentContext& ctx, const TrialSpec& spec) {
   }
   // Measured by the plant, for the table: how long the object touched an obstacle.
   out.result.touch_time = rig.obstacle_contact_time();
+  out.result.way_length = way_length;
+  out.result.time_limit = request.options.time_limit;
   out.result.robot_track = thinned(out.result.robot_track, 0.005);
   out.result.object_track = thinned(out.result.object_track, 0.005);
   if (observer) observer->finish(out);

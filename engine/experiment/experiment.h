@@ -65,6 +65,9 @@ struct ExperimentContext {
   std::map<std::string, SceneDef> scenes;                     // by name, for specs that name one
   DeliveryOptions options;  // k, Kw, offset and time limit of every trial (dipole: the limit)
   uint32_t plan_seed = 1;   // the planner's: the sweep's seed
+  // Among obstacles: each trial's time limit from the length of its way (way_time_limit), not
+  // options.time_limit.
+  bool way_time_limit = false;
   int threads = 1;
   bool record_tracks = false;  // keep robot and object tracks (thinned to 5 mm steps) per trial
   std::function<std::unique_ptr<TrialObserver>(const TrialSpec&)> observer;  // optional

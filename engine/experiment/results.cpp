@@ -33,6 +33,8 @@ nlohmann::json delivery_json(const DeliveryResult& r, std::optional<double> head
     j["replans"] = r.replans;
     j["robot_plans"] = r.robot_plans;
     j["touch_time"] = r.touch_time;
+    j["way"] = r.way_length;
+    j["time_limit"] = r.time_limit;
   }
   if (!r.robot_track.empty()) {
     auto track = [](const std::vector<Vec2>& ps) {
@@ -90,6 +92,8 @@ TrialOutcome trial_from_json(const nlohmann::json& j, const std::string& file, s
     t.result.replans = j.value("replans", 0);
     t.result.robot_plans = j.value("robot_plans", 0);
     t.result.touch_time = j.value("touch_time", 0.0);
+    t.result.way_length = j.value("way", 0.0);
+    t.result.time_limit = j.value("time_limit", 0.0);
     t.result.time = j.at("time").get<double>();
     t.result.pushes = j.at("pushes").get<int>();
     t.result.repositions = j.at("repositions").get<int>();

@@ -2,6 +2,8 @@
 
 #include <spdlog/spdlog.h>
 
+#include <cstdio>
+
 #include "engine/core/atomic_file.h"
 #include "engine/core/hash.h"
 #include "engine/experiment/journal.h"
@@ -61,7 +63,8 @@ nlohmann::json sweep_identity(const std::string& kind, const SweepOptions& o) {
     j["trials"] = o.trials;
     if (kind == "obstacles") {
       j["scenes"] = o.scenes;
-      j["time_limit"] = o.obstacle_time_limit;
+      j["time_limit"] =
+          o.obstacle_time_limit ? nlohmann::json(*o.obstacle_time_limit) : nlohmann::json("way");
     }
   } else {
     j["counts"] = o.counts;
@@ -78,6 +81,11 @@ std::string sweep_command(const std::string& kind, const SweepOptions& o) {
     if (!o.perturb.empty()) extra += " --perturb " + o.perturb;
   }
   if (kind == "learning") extra = " --collections " + joined(o.collections);
+  if (kind == "obstacles" && o.obstacle_time_limit) {
+    char b[48];
+    std::snprintf(b, sizeof b, " --time-limit %g", *o.obstacle_time_limit);
+    extra += b;
+  }
   return "pushbench experiment " + kind +
          (kind == "obstacles" ? " --scenes " + joined(o.scenes) + " --collect-scene "
                               : " --scene ") +

@@ -4,6 +4,7 @@
 
 #include <functional>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -31,13 +32,13 @@ struct SweepOptions {
   std::string shard = "0/1";
   std::vector<std::string> methods = {"dipole", "learned"};
   std::vector<std::string> scenes = {"corridor", "l-turn", "clutter", "narrow"};  // obstacles
-  // The obstacle sweep's ways are 2-3 times Fig. 10's (0.8 m): 2.5 times the paper's 8 minutes.
-  double obstacle_time_limit = 1200.0;  // s
-  int k = 5;                            // regression neighbours
-  double kernel_width = 0.018;          // Kw (m)
-  double offset = 0.0;                  // |s| of the query (m); 0 = the 90th percentile of |s|
-  bool tracks = false;                  // keep each trial's tracks
-  std::string tracker = "truth";        // truth | camera
+  // Simulated time per obstacle trial (s); none: each trial's from its way (way_time_limit).
+  std::optional<double> obstacle_time_limit;
+  int k = 5;                      // regression neighbours
+  double kernel_width = 0.018;    // Kw (m)
+  double offset = 0.0;            // |s| of the query (m); 0 = the 90th percentile of |s|
+  bool tracks = false;            // keep each trial's tracks
+  std::string tracker = "truth";  // truth | camera
 };
 
 /// What makes a sweep's trials what they are, as JSON: its options and a hash of the scene and

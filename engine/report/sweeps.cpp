@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <set>
 
+#include "engine/core/stats.h"
 #include "engine/strategy/coverage.h"
 
 namespace pushbench {
@@ -184,6 +185,11 @@ std::string method_title(const std::string& m) {
   return m == "planned" ? "planned" : m == "learned" ? "straight" : m;
 }
 
+/// The median of `v` with `digits` decimals, or "-" for none.
+std::string median_text(const std::vector<double>& v, int digits) {
+  return v.empty() ? "-" : fixed(quantile(v, 0.5), digits);
+}
+
 /// Per method of one scene: outcomes, touching, time, pushes and re-plans.
 Table obstacle_summary(const std::vector<TrialOutcome>& trials, const std::string& scene,
                        const std::vector<std::string>& methods) {
@@ -198,10 +204,16 @@ Table obstacle_summary(const std::vector<TrialOutcome>& trials, const std::strin
                   "pushes",
                   "re-plans",
                   "robot plans",
+                  "object's path / way",
+                  "robot's path / object's",
+                  "time per metre of way (s/m)",
                   "outcomes other than success"};
   for (const auto& m : methods) {
     int n = 0, ok = 0, ok480 = 0, touching = 0, pushes = 0, replans = 0, robot_plans = 0;
     double time = 0.0;
+    // Medians over the successes: how far the object and the robot went for the way (1), and
+    // the time per metre of it (s/m).
+    std::vector<double> object_per_way, robot_per_object, time_per_way;
     std::map<std::string, int> other;
     std::map<std::pair<std::string, std::string>, std::pair<int, int>> cells;
     for (const auto& t : trials) {
@@ -218,6 +230,12 @@ Table obstacle_summary(const std::vector<TrialOutcome>& trials, const std::strin
         time += t.result.time;
         ok480 += t.result.time <= 480.0;  // the paper's limit
         touching += t.result.touch_time > 0.0;
+        const DeliveryResult& r = t.result;
+        if (r.way_length > 0.0) {
+          object_per_way.push_back(r.object_path / r.way_length);
+          time_per_way.push_back(r.time / r.way_length);
+        }
+        if (r.object_path > 0.0) robot_per_object.push_back(r.robot_path / r.object_path);
       } else {
         ++other[outcome_name(t.result.outcome)];
       }
@@ -231,7 +249,9 @@ Table obstacle_summary(const std::vector<TrialOutcome>& trials, const std::strin
     table.rows.push_back({method_title(m), std::to_string(n), percent(ok, n), std::to_string(worst),
                           percent(ok480, n), percent(touching, ok), ok ? fixed(time / ok, 1) : "-",
                           fixed(n ? 1.0 * pushes / n : 0, 1), fixed(n ? 1.0 * replans / n : 0, 2),
-                          fixed(n ? 1.0 * robot_plans / n : 0, 2), others.empty() ? "-" : others});
+                          fixed(n ? 1.0 * robot_plans / n : 0, 2), median_text(object_per_way, 2),
+                          median_text(robot_per_object, 2), median_text(time_per_way, 0),
+                          others.empty() ? "-" : others});
   }
   return table;
 }

@@ -223,4 +223,53 @@ SceneDef parse_scene(const std::string& text, const std::string& file) {
 
 SceneDef load_scene(const std::string& path) { return parse_scene(read_text_file(path), path); }
 
+namespace {
+template <class S>
+nlohmann::json fields_json(const S& s, const std::vector<NumberField<S>>& numbers,
+                           const std::vector<IntField<S>>& ints) {
+  nlohmann::json j = nlohmann::json::object();
+  for (const auto& f : numbers) j[f.key] = s.*(f.member);
+  for (const auto& f : ints) j[f.key] = s.*(f.member);
+  return j;
+}
+
+nlohmann::json point_json(Vec2 p) { return nlohmann::json::array({p.x, p.y}); }
+
+nlohmann::json start_json(const StartPose& s) {
+  nlohmann::json j = {{"object", {{"at", point_json(s.object.p)}, {"angle", s.object.theta}}},
+                      {"robot", point_json(s.robot)}};
+  if (std::isfinite(s.robot_heading)) j["robot_heading"] = s.robot_heading;
+  return j;
+}
+}  // namespace
+
+std::string scene_json_text(const SceneDef& d, const std::string& description) {
+  nlohmann::json j;
+  j["name"] = d.name;
+  j["description"] = description;
+  j["table"] = {{"size", point_json(d.table_size)}};
+  j["robot"] = fields_json(d.robot, kRobot, kRobotInts);
+  nlohmann::json cam = fields_json(d.camera, kCamera, {});
+  cam["resolution"] = nlohmann::json::array({d.camera.width, d.camera.height});
+  cam["family"] = d.camera.family;
+  j["camera"] = cam;
+  j["tracking"] = fields_json(d.tracking, kTracking, kTrackingInts);
+  nlohmann::json goal = fields_json(d, {}, kGoalInts);
+  goal["at"] = point_json(d.goal);
+  j["goal"] = goal;
+  nlohmann::json obstacles = nlohmann::json::array();
+  for (const Polygon& poly : d.obstacles) {
+    nlohmann::json pj = nlohmann::json::array();
+    for (Vec2 v : poly) pj.push_back(point_json(v));
+    obstacles.push_back(pj);
+  }
+  j["obstacles"] = obstacles;
+  j["start"] = start_json(d.start);
+  nlohmann::json starts = nlohmann::json::object();
+  for (const auto& [name, s] : d.starts) starts[name] = start_json(s);
+  j["starts"] = starts;
+  j["physics"] = fields_json(d, kPhysics, {});
+  return j.dump(2) + "\n";
+}
+
 }  // namespace pushbench

@@ -94,4 +94,9 @@ std::vector<Problem> validate(const SceneDef& def, const std::string& file);
 SceneDef parse_scene(const std::string& json_text, const std::string& file);
 SceneDef load_scene(const std::string& path);
 
+/// The scene as JSON text that `parse_scene` reads back to the same definition: every field
+/// written from the same key tables the reader uses, the named starts included. `description`
+/// is the file's free text.
+std::string scene_json_text(const SceneDef& def, const std::string& description);
+
 }  // namespace pushbench

@@ -43,6 +43,12 @@ expect 0 'SUCCESS: dipole' "$PB" deliver --object disk --method dipole --goal=0.
 # among obstacles the default method plans: the disk through the corridor's gap (deterministic)
 expect 0 'SUCCESS: planned' "$PB" deliver --scene corridor --start C --object disk --strategy "$tmp/disk.csv" --time-limit 1200
 expect 0 '"replans": [0-9]+' "$PB" deliver --scene corridor --start A --object disk --strategy "$tmp/disk.csv" --time-limit 1200 --json
+# among obstacles the default limit follows the way (480 s per 0.8 m, at least 480 s); --time-limit wins
+expect 0 'time limit [0-9]+ s \(480 s per 0.8 m of the way, at least 480 s\); the planned way from the start is [0-9.]+ m' "$PB" deliver --scene corridor --start C --object disk --strategy "$tmp/disk.csv"
+expect 0 'time limit 1200 s \(--time-limit\)' "$PB" deliver --scene corridor --start C --object disk --strategy "$tmp/disk.csv" --time-limit 1200
+"$PB" deliver --scene corridor --start C --object disk --strategy "$tmp/disk.csv" --json >"$tmp/way.json" 2>/dev/null
+if python3 -c "import json,sys; d=json.load(open(sys.argv[1])); sys.exit(0 if d['way'] > 0.8 and abs(d['time_limit'] - max(480, 600 * d['way'])) < 1e-6 else 1)" "$tmp/way.json"; then passes=$((passes + 1))
+else echo "FAIL: deliver's time limit among obstacles must be max(480, 600 s/m x the way)"; fails=$((fails + 1)); fi
 expect 0 '"outcome": "success"' "$PB" deliver --object disk --method dipole --goal=0.3,0.1 --json
 # --perturb: the simulated object changed after learning, logged (a 1 s run times
 # out: exit 1); bad parts refused
@@ -298,6 +304,18 @@ expect 0 'wrote' "$PB" generate-objects --count 3 --seed 5 --out "$tmp/gen" --fo
 if cmp -s "$tmp/gen/unseen-01.json" "$tmp/gen1.json"; then passes=$((passes + 1))
 else echo "FAIL: generate-objects must give the same objects for the same seed"; fails=$((fails + 1)); fi
 expect 2 '--count: must be in \[1, 100\], got 0' "$PB" generate-objects --count 0 --out "$tmp/gen"
+
+# generate-scenes: scene files that check accepts, the same bytes for the same seed, clear errors.
+expect 0 'wrote .*gen3-01.json \(draw [0-9]+\): gen3-01: [0-9.]+ x [0-9.]+ m; ' "$PB" generate-scenes --count 2 --seed 3 --out "$tmp/scn"
+expect 0 "ok .*gen3-00.json \(scene 'gen3-00'\)" "$PB" check "$tmp/scn/gen3-00.json" "$tmp/scn/gen3-01.json"
+cp "$tmp/scn/gen3-01.json" "$tmp/scn1.json"
+expect 2 'gen3-00.json exists; give --force' "$PB" generate-scenes --count 2 --seed 3 --out "$tmp/scn"
+expect 0 'wrote' "$PB" generate-scenes --count 2 --seed 3 --out "$tmp/scn" --force
+if cmp -s "$tmp/scn/gen3-01.json" "$tmp/scn1.json"; then passes=$((passes + 1))
+else echo "FAIL: generate-scenes must give the same layouts for the same seed"; fails=$((fails + 1)); fi
+expect 2 '--count: must be in \[1, 100\], got 0' "$PB" generate-scenes --count 0 --out "$tmp/scn"
+expect 2 '--seed.*must be a whole number' "$PB" generate-scenes --seed -4 --out "$tmp/scn"
+expect 2 '--out: /proc/pushbench-no/x: cannot create directory' "$PB" generate-scenes --out /proc/pushbench-no/x
 
 # check: problems on stderr, the files that passed on stdout; --json survives names not UTF-8.
 "$PB" check "$DATA/broken/clockwise.json" "$ASSETS/objects/box.json" >"$tmp/check.out" 2>"$tmp/check.err"

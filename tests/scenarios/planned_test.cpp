@@ -11,6 +11,7 @@
 #include "engine/deliver/dipole.h"
 #include "engine/experiment/experiment.h"
 #include "engine/plan/planner.h"
+#include "tests/scenarios/collected.h"
 #include "tests/test_util.h"
 
 namespace pushbench {
@@ -97,23 +98,10 @@ TEST(Dipole, AmongObstaclesAFieldThatMakesNoHeadwayEndsAsStuckBeforeTheLimit) {
   EXPECT_LT(r.time, P.options.time_limit);
 }
 
-/// A strategy collected on an empty table as the experiments collect it (400 pushes, then
-/// evaluated on goal queries).
-std::vector<PushSample> collected(const SceneDef& scene, const ObjectDef& o, uint64_t seed) {
-  Rig rig(scene, o, scene.start, seed);
-  CollectParams P = collect_params_for(o);
-  P.samples = 400;
-  P.evaluate = true;
-  KernelRegression reg({});
-  Rng rng(seed);
-  collect_strategy(rig, reg, P, rng);
-  return reg.samples();
-}
-
 /// The L-shape's on the default table, once for the suite.
 const std::vector<PushSample>& l_shape_strategy() {
   static const std::vector<PushSample> samples =
-      collected(test::scene(), test::object("L-shape"), 22);
+      test::collected(test::scene(), test::object("L-shape"), 22);
   return samples;
 }
 
@@ -209,7 +197,7 @@ ExperimentContext sweep_context(const std::string& object, const std::string& sc
   ExperimentContext ctx;
   ctx.scene = fig10;
   ctx.objects[o.name] = o;
-  ctx.strategies[strategy_key(o.name, "planned")] = collected(fig10, o, 1);
+  ctx.strategies[strategy_key(o.name, "planned")] = test::collected(fig10, o, 1);
   ctx.scenes[scene] = test::scene(scene);
   ctx.plan_seed = 1;
   ctx.options.time_limit = 1200.0;

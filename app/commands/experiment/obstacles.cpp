@@ -10,6 +10,7 @@
 #include "app/commands/experiment/common.h"
 #include "engine/api/params.h"
 #include "engine/core/stats.h"
+#include "engine/deliver/planned.h"
 #include "engine/experiment/sweep.h"
 #include "engine/plan/planner.h"
 #include "engine/scene/assets.h"
@@ -41,15 +42,23 @@ int run_obstacles(const ExperimentOptions& o) {
     }
     scenes[name] = std::move(sc);
   }
-  if (const std::string p = range_problem(param::kTimeLimit, o.obstacle_time_limit, "--");
-      !p.empty())
-    throw InputError(p);
+  if (o.obstacle_time_limit)
+    if (const std::string p = range_problem(param::kTimeLimit, *o.obstacle_time_limit, "--");
+        !p.empty())
+      throw InputError(p);
   // Strategies come from the collection scene (an empty table, as in the paper); the trials run
   // on the obstacle scenes.
   ExperimentContext ctx = make_context(o, true, "", o.samples);
   add_outputs(ctx, o);
   ctx.plan_seed = static_cast<uint32_t>(o.seed);
-  ctx.options.time_limit = o.obstacle_time_limit;
+  if (o.obstacle_time_limit) {
+    ctx.options.time_limit = *o.obstacle_time_limit;
+  } else {
+    ctx.way_time_limit = true;
+    spdlog::info(
+        "time limit per trial: {:.0f} s per metre of the way from its start, at least {:.0f} s",
+        way_time_limit(1.0), way_time_limit(0.0));
+  }
   ctx.scenes = std::move(scenes);
   const auto specs =
       obstacle_specs(ctx.scenes, o.scenes, o.objects, o.starts, o.trials, o.methods, o.seed, shard);
@@ -94,8 +103,9 @@ void register_obstacles(CLI::App* e, const SharedOptions& o, Action& action) {
       ->capture_default_str();
   ob->add_option("--samples", o->samples, "Initial samples when a strategy must be collected")
       ->capture_default_str();
-  ob->add_option("--time-limit", o->obstacle_time_limit, "Simulated time per trial (s)")
-      ->capture_default_str();
+  ob->add_option("--time-limit", o->obstacle_time_limit,
+                 "Simulated time per trial (s); default: Fig. 10's 480 s per 0.8 m of the trial's "
+                 "planned way, at least 480 s");
   ob->callback([o, &action] {
     action = [o] {
       ExperimentOptions x = *o;
