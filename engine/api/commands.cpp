@@ -46,8 +46,9 @@ Reply validate(const Command& c) {
     case K::kCollect:
       return bad(param::kSamples, c.samples);
     case K::kDeliver:
-      if (c.method != "learned" && c.method != "dipole" && c.method != "planned")
-        return {Reply::Code::kBadInput, "method: must be 'learned', 'planned' or 'dipole'",
+      if (c.method != "auto" && c.method != "learned" && c.method != "dipole" &&
+          c.method != "planned")
+        return {Reply::Code::kBadInput, "method: must be 'auto', 'learned', 'planned' or 'dipole'",
                 "method", 0};
       if (c.goal_heading && c.method == "dipole")
         return {Reply::Code::kBadInput,

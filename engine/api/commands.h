@@ -20,8 +20,10 @@ struct Command {
   Kind kind = Kind::kStop;
   Vec2 goal;                           // deliver: goal in W (m)
   std::optional<double> goal_heading;  // deliver: the object's heading at the goal (rad, W)
-  std::string method = "learned";      // deliver: learned | planned | dipole
-  int samples = 400;                   // collect: initial samples wanted in the strategy (total)
+  // deliver: auto (planned among obstacles, else learned, as the CLI's deliver) | learned |
+  // planned | dipole
+  std::string method = "auto";
+  int samples = 400;     // collect: initial samples wanted in the strategy (total)
   bool evaluate = true;  // collect: then random goal queries until 10 in a row succeed
   bool active = false;   // collect: each push fills the least covered bin (collect --active)
   std::string name;      // reset: start name ("" = the scene's default); object; scene

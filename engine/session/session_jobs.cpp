@@ -151,7 +151,10 @@ DeliveryResult Session::deliver(const Command& c, const DeliveryRequest& request
   return deliver_planned(*rig_, *regression_, request, in);
 }
 
-JobResult Session::job_deliver(const Command& c) {
+JobResult Session::job_deliver(const Command& command) {
+  // auto: planned among obstacles, else learned, as the CLI's deliver chooses.
+  Command c = command;
+  if (c.method == "auto") c.method = setup_.scene.obstacles.empty() ? "learned" : "planned";
   JobResult res;
   res.job = job_id_;
   res.kind = "deliver";

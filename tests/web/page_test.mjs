@@ -80,6 +80,8 @@ test('the token URL logs in and frames arrive', async () => {
   const s = await state();
   assert.equal(s.object, 'L-shape');
   assert.ok(s.strategy.samples >= 400);
+  // The page's method starts where the CLI's does: auto (planned among obstacles, else learned).
+  assert.equal(await page.evaluate(() => document.getElementById('method').value), 'auto');
   const f0 = await page.evaluate(() => window.pushbench.frames);
   await waitFor(async () => (await page.evaluate(() => window.pushbench.frames)) > f0 + 10, 'frames keep coming');
 });

@@ -67,6 +67,9 @@ TEST(Params, ACommandIsCheckedAgainstTheSameRangesAndNamesTheField) {
   EXPECT_EQ(validate(d).field, "theta");  // the dipole delivers a position only
   d.method = "planned";
   EXPECT_TRUE(validate(d).ok());
+  d.method = "auto";  // the default, as the CLI's
+  EXPECT_TRUE(validate(d).ok());
+  EXPECT_EQ(Command{}.method, "auto");
 }
 
 }  // namespace

@@ -78,6 +78,29 @@ TEST(Session, DeliversThroughTheQueueAndReportsTheResult) {
   EXPECT_TRUE(started && finished);
 }
 
+TEST(Session, AutoPlansAmongObstaclesAndNeedsAStrategyAsTheLearnedMethodDoes) {
+  const fs::path dir = temp_dir("auto");
+  SessionOptions o = options("disk", dir);
+  o.scene = "corridor";
+  Running r(std::move(o));
+  // auto is a learned method: without a strategy it cannot start.
+  Reply rep = r.session.submit(deliver(Vec2{0.55, 0.0}, "auto"));
+  EXPECT_EQ(rep.code, Reply::Code::kConflict) << rep.error;
+  Command collect = simple(Command::Kind::kCollect);
+  collect.samples = 150;
+  collect.evaluate = false;
+  ASSERT_TRUE(r.session.submit(collect).ok());
+  r.until([](const SessionState& s) { return s.job == "idle" && !s.results.empty(); });
+  rep = r.session.submit(deliver(Vec2{0.55, 0.0}, "auto"));
+  ASSERT_TRUE(rep.ok()) << rep.error;
+  r.until([](const SessionState& s) { return s.job == "idle" && s.results.size() == 2; });
+  // Among the corridor's obstacles auto is the planned delivery.
+  bool planned = false;
+  for (const auto& e : r.session.events_since(0))
+    planned |= e.job == rep.job && e.text.rfind("deliver planned: ", 0) == 0;
+  EXPECT_TRUE(planned);
+}
+
 TEST(Session, StopHaltsTheRobotWithinOneTick) {
   const fs::path dir = temp_dir("stop");
   SessionOptions o = options("L-shape", dir);
