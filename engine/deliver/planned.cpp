@@ -26,25 +26,51 @@ std::string fit_problem(const SceneDef& scene, const ObjectDef& object, const St
   if (footprint_clearance(r, X_WO) <= 0.0)
     return "scene " + scene.name + ": '" + object.name + "' at its start " + at(X_WO.p) +
            " overlaps an obstacle";
-  if (clearance <= 0.0) return "";
+  return goal_room_problem(scene, object, goal, clearance);
+}
+
+std::string goal_room_problem(const SceneDef& scene, const ObjectDef& object, Vec2 goal,
+                              double clearance) {
+  if (scene.obstacles.empty() || clearance <= 0.0) return "";
+  PlanRequest r;
+  r.footprint = object.marker_footprint();
+  r.table_size = scene.table_size;
+  r.obstacles = scene.obstacles;
+  r.clearance = clearance;
   for (int k = 0; k < 16; ++k)
     if (footprint_valid(r, {goal, k * kPi / 8.0})) return "";
-  char c[32];
-  std::snprintf(c, sizeof c, "%.2f", clearance);
-  return "scene " + scene.name + ": the goal " + at(goal) + " leaves no room for '" + object.name +
-         "' at any heading with the robot's clearance of " + c + " m";
+  char c[128];
+  std::snprintf(
+      c, sizeof c,
+      "(%.3f, %.3f) leaves no room for '%s' at any heading with the robot's clearance of %.2f m",
+      goal.x, goal.y, object.name.c_str(), clearance);
+  return "scene " + scene.name + ": the goal " + c;
+}
+
+namespace {
+constexpr int kGoalHeadings = 16;  // headings tried at the goal
+}  // namespace
+
+PlanRequest way_request(Vec2 table_size, const std::vector<Polygon>& obstacles,
+                        const Polygon& footprint, const Pose2& start, Vec2 goal) {
+  PlanRequest r;
+  r.start = start;
+  r.goal = goal;
+  r.footprint = footprint;
+  r.table_size = table_size;
+  r.obstacles = obstacles;
+  r.goal_headings = kGoalHeadings;
+  // An object already nearer an obstacle than the clearance (pushed there, or started there)
+  // is planned for with a clearance that grows as it leaves.
+  r.clearance = kPlanClearance;
+  r.start_ramp = kStartRamp;
+  return r;
 }
 
 PlanResult admissible_way(const SceneDef& scene, const ObjectDef& object, const StartPose& start,
                           Vec2 goal, unsigned iterations, uint32_t seed) {
-  PlanRequest r;
-  r.start = start.object * object.X_BO();
-  r.goal = goal;
-  r.footprint = object.marker_footprint();
-  r.table_size = scene.table_size;
-  r.obstacles = scene.obstacles;
-  r.clearance = kPlanClearance;
-  r.start_ramp = kStartRamp;
+  PlanRequest r = way_request(scene.table_size, scene.obstacles, object.marker_footprint(),
+                              start.object * object.X_BO(), goal);
   r.iterations = iterations;
   r.seed = seed;
   return plan_object_path(r);
@@ -147,7 +173,6 @@ namespace {
 
 constexpr int kMaxPlans = 40;             // plans in one delivery before it gives up as stuck
 constexpr unsigned kIterations = 20000;   // planner iterations per query (PlanRequest)
-constexpr int kGoalHeadings = 16;         // headings tried at the goal
 constexpr double kSpacing = 0.10;         // m between sub-goals along the path
 constexpr double kCoarseRadius = 0.04;    // m: an intermediate sub-goal counts as reached
 constexpr double kCorridor = 0.10;        // m: the object has strayed farther off the path
@@ -239,17 +264,7 @@ void PlannedDelivery::absorb(const DeliveryResult& leg) {
 /// some headings), the plain way, once more with four times the budget when not found. Near the
 /// goal, where no way is found, the straight way when it touches nothing.
 PlanResult PlannedDelivery::plan(const SettledPoses& s, int plans) {
-  req_ = PlanRequest{};
-  req_.start = s.X_WO;
-  req_.goal = goal_;
-  req_.footprint = in_.footprint;
-  req_.table_size = scene_.table_size;
-  req_.obstacles = obstacles_;
-  req_.goal_headings = kGoalHeadings;
-  // An object already nearer an obstacle than the clearance (pushed there, or started there)
-  // is planned for with a clearance that grows as it leaves.
-  req_.clearance = kPlanClearance;
-  req_.start_ramp = kStartRamp;
+  req_ = way_request(scene_.table_size, obstacles_, in_.footprint, s.X_WO, goal_);
   PlanResult plan;
   const auto ask = [&](double spin, unsigned iterations, uint32_t seed) {
     req_.spin_clearance = spin;

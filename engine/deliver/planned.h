@@ -50,12 +50,22 @@ DeliveryResult deliver_planned(Rig& rig, KernelRegression& regression,
 /// goal at any of 16 headings with that clearance. Names the scene and the point.
 std::string fit_problem(const SceneDef& scene, const ObjectDef& object, const StartPose& start,
                         Vec2 goal, double clearance);
+/// The goal's part of it: why `goal` leaves `object` no room at any of 16 headings with
+/// `clearance` (m) to every obstacle and the planner's margin to the table's edge, or "".
+std::string goal_room_problem(const SceneDef& scene, const ObjectDef& object, Vec2 goal,
+                              double clearance);
 
 /// The default time limit among obstacles for a way of `way_length` (m): Fig. 10's 480 s for its
 /// 0.8 m, pro rata, never less than 480 s.
 inline double way_time_limit(double way_length) {
   return std::max(480.0, 480.0 / 0.8 * way_length);
 }
+
+/// The request a planned delivery asks its ways with, before the spin clearance, the budget and
+/// the seed: from `start` (the marker's pose X_WO) to `goal`, the footprint kept the delivery's
+/// clearance from `obstacles`, that clearance ramped from a start nearer than it.
+PlanRequest way_request(Vec2 table_size, const std::vector<Polygon>& obstacles,
+                        const Polygon& footprint, const Pose2& start, Vec2 goal);
 
 /// The way a planned delivery would take from `start` to `goal` with a generous budget
 /// (`iterations` of the planner, the delivery's clearance and start ramp, no spin clearance):

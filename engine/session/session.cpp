@@ -8,6 +8,7 @@
 #include <filesystem>
 
 #include "engine/core/error.h"
+#include "engine/deliver/planned.h"
 #include "engine/scene/assets.h"
 #include "engine/session/text.h"
 
@@ -199,6 +200,17 @@ Reply Session::check_job(const Command& c) const {
       if (c.method != "dipole" && store_.strategy().samples.empty())
         return {C::kConflict, "no strategy for '" + setup_.object.name + "' yet: collect one first",
                 "strategy", 0};
+      // A planned delivery to where the object cannot lie with the robot beside it would end at
+      // once as no_path: refused now, saying why.
+      if (c.method == "planned" || c.method == "auto")
+        if (const std::string why =
+                goal_room_problem(setup_.scene, setup_.object, c.goal, kPlanClearance);
+            !why.empty())
+          return {C::kUnprocessable,
+                  why +
+                      "; a goal farther from the walls, boxes and the table's edge can be "
+                      "reached",
+                  "goal", 0};
       return {};
     case K::kReset:
       if (!c.name.empty() && c.name != "default" && !setup_.scene.starts.count(c.name)) {

@@ -78,7 +78,7 @@ TEST(Session, DeliversThroughTheQueueAndReportsTheResult) {
   EXPECT_TRUE(started && finished);
 }
 
-TEST(Session, AutoPlansAmongObstaclesAndNeedsAStrategyAsTheLearnedMethodDoes) {
+TEST(Session, AutoPlansAmongObstaclesRefusesAGoalWithNoRoomAndNeedsAStrategy) {
   const fs::path dir = temp_dir("auto");
   SessionOptions o = options("disk", dir);
   o.scene = "corridor";
@@ -91,6 +91,14 @@ TEST(Session, AutoPlansAmongObstaclesAndNeedsAStrategyAsTheLearnedMethodDoes) {
   collect.evaluate = false;
   ASSERT_TRUE(r.session.submit(collect).ok());
   r.until([](const SessionState& s) { return s.job == "idle" && !s.results.empty(); });
+  // A goal where the object has no room with the robot beside it (against the corridor's
+  // wall) is refused at once, saying why; the dipole may still be sent there.
+  Reply nowhere = r.session.submit(deliver(Vec2{0.05, 0.5}, "auto"));
+  EXPECT_EQ(nowhere.code, Reply::Code::kUnprocessable) << nowhere.error;
+  EXPECT_EQ(nowhere.field, "goal");
+  EXPECT_NE(nowhere.error.find("leaves no room for 'disk'"), std::string::npos) << nowhere.error;
+  EXPECT_EQ(r.session.submit(deliver(Vec2{0.05, 0.5}, "planned")).code,
+            Reply::Code::kUnprocessable);
   rep = r.session.submit(deliver(Vec2{0.55, 0.0}, "auto"));
   ASSERT_TRUE(rep.ok()) << rep.error;
   r.until([](const SessionState& s) { return s.job == "idle" && s.results.size() == 2; });
