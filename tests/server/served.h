@@ -59,12 +59,14 @@ struct Served {
   }
   ~Served() { app->stop(); }
   json state() { return body_json(request(port, "GET", "/api/state")); }
+  /// Waits for a state, not a time: asks for it until `pred` holds (each answer is a round trip
+  /// to the server, which paces the asking).
   template <class P>
   json until(P pred) {
     while (true) {
       json s = state();
       if (pred(s)) return s;
-      std::this_thread::sleep_for(std::chrono::milliseconds(5));
+      std::this_thread::yield();
     }
   }
   fs::path dir;
