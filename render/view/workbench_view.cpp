@@ -150,12 +150,25 @@ void draw_legend(draw::Canvas& c, draw::Px top_right,
   }
 }
 
+namespace {
+// The view's legend: rows of entries under the table, never over it.
+constexpr double kLegendRows = 2;       // rows kept free under the table
+constexpr double kLegendRow = 20.0;     // px per row (at ui 1)
+constexpr double kLegendText = 14.0;    // px
+constexpr double kLegendSwatch = 22.0;  // px
+constexpr double kLegendGap = 18.0;     // px between entries
+
+double legend_height(const ViewStyle& st) {
+  return st.legend ? (kLegendRows * kLegendRow + 4.0) * st.ui : 0.0;
+}
+}  // namespace
+
 WorldToPx workbench_transform(Vec2 table_size, const ViewStyle& st) {
   const double status_h = st.status ? 30.0 * st.ui : 0.0;
   const double margin = 16.0 * st.ui;
   const Vec2 h = table_size * 0.5;
   return WorldToPx::fit(-h, h, margin, margin, st.width - st.panel_width - 2 * margin,
-                        st.height - 2 * margin - status_h);
+                        st.height - 2 * margin - status_h - legend_height(st));
 }
 
 namespace {
@@ -193,9 +206,11 @@ void draw_chosen(draw::Canvas& c, const WorldToPx& m, const SceneView& v, double
   }
 }
 
-/// The legend of what the frame shows, inside the table's top-right corner (clear of any panel).
+/// The legend of what the frame shows, in rows under the table (clear of the table, the panels
+/// and the status line), entries wrapping at the table's right edge.
 void draw_view_legend(draw::Canvas& c, const WorldToPx& m, Vec2 half, const SceneView& v,
-                      double ui) {
+                      const ViewStyle& st) {
+  const double ui = st.ui;
   const JobActivity& n = v.activity;
   std::vector<std::pair<draw::Rgba, std::string>> e{{kRobotTrack, "robot path"},
                                                     {kObjectTrack, "object path"}};
@@ -206,8 +221,20 @@ void draw_view_legend(draw::Canvas& c, const WorldToPx& m, Vec2 half, const Scen
   if (!n.path.empty()) e.push_back({kPath, "planned path"});
   if (!v.samples.empty()) e.push_back({kPush.with_alpha(120), "samples (robot, object)"});
   if (!v.chosen.empty()) e.push_back({kChosen, "chosen samples (by weight)"});
-  const draw::Px tr = m({half.x, half.y});
-  draw_legend(c, {tr.x - 10.0 * ui, tr.y + 10.0 * ui}, e, ui);
+  const draw::Px bl = m({-half.x, -half.y}), br = m({half.x, -half.y});
+  const double size = kLegendText * ui, row = kLegendRow * ui, swatch = kLegendSwatch * ui;
+  double x = bl.x, y = bl.y + 4.0 * ui + 0.5 * row;  // px, the next entry's left and middle
+  int rows = 1;
+  for (const auto& [colour, label] : e) {
+    const double w = swatch + 6.0 * ui + text_width(label, size);
+    if (x > bl.x && x + w > br.x) {
+      if (rows == static_cast<int>(kLegendRows)) break;  // no room left: the rest is not drawn
+      x = bl.x, y += row, ++rows;
+    }
+    c.line({x, y}, {x + swatch, y}, colour, 3.0 * ui);
+    c.text({x + swatch + 6.0 * ui, y + 0.35 * size}, label, size, kInk);
+    x += w + kLegendGap * ui;
+  }
 }
 
 /// The status line under the table: time, job and phase, object, counts.
@@ -260,7 +287,7 @@ draw::Canvas draw_workbench(const SceneView& v, const ViewStyle& st) {
   }
   if (st.scale_bar)
     draw_scale_bar(c, m, {m({-h.x, -h.y}).x + 12.0 * ui, m({-h.x, -h.y}).y - 16.0 * ui}, ui);
-  if (st.legend) draw_view_legend(c, m, h, v, ui);
+  if (st.legend) draw_view_legend(c, m, h, v, st);
   if (st.status) draw_status(c, v, st);
   return c;
 }

@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cstdlib>
 #include <filesystem>
 
@@ -50,6 +51,48 @@ TEST(Snapshot, EmptyTable) {
   v.robot_marker.size = 0.0;
   expect_matches_golden(
       "empty_table", draw_workbench(v, {.width = 640, .height = 360, .ui = 0.5, .legend = false}));
+}
+
+TEST(Legend, EveryEntryLiesUnderTheTableNeverOverItNorThePanelsNorTheStatusLine) {
+  // A view with every entry the legend has: goal with heading, push, circle, planned path,
+  // samples and chosen samples, on the served size with its panels.
+  SceneView v = still_view("L-shape");
+  JobActivity& a = v.activity;
+  a.has_goal = true;
+  a.goal = {0.5, 0.2};
+  a.goal_heading = 1.0;
+  a.has_push = true;
+  a.has_circle = true;
+  a.path = {{0.0, 0.0}, {0.5, 0.2}};
+  v.samples.push_back({{0.0, 0.0}, {0.01, 0.0}, {0.02, 0.0}});
+  v.chosen.push_back({{{0.0, 0.0}, {0.01, 0.0}, {0.02, 0.0}}, 1.0});
+  const std::vector<std::string> labels = {"robot path",
+                                           "object path",
+                                           "goal, success radius, heading",
+                                           "push",
+                                           "bound-all circle",
+                                           "planned path",
+                                           "samples (robot, object)",
+                                           "chosen samples (by weight)"};
+  for (const ViewStyle st : {ViewStyle{.width = 1280, .height = 720, .panel_width = 300},
+                             ViewStyle{.width = 640, .height = 360, .ui = 0.5}}) {
+    const draw::Canvas c = draw_workbench(v, st);
+    const WorldToPx m = workbench_transform(v.table_size, st);
+    const draw::Px top_left = m(v.table_size * -0.5 + Vec2{0.0, v.table_size.y});
+    const draw::Px bottom_right = m(Vec2{v.table_size.x, 0.0} - v.table_size * 0.5);
+    int found = 0;
+    for (const draw::Primitive& p : c.items) {
+      const auto* t = std::get_if<draw::Text>(&p);
+      if (!t || std::find(labels.begin(), labels.end(), t->text) == labels.end()) continue;
+      ++found;
+      const double top = t->at.y - t->size;  // px, the text's top above its baseline
+      EXPECT_GT(top, bottom_right.y) << t->text << " reaches into the table";
+      EXPECT_GE(t->at.x, top_left.x) << t->text;
+      EXPECT_LE(t->at.x + text_width(t->text, t->size), st.width - st.panel_width) << t->text;
+      EXPECT_LT(t->at.y, st.height - 30.0 * st.ui) << t->text << " on the status line";
+    }
+    EXPECT_EQ(found, static_cast<int>(labels.size())) << "every entry drawn at " << st.width;
+  }
 }
 
 class ObjectSnapshot : public testing::TestWithParam<std::string> {};
