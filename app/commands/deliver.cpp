@@ -66,7 +66,7 @@ int run_deliver(const DeliverOptions& options) {
   if (const std::string why = o.hardware.real()
                                   ? ""
                                   : fit_problem(setup.scene, setup.object, start, goal,
-                                                o.method == "planned" ? kPlanClearance : 0.0);
+                                                o.method == "planned" ? kGoalClearance : 0.0);
       !why.empty())
     throw InputError(why);
   // Among obstacles the default limit follows the way from the start (Fig. 10's 480 s per
@@ -74,8 +74,11 @@ int run_deliver(const DeliverOptions& options) {
   // explicit --time-limit, the limit is the option's.
   double way = 0.0;  // m
   if (!setup.scene.obstacles.empty() && !o.hardware.real()) {
-    const PlanResult p = admissible_way(setup.scene, setup.object, start, goal, 100000,
+    const PlanResult p = admissible_way(setup.scene, setup.object, start, goal, kAdmitIterations,
                                         static_cast<uint32_t>(o.seed));
+    if (!p.found() && o.method == "planned")
+      throw InputError("--goal: " + no_way_words(p, setup.object.name,
+                                                 (start.object * setup.object.X_BO()).p, goal));
     way = p.found() ? p.length : 0.0;
     if (!o.time_limit_given) o.delivery.time_limit = way_time_limit(way);
     spdlog::info(

@@ -92,17 +92,40 @@ function onTable(t) {
   return Math.abs(t.x) <= tb.width / 2 && Math.abs(t.y) <= tb.height / 2;
 }
 
+// Among obstacles, where a planned (or auto) goal leaves the object no room: shaded, so that the
+// operator sees where goals are possible for the object on the table now.
+function roomShown() {
+  const s = page.state;
+  const m = $('method').value;
+  return !!(s && s.goal_room && (m === 'auto' || m === 'planned'));
+}
+function drawRoom(g, sx, sy) {
+  if (!roomShown()) return;
+  const room = page.state.goal_room, tb = page.state.table;
+  g.fillStyle = 'rgba(120, 40, 40, 0.28)';
+  for (let j = 0; j < room.rows; ++j) {
+    for (let i = 0; i < room.columns; ++i) {
+      if (room.cells[j * room.columns + i] === '1') continue;
+      const x0 = -tb.width / 2 + i * room.step, y1 = -tb.height / 2 + (j + 1) * room.step;
+      const a = toView(x0, y1), b = toView(x0 + room.step, y1 - room.step);
+      g.fillRect(a.u * sx, a.v * sy, (b.u - a.u) * sx, (b.v - a.v) * sy);
+    }
+  }
+}
+
 function drawOverlay() {
   const r = overlay.getBoundingClientRect();
   overlay.width = Math.round(r.width);
   overlay.height = Math.round(r.height);
   const g = overlay.getContext('2d');
   g.clearRect(0, 0, overlay.width, overlay.height);
-  if (!page.pendingGoal || !page.state) return;
-  // The goal as clicked, drawn at once; the engine's own goal appears in the frames.
+  if (!page.state) return;
   const v = page.state.view;
-  const p = toView(page.pendingGoal.x, page.pendingGoal.y);
   const sx = overlay.width / v.width, sy = overlay.height / v.height;
+  drawRoom(g, sx, sy);
+  if (!page.pendingGoal) return;
+  // The goal as clicked, drawn at once; the engine's own goal appears in the frames.
+  const p = toView(page.pendingGoal.x, page.pendingGoal.y);
   const rad = 0.022 * v.scale * sx;
   g.strokeStyle = page.pendingGoal.rejected ? '#c0392b' : '#149637';
   g.lineWidth = 2;
@@ -340,7 +363,12 @@ function showState(s) {
   for (const id of ['collect', 'reset', 'object', 'scene']) $(id).disabled = busy;
   fillSelect($('start'), ['default', ...s.starts], s.start);
   $('start').disabled = busy;
-  if (first) drawOverlay();
+  // The room changes with the scene and the object; drawn again when they do.
+  const roomKey = `${s.scene}|${s.object}|${!!s.goal_room}`;
+  if (first || roomKey !== page.roomKey) {
+    page.roomKey = roomKey;
+    drawOverlay();
+  }
 }
 
 function showEvents(events) {
@@ -359,6 +387,7 @@ function showEvents(events) {
 }
 
 // ---- buttons ----
+$('method').onchange = drawOverlay;
 $('stop').onclick = () => api('POST', '/api/stop', {}).catch(() => {});
 $('collect').onclick = () => api('POST', '/api/collect', {
                                samples: Number($('samples').value),

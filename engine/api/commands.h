@@ -84,6 +84,8 @@ struct JobResult {
   std::optional<double> goal_heading;  // rad (deliver, when it had one)
   double final_heading_error = 0;      // rad (deliver with a heading)
   int samples = 0;                     // strategy size afterwards (collect)
+  double time_limit = 0;               // simulated s the delivery was given (deliver)
+  double way = 0;  // m, the planned way from where the object lay (deliver among obstacles)
 };
 
 /// Everything `/api/state` reports, copied out of the engine thread.
@@ -106,6 +108,11 @@ struct SessionState {
   Vec2 goal;                           // m
   std::optional<double> goal_heading;  // rad, W
   Vec2 default_goal;                   // the scene's goal (m)
+  // Where a planned goal has room for the object (cells of room_step m from the table's
+  // bottom-left corner, row by row upwards, '1' room, '0' none); empty without obstacles.
+  double room_step = 0;  // m
+  int room_columns = 0, room_rows = 0;
+  std::string room_cells;
   TrackingHealth tracking;
   // The strategy.
   std::string strategy_path;

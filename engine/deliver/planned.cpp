@@ -37,14 +37,32 @@ std::string goal_room_problem(const SceneDef& scene, const ObjectDef& object, Ve
   r.table_size = scene.table_size;
   r.obstacles = scene.obstacles;
   r.clearance = clearance;
+  r.edge_clearance = std::min(r.edge_clearance, clearance);
   for (int k = 0; k < 16; ++k)
     if (footprint_valid(r, {goal, k * kPi / 8.0})) return "";
   char c[128];
   std::snprintf(
       c, sizeof c,
-      "(%.3f, %.3f) leaves no room for '%s' at any heading with the robot's clearance of %.2f m",
-      goal.x, goal.y, object.name.c_str(), clearance);
+      "(%.3f, %.3f) leaves no room for '%s' at any heading, %.0f mm clear of the walls, boxes "
+      "and the table's edge",
+      goal.x, goal.y, object.name.c_str(), clearance * 1000.0);
   return "scene " + scene.name + ": the goal " + c;
+}
+
+GoalRoom goal_room(const SceneDef& scene, const ObjectDef& object, double step) {
+  GoalRoom g;
+  if (scene.obstacles.empty() || step <= 0.0) return g;
+  g.step = step;
+  g.columns = static_cast<int>(std::floor(scene.table_size.x / step));
+  g.rows = static_cast<int>(std::floor(scene.table_size.y / step));
+  const Vec2 lo = scene.table_size * -0.5;
+  g.cells.reserve(static_cast<size_t>(g.rows * g.columns));
+  for (int j = 0; j < g.rows; ++j)
+    for (int i = 0; i < g.columns; ++i) {
+      const Vec2 c = lo + Vec2{(i + 0.5) * step, (j + 0.5) * step};
+      g.cells.push_back(goal_room_problem(scene, object, c, kGoalClearance).empty() ? '1' : '0');
+    }
+  return g;
 }
 
 namespace {
@@ -64,16 +82,44 @@ PlanRequest way_request(Vec2 table_size, const std::vector<Polygon>& obstacles,
   // is planned for with a clearance that grows as it leaves.
   r.clearance = kPlanClearance;
   r.start_ramp = kStartRamp;
+  r.goal_clearance = kGoalClearance;
   return r;
 }
 
 PlanResult admissible_way(const SceneDef& scene, const ObjectDef& object, const StartPose& start,
                           Vec2 goal, unsigned iterations, uint32_t seed) {
-  PlanRequest r = way_request(scene.table_size, scene.obstacles, object.marker_footprint(),
-                              start.object * object.X_BO(), goal);
+  return admissible_way(scene, object, start.object * object.X_BO(), goal, iterations, seed);
+}
+
+PlanResult admissible_way(const SceneDef& scene, const ObjectDef& object, const Pose2& X_WO,
+                          Vec2 goal, unsigned iterations, uint32_t seed) {
+  PlanRequest r =
+      way_request(scene.table_size, scene.obstacles, object.marker_footprint(), X_WO, goal);
   r.iterations = iterations;
   r.seed = seed;
   return plan_object_path(r);
+}
+
+std::string no_way_words(const PlanResult& way, const std::string& object, Vec2 from, Vec2 goal) {
+  char where[128];
+  std::snprintf(where, sizeof where, "from (%.3f, %.3f) to the goal (%.3f, %.3f)", from.x, from.y,
+                goal.x, goal.y);
+  switch (way.status) {
+    case PlanStatus::kGoalBlocked:
+      return "'" + object + "' cannot lie at the goal: " + way.why +
+             "; choose a goal with more room";
+    case PlanStatus::kStartBlocked:
+      return "'" + object + "' lies where no way can start " + where + ": " + way.why +
+             "; reset the table first";
+    default: {
+      char c[96];
+      std::snprintf(c, sizeof c, "%.2f m", kPlanClearance);
+      return "no way for '" + object + "' " + where + " keeps the robot's room beside it (" + c +
+             " from the walls and boxes): the goal is closed off from where the object lies, or "
+             "reached only through a gap too narrow for it (" +
+             way.why + "); choose a goal on the object's side";
+    }
+  }
 }
 
 namespace {
@@ -155,8 +201,8 @@ std::vector<Vec2> sub_goals(const std::vector<Vec2>& path, double spacing) {
   return out;
 }
 
-bool closing_in(double clearance, double clearance0, double edge, double edge0) {
-  const bool obstacle = clearance < kGuard && clearance < clearance0 - kGuardDrop;
+bool closing_in(double clearance, double clearance0, double edge, double edge0, double guard) {
+  const bool obstacle = clearance < guard && clearance < clearance0 - kGuardDrop;
   const bool at_edge = edge < kGuardEdge && edge < edge0 - kGuardDrop;
   return obstacle || at_edge;
 }
@@ -328,10 +374,11 @@ std::variant<bool, Outcome> PlannedDelivery::follow(const PlanResult& plan) {
     closing_before_ = false;
     const double clear0 = obstacles_.empty() ? 0.0 : footprint_clearance(req_, rig_.state().X_WO);
     const double edge0 = point_edge_margin(req_, rig_.state().X_WO.p);
+    const double guard = last && goal_relaxed(req_) ? kGuardGoal : kGuard;  // m
     if (!obstacles_.empty())
-      leg.guard = [&](const TrackedState& st) {
+      leg.guard = [&, guard](const TrackedState& st) {
         if (!closing_in(footprint_clearance(req_, st.X_WO), clear0,
-                        point_edge_margin(req_, st.X_WO.p), edge0))
+                        point_edge_margin(req_, st.X_WO.p), edge0, guard))
           return false;
         why = Leave::kClosing;
         return true;

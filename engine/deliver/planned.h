@@ -18,6 +18,10 @@ namespace pushbench {
 /// The footprint's least distance to an obstacle on a planned way (m): the robot's diameter and
 /// a margin, so that the robot can get round the object there.
 inline constexpr double kPlanClearance = 0.12;
+/// The footprint's least distance to an obstacle and to the table's edge at a goal beside them
+/// (m): the edge guard's, so that an object may be delivered beside a wall, a box or the edge;
+/// the way keeps kPlanClearance elsewhere (PlanRequest::goal_clearance).
+inline constexpr double kGoalClearance = 0.02;
 /// Asked of the way first: room to turn the object anywhere on it (PlanRequest::spin_clearance,
 /// m), and where that cannot be had, room to turn it without touching.
 inline constexpr double kSpinClearance = 0.06;
@@ -51,9 +55,21 @@ DeliveryResult deliver_planned(Rig& rig, KernelRegression& regression,
 std::string fit_problem(const SceneDef& scene, const ObjectDef& object, const StartPose& start,
                         Vec2 goal, double clearance);
 /// The goal's part of it: why `goal` leaves `object` no room at any of 16 headings with
-/// `clearance` (m) to every obstacle and the planner's margin to the table's edge, or "".
+/// `clearance` (m) to every obstacle and to the table's edge (the planner's edge margin where
+/// that is less), or "".
 std::string goal_room_problem(const SceneDef& scene, const ObjectDef& object, Vec2 goal,
                               double clearance);
+
+/// Where on the table a planned delivery of `object` may be sent: cells of `step` (m) from the
+/// table's bottom-left corner, row by row upwards, '1' where the cell's centre leaves the
+/// object room with kGoalClearance (goal_room_problem), '0' where not. Empty without obstacles.
+struct GoalRoom {
+  double step = 0.0;  // m
+  int columns = 0;    // along x
+  int rows = 0;       // along y
+  std::string cells;  // rows x columns of '0' / '1'
+};
+GoalRoom goal_room(const SceneDef& scene, const ObjectDef& object, double step = 0.05);
 
 /// The default time limit among obstacles for a way of `way_length` (m): Fig. 10's 480 s for its
 /// 0.8 m, pro rata, never less than 480 s.
@@ -72,6 +88,14 @@ PlanRequest way_request(Vec2 table_size, const std::vector<Polygon>& obstacles,
 /// what decides whether a layout admits a delivery at all. `seed` is the planner's.
 PlanResult admissible_way(const SceneDef& scene, const ObjectDef& object, const StartPose& start,
                           Vec2 goal, unsigned iterations, uint32_t seed);
+/// The same from the object's marker pose `X_WO` where it lies (m, rad).
+PlanResult admissible_way(const SceneDef& scene, const ObjectDef& object, const Pose2& X_WO,
+                          Vec2 goal, unsigned iterations, uint32_t seed);
+/// The planner's budget for the way that admits a delivery and sets its time limit (iterations).
+inline constexpr unsigned kAdmitIterations = 100000;
+/// Why no planned delivery can take `object` from `from` to `goal` (W, m), in an operator's
+/// words, for a `way` not found: the planner's reason and what to do about it.
+std::string no_way_words(const PlanResult& way, const std::string& object, Vec2 from, Vec2 goal);
 
 /// Why `scene` admits no delivery of some of `objects` from its named starts to its goal, or "":
 /// a robot start within the trials' perturbation (1 cm) of an obstacle or of an object, an
@@ -94,20 +118,25 @@ std::vector<Vec2> sub_goals(const std::vector<Vec2>& path, double spacing);
 /// poses; a turn made on the spot counts at the position where it is made.
 double heading_along(const std::vector<Pose2>& way, double along);
 
+inline constexpr double kGuard = 0.02;       // m
+inline constexpr double kGuardDrop = 0.003;  // m
+// On the last leg to a goal with less than the full clearances, where the footprint is to lie
+// kGoalClearance from an obstacle, give or take the success radius's error (m).
+inline constexpr double kGuardGoal = 0.005;
+inline constexpr double kGuardEdge = 0.05;  // m
+
 /// True when a push must stop, the object closing on what it may not touch: its outline
 /// `clearance` (m) within kGuard of an obstacle and kGuardDrop nearer than `clearance0` when the
 /// leg began, or its marker `edge` (m) within kGuardEdge of the table's edge and nearer than
-/// `edge0`.
-bool closing_in(double clearance, double clearance0, double edge, double edge0);
+/// `edge0`. On the last leg to a goal beside an obstacle the obstacle's part is `guard`.
+bool closing_in(double clearance, double clearance0, double edge, double edge0,
+                double guard = kGuard);
 
 /// Near the goal (within kDirectRadius), where the planner finds no way: the straight way, if the
 /// object moved along it as it lies would touch nothing. `request` holds the obstacles and the
 /// footprint.
 bool straight_way_free(const PlanRequest& request, const Pose2& X_WO, Vec2 goal);
 
-inline constexpr double kGuard = 0.02;         // m
-inline constexpr double kGuardDrop = 0.003;    // m
-inline constexpr double kGuardEdge = 0.05;     // m
 inline constexpr double kDirectRadius = 0.20;  // m
 
 }  // namespace pushbench

@@ -29,9 +29,6 @@ StartPose perturbed_start(const StartPose& s, Rng& rng) {
 }
 
 namespace {
-// Planner iterations of the way a trial is measured against: generous, so that a way exists
-// wherever the layout admits one.
-constexpr unsigned kWayIterations = 100000;
 
 uint64_t trial_seed(uint64_t seed, const std::string& object, const std::string& start, int trial) {
   Fnv1a h;
@@ -88,7 +85,7 @@ TrialOutcome run_one(const ExperimentContext& ctx, const TrialSpec& spec) {
   double way_length = 0.0;
   if (!spec.scene.empty()) {
     const PlanResult way =
-        admissible_way(scene, object, start, spec.goal, kWayIterations, ctx.plan_seed);
+        admissible_way(scene, object, start, spec.goal, kAdmitIterations, ctx.plan_seed);
     way_length = way.found() ? way.length : 0.0;
     if (ctx.way_time_limit) request.options.time_limit = way_time_limit(way_length);
   }

@@ -78,14 +78,28 @@ struct StartMargins {
   }
 };
 
+}  // namespace
+
+bool goal_relaxed(const PlanRequest& r) {
+  if (r.goal_clearance < 0.0) return false;
+  for (int k = 0; k < std::max(1, r.goal_headings); ++k)
+    if (footprint_valid(
+            r, {r.goal, wrap_angle(r.start.theta + 2.0 * kPi * k / std::max(1, r.goal_headings))}))
+      return false;
+  return true;
+}
+
+namespace {
+
 /// The planner's validity check of a marker pose: the footprint keeps its clearances (grown
-/// from the start's along a ramp) and, with a spin clearance, the marker keeps the spin disk
-/// clear.
+/// from the start's and, where relaxed, the goal's along a ramp) and, with a spin clearance, the
+/// marker keeps the spin disk clear.
 class ObjectValidity {
  public:
-  ObjectValidity(const PlanRequest& r, const StartMargins& start)
+  ObjectValidity(const PlanRequest& r, const StartMargins& start, bool goal_relaxed)
       : r_(r),
         start_(start),
+        goal_relaxed_(goal_relaxed),
         // The spin disk: the footprint's bounding circle about the marker (the bound-all
         // circle's), kept spin_clearance from obstacles and edge_clearance from the table's
         // edge (a way squeezed between the two leaves the learned pushes' lateral error no
@@ -110,11 +124,18 @@ class ObjectValidity {
           ramped(bound_ + r_.edge_clearance, edge_start_, edge_goal_, X.p))
         return false;
     }
-    if (!start_.ramp) return valid_at(r_, X, r_.clearance, r_.edge_clearance);
-    // The clearances asked for grow with the distance from the start.
-    const double grown = r_.start_ramp * norm(X.p - r_.start.p);
-    return valid_at(r_, X, std::min(r_.clearance, start_.clearance + grown),
-                    std::min(r_.edge_clearance, start_.edge + grown));
+    double clearance = r_.clearance, edge = r_.edge_clearance;  // m
+    if (start_.ramp) {  // the clearances asked for grow with the distance from the start
+      const double grown = r_.start_ramp * norm(X.p - r_.start.p);
+      clearance = std::min(clearance, start_.clearance + grown);
+      edge = std::min(edge, start_.edge + grown);
+    }
+    if (goal_relaxed_) {  // and towards a goal beside a wall, from the goal's
+      const double grown = r_.goal_clearance + spin_rate_ * norm(X.p - r_.goal);
+      clearance = std::min(clearance, grown);
+      edge = std::min(edge, grown);
+    }
+    return valid_at(r_, X, clearance, edge);
   }
 
  private:
@@ -124,21 +145,24 @@ class ObjectValidity {
   }
   const PlanRequest& r_;
   const StartMargins start_;
-  const double bound_;                           // m, the footprint's radius about the marker
-  const bool spin_;                              // the spin disk is checked
-  const double spin_rate_;                       // m per m
+  const bool goal_relaxed_;  // the goal is approached with PlanRequest::goal_clearance
+  const double bound_;       // m, the footprint's radius about the marker
+  const bool spin_;          // the spin disk is checked
+  const double spin_rate_;   // m per m
   const double obstacle_start_, obstacle_goal_;  // m, the marker's clearance there
   const double edge_start_, edge_goal_;          // m, the marker's edge margin there
 };
 
 /// The goal is a position: every heading there that the footprint fits is a goal state.
-std::shared_ptr<ob::GoalStates> goal_states(const PlanRequest& r,
+std::shared_ptr<ob::GoalStates> goal_states(const PlanRequest& r, bool relaxed,
                                             const std::shared_ptr<ob::SE2StateSpace>& space,
                                             const ob::SpaceInformationPtr& si) {
   auto goals = std::make_shared<ob::GoalStates>(si);
   for (int k = 0; k < std::max(1, r.goal_headings); ++k) {
     const double yaw = wrap_angle(r.start.theta + 2.0 * kPi * k / std::max(1, r.goal_headings));
-    if (!footprint_valid(r, {r.goal, yaw})) continue;
+    if (relaxed ? !valid_at(r, {r.goal, yaw}, r.goal_clearance, r.goal_clearance)
+                : !footprint_valid(r, {r.goal, yaw}))
+      continue;
     ob::ScopedState<ob::SE2StateSpace> g(space);
     g->setXY(r.goal.x, r.goal.y);
     g->setYaw(yaw);
@@ -198,14 +222,18 @@ PlanResult plan_object_path(const PlanRequest& r) {
   bound_to_table(*space, r.table_size, r.seed, true);
   og::SimpleSetup ss(space);
   const ob::SpaceInformationPtr si = ss.getSpaceInformation();
-  ss.setStateValidityChecker(
-      [valid = ObjectValidity(r, start_margins)](const ob::State* s) { return valid(pose_of(s)); });
+  const bool relaxed = goal_relaxed(r);
+  ss.setStateValidityChecker([valid = ObjectValidity(r, start_margins, relaxed)](
+                                 const ob::State* s) { return valid(pose_of(s)); });
   si->setStateValidityCheckingResolution(res.resolution / si->getMaximumExtent());
-  const std::shared_ptr<ob::GoalStates> goals = goal_states(r, space, si);
+  const std::shared_ptr<ob::GoalStates> goals = goal_states(r, relaxed, space, si);
   if (goals->getStateCount() == 0) {
     res.status = PlanStatus::kGoalBlocked;
     res.why = "the object does not fit at the goal, at any of " + std::to_string(r.goal_headings) +
               " headings, with the clearance";
+    if (r.goal_clearance >= 0.0)
+      res.why += " (" + std::to_string(static_cast<int>(std::lround(r.goal_clearance * 1000))) +
+                 " mm from walls, boxes and the table's edge at the goal)";
     return res;
   }
   ob::ScopedState<ob::SE2StateSpace> start(space);

@@ -31,7 +31,13 @@ struct PlanRequest {
   // leave it: near the start the clearance asked for grows from what the start has by
   // `start_ramp` metres per metre of travel (0: the start must have the whole clearance).
   double start_ramp = 0.0;
-  int goal_headings = 16;  // headings tried at the goal position
+  // A goal nearer an obstacle or the table's edge than the clearances (beside a wall, a box or
+  // the edge, where operators put things) may still be reached: when no heading at the goal has
+  // both clearances, the footprint there needs only `goal_clearance` from each, and what is asked
+  // grows from it by `start_ramp` (or 0.5) metres per metre from the goal; the way keeps the
+  // whole clearances elsewhere. Negative: the goal must have them all.
+  double goal_clearance = -1.0;  // m
+  int goal_headings = 16;        // headings tried at the goal position
   // The follower does not steer the object's heading, and a way that fits only at the planned
   // heading leaves the object near obstacles once it has turned. With this above 0, the marker
   // also keeps the footprint's radius about it plus `spin_clearance` from every obstacle (and plus
@@ -61,6 +67,10 @@ struct PlanResult {
   std::string why;              // for anything but kFound: what blocked it, in words
   bool found() const { return status == PlanStatus::kFound; }
 };
+
+/// True when `r` asks for a goal clearance and no heading at the goal tried has both full
+/// clearances: the way approaches the goal with PlanRequest::goal_clearance.
+bool goal_relaxed(const PlanRequest& r);
 
 /// Plans; never throws for an unreachable goal (that is kNoPath or kGoalBlocked).
 PlanResult plan_object_path(const PlanRequest& request);

@@ -27,6 +27,7 @@ Session::Session(SessionOptions options)
   delivery_ = opt_.delivery;
   load_strategy();
   build_rig(opt_.start);
+  if (opt_.publish) room_ = goal_room(setup_.scene, setup_.object);
   publish_strategy();
   publish(true);
 }
@@ -204,7 +205,7 @@ Reply Session::check_job(const Command& c) const {
       // once as no_path: refused now, saying why.
       if (c.method == "planned" || c.method == "auto")
         if (const std::string why =
-                goal_room_problem(setup_.scene, setup_.object, c.goal, kPlanClearance);
+                goal_room_problem(setup_.scene, setup_.object, c.goal, kGoalClearance);
             !why.empty())
           return {C::kUnprocessable,
                   why +
@@ -247,6 +248,21 @@ Reply Session::check_job(const Command& c) const {
   }
 }
 
+Reply Session::check_way(const Command& c) {
+  next_way_ = 0.0;
+  if (c.kind != Command::Kind::kDeliver || setup_.scene.obstacles.empty()) return {};
+  const Pose2 X_WO = rig_->state().X_WO;
+  const PlanResult way = admissible_way(setup_.scene, setup_.object, X_WO, c.goal, kAdmitIterations,
+                                        static_cast<uint32_t>(opt_.seed));
+  if (way.found()) {
+    next_way_ = way.length;
+    return {};
+  }
+  if (c.method != "planned" && c.method != "auto") return {};
+  return {Reply::Code::kUnprocessable, no_way_words(way, setup_.object.name, X_WO.p, c.goal),
+          "goal", 0};
+}
+
 Reply Session::accept(const Command& c, bool busy) {
   using K = Command::Kind;
   if (c.kind == K::kStop) return accept_stop(c, busy);
@@ -268,6 +284,7 @@ Reply Session::accept(const Command& c, bool busy) {
             busy ? job_id_ : 0};
   }
   if (Reply r = check_job(c); !r.ok()) return r;
+  if (Reply r = check_way(c); !r.ok()) return r;
   next_job_ = c;
   next_job_id_value_ = next_job_id_++;
   return {Reply::Code::kOk, "", "", next_job_id_value_};

@@ -21,6 +21,7 @@
 #include "engine/core/clock.h"
 #include "engine/core/scene_view.h"
 #include "engine/deliver/deliver.h"
+#include "engine/deliver/planned.h"
 #include "engine/session/command_queue.h"
 #include "engine/session/pacer.h"
 #include "engine/session/published.h"
@@ -49,8 +50,11 @@ struct SessionOptions {
   uint64_t seed = 1;
   double speed = 1.0;        // simulated s per wall s; 0 = unpaced (batch jobs)
   DeliveryOptions delivery;  // k, Kw, offset (the first; /api/params changes them), time limit
-  bool sync = true;          // fsync every strategy row
-  bool publish = true;       // publish state and view (off for batch jobs)
+  // Among obstacles each delivery's time limit follows the planned way from where the object
+  // lies (way_time_limit); false: delivery.time_limit always (a caller that chose it).
+  bool limit_follows_way = true;
+  bool sync = true;                       // fsync every strategy row
+  bool publish = true;                    // publish state and view (off for batch jobs)
   double publish_period = 1.0 / 60.0;     // s (wall) between routine publications; 0 = every tick
   const MonotonicClock* clock = nullptr;  // the pace's and the publications' (none: steady)
   // Hooks.
@@ -109,6 +113,9 @@ class Session {
   Reply accept(const Command& c, bool busy);
   Reply accept_stop(const Command& c, bool busy);
   Reply check_job(const Command& c) const;
+  /// A delivery among obstacles: the way from where the object lies, into next_way_; a planned
+  /// (or auto) delivery with none is refused.
+  Reply check_way(const Command& c);
   Reply check_goal(Vec2 goal) const;
   void run_pending_job();
   JobResult run_command(const Command& c);
@@ -146,6 +153,8 @@ class Session {
   std::string job_ = "idle";
   long job_id_ = 0, next_job_id_ = 1, next_job_id_value_ = 0;
   std::optional<Command> next_job_;
+  GoalRoom room_;        // where a planned goal has room for the object (published)
+  double next_way_ = 0;  // m, the accepted delivery's planned way (0: none, or no obstacles)
   std::string phase_;
   double progress_ = 0;
   double job_t0_ = 0;      // simulated s

@@ -118,6 +118,7 @@ JobResult Session::job_setup(const Command& c) {
         publish_strategy();
       }
       build_rig("");
+      if (opt_.publish) room_ = goal_room(setup_.scene, setup_.object);
       finish_job(res, "job_finished",
                  object ? "object '" + setup_.object.name + "' on the table"
                         : "scene '" + setup_.scene.name + "'");
@@ -169,6 +170,15 @@ JobResult Session::job_deliver(const Command& command) {
   request.goal.position = c.goal;
   request.goal.heading = c.goal_heading;
   request.options = delivery_;
+  if (opt_.limit_follows_way && !setup_.scene.obstacles.empty())
+    request.options.time_limit = way_time_limit(next_way_);
+  res.time_limit = request.options.time_limit;
+  res.way = next_way_;
+  if (!setup_.scene.obstacles.empty())
+    event("info",
+          fmt("deliver %s: time limit %.0f s", c.method.c_str(), res.time_limit) +
+              (opt_.limit_follows_way ? " (480 s per 0.8 m of the way, at least 480 s)" : "") +
+              fmt("; the planned way from where the object lies is %.2f m", res.way));
   request.object_radius = setup_.object.marker_bounding_radius();
   goal_tolerance_ = request.goal.tolerance;
   const DeliveryResult r = deliver(c, request);

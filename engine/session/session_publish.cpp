@@ -68,6 +68,10 @@ SessionState Session::current_state() const {
   s.goal = goal_;
   s.goal_heading = goal_heading_;
   s.default_goal = setup_.scene.goal;
+  s.room_step = room_.step;
+  s.room_columns = room_.columns;
+  s.room_rows = room_.rows;
+  s.room_cells = room_.cells;
   s.tracking.robot_fresh = ts.robot_fresh;
   s.tracking.object_fresh = ts.object_fresh;
   s.tracking.robot_age = rig.time() - robot_seen_;

@@ -218,6 +218,8 @@ std::string state_json(const SessionState& s, const ViewGeometry& g,
     if (r.kind == "deliver") {
       e["goal"] = {r.goal.x, r.goal.y};
       e["final_error"] = r.final_error;
+      e["time_limit"] = r.time_limit;
+      if (r.way > 0.0) e["way"] = r.way;
       if (r.goal_heading)
         e["goal_heading"] = *r.goal_heading, e["final_heading_error"] = r.final_heading_error;
     }
@@ -239,6 +241,11 @@ std::string state_json(const SessionState& s, const ViewGeometry& g,
       {"goal", !s.has_goal      ? json(nullptr)
                : s.goal_heading ? json{{"x", s.goal.x}, {"y", s.goal.y}, {"theta", *s.goal_heading}}
                                 : json{{"x", s.goal.x}, {"y", s.goal.y}}},
+      {"goal_room", s.room_cells.empty() ? json(nullptr)
+                                         : json{{"step", s.room_step},
+                                                {"columns", s.room_columns},
+                                                {"rows", s.room_rows},
+                                                {"cells", s.room_cells}}},
       {"tracking",
        {{"robot_fresh", s.tracking.robot_fresh},
         {"object_fresh", s.tracking.object_fresh},

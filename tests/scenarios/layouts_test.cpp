@@ -18,6 +18,32 @@ std::vector<ObjectDef> paper() {
   return out;
 }
 
+/// `n` planned trials of `o` from `start` to `goal` in `scene`, the strategy collected on
+/// Fig. 10's empty table, the time limit following the way.
+std::vector<TrialOutcome> planned_trials(const SceneDef& scene, const ObjectDef& o,
+                                         const std::string& start, Vec2 goal, int n) {
+  ExperimentContext ctx;
+  ctx.scene = test::scene("fig10");
+  ctx.objects[o.name] = o;
+  ctx.strategies[strategy_key(o.name, "planned")] = test::collected(ctx.scene, o, 1);
+  ctx.scenes[scene.name] = scene;
+  ctx.way_time_limit = true;
+  ctx.threads = 2;
+  std::vector<TrialSpec> specs;
+  for (int t = 0; t < n; ++t) {
+    TrialSpec s;
+    s.scene = scene.name;
+    s.object = o.name;
+    s.start = start;
+    s.method = "planned";
+    s.trial = t;
+    s.goal = goal;
+    s.seed = 11 + t;
+    specs.push_back(s);
+  }
+  return run_trials(ctx, specs);
+}
+
 TEST(WayTimeLimit, FollowsTheWayProRataAndNeverFallsBelowFig10s) {
   EXPECT_DOUBLE_EQ(way_time_limit(0.0), 480.0);
   EXPECT_DOUBLE_EQ(way_time_limit(0.5), 480.0);
@@ -56,26 +82,7 @@ TEST(Layout, AGapAgainstTheTablesEdgeIsDeliveredThroughAndTheLimitFollowsTheWay)
   scene.starts = {{"A", {{{-0.55, -0.35}, 0.0}, {-0.8, -0.35}}}};
   const ObjectDef o = test::object("L-shape");
   ASSERT_EQ(layout_problem(scene, {o}, 100000), "");
-  ExperimentContext ctx;
-  ctx.scene = test::scene("fig10");
-  ctx.objects[o.name] = o;
-  ctx.strategies[strategy_key(o.name, "planned")] = test::collected(ctx.scene, o, 1);
-  ctx.scenes[scene.name] = scene;
-  ctx.way_time_limit = true;
-  ctx.threads = 2;
-  std::vector<TrialSpec> specs;
-  for (int t = 0; t < 2; ++t) {
-    TrialSpec s;
-    s.scene = scene.name;
-    s.object = o.name;
-    s.start = "A";
-    s.method = "planned";
-    s.trial = t;
-    s.goal = scene.goal;
-    s.seed = 11 + t;
-    specs.push_back(s);
-  }
-  for (const TrialOutcome& r : run_trials(ctx, specs)) {
+  for (const TrialOutcome& r : planned_trials(scene, o, "A", scene.goal, 2)) {
     // The way goes up through the gap and down again: far longer than the straight 1.1 m.
     EXPECT_GT(r.result.way_length, 1.6);
     EXPECT_DOUBLE_EQ(r.result.time_limit, way_time_limit(r.result.way_length));
@@ -84,5 +91,18 @@ TEST(Layout, AGapAgainstTheTablesEdgeIsDeliveredThroughAndTheLimitFollowsTheWay)
   }
 }
 
+TEST(Layout, AGoalBesideABoxIsDeliveredWithTheGoalsClearance) {
+  // In clutter, 12 cm from the box at x = 0.74 the L-shape has no room at any heading with the
+  // robot's clearance; with the goal's 2 cm it has, and is delivered there.
+  const SceneDef scene = test::scene("clutter");
+  const ObjectDef o = test::object("L-shape");
+  const Vec2 goal{0.60, 0.0};
+  EXPECT_NE(goal_room_problem(scene, o, goal, kPlanClearance), "");
+  EXPECT_EQ(goal_room_problem(scene, o, goal, kGoalClearance), "");
+  for (const TrialOutcome& r : planned_trials(scene, o, "A", goal, 2)) {
+    EXPECT_TRUE(r.result.success()) << outcome_name(r.result.outcome) << " in " << r.result.time;
+    EXPECT_LT(r.result.final_error, kSuccessRadius);
+  }
+}
 }  // namespace
 }  // namespace pushbench

@@ -295,6 +295,95 @@ test('the page looks like its golden', async () => {
   assert.ok(r.ok, `page screenshot: ${r.why}; see ${failures}/page.{actual,expected,diff}.png`);
 });
 
+/** Pixels of the PNG `img` in [x0,x1) x [y0,y1) darker than `level` in every channel. */
+function darkPixels(img, x0, y0, x1, y1, level = 100) {
+  let n = 0;
+  for (let y = Math.max(0, y0); y < Math.min(img.height, y1); y++)
+    for (let x = Math.max(0, x0); x < Math.min(img.width, x1); x++) {
+      const i = 4 * (y * img.width + x);
+      n += img.data[i] < level && img.data[i + 1] < level && img.data[i + 2] < level;
+    }
+  return n;
+}
+
+test('the live view keeps its legend off the table, under it', async () => {
+  // On the empty table, nothing dark lies in the table's top-right corner, where the legend
+  // used to sit; the legend's labels are in the band under the table.
+  const s = await state();
+  assert.equal(s.goal_room, null, 'the empty table (no obstacles, no goal room)');
+  const frame = await page.evaluate(async () => {
+    const b = new Uint8Array(await (await fetch('/api/frame.png')).arrayBuffer());
+    return Array.from(b);
+  });
+  const img = PNG.sync.read(Buffer.from(frame));
+  const v = s.view, w = s.table.width / 2, h = s.table.height / 2;
+  const right = Math.round(v.cx + w * v.scale), top = Math.round(v.cy - h * v.scale);
+  const left = Math.round(v.cx - w * v.scale), bottom = Math.round(v.cy + h * v.scale);
+  assert.ok(s.object_pose.x < w - 0.5 && s.robot.x < w - 0.5, 'the object and robot are away from the corner');
+  assert.equal(darkPixels(img, right - 260, top + 4, right - 4, top + 160), 0, 'the corner is clear');
+  assert.ok(darkPixels(img, left, bottom + 3, right, bottom + 45) > 200, 'labels under the table');
+});
+
+test('among obstacles the page shades where goals are impossible and says why one is refused', async () => {
+  await setSpeed(50);
+  await page.selectOption('#scene', 'clutter');
+  const s = await waitFor(async () => {
+    const st = await state();
+    return st.scene === 'clutter' && st.job.name === 'idle' && st.goal_room ? st : null;
+  }, 'the clutter scene with its goal room');
+  const room = s.goal_room;
+  assert.equal(room.cells.length, room.rows * room.columns);
+  assert.ok(room.cells.includes('0') && room.cells.includes('1'));
+  const cellPoint = (i, j) => ({
+    x: -s.table.width / 2 + (i + 0.5) * room.step, y: -s.table.height / 2 + (j + 0.5) * room.step,
+  });
+  const alphaAt = async (x, y) => {
+    const p = await clientPoint(x, y);
+    return page.evaluate(([cx, cy]) => {
+      const o = document.getElementById('overlay'), r = o.getBoundingClientRect();
+      const px = Math.round((cx - r.left) * o.width / r.width), py = Math.round((cy - r.top) * o.height / r.height);
+      return o.getContext('2d').getImageData(px, py, 1, 1).data[3];
+    }, [p.x, p.y]);
+  };
+  // Beside the box at x 0.74-0.86, y -0.06-0.06: in the cell 1.5 cm from its face no heading of
+  // the L-shape has 2 cm; two cells farther it has.
+  const column = (x) => Math.round((x + s.table.width / 2) / room.step - 0.5);
+  const row = (y) => Math.round((y + s.table.height / 2) / room.step - 0.5);
+  const tight = cellPoint(column(0.725), row(0.025)), open = cellPoint(column(0.625), row(0.025));
+  assert.ok(Math.abs(tight.x - 0.725) < 1e-9 && Math.abs(open.y - 0.025) < 1e-9);
+  assert.equal(room.cells[row(0.025) * room.columns + column(0.725)], '0');
+  assert.equal(room.cells[row(0.025) * room.columns + column(0.625)], '1');
+  // At auto the overlay is shaded over the cell with no room and clear over the one with room.
+  await waitFor(async () => (await alphaAt(tight.x, tight.y)) > 0, 'shaded where there is no room');
+  assert.equal(await alphaAt(open.x, open.y), 0, 'clear where there is room');
+  // The learned delivery is not the planner's: no shading.
+  await page.selectOption('#method', 'learned');
+  assert.equal(await alphaAt(tight.x, tight.y), 0, 'no shading for the learned method');
+  await page.selectOption('#method', 'auto');
+  assert.ok((await alphaAt(tight.x, tight.y)) > 0);
+  // A click where there is no room is refused at once, in words, and no job starts.
+  const before = (await state()).results.length;
+  let p = await clientPoint(tight.x, tight.y);
+  await page.mouse.click(p.x, p.y);
+  await waitFor(() => page.evaluate(() => !document.getElementById('error').hidden), 'an error banner');
+  assert.match(await page.textContent('#error'), /leaves no room for 'L-shape'/);
+  assert.equal((await state()).job.name, 'idle');
+  // A goal beside the box, without the robot's 12 cm of clearance but with the goal's 2 cm, is
+  // accepted and the object delivered there; the time limit follows the way.
+  p = await clientPoint(open.x, open.y);
+  await page.mouse.click(p.x, p.y);
+  const done = await waitFor(async () => {
+    const st = await state();
+    return st.job.name === 'idle' && st.results.length > before ? st : null;
+  }, 'the delivery beside the box ends');
+  const r = done.results[done.results.length - 1];
+  assert.equal(r.kind, 'deliver');
+  assert.equal(r.outcome, 'success', JSON.stringify(r));
+  assert.ok(r.way > 1.0 && r.time_limit > 480, JSON.stringify(r));
+  assert.ok(Math.hypot(done.object_pose.x - open.x, done.object_pose.y - open.y) < 0.03);
+  await page.locator('#view').screenshot({ path: path.join(os.tmpdir(), 'pushbench-room-view.png') });
+});
+
 test('the page raised no script errors', () => {
   assert.deepEqual(pageErrors, []);
 });

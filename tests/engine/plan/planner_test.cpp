@@ -129,6 +129,59 @@ TEST(Planner, AnObjectAgainstAWallIsLedOffItWithTheRamp) {
   EXPECT_GT(p.path.back().p.x, 0.02);  // and round the wall's end to the goal beyond it
 }
 
+TEST(Planner, AGoalBesideAWallIsApproachedWithTheGoalClearanceAndTheWayKeepsItsOwn) {
+  // A 10 cm box to lie 4 cm from a wall's face, with 10 cm of clearance asked of the way.
+  const std::vector<Polygon> wall = {rect(0.3, -0.4, 0.34, 0.4)};
+  PlanRequest r = request(rect(-0.05, -0.05, 0.05, 0.05), {{-0.5, 0.0}, 0.0}, {0.21, 0.0}, wall);
+  r.clearance = 0.10;
+  r.edge_clearance = 0.10;
+  EXPECT_FALSE(goal_relaxed(r));  // none asked for
+  EXPECT_EQ(plan_object_path(r).status, PlanStatus::kGoalBlocked);
+  r.goal_clearance = 0.02;
+  EXPECT_TRUE(goal_relaxed(r));
+  const PlanResult p = plan_object_path(r);
+  ASSERT_TRUE(p.found()) << p.why;
+  EXPECT_LT(norm(p.path.back().p - r.goal), 1e-9);
+  EXPECT_NEAR(footprint_clearance(r, p.path.back()), 0.04, 1e-9);  // 0.3 - 0.21 - 0.05
+  // The ramp: what is asked grows by 0.5 m per m from the goal's 2 cm, so that 16 cm from the
+  // goal the whole 10 cm holds; densely checked along the way.
+  for (size_t i = 0; i + 1 < p.path.size(); ++i)
+    for (int k = 0; k <= 50; ++k) {
+      const Pose2 a = p.path[i], b = p.path[i + 1];
+      const Pose2 X{a.p + (b.p - a.p) * (k / 50.0),
+                    a.theta + wrap_angle(b.theta - a.theta) * k / 50.0};
+      const double asked = std::min(r.clearance, 0.02 + 0.5 * norm(X.p - r.goal));
+      EXPECT_GE(footprint_clearance(r, X), asked - 1e-6) << "segment " << i << " at " << k;
+    }
+  // A goal with room keeps the full clearance everywhere: the relaxation is not asked.
+  r.goal = {0.0, 0.0};
+  EXPECT_FALSE(goal_relaxed(r));
+  // And a goal with less than the goal clearance is still blocked, saying with how much.
+  r.goal = {0.24, 0.0};  // 1 cm from the wall
+  const PlanResult q = plan_object_path(r);
+  EXPECT_EQ(q.status, PlanStatus::kGoalBlocked);
+  EXPECT_NE(q.why.find("20 mm from walls, boxes and the table's edge"), std::string::npos) << q.why;
+}
+
+TEST(Planner, ADeadEndBetweenTheStartAndTheGoalIsGoneRound) {
+  // A U of walls open towards the start, the goal behind its closed end: the straight way leads
+  // into the pocket, the way must leave it and go round its outside.
+  const std::vector<Polygon> u = {rect(-0.1, -0.3, 0.3, -0.26), rect(-0.1, 0.26, 0.3, 0.3),
+                                  rect(0.26, -0.3, 0.3, 0.3)};
+  PlanRequest r = request(rect(-0.05, -0.05, 0.05, 0.05), {{-0.6, 0.0}, 0.0}, {0.6, 0.0}, u);
+  r.clearance = 0.06;
+  r.edge_clearance = 0.06;
+  r.iterations = 50000;
+  const PlanResult p = plan_object_path(r);
+  ASSERT_TRUE(p.found()) << p.why;
+  expect_valid_all_along(r, p);
+  // Round the U's outside: somewhere the way passes beyond its side walls.
+  double widest = 0.0;  // m, |y| reached
+  for (const Pose2& X : p.path) widest = std::max(widest, std::abs(X.p.y));
+  EXPECT_GT(widest, 0.3 + 0.05 + r.clearance - 1e-6);
+  EXPECT_LT(p.length, 2.2);  // not a wander round the table
+}
+
 TEST(Planner, TheSameRequestGivesTheSamePathWhateverRanBefore) {
   const PlanRequest r = detour();
   const PlanResult a = plan_object_path(r);

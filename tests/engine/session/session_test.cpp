@@ -8,6 +8,7 @@
 
 #include "engine/collect/collect.h"
 #include "engine/deliver/dipole.h"
+#include "engine/deliver/planned.h"
 #include "tests/test_util.h"
 
 namespace pushbench {
@@ -91,6 +92,9 @@ TEST(Session, AutoPlansAmongObstaclesRefusesAGoalWithNoRoomAndNeedsAStrategy) {
   collect.evaluate = false;
   ASSERT_TRUE(r.session.submit(collect).ok());
   r.until([](const SessionState& s) { return s.job == "idle" && !s.results.empty(); });
+  // Collected among the corridor's walls, the object may lie anywhere: back to the start.
+  ASSERT_TRUE(r.session.submit(simple(Command::Kind::kReset)).ok());
+  r.until([](const SessionState& s) { return s.job == "idle" && s.results.size() == 2; });
   // A goal where the object has no room with the robot beside it (against the corridor's
   // wall) is refused at once, saying why; the dipole may still be sent there.
   Reply nowhere = r.session.submit(deliver(Vec2{0.05, 0.5}, "auto"));
@@ -99,14 +103,59 @@ TEST(Session, AutoPlansAmongObstaclesRefusesAGoalWithNoRoomAndNeedsAStrategy) {
   EXPECT_NE(nowhere.error.find("leaves no room for 'disk'"), std::string::npos) << nowhere.error;
   EXPECT_EQ(r.session.submit(deliver(Vec2{0.05, 0.5}, "planned")).code,
             Reply::Code::kUnprocessable);
+  const Vec2 lay = r.session.state().object_pose.p;  // the corridor's start, left of the wall
   rep = r.session.submit(deliver(Vec2{0.55, 0.0}, "auto"));
   ASSERT_TRUE(rep.ok()) << rep.error;
-  r.until([](const SessionState& s) { return s.job == "idle" && s.results.size() == 2; });
+  const SessionState done =
+      r.until([](const SessionState& s) { return s.job == "idle" && s.results.size() == 3; });
   // Among the corridor's obstacles auto is the planned delivery.
   bool planned = false;
   for (const auto& e : r.session.events_since(0))
     planned |= e.job == rep.job && e.text.rfind("deliver planned: ", 0) == 0;
   EXPECT_TRUE(planned);
+  // Its time limit follows the way from where the object lay: through the wall's gap, longer
+  // than the straight line, and said at the start.
+  ASSERT_LT(lay.x, -0.1);
+  const JobResult& d = done.results[2];
+  EXPECT_GT(d.way, norm(Vec2{0.55, 0.0} - lay) + 0.02);
+  EXPECT_DOUBLE_EQ(d.time_limit, way_time_limit(d.way));
+  bool said = false;
+  for (const auto& e : r.session.events_since(0))
+    said |= e.job == rep.job && e.text.find("time limit") != std::string::npos;
+  EXPECT_TRUE(said);
+}
+
+TEST(Session, AGoalNoWayReachesIsRefusedWithThePlannersReasonAndTheLearnedMayStillTry) {
+  const fs::path dir = temp_dir("no-way");
+  {  // a strategy for the disk, in the directory the second session reads
+    SessionOptions o = options("disk", dir);
+    o.scene = "corridor";
+    Running r(std::move(o));
+    Command collect = simple(Command::Kind::kCollect);
+    collect.samples = 150;
+    collect.evaluate = false;
+    ASSERT_TRUE(r.session.submit(collect).ok());
+    r.until([](const SessionState& s) { return s.job == "idle" && !s.results.empty(); });
+  }
+  // The corridor with its gap walled up: the goal beyond the wall has room, but no way.
+  SessionOptions o = options("disk", dir);
+  pushbench::Setup setup{test::scene("corridor"), test::object("disk")};
+  setup.scene.obstacles.push_back({{-0.02, -0.17}, {0.02, -0.17}, {0.02, 0.37}, {-0.02, 0.37}});
+  o.setup = setup;
+  Running r(std::move(o));
+  const Reply no_way = r.session.submit(deliver(Vec2{0.5, 0.1}, "planned"));
+  EXPECT_EQ(no_way.code, Reply::Code::kUnprocessable) << no_way.error;
+  EXPECT_EQ(no_way.field, "goal");
+  EXPECT_NE(no_way.error.find("no way for 'disk'"), std::string::npos) << no_way.error;
+  EXPECT_NE(no_way.error.find("closed off"), std::string::npos) << no_way.error;
+  EXPECT_EQ(r.session.submit(deliver(Vec2{0.5, 0.1}, "auto")).code, Reply::Code::kUnprocessable);
+  // The learned delivery is not the planner's to refuse: it runs, with Fig. 10's limit.
+  Command learned = deliver(Vec2{0.5, 0.1}, "learned");
+  ASSERT_TRUE(r.session.submit(learned).ok());
+  const SessionState s =
+      r.until([](const SessionState& s) { return s.job == "idle" && !s.results.empty(); });
+  EXPECT_DOUBLE_EQ(s.results[0].time_limit, 480.0);
+  EXPECT_NE(s.results[0].outcome, "success");  // through the wall it cannot be
 }
 
 TEST(Session, StopHaltsTheRobotWithinOneTick) {
