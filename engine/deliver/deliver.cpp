@@ -72,10 +72,19 @@ BoundAllCircle bound_all(const Rig& rig, Vec2 marker_W, double object_radius) {
 void TrackRecorder::sample(const Rig& rig, DeliveryResult& r) {
   if (rig.ticks() == last_tick_) return;
   const TrackedState& s = rig.state();
-  // Path lengths always; the tracks themselves only when asked for (they are large).
-  if (last_tick_ >= 0) {
-    r.robot_path += norm(s.X_WR.p - last_robot_);
-    r.object_path += norm(s.X_WO.p - last_object_);
+  // Path lengths always, in steps of at least kPathStep; the tracks themselves only when asked
+  // for (they are large).
+  if (last_tick_ < 0) {
+    last_robot_ = s.X_WR.p;
+    last_object_ = s.X_WO.p;
+  }
+  if (const double d = norm(s.X_WR.p - last_robot_); d >= kPathStep) {
+    r.robot_path += d;
+    last_robot_ = s.X_WR.p;
+  }
+  if (const double d = norm(s.X_WO.p - last_object_); d >= kPathStep) {
+    r.object_path += d;
+    last_object_ = s.X_WO.p;
   }
   r.closest = std::min(r.closest, norm(goal_ - s.X_WO.p));
   if (heading_ && rig.time() >= next_heading_) {
@@ -83,8 +92,6 @@ void TrackRecorder::sample(const Rig& rig, DeliveryResult& r) {
     next_heading_ = (next_heading_ < 0.0 ? rig.time() : next_heading_) + 1.0;
   }
   last_tick_ = rig.ticks();
-  last_robot_ = s.X_WR.p;
-  last_object_ = s.X_WO.p;
   if (on_) {
     r.robot_track.push_back(s.X_WR.p);
     r.object_track.push_back(s.X_WO.p);

@@ -24,9 +24,12 @@ struct DeliveryResult {
   double final_error = 0.0;  // object marker to goal at the end (m)
   double closest = 1e9;      // least tracked distance of the object marker to the goal (m)
   int pushes = 0;
-  int repositions = 0;             // special-case (or dipole circling) manoeuvres
-  double robot_path = 0.0;         // length of the robot's tracked path, frame to frame (m)
-  double object_path = 0.0;        // length of the object's tracked path, frame to frame (m)
+  int repositions = 0;  // special-case (or dipole circling) manoeuvres
+  // Lengths of the tracked paths (m), counted between points kPathStep apart: summed frame to
+  // frame, the tracker's noise on a resting object (0.5 mm a frame) made up a fifth of the
+  // object's path.
+  double robot_path = 0.0;
+  double object_path = 0.0;
   std::vector<Vec2> robot_track;   // tracked robot positions, one per control tick (m)
   std::vector<Vec2> object_track;  // tracked marker positions, one per control tick (m)
   // With a goal heading: |goal heading - tracked heading| once per simulated second (rad).
@@ -106,6 +109,11 @@ class StallWatch {
 };
 
 /// Adds up path lengths per control tick while a delivery runs, and keeps the tracks if `on`.
+/// The least step (m) a tracked path is counted in. Two frames of a resting pose differ by the
+/// tracker's noise (0.5 mm a coordinate: more than 5 mm once in e^25 frames; at 2 mm still 2 cm
+/// in 10 s), and a 5 mm chord of a 5 cm turn is 0.04 % short of its arc.
+inline constexpr double kPathStep = 0.005;
+
 class TrackRecorder {
  public:
   TrackRecorder(bool on, Vec2 goal, std::optional<double> heading = std::nullopt)
@@ -118,7 +126,7 @@ class TrackRecorder {
   std::optional<double> heading_;  // W (rad)
   double next_heading_ = -1.0;     // simulated time of the next heading error sample (s)
   long last_tick_ = -1;
-  Vec2 last_robot_, last_object_;  // m
+  Vec2 last_robot_, last_object_;  // m, where each path was last counted to
 };
 
 /// Special-case stances the robot could not get to, and where the object lay then: among

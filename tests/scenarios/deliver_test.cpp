@@ -65,6 +65,38 @@ int deliveries(const char* name, const std::vector<PushSample>& strategy, bool h
   return ok;
 }
 
+TEST(TrackRecorder, CountsTravelNotTheTrackersNoise) {
+  // The tracker's noise (0.5 mm a frame on the default scene) on a resting object and a
+  // robot standing still: summed frame to frame it would be about 20 mm a second.
+  const SceneDef scene = test::scene();
+  ASSERT_GT(scene.tracking.position_noise, 0.0);
+  Rig rig(scene, test::object("disk"), scene.start, 3);
+  DeliveryResult r;
+  TrackRecorder rec(false, {0.5, 0.0});
+  double raw = 0.0;  // m, the robot's tracked path summed frame to frame
+  Vec2 last = rig.state().X_WR.p;
+  for (int i = 0; i < 300; ++i) {  // 10 s
+    rig.command(0.0, 0.0);
+    rig.tick();
+    rec.sample(rig, r);
+    raw += norm(rig.state().X_WR.p - last);
+    last = rig.state().X_WR.p;
+  }
+  EXPECT_GT(raw, 0.05);            // the noise alone, frame to frame
+  EXPECT_LT(r.robot_path, 0.005);  // counted in 2 mm steps: nearly none
+  EXPECT_LT(r.object_path, 0.005);
+  // Driving straight away from the object, the robot's path is its travel.
+  const Vec2 p0 = rig.state().X_WR.p;
+  for (int i = 0; i < 120; ++i) {  // 4 s at 5 cm/s
+    rig.command(-0.05, 0.0);
+    rig.tick();
+    rec.sample(rig, r);
+  }
+  const double travel = norm(rig.state().X_WR.p - p0);
+  ASSERT_GT(travel, 0.15);
+  EXPECT_NEAR(r.robot_path, travel, kPathStep);
+}
+
 TEST(Delivery, CollectedStrategyDeliversDiskAndLShapeToEveryGoal) {
   // The learned delivery on a free table succeeds every time (Fig. 11: 100 % in every cell),
   // here with strategies of 250 and 300 random pushes, to ten goals round the table.
