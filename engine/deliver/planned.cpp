@@ -201,6 +201,24 @@ std::vector<Vec2> sub_goals(const std::vector<Vec2>& path, double spacing) {
   return out;
 }
 
+PlanResult way_ahead(const PlanResult& way, const Pose2& X_WO) {
+  std::vector<Vec2> positions;
+  for (const Pose2& X : way.path) positions.push_back(X.p);
+  const double along = project_on_path(positions, X_WO.p).along;  // m
+  PlanResult rest = way;
+  rest.path = {X_WO};
+  double s = 0.0;  // m along the way to the end of segment i
+  for (size_t i = 0; i + 1 < way.path.size(); ++i) {
+    s += norm(way.path[i + 1].p - way.path[i].p);
+    if (s > along + 1e-9) rest.path.push_back(way.path[i + 1]);
+  }
+  if (rest.path.size() < 2) rest.path.push_back(way.path.back());
+  rest.length = 0.0;
+  for (size_t i = 0; i + 1 < rest.path.size(); ++i)
+    rest.length += norm(rest.path[i + 1].p - rest.path[i].p);
+  return rest;
+}
+
 bool closing_in(double clearance, double clearance0, double edge, double edge0, double guard) {
   const bool obstacle = clearance < guard && clearance < clearance0 - kGuardDrop;
   const bool at_edge = edge < kGuardEdge && edge < edge0 - kGuardDrop;
@@ -280,6 +298,7 @@ class PlannedDelivery {
   PlanRequest req_;
   bool closing_before_ = false;  // the last leg ended with the object closing on an obstacle
   UnreachedStances unreached_;   // the legs' stances out of reach, kept across legs and plans
+  PlanResult last_way_;          // the way the object was last on
 };
 
 DeliveryResult PlannedDelivery::finish(Outcome o) {
@@ -348,8 +367,20 @@ std::optional<double> PlannedDelivery::leg_heading(const std::vector<Vec2>& goal
         return true;
     return false;
   };
-  for (size_t j = i; j < goals.size() && goal_along[j] <= goal_along[i] + kHeadingWindow; ++j)
-    if (tight(goals[j])) return heading_along(plan.path, goal_along[j]);
+  // At a tight place, the heading that fits there nearest to the object's own: the way's is
+  // the planner's random choice, and turning the object far to reach it in a tight place sweeps
+  // it over the table's edge or into a wall.
+  const double now = rig_.state().X_WO.theta;  // rad
+  for (size_t j = i; j < goals.size() && goal_along[j] <= goal_along[i] + kHeadingWindow; ++j) {
+    if (!tight(goals[j])) continue;
+    for (int k = 0; k <= 16; ++k)
+      for (double sign : {1.0, -1.0}) {
+        const double h = wrap_angle(now + sign * kPi * k / 16.0);
+        if (footprint_valid(req_, {goals[j], h})) return h;
+        if (k == 0 || k == 16) break;
+      }
+    return heading_along(plan.path, goal_along[j]);
+  }
   return std::nullopt;
 }
 
@@ -374,11 +405,14 @@ std::variant<bool, Outcome> PlannedDelivery::follow(const PlanResult& plan) {
     closing_before_ = false;
     const double clear0 = obstacles_.empty() ? 0.0 : footprint_clearance(req_, rig_.state().X_WO);
     const double edge0 = point_edge_margin(req_, rig_.state().X_WO.p);
-    const double guard = last && goal_relaxed(req_) ? kGuardGoal : kGuard;  // m
+    const double guard = last && goal_relaxed(req_) ? kGuardGoal : kGuard;        // m
+    const double outline_edge0 = footprint_edge_margin(req_, rig_.state().X_WO);  // m
     if (!obstacles_.empty())
-      leg.guard = [&, guard](const TrackedState& st) {
+      leg.guard = [&, guard, outline_edge0](const TrackedState& st) {
+        const double outline_edge = footprint_edge_margin(req_, st.X_WO);
         if (!closing_in(footprint_clearance(req_, st.X_WO), clear0,
-                        point_edge_margin(req_, st.X_WO.p), edge0, guard))
+                        point_edge_margin(req_, st.X_WO.p), edge0, guard) &&
+            !(outline_edge < kGuard && outline_edge < outline_edge0 - kGuardDrop))
           return false;
         why = Leave::kClosing;
         return true;
@@ -447,11 +481,16 @@ DeliveryResult PlannedDelivery::run() {
       if (const auto end = judge(scene_, goal_, s.X_WO.p, s.X_WR.p, rig_.time() - t0_,
                                  rq_.goal.tolerance, rq_.options.time_limit))
         return finish(*end);
-      const PlanResult way = plan(s, plans);
+      PlanResult way = plan(s, plans);
+      // Stopped beside the table's edge or an obstacle, the object may lie where the clearances
+      // leave no way from it: the way it was on still leads on, from where it projects onto it.
+      if (!way.found() && way.status == PlanStatus::kNoPath && last_way_.found())
+        way = way_ahead(last_way_, s.X_WO);
       // With nowhere to go from here, the delivery ends: no way (or no room at the goal) is an
       // answer, not something to retry.
       if (!way.found())
         return finish(way.status == PlanStatus::kStartBlocked ? Outcome::kStuck : Outcome::kNoPath);
+      last_way_ = way;
       if (plans == 0)
         for (const Pose2& X : way.path) res_.planned_path.push_back(X.p);
       else

@@ -111,6 +111,11 @@ struct PathProjection {
 };
 PathProjection project_on_path(const std::vector<Vec2>& path, Vec2 p);
 
+/// The part of `way` ahead of where the marker at `X_WO` projects onto it, starting at `X_WO`:
+/// what a delivery goes on along when no new way can be found from where the object was
+/// stopped beside an obstacle or the table's edge.
+PlanResult way_ahead(const PlanResult& way, const Pose2& X_WO);
+
 /// Points along `path` every `spacing` (m), ending with its last point; the first left out.
 std::vector<Vec2> sub_goals(const std::vector<Vec2>& path, double spacing);
 

@@ -91,6 +91,32 @@ TEST(Layout, AGapAgainstTheTablesEdgeIsDeliveredThroughAndTheLimitFollowsTheWay)
   }
 }
 
+TEST(Layout, ADeadEndBeforeTheGoalIsGoneRoundAndTheObjectNeverPushedOffTheTable) {
+  // A U of walls open towards the starts with the goal behind its closed end: the way goes round
+  // it through the strips beside the table's edges. Without the heading nearest the object's
+  // own in tight places and the guard on the outline's distance from the edge, both trials
+  // ended out of bounds: the object was turned half round in the strip and swept over the edge.
+  SceneDef scene = test::scene("fig10");
+  scene.name = "dead-end";
+  scene.obstacles = {{{-0.1, -0.2}, {0.3, -0.2}, {0.3, -0.16}, {-0.1, -0.16}},
+                     {{-0.1, 0.16}, {0.3, 0.16}, {0.3, 0.2}, {-0.1, 0.2}},
+                     {{0.26, -0.2}, {0.3, -0.2}, {0.3, 0.2}, {0.26, 0.2}}};
+  scene.goal = {0.6, 0.0};
+  scene.starts = {{"A", {{{-0.55, 0.0}, 0.0}, {-0.8, 0.0}}}};
+  const ObjectDef o = test::object("L-shape");
+  ASSERT_EQ(layout_problem(scene, {o}, 100000), "");
+  // Of the two trials one is delivered; the other ends stuck after 40 plans, re-planned from one
+  // side of the U to the other (the class still open, docs/RESULTS.md): neither leaves the table.
+  int delivered = 0;
+  for (const TrialOutcome& r : planned_trials(scene, o, "A", scene.goal, 2)) {
+    EXPECT_NE(r.result.outcome, Outcome::kOutOfBounds) << "in " << r.result.time;
+    delivered += r.result.success();
+    // Round the U's outside: the way is longer than the straight 1.15 m by the detour.
+    EXPECT_GT(r.result.way_length, 1.4);
+  }
+  EXPECT_GE(delivered, 1);
+}
+
 TEST(Layout, AGoalBesideABoxIsDeliveredWithTheGoalsClearance) {
   // In clutter, 12 cm from the box at x = 0.74 the L-shape has no room at any heading with the
   // robot's clearance; with the goal's 2 cm it has, and is delivered there.

@@ -64,6 +64,28 @@ TEST(PlannedPath, ProjectionGivesTheDistanceAndTheArcLength) {
   EXPECT_NEAR(p.along, 0.5, 1e-12);
 }
 
+TEST(PlannedPath, TheWayAheadStartsWhereTheObjectIsAndKeepsTheRestOfTheWay) {
+  PlanResult way;
+  way.status = PlanStatus::kFound;
+  way.path = {{{0.0, 0.0}, 0.0}, {{0.4, 0.0}, 0.5}, {{0.4, 0.3}, 1.0}};
+  way.length = 0.7;
+  // Stopped 5 cm beside the first segment, 0.2 m along: on from there, the rest of the way.
+  const Pose2 X{{0.2, 0.05}, 0.3};
+  const PlanResult ahead = way_ahead(way, X);
+  ASSERT_EQ(ahead.path.size(), 3u);
+  EXPECT_EQ(ahead.path[0].p, X.p);
+  EXPECT_EQ(ahead.path[0].theta, X.theta);
+  EXPECT_EQ(ahead.path[1].p, (Vec2{0.4, 0.0}));
+  EXPECT_EQ(ahead.path[2].p, (Vec2{0.4, 0.3}));
+  EXPECT_NEAR(ahead.length, std::hypot(0.2, 0.05) + 0.3, 1e-12);
+  EXPECT_TRUE(ahead.found());
+  // Past the last corner: straight on to the end; beyond the end: the end itself.
+  EXPECT_EQ(way_ahead(way, {{0.45, 0.1}, 0.0}).path.size(), 2u);
+  const PlanResult end = way_ahead(way, {{0.4, 0.5}, 0.0});
+  ASSERT_EQ(end.path.size(), 2u);
+  EXPECT_EQ(end.path[1].p, (Vec2{0.4, 0.3}));
+}
+
 TEST(Dipole, TheRepulsiveFieldPointsAwayAndEndsAtItsRange) {
   const std::vector<Polygon> wall = {rect(0.0, -0.5, 0.02, 0.5)};
   const Vec2 near = repulsion(wall, {-0.1, 0.0}, 0.05, 0.15, 0.05);  // a gap of 5 cm
