@@ -52,7 +52,7 @@ DeliveryResult run_delivery(const Setup& setup, const StartPose& start, Vec2 goa
   so.publish = false;
   so.tracker_label = job.tracker;
   so.delivery = job.options;
-  so.limit_follows_way = false;  // the command's limit, chosen from its way
+  so.plan_on_accept = false;  // `deliver` planned the way, refused or chose the limit itself
   auto strategy = std::make_shared<PushStrategy>();
   strategy->samples = job.samples;
   so.preloaded = strategy;

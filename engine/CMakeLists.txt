@@ -34,6 +34,7 @@ pushbench_module(control FOLDER engine/control
     reposition.cpp
   USES sim tracking strategy plan)
 pushbench_module(deliver FOLDER engine/deliver SOURCES deliver.cpp learned.cpp stances.cpp dipole.cpp
+    admission.cpp
     planned.cpp
   USES control api)
 pushbench_module(collect FOLDER engine/collect SOURCES collect.cpp USES deliver)

@@ -2,7 +2,8 @@
 // strategy pushes it along: sub-goals along the path, each a leg of deliver_learned (coarse, at
 // full speed, to the intermediate ones; fine at the last), a corridor about the path that the
 // general case's pushes keep to, and a new plan when the object strays from the path, a leg gets
-// stuck or the obstacles change.
+// stuck or the obstacles change (planned.cpp). And what decides whether a goal admits such a
+// delivery: room, a way, a layout's starts, in words (admission.cpp).
 #pragma once
 
 #include <algorithm>

@@ -250,7 +250,8 @@ Reply Session::check_job(const Command& c) const {
 
 Reply Session::check_way(const Command& c) {
   next_way_ = 0.0;
-  if (c.kind != Command::Kind::kDeliver || setup_.scene.obstacles.empty()) return {};
+  if (!opt_.plan_on_accept || c.kind != Command::Kind::kDeliver || setup_.scene.obstacles.empty())
+    return {};
   const Pose2 X_WO = rig_->state().X_WO;
   const PlanResult way = admissible_way(setup_.scene, setup_.object, X_WO, c.goal, kAdmitIterations,
                                         static_cast<uint32_t>(opt_.seed));

@@ -50,9 +50,11 @@ struct SessionOptions {
   uint64_t seed = 1;
   double speed = 1.0;        // simulated s per wall s; 0 = unpaced (batch jobs)
   DeliveryOptions delivery;  // k, Kw, offset (the first; /api/params changes them), time limit
-  // Among obstacles each delivery's time limit follows the planned way from where the object
-  // lies (way_time_limit); false: delivery.time_limit always (a caller that chose it).
-  bool limit_follows_way = true;
+  // Among obstacles the way from where the object lies is planned when a delivery is accepted:
+  // a planned or auto goal without one is refused, and the time limit follows it
+  // (way_time_limit). false: the caller has done both (the batch commands), and
+  // delivery.time_limit holds.
+  bool plan_on_accept = true;
   bool sync = true;                       // fsync every strategy row
   bool publish = true;                    // publish state and view (off for batch jobs)
   double publish_period = 1.0 / 60.0;     // s (wall) between routine publications; 0 = every tick

@@ -170,15 +170,14 @@ JobResult Session::job_deliver(const Command& command) {
   request.goal.position = c.goal;
   request.goal.heading = c.goal_heading;
   request.options = delivery_;
-  if (opt_.limit_follows_way && !setup_.scene.obstacles.empty())
-    request.options.time_limit = way_time_limit(next_way_);
+  const bool planned_way = opt_.plan_on_accept && !setup_.scene.obstacles.empty();
+  if (planned_way) request.options.time_limit = way_time_limit(next_way_);
   res.time_limit = request.options.time_limit;
   res.way = next_way_;
-  if (!setup_.scene.obstacles.empty())
-    event("info",
-          fmt("deliver %s: time limit %.0f s", c.method.c_str(), res.time_limit) +
-              (opt_.limit_follows_way ? " (480 s per 0.8 m of the way, at least 480 s)" : "") +
-              fmt("; the planned way from where the object lies is %.2f m", res.way));
+  if (planned_way)
+    event("info", fmt("deliver %s: time limit %.0f s (480 s per 0.8 m of the way, at least 480 s)",
+                      c.method.c_str(), res.time_limit) +
+                      fmt("; the planned way from where the object lies is %.2f m", res.way));
   request.object_radius = setup_.object.marker_bounding_radius();
   goal_tolerance_ = request.goal.tolerance;
   const DeliveryResult r = deliver(c, request);
