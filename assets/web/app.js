@@ -270,6 +270,9 @@ function fmt(x, d = 3) {
   return typeof x === 'number' ? x.toFixed(d) : '-';
 }
 function fillSelect(sel, names, current) {
+  // A scene or object the server was started with from a file is not among the named ones: it
+  // is listed too, so that the selector shows what is on the table.
+  if (current && !names.includes(current)) names = [current, ...names];
   if (sel.dataset.names !== names.join('|')) {
     sel.innerHTML = '';
     for (const n of names) sel.add(new Option(n, n));

@@ -250,6 +250,10 @@ std::optional<double> PlannedDelivery::leg_heading(const std::vector<Vec2>& goal
   // the planner's random choice, and turning the object far to reach it in a tight place sweeps
   // it over the table's edge or into a wall.
   const double now = rig_.state().X_WO.theta;  // rad
+  // Within the guard of an obstacle (stopped there), no heading: the pushes that would turn the
+  // object there press it against the obstacle, and the longest objects stayed so for minutes.
+  if (!obstacles_.empty() && footprint_clearance(req_, rig_.state().X_WO) < kGuard)
+    return std::nullopt;
   for (size_t j = i; j < goals.size() && goal_along[j] <= goal_along[i] + kHeadingWindow; ++j) {
     if (!tight(goals[j])) continue;
     for (int k = 0; k <= 16; ++k)

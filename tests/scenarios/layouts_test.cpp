@@ -18,6 +18,44 @@ std::vector<ObjectDef> paper() {
   return out;
 }
 
+/// The planned trials of `o` in `scene` given by their starts and seeds, the strategy collected
+/// on Fig. 10's empty table as the experiments collect it, the time limit following the way.
+std::vector<TrialOutcome> seeded_trials(const SceneDef& scene, const ObjectDef& o,
+                                        const std::vector<std::pair<std::string, uint64_t>>& runs) {
+  ExperimentContext ctx;
+  ctx.scene = test::scene("fig10");
+  ctx.objects[o.name] = o;
+  ctx.strategies[strategy_key(o.name, "planned")] = test::collected(ctx.scene, o, 1);
+  ctx.scenes[scene.name] = scene;
+  ctx.way_time_limit = true;
+  ctx.threads = 2;
+  std::vector<TrialSpec> specs;
+  for (const auto& [start, seed] : runs) {
+    TrialSpec s;
+    s.scene = scene.name;
+    s.object = o.name;
+    s.start = start;
+    s.method = "planned";
+    s.trial = static_cast<int>(specs.size());
+    s.goal = scene.goal;
+    s.seed = seed;
+    specs.push_back(s);
+  }
+  return run_trials(ctx, specs);
+}
+
+/// Layout `index` of the set drawn from `seed` as generate-scenes writes it: the first draw
+/// with `description`.
+SceneDef generated(uint64_t seed, int index, const std::string& description) {
+  const SceneDef base = test::scene("fig10");
+  for (int attempt = 0; attempt < 200; ++attempt) {
+    const RandomScene r = random_scene(base, seed, index, attempt);
+    if (r.description == description) return r.scene;
+  }
+  ADD_FAILURE() << "no draw of layout " << index << " is " << description;
+  return base;
+}
+
 /// `n` planned trials of `o` from `start` to `goal` in `scene`, the strategy collected on
 /// Fig. 10's empty table, the time limit following the way.
 std::vector<TrialOutcome> planned_trials(const SceneDef& scene, const ObjectDef& o,
@@ -115,6 +153,26 @@ TEST(Layout, ADeadEndBeforeTheGoalIsGoneRoundAndTheObjectNeverPushedOffTheTable)
     EXPECT_GT(r.result.way_length, 1.4);
   }
   EXPECT_GE(delivered, 1);
+}
+
+TEST(Layout, TheLongestObjectBesideAWallIsNotTurnedAgainstIt) {
+  // The report set's layout 7, scissors from B and F (trials 4 and 3 of its table): stopped by
+  // the guard beside the L's wall, the next way asked for a heading there that the pushes could
+  // reach only by pressing the scissors against the wall, and both timed out touching it for
+  // 806 and 267 s. A leg that starts with the object within the guard of an obstacle asks for
+  // no heading, and both are delivered.
+  const SceneDef scene =
+      generated(2, 7,
+                "gen2-07: 2.4 x 1.8 m; a wall across at x -0.42 with a 0.50 m gap at y -0.07; an "
+                "L of walls (0.54 and 0.52 m) at (-0.19, 0.30)");
+  const ObjectDef o = test::object("scissors");
+  for (const TrialOutcome& r :
+       seeded_trials(scene, o, {{"B", 6833987430544636245u}, {"F", 3576627681199222062u}})) {
+    EXPECT_TRUE(r.result.success())
+        << r.spec.start << ": " << outcome_name(r.result.outcome) << " in " << r.result.time
+        << " s, touching " << r.result.touch_time << " s";
+    EXPECT_LT(r.result.touch_time, 120.0) << r.spec.start;
+  }
 }
 
 TEST(Layout, AGoalBesideABoxIsDeliveredWithTheGoalsClearance) {

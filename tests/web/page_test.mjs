@@ -33,25 +33,38 @@ function waitFor(pred, what) {
   }).catch((e) => { throw new Error(`${what}: ${e.message}`); });
 }
 
-const state = () => page.evaluate(() => window.pushbench.state);
+const state = (pg = page) => pg.evaluate(() => window.pushbench.state);
+
+// Starts `pushbench serve` with `args` and resolves to it and the URL it prints.
+async function startServe(args) {
+  const proc = spawn(pb, ['serve', ...args], { stdio: ['ignore', 'pipe', 'pipe'] });
+  let out = '';
+  proc.stderr.on('data', () => {});
+  const address = await new Promise((resolve, reject) => {
+    proc.stdout.on('data', (d) => {
+      out += d;
+      const m = out.match(/open (http:\/\/\S+)/);
+      if (m) resolve(m[1]);
+    });
+    proc.on('exit', (code) => reject(new Error(`serve exited (${code}) before printing its URL: ${out}`)));
+  });
+  return { proc, address };
+}
+
+// Stops a server with SIGINT, as an operator's Ctrl-C, and asserts that it exits 0.
+async function stopServe(proc) {
+  const done = new Promise((r) => proc.on('exit', r));
+  proc.kill('SIGINT');
+  assert.equal(await done, 0, 'serve exits 0 on SIGINT');
+}
 
 before(async () => {
   assert.ok(pb && fs.existsSync(pb), 'PUSHBENCH must name the pushbench binary');
   // A strategy for the L-shape, collected at full speed before the server starts.
   execFileSync(pb, ['collect', '--object', 'L-shape', '--samples', '400', '--evaluate', '--no-sync',
     '--out', path.join(dir, 'L-shape.csv')], { stdio: 'ignore' });
-  server = spawn(pb, ['serve', '--object', 'L-shape', '--strategies', dir, '--port', '0', '--speed', '8',
-    '--token', 'page-test-token-42', '--no-sync'], { stdio: ['ignore', 'pipe', 'pipe'] });
-  let out = '';
-  server.stderr.on('data', () => {});
-  url = await new Promise((resolve, reject) => {
-    server.stdout.on('data', (d) => {
-      out += d;
-      const m = out.match(/open (http:\/\/\S+)/);
-      if (m) resolve(m[1]);
-    });
-    server.on('exit', (code) => reject(new Error(`serve exited (${code}) before printing its URL: ${out}`)));
-  });
+  ({ proc: server, address: url } = await startServe(['--object', 'L-shape', '--strategies', dir,
+    '--port', '0', '--speed', '8', '--token', 'page-test-token-42', '--no-sync']));
   browser = await chromium.launch({
     executablePath: '/usr/bin/chromium',
     args: ['--headless', '--no-sandbox', '--disable-gpu', '--disable-quic', '--no-first-run',
@@ -65,12 +78,7 @@ before(async () => {
 
 after(async () => {
   if (browser) await browser.close();
-  if (server) {
-    const done = new Promise((r) => server.on('exit', r));
-    server.kill('SIGINT');
-    const code = await done;
-    assert.equal(code, 0, 'serve exits 0 on SIGINT');
-  }
+  if (server) await stopServe(server);
   fs.rmSync(dir, { recursive: true, force: true });
 });
 
@@ -87,9 +95,9 @@ test('the token URL logs in and frames arrive', async () => {
 });
 
 /** Client coordinates of a table point (m), through the view transform the server reports. */
-async function clientPoint(x, y) {
-  const s = await state();
-  const box = await page.locator('#frame').boundingBox();
+async function clientPoint(x, y, pg = page) {
+  const s = await state(pg);
+  const box = await pg.locator('#frame').boundingBox();
   const u = s.view.cx + x * s.view.scale, v = s.view.cy - y * s.view.scale;
   return { x: box.x + u * box.width / s.view.width, y: box.y + v * box.height / s.view.height };
 }
@@ -382,6 +390,47 @@ test('among obstacles the page shades where goals are impossible and says why on
   assert.ok(r.way > 1.0 && r.time_limit > 480, JSON.stringify(r));
   assert.ok(Math.hypot(done.object_pose.x - open.x, done.object_pose.y - open.y) < 0.03);
   await page.locator('#view').screenshot({ path: path.join(os.tmpdir(), 'pushbench-room-view.png') });
+});
+
+test('a goal with room that no way reaches is refused at once, in words, and not shaded', async () => {
+  // The corridor with its gap walled up: the goal beyond the wall has room for the L-shape,
+  // and no way leads there from the starts.
+  const scene = JSON.parse(fs.readFileSync(path.join(here, '..', '..', 'assets', 'scenes', 'corridor.json')));
+  scene.name = 'walled-corridor';
+  scene.obstacles = [[[-0.02, -0.65], [0.02, -0.65], [0.02, 0.65], [-0.02, 0.65]]];
+  const file = path.join(dir, 'walled-corridor.json');
+  fs.writeFileSync(file, JSON.stringify(scene));
+  const { proc, address } = await startServe(['--scene', file, '--object', 'L-shape', '--strategies', dir,
+    '--port', '0', '--speed', '50', '--token', 'page-test-token-43', '--no-sync']);
+  const pg = await browser.newPage({ viewport: { width: 1500, height: 960 }, deviceScaleFactor: 1 });
+  pg.on('pageerror', (e) => pageErrors.push(e.message));
+  try {
+    await pg.goto(address, { waitUntil: 'domcontentloaded' });
+    const s = await waitFor(async () => {
+      const st = await state(pg);
+      return st && st.scene === 'walled-corridor' && st.job.name === 'idle' && st.goal_room ? st : null;
+    }, 'the walled corridor with its goal room');
+    assert.ok(s.object_pose.x < -0.1, 'the object starts before the wall');
+    assert.equal(await pg.inputValue('#scene'), 'walled-corridor', 'the selector shows the scene from the file');
+    // The goal cell has room: the overlay leaves it clear.
+    const room = s.goal_room;
+    const i = Math.round((0.5 + s.table.width / 2) / room.step - 0.5);
+    const j = Math.round((0.1 + s.table.height / 2) / room.step - 0.5);
+    assert.equal(room.cells[j * room.columns + i], '1', 'room at the goal');
+    const p = await clientPoint(0.5, 0.1, pg);
+    await pg.mouse.click(p.x, p.y);
+    await waitFor(() => pg.evaluate(() => !document.getElementById('error').hidden), 'an error banner');
+    const words = await pg.textContent('#error');
+    assert.match(words, /no way for 'L-shape'/);
+    assert.match(words, /closed off from where the object lies/);
+    const after = await state(pg);
+    assert.equal(after.job.name, 'idle', 'no job started');
+    assert.equal(after.results.length, s.results.length, 'no result added');
+    await pg.screenshot({ path: path.join(os.tmpdir(), 'pushbench-no-way.png') });
+  } finally {
+    await pg.close();
+    await stopServe(proc);
+  }
 });
 
 test('the page raised no script errors', () => {
