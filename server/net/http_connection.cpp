@@ -70,6 +70,8 @@ void HttpConn::on_header(beast::error_code ec) {
     return fail(http::error::body_limit);
   parser_->body_limit(limit_);  // counts chunked bodies as they come
   if (parser_->is_done()) return on_request();
+  // Who asks is known from the head: a stranger's body is not read, and the connection closes.
+  if (auto denied = s_.router->admit(from_beast(h))) return write(*denied, false);
   auto self = shared_from_this();
   http::async_read(stream_, buffer_, *parser_, [self](beast::error_code e, size_t) {
     if (e) return self->fail(e);
@@ -143,7 +145,9 @@ void HttpConn::respond(HttpResponse& res, http::request<http::string_body> req) 
     }
     return;
   }
-  write(res, req.keep_alive() && res.status < 500);
+  // After a refusal the connection is not kept for the next try.
+  const bool refused = res.status == 401 || res.status == 403;
+  write(res, req.keep_alive() && res.status < 500 && !refused);
 }
 
 void HttpConn::write(const HttpResponse& r, bool keep_alive) {

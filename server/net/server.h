@@ -23,7 +23,7 @@ struct ServerOptions {
   int max_viewers = 16;  // WebSocket + MJPEG streams at once; more get 503
   size_t header_limit = 64 * 1024;  // bytes of request line and headers
   double read_timeout = 10.0;       // s to read one whole request (slow clients are dropped)
-  double idle_timeout = 60.0;       // s a kept-alive connection may wait for its next request
+  double idle_timeout = 10.0;       // s a kept-alive connection may wait for its next request
   double write_timeout = 30.0;      // s a stream write may wait for a viewer that does not read
   int io_threads = 1;               // threads running the I/O
   int workers = 2;                  // threads running the router (they may wait for the engine)

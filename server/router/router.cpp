@@ -72,6 +72,13 @@ HttpResponse Router::handle(const HttpRequest& req) const {
   }
 }
 
+std::optional<HttpResponse> Router::admit(const HttpRequest& head) const {
+  std::map<std::string, std::string> query;
+  const std::string path = split_target(head.target, &query);
+  if (path.empty() || path[0] != '/') return error_response(400, "bad request target", "target");
+  return check_access(head, path, query);
+}
+
 HttpResponse Router::route(const HttpRequest& req) const {
   std::map<std::string, std::string> query;
   const std::string path = split_target(req.target, &query);

@@ -49,6 +49,9 @@ class Router {
   Router(RouterOptions options, Backend& backend) : opt_(std::move(options)), backend_(backend) {}
   /// Never throws: a handler that throws answers 500 with a generic message.
   HttpResponse handle(const HttpRequest& req) const;
+  /// The refusal of a request known by its head alone (Host, Origin, token: the checks handle()
+  /// makes), so that a stranger's body is never read; nothing when it may go on.
+  std::optional<HttpResponse> admit(const HttpRequest& head) const;
   const RouterOptions& options() const { return opt_; }
 
  private:

@@ -275,15 +275,93 @@ TEST(Server, SizeLimitsAndSlowClients) {
   // the connection is closed by the server, the test only waits for that.
   const int fd = connect_to(s.port);
   send_all(fd, "POST /api/goal HTTP/1.1\r\nHost: 127.0.0.1:" + std::to_string(s.port) +
-                   "\r\nContent-Length: 100\r\n\r\n{");
+                   "\r\nAuthorization: Bearer " + kToken + "\r\nContent-Length: 100\r\n\r\n{");
   const std::string rest = read_all(fd);
   ::close(fd);
-  EXPECT_EQ(rest.find("202"), std::string::npos);
+  EXPECT_EQ(rest, "") << "dropped without an answer";
   // A strategy upload may be larger than a command (up to 16 MiB).
   std::string big = "# pushbench strategy v1\n# object=L-shape\npx,py,rx,ry,sx,sy,dtheta,source\n";
   while (big.size() < 200 * 1024) big += "-0.1,0.08,0.03,0,0.02,0.001,0.01,initial\n";
   r = request(s.port, "PUT", "/api/strategy", big);
   EXPECT_EQ(r.status, 202) << r.body.substr(0, 200);
+}
+
+/// Reads what the server sends until it closes the connection; `closed` says whether it did (a
+/// 30 s poll without a byte ends the wait instead: a hang fails the test, it does not block it).
+std::string read_until_closed(int fd, bool& closed) {
+  std::string out;
+  char buf[65536];
+  closed = false;
+  while (true) {
+    pollfd p{fd, POLLIN, 0};
+    if (::poll(&p, 1, 30000) <= 0) return out;
+    const ssize_t n = ::recv(fd, buf, sizeof buf, 0);
+    if (n <= 0) {
+      closed = true;
+      return out;
+    }
+    out.append(buf, static_cast<size_t>(n));
+  }
+}
+
+TEST(Server, AStrangerIsRefusedOnTheRequestsHeadAndTheConnectionClosed) {
+  Served s;
+  const std::string host = "Host: 127.0.0.1:" + std::to_string(s.port) + "\r\n";
+  // A 16 MiB strategy upload with no token, its head alone sent: the 401 comes without the
+  // body, and the connection is closed (kept alive by HTTP/1.1's default otherwise). The body
+  // was never sent, so a server that waited for it would answer nothing before the read timeout.
+  for (const std::string& who :
+       {std::string(), std::string("Authorization: Bearer wrong-token-000000\r\n")}) {
+    const int fd = connect_to(s.port);
+    send_all(fd,
+             "PUT /api/strategy HTTP/1.1\r\n" + host + who + "Content-Length: 16777216\r\n\r\n");
+    bool closed = false;
+    const Resp r = parse(read_until_closed(fd, closed));
+    ::close(fd);
+    EXPECT_EQ(r.status, who.empty() ? 401 : 403) << r.body;
+    EXPECT_TRUE(closed) << "the connection is closed after the refusal";
+  }
+  // A kept-alive request without a body that is refused closes its connection too.
+  {
+    const int fd = connect_to(s.port);
+    send_all(fd, "GET /api/state HTTP/1.1\r\n" + host + "\r\n");
+    bool closed = false;
+    const Resp r = parse(read_until_closed(fd, closed));
+    ::close(fd);
+    EXPECT_EQ(r.status, 401);
+    EXPECT_TRUE(closed);
+  }
+  // With the token the connection is kept for the next request.
+  {
+    const int fd = connect_to(s.port);
+    const std::string get =
+        "GET /api/state HTTP/1.1\r\n" + host + "Authorization: Bearer " + kToken + "\r\n\r\n";
+    send_all(fd, get);
+    // One whole answer, by its Content-Length, with the connection left open.
+    std::string got;
+    char buf[65536];
+    auto whole = [&] {
+      const size_t end = got.find("\r\n\r\n");
+      if (end == std::string::npos) return false;
+      const Resp r = parse(got);
+      const auto len = r.headers.find("content-length");
+      return len != r.headers.end() && got.size() >= end + 4 + std::stoul(len->second);
+    };
+    while (!whole()) {
+      pollfd p{fd, POLLIN, 0};
+      if (::poll(&p, 1, 30000) <= 0) break;
+      const ssize_t n = ::recv(fd, buf, sizeof buf, 0);
+      if (n <= 0) break;
+      got.append(buf, static_cast<size_t>(n));
+    }
+    EXPECT_EQ(parse(got).status, 200);
+    send_all(fd, "GET /api/state HTTP/1.1\r\n" + host + "Authorization: Bearer " + kToken +
+                     "\r\nConnection: close\r\n\r\n");
+    bool closed = false;
+    const Resp second = parse(read_until_closed(fd, closed));
+    ::close(fd);
+    EXPECT_EQ(second.status, 200) << "a second request on the kept connection";
+  }
 }
 
 TEST(Server, TokensHostsAndOrigins) {
