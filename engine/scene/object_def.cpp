@@ -48,7 +48,10 @@ std::vector<Problem> validate(const ObjectDef& d, const std::string& file) {
   auto bad = [&](const std::string& field, const std::string& why) {
     ps.push_back({file, field, why});
   };
-  if (d.name.empty()) bad("name", "must not be empty");
+  if (d.name.empty())
+    bad("name", "must not be empty");
+  else if (!is_plain_name(d.name))
+    bad("name", "'" + d.name + "' is not a plain name (" + kPlainNameRule + ")");
   if (d.outline.size() < 3 || d.outline.size() > kMaxVertices) {
     bad("outline", "needs 3 to " + std::to_string(kMaxVertices) + " vertices, has " +
                        std::to_string(d.outline.size()));

@@ -76,7 +76,10 @@ constexpr size_t kMaxObstacles = 256, kMaxObstacleVertices = 256;
 std::vector<Problem> validate(const SceneDef& d, const std::string& file) {
   std::vector<Problem> ps;
   auto bad = [&](const std::string& f, const std::string& why) { ps.push_back({file, f, why}); };
-  if (d.name.empty()) bad("name", "must not be empty");
+  if (d.name.empty())
+    bad("name", "must not be empty");
+  else if (!is_plain_name(d.name))
+    bad("name", "'" + d.name + "' is not a plain name (" + kPlainNameRule + ")");
   for (int i = 0; i < 2; ++i) {
     const double v = i == 0 ? d.table_size.x : d.table_size.y;
     if (!(v >= kMinTable && v <= kMaxTable))

@@ -23,6 +23,8 @@ Session::Session(SessionOptions options)
   scene_spec_ = opt_.scene;
   object_spec_ = opt_.object;
   setup_ = opt_.setup ? *opt_.setup : load_setup(scene_spec_, object_spec_);
+  start_scene_name_ = setup_.scene.name;
+  start_object_name_ = setup_.object.name;
   speed_ = opt_.speed;
   delivery_ = opt_.delivery;
   load_strategy();
@@ -33,6 +35,15 @@ Session::Session(SessionOptions options)
 }
 
 Session::~Session() = default;
+
+std::string Session::api_asset(const std::string& name, bool object) const {
+  // Names from a client are asset names, never paths; the files given at the start, by their
+  // spec or their own name, may be chosen again.
+  const std::string& spec = object ? opt_.object : opt_.scene;
+  const std::string& started = object ? start_object_name_ : start_scene_name_;
+  if (!spec.empty() && (name == spec || name == started)) return spec;
+  return resolve_asset_name(name, object ? "objects" : "scenes");
+}
 
 void Session::build_rig(const std::string& start_name) {
   const bool first = resets_ == 0 && opt_.start_pose;
@@ -226,7 +237,7 @@ Reply Session::check_job(const Command& c) const {
     case K::kObject:
     case K::kScene:
       try {
-        resolve_asset(c.name, c.kind == K::kObject ? "objects" : "scenes");
+        api_asset(c.name, c.kind == K::kObject);
       } catch (const InputError& e) {
         return {C::kUnprocessable, e.what(), "name", 0};
       }

@@ -141,6 +141,10 @@ class Session {
   const MonotonicClock& clock_;
   Setup setup_;
   std::string scene_spec_, object_spec_;  // as given (asset name or path), to reload
+  // What the session was started with: the spec (an asset name or a file) and the name it gave.
+  std::string start_scene_name_, start_object_name_;
+  /// The file (or the start's spec) that an API command's asset `name` loads; throws InputError.
+  std::string api_asset(const std::string& name, bool object) const;
   std::unique_ptr<Rig> rig_;
   std::string start_;  // start name of the last reset
   long resets_ = 0;    // rigs built; each gets seed + this

@@ -108,8 +108,9 @@ JobResult Session::job_setup(const Command& c) {
     case Command::Kind::kObject:
     case Command::Kind::kScene: {
       const bool object = c.kind == Command::Kind::kObject;
-      Setup next = object ? load_setup(scene_spec_, c.name) : load_setup(c.name, object_spec_);
-      (object ? object_spec_ : scene_spec_) = c.name;
+      const std::string file = api_asset(c.name, object);
+      Setup next = object ? load_setup(scene_spec_, file) : load_setup(file, object_spec_);
+      (object ? object_spec_ : scene_spec_) = file;
       setup_ = std::move(next);
       if (object) {  // the new object's own strategy file
         opt_.strategy.clear();

@@ -164,10 +164,8 @@ Command decode_asset(const json& j, Command::Kind kind) {
   c.kind = kind;
   only_fields(j, {"name"});
   if (!j.contains("name")) throw CommandError("name: required", "name");
+  // Which names are assets is the session's rule (resolve_asset_name): never a path.
   c.name = text(j, "name", 100);
-  // Asset names only: a path would let a page read any JSON file of the machine.
-  if (c.name.empty() || c.name.find_first_of("/\\") != std::string::npos || c.name[0] == '.')
-    throw CommandError("name: must be an asset name (see /api/state: objects, scenes)", "name");
   return c;
 }
 

@@ -158,7 +158,6 @@ TEST(Router, EveryCommandRouteDecodesItsFields) {
        std::vector<std::tuple<std::string, std::string, std::string>>{
            {"/api/collect", R"({"samples": 1.5})", "samples"},
            {"/api/collect", R"({"evaluate": 1})", "evaluate"},
-           {"/api/object", R"({"name": "../etc/passwd"})", "name"},
            {"/api/scene", R"({})", "name"},
            {"/api/params", R"({"k": "5"})", "k"},
            {"/api/stop", R"({"now": true})", "now"},
@@ -173,6 +172,11 @@ TEST(Router, EveryCommandRouteDecodesItsFields) {
       EXPECT_EQ(j["field"], field) << path << " " << body;
   }
   EXPECT_EQ(t.backend.submitted.size(), 6u);
+  // Which names are assets is the session's rule, not the router's: a path is handed on, and
+  // the session refuses it (resolve_asset_name).
+  EXPECT_EQ(t.send("POST", "/api/object", R"({"name": "../etc/passwd"})").status, 202);
+  ASSERT_EQ(t.backend.submitted.size(), 7u);
+  EXPECT_EQ(t.backend.submitted.back().name, "../etc/passwd");
 }
 
 /// A backend whose every call throws: the router answers 500 and nothing else breaks.

@@ -9,11 +9,15 @@
 #include <unistd.h>
 
 #include <atomic>
+#include <cstdlib>
 #include <filesystem>
+#include <fstream>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <thread>
 
 #include "engine/core/clock.h"
+#include "engine/scene/assets.h"
 #include "engine/strategy/strategy.h"
 #include "serve/serve_app.h"
 #include "server/net/beast.h"
@@ -199,14 +203,61 @@ TEST(Server, BadCommandsGetClearErrorsNamingTheField) {
          "true or false");
   expect(request(s.port, "POST", "/api/params", R"({"k": 99})"), 400, "k", "[1, 15]");
   expect(request(s.port, "POST", "/api/params", R"({"speed": 0})"), 400, "speed", "");
-  expect(request(s.port, "POST", "/api/object", R"({"name": "../../etc/passwd"})"), 400, "name",
-         "asset name");
+  expect(request(s.port, "POST", "/api/object", R"({"name": "../../etc/passwd"})"), 422, "name",
+         "is not an asset name");
   expect(request(s.port, "POST", "/api/object", R"({"name": "unicorn"})"), 422, "name", "unicorn");
   expect(request(s.port, "POST", "/api/reset", R"({"start": "Q"})"), 422, "start", "not in scene");
   expect(request(s.port, "POST", "/api/ui", R"({"buttons": 99})"), 400, "buttons", "");
   expect(request(s.port, "POST", "/api/ui", "{"), 400, "", "malformed JSON");
   // The server goes on.
   EXPECT_EQ(request(s.port, "GET", "/api/state").status, 200);
+}
+
+/// Sets $PUSHBENCH_ASSETS and the working directory for a test and puts both back, whatever
+/// happens (the other tests of the process share them).
+struct AssetsAndCwd {
+  AssetsAndCwd(const fs::path& assets, const fs::path& cwd) : back(fs::current_path()) {
+    if (const char* was = std::getenv("PUSHBENCH_ASSETS")) saved = was;
+    ::setenv("PUSHBENCH_ASSETS", assets.c_str(), 1);
+    fs::current_path(cwd);
+  }
+  ~AssetsAndCwd() {
+    fs::current_path(back);
+    if (saved)
+      ::setenv("PUSHBENCH_ASSETS", saved->c_str(), 1);
+    else
+      ::unsetenv("PUSHBENCH_ASSETS");
+  }
+  fs::path back;
+  std::optional<std::string> saved;
+};
+
+TEST(Server, NamesFromTheApiAreAssetNamesNeverFiles) {
+  // An asset directory of the test's own, with a link out of it; the working directory holds
+  // valid object files named as a client might name them.
+  const fs::path dir = temp_dir("asset-names");
+  const fs::path assets = dir / "assets", cwd = dir / "cwd";
+  fs::copy(asset_dir(), assets, fs::copy_options::recursive);
+  fs::create_directories(cwd);
+  const std::string disk = read_text_file((assets / "objects" / "disk.json").string());
+  for (const char* name : {"CMakeLists.txt", "evil.json", "x"}) std::ofstream(cwd / name) << disk;
+  fs::create_symlink(cwd / "evil.json", assets / "objects" / "linked.json");
+  const AssetsAndCwd here(assets, cwd);
+  Served s;
+  const auto mtime = fs::last_write_time(cwd / "evil.json");
+  for (const char* name : {"CMakeLists.txt", "evil.json", "../cwd/x", "/etc/passwd", "linked"}) {
+    const Resp r = request(s.port, "POST", "/api/object", json{{"name", name}}.dump());
+    EXPECT_EQ(r.status, 422) << name << ": " << r.body;
+    EXPECT_EQ(body_json(r)["field"], "name") << name;
+  }
+  EXPECT_EQ(s.state()["object"], "L-shape") << "the table keeps its object";
+  EXPECT_EQ(fs::last_write_time(cwd / "evil.json"), mtime);
+  // No strategy file was written outside the strategies directory.
+  for (const auto& e : fs::recursive_directory_iterator(dir))
+    EXPECT_NE(e.path().extension(), ".csv") << e.path();
+  // An asset by its name is taken.
+  EXPECT_EQ(request(s.port, "POST", "/api/object", R"({"name": "disk"})").status, 202);
+  s.until([](const json& st) { return st["object"] == "disk"; });
 }
 
 TEST(Server, WrongMethodsPathsEncodingsAndStrategyUploadsGetClearErrors) {

@@ -1,7 +1,11 @@
 #include <gtest/gtest.h>
 
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
 #include <set>
 
+#include "engine/scene/assets.h"
 #include "engine/scene/object_def.h"
 #include "engine/scene/scene_def.h"
 #include "tests/test_util.h"
@@ -254,6 +258,75 @@ TEST(Validation, MissingFileAndUnknownAssetNameTheCulprit) {
               std::string::npos);
     EXPECT_NE(std::string(e.what()).find("L-shape"), std::string::npos);
   }
+}
+
+TEST(Validation, NamesArePlainNeverPaths) {
+  for (const char* ok : {"L-shape", "gen2-07", "irregular_corner", "L-shape-x0.5", "fig10"})
+    EXPECT_TRUE(is_plain_name(ok)) << ok;
+  for (const std::string& bad :
+       {std::string(), std::string("../x"), std::string("/etc/passwd"), std::string("a/b"),
+        std::string(".hidden"), std::string("-flag"), std::string("x..y"), std::string("a b"),
+        std::string("a\\b"), std::string("tab\t"), std::string(65, 'a')})
+    EXPECT_FALSE(is_plain_name(bad)) << bad;
+  // An object file whose own name is a path is refused, naming the field: the name becomes the
+  // strategy file's name.
+  const auto dir = test::fresh_temp_dir("plain-names");
+  std::string text = read_text_file(resolve_asset("L-shape", "objects"));
+  const std::string from = "\"name\": \"L-shape\"";
+  ASSERT_NE(text.find(from), std::string::npos);
+  text.replace(text.find(from), from.size(), "\"name\": \"../../x\"");
+  const std::string file = (dir / "escape.json").string();
+  std::ofstream(file) << text;
+  try {
+    load_object(file);
+    FAIL() << "an object named ../../x was loaded";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("name: '../../x' is not a plain name"), std::string::npos)
+        << e.what();
+  }
+}
+
+TEST(Validation, AssetNamesFromTheNetworkAreOnlyTheAssetDirectorysFiles) {
+  const auto dir = test::fresh_temp_dir("asset-names");
+  namespace fs = std::filesystem;
+  fs::create_directories(dir / "objects");
+  const std::string lshape = read_text_file(resolve_asset("L-shape", "objects"));
+  std::ofstream(dir / "objects" / "L-shape.json") << lshape;
+  std::ofstream(dir / "outside.json") << lshape;
+  fs::create_symlink(dir / "outside.json", dir / "objects" / "linked-out.json");
+  fs::create_symlink(dir / "objects" / "L-shape.json", dir / "objects" / "linked-in.json");
+  {
+    std::ofstream big(dir / "objects" / "big.json");
+    big << std::string(kMaxAssetBytes + 1, ' ');
+  }
+  const char* before = std::getenv("PUSHBENCH_ASSETS");
+  const std::string saved = before ? before : "";
+  ::setenv("PUSHBENCH_ASSETS", dir.c_str(), 1);
+  auto refusal = [](const std::string& name) {
+    try {
+      resolve_asset_name(name, "objects");
+    } catch (const InputError& e) {
+      return std::string(e.what());
+    }
+    return std::string("accepted");
+  };
+  EXPECT_EQ(resolve_asset_name("L-shape", "objects"), (dir / "objects" / "L-shape.json").string());
+  EXPECT_EQ(refusal("linked-in"), "accepted");
+  EXPECT_NE(refusal("linked-out").find("is a link out of"), std::string::npos);
+  EXPECT_NE(refusal("big").find("is over 1 MiB"), std::string::npos);
+  EXPECT_NE(refusal("../outside").find("is not an asset name"), std::string::npos);
+  EXPECT_NE(refusal((dir / "outside.json").string()).find("is not an asset name"),
+            std::string::npos);
+  EXPECT_NE(refusal("outside").find("unknown object 'outside'"), std::string::npos);
+  // A file of the working directory is not an asset, whatever its name.
+  const fs::path cwd = fs::current_path();
+  fs::current_path(dir);
+  EXPECT_NE(refusal("outside.json").find("unknown object 'outside.json'"), std::string::npos);
+  fs::current_path(cwd);
+  if (before)
+    ::setenv("PUSHBENCH_ASSETS", saved.c_str(), 1);
+  else
+    ::unsetenv("PUSHBENCH_ASSETS");
 }
 
 }  // namespace
