@@ -41,6 +41,8 @@ class ServeApp::Backend final : public pushbench::server::Backend {
  public:
   explicit Backend(ServeApp& a) : a_(a) {}
   Reply submit(Command c) override {
+    if (const auto why = a_.failure())
+      return {Reply::Code::kShutdown, "the engine has stopped: " + *why, "", 0};
     std::future<Reply> f = a_.session_->post(std::move(c));
     // The engine answers within a tick; one that does not is reported, never waited for forever.
     if (f.wait_for(std::chrono::seconds(10)) != std::future_status::ready)
@@ -87,15 +89,53 @@ int ServeApp::start() {
   engine_ = std::thread([this, nice] {
     // Best effort: a lower nice value needs privileges, and the loop works without them.
     setpriority(PRIO_PROCESS, static_cast<id_t>(syscall(SYS_gettid)), nice);
+    std::string why;
     try {
       session_->run();
+      return;
     } catch (const std::exception& e) {
-      spdlog::error("engine: {}", e.what());
+      why = e.what();
+    } catch (...) {
+      why = "an exception that is not a std::exception";
+    }
+    // The engine thread owns the robot: it stops it before anything else.
+    const bool stopped = session_->stop_robot();
+    spdlog::error("engine: {}; the robot {}", why,
+                  stopped ? "was told to stop" : "could not be told to stop");
+    fail("engine: " + why);
+  });
+  workbench_->start([this](const std::string& why) {
+    session_->shutdown();  // the engine stops the robot as it leaves its loop
+    fail("render: " + why);
+  });
+  io_ = std::thread([this] {
+    try {
+      server_->run();
+      return;
+    } catch (const std::exception& e) {
+      session_->shutdown();
+      fail(std::string("I/O: ") + e.what());
+    } catch (...) {
+      session_->shutdown();
+      fail("I/O: an exception that is not a std::exception");
     }
   });
-  workbench_->start();
-  io_ = std::thread([this] { server_->run(); });
   return port_;
+}
+
+std::optional<std::string> ServeApp::failure() const {
+  std::lock_guard lk(failure_mu_);
+  return failure_;
+}
+
+void ServeApp::fail(const std::string& why) {
+  {
+    std::lock_guard lk(failure_mu_);
+    if (failure_) return;
+    failure_ = why;
+  }
+  server_->stop();  // no more requests to an engine that is gone
+  if (cfg_.on_failure) cfg_.on_failure(why);
 }
 
 void ServeApp::stop() {

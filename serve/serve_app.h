@@ -3,7 +3,10 @@
 // API tests build the same thing.
 #pragma once
 
+#include <functional>
 #include <memory>
+#include <mutex>
+#include <optional>
 #include <string>
 #include <thread>
 
@@ -19,6 +22,10 @@ struct ServeConfig {
   WorkbenchOptions view;
   server::ServerOptions server;
   int engine_nice = -5;  // the control loop before everything else (needs root; ignored otherwise)
+  // Told once, from the failing thread, when the engine, the view or the I/O ends by an error:
+  // the robot has been told to stop and the socket stops accepting; the caller is to stop()
+  // and exit non-zero.
+  std::function<void(const std::string&)> on_failure;
 };
 
 class ServeApp {
@@ -33,6 +40,8 @@ class ServeApp {
   void stop();
   /// The URL to open (with the token when there is one).
   std::string url() const;
+  /// Why a thread ended by an error, if one did.
+  std::optional<std::string> failure() const;
   Session& session() { return *session_; }
   Workbench& workbench() { return *workbench_; }
   server::Server& server() { return *server_; }
@@ -47,6 +56,10 @@ class ServeApp {
   std::unique_ptr<Backend> backend_;
   std::unique_ptr<server::Server> server_;
   std::thread engine_, io_;
+  mutable std::mutex failure_mu_;
+  std::optional<std::string> failure_;
+  /// A thread ended by an error: the socket stops accepting and the caller is told.
+  void fail(const std::string& why);
   int port_ = 0;
   bool started_ = false, stopped_ = false;
 };

@@ -32,9 +32,21 @@ render::ViewStyle Workbench::style() const {
   return st;
 }
 
-void Workbench::start() {
+void Workbench::start(std::function<void(const std::string&)> on_failure) {
   std::future<void> ok = started_.get_future();
-  thread_ = std::thread([this] { loop(); });
+  thread_ = std::thread([this, on_failure] {
+    std::string why;
+    try {
+      loop();
+      return;
+    } catch (const std::exception& e) {
+      why = e.what();
+    } catch (...) {
+      why = "an exception that is not a std::exception";
+    }
+    spdlog::error("render thread: {}", why);
+    if (on_failure) on_failure(why);
+  });
   ok.get();  // rethrows a GL context that could not be opened
 }
 

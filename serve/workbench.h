@@ -44,7 +44,8 @@ class Workbench {
   Workbench(Session& session, server::FrameHub& hub, WorkbenchOptions options);
   ~Workbench();
   /// Starts the render thread (opens the GL context in it; throws RenderError if it cannot).
-  void start();
+  /// `on_failure` is told, from the render thread, what ended it if an exception does.
+  void start(std::function<void(const std::string&)> on_failure = {});
   void stop();
   server::ViewGeometry geometry() const;
   /// The latest frame as PNG, encoded on demand (once per frame).

@@ -4,10 +4,14 @@
 #include <pthread.h>
 #include <signal.h>
 #include <spdlog/spdlog.h>
+#include <sys/random.h>
+#include <unistd.h>
 
+#include <cerrno>
 #include <cstdio>
+#include <cstdlib>
+#include <cstring>
 #include <filesystem>
-#include <random>
 #include <thread>
 
 #include "app/cli.h"
@@ -37,6 +41,7 @@ struct ServeOptions {
   std::string bind = "127.0.0.1";
   int port = 8080;
   std::string token;
+  std::string token_file;  // a file holding the token (not in `ps`, unlike --token)
   bool no_token = false;
   std::vector<std::string> allow_hosts;
   double speed = 1.0;
@@ -52,16 +57,46 @@ struct ServeOptions {
   int collect_first = 0;  // collect a strategy of this many samples first when none is valid
 };
 
+/// 24 bytes from the kernel's random source (getrandom), as 48 hex digits.
 std::string random_token() {
-  std::random_device rd;  // the kernel's entropy pool
+  unsigned char bytes[24];
+  size_t got = 0;
+  while (got < sizeof bytes) {
+    const ssize_t n = ::getrandom(bytes + got, sizeof bytes - got, 0);
+    if (n < 0 && errno == EINTR) continue;
+    if (n <= 0) throw InputError(std::string("getrandom: ") + std::strerror(errno));
+    got += static_cast<size_t>(n);
+  }
   static const char* hexd = "0123456789abcdef";
   std::string t;
-  for (int i = 0; i < 24; ++i) {
-    const unsigned v = rd() & 0xff;
+  for (unsigned char v : bytes) {
     t += hexd[v >> 4];
     t += hexd[v & 15];
   }
   return t;
+}
+
+/// The token given without a random one: --token, else --token-file (its first line; a file
+/// others can read is refused), else $PUSHBENCH_TOKEN; "" when none is.
+std::string given_token(const ServeOptions& o) {
+  if (!o.token.empty() && !o.token_file.empty())
+    throw InputError("--token and --token-file: give one of them");
+  if (!o.token.empty()) return o.token;
+  if (!o.token_file.empty()) {
+    std::error_code ec;
+    const fs::perms p = fs::status(o.token_file, ec).permissions();
+    if (ec) throw InputError("--token-file " + o.token_file + ": " + ec.message());
+    if ((p & (fs::perms::group_all | fs::perms::others_all)) != fs::perms::none)
+      throw InputError("--token-file " + o.token_file + ": other users may read it; chmod 600 " +
+                       o.token_file);
+    std::string t = read_text_file(o.token_file);
+    t = t.substr(0, t.find_first_of("\r\n"));
+    if (t.empty())
+      throw InputError("--token-file " + o.token_file + ": no token in its first line");
+    return t;
+  }
+  if (const char* env = std::getenv("PUSHBENCH_TOKEN"); env && *env) return env;
+  return "";
 }
 
 bool loopback(const std::string& bind) {
@@ -92,13 +127,17 @@ std::string checked_token(const ServeOptions& o) {
     throw InputError(
         "--collect-first: collects on the simulated table; with --robot, collect "
         "from the page or with pushbench collect --robot");
-  std::string token = o.no_token ? "" : o.token.empty() ? random_token() : o.token;
-  if (!o.no_token && !o.token.empty()) {
-    if (o.token.size() < 8 || o.token.size() > 256 ||
-        o.token.find_first_not_of(
+  const std::string given = o.no_token ? "" : given_token(o);
+  std::string token = o.no_token ? "" : given.empty() ? random_token() : given;
+  if (!given.empty()) {
+    if (given.size() < 8 || given.size() > 256 ||
+        given.find_first_not_of(
             "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789-._~") !=
             std::string::npos)
-      throw InputError("--token: 8 to 256 characters of A-Z, a-z, 0-9, '-', '.', '_', '~'");
+      throw InputError(std::string(!o.token.empty()        ? "--token"
+                                   : !o.token_file.empty() ? "--token-file"
+                                                           : "PUSHBENCH_TOKEN") +
+                       ": 8 to 256 characters of A-Z, a-z, 0-9, '-', '.', '_', '~'");
   }
   if (token.empty() && !loopback(o.bind))
     throw InputError("--bind " + o.bind +
@@ -161,10 +200,13 @@ int run_serve(const ServeOptions& o) {
   sigemptyset(&signals);
   sigaddset(&signals, SIGINT);
   sigaddset(&signals, SIGTERM);
+  sigaddset(&signals, SIGUSR1);  // a thread that failed wakes this one
   pthread_sigmask(SIG_BLOCK, &signals, nullptr);
   if (o.collect_first > 0) collect_first(o);
   spdlog::info("seed {}", o.seed);
-  serve::ServeApp app(serve_config(o, token));
+  serve::ServeConfig config = serve_config(o, token);
+  config.on_failure = [](const std::string&) { ::kill(::getpid(), SIGUSR1); };
+  serve::ServeApp app(config);
   app.start();
   const SessionState st = app.session().state();
   std::printf(
@@ -176,7 +218,14 @@ int run_serve(const ServeOptions& o) {
   std::printf("stop with Ctrl-C (the robot stops first, the strategy file is finished)\n");
   std::fflush(stdout);
   int sig = 0;
-  sigwait(&signals, &sig);
+  do sigwait(&signals, &sig);
+  while (sig == SIGUSR1 && !app.failure());
+  if (const auto why = app.failure()) {
+    app.stop();
+    std::fprintf(stderr, "pushbench serve: stopped, %s; the robot was told to stop\n",
+                 why->c_str());
+    return kJobFailed;
+  }
   spdlog::info("{}: stopping the robot", sig == SIGINT ? "SIGINT" : "SIGTERM");
   app.stop();
   const SessionState end = app.session().state();
@@ -208,7 +257,12 @@ void register_serve(CLI::App& app, Action& action) {
   c->add_option("--bind", o->bind, "Address to listen on (0.0.0.0: every interface; needs a token)")
       ->capture_default_str();
   c->add_option("--port", o->port, "TCP port (0 = any free port)")->capture_default_str();
-  c->add_option("--token", o->token, "Access token (default: a random one, printed in the URL)");
+  c->add_option("--token", o->token,
+                "Access token (default: $PUSHBENCH_TOKEN, else a random one, printed in the URL); "
+                "other users of the machine see it in ps: prefer --token-file or PUSHBENCH_TOKEN");
+  c->add_option("--token-file", o->token_file,
+                "File whose first line is the access token (mode 600: one that others can read "
+                "is refused)");
   c->add_flag("--no-token", o->no_token, "No access token (only with a loopback --bind)");
   c->add_option("--allow-host", o->allow_hosts, "A further Host name clients may use (repeatable)");
   c->add_option("--speed", o->speed, "Simulated seconds per wall second")->capture_default_str();

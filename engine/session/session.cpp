@@ -78,6 +78,17 @@ void Session::load_strategy() {
 // ---------------------------------------------------------------------------------------------
 // The engine thread.
 
+bool Session::stop_robot() noexcept {
+  for (int attempt = 0; attempt < 2; ++attempt) {
+    try {
+      rig_->command(0.0, 0.0);
+      return true;
+    } catch (...) {
+    }
+  }
+  return false;
+}
+
 void Session::run() {
   while (!queue_.shutting_down()) {
     if (next_job_) {

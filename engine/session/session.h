@@ -94,6 +94,10 @@ class Session {
   void note(const std::string& kind, const std::string& text) { event(kind, text); }
   /// Stops the robot and the job, finishes the strategy file; run() returns soon after.
   void shutdown() { queue_.shutdown(); }
+  /// On the engine thread, once run() has ended by an exception: tells the robot to stop, and
+  /// again once more should that throw (a link that failed may take the second); never throws.
+  /// True when a stop was taken.
+  bool stop_robot() noexcept;
   /// Ticks so far (cheap; for tests waiting on a state).
   long ticks() const { return published_.ticks(); }
 

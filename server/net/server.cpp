@@ -2,6 +2,7 @@
 
 #include <ifaddrs.h>
 #include <netdb.h>
+#include <spdlog/spdlog.h>
 #include <unistd.h>
 
 #include <thread>
@@ -85,6 +86,8 @@ int Server::start() {
   const int port = s.acceptor.local_endpoint().port();
   s.opt.router.access.port = port;
   s.opt.router.access.hosts = local_hosts(s.opt.bind, s.opt.allow_hosts);
+  if (!s.opt.router.log_error)
+    s.opt.router.log_error = [](const std::string& m) { spdlog::error("request failed: {}", m); };
   s.router = std::make_unique<Router>(s.opt.router, s.backend);
   s.accept();
   return port;

@@ -2,6 +2,8 @@
 
 namespace pushbench::server {
 
+std::string token_cookie(int port) { return "pushbench_token_" + std::to_string(port); }
+
 std::optional<HttpResponse> check_access(const AccessRules& rules, const HttpRequest& req,
                                          const std::string& path,
                                          const std::map<std::string, std::string>& query) {
@@ -32,7 +34,7 @@ std::optional<HttpResponse> check_access(const AccessRules& rules, const HttpReq
   } else if (auto q = query.find("token"); q != query.end()) {
     given = q->second;
   } else if (const std::string* cookies = header(req, "cookie")) {
-    given = cookie_value(*cookies, kTokenCookie);
+    given = cookie_value(*cookies, token_cookie(rules.port));
   }
   if (given.empty())
     return error_response(

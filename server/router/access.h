@@ -12,8 +12,9 @@
 
 namespace pushbench::server {
 
-/// The login cookie's name.
-inline constexpr const char* kTokenCookie = "pushbench_token";
+/// The login cookie's name, with the server's port in it: two servers on one machine keep
+/// their own, and a page of another local port does not send this one's.
+std::string token_cookie(int port);
 
 struct AccessRules {
   std::string token;            // "" = no authentication (loopback only)

@@ -64,12 +64,19 @@ size_t body_limit_for(const std::string& method, const std::string& target,
 }
 
 HttpResponse Router::handle(const HttpRequest& req) const {
+  std::string what;
   try {
     return route(req);
+  } catch (const std::exception& e) {
+    what = e.what();
   } catch (...) {
-    // Details stay in the server's log; the client learns only that it was not its fault.
-    return error_response(500, "internal error: the request was not completed; the server goes on");
+    what = "an exception that is not a std::exception";
   }
+  // Details go to the server's log; the client learns only that it was not its fault.
+  // The path without its query, which may hold the token.
+  if (opt_.log_error)
+    opt_.log_error(req.method + " " + split_target(req.target, nullptr) + ": " + what);
+  return error_response(500, "internal error: the request was not completed; the server goes on");
 }
 
 std::optional<HttpResponse> Router::admit(const HttpRequest& head) const {
@@ -120,7 +127,9 @@ HttpResponse Router::get_file(const Call& c) const {
     r.content_type = "text/plain";
     r.body = "logged in\n";
     r.headers.push_back({"Location", "/"});
-    r.headers.push_back({"Set-Cookie", std::string(kTokenCookie) + "=" + c.query.at("token") +
+    // The server's own token, which the check above found the query to hold: nothing of the
+    // query reaches the header.
+    r.headers.push_back({"Set-Cookie", token_cookie(opt_.access.port) + "=" + opt_.access.token +
                                            "; Path=/; HttpOnly; SameSite=Strict"});
     return r;
   }

@@ -4,6 +4,7 @@
 // (server/net) does the I/O; the fuzzer and the tests call this directly.
 #pragma once
 
+#include <functional>
 #include <map>
 #include <memory>
 #include <string>
@@ -39,6 +40,8 @@ struct RouterOptions {
   std::map<std::string, std::string> files;  // static files by URL path ("/", "/app.js", ...)
   size_t max_body = 64 * 1024;               // bytes (the transport enforces it; for messages)
   size_t max_strategy = 16 * 1024 * 1024;
+  // Where a handler's failure is told (the answer says only that it failed); none: untold.
+  std::function<void(const std::string&)> log_error;
 };
 
 /// The body limit for a request with this method and target (bytes): the strategy upload is larger.

@@ -69,6 +69,31 @@ busy_port=${URL##*:}; busy_port=${busy_port%/}
 expect_bad 'cannot listen' --port "$busy_port"
 kill -INT "$PID"; wait "$PID"; check "SIGINT while idle exits 0" [ $? -eq 0 ]
 
+# --- the token from a file or the environment, out of ps ---
+printf 'file-token-0123456789\n' >"$tmp/token"
+chmod 644 "$tmp/token"
+expect_bad -- '--token-file .*other users may read it; chmod 600' --token-file "$tmp/token" --port 0
+chmod 600 "$tmp/token"
+expect_bad -- '--token and --token-file' --token "$TOKEN" --token-file "$tmp/token" --port 0
+PUSHBENCH_TOKEN='a b' expect_bad -- 'PUSHBENCH_TOKEN: 8 to 256' --port 0
+# start_with LOG ARGS...: serve without --token; sets PID and the printed URL (token included).
+start_with() {
+  local log=$1; shift
+  "$PB" serve --port 0 --strategies "$tmp/strategies" --object disk "$@" >"$log" 2>"$log.err" &
+  PID=$!
+  pids+=("$PID")
+  wait_until 60 grep -q '^open http' "$log" || { echo "serve did not start:"; cat "$log" "$log.err"; return 1; }
+  FULL_URL=$(sed -n 's/^open \(http:.*\)/\1/p' "$log")
+}
+start_with "$tmp/tf.log" --token-file "$tmp/token" || exit 1
+check "the URL carries the file's token ($FULL_URL)" grep -q 'token=file-token-0123456789$' <<<"$FULL_URL"
+check "the token is not on the command line" bash -c "! tr '\\0' ' ' </proc/$PID/cmdline | grep -q file-token"
+check "the file's token is taken" bash -c "curl -s -o /dev/null -w '%{http_code}' -H 'Authorization: Bearer file-token-0123456789' '${FULL_URL%%\?*}api/state' | grep -q 200"
+kill -INT "$PID"; wait "$PID"
+PUSHBENCH_TOKEN=env-token-0123456789 start_with "$tmp/te.log" || exit 1
+check "the URL carries \$PUSHBENCH_TOKEN ($FULL_URL)" grep -q 'token=env-token-0123456789$' <<<"$FULL_URL"
+kill -INT "$PID"; wait "$PID"
+
 # --- a collection, SIGTERM mid-way: exit 0 and a complete file ---
 file="$tmp/strategies/disk.csv"
 start "$tmp/a.log" --object disk --speed 200 || exit 1

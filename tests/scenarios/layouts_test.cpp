@@ -18,9 +18,10 @@ std::vector<ObjectDef> paper() {
   return out;
 }
 
-/// The planned trials of `o` in `scene` given by their starts and seeds, the strategy collected
-/// on Fig. 10's empty table as the experiments collect it, the time limit following the way.
-std::vector<TrialOutcome> seeded_trials(const SceneDef& scene, const ObjectDef& o,
+/// The planned trials of `o` to `goal` in `scene` given by their starts and seeds, the strategy
+/// collected on Fig. 10's empty table as the experiments collect it, the time limit following
+/// the way.
+std::vector<TrialOutcome> seeded_trials(const SceneDef& scene, const ObjectDef& o, Vec2 goal,
                                         const std::vector<std::pair<std::string, uint64_t>>& runs) {
   ExperimentContext ctx;
   ctx.scene = test::scene("fig10");
@@ -37,7 +38,7 @@ std::vector<TrialOutcome> seeded_trials(const SceneDef& scene, const ObjectDef& 
     s.start = start;
     s.method = "planned";
     s.trial = static_cast<int>(specs.size());
-    s.goal = scene.goal;
+    s.goal = goal;
     s.seed = seed;
     specs.push_back(s);
   }
@@ -56,30 +57,12 @@ SceneDef generated(uint64_t seed, int index, const std::string& description) {
   return base;
 }
 
-/// `n` planned trials of `o` from `start` to `goal` in `scene`, the strategy collected on
-/// Fig. 10's empty table, the time limit following the way.
+/// `n` planned trials of `o` from `start` to `goal` in `scene`, seeds 11, 12, ...
 std::vector<TrialOutcome> planned_trials(const SceneDef& scene, const ObjectDef& o,
                                          const std::string& start, Vec2 goal, int n) {
-  ExperimentContext ctx;
-  ctx.scene = test::scene("fig10");
-  ctx.objects[o.name] = o;
-  ctx.strategies[strategy_key(o.name, "planned")] = test::collected(ctx.scene, o, 1);
-  ctx.scenes[scene.name] = scene;
-  ctx.way_time_limit = true;
-  ctx.threads = 2;
-  std::vector<TrialSpec> specs;
-  for (int t = 0; t < n; ++t) {
-    TrialSpec s;
-    s.scene = scene.name;
-    s.object = o.name;
-    s.start = start;
-    s.method = "planned";
-    s.trial = t;
-    s.goal = goal;
-    s.seed = 11 + t;
-    specs.push_back(s);
-  }
-  return run_trials(ctx, specs);
+  std::vector<std::pair<std::string, uint64_t>> runs;
+  for (int t = 0; t < n; ++t) runs.emplace_back(start, 11 + t);
+  return seeded_trials(scene, o, goal, runs);
 }
 
 TEST(WayTimeLimit, FollowsTheWayProRataAndNeverFallsBelowFig10s) {
@@ -166,8 +149,8 @@ TEST(Layout, TheLongestObjectBesideAWallIsNotTurnedAgainstIt) {
                 "gen2-07: 2.4 x 1.8 m; a wall across at x -0.42 with a 0.50 m gap at y -0.07; an "
                 "L of walls (0.54 and 0.52 m) at (-0.19, 0.30)");
   const ObjectDef o = test::object("scissors");
-  for (const TrialOutcome& r :
-       seeded_trials(scene, o, {{"B", 6833987430544636245u}, {"F", 3576627681199222062u}})) {
+  for (const TrialOutcome& r : seeded_trials(
+           scene, o, scene.goal, {{"B", 6833987430544636245u}, {"F", 3576627681199222062u}})) {
     EXPECT_TRUE(r.result.success())
         << r.spec.start << ": " << outcome_name(r.result.outcome) << " in " << r.result.time
         << " s, touching " << r.result.touch_time << " s";

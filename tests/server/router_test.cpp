@@ -199,14 +199,21 @@ TEST(Router, AHandlerThatThrowsAnswers500) {
   RouterOptions o;
   o.access.port = 80;
   o.access.hosts = {"127.0.0.1"};
+  std::vector<std::string> logged;
+  o.log_error = [&](const std::string& m) { logged.push_back(m); };
   Router router(o, b);
   for (const char* path : {"/api/state", "/api/events", "/api/strategy"}) {
     const HttpResponse r = router.handle({"GET", path, {{"host", "127.0.0.1"}}, ""});
     EXPECT_EQ(r.status, 500) << path;
     EXPECT_EQ(r.body.find("boom"), std::string::npos);  // no internals leak
   }
-  const HttpResponse r = router.handle({"POST", "/api/stop", {{"host", "127.0.0.1"}}, "{}"});
+  const HttpResponse r =
+      router.handle({"POST", "/api/stop?token=secret-000", {{"host", "127.0.0.1"}}, "{}"});
   EXPECT_EQ(r.status, 500);
+  // The log says what was caught and where, without the query (it may hold the token).
+  ASSERT_EQ(logged.size(), 4u);
+  EXPECT_EQ(logged[0], "GET /api/state: boom");
+  EXPECT_EQ(logged[3], "POST /api/stop: boom");
   EXPECT_EQ(router.handle({"GET", "/api/frame.jpg", {{"host", "127.0.0.1"}}, ""}).status, 503);
 }
 

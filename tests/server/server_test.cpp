@@ -12,10 +12,14 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <future>
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <thread>
 
+#include "engine/control/plant.h"
+#include "engine/control/rig.h"
+#include "engine/control/truth_tracker.h"
 #include "engine/core/clock.h"
 #include "engine/scene/assets.h"
 #include "engine/strategy/strategy.h"
@@ -40,14 +44,28 @@ TEST(Server, PageLoginSetsAnHttpOnlyStrictCookie) {
   EXPECT_EQ(r.status, 303);
   EXPECT_EQ(r.headers["location"], "/");
   const std::string cookie = r.headers["set-cookie"];
-  EXPECT_NE(cookie.find("pushbench_token=" + kToken), std::string::npos) << cookie;
+  // Named with the port, so that two servers on one machine keep their own.
+  const std::string name = "pushbench_token_" + std::to_string(s.port);
+  EXPECT_EQ(cookie.rfind(name + "=" + kToken + ";", 0), 0u) << cookie;
   EXPECT_NE(cookie.find("HttpOnly"), std::string::npos);
   EXPECT_NE(cookie.find("SameSite=Strict"), std::string::npos);
-  r = request(s.port, "GET", "/", "", {"Cookie: pushbench_token=" + kToken}, false);
+  r = request(s.port, "GET", "/", "", {"Cookie: " + name + "=" + kToken}, false);
   EXPECT_EQ(r.status, 200);
   EXPECT_NE(r.body.find("<title>pushbench workbench</title>"), std::string::npos);
+  // Another port's cookie, or the name without a port, is no login here.
+  for (const std::string& other : {"pushbench_token=" + kToken,
+                                   "pushbench_token_" + std::to_string(s.port + 1) + "=" + kToken})
+    EXPECT_EQ(request(s.port, "GET", "/", "", {"Cookie: " + other}, false).status, 401) << other;
+  // Nothing of the query reaches a header: a percent-encoded CR LF is a wrong token, no header.
+  r = request(s.port, "GET", "/?token=x%0d%0aX-Injected:%201", "", {}, false);
+  EXPECT_EQ(r.status, 403);
+  EXPECT_EQ(r.headers.count("x-injected"), 0u);
+  EXPECT_EQ(r.headers.count("set-cookie"), 0u);
+  r = request(s.port, "GET", "/?token=" + kToken + "%0d%0aX-Injected:%201", "", {}, false);
+  EXPECT_EQ(r.status, 403);
+  EXPECT_EQ(r.headers.count("x-injected"), 0u);
   for (const char* f : {"/app.js", "/style.css"}) {
-    r = request(s.port, "GET", f, "", {"Cookie: pushbench_token=" + kToken}, false);
+    r = request(s.port, "GET", f, "", {"Cookie: " + name + "=" + kToken}, false);
     EXPECT_EQ(r.status, 200) << f;
     EXPECT_GT(r.body.size(), 500u) << f;
   }
@@ -231,6 +249,70 @@ struct AssetsAndCwd {
   fs::path back;
   std::optional<std::string> saved;
 };
+
+/// A simulated plant whose link fails once the robot is told to move: every command after that
+/// throws, the stop included (a link error while stopping). It counts the stops asked of it then.
+class FailingPlant final : public Plant {
+ public:
+  FailingPlant(std::unique_ptr<World> world, std::atomic<int>& stops)
+      : sim_(std::move(world)), stops_(stops) {}
+  const SceneDef& scene() const override { return sim_.scene(); }
+  const ObjectDef& object() const override { return sim_.object(); }
+  void command(double v, double omega) override {
+    if (v != 0.0 || omega != 0.0) failed_ = true;
+    if (failed_) {
+      if (v == 0.0 && omega == 0.0) ++stops_;
+      throw PlantFault("robot link lost while stopping");
+    }
+    sim_.command(v, omega);
+  }
+  void advance(int substeps) override { sim_.advance(substeps); }
+  double time() const override { return sim_.time(); }
+  std::optional<PlantTruth> truth() const override { return sim_.truth(); }
+  World* sim_world() const override { return sim_.sim_world(); }
+
+ private:
+  SimPlant sim_;
+  std::atomic<int>& stops_;
+  bool failed_ = false;
+};
+
+TEST(Server, AnEngineThatEndsByAnErrorStopsTheRobotAndTheServer) {
+  // The job's own stop throws as well, so the exception leaves the engine thread: the robot is
+  // told to stop again from there, the socket stops accepting and the caller is told why.
+  std::atomic<int> stops{0};
+  std::promise<std::string> failed;
+  serve::ServeConfig c;
+  const fs::path dir = temp_dir("failing-plant");
+  c.session.object = "L-shape";
+  c.session.strategy_dir = dir.string();
+  c.session.speed = 0.0;
+  c.session.sync = false;
+  c.session.make_rig = [&stops](const SceneDef& scene, const ObjectDef& object, const StartPose& at,
+                                uint64_t seed) {
+    WorldOptions wo;
+    wo.seed = seed;
+    auto world = std::make_unique<World>(scene, object, at, wo);
+    auto tracker = std::make_unique<TruthTracker>(*world, scene.tracking, scene.goal, Rng(seed));
+    return std::make_unique<Rig>(std::make_unique<FailingPlant>(std::move(world), stops),
+                                 std::move(tracker));
+  };
+  c.server.port = 0;
+  c.server.router.access.token = kToken;
+  c.on_failure = [&failed](const std::string& why) { failed.set_value(why); };
+  serve::ServeApp app(c);
+  const int port = app.start();
+  EXPECT_EQ(request(port, "POST", "/api/collect", R"({"samples": 10})").status, 202);
+  const std::string why = failed.get_future().get();
+  EXPECT_EQ(why, "engine: robot link lost while stopping");
+  EXPECT_EQ(app.failure(), why);
+  // The job's stop, then the engine thread's two.
+  EXPECT_EQ(stops.load(), 3);
+  // Nothing more is taken: the connection is refused or closed, or the engine's end is said.
+  const Resp r = request(port, "POST", "/api/collect", R"({"samples": 10})");
+  EXPECT_NE(r.status, 202) << r.body;
+  app.stop();
+}
 
 TEST(Server, NamesFromTheApiAreAssetNamesNeverFiles) {
   // An asset directory of the test's own, with a link out of it; the working directory holds
