@@ -89,36 +89,23 @@ int ServeApp::start() {
   engine_ = std::thread([this, nice] {
     // Best effort: a lower nice value needs privileges, and the loop works without them.
     setpriority(PRIO_PROCESS, static_cast<id_t>(syscall(SYS_gettid)), nice);
-    std::string why;
-    try {
-      session_->run();
-      return;
-    } catch (const std::exception& e) {
-      why = e.what();
-    } catch (...) {
-      why = "an exception that is not a std::exception";
-    }
+    const auto why = escaped([this] { session_->run(); });
+    if (!why) return;
     // The engine thread owns the robot: it stops it before anything else.
     const bool stopped = session_->stop_robot();
-    spdlog::error("engine: {}; the robot {}", why,
+    spdlog::error("engine: {}; the robot {}", *why,
                   stopped ? "was told to stop" : "could not be told to stop");
-    fail("engine: " + why);
+    fail("engine: " + *why);
   });
   workbench_->start([this](const std::string& why) {
     session_->shutdown();  // the engine stops the robot as it leaves its loop
     fail("render: " + why);
   });
   io_ = std::thread([this] {
-    try {
-      server_->run();
-      return;
-    } catch (const std::exception& e) {
-      session_->shutdown();
-      fail(std::string("I/O: ") + e.what());
-    } catch (...) {
-      session_->shutdown();
-      fail("I/O: an exception that is not a std::exception");
-    }
+    const auto why = escaped([this] { server_->run(); });
+    if (!why) return;
+    session_->shutdown();  // the engine stops the robot as it leaves its loop
+    fail("I/O: " + *why);
   });
   return port_;
 }

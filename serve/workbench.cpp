@@ -8,6 +8,7 @@
 #include <chrono>
 #include <nlohmann/json.hpp>
 
+#include "engine/core/error.h"
 #include "media/image_io.h"
 #include "render/gl/raster.h"
 #include "render/view/panels.h"
@@ -35,17 +36,10 @@ render::ViewStyle Workbench::style() const {
 void Workbench::start(std::function<void(const std::string&)> on_failure) {
   std::future<void> ok = started_.get_future();
   thread_ = std::thread([this, on_failure] {
-    std::string why;
-    try {
-      loop();
-      return;
-    } catch (const std::exception& e) {
-      why = e.what();
-    } catch (...) {
-      why = "an exception that is not a std::exception";
-    }
-    spdlog::error("render thread: {}", why);
-    if (on_failure) on_failure(why);
+    const auto why = escaped([this] { loop(); });
+    if (!why) return;
+    spdlog::error("render thread: {}", *why);
+    if (on_failure) on_failure(*why);
   });
   ok.get();  // rethrows a GL context that could not be opened
 }

@@ -76,12 +76,18 @@ std::string random_token() {
   return t;
 }
 
+/// A token given, and where it came from (for the errors that refuse it).
+struct GivenToken {
+  std::string token;   // "" when none is given
+  std::string source;  // "--token", "--token-file" or "PUSHBENCH_TOKEN"
+};
+
 /// The token given without a random one: --token, else --token-file (its first line; a file
-/// others can read is refused), else $PUSHBENCH_TOKEN; "" when none is.
-std::string given_token(const ServeOptions& o) {
+/// others can read is refused), else $PUSHBENCH_TOKEN.
+GivenToken given_token(const ServeOptions& o) {
   if (!o.token.empty() && !o.token_file.empty())
     throw InputError("--token and --token-file: give one of them");
-  if (!o.token.empty()) return o.token;
+  if (!o.token.empty()) return {o.token, "--token"};
   if (!o.token_file.empty()) {
     std::error_code ec;
     const fs::perms p = fs::status(o.token_file, ec).permissions();
@@ -93,10 +99,11 @@ std::string given_token(const ServeOptions& o) {
     t = t.substr(0, t.find_first_of("\r\n"));
     if (t.empty())
       throw InputError("--token-file " + o.token_file + ": no token in its first line");
-    return t;
+    return {t, "--token-file"};
   }
-  if (const char* env = std::getenv("PUSHBENCH_TOKEN"); env && *env) return env;
-  return "";
+  if (const char* env = std::getenv("PUSHBENCH_TOKEN"); env && *env)
+    return {env, "PUSHBENCH_TOKEN"};
+  return {};
 }
 
 bool loopback(const std::string& bind) {
@@ -127,18 +134,14 @@ std::string checked_token(const ServeOptions& o) {
     throw InputError(
         "--collect-first: collects on the simulated table; with --robot, collect "
         "from the page or with pushbench collect --robot");
-  const std::string given = o.no_token ? "" : given_token(o);
-  std::string token = o.no_token ? "" : given.empty() ? random_token() : given;
-  if (!given.empty()) {
-    if (given.size() < 8 || given.size() > 256 ||
-        given.find_first_not_of(
-            "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789-._~") !=
-            std::string::npos)
-      throw InputError(std::string(!o.token.empty()        ? "--token"
-                                   : !o.token_file.empty() ? "--token-file"
-                                                           : "PUSHBENCH_TOKEN") +
-                       ": 8 to 256 characters of A-Z, a-z, 0-9, '-', '.', '_', '~'");
-  }
+  const GivenToken given = o.no_token ? GivenToken{} : given_token(o);
+  std::string token = o.no_token ? "" : given.token.empty() ? random_token() : given.token;
+  if (!given.token.empty() &&
+      (given.token.size() < 8 || given.token.size() > 256 ||
+       given.token.find_first_not_of(
+           "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789-._~") !=
+           std::string::npos))
+    throw InputError(given.source + ": 8 to 256 characters of A-Z, a-z, 0-9, '-', '.', '_', '~'");
   if (token.empty() && !loopback(o.bind))
     throw InputError("--bind " + o.bind +
                      ": refusing to serve beyond this machine without a token (drop --no-token)");

@@ -1,6 +1,7 @@
 // User-input errors: what, where and why, never an abort.
 #pragma once
 
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -37,5 +38,19 @@ class InputError : public std::runtime_error {
   }
   std::vector<Problem> problems_;
 };
+
+/// Runs `f`; what escaped it, in words, if anything did (for a thread's or a handler's last
+/// line of defence, which must say what it caught and go on).
+template <class F>
+std::optional<std::string> escaped(F&& f) {
+  try {
+    f();
+    return std::nullopt;
+  } catch (const std::exception& e) {
+    return std::string(e.what());
+  } catch (...) {
+    return std::string("an exception that is not a std::exception");
+  }
+}
 
 }  // namespace pushbench

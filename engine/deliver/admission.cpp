@@ -8,14 +8,22 @@
 
 namespace pushbench {
 
-std::string fit_problem(const SceneDef& scene, const ObjectDef& object, const StartPose& start,
-                        Vec2 goal, double clearance) {
-  if (scene.obstacles.empty()) return "";
+namespace {
+/// A request for the footprint's room in `scene` with `clearance` (m) from the obstacles.
+PlanRequest room_request(const SceneDef& scene, const ObjectDef& object, double clearance) {
   PlanRequest r;
   r.footprint = object.marker_footprint();
   r.table_size = scene.table_size;
   r.obstacles = scene.obstacles;
   r.clearance = clearance;
+  return r;
+}
+}  // namespace
+
+std::string fit_problem(const SceneDef& scene, const ObjectDef& object, const StartPose& start,
+                        Vec2 goal, double clearance) {
+  if (scene.obstacles.empty()) return "";
+  const PlanRequest r = room_request(scene, object, clearance);
   auto at = [](Vec2 p) {
     char buf[64];
     std::snprintf(buf, sizeof buf, "(%.3f, %.3f)", p.x, p.y);
@@ -31,11 +39,7 @@ std::string fit_problem(const SceneDef& scene, const ObjectDef& object, const St
 std::string goal_room_problem(const SceneDef& scene, const ObjectDef& object, Vec2 goal,
                               double clearance) {
   if (scene.obstacles.empty() || clearance <= 0.0) return "";
-  PlanRequest r;
-  r.footprint = object.marker_footprint();
-  r.table_size = scene.table_size;
-  r.obstacles = scene.obstacles;
-  r.clearance = clearance;
+  PlanRequest r = room_request(scene, object, clearance);
   r.edge_clearance = std::min(r.edge_clearance, clearance);
   for (int k = 0; k < 16; ++k)
     if (footprint_valid(r, {goal, k * kPi / 8.0})) return "";

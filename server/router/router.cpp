@@ -64,18 +64,13 @@ size_t body_limit_for(const std::string& method, const std::string& target,
 }
 
 HttpResponse Router::handle(const HttpRequest& req) const {
-  std::string what;
-  try {
-    return route(req);
-  } catch (const std::exception& e) {
-    what = e.what();
-  } catch (...) {
-    what = "an exception that is not a std::exception";
-  }
+  HttpResponse res;
+  const auto what = escaped([&] { res = route(req); });
+  if (!what) return res;
   // Details go to the server's log; the client learns only that it was not its fault.
   // The path without its query, which may hold the token.
   if (opt_.log_error)
-    opt_.log_error(req.method + " " + split_target(req.target, nullptr) + ": " + what);
+    opt_.log_error(req.method + " " + split_target(req.target, nullptr) + ": " + *what);
   return error_response(500, "internal error: the request was not completed; the server goes on");
 }
 
