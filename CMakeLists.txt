@@ -52,6 +52,8 @@ find_package(spdlog REQUIRED)
 find_package(Threads REQUIRED)
 find_package(apriltag REQUIRED)
 find_package(Boost 1.74 REQUIRED)  # Beast and Asio (header-only): the command socket
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(SODIUM REQUIRED IMPORTED_TARGET libsodium)  # the robot link's MACs and keys
 
 # Where the shipped assets live; the app also honours $PUSHBENCH_ASSETS.
 set(PUSHBENCH_ASSET_DIR "${CMAKE_CURRENT_SOURCE_DIR}/assets")

@@ -72,5 +72,6 @@ void register_robot_check(CLI::App& app, Action& action);
 void register_plan(CLI::App& app, Action& action);
 void register_fidelity(CLI::App& app, Action& action);
 void register_robot_sim(CLI::App& app, Action& action);
+void register_robot_key(CLI::App& app, Action& action);
 
 }  // namespace pushbench::app

@@ -1,5 +1,6 @@
-// The controller on real hardware: `--robot udp://HOST:PORT`, `--camera SOURCE` and
-// `--calibration FILE` on deliver, collect and serve. A rig made from them drives the robot over
+// The controller on real hardware: `--robot udp://HOST:PORT` (with `--key FILE`, or
+// `--insecure-link`), `--camera SOURCE` and `--calibration FILE` on deliver, collect, serve and
+// robot-check. A rig made from them drives the robot over
 // its link in real time and tracks it with AprilTag on the camera's frames.
 #pragma once
 
@@ -15,9 +16,11 @@ class App;
 namespace pushbench::app {
 
 struct HardwareFlags {
-  std::string robot;        // "udp://HOST:PORT" ("": the simulated table in this process)
-  std::string camera;       // /dev/videoN, N, http://HOST:PORT/PATH (MJPEG) or a video file
-  std::string calibration;  // camera calibration JSON (pushbench track calibrate)
+  std::string robot;           // "udp://HOST:PORT" ("": the simulated table in this process)
+  std::string camera;          // /dev/videoN, N, http://HOST:PORT/PATH (MJPEG) or a video file
+  std::string calibration;     // camera calibration JSON (pushbench track calibrate)
+  std::string key;             // udp://: the link's key file (PB2); pushbench robot-key makes one
+  bool insecure_link = false;  // udp://: PB1, unauthenticated, for firmware without PB2
   bool real() const { return !robot.empty(); }
 };
 

@@ -35,6 +35,7 @@ int main(int argc, char** argv) {
   app::register_fidelity(app, action);
   app::register_robot_sim(app, action);
   app::register_robot_check(app, action);
+  app::register_robot_key(app, action);
   if (const std::string flag = app::empty_flag_value(argc, argv); !flag.empty()) {
     std::fprintf(stderr, "pushbench: error: %s: empty value after '=' (give %s=VALUE)\n",
                  flag.c_str(), flag.c_str());

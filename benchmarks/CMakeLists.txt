@@ -4,6 +4,9 @@ target_link_libraries(pushbench_bench PRIVATE pushbench::collect benchmark::benc
 add_executable(pushbench_plan_bench plan_bench.cpp)
 target_link_libraries(pushbench_plan_bench PRIVATE pushbench::deliver pushbench_test_util
   benchmark::benchmark_main)
+# The robot link: round trips over loopback and the messages alone, PB1 against PB2.
+add_executable(pushbench_link_bench link_bench.cpp)
+target_link_libraries(pushbench_link_bench PRIVATE pushbench::link_transport benchmark::benchmark_main)
 if(PUSHBENCH_BUILD_RENDER)
   add_executable(pushbench_render_bench render_bench.cpp)
   target_link_libraries(pushbench_render_bench PRIVATE pushbench::render_figures pushbench::camera

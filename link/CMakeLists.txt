@@ -1,8 +1,10 @@
 # The robot link (docs/ROBOT_LINK.md). The engine never links it.
-# Messages of the UDP line protocol and the Create 2 Open Interface, and the robot's command
-# rule: plain bytes and rules, no I/O.
+# Messages of the UDP line protocol (PB1, and PB2's authenticated sessions) and the Create 2
+# Open Interface, the robot's command rule, and the link key's file: plain bytes and rules, no
+# sockets. libsodium stays in its .cpp files.
 pushbench_module(link_protocol FOLDER link/protocol
-  SOURCES udp_protocol.cpp create2_oi.cpp robot_state.cpp)
+  SOURCES udp_protocol.cpp secure_link.cpp link_key.cpp create2_oi.cpp robot_state.cpp
+  USES core PRIVATE_EXTERNAL PkgConfig::SODIUM)
 # The transports: a UDP socket and the controller's end of the UDP link, the serial port and
 # pseudo-terminals (POSIX sockets and termios stay in these .cpp files).
 pushbench_module(link_transport FOLDER link/transport

@@ -18,6 +18,7 @@ PACKAGES=(
   libapriltag-dev   # marker detection (camera tracker)
   libboost-dev      # Boost.Beast and Asio: the command socket (header-only)
   libompl-dev       # planning the object's way among obstacles (engine/plan)
+  libsodium-dev     # the robot link's keys and MACs (link/protocol)
   # renderer: off-screen GL (OSMesa and EGL surfaceless), ImGui, fonts, images and video
   libosmesa6-dev libegl-dev libegl-mesa0 libgl1-mesa-dri libimgui-dev fonts-dejavu-core
   libopencv-core-dev libopencv-imgproc-dev libopencv-imgcodecs-dev libopencv-videoio-dev

@@ -34,7 +34,7 @@ endforeach()
 
 # --- the robot link and the simulated robot ---
 set(L ${CMAKE_CURRENT_SOURCE_DIR}/link)
-pushbench_module_tests(link_protocol SOURCES ${L}/link_test.cpp)
+pushbench_module_tests(link_protocol SOURCES ${L}/link_test.cpp ${L}/secure_link_test.cpp)
 pushbench_module_tests(link_transport SOURCES ${L}/udp_link_test.cpp)
 pushbench_module_tests(link_plant SOURCES ${L}/link_plant_test.cpp ${L}/udp_plant_test.cpp
   ${L}/create2_plant_test.cpp)

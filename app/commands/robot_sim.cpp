@@ -17,6 +17,7 @@
 #include "camera/mjpeg_server.h"
 #include "camera/sim_camera.h"
 #include "engine/control/scenario.h"
+#include "link/protocol/link_key.h"
 #include "robot_sim/create2_sim.h"
 
 namespace pushbench::app {
@@ -29,10 +30,13 @@ struct RobotSimCliOptions {
   int port = 9000;
   double drop = 0.0;
   int delay_ms = 0;
-  double die_after = 0.0;      // s; 0 = never
-  int camera_port = 8081;      // MJPEG over HTTP; -1 = no camera
-  std::vector<double> freeze;  // AT,FOR (s): the camera sends nothing in [AT, AT+FOR)
-  bool serial = false;         // a Create 2 on a pty instead of udp://
+  double die_after = 0.0;          // s; 0 = never
+  int camera_port = 8081;          // MJPEG over HTTP; -1 = no camera
+  std::vector<double> freeze;      // AT,FOR (s): the camera sends nothing in [AT, AT+FOR)
+  bool serial = false;             // a Create 2 on a pty instead of udp://
+  std::string key;                 // PB2's key file
+  bool insecure_link = false;      // PB1 instead, unauthenticated
+  std::string bind = "127.0.0.1";  // the UDP port's interface
   uint64_t seed = 1;
 };
 
@@ -51,14 +55,27 @@ void check_options(const RobotSimCliOptions& o) {
     throw InputError("--freeze-camera: give AT,FOR in seconds (AT >= 0, FOR > 0)");
   if (o.serial && (o.drop > 0.0 || o.delay_ms > 0))
     throw InputError("--drop and --delay-ms: the UDP link's; a serial line loses nothing");
+  if (o.serial && (!o.key.empty() || o.insecure_link))
+    throw InputError(
+        "--key and --insecure-link: the UDP link's; a Create 2's serial cable has no "
+        "key");
+  if (!o.serial && !o.key.empty() && o.insecure_link)
+    throw InputError("--key and --insecure-link: give one of them");
+  if (!o.serial && o.key.empty() && !o.insecure_link)
+    throw InputError(
+        "--key FILE: the link's key (pushbench robot-key --out FILE makes one; the "
+        "controller takes the same file), or --insecure-link to speak PB1 without one");
 }
 
 /// One of the two robots: the UDP one, or a Create 2 on a pseudo-terminal.
 class SimRobot {
  public:
-  SimRobot(const RobotSimCliOptions& o, const Setup& setup, const StartPose& start) {
+  SimRobot(const RobotSimCliOptions& o, const Setup& setup, const StartPose& start)
+      : bind_(o.bind == "localhost" ? "127.0.0.1" : o.bind) {
     robot_sim::RobotSimOptions opt;
     opt.drop = o.drop, opt.delay_ms = o.delay_ms, opt.seed = o.seed;
+    opt.bind = o.bind;
+    if (!o.key.empty()) opt.key = link::load_key(o.key);
     const auto log = [](const std::string& l) {
       std::fprintf(stderr, "robot-sim: %s\n", l.c_str());
     };
@@ -70,8 +87,13 @@ class SimRobot {
         udp_ = std::make_unique<robot_sim::RobotSim>(setup.scene, setup.object, start,
                                                      static_cast<uint16_t>(o.port), opt, log);
     } catch (const link::LinkError& e) {
-      throw InputError(std::string(o.serial ? "--serial: " : "--port: ") + e.what());
+      throw InputError(std::string(o.serial ? "--serial: " : "--port/--bind: ") + e.what());
     }
+    if (!o.serial && o.insecure_link && !link::is_loopback(o.bind))
+      std::fprintf(stderr,
+                   "robot-sim: warning: --insecure-link on %s: PB1 has no authentication; anyone "
+                   "who can reach this port can drive the robot (use --key)\n",
+                   o.bind.c_str());
   }
   const World& world() const { return udp_ ? udp_->world() : create2_->world(); }
   /// Until a datagram (or serial bytes) arrive, at most `ms`.
@@ -80,14 +102,27 @@ class SimRobot {
   void advance_to(int64_t ms) { udp_ ? udp_->advance_to(ms) : create2_->advance_to(ms); }
   /// Where a controller reaches it, as robot-sim prints it.
   std::string address() const {
-    if (udp_) return "udp://127.0.0.1:" + std::to_string(udp_->port());
+    if (udp_)
+      return "udp://" + (bind_ == "0.0.0.0" ? std::string("127.0.0.1") : bind_) + ":" +
+             std::to_string(udp_->port());
     return "serial:" + create2_->device();
   }
   bool serial() const { return create2_ != nullptr; }
+  /// PB2's refusals in words ("" for PB1 and serial robots).
+  std::string refusals() const {
+    if (!udp_ || udp_->refused() == 0) return "";
+    using R = link::RobotSessions::Refusal;
+    const auto n = [&](R r) { return std::to_string(udp_->refused(r)); };
+    return std::to_string(udp_->refused()) + " refused in all (" + n(R::kMalformed) +
+           " malformed, " + n(R::kBadKey) + " HELLO of another key, " + n(R::kForeignSession) +
+           " of no open session, " + n(R::kWrongPeer) + " from another address, " + n(R::kBadMac) +
+           " with a bad MAC, " + n(R::kOld) + " old seq answered)";
+  }
 
  private:
   std::unique_ptr<robot_sim::RobotSim> udp_;
   std::unique_ptr<robot_sim::Create2Sim> create2_;
+  std::string bind_;
 };
 
 /// The ceiling camera: whole frames at the scene's rate, as JPEG over HTTP. The loop only exposes
@@ -158,8 +193,9 @@ int run_robot_sim(const RobotSimCliOptions& o) {
     std::printf("robot-sim: %s (a Create 2, Open Interface; scene %s, object %s)\n",
                 robot.address().c_str(), setup.scene.name.c_str(), setup.object.name.c_str());
   else
-    std::printf("robot-sim: %s (scene %s, object %s)\n", robot.address().c_str(),
-                setup.scene.name.c_str(), setup.object.name.c_str());
+    std::printf("robot-sim: %s (scene %s, object %s; %s)\n", robot.address().c_str(),
+                setup.scene.name.c_str(), setup.object.name.c_str(),
+                o.insecure_link ? "PB1, unauthenticated" : "PB2 with --key");
   if (camera)
     std::printf("robot-sim: camera http://127.0.0.1:%u/stream.mjpg (%dx%d, %g fps)\n",
                 camera->port(), setup.scene.camera.width, setup.scene.camera.height,
@@ -179,6 +215,8 @@ int run_robot_sim(const RobotSimCliOptions& o) {
       std::_Exit(3);
     }
   }
+  if (const std::string r = robot.refusals(); !r.empty())
+    std::fprintf(stderr, "robot-sim: t=%lld ms: %s\n", static_cast<long long>(now_ms()), r.c_str());
   const Pose2 R = world.robot_pose(), O = world.object_marker_pose();
   std::fprintf(stderr,
                "robot-sim: t=%lld ms: signal, stopping; true poses: robot %.4f,%.4f,%.4f object "
@@ -216,6 +254,15 @@ void register_robot_sim(CLI::App& app, Action& action) {
   c->add_flag("--serial", o->serial,
               "Serve the robot as an iRobot Create 2 on a pseudo-terminal it creates and prints "
               "(serial:/dev/pts/N) instead of over UDP");
+  c->add_option("--key", o->key,
+                "The link's shared key (pushbench robot-key --out FILE; the controller takes the "
+                "same file): PB2, obeying only its sessions");
+  c->add_flag("--insecure-link", o->insecure_link,
+              "Speak PB1 without a key instead: anyone who reaches the port drives the robot");
+  c->add_option("--bind", o->bind,
+                "The interface the UDP port listens on (0.0.0.0: every one; the camera stays on "
+                "127.0.0.1)")
+      ->capture_default_str();
   add_seed_option(c, o->seed, "The physics' noise and the losses");
   c->callback([o, &action] { action = [o] { return run_robot_sim(*o); }; });
 }

@@ -75,6 +75,32 @@ void SyncedAppender::write(const std::string& text) {
   if (sync_) ::fdatasync(::fileno(f_));
 }
 
+void require_private_file(const std::string& path, const std::string& flag) {
+  struct stat st {};
+  if (::stat(path.c_str(), &st) != 0)
+    throw InputError(flag + " " + path + ": " + std::strerror(errno));
+  if (!S_ISREG(st.st_mode)) throw InputError(flag + " " + path + ": not a regular file");
+  if (st.st_mode & (S_IRWXG | S_IRWXO))
+    throw InputError(flag + " " + path + ": other users may read it; chmod 600 " + path);
+}
+
+void write_new_private_file(const std::string& path, const std::string& bytes) {
+  const int fd = ::open(path.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0600);
+  if (fd < 0)
+    throw InputError(path + (errno == EEXIST ? std::string(": a file is there already; not "
+                                                           "overwritten (remove it first)")
+                                             : ": " + std::string(std::strerror(errno))));
+  try {
+    write_all(fd, bytes, path);
+    if (::fsync(fd) != 0) throw InputError(path + ": fsync failed: " + std::strerror(errno));
+  } catch (...) {
+    ::close(fd);
+    ::unlink(path.c_str());
+    throw;
+  }
+  ::close(fd);
+}
+
 void make_parent_directories(const std::string& path) {
   const std::filesystem::path dir = std::filesystem::path(path).parent_path();
   if (dir.empty()) return;

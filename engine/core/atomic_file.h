@@ -1,5 +1,6 @@
 // Files that survive a crash: whole-file writes that never leave a half-written file under the
-// final name, and append-only logs synced line by line.
+// final name, and append-only logs synced line by line. And secrets' files: kept from other
+// users, never overwritten.
 #pragma once
 
 #include <cstdio>
@@ -14,6 +15,13 @@ void write_file_atomically(const std::string& path, const std::string& text);
 /// Makes the directories `path` lies in (none when it names no directory). Throws InputError
 /// naming the directory when it cannot be made.
 void make_parent_directories(const std::string& path);
+
+/// Throws InputError ("FLAG PATH: ...", one line) unless `path` is a regular file that neither
+/// its group nor others may read or write (a token's or a key's file).
+void require_private_file(const std::string& path, const std::string& flag);
+/// Creates `path` with mode 0600 holding `bytes`, synced; refuses (InputError naming it) when a
+/// file is there already.
+void write_new_private_file(const std::string& path, const std::string& bytes);
 
 /// A file written by appending, each write flushed and (with `sync`) synced to disk, so that a
 /// crash loses at most the write in flight.

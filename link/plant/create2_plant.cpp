@@ -18,9 +18,13 @@ Create2Plant::Create2Plant(const std::string& path, SceneDef scene, ObjectDef ob
   std::vector<uint8_t> start = oi::start();
   for (const auto& part : {oi::safe(), oi::stream_sensors()})
     start.insert(start.end(), part.begin(), part.end());
-  port_.write(start);
+  if (!port_.write(start))
+    throw InputError("--robot " + url_ +
+                     ": the Open Interface's start could not be written (is the robot on, and "
+                     "the cable in?)");
   read_until(now_ms() + answer_ms, true);
   if (!heard_) {
+    write_failed_ = true;  // best effort: the error to tell is that nobody answers
     stop_now();
     if (bytes_ > 0)
       throw InputError("--robot " + url_ + ": " + std::to_string(bytes_) +
@@ -32,11 +36,24 @@ Create2Plant::Create2Plant(const std::string& path, SceneDef scene, ObjectDef ob
   }
 }
 
-Create2Plant::~Create2Plant() { stop_now(); }
+Create2Plant::~Create2Plant() {
+  write_failed_ = true;  // best effort, and a destructor throws nothing
+  stop_now();
+}
 
 void Create2Plant::send(double v, double omega, int64_t) {
   const oi::WheelSpeeds w = oi::wheel_speeds(v, omega);
-  port_.write(oi::drive_direct(w.right, w.left));
+  const std::vector<uint8_t> drive = oi::drive_direct(w.right, w.left);
+  size_t written = 0;
+  if (port_.write(drive, true, &written) || write_failed_) return;
+  write_failed_ = true;
+  // A short write leaves the Open Interface waiting for the rest of Drive Direct, which would
+  // take the stop's bytes as speeds: zeros complete it first.
+  if (written > 0 && written < drive.size())
+    port_.write(std::vector<uint8_t>(drive.size() - written, 0));
+  fail("robot link lost: a write to " + url_ + " failed (" + std::to_string(written) + " of " +
+       std::to_string(drive.size()) +
+       " bytes of Drive Direct went); the Create 2 has no deadman: check that it stands");
 }
 
 bool Create2Plant::receive(int timeout_ms, int64_t now) {

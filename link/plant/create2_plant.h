@@ -45,6 +45,7 @@ class Create2Plant final : public LinkPlant {
   uint16_t left_count_ = 0, right_count_ = 0;
   double left_ = 0.0, right_ = 0.0;
   uint8_t bumps_ = 0;
+  bool write_failed_ = false;  // a write failed: the job is failing, the stop is best effort
   std::function<void(double, double, int64_t)> on_frame_;
 };
 

@@ -3,7 +3,7 @@
 namespace pushbench::link {
 
 bool RobotCommandState::accept(const Command& c, int64_t now_ms) {
-  if (c.kind == Command::Kind::kHeartbeat && c.seq == 1) {
+  if (heartbeat_one_opens_ && c.kind == Command::Kind::kHeartbeat && c.seq == 1) {
     // A controller starting (anew): its count starts again at 1, and the robot stands.
     last_seq_ = 1;
     moving_ = false;

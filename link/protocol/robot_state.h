@@ -12,6 +12,11 @@ namespace pushbench::link {
 
 class RobotCommandState {
  public:
+  /// `heartbeat_one_opens`: PB1's rule that `HB 1` opens a session. PB2 opens sessions by its
+  /// handshake instead, so that a replayed `HB 1` cannot reset the count.
+  explicit RobotCommandState(bool heartbeat_one_opens = true)
+      : heartbeat_one_opens_(heartbeat_one_opens) {}
+
   /// A command arrived at `now_ms` (the robot's clock). Returns false when it was ignored: its
   /// seq is not above the highest acted on. An ignored command is still answered (see Ack).
   /// `HB 1` opens a session (a controller started, or started again): the count restarts at
@@ -32,6 +37,7 @@ class RobotCommandState {
   long sessions() const { return sessions_; }  // sessions opened by HB 1
 
  private:
+  bool heartbeat_one_opens_ = true;
   uint32_t last_seq_ = 0;
   bool moving_ = false;
   double v_ = 0.0, omega_ = 0.0;  // m/s, rad/s

@@ -3,6 +3,7 @@
 #include <charconv>
 #include <cmath>
 #include <cstdio>
+#include <span>
 #include <stdexcept>
 #include <vector>
 
@@ -10,41 +11,13 @@ namespace pushbench::link {
 
 namespace {
 
-constexpr std::string_view kMagic = "PB1";
-
-std::string quoted(std::string_view s) {
-  std::string q = "'";
-  for (char c : s.substr(0, 40)) q += (c >= 32 && c < 127) ? c : '?';
-  return q + (s.size() > 40 ? "...'" : "'");
-}
-
-/// The line's fields: single spaces between them, one optional newline at the end.
-std::vector<std::string_view> fields_of(std::string_view d) {
-  if (d.size() > kMaxLine)
-    throw ProtocolError("datagram of " + std::to_string(d.size()) + " bytes (at most " +
-                        std::to_string(kMaxLine) + ")");
-  if (!d.empty() && d.back() == '\n') d.remove_suffix(1);
-  if (d.empty()) throw ProtocolError("an empty datagram");
-  for (char c : d)
-    if (c < 32 || c >= 127)
-      throw ProtocolError("datagram " + quoted(d) + ": not one printable line");
-  std::vector<std::string_view> f;
-  size_t at = 0;
-  while (true) {
-    const size_t sp = d.find(' ', at);
-    f.push_back(d.substr(at, sp == std::string_view::npos ? std::string_view::npos : sp - at));
-    if (f.back().empty()) throw ProtocolError("datagram " + quoted(d) + ": an empty field");
-    if (sp == std::string_view::npos) break;
-    at = sp + 1;
-  }
-  if (f[0] != kMagic) throw ProtocolError("datagram " + quoted(d) + ": does not start with PB1");
-  return f;
-}
-
-void expect_count(const std::vector<std::string_view>& f, size_t n, std::string_view what) {
+/// `f` holds a message's fields from its type on; `around` more are the line's own (its name
+/// before, a tag after), so that the counts name the whole line's fields.
+void expect_count(std::span<const std::string_view> f, size_t around, size_t n,
+                  std::string_view what) {
   if (f.size() != n)
-    throw ProtocolError(std::string(what) + ": " + std::to_string(f.size()) + " fields, " +
-                        std::to_string(n) + " expected");
+    throw ProtocolError(std::string(what) + ": " + std::to_string(f.size() + around) + " fields, " +
+                        std::to_string(n + around) + " expected");
 }
 
 template <typename T>
@@ -81,64 +54,106 @@ std::string fixed(double v) {
   return b;
 }
 
+constexpr std::string_view kMagic = "PB1";
+
 }  // namespace
 
-std::string format(const Command& c) {
+std::string quoted(std::string_view s) {
+  std::string q = "'";
+  for (char c : s.substr(0, 40)) q += (c >= 32 && c < 127) ? c : '?';
+  return q + (s.size() > 40 ? "...'" : "'");
+}
+
+std::vector<std::string_view> line_fields(std::string_view d, std::string_view magic,
+                                          size_t max_bytes) {
+  if (d.size() > max_bytes)
+    throw ProtocolError("datagram of " + std::to_string(d.size()) + " bytes (at most " +
+                        std::to_string(max_bytes) + ")");
+  if (!d.empty() && d.back() == '\n') d.remove_suffix(1);
+  if (d.empty()) throw ProtocolError("an empty datagram");
+  for (char c : d)
+    if (c < 32 || c >= 127)
+      throw ProtocolError("datagram " + quoted(d) + ": not one printable line");
+  std::vector<std::string_view> f;
+  size_t at = 0;
+  while (true) {
+    const size_t sp = d.find(' ', at);
+    f.push_back(d.substr(at, sp == std::string_view::npos ? std::string_view::npos : sp - at));
+    if (f.back().empty()) throw ProtocolError("datagram " + quoted(d) + ": an empty field");
+    if (sp == std::string_view::npos) break;
+    at = sp + 1;
+  }
+  if (f[0] != magic)
+    throw ProtocolError("datagram " + quoted(d) + ": does not start with " + std::string(magic));
+  return f;
+}
+
+std::string body(const Command& c) {
   switch (c.kind) {
     case Command::Kind::kVelocity:
-      return "PB1 VEL " + std::to_string(c.seq) + " " + fixed(c.v) + " " + fixed(c.omega) + "\n";
+      return "VEL " + std::to_string(c.seq) + " " + fixed(c.v) + " " + fixed(c.omega);
     case Command::Kind::kStop:
-      return "PB1 STOP " + std::to_string(c.seq) + "\n";
+      return "STOP " + std::to_string(c.seq);
     case Command::Kind::kHeartbeat:
-      return "PB1 HB " + std::to_string(c.seq) + "\n";
+      return "HB " + std::to_string(c.seq);
   }
   throw std::logic_error("format: unknown command kind");
 }
 
-std::string format(const Ack& a) {
-  return "PB1 ACK " + std::to_string(a.seq) + " " + std::to_string(a.t_ms) + " " + fixed(a.left) +
-         " " + fixed(a.right) + " " + std::to_string(a.bumps) + " " + (a.stopped ? "1" : "0") +
-         "\n";
+std::string body(const Ack& a) {
+  return "ACK " + std::to_string(a.seq) + " " + std::to_string(a.t_ms) + " " + fixed(a.left) + " " +
+         fixed(a.right) + " " + std::to_string(a.bumps) + " " + (a.stopped ? "1" : "0");
 }
 
-Command parse_command(std::string_view d) {
-  const auto f = fields_of(d);
-  if (f.size() < 2) throw ProtocolError("command: no message type after PB1");
+std::string format(const Command& c) { return "PB1 " + body(c) + "\n"; }
+std::string format(const Ack& a) { return "PB1 " + body(a) + "\n"; }
+
+Command command_of(std::span<const std::string_view> f, size_t around) {
+  if (f.empty()) throw ProtocolError("command: no message type after PB1");
   Command c;
-  if (f[1] == "VEL") {
-    expect_count(f, 5, "VEL");
+  if (f[0] == "VEL") {
+    expect_count(f, around, 4, "VEL");
     c.kind = Command::Kind::kVelocity;
-    c.seq = sequence(f[2]);
-    c.v = number(f[3], "VEL v (m/s)", kMaxSpeed);
-    c.omega = number(f[4], "VEL omega (rad/s)", kMaxTurnRate);
-  } else if (f[1] == "STOP" || f[1] == "HB") {
-    expect_count(f, 3, f[1]);
-    c.kind = f[1] == "STOP" ? Command::Kind::kStop : Command::Kind::kHeartbeat;
-    c.seq = sequence(f[2]);
+    c.seq = sequence(f[1]);
+    c.v = number(f[2], "VEL v (m/s)", kMaxSpeed);
+    c.omega = number(f[3], "VEL omega (rad/s)", kMaxTurnRate);
+  } else if (f[0] == "STOP" || f[0] == "HB") {
+    expect_count(f, around, 2, f[0]);
+    c.kind = f[0] == "STOP" ? Command::Kind::kStop : Command::Kind::kHeartbeat;
+    c.seq = sequence(f[1]);
   } else {
-    throw ProtocolError("command: unknown type " + quoted(f[1]) + " (VEL, STOP or HB)");
+    throw ProtocolError("command: unknown type " + quoted(f[0]) + " (VEL, STOP or HB)");
   }
   return c;
 }
 
-Ack parse_ack(std::string_view d) {
-  const auto f = fields_of(d);
-  if (f.size() < 2 || f[1] != "ACK")
-    throw ProtocolError("robot message: " + (f.size() < 2 ? std::string("no type") : quoted(f[1])) +
+Ack ack_of(std::span<const std::string_view> f, size_t around) {
+  if (f.empty() || f[0] != "ACK")
+    throw ProtocolError("robot message: " + (f.empty() ? std::string("no type") : quoted(f[0])) +
                         " is not ACK");
-  expect_count(f, 8, "ACK");
+  expect_count(f, around, 7, "ACK");
   Ack a;
-  a.seq = sequence(f[2]);
-  a.t_ms = integer<uint64_t>(f[3], "ACK t_ms");
-  a.left = number(f[4], "ACK left (m)", 1e6);
-  a.right = number(f[5], "ACK right (m)", 1e6);
-  const unsigned bumps = integer<unsigned>(f[6], "ACK bumps");
-  if (bumps > 15) throw ProtocolError("ACK bumps: " + quoted(f[6]) + " has bits above 3");
+  a.seq = sequence(f[1]);
+  a.t_ms = integer<uint64_t>(f[2], "ACK t_ms");
+  a.left = number(f[3], "ACK left (m)", 1e6);
+  a.right = number(f[4], "ACK right (m)", 1e6);
+  const unsigned bumps = integer<unsigned>(f[5], "ACK bumps");
+  if (bumps > 15) throw ProtocolError("ACK bumps: " + quoted(f[5]) + " has bits above 3");
   a.bumps = static_cast<uint8_t>(bumps);
-  if (f[7] != "0" && f[7] != "1")
-    throw ProtocolError("ACK stopped: " + quoted(f[7]) + " is not 0 or 1");
-  a.stopped = f[7] == "1";
+  if (f[6] != "0" && f[6] != "1")
+    throw ProtocolError("ACK stopped: " + quoted(f[6]) + " is not 0 or 1");
+  a.stopped = f[6] == "1";
   return a;
+}
+
+Command parse_command(std::string_view d) {
+  const auto f = line_fields(d, kMagic, kMaxLine);
+  return command_of(std::span(f).subspan(1), 1);
+}
+
+Ack parse_ack(std::string_view d) {
+  const auto f = line_fields(d, kMagic, kMaxLine);
+  return ack_of(std::span(f).subspan(1), 1);
 }
 
 }  // namespace pushbench::link

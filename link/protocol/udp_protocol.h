@@ -4,9 +4,11 @@
 #pragma once
 
 #include <cstdint>
+#include <span>
 #include <stdexcept>
 #include <string>
 #include <string_view>
+#include <vector>
 
 namespace pushbench::link {
 
@@ -47,5 +49,20 @@ std::string format(const Ack& a);      // e.g. "PB1 ACK 17 5120 0.012500 0.01300
 /// Parse one datagram; throws ProtocolError naming the field and the text at fault.
 Command parse_command(std::string_view datagram);
 Ack parse_ack(std::string_view datagram);
+
+// The pieces both protocol versions share (PB2 carries PB1's messages inside its session lines).
+/// A message without its name or newline: "VEL 17 0.050000 -0.300000", "ACK 17 5120 ...".
+std::string body(const Command& c);
+std::string body(const Ack& a);
+/// A line's fields: single spaces between them, printable ASCII, at most `max_bytes`, an
+/// optional newline at the end, and `magic` first. Throws ProtocolError naming what is wrong.
+std::vector<std::string_view> line_fields(std::string_view datagram, std::string_view magic,
+                                          size_t max_bytes);
+/// A message from its type on (`f[0]` is VEL, STOP, HB or ACK); `around` is how many fields the
+/// line has besides them, so that an error counts the line's fields.
+Command command_of(std::span<const std::string_view> f, size_t around);
+Ack ack_of(std::span<const std::string_view> f, size_t around);
+/// `s` quoted for an error message: its first 40 bytes, unprintable ones as '?'.
+std::string quoted(std::string_view s);
 
 }  // namespace pushbench::link

@@ -67,9 +67,16 @@ SerialPort::~SerialPort() {
   if (fd_ >= 0) ::close(fd_);
 }
 
-bool SerialPort::write(const std::vector<uint8_t>& bytes, bool wait) {
+bool SerialPort::write(const std::vector<uint8_t>& bytes, bool wait, size_t* written) {
   size_t at = 0;
   int waited_ms = 0;
+  struct Count {
+    size_t& at;
+    size_t* out;
+    ~Count() {
+      if (out) *out = at;
+    }
+  } count{at, written};
   while (at < bytes.size()) {
     const ssize_t n = ::write(fd_, bytes.data() + at, bytes.size() - at);
     if (n > 0) {

@@ -23,7 +23,8 @@ class SerialPort {
 
   /// Writes all of `bytes`, waiting up to 200 ms for room (or, `wait` false, dropping what does
   /// not fit, as a line nobody reads); false when the other side is gone or reads nothing.
-  bool write(const std::vector<uint8_t>& bytes, bool wait = true);
+  /// `written`, when given, gets how many bytes went (fewer than all: a short write).
+  bool write(const std::vector<uint8_t>& bytes, bool wait = true, size_t* written = nullptr);
   /// Appends what has come within `timeout_ms` (0: what is there) to `out`; false when the
   /// other side is gone (a pty's slave closed reads as EIO).
   bool read(int timeout_ms, std::vector<uint8_t>& out);

@@ -1,7 +1,8 @@
 // The controller's end of `udp://HOST:PORT` (docs/ROBOT_LINK.md): numbered commands out,
 // acknowledgements in, and what the link's health is: loss, round trip, and whether the robot
-// has gone quiet. The clock is the caller's (ms), so that "lost" is decided the same way in a
-// test as on a robot.
+// has gone quiet. With a key it speaks PB2 (a session opened by a handshake, every datagram
+// with its MAC); without, PB1. The clock is the caller's (ms), so that "lost" is decided the
+// same way in a test as on a robot.
 #pragma once
 
 #include <array>
@@ -10,6 +11,7 @@
 #include <string>
 
 #include "engine/core/clock.h"
+#include "link/protocol/secure_link.h"
 #include "link/protocol/udp_protocol.h"
 #include "link/transport/udp_socket.h"
 
@@ -21,8 +23,18 @@ constexpr int kLinkLost_ms = 250;
 
 class UdpRobotLink {
  public:
-  /// "udp://HOST:PORT"; throws LinkError. Round trips are timed on `clock`.
-  explicit UdpRobotLink(const std::string& url, const MonotonicClock& clock = steady_clock());
+  /// "udp://HOST:PORT"; throws LinkError. Round trips are timed on `clock`. With `key`, PB2:
+  /// open_session() before any command.
+  explicit UdpRobotLink(const std::string& url, const MonotonicClock& clock = steady_clock(),
+                        const std::optional<LinkKey>& key = std::nullopt);
+
+  /// PB2's handshake: HELLO with a fresh nonce, up to `tries` times, each waiting `answer_ms` on
+  /// the clock for the WELCOME of that nonce (other datagrams are skipped and counted).
+  enum class Handshake { kOpened, kRefused, kSilent };
+  Handshake open_session(int answer_ms, int tries);
+  bool secure() const { return key_.has_value(); }
+  /// True when the command numbered `seq` (one of the last 256 sent) was a velocity.
+  bool was_velocity(uint32_t seq) const;
 
   // Each sends one command, numbered from 1, at `now_ms`; returns its seq.
   uint32_t velocity(double v, double omega, int64_t now_ms);
@@ -51,7 +63,10 @@ class UdpRobotLink {
   uint32_t send(Command c, int64_t now_ms);
   UdpSocket socket_;
   const MonotonicClock& clock_;
+  std::optional<LinkKey> key_;
+  std::optional<ControllerSession> session_;  // PB2, once open
   uint32_t seq_ = 0;
+  std::array<bool, 256> velocity_{};    // whether seq % 256 was a velocity
   std::array<int64_t, 256> sent_at_{};  // send time of seq % 256 (ms)
   std::array<int64_t, 256> sent_us_{};  // ... on the clock (us)
   std::array<uint32_t, 256> acked_{};   // the seq last acknowledged in each slot

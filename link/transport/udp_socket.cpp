@@ -59,15 +59,24 @@ UdpSocket::UdpSocket(UdpSocket&&) noexcept = default;
 UdpSocket& UdpSocket::operator=(UdpSocket&&) noexcept = default;
 UdpSocket::~UdpSocket() = default;
 
-UdpSocket UdpSocket::bind(uint16_t port) {
+bool is_loopback(const std::string& host) {
+  in_addr ip{};
+  if (::inet_pton(AF_INET, host == "localhost" ? "127.0.0.1" : host.c_str(), &ip) != 1)
+    return false;
+  return (ntohl(ip.s_addr) >> 24) == 127;
+}
+
+UdpSocket UdpSocket::bind(uint16_t port, const std::string& host) {
   auto impl = std::make_unique<Impl>();
   impl->fd = make_socket();
   sockaddr_in at{};
   at.sin_family = AF_INET;
-  at.sin_addr.s_addr = htonl(INADDR_ANY);
+  const std::string ip = host == "localhost" ? "127.0.0.1" : host;
+  if (::inet_pton(AF_INET, ip.c_str(), &at.sin_addr) != 1)
+    throw LinkError("udp: '" + host + "' is not an IPv4 address to bind (a.b.c.d or localhost)");
   at.sin_port = htons(port);
   if (::bind(impl->fd, reinterpret_cast<sockaddr*>(&at), sizeof at) < 0)
-    fail("udp: cannot bind port " + std::to_string(port));
+    fail("udp: cannot bind " + ip + ":" + std::to_string(port));
   return UdpSocket(std::move(impl));
 }
 

@@ -22,6 +22,8 @@ struct UdpAddress {
   uint16_t port = 0;
 };
 UdpAddress parse_udp_url(const std::string& url);  // throws LinkError naming the url
+/// True for an address of this machine's loopback (127.0.0.0/8, "localhost").
+bool is_loopback(const std::string& host);
 
 /// Who sent a datagram (IPv4 address and port, host order), for the robot's sessions.
 struct UdpPeer {
@@ -33,8 +35,9 @@ struct UdpPeer {
 
 class UdpSocket {
  public:
-  /// Bound to `port` on all interfaces (0: any free port; see port()).
-  static UdpSocket bind(uint16_t port);
+  /// Bound to `port` on the interface of `host` (0.0.0.0: all of them; 0: any free port, see
+  /// port()). Loopback unless asked: a robot is reached from elsewhere only when meant to be.
+  static UdpSocket bind(uint16_t port, const std::string& host = "127.0.0.1");
   /// Sending to and receiving from `to` only.
   static UdpSocket connect(const UdpAddress& to);
   UdpSocket(UdpSocket&&) noexcept;

@@ -29,3 +29,11 @@ foreach(case disk lshape drop delay faults check serve serial-disk serial-lshape
     $<TARGET_FILE:pushbench> ${PROJECT_SOURCE_DIR}/assets ${case})
   set_tests_properties(robot_link.${case} PROPERTIES TIMEOUT 1200)
 endforeach()
+
+# A hostile host on the robot's network: a stranger's datagrams while a delivery runs, a burst of
+# junk, another key (robot_link_test.sh hostile).
+add_executable(link_stranger link_stranger.cpp)
+target_link_libraries(link_stranger PRIVATE pushbench::link_transport)
+add_test(NAME robot_link.hostile COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/robot_link_test.sh
+  $<TARGET_FILE:pushbench> ${PROJECT_SOURCE_DIR}/assets hostile $<TARGET_FILE:link_stranger>)
+set_tests_properties(robot_link.hostile PROPERTIES TIMEOUT 1200)

@@ -9,7 +9,10 @@
 #         delay (50 ms added each way) | faults (bad flags, no robot, garbage, the robot dying,
 #         the camera freezing, collection across processes) | check (robot-check) |
 #         serve (the page's goal with --robot) | serial-disk | serial-lshape | serial-faults
-#         (the same over serial: robot-sim's Create 2 on a pseudo-terminal)
+#         (the same over serial: robot-sim's Create 2 on a pseudo-terminal) | hostile (a
+#         stranger's datagrams, a burst of junk and another key; needs LINK_STRANGER, the
+#         fourth argument)
+# The UDP robots speak PB2 with one key made here; the controllers are given the same file.
 set -u
 PB=$1
 export PUSHBENCH_ASSETS=$2
@@ -43,10 +46,18 @@ wait_gone() {  # wait_gone PID: up to 600 s
   return 1
 }
 "$PB" calibrate --exact --out "$W/cal.json" > /dev/null || exit 1
+KEY=$W/robot.key
+"$PB" robot-key --out "$KEY" > /dev/null || exit 1
 
-# start_sim NAME ARGS...: a robot-sim on free ports; sets URL_$NAME, CAM_$NAME, PID_$NAME
+# start_sim NAME ARGS...: a robot-sim on free ports, with the key unless ARGS say --serial or
+# --insecure-link; sets URL_$NAME, CAM_$NAME, PID_$NAME and LINK_$NAME (the controller's flags
+# for its link: --key FILE, --insecure-link or none).
 start_sim() {
   local name=$1; shift
+  local link="--key $KEY"
+  case " $* " in *" --serial "*) link="" ;; *" --insecure-link "*) link="--insecure-link" ;; esac
+  eval "LINK_$name=\"$link\""
+  [ "$link" = "--key $KEY" ] && set -- "$@" --key "$KEY"
   "$PB" robot-sim --camera-port 0 "$@" > "$W/$name.out" 2> "$W/$name.log" &
   local pid=$!
   pids+=($pid)
@@ -73,9 +84,10 @@ rows() { local n; n=$(grep -cvE '^(#|px,)' "$1" 2> /dev/null); echo "${n:-0}"; }
 # collect_then_kill NAME OUT: collects on robot-sim NAME in the background and kills robot-sim
 # with -9 (a robot losing power) once OUT holds a sample; sets rc to collect's exit code.
 collect_then_kill() {
-  local url cam pid
-  eval "url=\$URL_$1 cam=\$CAM_$1 pid=\$PID_$1"
-  "$PB" collect --object disk --out "$2" --samples 400 --robot "$url" --camera "$cam" \
+  local url cam pid link
+  eval "url=\$URL_$1 cam=\$CAM_$1 pid=\$PID_$1 link=\$LINK_$1"
+  # shellcheck disable=SC2086
+  "$PB" collect --object disk --out "$2" --samples 400 --robot "$url" $link --camera "$cam" \
     --calibration "$W/cal.json" > /dev/null 2> "$W/$1.err" &
   local cpid=$!
   pids+=($cpid)
@@ -98,11 +110,12 @@ deliver_across() {
   local st
   st=$(strategy "$object")
   start_sim "$name" --object "$object" "$@"
-  local url cam
-  eval "url=\$URL_$name cam=\$CAM_$name"
+  local url cam link
+  eval "url=\$URL_$name cam=\$CAM_$name link=\$LINK_$name"
   local t0=$SECONDS
+  # shellcheck disable=SC2086
   "$PB" deliver --object "$object" --strategy "$st" --goal 0.2,0 --time-limit 300 --json \
-    --robot "$url" --camera "$cam" --calibration "$W/cal.json" > "$W/$name.json" 2> "$W/$name.err"
+    --robot "$url" $link --camera "$cam" --calibration "$W/cal.json" > "$W/$name.json" 2> "$W/$name.err"
   local rc=$?
   stop_sim "$name"
   local err
@@ -123,7 +136,7 @@ delay) deliver_across delay disk --port 0 --delay-ms 50 ;;
 serial-disk) deliver_across sdisk disk --serial ;;
 serial-lshape) deliver_across slshape L-shape --serial ;;
 serial-faults)
-  # A Create 2 that loses power mid-collection: its stream stops, the job fails, exit 1.
+  # A Create 2 that loses power mid-collection: its line goes, the job fails, exit 1.
   start_sim sdie --object disk --serial
   # While it runs (its camera answers): a port that is no serial port.
   "$PB" deliver --object disk --strategy "$(strategy disk)" --robot serial:/dev/null \
@@ -134,8 +147,10 @@ serial-faults)
   collect_then_kill sdie "$W/slive.csv"
   echo "serial die: $(grep -E 'robot link lost' "$W/sdie.err")"
   check "serial die: collect exits 1 (got $rc)" [ "$rc" -eq 1 ]
-  check "serial die: 'robot link lost' after 248 ms of silence with 7 commands unanswered ($(lost_after "$W/sdie.err"))" \
-    lost_after_silence "$W/sdie.err"
+  # Its pseudo-terminal goes with it, so the next write fails (EIO) before 250 ms of silence
+  # would: every write is checked. (The silence rule over serial is link_plant_test's.)
+  check "serial die: 'robot link lost', the write that failed once the robot was gone" \
+    grep -qE 'robot link lost: a write to serial:/dev/pts/[0-9]+ failed \([0-4] of 5 bytes' "$W/sdie.err"
   check "serial die: the samples so far stay ($(rows "$W/slive.csv") rows)" [ "$(rows "$W/slive.csv")" -ge 1 ]
   "$PB" robot-sim --object disk --serial --drop 0.1 > /dev/null 2> "$W/sdrop.err"
   check "robot-sim --serial --drop exits 2" [ $? -eq 2 ]
@@ -150,32 +165,43 @@ faults)
     check "$* says '$re'" grep -qE -- "$re" "$W/bad.err"
   }
   st=$(strategy disk)
-  expect_bad '--robot: needs --camera' deliver --object disk --strategy "$st" --robot udp://127.0.0.1:9
-  expect_bad '--camera: needs --calibration' deliver --object disk --strategy "$st" --robot udp://127.0.0.1:9 --camera http://127.0.0.1:9/s
+  expect_bad '--robot: needs --camera' deliver --object disk --strategy "$st" --robot udp://127.0.0.1:9 --key "$KEY"
+  expect_bad '--camera: needs --calibration' deliver --object disk --strategy "$st" --robot udp://127.0.0.1:9 --key "$KEY" --camera http://127.0.0.1:9/s
+  # The link's key: none, both ways at once, a file others can read, a key on a serial link.
+  expect_bad 'udp://127.0.0.1:9: needs --key FILE.*or --insecure-link' deliver --object disk --strategy "$st" --robot udp://127.0.0.1:9 --camera x --calibration "$W/cal.json"
+  expect_bad '--key and --insecure-link: give one of them' deliver --object disk --strategy "$st" --robot udp://127.0.0.1:9 --key "$KEY" --insecure-link --camera x --calibration "$W/cal.json"
+  cp "$KEY" "$W/open.key" && chmod 644 "$W/open.key"
+  expect_bad "--key $W/open.key: other users may read it; chmod 600" deliver --object disk --strategy "$st" --robot udp://127.0.0.1:9 --key "$W/open.key" --camera x --calibration "$W/cal.json"
+  expect_bad "--key $W/open.key: other users may read it" robot-sim --object disk --port 0 --key "$W/open.key"
+  expect_bad "serial cable has no key" deliver --object disk --strategy "$st" --robot serial:/dev/null --key "$KEY" --camera x --calibration "$W/cal.json"
+  expect_bad "--key FILE: the link's key.*or --insecure-link" robot-sim --object disk --port 0
+  expect_bad "not overwritten" robot-key --out "$KEY"
   expect_bad 'neither udp://HOST:PORT nor serial:' deliver --object disk --strategy "$st" --robot tcp://1.2.3.4:5 --camera x --calibration "$W/cal.json"
   expect_bad '--camera and --calibration go with --robot' deliver --object disk --strategy "$st" --camera http://127.0.0.1:9/s
-  expect_bad '--start: with --robot' collect --object disk --out "$W/x.csv" --start A --robot udp://127.0.0.1:9 --camera x --calibration "$W/cal.json"
+  expect_bad '--start: with --robot' collect --object disk --out "$W/x.csv" --start A --robot udp://127.0.0.1:9 --key "$KEY" --camera x --calibration "$W/cal.json"
   expect_bad '--freeze-camera: give AT,FOR' robot-sim --object disk --freeze-camera 1,-1
-  expect_bad '--speed: a robot over its link runs in real time' serve --object disk --port 0 --no-token --speed 4 --robot udp://127.0.0.1:9 --camera x --calibration "$W/cal.json"
-  expect_bad '--collect-first: collects on the simulated table' serve --object disk --port 0 --no-token --collect-first 100 --robot udp://127.0.0.1:9 --camera x --calibration "$W/cal.json"
+  expect_bad '--speed: a robot over its link runs in real time' serve --object disk --port 0 --no-token --speed 4 --robot udp://127.0.0.1:9 --key "$KEY" --camera x --calibration "$W/cal.json"
+  expect_bad '--collect-first: collects on the simulated table' serve --object disk --port 0 --no-token --collect-first 100 --robot udp://127.0.0.1:9 --key "$KEY" --camera x --calibration "$W/cal.json"
   expect_bad '--robot: required' robot-check --object disk
   start_sim f --object disk --port 0
   # No camera there; a camera but nobody on the robot's port; a robot that answers garbage.
-  expect_bad 'cannot connect' deliver --object disk --strategy "$st" --robot "$URL_f" --camera http://127.0.0.1:1/stream.mjpg --calibration "$W/cal.json"
-  expect_bad 'no robot answers' deliver --object disk --strategy "$st" --robot udp://127.0.0.1:9 --camera "$CAM_f" --calibration "$W/cal.json"
+  expect_bad 'cannot connect' deliver --object disk --strategy "$st" --robot "$URL_f" --key "$KEY" --camera http://127.0.0.1:1/stream.mjpg --calibration "$W/cal.json"
+  expect_bad 'no PB2 robot answers' deliver --object disk --strategy "$st" --robot udp://127.0.0.1:9 --key "$KEY" --camera "$CAM_f" --calibration "$W/cal.json"
+  expect_bad 'no robot answers' deliver --object disk --strategy "$st" --robot udp://127.0.0.1:9 --insecure-link --camera "$CAM_f" --calibration "$W/cal.json"
   node -e "const s = require('dgram').createSocket('udp4');
     s.on('message', (m, r) => s.send('HELLO ' + m, r.port, r.address));
     s.bind(0, '127.0.0.1', () => console.log('port ' + s.address().port));" > "$W/garbage.out" &
   pids+=($!)
   wait_for "$W/garbage.out" '^port [0-9]+' || exit 1
   gport=$(grep -oE '[0-9]+' "$W/garbage.out")
-  expect_bad 'answers, but not in the PB1 protocol' deliver --object disk --strategy "$st" --robot "udp://127.0.0.1:$gport" --camera "$CAM_f" --calibration "$W/cal.json"
+  expect_bad 'answers, but not in the PB1 protocol' deliver --object disk --strategy "$st" --robot "udp://127.0.0.1:$gport" --insecure-link --camera "$CAM_f" --calibration "$W/cal.json"
+  expect_bad "no PB2 robot answers.*it sent during the handshake: 'HELLO PB2 HELLO" deliver --object disk --strategy "$st" --robot "udp://127.0.0.1:$gport" --key "$KEY" --camera "$CAM_f" --calibration "$W/cal.json"
   stop_sim f
 
   # The camera freezes for 1 s mid-delivery: the robot stops, then goes on and delivers.
   start_sim freeze --object disk --port 0 --freeze-camera 6,1
   "$PB" deliver --object disk --strategy "$st" --goal 0.2,0 --time-limit 300 --json \
-    --robot "$URL_freeze" --camera "$CAM_freeze" --calibration "$W/cal.json" > "$W/freeze.json" 2> "$W/freeze.err"
+    --robot "$URL_freeze" --key "$KEY" --camera "$CAM_freeze" --calibration "$W/cal.json" > "$W/freeze.json" 2> "$W/freeze.err"
   rc=$?
   stop_sim freeze
   check "freeze: deliver still succeeds (exit $rc)" [ "$rc" -eq 0 ]
@@ -221,7 +247,7 @@ serve)
   # The operator's way: serve with --robot, a goal posted as the page posts it.
   st=$(strategy disk)
   start_sim srv --object disk --port 0
-  "$PB" serve --object disk --strategy "$st" --port 0 --no-token --robot "$URL_srv" \
+  "$PB" serve --object disk --strategy "$st" --port 0 --no-token --robot "$URL_srv" --key "$KEY" \
     --camera "$CAM_srv" --calibration "$W/cal.json" > "$W/serve.out" 2> "$W/serve.err" &
   spid=$!
   pids+=($spid)
@@ -254,7 +280,7 @@ check)
     n=c${drop/./}  # a name bash can use in a variable
     start_sim "$n" --object disk --port 0 --drop "$drop" --seed 3
     eval "url=\$URL_$n cam=\$CAM_$n"
-    "$PB" robot-check --object disk --robot "$url" --camera "$cam" --calibration "$W/cal.json" \
+    "$PB" robot-check --object disk --robot "$url" --key "$KEY" --camera "$cam" --calibration "$W/cal.json" \
       --json > "$W/check$drop.json" 2> "$W/check$drop.err"
     rc=$?
     stop_sim "$n"
@@ -288,10 +314,11 @@ check)
   check "robot-check (serial): 12 pulses timed, command to wheel p99 under 100 ms ($p99)" \
     bash -c "grep -q '\"command_to_wheel_pulses\": 12' '$W/checks.json' && awk -v p='$p99' 'BEGIN { exit !(p > 0 && p < 100) }'"
 
-  # A controller started again on the same robot (its count restarts at 1): HB 1 opens a session.
+  # A controller started again on the same robot (its count restarts at 1): its handshake opens
+  # a new session.
   start_sim again --object disk --port 0
   for run in 1 2; do
-    "$PB" robot-check --object disk --robot "$URL_again" --camera "$CAM_again" \
+    "$PB" robot-check --object disk --robot "$URL_again" --key "$KEY" --camera "$CAM_again" \
       --calibration "$W/cal.json" --json > "$W/again$run.json" 2> "$W/again$run.err"
     rc=$?
     check "robot-check run $run on one robot exits 0 (got $rc)" [ "$rc" -eq 0 ]
@@ -301,6 +328,80 @@ check)
   "$PB" robot-check --object disk > "$W/bad.out" 2> "$W/bad.err"
   check "robot-check without --robot exits 2" [ $? -eq 2 ]
   check "... naming --robot" grep -q -- '--robot' "$W/bad.err"
+  ;;
+hostile)
+  STRANGER=${4:?hostile needs link_stranger as the fourth argument}
+  st=$(strategy disk)
+  refused_in_all() { grep -oE '[0-9]+ refused in all' "$W/$1.log" | tail -1 | grep -oE '^[0-9]+'; }
+  # A delivery while a stranger's socket sends PB1's HB 1, VEL and STOP 4294967295 and PB2
+  # lookalikes to the robot about every millisecond: ignored, and the delivery succeeds.
+  start_sim h --object disk --port 0
+  "$STRANGER" "${URL_h##*:}" stranger > "$W/stranger.out" &
+  stranger_pid=$!
+  pids+=($stranger_pid)
+  wait_for "$W/stranger.out" '^stranger: sending' || exit 1
+  "$PB" deliver --object disk --strategy "$st" --goal 0.2,0 --time-limit 300 --json \
+    --robot "$URL_h" --key "$KEY" --camera "$CAM_h" --calibration "$W/cal.json" > "$W/h.json" 2> "$W/h.err"
+  rc=$?
+  kill "$stranger_pid"
+  n=$(refused_in_all h)
+  echo "stranger: deliver exit $rc, $(grep -oE '"(outcome|time)": [^,]+' "$W/h.json" | tr '\n' ' ')robot-sim refused ${n:-0} datagrams"
+  check "stranger: the delivery succeeds (exit $rc)" [ "$rc" -eq 0 ]
+  check "stranger: ... and says so" grep -q '"success": true' "$W/h.json"
+  check "stranger: robot-sim refused the stranger's datagrams (${n:-0}, at least 1000)" [ "${n:-0}" -ge 1000 ]
+  lines=$(grep -c 'refused a datagram' "$W/h.log")
+  check "stranger: ... logging at most one line a second ($lines lines)" [ "$lines" -le $((SECONDS + 1)) ]
+  check "stranger: no session but the controller's was opened" \
+    [ "$(grep -c 'session .* opened by' "$W/h.log")" -eq 1 ]
+
+  # Another key: the controller fails at the handshake, exit 2, and the robot never drives.
+  "$PB" robot-key --out "$W/other.key" > /dev/null
+  before=$(grep -c 'driving' "$W/h.log")
+  "$PB" deliver --object disk --strategy "$st" --goal 0.1,0 --robot "$URL_h" --key "$W/other.key" \
+    --camera "$CAM_h" --calibration "$W/cal.json" > /dev/null 2> "$W/wrong.err"
+  rc=$?
+  echo "another key: exit $rc: $(head -c 200 "$W/wrong.err")"
+  check "another key: exit 2 (got $rc)" [ "$rc" -eq 2 ]
+  check "another key: ... saying the robot refuses the key" grep -q 'refuses the handshake: --key is not the key it was given' "$W/wrong.err"
+  check "another key: the robot stayed standing" [ "$(grep -c 'driving' "$W/h.log")" -eq "$before" ]
+  stop_sim h
+
+  # 100,000 junk datagrams in one burst while a controller drives; the controller is killed in
+  # the burst: the deadman still stops the robot 200 ms after its last VEL, and robot-sim goes
+  # on answering the next controller, which delivers.
+  start_sim fl --object disk --port 0
+  "$PB" deliver --object disk --strategy "$st" --goal 0.2,0 --time-limit 300 \
+    --robot "$URL_fl" --key "$KEY" --camera "$CAM_fl" --calibration "$W/cal.json" > /dev/null 2> "$W/fl1.err" &
+  dpid=$!
+  pids+=($dpid)
+  wait_for "$W/fl.log" 'driving' || { echo "the first controller never drove"; tail "$W/fl1.err"; }
+  "$STRANGER" "${URL_fl##*:}" flood 100000 > "$W/flood.out" &
+  fpid=$!
+  # Killed while the robot drives (its last wheel line says so), not between two pushes.
+  for _ in $(seq 3000); do
+    grep -E 'driving|stopped' "$W/fl.log" | tail -1 | grep -q driving && break
+    sleep 0.01
+  done
+  kill -9 "$dpid"
+  wait "$fpid"
+  check "flood: 100,000 sent" grep -q '^sent 100000' "$W/flood.out"
+  # The first stop after the last drive: the dead controller's.
+  first_stop() { awk '/driving/ { d = ""; next } /stopped/ && d == "" { d = $0 } END { print d }' "$W/fl.log"; }
+  for _ in $(seq 600); do [ -n "$(first_stop)" ] && break; sleep 0.1; done
+  dead=$(first_stop)
+  gap=$(echo "$dead" | sed -E 's/^robot-sim: t=([0-9]+) ms: .*since t=([0-9]+) ms.*/\1 \2/' | awk '{ print $1 - $2 }')
+  echo "flood: the robot's last stop: $dead"
+  check "flood: the deadman stopped the robot 200-210 ms after the dead controller's last VEL (${gap:-none})" \
+    bash -c "[ -n '$gap' ] && [ '$gap' -ge 200 ] && [ '$gap' -le 210 ]"
+  "$PB" deliver --object disk --strategy "$st" --goal 0.25,0.05 --time-limit 300 --json \
+    --robot "$URL_fl" --key "$KEY" --camera "$CAM_fl" --calibration "$W/cal.json" > "$W/fl2.json" 2> "$W/fl2.err"
+  rc=$?
+  stop_sim fl
+  n=$(refused_in_all fl)
+  echo "flood: the next controller: exit $rc; $(grep -E 'refused in all \(' "$W/fl.log")"
+  check "flood: the next controller delivers (exit $rc)" [ "$rc" -eq 0 ]
+  # The kernel drops what overflows robot-sim's socket; what came was refused, not obeyed.
+  check "flood: robot-sim refused the junk it received (${n:-0} >= 1000)" [ "${n:-0}" -ge 1000 ]
   ;;
 *) echo "unknown case $CASE"; exit 2 ;;
 esac

@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <atomic>
+#include <memory>
 #include <thread>
 
 #include "engine/core/error.h"
@@ -90,6 +91,37 @@ TEST(Create2Plant, NobodyOnTheLineAndGarbageOnItAreBadInputNamingThePort) {
   }
   done = true;
   noise.join();
+}
+
+TEST(Create2Plant, AWriteThatFailsFailsTheJobAsTheLinkLost) {
+  std::string slave;
+  auto master = std::make_unique<SerialPort>(SerialPort::open_pty(&slave));
+  // A Create 2 that streams its sensors until its line goes (a robot losing power).
+  std::atomic<bool> done{false};
+  std::thread robot([&] {
+    const std::vector<uint8_t> frame = oi::sensor_frame(oi::Sensors{});
+    while (!done) {
+      master->write(frame, false);
+      std::vector<uint8_t> ignored;
+      master->read(15, ignored);
+    }
+  });
+  SceneDef scene;
+  std::unique_ptr<Create2Plant> p;
+  ASSERT_NO_THROW(p = std::make_unique<Create2Plant>(slave, scene, ObjectDef{}, 1000));
+  p->command(0.05, 0.0);
+  p->advance(scene.substeps());
+  done = true;
+  robot.join();
+  master.reset();  // the robot's end closed: writes on the line fail (EIO)
+  try {
+    for (int i = 0; i < 100; ++i) p->advance(scene.substeps());
+    FAIL() << "no fault";
+  } catch (const PlantFault& e) {
+    EXPECT_NE(std::string(e.what()).find("robot link lost: a write to serial:" + slave + " failed"),
+              std::string::npos)
+        << e.what();
+  }
 }
 
 }  // namespace

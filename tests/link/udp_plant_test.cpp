@@ -24,7 +24,7 @@ std::string url_of(const UdpSocket& s) { return "udp://127.0.0.1:" + std::to_str
 /// nothing once told to go quiet; counts the STOPs it got.
 struct FakeRobot {
   UdpSocket socket = UdpSocket::bind(0);
-  std::atomic<bool> quiet{false}, garbage{false}, done{false};
+  std::atomic<bool> quiet{false}, garbage{false}, stands{false}, done{false};
   std::atomic<int> bumps{0}, stops{0}, commands{0};
   std::thread thread{[this] {
     while (!done) {
@@ -46,7 +46,7 @@ struct FakeRobot {
       Ack a;
       a.seq = c.seq;
       a.bumps = static_cast<uint8_t>(bumps.load());
-      a.stopped = c.kind != Command::Kind::kVelocity;
+      a.stopped = stands || c.kind != Command::Kind::kVelocity;
       socket.send(format(a));
     }
   }};
@@ -111,6 +111,29 @@ TEST(UdpPlant, ALinkGoneQuietFailsAndSendsStop) {
   for (int i = 0; i < 200 && r.stops.load() == stops_before; ++i)
     std::this_thread::sleep_for(std::chrono::milliseconds(5));  // the datagrams' way, bounded
   EXPECT_GT(r.stops.load(), stops_before);
+}
+
+TEST(UdpPlant, ARobotThatStandsWhenToldToDriveFailsTheJobAsRefused) {
+  FakeRobot r;
+  SceneDef scene;
+  UdpPlant p(url_of(r.socket), scene, test_disk());
+  // Standing while told to stand is no refusal.
+  for (int i = 0; i < 5; ++i) p.advance(scene.substeps());
+  r.stands = true;
+  p.command(0.05, 0.0);
+  const int stops_before = r.stops.load();
+  try {
+    for (int i = 0; i < 100; ++i) p.advance(scene.substeps());
+    FAIL() << "the robot's refusal was never noticed";
+  } catch (const PlantFault& e) {
+    EXPECT_NE(std::string(e.what()).find("robot refused: it answers that it stands (stopped 1) "
+                                         "to 3 velocity commands in a row"),
+              std::string::npos)
+        << e.what();
+  }
+  for (int i = 0; i < 200 && r.stops.load() == stops_before; ++i)
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));  // the datagrams' way, bounded
+  EXPECT_GT(r.stops.load(), stops_before);                      // and it was told to stop
 }
 
 TEST(UdpPlant, ABumpAwayFromTheObjectOrAWheelDropStopsTheJob) {

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "engine/scene/assets.h"
+#include "link/protocol/secure_link.h"
 #include "link/transport/udp_link.h"
 
 namespace pushbench::robot_sim {
@@ -105,6 +106,112 @@ TEST(RobotSim, StopIsObeyedAndALateDatagramIgnored) {
   EXPECT_NE(s.log.back().find("refused a datagram: VEL v (m/s): '9' is beyond +-1"),
             std::string::npos)
       << s.log.back();
+  EXPECT_TRUE(s.sim.drive().stopped);
+}
+
+/// The robot's PB2 key in these tests.
+link::LinkKey test_key() {
+  link::LinkKey k{};
+  for (size_t i = 0; i < k.size(); ++i) k[i] = static_cast<uint8_t>(3 * i + 1);
+  return k;
+}
+
+/// A PB2 controller played by the test on its own socket, every datagram it sends recorded.
+struct Pb2Controller {
+  explicit Pb2Controller(Sim& s, const link::LinkKey& key = test_key())
+      : s(s), session(key, link::fresh_nonce()) {}
+  Sim& s;
+  link::UdpSocket socket = link::UdpSocket::connect({"127.0.0.1", s.sim.port()});
+  link::ControllerSession session;
+  std::vector<std::string> sent;
+  void send(const std::string& d, int64_t ms) {
+    sent.push_back(d);
+    socket.send(d);
+    s.at(ms, s.sim.received() + 1);
+  }
+  void open(int64_t ms) {
+    send(session.hello(), ms);
+    const auto w = socket.receive(kHang);
+    ASSERT_TRUE(w.has_value()) << "no WELCOME";
+    ASSERT_EQ(session.take_reply(*w), link::ControllerSession::Reply::kOpened) << *w;
+  }
+  void command(link::Command::Kind k, uint32_t seq, double v, int64_t ms) {
+    send(session.seal({k, seq, v, 0.0}), ms);
+  }
+};
+
+TEST(RobotSim, AReplayedPb2SessionIsIgnoredFromAnyAddressAndLoggedOnce) {
+  robot_sim::RobotSimOptions opt;
+  opt.key = test_key();
+  Sim s(opt);
+  Pb2Controller c(s);
+  c.open(0);
+  c.command(link::Command::Kind::kHeartbeat, 1, 0, 10);
+  c.command(link::Command::Kind::kVelocity, 2, 0.05, 20);
+  EXPECT_FALSE(s.sim.drive().stopped);
+  c.command(link::Command::Kind::kVelocity, 3, 0.05, 120);
+  c.command(link::Command::Kind::kStop, 4, 0, 200);
+  EXPECT_TRUE(s.sim.drive().stopped);
+  const Pose2 X0 = s.sim.world().robot_pose();
+  const size_t log_before = s.log.size();
+  // The recording replayed by a stranger, and then from the controller's own address (as a
+  // sender that forges its source would): nothing drives.
+  link::UdpSocket stranger = link::UdpSocket::connect({"127.0.0.1", s.sim.port()});
+  int64_t t = 300;
+  for (const std::string& d : c.sent) {
+    stranger.send(d);
+    s.at(t += 20, s.sim.received() + 1);
+    EXPECT_TRUE(s.sim.drive().stopped) << d;
+  }
+  for (const std::string& d : std::vector(c.sent.begin() + 1, c.sent.end())) {
+    c.socket.send(d);
+    s.at(t += 20, s.sim.received() + 1);
+    EXPECT_TRUE(s.sim.drive().stopped) << d;
+  }
+  s.sim.advance_to(t + 500);
+  EXPECT_LT(norm(s.sim.world().robot_pose().p - X0.p), 1e-4);
+  using Refusal = link::RobotSessions::Refusal;
+  EXPECT_EQ(s.sim.refused(Refusal::kWrongPeer), 4);  // the stranger's four session lines
+  EXPECT_EQ(s.sim.refused(Refusal::kOld), 4);        // the same from the session's address
+  // Within one second of the robot's clock the eight refusals made one line of the log.
+  long lines = 0;
+  for (size_t i = log_before; i < s.log.size(); ++i)
+    lines += s.log[i].find("refused a datagram") != std::string::npos;
+  EXPECT_EQ(lines, 1);
+  // A second controller opens the next session; the first one's recording is then foreign.
+  Pb2Controller next(s);
+  next.open(t += 20);
+  next.command(link::Command::Kind::kHeartbeat, 1, 0, t += 20);
+  for (const std::string& d : std::vector(c.sent.begin() + 1, c.sent.end())) {
+    c.socket.send(d);
+    s.at(t += 20, s.sim.received() + 1);
+    EXPECT_TRUE(s.sim.drive().stopped) << d;
+  }
+  EXPECT_EQ(s.sim.refused(Refusal::kForeignSession), 4);
+  // The new controller drives.
+  next.command(link::Command::Kind::kVelocity, 2, 0.05, t += 20);
+  EXPECT_FALSE(s.sim.drive().stopped);
+}
+
+TEST(RobotSim, APb2RobotObeysNoPb1AndNoOtherKey) {
+  robot_sim::RobotSimOptions opt;
+  opt.key = test_key();
+  Sim s(opt);
+  s.link.heartbeat(0);  // the Sim's own PB1 controller
+  s.at(0, 1);
+  s.link.velocity(0.05, 0.0, 10);
+  s.at(10, 2);
+  EXPECT_TRUE(s.sim.drive().stopped);
+  EXPECT_FALSE(s.link.poll(0, 10).has_value());  // nor answered
+  link::LinkKey other = test_key();
+  other[0] ^= 1;
+  Pb2Controller wrong(s, other);
+  wrong.send(wrong.session.hello(), 20);
+  const auto reply = wrong.socket.receive(kHang);
+  ASSERT_TRUE(reply.has_value());
+  EXPECT_EQ(wrong.session.take_reply(*reply), link::ControllerSession::Reply::kRefused);
+  EXPECT_EQ(s.sim.refused(link::RobotSessions::Refusal::kMalformed), 2);
+  EXPECT_EQ(s.sim.refused(link::RobotSessions::Refusal::kBadKey), 1);
   EXPECT_TRUE(s.sim.drive().stopped);
 }
 
