@@ -52,6 +52,7 @@ find_package(spdlog REQUIRED)
 find_package(Threads REQUIRED)
 find_package(apriltag REQUIRED)
 find_package(Boost 1.74 REQUIRED)  # Beast and Asio (header-only): the command socket
+find_package(OpenSSL REQUIRED)     # TLS for the command socket (serve --tls-cert)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(SODIUM REQUIRED IMPORTED_TARGET libsodium)  # the robot link's MACs and keys
 

@@ -3,6 +3,7 @@
 // viewers, the control loop's missed deadlines, and the server's CPU per viewer, all in one run.
 //   serve_bench PUSHBENCH [SECONDS_PER_CASE]
 #include <signal.h>
+#include <sys/socket.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -67,8 +68,10 @@ ServeProcess start_serve(const std::string& pb, const std::filesystem::path& dir
   if (pid == 0) {
     dup2(out[1], 1);
     close(out[0]);
+    // Room for the attack case's 1,000 idle sockets and 16 slow viewers beside the measured ones.
     execl(pb.c_str(), pb.c_str(), "serve", "--object", "L-shape", "--strategies", dir.c_str(),
-          "--port", "0", "--token", kToken.c_str(), "--no-sync", static_cast<char*>(nullptr));
+          "--port", "0", "--token", kToken.c_str(), "--no-sync", "--max-connections", "1200",
+          "--max-viewers", "24", static_cast<char*>(nullptr));
     _exit(127);
   }
   close(out[1]);
@@ -166,6 +169,72 @@ void round_trips(int port) {
               1e3 * pushbench::quantile(state_rt, 0.5), 1e3 * pushbench::quantile(state_rt, 0.99));
 }
 
+/// GET /api/state round trips and one viewer's frames per second, with nothing else connected
+/// and then beside 1,000 idle sockets, 16 viewers that never read and 32 clients uploading 16
+/// MiB strategies without a token, over and over; the control loop's missed deadlines in each.
+void attack_table(int port) {
+  std::printf(
+      "\n| connected besides | GET /api/state p50 | p99 | one viewer's fps | missed deadlines "
+      "/ ticks |\n|---|---|---|---|---|\n");
+  const auto measure = [port](const std::string& label) {
+    WsViewer v(port, kToken);
+    while (!v.connected && !v.done) std::this_thread::yield();
+    std::this_thread::sleep_for(std::chrono::milliseconds(500));  // settle
+    const long f0 = v.frames;
+    const json s0 = state_of(port);
+    const auto t0 = Clock::now();
+    std::vector<double> rt;
+    for (int i = 0; i < 300; ++i) {
+      const auto t = Clock::now();
+      if (http_request(port, "GET", "/api/state", "", {}, kToken).status == 200)
+        rt.push_back(seconds_since(t));
+      std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    }
+    const double wall = seconds_since(t0);
+    const json s1 = state_of(port);
+    std::printf(
+        "| %s | %.2f ms (%zu of 300 answered) | %.2f ms | %.1f | %ld / %ld |\n", label.c_str(),
+        1e3 * pushbench::quantile(rt, 0.5), rt.size(), 1e3 * pushbench::quantile(rt, 0.99),
+        (v.frames - f0) / wall,
+        s1["engine"]["deadline_misses"].get<long>() - s0["engine"]["deadline_misses"].get<long>(),
+        s1["ticks"].get<long>() - s0["ticks"].get<long>());
+    std::fflush(stdout);
+  };
+  measure("nothing");
+  std::vector<int> idle;
+  for (int i = 0; i < 1000; ++i)
+    if (const int fd = connect_to(port); fd >= 0) idle.push_back(fd);
+  std::vector<std::unique_ptr<WsViewer>> slow;
+  for (int i = 0; i < 16; ++i) slow.push_back(std::make_unique<WsViewer>(port, kToken, false));
+  std::atomic<bool> stop{false};
+  std::vector<std::thread> uploaders;
+  const std::string body(16u << 20, 'x');
+  for (int i = 0; i < 32; ++i)
+    uploaders.emplace_back([&] {
+      const std::string head =
+          "PUT /api/strategy HTTP/1.1\r\nHost: 127.0.0.1:" + std::to_string(port) +
+          "\r\nContent-Length: 16777216\r\n\r\n";
+      while (!stop) {
+        const int fd = connect_to(port);
+        if (fd < 0) continue;
+        ::send(fd, head.data(), head.size(), MSG_NOSIGNAL);
+        for (size_t at = 0; at < body.size() && !stop;) {
+          const ssize_t n = ::send(fd, body.data() + at, body.size() - at, MSG_NOSIGNAL);
+          if (n <= 0) break;
+          at += static_cast<size_t>(n);
+        }
+        ::close(fd);
+      }
+    });
+  measure(std::to_string(idle.size()) +
+          " idle sockets, 16 viewers that never read, 32 clients uploading 16 MiB without a token");
+  stop = true;
+  for (auto& t : uploaders) t.join();
+  for (int fd : idle) ::close(fd);
+  for (auto& v : slow) v->stop = true;
+  slow.clear();
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -209,6 +278,7 @@ int main(int argc, char** argv) {
       "real time, truth tracker, learned deliveries of the L-shape running; %.0f s per case\n\n",
       std::thread::hardware_concurrency(), cpu_model().c_str(), window);
   viewer_table(serve, window);
+  attack_table(serve.port);
   paused = true;
   round_trips(serve.port);
   const json end = state_of(serve.port);

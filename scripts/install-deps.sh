@@ -19,6 +19,7 @@ PACKAGES=(
   libboost-dev      # Boost.Beast and Asio: the command socket (header-only)
   libompl-dev       # planning the object's way among obstacles (engine/plan)
   libsodium-dev     # the robot link's keys and MACs (link/protocol)
+  libssl-dev openssl  # TLS for serve (Beast's ssl_stream); the tests make a self-signed certificate
   # renderer: off-screen GL (OSMesa and EGL surfaceless), ImGui, fonts, images and video
   libosmesa6-dev libegl-dev libegl-mesa0 libgl1-mesa-dri libimgui-dev fonts-dejavu-core
   libopencv-core-dev libopencv-imgproc-dev libopencv-imgcodecs-dev libopencv-videoio-dev

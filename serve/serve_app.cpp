@@ -141,8 +141,8 @@ std::string ServeApp::url() const {
                            : b.find(':') != std::string::npos ? "[" + b + "]"
                                                               : b;
   const std::string& token = cfg_.server.router.access.token;
-  return "http://" + host + ":" + std::to_string(port_) + "/" +
-         (token.empty() ? "" : "?token=" + token);
+  return std::string(cfg_.server.tls_cert.empty() ? "http://" : "https://") + host + ":" +
+         std::to_string(port_) + "/" + (token.empty() ? "" : "?token=" + token);
 }
 
 }  // namespace pushbench::serve

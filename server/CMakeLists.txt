@@ -7,4 +7,4 @@ pushbench_module(router FOLDER server/router SOURCES http.cpp access.cpp api_jso
 pushbench_module(server FOLDER server/net SOURCES server.cpp http_connection.cpp
   USES router
   EXTERNAL Threads::Threads
-  PRIVATE_EXTERNAL Boost::headers spdlog::spdlog)
+  PRIVATE_EXTERNAL Boost::headers spdlog::spdlog OpenSSL::SSL OpenSSL::Crypto)

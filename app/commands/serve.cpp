@@ -19,6 +19,7 @@
 #include "app/jobs.h"
 #include "app/render_flags.h"
 #include "engine/api/params.h"
+#include "engine/core/atomic_file.h"
 #include "engine/core/error.h"
 #include "engine/experiment/provision.h"
 #include "engine/scene/assets.h"
@@ -50,6 +51,8 @@ struct ServeOptions {
   double fps = 0;  // 0 = the scene camera's rate
   int jpeg_quality = 80;
   int max_viewers = 16;
+  int max_connections = 64;
+  std::string tls_cert, tls_key;  // PEM files: serve HTTPS
   std::string gl;
   std::string web;
   bool no_sync = false;
@@ -89,12 +92,7 @@ GivenToken given_token(const ServeOptions& o) {
     throw InputError("--token and --token-file: give one of them");
   if (!o.token.empty()) return {o.token, "--token"};
   if (!o.token_file.empty()) {
-    std::error_code ec;
-    const fs::perms p = fs::status(o.token_file, ec).permissions();
-    if (ec) throw InputError("--token-file " + o.token_file + ": " + ec.message());
-    if ((p & (fs::perms::group_all | fs::perms::others_all)) != fs::perms::none)
-      throw InputError("--token-file " + o.token_file + ": other users may read it; chmod 600 " +
-                       o.token_file);
+    require_private_file(o.token_file, "--token-file");
     std::string t = read_text_file(o.token_file);
     t = t.substr(0, t.find_first_of("\r\n"));
     if (t.empty())
@@ -122,6 +120,11 @@ std::string checked_token(const ServeOptions& o) {
     throw InputError("--fps: must be in (0, 120] (0 = the camera rate)");
   if (o.jpeg_quality < 10 || o.jpeg_quality > 100)
     throw InputError("--jpeg-quality: must be in [10, 100]");
+  if (o.tls_cert.empty() != o.tls_key.empty())
+    throw InputError("--tls-cert and --tls-key: give both (or neither, for plain HTTP)");
+  if (!o.tls_key.empty()) require_private_file(o.tls_key, "--tls-key");
+  if (o.max_connections < 1 || o.max_connections > 4096)
+    throw InputError("--max-connections: must be in [1, 4096]");
   if (o.max_viewers < 1 || o.max_viewers > 256)
     throw InputError("--max-viewers: must be in [1, 256]");
   check_tracker(o.tracker);
@@ -145,6 +148,11 @@ std::string checked_token(const ServeOptions& o) {
   if (token.empty() && !loopback(o.bind))
     throw InputError("--bind " + o.bind +
                      ": refusing to serve beyond this machine without a token (drop --no-token)");
+  if (!loopback(o.bind) && o.tls_cert.empty())
+    std::fprintf(stderr,
+                 "serve: warning: --bind %s serves plain HTTP: the token travels in clear text, "
+                 "and anyone who can sniff the network can take it and drive the robot\n",
+                 o.bind.c_str());
   return token;
 }
 
@@ -192,6 +200,9 @@ serve::ServeConfig serve_config(const ServeOptions& o, const std::string& token)
   if (!o.web.empty()) cfg.server.router.files = serve::web_files(o.web);
   cfg.server.allow_hosts = o.allow_hosts;
   cfg.server.max_viewers = o.max_viewers;
+  cfg.server.max_connections = o.max_connections;
+  cfg.server.tls_cert = o.tls_cert;
+  cfg.server.tls_key = o.tls_key;
   return cfg;
 }
 
@@ -275,6 +286,14 @@ void register_serve(CLI::App& app, Action& action) {
   c->add_option("--fps", o->fps, "Frames per second of the view (0 = the scene camera's rate)")
       ->capture_default_str();
   c->add_option("--jpeg-quality", o->jpeg_quality, "JPEG quality of streamed frames")
+      ->capture_default_str();
+  c->add_option("--tls-cert", o->tls_cert,
+                "PEM certificate (chain) to serve HTTPS with, for a server beyond this machine: "
+                "the token then never travels in clear text");
+  c->add_option("--tls-key", o->tls_key,
+                "PEM private key of --tls-cert (a file only you may read)");
+  c->add_option("--max-connections", o->max_connections,
+                "Connections at once, viewers included; the next is answered 503 and closed")
       ->capture_default_str();
   c->add_option("--max-viewers", o->max_viewers, "Streams (WebSocket + MJPEG) at once")
       ->capture_default_str();

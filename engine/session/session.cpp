@@ -304,7 +304,7 @@ Reply Session::accept(const Command& c, bool busy) {
     const std::string running = busy ? job_ + " (job " + std::to_string(job_id_) + ")"
                                      : std::string(command_name(next_job_->kind)) + " (starting)";
     return {Reply::Code::kConflict, "busy: " + running + " is running; stop it first", "",
-            busy ? job_id_ : 0};
+            busy ? job_id_.load() : 0};
   }
   if (Reply r = check_job(c); !r.ok()) return r;
   if (Reply r = check_way(c); !r.ok()) return r;

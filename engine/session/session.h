@@ -7,6 +7,7 @@
 // to it through this header.
 #pragma once
 
+#include <atomic>
 #include <cstdint>
 #include <functional>
 #include <future>
@@ -90,7 +91,7 @@ class Session {
   std::vector<SessionEvent> events_since(long seq) const { return published_.events_since(seq); }
   /// The strategy as it is now (a copy made when it changed).
   std::shared_ptr<const PushStrategy> strategy() const { return published_.strategy(); }
-  /// Adds a line to the job log (e.g. a panel command the engine refused).
+  /// Adds a line to the job log (e.g. a panel command the engine refused); any thread.
   void note(const std::string& kind, const std::string& text) { event(kind, text); }
   /// Stops the robot and the job, finishes the strategy file; run() returns soon after.
   void shutdown() { queue_.shutdown(); }
@@ -159,9 +160,11 @@ class Session {
   std::vector<Vec2> robot_track_, object_track_;  // tracked, of the last job (m)
   double robot_seen_ = 0, object_seen_ = 0;       // last fresh poses (simulated s)
 
-  // The job now running (engine thread), and the one accepted to run next.
+  // The job now running (engine thread), and the one accepted to run next. The running job's
+  // id is atomic: note() stamps a line with it from the render thread.
   std::string job_ = "idle";
-  long job_id_ = 0, next_job_id_ = 1, next_job_id_value_ = 0;
+  std::atomic<long> job_id_ = 0;
+  long next_job_id_ = 1, next_job_id_value_ = 0;
   std::optional<Command> next_job_;
   GoalRoom room_;        // where a planned goal has room for the object (published)
   double next_way_ = 0;  // m, the accepted delivery's planned way (0: none, or no obstacles)

@@ -59,7 +59,7 @@ SessionState Session::current_state() const {
   s.speed = speed_;
   s.period = rig.period();
   s.job = job_;
-  s.job_id = job_ == "idle" ? 0 : job_id_;
+  s.job_id = job_ == "idle" ? 0 : job_id_.load();
   s.phase = job_ == "idle" ? "" : !phase_.empty() ? phase_ : rig.activity().phase;
   s.progress = job_ == "idle" ? 0.0 : progress_;
   s.robot = ts.X_WR;

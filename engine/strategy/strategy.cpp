@@ -16,6 +16,10 @@ namespace pushbench {
 namespace {
 constexpr const char* kMagic = "# pushbench strategy v1";
 constexpr const char* kHeader = "px,py,rx,ry,sx,sy,dtheta,source";
+// Bounds on the metadata lines (a collected strategy writes about 20, each under 200 bytes), so
+// that an upload of `# k=v` lines cannot grow a map of millions of entries.
+constexpr size_t kMaxMetadataLines = 256;
+constexpr size_t kMaxMetadataLineBytes = 4096;
 constexpr int kNumbers = 7;
 
 std::string fmt(double v) {
@@ -154,6 +158,14 @@ PushStrategy parse_strategy(const std::string& text, const std::string& path,
     }
     if (!seen_header) {
       if (line.rfind("#", 0) == 0) {
+        if (line.size() > kMaxMetadataLineBytes)
+          fail(path, line_no, 1,
+               "metadata line of " + std::to_string(line.size()) + " bytes (at most " +
+                   std::to_string(kMaxMetadataLineBytes) + ")");
+        if (line_no - 1 > kMaxMetadataLines)
+          fail(path, line_no, 1,
+               "more than " + std::to_string(kMaxMetadataLines) +
+                   " metadata lines ('# key=value'); a strategy has about 20");
         const auto eq = line.find('=');
         if (eq == std::string::npos || line.size() < 3 || line[1] != ' ')
           fail(path, line_no, 1, "metadata line must be '# key=value'");

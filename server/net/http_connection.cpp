@@ -1,5 +1,7 @@
 #include "server/net/http_connection.h"
 
+#include <type_traits>
+
 #include "server/net/mjpeg_viewer.h"
 #include "server/net/ws_viewer.h"
 
@@ -37,33 +39,55 @@ HttpRequest from_beast(const http::request<http::string_body>& req) {
 
 }  // namespace
 
-void HttpConn::close() {
+template <class Stream>
+void HttpConn<Stream>::start() {
+  if constexpr (std::is_same_v<Stream, TlsStream>) {
+    // The handshake within the read timeout too: a client that never finishes it is dropped.
+    tcp().expires_after(ms(s_.opt.read_timeout));
+    auto self = this->shared_from_this();
+    stream_.async_handshake(net::ssl::stream_base::server, [self](beast::error_code ec) {
+      if (ec) {
+        beast::error_code e;
+        self->tcp().socket().shutdown(tcp::socket::shutdown_both, e);
+        return;
+      }
+      self->read();
+    });
+  } else {
+    read();
+  }
+}
+
+template <class Stream>
+void HttpConn<Stream>::close() {
   if (upgraded_) return;  // the stream now belongs to a viewer, which closes itself
-  auto self = shared_from_this();
+  auto self = this->shared_from_this();
   net::post(stream_.get_executor(), [self] {
     beast::error_code ec;
-    self->stream_.socket().shutdown(tcp::socket::shutdown_both, ec);
-    self->stream_.close();
+    self->tcp().socket().shutdown(tcp::socket::shutdown_both, ec);
+    self->tcp().close();
   });
 }
 
-void HttpConn::read() {
+template <class Stream>
+void HttpConn<Stream>::read() {
   parser_.emplace();
   parser_->header_limit(static_cast<std::uint32_t>(s_.opt.header_limit));
   // Beast checks a Content-Length against the limit while it reads the header, before the
   // route is known: let the largest route's through here and check the route's below.
   parser_->body_limit(std::max(s_.opt.router.max_body, s_.opt.router.max_strategy));
   // The whole request (headers and body) within the read timeout: slow clients are dropped.
-  stream_.expires_after(first_ ? ms(s_.opt.read_timeout) : ms(s_.opt.idle_timeout));
+  tcp().expires_after(first_ ? ms(s_.opt.read_timeout) : ms(s_.opt.idle_timeout));
   first_ = false;
-  auto self = shared_from_this();
+  auto self = this->shared_from_this();
   http::async_read_header(stream_, buffer_, *parser_,
                           [self](beast::error_code ec, size_t) { self->on_header(ec); });
 }
 
-void HttpConn::on_header(beast::error_code ec) {
+template <class Stream>
+void HttpConn<Stream>::on_header(beast::error_code ec) {
   if (ec) return fail(ec);
-  stream_.expires_after(ms(s_.opt.read_timeout));
+  tcp().expires_after(ms(s_.opt.read_timeout));
   const auto& h = parser_->get();
   limit_ = body_limit_for(std::string(h.method_string()), std::string(h.target()), s_.opt.router);
   if (const auto len = parser_->content_length(); len && *len > limit_)
@@ -72,14 +96,15 @@ void HttpConn::on_header(beast::error_code ec) {
   if (parser_->is_done()) return on_request();
   // Who asks is known from the head: a stranger's body is not read, and the connection closes.
   if (auto denied = s_.router->admit(from_beast(h))) return write(*denied, false);
-  auto self = shared_from_this();
+  auto self = this->shared_from_this();
   http::async_read(stream_, buffer_, *parser_, [self](beast::error_code e, size_t) {
     if (e) return self->fail(e);
     self->on_request();
   });
 }
 
-void HttpConn::fail(beast::error_code ec) {
+template <class Stream>
+void HttpConn<Stream>::fail(beast::error_code ec) {
   // Answer what can be answered, then close; timeouts and closed sockets just close.
   if (ec == http::error::body_limit)
     return reply_and_close(
@@ -89,23 +114,25 @@ void HttpConn::fail(beast::error_code ec) {
       ec == net::error::operation_aborted || ec == net::error::connection_reset ||
       ec == net::error::eof) {
     beast::error_code e;
-    stream_.socket().shutdown(tcp::socket::shutdown_both, e);
+    tcp().socket().shutdown(tcp::socket::shutdown_both, e);
     return;
   }
   reply_and_close(400, "malformed request: " + ec.message());
 }
 
-void HttpConn::reply_and_close(int status, const std::string& message) {
+template <class Stream>
+void HttpConn<Stream>::reply_and_close(int status, const std::string& message) {
   HttpResponse r;
   r.status = status;
   r.body = error_json(message);
   write(r, false);
 }
 
-void HttpConn::on_request() {
+template <class Stream>
+void HttpConn<Stream>::on_request() {
   http::request<http::string_body> req = parser_->release();
   const HttpRequest plain = from_beast(req);
-  auto self = shared_from_this();
+  auto self = this->shared_from_this();
   // The router may wait for the engine (one tick at most): never on an I/O thread.
   net::post(s_.workers, [self, plain, req = std::move(req)]() mutable {
     HttpResponse res = self->s_.router->handle(plain);
@@ -116,7 +143,8 @@ void HttpConn::on_request() {
   });
 }
 
-void HttpConn::respond(HttpResponse& res, http::request<http::string_body> req) {
+template <class Stream>
+void HttpConn<Stream>::respond(HttpResponse& res, http::request<http::string_body> req) {
   if (res.upgrade != Upgrade::kNone) {
     if (s_.viewers.load() >= s_.opt.max_viewers) {
       HttpResponse busy;
@@ -134,12 +162,12 @@ void HttpConn::respond(HttpResponse& res, http::request<http::string_body> req) 
         return write(bad, req.keep_alive());
       }
       upgraded_ = true;
-      auto v = std::make_shared<WsViewer>(s_, std::move(stream_));
+      auto v = std::make_shared<WsViewer<Stream>>(s_, std::move(slot_), std::move(stream_));
       s_.track(v);
       v->start(std::move(req));
     } else {
       upgraded_ = true;
-      auto v = std::make_shared<MjpegViewer>(s_, std::move(stream_));
+      auto v = std::make_shared<MjpegViewer<Stream>>(s_, std::move(slot_), std::move(stream_));
       s_.track(v);
       v->start();
     }
@@ -150,19 +178,23 @@ void HttpConn::respond(HttpResponse& res, http::request<http::string_body> req) 
   write(res, req.keep_alive() && res.status < 500 && !refused);
 }
 
-void HttpConn::write(const HttpResponse& r, bool keep_alive) {
+template <class Stream>
+void HttpConn<Stream>::write(const HttpResponse& r, bool keep_alive) {
   auto res = std::make_shared<http::response<http::string_body>>(
       to_beast(r, 11, keep_alive && !s_.stopping));
-  auto self = shared_from_this();
-  stream_.expires_after(ms(s_.opt.write_timeout));
+  auto self = this->shared_from_this();
+  tcp().expires_after(ms(s_.opt.write_timeout));
   http::async_write(stream_, *res, [self, res](beast::error_code ec, size_t) {
     if (ec || !res->keep_alive()) {
       beast::error_code e;
-      self->stream_.socket().shutdown(tcp::socket::shutdown_send, e);
+      self->tcp().socket().shutdown(tcp::socket::shutdown_send, e);
       return;
     }
     self->read();
   });
 }
+
+template class HttpConn<PlainStream>;
+template class HttpConn<TlsStream>;
 
 }  // namespace pushbench::server

@@ -1,18 +1,27 @@
-// One HTTP connection of the command socket: reads each request within the limits and the read
-// timeout, hands it to the router on a worker (never on an I/O thread), writes the answer, and
-// hands the socket to a viewer when the answer is an upgrade.
+// One HTTP connection of the command socket, plain or over TLS: (after the TLS handshake) reads
+// each request within the limits and the read timeout, hands it to the router on a worker (never
+// on an I/O thread), writes the answer, and hands the stream to a viewer when the answer is an
+// upgrade.
 #pragma once
 
 #include <optional>
 
 #include "server/net/server_impl.h"
+#include "server/net/tls.h"
 
 namespace pushbench::server {
 
-class HttpConn : public std::enable_shared_from_this<HttpConn> {
+/// Stream: PlainStream or TlsStream (tls.h).
+template <class Stream>
+class HttpConn : public std::enable_shared_from_this<HttpConn<Stream>> {
  public:
-  HttpConn(Server::Impl& s, tcp::socket socket) : s_(s), stream_(std::move(socket)) {}
-  void start() { read(); }
+  /// The stream's own arguments: the socket, and for TLS the server's context.
+  template <class... Args>
+  explicit HttpConn(Server::Impl& s, Args&&... stream_args)
+      : s_(s),
+        slot_(std::make_unique<ConnectionSlot>(s)),
+        stream_(std::forward<Args>(stream_args)...) {}
+  void start();
   void close();
 
  private:
@@ -23,9 +32,11 @@ class HttpConn : public std::enable_shared_from_this<HttpConn> {
   void on_request();
   void respond(HttpResponse& res, http::request<http::string_body> req);
   void write(const HttpResponse& r, bool keep_alive);
+  beast::tcp_stream& tcp() { return beast::get_lowest_layer(stream_); }
 
   Server::Impl& s_;
-  beast::tcp_stream stream_;
+  std::unique_ptr<ConnectionSlot> slot_;  // counted until closed, or handed to a viewer
+  Stream stream_;
   beast::flat_buffer buffer_;
   std::optional<http::request_parser<http::string_body>> parser_;
   size_t limit_ = 0;                   // body limit of the request being read (bytes)

@@ -52,12 +52,51 @@ std::set<std::string> local_hosts(const std::string& bind, const std::vector<std
 void Server::Impl::accept() {
   acceptor.async_accept(net::make_strand(ioc), [this](beast::error_code ec, tcp::socket socket) {
     if (stopping) return;
+    if (ec == net::error::no_descriptors ||
+        ec == beast::errc::make_error_code(beast::errc::too_many_files_open_in_system)) {
+      // No file descriptor for the next one: the listener stays readable, so accepting again at
+      // once would spin. Wait, then try again; the first of a run is logged.
+      if (accept_backoffs++ % 100 == 0)
+        spdlog::warn("accept: {}; waiting 100 ms before the next ({} times so far)", ec.message(),
+                     accept_backoffs.load());
+      accept_timer.expires_after(std::chrono::milliseconds(100));
+      accept_timer.async_wait([this](beast::error_code e) {
+        if (!e && !stopping) accept();
+      });
+      return;
+    }
     if (!ec) {
-      auto c = std::make_shared<HttpConn>(*this, std::move(socket));
-      track(c);
-      c->start();
+      if (connections.load() >= opt.max_connections) {
+        refuse(std::move(socket));
+      } else {
+        if (tls) {
+          auto c = std::make_shared<HttpConn<TlsStream>>(*this, std::move(socket), *tls);
+          track(c);
+          c->start();
+        } else {
+          auto c = std::make_shared<HttpConn<PlainStream>>(*this, std::move(socket));
+          track(c);
+          c->start();
+        }
+      }
     }
     accept();
+  });
+}
+
+void Server::Impl::refuse(tcp::socket socket) {
+  auto sock = std::make_shared<tcp::socket>(std::move(socket));
+  const std::string body = "{\"error\": \"too many connections (" +
+                           std::to_string(opt.max_connections) + "); close one and retry\"}";
+  auto text = std::make_shared<std::string>(
+      "HTTP/1.1 503 Service Unavailable\r\nServer: pushbench\r\nContent-Type: "
+      "application/json\r\nRetry-After: 5\r\nConnection: close\r\nContent-Length: " +
+      std::to_string(body.size()) + "\r\n\r\n" + body);
+  // Written without waiting for the request; a client that reads nothing loses only this.
+  net::async_write(*sock, net::buffer(*text), [sock, text](beast::error_code, size_t) {
+    beast::error_code e;
+    sock->shutdown(tcp::socket::shutdown_both, e);
+    sock->close(e);
   });
 }
 
@@ -72,6 +111,23 @@ Server::~Server() {
 int Server::start() {
   Impl& s = *impl_;
   beast::error_code ec;
+  if (s.opt.tls_cert.empty() != s.opt.tls_key.empty())
+    throw InputError("--tls-cert and --tls-key: give both (or neither, for plain HTTP)");
+  if (!s.opt.tls_cert.empty()) {
+    // TLS 1.2 and later only.
+    s.tls = std::make_unique<net::ssl::context>(net::ssl::context::tls_server);
+    s.tls->set_options(net::ssl::context::default_workarounds | net::ssl::context::no_sslv2 |
+                       net::ssl::context::no_sslv3 | net::ssl::context::no_tlsv1 |
+                       net::ssl::context::no_tlsv1_1);
+    s.tls->use_certificate_chain_file(s.opt.tls_cert, ec);
+    if (ec) throw InputError("--tls-cert " + s.opt.tls_cert + ": " + ec.message());
+    s.tls->use_private_key_file(s.opt.tls_key, net::ssl::context::pem, ec);
+    if (ec) throw InputError("--tls-key " + s.opt.tls_key + ": " + ec.message());
+    SSL_CTX* native = s.tls->native_handle();
+    if (SSL_CTX_check_private_key(native) != 1)
+      throw InputError("--tls-key " + s.opt.tls_key + ": not the key of " + s.opt.tls_cert);
+    s.opt.router.access.tls = true;
+  }
   const auto addr = net::ip::make_address(s.opt.bind, ec);
   if (ec) throw InputError("--bind: '" + s.opt.bind + "' is not an IP address");
   if (s.opt.port < 0 || s.opt.port > 65535) throw InputError("--port: must be in [0, 65535]");
@@ -107,6 +163,7 @@ void Server::stop() {
   net::post(s.ioc, [&s] {
     beast::error_code ec;
     s.acceptor.close(ec);
+    s.accept_timer.cancel();
     std::vector<Impl::Open> open;
     {
       std::lock_guard lk(s.conns_mu);
@@ -119,6 +176,8 @@ void Server::stop() {
 }
 
 int Server::viewers() const { return impl_->viewers.load(); }
+int Server::connections() const { return impl_->connections.load(); }
+long Server::accept_backoffs() const { return impl_->accept_backoffs.load(); }
 
 const std::set<std::string>& Server::hosts() const { return impl_->opt.router.access.hosts; }
 

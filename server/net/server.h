@@ -19,12 +19,16 @@ struct ServerOptions {
   int port = 8080;                 // 0 = any free port (tests)
   RouterOptions router;            // token, static files; hosts and port are filled in by start()
   std::vector<std::string>
-      allow_hosts;       // further Host names clients may use (a DNS name of the machine)
-  int max_viewers = 16;  // WebSocket + MJPEG streams at once; more get 503
+      allow_hosts;             // further Host names clients may use (a DNS name of the machine)
+  int max_viewers = 16;        // WebSocket + MJPEG streams at once; more get 503
+  int max_connections = 64;    // connections at once (viewers included); the next gets 503, closed
+  double viewer_stall = 30.0;  // s a viewer may go without taking a frame before it is dropped
   size_t header_limit = 64 * 1024;  // bytes of request line and headers
   double read_timeout = 10.0;       // s to read one whole request (slow clients are dropped)
   double idle_timeout = 10.0;       // s a kept-alive connection may wait for its next request
-  double write_timeout = 30.0;      // s a stream write may wait for a viewer that does not read
+  double write_timeout = 30.0;      // s an answer's write may wait for a client that does not read
+  std::string tls_cert;             // PEM certificate chain: serve HTTPS ("": plain HTTP)
+  std::string tls_key;              // PEM private key of tls_cert
   int io_threads = 1;               // threads running the I/O
   int workers = 2;                  // threads running the router (they may wait for the engine)
 };
@@ -34,13 +38,17 @@ class Server {
   /// `state_for_ws` gives the JSON the WebSocket sends as state (it must not block for long).
   Server(ServerOptions options, Backend& backend, FrameHub& frames);
   ~Server();
-  /// Binds and listens; returns the port. Throws InputError naming the address on failure.
+  /// Binds and listens (with TLS when the options name a certificate); returns the port. Throws
+  /// InputError naming the address, or the certificate or key file, on failure.
   int start();
   /// Runs the I/O until stop(); call from one thread (it starts the others).
   void run();
   /// Closes the listener and every connection; run() returns. Thread-safe, idempotent.
   void stop();
   int viewers() const;
+  int connections() const;  // open now: HTTP connections and viewers
+  /// Times accept found no file descriptor (EMFILE, ENFILE) and waited before trying again.
+  long accept_backoffs() const;
   /// Host names the server answers to (for messages).
   const std::set<std::string>& hosts() const;
 

@@ -9,8 +9,8 @@
 #include <mutex>
 #include <vector>
 
-#include "server/net/beast.h"
 #include "server/net/server.h"
+#include "server/net/tls.h"
 
 namespace pushbench::server {
 
@@ -34,6 +34,10 @@ struct Server::Impl {
   tcp::acceptor acceptor{ioc};
   std::unique_ptr<Router> router;
   std::atomic<int> viewers{0};
+  std::atomic<int> connections{0};  // HTTP connections and viewers open (each counts itself)
+  std::atomic<long> accept_backoffs{0};
+  net::steady_timer accept_timer{ioc};     // the wait after accept ran out of file descriptors
+  std::unique_ptr<net::ssl::context> tls;  // with --tls-cert and --tls-key: every connection TLS
   std::atomic<bool> stopping{false};
   // Open connections and viewers, to close on stop; entries of the ones gone are pruned.
   struct Open {
@@ -57,6 +61,23 @@ struct Server::Impl {
       : opt(std::move(o)), backend(b), frames(f), workers(std::max(1, opt.workers)) {}
 
   void accept();
+  /// A connection over the limit: 503 and closed, its request unread.
+  void refuse(tcp::socket socket);
+};
+
+/// Counts one open connection of the server for as long as it lives (an HTTP connection, then
+/// the viewer it may become).
+class ConnectionSlot {
+ public:
+  explicit ConnectionSlot(Server::Impl& s) : s_(&s) { ++s.connections; }
+  ConnectionSlot(ConnectionSlot&& o) noexcept : s_(o.s_) { o.s_ = nullptr; }
+  ConnectionSlot& operator=(ConnectionSlot&&) = delete;
+  ~ConnectionSlot() {
+    if (s_) --s_->connections;
+  }
+
+ private:
+  Server::Impl* s_;
 };
 
 }  // namespace pushbench::server

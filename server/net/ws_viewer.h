@@ -1,18 +1,24 @@
 // The page's WebSocket (/ws): job events as they come, the state at 10 Hz, and the newest frame
-// of the view; keep-alive pings drop a viewer that stops answering.
+// of the view; keep-alive pings drop a viewer that stops answering, and the viewers' watch one
+// that answers pings but takes no frame.
 #pragma once
 
+#include "server/net/tls.h"
 #include "server/net/viewer.h"
 
 namespace pushbench::server {
 
+/// Stream: PlainStream or TlsStream (the TLS handshake already done).
+template <class Stream>
 class WsViewer final : public Viewer {
  public:
-  WsViewer(Server::Impl& s, beast::tcp_stream&& stream) : Viewer(s), ws_(std::move(stream)) {}
+  WsViewer(Server::Impl& s, std::unique_ptr<ConnectionSlot> slot, Stream&& stream)
+      : Viewer(s, std::move(slot)), ws_(std::move(stream)) {}
   net::any_io_executor executor() override { return ws_.get_executor(); }
 
   void start(http::request<http::string_body> req) {
     beast::get_lowest_layer(ws_).expires_never();
+    small_send_buffer(beast::get_lowest_layer(ws_).socket());
     websocket::stream_base::timeout t =
         websocket::stream_base::timeout::suggested(beast::role_type::server);
     t.idle_timeout = ms(s_.opt.write_timeout);  // a viewer that stops reading (no pong) is dropped
@@ -24,6 +30,7 @@ class WsViewer final : public Viewer {
       if (ec) return;
       self->subscribe();
       self->read();
+      self->watch();
       self->kick();
     });
   }
@@ -50,7 +57,7 @@ class WsViewer final : public Viewer {
     const FrameHub::Frame f = s_.frames.latest();
     if (f.seq <= sent_seq_ || !f.jpeg) return;
     sent_seq_ = f.seq;
-    writing_ = true;
+    began_write();
     frame_ = f.jpeg;  // kept alive until written
     ws_.binary(true);
     ws_.async_write(net::buffer(*frame_),
@@ -62,6 +69,7 @@ class WsViewer final : public Viewer {
     net::post(ws_.get_executor(), [self] {
       if (self->closed_) return;
       self->closed_ = true;
+      self->stop_watch();
       beast::error_code ec;
       beast::get_lowest_layer(self->ws_).socket().shutdown(tcp::socket::shutdown_both, ec);
       beast::get_lowest_layer(self->ws_).close();
@@ -71,7 +79,7 @@ class WsViewer final : public Viewer {
  private:
   void send_text(std::string text) {
     auto self = std::static_pointer_cast<WsViewer>(shared_from_this());
-    writing_ = true;
+    began_write();
     text_ = std::make_shared<std::string>(std::move(text));
     ws_.binary(false);
     ws_.async_write(net::buffer(*text_),
@@ -90,14 +98,11 @@ class WsViewer final : public Viewer {
     in_.clear();
     // The page sends nothing that matters; reading keeps control frames (ping, close) flowing.
     ws_.async_read(in_, [self](beast::error_code ec, size_t) {
-      if (ec) {
-        self->closed_ = true;
-        return;
-      }
+      if (ec) return self->close();  // the viewer closed, went, or broke the protocol
       self->read();
     });
   }
-  websocket::stream<beast::tcp_stream> ws_;
+  websocket::stream<Stream> ws_;
   beast::flat_buffer in_;
   std::shared_ptr<const std::string> frame_;
   std::shared_ptr<std::string> text_;

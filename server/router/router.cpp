@@ -125,7 +125,8 @@ HttpResponse Router::get_file(const Call& c) const {
     // The server's own token, which the check above found the query to hold: nothing of the
     // query reaches the header.
     r.headers.push_back({"Set-Cookie", token_cookie(opt_.access.port) + "=" + opt_.access.token +
-                                           "; Path=/; HttpOnly; SameSite=Strict"});
+                                           "; Path=/; HttpOnly; SameSite=Strict" +
+                                           (opt_.access.tls ? "; Secure" : "")});
     return r;
   }
   if (auto denied = check_access(c.req, c.path, c.query)) {

@@ -93,6 +93,42 @@ kill -INT "$PID"; wait "$PID"
 PUSHBENCH_TOKEN=env-token-0123456789 start_with "$tmp/te.log" || exit 1
 check "the URL carries \$PUSHBENCH_TOKEN ($FULL_URL)" grep -q 'token=env-token-0123456789$' <<<"$FULL_URL"
 kill -INT "$PID"; wait "$PID"
+# Beyond this machine over plain HTTP: it serves, and says that the token travels in clear text.
+start_with "$tmp/lan.log" --bind 0.0.0.0 || exit 1
+check "--bind 0.0.0.0 warns that the token travels in clear text" \
+  grep -q 'warning: --bind 0.0.0.0 serves plain HTTP: the token travels in clear text' "$tmp/lan.log.err"
+kill -INT "$PID"; wait "$PID"
+start_with "$tmp/lo.log" || exit 1
+check "... and on 127.0.0.1 it does not" bash -c "! grep -q 'clear text' '$tmp/lo.log.err'"
+kill -INT "$PID"; wait "$PID"
+
+# --- HTTPS: a self-signed certificate made here ---
+openssl req -x509 -newkey rsa:2048 -nodes -keyout "$tmp/key.pem" -out "$tmp/cert.pem" -days 2 \
+  -subj /CN=127.0.0.1 -addext "subjectAltName=IP:127.0.0.1,DNS:localhost" 2>/dev/null || exit 1
+chmod 644 "$tmp/key.pem"
+expect_bad -- "--tls-key $tmp/key.pem: other users may read it" --tls-cert "$tmp/cert.pem" --tls-key "$tmp/key.pem" --port 0
+chmod 600 "$tmp/key.pem"
+expect_bad -- '--tls-cert and --tls-key: give both' --tls-cert "$tmp/cert.pem" --port 0
+expect_bad -- "--tls-cert $tmp/key.pem: " --tls-cert "$tmp/key.pem" --tls-key "$tmp/key.pem" --port 0
+"$PB" serve --port 0 --token "$TOKEN" --strategies "$tmp/strategies" --object disk --bind 0.0.0.0 \
+  --tls-cert "$tmp/cert.pem" --tls-key "$tmp/key.pem" >"$tmp/tls.log" 2>"$tmp/tls.log.err" &
+PID=$!; pids+=("$PID")
+wait_until 60 grep -q '^open https' "$tmp/tls.log" || { echo "serve --tls-cert did not start:"; cat "$tmp/tls.log" "$tmp/tls.log.err"; exit 1; }
+TLS_URL=$(sed -n 's/^open \(https:[^?]*\).*/\1/p' "$tmp/tls.log")
+HOSTPORT=${TLS_URL#https://}; HOSTPORT=${HOSTPORT%/}
+check "over TLS it prints an https:// URL ($TLS_URL)" grep -qE '^https://127.0.0.1:[0-9]+/$' <<<"$TLS_URL"
+check "... and no clear-text warning beyond this machine" bash -c "! grep -q 'clear text' '$tmp/tls.log.err'"
+check "/api/state over TLS, the certificate checked" \
+  bash -c "curl -s --cacert '$tmp/cert.pem' -o /dev/null -w '%{http_code}' -H 'Authorization: Bearer $TOKEN' '${TLS_URL}api/state' | grep -q 200"
+check "the login cookie is Secure over TLS" \
+  bash -c "curl -s --cacert '$tmp/cert.pem' -D - -o /dev/null '${TLS_URL}?token=$TOKEN' | grep -i '^set-cookie:' | grep -q '; Secure'"
+check "a command from the page's https:// Origin is taken" \
+  bash -c "curl -s --cacert '$tmp/cert.pem' -o /dev/null -w '%{http_code}' -X POST -H 'Authorization: Bearer $TOKEN' -H 'Content-Type: application/json' -H 'Origin: https://$HOSTPORT' -d '{\"k\": 5}' '${TLS_URL}api/params' | grep -q 200"
+check "... and one from its http:// twin refused" \
+  bash -c "curl -s --cacert '$tmp/cert.pem' -o /dev/null -w '%{http_code}' -X POST -H 'Authorization: Bearer $TOKEN' -H 'Content-Type: application/json' -H 'Origin: http://$HOSTPORT' -d '{\"k\": 5}' '${TLS_URL}api/params' | grep -q 403"
+check "plain HTTP on the TLS port gets no answer" \
+  bash -c "! curl -s -m 5 -H 'Authorization: Bearer $TOKEN' 'http://$HOSTPORT/api/state' | grep -q '\"ticks\"'"
+kill -INT "$PID"; wait "$PID"; check "SIGINT ends the TLS server, exit 0" [ $? -eq 0 ]
 
 # --- a collection, SIGTERM mid-way: exit 0 and a complete file ---
 file="$tmp/strategies/disk.csv"

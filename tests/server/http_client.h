@@ -21,8 +21,13 @@ struct Resp {
   std::string body;
 };
 
-inline int connect_to(int port) {
+/// A connection to the server on loopback `port`, or -1; with `receive_buffer` (bytes) a small
+/// receive buffer for a client that is meant not to read.
+inline int connect_to(int port, int receive_buffer = 0) {
   const int fd = ::socket(AF_INET, SOCK_STREAM, 0);
+  if (fd < 0) return -1;
+  if (receive_buffer > 0)
+    ::setsockopt(fd, SOL_SOCKET, SO_RCVBUF, &receive_buffer, sizeof receive_buffer);
   sockaddr_in a{};
   a.sin_family = AF_INET;
   a.sin_port = htons(static_cast<uint16_t>(port));

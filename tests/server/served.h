@@ -4,6 +4,7 @@
 
 #include <chrono>
 #include <filesystem>
+#include <functional>
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <string>
@@ -38,7 +39,8 @@ inline fs::path temp_dir(const std::string& name) { return test::fresh_temp_dir(
 /// A running `serve` on an ephemeral port with the L-shape and no strategy.
 struct Served {
   explicit Served(double speed = 1.0, int max_viewers = 16, const std::string& object = "L-shape",
-                  const MonotonicClock* engine_clock = nullptr) {
+                  const MonotonicClock* engine_clock = nullptr,
+                  const std::function<void(server::ServerOptions&)>& tweak = {}) {
     dir = temp_dir(object + std::to_string(speed));
     serve::ServeConfig c;
     c.session.object = object;
@@ -52,6 +54,7 @@ struct Served {
     c.server.router.access.token = kToken;
     c.server.max_viewers = max_viewers;
     c.server.read_timeout = 2.0;
+    if (tweak) tweak(c.server);
     app = std::make_unique<serve::ServeApp>(c);
     port = app->start();
     // The first frame is there before the tests look (a state, not a time).

@@ -6,6 +6,7 @@
 #include <netinet/in.h>
 #include <netinet/tcp.h>
 #include <poll.h>
+#include <sys/resource.h>
 #include <sys/socket.h>
 #include <unistd.h>
 
@@ -111,6 +112,118 @@ TEST(Server, TooManyViewersGet503) {
   const Resp r = request(s.port, "GET", "/api/stream.mjpg");
   EXPECT_EQ(r.status, 503);
   EXPECT_NE(body_json(r)["error"].get<std::string>().find("too many viewers"), std::string::npos);
+}
+
+/// A raw socket to the server with a tiny receive buffer, that sends `head` and never reads.
+int stuck_client(int port, const std::string& head) {
+  const int fd = connect_to(port, 4096);
+  if (fd >= 0 && !head.empty()) send_all(fd, head);
+  return fd;
+}
+
+TEST(Server, ViewersThatTakeNoFrameAreDroppedEvenWhilePingingAndTheNextGetsIn) {
+  // The stall shortened to 2 s so that the test is quick; serve's is 30 s.
+  Served s(1.0, 16, "L-shape", nullptr, [](server::ServerOptions& o) { o.viewer_stall = 2.0; });
+  const std::string auth = "\r\nAuthorization: Bearer " + kToken;
+  const std::string host = "Host: 127.0.0.1:" + std::to_string(s.port);
+  std::vector<int> ws, mjpeg;
+  for (int i = 0; i < 8; ++i) {
+    ws.push_back(stuck_client(s.port, "GET /ws HTTP/1.1\r\n" + host + auth +
+                                          "\r\nUpgrade: websocket\r\nConnection: Upgrade\r\n"
+                                          "Sec-WebSocket-Key: dGhlIHNhbXBsZSBub25jZQ==\r\n"
+                                          "Sec-WebSocket-Version: 13\r\n\r\n"));
+    mjpeg.push_back(
+        stuck_client(s.port, "GET /api/stream.mjpg HTTP/1.1\r\n" + host + auth + "\r\n\r\n"));
+  }
+  for (int fd : ws) ASSERT_GE(fd, 0);
+  for (int fd : mjpeg) ASSERT_GE(fd, 0);
+  s.until([](const json& st) { return st["viewers"] == 16; });
+  // All 16 slots are taken: a 17th is refused.
+  EXPECT_EQ(request(s.port, "GET", "/api/stream.mjpg").status, 503);
+  // The WebSocket ones ping (a masked ping frame, no payload) while they wait; none reads.
+  const std::string ping("\x89\x80\x01\x02\x03\x04", 6);
+  s.until([&](const json& st) {
+    for (int fd : ws) ::send(fd, ping.data(), ping.size(), MSG_NOSIGNAL);
+    return st["viewers"] == 0;
+  });
+  // The next viewer gets in and gets frames.
+  WsViewer next(s.port, kToken);
+  while (!next.connected && !next.done) std::this_thread::yield();
+  ASSERT_TRUE(next.error.empty()) << next.error;
+  while (next.frames < 3 && !next.done) std::this_thread::yield();
+  EXPECT_GE(next.frames, 3);
+  for (int fd : ws) ::close(fd);
+  for (int fd : mjpeg) ::close(fd);
+}
+
+TEST(Server, ConnectionsBeyondTheLimitGet503AndAreClosed) {
+  Served s(1.0, 16, "L-shape", nullptr, [](server::ServerOptions& o) { o.max_connections = 8; });
+  // Eight idle connections fill the server (the test's own requests come after they go).
+  std::vector<int> idle;
+  for (int i = 0; i < 8; ++i) idle.push_back(stuck_client(s.port, ""));
+  while (s.app->server().connections() < 8) std::this_thread::yield();
+  const Resp r =
+      raw_request(s.port, "GET /api/state HTTP/1.1\r\nHost: 127.0.0.1:" + std::to_string(s.port) +
+                              "\r\nAuthorization: Bearer " + kToken + "\r\n\r\n");
+  EXPECT_EQ(r.status, 503);
+  EXPECT_NE(r.body.find("too many connections (8)"), std::string::npos) << r.body;
+  // raw_request read to the end: the server closed it (it would hang on a kept-alive one).
+  for (int fd : idle) ::close(fd);
+  while (s.app->server().connections() > 0) std::this_thread::yield();
+  EXPECT_EQ(request(s.port, "GET", "/api/state").status, 200);
+}
+
+TEST(Server, ElevenHundredIdleSocketsAreHeldToTheLimitRefusedBeyondAndForgottenWhenGone) {
+  Served s;  // the default limit, 64 connections
+  std::vector<int> idle;
+  for (int i = 0; i < 1100; ++i) {
+    const int fd = stuck_client(s.port, "");
+    ASSERT_GE(fd, 0) << "socket " << i;
+    idle.push_back(fd);
+  }
+  // The server holds 64 and answers the others 503 and closes them: each of those can read its
+  // answer (a state, waited for: they are accepted one after another).
+  const auto refused = [&] {
+    int n = 0;
+    for (int fd : idle) {
+      pollfd p{fd, POLLIN, 0};
+      if (::poll(&p, 1, 0) <= 0) continue;  // held: nothing to read
+      char buf[64];
+      const ssize_t got = ::recv(fd, buf, sizeof buf, MSG_PEEK);
+      n += got > 0 && std::string(buf, static_cast<size_t>(got)).rfind("HTTP/1.1 503 ", 0) == 0;
+    }
+    return n;
+  };
+  while (refused() < 1100 - 64) std::this_thread::yield();
+  EXPECT_EQ(s.app->server().connections(), 64);
+  for (int fd : idle) ::close(fd);
+  while (s.app->server().connections() > 0) std::this_thread::yield();
+  EXPECT_EQ(request(s.port, "GET", "/api/state").status, 200);
+}
+
+TEST(Server, AcceptWaitsWhenFileDescriptorsRunOutAndServesOnceTheyAreBack) {
+  Served s;
+  // Leave the process a few descriptors more than it has, then take them all with connections:
+  // the server's accept finds none for the next one.
+  rlimit old{};
+  ASSERT_EQ(::getrlimit(RLIMIT_NOFILE, &old), 0);
+  int open_now = 0;
+  for (const auto& e : fs::directory_iterator("/proc/self/fd")) (void)e, ++open_now;
+  rlimit tight = old;
+  tight.rlim_cur = static_cast<rlim_t>(open_now + 16);
+  ASSERT_EQ(::setrlimit(RLIMIT_NOFILE, &tight), 0);
+  std::vector<int> taken;
+  for (int i = 0; i < 64; ++i) {
+    const int fd = stuck_client(s.port, "");
+    if (fd < 0) break;
+    taken.push_back(fd);
+  }
+  // It waited and tried again (still none): two backoffs.
+  while (s.app->server().accept_backoffs() < 2) std::this_thread::yield();
+  for (int fd : taken) ::close(fd);
+  ASSERT_EQ(::setrlimit(RLIMIT_NOFILE, &old), 0);
+  // With descriptors back, the connections waiting in the backlog and new ones are served.
+  EXPECT_EQ(request(s.port, "GET", "/api/state").status, 200);
 }
 
 TEST(Server, ImGuiStopButtonThroughTheView) {

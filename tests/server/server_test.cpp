@@ -497,6 +497,48 @@ TEST(Server, AStrangerIsRefusedOnTheRequestsHeadAndTheConnectionClosed) {
   }
 }
 
+/// The process's resident memory (bytes), from /proc/self/statm.
+long resident_bytes() {
+  std::ifstream in("/proc/self/statm");
+  long size = 0, resident = 0;
+  in >> size >> resident;
+  return resident * ::sysconf(_SC_PAGESIZE);
+}
+
+TEST(Server, SixtyFourAnonymousUploadsOf16MiBAtOnceCostTheServerNoMemory) {
+  Served s;
+  const std::string head =
+      "PUT /api/strategy HTTP/1.1\r\nHost: 127.0.0.1:" + std::to_string(s.port) +
+      "\r\nContent-Length: 16777216\r\n\r\n";
+  const std::string body(16u << 20, 'x');  // one buffer all the clients send from, touched now
+  const long before = resident_bytes();
+  std::vector<std::thread> clients;
+  std::atomic<int> refused{0};
+  for (int i = 0; i < 64; ++i)
+    clients.emplace_back([&] {
+      const int fd = connect_to(s.port);
+      send_all(fd, head);
+      // As much of the body as the server lets in before it closes.
+      for (size_t at = 0; at < body.size();) {
+        const ssize_t n = ::send(fd, body.data() + at, body.size() - at, MSG_NOSIGNAL);
+        if (n <= 0) break;
+        at += static_cast<size_t>(n);
+      }
+      bool closed = false;
+      const std::string got = read_until_closed(fd, closed);
+      ::close(fd);
+      // 401 on the head (503 if the connections are all taken); a reset may eat the answer.
+      if (got.rfind("HTTP/1.1 401 ", 0) == 0 || got.rfind("HTTP/1.1 503 ", 0) == 0 || got.empty())
+        ++refused;
+    });
+  for (auto& c : clients) c.join();
+  const long after = resident_bytes();
+  EXPECT_EQ(refused.load(), 64);
+  EXPECT_LE(after - before, 8l << 20)
+      << "resident memory grew by " << (after - before) / 1024 << " KiB";
+  EXPECT_EQ(request(s.port, "GET", "/api/state").status, 200);
+}
+
 TEST(Server, TokensHostsAndOrigins) {
   Served s;
   const std::string host = "Host: 127.0.0.1:" + std::to_string(s.port);
@@ -509,8 +551,18 @@ TEST(Server, TokensHostsAndOrigins) {
   r = raw_request(s.port, "GET /api/state HTTP/1.1\r\n" + host +
                               "\r\nAuthorization: Basic abc\r\nConnection: close\r\n\r\n");
   EXPECT_EQ(r.status, 401);
+  // ?token= is the login page's and the MJPEG stream's only: elsewhere it is not taken, and
+  // the 401 says where it is.
   r = request(s.port, "GET", "/api/state?token=" + kToken, "", {}, false);
-  EXPECT_EQ(r.status, 200);
+  EXPECT_EQ(r.status, 401);
+  EXPECT_NE(body_json(r)["error"].get<std::string>().find(
+                "?token= is taken on / (the login) and /api/stream.mjpg only"),
+            std::string::npos)
+      << r.body;
+  r = request(s.port, "POST", "/api/params?token=" + kToken, R"({"k": 4})", {}, false);
+  EXPECT_EQ(r.status, 401);
+  r = request(s.port, "GET", "/?token=" + kToken, "", {}, false);
+  EXPECT_EQ(r.status, 303);  // the login: the cookie set, on to the page
   // DNS rebinding: a foreign name (or a wrong port) in Host is refused, even with the token.
   r = raw_request(s.port,
                   "GET /api/state HTTP/1.1\r\nHost: evil.example:" + std::to_string(s.port) +
@@ -542,6 +594,22 @@ TEST(Server, TokensHostsAndOrigins) {
               {"Origin: http://evil.example", "Upgrade: websocket", "Connection: Upgrade",
                "Sec-WebSocket-Key: dGhlIHNhbXBsZSBub25jZQ==", "Sec-WebSocket-Version: 13"});
   EXPECT_EQ(r.status, 403);
+  // The streams are this server's page's only: a page of another site (or of another port of
+  // this machine) may not embed them, even when the browser sends the cookie with them.
+  for (const char* path : {"/api/stream.mjpg", "/api/frame.jpg", "/api/frame.png", "/ws"}) {
+    for (const std::string site : {"cross-site", "same-site"}) {
+      r = request(s.port, "GET", path, "", {"Sec-Fetch-Site: " + site});
+      EXPECT_EQ(r.status, 403) << path << " " << site;
+      EXPECT_EQ(body_json(r)["field"], "sec-fetch-site") << path;
+    }
+    r = request(s.port, "GET", path, "", {"Origin: http://evil.example"});
+    EXPECT_EQ(r.status, 403) << path << " from a foreign Origin";
+  }
+  // The page's own (same-origin) and the user's own navigation ("none") get the frame.
+  for (const std::string site : {"same-origin", "none"}) {
+    r = request(s.port, "GET", "/api/frame.jpg", "", {"Sec-Fetch-Site: " + site});
+    EXPECT_NE(r.status, 403) << site;
+  }
   EXPECT_TRUE(server::same_secret("abc", "abc"));
   EXPECT_FALSE(server::same_secret("abd", "abc"));
   EXPECT_FALSE(server::same_secret("ab", "abc"));

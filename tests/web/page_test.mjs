@@ -43,7 +43,7 @@ async function startServe(args) {
   const address = await new Promise((resolve, reject) => {
     proc.stdout.on('data', (d) => {
       out += d;
-      const m = out.match(/open (http:\/\/\S+)/);
+      const m = out.match(/open (https?:\/\/\S+)/);
       if (m) resolve(m[1]);
     });
     proc.on('exit', (code) => reject(new Error(`serve exited (${code}) before printing its URL: ${out}`)));
@@ -429,6 +429,39 @@ test('a goal with room that no way reaches is refused at once, in words, and not
     await pg.screenshot({ path: path.join(os.tmpdir(), 'pushbench-no-way.png') });
   } finally {
     await pg.close();
+    await stopServe(proc);
+  }
+});
+
+test('over https (a self-signed certificate) the page logs in with a Secure cookie, streams and delivers', async () => {
+  const cert = path.join(dir, 'cert.pem'), key = path.join(dir, 'key.pem');
+  execFileSync('openssl', ['req', '-x509', '-newkey', 'rsa:2048', '-nodes', '-keyout', key, '-out', cert,
+    '-days', '2', '-subj', '/CN=127.0.0.1', '-addext', 'subjectAltName=IP:127.0.0.1,DNS:localhost'],
+  { stdio: 'ignore' });
+  fs.chmodSync(key, 0o600);
+  const { proc, address } = await startServe(['--object', 'L-shape', '--strategies', dir, '--port', '0',
+    '--speed', '8', '--token', 'page-test-token-44', '--no-sync', '--tls-cert', cert, '--tls-key', key]);
+  assert.match(address, /^https:\/\/127\.0\.0\.1:\d+\/\?token=/);
+  // The test's own certificate: the browser is told to take it (a user would add it once).
+  const context = await browser.newContext({ ignoreHTTPSErrors: true, viewport: { width: 1500, height: 960 } });
+  const pg = await context.newPage();
+  pg.on('pageerror', (e) => pageErrors.push(e.message));
+  try {
+    await pg.goto(address, { waitUntil: 'domcontentloaded' });
+    assert.equal(new URL(pg.url()).protocol, 'https:');
+    assert.equal(new URL(pg.url()).search, '', 'the token leaves the address bar');
+    const cookies = await context.cookies();
+    const login = cookies.find((c) => c.name.startsWith('pushbench_token_'));
+    assert.ok(login, 'the login cookie');
+    assert.equal(login.secure, true, 'the cookie is Secure over TLS');
+    assert.equal(login.httpOnly, true);
+    await waitFor(() => pg.evaluate(() => window.pushbench.frames >= 5), 'five frames over wss');
+    const p = await clientPoint(0.25, 0.1, pg);
+    await pg.mouse.click(p.x, p.y);
+    await waitFor(async () => (await state(pg)).job.name === 'deliver', 'a delivery started from the https page');
+    await pg.screenshot({ path: path.join(os.tmpdir(), 'pushbench-https.png') });
+  } finally {
+    await context.close();
     await stopServe(proc);
   }
 });

@@ -102,6 +102,39 @@ TEST(StrategyFile, RowsNoPushOnATableCouldMakeAreRefusedByLine) {
   EXPECT_EQ(parse_strategy(head + good, "s.csv").samples.size(), 1u);
 }
 
+TEST(StrategyFile, MetadataLinesAreBoundedInCountAndLengthAndRefusedByLine) {
+  const std::string magic = "# pushbench strategy v1\n",
+                    header = "px,py,rx,ry,sx,sy,dtheta,source\n";
+  std::string meta;
+  for (int i = 0; i < 256; ++i) meta += "# k" + std::to_string(i) + "=v\n";
+  // 256 lines are taken, the 257th (line 258 of the file, after the magic) is one too many.
+  EXPECT_EQ(parse_strategy(magic + meta + header, "s.csv").meta.size(), 256u);
+  try {
+    parse_strategy(magic + meta + "# k256=v\n" + header, "s.csv");
+    ADD_FAILURE() << "257 metadata lines accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("s.csv:258:"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("more than 256 metadata lines"), std::string::npos)
+        << e.what();
+  }
+  // A line of 4096 bytes is taken, one of 4097 is not.
+  const std::string long_value(4096 - 4, 'x');
+  EXPECT_EQ(parse_strategy(magic + "# k=" + long_value + "\n" + header, "s.csv").meta["k"],
+            long_value);
+  try {
+    parse_strategy(magic + "# k=" + long_value + "x\n" + header, "s.csv");
+    ADD_FAILURE() << "a 4097-byte metadata line accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("s.csv:2:1: metadata line of 4097 bytes (at most 4096)"),
+              std::string::npos)
+        << e.what();
+  }
+  // 16 MiB of metadata lines is refused at its 258th line, in one pass.
+  std::string flood = magic;
+  while (flood.size() < (16u << 20)) flood += "# k" + std::to_string(flood.size()) + "=v\n";
+  EXPECT_THROW(parse_strategy(flood + header, "s.csv"), InputError);
+}
+
 TEST(StrategyFile, UnwritableDestinationIsAnInputError) {
   EXPECT_THROW(save_strategy(random_strategy(3, 1), "/proc/no/such/dir/s.csv"), InputError);
   EXPECT_THROW(StrategyWriter("/proc/no/such/dir/s.csv", {}), InputError);
