@@ -172,7 +172,8 @@ void round_trips(int port) {
 /// GET /api/state round trips and one viewer's frames per second, with nothing else connected
 /// and then beside 1,000 idle sockets, 16 viewers that never read and 32 clients uploading 16
 /// MiB strategies without a token, over and over; the control loop's missed deadlines in each.
-void attack_table(int port) {
+void attack_table(const ServeProcess& serve) {
+  const int port = serve.port;
   std::printf(
       "\n| connected besides | GET /api/state p50 | p99 | one viewer's fps | missed deadlines "
       "/ ticks |\n|---|---|---|---|---|\n");
@@ -201,7 +202,28 @@ void attack_table(int port) {
     std::fflush(stdout);
   };
   measure("nothing");
+  // The server's CPU with 1,100 idle sockets held, against none, over 4 s each (the render
+  // thread's frames are most of both).
+  const auto cpu_over = [&](double window) {
+    const double c0 = cpu_seconds(serve.pid);
+    const auto t0 = Clock::now();
+    std::this_thread::sleep_for(std::chrono::duration<double>(window));
+    return (cpu_seconds(serve.pid) - c0) / seconds_since(t0);
+  };
+  const double cpu_none = cpu_over(4.0);
   std::vector<int> idle;
+  for (int i = 0; i < 1100; ++i)
+    if (const int fd = connect_to(port); fd >= 0) idle.push_back(fd);
+  std::this_thread::sleep_for(std::chrono::milliseconds(200));  // accepted
+  const double cpu_idle = cpu_over(4.0);
+  for (int fd : idle) ::close(fd);
+  idle.clear();
+  measure("nothing, just after 1,100 idle sockets went");
+  std::printf(
+      "\nserver CPU: %.0f %% of a core with nothing connected, %.0f %% with 1,100 idle "
+      "sockets held\n\n| connected besides | GET /api/state p50 | p99 | one viewer's fps | "
+      "missed deadlines / ticks |\n|---|---|---|---|---|\n",
+      100 * cpu_none, 100 * cpu_idle);
   for (int i = 0; i < 1000; ++i)
     if (const int fd = connect_to(port); fd >= 0) idle.push_back(fd);
   std::vector<std::unique_ptr<WsViewer>> slow;
@@ -278,7 +300,7 @@ int main(int argc, char** argv) {
       "real time, truth tracker, learned deliveries of the L-shape running; %.0f s per case\n\n",
       std::thread::hardware_concurrency(), cpu_model().c_str(), window);
   viewer_table(serve, window);
-  attack_table(serve.port);
+  attack_table(serve);
   paused = true;
   round_trips(serve.port);
   const json end = state_of(serve.port);

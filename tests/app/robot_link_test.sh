@@ -364,6 +364,22 @@ hostile)
   check "another key: exit 2 (got $rc)" [ "$rc" -eq 2 ]
   check "another key: ... saying the robot refuses the key" grep -q 'refuses the handshake: --key is not the key it was given' "$W/wrong.err"
   check "another key: the robot stayed standing" [ "$(grep -c 'driving' "$W/h.log")" -eq "$before" ]
+  # A robot that answers every command, but always that it stands (PB1, its own process; the
+  # camera is robot-sim's): the collection fails as refused, exit 1, the file kept.
+  node -e "const s = require('dgram').createSocket('udp4');
+    s.on('message', (m, r) => { const f = m.toString().trim().split(' ');
+      if (f[0] === 'PB1' && f.length > 2) s.send('PB1 ACK ' + f[2] + ' 0 0.000000 0.000000 0 1\n', r.port, r.address); });
+    s.bind(0, '127.0.0.1', () => console.log('port ' + s.address().port));" > "$W/stands.out" &
+  pids+=($!)
+  wait_for "$W/stands.out" '^port [0-9]+' || exit 1
+  sport=$(grep -oE '[0-9]+' "$W/stands.out")
+  "$PB" collect --object disk --out "$W/refused.csv" --samples 50 --robot "udp://127.0.0.1:$sport" \
+    --insecure-link --camera "$CAM_h" --calibration "$W/cal.json" > /dev/null 2> "$W/refused.err"
+  rc=$?
+  echo "a robot that stands: exit $rc: $(grep -oE 'robot refused: [^(]*' "$W/refused.err" | head -1)"
+  check "a robot that stands: collect exits 1 (got $rc)" [ "$rc" -eq 1 ]
+  check "... saying the robot refused" grep -q 'robot refused: it answers that it stands (stopped 1) to 3 velocity commands in a row' "$W/refused.err"
+  check "... and its strategy file stays, a strategy" grep -q '^# pushbench strategy v1' "$W/refused.csv"
   stop_sim h
 
   # 100,000 junk datagrams in one burst while a controller drives; the controller is killed in
