@@ -5,6 +5,7 @@
 #include <memory>
 
 #include "app/cli.h"
+#include "engine/core/error.h"
 #include "link/protocol/link_key.h"
 
 namespace pushbench::app {
@@ -19,7 +20,11 @@ void register_robot_key(CLI::App& app, Action& action) {
   c->add_option("--out", *out, "The key file to create (refused if it exists)")->required();
   c->callback([out, &action] {
     action = [out] {
-      link::write_new_key(*out);
+      try {
+        link::write_new_key(*out);
+      } catch (const InputError& e) {
+        throw InputError(std::string("--out ") + e.what());
+      }
       std::printf("robot-key: wrote %s (32 bytes, mode 0600)\n", out->c_str());
       return 0;
     };
