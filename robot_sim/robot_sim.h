@@ -90,8 +90,8 @@ class RobotSim {
   std::deque<Pending> pending_;                               // by at_ms
   std::vector<std::pair<std::string, link::UdpPeer>> inbox_;  // received by wait(), unstamped
   std::optional<link::UdpPeer> session_;  // PB1: the controller obeyed, the last to open with HB 1
-  std::optional<link::RobotSessions> sessions_;  // PB2
-  std::array<long, 7> refused_{};                // by RobotSessions::Refusal
+  std::optional<link::RobotSessions> sessions_;                 // PB2
+  std::array<long, link::RobotSessions::kRefusals> refused_{};  // by RobotSessions::Refusal
   long refused_total_ = 0, refused_since_log_ = 0;
   int64_t refusal_logged_ms_ = -1;
   int64_t now_ms_ = 0;

@@ -74,6 +74,7 @@ class RobotSessions {
 
   /// Why a datagram is not obeyed (and counted under that name).
   enum class Refusal { kNone, kMalformed, kBadKey, kForeignSession, kWrongPeer, kBadMac, kOld };
+  static constexpr size_t kRefusals = 7;  // the kinds above, for tables indexed by them
   struct Verdict {
     Refusal refusal = Refusal::kNone;
     std::string why;      // the refusal in words, for the robot's log

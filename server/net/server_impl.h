@@ -70,11 +70,9 @@ struct Server::Impl {
 class ConnectionSlot {
  public:
   explicit ConnectionSlot(Server::Impl& s) : s_(&s) { ++s.connections; }
-  ConnectionSlot(ConnectionSlot&& o) noexcept : s_(o.s_) { o.s_ = nullptr; }
-  ConnectionSlot& operator=(ConnectionSlot&&) = delete;
-  ~ConnectionSlot() {
-    if (s_) --s_->connections;
-  }
+  ConnectionSlot(const ConnectionSlot&) = delete;
+  ConnectionSlot& operator=(const ConnectionSlot&) = delete;
+  ~ConnectionSlot() { --s_->connections; }
 
  private:
   Server::Impl* s_;

@@ -70,7 +70,7 @@ int main(int argc, char** argv) {
   if (mode == "stranger") {
     std::printf("stranger: sending\n");
     std::fflush(stdout);
-    for (long round = 0;; ++round) {
+    for (;;) {
       for (unsigned k = 0; k < 6; ++k) s.send(junk(k));
       s.receive(1);  // a millisecond between rounds (and whatever the robot answers, read)
     }

@@ -41,6 +41,10 @@ wait_for() {  # wait_for FILE REGEX: up to 60 s (a hang bound)
   for _ in $(seq 600); do grep -qE -- "$2" "$1" 2> /dev/null && return 0; sleep 0.1; done
   return 1
 }
+wait_until() {  # wait_until CMD...: until CMD succeeds, up to 60 s (a hang bound)
+  for _ in $(seq 600); do "$@" && return 0; sleep 0.1; done
+  return 1
+}
 wait_gone() {  # wait_gone PID: up to 600 s
   for _ in $(seq 6000); do kill -0 "$1" 2> /dev/null || return 0; sleep 0.1; done
   return 1
@@ -394,16 +398,15 @@ hostile)
   "$STRANGER" "${URL_fl##*:}" flood 100000 > "$W/flood.out" &
   fpid=$!
   # Killed while the robot drives (its last wheel line says so), not between two pushes.
-  for _ in $(seq 3000); do
-    grep -E 'driving|stopped' "$W/fl.log" | tail -1 | grep -q driving && break
-    sleep 0.01
-  done
+  last_drives() { grep -E 'driving|stopped' "$W/fl.log" | tail -1 | grep -q driving; }
+  wait_until last_drives
   kill -9 "$dpid"
   wait "$fpid"
   check "flood: 100,000 sent" grep -q '^sent 100000' "$W/flood.out"
   # The first stop after the last drive: the dead controller's.
   first_stop() { awk '/driving/ { d = ""; next } /stopped/ && d == "" { d = $0 } END { print d }' "$W/fl.log"; }
-  for _ in $(seq 600); do [ -n "$(first_stop)" ] && break; sleep 0.1; done
+  stopped_after_drive() { [ -n "$(first_stop)" ]; }
+  wait_until stopped_after_drive
   dead=$(first_stop)
   gap=$(echo "$dead" | sed -E 's/^robot-sim: t=([0-9]+) ms: .*since t=([0-9]+) ms.*/\1 \2/' | awk '{ print $1 - $2 }')
   echo "flood: the robot's last stop: $dead"

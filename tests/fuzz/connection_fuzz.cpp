@@ -73,25 +73,16 @@ std::string talk(int port, const std::string& bytes) {
   a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
   // Each connection from another loopback address (127.0.0.2 to 127.0.0.251): the server's
   // TIME_WAIT sockets of a million connections would otherwise use up one address's ephemeral
-  // ports. A connect the machine still refuses for a moment is tried again for up to 5 s, then
-  // it is the server's fault.
+  // ports.
   static unsigned next = 0;
   sockaddr_in from{};
   from.sin_family = AF_INET;
   from.sin_addr.s_addr = htonl(INADDR_LOOPBACK + 1 + next++ % 250);
-  int fd = -1;
-  for (int tries = 0;; ++tries) {
-    fd = ::socket(AF_INET, SOCK_STREAM | SOCK_CLOEXEC, 0);
-    if (fd >= 0 && ::bind(fd, reinterpret_cast<sockaddr*>(&from), sizeof from) == 0 &&
-        ::connect(fd, reinterpret_cast<sockaddr*>(&a), sizeof a) == 0)
-      break;
-    const int e = errno;
-    if (fd >= 0) ::close(fd);
-    if (tries == 500) {
-      std::fprintf(stderr, "connection_fuzz: cannot connect: %s\n", std::strerror(e));
-      std::abort();
-    }
-    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  const int fd = ::socket(AF_INET, SOCK_STREAM | SOCK_CLOEXEC, 0);
+  if (fd < 0 || ::bind(fd, reinterpret_cast<sockaddr*>(&from), sizeof from) != 0 ||
+      ::connect(fd, reinterpret_cast<sockaddr*>(&a), sizeof a) != 0) {
+    std::fprintf(stderr, "connection_fuzz: cannot connect: %s\n", std::strerror(errno));
+    std::abort();
   }
   // The server may close before all is sent (a refusal on the head): then sending stops.
   for (size_t at = 0; at < bytes.size();) {

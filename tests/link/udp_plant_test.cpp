@@ -8,7 +8,6 @@
 #include <gtest/gtest.h>
 
 #include <atomic>
-#include <chrono>
 #include <thread>
 
 #include "engine/core/error.h"
@@ -108,9 +107,8 @@ TEST(UdpPlant, ALinkGoneQuietFailsAndSendsStop) {
     EXPECT_GE(quiet, kLinkLost_ms) << e.what();
     EXPECT_NE(std::string(e.what()).find("robot link lost"), std::string::npos);
   }
-  for (int i = 0; i < 200 && r.stops.load() == stops_before; ++i)
-    std::this_thread::sleep_for(std::chrono::milliseconds(5));  // the datagrams' way, bounded
-  EXPECT_GT(r.stops.load(), stops_before);
+  // The STOPs were sent before the fault was thrown: wait for them to arrive (a state).
+  while (r.stops.load() == stops_before) std::this_thread::yield();
 }
 
 TEST(UdpPlant, ARobotThatStandsWhenToldToDriveFailsTheJobAsRefused) {
@@ -131,9 +129,8 @@ TEST(UdpPlant, ARobotThatStandsWhenToldToDriveFailsTheJobAsRefused) {
               std::string::npos)
         << e.what();
   }
-  for (int i = 0; i < 200 && r.stops.load() == stops_before; ++i)
-    std::this_thread::sleep_for(std::chrono::milliseconds(5));  // the datagrams' way, bounded
-  EXPECT_GT(r.stops.load(), stops_before);                      // and it was told to stop
+  // The STOPs were sent before the fault was thrown: wait for them to arrive (a state).
+  while (r.stops.load() == stops_before) std::this_thread::yield();  // it was told to stop
 }
 
 TEST(UdpPlant, ABumpAwayFromTheObjectOrAWheelDropStopsTheJob) {
