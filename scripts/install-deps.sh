@@ -7,6 +7,7 @@ PACKAGES=(
   # toolchain
   build-essential cmake ninja-build ccache pkg-config git
   curl              # the serve tests talk to the server as a user would
+  iproute2          # robot_link.unreachable takes a route away in a network namespace of its own
   python3           # scripts: the layering check, the output comparison
   clang-format      # scripts/check-format.sh (CI fails on an unformatted file)
   # engine

@@ -1,7 +1,6 @@
 // pushbench serve: the operator's workbench. One engine thread (the session), one render thread
 // (the view with its ImGui panels, as JPEG), and the command socket (HTTP + WebSocket) with the
 // browser page. SIGINT/SIGTERM stop the robot, finish the strategy file and exit 0.
-#include <pthread.h>
 #include <signal.h>
 #include <spdlog/spdlog.h>
 #include <sys/random.h>
@@ -24,6 +23,7 @@
 #include "engine/experiment/provision.h"
 #include "engine/scene/assets.h"
 #include "serve/serve_app.h"
+#include "serve/stop_signals.h"
 
 namespace pushbench::app {
 
@@ -208,18 +208,11 @@ serve::ServeConfig serve_config(const ServeOptions& o, const std::string& token)
 
 int run_serve(const ServeOptions& o) {
   const std::string token = checked_token(o);
-  // Signals are taken by sigwait in this thread; every thread started after this inherits the
-  // block.
-  sigset_t signals;
-  sigemptyset(&signals);
-  sigaddset(&signals, SIGINT);
-  sigaddset(&signals, SIGTERM);
-  sigaddset(&signals, SIGUSR1);  // a thread that failed wakes this one
-  pthread_sigmask(SIG_BLOCK, &signals, nullptr);
+  const serve::StopSignals signals;  // before any thread starts
   if (o.collect_first > 0) collect_first(o);
   spdlog::info("seed {}", o.seed);
   serve::ServeConfig config = serve_config(o, token);
-  config.on_failure = [](const std::string&) { ::kill(::getpid(), SIGUSR1); };
+  config.on_failure = serve::StopSignals::waker();
   serve::ServeApp app(config);
   app.start();
   const SessionState st = app.session().state();
@@ -231,9 +224,7 @@ int run_serve(const ServeOptions& o) {
   std::printf("open %s\n", app.url().c_str());
   std::printf("stop with Ctrl-C (the robot stops first, the strategy file is finished)\n");
   std::fflush(stdout);
-  int sig = 0;
-  do sigwait(&signals, &sig);
-  while (sig == SIGUSR1 && !app.failure());
+  const int sig = signals.wait(app);
   if (const auto why = app.failure()) {
     app.stop();
     std::fprintf(stderr, "pushbench serve: stopped, %s; the robot was told to stop\n",

@@ -33,6 +33,22 @@ int make_socket() {
 }
 }  // namespace
 
+bool loses_only_this_datagram(int err) {
+  switch (err) {
+    case ECONNREFUSED:
+    case EHOSTUNREACH:
+    case ENETUNREACH:
+    case EHOSTDOWN:
+    case ENETDOWN:
+    case ENOBUFS:
+    case EAGAIN:  // EWOULDBLOCK
+    case EINTR:
+      return true;
+    default:
+      return false;
+  }
+}
+
 UdpAddress parse_udp_url(const std::string& url) {
   const std::string scheme = "udp://";
   if (url.rfind(scheme, 0) != 0) throw LinkError(url + ": not a udp:// address (udp://HOST:PORT)");
@@ -110,9 +126,7 @@ void UdpSocket::send(const std::string& d) {
     n = ::sendto(impl_->fd, d.data(), d.size(), MSG_NOSIGNAL,
                  reinterpret_cast<const sockaddr*>(&impl_->peer), sizeof impl_->peer);
   }
-  // ECONNREFUSED: an earlier datagram found nobody listening (ICMP); UDP may lose any datagram.
-  if (n < 0 && errno != ECONNREFUSED && errno != EAGAIN && errno != EWOULDBLOCK)
-    fail("udp: cannot send");
+  if (n < 0 && !loses_only_this_datagram(errno)) fail("udp: cannot send");
 }
 
 std::string UdpPeer::text() const {
@@ -128,8 +142,7 @@ void UdpSocket::send_to(const std::string& d, const UdpPeer& to) {
   at.sin_port = htons(to.port);
   const ssize_t n = ::sendto(impl_->fd, d.data(), d.size(), MSG_NOSIGNAL,
                              reinterpret_cast<const sockaddr*>(&at), sizeof at);
-  if (n < 0 && errno != ECONNREFUSED && errno != EAGAIN && errno != EWOULDBLOCK)
-    fail("udp: cannot send");
+  if (n < 0 && !loses_only_this_datagram(errno)) fail("udp: cannot send");
 }
 
 std::optional<std::string> UdpSocket::receive(int timeout_ms, UdpPeer* sender) {
@@ -147,8 +160,9 @@ std::optional<std::string> UdpSocket::receive(int timeout_ms, UdpPeer* sender) {
     const ssize_t got =
         ::recvfrom(impl_->fd, buf, sizeof buf, 0, reinterpret_cast<sockaddr*>(&from), &n);
     if (got < 0) {
-      // A connected socket reports an earlier send's refusal here: nobody there yet; go on.
-      if (errno == ECONNREFUSED || errno == EINTR || errno == EAGAIN) {
+      // A connected socket reports an earlier send's ICMP error here (nobody there yet, no
+      // route now): that datagram is lost; go on.
+      if (loses_only_this_datagram(errno)) {
         timeout_ms = 0;
         continue;
       }

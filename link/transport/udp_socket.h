@@ -33,6 +33,12 @@ struct UdpPeer {
   std::string text() const;  // "a.b.c.d:port"
 };
 
+/// Whether a send or receive that failed with `err` lost only its datagram, the socket still
+/// good: nobody listening (an earlier datagram's ICMP), no route or host for now (a Wi-Fi roam,
+/// an interface going down), a full buffer, an interrupted call. The link's silence rule then
+/// judges the robot; any other error is the socket's own and ends the link.
+bool loses_only_this_datagram(int err);
+
 class UdpSocket {
  public:
   /// Bound to `port` on the interface of `host` (0.0.0.0: all of them; 0: any free port, see

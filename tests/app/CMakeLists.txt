@@ -24,7 +24,8 @@ add_test(NAME cli.serve COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/serve_test.sh $
 
 # The controller and robot-sim in two processes, in real time: deliveries through the UDP link
 # and the MJPEG camera (disk, L-shape, 10 % loss, 50 ms delay), the link's faults, robot-check.
-foreach(case disk lshape drop delay faults check serve serial-disk serial-lshape serial-faults)
+foreach(case disk lshape drop delay faults check serve serial-disk serial-lshape serial-faults
+    unreachable)
   add_test(NAME robot_link.${case} COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/robot_link_test.sh
     $<TARGET_FILE:pushbench> ${PROJECT_SOURCE_DIR}/assets ${case})
   set_tests_properties(robot_link.${case} PROPERTIES TIMEOUT 1200)

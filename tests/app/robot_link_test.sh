@@ -11,9 +11,14 @@
 #         serve (the page's goal with --robot) | serial-disk | serial-lshape | serial-faults
 #         (the same over serial: robot-sim's Create 2 on a pseudo-terminal) | hostile (a
 #         stranger's datagrams, a burst of junk and another key; needs LINK_STRANGER, the
-#         fourth argument)
+#         fourth argument) | unreachable (the robot's address loses its route mid-collection; in a
+#         network namespace of its own)
 # The UDP robots speak PB2 with one key made here; the controllers are given the same file.
 set -u
+# The unreachable case needs a network of its own (root): it runs again inside one.
+if [ "${3:-}" = unreachable ] && [ -z "${PB_NETNS:-}" ]; then
+  exec unshare --net env PB_NETNS=1 bash "$0" "$@"
+fi
 PB=$1
 export PUSHBENCH_ASSETS=$2
 CASE=$3
@@ -158,6 +163,31 @@ serial-faults)
   check "serial die: the samples so far stay ($(rows "$W/slive.csv") rows)" [ "$(rows "$W/slive.csv")" -ge 1 ]
   "$PB" robot-sim --object disk --serial --drop 0.1 > /dev/null 2> "$W/sdrop.err"
   check "robot-sim --serial --drop exits 2" [ $? -eq 2 ]
+  ;;
+unreachable)
+  # The robot's address loses its route while a collection runs (a Wi-Fi roam, an interface
+  # going down): each send is refused with "No route to host", which loses that datagram as
+  # the network might; the link is lost after its 250 ms of silence, the job ends with exit 1
+  # and the samples stay. Here, in a network of this test's own, the robot lives on 10.7.7.7.
+  ip link set lo up && ip addr add 10.7.7.7/32 dev lo || { echo "cannot set up the test's network"; exit 1; }
+  start_sim unr --object disk --port 0 --bind 10.7.7.7
+  check "robot-sim listens on 10.7.7.7 ($URL_unr)" grep -q '^udp://10.7.7.7:' <<< "$URL_unr"
+  st=$W/unr.csv
+  "$PB" collect --object disk --out "$st" --samples 400 --robot "$URL_unr" --key "$KEY" \
+    --camera "$CAM_unr" --calibration "$W/cal.json" > /dev/null 2> "$W/unr.err" &
+  cpid=$!
+  pids+=($cpid)
+  for _ in $(seq 3000); do [ "$(rows "$st")" -ge 1 ] && break; sleep 0.1; done
+  ip addr del 10.7.7.7/32 dev lo && ip route add unreachable 10.7.7.7/32
+  wait_gone "$cpid"
+  wait "$cpid"
+  rc=$?
+  echo "unreachable: exit $rc; $(grep -E 'robot link lost|cannot send' "$W/unr.err" | head -2)"
+  check "unreachable: collect exits 1 (got $rc)" [ "$rc" -eq 1 ]
+  check "unreachable: 'robot link lost' after its silence, not a send error" lost_after_silence "$W/unr.err"
+  check "unreachable: no send error ends the job" bash -c "! grep -q 'cannot send' '$W/unr.err'"
+  check "unreachable: the samples so far stay ($(rows "$st") rows)" [ "$(rows "$st")" -ge 1 ]
+  check "unreachable: robot-sim's deadman stopped the robot" wait_for "$W/unr.log" 'deadman'
   ;;
 faults)
   # Flags that do not go together, before any robot is touched.

@@ -5,6 +5,8 @@
 
 #include <gtest/gtest.h>
 
+#include <cerrno>
+#include <cstring>
 #include <string>
 
 #include "link/protocol/robot_state.h"
@@ -57,6 +59,17 @@ TEST(RobotCommandState, HeartbeatOneOpensASessionForAControllerStartedAgain) {
   EXPECT_DOUBLE_EQ(r.drive(40).v, 0.03);
   EXPECT_FALSE(r.accept(vel(1, 0.05, 0.0), 50));  // only HB 1 opens: a VEL 1 is old
   EXPECT_DOUBLE_EQ(r.drive(60).v, 0.03);
+}
+
+TEST(UdpSocket, ANetworkThatLosesTheWayLosesDatagramsNotTheSocket) {
+  // No route, no host, nobody listening, a full buffer: the datagram is lost and the silence
+  // rule judges the robot (the route taken away mid-job: robot_link.unreachable).
+  for (int err :
+       {ECONNREFUSED, EHOSTUNREACH, ENETUNREACH, EHOSTDOWN, ENETDOWN, ENOBUFS, EAGAIN, EINTR})
+    EXPECT_TRUE(loses_only_this_datagram(err)) << std::strerror(err);
+  // The socket's own faults, a datagram too long, a broadcast not allowed: errors.
+  for (int err : {EBADF, ENOTSOCK, EINVAL, EMSGSIZE, EACCES, EPERM, EFAULT})
+    EXPECT_FALSE(loses_only_this_datagram(err)) << std::strerror(err);
 }
 
 TEST(UdpAddress, UrlsAreCheckedAndBadOnesNamed) {

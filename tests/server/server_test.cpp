@@ -24,6 +24,7 @@
 #include "engine/scene/assets.h"
 #include "engine/strategy/strategy.h"
 #include "serve/serve_app.h"
+#include "serve/stop_signals.h"
 #include "server/net/beast.h"
 #include "server/router/router.h"
 #include "tests/server/http_client.h"
@@ -277,13 +278,10 @@ class FailingPlant final : public Plant {
   bool failed_ = false;
 };
 
-TEST(Server, AnEngineThatEndsByAnErrorStopsTheRobotAndTheServer) {
-  // The job's own stop throws as well, so the exception leaves the engine thread: the robot is
-  // told to stop again from there, the socket stops accepting and the caller is told why.
-  std::atomic<int> stops{0};
-  std::promise<std::string> failed;
+/// A serve whose rig's plant is a FailingPlant counting into `stops`.
+serve::ServeConfig failing_config(std::atomic<int>& stops, const std::string& dir_name) {
   serve::ServeConfig c;
-  const fs::path dir = temp_dir("failing-plant");
+  const fs::path dir = temp_dir(dir_name);
   c.session.object = "L-shape";
   c.session.strategy_dir = dir.string();
   c.session.speed = 0.0;
@@ -299,6 +297,15 @@ TEST(Server, AnEngineThatEndsByAnErrorStopsTheRobotAndTheServer) {
   };
   c.server.port = 0;
   c.server.router.access.token = kToken;
+  return c;
+}
+
+TEST(Server, AnEngineThatEndsByAnErrorStopsTheRobotAndTheServer) {
+  // The job's own stop throws as well, so the exception leaves the engine thread: the robot is
+  // told to stop again from there, the socket stops accepting and the caller is told why.
+  std::atomic<int> stops{0};
+  std::promise<std::string> failed;
+  serve::ServeConfig c = failing_config(stops, "failing-plant");
   c.on_failure = [&failed](const std::string& why) { failed.set_value(why); };
   serve::ServeApp app(c);
   const int port = app.start();
@@ -311,6 +318,39 @@ TEST(Server, AnEngineThatEndsByAnErrorStopsTheRobotAndTheServer) {
   // Nothing more is taken: the connection is refused or closed, or the engine's end is said.
   const Resp r = request(port, "POST", "/api/collect", R"({"samples": 10})");
   EXPECT_NE(r.status, 202) << r.body;
+  app.stop();
+}
+
+TEST(Server, AFailedEngineWakesServesMainThreadAsASignalWould) {
+  // The way `pushbench serve` waits: signals blocked before the threads start, the failure
+  // raising SIGUSR1. The wait ends by the failure (0), not by a signal, so serve exits 1.
+  // (Like serve, this needs no thread started before the block: ctest runs each test alone.)
+  const serve::StopSignals signals;
+  std::atomic<int> stops{0};
+  serve::ServeConfig c = failing_config(stops, "failing-plant-signal");
+  c.on_failure = serve::StopSignals::waker();
+  serve::ServeApp app(c);
+  const int port = app.start();
+  EXPECT_EQ(request(port, "POST", "/api/collect", R"({"samples": 10})").status, 202);
+  EXPECT_EQ(signals.wait(app), 0);
+  EXPECT_EQ(app.failure(), "engine: robot link lost while stopping");
+  EXPECT_EQ(stops.load(), 3);
+  app.stop();
+}
+
+TEST(Server, SigtermEndsServesWaitWithNoFailure) {
+  const serve::StopSignals signals;
+  std::atomic<int> stops{0};
+  serve::ServeConfig c = failing_config(stops, "sigterm");
+  c.on_failure = serve::StopSignals::waker();
+  serve::ServeApp app(c);
+  app.start();
+  // SIGUSR1 alone (no failure) does not end the wait; SIGTERM does.
+  ::kill(::getpid(), SIGUSR1);
+  ::kill(::getpid(), SIGTERM);
+  EXPECT_EQ(signals.wait(app), SIGTERM);
+  EXPECT_FALSE(app.failure());
+  EXPECT_EQ(stops.load(), 0);  // the robot was never told to move
   app.stop();
 }
 
