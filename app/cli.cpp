@@ -20,6 +20,44 @@ Vec2 parse_vec2(const std::string& text, const std::string& flag) {
   throw InputError(flag + ": expected two numbers 'x,y' in metres, got '" + text + "'");
 }
 
+GoalTolerance parse_tolerance(const ToleranceFlags& flags, bool has_heading) {
+  GoalTolerance t;
+  if (!flags.tolerance.empty()) {
+    const std::string& text = flags.tolerance;
+    const size_t comma = text.find(',');
+    double v[2] = {0, 0};
+    bool ok = comma != std::string::npos && text.find(',', comma + 1) == std::string::npos;
+    for (int i = 0; ok && i < 2; ++i) {
+      const std::string part = i == 0 ? text.substr(0, comma) : text.substr(comma + 1);
+      try {
+        size_t n = 0;
+        v[i] = std::stod(part, &n);
+        ok = n == part.size() && !part.empty();
+      } catch (const std::exception&) {
+        ok = false;
+      }
+    }
+    if (!ok)
+      throw InputError("--tolerance: expected 'POS_M,ANGLE_DEG' (e.g. 0.005,1.5), got '" + text +
+                       "'");
+    t.position = v[0];
+    t.heading = v[1];
+  }
+  t.coverage = flags.coverage;
+  if (const std::string p = tolerance_problem(t, has_heading, "--"); !p.empty())
+    throw InputError(p);
+  return t;
+}
+
+void add_tolerance_options(CLI::App* c, ToleranceFlags& flags) {
+  c->add_option("--tolerance", flags.tolerance,
+                "How near counts as there: POS_M,ANGLE_DEG, the marker's distance (m) and, with a "
+                "goal heading, the heading (degrees); default 0.022,10 (the paper's rule)");
+  c->add_option("--coverage", flags.coverage,
+                "Success when the object covers at least this share of its outline placed at the "
+                "goal pose, in (0, 1] (e.g. 0.95; needs a goal heading); replaces --tolerance");
+}
+
 GoalArg parse_goal(const std::string& text, const std::string& flag) {
   // Split on commas; each part must be a whole finite number.
   std::vector<double> v;

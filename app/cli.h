@@ -7,6 +7,7 @@
 #include <optional>
 #include <string>
 
+#include "engine/api/params.h"
 #include "engine/core/geometry.h"
 
 namespace pushbench::app {
@@ -27,6 +28,17 @@ struct GoalArg {
 };
 /// "x,y" or "x,y,theta_deg" -> GoalArg; throws InputError naming the flag.
 GoalArg parse_goal(const std::string& text, const std::string& flag);
+
+/// A goal's tolerances as the flags give them: --tolerance "POS_M,ANGLE_DEG" (empty: the
+/// paper's) and --coverage C (none: not asked); throws InputError naming the flag when a value
+/// is malformed, out of range or a coverage comes without a heading.
+struct ToleranceFlags {
+  std::string tolerance;           // "POS_M,ANGLE_DEG"
+  std::optional<double> coverage;  // in (0, 1]
+};
+GoalTolerance parse_tolerance(const ToleranceFlags& flags, bool has_heading);
+/// Adds --tolerance and --coverage to `c`.
+void add_tolerance_options(CLI::App* c, ToleranceFlags& flags);
 
 /// A --seed option: a decimal integer in [0, 2^64-1]; anything else (negative, larger, 1e3,
 /// 0x10) is refused by name instead of being clamped or wrapped.

@@ -86,6 +86,7 @@ DeliveryResult run_delivery(const Setup& setup, const StartPose& start, Vec2 goa
   c.kind = Command::Kind::kDeliver;
   c.goal = goal;
   c.goal_heading = job.goal_heading;
+  c.tolerance = job.tolerance;
   c.method = job.method;
   c.source = "cli";
   const Reply rep = session.run_job(c);

@@ -20,6 +20,7 @@ struct DeliveryJob {
   std::string track_log;               // camera tracker: CSV of the poses per frame
   HardwareFlags hardware;              // a robot over its link (the start pose is then where it is)
   std::optional<double> goal_heading;  // the object's heading at the goal (rad, W); none: any
+  GoalTolerance tolerance;             // how near counts as there
 };
 
 /// The camera tracker's poses per frame as CSV (deliver --track-log, track --ids): the header,

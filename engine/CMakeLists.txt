@@ -1,8 +1,10 @@
 # The engine: headless modules, each one folder and one library (cmake/modules.cmake). Nothing
 # here links GL, ImGui, OpenCV or any networking.
 
-pushbench_module(core FOLDER engine/core SOURCES polygon.cpp atomic_file.cpp stats.cpp clock.cpp
-  EXTERNAL Threads::Threads)
+pushbench_module(core FOLDER engine/core SOURCES polygon.cpp overlap.cpp atomic_file.cpp stats.cpp
+  clock.cpp
+  EXTERNAL Threads::Threads
+  PRIVATE_EXTERNAL Boost::headers)
 pushbench_module(scene FOLDER engine/scene
   SOURCES object_def.cpp scene_def.cpp json_reader.cpp assets.cpp random_object.cpp random_scene.cpp
   USES core

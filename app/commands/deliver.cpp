@@ -35,6 +35,7 @@ struct DeliverOptions {
   std::string perturb;  // the simulated object changed after learning
   HardwareFlags hardware;
   RenderFlags render;
+  ToleranceFlags tolerance;
 };
 
 int run_deliver(const DeliverOptions& options) {
@@ -56,6 +57,7 @@ int run_deliver(const DeliverOptions& options) {
   const GoalArg goal_arg =
       o.goal_given ? parse_goal(o.goal, "--goal") : GoalArg{setup.scene.goal, std::nullopt};
   const Vec2 goal = goal_arg.p;
+  const GoalTolerance tolerance = parse_tolerance(o.tolerance, goal_arg.heading.has_value());
   if (goal_arg.heading && o.method == "dipole")
     throw InputError(
         "--goal: a heading needs a learned method; the dipole field delivers a "
@@ -109,6 +111,7 @@ int run_deliver(const DeliverOptions& options) {
   job.track_log = o.track_log;
   job.hardware = o.hardware;
   job.goal_heading = goal_arg.heading;
+  job.tolerance = tolerance;
   DeliveryResult r = run_delivery(setup, start, goal, o.seed, job, &recorder);
   r.way_length = way;
   r.time_limit = o.delivery.time_limit;
@@ -133,6 +136,11 @@ int run_deliver(const DeliverOptions& options) {
     if (goal_arg.heading)
       std::printf("goal heading %.1f deg, final heading error %.1f deg, %d turning pushes\n",
                   rad2deg(*goal_arg.heading), rad2deg(r.final_heading_error), r.turns);
+    if (r.coverage >= 0.0) {
+      std::printf("coverage %.3f at the end, %.3f at best", r.coverage, r.best_coverage);
+      if (tolerance.coverage) std::printf(" (asked %.3f)", *tolerance.coverage);
+      std::printf("\n");
+    }
   }
   return r.success() ? kOk : kJobFailed;
 }
@@ -151,6 +159,7 @@ void register_deliver(CLI::App& app, Action& action) {
                 "Goal x,y in the table frame (m), or x,y,theta with the object's heading there "
                 "(degrees, the marker frame's x axis from the table's); default: the scene's goal")
       ->each([o](const std::string&) { o->goal_given = true; });
+  add_tolerance_options(c, o->tolerance);
   c->add_option("--method", o->method,
                 "auto (planned among obstacles, else learned) | learned (straight to the goal) | "
                 "planned (learned along the planner's way) | dipole")

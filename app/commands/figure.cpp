@@ -267,6 +267,46 @@ int run_headings(const FigureOptions& o) {
   return kOk;
 }
 
+int run_placement(const FigureOptions& o) {
+  const ResultsFile r = load_results(o.results);
+  if (r.kind != "placement")
+    throw InputError(o.results + ": a '" + r.kind + "' result, not 'placement'");
+  const double asked = r.meta.value("coverage", 0.95);
+  std::vector<render::Series> series;
+  for (const CoverageCurve& c : coverage_curves(r.trials)) {
+    render::Series s{object_label(c.object), {}};
+    for (size_t i = 0; i < c.mean.size(); ++i) s.points.push_back({double(i), 100.0 * c.mean[i]});
+    series.push_back(std::move(s));
+  }
+  if (series.empty())
+    throw InputError(o.results + ": no trial has a coverage record (run `experiment placement`)");
+  char label[64];
+  std::snprintf(label, sizeof label, "success: %g %% covered", 100.0 * asked);
+  const render::LineChart chart{
+      "simulated time (s)", "mean coverage (%)", 100.0, 20.0, false, 100.0 * asked, label};
+  const auto st = style_of(o, 7.0, 4.0);
+  const std::string path = write_figure(render::figure_lines(series, chart, st), o, st);
+  // Beside it, PATH-worst.EXT: each object's trial with the least final coverage.
+  std::vector<render::PlacementPanel> panels;
+  for (const TrialOutcome& t : worst_placements(r.trials)) {
+    const ObjectDef object = load_object(resolve_asset(t.spec.object, "objects"));
+    char title[160];
+    std::snprintf(title, sizeof title, "%s #%d: %.3f (best %.3f)",
+                  object_label(t.spec.object).c_str(), t.spec.trial, t.result.coverage,
+                  t.result.best_coverage);
+    panels.push_back({title,
+                      object.marker_footprint(),
+                      {t.spec.goal, t.spec.heading.value_or(0.0)},
+                      t.result.final_pose});
+  }
+  FigureOptions worst = o;
+  const fs::path p(path);
+  worst.out = (p.parent_path() / (p.stem().string() + "-worst" + p.extension().string())).string();
+  const auto wst = style_of(o, 9.0, 6.0);
+  write_figure(render::figure_placements(panels, wst), worst, wst);
+  return kOk;
+}
+
 int run_table(const FigureOptions& o) {
   const ResultsFile r = load_results(o.results);
   if (r.kind != "table") throw InputError(o.results + ": a '" + r.kind + "' result, not 'table'");
@@ -317,7 +357,8 @@ void register_figure(CLI::App& app, Action& action) {
       "figure",
       "The paper's figures as PNG or SVG: strategy (Fig. 7), trajectories "
       "(Fig. 8), learning (Fig. 9), layout (Fig. 10), table (Fig. 11); headings (the "
-      "heading error over deliveries to goals with a heading); coverage (what a strategy "
+      "heading error over deliveries to goals with a heading); placement (coverage over time, "
+      "the worst placements); coverage (what a strategy "
       "covers); pushes (each fidelity push's path, in pushbench and MuJoCo).");
   f->require_subcommand(1);
   auto add = [&](const char* name, const char* help, int (*run)(const FigureOptions&)) {
@@ -366,6 +407,13 @@ void register_figure(CLI::App& app, Action& action) {
                       "the median over each object's trials, per simulated second.",
                       run_headings);
     c->add_option("--results", o->results, "Result JSON of `experiment headings`")->required();
+  }
+  {
+    auto [c, o] = add("placement",
+                      "Placements to a pose: each object's mean coverage per simulated second, "
+                      "and beside it (-worst) each object's worst trial, its end over its goal.",
+                      run_placement);
+    c->add_option("--results", o->results, "Result JSON of `experiment placement`")->required();
   }
   {
     auto [c, o] = add(

@@ -220,6 +220,9 @@ async function setGoal(t, theta) {
   drawOverlay();
   const body = {x: t.x, y: t.y, method: $('method').value};
   if (theta !== undefined) body.theta = theta;
+  // A coverage needs a heading: the engine says so if there is none.
+  const coverage = $('coverage').value;
+  if (coverage !== '') body.coverage = Number(coverage);
   try {
     await api('POST', '/api/goal', body);
   } catch (err) {
@@ -320,6 +323,15 @@ function showState(s) {
       s.goal ? `${fmt(s.goal.x)}, ${fmt(s.goal.y)} m` +
               (s.goal.theta !== undefined ? `, ${fmt(s.goal.theta * 180 / Math.PI, 1)} deg` : '') :
                'none'
+    ],
+    [
+      'coverage',
+      s.coverage !== null && s.coverage !== undefined ?
+          `${(s.coverage * 100).toFixed(1)} %` +
+              (s.goal_tolerance && s.goal_tolerance.coverage !== null ?
+                   ` (asked ${(s.goal_tolerance.coverage * 100).toFixed(1)} %)` :
+                   '') :
+          'none (a goal with a heading has one)'
     ],
     [
       'tracking',

@@ -55,6 +55,8 @@ Reply validate(const Command& c) {
                 "theta: a heading needs a learned method; the dipole field delivers a position "
                 "only",
                 "theta", 0};
+      if (std::string p = tolerance_problem(c.tolerance, c.goal_heading.has_value()); !p.empty())
+        return {Reply::Code::kBadInput, p, p.substr(0, p.find(':')), 0};
       return {};
     default:
       return {};

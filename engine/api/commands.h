@@ -20,6 +20,7 @@ struct Command {
   Kind kind = Kind::kStop;
   Vec2 goal;                           // deliver: goal in W (m)
   std::optional<double> goal_heading;  // deliver: the object's heading at the goal (rad, W)
+  GoalTolerance tolerance;             // deliver: how near counts as there
   // deliver: auto (planned among obstacles, else learned, as the CLI's deliver) | learned |
   // planned | dipole
   std::string method = "auto";
@@ -83,8 +84,12 @@ struct JobResult {
   Vec2 goal;                           // m (deliver)
   std::optional<double> goal_heading;  // rad (deliver, when it had one)
   double final_heading_error = 0;      // rad (deliver with a heading)
-  int samples = 0;                     // strategy size afterwards (collect)
-  double time_limit = 0;               // simulated s the delivery was given (deliver)
+  Pose2 final_pose;                    // the object's marker pose at the end (m, rad; deliver)
+  double coverage = -1, best_coverage = -1;  // deliver with a heading; -1: not judged
+  double time_to_tolerance = -1;             // simulated s until first within it; -1: never
+  GoalTolerance tolerance;                   // what the delivery was asked (deliver)
+  int samples = 0;                           // strategy size afterwards (collect)
+  double time_limit = 0;                     // simulated s the delivery was given (deliver)
   double way = 0;  // m, the planned way from where the object lay (deliver among obstacles)
 };
 
@@ -107,7 +112,11 @@ struct SessionState {
   bool has_goal = false;
   Vec2 goal;                           // m
   std::optional<double> goal_heading;  // rad, W
-  Vec2 default_goal;                   // the scene's goal (m)
+  GoalTolerance goal_tolerance;        // the goal's, as it was asked
+  // With a goal heading: the share of the object's outline at the goal pose that it covers now,
+  // as tracked (the judge's measure); none without a heading.
+  std::optional<double> coverage;
+  Vec2 default_goal;  // the scene's goal (m)
   // Where a planned goal has room for the object (cells of room_step m from the table's
   // bottom-left corner, row by row upwards, '1' room, '0' none); empty without obstacles.
   double room_step = 0;  // m

@@ -30,4 +30,17 @@ std::string options_problem(const DeliveryOptions& o, const std::string& prefix)
   return "";
 }
 
+std::string tolerance_problem(const GoalTolerance& t, bool has_heading, const std::string& prefix) {
+  if (std::string p = range_problem(param::kTolerancePosition, t.position, prefix); !p.empty())
+    return p;
+  if (std::string p = range_problem(param::kToleranceHeading, t.heading, prefix); !p.empty())
+    return p;
+  if (t.coverage) {
+    if (std::string p = range_problem(param::kCoverage, *t.coverage, prefix); !p.empty()) return p;
+    if (!has_heading)
+      return prefix + "coverage: needs a goal heading (x,y,theta): the outline is placed at a pose";
+  }
+  return "";
+}
+
 }  // namespace pushbench

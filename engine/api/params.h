@@ -2,6 +2,7 @@
 // for the command line, the session and the command socket alike.
 #pragma once
 
+#include <optional>
 #include <string>
 
 namespace pushbench {
@@ -25,6 +26,10 @@ inline constexpr ParamRange kSamples{"samples", 1, 1000000};  // a whole number
 // An active strategy's initial samples in a sweep (a whole number).
 inline constexpr ParamRange kActiveSamples{"active-samples", 0, 1000000, false, "", "--samples"};
 inline constexpr ParamRange kSpeed{"speed", 0.1, 1000, false, "simulated s per wall s"};
+// A goal's tolerances: the marker's distance, the heading, the coverage of the outline.
+inline constexpr ParamRange kTolerancePosition{"tolerance", 0, 1, true, "m (the position's)"};
+inline constexpr ParamRange kToleranceHeading{"tolerance", 0, 180, true, "degrees (the heading's)"};
+inline constexpr ParamRange kCoverage{"coverage", 0, 1, true};
 }  // namespace param
 
 /// "" when `value` lies in `range`; else "PREFIXNAME: must be in [lo, hi] UNIT (0 = ZERO)", with
@@ -40,5 +45,20 @@ struct DeliveryOptions {
 };
 /// The first field of `o` out of its range, as range_problem says it; "" when all are in range.
 std::string options_problem(const DeliveryOptions& o, const std::string& prefix = "");
+
+/// How near its goal a delivery must end: by default the paper's rule, the marker within 2.2 cm
+/// and, with a goal heading, the heading within 10 degrees. With a coverage, success is the
+/// object covering at least that share of its outline placed at the goal pose instead.
+struct GoalTolerance {
+  double position = 0.022;         // m
+  double heading = 10.0;           // degrees
+  std::optional<double> coverage;  // in (0, 1]; none: judged by position and heading
+  bool paper() const { return position == 0.022 && heading == 10.0 && !coverage; }
+};
+
+/// "" when `t` is in its ranges and has what it needs (a coverage needs a goal heading); else
+/// what is wrong, named as `prefix` + the field ("--tolerance", "--coverage").
+std::string tolerance_problem(const GoalTolerance& t, bool has_heading,
+                              const std::string& prefix = "");
 
 }  // namespace pushbench

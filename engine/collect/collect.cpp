@@ -17,6 +17,7 @@ CollectParams collect_params_for(const ObjectDef& object) {
 std::map<std::string, std::string> strategy_metadata(const SceneDef& scene, const ObjectDef& object,
                                                      const CollectParams& params, uint64_t seed) {
   return {{"object", object.name},
+          {"object_fingerprint", fingerprint(object)},
           {"scene", scene.name},
           {"robot_radius", std::to_string(scene.robot.radius)},
           {"object_radius", std::to_string(params.object_radius)},

@@ -61,6 +61,7 @@ struct SceneView {
   std::vector<Polygon> obstacles;  // W
   std::string object_name;
   Polygon object_outline;  // W, at the true pose
+  Polygon goal_outline;    // W: the object's outline at a goal pose (with a heading); empty: none
   MarkerView object_marker;
   Pose2 X_WR;                 // robot, true pose
   double robot_radius = 0.0;  // m

@@ -5,6 +5,7 @@
 
 #include "engine/control/push.h"
 #include "engine/control/reposition.h"
+#include "engine/core/overlap.h"
 
 namespace pushbench {
 
@@ -45,11 +46,47 @@ std::optional<Outcome> judge(const SceneDef& scene, Vec2 goal, Vec2 object, Vec2
 
 std::optional<Outcome> judge(const SceneDef& scene, const Goal& goal, const Pose2& object,
                              Vec2 robot, double elapsed, double time_limit, bool heading_judged) {
+  if (goal.coverage && heading_judged) {
+    if (goal_coverage(goal, object) >= *goal.coverage) return Outcome::kSuccess;
+    return judge(scene, goal.position, object.p, robot, elapsed, -1.0, time_limit);
+  }
   const bool turned = !goal.heading || !heading_judged ||
                       std::abs(heading_error(goal, object.theta)) < goal.heading_tolerance;
   // Not yet turned: everything but success is judged as before.
   return judge(scene, goal.position, object.p, robot, elapsed, turned ? goal.tolerance : -1.0,
                time_limit);
+}
+
+Goal make_goal(Vec2 position, std::optional<double> heading, const GoalTolerance& tolerance,
+               const Polygon& footprint) {
+  Goal g;
+  g.position = position;
+  g.heading = heading;
+  g.tolerance = tolerance.position;
+  g.heading_tolerance = deg2rad(tolerance.heading);
+  g.coverage = tolerance.coverage;
+  if (heading) g.judge_footprint = footprint;
+  return g;
+}
+
+double goal_coverage(const Goal& goal, const Pose2& X_WO) {
+  return coverage(goal.judge_footprint, X_WO, goal.pose());
+}
+
+void record_end(const Goal& goal, const Pose2& X_WO, DeliveryResult& r) {
+  r.final_pose = X_WO;
+  r.final_error = norm(goal.position - X_WO.p);
+  r.final_heading_error = heading_error(goal, X_WO.theta);
+  if (goal.heading && !goal.judge_footprint.empty()) {
+    r.coverage = goal_coverage(goal, X_WO);
+    r.best_coverage = std::max(r.best_coverage, r.coverage);
+  }
+}
+
+bool within(const Goal& goal, const Pose2& X_WO) {
+  if (goal.coverage) return goal_coverage(goal, X_WO) >= *goal.coverage;
+  return norm(goal.position - X_WO.p) < goal.tolerance &&
+         std::abs(heading_error(goal, X_WO.theta)) < goal.heading_tolerance;
 }
 
 double heading_error(const Goal& goal, double theta) {
@@ -86,11 +123,20 @@ void TrackRecorder::sample(const Rig& rig, DeliveryResult& r) {
     r.object_path += d;
     last_object_ = s.X_WO.p;
   }
-  r.closest = std::min(r.closest, norm(goal_ - s.X_WO.p));
-  if (heading_ && rig.time() >= next_heading_) {
-    r.heading_errors.push_back(std::abs(wrap_angle(*heading_ - s.X_WO.theta)));
+  r.closest = std::min(r.closest, norm(goal_.position - s.X_WO.p));
+  const bool judged = goal_.heading && !goal_.judge_footprint.empty();
+  const double c = judged ? goal_coverage(goal_, s.X_WO) : -1.0;
+  if (judged) r.best_coverage = std::max(r.best_coverage, c);
+  if (goal_.heading && rig.time() >= next_heading_) {
+    r.heading_errors.push_back(std::abs(heading_error(goal_, s.X_WO.theta)));
+    if (judged) r.coverages.push_back(c);
     next_heading_ = (next_heading_ < 0.0 ? rig.time() : next_heading_) + 1.0;
   }
+  const double t = rig.time() - t0_;
+  if (r.time_to_paper < 0.0 && norm(goal_.position - s.X_WO.p) < kSuccessRadius &&
+      std::abs(heading_error(goal_, s.X_WO.theta)) < kHeadingTolerance)
+    r.time_to_paper = t;
+  if (r.time_to_tolerance < 0.0 && within(goal_, s.X_WO)) r.time_to_tolerance = t;
   last_tick_ = rig.ticks();
   if (on_) {
     r.robot_track.push_back(s.X_WR.p);

@@ -8,6 +8,7 @@
 
 #include "engine/api/params.h"
 #include "engine/control/manoeuvre.h"
+#include "engine/core/polygon.h"
 #include "engine/strategy/regression.h"
 
 namespace pushbench {
@@ -35,7 +36,15 @@ struct DeliveryResult {
   // With a goal heading: |goal heading - tracked heading| once per simulated second (rad).
   std::vector<double> heading_errors;
   double final_heading_error = 0.0;  // goal heading less the object's at the end (rad); 0: none
-  int turns = 0;                     // pushes made to turn the object at the goal
+  Pose2 final_pose;                  // the object's marker pose at the end, as tracked (m, rad; W)
+  // With a goal heading and an outline to judge by: the coverage of the goal's outline at the
+  // end, and the best over the delivery (tracked poses, each control tick); -1: not judged.
+  double coverage = -1.0, best_coverage = -1.0;
+  std::vector<double> coverages;  // the coverage once per simulated second, where judged
+  // Simulated time from the start until the tracked object first lay within the paper's rule
+  // (2.2 cm, and 10 degrees with a heading), and within the goal's own tolerances (s); -1: never.
+  double time_to_paper = -1.0, time_to_tolerance = -1.0;
+  int turns = 0;  // pushes made to turn the object at the goal
   // Among obstacles (deliver_planned):
   int replans = 0;                 // plans after the first (strayed, or the way was blocked)
   int robot_plans = 0;             // re-positionings that needed the robot's own planned way
@@ -59,7 +68,29 @@ struct Goal {
   std::optional<double> heading;                 // the marker frame's there (rad, W); none: any
   double tolerance = kSuccessRadius;             // m
   double heading_tolerance = kHeadingTolerance;  // rad
+  // Success at this coverage or more instead (needs the heading). The outline it is judged and
+  // reported on is the judge's alone, as a referee holds it: the delivery asks only whether it
+  // has arrived.
+  std::optional<double> coverage;
+  Polygon judge_footprint;  // the outline in the marker frame (m), with a heading; empty: none
+  Pose2 pose() const { return {position, heading.value_or(0.0)}; }
+  /// Tight: asks more than the paper's rule, so that the fine placement finishes it.
+  bool tight() const {
+    return coverage || tolerance < kSuccessRadius || heading_tolerance < kHeadingTolerance;
+  }
 };
+
+/// The goal at `position` (and `heading`) with the user's tolerances; `footprint` (marker
+/// frame, m) is kept for the judge with a heading.
+Goal make_goal(Vec2 position, std::optional<double> heading, const GoalTolerance& tolerance,
+               const Polygon& footprint);
+/// The coverage of the goal's outline by the object at `X_WO` (needs a heading and a footprint).
+double goal_coverage(const Goal& goal, const Pose2& X_WO);
+/// Whether the object at `X_WO` is within the goal's tolerances (position and heading, or the
+/// coverage).
+bool within(const Goal& goal, const Pose2& X_WO);
+/// The result's end: the final pose, its errors and (with the judge's outline) its coverage.
+void record_end(const Goal& goal, const Pose2& X_WO, DeliveryResult& r);
 
 /// One delivery as it is asked for.
 struct DeliveryRequest {
@@ -116,15 +147,14 @@ inline constexpr double kPathStep = 0.005;
 
 class TrackRecorder {
  public:
-  TrackRecorder(bool on, Vec2 goal, std::optional<double> heading = std::nullopt)
-      : on_(on), goal_(goal), heading_(heading) {}
+  TrackRecorder(bool on, const Goal& goal, double t0) : on_(on), goal_(goal), t0_(t0) {}
   void sample(const Rig& rig, DeliveryResult& r);
 
  private:
   bool on_;
-  Vec2 goal_;                      // W (m)
-  std::optional<double> heading_;  // W (rad)
-  double next_heading_ = -1.0;     // simulated time of the next heading error sample (s)
+  Goal goal_;
+  double t0_;                   // the delivery's start (s, simulated)
+  double next_heading_ = -1.0;  // simulated time of the next heading error sample (s)
   long last_tick_ = -1;
   Vec2 last_robot_, last_object_;  // m, where each path was last counted to
 };

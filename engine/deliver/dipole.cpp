@@ -55,12 +55,13 @@ DeliveryResult deliver_dipole(Rig& rig, const DeliveryRequest& request) {
   DeliveryResult res;
   const Vec2 goal = request.goal.position;
   const double radius = request.goal.tolerance, time_limit = request.options.time_limit;
-  TrackRecorder rec(request.record_track, goal);
+  const double t0 = rig.time();
+  TrackRecorder rec(request.record_track, request.goal, t0);
   const SceneDef& scene = rig.scene();
   const auto& robot = scene.robot;
-  const double t0 = rig.time();
   bool backing = false, pushing = false;
   std::deque<Vec2> recent;  // the object's last tracked positions (m)
+  Pose2 end_pose;           // the pose judged last (m, rad; W)
   JobActivity& N = rig.activity();
   N.start("dipole");
   N.phase = "field";
@@ -75,12 +76,14 @@ DeliveryResult deliver_dipole(Rig& rig, const DeliveryRequest& request) {
       const TrackedState& s = rig.state();
       rec.sample(rig, res);
       res.final_error = norm(goal - s.X_WO.p);
+      end_pose = s.X_WO;
       res.time = rig.time() - t0;
       auto end = judge(scene, goal, s.X_WO.p, s.X_WR.p, res.time, radius, time_limit);
       if (end == Outcome::kSuccess) {
         // Confirm on a settled pose: one noisy, late frame may flatter the approach.
         const SettledPoses& st = rig.settle();
         res.final_error = norm(goal - st.X_WO.p);
+        end_pose = st.X_WO;
         end = judge(scene, goal, st.X_WO.p, st.X_WR.p, res.time, radius, time_limit);
       }
       if (rig.tracking_lost()) end = Outcome::kTrackingLost;
@@ -118,8 +121,8 @@ DeliveryResult deliver_dipole(Rig& rig, const DeliveryRequest& request) {
     }
   } catch (const TimeLimitReached&) {
     res.outcome = Outcome::kTimeout;
-    res.final_error = norm(goal - rig.state().X_WO.p);
   }
+  record_end(request.goal, res.outcome == Outcome::kTimeout ? rig.state().X_WO : end_pose, res);
   rig.command(0.0, 0.0);
   res.time = rig.time() - t0;
   return res;

@@ -21,6 +21,14 @@ bool LearnedDelivery::wants_turn(const Pose2& X_WO) const {
          std::abs(heading_error(goal_, X_WO.theta)) >= goal_.heading_tolerance;
 }
 
+bool LearnedDelivery::wants_place(const Pose2& X_WO) const {
+  // Only a goal tighter than the paper's rule, once within that rule (the coarse delivery's
+  // end), and not yet judged there.
+  return goal_.tight() && (!leg_ || leg_->heading_judged) &&
+         norm(goal_.position - X_WO.p) < kSuccessRadius &&
+         std::abs(heading_error(goal_, X_WO.theta)) < kHeadingTolerance;
+}
+
 double LearnedDelivery::wanted_turn(double theta, double dist) const {
   if (!goal_.heading) return 0.0;
   const double e = heading_error(goal_, theta) * std::min(1.0, offset_ / std::max(dist, 1e-6));
@@ -78,6 +86,7 @@ LearnedDelivery::SteerEnd LearnedDelivery::steer() {
       if (judged_here(st.X_WO, st.X_WR.p)) return SteerEnd::kCheck;
     }
     if (wants_turn(s.X_WO) && wants_turn(rig_.settle().X_WO)) return SteerEnd::kTurn;
+    if (wants_place(s.X_WO) && wants_place(rig_.settle().X_WO)) return SteerEnd::kTurn;
     const Vec2 r_W =
         rotate(general_push(s.X_WO.inverse_transform(s.X_WR.p), to_goal, s.X_WO), s.X_WO.theta);
     const double err = wrap_angle(std::atan2(r_W.y, r_W.x) - s.X_WR.theta);
@@ -163,7 +172,11 @@ DeliveryResult LearnedDelivery::run() {
       if (!end && stall && stall->stalled(res_.time, res_.final_error)) end = Outcome::kStuck;
       if (!end) {
         if (wants_turn(s_.X_WO)) mode_ = Mode::kTurn;
+        if (wants_place(s_.X_WO)) mode_ = Mode::kPlace;
         switch (mode_) {
+          case Mode::kPlace:
+            place();
+            break;
           case Mode::kTurn:
             turn();
             break;
@@ -185,8 +198,9 @@ DeliveryResult LearnedDelivery::run() {
     }
   } catch (const TimeLimitReached&) {
     res_.outcome = Outcome::kTimeout;
-    res_.final_error = norm(goal_.position - rig_.state().X_WO.p);
+    s_.X_WO = rig_.state().X_WO;
   }
+  record_end(goal_, s_.X_WO, res_);
   res_.time = rig_.time() - t0_;
   return res_;
 }

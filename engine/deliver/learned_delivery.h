@@ -57,6 +57,10 @@ inline constexpr double kMaxQueryTurn = 0.6;  // rad
 // regression's key space, else from a special-case stance.
 inline constexpr double kTurnPush = 0.04;  // m
 inline constexpr double kTurnHere = 0.03;  // m
+// Fine placement, for a goal tighter than the paper's rule once within it: each push is chosen
+// for the motion and rotation still wanted together, from the special case's stance, as long as
+// the neighbours' pushes would make that much of it, within [kPlaceMinPush, kTurnPush].
+inline constexpr double kPlaceMinPush = 0.002;  // m
 
 /// Adds a stance to be passed over for a while: the last few are kept.
 inline void pass_over(std::vector<Vec2>& stances, Vec2 p) {
@@ -79,7 +83,7 @@ class LearnedDelivery {
         scene_(rig.scene()),
         obstacles_(!scene_.obstacles.empty()),
         t0_(rig.time()),
-        rec_(request.record_track, goal_.position, goal_.heading),
+        rec_(request.record_track, goal_, rig.time()),
         offset_(request.options.offset > 0.0
                     ? request.options.offset
                     : std::max(kMinOffset, reg.quantile_s(kOffsetQuantile))),
@@ -93,7 +97,8 @@ class LearnedDelivery {
   // General: steer continuously along the regression's push. Special: choose a stance and
   // walk there, then push. Follow: repeat a push that worked. Turn: at the goal, turn the
   // object to its heading.
-  enum class Mode { kGeneral, kSpecial, kFollow, kTurn };
+  // Place: within the paper's rule of a tighter goal, small pushes for what is still wanted.
+  enum class Mode { kGeneral, kSpecial, kFollow, kTurn, kPlace };
   enum class SteerEnd { kCheck, kSpecial, kLeave, kTurn };
   using Verdict = std::optional<Outcome>;
 
@@ -102,6 +107,8 @@ class LearnedDelivery {
   Verdict special();
   Verdict follow();
   void turn();
+  void place();
+  bool wants_place(const Pose2& X_WO) const;
   Verdict push(Vec2 r_O, bool came_from_special, bool following);
   SteerEnd steer();
   bool judged_here(const Pose2& X_WO, Vec2 robot) const;
@@ -145,6 +152,10 @@ class LearnedDelivery {
   std::vector<Vec2> turn_avoid_;     // stances whose push did not turn the object nearer
   std::optional<Vec2> turn_stance_;  // the last turning stance walked to (object frame, m)
   double turn_stance_error_ = 0.0;   // |heading error| when it was chosen (rad)
+  // Fine placement.
+  std::vector<Vec2> place_avoid_;     // stances whose push left the object further off
+  std::optional<Vec2> place_stance_;  // the last placing stance (object frame, m)
+  double place_error_ = 0.0;          // the pose error when it was chosen (m; rotation weighted)
 };
 
 }  // namespace pushbench::learned

@@ -184,7 +184,7 @@ DeliveryResult PlannedDelivery::finish(Outcome o) {
   res_.outcome = o;
   res_.time = rig_.time() - t0_;
   res_.touch_time = rig_.obstacle_contact_time() - touch0_;
-  res_.final_error = norm(goal_ - rig_.state().X_WO.p);
+  record_end(rq_.goal, rig_.state().X_WO, res_);
   return res_;
 }
 

@@ -91,6 +91,40 @@ void LearnedDelivery::turn() {
   if (rig_.ticks() == ticks) rig_.tick();  // every round must advance time: no livelock
 }
 
+void LearnedDelivery::place() {
+  const long ticks = rig_.ticks();
+  mode_ = Mode::kGeneral;
+  const double w = reg_.params().rotation_weight;  // m/rad
+  const Vec2 e_O = rotate(goal_.position - s_.X_WO.p, -s_.X_WO.theta);
+  const double e_theta = heading_error(goal_, s_.X_WO.theta);
+  const double error = std::hypot(norm(e_O), w * e_theta);  // m
+  // A stance whose push left the object further off is passed over for a while.
+  if (place_stance_ && error > place_error_) pass_over(place_avoid_, *place_stance_);
+  place_stance_.reset();
+  // The correction as a strategy's push would make it: scaled to the query's offset, the
+  // rotation scaled with the displacement, so that their ratio is what is still wanted.
+  const double scale = offset_ / std::max(error, 1e-4);
+  const SpecialResult sp = goal_.heading
+                               ? reg_.special_turn(e_O * scale, e_theta * scale, place_avoid_)
+                               : reg_.special(e_O * scale, place_avoid_);
+  rig_.activity().phase = "placing";
+  if (!walk_to(s_.X_WO, sp.p)) {
+    pass_over(place_avoid_, sp.p);
+    if (rig_.ticks() == ticks) rig_.tick();
+    return;
+  }
+  rig_.activity().has_circle = false;
+  rig_.activity().phase = "placing";
+  place_stance_ = sp.p;
+  place_error_ = error;
+  // As long as the neighbours' push would make the correction, no longer.
+  const double predicted = std::hypot(norm(sp.s), goal_.heading ? w * sp.dtheta : 0.0);
+  const double length =
+      std::clamp(norm(sp.r) * error / std::max(predicted, 1e-3), kPlaceMinPush, kTurnPush);
+  discrete_push(rotate(sp.r, rig_.settle().X_WO.theta), length, true);
+  if (rig_.ticks() == ticks) rig_.tick();  // every round must advance time: no livelock
+}
+
 /// A special-case stance is usable where the robot can stand and no stance it could not get to
 /// rules it out.
 bool LearnedDelivery::usable(const SettledPoses& s, Vec2 p_O) const {

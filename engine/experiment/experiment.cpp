@@ -28,6 +28,27 @@ StartPose perturbed_start(const StartPose& s, Rng& rng) {
   return p;
 }
 
+Pose2 random_marker_pose(const SceneDef& scene, double object_radius, Rng& rng) {
+  const Vec2 half = scene.table_size * 0.5 - Vec2{1.0, 1.0} * (object_radius + kKeepOff);
+  if (half.x <= 0.0 || half.y <= 0.0)
+    throw InputError("scene " + scene.name + ": the table has no room for an object of radius " +
+                     std::to_string(object_radius) + " m");
+  const double x = rng.uniform(-half.x, half.x), y = rng.uniform(-half.y, half.y);
+  return {{x, y}, rng.uniform(-kPi, kPi)};
+}
+
+StartPose random_start(const SceneDef& scene, const ObjectDef& object, Rng& rng) {
+  const double r = object.marker_bounding_radius();
+  const Vec2 half = scene.table_size * 0.5 - Vec2{1.0, 1.0} * (scene.robot.radius + kKeepOff);
+  for (int tries = 0; tries < 1000; ++tries) {
+    StartPose s;
+    s.object = random_marker_pose(scene, r, rng) * object.X_BO().inverse();
+    s.robot = {rng.uniform(-half.x, half.x), rng.uniform(-half.y, half.y)};
+    if (start_problem(scene, object, s).empty()) return s;
+  }
+  throw InputError("scene " + scene.name + ": no random start found for '" + object.name + "'");
+}
+
 namespace {
 
 uint64_t trial_seed(uint64_t seed, const std::string& object, const std::string& start, int trial) {
@@ -53,8 +74,9 @@ TrialOutcome run_one(const ExperimentContext& ctx, const TrialSpec& spec) {
   const ObjectDef& object = ctx.objects.at(spec.object);
   const SceneDef& scene = spec.scene.empty() ? ctx.scene : ctx.scenes.at(spec.scene);
   Rng rng(spec.seed);
-  const StartPose named = scene.start_named(spec.start);
-  StartPose start = perturbed_start(named, rng);
+  const bool random = spec.start == "random";
+  const StartPose named = random ? random_start(scene, object, rng) : scene.start_named(spec.start);
+  StartPose start = random ? named : perturbed_start(named, rng);
   // A perturbation that puts the robot on the object is drawn again (from the same stream, so
   // the trial stays deterministic); a start that no perturbation frees is bad input.
   for (int tries = 1; !start_problem(scene, object, start).empty(); ++tries) {
@@ -77,6 +99,8 @@ TrialOutcome run_one(const ExperimentContext& ctx, const TrialSpec& spec) {
   DeliveryRequest request;
   request.goal.position = spec.goal;
   if (spec.method == "pose") request.goal.heading = spec.heading;
+  if (spec.method == "place")
+    request.goal = make_goal(spec.goal, spec.heading, ctx.tolerance, object.marker_footprint());
   request.options = ctx.options;
   request.object_radius = object.marker_bounding_radius();
   request.record_track = ctx.record_tracks;
@@ -174,6 +198,25 @@ std::vector<TrialSpec> heading_specs(const std::vector<std::string>& objects,
   auto specs = paired_specs(objects, starts, trials, goal, seed, shard, {"learned", "pose"});
   for (TrialSpec& spec : specs)
     if (spec.method == "pose") spec.heading = wrap_angle(0.5 * kPi * (spec.trial % 4));
+  return specs;
+}
+
+std::vector<TrialSpec> placement_specs(const SceneDef& scene,
+                                       const std::map<std::string, ObjectDef>& objects,
+                                       const std::vector<std::string>& order, int trials,
+                                       uint64_t seed, const Shard& shard) {
+  std::vector<TrialSpec> specs;
+  size_t index = 0;
+  for (const auto& o : order)
+    for (int t = 0; t < trials; ++t) {
+      if (!shard.owns(index++)) continue;
+      const uint64_t s = trial_seed(seed, o, "random", t);
+      // The goal from a stream of its own: the start is drawn from the trial's seed in run_one.
+      Rng goal_rng(s ^ 0x9e3779b97f4a7c15ull);
+      const Pose2 goal =
+          random_marker_pose(scene, objects.at(o).marker_bounding_radius(), goal_rng);
+      specs.push_back({"", o, "random", "place", t, 0, goal.p, s, goal.theta});
+    }
   return specs;
 }
 

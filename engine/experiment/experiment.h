@@ -21,14 +21,15 @@ namespace pushbench {
 struct TrialSpec {
   std::string scene;  // scene of the trial; empty: the context's (table, learning)
   std::string object;
-  std::string start;   // named start of the scene
+  std::string start;   // named start of the scene; "random": drawn from the trial's seed
   std::string method;  // "learned" (straight to the goal), "active" (the same with an actively
-                       // collected strategy), "planned", "dipole" or "pose"
+                       // collected strategy), "planned", "dipole", "pose" or "place" (to a
+                       // pose, judged by the context's tolerance)
   int trial = 0;       // 0-based repetition
   int samples = 0;     // learning curve: strategy prefix length (0 = whole strategy)
   Vec2 goal;           // m
   uint64_t seed = 0;
-  std::optional<double> heading;  // the goal's heading (rad, W), for method "pose"
+  std::optional<double> heading;  // the goal's heading (rad, W), for methods "pose", "place"
 };
 
 struct TrialOutcome {
@@ -48,6 +49,15 @@ Shard parse_shard(const std::string& text);
 /// Start pose perturbed for trial repetitions: object +-1 cm and +-5 deg, robot +-1 cm.
 StartPose perturbed_start(const StartPose& start, Rng& rng);
 
+/// A pose for the object's marker anywhere on the table at any heading, its bounding circle
+/// (`object_radius`, m) kKeepOff inside the edge: a random start's or a random goal's.
+inline constexpr double kKeepOff = 0.05;  // m
+Pose2 random_marker_pose(const SceneDef& scene, double object_radius, Rng& rng);
+/// A random start: the object at random_marker_pose, the robot anywhere on the table clear of
+/// it (its body kKeepOff inside the edge), facing the object; drawn again until the world takes
+/// it.
+StartPose random_start(const SceneDef& scene, const ObjectDef& object, Rng& rng);
+
 /// Watches one trial as it runs (e.g. records a video); made per trial, used in its worker.
 class TrialObserver {
  public:
@@ -64,6 +74,7 @@ struct ExperimentContext {
   std::map<std::string, std::vector<PushSample>> strategies;  // by strategy_key()
   std::map<std::string, SceneDef> scenes;                     // by name, for specs that name one
   DeliveryOptions options;  // k, Kw, offset and time limit of every trial (dipole: the limit)
+  GoalTolerance tolerance;  // how near counts as there, for method "place"
   uint32_t plan_seed = 1;   // the planner's: the sweep's seed
   // Among obstacles: each trial's time limit from the length of its way (way_time_limit), not
   // options.time_limit.
@@ -121,6 +132,13 @@ std::vector<TrialSpec> obstacle_specs(const std::map<std::string, SceneDef>& sce
                                       const std::vector<std::string>& starts, int trials,
                                       const std::vector<std::string>& methods, uint64_t seed,
                                       const Shard& shard = {});
+
+/// The placement sweep: objects x trials, each from a random start (random_start) to a random
+/// goal pose (random_marker_pose on `scene`, drawn from the trial's seed), method "place".
+std::vector<TrialSpec> placement_specs(const SceneDef& scene,
+                                       const std::map<std::string, ObjectDef>& objects,
+                                       const std::vector<std::string>& order, int trials,
+                                       uint64_t seed, const Shard& shard = {});
 
 /// A strategy learned on one object, started on another. `frozen`: the deliveries
 /// with the source's strategy as it is (in parallel); `adapting`: the same deliveries (the same

@@ -32,8 +32,14 @@ std::vector<PushSample> load_or_collect(const SceneDef& scene, const ObjectDef& 
       int initial = 0;
       for (const auto& s : st.samples) initial += s.source == SampleSource::kInitial;
       const auto named = st.meta.find("object");
+      const auto print = st.meta.find("object_fingerprint");
       if (named != st.meta.end() && named->second != object.name) {
         spdlog::warn("{} was collected for '{}', not '{}': collecting again", file, named->second,
+                     object.name);
+      } else if (print != st.meta.end() && print->second != fingerprint(object)) {
+        // Another object of the same name (generated shapes of another seed are all
+        // unseen-NN): its strategy would push this one blind.
+        spdlog::warn("{} was collected for another '{}' (its file differs): collecting again", file,
                      object.name);
       } else if (collection_of(st.meta) != (active ? "active" : "random")) {
         spdlog::warn("{} is a collection={} strategy, {} wanted: collecting again", file,

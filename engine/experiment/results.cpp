@@ -8,6 +8,11 @@
 
 namespace pushbench {
 
+namespace {
+/// An angle in degrees to 1e-6 degree: read back as radians and written again, the same bytes.
+double degrees_1e6(double rad) { return std::round(rad * 180.0 / kPi * 1e6) / 1e6; }
+}  // namespace
+
 nlohmann::json delivery_json(const DeliveryResult& r, std::optional<double> heading,
                              bool among_obstacles) {
   nlohmann::json j = {{"outcome", outcome_name(r.outcome)},
@@ -19,10 +24,23 @@ nlohmann::json delivery_json(const DeliveryResult& r, std::optional<double> head
                       {"closest", r.closest},
                       {"robot_path", r.robot_path},
                       {"object_path", r.object_path}};
+  // The marker's pose at the end as --goal takes it: x, y (m), theta (degrees, to 1e-6 so that
+  // a journal read back writes the same bytes).
+  j["final_pose"] = {r.final_pose.p.x, r.final_pose.p.y, degrees_1e6(r.final_pose.theta)};
+  auto time_or_null = [](double t) { return t < 0.0 ? nlohmann::json() : nlohmann::json(t); };
+  j["time_to_paper"] = time_or_null(r.time_to_paper);  // s to the paper's 2.2 cm (and 10 deg)
+  j["time_to_tolerance"] = time_or_null(r.time_to_tolerance);  // s to the goal's own tolerance
+  if (r.coverage >= 0.0) {
+    j["coverage"] = r.coverage;
+    j["best_coverage"] = r.best_coverage;
+    nlohmann::json c = nlohmann::json::array();
+    for (double v : r.coverages) c.push_back(std::round(v * 1e4) / 1e4);
+    j["coverages"] = c;  // per simulated second
+  }
   // Headings in degrees, for people reading the file.
   if (heading) {
-    j["goal_heading"] = *heading * 180.0 / kPi;
-    j["final_heading_error"] = r.final_heading_error * 180.0 / kPi;
+    j["goal_heading"] = degrees_1e6(*heading);
+    j["final_heading_error"] = degrees_1e6(r.final_heading_error);
     j["turns"] = r.turns;
     nlohmann::json e = nlohmann::json::array();
     for (double v : r.heading_errors) e.push_back(std::round(v * 1800.0 / kPi) / 10.0);
@@ -100,6 +118,20 @@ TrialOutcome trial_from_json(const nlohmann::json& j, const std::string& file, s
     t.result.final_error = j.at("final_error").get<double>();
     // Results written before "closest" existed: the final error is all that is known.
     t.result.closest = j.contains("closest") ? j.at("closest").get<double>() : t.result.final_error;
+    if (j.contains("final_pose")) {
+      const auto& p = j.at("final_pose");
+      t.result.final_pose = {{p.at(0).get<double>(), p.at(1).get<double>()},
+                             p.at(2).get<double>() * kPi / 180.0};
+    }
+    auto time_or_never = [&j](const char* key) {
+      return j.contains(key) && !j.at(key).is_null() ? j.at(key).get<double>() : -1.0;
+    };
+    t.result.time_to_paper = time_or_never("time_to_paper");
+    t.result.time_to_tolerance = time_or_never("time_to_tolerance");
+    t.result.coverage = j.value("coverage", -1.0);
+    t.result.best_coverage = j.value("best_coverage", -1.0);
+    if (j.contains("coverages"))
+      for (const auto& v : j.at("coverages")) t.result.coverages.push_back(v.get<double>());
     t.result.robot_path = j.at("robot_path").get<double>();
     t.result.object_path = j.at("object_path").get<double>();
     for (const char* key : {"robot_track", "object_track", "planned_path"}) {

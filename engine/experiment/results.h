@@ -11,7 +11,9 @@
 
 namespace pushbench {
 
-/// What a delivery did, as JSON: the outcome, time, pushes, errors (m) and paths (m); with a goal
+/// What a delivery did, as JSON: the outcome, time, pushes, errors (m) and paths (m), the final
+/// pose ([x, y, theta]: m, m, degrees), the times to the paper's rule and to the goal's own
+/// tolerance (s, null: never); the coverage and best coverage where judged; with a goal
 /// `heading` (rad) the goal's heading, the final heading error and the error per simulated second
 /// (deg), and the turning pushes; `among_obstacles`, the re-plans, the robot's own plans and the
 /// time the object touched an obstacle (s); the tracks ([[x, y], ...] in m) when they were kept.

@@ -58,7 +58,11 @@ nlohmann::json sweep_identity(const std::string& kind, const SweepOptions& o) {
                       {"collections", o.collections},
                       {"perturb", o.perturb},
                       {"input_files", input_files_hash(kind, o)}};
-  if (kind == "table" || kind == "obstacles" || kind == "headings") {
+  if (kind == "placement") {
+    j["trials"] = o.trials;
+    j["coverage"] = o.coverage;
+    j["time_limit"] = o.placement_time_limit;
+  } else if (kind == "table" || kind == "obstacles" || kind == "headings") {
     j["starts"] = o.starts;
     j["trials"] = o.trials;
     if (kind == "obstacles") {
@@ -81,6 +85,12 @@ std::string sweep_command(const std::string& kind, const SweepOptions& o) {
     if (!o.perturb.empty()) extra += " --perturb " + o.perturb;
   }
   if (kind == "learning") extra = " --collections " + joined(o.collections);
+  if (kind == "placement") {
+    char b[96];
+    std::snprintf(b, sizeof b, " --trials %d --coverage %g --time-limit %g --samples %d", o.trials,
+                  o.coverage, o.placement_time_limit, o.samples);
+    extra = b;
+  }
   if (kind == "obstacles" && o.obstacle_time_limit) {
     char b[48];
     std::snprintf(b, sizeof b, " --time-limit %g", *o.obstacle_time_limit);
@@ -101,6 +111,7 @@ void save_sweep_results(const std::string& prefix, const std::string& kind, cons
                       {"trials", nlohmann::json::array()}};
   for (const auto& t : trials) j["trials"].push_back(trial_json(t));
   if (kind == "obstacles") j["scenes"] = o.scenes;
+  if (kind == "placement") j["coverage"] = o.coverage;
   make_parent_directories(prefix + ".json");
   write_file_atomically(prefix + ".json", j.dump(1) + "\n");
 }

@@ -39,6 +39,9 @@ struct SweepOptions {
   double offset = 0.0;            // |s| of the query (m); 0 = the 90th percentile of |s|
   bool tracks = false;            // keep each trial's tracks
   std::string tracker = "truth";  // truth | camera
+  // placement: success at this coverage, within this simulated time (s)
+  double coverage = 0.95;
+  double placement_time_limit = 600.0;
 };
 
 /// What makes a sweep's trials what they are, as JSON: its options and a hash of the scene and

@@ -150,6 +150,52 @@ std::string headings_markdown(const std::vector<TrialOutcome>& trials) {
   return md;
 }
 
+Table placement_table(const std::vector<TrialOutcome>& trials, double coverage) {
+  Table t;
+  char c[32];
+  std::snprintf(c, sizeof c, "%g", coverage);
+  t.header = {"object",
+              "trials",
+              std::string("coverage >= ") + c + " %",
+              "paper's rule %",
+              "mean best coverage",
+              "median time placed (s)",
+              "median pushes placed",
+              "median error placed (mm)",
+              "median heading error placed (deg)"};
+  auto row = [&](const std::string& label, auto match) {
+    int n = 0, placed = 0, paper = 0;
+    double best = 0.0;
+    std::vector<double> times, pushes, errors, headings;
+    for (const auto& x : trials) {
+      if (!match(x.spec)) continue;
+      ++n;
+      best += std::max(0.0, x.result.best_coverage);
+      if (x.result.time_to_paper >= 0.0) ++paper;
+      if (!x.result.success()) continue;
+      ++placed;
+      times.push_back(x.result.time);
+      pushes.push_back(x.result.pushes);
+      errors.push_back(x.result.final_error * 1000.0);
+      headings.push_back(std::abs(x.result.final_heading_error) * 180.0 / kPi);
+    }
+    auto median = [](const std::vector<double>& v, int digits) {
+      return v.empty() ? std::string("-") : fixed(quantile(v, 0.5), digits);
+    };
+    t.rows.push_back({label, std::to_string(n), percent(placed, n), percent(paper, n),
+                      n ? fixed(best / n, 3) : "-", median(times, 0), median(pushes, 0),
+                      median(errors, 1), median(headings, 2)});
+  };
+  for (const auto& o : ordered(trials, &TrialSpec::object))
+    row(object_label(o), [&](const TrialSpec& s) { return s.object == o; });
+  row("all", [](const TrialSpec&) { return true; });
+  return t;
+}
+
+std::string placement_markdown(const std::vector<TrialOutcome>& trials, double coverage) {
+  return markdown(placement_table(trials, coverage));
+}
+
 Table learning_table(const std::vector<TrialOutcome>& trials) {
   const auto objects = ordered(trials, &TrialSpec::object);
   std::set<int> counts;
@@ -362,6 +408,41 @@ std::vector<HeadingCurve> heading_curves(const std::vector<TrialOutcome>& trials
       c.median.push_back(at[(at.size() - 1) / 2]);
     }
     out.push_back(std::move(c));
+  }
+  return out;
+}
+
+std::vector<CoverageCurve> coverage_curves(const std::vector<TrialOutcome>& trials) {
+  std::vector<CoverageCurve> out;
+  for (const auto& o : ordered(trials, &TrialSpec::object)) {
+    std::vector<const std::vector<double>*> runs;
+    size_t end = 0;
+    for (const auto& t : trials)
+      if (t.spec.object == o && !t.result.coverages.empty()) {
+        runs.push_back(&t.result.coverages);
+        end = std::max(end, t.result.coverages.size());
+      }
+    if (runs.empty()) continue;
+    CoverageCurve c{o, {}};
+    for (size_t s = 0; s < end; ++s) {
+      double sum = 0.0;
+      for (const auto* r : runs) sum += (*r)[std::min(s, r->size() - 1)];
+      c.mean.push_back(sum / static_cast<double>(runs.size()));
+    }
+    out.push_back(std::move(c));
+  }
+  return out;
+}
+
+std::vector<TrialOutcome> worst_placements(const std::vector<TrialOutcome>& trials) {
+  std::vector<TrialOutcome> out;
+  for (const auto& o : ordered(trials, &TrialSpec::object)) {
+    const TrialOutcome* worst = nullptr;
+    for (const auto& t : trials)
+      if (t.spec.object == o && t.result.coverage >= 0.0 &&
+          (!worst || t.result.coverage < worst->result.coverage))
+        worst = &t;
+    if (worst) out.push_back(*worst);
   }
   return out;
 }

@@ -34,6 +34,12 @@ std::string learning_markdown(const std::vector<TrialOutcome>& trials);
 /// then per scene and method the outcomes, touching, time, pushes and re-plans.
 std::string obstacles_markdown(const std::vector<TrialOutcome>& trials);
 
+/// The placement sweep (success at `coverage`): per object the trials, the share placed, the
+/// share within the paper's rule, the mean best coverage, the median time and pushes of the
+/// placed, and the median position and heading errors at their end; then all objects.
+Table placement_table(const std::vector<TrialOutcome>& trials, double coverage);
+std::string placement_markdown(const std::vector<TrialOutcome>& trials, double coverage);
+
 /// Strategy transfer: per pair, frozen success, adapting success in blocks of 20, deliveries to
 /// 95 %.
 std::string transfer_markdown(const std::vector<TransferOutcome>& results);
@@ -51,5 +57,17 @@ struct HeadingCurve {
   std::vector<double> median;  // rad, one per simulated second from 0
 };
 std::vector<HeadingCurve> heading_curves(const std::vector<TrialOutcome>& trials);
+
+/// The mean coverage of each object's trials, per simulated second from 0 to the longest trial;
+/// a trial that has ended counts with its last coverage.
+struct CoverageCurve {
+  std::string object;
+  std::vector<double> mean;  // in [0, 1], one per simulated second
+};
+std::vector<CoverageCurve> coverage_curves(const std::vector<TrialOutcome>& trials);
+
+/// Each object's trial with the least final coverage (the first of equals), in the objects'
+/// order: the worst placements.
+std::vector<TrialOutcome> worst_placements(const std::vector<TrialOutcome>& trials);
 
 }  // namespace pushbench

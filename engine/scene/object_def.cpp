@@ -2,7 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 
+#include "engine/core/hash.h"
 #include "engine/scene/assets.h"
 #include "engine/scene/json_reader.h"
 
@@ -13,6 +15,21 @@ double ObjectDef::density_factor(Vec2 q_B) const {
   for (const auto& r : mass_distribution)
     if (norm(q_B - r.at) <= r.radius) f *= r.factor;
   return f;
+}
+
+std::string fingerprint(const ObjectDef& def) {
+  Fnv1a h;
+  for (const Vec2& v : def.outline) h.add(v.x), h.add(v.y);
+  h.add(def.mass);
+  for (const MassRegion& r : def.mass_distribution)
+    h.add(r.at.x), h.add(r.at.y), h.add(r.radius), h.add(r.factor);
+  h.add(def.ground_friction);
+  h.add(def.contact_friction);
+  h.add(static_cast<double>(def.marker.id));
+  h.add(def.marker.at.x), h.add(def.marker.at.y), h.add(def.marker.angle), h.add(def.marker.size);
+  char hex[17];
+  std::snprintf(hex, sizeof hex, "%016llx", static_cast<unsigned long long>(h.value()));
+  return hex;
 }
 
 namespace {

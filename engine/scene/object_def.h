@@ -46,6 +46,11 @@ struct ObjectDef {
   Polygon marker_footprint() const { return transformed(outline, X_BO().inverse()); }
 };
 
+/// A fingerprint of everything that makes the object push as it does (outline, mass and its
+/// distribution, frictions, marker), as 16 hex digits: two objects of one name but other files
+/// differ in it. The name is not part of it.
+std::string fingerprint(const ObjectDef& def);
+
 /// All problems of a definition; `file` prefixes each. Empty when valid.
 std::vector<Problem> validate(const ObjectDef& def, const std::string& file);
 

@@ -174,6 +174,7 @@ class Session {
   double deliver_d0_ = 1;  // m, object to goal at the start
   Vec2 goal_;
   std::optional<double> goal_heading_;      // rad, W
+  GoalTolerance goal_tolerance_asked_;      // the goal's
   double goal_tolerance_ = kSuccessRadius;  // m
   bool has_goal_ = false;
   DeliveryOptions delivery_;  // of the next delivery

@@ -164,12 +164,12 @@ JobResult Session::job_deliver(const Command& command) {
   res.goal_heading = c.goal_heading;
   goal_ = c.goal;
   goal_heading_ = c.goal_heading;
+  goal_tolerance_asked_ = c.tolerance;
   has_goal_ = true;
   rig_->tracker().set_goal(c.goal);
   deliver_d0_ = std::max(1e-6, norm(c.goal - rig_->state().X_WO.p));
   DeliveryRequest request;
-  request.goal.position = c.goal;
-  request.goal.heading = c.goal_heading;
+  request.goal = make_goal(c.goal, c.goal_heading, c.tolerance, setup_.object.marker_footprint());
   request.options = delivery_;
   const bool planned_way = opt_.plan_on_accept && !setup_.scene.obstacles.empty();
   if (planned_way) request.options.time_limit = way_time_limit(next_way_);
@@ -189,6 +189,11 @@ JobResult Session::job_deliver(const Command& command) {
   res.pushes = r.pushes;
   res.final_error = r.final_error;
   res.final_heading_error = r.final_heading_error;
+  res.final_pose = r.final_pose;
+  res.coverage = r.coverage;
+  res.best_coverage = r.best_coverage;
+  res.time_to_tolerance = r.time_to_tolerance;
+  res.tolerance = c.tolerance;
   finish_job(
       res, r.success() ? "job_finished" : "job_failed",
       "deliver " + c.method + ": " + res.outcome + " in " +

@@ -2,6 +2,7 @@
 // clock) and at once when a command or a job changes them; the job log; the strategy.
 #include <algorithm>
 
+#include "engine/core/overlap.h"
 #include "engine/session/session.h"
 
 namespace pushbench {
@@ -27,6 +28,8 @@ SceneView Session::current_view() const {
       v.chosen.push_back({{s.p, s.p + s.r, s.p + s.s}, query_log_.weights[i]});
     }
   }
+  if (has_goal_ && goal_heading_)
+    v.goal_outline = transformed(setup_.object.marker_footprint(), {goal_, *goal_heading_});
   JobActivity& a = v.activity;
   if (has_goal_ && !a.has_goal) {  // the last goal, shown until the table changes
     a.has_goal = true;
@@ -67,6 +70,9 @@ SessionState Session::current_state() const {
   s.has_goal = has_goal_;
   s.goal = goal_;
   s.goal_heading = goal_heading_;
+  s.goal_tolerance = goal_tolerance_asked_;
+  if (has_goal_ && goal_heading_)
+    s.coverage = coverage(setup_.object.marker_footprint(), ts.X_WO, {goal_, *goal_heading_});
   s.default_goal = setup_.scene.goal;
   s.room_step = room_.step;
   s.room_columns = room_.columns;

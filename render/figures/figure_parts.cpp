@@ -78,6 +78,16 @@ void legend_row(draw::Canvas& c, const std::vector<std::pair<draw::Rgba, std::st
   }
 }
 
+PanelGrid panel_grid(const draw::Canvas& c, size_t n, double legend_h) {
+  PanelGrid g;
+  const int count = std::max<int>(1, static_cast<int>(n));
+  g.cols = std::max(1, static_cast<int>(std::ceil(std::sqrt(1.6 * count))));
+  g.rows = (count + g.cols - 1) / g.cols;
+  g.pw = static_cast<double>(c.width) / g.cols;
+  g.ph = (c.height - legend_h) / g.rows;
+  return g;
+}
+
 void place(draw::Canvas& dst, const draw::Canvas& src, draw::Px at) {
   auto shift = [&](draw::Px p) { return draw::Px{p.x + at.x, p.y + at.y}; };
   for (draw::Primitive item : src.items) {

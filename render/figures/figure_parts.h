@@ -25,6 +25,16 @@ double nice_step(double range, int n);
 /// entry every `pitch` px.
 void legend_row(draw::Canvas& c, const std::vector<std::pair<draw::Rgba, std::string>>& legend,
                 double y, double pitch, double text_size, double ui);
+/// `n` panels in a grid over the canvas above a legend strip `legend_h` px high, about 1.6 as
+/// many columns as rows: panel i's top left corner and the panels' size (px).
+struct PanelGrid {
+  int cols = 1, rows = 1;
+  double pw = 0.0, ph = 0.0;  // px
+  draw::Px corner(size_t i) const {
+    return {static_cast<double>(i % cols) * pw, static_cast<double>(i / cols) * ph};
+  }
+};
+PanelGrid panel_grid(const draw::Canvas& c, size_t n, double legend_h);
 /// Paints `src`'s primitives onto `dst`, shifted by `at` (px).
 void place(draw::Canvas& dst, const draw::Canvas& src, draw::Px at);
 

@@ -101,6 +101,16 @@ struct PushPathPanel {
 /// final disk, in that simulator's colour; a legend of the simulators below.
 draw::Canvas figure_push_paths(const std::vector<PushPathPanel>& panels, const FigureStyle& style);
 
+/// One placement's end: the object's outline (marker frame, m) at its goal pose, shaded, and
+/// where it ended, outlined, with `title` above.
+struct PlacementPanel {
+  std::string title;
+  Polygon footprint;  // marker frame (m)
+  Pose2 goal, end;    // marker poses (m, rad; W)
+};
+/// Placements side by side, each panel zoomed to its two outlines.
+draw::Canvas figure_placements(const std::vector<PlacementPanel>& panels, const FigureStyle& st);
+
 /// Fig. 10: the table, the start poses with their letters, and the goal.
 draw::Canvas figure_layout(const SceneDef& scene, const ObjectDef& object,
                            const FigureStyle& style);

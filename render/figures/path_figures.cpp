@@ -54,15 +54,13 @@ draw::Canvas figure_trajectories(const std::vector<TrajectoryPanel>& panels, Vec
 draw::Canvas figure_push_paths(const std::vector<PushPathPanel>& panels, const FigureStyle& st) {
   draw::Canvas c = blank(st);
   const double ui = st.ui();
-  const int n = std::max<int>(1, static_cast<int>(panels.size()));
-  const int cols = std::max(1, static_cast<int>(std::ceil(std::sqrt(1.6 * n))));
-  const int rows = (n + cols - 1) / cols;
   const double legend_h = 28.0 * ui, title_h = 16.0 * ui, m = 6.0 * ui;
-  const double pw = static_cast<double>(c.width) / cols, ph = (c.height - legend_h) / rows;
+  const PanelGrid grid = panel_grid(c, panels.size(), legend_h);
+  const double pw = grid.pw, ph = grid.ph;
   std::vector<std::pair<draw::Rgba, std::string>> legend;
   for (size_t i = 0; i < panels.size(); ++i) {
     const PushPathPanel& P = panels[i];
-    const double x0 = (i % cols) * pw, y0 = (i / cols) * ph;
+    const double x0 = grid.corner(i).x, y0 = grid.corner(i).y;
     // The panel shows everything that moved: the start outline, each run's end outline and
     // its pusher's path with the disk round it.
     Vec2 lo{1e9, 1e9}, hi{-1e9, -1e9};
@@ -105,6 +103,43 @@ draw::Canvas figure_push_paths(const std::vector<PushPathPanel>& panels, const F
   }
   const double ly = c.height - 0.5 * legend_h;
   legend_row(c, legend, ly, 150.0 * ui, 12.0 * ui, ui);
+  return c;
+}
+
+draw::Canvas figure_placements(const std::vector<PlacementPanel>& panels, const FigureStyle& st) {
+  draw::Canvas c = blank(st);
+  const double ui = st.ui();
+  const double legend_h = 28.0 * ui, title_h = 16.0 * ui, m = 6.0 * ui;
+  const PanelGrid grid = panel_grid(c, panels.size(), legend_h);
+  const double pw = grid.pw, ph = grid.ph;
+  const draw::Rgba end_colour = line_colour(1);
+  for (size_t i = 0; i < panels.size(); ++i) {
+    const PlacementPanel& P = panels[i];
+    const double x0 = grid.corner(i).x, y0 = grid.corner(i).y;
+    const Polygon goal = transformed(P.footprint, P.goal), end = transformed(P.footprint, P.end);
+    Vec2 lo{1e9, 1e9}, hi{-1e9, -1e9};
+    for (const Polygon* poly : {&goal, &end})
+      for (Vec2 q : *poly) {
+        lo = {std::min(lo.x, q.x), std::min(lo.y, q.y)};
+        hi = {std::max(hi.x, q.x), std::max(hi.y, q.y)};
+      }
+    const Vec2 pad{0.01, 0.01};
+    const WorldToPx w = WorldToPx::fit(lo - pad, hi + pad, x0 + m, y0 + m + title_h, pw - 2 * m,
+                                       ph - 2 * m - title_h);
+    c.fill(w(goal), kGoal.with_alpha(70));
+    c.polyline(w(goal), kGoal, 1.0 * ui, true);
+    c.polyline(w(end), end_colour, 1.6 * ui, true);
+    // The marker frames' x axes, 2 cm long: the heading each is judged by.
+    for (const auto& [X, col] : {std::pair{P.goal, kGoal}, std::pair{P.end, end_colour}}) {
+      c.arrow(w(X.p), w(X.transform({0.02, 0.0})), col, 1.2 * ui, 5.0 * ui);
+      c.disc(w(X.p), 2.0 * ui, col);
+    }
+    // Smaller where the panels are narrow, so that titles never run into each other.
+    const double size = std::min(10.0 * ui, 1.7 * (pw - m) / std::max<size_t>(1, P.title.size()));
+    c.text({x0 + 0.5 * pw, y0 + m + 0.8 * title_h}, P.title, size, kInk, draw::Anchor::kMiddle);
+  }
+  legend_row(c, {{kGoal, "outline at the goal pose"}, {end_colour, "where it ended"}},
+             c.height - 0.5 * legend_h, 200.0 * ui, 12.0 * ui, ui);
   return c;
 }
 

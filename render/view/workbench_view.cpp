@@ -273,6 +273,11 @@ draw::Canvas draw_workbench(const SceneView& v, const ViewStyle& st) {
     // Goal direction: from the object's marker to the goal.
     c.arrow(m(v.object_marker.X_WM.p), m(n.goal), kGoal.with_alpha(150), 1.5 * ui, 10.0 * ui);
   }
+  // A goal pose: the object's ghost where it is to lie, under everything that moves.
+  if (!v.goal_outline.empty()) {
+    c.fill(m(v.goal_outline), kGoal.with_alpha(45));
+    c.polyline(m(v.goal_outline), kGoal.with_alpha(170), 1.5 * ui, true);
+  }
   draw_samples(c, m, v, ui);
   if (n.has_circle) draw_dashed_circle(c, m, n.circle_centre, n.circle_radius, kCircle, 2.0 * ui);
   draw_object(c, m, v.object_outline, v.object_marker, ui);

@@ -97,7 +97,7 @@ namespace {
 Command decode_goal(const json& j, const ViewGeometry& g) {
   Command c;
   c.kind = Command::Kind::kDeliver;
-  only_fields(j, {"x", "y", "u", "v", "theta", "method"});
+  only_fields(j, {"x", "y", "u", "v", "theta", "method", "tolerance", "coverage"});
   const bool metres = j.contains("x") || j.contains("y");
   const bool pixels = j.contains("u") || j.contains("v");
   if (metres == pixels)
@@ -125,6 +125,16 @@ Command decode_goal(const json& j, const ViewGeometry& g) {
     c.goal_heading = wrap_angle(theta);
   }
   if (j.contains("method")) c.method = text(j, "method");
+  // As deliver's flags: tolerance [POS_M, ANGLE_DEG], coverage C (the ranges are the engine's).
+  if (j.contains("tolerance")) {
+    const json& t = j.at("tolerance");
+    if (!t.is_array() || t.size() != 2 || !t[0].is_number() || !t[1].is_number())
+      throw CommandError("tolerance: must be [position m, heading degrees], e.g. [0.005, 1.5]",
+                         "tolerance");
+    c.tolerance.position = t[0].get<double>();
+    c.tolerance.heading = t[1].get<double>();
+  }
+  if (j.contains("coverage")) c.tolerance.coverage = number(j, "coverage");
   return c;
 }
 
@@ -220,6 +230,12 @@ std::string state_json(const SessionState& s, const ViewGeometry& g,
       if (r.way > 0.0) e["way"] = r.way;
       if (r.goal_heading)
         e["goal_heading"] = *r.goal_heading, e["final_heading_error"] = r.final_heading_error;
+      e["final_pose"] = {r.final_pose.p.x, r.final_pose.p.y, r.final_pose.theta * 180.0 / kPi};
+      if (r.coverage >= 0.0) e["coverage"] = r.coverage, e["best_coverage"] = r.best_coverage;
+      e["time_to_tolerance"] =
+          r.time_to_tolerance < 0.0 ? json(nullptr) : json(r.time_to_tolerance);
+      e["tolerance"] = {r.tolerance.position, r.tolerance.heading};
+      if (r.tolerance.coverage) e["asked_coverage"] = *r.tolerance.coverage;
     }
     if (r.kind == "collect") e["samples"] = r.samples;
     results.push_back(e);
@@ -239,6 +255,12 @@ std::string state_json(const SessionState& s, const ViewGeometry& g,
       {"goal", !s.has_goal      ? json(nullptr)
                : s.goal_heading ? json{{"x", s.goal.x}, {"y", s.goal.y}, {"theta", *s.goal_heading}}
                                 : json{{"x", s.goal.x}, {"y", s.goal.y}}},
+      {"goal_tolerance",
+       {{"position", s.goal_tolerance.position},
+        {"heading", s.goal_tolerance.heading},
+        {"coverage",
+         s.goal_tolerance.coverage ? json(*s.goal_tolerance.coverage) : json(nullptr)}}},
+      {"coverage", s.coverage ? json(*s.coverage) : json(nullptr)},
       {"goal_room", s.room_cells.empty() ? json(nullptr)
                                          : json{{"step", s.room_step},
                                                 {"columns", s.room_columns},

@@ -69,6 +69,28 @@ expect 2 "method: must be 'auto', 'learned', 'planned' or 'dipole'" "$PB" delive
 expect 2 'strategy: required' "$PB" deliver --object disk
 expect 2 'goal: lies outside the table' "$PB" deliver --object disk --method dipole --goal=3,0
 expect 2 'offset: must be in \[0, 0.5\] m \(0 = the 90th percentile' "$PB" deliver --object disk --method dipole --offset=-1
+# Goals with tolerances: each bad value exits 2 naming its flag.
+expect 2 '--tolerance: must be in \(0, 1\] m' "$PB" deliver --object disk --method dipole --tolerance=-0.01,5
+expect 2 '--tolerance: must be in \(0, 180\] degrees' "$PB" deliver --object disk --method dipole --tolerance=0.01,nan
+expect 2 "--tolerance: expected 'POS_M,ANGLE_DEG'" "$PB" deliver --object disk --method dipole --tolerance=0.01
+expect 2 "--tolerance: expected 'POS_M,ANGLE_DEG'" "$PB" deliver --object disk --method dipole --tolerance=0.01,2,3
+expect 2 '--coverage: must be in \(0, 1\]' "$PB" deliver --object disk --strategy "$tmp/disk.csv" --goal=0.3,0.1,20 --coverage 0
+expect 2 '--coverage: must be in \(0, 1\]' "$PB" deliver --object disk --strategy "$tmp/disk.csv" --goal=0.3,0.1,20 --coverage 1.5
+expect 2 '--coverage: must be in \(0, 1\]' "$PB" deliver --object disk --strategy "$tmp/disk.csv" --goal=0.3,0.1,20 --coverage nan
+expect 2 '--coverage: needs a goal heading' "$PB" deliver --object disk --strategy "$tmp/disk.csv" --goal=0.3,0.1 --coverage 0.95
+one_line_error "$PB" deliver --object disk --strategy "$tmp/disk.csv" --goal=0.3,0.1 --coverage 0.95
+# A placement of the L-shape from the default start to coverage 0.95 (the judge's, on the
+# tracked pose at the end); and one asked for all of it, which noise never gives, fails in its
+# time with its best coverage said.
+"$PB" collect --object L-shape --out "$tmp/L.csv" --seed 1 > /dev/null 2>&1
+expect 0 'coverage 0.9[5-9][0-9] at the end' "$PB" deliver --object L-shape --strategy "$tmp/L.csv" --goal=0.25,0.1,45 --coverage 0.95
+"$PB" deliver --object L-shape --strategy "$tmp/L.csv" --goal=0.25,0.1,45 --coverage 0.95 --json > "$tmp/place.json" 2> /dev/null
+if python3 -c 'import json,sys; j=json.load(open(sys.argv[1])); p=j["final_pose"]; assert j["success"] and j["coverage"] >= 0.95 and j["best_coverage"] >= j["coverage"] and len(p) == 3 and abs(p[0]-0.25) < 0.02 and abs(p[1]-0.1) < 0.02 and abs(p[2]-45) < 3 and 0 < j["time_to_paper"] <= j["time_to_tolerance"] <= j["time"]' "$tmp/place.json"; then
+  passes=$((passes + 1))
+else
+  echo "FAIL: the placement's JSON (coverage, final_pose, times)"; cat "$tmp/place.json" | head -30; fails=$((fails + 1))
+fi
+expect 1 'coverage 0\.[0-9]+ at the end, 0\.9[0-9]+ at best \(asked 1.000\)' "$PB" deliver --object L-shape --strategy "$tmp/L.csv" --goal=0.25,0.1,45 --coverage 1 --time-limit 200
 expect 2 'shard' "$PB" experiment table --shard 2/2 --strategies "$tmp/s" --out "$tmp/t"
 
 # fidelity: the canonical pushes against the quasi-static oracle; exit 0 = bounds met
@@ -138,6 +160,27 @@ expect 0 'wrote .*t0.json' "$PB" experiment table --objects disk --starts F --tr
 expect 0 'wrote .*t1.json' "$PB" experiment table --objects disk --starts F --trials 2 --methods dipole --shard 1/2 --strategies "$tmp/s" --out "$tmp/t1"
 expect 0 '\| F \| [0-9]+ \|$' "$PB" experiment merge --out "$tmp/m" "$tmp/t0.json" "$tmp/t1.json"
 if grep -c '"method": "dipole"' "$tmp/m.json" | grep -qx 2; then passes=$((passes + 1)); else echo "FAIL: merge kept $(grep -c dipole "$tmp/m.json") trials"; fails=$((fails + 1)); fi
+# placement: random starts to random goal poses; two shards merged give the whole run's bytes
+# (headings and final poses read back and written again), and the figure draws both images
+pl=(experiment placement --objects disk,L-shape --trials 3 --time-limit 120 --strategies "$tmp/s")
+expect 0 'wrote .*plw.json \(6 trials\)' "$PB" "${pl[@]}" --out "$tmp/plw"
+expect 0 '^\| all \| 6 \| [0-9]+ \| [0-9]+ \| 0\.[0-9]{3} \|' cat "$tmp/plw.md"
+expect 0 'pushbench experiment placement --scene fig10 --seed 1 --shard 0/1 --trials 3 --coverage 0.95 --time-limit 120' cat "$tmp/plw.md"
+"$PB" "${pl[@]}" --shard 0/2 --out "$tmp/pl0" > /dev/null 2>&1
+"$PB" "${pl[@]}" --shard 1/2 --out "$tmp/pl1" > /dev/null 2>&1
+expect 0 'wrote .*plm.json \(6 trials\)' "$PB" experiment merge --out "$tmp/plm" "$tmp/pl0.json" "$tmp/pl1.json"
+# (merge orders trials by object name; each trial's text must be the same)
+if python3 -c 'import json, sys
+key = lambda t: (t["object"], t["trial"])
+a, b = (sorted(json.load(open(f))["trials"], key=key) for f in sys.argv[1:])
+sys.exit(not (len(a) == 6 and [json.dumps(t) for t in a] == [json.dumps(t) for t in b]))' "$tmp/plw.json" "$tmp/plm.json"; then
+  passes=$((passes + 1))
+else echo "FAIL: the merged placement shards differ from the whole run"; fails=$((fails + 1)); fi
+expect 0 'wrote .*fp-worst.png' "$PB" figure placement --results "$tmp/plw.json" --out "$tmp/fp.png"
+check_file "$tmp/fp.png"
+expect 2 "a 'table' result, not 'placement'" "$PB" figure placement --results "$tmp/m.json"
+expect 2 '--coverage: must be in \(0, 1\]' "$PB" experiment placement --coverage 0 --strategies "$tmp/never" --out "$tmp/p"
+expect 2 '--time-limit: must be in \(0, 86400\] s' "$PB" experiment placement --time-limit -1 --strategies "$tmp/never" --out "$tmp/p"
 # the strategy on its own object changed after learning, frozen and adapting
 expect 0 '\| disk-perturbed \| disk \| [0-9]+ \|' "$PB" experiment transfer --objects disk --starts F --deliveries 20 --perturb contact=0.5 --strategies "$tmp/s" --out "$tmp/tp"
 expect 0 '"perturb": "contact=0.5"' cat "$tmp/tp.json"

@@ -28,7 +28,10 @@ struct FakeBackend final : Backend {
   SessionState state() override {
     SessionState s;
     s.object = "L-shape";
-    s.results.push_back({1, "deliver", "success", 12.5, 4, 0.01, {0.1, 0.2}, 0});
+    JobResult r;
+    r.job = 1, r.kind = "deliver", r.outcome = "success", r.time = 12.5, r.pushes = 4;
+    r.final_error = 0.01, r.goal = {0.1, 0.2}, r.goal_heading = 0.0;
+    s.results.push_back(r);
     return s;
   }
   std::vector<SessionEvent> events_since(long seq) override {

@@ -65,6 +65,43 @@ int deliveries(const char* name, const std::vector<PushSample>& strategy, bool h
   return ok;
 }
 
+TEST(Goal, ACoverageGoalIsJudgedOnTheOutlineAndThePapersRuleStaysTheDefault) {
+  const SceneDef scene = test::scene();
+  const ObjectDef L = test::object("L-shape");
+  const Polygon footprint = L.marker_footprint();
+  const Goal paper = make_goal({0.2, 0.1}, 0.5, {}, footprint);
+  EXPECT_EQ(paper.tolerance, kSuccessRadius);
+  EXPECT_EQ(paper.heading_tolerance, kHeadingTolerance);
+  EXPECT_FALSE(paper.tight());
+  GoalTolerance t;
+  t.coverage = 0.95;
+  const Goal g = make_goal({0.2, 0.1}, 0.5, t, footprint);
+  EXPECT_TRUE(g.tight());
+  const Pose2 at = g.pose();
+  EXPECT_NEAR(goal_coverage(g, at), 1.0, 1e-12);
+  auto ends = [&](const Pose2& X) { return judge(scene, g, X, {-0.6, -0.5}, 10.0, 480.0); };
+  EXPECT_EQ(ends(at), Outcome::kSuccess);
+  // 1.5 cm off: inside the paper's 2.2 cm, short of 95 % covered.
+  const Pose2 off{at.p + Vec2{0.015, 0.0}, at.theta};
+  EXPECT_LT(goal_coverage(g, off), 0.95);
+  EXPECT_FALSE(ends(off).has_value());
+  EXPECT_EQ(judge(scene, paper, off, {-0.6, -0.5}, 10.0, 480.0), Outcome::kSuccess);
+  // 2 mm and half a degree: covered.
+  const Pose2 near{at.p + Vec2{0.002, 0.0}, at.theta + deg2rad(0.5)};
+  EXPECT_GE(goal_coverage(g, near), 0.95);
+  EXPECT_EQ(ends(near), Outcome::kSuccess);
+  // Time still runs out, and the table's edge still counts.
+  EXPECT_EQ(judge(scene, g, off, {-0.6, -0.5}, 500.0, 480.0), Outcome::kTimeout);
+  // The end of a delivery carries its pose, errors and coverage.
+  DeliveryResult r;
+  record_end(g, near, r);
+  EXPECT_EQ(r.final_pose.p.x, near.p.x);
+  EXPECT_NEAR(r.final_error, 0.002, 1e-12);
+  EXPECT_NEAR(r.final_heading_error, -deg2rad(0.5), 1e-12);
+  EXPECT_EQ(r.coverage, goal_coverage(g, near));
+  EXPECT_EQ(r.best_coverage, r.coverage);
+}
+
 TEST(TrackRecorder, CountsTravelNotTheTrackersNoise) {
   // The tracker's noise (0.5 mm a frame on the default scene) on a resting object and a
   // robot standing still: summed frame to frame it would be about 20 mm a second.
@@ -72,7 +109,7 @@ TEST(TrackRecorder, CountsTravelNotTheTrackersNoise) {
   ASSERT_GT(scene.tracking.position_noise, 0.0);
   Rig rig(scene, test::object("disk"), scene.start, 3);
   DeliveryResult r;
-  TrackRecorder rec(false, {0.5, 0.0});
+  TrackRecorder rec(false, delivery_to({0.5, 0.0}).goal, rig.time());
   double raw = 0.0;  // m, the robot's tracked path summed frame to frame
   Vec2 last = rig.state().X_WR.p;
   for (int i = 0; i < 300; ++i) {  // 10 s

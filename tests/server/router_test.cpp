@@ -123,12 +123,30 @@ TEST(Router, TheGoalRouteDecodesMetresPixelsAndAHeading) {
            {R"({"u": 2000, "v": 0})", "u"},
            {R"({"x": 0, "y": 0, "theta": 9})", "theta"},
            {R"({"x": 0, "y": 0, "speed": 1})", "speed"},
-           {R"({"x": "0", "y": 0})", "x"}}) {
+           {R"({"x": "0", "y": 0})", "x"},
+           {R"({"x": 0, "y": 0, "tolerance": 0.005})", "tolerance"},
+           {R"({"x": 0, "y": 0, "tolerance": [0.005]})", "tolerance"},
+           {R"({"x": 0, "y": 0, "tolerance": ["a", 1]})", "tolerance"},
+           {R"({"x": 0, "y": 0, "theta": 1, "coverage": "0.95"})", "coverage"}}) {
     const HttpResponse bad = t.send("POST", "/api/goal", body);
     EXPECT_EQ(bad.status, 400) << body;
     EXPECT_EQ(json::parse(bad.body)["field"], field) << body;
   }
   EXPECT_EQ(t.backend.submitted.size(), 2u);
+  // A tolerance as deliver's flag gives it, and a coverage; their ranges are the engine's.
+  EXPECT_EQ(
+      t.send("POST", "/api/goal",
+             R"({"x": 0.2, "y": 0, "theta": 0.5, "tolerance": [0.005, 1.5], "coverage": 0.97})")
+          .status,
+      202);
+  ASSERT_EQ(t.backend.submitted.size(), 3u);
+  const GoalTolerance& tol = t.backend.submitted[2].tolerance;
+  EXPECT_DOUBLE_EQ(tol.position, 0.005);
+  EXPECT_DOUBLE_EQ(tol.heading, 1.5);
+  ASSERT_TRUE(tol.coverage);
+  EXPECT_DOUBLE_EQ(*tol.coverage, 0.97);
+  EXPECT_TRUE(GoalTolerance{}.paper());
+  EXPECT_TRUE(t.backend.submitted[1].tolerance.paper()) << "none given: the paper's rule";
 }
 
 TEST(Router, EveryCommandRouteDecodesItsFields) {

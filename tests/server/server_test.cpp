@@ -211,6 +211,14 @@ TEST(Server, BadCommandsGetClearErrorsNamingTheField) {
   expect(request(s.port, "POST", "/api/goal",
                  R"({"x": 0.1, "y": 0.1, "theta": 1.5, "method": "dipole"})"),
          400, "theta", "a heading needs a learned method");
+  // Tolerances: the engine's ranges, named as deliver's flags are (without the dashes).
+  expect(request(s.port, "POST", "/api/goal", R"({"x": 0.1, "y": 0.1, "coverage": 0.95})"), 400,
+         "coverage", "needs a goal heading");
+  expect(
+      request(s.port, "POST", "/api/goal", R"({"x": 0.1, "y": 0.1, "theta": 1, "coverage": 1.5})"),
+      400, "coverage", "must be in (0, 1]");
+  expect(request(s.port, "POST", "/api/goal", R"({"x": 0.1, "y": 0.1, "tolerance": [-0.01, 2]})"),
+         400, "tolerance", "must be in (0, 1] m");
   expect(request(s.port, "POST", "/api/goal", R"({"x": 0.1, "y": 0.1})"), 409, "strategy",
          "collect one first");
   expect(request(s.port, "POST", "/api/collect", R"({"samples": 2.5})"), 400, "samples", "integer");

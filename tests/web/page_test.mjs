@@ -171,6 +171,67 @@ test('a drag from the goal gives it a heading, and the object arrives turned tha
   await page.locator('#view').screenshot({ path: path.join(os.tmpdir(), 'pushbench-heading-view.png') });
 });
 
+// The frame's pixels in a square of `half` m round the table point t, read in the page.
+async function framePixels(t, half) {
+  return page.evaluate(({ t, half }) => {
+    const s = window.pushbench.state, img = document.getElementById('frame');
+    const c = document.createElement('canvas');
+    c.width = s.view.width;
+    c.height = s.view.height;
+    const g = c.getContext('2d');
+    g.drawImage(img, 0, 0, c.width, c.height);
+    const r = Math.round(half * s.view.scale);
+    const u = Math.round(s.view.cx + t.x * s.view.scale), v = Math.round(s.view.cy - t.y * s.view.scale);
+    return { scale: s.view.scale, data: Array.from(g.getImageData(u - r, v - r, 2 * r, 2 * r).data) };
+  }, { t, half });
+}
+
+test('a coverage goal shows the object\'s ghost at the goal pose and the coverage while it is placed', async () => {
+  const st0 = await state();
+  const before = st0.results.length;
+  // A goal 0.3-0.6 m from where the object lies, heading 0 (a drag to the right).
+  const target = { x: st0.object_pose.x > 0 ? -0.3 : 0.3, y: st0.object_pose.y > 0 ? -0.1 : 0.1 };
+  const empty = await framePixels(target, 0.15);
+  await page.fill('#coverage', '0.95');
+  const p = await clientPoint(target.x, target.y);
+  await page.mouse.move(p.x, p.y);
+  await page.mouse.down();
+  await page.mouse.move(p.x + 60, p.y, { steps: 5 });
+  await page.mouse.up();
+  const s = await waitFor(async () => {
+    const st = await state();
+    return st.job.name === 'deliver' && st.goal_tolerance && st.goal_tolerance.coverage === 0.95 &&
+        typeof st.coverage === 'number' ? st : null;
+  }, 'the delivery to a coverage starts, its coverage in the state');
+  assert.ok(Math.abs(s.goal.theta) < 0.05, `engine heading ${s.goal.theta}`);
+  // The ghost: the L-shape's outline (0.0259 m^2) drawn at the goal pose. The success circle, the
+  // goal's marker and the arrows are a tenth of that; half of the ghost's area must have changed.
+  const f0 = await page.evaluate(() => window.pushbench.frames);
+  await waitFor(async () => (await page.evaluate(() => window.pushbench.frames)) > f0 + 2, 'frames with the goal');
+  const ghost = await framePixels(target, 0.15);
+  let changed = 0;
+  for (let i = 0; i < ghost.data.length; i += 4) {
+    const d = Math.max(Math.abs(ghost.data[i] - empty.data[i]), Math.abs(ghost.data[i + 1] - empty.data[i + 1]),
+      Math.abs(ghost.data[i + 2] - empty.data[i + 2]));
+    if (d > 12) changed++;
+  }
+  const area = 0.0259 * ghost.scale * ghost.scale;
+  assert.ok(changed > 0.5 * area, `${changed} px changed round the goal, the ghost is ${area.toFixed(0)} px`);
+  await page.locator('#view').screenshot({ path: path.join(os.tmpdir(), 'pushbench-coverage-ghost.png') });
+  // The coverage, as the state table shows it while it is placed.
+  assert.match(await page.textContent('#state'), /coverage\s*[0-9.]+ % \(asked 95\.0 %\)/);
+  const done = await waitFor(async () => {
+    const st = await state();
+    return st.job.name === 'idle' && st.results.length > before ? st : null;
+  }, 'the placement ends');
+  const r = done.results[done.results.length - 1];
+  assert.equal(r.outcome, 'success', JSON.stringify(r));
+  assert.ok(r.coverage >= 0.95, JSON.stringify(r));
+  assert.equal(r.asked_coverage, 0.95);
+  assert.equal(r.final_pose.length, 3);
+  await page.fill('#coverage', '');
+});
+
 async function setSpeed(speed) {
   const status = await page.evaluate(async (v) => (await fetch('/api/params', {
     method: 'POST', headers: { 'Content-Type': 'application/json' }, body: JSON.stringify({ speed: v }),

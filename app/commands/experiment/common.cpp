@@ -101,6 +101,7 @@ void write_sweep_files(const std::string& prefix, const std::string& kind, const
                          (kind == "table"       ? table_markdown(trials)
                           : kind == "obstacles" ? obstacles_markdown(trials)
                           : kind == "headings"  ? headings_markdown(trials)
+                          : kind == "placement" ? placement_markdown(trials, o.coverage)
                                                 : learning_markdown(trials)) +
                          appendix;
   write_file(prefix + ".md", md);
@@ -116,7 +117,7 @@ void run_sweep(const std::string& kind, const ExperimentOptions& o, const Experi
       kind, o, prefix, o.resume, ctx, specs,
       [&](const std::vector<TrialOutcome>& trials) {
         write_sweep_files(prefix, kind, o, trials, sweep_command(kind, o),
-                          kind == "table" || kind == "learning"
+                          kind == "table" || kind == "learning" || kind == "placement"
                               ? strategies_markdown(ctx.strategies, o.objects)
                               : "");
       },

@@ -24,6 +24,7 @@ struct ExperimentOptions : SweepOptions {
   bool resume = false;
   std::vector<double> scales = {0.8, 1.25};  // transfer
   int deliveries = 120;                      // transfer
+  int placement_trials = 100;                // placement: trials per object
   RenderFlags render;
 };
 
@@ -61,6 +62,7 @@ void common_options(CLI::App* c, ExperimentOptions& o);
 using SharedOptions = std::shared_ptr<ExperimentOptions>;
 void register_table(CLI::App* e, const SharedOptions& o, Action& action);
 void register_headings(CLI::App* e, const SharedOptions& o, Action& action);
+void register_placement(CLI::App* e, const SharedOptions& o, Action& action);
 void register_obstacles(CLI::App* e, const SharedOptions& o, Action& action);
 void register_learning(CLI::App* e, const SharedOptions& o, Action& action);
 void register_transfer(CLI::App* e, const SharedOptions& o, Action& action);

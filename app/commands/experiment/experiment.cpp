@@ -1,5 +1,5 @@
-// pushbench experiment: the sweeps, one subcommand each (table, headings, obstacles, learning,
-// transfer, merge), writing JSON and Markdown.
+// pushbench experiment: the sweeps, one subcommand each (table, headings, placement, obstacles,
+// learning, transfer, merge), writing JSON and Markdown.
 #include "app/commands/experiment/common.h"
 
 namespace pushbench::app {
@@ -8,11 +8,12 @@ void register_experiment(CLI::App& app, Action& action) {
   const SharedOptions o = std::make_shared<ExperimentOptions>();
   CLI::App* e = app.add_subcommand(
       "experiment",
-      "The sweeps: table (Fig. 11), learning (Fig. 9), headings, obstacles and transfer; merge "
-      "joins the shards of one.");
+      "The sweeps: table (Fig. 11), learning (Fig. 9), headings, placement, obstacles and "
+      "transfer; merge joins the shards of one.");
   e->require_subcommand(1);
   register_table(e, o, action);
   register_headings(e, o, action);
+  register_placement(e, o, action);
   register_obstacles(e, o, action);
   register_learning(e, o, action);
   register_transfer(e, o, action);

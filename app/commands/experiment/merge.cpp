@@ -23,6 +23,7 @@ int run_merge(const ExperimentOptions& o) {
     meta.scene = r.scene;
     meta.seed = r.meta.value("seed", meta.seed);
     if (r.meta.contains("scenes")) meta.scenes = r.meta["scenes"].get<std::vector<std::string>>();
+    meta.coverage = r.meta.value("coverage", meta.coverage);
     for (const TrialOutcome& t : r.trials)
       if (seen.insert({t.spec.scene, t.spec.object, t.spec.start, t.spec.method, t.spec.trial,
                        t.spec.samples})

@@ -40,6 +40,34 @@ TEST(Params, DeliveryOptionsNameTheirFirstFieldOutOfRange) {
   EXPECT_EQ(options_problem({5, 0.018, 0.0, 0.0}), "time-limit: must be in (0, 86400] s");
 }
 
+TEST(Params, GoalTolerancesAreCheckedAndACoverageNeedsAHeading) {
+  EXPECT_TRUE(GoalTolerance{}.paper());
+  EXPECT_EQ(tolerance_problem({}, false), "");
+  EXPECT_EQ(tolerance_problem({0.005, 1.5, 0.95}, true), "");
+  EXPECT_EQ(tolerance_problem({-0.01, 10.0, {}}, false, "--"),
+            "--tolerance: must be in (0, 1] m (the position's)");
+  EXPECT_EQ(tolerance_problem({0.01, std::nan(""), {}}, false, "--"),
+            "--tolerance: must be in (0, 180] degrees (the heading's)");
+  EXPECT_EQ(tolerance_problem({0.022, 10.0, 0.0}, true), "coverage: must be in (0, 1]");
+  EXPECT_EQ(tolerance_problem({0.022, 10.0, 1.01}, true), "coverage: must be in (0, 1]");
+  EXPECT_EQ(tolerance_problem({0.022, 10.0, std::nan("")}, true), "coverage: must be in (0, 1]");
+  EXPECT_EQ(tolerance_problem({0.022, 10.0, 1.0}, true), "");
+  EXPECT_EQ(tolerance_problem({0.022, 10.0, 0.95}, false, "--")
+                .rfind("--coverage: needs a goal "
+                       "heading",
+                       0),
+            0u);
+  // The command says which field.
+  Command c;
+  c.kind = Command::Kind::kDeliver;
+  c.tolerance.coverage = 0.95;
+  EXPECT_EQ(validate(c).field, "coverage");
+  c.goal_heading = 0.3;
+  EXPECT_TRUE(validate(c).ok());
+  c.tolerance.position = 0.0;
+  EXPECT_EQ(validate(c).field, "tolerance");
+}
+
 TEST(Params, ACommandIsCheckedAgainstTheSameRangesAndNamesTheField) {
   Command p;
   p.kind = Command::Kind::kParams;

@@ -2,10 +2,13 @@
 
 #include <gtest/gtest.h>
 
+#include <map>
 #include <set>
 
 #include "engine/collect/collect.h"
+#include "engine/experiment/provision.h"
 #include "engine/scene/random_object.h"
+#include "engine/sim/world.h"
 #include "tests/test_util.h"
 
 namespace pushbench {
@@ -130,6 +133,73 @@ TEST(Experiment, HeadingSpecsPairEachTrialWithAndWithoutItsHeading) {
     const double want[] = {0.0, 0.5 * kPi, kPi, -0.5 * kPi};
     EXPECT_NEAR(std::abs(wrap_angle(*pose.heading - want[pose.trial % 4])), 0.0, 1e-12);
   }
+}
+
+TEST(Experiment, PlacementTrialsStartAnywhereAndAimAtAnyPoseOnTheTable) {
+  const SceneDef scene = test::scene();
+  std::map<std::string, ObjectDef> objects{{"L-shape", test::object("L-shape")},
+                                           {"scissors", test::object("scissors")}};
+  const auto all = placement_specs(scene, objects, {"L-shape", "scissors"}, 50, 3);
+  ASSERT_EQ(all.size(), 100u);
+  // The same sweep again gives the same trials; shards partition it.
+  const auto again = placement_specs(scene, objects, {"L-shape", "scissors"}, 50, 3);
+  size_t in_shards = 0;
+  for (int i = 0; i < 3; ++i)
+    in_shards += placement_specs(scene, objects, {"L-shape", "scissors"}, 50, 3, {i, 3}).size();
+  EXPECT_EQ(in_shards, all.size());
+  double min_heading = 10, max_heading = -10;
+  for (size_t i = 0; i < all.size(); ++i) {
+    const TrialSpec& t = all[i];
+    EXPECT_EQ(t.method, "place");
+    EXPECT_EQ(t.start, "random");
+    EXPECT_EQ(t.seed, again[i].seed);
+    EXPECT_EQ(t.goal.x, again[i].goal.x);
+    ASSERT_TRUE(t.heading.has_value());
+    min_heading = std::min(min_heading, *t.heading);
+    max_heading = std::max(max_heading, *t.heading);
+    // The goal's bounding circle lies kKeepOff inside the table.
+    const double r = objects.at(t.object).marker_bounding_radius() + kKeepOff;
+    EXPECT_LE(std::abs(t.goal.x), 0.5 * scene.table_size.x - r + 1e-12);
+    EXPECT_LE(std::abs(t.goal.y), 0.5 * scene.table_size.y - r + 1e-12);
+  }
+  // Headings all round: 100 uniform draws leave no half turn unvisited.
+  EXPECT_LT(min_heading, -0.5 * kPi);
+  EXPECT_GT(max_heading, 0.5 * kPi);
+  // Random starts: on the table, the robot clear of the object, the same from the same seed,
+  // spread over the table rather than near one place.
+  const ObjectDef& L = objects.at("L-shape");
+  double spread = 0.0;
+  Vec2 first;
+  for (uint64_t seed = 1; seed <= 30; ++seed) {
+    Rng a(seed), b(seed);
+    const StartPose s = random_start(scene, L, a), s2 = random_start(scene, L, b);
+    EXPECT_EQ(s.object.p.x, s2.object.p.x);
+    EXPECT_EQ(s.robot.y, s2.robot.y);
+    EXPECT_TRUE(start_problem(scene, L, s).empty());
+    EXPECT_TRUE(scene.on_table(s.robot));
+    EXPECT_TRUE(scene.on_table((s.object * L.X_BO()).p));
+    if (seed == 1) first = s.object.p;
+    spread = std::max(spread, norm(s.object.p - first));
+  }
+  EXPECT_GT(spread, 0.5);
+}
+
+TEST(Experiment, AStrategyOfAnotherObjectOfTheSameNameIsCollectedAgain) {
+  // Generated shapes of every seed are named unseen-00 .. unseen-09: a strategy is reused only
+  // for the very object it was collected on.
+  const SceneDef scene = test::scene();
+  const ObjectDef box = test::object("box");
+  const std::string file = (test::fresh_temp_dir("fingerprint") / "box.csv").string();
+  const auto first = load_or_collect(scene, box, file, false, 12, 1);
+  ASSERT_FALSE(first.empty());
+  EXPECT_EQ(load_or_collect(scene, box, file, false, 12, 2), first) << "the same object: reused";
+  ObjectDef other = box;
+  other.contact_friction = 0.6;
+  EXPECT_NE(fingerprint(other), fingerprint(box));
+  EXPECT_EQ(fingerprint(box), fingerprint(test::object("box")));
+  const auto again = load_or_collect(scene, other, file, false, 12, 2);
+  EXPECT_NE(again, first) << "another box: collected again (with seed 2)";
+  EXPECT_EQ(load_strategy(file).meta.at("object_fingerprint"), fingerprint(other));
 }
 
 }  // namespace

@@ -147,6 +147,57 @@ TEST(Report, HeadingsMarkdownComparesTimesAndReportsTheHeadingError) {
       << md;
 }
 
+TEST(Report, PlacementTableCountsCoverageAndThePapersRuleApart) {
+  std::vector<TrialOutcome> t;
+  auto add = [&](const char* object, bool placed, double paper_at, double best, double time,
+                 int pushes, double err_mm, double heading_deg) {
+    TrialOutcome x;
+    x.spec = {"", object, "random", "place", static_cast<int>(t.size()), 0, {0.1, 0.0}, 1, 0.3};
+    x.result.outcome = placed ? Outcome::kSuccess : Outcome::kTimeout;
+    x.result.time_to_paper = paper_at;
+    x.result.best_coverage = best;
+    x.result.coverage = best;
+    x.result.time = time;
+    x.result.pushes = pushes;
+    x.result.final_error = err_mm / 1000.0;
+    x.result.final_heading_error = deg2rad(heading_deg);
+    t.push_back(x);
+  };
+  add("L-shape", true, 100.0, 0.97, 150.0, 30, 2.0, -0.5);
+  add("L-shape", true, 90.0, 0.99, 130.0, 20, 1.0, 1.0);
+  add("L-shape", true, 80.0, 0.96, 170.0, 40, 3.0, 0.25);
+  add("L-shape", false, 70.0, 0.90, 600.0, 90, 9.0, 3.0);     // near by the paper's rule only
+  add("scissors", false, -1.0, 0.50, 600.0, 80, 90.0, 40.0);  // never within the paper's rule
+  const std::string md = placement_markdown(t, 0.95);
+  EXPECT_NE(md.find("| object | trials | coverage >= 0.95 % | paper's rule % |"), std::string::npos)
+      << md;
+  // 3 of 4 placed, 4 of 4 within the paper's rule, mean best (0.97+0.99+0.96+0.90)/4 = 0.955;
+  // the placed: times 130, 150, 170 (median 150), pushes 20, 30, 40, errors 1, 2, 3 mm, headings
+  // 1.0, 0.5, 0.25 degrees (median 0.50).
+  EXPECT_NE(md.find("| L-shape | 4 | 75 | 100 | 0.955 | 150 | 30 | 2.0 | 0.50 |"),
+            std::string::npos)
+      << md;
+  EXPECT_NE(md.find("| scissors | 1 | 0 | 0 | 0.500 | - | - | - | - |"), std::string::npos) << md;
+  EXPECT_NE(md.find("| all | 5 | 60 | 80 | 0.864 |"), std::string::npos) << md;
+  // The worst of each object: the least final coverage.
+  const auto worst = worst_placements(t);
+  ASSERT_EQ(worst.size(), 2u);
+  EXPECT_EQ(worst[0].spec.trial, 3);
+  EXPECT_EQ(worst[1].spec.object, "scissors");
+}
+
+TEST(Report, CoverageCurvesAverageTrialsHeldAtTheirLastValue) {
+  std::vector<TrialOutcome> t(2);
+  t[0].spec.object = t[1].spec.object = "L-shape";
+  t[0].result.coverages = {0.0, 0.5, 0.96};
+  t[1].result.coverages = {0.2, 0.4, 0.6, 0.8, 1.0};
+  const auto curves = coverage_curves(t);
+  ASSERT_EQ(curves.size(), 1u);
+  const std::vector<double> want = {0.1, 0.45, 0.78, 0.88, 0.98};
+  ASSERT_EQ(curves[0].mean.size(), want.size());
+  for (size_t i = 0; i < want.size(); ++i) EXPECT_NEAR(curves[0].mean[i], want[i], 1e-12) << i;
+}
+
 TEST(Report, HeadingCurvesHoldEndedTrialsAtTheirLastValue) {
   std::vector<TrialOutcome> t;
   auto add = [&](const char* object, std::vector<double> errors) {

@@ -1,0 +1,52 @@
+// pushbench experiment placement: objects x trials, each from a random start (the object
+// anywhere on the table at any heading, the robot anywhere clear of it) to a random goal pose,
+// judged by coverage.
+#include <spdlog/spdlog.h>
+
+#include "app/commands/experiment/common.h"
+#include "engine/experiment/sweep.h"
+
+namespace pushbench::app {
+
+namespace {
+int run_placement(const ExperimentOptions& options) {
+  ExperimentOptions o = options;
+  o.trials = o.placement_trials;
+  if (o.trials < 1) throw InputError("--trials: must be at least 1");
+  if (const std::string p = range_problem(param::kCoverage, o.coverage, "--"); !p.empty())
+    throw InputError(p);
+  if (const std::string p = range_problem(param::kTimeLimit, o.placement_time_limit, "--");
+      !p.empty())
+    throw InputError(p);
+  const Shard shard = parse_shard(o.shard);
+  spdlog::info("seed {}", o.seed);
+  ExperimentContext ctx = make_context(o, true, "", o.samples);
+  add_outputs(ctx, o);
+  ctx.options.time_limit = o.placement_time_limit;
+  ctx.tolerance.coverage = o.coverage;
+  run_sweep("placement", o, ctx,
+            placement_specs(ctx.scene, ctx.objects, o.objects, o.trials, o.seed, shard));
+  return kOk;
+}
+
+}  // namespace
+
+void register_placement(CLI::App* e, const SharedOptions& o, Action& action) {
+  CLI::App* p = e->add_subcommand(
+      "placement",
+      "Placement to a pose: every object x trials, each from a random start (the object anywhere "
+      "at any heading, the robot anywhere clear of it) to a random goal pose; success when the "
+      "object covers --coverage of its outline at the goal pose within --time-limit; the paper's "
+      "rule (2.2 cm, 10 degrees) is reported beside it.");
+  common_options(p, *o);
+  p->add_option("--trials", o->placement_trials, "Trials per object")->capture_default_str();
+  p->add_option("--coverage", o->coverage, "Success at this coverage, in (0, 1]")
+      ->capture_default_str();
+  p->add_option("--time-limit", o->placement_time_limit, "Simulated time per trial (s)")
+      ->capture_default_str();
+  p->add_option("--samples", o->samples, "Initial samples when a strategy must be collected")
+      ->capture_default_str();
+  p->callback([o, &action] { action = [o] { return run_placement(*o); }; });
+}
+
+}  // namespace pushbench::app
