@@ -90,6 +90,8 @@ std::string sweep_command(const std::string& kind, const SweepOptions& o) {
     std::snprintf(b, sizeof b, " --trials %d --coverage %g --time-limit %g --samples %d", o.trials,
                   o.coverage, o.placement_time_limit, o.samples);
     extra = b;
+    if (o.collections == std::vector<std::string>{"active"})
+      extra += " --collection active --active-samples " + std::to_string(o.active_samples);
   }
   if (kind == "obstacles" && o.obstacle_time_limit) {
     char b[48];

@@ -181,6 +181,10 @@ check_file "$tmp/fp.png"
 expect 2 "a 'table' result, not 'placement'" "$PB" figure placement --results "$tmp/m.json"
 expect 2 '--coverage: must be in \(0, 1\]' "$PB" experiment placement --coverage 0 --strategies "$tmp/never" --out "$tmp/p"
 expect 2 '--time-limit: must be in \(0, 86400\] s' "$PB" experiment placement --time-limit -1 --strategies "$tmp/never" --out "$tmp/p"
+expect 2 "--collection: 'random' or 'active'" "$PB" experiment placement --collection mixed --strategies "$tmp/never" --out "$tmp/p"
+# the active strategies stand in for the random ones, and the command line says so
+expect 0 '--collection active --active-samples 12' "$PB" experiment placement --objects disk --trials 1 --time-limit 60 --collection active --active-samples 12 --strategies "$tmp/s" --out "$tmp/pa"
+expect 0 '^# collection=active' cat "$tmp/s/disk-active.csv"
 # the strategy on its own object changed after learning, frozen and adapting
 expect 0 '\| disk-perturbed \| disk \| [0-9]+ \|' "$PB" experiment transfer --objects disk --starts F --deliveries 20 --perturb contact=0.5 --strategies "$tmp/s" --out "$tmp/tp"
 expect 0 '"perturb": "contact=0.5"' cat "$tmp/tp.json"

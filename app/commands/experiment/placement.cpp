@@ -18,9 +18,19 @@ int run_placement(const ExperimentOptions& options) {
   if (const std::string p = range_problem(param::kTimeLimit, o.placement_time_limit, "--");
       !p.empty())
     throw InputError(p);
+  if (o.collections.size() != 1 || (o.collections[0] != "random" && o.collections[0] != "active"))
+    throw InputError("--collection: 'random' or 'active'");
+  if (const std::string p = range_problem(param::kActiveSamples, o.active_samples, "--");
+      !p.empty())
+    throw InputError(p);
+  const bool active = o.collections[0] == "active";
   const Shard shard = parse_shard(o.shard);
   spdlog::info("seed {}", o.seed);
-  ExperimentContext ctx = make_context(o, true, "", o.samples);
+  ExperimentContext ctx =
+      make_context(o, true, "", o.samples, {active ? std::string("active") : "learned"});
+  // The trials ask for each object's strategy by its name: an active one stands in for it.
+  if (active)
+    for (const auto& n : o.objects) ctx.strategies[n] = ctx.strategies.at(strategy_key(n, "active"));
   add_outputs(ctx, o);
   ctx.options.time_limit = o.placement_time_limit;
   ctx.tolerance.coverage = o.coverage;
@@ -45,6 +55,13 @@ void register_placement(CLI::App* e, const SharedOptions& o, Action& action) {
   p->add_option("--time-limit", o->placement_time_limit, "Simulated time per trial (s)")
       ->capture_default_str();
   p->add_option("--samples", o->samples, "Initial samples when a strategy must be collected")
+      ->capture_default_str();
+  p->add_option("--collection", o->collections,
+                "random (as the paper) | active (collect --active; --active-samples of them)")
+      ->expected(1)
+      ->capture_default_str();
+  p->add_option("--active-samples", o->active_samples,
+                "Initial samples of the active strategies (0 = --samples)")
       ->capture_default_str();
   p->callback([o, &action] { action = [o] { return run_placement(*o); }; });
 }
