@@ -39,7 +39,6 @@ double intersection_area(const Polygon& a, const Polygon& b) {
   return std::max(0.0, bg::area(common));
 }
 
-
 double coverage(const Polygon& footprint, const Pose2& X_WO, const Pose2& goal_WO) {
   const double whole = std::abs(signed_area(footprint));
   if (!(whole > 0.0)) throw std::invalid_argument("coverage: the outline has no area");

@@ -30,7 +30,8 @@ int run_placement(const ExperimentOptions& options) {
       make_context(o, true, "", o.samples, {active ? std::string("active") : "learned"});
   // The trials ask for each object's strategy by its name: an active one stands in for it.
   if (active)
-    for (const auto& n : o.objects) ctx.strategies[n] = ctx.strategies.at(strategy_key(n, "active"));
+    for (const auto& n : o.objects)
+      ctx.strategies[n] = ctx.strategies.at(strategy_key(n, "active"));
   add_outputs(ctx, o);
   ctx.options.time_limit = o.placement_time_limit;
   ctx.tolerance.coverage = o.coverage;
