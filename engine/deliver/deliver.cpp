@@ -136,7 +136,9 @@ void TrackRecorder::sample(const Rig& rig, DeliveryResult& r) {
   if (r.time_to_paper < 0.0 && norm(goal_.position - s.X_WO.p) < kSuccessRadius &&
       std::abs(heading_error(goal_, s.X_WO.theta)) < kHeadingTolerance)
     r.time_to_paper = t;
-  if (r.time_to_tolerance < 0.0 && within(goal_, s.X_WO)) r.time_to_tolerance = t;
+  // A coverage goal is judged by the coverage computed above, not computed twice.
+  if (r.time_to_tolerance < 0.0 && (goal_.coverage ? c >= *goal_.coverage : within(goal_, s.X_WO)))
+    r.time_to_tolerance = t;
   last_tick_ = rig.ticks();
   if (on_) {
     r.robot_track.push_back(s.X_WR.p);

@@ -90,6 +90,10 @@ true_error() {
     printf "%d", sqrt(dx * dx + dy * dy) * 1000 }'
 }
 rows() { local n; n=$(grep -cvE '^(#|px,)' "$1" 2> /dev/null); echo "${n:-0}"; }
+wait_first_row() {  # wait_first_row CSV: until a strategy file holds a sample, up to 300 s
+  for _ in $(seq 3000); do [ "$(rows "$1")" -ge 1 ] && return 0; sleep 0.1; done
+  return 1
+}
 # collect_then_kill NAME OUT: collects on robot-sim NAME in the background and kills robot-sim
 # with -9 (a robot losing power) once OUT holds a sample; sets rc to collect's exit code.
 collect_then_kill() {
@@ -100,7 +104,7 @@ collect_then_kill() {
     --calibration "$W/cal.json" > /dev/null 2> "$W/$1.err" &
   local cpid=$!
   pids+=($cpid)
-  for _ in $(seq 3000); do [ "$(rows "$2")" -ge 1 ] && break; sleep 0.1; done
+  wait_first_row "$2"
   kill -9 "$pid"
   wait "$pid" 2> /dev/null
   wait_gone "$cpid"
@@ -177,7 +181,7 @@ unreachable)
     --camera "$CAM_unr" --calibration "$W/cal.json" > /dev/null 2> "$W/unr.err" &
   cpid=$!
   pids+=($cpid)
-  for _ in $(seq 3000); do [ "$(rows "$st")" -ge 1 ] && break; sleep 0.1; done
+  wait_first_row "$st"
   ip addr del 10.7.7.7/32 dev lo && ip route add unreachable 10.7.7.7/32
   wait_gone "$cpid"
   wait "$cpid"
