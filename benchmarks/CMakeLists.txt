@@ -10,7 +10,7 @@ target_link_libraries(pushbench_link_bench PRIVATE pushbench::link_transport ben
 if(PUSHBENCH_BUILD_RENDER)
   add_executable(pushbench_render_bench render_bench.cpp)
   target_link_libraries(pushbench_render_bench PRIVATE pushbench::render_figures pushbench::camera
-    pushbench::deliver benchmark::benchmark_main)
+    pushbench::deliver pushbench::collect benchmark::benchmark_main)
 endif()
 if(PUSHBENCH_BUILD_APP)
   # `pushbench serve` end to end: round trips, frames per viewer, deadlines, CPU per viewer.

@@ -3,12 +3,16 @@
 // machine).
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <map>
 
 #include "camera/sim_camera.h"
+#include "engine/collect/collect.h"
 #include "engine/control/scenario.h"
 #include "engine/core/rng.h"
+#include "engine/deliver/deliver.h"
 #include "engine/deliver/dipole.h"
 #include "engine/tracking/apriltag_tracker.h"
 #include "media/image_io.h"
@@ -275,4 +279,98 @@ BENCHMARK(BM_DeliverySimPerWall)
     ->Unit(benchmark::kSecond)
     ->UseRealTime()
     ->MinTime(2.0);
+
+/// The camera loop on a learned delivery: the L-shape from fig10's start A to its goal with a
+/// 400-sample strategy (collected once, truth tracker), the same seeds with the truth tracker
+/// (arg 0), the camera tracker (arg 1) and the camera tracker detecting every marker in its region
+/// instead of following it by its edges (arg 2), the rig's set-up included. Besides the rate it
+/// counts what the camera tracker costs in frames and how accurate it stays: the 95th percentile
+/// position and heading errors of fresh robot and object poses against the truth at exposure.
+void BM_CameraLoop(benchmark::State& state) {
+  const bool camera = state.range(0) != 0;
+  CameraTrackerOptions tracker_options;
+  tracker_options.refine = state.range(0) != 2;
+  static const Setup setup = load_setup("fig10", "L-shape");
+  static const std::vector<PushSample> strategy = [] {
+    Rig rig(setup.scene, setup.object, setup.scene.start, 5);
+    CollectParams P = collect_params_for(setup.object);
+    P.samples = 400;
+    KernelRegression reg({});
+    Rng rng(5);
+    collect_strategy(rig, reg, P, rng);
+    return reg.samples();
+  }();
+  const CollectParams P = collect_params_for(setup.object);
+  double sim = 0.0;
+  long ok = 0, frames = 0, full = 0, refined = 0, trials = 0;
+  std::vector<double> pos_err, head_err;
+  uint64_t seed = 1;
+  for (auto _ : state) {
+    CameraRig cr;
+    std::unique_ptr<Rig> truth_rig;
+    if (camera)
+      cr = make_camera_rig(setup.scene, setup.object, setup.scene.start_named("A"), seed,
+                           tracker_options);
+    else
+      truth_rig =
+          std::make_unique<Rig>(setup.scene, setup.object, setup.scene.start_named("A"), seed);
+    Rig& rig = camera ? *cr.rig : *truth_rig;
+    ++seed;
+    // Truth by tick time; a tracked state carries the time its frame was exposed.
+    std::map<long, std::pair<Pose2, Pose2>> truth;
+    rig.set_tick_observer([&](const Rig& r) {
+      truth[std::lround(r.time() * 1e6)] = {r.world().robot_pose(), r.world().object_marker_pose()};
+      const TrackedState& s = r.state();
+      auto it = truth.find(std::lround(s.time * 1e6));
+      if (it == truth.end()) return;
+      const Pose2* seen[2] = {s.robot_fresh ? &s.X_WR : nullptr,
+                              s.object_fresh ? &s.X_WO : nullptr};
+      const Pose2* real[2] = {&it->second.first, &it->second.second};
+      for (int k = 0; k < 2; ++k)
+        if (seen[k]) {
+          pos_err.push_back(norm(seen[k]->p - real[k]->p));
+          head_err.push_back(std::abs(wrap_angle(seen[k]->theta - real[k]->theta)));
+        }
+    });
+    KernelRegression reg(strategy);
+    DeliveryRequest request = delivery_to(setup.scene.goal);
+    request.object_radius = P.object_radius;
+    const DeliveryResult r = deliver_learned(rig, reg, request);
+    rig.set_tick_observer(nullptr);
+    sim += r.time;
+    ok += r.success();
+    ++trials;
+    if (camera) {
+      frames += cr.tracker->stats().frames;
+      full += cr.tracker->stats().full_frame_detections;
+      refined += cr.tracker->stats().refined;
+    }
+  }
+  auto p95 = [](std::vector<double> v) {
+    if (v.empty()) return 0.0;
+    std::sort(v.begin(), v.end());
+    return v[static_cast<size_t>(0.95 * (v.size() - 1))];
+  };
+  state.counters["sim_s_per_wall_s"] = benchmark::Counter(sim, benchmark::Counter::kIsRate);
+  state.counters["sim_s"] = sim / std::max(1L, trials);
+  state.counters["success"] = double(ok) / std::max(1L, trials);
+  if (camera) {
+    state.counters["full_frames"] = double(full) / std::max(1L, trials);
+    state.counters["refined"] = double(refined) / std::max(1L, frames);
+    state.counters["frames"] = double(frames) / std::max(1L, trials);
+    state.counters["p95_mm"] = 1000.0 * p95(pos_err);
+    state.counters["p95_deg"] = rad2deg(p95(head_err));
+  }
+  state.SetLabel(!camera                  ? "truth tracker"
+                 : tracker_options.refine ? "camera tracker"
+                                          : "camera tracker, detecting in regions only");
+}
+BENCHMARK(BM_CameraLoop)
+    ->Arg(0)
+    ->Arg(1)
+    ->Arg(2)
+    ->ArgName("camera")
+    ->Unit(benchmark::kSecond)
+    ->UseRealTime()
+    ->Iterations(6);
 }  // namespace

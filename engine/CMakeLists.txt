@@ -15,7 +15,7 @@ pushbench_module(sim FOLDER engine/sim
   USES scene
   PRIVATE_EXTERNAL box2d::box2d CGAL::CGAL)
 pushbench_module(tracking FOLDER engine/tracking
-  SOURCES camera_model.cpp tag_detector.cpp apriltag_tracker.cpp calibrate.cpp
+  SOURCES camera_model.cpp tag_detector.cpp marker_refiner.cpp apriltag_tracker.cpp calibrate.cpp
   USES scene
   PRIVATE_EXTERNAL apriltag::apriltag apriltag::apriltag-utils Eigen3::Eigen
     nlohmann_json::nlohmann_json)

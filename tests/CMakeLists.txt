@@ -51,7 +51,8 @@ pushbench_discover(router)
 # --- the camera, without GL: this executable is the proof that the camera needs no GL ---
 set(C ${CMAKE_CURRENT_SOURCE_DIR}/camera)
 pushbench_module_tests(camera SOURCES ${C}/camera_test.cpp ${C}/live_source_test.cpp
-  ${C}/photo_test.cpp ${C}/real_photo_test.cpp EXTERNAL pushbench_opencv)
+  ${C}/photo_test.cpp ${C}/real_photo_test.cpp ${C}/marker_refiner_test.cpp
+  EXTERNAL pushbench_opencv)
 pushbench_discover(camera)
 # ... and the linker agrees: the executable needs no GL, EGL, OSMesa or ImGui library. (Its
 # direct needs only: Debian's libopencv_core itself needs libGLX for OpenGL interop, a

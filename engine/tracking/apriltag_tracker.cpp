@@ -40,6 +40,14 @@ AprilTagTracker::AprilTagTracker(std::unique_ptr<FrameSource> source, CameraMode
     throw InputError("marker IDs must all differ: robot " + std::to_string(ids.robot) +
                      ", object " + std::to_string(ids.object) + ", goal " +
                      std::to_string(ids.goal));
+  const int id_of[3] = {ids.robot, ids.object, ids.goal};
+  for (int k = 0; k < 3; ++k) {
+    try {
+      pattern_[k] = tag_pattern(options.detector.family, id_of[k]);
+    } catch (const InputError&) {
+      // An ID outside the family is never detected; nothing to follow either.
+    }
+  }
 }
 
 void AprilTagTracker::set_goal(Vec2 p) {
@@ -47,10 +55,13 @@ void AprilTagTracker::set_goal(Vec2 p) {
   goal_moved_at_ = last_time_;
 }
 
+Vec2 AprilTagTracker::predicted_shift(const Track& t, double dt) const {
+  return model_.project(t.pose.p + t.velocity * dt) - model_.project(t.pose.p);
+}
+
 PixelRect AprilTagTracker::region_for(const Track& t, double dt) const {
   // The last corners moved by the predicted motion, plus a margin for what prediction misses.
-  const Vec2 shift_W = t.velocity * dt;
-  const Vec2 shift = model_.project(t.pose.p + shift_W) - model_.project(t.pose.p);
+  const Vec2 shift = predicted_shift(t, dt);
   double x0 = 1e9, y0 = 1e9, x1 = -1e9, y1 = -1e9;
   for (Vec2 c : t.corners) {
     x0 = std::min(x0, c.x + shift.x);
@@ -116,9 +127,20 @@ TrackedState AprilTagTracker::update(double now) {
     for (int k = 0; k < 3; ++k) {
       const Track& t = track_[k];
       if (!searched_in_region(k, stats_.frames)) continue;
+      const double dt = frame_.time - t.seen_at;
+      if (opt_.refine && !pattern_[k].cells.empty()) {
+        std::array<Vec2, 4> expected = t.corners;
+        const Vec2 shift = predicted_shift(t, dt);
+        for (Vec2& c : expected) c += shift;
+        if (auto d = refine_marker(frame_, expected, pattern_[k], id_of[k], opt_.refiner)) {
+          d->family = opt_.detector.family;
+          ++stats_.refined;
+          by_id[d->id].push_back(*d);
+          continue;
+        }
+      }
       ++stats_.region_detections;
-      for (const TagDetection& d :
-           region_detector_.detect(frame_, region_for(t, frame_.time - t.seen_at)))
+      for (const TagDetection& d : region_detector_.detect(frame_, region_for(t, dt)))
         if (d.id == id_of[k]) by_id[d.id].push_back(d);
     }
   }

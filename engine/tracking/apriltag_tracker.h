@@ -10,6 +10,7 @@
 
 #include "engine/tracking/camera_model.h"
 #include "engine/tracking/frame.h"
+#include "engine/tracking/marker_refiner.h"
 #include "engine/tracking/tag_detector.h"
 #include "engine/tracking/tracker.h"
 
@@ -38,6 +39,10 @@ struct CameraTrackerOptions {
   int goal_every = 10;
   double goal_search_period = 5.0;  // s
   bool regions = true;              // false: always detect on the full frame
+  // A marker seen in the last frame is first followed by its edges from where it was (the
+  // refiner); a detection in its region only when that fails. false: always detect.
+  bool refine = true;
+  MarkerRefinerOptions refiner;
   // Gaussian blur (quad_sigma, px) for region detection. Off: in 40 px regions it saves no time
   // and costs heading accuracy (docs/RESULTS.md, "Camera tracking accuracy"). The full-frame search
   // keeps the detector's own sigma, since there the blur loses small markers.
@@ -49,6 +54,7 @@ struct CameraTrackerStats {
   long frames = 0;
   long full_frame_detections = 0;
   long region_detections = 0;
+  long refined = 0;  // markers followed by the refiner, with no detection
   long rejected_margin = 0, rejected_duplicate = 0, rejected_jump = 0;
   long seen[3] = {0, 0, 0};  // frames in which robot, object, goal were found
 };
@@ -80,6 +86,8 @@ class AprilTagTracker final : public Tracker {
     std::array<Vec2, 4> corners;  // px, last detection
   };
   PixelRect region_for(const Track& t, double dt) const;
+  /// Where the last corners move in the image by the predicted motion over `dt` (s).
+  Vec2 predicted_shift(const Track& t, double dt) const;
   bool accept(Track& t, const Pose2& pose, double time);
   /// Whether marker `which` (robot, object, goal) is looked for in its region in frame `frame`.
   bool searched_in_region(int which, long frame) const;
@@ -91,6 +99,7 @@ class AprilTagTracker final : public Tracker {
   TagDetector detector_;         // full frame
   TagDetector region_detector_;  // regions
   Track track_[3];
+  TagPattern pattern_[3];  // robot, object, goal; empty for an ID outside the family
   TrackedState state_;
   GrayImage frame_;
   double last_time_ = 0.0;

@@ -3,7 +3,6 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
-#include <chrono>
 #include <map>
 
 #include "camera/sim_camera.h"
@@ -114,7 +113,6 @@ TEST(CameraTracking, ADeliveryIsTrackedAccuratelyWithFullRecall) {
   std::map<long, std::pair<Pose2, Pose2>> truth;  // time in microseconds -> robot, object marker
   std::vector<double> pos_err, head_err;
   long frames = 0, robot_seen = 0, object_seen = 0;
-  const auto wall0 = std::chrono::steady_clock::now();
   rig.set_tick_observer([&](const Rig& r) {
     truth[std::lround(r.time() * 1e6)] = {r.world().robot_pose(), r.world().object_marker_pose()};
     const TrackedState& s = r.state();
@@ -137,8 +135,6 @@ TEST(CameraTracking, ADeliveryIsTrackedAccuratelyWithFullRecall) {
   p.options.time_limit = 60.0;
   const DeliveryResult r = deliver_dipole(rig, p);
   rig.set_tick_observer(nullptr);
-  const double wall =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
   EXPECT_TRUE(r.success()) << outcome_name(r.outcome);
   ASSERT_GT(frames, 300);
   EXPECT_GE(robot_seen, 0.999 * frames);
@@ -152,10 +148,9 @@ TEST(CameraTracking, ADeliveryIsTrackedAccuratelyWithFullRecall) {
       st.frames, st.full_frame_detections, st.region_detections, st.rejected_margin,
       st.rejected_duplicate, st.rejected_jump, st.seen[0], st.seen[1], st.seen[2]);
   std::printf(
-      "delivery: %ld frames, recall robot %.4f object %.4f, p95 %.2f mm %.3f deg; %.1f sim s in "
-      "%.1f wall s\n",
+      "delivery: %ld frames, recall robot %.4f object %.4f, p95 %.2f mm %.3f deg; %.1f sim s\n",
       frames, double(robot_seen) / frames, double(object_seen) / frames, p95(pos_err) * 1000,
-      rad2deg(p95(head_err)), r.time, wall);
+      rad2deg(p95(head_err)), r.time);
 }
 
 }  // namespace
