@@ -29,6 +29,12 @@ bool LearnedDelivery::wants_place(const Pose2& X_WO) const {
          std::abs(heading_error(goal_, X_WO.theta)) < kHeadingTolerance;
 }
 
+bool LearnedDelivery::towards_edge(Vec2 from, Vec2 to) const {
+  const double edge = scene_.inside_table(to);
+  return edge < kEdgeMargin && edge < scene_.inside_table(from) &&
+         edge < scene_.inside_table(goal_.position);
+}
+
 double LearnedDelivery::wanted_turn(double theta, double dist) const {
   if (!goal_.heading) return 0.0;
   const double e = heading_error(goal_, theta) * std::min(1.0, offset_ / std::max(dist, 1e-6));
@@ -111,6 +117,7 @@ LearnedDelivery::SteerEnd LearnedDelivery::steer() {
     N.pushes = ++res_.pushes;
     // A steered segment is a curve: as a sample it would mislead later queries, so none is kept.
     if (norm(moved) <= kEpsilon) return SteerEnd::kSpecial;
+    if (towards_edge(seg0.X_WO.p, n.X_WO.p)) return SteerEnd::kSpecial;
     const Vec2 to_goal0 = goal_.position - seg0.X_WO.p;
     if (norm(to_goal0) > 2.0 * goal_.tolerance) {
       // Strikes: a segment off by more than the away angle may be noise or a turn that corrects

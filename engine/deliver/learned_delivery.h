@@ -27,6 +27,10 @@ inline constexpr double kEpsilon = 0.002;  // m: an object that moved less did n
 inline constexpr double kSegment = 0.02;        // m of robot travel per judged segment
 inline constexpr double kSegmentTimeout = 8.0;  // s: a segment taking longer counts as stuck
 inline constexpr int kStrikes = 3;              // segments in a row off the goal direction
+// A segment or a followed-through push that carries the object towards the table's edge, within
+// this of it and nearer it than the goal lies, calls for a new stance: steering and following
+// judge the motion by the goal's direction, which an object drifting off on a curve keeps.
+inline constexpr double kEdgeMargin = 0.1;  // m
 inline constexpr double kCoarseSlowRadius =
     1e-3;  // m: a leg to an intermediate sub-goal slows at it
 // The special case: a stance whose push and the pushing after it did not bring the object this
@@ -113,6 +117,9 @@ class LearnedDelivery {
   SteerEnd steer();
   bool judged_here(const Pose2& X_WO, Vec2 robot) const;
   bool wants_turn(const Pose2& X_WO) const;
+  /// Whether the object's motion from `from` to `to` (W, m) carried it towards the table's
+  /// edge: within kEdgeMargin of it, nearer than before and nearer than the goal lies.
+  bool towards_edge(Vec2 from, Vec2 to) const;
   double wanted_turn(double theta, double dist) const;
   GeneralResult query_general(Vec2 p_O, Vec2 s_O, double turn) const;
   SpecialResult query_special(Vec2 s_O, double turn, const std::vector<Vec2>& avoid) const;

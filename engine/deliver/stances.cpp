@@ -219,7 +219,8 @@ LearnedDelivery::Verdict LearnedDelivery::push(Vec2 r_O, bool came_from_special,
   const bool near_goal = res_.final_error < 2.0 * goal_.tolerance;
   bool good = pr.object_moved, special = !pr.object_moved;
   if (pr.object_moved && !near_goal) {
-    good = dot(normalized(moved), normalized(to_goal_)) >= std::cos(kAwayAngle);
+    good = dot(normalized(moved), normalized(to_goal_)) >= std::cos(kAwayAngle) &&
+           !towards_edge(pr.before.X_WO.p, pr.after.X_WO.p);
     special = !good;
   }
   if ((came_from_special || following) && good && !near_goal) {

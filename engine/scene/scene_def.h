@@ -86,6 +86,10 @@ struct SceneDef {
   bool on_table(Vec2 p_W) const {
     return std::abs(p_W.x) <= 0.5 * table_size.x && std::abs(p_W.y) <= 0.5 * table_size.y;
   }
+  /// How far a point lies inside the table boundary (m; negative outside).
+  double inside_table(Vec2 p_W) const {
+    return std::min(0.5 * table_size.x - std::abs(p_W.x), 0.5 * table_size.y - std::abs(p_W.y));
+  }
   /// The start with this name; "" or "default" is the default start. Throws InputError.
   const StartPose& start_named(const std::string& name) const;
 };

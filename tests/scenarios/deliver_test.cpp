@@ -4,6 +4,10 @@
 
 #include "engine/collect/collect.h"
 #include "engine/deliver/dipole.h"
+#include "engine/experiment/experiment.h"
+#include "engine/scene/random_object.h"
+#include "engine/strategy/strategy.h"
+#include "tests/scenarios/collected.h"
 #include "tests/test_util.h"
 
 namespace pushbench {
@@ -254,6 +258,41 @@ TEST(Delivery, SpecialCaseRepositionsAndThenGainsOnTheGoal) {
   EXPECT_GE(r.repositions, 1);
   EXPECT_TRUE(r.success()) << outcome_name(r.outcome) << " error " << r.final_error;
   EXPECT_LT(norm(rig.world().object_marker_pose().p - goal), 0.03);
+}
+
+// The placement sweep's report set (seed 2): trials whose object was carried off the table on
+// a curve by pushes that each went the goal's way (steered, or followed through). Each now takes
+// a new stance once the object heads for an edge nearer than its goal lies, and is placed.
+TEST(Delivery, AnObjectHeadingOffTheTableOnACurveIsTakenToANewStance) {
+  const SceneDef scene = test::scene("fig10");
+  ExperimentContext ctx;
+  ctx.scene = scene;
+  ctx.options.time_limit = 600.0;
+  ctx.tolerance.coverage = 0.95;
+  ctx.threads = 2;
+  // (generated shape, trial): those of `experiment placement --seed 2 --objects unseen-00,...`
+  // on `generate-objects --seed 2` (as assets) that went off the table so.
+  const std::vector<std::pair<int, int>> cases = {{3, 49}, {5, 46}, {5, 74}, {8, 71}};
+  std::vector<TrialSpec> specs;
+  for (const auto& [index, trial] : cases) {
+    const ObjectDef o = random_object(2, index);
+    if (!ctx.objects.count(o.name)) {
+      // As the sweep has it: collected on fig10 with the sweep's seed, read back from its file.
+      PushStrategy st;
+      st.samples = test::collected(scene, o, 2);
+      const std::string file = testing::TempDir() + "/" + o.name + ".csv";
+      save_strategy(st, file);
+      ctx.strategies[strategy_key(o.name, "place")] = load_strategy(file).samples;
+      ctx.objects[o.name] = o;
+    }
+    const auto all = placement_specs(scene, ctx.objects, {o.name}, trial + 1, 2);
+    specs.push_back(all.at(trial));
+  }
+  for (const TrialOutcome& t : run_trials(ctx, specs)) {
+    EXPECT_NE(t.result.outcome, Outcome::kOutOfBounds) << t.spec.object << " #" << t.spec.trial;
+    EXPECT_TRUE(t.result.success())
+        << t.spec.object << " #" << t.spec.trial << ": " << outcome_name(t.result.outcome);
+  }
 }
 
 }  // namespace
