@@ -328,8 +328,18 @@ std::variant<bool, Outcome> PlannedDelivery::follow(const PlanResult& plan) {
       lr.goal.tolerance = kCoarseRadius;
       leg.coarse = true;  // full speed up to an intermediate sub-goal
     }
+    const double leg_t0 = rig_.time() - t0_;  // s into the delivery
     const DeliveryResult r = deliver_learned(rig_, reg_, lr, on_push_, &leg);
     absorb(r);
+    if (last) {
+      // The last leg's goal is the delivery's: when it first came within each tolerance, and
+      // how much of the goal's outline it covered at best (the ways before it lead elsewhere).
+      if (res_.time_to_paper < 0.0 && r.time_to_paper >= 0.0)
+        res_.time_to_paper = leg_t0 + r.time_to_paper;
+      if (res_.time_to_tolerance < 0.0 && r.time_to_tolerance >= 0.0)
+        res_.time_to_tolerance = leg_t0 + r.time_to_tolerance;
+      res_.best_coverage = std::max(res_.best_coverage, r.best_coverage);
+    }
     if (r.outcome == Outcome::kSuccess) {
       if (last) return Outcome::kSuccess;
       continue;

@@ -97,10 +97,12 @@ TrialOutcome run_one(const ExperimentContext& ctx, const TrialSpec& spec) {
   std::unique_ptr<TrialObserver> observer = ctx.observer ? ctx.observer(spec) : nullptr;
   if (observer) observer->attach(rig);
   DeliveryRequest request;
-  request.goal.position = spec.goal;
-  if (spec.method == "pose") request.goal.heading = spec.heading;
-  if (spec.method == "place")
-    request.goal = make_goal(spec.goal, spec.heading, ctx.tolerance, object.marker_footprint());
+  // A coverage judges the goals with a heading only; the others keep the position tolerance.
+  const bool posed = spec.method == "pose" || spec.method == "place";
+  GoalTolerance tolerance = ctx.tolerance;
+  if (!posed) tolerance.coverage.reset();
+  request.goal = make_goal(spec.goal, posed ? spec.heading : std::nullopt, tolerance,
+                           object.marker_footprint());
   request.options = ctx.options;
   request.object_radius = object.marker_bounding_radius();
   request.record_track = ctx.record_tracks;

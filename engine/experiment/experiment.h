@@ -74,7 +74,7 @@ struct ExperimentContext {
   std::map<std::string, std::vector<PushSample>> strategies;  // by strategy_key()
   std::map<std::string, SceneDef> scenes;                     // by name, for specs that name one
   DeliveryOptions options;  // k, Kw, offset and time limit of every trial (dipole: the limit)
-  GoalTolerance tolerance;  // how near counts as there, for method "place"
+  GoalTolerance tolerance;  // how near counts as there, for every trial's goal
   uint32_t plan_seed = 1;   // the planner's: the sweep's seed
   // Among obstacles: each trial's time limit from the length of its way (way_time_limit), not
   // options.time_limit.

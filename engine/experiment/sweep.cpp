@@ -58,6 +58,9 @@ nlohmann::json sweep_identity(const std::string& kind, const SweepOptions& o) {
                       {"collections", o.collections},
                       {"perturb", o.perturb},
                       {"input_files", input_files_hash(kind, o)}};
+  // Only where asked: journals of sweeps to the paper's rule keep the identity they had.
+  if (!o.tolerance.empty()) j["tolerance"] = o.tolerance;
+  if (o.goal_coverage) j["goal_coverage"] = *o.goal_coverage;
   if (kind == "placement") {
     j["trials"] = o.trials;
     j["coverage"] = o.coverage;
@@ -93,6 +96,12 @@ std::string sweep_command(const std::string& kind, const SweepOptions& o) {
     if (o.collections == std::vector<std::string>{"active"})
       extra += " --collection active --active-samples " + std::to_string(o.active_samples);
   }
+  if (!o.tolerance.empty()) extra += " --tolerance " + o.tolerance;
+  if (o.goal_coverage) {
+    char b[48];
+    std::snprintf(b, sizeof b, " --coverage %g", *o.goal_coverage);
+    extra += b;
+  }
   if (kind == "obstacles" && o.obstacle_time_limit) {
     char b[48];
     std::snprintf(b, sizeof b, " --time-limit %g", *o.obstacle_time_limit);
@@ -114,6 +123,8 @@ void save_sweep_results(const std::string& prefix, const std::string& kind, cons
   for (const auto& t : trials) j["trials"].push_back(trial_json(t));
   if (kind == "obstacles") j["scenes"] = o.scenes;
   if (kind == "placement") j["coverage"] = o.coverage;
+  if (!o.tolerance.empty()) j["tolerance"] = o.tolerance;
+  if (o.goal_coverage) j["goal_coverage"] = *o.goal_coverage;
   make_parent_directories(prefix + ".json");
   write_file_atomically(prefix + ".json", j.dump(1) + "\n");
 }

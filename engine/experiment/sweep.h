@@ -39,6 +39,10 @@ struct SweepOptions {
   double offset = 0.0;            // |s| of the query (m); 0 = the 90th percentile of |s|
   bool tracks = false;            // keep each trial's tracks
   std::string tracker = "truth";  // truth | camera
+  // How near counts as there, as the flags give it: --tolerance "POS_M,ANGLE_DEG" (empty: the
+  // paper's 0.022,10) for every sweep's goals; headings: --coverage for the goals with a heading.
+  std::string tolerance;
+  std::optional<double> goal_coverage;  // in (0, 1]
   // placement: success at this coverage, within this simulated time (s)
   double coverage = 0.95;
   double placement_time_limit = 600.0;

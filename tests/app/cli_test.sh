@@ -221,6 +221,22 @@ expect 2 "a 'table' result, not 'learning'" "$PB" figure learning --results "$tm
 mkdir -p "$tmp/hs" && cp "$tmp/disk.csv" "$tmp/hs/disk.csv"
 expect 0 '\| disk \| 100 \| 100 \| 100 \|' "$PB" experiment headings --objects disk --starts A --trials 2 --strategies "$tmp/hs" --out "$tmp/hd"
 expect 0 'wrote .*fh.png' "$PB" figure headings --results "$tmp/hd.json" --out "$tmp/fh.png"
+# tolerances in sweeps: a coverage judges the goals with a heading (their results carry it), a
+# position tolerance every goal; both are in the command line, and bad ones exit 2 naming the flag
+expect 0 'pushbench experiment headings .* --coverage 0.9 -->' "$PB" experiment headings --objects disk --starts A --trials 2 --coverage 0.9 --strategies "$tmp/hs" --out "$tmp/hc"
+if python3 -c 'import json, sys
+t = json.load(open(sys.argv[1]))["trials"]
+pose = [x for x in t if x["method"] == "pose"]
+ok = len(pose) == 2 and all(x["success"] == (x["coverage"] >= 0.9) for x in pose)
+ok = ok and all("coverage" not in x for x in t if x["method"] == "learned")
+sys.exit(not ok)' "$tmp/hc.json"; then passes=$((passes + 1)); else echo "FAIL: headings --coverage did not judge its pose trials by coverage"; fails=$((fails + 1)); fi
+expect 0 'pushbench experiment table .* --tolerance 0.008,10' "$PB" experiment table --objects disk --starts F --trials 2 --methods dipole --tolerance 0.008,10 --strategies "$tmp/s" --out "$tmp/tt"
+if python3 -c 'import json, sys
+t = json.load(open(sys.argv[1]))["trials"]
+sys.exit(not (len(t) == 2 and all(x["final_error"] < 0.008 for x in t if x["success"]) and any(x["success"] for x in t)))' "$tmp/tt.json"; then passes=$((passes + 1)); else echo "FAIL: table --tolerance 0.008 did not judge its goals within 8 mm"; fails=$((fails + 1)); fi
+expect 2 "--tolerance: expected 'POS_M,ANGLE_DEG'" "$PB" experiment table --tolerance 0.01 --strategies "$tmp/never" --out "$tmp/x"
+expect 2 '--tolerance: must be in \(0, 1\] m' "$PB" experiment placement --tolerance=-1,10 --strategies "$tmp/never" --out "$tmp/x"
+expect 2 '--coverage: must be in \(0, 1\]' "$PB" experiment headings --coverage 1.5 --strategies "$tmp/never" --out "$tmp/x"
 expect 2 "a 'table' result, not 'headings'" "$PB" figure headings --results "$tmp/m.json" --out "$tmp/fh.png"
 expect 2 'no trial has tracks' "$PB" figure trajectories --trials "$tmp/m.json" --out "$tmp/f8.png"
 expect 2 'bad.json: trials\[0\]' "$PB" figure table --results "$tmp/bad.json"

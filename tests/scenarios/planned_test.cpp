@@ -197,6 +197,10 @@ TEST(PlannedDelivery, CorridorIsDeliveredThroughTheGap) {
   const DeliveryResult r = deliver_planned_to(rig, reg, o, scene.goal);
   ASSERT_TRUE(r.success()) << outcome_name(r.outcome) << " after " << r.time << " s";
   EXPECT_LT(norm(rig.world().object_marker_pose().p - scene.goal), 0.025);
+  // It came within the paper's rule (its tolerance) on its last leg, before it ended.
+  EXPECT_GT(r.time_to_paper, 0.0);
+  EXPECT_LE(r.time_to_paper, r.time);
+  EXPECT_EQ(r.time_to_tolerance, r.time_to_paper);
   // The planned way and the object both crossed the wall at x = 0 inside the gap.
   ASSERT_GE(r.planned_path.size(), 2u);
   bool crossed = false;

@@ -41,6 +41,8 @@ ExperimentContext make_context(const ExperimentOptions& o, bool evaluate, const 
     throw InputError(p);
   if (const std::string p = range_problem(param::kSamples, samples, "--"); !p.empty())
     throw InputError(p);
+  // Every sweep's goals: the position (and with a heading the heading, or the coverage).
+  ctx.tolerance = parse_tolerance({o.tolerance, o.goal_coverage}, true);
   ctx.options.k = o.k;
   ctx.options.kw = o.kernel_width;
   ctx.options.offset = o.offset;
@@ -152,6 +154,10 @@ void common_options(CLI::App* c, ExperimentOptions& o) {
       ->capture_default_str();
   c->add_option("--out", o.out, "Output prefix: writes PREFIX.json and PREFIX.md");
   add_regression_options(c, o.k, o.kernel_width, o.offset);
+  c->add_option(
+      "--tolerance", o.tolerance,
+      "How near counts as there: POS_M,ANGLE_DEG, the marker's distance (m) and, for goals "
+      "with a heading, the heading (degrees); default 0.022,10 (the paper's rule)");
   c->add_flag("--tracks", o.tracks,
               "Keep each trial's robot and object tracks in the JSON (for figure trajectories)");
   c->add_flag("--resume", o.resume,

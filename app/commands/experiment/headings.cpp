@@ -26,6 +26,9 @@ void register_headings(CLI::App* e, const SharedOptions& o, Action& action) {
       ->delimiter(',')
       ->capture_default_str();
   h->add_option("--trials", o->trials, "Trials per cell")->capture_default_str();
+  h->add_option("--coverage", o->goal_coverage,
+                "Goals with a heading succeed when the object covers at least this share of its "
+                "outline placed at the goal pose, in (0, 1]; replaces --tolerance for them");
   h->add_option("--samples", o->samples, "Initial samples when a strategy must be collected")
       ->capture_default_str();
   h->callback([o, &action] { action = [o] { return run_headings(*o); }; });

@@ -24,6 +24,9 @@ int run_merge(const ExperimentOptions& o) {
     meta.seed = r.meta.value("seed", meta.seed);
     if (r.meta.contains("scenes")) meta.scenes = r.meta["scenes"].get<std::vector<std::string>>();
     meta.coverage = r.meta.value("coverage", meta.coverage);
+    meta.tolerance = r.meta.value("tolerance", meta.tolerance);
+    if (r.meta.contains("goal_coverage"))
+      meta.goal_coverage = r.meta["goal_coverage"].get<double>();
     for (const TrialOutcome& t : r.trials)
       if (seen.insert({t.spec.scene, t.spec.object, t.spec.start, t.spec.method, t.spec.trial,
                        t.spec.samples})

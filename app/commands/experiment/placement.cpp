@@ -34,7 +34,7 @@ int run_placement(const ExperimentOptions& options) {
       ctx.strategies[n] = ctx.strategies.at(strategy_key(n, "active"));
   add_outputs(ctx, o);
   ctx.options.time_limit = o.placement_time_limit;
-  ctx.tolerance.coverage = o.coverage;
+  ctx.tolerance.coverage = o.coverage;  // judged by coverage; the paper's rule is reported beside
   run_sweep("placement", o, ctx,
             placement_specs(ctx.scene, ctx.objects, o.objects, o.trials, o.seed, shard));
   return kOk;
