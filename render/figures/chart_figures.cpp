@@ -70,17 +70,21 @@ draw::Canvas figure_lines(const std::vector<Series>& series, const LineChart& ch
            draw::Anchor::kEnd);
   }
   std::vector<std::pair<draw::Rgba, std::string>> legend;
+  std::vector<double> dashes;
   for (size_t i = 0; i < series.size(); ++i) {
     const Series& se = series[i];
-    const draw::Rgba col = line_colour(se.colour >= 0 ? se.colour : static_cast<int>(i));
+    const int index = se.colour >= 0 ? se.colour : static_cast<int>(i);
+    const draw::Rgba col = line_colour(index);
     std::vector<draw::Px> pts;
     for (auto [x, y] : se.points) pts.push_back({X(x), Y(y)});
-    if (pts.size() >= 2) c.polyline(pts, col, 2.0 * ui);
+    dashed_polyline(c, pts, col, 2.0 * ui, line_dash(index) * ui);
     if (chart.markers)
       for (draw::Px p : pts) c.disc(p, 3.5 * ui, col);
     legend.push_back({col, se.name});
+    dashes.push_back(line_dash(index) * ui);
   }
-  if (!legend.empty()) draw_legend(c, {static_cast<double>(c.width) - 8 * ui, top}, legend, ui);
+  if (!legend.empty())
+    draw_legend(c, {static_cast<double>(c.width) - 8 * ui, top}, legend, ui, dashes);
   return c;
 }
 

@@ -54,6 +54,38 @@ draw::Rgba line_colour(int i) {
   return kLines[((i % 10) + 10) % 10];
 }
 
+double line_dash(int i) {
+  const int round = std::max(0, i) / 10;
+  return round == 0 ? 0.0 : 14.0 / round;
+}
+
+void dashed_polyline(draw::Canvas& c, const std::vector<draw::Px>& pts, draw::Rgba colour,
+                     double width, double dash) {
+  if (pts.size() < 2) return;
+  if (dash <= 0.0) {
+    c.polyline(pts, colour, width);
+    return;
+  }
+  // Walk the line, drawing the first `dash` px of every 2 * dash.
+  double at = 0.0;  // px along the line, from its start
+  for (size_t k = 1; k < pts.size(); ++k) {
+    const draw::Px a = pts[k - 1], b = pts[k];
+    const double len = std::hypot(b.x - a.x, b.y - a.y);
+    double u = 0.0;  // px along this segment
+    while (u < len) {
+      const double phase = std::fmod(at + u, 2.0 * dash);
+      const double step = std::min(len - u, phase < dash ? dash - phase : 2.0 * dash - phase);
+      if (phase < dash) {
+        const double t0 = u / len, t1 = (u + step) / len;
+        c.line({a.x + (b.x - a.x) * t0, a.y + (b.y - a.y) * t0},
+               {a.x + (b.x - a.x) * t1, a.y + (b.y - a.y) * t1}, colour, width);
+      }
+      u += step;
+    }
+    at += len;
+  }
+}
+
 std::string fmt(const char* f, double v) {
   char b[64];
   std::snprintf(b, sizeof b, f, v);

@@ -15,8 +15,13 @@ draw::Canvas blank(const FigureStyle& st);
 /// A colour per index, spread round the hue circle (golden angle), darkened for white paper.
 draw::Rgba hue(int i, uint8_t alpha = 255);
 /// Line colours that stay apart for up to ten series (the golden-angle hues put three of six
-/// objects in greens).
+/// objects in greens); series 10-19 take them again dashed, 20-29 dotted, and so on.
 draw::Rgba line_colour(int i);
+/// The dash length (px at ui 1) of series `i`: 0 (solid) for the first ten.
+double line_dash(int i);
+/// A polyline drawn in dashes of `dash` px with gaps as long (`dash` 0: solid).
+void dashed_polyline(draw::Canvas& c, const std::vector<draw::Px>& pts, draw::Rgba colour,
+                     double width, double dash);
 /// `v` through the printf format `f`.
 std::string fmt(const char* f, double v);
 /// A "nice" tick step for a range: 1, 2 or 5 x 10^k giving about `n` ticks.

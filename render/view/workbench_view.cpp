@@ -134,7 +134,8 @@ void draw_scale_bar(draw::Canvas& c, const WorldToPx& m, draw::Px at, double ui)
 }
 
 void draw_legend(draw::Canvas& c, draw::Px top_right,
-                 const std::vector<std::pair<draw::Rgba, std::string>>& entries, double ui) {
+                 const std::vector<std::pair<draw::Rgba, std::string>>& entries, double ui,
+                 const std::vector<double>& dashes) {
   const double size = 14.0 * ui, row = 20.0 * ui, pad = 8.0 * ui, swatch = 22.0 * ui;
   double w = 0.0;
   for (const auto& e : entries) w = std::max(w, text_width(e.second, size));
@@ -145,7 +146,16 @@ void draw_legend(draw::Canvas& c, draw::Px top_right,
              {160, 160, 160, 255}, ui, true);
   for (size_t i = 0; i < entries.size(); ++i) {
     const double y = lo.y + pad + row * (i + 0.5);
-    c.line({lo.x + pad, y}, {lo.x + pad + swatch, y}, entries[i].first, 3.0 * ui);
+    const double dash = i < dashes.size() ? dashes[i] : 0.0;
+    if (dash <= 0.0) {
+      c.line({lo.x + pad, y}, {lo.x + pad + swatch, y}, entries[i].first, 3.0 * ui);
+    } else {
+      // Dashes across the swatch: two and a bit at the shortest.
+      for (double x = 0.0; x < swatch; x += 2.0 * std::min(dash, swatch / 5.0))
+        c.line({lo.x + pad + x, y},
+               {lo.x + pad + std::min(swatch, x + std::min(dash, swatch / 5.0)), y},
+               entries[i].first, 3.0 * ui);
+    }
     c.text({lo.x + 2 * pad + swatch, y + 0.35 * size}, entries[i].second, size, kInk);
   }
 }

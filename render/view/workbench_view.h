@@ -64,8 +64,10 @@ void draw_dashed_circle(draw::Canvas& c, const WorldToPx& m, Vec2 centre, double
 /// A scale bar of a round length (cm) with its label, its left end at `at`.
 void draw_scale_bar(draw::Canvas& c, const WorldToPx& m, draw::Px at, double ui);
 /// Legend entries as colour swatches and labels, in a box whose top-right corner is `at`.
+/// `dashes` (px, per entry; missing or 0: solid) draws an entry's swatch in dashes.
 void draw_legend(draw::Canvas& c, draw::Px top_right,
-                 const std::vector<std::pair<draw::Rgba, std::string>>& entries, double ui);
+                 const std::vector<std::pair<draw::Rgba, std::string>>& entries, double ui,
+                 const std::vector<double>& dashes = {});
 
 /// The whole view of one frame.
 draw::Canvas draw_workbench(const SceneView& view, const ViewStyle& style = {});

@@ -3,6 +3,7 @@
 
 #include <gtest/gtest.h>
 
+#include "render/figures/figure_parts.h"
 #include "tests/frames/render_test_util.h"
 
 namespace pushbench::render {
@@ -69,6 +70,35 @@ TEST(Figures, LearningCurvePutsFullSuccessOnTheTopGridLine) {
         d && std::abs(d->centre.y - (hundred->at.y - 4.5)) < 0.5)
       found = true;
   EXPECT_TRUE(found) << "a point at 100 % lies on the 100 % grid line";
+}
+
+// Twelve series: the eleventh and twelfth take the first two colours again, dashed, so that no
+// two lines look alike; the first ten are solid.
+TEST(Figures, SeriesPastTenAreDashedInTheirColour) {
+  std::vector<Series> series;
+  for (int i = 0; i < 12; ++i)
+    series.push_back({"s" + std::to_string(i), {{0.0, 5.0 * i}, {100.0, 5.0 * i + 1.0}}});
+  LineChart chart;
+  chart.markers = false;
+  const draw::Canvas c = figure_lines(series, chart, {.width_in = 6, .height_in = 4, .dpi = 100});
+  // Strokes of each series' colour, by series: a solid line is one stroke, a dashed one many.
+  auto strokes_of = [&](draw::Rgba col) {
+    int n = 0;
+    for (const draw::Primitive& p : c.items)
+      if (const draw::Stroke* s = std::get_if<draw::Stroke>(&p);
+          s && s->colour.r == col.r && s->colour.g == col.g && s->colour.b == col.b &&
+          s->width > 1.5)
+        ++n;
+    return n;
+  };
+  const draw::Rgba first = figure_detail::line_colour(0), third = figure_detail::line_colour(2);
+  EXPECT_EQ(figure_detail::line_colour(10).r, first.r);
+  EXPECT_EQ(figure_detail::line_dash(9), 0.0);
+  EXPECT_GT(figure_detail::line_dash(10), 0.0);
+  // Series 2: its line and its legend swatch. Series 0 and 10 share a colour: 0's two solid
+  // strokes, and 10's dashes (14 px every 28) along a plot over 300 px wide and across its swatch.
+  EXPECT_EQ(strokes_of(third), 2);
+  EXPECT_GE(strokes_of(first), 2 + 10);
 }
 
 TEST(Figures, TableTintsNumbersFromRedToGreen) {
