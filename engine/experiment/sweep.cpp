@@ -113,13 +113,28 @@ std::string sweep_command(const std::string& kind, const SweepOptions& o) {
          o.scene + " --seed " + std::to_string(o.seed) + " --shard " + o.shard + extra;
 }
 
+SweepRecord sweep_record(const std::string& kind, const SweepOptions& o,
+                         const std::string& appendix) {
+  SweepOptions whole = o;
+  whole.shard = "0/1";
+  SweepRecord r;
+  r.identity = sweep_identity(kind, whole);
+  r.identity.erase("shard");
+  r.command = sweep_command(kind, whole);
+  r.appendix = appendix;
+  return r;
+}
+
 void save_sweep_results(const std::string& prefix, const std::string& kind, const SweepOptions& o,
-                        const std::vector<TrialOutcome>& trials) {
-  nlohmann::json j = {{"kind", kind},
-                      {"scene", o.scene},
-                      {"seed", o.seed},
-                      {"shard", o.shard},
-                      {"trials", nlohmann::json::array()}};
+                        const std::vector<TrialOutcome>& trials, const SweepRecord& record) {
+  nlohmann::json j = {
+      {"kind", kind},
+      {"scene", o.scene},
+      {"seed", o.seed},
+      {"shard", o.shard},
+      {"sweep",
+       {{"identity", record.identity}, {"command", record.command}, {"appendix", record.appendix}}},
+      {"trials", nlohmann::json::array()}};
   for (const auto& t : trials) j["trials"].push_back(trial_json(t));
   if (kind == "obstacles") j["scenes"] = o.scenes;
   if (kind == "placement") j["coverage"] = o.coverage;

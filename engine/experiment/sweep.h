@@ -56,10 +56,22 @@ nlohmann::json sweep_identity(const std::string& kind, const SweepOptions& o);
 /// The command line that makes this sweep (the first line of its Markdown).
 std::string sweep_command(const std::string& kind, const SweepOptions& o);
 
-/// The results file PREFIX.json: kind, scene, seed, shard, every trial (and the scenes of an
-/// obstacle sweep); written atomically, its directory made.
+/// What a results file keeps of its sweep so that the merge of its shards writes the bytes of
+/// the whole run: the identity without the shard, the whole run's command line, and the text
+/// after its table.
+struct SweepRecord {
+  nlohmann::json identity;
+  std::string command;
+  std::string appendix;
+};
+/// The record of this sweep as one process running all of it would write it.
+SweepRecord sweep_record(const std::string& kind, const SweepOptions& o,
+                         const std::string& appendix);
+
+/// The results file PREFIX.json: kind, scene, seed, shard, the sweep's record, every trial (and
+/// the scenes of an obstacle sweep); written atomically, its directory made.
 void save_sweep_results(const std::string& prefix, const std::string& kind, const SweepOptions& o,
-                        const std::vector<TrialOutcome>& trials);
+                        const std::vector<TrialOutcome>& trials, const SweepRecord& record);
 
 /// Runs `specs` with a journal beside the results (PREFIX.partial.jsonl): each trial is synced
 /// to it as it finishes, and with `resume` the trials an earlier run of the same sweep finished

@@ -169,13 +169,16 @@ expect 0 'pushbench experiment placement --scene fig10 --seed 1 --shard 0/1 --tr
 "$PB" "${pl[@]}" --shard 0/2 --out "$tmp/pl0" > /dev/null 2>&1
 "$PB" "${pl[@]}" --shard 1/2 --out "$tmp/pl1" > /dev/null 2>&1
 expect 0 'wrote .*plm.json \(6 trials\)' "$PB" experiment merge --out "$tmp/plm" "$tmp/pl0.json" "$tmp/pl1.json"
-# (merge orders trials by object name; each trial's text must be the same)
-if python3 -c 'import json, sys
-key = lambda t: (t["object"], t["trial"])
-a, b = (sorted(json.load(open(f))["trials"], key=key) for f in sys.argv[1:])
-sys.exit(not (len(a) == 6 and [json.dumps(t) for t in a] == [json.dumps(t) for t in b]))' "$tmp/plw.json" "$tmp/plm.json"; then
+# (the merge writes the trials in the order one process runs them: the same bytes, both files)
+if cmp -s "$tmp/plw.json" "$tmp/plm.json" && cmp -s "$tmp/plw.md" "$tmp/plm.md"; then
   passes=$((passes + 1))
 else echo "FAIL: the merged placement shards differ from the whole run"; fails=$((fails + 1)); fi
+# shards missing, given twice or of another sweep are refused, naming them
+expect 2 'shard 1/2 missing' "$PB" experiment merge --out "$tmp/plx" "$tmp/pl0.json"
+expect 2 'shard 0/2 given twice: .*pl0.json and .*pl0b.json' sh -c "cp '$tmp/pl0.json' '$tmp/pl0b.json' && '$PB' experiment merge --out '$tmp/plx' '$tmp/pl0.json' '$tmp/pl0b.json' '$tmp/pl1.json'"
+"$PB" "${pl[@]}" --shard 1/2 --k 7 --out "$tmp/pl1k" > /dev/null 2>&1
+expect 2 'pl1k.json: another sweep than .*pl0.json \(k differ\)' "$PB" experiment merge --out "$tmp/plx" "$tmp/pl0.json" "$tmp/pl1k.json"
+no_file "$tmp/plx.json"
 expect 0 'wrote .*fp-worst.png' "$PB" figure placement --results "$tmp/plw.json" --out "$tmp/fp.png"
 check_file "$tmp/fp.png"
 expect 2 "a 'table' result, not 'placement'" "$PB" figure placement --results "$tmp/m.json"
@@ -264,7 +267,8 @@ if [ -f "$tmp/cut.partial.jsonl" ] && [ ! -f "$tmp/cut.json" ]; then
   expect 2 'sc.partial.jsonl: was started with other options' "$PB" "${sweep[@]}" --scene "$tmp/scene-copy.json" --out "$tmp/sc" --resume
   cp "$ASSETS/scenes/fig10.json" "$tmp/scene-copy.json"  # the scene as it was: the journal is taken up
   expect 0 'wrote .*sc.json \(8 trials\)' "$PB" "${sweep[@]}" --scene "$tmp/scene-copy.json" --out "$tmp/sc" --resume
-  if cmp -s <(grep -v '"scene":' "$tmp/whole.json") <(grep -v '"scene":' "$tmp/sc.json"); then passes=$((passes + 1));
+  # (all but the lines naming the scene: its path, and the command line that gives it)
+  if cmp -s <(grep -v -e '"scene":' -e '"command":' "$tmp/whole.json") <(grep -v -e '"scene":' -e '"command":' "$tmp/sc.json"); then passes=$((passes + 1));
   else echo "FAIL: the sweep resumed over the scene's copy differs from the uninterrupted one"; fails=$((fails + 1)); fi
   { head -1 "$tmp/cut.partial.jsonl"; echo '{"object": "disk",'; tail -n +2 "$tmp/cut.partial.jsonl"; } > "$tmp/mid.partial.jsonl"
   expect 2 'mid.partial.jsonl:2: invalid JSON' "$PB" "${sweep[@]}" --out "$tmp/mid" --resume

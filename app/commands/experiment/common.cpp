@@ -97,8 +97,9 @@ std::function<void(int, int, const TrialOutcome&)> progress_printer() {
 
 void write_sweep_files(const std::string& prefix, const std::string& kind, const SweepOptions& o,
                        const std::vector<TrialOutcome>& trials, const std::string& command,
-                       const std::string& appendix) {
-  save_sweep_results(prefix, kind, o, trials);
+                       const SweepRecord& record) {
+  save_sweep_results(prefix, kind, o, trials, record);
+  const std::string& appendix = record.appendix;
   const std::string md = "<!-- " + command + " -->\n" +
                          (kind == "table"       ? table_markdown(trials)
                           : kind == "obstacles" ? obstacles_markdown(trials)
@@ -118,10 +119,11 @@ void run_sweep(const std::string& kind, const ExperimentOptions& o, const Experi
   run_journaled(
       kind, o, prefix, o.resume, ctx, specs,
       [&](const std::vector<TrialOutcome>& trials) {
+        const std::string appendix = kind == "table" || kind == "learning" || kind == "placement"
+                                         ? strategies_markdown(ctx.strategies, o.objects)
+                                         : "";
         write_sweep_files(prefix, kind, o, trials, sweep_command(kind, o),
-                          kind == "table" || kind == "learning" || kind == "placement"
-                              ? strategies_markdown(ctx.strategies, o.objects)
-                              : "");
+                          sweep_record(kind, o, appendix));
       },
       progress_printer());
 }

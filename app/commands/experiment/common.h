@@ -44,7 +44,7 @@ void add_outputs(ExperimentContext& ctx, const ExperimentOptions& o);
 /// (and `appendix` after it).
 void write_sweep_files(const std::string& prefix, const std::string& kind, const SweepOptions& o,
                        const std::vector<TrialOutcome>& trials, const std::string& command,
-                       const std::string& appendix = "");
+                       const SweepRecord& record);
 
 /// Runs `specs` beside a journal (resumable) and writes the sweep's files; the table and
 /// learning sweeps list the strategies they used after their table.
