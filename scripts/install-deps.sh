@@ -32,6 +32,8 @@ PACKAGES=(
   chromium
   # a real V4L2 camera device for tests: the kernel's vivid driver, in a QEMU virtual machine
   qemu-system-x86 linux-image-amd64 busybox-static cpio v4l-utils
+  # sweeps as Slurm job arrays: a single-node Slurm the tests start and stop themselves
+  slurm-wlm munge
 )
 
 missing=()

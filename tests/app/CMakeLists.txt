@@ -38,3 +38,10 @@ target_link_libraries(link_stranger PRIVATE pushbench::link_transport)
 add_test(NAME robot_link.hostile COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/robot_link_test.sh
   $<TARGET_FILE:pushbench> ${PROJECT_SOURCE_DIR}/assets hostile $<TARGET_FILE:link_stranger>)
 set_tests_properties(robot_link.hostile PROPERTIES TIMEOUT 1200)
+
+# Sweeps on a real, single-node Slurm that the test starts and stops itself (slurm-wlm, munge):
+# a 4-task job array and its afterok merge against one process, byte for byte, and a task
+# cancelled mid-run and submitted again. Skips (77) where the daemons cannot run.
+add_test(NAME slurm.array COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/slurm_test.sh
+  $<TARGET_FILE:pushbench>)
+set_tests_properties(slurm.array PROPERTIES TIMEOUT 1500 SKIP_RETURN_CODE 77)
