@@ -116,7 +116,7 @@ wait_jobs() {
 # --- the sweep: Fig. 11 on two objects; its strategies collected once, before the array ---
 sweep=(experiment table --objects disk,L-shape --strategies "$W/s")
 "$PB" "${sweep[@]}" --out "$W/one" > "$W/one.log" 2>&1
-check "the one-process sweep runs (exit 0)" [ -f "$W/one.json" ]
+check "the one-process sweep writes its results" [ -f "$W/one.json" ]
 
 # A 4-task array of the same sweep (--shard i/4 --resume into one directory) and a merge that
 # depends on it.

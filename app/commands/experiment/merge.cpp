@@ -118,9 +118,10 @@ int run_merge(const ExperimentOptions& o) {
                                               b.spec.start, b.spec.trial, b.spec.method);
   });
   meta.shard = "merged";
+  // No record: the files did not keep their sweep's, and the command's defaults are not it.
   write_sweep_files(o.out, first.kind, meta, all,
                     "pushbench experiment merge of " + std::to_string(o.inputs.size()) + " files",
-                    sweep_record(first.kind, meta, ""));
+                    SweepRecord{});
   return kOk;
 }
 
