@@ -46,7 +46,7 @@ pushbench_module(fidelity FOLDER engine/fidelity SOURCES analytic.cpp pushes.cpp
   PRIVATE_EXTERNAL nlohmann_json::nlohmann_json)
 # The sweeps: their trials on one worker pool, their strategies, result files and journals.
 pushbench_module(experiment FOLDER engine/experiment
-  SOURCES experiment.cpp pool.cpp provision.cpp sweep.cpp results.cpp journal.cpp
+  SOURCES experiment.cpp pool.cpp provision.cpp sweep.cpp results.cpp journal.cpp progress.cpp
   USES collect
   EXTERNAL nlohmann_json::nlohmann_json Threads::Threads
   PRIVATE_EXTERNAL spdlog::spdlog)

@@ -91,6 +91,9 @@ struct ExperimentContext {
   // The supplemental samples of a straight learned delivery, for a caller that keeps them
   // (the transfer experiment); called on the trial's own thread.
   std::function<void(const PushSample&)> on_push;
+  /// Wall time (s since the epoch) that a sweep's journal stamps its trials with, for the
+  /// progress view; empty: no stamps. Never part of a result.
+  std::function<double()> wall_clock;
 };
 
 /// The key of a trial's strategy in ExperimentContext::strategies: the object's name, with

@@ -2,6 +2,7 @@
 
 #include <spdlog/spdlog.h>
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -17,11 +18,30 @@ using SpecKey = std::tuple<std::string, std::string, std::string, std::string, i
 SpecKey key_of(const TrialSpec& s) {
   return {s.scene, s.object, s.start, s.method, s.trial, s.samples};
 }
+/// The journal's first line: the sweep's options and how many trials it has.
+std::string head_line(const nlohmann::json& options, size_t trials) {
+  return nlohmann::json{{"sweep", options}, {"trials", trials}}.dump() + "\n";
+}
 }  // namespace
 
+std::string differing_keys(const nlohmann::json& a, const nlohmann::json& b) {
+  if (!a.is_object() || !b.is_object()) return a == b ? "" : "its options";
+  std::string keys;
+  auto add = [&](const std::string& k) {
+    keys += (keys.empty() ? "" : ", ") +
+            (k == "input_files" ? std::string("input_files (the scene or object files were edited)")
+                                : k);
+  };
+  for (const auto& [k, v] : a.items())
+    if (!b.contains(k) || b[k] != v) add(k);
+  for (const auto& [k, v] : b.items())
+    if (!a.contains(k)) add(k);
+  return keys;
+}
+
 SweepJournal::SweepJournal(std::string path, const nlohmann::json& options,
-                           const std::vector<TrialSpec>& specs, bool resume)
-    : path_(std::move(path)), specs_(specs) {
+                           const std::vector<TrialSpec>& specs, bool resume, WallClock clock)
+    : path_(std::move(path)), specs_(specs), clock_(std::move(clock)) {
   namespace fs = std::filesystem;
   const bool exists = fs::exists(path_);
   if (exists && !resume)
@@ -39,9 +59,11 @@ SweepJournal::SweepJournal(std::string path, const nlohmann::json& options,
       throw InputError(path_ +
                        ":1: not a sweep journal (no \"sweep\" line); delete it to start again");
     if (head.at("sweep") != options)
-      throw InputError(path_ + ": was started with other options (" + head.at("sweep").dump() +
-                       "); delete it or rerun with those");
+      throw InputError(path_ + ": was started with other options (" +
+                       differing_keys(head.at("sweep"), options) + " differ: it has " +
+                       head.at("sweep").dump() + "); delete it or rerun with those");
     std::map<SpecKey, const TrialSpec*> wanted;
+    std::vector<std::string> kept;  // the lines taken up, as they were written
     for (const TrialSpec& s : specs_) wanted[key_of(s)] = &s;
     for (size_t i = 1; i < lines.size(); ++i) {
       const std::string where = path_ + ":" + std::to_string(i + 1);
@@ -62,15 +84,16 @@ SweepJournal::SweepJournal(std::string path, const nlohmann::json& options,
                          " is not one of this sweep's");
       wanted.erase(it);
       done_.push_back(std::move(t));
+      kept.push_back(lines[i]);
     }
     // Rewrite what was read, so that a dropped half line does not stay in the middle.
-    std::string text = nlohmann::json{{"sweep", options}}.dump() + "\n";
-    for (const TrialOutcome& t : done_) text += trial_json(t).dump() + "\n";
+    std::string text = head_line(options, specs_.size());
+    for (const std::string& line : kept) text += line + "\n";
     write_file_atomically(path_, text);
     out_ = std::make_unique<SyncedAppender>(path_, false);
   } else {
     out_ = std::make_unique<SyncedAppender>(path_, true);
-    out_->write(nlohmann::json{{"sweep", options}}.dump() + "\n");
+    out_->write(head_line(options, specs_.size()));
   }
 }
 
@@ -83,7 +106,11 @@ std::vector<TrialSpec> SweepJournal::remaining() const {
   return out;
 }
 
-void SweepJournal::record(const TrialOutcome& t) { out_->write(trial_json(t).dump() + "\n"); }
+void SweepJournal::record(const TrialOutcome& t) {
+  nlohmann::json j = trial_json(t);
+  if (clock_) j["at"] = std::round(clock_() * 1000.0) / 1000.0;  // ms are enough for a rate
+  out_->write(j.dump() + "\n");
+}
 
 std::vector<TrialOutcome> SweepJournal::all(const std::vector<TrialOutcome>& fresh) const {
   std::map<SpecKey, const TrialOutcome*> by;

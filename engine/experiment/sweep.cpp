@@ -3,8 +3,11 @@
 #include <spdlog/spdlog.h>
 
 #include <cstdio>
+#include <filesystem>
+#include <optional>
 
 #include "engine/core/atomic_file.h"
+#include "engine/core/error.h"
 #include "engine/core/hash.h"
 #include "engine/experiment/journal.h"
 #include "engine/experiment/results.h"
@@ -144,13 +147,42 @@ void save_sweep_results(const std::string& prefix, const std::string& kind, cons
   write_file_atomically(prefix + ".json", j.dump(1) + "\n");
 }
 
+namespace {
+/// The trials of PREFIX.json when it holds this very sweep (the same identity and shard, every
+/// trial): a task that finished and was started again has nothing to do.
+std::optional<std::vector<TrialOutcome>> finished_results(const std::string& kind,
+                                                          const SweepOptions& o,
+                                                          const std::string& prefix,
+                                                          size_t trials) {
+  if (!std::filesystem::exists(prefix + ".json")) return std::nullopt;
+  try {
+    ResultsFile r = load_results(prefix + ".json");
+    const nlohmann::json sweep = r.meta.value("sweep", nlohmann::json::object());
+    if (r.kind == kind && r.meta.value("shard", std::string()) == o.shard && sweep.is_object() &&
+        sweep.value("identity", nlohmann::json()) == sweep_record(kind, o, "").identity &&
+        r.trials.size() == trials)
+      return std::move(r.trials);
+  } catch (const InputError&) {
+    // Not a results file of a sweep: the run writes one.
+  }
+  return std::nullopt;
+}
+}  // namespace
+
 std::vector<TrialOutcome> run_journaled(
     const std::string& kind, const SweepOptions& o, const std::string& prefix, bool resume,
     const ExperimentContext& ctx, const std::vector<TrialSpec>& specs,
     const std::function<void(const std::vector<TrialOutcome>&)>& save,
     const std::function<void(int, int, const TrialOutcome&)>& on_trial) {
   make_parent_directories(prefix + ".partial.jsonl");
-  SweepJournal journal(prefix + ".partial.jsonl", sweep_identity(kind, o), specs, resume);
+  if (resume && !std::filesystem::exists(prefix + ".partial.jsonl"))
+    if (auto done = finished_results(kind, o, prefix, specs.size())) {
+      spdlog::info("{}.json: this sweep is done ({} trials); nothing to resume", prefix,
+                   done->size());
+      return std::move(*done);
+    }
+  SweepJournal journal(prefix + ".partial.jsonl", sweep_identity(kind, o), specs, resume,
+                       ctx.wall_clock);
   if (journal.resumed() > 0)
     spdlog::info("resuming {}: {} of {} trials were done", journal.path(), journal.resumed(),
                  specs.size());
