@@ -9,7 +9,8 @@ add_executable(pushbench main.cpp cli.cpp hardware.cpp jobs.cpp render_flags.cpp
   commands/experiment/table.cpp commands/experiment/headings.cpp
   commands/experiment/obstacles.cpp commands/experiment/learning.cpp
   commands/experiment/transfer.cpp commands/experiment/merge.cpp
-  commands/experiment/placement.cpp)
+  commands/experiment/placement.cpp commands/experiment/slurm.cpp
+  commands/experiment/status.cpp)
 pushbench_expose(pushbench PRIVATE app)
 target_link_libraries(pushbench PRIVATE pushbench::fidelity pushbench::robot_sim pushbench::link_plant
   pushbench::camera pushbench::serve pushbench::report pushbench::render_figures

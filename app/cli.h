@@ -6,6 +6,7 @@
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "engine/api/params.h"
 #include "engine/core/geometry.h"
@@ -75,7 +76,8 @@ void register_check(CLI::App& app, Action& action);
 void register_generate(CLI::App& app, Action& action);
 void register_collect(CLI::App& app, Action& action);
 void register_deliver(CLI::App& app, Action& action);
-void register_experiment(CLI::App& app, Action& action);
+/// `argv` is the whole command line: a sweep given to Slurm hands it on to its tasks.
+void register_experiment(CLI::App& app, Action& action, const std::vector<std::string>& argv);
 void register_figure(CLI::App& app, Action& action);
 void register_demo(CLI::App& app, Action& action);
 void register_track(CLI::App& app, Action& action);

@@ -26,7 +26,7 @@ int main(int argc, char** argv) {
   app::register_generate(app, action);
   app::register_collect(app, action);
   app::register_deliver(app, action);
-  app::register_experiment(app, action);
+  app::register_experiment(app, action, {argv, argv + argc});
   app::register_figure(app, action);
   app::register_demo(app, action);
   app::register_track(app, action);

@@ -7,6 +7,11 @@ add_test(NAME cli.camera
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_camera_test.sh $<TARGET_FILE:pushbench>
           ${PROJECT_SOURCE_DIR}/assets ${PROJECT_SOURCE_DIR}/tests/data ${PUSHBENCH_VISP_IMAGES})
 
+# ... experiment --slurm and status without a cluster: a stand-in sbatch, the jobs run by hand.
+add_test(NAME cli.slurm_submit
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_slurm_test.sh $<TARGET_FILE:pushbench>
+          ${PROJECT_SOURCE_DIR}/assets ${PROJECT_SOURCE_DIR}/tests/data ${PUSHBENCH_VISP_IMAGES})
+
 # ... and as a process: a controller killed mid-drive, the deadman in the robot's log.
 add_test(NAME cli.robot_sim COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/robot_sim_test.sh $<TARGET_FILE:pushbench>
   ${PROJECT_SOURCE_DIR}/assets)

@@ -11,6 +11,7 @@
 #include "engine/api/params.h"
 #include "engine/core/atomic_file.h"
 #include "engine/experiment/pool.h"
+#include "engine/experiment/progress.h"
 #include "engine/experiment/provision.h"
 #include "engine/experiment/results.h"
 #include "engine/report/sweeps.h"
@@ -19,6 +20,10 @@
 namespace fs = std::filesystem;
 
 namespace pushbench::app {
+
+double wall_seconds() {
+  return std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count();
+}
 
 void write_file(const std::string& path, const std::string& text) {
   make_parent_directories(path);
@@ -36,6 +41,7 @@ int threads_of(const ExperimentOptions& o) {
 
 ExperimentContext make_context(const ExperimentOptions& o, bool evaluate, const std::string& suffix,
                                int samples, const std::vector<std::string>& methods) {
+  check_slurm_flags(o);
   ExperimentContext ctx;
   if (const std::string p = options_problem({o.k, o.kernel_width, o.offset}, "--"); !p.empty())
     throw InputError(p);
@@ -48,9 +54,6 @@ ExperimentContext make_context(const ExperimentOptions& o, bool evaluate, const 
   ctx.options.offset = o.offset;
   ctx.scene = load_scene(resolve_asset(o.scene, "scenes"));
   ctx.threads = threads_of(o);
-  std::error_code ec;
-  fs::create_directories(o.strategies, ec);
-  if (ec) throw InputError(o.strategies + ": cannot create directory: " + ec.message());
   for (const auto& n : o.objects) ctx.objects[n] = load_object(resolve_asset(n, "objects"));
   const bool random = std::any_of(methods.begin(), methods.end(),
                                   [](const std::string& m) { return m != "active"; });
@@ -64,6 +67,16 @@ ExperimentContext make_context(const ExperimentOptions& o, bool evaluate, const 
                          o.strategies + "/" + obj.name + (a ? "-active" : "") + suffix + ".csv",
                          a && o.active_samples > 0 && evaluate ? o.active_samples : samples});
       }
+  ctx.wall_clock = wall_seconds;
+  if (o.slurm > 0) {
+    // Submitting: the collection job provisions them; the trials are only counted here.
+    for (const StrategyNeed& n : needs)
+      ctx.strategies[strategy_key(n.object, n.active ? "active" : "learned")] = {};
+    return ctx;
+  }
+  std::error_code ec;
+  fs::create_directories(o.strategies, ec);
+  if (ec) throw InputError(o.strategies + ": cannot create directory: " + ec.message());
   provision_strategies(ctx, needs, evaluate, o.seed);
   return ctx;
 }
@@ -113,9 +126,24 @@ void write_sweep_files(const std::string& prefix, const std::string& kind, const
               prefix.c_str());
 }
 
+std::string sweep_prefix(const std::string& kind, const ExperimentOptions& o) {
+  if (!o.out.empty()) return o.out;
+  const Shard shard = parse_shard(o.shard);
+  return shard.count == 1 ? "out/" + kind : shard_prefix("out/" + kind, shard.index, shard.count);
+}
+
 void run_sweep(const std::string& kind, const ExperimentOptions& o, const ExperimentContext& ctx,
                const std::vector<TrialSpec>& specs) {
-  const std::string prefix = o.out.empty() ? "out/" + kind : o.out;
+  if (o.collect_only) {
+    std::printf("the strategies of the sweep are in %s (%zu); its %zu trials did not run\n",
+                o.strategies.c_str(), ctx.strategies.size(), specs.size());
+    return;
+  }
+  if (o.slurm > 0) {
+    submit_slurm(kind, o, specs);
+    return;
+  }
+  const std::string prefix = sweep_prefix(kind, o);
   run_journaled(
       kind, o, prefix, o.resume, ctx, specs,
       [&](const std::vector<TrialOutcome>& trials) {
@@ -165,6 +193,18 @@ void common_options(CLI::App* c, ExperimentOptions& o) {
   c->add_flag("--resume", o.resume,
               "Continue an interrupted sweep from PREFIX.partial.jsonl, running only the trials "
               "it lacks (the same options are required)");
+  c->add_option("--slurm", o.slurm,
+                "Submit the sweep to Slurm as N array tasks (task i runs --shard i/N --resume "
+                "into PREFIX.shard-I-of-N), after a job that collects its strategies once and "
+                "before a merge into PREFIX; prints the job ids (see experiment status)");
+  c->add_flag("--slurm-dry-run", o.slurm_dry_run,
+              "With --slurm: print the job scripts and the sbatch commands, submit nothing");
+  c->add_option("--slurm-args", o.slurm_args,
+                "With --slurm: sbatch's flags for every job, e.g. \"--partition=short "
+                "--account=lab --time=2:00:00 --mem=4G\"");
+  c->add_flag("--collect-only", o.collect_only,
+              "Collect (or check) the strategies the sweep needs, then stop (the Slurm "
+              "collection job)");
   c->add_option("--tracker", o.tracker,
                 "truth | camera (AprilTag on simulated ceiling-camera frames)")
       ->capture_default_str();

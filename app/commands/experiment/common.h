@@ -26,7 +26,31 @@ struct ExperimentOptions : SweepOptions {
   int deliveries = 120;                      // transfer
   int placement_trials = 100;                // placement: trials per object
   RenderFlags render;
+  // Spread over a Slurm cluster: as many array tasks (0: run here), the scripts printed
+  // instead of submitted, sbatch's own flags for every job (partition, account, time, memory).
+  int slurm = 0;
+  bool slurm_dry_run = false;
+  std::string slurm_args;
+  bool collect_only = false;      // collect (or check) the strategies, then stop
+  std::vector<std::string> argv;  // the command line, handed on to the Slurm tasks
+  bool watch = false;             // status: until the results are written
+  double watch_interval = 2.0;    // status --watch: between reads (s)
 };
+
+/// The prefix of a sweep's files: --out, else out/KIND (a shard's: out/KIND.shard-I-of-N).
+std::string sweep_prefix(const std::string& kind, const ExperimentOptions& o);
+
+/// Submits the sweep (its whole `specs`) to Slurm as o.slurm array tasks after a collection job
+/// and before a merge job, or with o.slurm_dry_run prints their scripts; app/commands/
+/// experiment/slurm.cpp.
+int submit_slurm(const std::string& kind, const ExperimentOptions& o,
+                 const std::vector<TrialSpec>& specs);
+/// Refuses --slurm's flags where they do not go together (before anything is loaded).
+void check_slurm_flags(const ExperimentOptions& o);
+
+/// Wall time, s since the epoch: what a journal stamps its trials with and the progress view
+/// reads them against.
+double wall_seconds();
 
 /// Writes a result file atomically, creating its directory.
 void write_file(const std::string& path, const std::string& text);
@@ -47,7 +71,8 @@ void write_sweep_files(const std::string& prefix, const std::string& kind, const
                        const SweepRecord& record);
 
 /// Runs `specs` beside a journal (resumable) and writes the sweep's files; the table and
-/// learning sweeps list the strategies they used after their table.
+/// learning sweeps list the strategies they used after their table. With --collect-only it
+/// stops once the strategies are there; with --slurm it submits the sweep instead.
 void run_sweep(const std::string& kind, const ExperimentOptions& o, const ExperimentContext& ctx,
                const std::vector<TrialSpec>& specs);
 
@@ -67,5 +92,6 @@ void register_obstacles(CLI::App* e, const SharedOptions& o, Action& action);
 void register_learning(CLI::App* e, const SharedOptions& o, Action& action);
 void register_transfer(CLI::App* e, const SharedOptions& o, Action& action);
 void register_merge(CLI::App* e, const SharedOptions& o, Action& action);
+void register_status(CLI::App* e, const SharedOptions& o, Action& action);
 
 }  // namespace pushbench::app

@@ -107,6 +107,8 @@ void register_transfer(CLI::App* e, const SharedOptions& o, Action& action) {
   common_options(tr, *o);
   tr->remove_option(tr->get_option("--shard"));
   tr->remove_option(tr->get_option("--resume"));
+  for (const char* f : {"--slurm", "--slurm-dry-run", "--slurm-args", "--collect-only"})
+    tr->remove_option(tr->get_option(f));
   tr->add_option("--starts", o->starts, "Named starts, in turn")
       ->delimiter(',')
       ->capture_default_str();
