@@ -45,8 +45,10 @@ add_test(NAME robot_link.hostile COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/robot_
 set_tests_properties(robot_link.hostile PROPERTIES TIMEOUT 1200)
 
 # Sweeps on a real, single-node Slurm that the test starts and stops itself (slurm-wlm, munge):
-# a 4-task job array and its afterok merge against one process, byte for byte, and a task
-# cancelled mid-run and submitted again. Skips (77) where the daemons cannot run.
+# experiment --slurm 4 (collection, 4-task array, afterok merge) against one process, byte for
+# byte, with a task requeued mid-run, and again with a task cancelled and the sweep submitted
+# again; the dry run's scripts, the watch. Skips (77) where the daemons cannot run. About 3.5
+# min, most of it Slurm holding the requeued task (idle).
 add_test(NAME slurm.array COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/slurm_test.sh
   $<TARGET_FILE:pushbench>)
 set_tests_properties(slurm.array PROPERTIES TIMEOUT 1500 SKIP_RETURN_CODE 77)

@@ -5,6 +5,7 @@
 #   - experiment table --slurm 4 (Fig. 11 on two objects): a collection job, a 4-task array and
 #     an afterok merge give the bytes of the same sweep run in one process; the scripts it
 #     submits are those its dry run prints; status --watch follows it until the merge is written;
+#     a task requeued mid-run (scontrol requeue) goes on from its journal to the same bytes;
 #   - a task cancelled mid-run: the watch ends saying so, and the sweep submitted again with
 #     --resume runs that shard alone, from its journal, to the same bytes.
 # Skips (exit 77) with the reason where this machine cannot run the daemons.
@@ -55,7 +56,18 @@ check "the submitted scripts are the dry run's" scripts_as_dry
 # The progress view follows it until the merge is written.
 "$PB" experiment status "$W/a" --watch --interval 0.2 > "$W/watch.txt" 2>&1 &
 watch=$!
+# Task 1 requeued mid-run (what Slurm does when a node is lost): killed, queued again (Slurm
+# makes a requeued job wait about two minutes), and run from its journal. Wait for a state:
+# its journal holds at least two trials.
+j="$W/a.shard-1-of-4.partial.jsonl"
+for _ in $(seq 6000); do
+  [ -f "$j" ] && [ "$(wc -l < "$j")" -ge 3 ] && break
+  [ -f "$W/a.shard-1-of-4.json" ] && break
+  sleep 0.05
+done
+check "task 1 requeued mid-run" scontrol requeue "$(job_ids "$W/a" array)_1"
 wait_jobs "$(job_ids "$W/a" collect array merge)"
+check "the requeued task took its journal up" grep -q 'resuming .*a.shard-1-of-4.partial.jsonl: [0-9]* of 60 trials were done' "$W/a.slurm/task-1.log"
 wait $watch
 check "status --watch ends once the merge is written" test $? -eq 0
 check "... with its view of the sweep" grep -qE '^  all +240/240 +[0-9]+ +100 %$' "$W/watch.txt"
