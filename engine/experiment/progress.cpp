@@ -128,9 +128,12 @@ SweepProgress read_progress(const std::string& prefix, double now) {
   nlohmann::json whole_id;
   const bool has_whole = read_part(prefix, whole, whole_id, stamps);
   if (s.shards.empty()) {
-    if (!has_whole)
+    if (!has_whole) {
+      const bool suffixed = prefix.size() > 5 && prefix.compare(prefix.size() - 5, 5, ".json") == 0;
       throw InputError(prefix + ": no sweep there (no " + prefix + ".json, " + prefix +
-                       ".partial.jsonl or " + prefix + ".shard-I-of-N files)");
+                       ".partial.jsonl or " + prefix + ".shard-I-of-N files)" +
+                       (suffixed ? "; give the sweep's PREFIX, without .json" : ""));
+    }
     whole.shard = "0/1";
     s.shards.push_back(whole);
     s.merged = whole.state == ShardProgress::State::kDone;

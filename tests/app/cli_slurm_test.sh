@@ -130,6 +130,7 @@ mkdir -p "$tmp/hand"
 check_file "$tmp/hand/out/table.shard-1-of-2.json"
 expect 0 '^  0/2 +0/\? +0 +not started$' "$PB" experiment status "$tmp/hand/out/table"
 expect 2 'no sweep there' "$PB" experiment status "$tmp/nothing"
+expect 2 "one.json.json, .*; give the sweep's PREFIX, without .json" "$PB" experiment status "$tmp/one.json"
 expect 2 '--interval: must be in' "$PB" experiment status "$tmp/one" --interval 0
 
 finish
