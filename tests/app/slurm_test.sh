@@ -31,7 +31,9 @@ check() {
 source "$(dirname "$0")/slurm_cluster.sh"
 
 # --- the sweep: Fig. 11 on two objects, in one process ---
-sweep=(experiment table --objects disk,L-shape)
+# (30 trials a cell: 180 a task, so that a task is still running when it is requeued or
+# cancelled, however busy the machine is)
+sweep=(experiment table --objects disk,L-shape --trials 30)
 "$PB" "${sweep[@]}" --strategies "$W/s" --out "$W/one" > "$W/one.log" 2>&1
 check "the one-process sweep writes its results" [ -f "$W/one.json" ]
 
@@ -65,12 +67,13 @@ for _ in $(seq 6000); do
   [ -f "$W/a.shard-1-of-4.json" ] && break
   sleep 0.05
 done
+check "task 1 is still running when it is requeued" test ! -f "$W/a.shard-1-of-4.json"
 check "task 1 requeued mid-run" scontrol requeue "$(job_ids "$W/a" array)_1"
 wait_jobs "$(job_ids "$W/a" collect array merge)"
-check "the requeued task took its journal up" grep -q 'resuming .*a.shard-1-of-4.partial.jsonl: [0-9]* of 60 trials were done' "$W/a.slurm/task-1.log"
+check "the requeued task took its journal up" grep -q 'resuming .*a.shard-1-of-4.partial.jsonl: [0-9]* of 180 trials were done' "$W/a.slurm/task-1.log"
 wait $watch
 check "status --watch ends once the merge is written" test $? -eq 0
-check "... with its view of the sweep" grep -qE '^  all +240/240 +[0-9]+ +100 %$' "$W/watch.txt"
+check "... with its view of the sweep" grep -qE '^  all +720/720 +[0-9]+ +100 %$' "$W/watch.txt"
 check "the collection job collected the strategies" grep -q 'collected .*sa/L-shape.csv' "$W/a.slurm/collect.log"
 check "... and the tasks reused them" grep -q 'reusing .*sa/L-shape.csv' "$W/a.slurm/task-3.log"
 check "the merged JSON is the one-process JSON, byte for byte" cmp -s "$W/one.json" "$W/a.json"
@@ -94,7 +97,7 @@ check "the cancelled task left its journal and no results" \
 "$PB" experiment status "$W/b" --watch --interval 0.2 > "$W/watch-b.txt" 2>&1
 check "status --watch says the jobs ended without the results (exit 1)" test $? -eq 1
 check "... naming the logs" grep -q 'the Slurm jobs have left the queue and the results are not written; see .*b.slurm/\*.log' "$W/watch-b.txt"
-check "... and the cancelled shard part-way" grep -qE '^  2/4 +[0-9]+/60 +[0-9]+ +running$' "$W/watch-b.txt"
+check "... and the cancelled shard part-way" grep -qE '^  2/4 +[0-9]+/180 +[0-9]+ +running$' "$W/watch-b.txt"
 "$PB" "${sweep[@]}" --strategies "$W/sa" --slurm 4 --resume --out "$W/b" > "$W/submit-b2.txt" 2>&1
 cat "$W/submit-b2.txt"
 check "submitted again, only the shard not done is in the array" grep -q '(tasks 2 of 4)' "$W/submit-b2.txt"

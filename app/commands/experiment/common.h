@@ -43,8 +43,8 @@ std::string sweep_prefix(const std::string& kind, const ExperimentOptions& o);
 /// Submits the sweep (its whole `specs`) to Slurm as o.slurm array tasks after a collection job
 /// and before a merge job, or with o.slurm_dry_run prints their scripts; app/commands/
 /// experiment/slurm.cpp.
-int submit_slurm(const std::string& kind, const ExperimentOptions& o,
-                 const std::vector<TrialSpec>& specs);
+void submit_slurm(const std::string& kind, const ExperimentOptions& o,
+                  const std::vector<TrialSpec>& specs);
 /// Refuses --slurm's flags where they do not go together (before anything is loaded).
 void check_slurm_flags(const ExperimentOptions& o);
 

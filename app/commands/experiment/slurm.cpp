@@ -336,8 +336,8 @@ void check_slurm_flags(const ExperimentOptions& o) {
   sbatch_flags(o.slurm_args);  // bad flags before anything is loaded
 }
 
-int submit_slurm(const std::string& kind, const ExperimentOptions& o,
-                 const std::vector<TrialSpec>& specs) {
+void submit_slurm(const std::string& kind, const ExperimentOptions& o,
+                  const std::vector<TrialSpec>& specs) {
   if (static_cast<size_t>(o.slurm) > specs.size())
     throw InputError("--slurm " + std::to_string(o.slurm) + ": the sweep has " +
                      std::to_string(specs.size()) + " trials; give at most " +
@@ -373,7 +373,7 @@ int submit_slurm(const std::string& kind, const ExperimentOptions& o,
         "\n# %s, submitted as:\n#   %s\n%s", merge.c_str(),
         joined_words(sbatch_command(p, merge, p.pending.empty() ? "<collect>" : "<array>")).c_str(),
         merge_script(p).c_str());
-    return kOk;
+    return;
   }
 
   // The journals first, so that every shard's count is known from the start (status) and a
@@ -424,7 +424,6 @@ int submit_slurm(const std::string& kind, const ExperimentOptions& o,
               kind.c_str(), collect_id.c_str(), array_id.empty() ? "none" : array_id.c_str(),
               tasks.empty() ? "none" : tasks.c_str(), o.slurm, merge_id.c_str());
   std::printf("follow it: pushbench experiment status %s --watch\n", sweep_prefix(kind, o).c_str());
-  return kOk;
 }
 
 }  // namespace pushbench::app
