@@ -42,6 +42,16 @@ job_ids() {
   python3 -c 'import json, sys; j = json.load(open(sys.argv[1])); print(",".join(j[k] for k in sys.argv[2:] if j[k]))' "$1.slurm/jobs.json" "${@:2}"
 }
 
+# Waits for a state: the journal of the shard at prefix $1 holds its header and at least two
+# trials (or the shard is done, which the caller's check reports); bounded: 5 minutes.
+wait_two_trials() {
+  for _ in $(seq 6000); do
+    [ -f "$1.partial.jsonl" ] && [ "$(wc -l < "$1.partial.jsonl")" -ge 3 ] && return
+    [ -f "$1.json" ] && return
+    sleep 0.05
+  done
+}
+
 # --- the same with --slurm 4: a collection job, a 4-task array and a merge after it ---
 # (strategies of its own, so that the collection job collects them)
 "$PB" "${sweep[@]}" --strategies "$W/sa" --slurm 4 --slurm-dry-run --out "$W/a" > "$W/dry.txt" 2>&1
@@ -59,14 +69,8 @@ check "the submitted scripts are the dry run's" scripts_as_dry
 "$PB" experiment status "$W/a" --watch --interval 0.2 > "$W/watch.txt" 2>&1 &
 watch=$!
 # Task 1 requeued mid-run (what Slurm does when a node is lost): killed, queued again (Slurm
-# makes a requeued job wait about two minutes), and run from its journal. Wait for a state:
-# its journal holds at least two trials.
-j="$W/a.shard-1-of-4.partial.jsonl"
-for _ in $(seq 6000); do
-  [ -f "$j" ] && [ "$(wc -l < "$j")" -ge 3 ] && break
-  [ -f "$W/a.shard-1-of-4.json" ] && break
-  sleep 0.05
-done
+# makes a requeued job wait about two minutes), and run from its journal.
+wait_two_trials "$W/a.shard-1-of-4"
 check "task 1 is still running when it is requeued" test ! -f "$W/a.shard-1-of-4.json"
 check "task 1 requeued mid-run" scontrol requeue "$(job_ids "$W/a" array)_1"
 wait_jobs "$(job_ids "$W/a" collect array merge)"
@@ -81,13 +85,8 @@ check "the merged table is the one-process table, byte for byte" cmp -s "$W/one.
 
 # --- a task cancelled mid-run, then the sweep submitted again, goes on from its journal ---
 "$PB" "${sweep[@]}" --strategies "$W/sa" --slurm 4 --out "$W/b" > "$W/submit-b.txt" 2>&1
-# Wait for a state: task 2's journal holds its header and at least two trials.
+wait_two_trials "$W/b.shard-2-of-4"
 j="$W/b.shard-2-of-4.partial.jsonl"
-for _ in $(seq 6000); do
-  [ -f "$j" ] && [ "$(wc -l < "$j")" -ge 3 ] && break
-  [ -f "$W/b.shard-2-of-4.json" ] && break
-  sleep 0.05
-done
 scancel "$(job_ids "$W/b" array)_2"
 wait_jobs "$(job_ids "$W/b" collect array merge)"
 cut_lines=$([ -f "$j" ] && wc -l < "$j" || echo 0)
