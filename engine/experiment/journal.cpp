@@ -39,6 +39,21 @@ std::string differing_keys(const nlohmann::json& a, const nlohmann::json& b) {
   return keys;
 }
 
+nlohmann::json journal_head(const std::string& line, const std::string& path) {
+  nlohmann::json head = nlohmann::json::parse(line, nullptr, false);
+  if (!head.is_object() || !head.contains("sweep"))
+    throw InputError(path +
+                     ":1: not a sweep journal (no \"sweep\" line); delete it to start again");
+  return head;
+}
+
+nlohmann::json read_journal_head(const std::string& path) {
+  std::ifstream in(path);
+  std::string line;
+  std::getline(in, line);
+  return journal_head(line, path);
+}
+
 SweepJournal::SweepJournal(std::string path, const nlohmann::json& options,
                            const std::vector<TrialSpec>& specs, bool resume, WallClock clock)
     : path_(std::move(path)), specs_(specs), clock_(std::move(clock)) {
@@ -53,11 +68,7 @@ SweepJournal::SweepJournal(std::string path, const nlohmann::json& options,
     std::ifstream in(path_);
     std::vector<std::string> lines;
     for (std::string line; std::getline(in, line);) lines.push_back(line);
-    const nlohmann::json head =
-        lines.empty() ? nlohmann::json() : nlohmann::json::parse(lines[0], nullptr, false);
-    if (!head.is_object() || !head.contains("sweep"))
-      throw InputError(path_ +
-                       ":1: not a sweep journal (no \"sweep\" line); delete it to start again");
+    const nlohmann::json head = journal_head(lines.empty() ? "" : lines[0], path_);
     if (head.at("sweep") != options)
       throw InputError(path_ + ": was started with other options (" +
                        differing_keys(head.at("sweep"), options) + " differ: it has " +

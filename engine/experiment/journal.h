@@ -19,6 +19,13 @@ namespace pushbench {
 /// "input_files" is said as what it means (the scene or object files were edited).
 std::string differing_keys(const nlohmann::json& a, const nlohmann::json& b);
 
+/// A journal's first line, `line` of the file at `path`, as JSON: {"sweep": the options it was
+/// started with, "trials": how many it has (journals from before it was kept lack it)}.
+/// Throws InputError naming the file's first line when it is not a sweep journal's.
+nlohmann::json journal_head(const std::string& line, const std::string& path);
+/// The first line of the journal at `path`, as journal_head() reads it.
+nlohmann::json read_journal_head(const std::string& path);
+
 /// Seconds since the epoch (wall time), as a journal stamps its trials.
 using WallClock = std::function<double()>;
 

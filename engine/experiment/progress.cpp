@@ -8,6 +8,7 @@
 #include <regex>
 
 #include "engine/core/error.h"
+#include "engine/experiment/journal.h"
 #include "engine/experiment/results.h"
 
 namespace fs = std::filesystem;
@@ -32,15 +33,14 @@ ShardProgress read_journal(const std::string& path, nlohmann::json& identity,
   int n = 0;
   while (std::getline(in, line)) {
     ++n;
-    const nlohmann::json j = nlohmann::json::parse(line, nullptr, false);
     if (n == 1) {
-      if (!j.is_object() || !j.contains("sweep"))
-        throw InputError(path + ":1: not a sweep journal (no \"sweep\" line)");
-      identity = j["sweep"];
-      if (j.contains("trials") && j["trials"].is_number_unsigned())
-        p.total = j["trials"].get<int>();
+      const nlohmann::json head = journal_head(line, path);
+      identity = head["sweep"];
+      if (head.contains("trials") && head["trials"].is_number_unsigned())
+        p.total = head["trials"].get<int>();
       continue;
     }
+    const nlohmann::json j = nlohmann::json::parse(line, nullptr, false);
     if (j.is_discarded()) continue;  // a line being written, or half-written by a crash
     const TrialOutcome t = trial_from_json(j, path + ":" + std::to_string(n), 0);
     ++p.done;

@@ -147,9 +147,6 @@ void save_sweep_results(const std::string& prefix, const std::string& kind, cons
   write_file_atomically(prefix + ".json", j.dump(1) + "\n");
 }
 
-namespace {
-/// The trials of PREFIX.json when it holds this very sweep (the same identity and shard, every
-/// trial): a task that finished and was started again has nothing to do.
 std::optional<std::vector<TrialOutcome>> finished_results(const std::string& kind,
                                                           const SweepOptions& o,
                                                           const std::string& prefix,
@@ -167,7 +164,6 @@ std::optional<std::vector<TrialOutcome>> finished_results(const std::string& kin
   }
   return std::nullopt;
 }
-}  // namespace
 
 std::vector<TrialOutcome> run_journaled(
     const std::string& kind, const SweepOptions& o, const std::string& prefix, bool resume,

@@ -73,6 +73,13 @@ SweepRecord sweep_record(const std::string& kind, const SweepOptions& o,
 void save_sweep_results(const std::string& prefix, const std::string& kind, const SweepOptions& o,
                         const std::vector<TrialOutcome>& trials, const SweepRecord& record);
 
+/// The trials of PREFIX.json when it holds this very sweep, all `trials` of it (the same kind,
+/// identity and shard): a task that finished and is started again has nothing to do. None when
+/// there is no such file or it holds anything else.
+std::optional<std::vector<TrialOutcome>> finished_results(const std::string& kind,
+                                                          const SweepOptions& o,
+                                                          const std::string& prefix, size_t trials);
+
 /// Runs `specs` with a journal beside the results (PREFIX.partial.jsonl): each trial is synced
 /// to it as it finishes, and with `resume` the trials an earlier run of the same sweep finished
 /// are taken from it. Then `save(all)` writes the results, the journal is removed, and the

@@ -119,6 +119,12 @@ expect 0 "wrote $tmp/a.shard-2-of-3.json \(4 trials\)" env SLURM_ARRAY_TASK_ID=2
 # Every job gone (the stand-in squeue knows none) and no merge written: the watch says so.
 expect 1 'the Slurm jobs have left the queue and the results are not written; see .*a.slurm/\*.log' \
   env PATH="$FAKEPATH" "$PB" experiment status "$tmp/a" --watch --interval 0.05
+# A jobs file that is not --slurm's (ids that are no job ids): no Slurm view, nothing run.
+cp "$tmp/a.slurm/jobs.json" "$tmp/jobs.json"
+printf '{"collect": "1; touch %s/ran", "array": 7, "merge": "3"}' "$tmp" > "$tmp/a.slurm/jobs.json"
+expect 0 '^/.*a: 3 shards$' env PATH="$FAKEPATH" "$PB" experiment status "$tmp/a"
+no_file "$tmp/ran"
+mv "$tmp/jobs.json" "$tmp/a.slurm/jobs.json"
 expect 0 "wrote $tmp/a.json \(12 trials\)" bash "$tmp/a.slurm/merge.sh"
 if cmp -s "$tmp/one.json" "$tmp/a.json" && cmp -s "$tmp/one.md" "$tmp/a.md"; then passes=$((passes + 1))
 else echo "FAIL: the merged shards differ from the one-process run"; fails=$((fails + 1)); fi

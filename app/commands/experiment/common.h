@@ -45,6 +45,15 @@ std::string sweep_prefix(const std::string& kind, const ExperimentOptions& o);
 /// experiment/slurm.cpp.
 void submit_slurm(const std::string& kind, const ExperimentOptions& o,
                   const std::vector<TrialSpec>& specs);
+/// What a program that was run wrote, and how it ended.
+struct ProgramOutput {
+  int status = -1;  // the exit status (128 + signal); -1: it did not start
+  std::string out, err;
+};
+/// Runs `argv` (found on PATH) without a shell and collects what it writes (sbatch, scancel,
+/// squeue).
+ProgramOutput run_program(const std::vector<std::string>& argv);
+
 /// Refuses --slurm's flags where they do not go together (before anything is loaded).
 void check_slurm_flags(const ExperimentOptions& o);
 

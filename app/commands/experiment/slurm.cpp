@@ -127,65 +127,6 @@ std::string this_program() {
   return p.string();
 }
 
-struct Output {
-  int status = -1;  // the exit status; -1: it did not start
-  std::string out, err;
-};
-
-/// Runs `argv` (found on PATH) and collects what it writes.
-Output run_program(const std::vector<std::string>& argv) {
-  int out_pipe[2], err_pipe[2];
-  if (pipe(out_pipe) != 0) return {};
-  if (pipe(err_pipe) != 0) {
-    close(out_pipe[0]), close(out_pipe[1]);
-    return {};
-  }
-  posix_spawn_file_actions_t fa;
-  posix_spawn_file_actions_init(&fa);
-  posix_spawn_file_actions_adddup2(&fa, out_pipe[1], 1);
-  posix_spawn_file_actions_adddup2(&fa, err_pipe[1], 2);
-  posix_spawn_file_actions_addclose(&fa, out_pipe[0]);
-  posix_spawn_file_actions_addclose(&fa, err_pipe[0]);
-  std::vector<char*> args;
-  for (const auto& a : argv) args.push_back(const_cast<char*>(a.c_str()));
-  args.push_back(nullptr);
-  pid_t pid = -1;
-  const int rc = posix_spawnp(&pid, args[0], &fa, nullptr, args.data(), environ);
-  posix_spawn_file_actions_destroy(&fa);
-  close(out_pipe[1]), close(err_pipe[1]);
-  Output r;
-  if (rc == 0) {
-    pollfd fds[2] = {{out_pipe[0], POLLIN, 0}, {err_pipe[0], POLLIN, 0}};
-    std::string* into[2] = {&r.out, &r.err};
-    int open_fds = 2;
-    while (open_fds > 0) {
-      if (poll(fds, 2, -1) < 0) {
-        if (errno == EINTR) continue;
-        break;
-      }
-      for (int k = 0; k < 2; ++k) {
-        if (fds[k].fd < 0 || !(fds[k].revents & (POLLIN | POLLHUP | POLLERR))) continue;
-        char buf[4096];
-        const ssize_t n = read(fds[k].fd, buf, sizeof buf);
-        if (n > 0) {
-          into[k]->append(buf, static_cast<size_t>(n));
-        } else if (n == 0 || errno != EINTR) {
-          fds[k].fd = -1;
-          --open_fds;
-        }
-      }
-    }
-    int ws = 0;
-    while (waitpid(pid, &ws, 0) < 0 && errno == EINTR) {
-    }
-    r.status = WIFEXITED(ws) ? WEXITSTATUS(ws) : 128 + WTERMSIG(ws);
-  } else {
-    r.err = std::strerror(rc);
-  }
-  close(out_pipe[0]), close(err_pipe[0]);
-  return r;
-}
-
 /// The last line of a program's message, for one line of error.
 std::string last_line(std::string text) {
   while (!text.empty() && (text.back() == '\n' || text.back() == ' ')) text.pop_back();
@@ -287,12 +228,7 @@ std::vector<int> pending_shards(const std::string& kind, const ExperimentOptions
                        ": a shard of a sweep is there; --resume submits the shards that are not "
                        "done (under the same options), or delete PREFIX.shard-* to start again");
     if (has_journal) {
-      std::ifstream in(journal);
-      std::string line;
-      std::getline(in, line);
-      const nlohmann::json head = nlohmann::json::parse(line, nullptr, false);
-      if (!head.is_object() || !head.contains("sweep"))
-        throw InputError(journal + ":1: not a sweep journal; delete it to start that shard again");
+      const nlohmann::json head = read_journal_head(journal);
       if (head["sweep"] != identity)
         throw InputError(journal + ": a shard of another sweep (" +
                          differing_keys(head["sweep"], identity) + " differ)");
@@ -300,6 +236,8 @@ std::vector<int> pending_shards(const std::string& kind, const ExperimentOptions
       continue;
     }
     if (has_results) {
+      if (finished_results(kind, oi, part, shard_specs[i].size())) continue;  // done
+      // Not done: the results of an unfinished or another sweep, which the refusal names.
       const ResultsFile r = load_results(results);
       const nlohmann::json id =
           r.meta.value("sweep", nlohmann::json::object()).value("identity", nlohmann::json());
@@ -308,7 +246,6 @@ std::vector<int> pending_shards(const std::string& kind, const ExperimentOptions
       if (id != want || r.meta.value("shard", std::string()) != oi.shard)
         throw InputError(results + ": the results of another sweep (" + differing_keys(id, want) +
                          " differ); delete it to run that shard again");
-      if (r.trials.size() == shard_specs[i].size()) continue;  // done
       pending.push_back(i);
       continue;
     }
@@ -319,6 +256,59 @@ std::vector<int> pending_shards(const std::string& kind, const ExperimentOptions
 }
 
 }  // namespace
+
+ProgramOutput run_program(const std::vector<std::string>& argv) {
+  int out_pipe[2], err_pipe[2];
+  if (pipe(out_pipe) != 0) return {};
+  if (pipe(err_pipe) != 0) {
+    close(out_pipe[0]), close(out_pipe[1]);
+    return {};
+  }
+  posix_spawn_file_actions_t fa;
+  posix_spawn_file_actions_init(&fa);
+  posix_spawn_file_actions_adddup2(&fa, out_pipe[1], 1);
+  posix_spawn_file_actions_adddup2(&fa, err_pipe[1], 2);
+  posix_spawn_file_actions_addclose(&fa, out_pipe[0]);
+  posix_spawn_file_actions_addclose(&fa, err_pipe[0]);
+  std::vector<char*> args;
+  for (const auto& a : argv) args.push_back(const_cast<char*>(a.c_str()));
+  args.push_back(nullptr);
+  pid_t pid = -1;
+  const int rc = posix_spawnp(&pid, args[0], &fa, nullptr, args.data(), environ);
+  posix_spawn_file_actions_destroy(&fa);
+  close(out_pipe[1]), close(err_pipe[1]);
+  ProgramOutput r;
+  if (rc == 0) {
+    pollfd fds[2] = {{out_pipe[0], POLLIN, 0}, {err_pipe[0], POLLIN, 0}};
+    std::string* into[2] = {&r.out, &r.err};
+    int open_fds = 2;
+    while (open_fds > 0) {
+      if (poll(fds, 2, -1) < 0) {
+        if (errno == EINTR) continue;
+        break;
+      }
+      for (int k = 0; k < 2; ++k) {
+        if (fds[k].fd < 0 || !(fds[k].revents & (POLLIN | POLLHUP | POLLERR))) continue;
+        char buf[4096];
+        const ssize_t n = read(fds[k].fd, buf, sizeof buf);
+        if (n > 0) {
+          into[k]->append(buf, static_cast<size_t>(n));
+        } else if (n == 0 || errno != EINTR) {
+          fds[k].fd = -1;
+          --open_fds;
+        }
+      }
+    }
+    int ws = 0;
+    while (waitpid(pid, &ws, 0) < 0 && errno == EINTR) {
+    }
+    r.status = WIFEXITED(ws) ? WEXITSTATUS(ws) : 128 + WTERMSIG(ws);
+  } else {
+    r.err = std::strerror(rc);
+  }
+  close(out_pipe[0]), close(err_pipe[0]);
+  return r;
+}
 
 void check_slurm_flags(const ExperimentOptions& o) {
   if (o.slurm < 0) throw InputError("--slurm: the number of array tasks must be at least 1");
@@ -397,7 +387,7 @@ void submit_slurm(const std::string& kind, const ExperimentOptions& o,
   std::vector<std::string> submitted;
   auto submit = [&](const std::string& script, const std::string& after) {
     const std::vector<std::string> cmd = sbatch_command(p, script, after);
-    const Output r = run_program(cmd);
+    const ProgramOutput r = run_program(cmd);
     const std::string id = r.out.substr(0, r.out.find_first_of(";\n"));
     if (r.status != 0 || id.empty() || id.find_first_not_of("0123456789") != std::string::npos) {
       // Leave nothing half-submitted.

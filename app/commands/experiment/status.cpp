@@ -1,7 +1,6 @@
 // pushbench experiment status: how far a sweep has gone, from its journals and results: per
 // shard and in all, its failures, the time left; with --watch a bar until the results are
 // written. A sweep in one process, shards run by hand and a Slurm job array read alike.
-#include <sys/wait.h>
 #include <unistd.h>
 
 #include <chrono>
@@ -67,7 +66,12 @@ std::string slurm_jobs(const std::string& prefix, nlohmann::json* jobs) {
   std::ifstream in(prefix + ".slurm/jobs.json");
   if (!in) return "";
   const nlohmann::json j = nlohmann::json::parse(in, nullptr, false);
+  // Not the file --slurm writes (its ids are strings of digits): no Slurm view.
   if (!j.is_object()) return "";
+  for (const char* k : {"collect", "array", "merge"})
+    if (j.contains(k) && (!j[k].is_string() || j[k].get<std::string>().find_first_not_of(
+                                                   "0123456789") != std::string::npos))
+      return "";
   if (jobs) *jobs = j;
   std::string t = "Slurm jobs: collection " + j.value("collect", std::string("?"));
   if (!j.value("array", std::string()).empty()) t += ", array " + j.value("array", std::string());
@@ -101,24 +105,18 @@ std::string bar_line(const SweepProgress& s) {
   return bar;
 }
 
-/// Whether any of the sweep's Slurm jobs is still queued or running; true where that cannot be
-/// told (no squeue), so that the watch goes on.
+/// Whether any of the sweep's Slurm jobs (as slurm_jobs() checked them) is still queued or
+/// running; true where that cannot be told (no squeue), so that the watch goes on.
 bool jobs_queued(const nlohmann::json& jobs) {
   std::string ids;
   for (const char* k : {"collect", "array", "merge"})
     if (!jobs.value(k, std::string()).empty())
       ids += (ids.empty() ? "" : ",") + jobs.value(k, std::string());
   if (ids.empty()) return true;
-  const std::string cmd = "squeue -h -o %i -j " + ids + " 2>/dev/null";
-  std::FILE* f = popen(cmd.c_str(), "r");
-  if (!f) return true;
-  std::string out;
-  char buf[256];
-  while (std::fgets(buf, sizeof buf, f)) out += buf;
-  const int rc = pclose(f);
-  if (rc == 0) return !out.empty();
-  // 127: no squeue here; otherwise squeue no longer knows the ids (the jobs are long gone).
-  return WIFEXITED(rc) && WEXITSTATUS(rc) == 127;
+  const ProgramOutput r = run_program({"squeue", "-h", "-o", "%i", "-j", ids});
+  if (r.status == 0) return !r.out.empty();
+  // Not started: no squeue here; otherwise squeue no longer knows the ids (long gone).
+  return r.status < 0;
 }
 
 int run_status(const ExperimentOptions& o) {
