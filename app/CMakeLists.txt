@@ -2,7 +2,7 @@
 # file per subcommand in commands/.
 add_executable(pushbench main.cpp cli.cpp hardware.cpp jobs.cpp render_flags.cpp
   commands/check.cpp commands/collect.cpp commands/deliver.cpp commands/demo.cpp
-  commands/fidelity.cpp commands/figure.cpp commands/generate.cpp commands/plan.cpp
+  commands/fidelity.cpp commands/figure.cpp commands/figure_layout.cpp commands/generate.cpp commands/plan.cpp
   commands/push.cpp commands/robot_check.cpp commands/robot_key.cpp commands/robot_sim.cpp commands/serve.cpp
   commands/track.cpp
   commands/experiment/experiment.cpp commands/experiment/common.cpp

@@ -52,7 +52,9 @@ DeliveryResult run_delivery(const Setup& setup, const StartPose& start, Vec2 goa
   so.publish = false;
   so.tracker_label = job.tracker;
   so.delivery = job.options;
-  so.plan_on_accept = false;  // `deliver` planned the way, refused or chose the limit itself
+  so.on_event = [](const SessionEvent& e) {
+    if (e.kind == "info") spdlog::info("{}", e.text);
+  };
   auto strategy = std::make_shared<PushStrategy>();
   strategy->samples = job.samples;
   so.preloaded = strategy;
@@ -88,9 +90,10 @@ DeliveryResult run_delivery(const Setup& setup, const StartPose& start, Vec2 goa
   c.goal_heading = job.goal_heading;
   c.tolerance = job.tolerance;
   c.method = job.method;
+  c.time_limit = job.time_limit;
   c.source = "cli";
   const Reply rep = session.run_job(c);
-  if (!rep.ok()) throw InputError(rep.error);
+  if (!rep.ok()) throw InputError((rep.field == "goal" ? "--goal: " : "") + rep.error);
   const DeliveryResult r = session.last_delivery();
   if (recorder) recorder->finish();
   if (camera_sink) {

@@ -12,9 +12,11 @@
 namespace pushbench::app {
 
 struct DeliveryJob {
-  std::string method = "learned";      // learned | dipole
-  std::vector<PushSample> samples;     // the strategy (learned)
-  DeliveryOptions options;             // k, Kw, offset, time limit
+  std::string method = "learned";   // auto | learned | planned | dipole
+  std::vector<PushSample> samples;  // the strategy (learned)
+  DeliveryOptions options;          // k, Kw, offset, time limit
+  // The time limit asked for (s); none: among obstacles the one that follows the admitted way.
+  std::optional<double> time_limit;
   std::string tracker = "truth";       // truth | camera
   std::string camera_video;            // camera tracker: record its frames here
   std::string track_log;               // camera tracker: CSV of the poses per frame
@@ -29,7 +31,8 @@ const char* track_log_header();
 std::string track_log_line(long frame, const TrackedState& s);
 
 /// Builds a rig at `start` (seeded), delivers to `goal` and, when `recorder` is given, records
-/// every tick and finishes the recording.
+/// every tick and finishes the recording. The goal is asked of the one rule (admit) as `serve`
+/// asks it: one it refuses is an InputError with the rule's words.
 DeliveryResult run_delivery(const Setup& setup, const StartPose& start, Vec2 goal, uint64_t seed,
                             const DeliveryJob& job, render::FrameRecorder* recorder);
 

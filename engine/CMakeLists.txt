@@ -7,6 +7,7 @@ pushbench_module(core FOLDER engine/core SOURCES polygon.cpp overlap.cpp atomic_
   PRIVATE_EXTERNAL Boost::headers)
 pushbench_module(scene FOLDER engine/scene
   SOURCES object_def.cpp scene_def.cpp json_reader.cpp assets.cpp random_object.cpp random_scene.cpp
+    hard_layouts.cpp
   USES core
   PRIVATE_EXTERNAL nlohmann_json::nlohmann_json)
 target_compile_definitions(pushbench_scene PRIVATE PUSHBENCH_ASSET_DIR="${PUSHBENCH_ASSET_DIR}")
@@ -36,8 +37,8 @@ pushbench_module(control FOLDER engine/control
     reposition.cpp
   USES sim tracking strategy plan)
 pushbench_module(deliver FOLDER engine/deliver SOURCES deliver.cpp learned.cpp stances.cpp dipole.cpp
-    admission.cpp
-    planned.cpp
+    admission.cpp difficulty.cpp
+    planned.cpp way.cpp way_side.cpp
   USES control api)
 pushbench_module(collect FOLDER engine/collect SOURCES collect.cpp USES deliver)
 # Quasi-static pushing computed from the pressure distribution: the oracle of `pushbench fidelity`.
@@ -51,7 +52,8 @@ pushbench_module(experiment FOLDER engine/experiment
   EXTERNAL nlohmann_json::nlohmann_json Threads::Threads
   PRIVATE_EXTERNAL spdlog::spdlog)
 # The sweeps' results as tables: the Markdown reports and what the table figures draw.
-pushbench_module(report FOLDER engine/report SOURCES table.cpp sweeps.cpp USES experiment)
+pushbench_module(report FOLDER engine/report SOURCES table.cpp sweeps.cpp obstacle_report.cpp
+  USES experiment)
 # What a user asks of the engine and what it answers: commands, replies, the published state,
 # the user's parameters and their ranges (one validator). Plain data, so that the command socket's
 # router (and its fuzzer) needs nothing more of the engine.

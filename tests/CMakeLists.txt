@@ -28,7 +28,8 @@ pushbench_module_tests(collect SOURCES ${E}/collect/collect_test.cpp)
 pushbench_module_tests(experiment SOURCES ${E}/experiment/experiment_test.cpp
   ${E}/experiment/progress_test.cpp)
 pushbench_module_tests(report SOURCES ${E}/report/report_test.cpp)
-pushbench_module_tests(session SOURCES ${E}/session/session_test.cpp ${E}/session/pacer_test.cpp)
+pushbench_module_tests(session SOURCES ${E}/session/session_test.cpp ${E}/session/pacer_test.cpp
+  ${E}/session/admission_test.cpp)
 pushbench_module_tests(api SOURCES ${E}/api/params_test.cpp)
 foreach(m core scene sim strategy plan fidelity control collect experiment report session api)
   pushbench_discover(${m})
@@ -65,7 +66,8 @@ add_test(NAME camera.links_no_gl
 # in the loop) ---
 set(S ${CMAKE_CURRENT_SOURCE_DIR}/scenarios)
 add_executable(pushbench_scenarios_tests ${S}/deliver_test.cpp ${S}/planned_test.cpp
-  ${S}/camera_tracking_test.cpp ${S}/obstacle_scenes_test.cpp ${S}/layouts_test.cpp)
+  ${S}/camera_tracking_test.cpp ${S}/obstacle_scenes_test.cpp ${S}/layouts_test.cpp
+  ${S}/way_test.cpp)
 target_link_libraries(pushbench_scenarios_tests PRIVATE pushbench::experiment pushbench::camera
   pushbench_test_util GTest::gtest_main)
 pushbench_discover(scenarios)

@@ -52,7 +52,6 @@ int run_deliver(const DeliverOptions& options) {
     throw InputError("--perturb: changes the simulated object; with --robot the object is real");
   Setup setup = load_setup(o.scene, o.object);
   apply_perturbation(setup.object, o.perturb, o.seed);
-  if (o.method == "auto") o.method = setup.scene.obstacles.empty() ? "learned" : "planned";
   const StartPose& start = setup.scene.start_named(o.start);
   const GoalArg goal_arg =
       o.goal_given ? parse_goal(o.goal, "--goal") : GoalArg{setup.scene.goal, std::nullopt};
@@ -62,32 +61,6 @@ int run_deliver(const DeliverOptions& options) {
     throw InputError(
         "--goal: a heading needs a learned method; the dipole field delivers a "
         "position only");
-  if (!setup.scene.on_table(goal)) throw InputError("--goal: lies outside the table");
-  // Among obstacles: an object on an obstacle at its start, or (planned) with no room at the
-  // goal, is bad input rather than a failed delivery.
-  if (const std::string why = o.hardware.real()
-                                  ? ""
-                                  : fit_problem(setup.scene, setup.object, start, goal,
-                                                o.method == "planned" ? kGoalClearance : 0.0);
-      !why.empty())
-    throw InputError(why);
-  // Among obstacles the default limit follows the way from the start (Fig. 10's 480 s per
-  // 0.8 m); on the empty table, with a real robot (whose start is wherever it stands) or with an
-  // explicit --time-limit, the limit is the option's.
-  double way = 0.0;  // m
-  if (!setup.scene.obstacles.empty() && !o.hardware.real()) {
-    const PlanResult p = admissible_way(setup.scene, setup.object, start, goal, kAdmitIterations,
-                                        static_cast<uint32_t>(o.seed));
-    if (!p.found() && o.method == "planned")
-      throw InputError("--goal: " + no_way_words(p, setup.object.name,
-                                                 (start.object * setup.object.X_BO()).p, goal));
-    way = p.found() ? p.length : 0.0;
-    if (!o.time_limit_given) o.delivery.time_limit = way_time_limit(way);
-    spdlog::info(
-        "time limit {:.0f} s{}; the planned way from the start is {:.2f} m", o.delivery.time_limit,
-        o.time_limit_given ? " (--time-limit)" : " (480 s per 0.8 m of the way, at least 480 s)",
-        way);
-  }
   PushStrategy strategy;
   if (o.method != "dipole") {
     if (o.strategy.empty()) throw InputError("--strategy: required with --method " + o.method);
@@ -106,27 +79,30 @@ int run_deliver(const DeliverOptions& options) {
   job.method = o.method;
   job.samples = std::move(strategy.samples);
   job.options = o.delivery;
+  if (o.time_limit_given) job.time_limit = o.delivery.time_limit;
   job.tracker = o.tracker;
   job.camera_video = o.camera_video;
   job.track_log = o.track_log;
   job.hardware = o.hardware;
   job.goal_heading = goal_arg.heading;
   job.tolerance = tolerance;
-  DeliveryResult r = run_delivery(setup, start, goal, o.seed, job, &recorder);
-  r.way_length = way;
-  r.time_limit = o.delivery.time_limit;
+  // The goal is asked of the one rule as serve asks it: refused, the run ends with exit 2 and
+  // the rule's words before anything moves.
+  const DeliveryResult r = run_delivery(setup, start, goal, o.seed, job, &recorder);
+  const std::string method = o.method != "auto"              ? o.method
+                             : setup.scene.obstacles.empty() ? "learned"
+                                                             : "planned";
   for (const std::string& line : recorder.report()) spdlog::info("{}", line);
   if (o.json) {
     nlohmann::json j = delivery_json(r, goal_arg.heading, !setup.scene.obstacles.empty());
-    j.update({{"method", o.method},
+    j.update({{"method", method},
               {"object", setup.object.name},
               {"goal", {goal.x, goal.y}},
               {"seed", o.seed}});
     std::cout << j.dump(2) << "\n";
   } else {
     std::printf("%s: %s delivered '%s' to (%.3f, %.3f): %s\n", r.success() ? "SUCCESS" : "FAILED",
-                o.method.c_str(), setup.object.name.c_str(), goal.x, goal.y,
-                outcome_name(r.outcome));
+                method.c_str(), setup.object.name.c_str(), goal.x, goal.y, outcome_name(r.outcome));
     std::printf(
         "time %.1f s, %d pushes, %d re-positionings, final error %.1f mm, paths robot %.2f m "
         "object %.2f m\n",

@@ -11,6 +11,7 @@
 #include <sstream>
 
 #include "app/cli.h"
+#include "app/commands/figure_parts.h"
 #include "app/render_flags.h"
 #include "draw/svg.h"
 #include "engine/core/atomic_file.h"
@@ -27,21 +28,6 @@ namespace fs = std::filesystem;
 
 namespace pushbench::app {
 
-namespace {
-
-struct FigureOptions {
-  std::string kind;
-  std::string out;
-  double width_in = 0.0, height_in = 0.0;  // 0 = the figure's default
-  double dpi = 200.0;
-  std::string gl;
-  std::string strategy, object, trials, results, scene = "fig10";
-  std::vector<std::string> strategies;  // coverage
-  std::vector<std::string> paths;       // pushes
-  std::vector<std::string> select;      // key=value filters for trajectories
-  int max_panels = 6;
-};
-
 render::FigureStyle style_of(const FigureOptions& o, double w, double h) {
   if (!(o.dpi >= 30.0 && o.dpi <= 1200.0)) throw InputError("--dpi: must be within 30..1200");
   // NaN is neither "given" nor "default": refuse it instead of falling back quietly.
@@ -55,7 +41,6 @@ render::FigureStyle style_of(const FigureOptions& o, double w, double h) {
   return st;
 }
 
-/// Writes a canvas as .png (rasterized, with its DPI) or .svg, atomically; returns the path.
 std::string write_figure(const draw::Canvas& c, const FigureOptions& o,
                          const render::FigureStyle& st) {
   const std::string path = o.out.empty() ? "out/fig-" + o.kind + ".png" : o.out;
@@ -75,6 +60,8 @@ std::string write_figure(const draw::Canvas& c, const FigureOptions& o,
   std::printf("wrote %s (%d x %d px, %.0f dpi)\n", path.c_str(), c.width, c.height, st.dpi);
   return path;
 }
+
+namespace {
 
 int run_coverage(const FigureOptions& o) {
   if (o.strategies.empty()) throw InputError("--strategy: give at least one");
@@ -331,16 +318,6 @@ int run_table(const FigureOptions& o) {
   return kOk;
 }
 
-int run_layout(const FigureOptions& o) {
-  const SceneDef scene = load_scene(resolve_asset(o.scene, "scenes"));
-  const ObjectDef obj =
-      load_object(resolve_asset(o.object.empty() ? "L-shape" : o.object, "objects"));
-  const double aspect = scene.table_size.y / scene.table_size.x;
-  const auto st = style_of(o, 6.0, std::max(1.0, 6.0 * aspect));
-  write_figure(render::figure_layout(scene, obj, st), o, st);
-  return kOk;
-}
-
 void common(CLI::App* c, FigureOptions& o) {
   c->add_option("--out", o.out, "Output .png or .svg (default out/fig-<figure>.png)");
   c->add_option("--width", o.width_in, "Width (inches; default per figure)");
@@ -435,6 +412,10 @@ void register_figure(CLI::App& app, Action& action) {
         add("layout", "Fig. 10: the table, the start poses A-F and the goal.", run_layout);
     add_scene_option(c, o->scene);
     c->add_option("--object", o->object, "Object drawn at the starts (default L-shape)");
+    c->add_option("--results", o->results,
+                  "Result JSON of `experiment obstacles` (e.g. --goals random:N): its goals on "
+                  "this scene instead of the scene's, marked delivered, not delivered, or "
+                  "refused by the one rule with the reason");
   }
 }
 

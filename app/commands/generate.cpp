@@ -6,7 +6,8 @@
 
 #include "app/cli.h"
 #include "engine/core/atomic_file.h"
-#include "engine/deliver/planned.h"
+#include "engine/deliver/admission.h"
+#include "engine/deliver/difficulty.h"
 #include "engine/experiment/sweep.h"
 #include "engine/scene/assets.h"
 #include "engine/scene/object_def.h"
@@ -74,6 +75,7 @@ int run_generate(const GenerateOptions& o) {
 
 struct SceneGenOptions {
   int count = 20;
+  std::string family = "mixed";
   uint64_t seed = 1;
   std::string out;
   std::string base = "fig10";  // robot, camera, tracking and physics
@@ -90,6 +92,16 @@ int run_generate_scenes(const SceneGenOptions& o) {
                      std::to_string(o.iterations));
   if (o.attempts < 1 || o.attempts > 10000)
     throw InputError("--attempts: must be in [1, 10000], got " + std::to_string(o.attempts));
+  const std::optional<LayoutFamily> family = parse_family(o.family);
+  if (!family) {
+    std::string known;
+    for (LayoutFamily f : layout_families())
+      known += (known.empty() ? "" : ", ") + std::string(family_name(f));
+    throw InputError("--family: must be one of " + known + ", got '" + o.family + "'");
+  }
+  // The mixed family's goals keep the robot's room all round, as they always have; the hard
+  // families put goals beside walls and in corners, where the rule asks 2 cm.
+  const double goal_clearance = *family == LayoutFamily::kMixed ? kPlanClearance : 0.0;
   const SceneDef base = load_scene(resolve_asset(o.base, "scenes"));
   std::vector<ObjectDef> objects;
   for (const std::string& n : paper_objects())
@@ -98,9 +110,7 @@ int run_generate_scenes(const SceneGenOptions& o) {
   fs::create_directories(o.out, ec);
   if (ec) throw InputError("--out: " + o.out + ": cannot create directory: " + ec.message());
   auto path_of = [&](int i) {
-    char n[48];
-    std::snprintf(n, sizeof n, "gen%llu-%02d.json", static_cast<unsigned long long>(o.seed), i);
-    return (fs::path(o.out) / n).string();
+    return (fs::path(o.out) / (layout_name(*family, o.seed, i) + ".json")).string();
   };
   for (int i = 0; i < o.count && !o.force; ++i)
     if (fs::exists(path_of(i), ec))
@@ -108,21 +118,25 @@ int run_generate_scenes(const SceneGenOptions& o) {
   for (int i = 0; i < o.count; ++i) {
     bool written = false;
     for (int attempt = 0; attempt < o.attempts && !written; ++attempt) {
-      const RandomScene r = random_scene(base, o.seed, i, attempt);
-      if (!validate(r.scene, path_of(i)).empty()) continue;
-      if (!layout_problem(r.scene, objects, o.iterations).empty()) continue;
-      const std::string text = scene_json_text(r.scene, r.description);
+      const RandomScene r = random_scene(base, *family, o.seed, i, attempt);
+      if (r.scene.obstacles.empty() || !validate(r.scene, path_of(i)).empty()) continue;
+      if (!layout_problem(r.scene, objects, o.iterations, goal_clearance).empty()) continue;
+      // The mixed family's descriptions are what they were; the hard ones say how hard.
+      std::string description = r.description;
+      if (*family != LayoutFamily::kMixed)
+        description += "; " + layout_difficulty(r.scene, objects, r.pocket_depth, o.iterations);
+      const std::string text = scene_json_text(r.scene, description);
       parse_scene(text, path_of(i));  // what is written reads back valid
       write_file_atomically(path_of(i), text);
-      std::printf("wrote %s (draw %d): %s\n", path_of(i).c_str(), attempt + 1,
-                  r.description.c_str());
+      std::printf("wrote %s (draw %d): %s\n", path_of(i).c_str(), attempt + 1, description.c_str());
       std::fflush(stdout);
       written = true;
     }
     if (!written)
-      throw InputError("layout " + std::to_string(i) + " of seed " + std::to_string(o.seed) +
-                       ": no draw of " + std::to_string(o.attempts) +
-                       " admits a way for every paper object from every start; raise --attempts");
+      throw InputError("--attempts: layout " + std::to_string(i) + " of family " + o.family +
+                       ", seed " + std::to_string(o.seed) + ": no draw of " +
+                       std::to_string(o.attempts) +
+                       " admits every paper object from every start; raise --attempts");
   }
   return kOk;
 }
@@ -146,9 +160,17 @@ void register_generate(CLI::App& app, Action& action) {
       "Random obstacle layouts no rule was tuned on: tables of the paper's size and larger with "
       "walls from the edges and free-standing ones, gaps narrow to wide, L and U walls, pockets, "
       "dead ends and clutter; starts A-F and a goal, each checked to admit a way for every paper "
-      "object (the planner with a generous budget); one scene file each (genSEED-NN.json). Seed 1 "
-      "is the tuning set, seed 2 the report set.");
+      "object (the planner with a generous budget); one scene file each (genSEED-NN.json, or "
+      "FAMILYSEED-NN.json for the hard families). Seed 1 is the tuning set, seed 2 the report "
+      "set.");
   sc->add_option("--count", g->count, "How many layouts")->capture_default_str();
+  sc->add_option("--family", g->family,
+                 "mixed (genSEED-NN: one to three elements of every kind) | snake (walls from "
+                 "alternating edges) | pocket (the goal deep in a U that opens away from the "
+                 "starts) | beside (the goal beside a wall, in an L's corner or the table's) | "
+                 "dead-end (U's open towards the starts on the straight way); the hard ones "
+                 "state their difficulty in the description")
+      ->capture_default_str();
   add_seed_option(sc, g->seed, "Seed of the set: the same seed gives the same layouts");
   sc->add_option("--out", g->out, "Directory to write them into")->required();
   sc->add_option("--base", g->base, "Scene whose robot, camera, tracking and physics they take")

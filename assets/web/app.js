@@ -92,12 +92,12 @@ function onTable(t) {
   return Math.abs(t.x) <= tb.width / 2 && Math.abs(t.y) <= tb.height / 2;
 }
 
-// Among obstacles, where a planned (or auto) goal leaves the object no room: shaded, so that the
-// operator sees where goals are possible for the object on the table now.
+// Where a goal leaves the object no room (the engine's one rule, whatever the method: beside
+// the walls, the boxes and the table's edge): shaded, so that the operator sees where goals are
+// possible for the object on the table now.
 function roomShown() {
   const s = page.state;
-  const m = $('method').value;
-  return !!(s && s.goal_room && (m === 'auto' || m === 'planned'));
+  return !!(s && s.goal_room);
 }
 function drawRoom(g, sx, sy) {
   if (!roomShown()) return;
@@ -378,8 +378,9 @@ function showState(s) {
   for (const id of ['collect', 'reset', 'object', 'scene']) $(id).disabled = busy;
   fillSelect($('start'), ['default', ...s.starts], s.start);
   $('start').disabled = busy;
-  // The room changes with the scene and the object; drawn again when they do.
-  const roomKey = `${s.scene}|${s.object}|${!!s.goal_room}`;
+  // The room changes with the scene and the object; drawn again when it does.
+  const room = s.goal_room;
+  const roomKey = `${s.scene}|${s.object}|` + (room ? `${room.columns}x${room.rows}:${room.cells}` : '');
   if (first || roomKey !== page.roomKey) {
     page.roomKey = roomKey;
     drawOverlay();
@@ -402,6 +403,8 @@ function showEvents(events) {
 }
 
 // ---- buttons ----
+
+// A change of method may move the page's layout under the view: the overlay follows it.
 $('method').onchange = drawOverlay;
 $('stop').onclick = () => api('POST', '/api/stop', {}).catch(() => {});
 $('collect').onclick = () => api('POST', '/api/collect', {

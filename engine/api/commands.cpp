@@ -57,6 +57,7 @@ Reply validate(const Command& c) {
                 "theta", 0};
       if (std::string p = tolerance_problem(c.tolerance, c.goal_heading.has_value()); !p.empty())
         return {Reply::Code::kBadInput, p, p.substr(0, p.find(':')), 0};
+      if (c.time_limit) return bad(param::kTimeLimit, *c.time_limit);
       return {};
     default:
       return {};

@@ -24,6 +24,9 @@ struct Command {
   // deliver: auto (planned among obstacles, else learned, as the CLI's deliver) | learned |
   // planned | dipole
   std::string method = "auto";
+  // deliver: the simulated time it is given (s); none: among obstacles 480 s per 0.8 m of the
+  // way it is admitted with (at least 480 s), else the session's.
+  std::optional<double> time_limit;
   int samples = 400;     // collect: initial samples wanted in the strategy (total)
   bool evaluate = true;  // collect: then random goal queries until 10 in a row succeed
   bool active = false;   // collect: each push fills the least covered bin (collect --active)
@@ -90,7 +93,9 @@ struct JobResult {
   GoalTolerance tolerance;                   // what the delivery was asked (deliver)
   int samples = 0;                           // strategy size afterwards (collect)
   double time_limit = 0;                     // simulated s the delivery was given (deliver)
-  double way = 0;  // m, the planned way from where the object lay (deliver among obstacles)
+  double way = 0;        // m, the planned way from where the object lay (deliver among obstacles)
+  int side_changes = 0;  // ways that passed an obstacle on another side (deliver among obstacles)
+  std::string why;       // why it ended where it did, when its outcome does not say (deliver)
 };
 
 /// Everything `/api/state` reports, copied out of the engine thread.

@@ -28,6 +28,9 @@ struct JobActivity {
   int pushes = 0;
   int repositions = 0;
   int samples = 0;  // strategy size
+  // What the job has to say as it goes (a way that changes sides), oldest first: the session
+  // writes each to the job log once.
+  std::vector<std::string> notes;
   /// Starts a job's activity afresh.
   void start(const std::string& name) {
     *this = JobActivity{};

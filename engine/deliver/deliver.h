@@ -46,12 +46,19 @@ struct DeliveryResult {
   double time_to_paper = -1.0, time_to_tolerance = -1.0;
   int turns = 0;  // pushes made to turn the object at the goal
   // Among obstacles (deliver_planned):
-  int replans = 0;                 // plans after the first (strayed, or the way was blocked)
+  int replans = 0;  // plans after the first (strayed, or the way was blocked)
+  // Plans whose way passes an obstacle on another side than the way before (that side blocked).
+  int side_changes = 0;
+  double longest_no_gain = 0.0;    // the longest time without 5 cm gained along the way (s)
   int robot_plans = 0;             // re-positionings that needed the robot's own planned way
   double touch_time = 0.0;         // simulated time the object touched an obstacle (s)
   std::vector<Vec2> planned_path;  // the first planned way of the marker (m)
   double way_length = 0.0;  // the way a planned delivery would take from the start (m); 0: none
   double time_limit = 0.0;  // the simulated time the delivery was given (s)
+  // Why it ended where it did, in words, when that is more than its outcome says (a goal the
+  // rule refused, a delivery that gained nothing along its way); "" otherwise.
+  std::string why;
+  std::string refused;  // the one rule's verdict on a goal it refused ("no_room", ...); "": run
   bool success() const { return outcome == Outcome::kSuccess; }
 };
 

@@ -2,115 +2,14 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 #include <optional>
 #include <variant>
 
+#include "engine/deliver/way_side.h"
+
 namespace pushbench {
-
-namespace {
-constexpr int kGoalHeadings = 16;  // headings tried at the goal
-}  // namespace
-
-PlanRequest way_request(Vec2 table_size, const std::vector<Polygon>& obstacles,
-                        const Polygon& footprint, const Pose2& start, Vec2 goal) {
-  PlanRequest r;
-  r.start = start;
-  r.goal = goal;
-  r.footprint = footprint;
-  r.table_size = table_size;
-  r.obstacles = obstacles;
-  r.goal_headings = kGoalHeadings;
-  // An object already nearer an obstacle than the clearance (pushed there, or started there)
-  // is planned for with a clearance that grows as it leaves.
-  r.clearance = kPlanClearance;
-  r.start_ramp = kStartRamp;
-  r.goal_clearance = kGoalClearance;
-  return r;
-}
-
-PathProjection project_on_path(const std::vector<Vec2>& path, Vec2 p) {
-  PathProjection best{std::numeric_limits<double>::infinity(), 0.0};
-  if (path.size() == 1) return {norm(p - path[0]), 0.0};
-  double start = 0.0;
-  for (size_t i = 0; i + 1 < path.size(); ++i) {
-    const Vec2 e = path[i + 1] - path[i];
-    const double len = norm(e);
-    const double t = len > 0.0 ? std::clamp(dot(p - path[i], e) / (len * len), 0.0, 1.0) : 0.0;
-    const double d = norm(p - (path[i] + e * t));
-    if (d < best.distance) best = {d, start + t * len};
-    start += len;
-  }
-  return best;
-}
-
-double heading_along(const std::vector<Pose2>& way, double along) {
-  if (way.empty()) return 0.0;
-  double start = 0.0;
-  for (size_t i = 0; i + 1 < way.size(); ++i) {
-    const double len = norm(way[i + 1].p - way[i].p);
-    // A turn on the spot (no length) belongs to the position it is made at.
-    if (start + len > along || i + 2 == way.size()) {
-      const double f = len > 1e-9 ? std::clamp((along - start) / len, 0.0, 1.0) : 1.0;
-      return wrap_angle(way[i].theta + f * wrap_angle(way[i + 1].theta - way[i].theta));
-    }
-    start += len;
-  }
-  return way.back().theta;
-}
-
-std::vector<Vec2> sub_goals(const std::vector<Vec2>& path, double spacing) {
-  std::vector<Vec2> out;
-  double since = 0.0;  // m travelled since the last sub-goal
-  for (size_t i = 0; i + 1 < path.size(); ++i) {
-    const Vec2 a = path[i], e = path[i + 1] - path[i];
-    const double len = norm(e);
-    double at = spacing - since;  // m along this segment to the next sub-goal
-    while (at < len - 1e-9) {
-      out.push_back(a + e * (at / len));
-      at += spacing;
-    }
-    since = len - (at - spacing);
-  }
-  if (!path.empty()) {
-    // The last sub-goal is the goal itself; one just before it would only slow the approach.
-    if (!out.empty() && norm(out.back() - path.back()) < 0.5 * spacing) out.pop_back();
-    out.push_back(path.back());
-  }
-  return out;
-}
-
-PlanResult way_ahead(const PlanResult& way, const Pose2& X_WO) {
-  std::vector<Vec2> positions;
-  for (const Pose2& X : way.path) positions.push_back(X.p);
-  const double along = project_on_path(positions, X_WO.p).along;  // m
-  PlanResult rest = way;
-  rest.path = {X_WO};
-  double s = 0.0;  // m along the way to the end of segment i
-  for (size_t i = 0; i + 1 < way.path.size(); ++i) {
-    s += norm(way.path[i + 1].p - way.path[i].p);
-    if (s > along + 1e-9) rest.path.push_back(way.path[i + 1]);
-  }
-  if (rest.path.size() < 2) rest.path.push_back(way.path.back());
-  rest.length = 0.0;
-  for (size_t i = 0; i + 1 < rest.path.size(); ++i)
-    rest.length += norm(rest.path[i + 1].p - rest.path[i].p);
-  return rest;
-}
-
-bool closing_in(double clearance, double clearance0, double edge, double edge0, double guard) {
-  const bool obstacle = clearance < guard && clearance < clearance0 - kGuardDrop;
-  const bool at_edge = edge < kGuardEdge && edge < edge0 - kGuardDrop;
-  return obstacle || at_edge;
-}
-
-bool straight_way_free(const PlanRequest& request, const Pose2& X_WO, Vec2 goal) {
-  for (int k = 0; k <= 20; ++k)
-    if (footprint_clearance(request, Pose2{X_WO.p + (goal - X_WO.p) * (k / 20.0), X_WO.theta}) <=
-        0.0)
-      return false;
-  return true;
-}
 
 namespace {
 
@@ -129,8 +28,24 @@ constexpr long kObstacleCheckTicks = 15;  // twice a second is often enough for 
 // everywhere slowed the long objects (scissors) to timeouts.
 constexpr double kHeadingWindow = 0.3;  // m
 constexpr double kTightClear = 0.5;
+// A delivery that gains no kWayGain along its way (the arc length still to go, and back onto it
+// from off it) in kWayStall ends as stuck, saying where and why, instead of running to its limit.
+constexpr double kWayStall = 900.0;  // s
+constexpr double kWayGain = 0.05;    // m
 
-enum class Leave { kNo, kReached, kStrayed, kObstacles, kClosing };
+enum class Leave { kNo, kReached, kStrayed, kObstacles, kClosing, kStalled };
+
+std::vector<Vec2> positions(const PlanResult& way) {
+  std::vector<Vec2> out;
+  for (const Pose2& X : way.path) out.push_back(X.p);
+  return out;
+}
+
+std::string at(Vec2 p) {
+  char b[64];
+  std::snprintf(b, sizeof b, "(%.2f, %.2f)", p.x, p.y);
+  return b;
+}
 
 /// One planned delivery as it runs: ways planned, legs pushed along them, plans again.
 class PlannedDelivery {
@@ -146,7 +61,8 @@ class PlannedDelivery {
         goal_(request.goal.position),
         t0_(rig.time()),
         touch0_(rig.obstacle_contact_time()),
-        obstacles_(current_obstacles()) {}
+        obstacles_(current_obstacles()),
+        last_way_(in.admitted_way) {}
 
   DeliveryResult run();
 
@@ -154,9 +70,18 @@ class PlannedDelivery {
   std::vector<Polygon> current_obstacles() const {
     return in_.obstacles ? in_.obstacles() : scene_.obstacles;
   }
-  DeliveryResult finish(Outcome o);
+  DeliveryResult finish(Outcome o, const std::string& why = "");
   void absorb(const DeliveryResult& leg);
   PlanResult plan(const SettledPoses& s, int plans);
+  PlanResult plan_staged(const SettledPoses& s, int plans);
+  /// A new way from where the object lies: the side changes it makes are counted and said, and
+  /// the progress is measured along it.
+  void take(const PlanResult& way, int plans, const Pose2& X_WO);
+  std::string stall_words() const;
+  /// The guard of a leg that starts now (the object closing on an obstacle or the table's edge:
+  /// `why` is set to kClosing), and what the delivery keeps of its last leg.
+  std::function<bool(const TrackedState&)> guard_for(bool last, Leave& why) const;
+  void last_leg(const DeliveryResult& r, double leg_t0);
   /// Pushes along the way leg by leg; true when the way is to be planned again, an outcome
   /// when the delivery has ended.
   std::variant<bool, Outcome> follow(const PlanResult& plan);
@@ -177,11 +102,17 @@ class PlannedDelivery {
   PlanRequest req_;
   bool closing_before_ = false;  // the last leg ended with the object closing on an obstacle
   UnreachedStances unreached_;   // the legs' stances out of reach, kept across legs and plans
-  PlanResult last_way_;          // the way the object was last on
+  PlanResult last_way_;          // the way the object was last on (at first, the admitted one)
+  std::vector<Vec2> kept_;       // the rest of it, whose sides the next way keeps where it can
+  std::vector<int> sides_;       // the obstacles the last plan passes on other sides than it
+  WayProgress progress_{kWayStall, kWayGain};
+  bool stalled_ = false;  // the delivery gained nothing along its way for kWayStall
 };
 
-DeliveryResult PlannedDelivery::finish(Outcome o) {
+DeliveryResult PlannedDelivery::finish(Outcome o, const std::string& why) {
   res_.outcome = o;
+  res_.why = why;
+  res_.longest_no_gain = progress_.longest();
   res_.time = rig_.time() - t0_;
   res_.touch_time = rig_.obstacle_contact_time() - touch0_;
   record_end(rq_.goal, rig_.state().X_WO, res_);
@@ -207,8 +138,7 @@ void PlannedDelivery::absorb(const DeliveryResult& leg) {
 /// touching, in another quarter; where there is none of either (a gap the object passes only at
 /// some headings), the plain way, once more with four times the budget when not found. Near the
 /// goal, where no way is found, the straight way when it touches nothing.
-PlanResult PlannedDelivery::plan(const SettledPoses& s, int plans) {
-  req_ = way_request(scene_.table_size, obstacles_, in_.footprint, s.X_WO, goal_);
+PlanResult PlannedDelivery::plan_staged(const SettledPoses& s, int plans) {
   PlanResult plan;
   const auto ask = [&](double spin, unsigned iterations, uint32_t seed) {
     req_.spin_clearance = spin;
@@ -233,6 +163,56 @@ PlanResult PlannedDelivery::plan(const SettledPoses& s, int plans) {
     plan.path = {s.X_WO, Pose2{goal_, s.X_WO.theta}};
   }
   return plan;
+}
+
+/// A way on the sides of the obstacles the rest of the last way passes (its homotopy class: the
+/// planner's marker kept out of strips from each obstacle to the table's edge that the rest does
+/// not cross), and only where there is none, a way on any side. A re-plan that chose a side at
+/// random took the object round one side of a U and then the other, for ever.
+PlanResult PlannedDelivery::plan(const SettledPoses& s, int plans) {
+  req_ = way_request(scene_.table_size, obstacles_, in_.footprint, s.X_WO, goal_, rq_.goal.heading);
+  kept_.clear();
+  sides_.clear();
+  if (last_way_.found() && !obstacles_.empty()) {
+    kept_ = positions(way_ahead(last_way_, s.X_WO));
+    req_.barriers = side_barriers(kept_, obstacles_, scene_.table_size);
+  }
+  PlanResult way = plan_staged(s, plans);
+  if (!way.found() && !req_.barriers.empty()) {
+    req_.barriers.clear();
+    way = plan_staged(s, plans);
+  }
+  req_.barriers.clear();
+  if (way.found() && !kept_.empty()) sides_ = sides_changed(kept_, positions(way), obstacles_);
+  return way;
+}
+
+void PlannedDelivery::take(const PlanResult& way, int plans, const Pose2& X_WO) {
+  const double t = rig_.time() - t0_;  // s into the delivery
+  if (!sides_.empty()) {
+    ++res_.side_changes;
+    const Polygon& o = obstacles_[static_cast<size_t>(sides_.front())];
+    const Vec2 c = interior_point(o);
+    char b[256];
+    std::snprintf(b, sizeof b,
+                  "changes sides at %.0f s: the way with the obstacle at %s on its %s is blocked "
+                  "from %s; the new way (%.2f m) passes %zu obstacle%s on the other side",
+                  t, at(c).c_str(), side_of(kept_, c).c_str(), at(X_WO.p).c_str(), way.length,
+                  sides_.size(), sides_.size() == 1 ? "" : "s");
+    rig_.activity().notes.push_back(b);
+  }
+  progress_.follow(positions(way), plans == 0 || !sides_.empty(), t);
+}
+
+std::string PlannedDelivery::stall_words() const {
+  char b[256];
+  std::snprintf(b, sizeof b,
+                "no %.0f cm gained along the way in %.0f s: the object at %s with %.2f m of the "
+                "way to go (%.2f m at best, at %.0f s), %d side change%s",
+                kWayGain * 100.0, kWayStall, at(rig_.state().X_WO.p).c_str(), progress_.to_go(),
+                progress_.least(), progress_.since(), res_.side_changes,
+                res_.side_changes == 1 ? "" : "s");
+  return b;
 }
 
 /// The heading an intermediate leg asks for, softly: the way's, where it matters.
@@ -267,6 +247,33 @@ std::optional<double> PlannedDelivery::leg_heading(const std::vector<Vec2>& goal
   return std::nullopt;
 }
 
+std::function<bool(const TrackedState&)> PlannedDelivery::guard_for(bool last, Leave& why) const {
+  const Pose2 X0 = rig_.state().X_WO;
+  const double clear0 = footprint_clearance(req_, X0);                    // m
+  const double edge0 = point_edge_margin(req_, X0.p);                     // m
+  const double guard = last && goal_relaxed(req_) ? kGuardGoal : kGuard;  // m
+  const double outline_edge0 = footprint_edge_margin(req_, X0);           // m
+  return [this, &why, clear0, edge0, guard, outline_edge0](const TrackedState& st) {
+    const double outline_edge = footprint_edge_margin(req_, st.X_WO);
+    if (!closing_in(footprint_clearance(req_, st.X_WO), clear0, point_edge_margin(req_, st.X_WO.p),
+                    edge0, guard) &&
+        !(outline_edge < kGuard && outline_edge < outline_edge0 - kGuardDrop))
+      return false;
+    why = Leave::kClosing;
+    return true;
+  };
+}
+
+void PlannedDelivery::last_leg(const DeliveryResult& r, double leg_t0) {
+  // The last leg's goal is the delivery's: when it first came within each tolerance, and how
+  // much of the goal's outline it covered at best (the ways before it lead elsewhere).
+  if (res_.time_to_paper < 0.0 && r.time_to_paper >= 0.0)
+    res_.time_to_paper = leg_t0 + r.time_to_paper;
+  if (res_.time_to_tolerance < 0.0 && r.time_to_tolerance >= 0.0)
+    res_.time_to_tolerance = leg_t0 + r.time_to_tolerance;
+  res_.best_coverage = std::max(res_.best_coverage, r.best_coverage);
+}
+
 std::variant<bool, Outcome> PlannedDelivery::follow(const PlanResult& plan) {
   std::vector<Vec2> path;
   for (const Pose2& X : plan.path) path.push_back(X.p);
@@ -286,23 +293,12 @@ std::variant<bool, Outcome> PlannedDelivery::follow(const PlanResult& plan) {
     leg.start_special = closing_before_;
     leg.unreached = &unreached_;
     closing_before_ = false;
-    const double clear0 = obstacles_.empty() ? 0.0 : footprint_clearance(req_, rig_.state().X_WO);
-    const double edge0 = point_edge_margin(req_, rig_.state().X_WO.p);
-    const double guard = last && goal_relaxed(req_) ? kGuardGoal : kGuard;        // m
-    const double outline_edge0 = footprint_edge_margin(req_, rig_.state().X_WO);  // m
-    if (!obstacles_.empty())
-      leg.guard = [&, guard, outline_edge0](const TrackedState& st) {
-        const double outline_edge = footprint_edge_margin(req_, st.X_WO);
-        if (!closing_in(footprint_clearance(req_, st.X_WO), clear0,
-                        point_edge_margin(req_, st.X_WO.p), edge0, guard) &&
-            !(outline_edge < kGuard && outline_edge < outline_edge0 - kGuardDrop))
-          return false;
-        why = Leave::kClosing;
-        return true;
-      };
+    if (!obstacles_.empty()) leg.guard = guard_for(last, why);
     leg.leave = [&](const TrackedState& st) {
       const PathProjection pr = project_on_path(path, st.X_WO.p);
-      if (pr.distance > kCorridor)
+      if (progress_.stalled(rig_.time() - t0_, st.X_WO.p))
+        why = Leave::kStalled;
+      else if (pr.distance > kCorridor)
         why = Leave::kStrayed;
       else if (!last && pr.along >= goal_along[i] - kCoarseRadius)
         why = Leave::kReached;
@@ -331,21 +327,17 @@ std::variant<bool, Outcome> PlannedDelivery::follow(const PlanResult& plan) {
     const double leg_t0 = rig_.time() - t0_;  // s into the delivery
     const DeliveryResult r = deliver_learned(rig_, reg_, lr, on_push_, &leg);
     absorb(r);
-    if (last) {
-      // The last leg's goal is the delivery's: when it first came within each tolerance, and
-      // how much of the goal's outline it covered at best (the ways before it lead elsewhere).
-      if (res_.time_to_paper < 0.0 && r.time_to_paper >= 0.0)
-        res_.time_to_paper = leg_t0 + r.time_to_paper;
-      if (res_.time_to_tolerance < 0.0 && r.time_to_tolerance >= 0.0)
-        res_.time_to_tolerance = leg_t0 + r.time_to_tolerance;
-      res_.best_coverage = std::max(res_.best_coverage, r.best_coverage);
-    }
+    if (last) last_leg(r, leg_t0);
     if (r.outcome == Outcome::kSuccess) {
       if (last) return Outcome::kSuccess;
       continue;
     }
     if (r.outcome == Outcome::kLeft) {
       if (why == Leave::kReached) continue;
+      if (why == Leave::kStalled) {
+        stalled_ = true;
+        return Outcome::kStuck;
+      }
       closing_before_ = why == Leave::kClosing;
       if (why == Leave::kObstacles) obstacles_ = current_obstacles();
       replan = true;
@@ -367,7 +359,11 @@ DeliveryResult PlannedDelivery::run() {
   const TimeLimitScope limit(rig_, t0_ + rq_.options.time_limit);
   try {
     for (int plans = 0;; ++plans) {
-      if (plans >= kMaxPlans) return finish(Outcome::kStuck);
+      if (plans >= kMaxPlans)
+        return finish(Outcome::kStuck, std::to_string(kMaxPlans) +
+                                           " ways planned without "
+                                           "arriving: " +
+                                           stall_words());
       const SettledPoses s = rig_.settle();
       res_.closest = std::min(res_.closest, norm(goal_ - s.X_WO.p));
       if (rig_.tracking_lost()) return finish(Outcome::kTrackingLost);
@@ -382,14 +378,19 @@ DeliveryResult PlannedDelivery::run() {
       // With nowhere to go from here, the delivery ends: no way (or no room at the goal) is an
       // answer, not something to retry.
       if (!way.found())
-        return finish(way.status == PlanStatus::kStartBlocked ? Outcome::kStuck : Outcome::kNoPath);
+        return way.status == PlanStatus::kStartBlocked
+                   ? finish(Outcome::kStuck, "no way can start where the object lies " +
+                                                 at(s.X_WO.p) + ": " + way.why)
+                   : finish(Outcome::kNoPath, "no way from " + at(s.X_WO.p) + ": " + way.why);
+      take(way, plans, s.X_WO);
       last_way_ = way;
       if (plans == 0)
         for (const Pose2& X : way.path) res_.planned_path.push_back(X.p);
       else
         ++res_.replans;
       const auto next = follow(way);
-      if (const Outcome* end = std::get_if<Outcome>(&next)) return finish(*end);
+      if (const Outcome* end = std::get_if<Outcome>(&next))
+        return finish(*end, stalled_ ? stall_words() : std::string());
     }
   } catch (const TimeLimitReached&) {
     return finish(Outcome::kTimeout);

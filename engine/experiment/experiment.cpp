@@ -69,6 +69,17 @@ std::vector<Vec2> thinned(const std::vector<Vec2>& track, double step) {
   return out;
 }
 
+/// The one rule's answer for an obstacle trial's goal from its start, and the time limit that
+/// follows its way; on a table without obstacles, admitted.
+Admission admit_trial(const ExperimentContext& ctx, const TrialSpec& spec, const SceneDef& scene,
+                      const ObjectDef& object, const StartPose& start, DeliveryRequest& request) {
+  if (spec.scene.empty()) return {};
+  Admission a = admit(scene, object, start.object * object.X_BO(), request.goal,
+                      {kAdmitIterations, ctx.plan_seed});
+  if (ctx.way_time_limit) request.options.time_limit = way_time_limit(a.way_length());
+  return a;
+}
+
 TrialOutcome run_one(const ExperimentContext& ctx, const TrialSpec& spec) {
   TrialOutcome out{spec, {}};
   const ObjectDef& object = ctx.objects.at(spec.object);
@@ -98,7 +109,8 @@ TrialOutcome run_one(const ExperimentContext& ctx, const TrialSpec& spec) {
   if (observer) observer->attach(rig);
   DeliveryRequest request;
   // A coverage judges the goals with a heading only; the others keep the position tolerance.
-  const bool posed = spec.method == "pose" || spec.method == "place";
+  const bool posed = spec.method == "pose" || spec.method == "place" ||
+                     (!spec.scene.empty() && spec.heading.has_value());
   GoalTolerance tolerance = ctx.tolerance;
   if (!posed) tolerance.coverage.reset();
   request.goal = make_goal(spec.goal, posed ? spec.heading : std::nullopt, tolerance,
@@ -107,15 +119,15 @@ TrialOutcome run_one(const ExperimentContext& ctx, const TrialSpec& spec) {
   request.object_radius = object.marker_bounding_radius();
   request.record_track = ctx.record_tracks;
   // Among obstacles, every method's trial is measured against the way a planned delivery would
-  // take from this start (and, by default, given time in proportion to it).
-  double way_length = 0.0;
-  if (!spec.scene.empty()) {
-    const PlanResult way =
-        admissible_way(scene, object, start, spec.goal, kAdmitIterations, ctx.plan_seed);
-    way_length = way.found() ? way.length : 0.0;
-    if (ctx.way_time_limit) request.options.time_limit = way_time_limit(way_length);
-  }
-  if (spec.method == "dipole") {
+  // take from this start (and, by default, given time in proportion to it); a goal the one rule
+  // refuses from it is not run.
+  const Admission admitted = admit_trial(ctx, spec, scene, object, start, request);
+  if (!admitted.admitted()) {
+    out.result.outcome = Outcome::kNoPath;
+    out.result.why = admitted.why;
+    out.result.refused = verdict_name(admitted.verdict);
+    record_end(request.goal, start.object * object.X_BO(), out.result);
+  } else if (spec.method == "dipole") {
     out.result = deliver_dipole(rig, request);
   } else {
     const auto& all = ctx.strategies.at(strategy_key(spec.object, spec.method));
@@ -127,6 +139,7 @@ TrialOutcome run_one(const ExperimentContext& ctx, const TrialSpec& spec) {
       PlannedInputs in;
       in.footprint = object.marker_footprint();
       in.seed = ctx.plan_seed;
+      in.admitted_way = admitted.way;
       if (ctx.planner) in.planner = [&](const PlanRequest& r) { return ctx.planner(spec, r); };
       out.result = deliver_planned(rig, reg, request, in);
     } else {
@@ -135,7 +148,7 @@ TrialOutcome run_one(const ExperimentContext& ctx, const TrialSpec& spec) {
   }
   // Measured by the plant, for the table: how long the object touched an obstacle.
   out.result.touch_time = rig.obstacle_contact_time();
-  out.result.way_length = way_length;
+  out.result.way_length = admitted.way_length();
   out.result.time_limit = request.options.time_limit;
   out.result.robot_track = thinned(out.result.robot_track, 0.005);
   out.result.object_track = thinned(out.result.object_track, 0.005);
@@ -245,6 +258,34 @@ std::vector<TrialSpec> obstacle_specs(const std::map<std::string, SceneDef>& sce
                                scenes.at(sc).goal,
                                trial_seed(seed, sc + "/" + o, s, t),
                                {}});
+  return specs;
+}
+
+std::vector<TrialSpec> random_goal_specs(const std::map<std::string, SceneDef>& scenes,
+                                         const std::vector<std::string>& scene_order,
+                                         const std::vector<std::string>& objects,
+                                         const std::vector<std::string>& starts, int goals,
+                                         const std::vector<std::string>& methods, uint64_t seed,
+                                         const Shard& shard) {
+  std::vector<TrialSpec> specs;
+  size_t index = 0;
+  for (const auto& sc : scene_order) {
+    const Vec2 half = scenes.at(sc).table_size * 0.5;
+    for (const auto& o : objects)
+      for (const auto& s : starts)
+        for (int t = 0; t < goals; ++t) {
+          const uint64_t trial = trial_seed(seed, sc + "/" + o, s, t);
+          // The goal from a stream of its own: the start's perturbation draws from the trial's.
+          Rng rng(trial ^ 0x6a09e667f3bcc909ull);
+          const Vec2 goal{rng.uniform(-half.x, half.x), rng.uniform(-half.y, half.y)};
+          const double heading = rng.uniform(-kPi, kPi);
+          for (const auto& m : methods)
+            if (shard.owns(index++))
+              specs.push_back(
+                  {sc, o, s, m, t, 0, goal, trial,
+                   t % 2 == 1 && m != "dipole" ? std::optional(heading) : std::nullopt});
+        }
+  }
   return specs;
 }
 

@@ -29,7 +29,8 @@ struct TrialSpec {
   int samples = 0;     // learning curve: strategy prefix length (0 = whole strategy)
   Vec2 goal;           // m
   uint64_t seed = 0;
-  std::optional<double> heading;  // the goal's heading (rad, W), for methods "pose", "place"
+  // The goal's heading (rad, W), for methods "pose", "place" and every method among obstacles.
+  std::optional<double> heading;
 };
 
 struct TrialOutcome {
@@ -135,6 +136,17 @@ std::vector<TrialSpec> obstacle_specs(const std::map<std::string, SceneDef>& sce
                                       const std::vector<std::string>& starts, int trials,
                                       const std::vector<std::string>& methods, uint64_t seed,
                                       const Shard& shard = {});
+
+/// The operator's goals as a sweep: scenes x objects x starts x `goals` x methods, each goal
+/// drawn uniformly over the table from a stream of the trial's seed, every other (the odd
+/// trials) with a heading drawn likewise (none for the dipole); the one rule decides in the
+/// trial which are run (run_trials: a refused goal is no_path with the rule's verdict).
+std::vector<TrialSpec> random_goal_specs(const std::map<std::string, SceneDef>& scenes,
+                                         const std::vector<std::string>& scene_order,
+                                         const std::vector<std::string>& objects,
+                                         const std::vector<std::string>& starts, int goals,
+                                         const std::vector<std::string>& methods, uint64_t seed,
+                                         const Shard& shard = {});
 
 /// The placement sweep: objects x trials, each from a random start (random_start) to a random
 /// goal pose (random_marker_pose on `scene`, drawn from the trial's seed), method "place".

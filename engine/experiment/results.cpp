@@ -49,11 +49,15 @@ nlohmann::json delivery_json(const DeliveryResult& r, std::optional<double> head
   // Among obstacles: what the planner and the plant saw.
   if (among_obstacles) {
     j["replans"] = r.replans;
+    j["side_changes"] = r.side_changes;
+    j["longest_no_gain"] = r.longest_no_gain;
     j["robot_plans"] = r.robot_plans;
     j["touch_time"] = r.touch_time;
     j["way"] = r.way_length;
     j["time_limit"] = r.time_limit;
   }
+  if (!r.why.empty()) j["why"] = r.why;
+  if (!r.refused.empty()) j["refused"] = r.refused;
   if (!r.robot_track.empty()) {
     auto track = [](const std::vector<Vec2>& ps) {
       nlohmann::json a = nlohmann::json::array();
@@ -108,10 +112,14 @@ TrialOutcome trial_from_json(const nlohmann::json& j, const std::string& file, s
         t.result.heading_errors.push_back(v.get<double>() * kPi / 180.0);
     }
     t.result.replans = j.value("replans", 0);
+    t.result.side_changes = j.value("side_changes", 0);
+    t.result.longest_no_gain = j.value("longest_no_gain", 0.0);
     t.result.robot_plans = j.value("robot_plans", 0);
     t.result.touch_time = j.value("touch_time", 0.0);
     t.result.way_length = j.value("way", 0.0);
     t.result.time_limit = j.value("time_limit", 0.0);
+    t.result.why = j.value("why", std::string());
+    t.result.refused = j.value("refused", std::string());
     t.result.time = j.at("time").get<double>();
     t.result.pushes = j.at("pushes").get<int>();
     t.result.repositions = j.at("repositions").get<int>();

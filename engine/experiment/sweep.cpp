@@ -73,6 +73,7 @@ nlohmann::json sweep_identity(const std::string& kind, const SweepOptions& o) {
     j["trials"] = o.trials;
     if (kind == "obstacles") {
       j["scenes"] = o.scenes;
+      if (o.random_goals > 0) j["goals"] = "random:" + std::to_string(o.random_goals);
       j["time_limit"] =
           o.obstacle_time_limit ? nlohmann::json(*o.obstacle_time_limit) : nlohmann::json("way");
     }
@@ -105,6 +106,8 @@ std::string sweep_command(const std::string& kind, const SweepOptions& o) {
     std::snprintf(b, sizeof b, " --coverage %g", *o.goal_coverage);
     extra += b;
   }
+  if (kind == "obstacles" && o.random_goals > 0)
+    extra += " --goals random:" + std::to_string(o.random_goals);
   if (kind == "obstacles" && o.obstacle_time_limit) {
     char b[48];
     std::snprintf(b, sizeof b, " --time-limit %g", *o.obstacle_time_limit);

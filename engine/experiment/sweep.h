@@ -34,6 +34,9 @@ struct SweepOptions {
   std::vector<std::string> scenes = {"corridor", "l-turn", "clutter", "narrow"};  // obstacles
   // Simulated time per obstacle trial (s); none: each trial's from its way (way_time_limit).
   std::optional<double> obstacle_time_limit;
+  // obstacles: goals drawn over the table instead of the scene's, this many per scene, object
+  // and start (one trial each, every other with a heading); 0: the scene's goal, `trials` times.
+  int random_goals = 0;
   int k = 5;                      // regression neighbours
   double kernel_width = 0.018;    // Kw (m)
   double offset = 0.0;            // |s| of the query (m); 0 = the 90th percentile of |s|

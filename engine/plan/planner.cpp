@@ -58,6 +58,7 @@ namespace {
 double motion_step(const PlanRequest& r) {
   double step = std::min(r.clearance, thickness(r.footprint));
   for (const Polygon& o : r.obstacles) step = std::min(step, thickness(o));
+  for (const Polygon& b : r.barriers) step = std::min(step, thickness(b));
   return std::max(0.5 * step, 0.002);
 }
 
@@ -80,13 +81,42 @@ struct StartMargins {
 
 }  // namespace
 
+std::vector<double> goal_yaws(const PlanRequest& r) {
+  if (r.goal_heading) return {wrap_angle(*r.goal_heading)};
+  const int n = std::max(1, r.goal_headings);
+  std::vector<double> out;
+  for (int k = 0; k < n; ++k) out.push_back(wrap_angle(2.0 * kPi * k / n));
+  return out;
+}
+
 bool goal_relaxed(const PlanRequest& r) {
   if (r.goal_clearance < 0.0) return false;
-  for (int k = 0; k < std::max(1, r.goal_headings); ++k)
-    if (footprint_valid(
-            r, {r.goal, wrap_angle(r.start.theta + 2.0 * kPi * k / std::max(1, r.goal_headings))}))
-      return false;
+  for (double yaw : goal_yaws(r))
+    if (footprint_valid(r, {r.goal, yaw})) return false;
   return true;
+}
+
+namespace {
+std::string millimetres(double m) {
+  return std::to_string(static_cast<int>(std::lround(m * 1000.0))) + " mm";
+}
+}  // namespace
+
+std::string goal_fit_problem(const PlanRequest& r) {
+  const bool relaxed = goal_relaxed(r);
+  for (double yaw : goal_yaws(r))
+    if (relaxed ? valid_at(r, {r.goal, yaw}, r.goal_clearance, r.goal_clearance)
+                : footprint_valid(r, {r.goal, yaw}))
+      return "";
+  const std::string headings =
+      r.goal_heading ? "at the goal's heading"
+                     : "at any of " + std::to_string(std::max(1, r.goal_headings)) + " headings";
+  const std::string clear =
+      r.goal_clearance >= 0.0
+          ? millimetres(r.goal_clearance) + " clear of the walls, boxes and the table's edge"
+          : millimetres(r.clearance) + " clear of the walls and boxes and " +
+                millimetres(r.edge_clearance) + " of the table's edge";
+  return "the object does not fit at the goal " + headings + " with " + clear;
 }
 
 namespace {
@@ -116,6 +146,8 @@ class ObjectValidity {
         edge_goal_(point_edge_margin(r, r.goal)) {}
 
   bool operator()(const Pose2& X) const {
+    for (const Polygon& b : r_.barriers)
+      if (contains(b, X.p)) return false;
     if (spin_) {
       if (point_clearance(r_, X.p) <
           ramped(bound_ + r_.spin_clearance, obstacle_start_, obstacle_goal_, X.p))
@@ -158,8 +190,7 @@ std::shared_ptr<ob::GoalStates> goal_states(const PlanRequest& r, bool relaxed,
                                             const std::shared_ptr<ob::SE2StateSpace>& space,
                                             const ob::SpaceInformationPtr& si) {
   auto goals = std::make_shared<ob::GoalStates>(si);
-  for (int k = 0; k < std::max(1, r.goal_headings); ++k) {
-    const double yaw = wrap_angle(r.start.theta + 2.0 * kPi * k / std::max(1, r.goal_headings));
+  for (double yaw : goal_yaws(r)) {
     if (relaxed ? !valid_at(r, {r.goal, yaw}, r.goal_clearance, r.goal_clearance)
                 : !footprint_valid(r, {r.goal, yaw}))
       continue;
@@ -215,7 +246,11 @@ PlanResult plan_object_path(const PlanRequest& r) {
   const StartMargins start_margins(r);
   if (start_margins.blocked(r)) {
     res.status = PlanStatus::kStartBlocked;
-    res.why = "the object's start pose is within the clearance of an obstacle or the table's edge";
+    res.why = start_margins.ramp
+                  ? "the object where it lies overlaps an obstacle or overhangs the table's edge"
+                  : "the object where it lies is nearer than " + millimetres(r.clearance) +
+                        " to an obstacle or " + millimetres(r.edge_clearance) +
+                        " to the table's edge";
     return res;
   }
   auto space = std::make_shared<ob::SE2StateSpace>();
@@ -229,11 +264,7 @@ PlanResult plan_object_path(const PlanRequest& r) {
   const std::shared_ptr<ob::GoalStates> goals = goal_states(r, relaxed, space, si);
   if (goals->getStateCount() == 0) {
     res.status = PlanStatus::kGoalBlocked;
-    res.why = "the object does not fit at the goal, at any of " + std::to_string(r.goal_headings) +
-              " headings, with the clearance";
-    if (r.goal_clearance >= 0.0)
-      res.why += " (" + std::to_string(static_cast<int>(std::lround(r.goal_clearance * 1000))) +
-                 " mm from walls, boxes and the table's edge at the goal)";
+    res.why = goal_fit_problem(r);
     return res;
   }
   ob::ScopedState<ob::SE2StateSpace> start(space);

@@ -6,6 +6,7 @@
 #pragma once
 
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -37,7 +38,11 @@ struct PlanRequest {
   // grows from it by `start_ramp` (or 0.5) metres per metre from the goal; the way keeps the
   // whole clearances elsewhere. Negative: the goal must have them all.
   double goal_clearance = -1.0;  // m
-  int goal_headings = 16;        // headings tried at the goal position
+  // The headings the object may arrive at: the goal's own when it has one, else goal_headings
+  // of them evenly round the circle from 0 (rad, W). They do not depend on the start, so that
+  // every plan of one delivery, from wherever the object lies, asks the same of the goal.
+  std::optional<double> goal_heading;  // rad, W
+  int goal_headings = 16;
   // The follower does not steer the object's heading, and a way that fits only at the planned
   // heading leaves the object near obstacles once it has turned. With this above 0, the marker
   // also keeps the footprint's radius about it plus `spin_clearance` from every obstacle (and plus
@@ -45,6 +50,10 @@ struct PlanRequest {
   // near the start and the goal, where that may not hold, it is asked for growing at
   // `start_ramp` (or 0.5) metres per metre from them.
   double spin_clearance = 0.0;  // m; 0 = off
+  // Strips the marker may not enter (W, m, counter-clockwise): cuts from the obstacles to the
+  // table's edge that keep a new way on the sides of the obstacles an old one passes. They bind
+  // the marker only, not the footprint, and are no obstacles to anything else.
+  std::vector<Polygon> barriers;
   // Path length plus clearance: simplification shortens the path only where a shortcut does
   // not cost more than it saves in nearness to obstacles. Each metre of path within
   // `clearance + prefer` of an obstacle (or `edge_clearance + prefer` of the table's edge) costs
@@ -68,9 +77,14 @@ struct PlanResult {
   bool found() const { return status == PlanStatus::kFound; }
 };
 
+/// The headings tried at the goal (rad, W): PlanRequest::goal_heading, or goal_headings of them.
+std::vector<double> goal_yaws(const PlanRequest& r);
 /// True when `r` asks for a goal clearance and no heading at the goal tried has both full
 /// clearances: the way approaches the goal with PlanRequest::goal_clearance.
 bool goal_relaxed(const PlanRequest& r);
+/// Why the footprint fits at none of the goal's headings with the clearances `r` asks there
+/// (the full ones, or the goal clearance where relaxed), naming them; "" when it fits.
+std::string goal_fit_problem(const PlanRequest& r);
 
 /// Plans; never throws for an unreachable goal (that is kNoPath or kGoalBlocked).
 PlanResult plan_object_path(const PlanRequest& request);

@@ -6,6 +6,7 @@
 #include <set>
 
 #include "engine/core/stats.h"
+#include "engine/report/sweep_parts.h"
 #include "engine/strategy/coverage.h"
 
 namespace pushbench {
@@ -17,77 +18,9 @@ std::string object_label(const std::string& object) {
   return stem;
 }
 
+using namespace report_detail;
+
 namespace {
-
-/// The values of `field` in the order the trials first give them.
-std::vector<std::string> ordered(const std::vector<TrialOutcome>& trials,
-                                 std::string TrialSpec::*field) {
-  std::vector<std::string> out;
-  for (const auto& t : trials)
-    if (std::find(out.begin(), out.end(), t.spec.*field) == out.end()) out.push_back(t.spec.*field);
-  return out;
-}
-
-std::vector<std::string> sorted_starts(const std::vector<TrialOutcome>& trials) {
-  auto starts = ordered(trials, &TrialSpec::start);
-  std::sort(starts.begin(), starts.end());
-  return starts;
-}
-
-/// Successes and trials of those that `match`.
-template <class Match>
-std::pair<int, int> count(const std::vector<TrialOutcome>& trials, Match match) {
-  int ok = 0, n = 0;
-  for (const auto& t : trials)
-    if (match(t.spec)) {
-      ++n;
-      ok += t.result.success();
-    }
-  return {ok, n};
-}
-
-struct Method {
-  std::string name;   // the trials' method
-  std::string title;  // its column's title
-};
-
-/// Rows = starts, columns = objects x `methods`, three objects to a table; each cell the
-/// success % of the trials that `in` keeps with that object, start and method.
-template <class In>
-std::vector<Table> per_start(const std::vector<TrialOutcome>& trials,
-                             const std::vector<Method>& methods, const std::string& first, In in) {
-  const auto objects = ordered(trials, &TrialSpec::object);
-  const auto starts = sorted_starts(trials);
-  std::vector<Table> blocks;
-  for (size_t b = 0; b < objects.size(); b += 3) {
-    const size_t e = std::min(objects.size(), b + 3);
-    Table t;
-    t.header.push_back(first);
-    for (size_t i = b; i < e; ++i)
-      for (const auto& m : methods) t.header.push_back(object_label(objects[i]) + " " + m.title);
-    for (const auto& s : starts) {
-      std::vector<std::string> row{s};
-      for (size_t i = b; i < e; ++i)
-        for (const auto& m : methods) {
-          const auto [ok, n] = count(trials, [&](const TrialSpec& x) {
-            return in(x) && x.object == objects[i] && x.start == s && x.method == m.name;
-          });
-          row.push_back(percent(ok, n));
-        }
-      t.rows.push_back(std::move(row));
-    }
-    blocks.push_back(std::move(t));
-  }
-  return blocks;
-}
-
-/// Each table as Markdown, a blank line after each.
-std::string markdown_blocks(const std::vector<Table>& blocks) {
-  std::string md;
-  for (const Table& t : blocks) md += markdown(t) + "\n";
-  return md;
-}
-
 bool any_trial(const TrialSpec&) { return true; }
 
 }  // namespace
@@ -224,100 +157,6 @@ Table learning_table(const std::vector<TrialOutcome>& trials) {
 
 std::string learning_markdown(const std::vector<TrialOutcome>& trials) {
   return markdown(learning_table(trials));
-}
-
-namespace {
-std::string method_title(const std::string& m) {
-  return m == "planned" ? "planned" : m == "learned" ? "straight" : m;
-}
-
-/// The median of `v` with `digits` decimals, or "-" for none.
-std::string median_text(const std::vector<double>& v, int digits) {
-  return v.empty() ? "-" : fixed(quantile(v, 0.5), digits);
-}
-
-/// Per method of one scene: outcomes, touching, time, pushes and re-plans.
-Table obstacle_summary(const std::vector<TrialOutcome>& trials, const std::string& scene,
-                       const std::vector<std::string>& methods) {
-  Table table;
-  table.header = {"method",
-                  "trials",
-                  "success %",
-                  "worst cell %",
-                  "success within 480 s %",
-                  "touching % of successes",
-                  "mean time of successes (s)",
-                  "pushes",
-                  "re-plans",
-                  "robot plans",
-                  "object's path / way",
-                  "robot's path / object's",
-                  "time per metre of way (s/m)",
-                  "outcomes other than success"};
-  for (const auto& m : methods) {
-    int n = 0, ok = 0, ok480 = 0, touching = 0, pushes = 0, replans = 0, robot_plans = 0;
-    double time = 0.0;
-    // Medians over the successes: how far the object and the robot went for the way (1), and
-    // the time per metre of it (s/m).
-    std::vector<double> object_per_way, robot_per_object, time_per_way;
-    std::map<std::string, int> other;
-    std::map<std::pair<std::string, std::string>, std::pair<int, int>> cells;
-    for (const auto& t : trials) {
-      if (t.spec.scene != scene || t.spec.method != m) continue;
-      ++n;
-      auto& cell = cells[{t.spec.object, t.spec.start}];
-      ++cell.second;
-      pushes += t.result.pushes;
-      replans += t.result.replans;
-      robot_plans += t.result.robot_plans;
-      if (t.result.success()) {
-        ++ok;
-        ++cell.first;
-        time += t.result.time;
-        ok480 += t.result.time <= 480.0;  // the paper's limit
-        touching += t.result.touch_time > 0.0;
-        const DeliveryResult& r = t.result;
-        if (r.way_length > 0.0) {
-          object_per_way.push_back(r.object_path / r.way_length);
-          time_per_way.push_back(r.time / r.way_length);
-        }
-        if (r.object_path > 0.0) robot_per_object.push_back(r.robot_path / r.object_path);
-      } else {
-        ++other[outcome_name(t.result.outcome)];
-      }
-    }
-    int worst = 100;
-    for (const auto& [key, c] : cells)
-      worst = std::min(worst, static_cast<int>(std::lround(100.0 * c.first / c.second)));
-    std::string others;
-    for (const auto& [name, number] : other)
-      others += (others.empty() ? "" : ", ") + name + " " + std::to_string(number);
-    table.rows.push_back({method_title(m), std::to_string(n), percent(ok, n), std::to_string(worst),
-                          percent(ok480, n), percent(touching, ok), ok ? fixed(time / ok, 1) : "-",
-                          fixed(n ? 1.0 * pushes / n : 0, 1), fixed(n ? 1.0 * replans / n : 0, 2),
-                          fixed(n ? 1.0 * robot_plans / n : 0, 2), median_text(object_per_way, 2),
-                          median_text(robot_per_object, 2), median_text(time_per_way, 0),
-                          others.empty() ? "-" : others});
-  }
-  return table;
-}
-}  // namespace
-
-std::string obstacles_markdown(const std::vector<TrialOutcome>& trials) {
-  const auto scenes = ordered(trials, &TrialSpec::scene);
-  const auto method_names = ordered(trials, &TrialSpec::method);
-  std::vector<Method> methods;
-  for (const auto& m : method_names) methods.push_back({m, method_title(m)});
-  std::string md;
-  for (const auto& sc : scenes) {
-    md += "### " + sc + "\n\nSuccess (%) per start; per object: ";
-    for (size_t i = 0; i < methods.size(); ++i) md += (i ? " | " : "") + methods[i].title;
-    md += ".\n\n";
-    md += markdown_blocks(
-        per_start(trials, methods, "start", [&](const TrialSpec& x) { return x.scene == sc; }));
-    md += markdown(obstacle_summary(trials, sc, method_names)) + "\n";
-  }
-  return md;
 }
 
 std::string transfer_markdown(const std::vector<TransferOutcome>& results) {

@@ -32,7 +32,10 @@ std::string learning_markdown(const std::vector<TrialOutcome>& trials);
 
 /// The obstacle sweep: per scene, rows = starts, per object one column per method (success %);
 /// then per scene and method the outcomes, touching, time, pushes and re-plans.
+/// With several scenes, the same per family of generated layouts and for all of them.
 std::string obstacles_markdown(const std::vector<TrialOutcome>& trials);
+/// The family of a generated layout's name ("snake2-07": "snake"; "gen2-07": "mixed"), or "".
+std::string layout_family(const std::string& scene);
 
 /// The placement sweep (success at `coverage`): per object the trials, the share placed, the
 /// share within the paper's rule, the mean best coverage, the median time and pushes of the

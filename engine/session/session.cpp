@@ -8,7 +8,7 @@
 #include <filesystem>
 
 #include "engine/core/error.h"
-#include "engine/deliver/planned.h"
+#include "engine/deliver/admission.h"
 #include "engine/scene/assets.h"
 #include "engine/session/text.h"
 
@@ -131,6 +131,10 @@ void Session::on_tick(const Rig& rig) {
     track.push_back(p);
   };
   if (opt_.on_tick) opt_.on_tick(rig);
+  // What the job says as it goes, each note once.
+  const std::vector<std::string>& notes = rig.activity().notes;
+  if (notes.size() < notes_said_) notes_said_ = 0;  // a job's activity started afresh
+  for (; notes_said_ < notes.size(); ++notes_said_) event("info", notes[notes_said_]);
   const TrackedState& s = rig.state();
   if (s.robot_fresh) robot_seen_ = rig.time();
   if (s.object_fresh) object_seen_ = rig.time();
@@ -176,25 +180,6 @@ void Session::handle_commands() {
   }
 }
 
-Reply Session::check_goal(Vec2 g) const {
-  if (!std::isfinite(g.x) || !std::isfinite(g.y))
-    return {Reply::Code::kBadInput, "goal: not a finite point", "goal", 0};
-  const Vec2 half = setup_.scene.table_size * 0.5;
-  if (!setup_.scene.on_table(g))
-    return {Reply::Code::kUnprocessable,
-            "goal (" + fmt("%.3f, %.3f", g.x, g.y) + ") m is off the table (" +
-                fmt("x in [%.2f, %.2f] m", -half.x, half.x) + ", " +
-                fmt("y in [%.2f, %.2f] m", -half.y, half.y) + ")",
-            "goal", 0};
-  for (size_t i = 0; i < setup_.scene.obstacles.size(); ++i)
-    if (contains(setup_.scene.obstacles[i], g))
-      return {
-          Reply::Code::kUnprocessable,
-          "goal (" + fmt("%.3f, %.3f", g.x, g.y) + ") m lies inside obstacle " + std::to_string(i),
-          "goal", 0};
-  return {};
-}
-
 Reply Session::accept_stop(const Command& c, bool busy) {
   if (busy) {
     stop_requested_ = true;
@@ -219,21 +204,9 @@ Reply Session::check_job(const Command& c) const {
   using C = Reply::Code;
   switch (c.kind) {
     case K::kDeliver:
-      if (Reply g = check_goal(c.goal); !g.ok()) return g;
       if (c.method != "dipole" && store_.strategy().samples.empty())
         return {C::kConflict, "no strategy for '" + setup_.object.name + "' yet: collect one first",
                 "strategy", 0};
-      // A planned delivery to where the object cannot lie with the robot beside it would end at
-      // once as no_path: refused now, saying why.
-      if (c.method == "planned" || c.method == "auto")
-        if (const std::string why =
-                goal_room_problem(setup_.scene, setup_.object, c.goal, kGoalClearance);
-            !why.empty())
-          return {C::kUnprocessable,
-                  why +
-                      "; a goal farther from the walls, boxes and the table's edge can be "
-                      "reached",
-                  "goal", 0};
       return {};
     case K::kReset:
       if (!c.name.empty() && c.name != "default" && !setup_.scene.starts.count(c.name)) {
@@ -270,20 +243,18 @@ Reply Session::check_job(const Command& c) const {
   }
 }
 
-Reply Session::check_way(const Command& c) {
-  next_way_ = 0.0;
-  if (!opt_.plan_on_accept || c.kind != Command::Kind::kDeliver || setup_.scene.obstacles.empty())
-    return {};
-  const Pose2 X_WO = rig_->state().X_WO;
-  const PlanResult way = admissible_way(setup_.scene, setup_.object, X_WO, c.goal, kAdmitIterations,
-                                        static_cast<uint32_t>(opt_.seed));
-  if (way.found()) {
-    next_way_ = way.length;
-    return {};
-  }
-  if (c.method != "planned" && c.method != "auto") return {};
-  return {Reply::Code::kUnprocessable, no_way_words(way, setup_.object.name, X_WO.p, c.goal),
-          "goal", 0};
+Reply Session::admit_goal(const Command& c) {
+  next_admission_ = Admission{};
+  if (c.kind != Command::Kind::kDeliver) return {};
+  if (!std::isfinite(c.goal.x) || !std::isfinite(c.goal.y))
+    return {Reply::Code::kBadInput, "goal: not a finite point", "goal", 0};
+  Goal g;
+  g.position = c.goal;
+  g.heading = c.goal_heading;
+  next_admission_ = admit(setup_.scene, setup_.object, rig_->state().X_WO, g,
+                          {kAdmitIterations, static_cast<uint32_t>(opt_.seed)});
+  if (next_admission_.admitted()) return {};
+  return {Reply::Code::kUnprocessable, next_admission_.why, "goal", 0};
 }
 
 Reply Session::accept(const Command& c, bool busy) {
@@ -306,8 +277,8 @@ Reply Session::accept(const Command& c, bool busy) {
     return {Reply::Code::kConflict, "busy: " + running + " is running; stop it first", "",
             busy ? job_id_.load() : 0};
   }
+  if (Reply r = admit_goal(c); !r.ok()) return r;
   if (Reply r = check_job(c); !r.ok()) return r;
-  if (Reply r = check_way(c); !r.ok()) return r;
   next_job_ = c;
   next_job_id_value_ = next_job_id_++;
   return {Reply::Code::kOk, "", "", next_job_id_value_};

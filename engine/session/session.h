@@ -21,8 +21,8 @@
 #include "engine/control/scenario.h"
 #include "engine/core/clock.h"
 #include "engine/core/scene_view.h"
+#include "engine/deliver/admission.h"
 #include "engine/deliver/deliver.h"
-#include "engine/deliver/planned.h"
 #include "engine/session/command_queue.h"
 #include "engine/session/pacer.h"
 #include "engine/session/published.h"
@@ -51,19 +51,17 @@ struct SessionOptions {
   uint64_t seed = 1;
   double speed = 1.0;        // simulated s per wall s; 0 = unpaced (batch jobs)
   DeliveryOptions delivery;  // k, Kw, offset (the first; /api/params changes them), time limit
-  // Among obstacles the way from where the object lies is planned when a delivery is accepted:
-  // a planned or auto goal without one is refused, and the time limit follows it
-  // (way_time_limit). false: the caller has done both (the batch commands), and
-  // delivery.time_limit holds.
-  bool plan_on_accept = true;
-  bool sync = true;                       // fsync every strategy row
-  bool publish = true;                    // publish state and view (off for batch jobs)
+  bool sync = true;          // fsync every strategy row
+  bool publish = true;       // publish state and view (off for batch jobs)
   double publish_period = 1.0 / 60.0;     // s (wall) between routine publications; 0 = every tick
   const MonotonicClock* clock = nullptr;  // the pace's and the publications' (none: steady)
   // Hooks.
   RigFactory make_rig;                      // empty: a truth-tracker rig
   std::function<void(const Rig&)> on_tick;  // extra listener per tick (recorders), engine thread
-  std::string tracker_label = "truth";      // the tracker as the state names it
+  // Each job-log line as it is written, on the thread that writes it (the batch commands print
+  // the notes).
+  std::function<void(const SessionEvent&)> on_event;
+  std::string tracker_label = "truth";  // the tracker as the state names it
 };
 
 /// Thrown inside a job when the operator stops it or the server shuts down.
@@ -120,10 +118,9 @@ class Session {
   Reply accept(const Command& c, bool busy);
   Reply accept_stop(const Command& c, bool busy);
   Reply check_job(const Command& c) const;
-  /// A delivery among obstacles: the way from where the object lies, into next_way_; a planned
-  /// (or auto) delivery with none is refused.
-  Reply check_way(const Command& c);
-  Reply check_goal(Vec2 goal) const;
+  /// A delivery's goal against the one rule (admit) from where the object lies now, into
+  /// next_admission_: refused (422) with the rule's words, or admitted with its way.
+  Reply admit_goal(const Command& c);
   void run_pending_job();
   JobResult run_command(const Command& c);
   [[noreturn]] void end_job_and_rethrow();  // inside a catch block
@@ -159,6 +156,7 @@ class Session {
   DeliveryResult last_delivery_;
   std::vector<Vec2> robot_track_, object_track_;  // tracked, of the last job (m)
   double robot_seen_ = 0, object_seen_ = 0;       // last fresh poses (simulated s)
+  size_t notes_said_ = 0;                         // the job's notes written to the log
 
   // The job now running (engine thread), and the one accepted to run next. The running job's
   // id is atomic: note() stamps a line with it from the render thread.
@@ -166,8 +164,8 @@ class Session {
   std::atomic<long> job_id_ = 0;
   long next_job_id_ = 1, next_job_id_value_ = 0;
   std::optional<Command> next_job_;
-  GoalRoom room_;        // where a planned goal has room for the object (published)
-  double next_way_ = 0;  // m, the accepted delivery's planned way (0: none, or no obstacles)
+  GoalRoom room_;             // where a goal has room for the object (published)
+  Admission next_admission_;  // the accepted delivery's: its way among obstacles
   std::string phase_;
   double progress_ = 0;
   double job_t0_ = 0;      // simulated s

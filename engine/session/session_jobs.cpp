@@ -19,6 +19,8 @@ void Session::run_pending_job() {
   phase_.clear();
   progress_ = 0;
   job_t0_ = rig_->time();
+  rig_->activity().notes.clear();  // the last job's notes were said
+  notes_said_ = 0;
   stop_requested_ = false;
   rig_->clear_tracking_lost();
   if (c.kind == Command::Kind::kDeliver || c.kind == Command::Kind::kCollect) {
@@ -118,8 +120,8 @@ JobResult Session::job_setup(const Command& c) {
         load_strategy();
         publish_strategy();
       }
-      build_rig("");
       if (opt_.publish) room_ = goal_room(setup_.scene, setup_.object);
+      build_rig("");
       finish_job(res, "job_finished",
                  object ? "object '" + setup_.object.name + "' on the table"
                         : "scene '" + setup_.scene.name + "'");
@@ -150,6 +152,7 @@ DeliveryResult Session::deliver(const Command& c, const DeliveryRequest& request
   PlannedInputs in;
   in.footprint = setup_.object.marker_footprint();
   in.seed = static_cast<uint32_t>(opt_.seed);
+  in.admitted_way = next_admission_.way;
   return deliver_planned(*rig_, *regression_, request, in);
 }
 
@@ -171,18 +174,27 @@ JobResult Session::job_deliver(const Command& command) {
   DeliveryRequest request;
   request.goal = make_goal(c.goal, c.goal_heading, c.tolerance, setup_.object.marker_footprint());
   request.options = delivery_;
-  const bool planned_way = opt_.plan_on_accept && !setup_.scene.obstacles.empty();
-  if (planned_way) request.options.time_limit = way_time_limit(next_way_);
+  // Among obstacles the time limit follows the way the goal was admitted with, unless the
+  // command gives one.
+  const bool obstacles = !setup_.scene.obstacles.empty();
+  const double way = next_admission_.way_length();  // m
+  if (c.time_limit)
+    request.options.time_limit = *c.time_limit;
+  else if (obstacles)
+    request.options.time_limit = way_time_limit(way);
   res.time_limit = request.options.time_limit;
-  res.way = next_way_;
-  if (planned_way)
-    event("info", fmt("deliver %s: time limit %.0f s (480 s per 0.8 m of the way, at least 480 s)",
-                      c.method.c_str(), res.time_limit) +
-                      fmt("; the planned way from where the object lies is %.2f m", res.way));
+  res.way = way;
+  if (obstacles)
+    event("info",
+          fmt("deliver %s: time limit %.0f s", c.method.c_str(), res.time_limit) +
+              (c.time_limit ? " (asked)" : " (480 s per 0.8 m of the way, at least 480 s)") +
+              fmt("; the planned way from where the object lies is %.2f m", way));
   request.object_radius = setup_.object.marker_bounding_radius();
   goal_tolerance_ = request.goal.tolerance;
-  const DeliveryResult r = deliver(c, request);
+  DeliveryResult r = deliver(c, request);
   regression_.reset();
+  r.way_length = way;
+  r.time_limit = request.options.time_limit;
   last_delivery_ = r;
   res.outcome = outcome_name(r.outcome);
   res.time = r.time;
@@ -194,11 +206,14 @@ JobResult Session::job_deliver(const Command& command) {
   res.best_coverage = r.best_coverage;
   res.time_to_tolerance = r.time_to_tolerance;
   res.tolerance = c.tolerance;
+  res.why = r.why;
+  res.side_changes = r.side_changes;
   finish_job(
       res, r.success() ? "job_finished" : "job_failed",
       "deliver " + c.method + ": " + res.outcome + " in " +
           fmt("%.1f s, final error %.1f mm", r.time, r.final_error * 1000.0) +
-          (c.goal_heading ? fmt(", heading off %.1f deg", rad2deg(r.final_heading_error)) : ""));
+          (c.goal_heading ? fmt(", heading off %.1f deg", rad2deg(r.final_heading_error)) : "") +
+          (r.why.empty() ? "" : ": " + r.why));
   return res;
 }
 

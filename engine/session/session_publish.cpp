@@ -111,6 +111,7 @@ void Session::publish_strategy() {
 
 void Session::event(const std::string& kind, const std::string& text) {
   published_.event(kind, text, job_id_);
+  if (opt_.on_event) opt_.on_event({0, rig_ ? rig_->time() : 0.0, kind, text, job_id_});
 }
 
 void Session::finish_job(const JobResult& r, const std::string& kind, const std::string& text) {

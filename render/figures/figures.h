@@ -4,6 +4,7 @@
 #pragma once
 
 #include <map>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -111,9 +112,18 @@ struct PlacementPanel {
 /// Placements side by side, each panel zoomed to its two outlines.
 draw::Canvas figure_placements(const std::vector<PlacementPanel>& panels, const FigureStyle& st);
 
-/// Fig. 10: the table, the start poses with their letters, and the goal.
-draw::Canvas figure_layout(const SceneDef& scene, const ObjectDef& object,
-                           const FigureStyle& style);
+/// A goal of a sweep drawn on its layout: delivered, not, or refused by the one rule and why.
+struct LayoutGoal {
+  enum class Kind { kDelivered, kFailed, kOffTable, kNoRoom, kObjectBlocked, kNoWay };
+  Vec2 at;                        // W (m)
+  std::optional<double> heading;  // rad, W
+  Kind kind = Kind::kDelivered;
+};
+
+/// Fig. 10: the table, the start poses with their letters, and the goal; with `goals`, each of
+/// them instead of the scene's, marked by what became of it, and a legend that counts them.
+draw::Canvas figure_layout(const SceneDef& scene, const ObjectDef& object, const FigureStyle& style,
+                           const std::vector<LayoutGoal>& goals = {});
 
 /// Fig. 11 as an image: a header row and body rows of text cells; cells holding a number
 /// are tinted from red (0) to green (100); a '\n' in a cell breaks it into lines.

@@ -143,11 +143,53 @@ draw::Canvas figure_placements(const std::vector<PlacementPanel>& panels, const 
   return c;
 }
 
-draw::Canvas figure_layout(const SceneDef& scene, const ObjectDef& object, const FigureStyle& st) {
+namespace {
+// What became of a goal, as a mark and a colour.
+constexpr draw::Rgba kFailed{200, 30, 30, 255}, kNoRoom{220, 140, 0, 255},
+    kNoWay{120, 40, 170, 255}, kRefused{120, 120, 120, 255};
+
+draw::Rgba goal_colour(LayoutGoal::Kind k) {
+  switch (k) {
+    case LayoutGoal::Kind::kDelivered:
+      return kGoal;
+    case LayoutGoal::Kind::kFailed:
+      return kFailed;
+    case LayoutGoal::Kind::kNoRoom:
+      return kNoRoom;
+    case LayoutGoal::Kind::kNoWay:
+      return kNoWay;
+    default:
+      return kRefused;
+  }
+}
+
+/// A goal's mark: delivered a disc, not delivered a cross, refused a hollow square; its heading
+/// a short tick.
+void draw_layout_goal(draw::Canvas& c, const WorldToPx& w, const LayoutGoal& g, double ui) {
+  const draw::Px p = w(g.at);
+  const draw::Rgba col = goal_colour(g.kind);
+  const double r = 4.0 * ui;
+  if (g.kind == LayoutGoal::Kind::kDelivered) {
+    c.disc(p, r, col);
+  } else if (g.kind == LayoutGoal::Kind::kFailed) {
+    c.line({p.x - r, p.y - r}, {p.x + r, p.y + r}, col, 1.8 * ui);
+    c.line({p.x - r, p.y + r}, {p.x + r, p.y - r}, col, 1.8 * ui);
+  } else {
+    c.polyline({{p.x - r, p.y - r}, {p.x + r, p.y - r}, {p.x + r, p.y + r}, {p.x - r, p.y + r}},
+               col, 1.4 * ui, true);
+  }
+  if (g.heading)
+    c.line(p, w(g.at + Vec2{std::cos(*g.heading), std::sin(*g.heading)} * 0.04), col, 1.2 * ui);
+}
+}  // namespace
+
+draw::Canvas figure_layout(const SceneDef& scene, const ObjectDef& object, const FigureStyle& st,
+                           const std::vector<LayoutGoal>& goals) {
   draw::Canvas c = blank(st);
   const double ui = st.ui(), m = 12.0 * ui;
+  const double legend_h = goals.empty() ? 0.0 : 26.0 * ui;
   const Vec2 h = scene.table_size * 0.5;
-  const WorldToPx w = WorldToPx::fit(-h, h, m, m, c.width - 2 * m, c.height - 2 * m);
+  const WorldToPx w = WorldToPx::fit(-h, h, m, m, c.width - 2 * m, c.height - 2 * m - legend_h);
   draw_table(c, w, scene.table_size, scene.obstacles, ui);
   std::map<std::string, StartPose> starts = scene.starts;
   if (starts.empty()) starts["start"] = scene.start;
@@ -165,7 +207,28 @@ draw::Canvas figure_layout(const SceneDef& scene, const ObjectDef& object, const
     c.text(w(sp.robot + Vec2{-scene.robot.radius - 0.012, -0.012}), name, 20.0 * ui, kInk,
            draw::Anchor::kEnd);
   }
-  draw_goal(c, w, scene.goal, 0.022, scene.goal_marker_id, ui);
+  if (goals.empty()) {
+    draw_goal(c, w, scene.goal, 0.022, scene.goal_marker_id, ui);
+  } else {
+    std::map<LayoutGoal::Kind, int> count;
+    for (const LayoutGoal& g : goals) {
+      draw_layout_goal(c, w, g, ui);
+      ++count[g.kind];
+    }
+    const std::pair<LayoutGoal::Kind, const char*> names[] = {
+        {LayoutGoal::Kind::kDelivered, "delivered"},
+        {LayoutGoal::Kind::kFailed, "not delivered"},
+        {LayoutGoal::Kind::kNoRoom, "refused: no room"},
+        {LayoutGoal::Kind::kNoWay, "refused: no way"},
+        {LayoutGoal::Kind::kObjectBlocked, "refused: object on an obstacle"},
+        {LayoutGoal::Kind::kOffTable, "refused: off the table"}};
+    std::vector<std::pair<draw::Rgba, std::string>> legend;
+    for (const auto& [kind, name] : names)
+      if (count.count(kind))
+        legend.push_back(
+            {goal_colour(kind), std::string(name) + " " + std::to_string(count[kind])});
+    legend_row(c, legend, c.height - 0.5 * legend_h, 150.0 * ui, 12.0 * ui, ui);
+  }
   draw_scale_bar(c, w, {w({-h.x, -h.y}).x + 10 * ui, w({-h.x, -h.y}).y - 14 * ui}, ui);
   return c;
 }

@@ -227,7 +227,8 @@ std::string state_json(const SessionState& s, const ViewGeometry& g,
       e["goal"] = {r.goal.x, r.goal.y};
       e["final_error"] = r.final_error;
       e["time_limit"] = r.time_limit;
-      if (r.way > 0.0) e["way"] = r.way;
+      if (r.way > 0.0) e["way"] = r.way, e["side_changes"] = r.side_changes;
+      if (!r.why.empty()) e["why"] = r.why;
       if (r.goal_heading)
         e["goal_heading"] = *r.goal_heading, e["final_heading_error"] = r.final_heading_error;
       e["final_pose"] = {r.final_pose.p.x, r.final_pose.p.y, r.final_pose.theta * 180.0 / kPi};

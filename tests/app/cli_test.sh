@@ -44,12 +44,43 @@ expect 0 'SUCCESS: dipole' "$PB" deliver --object disk --method dipole --goal=0.
 expect 0 'SUCCESS: planned' "$PB" deliver --scene corridor --start C --object disk --strategy "$tmp/disk.csv" --time-limit 1200
 expect 0 '"replans": [0-9]+' "$PB" deliver --scene corridor --start A --object disk --strategy "$tmp/disk.csv" --time-limit 1200 --json
 # among obstacles the default limit follows the way (480 s per 0.8 m, at least 480 s); --time-limit wins
-expect 0 'time limit [0-9]+ s \(480 s per 0.8 m of the way, at least 480 s\); the planned way from the start is [0-9.]+ m' "$PB" deliver --scene corridor --start C --object disk --strategy "$tmp/disk.csv"
-expect 0 'time limit 1200 s \(--time-limit\)' "$PB" deliver --scene corridor --start C --object disk --strategy "$tmp/disk.csv" --time-limit 1200
+expect 0 'time limit [0-9]+ s \(480 s per 0.8 m of the way, at least 480 s\); the planned way from where the object lies is [0-9.]+ m' "$PB" deliver --scene corridor --start C --object disk --strategy "$tmp/disk.csv"
+expect 0 'time limit 1200 s \(asked\)' "$PB" deliver --scene corridor --start C --object disk --strategy "$tmp/disk.csv" --time-limit 1200
 "$PB" deliver --scene corridor --start C --object disk --strategy "$tmp/disk.csv" --json >"$tmp/way.json" 2>/dev/null
 if python3 -c "import json,sys; d=json.load(open(sys.argv[1])); sys.exit(0 if d['way'] > 0.8 and abs(d['time_limit'] - max(480, 600 * d['way'])) < 1e-6 else 1)" "$tmp/way.json"; then passes=$((passes + 1))
 else echo "FAIL: deliver's time limit among obstacles must be max(480, 600 s/m x the way)"; fails=$((fails + 1)); fi
 expect 0 '"outcome": "success"' "$PB" deliver --object disk --method dipole --goal=0.3,0.1 --json
+# One rule for a goal: on a grid of goals in three scenes, plan refuses exactly the goals deliver
+# refuses (exit 2 before it runs, with plan's words) and admits the ones deliver runs.
+if python3 - "$PB" "$tmp/disk.csv" <<'PY'
+import json, subprocess, sys
+pb, strategy = sys.argv[1], sys.argv[2]
+sizes = {"clutter": (2.4, 1.8), "corridor": (1.8, 1.3), "fig10": (1.8, 1.3)}
+bad, seen = [], {"admitted": 0, "refused": 0}
+for scene, (w, h) in sizes.items():
+    for i in range(7):  # the outer goals 2 % of the table inside its edge, where the disk has no room
+        for j in range(5):
+            g = f"{0.96 * w * (i / 6 - 0.5):.3f},{0.96 * h * (j / 4 - 0.5):.3f}"
+            p = subprocess.run([pb, "plan", "--scene", scene, "--object", "disk", "--goal=" + g, "--json"],
+                               capture_output=True, text=True)
+            plan = json.loads(p.stdout)
+            d = subprocess.run([pb, "deliver", "--scene", scene, "--object", "disk", "--strategy", strategy,
+                                "--goal=" + g, "--time-limit", "1"], capture_output=True, text=True)
+            if plan["admitted"]:
+                seen["admitted"] += 1
+                if d.returncode not in (0, 1): bad.append((scene, g, "admitted by plan, deliver exit %d: %s" % (d.returncode, d.stderr.strip())))
+            else:
+                seen["refused"] += 1
+                # the words name where the object lies, as plan and deliver each have it (the
+                # tracker's pose, to a millimetre): no way is compared up to the first "from".
+                words = plan["why"] if plan["verdict"] != "no_way" else plan["why"].split(" from ")[0]
+                if d.returncode != 2 or ("--goal: " + words) not in d.stderr:
+                    bad.append((scene, g, "refused by plan (%s), deliver exit %d: %s" % (plan["why"], d.returncode, d.stderr.strip())))
+print(seen)
+for b in bad: print("  mismatch", *b)
+sys.exit(1 if bad or min(seen.values()) < 5 else 0)
+PY
+then passes=$((passes + 1)); else echo "FAIL: plan and deliver must answer every goal of the grid by the one rule"; fails=$((fails + 1)); fi
 # --perturb: the simulated object changed after learning, logged (a 1 s run times
 # out: exit 1); bad parts refused
 expect 0 'perturb disk: ground friction 0.[0-9]+ -> 0.[0-9]+; contact friction' "$PB" deliver --object disk --strategy "$tmp/disk.csv" --goal=0.3,0.1 --perturb ground=0.7,contact=2
@@ -67,7 +98,7 @@ expect 2 'nan.csv:4:.*not finite' "$PB" deliver --object disk --strategy "$DATA/
 expect 2 'wrong_version.csv:1:1: unsupported' "$PB" deliver --object disk --strategy "$DATA/strategies/wrong_version.csv"
 expect 2 "method: must be 'auto', 'learned', 'planned' or 'dipole'" "$PB" deliver --object disk --method magic
 expect 2 'strategy: required' "$PB" deliver --object disk
-expect 2 'goal: lies outside the table' "$PB" deliver --object disk --method dipole --goal=3,0
+expect 2 'goal: the goal \(3.000, 0.000\) is off the table \(x in \[-0.90, 0.90\] m' "$PB" deliver --object disk --method dipole --goal=3,0
 expect 2 'offset: must be in \[0, 0.5\] m \(0 = the 90th percentile' "$PB" deliver --object disk --method dipole --offset=-1
 # Goals with tolerances: each bad value exits 2 naming its flag.
 expect 2 '--tolerance: must be in \(0, 1\] m' "$PB" deliver --object disk --method dipole --tolerance=-0.01,5
@@ -109,9 +140,11 @@ expect 1 '[0-9]+ of 22;.*at 60 steps per s' "$PB" fidelity --rate 60
 expect 2 'rate: must be in .* whole multiple of .*30 Hz' "$PB" fidelity --rate 100
 
 # plan: the object's way among obstacles (exit 1 when there is none)
-expect 0 'found: [0-9]+ poses' "$PB" plan --scene corridor --object L-shape --start C
+expect 0 'admitted: [0-9]+ poses' "$PB" plan --scene corridor --object L-shape --start C
 expect 0 '"status": "found"' "$PB" plan --scene narrow --object snake-shape --start A --json
-expect 1 'goal_blocked: the object does not fit at the goal' "$PB" plan --scene corridor --object L-shape --start C --goal=0.05,0.5
+expect 1 'refused \(no_room\): .*the object does not fit at the goal at any of 16 headings with 20 mm clear of the walls, boxes and the table' "$PB" plan --scene corridor --object L-shape --start C --goal=0.05,0.5
+# the planner's own flags give its status, the clearance named too
+expect 1 'goal_blocked: the object does not fit at the goal at any of 16 headings with 20 mm clear of the walls' "$PB" plan --scene corridor --object L-shape --start C --goal=0.05,0.5 --iterations 1000
 expect 1 'start_blocked' "$PB" plan --scene corridor --object L-shape --from=0.0,0.5,0 --ramp 0
 expect 2 'from: expected x,y,theta_deg' "$PB" plan --scene corridor --object L-shape --from=1,2
 expect 2 'spin-clearance: must be in \[0, 0.5\] m' "$PB" plan --scene corridor --object L-shape --spin-clearance nan
@@ -141,6 +174,16 @@ expect 2 "scene corridor: the goal \\(0.050, 0.500\\) leaves no room for 'L-shap
 expect 0 '### corridor' "$PB" experiment obstacles --scenes corridor --objects L-shape --starts C --trials 1 --methods planned --samples 150 --tracks --strategies "$tmp/os" --out "$tmp/ob"
 expect 0 '"planned_path"' cat "$tmp/ob.json"
 expect 0 'wrote .*ob.png' "$PB" figure trajectories --trials "$tmp/ob.json" --out "$tmp/ob.png"
+# the operator's goals as a sweep: goals over the whole table, the refused ones counted by reason
+# and drawn on the layout; bad --goals exit 2 naming the flag
+expect 0 '### Goals drawn over the table' "$PB" experiment obstacles --scenes clutter --objects L-shape --starts A --goals random:12 --methods planned --samples 150 --strategies "$tmp/os" --time-limit 20 --out "$tmp/rg"
+if python3 -c "import json,sys; t=json.load(open(sys.argv[1]))['trials']; r=[x for x in t if x.get('refused')]; sys.exit(0 if len(t) == 12 and 0 < len(r) < 12 and all(x['why'] and not x['success'] for x in r) and sum(1 for x in t if 'goal_heading' in x) == 6 else 1)" "$tmp/rg.json"; then passes=$((passes + 1))
+else echo "FAIL: --goals random:12 must draw 12 goals, 6 with a heading, some refused with their words"; fails=$((fails + 1)); fi
+expect 0 '\| clutter \| 12 \| [0-9]+ \|' cat "$tmp/rg.md"
+expect 0 'wrote .*rg.png' "$PB" figure layout --scene clutter --results "$tmp/rg.json" --out "$tmp/rg.png"
+expect 2 'results: .*no trial on scene corridor' "$PB" figure layout --scene corridor --results "$tmp/rg.json" --out "$tmp/rg2.png"
+expect 2 'goals: expected random:N with N in \[1, 1000\]' "$PB" experiment obstacles --goals random:0 --strategies "$tmp/os" --out "$tmp/o"
+expect 2 'goals: random:N gives each cell N goals of one trial each; leave out --trials' "$PB" experiment obstacles --goals random:3 --trials 2 --strategies "$tmp/os" --out "$tmp/o"
 expect 2 "methods: 'planned', 'learned' or 'dipole', got 'magic'" "$PB" experiment obstacles --methods magic --objects L-shape --starts A --trials 1 --samples 20 --strategies "$tmp/os" --out "$tmp/o"
 expect 2 'offset: must be in \[0, 0.5\] m' "$PB" experiment table --offset=-0.01 --strategies "$tmp/s" --out "$tmp/t"
 expect 2 'cannot open' "$PB" experiment merge --out "$tmp/m" "$tmp/missing.json"

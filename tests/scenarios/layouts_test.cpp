@@ -164,8 +164,8 @@ TEST(Layout, AGoalBesideABoxIsDeliveredWithTheGoalsClearance) {
   const SceneDef scene = test::scene("clutter");
   const ObjectDef o = test::object("L-shape");
   const Vec2 goal{0.60, 0.0};
-  EXPECT_NE(goal_room_problem(scene, o, goal, kPlanClearance), "");
-  EXPECT_EQ(goal_room_problem(scene, o, goal, kGoalClearance), "");
+  EXPECT_NE(fit_problem(scene, o, scene.start_named("A"), goal, kPlanClearance), "");
+  EXPECT_EQ(room_problem(scene, o, goal), "");
   for (const TrialOutcome& r : planned_trials(scene, o, "A", goal, 2)) {
     EXPECT_TRUE(r.result.success()) << outcome_name(r.result.outcome) << " in " << r.result.time;
     EXPECT_LT(r.result.final_error, kSuccessRadius);

@@ -420,6 +420,38 @@ TEST(PlannedDelivery, ANewObstacleOnTheWayIsPlannedRound) {
   for (Vec2 q : r.object_track) EXPECT_FALSE(contains(box, q)) << q.x << ", " << q.y;
 }
 
+TEST(PlannedDelivery, AnAdmittedGoalIsNotGivenUpWhenTheDeliverysOwnPlansFindNoWay) {
+  // The delivery's plans have smaller budgets than the rule's: where they find nothing, it goes
+  // along the way the goal was admitted with. A planner that never finds a way shows it.
+  const SceneDef scene = test::scene("corridor");
+  const ObjectDef o = test::object("L-shape");
+  Goal goal;
+  goal.position = scene.goal;
+  const StartPose start = scene.start_named("C");
+  const Admission a = admit(scene, o, start.object * o.X_BO(), goal);
+  ASSERT_TRUE(a.admitted()) << a.why;
+  KernelRegression reg(l_shape_strategy());
+  auto run = [&](const PlanResult& admitted) {
+    Rig rig(scene, o, start, 12);
+    DeliveryRequest request = delivery_to(scene.goal);
+    request.object_radius = o.marker_bounding_radius();
+    request.options.time_limit = 60.0;
+    PlannedInputs in;
+    in.footprint = o.marker_footprint();
+    in.planner = [](const PlanRequest&) { return PlanResult{}; };  // kNoPath, always
+    in.admitted_way = admitted;
+    return deliver_planned(rig, reg, request, in);
+  };
+  const DeliveryResult along = run(a.way);
+  EXPECT_NE(along.outcome, Outcome::kNoPath);
+  EXPECT_GT(along.pushes, 0);
+  EXPECT_LT(norm(along.final_pose.p - scene.goal), norm(start.object.p - scene.goal) - 0.05);
+  // Without the admitted way the same delivery has nowhere to go.
+  const DeliveryResult none = run(PlanResult{});
+  EXPECT_EQ(none.outcome, Outcome::kNoPath);
+  EXPECT_EQ(none.pushes, 0);
+}
+
 TEST(PlannedDelivery, AGoalWithNoRoomIsNoPathAtOnce) {
   const SceneDef scene = test::scene("corridor");
   const ObjectDef o = test::object("L-shape");

@@ -379,7 +379,11 @@ test('the live view keeps its legend off the table, under it', async () => {
   // On the empty table, nothing dark lies in the table's top-right corner, where the legend
   // used to sit; the legend's labels are in the band under the table.
   const s = await state();
-  assert.equal(s.goal_room, null, 'the empty table (no obstacles, no goal room)');
+  // The empty table's goal room: none in the band along its edge, room in the middle.
+  const room = s.goal_room;
+  assert.equal(room.cells[0], '0', 'no room at the corner');
+  assert.equal(room.cells[Math.floor(room.rows / 2) * room.columns + Math.floor(room.columns / 2)], '1',
+    'room in the middle');
   const frame = await page.evaluate(async () => {
     const b = new Uint8Array(await (await fetch('/api/frame.png')).arrayBuffer());
     return Array.from(b);
@@ -425,11 +429,10 @@ test('among obstacles the page shades where goals are impossible and says why on
   // At auto the overlay is shaded over the cell with no room and clear over the one with room.
   await waitFor(async () => (await alphaAt(tight.x, tight.y)) > 0, 'shaded where there is no room');
   assert.equal(await alphaAt(open.x, open.y), 0, 'clear where there is room');
-  // The learned delivery is not the planner's: no shading.
+  // One rule for every method: the learned delivery's goals are shaded the same.
   await page.selectOption('#method', 'learned');
-  assert.equal(await alphaAt(tight.x, tight.y), 0, 'no shading for the learned method');
+  assert.ok((await alphaAt(tight.x, tight.y)) > 0, 'shaded for the learned method too');
   await page.selectOption('#method', 'auto');
-  assert.ok((await alphaAt(tight.x, tight.y)) > 0);
   // A click where there is no room is refused at once, in words, and no job starts.
   const before = (await state()).results.length;
   let p = await clientPoint(tight.x, tight.y);

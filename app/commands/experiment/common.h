@@ -21,6 +21,8 @@ struct ExperimentOptions : SweepOptions {
   std::string out;
   std::vector<std::string> inputs;  // merge
   std::vector<std::string> obstacle_methods = {"dipole", "learned", "planned"};
+  std::string goals;          // obstacles: "random:N" (empty: the scenes' goals)
+  bool trials_given = false;  // obstacles: --trials was on the command line
   bool resume = false;
   std::vector<double> scales = {0.8, 1.25};  // transfer
   int deliveries = 120;                      // transfer

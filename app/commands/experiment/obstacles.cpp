@@ -18,7 +18,22 @@
 namespace pushbench::app {
 
 namespace {
-int run_obstacles(const ExperimentOptions& o) {
+/// --goals random:N -> N; "" -> 0. Throws InputError naming the flag.
+int parse_goals(const std::string& text, bool trials_given) {
+  if (text.empty()) return 0;
+  int n = 0;
+  char extra = 0;
+  if (std::sscanf(text.c_str(), "random:%d%c", &n, &extra) != 1 || n < 1 || n > 1000)
+    throw InputError("--goals: expected random:N with N in [1, 1000], got '" + text + "'");
+  if (trials_given)
+    throw InputError(
+        "--goals: random:N gives each cell N goals of one trial each; leave out --trials");
+  return n;
+}
+
+int run_obstacles(const ExperimentOptions& options) {
+  ExperimentOptions o = options;
+  o.random_goals = parse_goals(o.goals, o.trials_given);
   if (o.trials < 1) throw InputError("--trials: must be at least 1");
   if (o.scenes.empty()) throw InputError("--scenes: give at least one scene");
   const Shard shard = parse_shard(o.shard);
@@ -31,12 +46,15 @@ int run_obstacles(const ExperimentOptions& o) {
   for (const auto& name : o.scenes) {
     SceneDef sc = load_scene(resolve_asset(name, "scenes"));
     for (const auto& st : o.starts) sc.start_named(st);  // fail early on an unknown start
-    // A goal where an object has no room is bad input, not a table of no_path.
+    // A goal where an object has no room (the one rule's room part), or an object on an
+    // obstacle at a start, is bad input, not a table of no_path.
     for (const auto& oname : o.objects) {
       const ObjectDef obj = load_object(resolve_asset(oname, "objects"));
+      if (const std::string why = o.random_goals > 0 ? "" : room_problem(sc, obj, sc.goal);
+          !why.empty())
+        throw InputError(why);
       for (const auto& st : o.starts)
-        if (const std::string why =
-                fit_problem(sc, obj, sc.start_named(st), sc.goal, kPlanClearance);
+        if (const std::string why = fit_problem(sc, obj, sc.start_named(st), sc.goal, 0.0);
             !why.empty())
           throw InputError(why);
     }
@@ -60,8 +78,11 @@ int run_obstacles(const ExperimentOptions& o) {
         way_time_limit(1.0), way_time_limit(0.0));
   }
   ctx.scenes = std::move(scenes);
-  const auto specs =
-      obstacle_specs(ctx.scenes, o.scenes, o.objects, o.starts, o.trials, o.methods, o.seed, shard);
+  const auto specs = o.random_goals > 0
+                         ? random_goal_specs(ctx.scenes, o.scenes, o.objects, o.starts,
+                                             o.random_goals, o.methods, o.seed, shard)
+                         : obstacle_specs(ctx.scenes, o.scenes, o.objects, o.starts, o.trials,
+                                          o.methods, o.seed, shard);
   // The planner's wall time per query: this machine's speed, so beside the results, not in them.
   std::mutex mu;
   std::map<std::string, std::vector<double>> plan_ms;  // by scene
@@ -98,6 +119,11 @@ void register_obstacles(CLI::App* e, const SharedOptions& o, Action& action) {
       ->delimiter(',')
       ->capture_default_str();
   ob->add_option("--trials", o->trials, "Trials per cell")->capture_default_str();
+  ob->add_option("--goals", o->goals,
+                 "random:N: instead of the scenes' goals, N goals per scene, object and start "
+                 "drawn over the whole table (every other with a heading), one trial each; the "
+                 "one rule refuses some (counted by reason, not run), the table gives the share "
+                 "admitted and the share of those delivered");
   ob->add_option("--methods", o->obstacle_methods, "planned | learned (straight) | dipole")
       ->delimiter(',')
       ->capture_default_str();
@@ -106,7 +132,8 @@ void register_obstacles(CLI::App* e, const SharedOptions& o, Action& action) {
   ob->add_option("--time-limit", o->obstacle_time_limit,
                  "Simulated time per trial (s); default: Fig. 10's 480 s per 0.8 m of the trial's "
                  "planned way, at least 480 s");
-  ob->callback([o, &action] {
+  ob->callback([o, ob, &action] {
+    o->trials_given = ob->count("--trials") > 0;
     action = [o] {
       ExperimentOptions x = *o;
       x.methods = x.obstacle_methods;

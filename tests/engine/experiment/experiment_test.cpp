@@ -119,6 +119,45 @@ TEST(Experiment, ObstacleSpecsShareASeedAcrossMethodsAndNameTheirScene) {
   EXPECT_EQ(s0.size() + s1.size(), specs.size());
 }
 
+TEST(Experiment, RandomGoalsCoverTheTableEveryOtherWithAHeadingAndTheSameForEveryMethod) {
+  std::map<std::string, SceneDef> scenes = {{"clutter", test::scene("clutter")},
+                                            {"corridor", test::scene("corridor")}};
+  const auto specs = random_goal_specs(scenes, {"clutter", "corridor"}, {"L-shape"}, {"A", "B"}, 40,
+                                       {"planned", "dipole"}, 5);
+  ASSERT_EQ(specs.size(), 2u * 2 * 40 * 2);
+  Vec2 lo{1e9, 1e9}, hi{-1e9, -1e9};
+  int headings = 0;
+  for (size_t i = 0; i < specs.size(); i += 2) {
+    const TrialSpec &p = specs[i], &d = specs[i + 1];
+    EXPECT_EQ(p.method, "planned");
+    EXPECT_EQ(d.method, "dipole");
+    EXPECT_EQ(norm(p.goal - d.goal), 0.0);  // one goal for every method
+    EXPECT_EQ(p.seed, d.seed);
+    EXPECT_EQ(p.heading.has_value(), p.trial % 2 == 1);
+    EXPECT_FALSE(d.heading.has_value());  // the dipole delivers a position only
+    headings += p.heading.has_value();
+    const Vec2 half = scenes.at(p.scene).table_size * 0.5;
+    EXPECT_LE(std::abs(p.goal.x), half.x);
+    EXPECT_LE(std::abs(p.goal.y), half.y);
+    if (p.scene == "clutter") {
+      lo = {std::min(lo.x, p.goal.x), std::min(lo.y, p.goal.y)};
+      hi = {std::max(hi.x, p.goal.x), std::max(hi.y, p.goal.y)};
+    }
+  }
+  EXPECT_EQ(headings, 2 * 2 * 20);
+  // Over the whole table, not near its centre: clutter's 2.4 x 1.8 m, 80 goals.
+  EXPECT_LT(lo.x, -0.9);
+  EXPECT_GT(hi.x, 0.9);
+  EXPECT_LT(lo.y, -0.6);
+  EXPECT_GT(hi.y, 0.6);
+  // The same seed, the same goals; another, others.
+  const auto again = random_goal_specs(scenes, {"clutter", "corridor"}, {"L-shape"}, {"A", "B"}, 40,
+                                       {"planned", "dipole"}, 5);
+  EXPECT_EQ(norm(again[7].goal - specs[7].goal), 0.0);
+  const auto other = random_goal_specs(scenes, {"clutter"}, {"L-shape"}, {"A"}, 1, {"planned"}, 6);
+  EXPECT_GT(norm(other[0].goal - specs[0].goal), 1e-6);
+}
+
 TEST(Experiment, HeadingSpecsPairEachTrialWithAndWithoutItsHeading) {
   const auto specs = heading_specs({"L-shape"}, {"A", "B"}, 5, {0.4, 0.0}, 7, {0, 1});
   ASSERT_EQ(specs.size(), 20u);

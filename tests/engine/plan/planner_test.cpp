@@ -160,7 +160,8 @@ TEST(Planner, AGoalBesideAWallIsApproachedWithTheGoalClearanceAndTheWayKeepsItsO
   r.goal = {0.24, 0.0};  // 1 cm from the wall
   const PlanResult q = plan_object_path(r);
   EXPECT_EQ(q.status, PlanStatus::kGoalBlocked);
-  EXPECT_NE(q.why.find("20 mm from walls, boxes and the table's edge"), std::string::npos) << q.why;
+  EXPECT_NE(q.why.find("20 mm clear of the walls, boxes and the table's edge"), std::string::npos)
+      << q.why;
 }
 
 TEST(Planner, ADeadEndBetweenTheStartAndTheGoalIsGoneRound) {

@@ -95,14 +95,15 @@ TEST(Session, AutoPlansAmongObstaclesRefusesAGoalWithNoRoomAndNeedsAStrategy) {
   // Collected among the corridor's walls, the object may lie anywhere: back to the start.
   ASSERT_TRUE(r.session.submit(simple(Command::Kind::kReset)).ok());
   r.until([](const SessionState& s) { return s.job == "idle" && s.results.size() == 2; });
-  // A goal where the object has no room with the robot beside it (against the corridor's
-  // wall) is refused at once, saying why; the dipole may still be sent there.
+  // A goal where the object has no room beside the corridor's wall is refused at once, saying
+  // why and naming the clearance, whatever the method: one rule for every goal.
   Reply nowhere = r.session.submit(deliver(Vec2{0.05, 0.5}, "auto"));
   EXPECT_EQ(nowhere.code, Reply::Code::kUnprocessable) << nowhere.error;
   EXPECT_EQ(nowhere.field, "goal");
   EXPECT_NE(nowhere.error.find("leaves no room for 'disk'"), std::string::npos) << nowhere.error;
-  EXPECT_EQ(r.session.submit(deliver(Vec2{0.05, 0.5}, "planned")).code,
-            Reply::Code::kUnprocessable);
+  EXPECT_NE(nowhere.error.find("20 mm"), std::string::npos) << nowhere.error;
+  for (const char* m : {"planned", "learned", "dipole"})
+    EXPECT_EQ(r.session.submit(deliver(Vec2{0.05, 0.5}, m)).code, Reply::Code::kUnprocessable) << m;
   const Vec2 lay = r.session.state().object_pose.p;  // the corridor's start, left of the wall
   rep = r.session.submit(deliver(Vec2{0.55, 0.0}, "auto"));
   ASSERT_TRUE(rep.ok()) << rep.error;
@@ -125,7 +126,7 @@ TEST(Session, AutoPlansAmongObstaclesRefusesAGoalWithNoRoomAndNeedsAStrategy) {
   EXPECT_TRUE(said);
 }
 
-TEST(Session, AGoalNoWayReachesIsRefusedWithThePlannersReasonAndTheLearnedMayStillTry) {
+TEST(Session, AGoalNoWayReachesIsRefusedWithThePlannersReasonWhateverTheMethod) {
   const fs::path dir = temp_dir("no-way");
   {  // a strategy for the disk, in the directory the second session reads
     SessionOptions o = options("disk", dir);
@@ -148,14 +149,12 @@ TEST(Session, AGoalNoWayReachesIsRefusedWithThePlannersReasonAndTheLearnedMaySti
   EXPECT_EQ(no_way.field, "goal");
   EXPECT_NE(no_way.error.find("no way for 'disk'"), std::string::npos) << no_way.error;
   EXPECT_NE(no_way.error.find("closed off"), std::string::npos) << no_way.error;
-  EXPECT_EQ(r.session.submit(deliver(Vec2{0.5, 0.1}, "auto")).code, Reply::Code::kUnprocessable);
-  // The learned delivery is not the planner's to refuse: it runs, with Fig. 10's limit.
-  Command learned = deliver(Vec2{0.5, 0.1}, "learned");
-  ASSERT_TRUE(r.session.submit(learned).ok());
-  const SessionState s =
-      r.until([](const SessionState& s) { return s.job == "idle" && !s.results.empty(); });
-  EXPECT_DOUBLE_EQ(s.results[0].time_limit, 480.0);
-  EXPECT_NE(s.results[0].outcome, "success");  // through the wall it cannot be
+  // No method is asked for a goal the rule refuses: the straight pushes and the dipole field
+  // cannot go through the wall either.
+  for (const char* m : {"auto", "learned", "dipole"})
+    EXPECT_EQ(r.session.submit(deliver(Vec2{0.5, 0.1}, m)).code, Reply::Code::kUnprocessable) << m;
+  // A goal on the object's own side is admitted.
+  EXPECT_TRUE(r.session.submit(deliver(Vec2{-0.5, 0.1}, "learned")).ok());
 }
 
 TEST(Session, StopHaltsTheRobotWithinOneTick) {
