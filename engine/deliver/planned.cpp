@@ -257,7 +257,7 @@ std::function<bool(const TrackedState&)> PlannedDelivery::guard_for(bool last, L
     const double outline_edge = footprint_edge_margin(req_, st.X_WO);
     if (!closing_in(footprint_clearance(req_, st.X_WO), clear0, point_edge_margin(req_, st.X_WO.p),
                     edge0, guard) &&
-        !(outline_edge < kGuard && outline_edge < outline_edge0 - kGuardDrop))
+        !(outline_edge < kGuardOutlineEdge && outline_edge < outline_edge0 - kGuardDrop))
       return false;
     why = Leave::kClosing;
     return true;

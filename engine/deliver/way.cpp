@@ -1,10 +1,10 @@
 // The way a planned delivery follows, as geometry: where the marker projects onto it, its
 // heading along it, its sub-goals, the part ahead, the guard's test, the straight way's test.
+#include "engine/deliver/way.h"
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
-
-#include "engine/deliver/planned.h"
 
 namespace pushbench {
 
