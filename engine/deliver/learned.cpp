@@ -102,9 +102,9 @@ LearnedDelivery::SteerEnd LearnedDelivery::steer() {
     N.push_from = s.X_WR.p;
     N.push_to = s.X_WR.p + r_W;
     const Steering st = steer_toward(robot, err, dist, slow_radius_);
-    // Among obstacles the ways run nearer the table's edge and the boxes: steering that would
-    // carry the robot onto them hands over to the special case, as a discrete push stops short.
-    if (st.forward && obstacles_ && !stance_free(rig_, s.X_WR.p + unit(s.X_WR.theta) * kSegment))
+    // Steering that would carry the robot over the table's edge (or onto a box) hands over to
+    // the special case, as a discrete push stops short.
+    if (st.forward && !stance_free(rig_, s.X_WR.p + unit(s.X_WR.theta) * kSegment))
       return SteerEnd::kSpecial;
     rig_.command(st.v, st.omega);
     rig_.tick();

@@ -125,6 +125,11 @@ class LearnedDelivery {
   SpecialResult query_special(Vec2 s_O, double turn, const std::vector<Vec2>& avoid) const;
   Vec2 general_push(Vec2 p_O, Vec2 to_goal_W, const Pose2& X_WO) const;
   bool usable(const SettledPoses& s, Vec2 p_O) const;
+  /// On the empty table, where the stance of the push wanted (`want`, object frame, m, and
+  /// `dtheta`, rad, with a heading) is not usable: the strategy's push most nearly the way
+  /// wanted whose stance is, and whose motion does not carry the object towards the edge.
+  std::optional<SpecialResult> from_the_table(const SettledPoses& s, Vec2 want,
+                                              double dtheta) const;
   bool walk_to(const Pose2& X_WO, Vec2 p_O);
   PushResult discrete_push(Vec2 r_W, double length, bool keep);
   PushResult push_along(Vec2 dir_W, double length);

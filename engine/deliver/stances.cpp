@@ -69,7 +69,9 @@ void LearnedDelivery::turn() {
   double predicted = g.dtheta;  // rad
   rig_.activity().phase = "turning";
   if (g.nearest > kTurnHere || g.dtheta * e <= 0.0) {
-    const SpecialResult sp = reg_.special_turn(back_O, e, turn_avoid_);
+    SpecialResult sp = reg_.special_turn(back_O, e, turn_avoid_);
+    if (!obstacles_ && !usable(s_, sp.p))
+      if (const auto alt = from_the_table(s_, back_O, e)) sp = *alt;
     if (!walk_to(s_.X_WO, sp.p)) {
       pass_over(turn_avoid_, sp.p);  // another stance next round (the time limit bounds them)
       if (rig_.ticks() == ticks) rig_.tick();
@@ -104,10 +106,11 @@ void LearnedDelivery::place() {
   // The correction as a strategy's push would make it: scaled to the query's offset, the
   // rotation scaled with the displacement, so that their ratio is what is still wanted.
   const double scale = offset_ / std::max(error, 1e-4);
-  const SpecialResult sp = goal_.heading
-                               ? reg_.special_turn(e_O * scale, e_theta * scale, place_avoid_)
-                               : reg_.special(e_O * scale, place_avoid_);
+  SpecialResult sp = goal_.heading ? reg_.special_turn(e_O * scale, e_theta * scale, place_avoid_)
+                                   : reg_.special(e_O * scale, place_avoid_);
   rig_.activity().phase = "placing";
+  if (!obstacles_ && !usable(s_, sp.p))
+    if (const auto alt = from_the_table(s_, e_O * scale, e_theta * scale)) sp = *alt;
   if (!walk_to(s_.X_WO, sp.p)) {
     pass_over(place_avoid_, sp.p);
     if (rig_.ticks() == ticks) rig_.tick();
@@ -123,6 +126,14 @@ void LearnedDelivery::place() {
       std::clamp(norm(sp.r) * error / std::max(predicted, 1e-3), kPlaceMinPush, kTurnPush);
   discrete_push(rotate(sp.r, rig_.settle().X_WO.theta), length, true);
   if (rig_.ticks() == ticks) rig_.tick();  // every round must advance time: no livelock
+}
+
+std::optional<SpecialResult> LearnedDelivery::from_the_table(const SettledPoses& s, Vec2 want,
+                                                             double dtheta) const {
+  return reg_.nearest_direction(
+      want, dtheta, goal_.heading.has_value(), kEpsilon, [&](const PushSample& a) {
+        return usable(s, a.p) && !towards_edge(s.X_WO.p, s.X_WO.p + rotate(a.s, s.X_WO.theta));
+      });
 }
 
 /// A special-case stance is usable where the robot can stand and no stance it could not get to
@@ -151,9 +162,9 @@ LearnedDelivery::Verdict LearnedDelivery::special() {
   // object must come back before it goes on). The side taken last is tried first: against a
   // box's face, pushes along it one way and then the other undid each other for ever.
   const int turns = unreached_.stances.empty() ? kSideTurns : kSideTurnsOutOfReach;
-  const bool straight_usable = !obstacles_ || usable(s, sp.p);
+  const bool straight_usable = usable(s, sp.p);
   if (straight_usable) along_side_ = 0.0;
-  for (int k = 1; k <= turns && !straight_usable; ++k) {
+  for (int k = 1; k <= turns && !straight_usable && obstacles_; ++k) {
     const double sign = (k % 2 ? 1.0 : -1.0) * (along_side_ < 0.0 ? -1.0 : 1.0);
     const double side = kSideTurn * ((k + 1) / 2) * sign;
     const SpecialResult alt = query_special(rotate(s_query, side), turn, avoid_);
@@ -163,6 +174,10 @@ LearnedDelivery::Verdict LearnedDelivery::special() {
       break;
     }
   }
+  // On the empty table, where the robot cannot stand for the push wanted (the object lies
+  // between its goal and the edge), the push most nearly the way wanted that it can make.
+  if (!straight_usable && !obstacles_)
+    if (const auto alt = from_the_table(s, s_query, turn)) sp = *alt;
   last_stance_ = sp.p;
   last_stance_error_ = res_.final_error;
   const bool reached = walk_to(s.X_WO, sp.p);
@@ -197,20 +212,18 @@ LearnedDelivery::Verdict LearnedDelivery::push(Vec2 r_O, bool came_from_special,
   // Near the goal, shorten the push in proportion to the distance left (coarse/fine levels).
   const double shrink = std::min(1.0, res_.final_error / offset_);
   double length = std::clamp(norm(r_O) * shrink, kMinPush, kMaxPush);
-  if (obstacles_) {
-    // Among obstacles the ways run nearer the table's edge: a push that would carry the robot
-    // over it stops short (or, when even that is off, is not made).
-    const Vec2 from = rig_.settle().X_WR.p, dir = normalized(r_W);
-    while (length > 0.0 && !stance_free(rig_, from + dir * length)) length -= kPushStep;
-    if (length <= 0.0) {
-      // A special-case stance whose push cannot be made is passed over for a while, and time
-      // passes: the same stance, chosen again at once, looped without end.
-      if (came_from_special && last_stance_) pass_over(avoid_, *last_stance_);
-      mode_ = Mode::kSpecial;
-      last_stance_.reset();
-      rig_.tick();
-      return std::nullopt;
-    }
+  // A push that would carry the robot over the table's edge (or among obstacles against
+  // one) stops short (or, when even that is off, is not made).
+  const Vec2 from = rig_.settle().X_WR.p, dir = normalized(r_W);
+  while (length > 0.0 && !stance_free(rig_, from + dir * length)) length -= kPushStep;
+  if (length <= 0.0) {
+    // A special-case stance whose push cannot be made is passed over for a while, and time
+    // passes: the same stance, chosen again at once, looped without end.
+    if (came_from_special && last_stance_) pass_over(avoid_, *last_stance_);
+    mode_ = Mode::kSpecial;
+    last_stance_.reset();
+    rig_.tick();
+    return std::nullopt;
   }
   // A follow-through push repeats one the strategy already holds; as a sample it would only
   // pile copies of it into the strategy.

@@ -37,6 +37,25 @@ Pose2 random_marker_pose(const SceneDef& scene, double object_radius, Rng& rng) 
   return {{x, y}, rng.uniform(-kPi, kPi)};
 }
 
+Pose2 edge_goal_pose(const SceneDef& scene, double object_radius, Rng& rng) {
+  // The marker's centre within the band, the circle a side of the band's: along an edge it
+  // keeps as far from the corners as a random goal keeps from every edge.
+  const Vec2 half = scene.table_size * 0.5 - Vec2{1.0, 1.0} * (object_radius + kKeepOff);
+  if (half.x <= kEdgeBand || half.y <= kEdgeBand)
+    throw InputError("scene " + scene.name + ": the table has no room for an object of radius " +
+                     std::to_string(object_radius) + " m");
+  const double in = rng.uniform(0.0, kEdgeBand);  // m inside the innermost place a goal may be
+  const double along_x = half.x / (half.x + half.y);
+  const bool horizontal = rng.uniform(0.0, 1.0) < along_x;  // an edge along x (top or bottom)
+  const double side = rng.uniform(0.0, 1.0) < 0.5 ? -1.0 : 1.0;
+  Vec2 p;
+  if (horizontal)
+    p = {rng.uniform(-half.x, half.x), side * (half.y - in)};
+  else
+    p = {side * (half.x - in), rng.uniform(-half.y, half.y)};
+  return {p, rng.uniform(-kPi, kPi)};
+}
+
 StartPose random_start(const SceneDef& scene, const ObjectDef& object, Rng& rng) {
   const double r = object.marker_bounding_radius();
   const Vec2 half = scene.table_size * 0.5 - Vec2{1.0, 1.0} * (scene.robot.radius + kKeepOff);
@@ -219,7 +238,7 @@ std::vector<TrialSpec> heading_specs(const std::vector<std::string>& objects,
 std::vector<TrialSpec> placement_specs(const SceneDef& scene,
                                        const std::map<std::string, ObjectDef>& objects,
                                        const std::vector<std::string>& order, int trials,
-                                       uint64_t seed, const Shard& shard) {
+                                       uint64_t seed, const Shard& shard, bool edge) {
   std::vector<TrialSpec> specs;
   size_t index = 0;
   for (const auto& o : order)
@@ -228,8 +247,9 @@ std::vector<TrialSpec> placement_specs(const SceneDef& scene,
       const uint64_t s = trial_seed(seed, o, "random", t);
       // The goal from a stream of its own: the start is drawn from the trial's seed in run_one.
       Rng goal_rng(s ^ 0x9e3779b97f4a7c15ull);
-      const Pose2 goal =
-          random_marker_pose(scene, objects.at(o).marker_bounding_radius(), goal_rng);
+      const double radius = objects.at(o).marker_bounding_radius();
+      const Pose2 goal = edge ? edge_goal_pose(scene, radius, goal_rng)
+                              : random_marker_pose(scene, radius, goal_rng);
       specs.push_back({"", o, "random", "place", t, 0, goal.p, s, goal.theta});
     }
   return specs;

@@ -148,12 +148,19 @@ std::vector<TrialSpec> random_goal_specs(const std::map<std::string, SceneDef>& 
                                          const std::vector<std::string>& methods, uint64_t seed,
                                          const Shard& shard = {});
 
+/// A goal pose beside the table's edge: the marker's bounding circle (`object_radius`, m)
+/// between kKeepOff and kKeepOff + kEdgeBand inside one edge (each edge as likely as its
+/// length), anywhere along it, at any heading.
+Pose2 edge_goal_pose(const SceneDef& scene, double object_radius, Rng& rng);
+inline constexpr double kEdgeBand = 0.05;  // m
+
 /// The placement sweep: objects x trials, each from a random start (random_start) to a random
-/// goal pose (random_marker_pose on `scene`, drawn from the trial's seed), method "place".
+/// goal pose (random_marker_pose on `scene`, or with `edge` edge_goal_pose, drawn from the
+/// trial's seed), method "place".
 std::vector<TrialSpec> placement_specs(const SceneDef& scene,
                                        const std::map<std::string, ObjectDef>& objects,
                                        const std::vector<std::string>& order, int trials,
-                                       uint64_t seed, const Shard& shard = {});
+                                       uint64_t seed, const Shard& shard = {}, bool edge = false);
 
 /// A strategy learned on one object, started on another. `frozen`: the deliveries
 /// with the source's strategy as it is (in parallel); `adapting`: the same deliveries (the same

@@ -68,6 +68,7 @@ nlohmann::json sweep_identity(const std::string& kind, const SweepOptions& o) {
     j["trials"] = o.trials;
     j["coverage"] = o.coverage;
     j["time_limit"] = o.placement_time_limit;
+    if (o.edge_goals) j["goals"] = "edge";
   } else if (kind == "table" || kind == "obstacles" || kind == "headings") {
     j["starts"] = o.starts;
     j["trials"] = o.trials;
@@ -99,6 +100,7 @@ std::string sweep_command(const std::string& kind, const SweepOptions& o) {
     extra = b;
     if (o.collections == std::vector<std::string>{"active"})
       extra += " --collection active --active-samples " + std::to_string(o.active_samples);
+    if (o.edge_goals) extra += " --goals edge";
   }
   if (!o.tolerance.empty()) extra += " --tolerance " + o.tolerance;
   if (o.goal_coverage) {

@@ -49,6 +49,8 @@ struct SweepOptions {
   // placement: success at this coverage, within this simulated time (s)
   double coverage = 0.95;
   double placement_time_limit = 600.0;
+  // placement: goals in the band along the table's edge (edge_goal_pose) instead of anywhere
+  bool edge_goals = false;
 };
 
 /// What makes a sweep's trials what they are, as JSON: its options and a hash of the scene and

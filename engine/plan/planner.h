@@ -93,9 +93,12 @@ PlanResult plan_object_path(const PlanRequest& request);
 /// around the object: a disk about its marker, or the object's outline where it is known (a
 /// planned delivery gives it; the disk shrinks near the table's edge and would cut across it).
 struct RobotPlanRequest {
-  Vec2 start, goal;                // the robot's centre (m)
-  double radius = 0.05;            // the robot's (m)
-  double margin = 0.01;            // least gap kept to an obstacle (m)
+  Vec2 start, goal;      // the robot's centre (m)
+  double radius = 0.05;  // the robot's (m)
+  double margin = 0.01;  // least gap kept to an obstacle (m)
+  // How far inside the table's edge the robot's centre keeps (m); negative: its radius (its
+  // body on the table).
+  double table_keep = -1.0;
   Vec2 object_centre;              // the object's marker (m)
   double object_radius = 0.0;      // the disk the robot keeps out of, robot radius included (m)
   Polygon object_outline;          // W (m): when given, kept out of instead of the disk

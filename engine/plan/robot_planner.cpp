@@ -26,8 +26,8 @@ double object_keep(const RobotPlanRequest& r) {
 }
 bool point_free(const RobotPlanRequest& r, Vec2 p, double keep_object) {
   const double keep = r.radius + r.margin;
-  if (std::abs(p.x) > 0.5 * r.table_size.x - r.radius ||
-      std::abs(p.y) > 0.5 * r.table_size.y - r.radius)
+  const double edge = r.table_keep >= 0.0 ? r.table_keep : r.radius;
+  if (std::abs(p.x) > 0.5 * r.table_size.x - edge || std::abs(p.y) > 0.5 * r.table_size.y - edge)
     return false;
   if (r.object_outline.empty()) {
     if (norm(p - r.object_centre) < keep_object) return false;

@@ -232,6 +232,27 @@ SpecialResult KernelRegression::special_turn(Vec2 s, double dtheta,
                     avoid);
 }
 
+std::optional<SpecialResult> KernelRegression::nearest_direction(
+    Vec2 s, double dtheta, bool turn, double min_motion,
+    const std::function<bool(const PushSample&)>& allowed) const {
+  const double w = turn ? params_.rotation_weight : 0.0;
+  const double want = std::sqrt(dot(s, s) + w * w * dtheta * dtheta);
+  if (want <= 0.0) return std::nullopt;
+  double best = 0.0;
+  std::optional<SpecialResult> res;
+  for (const PushSample& a : samples_) {
+    const double motion = std::sqrt(dot(a.s, a.s) + w * w * a.dtheta * a.dtheta);
+    if (motion < min_motion || !allowed(a)) continue;
+    const double c = (dot(a.s, s) + w * w * a.dtheta * dtheta) / (motion * want);
+    if (c <= best) continue;
+    best = c;
+    const Vec2 d = a.s - s;
+    const double nearest = std::sqrt(dot(d, d) + w * w * (a.dtheta - dtheta) * (a.dtheta - dtheta));
+    res = SpecialResult{a.p, a.r, a.s, a.dtheta, nearest, 1};
+  }
+  return res;
+}
+
 SpecialResult KernelRegression::special_in(KeySpace space, const Key& q,
                                            const std::vector<Vec2>& avoid) const {
   refresh();

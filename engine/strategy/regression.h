@@ -2,7 +2,9 @@
 // behind one interface with two neighbour searches: brute force and a KD-tree (nanoflann).
 #pragma once
 
+#include <functional>
 #include <memory>
+#include <optional>
 #include <vector>
 
 #include "engine/strategy/sample.h"
@@ -97,6 +99,14 @@ class KernelRegression {
   SpecialResult special(Vec2 s, const std::vector<Vec2>& avoid = {}) const;
   /// The special case for a wanted displacement `s` and rotation `dtheta` (rad) together.
   SpecialResult special_turn(Vec2 s, double dtheta, const std::vector<Vec2>& avoid = {}) const;
+  /// Where the special case's stance cannot be used: the one sample whose motion (its
+  /// displacement and, with `turn`, its rotation weighted by rotation_weight) points most
+  /// nearly the way of the wanted `s` (and `dtheta`, rad), among those `allowed` and moving the
+  /// object at least `min_motion` (m); none when no allowed sample has a motion of positive
+  /// cosine with the wanted one. Ties break by index.
+  std::optional<SpecialResult> nearest_direction(
+      Vec2 s, double dtheta, bool turn, double min_motion,
+      const std::function<bool(const PushSample&)>& allowed) const;
   /// Adds a supplemental sample, used by the next query.
   void add(const PushSample& sample);
   const std::vector<PushSample>& samples() const { return samples_; }

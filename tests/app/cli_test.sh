@@ -226,6 +226,10 @@ expect 0 'wrote .*fp-worst.png' "$PB" figure placement --results "$tmp/plw.json"
 check_file "$tmp/fp.png"
 expect 2 "a 'table' result, not 'placement'" "$PB" figure placement --results "$tmp/m.json"
 expect 2 '--coverage: must be in \(0, 1\]' "$PB" experiment placement --coverage 0 --strategies "$tmp/never" --out "$tmp/p"
+# goals beside the edge: the command line keeps the family; an unknown one is refused naming it
+expect 0 'wrote .*ple.json \(6 trials\)' "$PB" "${pl[@]}" --goals edge --out "$tmp/ple"
+expect 0 'time-limit 120 --samples 400 --goals edge -->' cat "$tmp/ple.md"
+expect 2 "--goals: 'anywhere' or 'edge', got 'side'" "$PB" "${pl[@]}" --goals side --out "$tmp/plx"
 expect 2 '--time-limit: must be in \(0, 86400\] s' "$PB" experiment placement --time-limit -1 --strategies "$tmp/never" --out "$tmp/p"
 expect 2 "--collection: 'random' or 'active'" "$PB" experiment placement --collection mixed --strategies "$tmp/never" --out "$tmp/p"
 # the active strategies stand in for the random ones, and the command line says so

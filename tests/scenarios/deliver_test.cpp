@@ -295,5 +295,48 @@ TEST(Delivery, AnObjectHeadingOffTheTableOnACurveIsTakenToANewStance) {
   }
 }
 
+// Goals beside the table's edge (`experiment placement --goals edge`, seed 1, the tuning set):
+// trials where the push back from the edge needed a stance off the table and the robot walked
+// there, out of bounds. The delivery now takes the strategy's push most nearly the way wanted
+// whose stance keeps the robot's centre on the table, and stops its pushes short of the edge:
+// every one is placed, and the robot's track never leaves the table.
+TEST(Delivery, AnObjectByTheEdgeIsPushedBackWithoutStandingOffTheTable) {
+  const SceneDef scene = test::scene("fig10");
+  ExperimentContext ctx;
+  ctx.scene = scene;
+  ctx.options.time_limit = 600.0;
+  ctx.record_tracks = true;
+  ctx.tolerance.coverage = 0.95;
+  ctx.threads = 2;
+  const std::vector<std::pair<std::string, std::vector<int>>> cases = {
+      {"irregular", {44, 59, 76, 83, 88}},
+      {"irregular-corner", {11, 19, 30, 51}},
+      {"L-shape", {45, 51}},
+      {"scissors", {94}},
+      {"snake-shape", {16}}};
+  std::vector<TrialSpec> specs;
+  for (const auto& [name, trials] : cases) {
+    const ObjectDef o = test::object(name);
+    ctx.objects[o.name] = o;
+    // As the sweep has it: collected on fig10 with seed 1, read back from its file.
+    PushStrategy st;
+    st.samples = test::collected(scene, o, 1);
+    const std::string file = testing::TempDir() + "/edge-" + o.name + ".csv";
+    save_strategy(st, file);
+    ctx.strategies[strategy_key(o.name, "place")] = load_strategy(file).samples;
+    const auto all = placement_specs(scene, ctx.objects, {o.name}, trials.back() + 1, 1, {}, true);
+    for (int t : trials) specs.push_back(all.at(t));
+  }
+  const Vec2 half = scene.table_size * 0.5;
+  for (const TrialOutcome& t : run_trials(ctx, specs)) {
+    const std::string which = t.spec.object + " #" + std::to_string(t.spec.trial);
+    EXPECT_TRUE(t.result.success()) << which << ": " << outcome_name(t.result.outcome);
+    double beyond = -1.0;  // m the robot's centre came past the edge, at most
+    for (Vec2 p : t.result.robot_track)
+      beyond = std::max(beyond, std::max(std::abs(p.x) - half.x, std::abs(p.y) - half.y));
+    EXPECT_LT(beyond, 0.0) << which << ": the robot was " << beyond << " m past the edge";
+  }
+}
+
 }  // namespace
 }  // namespace pushbench

@@ -21,7 +21,7 @@ struct ExperimentOptions : SweepOptions {
   std::string out;
   std::vector<std::string> inputs;  // merge
   std::vector<std::string> obstacle_methods = {"dipole", "learned", "planned"};
-  std::string goals;          // obstacles: "random:N" (empty: the scenes' goals)
+  std::string goals;  // obstacles: "random:N" (empty: the scenes' goals); placement: anywhere, edge
   bool trials_given = false;  // obstacles: --trials was on the command line
   bool resume = false;
   std::vector<double> scales = {0.8, 1.25};  // transfer

@@ -23,6 +23,9 @@ int run_placement(const ExperimentOptions& options) {
   if (const std::string p = range_problem(param::kActiveSamples, o.active_samples, "--");
       !p.empty())
     throw InputError(p);
+  if (!o.goals.empty() && o.goals != "anywhere" && o.goals != "edge")
+    throw InputError("--goals: 'anywhere' or 'edge', got '" + o.goals + "'");
+  o.edge_goals = o.goals == "edge";
   const bool active = o.collections[0] == "active";
   const Shard shard = parse_shard(o.shard);
   spdlog::info("seed {}", o.seed);
@@ -35,8 +38,9 @@ int run_placement(const ExperimentOptions& options) {
   add_outputs(ctx, o);
   ctx.options.time_limit = o.placement_time_limit;
   ctx.tolerance.coverage = o.coverage;  // judged by coverage; the paper's rule is reported beside
-  run_sweep("placement", o, ctx,
-            placement_specs(ctx.scene, ctx.objects, o.objects, o.trials, o.seed, shard));
+  run_sweep(
+      "placement", o, ctx,
+      placement_specs(ctx.scene, ctx.objects, o.objects, o.trials, o.seed, shard, o.edge_goals));
   return kOk;
 }
 
@@ -61,6 +65,9 @@ void register_placement(CLI::App* e, const SharedOptions& o, Action& action) {
                 "random (as the paper) | active (collect --active; --active-samples of them)")
       ->expected(1)
       ->capture_default_str();
+  p->add_option("--goals", o->goals,
+                "anywhere (the default: a goal pose anywhere on the table) | edge (beside the "
+                "table's edge: the object's bounding circle 5-10 cm inside one edge)");
   p->add_option("--active-samples", o->active_samples,
                 "Initial samples of the active strategies (0 = --samples)")
       ->capture_default_str();

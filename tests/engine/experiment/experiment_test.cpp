@@ -174,6 +174,35 @@ TEST(Experiment, HeadingSpecsPairEachTrialWithAndWithoutItsHeading) {
   }
 }
 
+// `--goals edge`: every goal's marker lies with its bounding circle between kKeepOff and
+// kKeepOff + kEdgeBand inside its nearest edge, all four edges are drawn, and the trials are
+// the same ones (seeds, starts) as anywhere's, only the goals differ.
+TEST(Experiment, EdgeGoalsLieInTheBandAlongTheTablesEdge) {
+  const SceneDef scene = test::scene();
+  std::map<std::string, ObjectDef> objects{{"L-shape", test::object("L-shape")}};
+  const double r = objects.at("L-shape").marker_bounding_radius();
+  const auto edge = placement_specs(scene, objects, {"L-shape"}, 400, 3, {}, true);
+  const auto anywhere = placement_specs(scene, objects, {"L-shape"}, 400, 3);
+  ASSERT_EQ(edge.size(), anywhere.size());
+  const Vec2 half = scene.table_size * 0.5;
+  int sides[4] = {0, 0, 0, 0};  // right, left, top, bottom
+  int far_anywhere = 0;
+  for (size_t i = 0; i < edge.size(); ++i) {
+    EXPECT_EQ(edge[i].seed, anywhere[i].seed);
+    const Vec2 g = edge[i].goal;
+    const double dx = half.x - std::abs(g.x), dy = half.y - std::abs(g.y);
+    const double inside = std::min(dx, dy);  // m from the nearest edge
+    EXPECT_GE(inside, r + kKeepOff - 1e-9) << i;
+    EXPECT_LE(inside, r + kKeepOff + kEdgeBand + 1e-9) << i;
+    ++sides[dx < dy ? (g.x > 0 ? 0 : 1) : (g.y > 0 ? 2 : 3)];
+    const Vec2 a = anywhere[i].goal;
+    far_anywhere +=
+        std::min(half.x - std::abs(a.x), half.y - std::abs(a.y)) > r + kKeepOff + kEdgeBand;
+  }
+  for (int n : sides) EXPECT_GT(n, 40);
+  EXPECT_GT(far_anywhere, 200);  // anywhere's goals mostly lie further in: the band is a choice
+}
+
 TEST(Experiment, PlacementTrialsStartAnywhereAndAimAtAnyPoseOnTheTable) {
   const SceneDef scene = test::scene();
   std::map<std::string, ObjectDef> objects{{"L-shape", test::object("L-shape")},

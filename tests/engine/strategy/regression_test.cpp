@@ -178,5 +178,40 @@ TEST(Regression, BruteForceAndKdTreeAgreeOnRandomStrategies) {
   }
 }
 
+// Where the special case's stance cannot be used: the allowed sample whose motion points most
+// nearly the wanted way, with the rotation weighed in when asked, and none when no allowed
+// sample moves the object any of the wanted way.
+TEST(Regression, NearestDirectionTakesTheAllowedSampleMostNearlyTheWayWanted) {
+  // Stances on three sides (x < 0 is "off the table" below); motions at 0, 45, 90 and 180
+  // degrees of +x, one of them turning the object.
+  const std::vector<PushSample> samples = {
+      sample({-0.1, 0.0}, {0.02, 0.0}, {0.02, 0.0}),             // 0: straight along +x
+      sample({0.0, -0.1}, {0.01, 0.02}, {0.014, 0.014}),         // 1: 45 degrees
+      sample({0.05, -0.1}, {0.0, 0.02}, {0.0, 0.02}, 0.4),       // 2: 90 degrees, turning
+      sample({0.1, 0.0}, {-0.02, 0.0}, {-0.02, 0.0}),            // 3: backwards
+      sample({0.0, 0.1}, {0.0, -0.001}, {0.0005, -0.0005}, 0.0)  // 4: hardly moves the object
+  };
+  const KernelRegression reg(samples);
+  auto all = [](const PushSample&) { return true; };
+  auto on_table = [](const PushSample& a) { return a.p.x >= 0.0; };
+  const auto best = reg.nearest_direction({0.02, 0.0}, 0.0, false, 0.002, all);
+  ASSERT_TRUE(best);
+  EXPECT_EQ(best->p, samples[0].p);
+  EXPECT_EQ(best->r, samples[0].r);
+  EXPECT_EQ(best->used, 1);
+  // Sample 0 ruled out: the 45-degree push, not the turning one at 90 or the backward one.
+  const auto side = reg.nearest_direction({0.02, 0.0}, 0.0, false, 0.002, on_table);
+  ASSERT_TRUE(side);
+  EXPECT_EQ(side->p, samples[1].p);
+  // Asked for a turn as well, the turning push wins: its cosine in (sx, sy, w * dtheta) is
+  // higher than the 45-degree push's, which does not turn.
+  const auto turning = reg.nearest_direction({0.0, 0.01}, 0.5, true, 0.002, on_table);
+  ASSERT_TRUE(turning);
+  EXPECT_EQ(turning->p, samples[2].p);
+  // Wanted straight back along -y: no sample on the table has any of it (4 moves too little).
+  EXPECT_FALSE(reg.nearest_direction({0.0, -0.02}, 0.0, false, 0.002, on_table));
+  EXPECT_FALSE(reg.nearest_direction({0.0, 0.0}, 0.0, false, 0.002, all));
+}
+
 }  // namespace
 }  // namespace pushbench
