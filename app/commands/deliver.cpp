@@ -38,6 +38,45 @@ struct DeliverOptions {
   ToleranceFlags tolerance;
 };
 
+/// The strategy `deliver` runs with: none for the dipole, else --strategy's samples (a
+/// strategy collected for another object is warned about, not refused).
+PushStrategy strategy_for(const DeliverOptions& o, const std::string& object) {
+  PushStrategy strategy;
+  if (o.method == "dipole") return strategy;
+  if (o.strategy.empty()) throw InputError("--strategy: required with --method " + o.method);
+  std::string warning;
+  strategy = load_strategy(o.strategy, &warning);
+  if (!warning.empty()) spdlog::warn("{}", warning);
+  if (strategy.samples.empty()) throw InputError(o.strategy + ": strategy has no samples");
+  if (strategy.meta.count("object") && strategy.meta["object"] != object)
+    spdlog::warn("strategy was collected for '{}', delivering '{}'", strategy.meta["object"],
+                 object);
+  return strategy;
+}
+
+/// The result as text: the outcome, the run's figures, and the way, heading and coverage
+/// where they apply.
+void print_result(const DeliveryResult& r, const std::string& method, const Setup& setup,
+                  const GoalArg& goal_arg, const GoalTolerance& tolerance) {
+  const Vec2 goal = goal_arg.p;
+  std::printf("%s: %s delivered '%s' to (%.3f, %.3f): %s\n", r.success() ? "SUCCESS" : "FAILED",
+              method.c_str(), setup.object.name.c_str(), goal.x, goal.y, outcome_name(r.outcome));
+  std::printf(
+      "time %.1f s, %d pushes, %d re-positionings, final error %.1f mm, paths robot %.2f m "
+      "object %.2f m\n",
+      r.time, r.pushes, r.repositions, r.final_error * 1000, r.robot_path, r.object_path);
+  if (!setup.scene.obstacles.empty())
+    std::printf("time limit %.0f s, the way from the start %.2f m\n", r.time_limit, r.way_length);
+  if (goal_arg.heading)
+    std::printf("goal heading %.1f deg, final heading error %.1f deg, %d turning pushes\n",
+                rad2deg(*goal_arg.heading), rad2deg(r.final_heading_error), r.turns);
+  if (r.coverage >= 0.0) {
+    std::printf("coverage %.3f at the end, %.3f at best", r.coverage, r.best_coverage);
+    if (tolerance.coverage) std::printf(" (asked %.3f)", *tolerance.coverage);
+    std::printf("\n");
+  }
+}
+
 int run_deliver(const DeliverOptions& options) {
   DeliverOptions o = options;
   if (o.method != "auto" && o.method != "learned" && o.method != "planned" && o.method != "dipole")
@@ -61,17 +100,7 @@ int run_deliver(const DeliverOptions& options) {
     throw InputError(
         "--goal: a heading needs a learned method; the dipole field delivers a "
         "position only");
-  PushStrategy strategy;
-  if (o.method != "dipole") {
-    if (o.strategy.empty()) throw InputError("--strategy: required with --method " + o.method);
-    std::string warning;
-    strategy = load_strategy(o.strategy, &warning);
-    if (!warning.empty()) spdlog::warn("{}", warning);
-    if (strategy.samples.empty()) throw InputError(o.strategy + ": strategy has no samples");
-    if (strategy.meta.count("object") && strategy.meta["object"] != setup.object.name)
-      spdlog::warn("strategy was collected for '{}', delivering '{}'", strategy.meta["object"],
-                   setup.object.name);
-  }
+  PushStrategy strategy = strategy_for(o, setup.object.name);
   // Open the outputs before the run: a bad path or codec fails now, not after minutes.
   render::FrameRecorder recorder(recorder_options(o.render));
   spdlog::info("seed {}", o.seed);
@@ -101,22 +130,7 @@ int run_deliver(const DeliverOptions& options) {
               {"seed", o.seed}});
     std::cout << j.dump(2) << "\n";
   } else {
-    std::printf("%s: %s delivered '%s' to (%.3f, %.3f): %s\n", r.success() ? "SUCCESS" : "FAILED",
-                method.c_str(), setup.object.name.c_str(), goal.x, goal.y, outcome_name(r.outcome));
-    std::printf(
-        "time %.1f s, %d pushes, %d re-positionings, final error %.1f mm, paths robot %.2f m "
-        "object %.2f m\n",
-        r.time, r.pushes, r.repositions, r.final_error * 1000, r.robot_path, r.object_path);
-    if (!setup.scene.obstacles.empty())
-      std::printf("time limit %.0f s, the way from the start %.2f m\n", r.time_limit, r.way_length);
-    if (goal_arg.heading)
-      std::printf("goal heading %.1f deg, final heading error %.1f deg, %d turning pushes\n",
-                  rad2deg(*goal_arg.heading), rad2deg(r.final_heading_error), r.turns);
-    if (r.coverage >= 0.0) {
-      std::printf("coverage %.3f at the end, %.3f at best", r.coverage, r.best_coverage);
-      if (tolerance.coverage) std::printf(" (asked %.3f)", *tolerance.coverage);
-      std::printf("\n");
-    }
+    print_result(r, method, setup, goal_arg, tolerance);
   }
   return r.success() ? kOk : kJobFailed;
 }

@@ -329,22 +329,25 @@ void common(CLI::App* c, FigureOptions& o) {
 
 }  // namespace
 
-void register_figure(CLI::App& app, Action& action) {
-  CLI::App* f = app.add_subcommand(
-      "figure",
-      "The paper's figures as PNG or SVG: strategy (Fig. 7), trajectories "
-      "(Fig. 8), learning (Fig. 9), layout (Fig. 10), table (Fig. 11); headings (the "
-      "heading error over deliveries to goals with a heading); placement (coverage over time, "
-      "the worst placements); coverage (what a strategy "
-      "covers); pushes (each fidelity push's path, in pushbench and MuJoCo).");
-  f->require_subcommand(1);
+namespace {
+
+/// Adds one figure's subcommand to `f`, its options and its run; returns both to add the
+/// figure's own options to.
+std::pair<CLI::App*, std::shared_ptr<FigureOptions>> add_figure(CLI::App* f, Action& action,
+                                                                const char* name, const char* help,
+                                                                int (*run)(const FigureOptions&)) {
+  auto o = std::make_shared<FigureOptions>();
+  o->kind = name;
+  CLI::App* c = f->add_subcommand(name, help);
+  common(c, *o);
+  c->callback([o, run, &action] { action = [o, run] { return run(*o); }; });
+  return std::make_pair(c, o);
+}
+
+/// The figures drawn from strategies and from trials' tracks.
+void register_strategy_figures(CLI::App* f, Action& action) {
   auto add = [&](const char* name, const char* help, int (*run)(const FigureOptions&)) {
-    auto o = std::make_shared<FigureOptions>();
-    o->kind = name;
-    CLI::App* c = f->add_subcommand(name, help);
-    common(c, *o);
-    c->callback([o, run, &action] { action = [o, run] { return run(*o); }; });
-    return std::make_pair(c, o);
+    return add_figure(f, action, name, help, run);
   };
   {
     auto [c, o] =
@@ -373,6 +376,13 @@ void register_figure(CLI::App& app, Action& action) {
     o->scene.clear();
     c->add_option("--scene", o->scene, "Scene for the table size (default: the result's)");
   }
+}
+
+/// The figures drawn from sweeps' results, fidelity's paths and a scene.
+void register_result_figures(CLI::App* f, Action& action) {
+  auto add = [&](const char* name, const char* help, int (*run)(const FigureOptions&)) {
+    return add_figure(f, action, name, help, run);
+  };
   {
     auto [c, o] =
         add("learning", "Fig. 9: success rate against the number of samples.", run_learning);
@@ -417,6 +427,21 @@ void register_figure(CLI::App& app, Action& action) {
                   "this scene instead of the scene's, marked delivered, not delivered, or "
                   "refused by the one rule with the reason");
   }
+}
+
+}  // namespace
+
+void register_figure(CLI::App& app, Action& action) {
+  CLI::App* f = app.add_subcommand(
+      "figure",
+      "The paper's figures as PNG or SVG: strategy (Fig. 7), trajectories "
+      "(Fig. 8), learning (Fig. 9), layout (Fig. 10), table (Fig. 11); headings (the "
+      "heading error over deliveries to goals with a heading); placement (coverage over time, "
+      "the worst placements); coverage (what a strategy "
+      "covers); pushes (each fidelity push's path, in pushbench and MuJoCo).");
+  f->require_subcommand(1);
+  register_strategy_figures(f, action);
+  register_result_figures(f, action);
 }
 
 }  // namespace pushbench::app

@@ -80,10 +80,9 @@ bool read_part(const std::string& part, ShardProgress& p, nlohmann::json& identi
   return false;
 }
 
-}  // namespace
-
-SweepProgress read_progress(const std::string& prefix, double now) {
-  // The shards beside the prefix, by their division.
+/// The shard count of the shards beside `prefix` (0: none); throws InputError when files of
+/// two divisions are there.
+int shard_division(const std::string& prefix) {
   const fs::path dir =
       fs::path(prefix).parent_path().empty() ? fs::path(".") : fs::path(prefix).parent_path();
   const std::string base = fs::path(prefix).filename().string();
@@ -107,11 +106,42 @@ SweepProgress read_progress(const std::string& prefix, double now) {
     throw InputError(prefix + ": shards of " + counts +
                      " are both there (PREFIX.shard-I-of-N); keep one division's files");
   }
+  return divisions.empty() ? 0 : divisions.begin()->first;
+}
+
+/// The sweep's totals over its shards, and its rate from the trials' `stamps` (s) within
+/// kRateWindow of `now` (s).
+void add_totals(SweepProgress& s, const std::vector<double>& stamps, double now) {
+  s.total = 0;
+  for (const ShardProgress& p : s.shards) {
+    s.done += p.done;
+    s.failures += p.failures;
+    if (p.total < 0 || s.total < 0)
+      s.total = -1;
+    else
+      s.total += p.total;
+  }
+  // The rate: the trials stamped within the window, counted from the first of them to now (a
+  // stall slows it; hours-old stamps of a resumed run do not).
+  std::vector<double> recent;
+  for (double t : stamps)
+    if (t >= now - kRateWindow && t <= now) recent.push_back(t);
+  if (recent.size() >= 2 && !s.merged) {
+    const double span = now - *std::min_element(recent.begin(), recent.end());
+    if (span > 0.0) {
+      s.rate = (recent.size() - 1) / span;
+      if (s.total >= 0) s.left = (s.total - s.done) / *s.rate;
+    }
+  }
+}
+
+}  // namespace
+
+SweepProgress read_progress(const std::string& prefix, double now) {
   SweepProgress s;
   std::vector<double> stamps;
   std::vector<nlohmann::json> identities;
-  if (!divisions.empty()) {
-    const int n = divisions.begin()->first;
+  if (const int n = shard_division(prefix); n > 0) {
     for (int i = 0; i < n; ++i) {
       ShardProgress p;
       nlohmann::json id;
@@ -146,27 +176,7 @@ SweepProgress read_progress(const std::string& prefix, double now) {
                  return p.state == ShardProgress::State::kDone;
                });
   }
-  s.total = 0;
-  for (const ShardProgress& p : s.shards) {
-    s.done += p.done;
-    s.failures += p.failures;
-    if (p.total < 0 || s.total < 0)
-      s.total = -1;
-    else
-      s.total += p.total;
-  }
-  // The rate: the trials stamped within the window, counted from the first of them to now (a
-  // stall slows it; hours-old stamps of a resumed run do not).
-  std::vector<double> recent;
-  for (double t : stamps)
-    if (t >= now - kRateWindow && t <= now) recent.push_back(t);
-  if (recent.size() >= 2 && !s.merged) {
-    const double span = now - *std::min_element(recent.begin(), recent.end());
-    if (span > 0.0) {
-      s.rate = (recent.size() - 1) / span;
-      if (s.total >= 0) s.left = (s.total - s.done) / *s.rate;
-    }
-  }
+  add_totals(s, stamps, now);
   return s;
 }
 

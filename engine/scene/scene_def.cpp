@@ -73,28 +73,11 @@ constexpr double kMinTable = kMinTableSide, kMaxTable = kMaxTableSide;  // m
 constexpr size_t kMaxObstacles = 256, kMaxObstacleVertices = 256;
 }  // namespace
 
-std::vector<Problem> validate(const SceneDef& d, const std::string& file) {
-  std::vector<Problem> ps;
+namespace {
+/// The camera, the tracking and the physics step: each in range, and the camera period a whole
+/// number of physics steps.
+void validate_sensing(const SceneDef& d, const std::string& file, std::vector<Problem>& ps) {
   auto bad = [&](const std::string& f, const std::string& why) { ps.push_back({file, f, why}); };
-  if (d.name.empty())
-    bad("name", "must not be empty");
-  else if (!is_plain_name(d.name))
-    bad("name", "'" + d.name + "' is not a plain name (" + kPlainNameRule + ")");
-  for (int i = 0; i < 2; ++i) {
-    const double v = i == 0 ? d.table_size.x : d.table_size.y;
-    if (!(v >= kMinTable && v <= kMaxTable))
-      bad("table.size[" + std::to_string(i) + "]",
-          detail::range_text(kMinTable, kMaxTable, false, "m", v));
-  }
-  const auto& r = d.robot;
-  detail::check_fields(r, kRobot, kRobotInts, file, "robot.", ps);
-  if (r.fine_speed > r.max_speed) bad("robot.fine_speed", "must not exceed robot.max_speed");
-  if (r.fine_turn_rate > r.max_turn_rate)
-    bad("robot.fine_turn_rate", "must not exceed robot.max_turn_rate");
-  if (r.marker_size > std::sqrt(2.0) * r.radius)
-    bad("robot.marker_size", "must fit on the robot (at most sqrt(2) x radius)");
-  detail::check_fields(d, {}, kGoalInts, file, "goal.", ps);
-  if (d.goal_marker_id == r.marker_id) bad("goal.marker_id", "must differ from robot.marker_id");
   const auto& c = d.camera;
   detail::check_fields(c, kCamera, {}, file, "camera.", ps);
   if (c.width < kMinPixels || c.width > kMaxPixels || c.height < kMinPixels ||
@@ -118,6 +101,12 @@ std::vector<Problem> validate(const SceneDef& d, const std::string& file) {
     if (std::abs(ratio - std::round(ratio)) > 1e-6 || ratio < 0.5)
       bad("physics.time_step", "camera period (1/fps) must be a whole number of physics steps");
   }
+}
+
+/// The goal, the obstacles and the starts: on the table, the obstacles simple polygons listed
+/// counter-clockwise, no goal or start inside one.
+void validate_layout(const SceneDef& d, const std::string& file, std::vector<Problem>& ps) {
+  auto bad = [&](const std::string& f, const std::string& why) { ps.push_back({file, f, why}); };
   if (!d.on_table(d.goal)) bad("goal.at", "goal lies outside the table");
   if (d.obstacles.size() > kMaxObstacles)
     bad("obstacles", "at most " + std::to_string(kMaxObstacles) + " obstacles");
@@ -152,6 +141,33 @@ std::vector<Problem> validate(const SceneDef& d, const std::string& file) {
   };
   check_start(d.start, "start");
   for (const auto& [k, s] : d.starts) check_start(s, "starts." + k);
+}
+}  // namespace
+
+std::vector<Problem> validate(const SceneDef& d, const std::string& file) {
+  std::vector<Problem> ps;
+  auto bad = [&](const std::string& f, const std::string& why) { ps.push_back({file, f, why}); };
+  if (d.name.empty())
+    bad("name", "must not be empty");
+  else if (!is_plain_name(d.name))
+    bad("name", "'" + d.name + "' is not a plain name (" + kPlainNameRule + ")");
+  for (int i = 0; i < 2; ++i) {
+    const double v = i == 0 ? d.table_size.x : d.table_size.y;
+    if (!(v >= kMinTable && v <= kMaxTable))
+      bad("table.size[" + std::to_string(i) + "]",
+          detail::range_text(kMinTable, kMaxTable, false, "m", v));
+  }
+  const auto& r = d.robot;
+  detail::check_fields(r, kRobot, kRobotInts, file, "robot.", ps);
+  if (r.fine_speed > r.max_speed) bad("robot.fine_speed", "must not exceed robot.max_speed");
+  if (r.fine_turn_rate > r.max_turn_rate)
+    bad("robot.fine_turn_rate", "must not exceed robot.max_turn_rate");
+  if (r.marker_size > std::sqrt(2.0) * r.radius)
+    bad("robot.marker_size", "must fit on the robot (at most sqrt(2) x radius)");
+  detail::check_fields(d, {}, kGoalInts, file, "goal.", ps);
+  if (d.goal_marker_id == r.marker_id) bad("goal.marker_id", "must differ from robot.marker_id");
+  validate_sensing(d, file, ps);
+  validate_layout(d, file, ps);
   return ps;
 }
 

@@ -108,56 +108,31 @@ bool AprilTagTracker::accept(Track& t, const Pose2& pose, double time) {
   return true;
 }
 
-TrackedState AprilTagTracker::update(double now) {
-  last_time_ = now;
-  state_.robot_fresh = state_.object_fresh = state_.goal_fresh = false;
-  if (!source_->grab(now, frame_)) return state_;
-  if (!opt_.regions) source_->complete(frame_);
-  ++stats_.frames;
-  // Frames exposed after the goal was moved forget its old place and search the whole frame.
-  if (frame_.time > goal_moved_at_ + 1e-9) {
-    track_[2].known = false;
-    goal_moved_at_ = 1e300;
-  }
+void AprilTagTracker::detect_in_regions(Detections& by_id) {
   const int id_of[3] = {ids_.robot, ids_.object, ids_.goal};
-  // Regions around the markers we know; whatever is missing afterwards is looked for in the
-  // whole frame.
-  std::map<int, std::vector<TagDetection>> by_id;
-  if (opt_.regions) {
-    for (int k = 0; k < 3; ++k) {
-      const Track& t = track_[k];
-      if (!searched_in_region(k, stats_.frames)) continue;
-      const double dt = frame_.time - t.seen_at;
-      if (opt_.refine && !pattern_[k].cells.empty()) {
-        std::array<Vec2, 4> expected = t.corners;
-        const Vec2 shift = predicted_shift(t, dt);
-        for (Vec2& c : expected) c += shift;
-        if (auto d = refine_marker(frame_, expected, pattern_[k], id_of[k], opt_.refiner)) {
-          d->family = opt_.detector.family;
-          ++stats_.refined;
-          by_id[d->id].push_back(*d);
-          continue;
-        }
+  for (int k = 0; k < 3; ++k) {
+    const Track& t = track_[k];
+    if (!searched_in_region(k, stats_.frames)) continue;
+    const double dt = frame_.time - t.seen_at;
+    if (opt_.refine && !pattern_[k].cells.empty()) {
+      std::array<Vec2, 4> expected = t.corners;
+      const Vec2 shift = predicted_shift(t, dt);
+      for (Vec2& c : expected) c += shift;
+      if (auto d = refine_marker(frame_, expected, pattern_[k], id_of[k], opt_.refiner)) {
+        d->family = opt_.detector.family;
+        ++stats_.refined;
+        by_id[d->id].push_back(*d);
+        continue;
       }
-      ++stats_.region_detections;
-      for (const TagDetection& d : region_detector_.detect(frame_, region_for(t, dt)))
-        if (d.id == id_of[k]) by_id[d.id].push_back(d);
     }
+    ++stats_.region_detections;
+    for (const TagDetection& d : region_detector_.detect(frame_, region_for(t, dt)))
+      if (d.id == id_of[k]) by_id[d.id].push_back(d);
   }
-  // A missing robot or object is searched for at once; a goal that was never seen or was just
-  // moved, too; a goal that has gone missing (often under the object as it arrives) only every
-  // few seconds, since its marker rarely moves and its last place is kept meanwhile.
-  bool missing = by_id[id_of[0]].empty() || by_id[id_of[1]].empty() || !track_[2].known;
-  if (frame_.time - track_[2].seen_at > 1.0 &&
-      frame_.time - last_goal_search_ >= opt_.goal_search_period)
-    missing = true;
-  if (missing) {
-    last_goal_search_ = frame_.time;
-    ++stats_.full_frame_detections;
-    source_->complete(frame_);
-    by_id.clear();
-    for (const TagDetection& d : detector_.detect(frame_)) by_id[d.id].push_back(d);
-  }
+}
+
+void AprilTagTracker::take_detections(Detections& by_id) {
+  const int id_of[3] = {ids_.robot, ids_.object, ids_.goal};
   for (int k = 0; k < 3; ++k) {
     auto& ds = by_id[id_of[k]];
     std::erase_if(ds, [&](const TagDetection& d) {
@@ -180,18 +155,53 @@ TrackedState AprilTagTracker::update(double now) {
     if (k == 1) state_.X_WO = pose, state_.object_fresh = true;
     if (k == 2) state_.p_WG = pose.p, state_.goal_fresh = true;
   }
-  state_.time = frame_.time;
-  if (opt_.regions) {
-    // Tell the source where the next frame will be read: around each marker's prediction one
-    // frame ahead (the region grows with the motion; see region_for).
-    std::vector<PixelRect> next;
-    for (int k = 0; k < 3; ++k) {
-      const Track& t = track_[k];
-      if (!searched_in_region(k, stats_.frames + 1)) continue;
-      next.push_back(region_for(t, frame_.time - t.seen_at + 1.0 / 30.0));
-    }
-    source_->set_regions(next);
+}
+
+void AprilTagTracker::set_next_regions() {
+  // Tell the source where the next frame will be read: around each marker's prediction one
+  // frame ahead (the region grows with the motion; see region_for).
+  std::vector<PixelRect> next;
+  for (int k = 0; k < 3; ++k) {
+    const Track& t = track_[k];
+    if (!searched_in_region(k, stats_.frames + 1)) continue;
+    next.push_back(region_for(t, frame_.time - t.seen_at + 1.0 / 30.0));
   }
+  source_->set_regions(next);
+}
+
+TrackedState AprilTagTracker::update(double now) {
+  last_time_ = now;
+  state_.robot_fresh = state_.object_fresh = state_.goal_fresh = false;
+  if (!source_->grab(now, frame_)) return state_;
+  if (!opt_.regions) source_->complete(frame_);
+  ++stats_.frames;
+  // Frames exposed after the goal was moved forget its old place and search the whole frame.
+  if (frame_.time > goal_moved_at_ + 1e-9) {
+    track_[2].known = false;
+    goal_moved_at_ = 1e300;
+  }
+  const int id_of[3] = {ids_.robot, ids_.object, ids_.goal};
+  // Regions around the markers we know; whatever is missing afterwards is looked for in the
+  // whole frame.
+  Detections by_id;
+  if (opt_.regions) detect_in_regions(by_id);
+  // A missing robot or object is searched for at once; a goal that was never seen or was just
+  // moved, too; a goal that has gone missing (often under the object as it arrives) only every
+  // few seconds, since its marker rarely moves and its last place is kept meanwhile.
+  bool missing = by_id[id_of[0]].empty() || by_id[id_of[1]].empty() || !track_[2].known;
+  if (frame_.time - track_[2].seen_at > 1.0 &&
+      frame_.time - last_goal_search_ >= opt_.goal_search_period)
+    missing = true;
+  if (missing) {
+    last_goal_search_ = frame_.time;
+    ++stats_.full_frame_detections;
+    source_->complete(frame_);
+    by_id.clear();
+    for (const TagDetection& d : detector_.detect(frame_)) by_id[d.id].push_back(d);
+  }
+  take_detections(by_id);
+  state_.time = frame_.time;
+  if (opt_.regions) set_next_regions();
   return state_;
 }
 

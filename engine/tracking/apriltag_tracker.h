@@ -6,6 +6,7 @@
 #pragma once
 
 #include <functional>
+#include <map>
 #include <memory>
 
 #include "engine/tracking/camera_model.h"
@@ -91,6 +92,14 @@ class AprilTagTracker final : public Tracker {
   bool accept(Track& t, const Pose2& pose, double time);
   /// Whether marker `which` (robot, object, goal) is looked for in its region in frame `frame`.
   bool searched_in_region(int which, long frame) const;
+  using Detections = std::map<int, std::vector<TagDetection>>;  // by marker ID
+  /// Each known marker in the frame: followed by the refiner, else detected in its region.
+  void detect_in_regions(Detections& by_id);
+  /// The frame's detections of the robot, object and goal, weak, duplicated and jumping ones
+  /// left out, into their tracks and the state.
+  void take_detections(Detections& by_id);
+  /// Tells the source where the next frame will be read.
+  void set_next_regions();
 
   std::unique_ptr<FrameSource> source_;
   CameraModel model_;
