@@ -168,15 +168,12 @@ std::string fit_problem(const SceneDef& scene, const ObjectDef& object, const St
     return "scene " + scene.name + ": '" + object.name + "' at its start " + point(X_WO.p) +
            " overlaps an obstacle";
   if (clearance <= 0.0) return "";
-  for (int k = 0; k < kGoalHeadings; ++k)
-    if (footprint_valid(r, {goal, 2.0 * kPi * k / kGoalHeadings})) return "";
-  char c[160];
-  std::snprintf(
-      c, sizeof c,
-      "%s leaves no room for '%s' at any heading, %.0f mm clear of the walls, boxes and the "
-      "table's edge",
-      point(goal).c_str(), object.name.c_str(), clearance * 1000.0);
-  return "scene " + scene.name + ": the goal " + c;
+  PlanRequest at_goal = r;
+  at_goal.goal = goal;
+  const std::string fit = goal_fit_problem(at_goal);
+  return fit.empty() ? ""
+                     : "scene " + scene.name + ": the goal " + point(goal) +
+                           " leaves no room for '" + object.name + "': " + fit;
 }
 
 namespace {

@@ -4,6 +4,8 @@
 #include <cmath>
 #include <limits>
 
+#include "engine/deliver/way.h"
+
 namespace pushbench {
 
 namespace {
@@ -113,15 +115,8 @@ void WayProgress::follow(const std::vector<Vec2>& way, bool fresh, double time) 
 bool WayProgress::stalled(double time, Vec2 p) {
   if (way_.empty()) return false;
   // Along the way from where the marker projects onto it, and back onto it from off it.
-  double along = 0.0, off = std::numeric_limits<double>::infinity(), s = 0.0;
-  for (size_t i = 0; i + 1 < way_.size(); ++i) {
-    const Vec2 q = nearest_on_segment(way_[i], way_[i + 1], p);
-    const double d = norm(p - q);
-    if (d < off) off = d, along = s + norm(q - way_[i]);
-    s += norm(way_[i + 1] - way_[i]);
-  }
-  if (way_.size() == 1) off = norm(p - way_[0]);
-  to_go_ = length_ - along + off;
+  const PathProjection at = project_on_path(way_, p);
+  to_go_ = length_ - at.along + at.distance;
   if (!std::isfinite(least_)) {
     least_ = to_go_;
     since_ = time;
