@@ -60,6 +60,39 @@ async function api(method, path, body, type) {
 const img = $('frame');
 const overlay = $('overlay');
 let frameUrl = null;
+let frameLoading = false;  // a frame is decoding; the next waits in nextFrame
+let nextFrame = null;      // the newest frame that arrived while one decoded (older ones dropped)
+
+// Shows a streamed frame. One decodes at a time and the newest waiting one follows it, so that
+// on a slow machine the view still advances (a new src on every message would cancel each decode
+// before it ends) and page.frames counts frames that are on screen, not frames received.
+function showFrame(blob) {
+  if (frameLoading) {
+    nextFrame = blob;
+    return;
+  }
+  frameLoading = true;
+  const url = URL.createObjectURL(blob);
+  const done = (shown) => {
+    if (shown) {
+      if (frameUrl) URL.revokeObjectURL(frameUrl);
+      frameUrl = url;
+      page.frames++;
+      $('waiting').hidden = true;
+    } else {
+      URL.revokeObjectURL(url);
+    }
+    frameLoading = false;
+    if (nextFrame) {
+      const b = nextFrame;
+      nextFrame = null;
+      showFrame(b);
+    }
+  };
+  img.onload = () => done(true);
+  img.onerror = () => done(false);
+  img.src = url;
+}
 
 function viewPoint(ev) {
   // Client pixels -> pixels of the streamed view.
@@ -250,14 +283,7 @@ function connect() {
   };
   ws.onmessage = (m) => {
     if (typeof m.data !== 'string') {
-      const url = URL.createObjectURL(m.data);
-      img.onload = () => {
-        if (frameUrl && frameUrl !== url) URL.revokeObjectURL(frameUrl);
-        frameUrl = url;
-      };
-      img.src = url;
-      page.frames++;
-      $('waiting').hidden = true;
+      showFrame(m.data);
       return;
     }
     const msg = JSON.parse(m.data);

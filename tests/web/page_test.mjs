@@ -94,6 +94,26 @@ test('the token URL logs in and frames arrive', async () => {
   await waitFor(async () => (await page.evaluate(() => window.pushbench.frames)) > f0 + 10, 'frames keep coming');
 });
 
+test('on a slow machine the view still advances, and the count of frames is of frames shown', async () => {
+  // The page's CPU 40 times slower: frames arrive faster than they decode. A view that set a new
+  // src on every message cancelled each decode before it ended and stood still while its count rose.
+  await page.evaluate(() => {
+    window.framesLoaded = 0;
+    document.getElementById('frame').addEventListener('load', () => window.framesLoaded++);
+  });
+  const cdp = await page.context().newCDPSession(page);
+  await cdp.send('Emulation.setCPUThrottlingRate', { rate: 40 });
+  try {
+    const [f0, l0] = await page.evaluate(() => [window.pushbench.frames, window.framesLoaded]);
+    await waitFor(() => page.evaluate((l0) => window.framesLoaded >= l0 + 3, l0), 'three frames decoded while slow');
+    const [f1, l1] = await page.evaluate(() => [window.pushbench.frames, window.framesLoaded]);
+    assert.ok(Math.abs((f1 - f0) - (l1 - l0)) <= 1, `${f1 - f0} frames counted, ${l1 - l0} shown`);
+  } finally {
+    await cdp.send('Emulation.setCPUThrottlingRate', { rate: 1 });
+    await cdp.detach();
+  }
+});
+
 /** Client coordinates of a table point (m), through the view transform the server reports. */
 async function clientPoint(x, y, pg = page) {
   const s = await state(pg);
@@ -193,6 +213,17 @@ test('a coverage goal shows the object\'s ghost at the goal pose and the coverag
   const target = { x: st0.object_pose.x > 0 ? -0.3 : 0.3, y: st0.object_pose.y > 0 ? -0.1 : 0.1 };
   const empty = await framePixels(target, 0.15);
   await page.fill('#coverage', '0.95');
+  try {
+    await placeWithCoverage(before, target, empty);
+  } finally {
+    // The tests after this one set goals without a coverage, whether or not this one passed.
+    await page.fill('#coverage', '');
+  }
+});
+
+// Sets a goal with heading 0 at `target` by a drag (the coverage field already filled) and checks
+// the ghost, the coverage shown and the result; `empty` is the view round `target` before.
+async function placeWithCoverage(before, target, empty) {
   const p = await clientPoint(target.x, target.y);
   await page.mouse.move(p.x, p.y);
   await page.mouse.down();
@@ -229,8 +260,7 @@ test('a coverage goal shows the object\'s ghost at the goal pose and the coverag
   assert.ok(r.coverage >= 0.95, JSON.stringify(r));
   assert.equal(r.asked_coverage, 0.95);
   assert.equal(r.final_pose.length, 3);
-  await page.fill('#coverage', '');
-});
+}
 
 async function setSpeed(speed) {
   const status = await page.evaluate(async (v) => (await fetch('/api/params', {
