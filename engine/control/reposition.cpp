@@ -20,7 +20,7 @@ RobotPlanRequest request_for(const Rig& rig, const BoundAllCircle& c, double cir
   r.object_radius = c.radius - circle_margin;
   r.table_size = scene.table_size;
   r.obstacles = scene.obstacles;
-  if (scene.obstacles.empty()) r.table_keep = kOnTable;
+  r.table_keep = kOnTable;
   return r;
 }
 

@@ -7,9 +7,8 @@
 
 namespace pushbench {
 
-// On a table without obstacles the robot's centre keeps this far inside the table's edge (m),
-// the judge's rule (the centre on the table) with a little to spare; among obstacles its whole
-// body keeps on the table.
+// The robot's centre keeps this far inside the table's edge (m), at its stances, at the end of
+// its pushes and on its walks: the judge's rule (the centre on the table) with a little to spare.
 inline constexpr double kOnTable = 0.01;
 
 struct RepositionStats {
@@ -25,8 +24,8 @@ bool reposition(Rig& rig, const BoundAllCircle& circle, Vec2 stance_W, double ci
                 const WalkOptions& walk, RepositionStats* stats = nullptr,
                 const Polygon& outline_W = {});
 
-/// True when the robot could stand at `stance_W` (m): on the table (on the empty table its
-/// centre kOnTable inside the edge), clear of every obstacle.
+/// True when the robot could stand at `stance_W` (m): its centre kOnTable inside the table's
+/// edge, clear of every obstacle.
 bool stance_free(const Rig& rig, Vec2 stance_W);
 
 }  // namespace pushbench

@@ -38,10 +38,6 @@ inline constexpr double kCoarseSlowRadius =
 inline constexpr double kStanceProgress = 0.03;  // m
 inline constexpr int kPassedOver = 4;            // stances passed over at once
 inline constexpr int kUnreachableInARow = 4;     // stances out of reach in a row before giving up
-// The turns of the push wanted tried where its stance is not usable: 30 degrees at a time,
-// up to 90 either way, and on to 180 once stances nearer the goal were out of reach.
-inline constexpr double kSideTurn = 30.0 * kPi / 180.0;  // rad
-inline constexpr int kSideTurns = 6, kSideTurnsOutOfReach = 11;
 // Among obstacles a delivery straight to the goal can sit in front of a wall for ever: it ends
 // as stuck when the object has come no kStallProgress nearer the goal in kStallTime; a leg of a
 // planned delivery (nearer its sub-goal) sooner, and a new way is planned from where it lies.
@@ -125,12 +121,17 @@ class LearnedDelivery {
   SpecialResult query_special(Vec2 s_O, double turn, const std::vector<Vec2>& avoid) const;
   Vec2 general_push(Vec2 p_O, Vec2 to_goal_W, const Pose2& X_WO) const;
   bool usable(const SettledPoses& s, Vec2 p_O) const;
-  /// On the empty table, where the stance of the push wanted (`want`, object frame, m, and
-  /// `dtheta`, rad, with a heading) is not usable: the strategy's push most nearly the way
-  /// wanted whose stance is, and whose motion does not carry the object towards the edge.
-  std::optional<SpecialResult> from_the_table(const SettledPoses& s, Vec2 want,
-                                              double dtheta) const;
+  /// Where the stance of the push wanted (`want`, object frame, m, and `dtheta`, rad, with a
+  /// heading) is not usable: the strategy's push most nearly the way wanted whose stance is, is
+  /// not one of `avoid` (passed over, object frame, m) and whose motion does not carry the object
+  /// towards the table's edge.
+  std::optional<SpecialResult> nearest_usable_push(const SettledPoses& s, Vec2 want, double dtheta,
+                                                   const std::vector<Vec2>& avoid) const;
   bool walk_to(const Pose2& X_WO, Vec2 p_O);
+  /// walk_to for turning and placing, where a failed walk costs a round of one tick: a stance
+  /// the robot could not get to while the object lies where it was is not walked to (nor planned
+  /// for) again, and one it cannot get to now joins them (`unreached_`, as the special case's).
+  bool reach(const Pose2& X_WO, Vec2 p_O);
   PushResult discrete_push(Vec2 r_W, double length, bool keep);
   PushResult push_along(Vec2 dir_W, double length);
 
@@ -158,7 +159,6 @@ class LearnedDelivery {
   int unreachable_ = 0;              // stances in a row the robot could not get to
   UnreachedStances own_unreached_;
   UnreachedStances& unreached_;  // a leg's are its delivery's
-  double along_side_ = 0.0;      // the way the last stance off the goal direction turned (+-1)
   Vec2 follow_r_;                // the push followed through (object frame, m)
   // Turning at the goal.
   std::vector<Vec2> turn_avoid_;     // stances whose push did not turn the object nearer

@@ -51,6 +51,15 @@ bool LearnedDelivery::walk_to(const Pose2& X_WO, Vec2 p_O) {
   return reached;
 }
 
+bool LearnedDelivery::reach(const Pose2& X_WO, Vec2 p_O) {
+  unreached_.forget_if_moved(X_WO);
+  const Vec2 W = X_WO.transform(p_O);
+  if (unreached_.rules_out(W)) return false;  // known out of reach: no walk, no plan
+  if (walk_to(X_WO, p_O)) return true;
+  unreached_.add(W, X_WO);
+  return false;
+}
+
 /// At the goal with the heading off: one push chosen for the rotation still wanted and for a
 /// displacement back to the goal's centre; from where the robot stands when its neighbours
 /// there turn the object the right way, else from a stance of the special case. A stance whose
@@ -70,9 +79,9 @@ void LearnedDelivery::turn() {
   rig_.activity().phase = "turning";
   if (g.nearest > kTurnHere || g.dtheta * e <= 0.0) {
     SpecialResult sp = reg_.special_turn(back_O, e, turn_avoid_);
-    if (!obstacles_ && !usable(s_, sp.p))
-      if (const auto alt = from_the_table(s_, back_O, e)) sp = *alt;
-    if (!walk_to(s_.X_WO, sp.p)) {
+    if (!usable(s_, sp.p))
+      if (const auto alt = nearest_usable_push(s_, back_O, e, turn_avoid_)) sp = *alt;
+    if (!reach(s_.X_WO, sp.p)) {
       pass_over(turn_avoid_, sp.p);  // another stance next round (the time limit bounds them)
       if (rig_.ticks() == ticks) rig_.tick();
       return;
@@ -109,9 +118,10 @@ void LearnedDelivery::place() {
   SpecialResult sp = goal_.heading ? reg_.special_turn(e_O * scale, e_theta * scale, place_avoid_)
                                    : reg_.special(e_O * scale, place_avoid_);
   rig_.activity().phase = "placing";
-  if (!obstacles_ && !usable(s_, sp.p))
-    if (const auto alt = from_the_table(s_, e_O * scale, e_theta * scale)) sp = *alt;
-  if (!walk_to(s_.X_WO, sp.p)) {
+  if (!usable(s_, sp.p))
+    if (const auto alt = nearest_usable_push(s_, e_O * scale, e_theta * scale, place_avoid_))
+      sp = *alt;
+  if (!reach(s_.X_WO, sp.p)) {
     pass_over(place_avoid_, sp.p);
     if (rig_.ticks() == ticks) rig_.tick();
     return;
@@ -128,12 +138,14 @@ void LearnedDelivery::place() {
   if (rig_.ticks() == ticks) rig_.tick();  // every round must advance time: no livelock
 }
 
-std::optional<SpecialResult> LearnedDelivery::from_the_table(const SettledPoses& s, Vec2 want,
-                                                             double dtheta) const {
+std::optional<SpecialResult> LearnedDelivery::nearest_usable_push(
+    const SettledPoses& s, Vec2 want, double dtheta, const std::vector<Vec2>& avoid) const {
   return reg_.nearest_direction(
-      want, dtheta, goal_.heading.has_value(), kEpsilon, [&](const PushSample& a) {
+      want, dtheta, goal_.heading.has_value(), kEpsilon,
+      [&](const PushSample& a) {
         return usable(s, a.p) && !towards_edge(s.X_WO.p, s.X_WO.p + rotate(a.s, s.X_WO.theta));
-      });
+      },
+      avoid);
 }
 
 /// A special-case stance is usable where the robot can stand and no stance it could not get to
@@ -155,29 +167,10 @@ LearnedDelivery::Verdict LearnedDelivery::special() {
   SpecialResult sp = query_special(s_query, turn, avoid_);
   // Stances out of reach stay so while the object lies where it was then.
   unreached_.forget_if_moved(s.X_WO);
-  // Among obstacles, where the robot cannot stand for the push wanted, or could not get there,
-  // a push turned off the goal direction (30 degrees at a time either way) whose stance it can
-  // reach is taken instead: along a wall first, toward the goal later; up to 90 degrees, and
-  // past that only once the stances nearer the goal were out of reach (out of a pocket the
-  // object must come back before it goes on). The side taken last is tried first: against a
-  // box's face, pushes along it one way and then the other undid each other for ever.
-  const int turns = unreached_.stances.empty() ? kSideTurns : kSideTurnsOutOfReach;
-  const bool straight_usable = usable(s, sp.p);
-  if (straight_usable) along_side_ = 0.0;
-  for (int k = 1; k <= turns && !straight_usable && obstacles_; ++k) {
-    const double sign = (k % 2 ? 1.0 : -1.0) * (along_side_ < 0.0 ? -1.0 : 1.0);
-    const double side = kSideTurn * ((k + 1) / 2) * sign;
-    const SpecialResult alt = query_special(rotate(s_query, side), turn, avoid_);
-    if (usable(s, alt.p)) {
-      sp = alt;
-      along_side_ = sign;
-      break;
-    }
-  }
-  // On the empty table, where the robot cannot stand for the push wanted (the object lies
-  // between its goal and the edge), the push most nearly the way wanted that it can make.
-  if (!straight_usable && !obstacles_)
-    if (const auto alt = from_the_table(s, s_query, turn)) sp = *alt;
+  // Where the robot cannot stand for the push wanted (past the table's edge, against a wall)
+  // or could not get there: the strategy's push most nearly the way wanted that it can make.
+  if (!usable(s, sp.p))
+    if (const auto alt = nearest_usable_push(s, s_query, turn, avoid_)) sp = *alt;
   last_stance_ = sp.p;
   last_stance_error_ = res_.final_error;
   const bool reached = walk_to(s.X_WO, sp.p);

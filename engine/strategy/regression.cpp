@@ -234,7 +234,7 @@ SpecialResult KernelRegression::special_turn(Vec2 s, double dtheta,
 
 std::optional<SpecialResult> KernelRegression::nearest_direction(
     Vec2 s, double dtheta, bool turn, double min_motion,
-    const std::function<bool(const PushSample&)>& allowed) const {
+    const std::function<bool(const PushSample&)>& allowed, const std::vector<Vec2>& avoid) const {
   const double w = turn ? params_.rotation_weight : 0.0;
   const double want = std::sqrt(dot(s, s) + w * w * dtheta * dtheta);
   if (want <= 0.0) return std::nullopt;
@@ -242,7 +242,7 @@ std::optional<SpecialResult> KernelRegression::nearest_direction(
   std::optional<SpecialResult> res;
   for (const PushSample& a : samples_) {
     const double motion = std::sqrt(dot(a.s, a.s) + w * w * a.dtheta * a.dtheta);
-    if (motion < min_motion || !allowed(a)) continue;
+    if (motion < min_motion || passed_over(a.p, avoid) || !allowed(a)) continue;
     const double c = (dot(a.s, s) + w * w * a.dtheta * dtheta) / (motion * want);
     if (c <= best) continue;
     best = c;
@@ -253,6 +253,12 @@ std::optional<SpecialResult> KernelRegression::nearest_direction(
   return res;
 }
 
+bool KernelRegression::passed_over(Vec2 p, const std::vector<Vec2>& avoid) const {
+  for (Vec2 a : avoid)
+    if (norm(p - a) <= params_.agreement) return true;
+  return false;
+}
+
 SpecialResult KernelRegression::special_in(KeySpace space, const Key& q,
                                            const std::vector<Vec2>& avoid) const {
   refresh();
@@ -260,13 +266,9 @@ SpecialResult KernelRegression::special_in(KeySpace space, const Key& q,
   search_->knn(space, q, avoid.empty() ? params_.k : std::max(params_.k, params_.candidates),
                scratch_);
   if (scratch_.empty()) return res;
-  auto avoided = [&](Vec2 p) {
-    for (Vec2 a : avoid)
-      if (norm(p - a) <= params_.agreement) return true;
-    return false;
-  };
   size_t anchor = 0;
-  while (anchor < scratch_.size() && avoided(samples_[scratch_[anchor].index].p)) ++anchor;
+  while (anchor < scratch_.size() && passed_over(samples_[scratch_[anchor].index].p, avoid))
+    ++anchor;
   if (anchor == scratch_.size()) anchor = 0;
   const double kw2 = params_.kernel_width * params_.kernel_width;
   const double d0 = scratch_[anchor].dist2;

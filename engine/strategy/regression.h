@@ -101,12 +101,14 @@ class KernelRegression {
   SpecialResult special_turn(Vec2 s, double dtheta, const std::vector<Vec2>& avoid = {}) const;
   /// Where the special case's stance cannot be used: the one sample whose motion (its
   /// displacement and, with `turn`, its rotation weighted by rotation_weight) points most
-  /// nearly the way of the wanted `s` (and `dtheta`, rad), among those `allowed` and moving the
-  /// object at least `min_motion` (m); none when no allowed sample has a motion of positive
-  /// cosine with the wanted one. Ties break by index.
+  /// nearly the way of the wanted `s` (and `dtheta`, rad), among those `allowed`, moving the
+  /// object at least `min_motion` (m) and whose stance is not within `agreement` of one in
+  /// `avoid` (object frame, m; passed over as by special); none when no such sample has a
+  /// motion of positive cosine with the wanted one. Ties break by index.
   std::optional<SpecialResult> nearest_direction(
       Vec2 s, double dtheta, bool turn, double min_motion,
-      const std::function<bool(const PushSample&)>& allowed) const;
+      const std::function<bool(const PushSample&)>& allowed,
+      const std::vector<Vec2>& avoid = {}) const;
   /// Adds a supplemental sample, used by the next query.
   void add(const PushSample& sample);
   const std::vector<PushSample>& samples() const { return samples_; }
@@ -121,6 +123,8 @@ class KernelRegression {
   void refresh() const;
   GeneralResult general_in(KeySpace space, const Key& q) const;
   SpecialResult special_in(KeySpace space, const Key& q, const std::vector<Vec2>& avoid) const;
+  /// Whether the stance `p` (object frame, m) is within `agreement` of one in `avoid`.
+  bool passed_over(Vec2 p, const std::vector<Vec2>& avoid) const;
   std::vector<PushSample> samples_;
   RegressionParams params_;
   std::unique_ptr<NeighbourSearch> search_;

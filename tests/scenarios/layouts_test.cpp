@@ -20,16 +20,24 @@ std::vector<ObjectDef> paper() {
 
 /// The planned trials of `o` to `goal` in `scene` given by their starts and seeds, the strategy
 /// collected on Fig. 10's empty table as the experiments collect it, the time limit following
-/// the way.
-std::vector<TrialOutcome> seeded_trials(const SceneDef& scene, const ObjectDef& o, Vec2 goal,
-                                        const std::vector<std::pair<std::string, uint64_t>>& runs) {
+/// the way; with their tracks.
+/// The context the obstacle sweep gives the planned trials of `o` in `scene` (named `key`).
+ExperimentContext planned_context(const SceneDef& scene, const ObjectDef& o,
+                                  const std::string& key) {
   ExperimentContext ctx;
   ctx.scene = test::scene("fig10");
   ctx.objects[o.name] = o;
   ctx.strategies[strategy_key(o.name, "planned")] = test::collected(ctx.scene, o, 1);
-  ctx.scenes[scene.name] = scene;
+  ctx.scenes[key] = scene;
   ctx.way_time_limit = true;
+  ctx.record_tracks = true;
   ctx.threads = 2;
+  return ctx;
+}
+
+std::vector<TrialOutcome> seeded_trials(const SceneDef& scene, const ObjectDef& o, Vec2 goal,
+                                        const std::vector<std::pair<std::string, uint64_t>>& runs) {
+  const ExperimentContext ctx = planned_context(scene, o, scene.name);
   std::vector<TrialSpec> specs;
   for (const auto& [start, seed] : runs) {
     TrialSpec s;
@@ -54,6 +62,18 @@ SceneDef generated(uint64_t seed, int index, const std::string& description) {
     if (r.description == description) return r.scene;
   }
   ADD_FAILURE() << "no draw of layout " << index << " is " << description;
+  return base;
+}
+
+/// Layout `index` of hard family `f` drawn from `seed`: the first draw with `description` (as
+/// generate-scenes writes it, before its difficulty).
+SceneDef hard(LayoutFamily f, uint64_t seed, int index, const std::string& description) {
+  const SceneDef base = test::scene("fig10");
+  for (int attempt = 0; attempt < 200; ++attempt) {
+    const RandomScene r = random_scene(base, f, seed, index, attempt);
+    if (r.description == description) return r.scene;
+  }
+  ADD_FAILURE() << "no draw of " << layout_name(f, seed, index) << " is " << description;
   return base;
 }
 
@@ -171,5 +191,82 @@ TEST(Layout, AGoalBesideABoxIsDeliveredWithTheGoalsClearance) {
     EXPECT_LT(r.result.final_error, kSuccessRadius);
   }
 }
+
+// The hard layouts' tuning set (seed 1; `experiment obstacles --methods planned`, its trial
+// seeds): trials that went over the table's edge, or ended stuck against it, where the object
+// lay between its way and the edge, in a snake's strip, by a table's corner and in a pocket.
+// Where the push wanted needs the robot beyond the edge or against a wall, the delivery takes
+// the strategy's push most nearly the way wanted that it can make, and the robot's centre may
+// come to 1 cm of the edge as on the empty table: each is delivered, and the robot's centre
+// never leaves the table. With either rule alone switched off, one or more is not delivered.
+TEST(Layout, AnObjectBetweenItsWayAndTheTablesEdgeIsBroughtBackWithoutStandingOffTheTable) {
+  struct Case {
+    LayoutFamily family;
+    int index;
+    std::string description, object, start;
+    uint64_t seed;
+  };
+  const std::string snake0 =
+      "snake1-00: 1.8 x 1.3 m; walls from alternating edges at x -0.11 (from the bottom, its gap "
+      "0.52 m), 0.43 (from the top, its gap 0.55 m); the goal by the last wall's top end";
+  const std::string snake2 =
+      "snake1-02: 1.8 x 1.3 m; walls from alternating edges at x -0.12 (from the top, its gap "
+      "0.55 m), 0.44 (from the bottom, its gap 0.47 m); the goal by the last wall's bottom end";
+  const std::vector<Case> cases = {
+      {LayoutFamily::kSnake, 0, snake0, "irregular", "C", 1706551730330851523u},
+      {LayoutFamily::kSnake, 0, snake0, "irregular", "E", 7190057006530516757u},
+      {LayoutFamily::kSnake, 0, snake0, "snake-shape", "E", 1986748605449592570u},
+      {LayoutFamily::kSnake, 0, snake0, "L-shape", "D", 6588863295381242133u},
+      {LayoutFamily::kSnake, 2, snake2, "L-shape", "C", 1959029104031995870u},
+      {LayoutFamily::kSnake, 2, snake2, "scissors", "B", 2972479560490462266u},
+      {LayoutFamily::kBeside, 7,
+       "beside1-07: 3.0 x 2.0 m; the goal in the table's top-right corner, 0.17 and 0.16 m from "
+       "its edges; a wall from the top edge at x 0.51, its gap 0.82 m against the bottom edge; a "
+       "wall from the top edge at x -0.77, its gap 0.67 m against the bottom edge",
+       "L-shape", "E", 9005127614591443597u},
+      {LayoutFamily::kPocket, 3,
+       "pocket1-03: 3.0 x 2.0 m; the goal 0.38 m deep in a pocket 0.75 m wide, open towards the "
+       "far edge; a free wall of 0.39 m at (0.14, 0.71)",
+       "L-shape", "B", 5194260596428860936u}};
+  for (const Case& c : cases) {
+    const SceneDef scene = hard(c.family, 1, c.index, c.description);
+    const auto runs = seeded_trials(scene, test::object(c.object), scene.goal, {{c.start, c.seed}});
+    ASSERT_EQ(runs.size(), 1u);
+    const DeliveryResult& r = runs[0].result;
+    const std::string which = scene.name + " " + c.object + " " + c.start;
+    EXPECT_TRUE(r.success()) << which << ": " << outcome_name(r.outcome) << " in " << r.time;
+    const Vec2 half = scene.table_size * 0.5;
+    double beyond = -1.0;  // m the robot's centre came past the edge, at most
+    for (Vec2 p : r.robot_track)
+      beyond = std::max(beyond, std::max(std::abs(p.x) - half.x, std::abs(p.y) - half.y));
+    EXPECT_LT(beyond, 0.0) << which << ": the robot was " << beyond << " m past the edge";
+  }
+}
+
+TEST(Layout, TurningAtTheGoalWalksToNoStanceKnownOutOfReach) {
+  // The operator's goals on the hard report set (`experiment obstacles --goals random:2 --scenes
+  // out/hard2/...`), snake2-01, the snake-shape from F to its second goal, with a heading:
+  // turning at the goal, the robot could get to none of the stances chosen, and each round
+  // planned a walk to the next one (20,000 planner iterations for a tick of simulated time), so
+  // that the trial ran on for hours. A stance out of reach is not walked to again while the
+  // object lies where it was: the trial ends, delivered, in a few dozen plans.
+  const SceneDef scene = hard(
+      LayoutFamily::kSnake, 2, 1,
+      "snake2-01: 2.4 x 1.8 m; walls from alternating edges at x -0.40 (from the top, its gap "
+      "0.47 m), 0.16 (from the bottom, its gap 0.52 m), 0.74 (from the top, its gap 0.53 m); the "
+      "goal by the last wall's top end");
+  const std::string key = "out/hard2/snake2-01.json";  // as the sweep names it (the seeds' key)
+  const ExperimentContext ctx = planned_context(scene, test::object("snake-shape"), key);
+  const auto specs =
+      random_goal_specs(ctx.scenes, {key}, {"snake-shape"}, {"F"}, 2, {"planned"}, 1);
+  ASSERT_EQ(specs.size(), 2u);
+  ASSERT_TRUE(specs[1].heading.has_value());
+  const auto runs = run_trials(ctx, {specs[1]});
+  ASSERT_EQ(runs.size(), 1u);
+  const DeliveryResult& r = runs[0].result;
+  EXPECT_TRUE(r.success()) << outcome_name(r.outcome) << " in " << r.time << " s";
+  EXPECT_LT(r.robot_plans, 100) << "robot plans in " << r.time << " s";
+}
+
 }  // namespace
 }  // namespace pushbench

@@ -320,10 +320,23 @@ TEST(PlannedDelivery, AStanceOutOfReachRulesOutItsNeighboursWhileTheObjectLiesTh
   EXPECT_EQ(count_of(r, Outcome::kStuck), 0);
 }
 
+TEST(PlannedDelivery, AStancePassedOverIsNotTakenAgainAsThePushMostNearlyTheWayWanted) {
+  // clutter / irregular-corner / B trial 4 and C trial 9: where the stance of the push wanted
+  // could not be had, the push most nearly the way wanted was taken from a stance already passed
+  // over (its push could not be made), again and again, a tick each time, until the limit
+  // (timeouts at 1,632 and 1,488 s, the object 1.19 and 0.20 m short). The nearest usable push
+  // passes over the same stances as the special case: both are delivered.
+  const auto b = clutter_trials("irregular-corner", "B", {4});
+  const auto c = clutter_trials("irregular-corner", "C", {9});
+  ASSERT_EQ(b.size() + c.size(), 2u);
+  EXPECT_EQ(b[0], Outcome::kSuccess) << outcome_name(b[0]);
+  EXPECT_EQ(c[0], Outcome::kSuccess) << outcome_name(c[0]);
+}
+
 TEST(PlannedDelivery, SteeringStopsShortOfTheTablesEdge) {
   // clutter / L-shape / E: the general case once steered the robot on past the goal's pocket and
-  // off the table's edge (trial 25). Steering that would carry it within its radius of the edge
-  // hands over to the special case: none of trials 20-29 goes off the table.
+  // off the table's edge (trial 25). Steering that would carry its centre within 1 cm of the
+  // edge hands over to the special case: none of trials 20-29 goes off the table.
   const auto r = clutter_trials("L-shape", "E", {20, 21, 22, 23, 24, 25, 26, 27, 28, 29});
   ASSERT_EQ(r.size(), 10u);
   EXPECT_EQ(count_of(r, Outcome::kOutOfBounds), 0);

@@ -199,6 +199,10 @@ TEST(Regression, NearestDirectionTakesTheAllowedSampleMostNearlyTheWayWanted) {
   EXPECT_EQ(best->p, samples[0].p);
   EXPECT_EQ(best->r, samples[0].r);
   EXPECT_EQ(best->used, 1);
+  // Sample 0's stance passed over (a stance within the agreement of it, 1 mm off): sample 1.
+  const auto passed = reg.nearest_direction({0.02, 0.0}, 0.0, false, 0.002, all, {{-0.101, 0.0}});
+  ASSERT_TRUE(passed);
+  EXPECT_EQ(passed->p, samples[1].p);
   // Sample 0 ruled out: the 45-degree push, not the turning one at 90 or the backward one.
   const auto side = reg.nearest_direction({0.02, 0.0}, 0.0, false, 0.002, on_table);
   ASSERT_TRUE(side);
