@@ -23,7 +23,8 @@ pushbench_module_tests(strategy SOURCES ${E}/strategy/strategy_test.cpp
   ${E}/strategy/regression_test.cpp ${E}/strategy/coverage_test.cpp USES scene)
 pushbench_module_tests(plan SOURCES ${E}/plan/planner_test.cpp USES scene)
 pushbench_module_tests(fidelity SOURCES ${E}/fidelity/analytic_test.cpp ${E}/fidelity/pushes_test.cpp)
-pushbench_module_tests(control SOURCES ${E}/control/motion_test.cpp ${E}/control/determinism_test.cpp)
+pushbench_module_tests(control SOURCES ${E}/control/motion_test.cpp ${E}/control/manoeuvre_test.cpp
+  ${E}/control/determinism_test.cpp)
 pushbench_module_tests(collect SOURCES ${E}/collect/collect_test.cpp)
 pushbench_module_tests(experiment SOURCES ${E}/experiment/experiment_test.cpp
   ${E}/experiment/progress_test.cpp)

@@ -56,6 +56,14 @@ bool outside_boundary(const SceneDef& scene, Vec2 p, double inset, Vec2* normal)
 
 namespace {
 
+/// The collection's walk round the circle as the paper's: free to leave the table, since the
+/// reset's push point lies beyond the edge (Fig. 3 c) and the table is a virtual boundary.
+WalkOptions off_table_walk() {
+  WalkOptions w;
+  w.keep_to_table = false;
+  return w;
+}
+
 /// reset_robot() with a fast first leg: drive at full speed up to the object's bounding circle,
 /// then creep until the object moves.
 bool reset_robot(Rig& rig, double object_radius, double epsilon) {
@@ -119,7 +127,7 @@ PushResult active_push(Rig& rig, const CollectParams& P, const Coverage& cov, Rn
     const BoundAllCircle circle = bound_all(rig, s.X_WO.p, P.object_radius);
     const double angle = s.X_WO.theta + cov.contact_centre(ch.contact) + jitter_c;
     if (rig.scene().obstacles.empty())
-      walk_bound_all_circle(rig, circle, angle);
+      walk_bound_all_circle(rig, circle, angle, off_table_walk());
     else
       reposition(rig, circle, circle.centre + unit(angle) * circle.radius, kCircleMargin,
                  WalkOptions{});
@@ -144,10 +152,11 @@ bool reset_robot_obj_boundary(Rig& rig, double object_radius, double inset) {
     // The push-point: on the bound-all circle, on the far side from the table (Fig. 3 c).
     const BoundAllCircle circle = bound_all(rig, s.X_WO.p, object_radius);
     // Among obstacles the walk keeps off them (engine/control/reposition.h).
-    const bool walked = rig.scene().obstacles.empty()
-                            ? walk_bound_all_circle(rig, circle, std::atan2(n.y, n.x))
-                            : reposition(rig, circle, circle.centre + n * circle.radius,
-                                         kCircleMargin, WalkOptions{});
+    const bool walked =
+        rig.scene().obstacles.empty()
+            ? walk_bound_all_circle(rig, circle, std::atan2(n.y, n.x), off_table_walk())
+            : reposition(rig, circle, circle.centre + n * circle.radius, kCircleMargin,
+                         WalkOptions{});
     if (!walked) continue;
     // Close in on the object, then push toward the marker until it is back inside with some
     // room (Fig. 3 d).

@@ -7,7 +7,20 @@ namespace pushbench {
 
 namespace {
 constexpr double kRadialGain = 5.0;  // 1/m: heading correction per metre off the circle
+constexpr double kDiffStep = 0.01;   // rad: step of the walk radius's numerical derivatives
 }  // namespace
+
+double walk_radius(const Rig& rig, const BoundAllCircle& c, double angle) {
+  const double keep = kOnTable + kWalkSpare;  // m
+  const Vec2 half = rig.scene().table_size * 0.5 - Vec2{keep, keep};
+  const Vec2 u = unit(angle);
+  double reach = c.radius;
+  if (u.x > 0.0) reach = std::min(reach, (half.x - c.centre.x) / u.x);
+  if (u.x < 0.0) reach = std::min(reach, (-half.x - c.centre.x) / u.x);
+  if (u.y > 0.0) reach = std::min(reach, (half.y - c.centre.y) / u.y);
+  if (u.y < 0.0) reach = std::min(reach, (-half.y - c.centre.y) / u.y);
+  return std::max(reach, rig.scene().robot.radius);
+}
 
 MoveResult move_to(Rig& rig, Vec2 target_W) {
   const Pose2 X = rig.settle().X_WR;
@@ -27,15 +40,20 @@ bool walk_bound_all_circle(Rig& rig, const BoundAllCircle& c, double target_angl
     rel = rig.settle().X_WR.p - c.centre;
   }
   double phi = std::atan2(rel.y, rel.x);
+  auto radius = [&](double angle) {
+    return o.keep_to_table ? walk_radius(rig, c, angle) : c.radius;
+  };
+  auto at = [&](double angle) { return c.centre + unit(angle) * radius(angle); };
   // Out (or in) to the nearest point of the circle.
-  if (o.separate_step_out && !move_to(rig, c.centre + unit(phi) * c.radius).reached) return false;
+  if (o.separate_step_out && !move_to(rig, at(phi)).reached) return false;
   double arc = wrap_angle(target_angle - phi);
   if (o.direction > 0 && arc < 0.0) arc += 2.0 * kPi;
   if (o.direction < 0 && arc > 0.0) arc -= 2.0 * kPi;
-  const double off0 = std::abs(norm(rel) - c.radius);
+  const double off0 = std::abs(norm(rel) - radius(phi));
   if (std::abs(arc) > 0.1 || (!o.separate_step_out && off0 > 0.01)) {
-    // Drive along the circle without stopping: steer to the tangent, corrected toward the radius.
-    // Well inside the circle (stepping out in the same motion), head straight out first.
+    // Drive along the circle without stopping: steer to the walk's tangent, corrected toward
+    // its radius. Well inside the circle (stepping out in the same motion), head straight out
+    // first.
     const auto& robot = rig.scene().robot;
     const double dir = arc > 0.0 ? 1.0 : -1.0;
     const double t0 = rig.time();
@@ -48,23 +66,31 @@ bool walk_bound_all_circle(Rig& rig, const BoundAllCircle& c, double target_angl
       const double now = std::atan2(d.y, d.x);
       left -= dir * wrap_angle(now - last);
       last = now;
-      const double off = norm(d) - c.radius;  // m, negative inside
+      // The walk's radius here and its first two derivatives in the angle (m, m/rad, m/rad^2).
+      const double r = radius(now);
+      const double r_plus = radius(now + kDiffStep);
+      const double r_minus = radius(now - kDiffStep);
+      const double dr = (r_plus - r_minus) / (2.0 * kDiffStep);
+      const double ddr = (r_plus - 2.0 * r + r_minus) / (kDiffStep * kDiffStep);
+      const double off = norm(d) - r;  // m, negative inside
       if (left <= 0.05 && (o.separate_step_out || std::abs(off) < 0.01)) break;
       const Vec2 radial = unit(now);
+      const Vec2 tangent = normalized(perp(radial) * r + radial * dr) * dir;
+      // Curvature of the walk (1/m): the circle's 1/r, a straight edge's 0.
+      const double curvature = (r * r + 2.0 * dr * dr - r * ddr) / std::pow(r * r + dr * dr, 1.5);
       const double along = o.separate_step_out ? 1.0
                            : left > 0.05       ? std::clamp(1.0 + off / 0.04, 0.0, 1.0)
                                                : 0.0;
-      const Vec2 want = perp(radial) * (dir * along) - radial * (kRadialGain * off);
+      const Vec2 want = tangent * along - radial * (kRadialGain * off);
       const double err = wrap_angle(std::atan2(want.y, want.x) - s.X_WR.theta);
       if (std::abs(err) > 0.5) {
         rig.command(0.0, std::copysign(robot.max_turn_rate, err));
       } else {
         // Slow down for the last part so the stop lands near the target.
-        const double to_go =
-            o.separate_step_out ? left * c.radius : std::max(left * c.radius, std::abs(off));
+        const double to_go = o.separate_step_out ? left * r : std::max(left * r, std::abs(off));
         const double speed =
             std::clamp(to_go / 0.05, robot.fine_speed / robot.max_speed, 1.0) * robot.max_speed;
-        rig.command(speed, std::clamp(3.0 * err + dir * along * speed / c.radius,
+        rig.command(speed, std::clamp(3.0 * err + dir * along * speed * curvature,
                                       -robot.max_turn_rate, robot.max_turn_rate));
       }
       rig.tick();
@@ -73,7 +99,7 @@ bool walk_bound_all_circle(Rig& rig, const BoundAllCircle& c, double target_angl
   }
   if (!o.exact_end) return true;
   // The last bit exactly, as a straight move.
-  return move_to(rig, c.centre + unit(target_angle) * c.radius).reached;
+  return move_to(rig, at(target_angle)).reached;
 }
 
 }  // namespace pushbench

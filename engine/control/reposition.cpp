@@ -92,6 +92,7 @@ bool reposition(Rig& rig, const BoundAllCircle& c, Vec2 stance, double circle_ma
     if (shrunk || !out_free || !arc_free(base, c, phi, way)) continue;
     WalkOptions w = walk;
     w.direction = way > 0.0 ? 1 : -1;
+    w.keep_to_table = false;  // the arc is on the table (arc_free)
     if (!walk_bound_all_circle(rig, c, target, w)) return false;
     move_to(rig, stance);
     return true;

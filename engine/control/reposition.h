@@ -7,10 +7,6 @@
 
 namespace pushbench {
 
-// The robot's centre keeps this far inside the table's edge (m), at its stances, at the end of
-// its pushes and on its walks: the judge's rule (the centre on the table) with a little to spare.
-inline constexpr double kOnTable = 0.01;
-
 struct RepositionStats {
   int planned = 0;  // walks that needed a planned way (the arc was blocked both ways)
 };
