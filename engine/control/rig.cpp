@@ -88,6 +88,7 @@ void Rig::step_and_track() {
   const Pose2 R = truth ? truth->X_WR : state_.X_WR, O = truth ? truth->X_WB : state_.X_WO;
   for (double v : {R.p.x, R.p.y, R.theta, O.p.x, O.p.y, O.theta}) hash_.add(v);
   ++ticks_;
+  if (measure_) measure_(*this);
   if (observer_) observer_(*this);
 }
 

@@ -108,6 +108,13 @@ class Rig {
   void set_tick_observer(std::function<void(const Rig&)> observer) {
     observer_ = std::move(observer);
   }
+  /// Called after every tick, before the observer, by the running job's measurements (its
+  /// paths, tracks and times): the job's own, beside the caller's observer. Returns the one
+  /// it replaces, for the job to put back when it ends.
+  std::function<void(const Rig&)> set_tick_measure(std::function<void(const Rig&)> measure) {
+    std::swap(measure_, measure);
+    return measure;
+  }
 
  private:
   void init();
@@ -133,6 +140,7 @@ class Rig {
   long deadman_stops_ = 0;
   double deadman_time_ = 0.0;           // s
   double obstacle_contact_time_ = 0.0;  // s
+  std::function<void(const Rig&)> measure_;
   std::function<void(const Rig&)> observer_;
 };
 

@@ -106,6 +106,13 @@ BoundAllCircle bound_all(const Rig& rig, Vec2 marker_W, double object_radius) {
   return {marker_W, rig.scene().robot.radius + object_radius + kCircleMargin};
 }
 
+TrackRecorder::TrackRecorder(Rig& rig, DeliveryResult& result, bool on, const Goal& goal, double t0)
+    : rig_(rig), on_(on), goal_(goal), t0_(t0) {
+  before_ = rig_.set_tick_measure([this, &result](const Rig& r) { sample(r, result); });
+}
+
+TrackRecorder::~TrackRecorder() { rig_.set_tick_measure(std::move(before_)); }
+
 void TrackRecorder::sample(const Rig& rig, DeliveryResult& r) {
   if (rig.ticks() == last_tick_) return;
   const TrackedState& s = rig.state();

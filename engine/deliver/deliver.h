@@ -146,18 +146,26 @@ class StallWatch {
   bool started_ = false;
 };
 
-/// Adds up path lengths per control tick while a delivery runs, and keeps the tracks if `on`.
 /// The least step (m) a tracked path is counted in. Two frames of a resting pose differ by the
 /// tracker's noise (0.5 mm a coordinate: more than 5 mm once in e^25 frames; at 2 mm still 2 cm
 /// in 10 s), and a 5 mm chord of a 5 cm turn is 0.04 % short of its arc.
 inline constexpr double kPathStep = 0.005;
 
+/// Adds up a delivery's path lengths, closest approach, coverages and times on every control
+/// tick while it lives (the rig's tick measure, whatever motion runs: steering, pushes, walks),
+/// and keeps the tracks if `on`. Not copyable: the rig calls it where it is.
 class TrackRecorder {
  public:
-  TrackRecorder(bool on, const Goal& goal, double t0) : on_(on), goal_(goal), t0_(t0) {}
+  TrackRecorder(Rig& rig, DeliveryResult& result, bool on, const Goal& goal, double t0);
+  ~TrackRecorder();
+  TrackRecorder(const TrackRecorder&) = delete;
+  TrackRecorder& operator=(const TrackRecorder&) = delete;
+  /// Samples the rig's tracked state now (once a tick: a second call in a tick does nothing).
   void sample(const Rig& rig, DeliveryResult& r);
 
  private:
+  Rig& rig_;
+  std::function<void(const Rig&)> before_;  // the measure this one replaced
   bool on_;
   Goal goal_;
   double t0_;                   // the delivery's start (s, simulated)

@@ -56,7 +56,7 @@ DeliveryResult deliver_dipole(Rig& rig, const DeliveryRequest& request) {
   const Vec2 goal = request.goal.position;
   const double radius = request.goal.tolerance, time_limit = request.options.time_limit;
   const double t0 = rig.time();
-  TrackRecorder rec(request.record_track, request.goal, t0);
+  TrackRecorder rec(rig, res, request.record_track, request.goal, t0);
   const SceneDef& scene = rig.scene();
   const auto& robot = scene.robot;
   bool backing = false, pushing = false;

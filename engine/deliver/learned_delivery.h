@@ -83,7 +83,7 @@ class LearnedDelivery {
         scene_(rig.scene()),
         obstacles_(!scene_.obstacles.empty()),
         t0_(rig.time()),
-        rec_(request.record_track, goal_, rig.time()),
+        rec_(rig, res_, request.record_track, goal_, rig.time()),
         offset_(request.options.offset > 0.0
                     ? request.options.offset
                     : std::max(kMinOffset, reg.quantile_s(kOffsetQuantile))),

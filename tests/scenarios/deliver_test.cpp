@@ -113,13 +113,12 @@ TEST(TrackRecorder, CountsTravelNotTheTrackersNoise) {
   ASSERT_GT(scene.tracking.position_noise, 0.0);
   Rig rig(scene, test::object("disk"), scene.start, 3);
   DeliveryResult r;
-  TrackRecorder rec(false, delivery_to({0.5, 0.0}).goal, rig.time());
+  const TrackRecorder rec(rig, r, false, delivery_to({0.5, 0.0}).goal, rig.time());
   double raw = 0.0;  // m, the robot's tracked path summed frame to frame
   Vec2 last = rig.state().X_WR.p;
   for (int i = 0; i < 300; ++i) {  // 10 s
     rig.command(0.0, 0.0);
-    rig.tick();
-    rec.sample(rig, r);
+    rig.tick();  // the recorder samples every tick by itself
     raw += norm(rig.state().X_WR.p - last);
     last = rig.state().X_WR.p;
   }
@@ -131,11 +130,35 @@ TEST(TrackRecorder, CountsTravelNotTheTrackersNoise) {
   for (int i = 0; i < 120; ++i) {  // 4 s at 5 cm/s
     rig.command(-0.05, 0.0);
     rig.tick();
-    rec.sample(rig, r);
   }
   const double travel = norm(rig.state().X_WR.p - p0);
   ASSERT_GT(travel, 0.15);
   EXPECT_NEAR(r.robot_path, travel, kPathStep);
+}
+
+TEST(TrackRecorder, AWalkRoundTheCircleCountsItsArcAndKeepsATrackPointEveryTick) {
+  // The recorder once sampled only where a job asked it to (steering, the end of a push), so
+  // a walk round the bound-all circle counted as the chord from where it began to where it
+  // ended, and the robot's track showed no point of it.
+  const SceneDef scene = test::scene("fig10");
+  const ObjectDef o = test::object("L-shape");
+  Rig rig(scene, o, scene.start, 4);
+  const Pose2 X_WO = rig.settle().X_WO;
+  const BoundAllCircle c = bound_all(rig, X_WO.p, o.marker_bounding_radius());
+  move_to(rig, c.centre + unit(0.0) * c.radius);  // on the circle, east of the marker
+  DeliveryResult r;
+  const long ticks0 = rig.ticks();
+  {
+    const TrackRecorder rec(rig, r, true, delivery_to({0.5, 0.0}).goal, rig.time());
+    ASSERT_TRUE(walk_bound_all_circle(rig, c, kPi));  // half way round, to the west
+  }
+  const double arc = kPi * c.radius, chord = 2.0 * c.radius;  // m
+  EXPECT_NEAR(r.robot_path, arc, 0.1 * arc) << "the chord is " << chord << " m";
+  EXPECT_EQ(static_cast<long>(r.robot_track.size()), rig.ticks() - ticks0);
+  // Gone with its delivery: the rig's ticks no longer reach it.
+  const double path = r.robot_path;
+  move_forward(rig, -0.05);
+  EXPECT_EQ(r.robot_path, path);
 }
 
 TEST(Delivery, CollectedStrategyDeliversDiskAndLShapeToEveryGoal) {
