@@ -1,7 +1,7 @@
 # The engine: headless modules, each one folder and one library (cmake/modules.cmake). Nothing
 # here links GL, ImGui, OpenCV or any networking.
 
-pushbench_module(core FOLDER engine/core SOURCES polygon.cpp overlap.cpp atomic_file.cpp stats.cpp
+pushbench_module(core FOLDER engine/core SOURCES polygon.cpp way_round.cpp overlap.cpp atomic_file.cpp stats.cpp
   clock.cpp
   EXTERNAL Threads::Threads
   PRIVATE_EXTERNAL Boost::headers)

@@ -12,7 +12,7 @@ endfunction()
 
 # --- the engine's modules ---
 set(E ${CMAKE_CURRENT_SOURCE_DIR}/engine)
-pushbench_module_tests(core SOURCES ${E}/core/polygon_test.cpp ${E}/core/overlap_test.cpp
+pushbench_module_tests(core SOURCES ${E}/core/polygon_test.cpp ${E}/core/way_round_test.cpp ${E}/core/overlap_test.cpp
   ${E}/core/stats_test.cpp)
 pushbench_module_tests(scene SOURCES ${E}/scene/validation_test.cpp ${E}/scene/random_object_test.cpp
   ${E}/scene/random_scene_test.cpp)
