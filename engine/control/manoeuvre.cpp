@@ -30,6 +30,31 @@ MoveResult move_to(Rig& rig, Vec2 target_W) {
   return move_forward(rig, dot(target_W - rig.settle().X_WR.p, unit(rig.settle().X_WR.theta)));
 }
 
+bool drive_through(Rig& rig, const std::vector<Vec2>& points) {
+  constexpr double kPassed = 0.01;  // m: a point this near is passed, on to the next
+  const RobotDef& robot = rig.scene().robot;
+  for (size_t i = 1; i + 1 < points.size(); ++i) {
+    // What is left of the way from here (m): slowing is for its end, not each turn.
+    double rest = 0.0;
+    for (size_t j = i; j + 1 < points.size(); ++j) rest += norm(points[j + 1] - points[j]);
+    const double t0 = rig.time();
+    const double timeout =
+        norm(points[i] - rig.state().X_WR.p) / robot.fine_speed + kPi / robot.max_turn_rate + 10.0;
+    for (;;) {
+      const Pose2 X = rig.state().X_WR;
+      const Vec2 d = points[i] - X.p;
+      if (norm(d) < kPassed) break;
+      if (rig.time() - t0 > timeout) return false;
+      const double err = wrap_angle(std::atan2(d.y, d.x) - X.theta);
+      const Steering st = steer_toward(robot, err, norm(d) + rest);
+      rig.command(st.v, st.omega);
+      rig.tick();
+    }
+  }
+  if (points.size() >= 2) move_to(rig, points.back());
+  return true;
+}
+
 bool walk_bound_all_circle(Rig& rig, const BoundAllCircle& c, double target_angle,
                            const WalkOptions& o) {
   // Back away first: the robot has usually just pushed, so its front touches the object.

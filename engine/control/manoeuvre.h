@@ -1,6 +1,8 @@
 // Composite moves built from the low-level commands: go to a point, walk the bound-all circle.
 #pragma once
 
+#include <vector>
+
 #include "engine/control/motion.h"
 
 namespace pushbench {
@@ -28,6 +30,12 @@ double walk_radius(const Rig& rig, const BoundAllCircle& circle, double angle);
 
 /// Faces `target_W` and drives to it (straight line). Returns the forward result.
 MoveResult move_to(Rig& rig, Vec2 target_W);
+
+/// Drives through `points` (m, W) in order, from the first (where the robot is): on through each
+/// without stopping (turning on the spot where the way turns sharply), and exactly onto the last
+/// with move_to (as the walk round the circle's last move in). Returns false when a part before
+/// the last took too long (blocked).
+bool drive_through(Rig& rig, const std::vector<Vec2>& points);
 
 struct WalkOptions {
   // Step out to the circle as a move of its own (stop, turn, drive, stop), or drive out and

@@ -1,7 +1,9 @@
 #include "engine/control/reposition.h"
 
 #include <cmath>
+#include <optional>
 
+#include "engine/core/way_round.h"
 #include "engine/plan/planner.h"
 
 namespace pushbench {
@@ -32,6 +34,61 @@ bool arc_free(const RobotPlanRequest& r, const BoundAllCircle& c, double from, d
   return true;
 }
 
+/// The end of a straight way from `p` (m) out of the grown `hull` that keeps as clear of the
+/// `outline` as `p` is (up to the robot's keep) and free of the obstacles and the table's edge:
+/// of 16 directions, the nearest to straight away from the outline first.
+std::optional<Vec2> way_out(const RobotPlanRequest& base, const Polygon& outline,
+                            const Polygon& hull, Vec2 p) {
+  constexpr int kDirections = 16;
+  constexpr double kStep = 0.005;   // m between checked points
+  constexpr double kLongest = 0.3;  // m
+  if (!contains(hull, p)) return p;
+  const double keep = std::min(base.radius + base.margin, boundary_distance(outline, p)) - 1e-3;
+  const Vec2 away = p - nearest_boundary_point(outline, p);
+  const double a0 = std::atan2(away.y, away.x);
+  for (int k = 0; k < kDirections; ++k) {
+    // 0, +1, -1, +2, -2, ... steps of 2 pi / 16 from straight away.
+    const double turn = ((k + 1) / 2) * (k % 2 ? 1.0 : -1.0) * 2.0 * kPi / kDirections;
+    const Vec2 dir = unit(a0 + turn);
+    for (double t = kStep; t <= kLongest; t += kStep) {
+      const Vec2 x = p + dir * t;
+      if (!robot_point_free(base, x) || contains(outline, x) ||
+          boundary_distance(outline, x) < keep)
+        break;
+      if (!contains(hull, x)) return x;
+    }
+  }
+  return std::nullopt;
+}
+
+/// The robot's way from `at` to `stance` (m) round the object's `outline_W`: out of the hull
+/// grown by the robot's radius and margin, the shortest way round it, and in to the stance;
+/// each straight part free of the obstacles and the table's edge. Empty where there is none.
+std::vector<Vec2> way_round_outline(const RobotPlanRequest& base, const Polygon& outline_W, Vec2 at,
+                                    Vec2 stance) {
+  const Polygon hull = grown(convex_hull(outline_W), base.radius + base.margin);
+  const std::optional<Vec2> out = way_out(base, outline_W, hull, at);
+  const std::optional<Vec2> in = way_out(base, outline_W, hull, stance);
+  if (!out || !in) return {};
+  const std::vector<Vec2> round = shortest_way_round(hull, *out, *in);
+  if (round.empty()) return {};
+  std::vector<Vec2> way{at};
+  for (Vec2 p : round)
+    if (norm(p - way.back()) > 1e-4) way.push_back(p);
+  if (norm(stance - way.back()) > 1e-4) way.push_back(stance);
+  for (size_t i = 1; i < way.size(); ++i)
+    if (!robot_segment_free(base, way[i - 1], way[i])) return {};
+  return way;
+}
+
+/// The walk round the circle to its point at `target` (rad) and the move in to the stance (m).
+bool walk_round_circle(Rig& rig, const BoundAllCircle& c, double target, const WalkOptions& walk,
+                       Vec2 stance) {
+  if (!walk_bound_all_circle(rig, c, target, walk)) return false;
+  move_to(rig, stance);
+  return true;
+}
+
 bool follow(Rig& rig, const std::vector<Vec2>& path) {
   for (size_t i = 1; i < path.size(); ++i)
     if (!move_to(rig, path[i]).reached) return false;
@@ -49,11 +106,8 @@ bool reposition(Rig& rig, const BoundAllCircle& c, Vec2 stance, double circle_ma
   const SceneDef& scene = rig.scene();
   const Vec2 rel_stance = stance - c.centre;
   const double target = std::atan2(rel_stance.y, rel_stance.x);
-  if (scene.obstacles.empty()) {
-    if (!walk_bound_all_circle(rig, c, target, walk)) return false;
-    move_to(rig, stance);
-    return true;
-  }
+  if (scene.obstacles.empty() && outline_W.empty())
+    return walk_round_circle(rig, c, target, walk, stance);
   RobotPlanRequest base = request_for(rig, c, circle_margin);
   base.object_outline = outline_W;
   // Back away from the object first, if the way back is free (as the walk itself does); and
@@ -70,6 +124,12 @@ bool reposition(Rig& rig, const BoundAllCircle& c, Vec2 stance, double circle_ma
       }
   }
   const Vec2 at = rig.settle().X_WR.p;
+  // Where the outline is known, round it rather than round the circle, which bounds the
+  // object at every heading and so lies well clear of most of it.
+  if (!outline_W.empty())
+    if (const std::vector<Vec2> way = way_round_outline(base, outline_W, at, stance); !way.empty())
+      return drive_through(rig, way);
+  if (scene.obstacles.empty()) return walk_round_circle(rig, c, target, walk, stance);
   const Vec2 rel = at - c.centre;
   const double phi = std::atan2(rel.y, rel.x);
   // Where the circle's point at the stance is blocked, or the straight way in from it to the

@@ -159,7 +159,60 @@ TEST(Reposition, NearTheTablesEdgeTheRobotGoesRoundTheOutlineNotThroughIt) {
   // The object was not driven through: it is where it was.
   EXPECT_LT(norm(s.X_WO.p - X0.p), 0.005);
   EXPECT_LT(std::abs(wrap_angle(s.X_WO.theta - X0.theta)), 0.02);
-  EXPECT_EQ(stats.planned, 1);
+  // The way round the outline's grown hull stays on the table: no way needs planning.
+  EXPECT_EQ(stats.planned, 0);
+}
+
+// The robot behind the L-shape, the stance beyond its far end: with the outline known the way
+// goes round the outline (its hull grown by the robot's radius and margin), not round the
+// bound-all circle, which bounds the object at every heading; on the empty table and among
+// obstacles alike. The robot never touches the object on the way.
+TEST(Reposition, WithTheOutlineKnownTheWayGoesRoundItAndIsShorterThanRoundTheCircle) {
+  for (const char* name : {"fig10", "clutter"}) {
+    const SceneDef scene = test::scene(name);
+    const ObjectDef o = test::object("L-shape");
+    const Pose2 X_WO{{-0.05, 0.0}, 0.3};  // in the open, in both scenes
+    // The robot just behind the body's near end, the stance just beyond its far end.
+    double lo = 1e9, hi = -1e9;
+    for (Vec2 v : o.marker_footprint()) lo = std::min(lo, v.x), hi = std::max(hi, v.x);
+    const double r = scene.robot.radius;
+    StartPose start;
+    start.object = X_WO * o.X_BO().inverse();
+    start.robot = X_WO.transform({lo - r - 0.003, 0.0});
+    Rig rig(scene, o, start, 4);
+    const Pose2 X0 = rig.settle().X_WO;
+    const Polygon outline = transformed(o.marker_footprint(), X0);
+    const Vec2 stance = X0.transform({hi + r + 0.005, 0.0});
+    ASSERT_FALSE(contains(outline, stance));
+    ASSERT_GT(boundary_distance(outline, stance), r) << name;
+    ASSERT_TRUE(stance_free(rig, stance)) << name;
+    const BoundAllCircle c = bound_all(rig, X0.p, o.marker_bounding_radius());
+    // Round the circle: the 2 cm back, out to it, half way round, and in.
+    const Vec2 at = rig.settle().X_WR.p;
+    const double arc =
+        std::abs(wrap_angle(std::atan2((stance - c.centre).y, (stance - c.centre).x) -
+                            std::atan2((at - c.centre).y, (at - c.centre).x)));
+    const double circle = (c.radius - norm(at - c.centre)) + arc * c.radius +
+                          (c.radius - norm(stance - c.centre));  // m
+    double path = 0.0, nearest = 1e9;  // m; m from the robot's centre to the outline, least
+    Vec2 last = rig.world().robot_pose().p;
+    rig.set_tick_observer([&](const Rig& g) {
+      const Vec2 p = g.world().robot_pose().p;
+      path += norm(p - last);
+      last = p;
+      const Polygon now = transformed(o.marker_footprint(), g.world().object_marker_pose());
+      nearest = std::min(nearest, contains(now, p) ? 0.0 : boundary_distance(now, p));
+    });
+    RepositionStats stats;
+    ASSERT_TRUE(reposition(rig, c, stance, kCircleMargin, WalkOptions{}, &stats, outline)) << name;
+    const SettledPoses s = rig.settle();
+    EXPECT_LT(norm(s.X_WR.p - stance), 0.01) << name;
+    EXPECT_LT(norm(s.X_WO.p - X0.p), 0.003) << name;  // the object was not pushed
+    EXPECT_GE(nearest, r - 0.002) << name << ": the robot came within its radius of the object";
+    EXPECT_EQ(stats.planned, 0) << name;
+    EXPECT_LT(path, 0.6 * circle) << name << ": round the outline " << path
+                                  << " m, round the circle " << circle << " m";
+  }
 }
 
 TEST(Reposition, AStanceWithAWallBetweenItAndItsCirclePointIsApproachedFromItsOwnSide) {
