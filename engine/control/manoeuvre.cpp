@@ -8,6 +8,21 @@ namespace pushbench {
 namespace {
 constexpr double kRadialGain = 5.0;  // 1/m: heading correction per metre off the circle
 constexpr double kDiffStep = 0.01;   // rad: step of the walk radius's numerical derivatives
+
+/// The wanted direction `want` at `p` (m) with no part that carries the robot further past the
+/// walk's keep line (kOnTable + kWalkSpare inside the table's edge), and back in where it is
+/// past it: the walk's steering keeps to the curve, but a robot off the curve, closing in on
+/// it, would otherwise drive on out.
+Vec2 kept_to_table(const Rig& rig, Vec2 p, Vec2 want) {
+  const double keep = kOnTable + kWalkSpare;  // m
+  const Vec2 half = rig.scene().table_size * 0.5 - Vec2{keep, keep};
+  const double past_x = std::abs(p.x) - half.x, past_y = std::abs(p.y) - half.y;  // m
+  if (past_x > 0.0 && want.x * p.x > 0.0) want.x = 0.0;
+  if (past_y > 0.0 && want.y * p.y > 0.0) want.y = 0.0;
+  if (past_x > 0.0) want.x -= std::copysign(kRadialGain * past_x, p.x);
+  if (past_y > 0.0) want.y -= std::copysign(kRadialGain * past_y, p.y);
+  return want;
+}
 }  // namespace
 
 double walk_radius(const Rig& rig, const BoundAllCircle& c, double angle) {
@@ -106,7 +121,8 @@ bool walk_bound_all_circle(Rig& rig, const BoundAllCircle& c, double target_angl
       const double along = o.separate_step_out ? 1.0
                            : left > 0.05       ? std::clamp(1.0 + off / 0.04, 0.0, 1.0)
                                                : 0.0;
-      const Vec2 want = tangent * along - radial * (kRadialGain * off);
+      Vec2 want = tangent * along - radial * (kRadialGain * off);
+      if (o.keep_to_table) want = kept_to_table(rig, s.X_WR.p, want);
       const double err = wrap_angle(std::atan2(want.y, want.x) - s.X_WR.theta);
       if (std::abs(err) > 0.5) {
         rig.command(0.0, std::copysign(robot.max_turn_rate, err));

@@ -4,12 +4,30 @@
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
 
 #include "engine/core/polygon.h"
 #include "tests/test_util.h"
 
 namespace pushbench {
 namespace {
+
+/// Walks round `c` to `target` (rad) as the delivery walks; how far (m) the robot's centre came
+/// past the table's edge at most, every tick; none when the walk failed.
+std::optional<double> walk_past_edge(Rig& rig, const BoundAllCircle& c, double target) {
+  const Vec2 half = rig.scene().table_size * 0.5;
+  double beyond = -1.0;
+  rig.set_tick_observer([&](const Rig& r) {
+    const Vec2 p = r.world().robot_pose().p;
+    beyond = std::max(beyond, std::max(std::abs(p.x) - half.x, std::abs(p.y) - half.y));
+  });
+  WalkOptions walk;
+  walk.separate_step_out = walk.exact_end = false;
+  const bool walked = walk_bound_all_circle(rig, c, target, walk);
+  rig.set_tick_observer(nullptr);
+  if (!walked) return std::nullopt;
+  return beyond;
+}
 
 // The bound-all circle as the delivery draws it (robot radius + object radius + 3 cm).
 BoundAllCircle circle_of(const SceneDef& scene, const ObjectDef& o, Vec2 marker_W) {
@@ -49,14 +67,9 @@ TEST(Manoeuvre, TheWalkRoundTheCircleKeepsToTheTableWhereTheCircleLeavesIt) {
   const double target = std::atan2(-0.243, -0.185);  // rad: where the trial's walk went
   const Vec2 half = scene.table_size * 0.5;
   ASSERT_LT(c.centre.y + std::sin(target) * c.radius, -half.y - 0.05);  // 5 cm past the edge
-  double beyond = -1.0;  // m the robot's centre came past the edge, at most
-  rig.set_tick_observer([&](const Rig& r) {
-    const Vec2 p = r.world().robot_pose().p;
-    beyond = std::max(beyond, std::max(std::abs(p.x) - half.x, std::abs(p.y) - half.y));
-  });
-  WalkOptions walk;
-  walk.separate_step_out = walk.exact_end = false;  // as the delivery walks
-  ASSERT_TRUE(walk_bound_all_circle(rig, c, target, walk));
+  const std::optional<double> past = walk_past_edge(rig, c, target);
+  ASSERT_TRUE(past);
+  const double beyond = *past;  // m the robot's centre came past the edge, at most
   const SettledPoses s = rig.settle();
   EXPECT_LT(beyond, 0.0) << "the robot's centre was " << beyond << " m past the edge";
   // It ended by the edge on the ray through its target. Between the object and the edge the
@@ -70,6 +83,32 @@ TEST(Manoeuvre, TheWalkRoundTheCircleKeepsToTheTableWhereTheCircleLeavesIt) {
     return gap;
   };
   EXPECT_GE(edge_gap(s.X_WO), edge_gap(X_WO) - 0.002);
+}
+
+// A robot well outside the circle where the circle runs off the table's edge: the steering
+// closes on the circle slowly (5 per metre), and drove on past the edge along its tangent
+// before it got there. Nothing of the wanted heading may carry it further past the keep line.
+TEST(Manoeuvre, ARobotClosingOnTheCircleFromOutsideIsKeptToTheTable) {
+  const SceneDef scene = test::scene("fig10");  // 1.8 x 1.3 m
+  const ObjectDef o = test::object("L-shape");
+  const Vec2 half = scene.table_size * 0.5;
+  for (const double out : {0.03, 0.06, 0.09, 0.12}) {  // m outside the circle at the start
+    const BoundAllCircle c{{0.0, -0.45}, 0.25};
+    ASSERT_LT(c.centre.y - c.radius, -half.y);  // the circle runs off the bottom edge
+    StartPose start;
+    start.object = Pose2{{0.0, -0.45}, 0.0} * o.X_BO().inverse();
+    start.robot = c.centre + unit(-0.15 * kPi) * (c.radius + out);
+    Rig rig(scene, o, start, 3);
+    const std::optional<double> past = walk_past_edge(rig, c, -0.85 * kPi);
+    ASSERT_TRUE(past);
+    const double beyond = *past;  // m the robot's centre came past the edge, at most
+    // Its centre keeps kOnTable inside the edge, as at its stances.
+    EXPECT_LT(beyond, -kOnTable) << "from " << out << " m outside: " << beyond
+                                 << " m past the edge";
+    // And it got round: below and left of the centre.
+    const Vec2 end = rig.settle().X_WR.p;
+    EXPECT_LT(end.x, c.centre.x - 0.1) << out;
+  }
 }
 
 }  // namespace
