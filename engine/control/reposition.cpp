@@ -126,9 +126,13 @@ bool reposition(Rig& rig, const BoundAllCircle& c, Vec2 stance, double circle_ma
   const Vec2 at = rig.settle().X_WR.p;
   // Where the outline is known, round it rather than round the circle, which bounds the
   // object at every heading and so lies well clear of most of it.
-  if (!outline_W.empty())
-    if (const std::vector<Vec2> way = way_round_outline(base, outline_W, at, stance); !way.empty())
+  if (!outline_W.empty()) {
+    if (const std::vector<Vec2> way = way_round_outline(base, outline_W, at, stance);
+        !way.empty()) {
+      rig.activity().has_circle = false;  // the view draws no circle the robot does not walk
       return drive_through(rig, way);
+    }
+  }
   if (scene.obstacles.empty()) return walk_round_circle(rig, c, target, walk, stance);
   const Vec2 rel = at - c.centre;
   const double phi = std::atan2(rel.y, rel.x);

@@ -16,8 +16,9 @@ struct RepositionStats {
 /// `circle_margin`, or as `outline_W` (m) where that is given. Where the outline is given, the
 /// way is round it: out of its hull grown by the robot's radius and margin, the shortest way
 /// round that, and in (the circle bounds the object at every heading and so lies well clear of
-/// most of it). Without the outline, on a table without obstacles, this is the walk round the
-/// circle and a straight move in. Returns false when no way was found or a move failed.
+/// most of it; the job's activity then shows no bound-all circle). Without the outline, on a table
+/// without obstacles, this is the walk round the circle and a straight move in. Returns false when
+/// no way was found or a move failed.
 bool reposition(Rig& rig, const BoundAllCircle& circle, Vec2 stance_W, double circle_margin,
                 const WalkOptions& walk, RepositionStats* stats = nullptr,
                 const Polygon& outline_W = {});

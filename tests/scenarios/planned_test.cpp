@@ -204,7 +204,10 @@ TEST(Reposition, WithTheOutlineKnownTheWayGoesRoundItAndIsShorterThanRoundTheCir
       nearest = std::min(nearest, contains(now, p) ? 0.0 : boundary_distance(now, p));
     });
     RepositionStats stats;
+    rig.activity().has_circle = true;  // as the delivery shows it when a walk begins
     ASSERT_TRUE(reposition(rig, c, stance, kCircleMargin, WalkOptions{}, &stats, outline)) << name;
+    // The view drew no circle the robot did not walk.
+    EXPECT_FALSE(rig.activity().has_circle) << name;
     const SettledPoses s = rig.settle();
     EXPECT_LT(norm(s.X_WR.p - stance), 0.01) << name;
     EXPECT_LT(norm(s.X_WO.p - X0.p), 0.003) << name;  // the object was not pushed
