@@ -80,7 +80,6 @@ LearnedDelivery::SteerEnd LearnedDelivery::steer() {
   int strikes = 0;
   while (true) {
     const TrackedState s = rig_.state();
-    rec_.sample(rig_, res_);
     const Vec2 to_goal = goal_.position - s.X_WO.p;
     const double dist = norm(to_goal);
     if (rig_.tracking_lost()) return SteerEnd::kCheck;
@@ -139,6 +138,8 @@ LearnedDelivery::Verdict LearnedDelivery::judge_round(bool first) {
   const bool rolling = first && leg_ && norm(goal_.position - now.X_WO.p) > 2.0 * goal_.tolerance &&
                        !rig_.tracking_lost();
   s_ = rolling ? SettledPoses{now.X_WR, now.X_WO, now.p_WG} : rig_.settle();
+  // The state before the first tick, when no tick has come yet; the rig's tick measure samples
+  // every tick after.
   rec_.sample(rig_, res_);
   to_goal_ = goal_.position - s_.X_WO.p;
   res_.final_error = norm(to_goal_);

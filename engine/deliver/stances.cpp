@@ -22,7 +22,6 @@ PushResult LearnedDelivery::discrete_push(Vec2 r_W, double length, bool keep) {
   N.push_from = rig_.settle().X_WR.p;
   N.push_to = N.push_from + normalized(r_W) * length;
   const PushResult pr = push_along(r_W, length);
-  rec_.sample(rig_, res_);
   N.pushes = ++res_.pushes;
   PushSample smp = pr.sample;
   smp.source = SampleSource::kSupplemental;
@@ -187,7 +186,6 @@ LearnedDelivery::Verdict LearnedDelivery::special() {
   unreachable_ = 0;
   rig_.activity().has_circle = false;
   rig_.activity().phase = "special case";
-  rec_.sample(rig_, res_);
   return push(sp.r, true, false);
 }
 
