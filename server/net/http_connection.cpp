@@ -63,6 +63,9 @@ void HttpConn<Stream>::close() {
   if (upgraded_) return;  // the stream now belongs to a viewer, which closes itself
   auto self = this->shared_from_this();
   net::post(stream_.get_executor(), [self] {
+    // A request at the router, or an answer being written, is answered first (without
+    // keep-alive, as the server stops); the connection closes after the write.
+    if (self->answering_) return;
     beast::error_code ec;
     self->tcp().socket().shutdown(tcp::socket::shutdown_both, ec);
     self->tcp().close();
@@ -133,6 +136,7 @@ void HttpConn<Stream>::on_request() {
   http::request<http::string_body> req = parser_->release();
   const HttpRequest plain = from_beast(req);
   auto self = this->shared_from_this();
+  answering_ = true;
   // The router may wait for the engine (one tick at most): never on an I/O thread.
   net::post(s_.workers, [self, plain, req = std::move(req)]() mutable {
     HttpResponse res = self->s_.router->handle(plain);
@@ -145,6 +149,12 @@ void HttpConn<Stream>::on_request() {
 
 template <class Stream>
 void HttpConn<Stream>::respond(HttpResponse& res, http::request<http::string_body> req) {
+  if (res.upgrade != Upgrade::kNone && s_.stopping) {
+    HttpResponse gone;
+    gone.status = 503;
+    gone.body = error_json("the server is stopping");
+    return write(gone, false);
+  }
   if (res.upgrade != Upgrade::kNone) {
     if (s_.viewers.load() >= s_.opt.max_viewers) {
       HttpResponse busy;
@@ -184,8 +194,10 @@ void HttpConn<Stream>::write(const HttpResponse& r, bool keep_alive) {
       to_beast(r, 11, keep_alive && !s_.stopping));
   auto self = this->shared_from_this();
   tcp().expires_after(ms(s_.opt.write_timeout));
+  answering_ = true;
   http::async_write(stream_, *res, [self, res](beast::error_code ec, size_t) {
-    if (ec || !res->keep_alive()) {
+    self->answering_ = false;
+    if (ec || !res->keep_alive() || self->s_.stopping) {
       beast::error_code e;
       self->tcp().socket().shutdown(tcp::socket::shutdown_send, e);
       return;

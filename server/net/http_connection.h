@@ -42,6 +42,7 @@ class HttpConn : public std::enable_shared_from_this<HttpConn<Stream>> {
   size_t limit_ = 0;                   // body limit of the request being read (bytes)
   std::atomic<bool> upgraded_{false};  // the socket went to a viewer
   bool first_ = true;
+  bool answering_ = false;  // a request at the router or its answer being written (on the strand)
 };
 
 }  // namespace pushbench::server

@@ -169,9 +169,13 @@ void Server::stop() {
       std::lock_guard lk(s.conns_mu);
       open.swap(s.open);
     }
+    // Idle connections close now; one whose request is at the router closes once its answer is
+    // written. run() ends when the last is gone, or when the drain's bound has passed.
     for (auto& o : open) o.close();
-    // Let the closes run, then end the loop.
-    net::post(s.ioc, [&s] { s.ioc.stop(); });
+    s.draining = true;
+    if (s.connections.load() == 0) return s.end_drain();
+    s.drain_timer.expires_after(ms(s.opt.write_timeout));
+    s.drain_timer.async_wait([&s](beast::error_code) { s.end_drain(); });
   });
 }
 

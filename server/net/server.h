@@ -43,7 +43,8 @@ class Server {
   int start();
   /// Runs the I/O until stop(); call from one thread (it starts the others).
   void run();
-  /// Closes the listener and every connection; run() returns. Thread-safe, idempotent.
+  /// Closes the listener and every connection; run() returns. A request already taken is answered
+  /// first (within write_timeout). Thread-safe, idempotent.
   void stop();
   int viewers() const;
   int connections() const;  // open now: HTTP connections and viewers

@@ -39,6 +39,10 @@ struct Server::Impl {
   net::steady_timer accept_timer{ioc};     // the wait after accept ran out of file descriptors
   std::unique_ptr<net::ssl::context> tls;  // with --tls-cert and --tls-key: every connection TLS
   std::atomic<bool> stopping{false};
+  // From the stop's sweep until run() is told to end: the answers already at the router are
+  // written first, within the drain's bound (write_timeout).
+  std::atomic<bool> draining{false};
+  net::steady_timer drain_timer{ioc};
   // Open connections and viewers, to close on stop; entries of the ones gone are pruned.
   struct Open {
     std::weak_ptr<void> alive;
@@ -61,6 +65,10 @@ struct Server::Impl {
       : opt(std::move(o)), backend(b), frames(f), workers(std::max(1, opt.workers)) {}
 
   void accept();
+  /// Ends run() if the stop's drain is under way (idempotent, any thread).
+  void end_drain() {
+    if (draining.exchange(false)) ioc.stop();
+  }
   /// A connection over the limit: 503 and closed, its request unread.
   void refuse(tcp::socket socket);
 };
@@ -72,7 +80,10 @@ class ConnectionSlot {
   explicit ConnectionSlot(Server::Impl& s) : s_(&s) { ++s.connections; }
   ConnectionSlot(const ConnectionSlot&) = delete;
   ConnectionSlot& operator=(const ConnectionSlot&) = delete;
-  ~ConnectionSlot() { --s_->connections; }
+  /// The last connection gone ends the stop's drain.
+  ~ConnectionSlot() {
+    if (--s_->connections == 0 && s_->draining) s_->end_drain();
+  }
 
  private:
   Server::Impl* s_;

@@ -346,6 +346,53 @@ TEST(Server, AFailedEngineWakesServesMainThreadAsASignalWould) {
   app.stop();
 }
 
+/// A backend whose command stops the server before it is answered, as an engine that fails at
+/// once does (the failure stops the server while the 202 is on its way).
+class StopsTheServerBackend : public server::Backend {
+ public:
+  server::Server* server = nullptr;
+  int port = 0;
+  Reply submit(Command) override {
+    server->stop();
+    // Returns once the stop's sweep has run (the listener refuses): the sweep comes first.
+    for (int fd; (fd = test::connect_to(port)) >= 0;) ::close(fd);
+    Reply r;
+    r.job = 1;
+    return r;
+  }
+  SessionState state() override { return {}; }
+  std::vector<SessionEvent> events_since(long) override { return {}; }
+  std::shared_ptr<const PushStrategy> strategy() override { return nullptr; }
+  server::ViewGeometry geometry() override { return {}; }
+  std::shared_ptr<const std::string> frame_jpeg() override { return nullptr; }
+  std::shared_ptr<const std::string> frame_png() override { return nullptr; }
+  void ui_input(double, double, int, double) override {}
+  std::vector<std::string> objects() override { return {}; }
+  std::vector<std::string> scenes() override { return {}; }
+  int viewers() override { return 0; }
+};
+
+TEST(Server, ACommandTakenAsTheServerStopsIsStillAnsweredThenTheServerEnds) {
+  // The order is fixed: the stop comes while the command is at the router, before its answer
+  // reaches the connection. The job started, so the client is told so; then run() returns.
+  StopsTheServerBackend backend;
+  server::FrameHub frames;
+  server::ServerOptions o;
+  o.port = 0;
+  o.router.access.token = kToken;
+  server::Server s(o, backend, frames);
+  backend.server = &s;
+  const int port = s.start();
+  backend.port = port;
+  std::thread io([&s] { s.run(); });
+  const Resp r = request(port, "POST", "/api/collect", R"({"samples": 10})");
+  EXPECT_EQ(r.status, 202) << r.body;
+  EXPECT_EQ(body_json(r).value("job", 0), 1);
+  io.join();  // run() ends once the answer is written
+  // Nothing more is taken.
+  EXPECT_EQ(request(port, "POST", "/api/collect", R"({"samples": 10})").status, 0);
+}
+
 TEST(Server, SigtermEndsServesWaitWithNoFailure) {
   const serve::StopSignals signals;
   std::atomic<int> stops{0};
