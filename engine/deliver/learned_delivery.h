@@ -133,6 +133,10 @@ class LearnedDelivery {
   /// for) again, and one it cannot get to now joins them (`unreached_`, as the special case's).
   bool reach(const Pose2& X_WO, Vec2 p_O);
   PushResult discrete_push(Vec2 r_W, double length, bool keep);
+  /// `length` (m) of a push along `r_W` from where the robot stands, shortened in kPushStep
+  /// steps until its end is a place the robot can stand (on the table, clear of obstacles); 0
+  /// when even the shortest is not.
+  double stopped_short(Vec2 r_W, double length);
   PushResult push_along(Vec2 dir_W, double length);
 
   Rig& rig_;

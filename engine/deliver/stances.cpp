@@ -29,6 +29,12 @@ PushResult LearnedDelivery::discrete_push(Vec2 r_W, double length, bool keep) {
   return pr;
 }
 
+double LearnedDelivery::stopped_short(Vec2 r_W, double length) {
+  const Vec2 from = rig_.settle().X_WR.p, dir = normalized(r_W);
+  while (length > 0.0 && !stance_free(rig_, from + dir * length)) length -= kPushStep;
+  return std::max(length, 0.0);
+}
+
 bool LearnedDelivery::walk_to(const Pose2& X_WO, Vec2 p_O) {
   const BoundAllCircle circle = bound_all(rig_, X_WO.p, rq_.object_radius);
   JobActivity& N = rig_.activity();
@@ -93,10 +99,19 @@ void LearnedDelivery::turn() {
     predicted = sp.dtheta;
   }
   // As long as the neighbours' pushes would turn the object by the error left, no longer.
-  const double length =
-      std::clamp(norm(r_O) * std::min(1.0, std::abs(e) / std::max(std::abs(predicted), 0.02)),
-                 kMinPush, kTurnPush);
-  discrete_push(rotate(r_O, rig_.settle().X_WO.theta), length, true);
+  const Vec2 r_W = rotate(r_O, rig_.settle().X_WO.theta);
+  const double length = stopped_short(
+      r_W, std::clamp(norm(r_O) * std::min(1.0, std::abs(e) / std::max(std::abs(predicted), 0.02)),
+                      kMinPush, kTurnPush));
+  if (length <= 0.0) {
+    // Even the shortest push would carry the robot off the table or into a box: another
+    // stance next round.
+    if (turn_stance_) pass_over(turn_avoid_, *turn_stance_);
+    turn_stance_.reset();
+    if (rig_.ticks() == ticks) rig_.tick();
+    return;
+  }
+  discrete_push(r_W, length, true);
   ++res_.turns;
   if (rig_.ticks() == ticks) rig_.tick();  // every round must advance time: no livelock
 }
@@ -170,6 +185,15 @@ LearnedDelivery::Verdict LearnedDelivery::special() {
   // or could not get there: the strategy's push most nearly the way wanted that it can make.
   if (!usable(s, sp.p))
     if (const auto alt = nearest_usable_push(s, s_query, turn, avoid_)) sp = *alt;
+  if (!obstacles_ && !usable(s, sp.p)) {
+    // No push held here has a stance the robot can stand at: on the empty table the walk there
+    // would end past the edge (among obstacles the planned walk keeps to the table and fails,
+    // below). The stance is passed over and time passes; the next round chooses again.
+    pass_over(avoid_, sp.p);
+    last_stance_.reset();
+    rig_.tick();
+    return std::nullopt;
+  }
   last_stance_ = sp.p;
   last_stance_error_ = res_.final_error;
   const bool reached = walk_to(s.X_WO, sp.p);
@@ -205,8 +229,7 @@ LearnedDelivery::Verdict LearnedDelivery::push(Vec2 r_O, bool came_from_special,
   double length = std::clamp(norm(r_O) * shrink, kMinPush, kMaxPush);
   // A push that would carry the robot over the table's edge (or among obstacles against
   // one) stops short (or, when even that is off, is not made).
-  const Vec2 from = rig_.settle().X_WR.p, dir = normalized(r_W);
-  while (length > 0.0 && !stance_free(rig_, from + dir * length)) length -= kPushStep;
+  length = stopped_short(r_W, length);
   if (length <= 0.0) {
     // A special-case stance whose push cannot be made is passed over for a while, and time
     // passes: the same stance, chosen again at once, looped without end.

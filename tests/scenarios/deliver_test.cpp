@@ -318,12 +318,12 @@ TEST(Delivery, AnObjectHeadingOffTheTableOnACurveIsTakenToANewStance) {
   }
 }
 
-// Goals beside the table's edge (`experiment placement --goals edge`, seed 1, the tuning set):
-// trials where the push back from the edge needed a stance off the table and the robot walked
-// there, out of bounds. The delivery now takes the strategy's push most nearly the way wanted
-// whose stance keeps the robot's centre on the table, and stops its pushes short of the edge:
-// every one is placed, and the robot's track never leaves the table.
-TEST(Delivery, AnObjectByTheEdgeIsPushedBackWithoutStandingOffTheTable) {
+/// Trials of the edge placement sweep (`experiment placement --goals edge`, seed 1, the tuning
+/// set), as the sweep runs them: each object by the name the sweep was given (a paper object's,
+/// or a generated shape's path, out/unseen/unseen-NN.json of `generate-objects --seed 1`),
+/// collected on fig10 with seed 1 and read back from its file.
+std::vector<TrialOutcome> edge_trials(
+    const std::vector<std::pair<std::string, std::vector<int>>>& cases) {
   const SceneDef scene = test::scene("fig10");
   ExperimentContext ctx;
   ctx.scene = scene;
@@ -331,33 +331,72 @@ TEST(Delivery, AnObjectByTheEdgeIsPushedBackWithoutStandingOffTheTable) {
   ctx.record_tracks = true;
   ctx.tolerance.coverage = 0.95;
   ctx.threads = 2;
-  const std::vector<std::pair<std::string, std::vector<int>>> cases = {
-      {"irregular", {44, 59, 76, 83, 88}},
-      {"irregular-corner", {11, 19, 30, 51}},
-      {"L-shape", {45, 51}},
-      {"scissors", {94}},
-      {"snake-shape", {16}}};
   std::vector<TrialSpec> specs;
   for (const auto& [name, trials] : cases) {
-    const ObjectDef o = test::object(name);
-    ctx.objects[o.name] = o;
-    // As the sweep has it: collected on fig10 with seed 1, read back from its file.
+    const std::string unseen = "out/unseen/unseen-";
+    const ObjectDef o = name.rfind(unseen, 0) == 0
+                            ? random_object(1, std::stoi(name.substr(unseen.size(), 2)))
+                            : test::object(name);
+    ctx.objects[name] = o;
     PushStrategy st;
     st.samples = test::collected(scene, o, 1);
     const std::string file = testing::TempDir() + "/edge-" + o.name + ".csv";
     save_strategy(st, file);
-    ctx.strategies[strategy_key(o.name, "place")] = load_strategy(file).samples;
-    const auto all = placement_specs(scene, ctx.objects, {o.name}, trials.back() + 1, 1, {}, true);
+    ctx.strategies[strategy_key(name, "place")] = load_strategy(file).samples;
+    const auto all = placement_specs(scene, ctx.objects, {name}, trials.back() + 1, 1, {}, true);
     for (int t : trials) specs.push_back(all.at(t));
   }
+  return run_trials(ctx, specs);
+}
+
+/// How far the robot's centre came past the table's edge in the trial, at most (m; negative:
+/// it stayed inside).
+double past_the_edge(const SceneDef& scene, const TrialOutcome& t) {
   const Vec2 half = scene.table_size * 0.5;
-  for (const TrialOutcome& t : run_trials(ctx, specs)) {
+  double beyond = -1.0;
+  for (Vec2 p : t.result.robot_track)
+    beyond = std::max(beyond, std::max(std::abs(p.x) - half.x, std::abs(p.y) - half.y));
+  return beyond;
+}
+
+// Edge placement trials where the push back from the edge needed a stance off the table and the
+// robot walked there, out of bounds. The delivery now takes the strategy's push most nearly the
+// way wanted whose stance keeps the robot's centre on the table, and stops its pushes short of
+// the edge: every one is placed, and the robot's track never leaves the table.
+TEST(Delivery, AnObjectByTheEdgeIsPushedBackWithoutStandingOffTheTable) {
+  const SceneDef scene = test::scene("fig10");
+  for (const TrialOutcome& t : edge_trials({{"irregular", {44, 59, 76, 83, 88}},
+                                            {"irregular-corner", {11, 19, 30, 51}},
+                                            {"L-shape", {45, 51}},
+                                            {"scissors", {94}},
+                                            {"snake-shape", {16}}})) {
     const std::string which = t.spec.object + " #" + std::to_string(t.spec.trial);
     EXPECT_TRUE(t.result.success()) << which << ": " << outcome_name(t.result.outcome);
-    double beyond = -1.0;  // m the robot's centre came past the edge, at most
-    for (Vec2 p : t.result.robot_track)
-      beyond = std::max(beyond, std::max(std::abs(p.x) - half.x, std::abs(p.y) - half.y));
-    EXPECT_LT(beyond, 0.0) << which << ": the robot was " << beyond << " m past the edge";
+    EXPECT_LT(past_the_edge(scene, t), 0.0) << which << ": the robot went past the edge";
+  }
+}
+
+// Edge placement trials (the same tuning set) where no push the strategy holds the way wanted
+// had a stance on the table, and the robot walked to one off it anyway (nine), or where a push
+// turning the object at its goal carried the robot over the edge (unseen-08 #35). A stance the
+// robot cannot stand at is now never walked to (another is chosen next round), and the turning
+// and placing pushes stop short of the edge as the others do: none of these trials takes the
+// robot past the edge, whatever their outcome.
+TEST(Delivery, NoWalkOrPushTakesTheRobotPastTheEdgeWhenNoStanceOnTheTablePushesTheWayWanted) {
+  const SceneDef scene = test::scene("fig10");
+  const std::string u = "out/unseen/unseen-";
+  for (const TrialOutcome& t : edge_trials({{"irregular", {91}},
+                                            {"wire-cutter", {11}},
+                                            {u + "01.json", {8, 99}},
+                                            {u + "02.json", {82}},
+                                            {u + "03.json", {78}},
+                                            {u + "05.json", {59}},
+                                            {u + "06.json", {24}},
+                                            {u + "08.json", {32, 35}}})) {
+    const std::string which = t.spec.object + " #" + std::to_string(t.spec.trial);
+    EXPECT_LT(past_the_edge(scene, t), 0.0)
+        << which << " (" << outcome_name(t.result.outcome) << "): the robot went "
+        << past_the_edge(scene, t) << " m past the edge";
   }
 }
 
