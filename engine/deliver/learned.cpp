@@ -35,6 +35,12 @@ bool LearnedDelivery::towards_edge(Vec2 from, Vec2 to) const {
          edge < scene_.inside_table(goal_.position);
 }
 
+Vec2 LearnedDelivery::away_from_edge(Vec2 p) const {
+  const Vec2 half = scene_.table_size * 0.5;
+  return half.x - std::abs(p.x) < half.y - std::abs(p.y) ? Vec2{p.x > 0.0 ? -1.0 : 1.0, 0.0}
+                                                         : Vec2{0.0, p.y > 0.0 ? -1.0 : 1.0};
+}
+
 double LearnedDelivery::wanted_turn(double theta, double dist) const {
   if (!goal_.heading) return 0.0;
   const double e = heading_error(goal_, theta) * std::min(1.0, offset_ / std::max(dist, 1e-6));

@@ -116,6 +116,8 @@ class LearnedDelivery {
   /// Whether the object's motion from `from` to `to` (W, m) carried it towards the table's
   /// edge: within kEdgeMargin of it, nearer than before and nearer than the goal lies.
   bool towards_edge(Vec2 from, Vec2 to) const;
+  /// The unit inward normal of the table's edge nearest `p` (W).
+  Vec2 away_from_edge(Vec2 p) const;
   double wanted_turn(double theta, double dist) const;
   GeneralResult query_general(Vec2 p_O, Vec2 s_O, double turn) const;
   SpecialResult query_special(Vec2 s_O, double turn, const std::vector<Vec2>& avoid) const;

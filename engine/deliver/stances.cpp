@@ -185,6 +185,12 @@ LearnedDelivery::Verdict LearnedDelivery::special() {
   // or could not get there: the strategy's push most nearly the way wanted that it can make.
   if (!usable(s, sp.p))
     if (const auto alt = nearest_usable_push(s, s_query, turn, avoid_)) sp = *alt;
+  // On the empty table, with no push the way wanted from a stance on it: the object drawn away
+  // from the edge first, by the push most nearly straight in from the nearest edge.
+  if (!obstacles_ && !usable(s, sp.p))
+    if (const auto alt = nearest_usable_push(
+            s, rotate(away_from_edge(s.X_WO.p), -s.X_WO.theta) * offset_, 0.0, avoid_))
+      sp = *alt;
   if (!obstacles_ && !usable(s, sp.p)) {
     // No push held here has a stance the robot can stand at: on the empty table the walk there
     // would end past the edge (among obstacles the planned walk keeps to the table and fails,

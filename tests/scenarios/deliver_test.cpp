@@ -400,5 +400,21 @@ TEST(Delivery, NoWalkOrPushTakesTheRobotPastTheEdgeWhenNoStanceOnTheTablePushesT
   }
 }
 
+// Edge placement trials of the same tuning set whose object lay against the edge with no push
+// the way wanted from a stance on the table, and which waited out the time limit there once the
+// robot no longer walked off to such a stance. The special case now first draws the object away
+// from the edge (the strategy's usable push most nearly straight in from the nearest edge): each
+// is placed, the robot kept to the table.
+TEST(Delivery, AnObjectAgainstTheEdgeIsFirstDrawnAwayFromItWhenNoStanceOnTheTablePushesItHome) {
+  const SceneDef scene = test::scene("fig10");
+  const std::string u = "out/unseen/unseen-";
+  for (const TrialOutcome& t :
+       edge_trials({{"wire-cutter", {11}}, {u + "01.json", {99}}, {u + "05.json", {59}}})) {
+    const std::string which = t.spec.object + " #" + std::to_string(t.spec.trial);
+    EXPECT_TRUE(t.result.success()) << which << ": " << outcome_name(t.result.outcome);
+    EXPECT_LT(past_the_edge(scene, t), 0.0) << which << ": the robot went past the edge";
+  }
+}
+
 }  // namespace
 }  // namespace pushbench
