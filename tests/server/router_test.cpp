@@ -8,6 +8,8 @@
 #include <nlohmann/json.hpp>
 #include <stdexcept>
 
+#include "tests/server/null_backend.h"
+
 namespace pushbench::server {
 namespace {
 
@@ -198,18 +200,11 @@ TEST(Router, EveryCommandRouteDecodesItsFields) {
 }
 
 /// A backend whose every call throws: the router answers 500 and nothing else breaks.
-struct ThrowingBackend : Backend {
+struct ThrowingBackend : test::NullBackend {
   Reply submit(Command) override { throw std::runtime_error("boom"); }
   SessionState state() override { throw std::runtime_error("boom"); }
   std::vector<SessionEvent> events_since(long) override { throw std::logic_error("boom"); }
   std::shared_ptr<const PushStrategy> strategy() override { throw 42; }
-  ViewGeometry geometry() override { return {}; }
-  std::shared_ptr<const std::string> frame_jpeg() override { return nullptr; }
-  std::shared_ptr<const std::string> frame_png() override { return nullptr; }
-  void ui_input(double, double, int, double) override {}
-  std::vector<std::string> objects() override { return {}; }
-  std::vector<std::string> scenes() override { return {}; }
-  int viewers() override { return 0; }
 };
 
 TEST(Router, AHandlerThatThrowsAnswers500) {

@@ -28,6 +28,7 @@
 #include "server/net/beast.h"
 #include "server/router/router.h"
 #include "tests/server/http_client.h"
+#include "tests/server/null_backend.h"
 #include "tests/server/served.h"
 #include "tests/server/ws_client.h"
 #include "tests/test_util.h"
@@ -348,8 +349,7 @@ TEST(Server, AFailedEngineWakesServesMainThreadAsASignalWould) {
 
 /// A backend whose command stops the server before it is answered, as an engine that fails at
 /// once does (the failure stops the server while the 202 is on its way).
-class StopsTheServerBackend : public server::Backend {
- public:
+struct StopsTheServerBackend : test::NullBackend {
   server::Server* server = nullptr;
   int port = 0;
   Reply submit(Command) override {
@@ -360,16 +360,6 @@ class StopsTheServerBackend : public server::Backend {
     r.job = 1;
     return r;
   }
-  SessionState state() override { return {}; }
-  std::vector<SessionEvent> events_since(long) override { return {}; }
-  std::shared_ptr<const PushStrategy> strategy() override { return nullptr; }
-  server::ViewGeometry geometry() override { return {}; }
-  std::shared_ptr<const std::string> frame_jpeg() override { return nullptr; }
-  std::shared_ptr<const std::string> frame_png() override { return nullptr; }
-  void ui_input(double, double, int, double) override {}
-  std::vector<std::string> objects() override { return {}; }
-  std::vector<std::string> scenes() override { return {}; }
-  int viewers() override { return 0; }
 };
 
 TEST(Server, ACommandTakenAsTheServerStopsIsStillAnsweredThenTheServerEnds) {
